@@ -1,0 +1,29 @@
+//! Runtime of lagrange: the traits generated systems implement, integrators, trajectories and errors.
+//!
+//! The `lagrangian!` macro of the `lagrange` crate emits plain Rust that implements [`Lagrangian`] and
+//! [`FirstOrderSystem`]; this crate integrates any [`FirstOrderSystem`] with explicit Euler, classical RK4 or
+//! adaptive Dormand-Prince 5(4). It never depends on the compiler.
+
+pub mod controller;
+pub mod error;
+pub mod integrate;
+pub mod linalg;
+pub mod scalar;
+pub mod system;
+
+pub use controller::{Controller, ZeroInput};
+pub use error::DynamicsError;
+pub use scalar::Real;
+pub use system::{FirstOrderSystem, Lagrangian};
+
+/// Items generated code refers to by absolute path. Not public API: it may change in any release.
+#[doc(hidden)]
+pub mod __private {
+    pub use crate::linalg::{check_finite, check_output, cholesky_solve};
+    pub use crate::scalar::{Real, constant};
+    pub use crate::{DynamicsError, FirstOrderSystem, Lagrangian};
+    pub use core::clone::Clone;
+    pub use core::default::Default;
+    pub use core::result::Result::{self, Err, Ok};
+    pub use nalgebra::{ArrayStorage, ComplexField, RealField, SMatrix, SVector};
+}

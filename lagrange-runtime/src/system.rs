@@ -1,0 +1,143 @@
+//! The traits generated systems implement: first-order dynamics ẋ = f(t, x, u) and Lagrangian mechanics.
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::error::DynamicsError;
+use crate::linalg;
+use crate::scalar::Real;
+
+/// A first-order system ẋ = f(t, x, u) with `NX` states and `NU` inputs.
+///
+/// This is what every integrator consumes. Lagrangian systems implement it in phase space, x = (q, q̇) with the
+/// coordinates first and the velocities after them, and u = τ; kinematic models implement it directly.
+pub trait FirstOrderSystem<const NX: usize, const NU: usize> {
+    /// The scalar type of states, inputs and parameters.
+    type Scalar: Real;
+
+    /// The names of the state components, in order, for printing and CSV headers.
+    const STATES: [&'static str; NX];
+
+    /// The names of the input components, in order.
+    const INPUTS: [&'static str; NU];
+
+    /// Evaluates ẋ = f(t, x, u).
+    ///
+    /// # Errors
+    /// Returns an error when an argument is not finite or the dynamics are undefined at `x` (for a mechanical system,
+    /// a mass matrix that is not positive definite).
+    fn rhs(
+        &self,
+        t: Self::Scalar,
+        x: &SVector<Self::Scalar, NX>,
+        u: &SVector<Self::Scalar, NU>,
+    ) -> Result<SVector<Self::Scalar, NX>, DynamicsError>;
+}
+
+/// A mechanical system derived from a Lagrangian L = T − V with `N` generalized coordinates.
+///
+/// Its equations of motion are the manipulator equation
+///
+/// ```text
+/// M(q) q̈ + C(q, q̇) q̇ + g(q) + ∂R/∂q̇ = τ
+/// ```
+///
+/// where M is the mass matrix, C the Coriolis matrix (from the Christoffel symbols of the first kind, so that
+/// Ṁ − 2C is skew-symmetric), g the gradient of the potential, R the Rayleigh dissipation function and τ the
+/// generalized forces. When the kinetic energy has parts of degree 1 and 0 in q̇ (T = T₂ + T₁ + T₀, as in a rotating
+/// frame), the gyroscopic matrix of T₁ is part of C and −∂T₀/∂q is part of g: g is the gradient of the effective
+/// potential V − T₀.
+///
+/// Implementations come from the `lagrangian!` macro; every method is generated code except those with a default.
+pub trait Lagrangian<const N: usize> {
+    /// The scalar type of coordinates, velocities and parameters.
+    type Scalar: Real;
+
+    /// The names of the generalized coordinates, in declaration order.
+    const COORDINATES: [&'static str; N];
+
+    /// The mass matrix M(q) = ∂²T/∂q̇∂q̇, symmetric.
+    fn mass_matrix(&self, q: &SVector<Self::Scalar, N>) -> SMatrix<Self::Scalar, N, N>;
+
+    /// The Coriolis matrix C(q, q̇), including the gyroscopic terms of a kinetic energy linear in q̇.
+    fn coriolis_matrix(
+        &self,
+        q: &SVector<Self::Scalar, N>,
+        qd: &SVector<Self::Scalar, N>,
+    ) -> SMatrix<Self::Scalar, N, N>;
+
+    /// The Coriolis and centrifugal force C(q, q̇) q̇, computed directly rather than as a matrix product.
+    fn coriolis_vector(
+        &self,
+        q: &SVector<Self::Scalar, N>,
+        qd: &SVector<Self::Scalar, N>,
+    ) -> SVector<Self::Scalar, N>;
+
+    /// The generalized gravity (potential) force g(q) = ∂(V − T₀)/∂q.
+    fn gravity(&self, q: &SVector<Self::Scalar, N>) -> SVector<Self::Scalar, N>;
+
+    /// The Rayleigh dissipation function R(q, q̇); zero when the declaration has none.
+    fn dissipation_function(&self, q: &SVector<Self::Scalar, N>, qd: &SVector<Self::Scalar, N>) -> Self::Scalar;
+
+    /// The generalized dissipative force −∂R/∂q̇.
+    fn dissipation_force(
+        &self,
+        q: &SVector<Self::Scalar, N>,
+        qd: &SVector<Self::Scalar, N>,
+    ) -> SVector<Self::Scalar, N>;
+
+    /// The kinetic energy T(q, q̇).
+    fn kinetic_energy(&self, q: &SVector<Self::Scalar, N>, qd: &SVector<Self::Scalar, N>) -> Self::Scalar;
+
+    /// The potential energy V(q).
+    fn potential_energy(&self, q: &SVector<Self::Scalar, N>) -> Self::Scalar;
+
+    /// The total mechanical energy T + V.
+    fn total_energy(&self, q: &SVector<Self::Scalar, N>, qd: &SVector<Self::Scalar, N>) -> Self::Scalar {
+        self.kinetic_energy(q, qd) + self.potential_energy(q)
+    }
+
+    /// The energy function (Jacobi integral) h = q̇·∂L/∂q̇ − L = T₂ − T₀ + V.
+    ///
+    /// It is conserved by the unforced, undamped motion. It equals [`total_energy`](Self::total_energy) when T is
+    /// quadratic in q̇, and differs from it in a rotating frame, where T + V is not conserved.
+    fn energy_function(&self, q: &SVector<Self::Scalar, N>, qd: &SVector<Self::Scalar, N>) -> Self::Scalar;
+
+    /// The mass matrix and the bias force b = C(q, q̇) q̇ + g(q) + ∂R/∂q̇, from one fused evaluation.
+    fn mass_matrix_and_bias(
+        &self,
+        q: &SVector<Self::Scalar, N>,
+        qd: &SVector<Self::Scalar, N>,
+    ) -> (SMatrix<Self::Scalar, N, N>, SVector<Self::Scalar, N>);
+
+    /// Forward dynamics: solves M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − ∂R/∂q̇ for q̈ by a Cholesky factorization.
+    ///
+    /// # Errors
+    /// [`DynamicsError::NonFiniteInput`] when an argument is not finite,
+    /// [`DynamicsError::MassMatrixNotPositiveDefinite`] when M(q) is singular or indefinite at `q`, and
+    /// [`DynamicsError::NonFiniteOutput`] when the result overflows.
+    fn forward_dynamics(
+        &self,
+        q: &SVector<Self::Scalar, N>,
+        qd: &SVector<Self::Scalar, N>,
+        tau: &SVector<Self::Scalar, N>,
+    ) -> Result<SVector<Self::Scalar, N>, DynamicsError> {
+        linalg::check_finite("q", q)?;
+        linalg::check_finite("qd", qd)?;
+        linalg::check_finite("tau", tau)?;
+        let (m, bias) = self.mass_matrix_and_bias(q, qd);
+        let qdd = linalg::cholesky_solve(&m, &(tau - bias)).map_err(|e| e.into_error(&Self::COORDINATES))?;
+        linalg::check_output(&qdd)?;
+        Ok(qdd)
+    }
+
+    /// Inverse dynamics: the generalized forces τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + ∂R/∂q̇ that produce `qdd`.
+    fn inverse_dynamics(
+        &self,
+        q: &SVector<Self::Scalar, N>,
+        qd: &SVector<Self::Scalar, N>,
+        qdd: &SVector<Self::Scalar, N>,
+    ) -> SVector<Self::Scalar, N> {
+        let (m, bias) = self.mass_matrix_and_bias(q, qd);
+        m * qdd + bias
+    }
+}

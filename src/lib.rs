@@ -1,0 +1,1 @@
+//! lagrange: compile-time Lagrangian mechanics for Rust.
