@@ -1,0 +1,167 @@
+//! Validation of a parsed declaration: sections present once, names unique and not reserved, defaults numeric.
+//!
+//! Invariants of the returned [`Model`]: there is at least one coordinate; every name among coordinates,
+//! parameters and `let` bindings is distinct and is not a function, a constant or `t`; every parameter default is a
+//! finite number; the required sections are present exactly once. Errors are recorded in the context; a model is
+//! still returned where possible so later passes can report independent errors too.
+
+use std::collections::HashMap;
+
+use proc_macro2::Span;
+use syn::{Expr, ExprLit, ExprUnary, Ident, Lit, UnOp};
+
+use crate::ast::{Declaration, Item, Let, NameDecl, ParamDecl, SectionItem, SectionValue};
+use crate::ctxt::Ctxt;
+use crate::symbol::{CONSTANTS, Function, Section};
+use crate::symbolic::Coeff;
+
+/// A validated declaration, borrowing the syntax it came from.
+pub struct Model<'a> {
+    /// The declaration.
+    pub decl: &'a Declaration,
+    /// The generalized coordinates, in order.
+    pub coordinates: Vec<&'a NameDecl>,
+    /// The parameters, in order.
+    pub parameters: Vec<Param<'a>>,
+    /// The `let` bindings and expression sections, in source order.
+    pub body: Vec<BodyItem<'a>>,
+}
+
+/// A validated parameter.
+pub struct Param<'a> {
+    /// Its declaration.
+    pub decl: &'a ParamDecl,
+    /// Its default value, when it has one: the value and its literal text.
+    pub default: Option<(f64, String)>,
+}
+
+/// A `let` binding or an expression section, in source order.
+pub enum BodyItem<'a> {
+    /// `let name = expr;`.
+    Let(&'a Let),
+    /// `kinetic: expr` and the other expression sections.
+    Expr {
+        /// The section's keyword token.
+        keyword: &'a Ident,
+        /// The section.
+        section: Section,
+        /// The expression.
+        expr: &'a Expr,
+    },
+}
+
+/// The names no declaration may bind: functions, constants and time.
+fn reserved(name: &str) -> Option<String> {
+    if Function::from_name(name).is_some() {
+        return Some(format!("`{name}` is a function of the expression language"));
+    }
+    if CONSTANTS.iter().any(|(c, _)| *c == name) {
+        return Some(format!("`{name}` is a mathematical constant"));
+    }
+    if name == "t" {
+        return Some("`t` is reserved for time".to_owned());
+    }
+    None
+}
+
+/// Validates a declaration.
+pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
+    let mut seen: HashMap<Section, &SectionItem> = HashMap::new();
+    // Every name bound so far, with what kind of name it is.
+    let mut model = Model { decl, coordinates: Vec::new(), parameters: Vec::new(), body: Vec::new() };
+    let mut names: HashMap<String, (&'static str, Span)> = HashMap::new();
+    let mut bind = |ident: &Ident, kind: &'static str| {
+        let name = ident.to_string();
+        if let Some(why) = reserved(&name) {
+            cx.error(ident.span(), format!("`{name}` cannot be a {kind}: {why}; choose another name"));
+            return false;
+        }
+        if let Some((previous, _)) = names.get(&name) {
+            let message = if *previous == kind {
+                format!("`{name}` is declared twice as a {kind}")
+            } else {
+                format!("`{name}` is declared as a {previous} and again as a {kind}; every name must be distinct")
+            };
+            cx.error(ident.span(), message);
+            return false;
+        }
+        names.insert(name, (kind, ident.span()));
+        true
+    };
+
+    for item in &decl.items {
+        match item {
+            Item::Section(s) => {
+                if seen.contains_key(&s.section) {
+                    cx.error(s.keyword.span(), format!("duplicate section `{}`: {} is already declared", s.section, s.section.meaning()));
+                    continue;
+                }
+                seen.insert(s.section, s);
+                match &s.value {
+                    SectionValue::Names(list) => {
+                        if list.is_empty() {
+                            cx.error(s.keyword.span(), "no coordinates: declare at least one generalized coordinate, such as `coordinates: [theta]`");
+                        }
+                        for n in list {
+                            if bind(&n.name, "coordinate") {
+                                model.coordinates.push(n);
+                            }
+                        }
+                    }
+                    SectionValue::Params(list) => {
+                        for p in list {
+                            let default = p.default.as_ref().and_then(|e| {
+                                let value = number_literal(e);
+                                if value.is_none() {
+                                    cx.error_spanned_by(e, format!("the default of parameter `{}` must be a number literal such as `1.0` or `-9.81`", p.name));
+                                }
+                                value
+                            });
+                            if bind(&p.name, "parameter") {
+                                model.parameters.push(Param { decl: p, default });
+                            }
+                        }
+                    }
+                    SectionValue::Expr(expr) => model.body.push(BodyItem::Expr { keyword: &s.keyword, section: s.section, expr }),
+                }
+            }
+            Item::Let(l) => {
+                if bind(&l.name, "`let` binding") {
+                    model.body.push(BodyItem::Let(l));
+                }
+            }
+        }
+    }
+    for section in Section::ALL {
+        if section.is_required() && !seen.contains_key(&section) {
+            cx.error(
+                decl.name.span(),
+                format!("missing section `{section}` ({}) in `{}`: add `{}`", section.meaning(), decl.name, section.example()),
+            );
+        }
+    }
+    model
+}
+
+/// The value and text of a number literal, optionally negated; `None` for anything else or a non-finite value.
+#[must_use]
+pub fn number_literal(expr: &Expr) -> Option<(f64, String)> {
+    match expr {
+        Expr::Lit(ExprLit { lit, .. }) => {
+            let digits = match lit {
+                Lit::Float(f) if matches!(f.suffix(), "" | "f64" | "f32") => f.base10_digits().to_owned(),
+                Lit::Int(i) if matches!(i.suffix(), "" | "f64" | "f32") => i.base10_digits().to_owned(),
+                _ => return None,
+            };
+            let value = Coeff::parse_decimal(&digits)?.to_f64();
+            value.is_finite().then_some((value, digits))
+        }
+        Expr::Unary(ExprUnary { op: UnOp::Neg(_), expr, .. }) => {
+            let (value, text) = number_literal(expr)?;
+            Some((-value, format!("-{text}")))
+        }
+        Expr::Paren(p) => number_literal(&p.expr),
+        Expr::Group(g) => number_literal(&g.expr),
+        _ => None,
+    }
+}

@@ -1,0 +1,123 @@
+//! The error context: compile errors are collected, not returned one by one, so the user sees every bad line.
+
+use std::cell::RefCell;
+use std::fmt::Display;
+
+use proc_macro2::Span;
+use quote::ToTokens;
+
+/// Collects errors during expansion; they are combined into one `syn::Error` by [`Ctxt::check`].
+///
+/// Dropping a context without calling `check` is a bug in the compiler (an error could be lost), caught by a debug
+/// assertion.
+#[derive(Default)]
+pub struct Ctxt {
+    errors: RefCell<Option<Vec<syn::Error>>>,
+}
+
+impl Ctxt {
+    /// A context with no errors.
+    #[must_use]
+    pub fn new() -> Ctxt {
+        Ctxt { errors: RefCell::new(Some(Vec::new())) }
+    }
+
+    /// Records an error at a span.
+    pub fn error(&self, span: Span, message: impl Display) {
+        self.push(syn::Error::new(span, message));
+    }
+
+    /// Records an error spanning the tokens of a syntax node.
+    pub fn error_spanned_by(&self, tokens: impl ToTokens, message: impl Display) {
+        self.push(syn::Error::new_spanned(tokens.into_token_stream(), message));
+    }
+
+    /// Records an error produced by syn.
+    pub fn push(&self, error: syn::Error) {
+        self.errors.borrow_mut().as_mut().expect("context used after check").push(error);
+    }
+
+    /// Whether any error has been recorded so far.
+    #[must_use]
+    pub fn has_errors(&self) -> bool {
+        self.errors.borrow().as_ref().is_some_and(|e| !e.is_empty())
+    }
+
+    /// Consumes the context, combining every recorded error into one.
+    ///
+    /// # Errors
+    /// The combined error when any was recorded.
+    pub fn check(self) -> Result<(), syn::Error> {
+        let errors = self.errors.borrow_mut().take().expect("context checked twice");
+        let mut iter = errors.into_iter();
+        let Some(mut combined) = iter.next() else {
+            return Ok(());
+        };
+        for e in iter {
+            combined.combine(e);
+        }
+        Err(combined)
+    }
+}
+
+impl Drop for Ctxt {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            debug_assert!(self.errors.borrow().is_none(), "Ctxt dropped without check");
+        }
+    }
+}
+
+/// The closest of `candidates` to `word` by edit distance, when it is close enough to be a plausible typo.
+#[must_use]
+pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let limit = (word.chars().count() / 3).max(1);
+    candidates
+        .into_iter()
+        .map(|c| (edit_distance(word, c), c))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+/// The Levenshtein distance between two strings.
+#[must_use]
+pub fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != *cb)).min(row[j] + 1).min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+/// Formats names as "`a`, `b` and `c`".
+#[must_use]
+pub fn name_list<S: AsRef<str>>(names: &[S]) -> String {
+    let quoted: Vec<String> = names.iter().map(|n| format!("`{}`", n.as_ref())).collect();
+    match quoted.as_slice() {
+        [] => String::new(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggestions() {
+        assert_eq!(edit_distance("kinetc", "kinetic"), 1);
+        assert_eq!(closest("kinetc", ["kinetic", "potential"]), Some("kinetic"));
+        assert_eq!(closest("th3", ["th1", "th2", "m"]), Some("th1"));
+        assert_eq!(closest("zzz", ["th1", "m"]), None);
+        assert_eq!(name_list(&["a", "b", "c"]), "`a`, `b` and `c`");
+    }
+}

@@ -1,0 +1,375 @@
+//! Lowering expressions from syn syntax to the symbolic normal form, resolving names on the way.
+//!
+//! Invariants: every name is resolved against the coordinates, the parameters and the `let` bindings bound before
+//! the expression; every error is recorded with the span of the offending token and lowering goes on with the
+//! sibling subexpressions, so independent errors in one expression are all reported. A lowered expression carries
+//! a witness of where it first depends on a velocity, so that sections which must not depend on velocities can
+//! point at the `dot` (or at the `let` that hides it).
+
+use std::collections::{HashMap, HashSet};
+
+use proc_macro2::Span;
+use syn::spanned::Spanned;
+use syn::{BinOp, Expr, ExprBinary, ExprCall, ExprLit, ExprMethodCall, ExprPath, ExprUnary, Lit, UnOp};
+
+use crate::check::number_literal;
+use crate::ctxt::{Ctxt, closest, name_list};
+use crate::symbol::{CONSTANTS, Function, function_list};
+use crate::symbolic::{Coeff, Pool, Series, SymError, Var};
+
+/// Where an expression first depends on a velocity.
+#[derive(Clone, Debug)]
+pub struct Witness {
+    /// The `dot` token, or the name of the `let` binding that depends on a velocity.
+    pub span: Span,
+    /// The `let` binding through which the dependence comes, if any.
+    pub via: Option<String>,
+}
+
+/// A lowered expression.
+#[derive(Clone, Debug)]
+pub struct Lowered {
+    /// The expression in normal form.
+    pub series: Series,
+    /// Where it first depends on a velocity, if it does.
+    pub velocity: Option<Witness>,
+}
+
+/// The names visible to an expression.
+pub struct Scope {
+    coordinates: Vec<String>,
+    parameters: Vec<String>,
+    lets: HashMap<String, Lowered>,
+    /// Every `let` of the declaration, bound yet or not, to tell "used before its binding" from "unknown".
+    all_lets: HashSet<String>,
+}
+
+impl Scope {
+    /// A scope with these coordinates and parameters; `later_lets` names every `let` of the declaration.
+    #[must_use]
+    pub fn new(coordinates: Vec<String>, parameters: Vec<String>, later_lets: HashSet<String>) -> Scope {
+        Scope { coordinates, parameters, lets: HashMap::new(), all_lets: later_lets }
+    }
+
+    /// Binds a `let`.
+    pub fn bind(&mut self, name: String, value: Lowered) {
+        self.lets.insert(name, value);
+    }
+
+    /// The number of coordinates.
+    #[must_use]
+    pub fn coordinate_count(&self) -> u16 {
+        u16::try_from(self.coordinates.len()).unwrap_or(u16::MAX)
+    }
+
+    fn resolve(&self, name: &str) -> Option<Var> {
+        if let Some(i) = self.coordinates.iter().position(|c| c == name) {
+            return Some(Var::Coord(u16::try_from(i).ok()?));
+        }
+        if let Some(i) = self.parameters.iter().position(|p| p == name) {
+            return Some(Var::Param(u16::try_from(i).ok()?));
+        }
+        None
+    }
+
+    fn unknown_message(&self, name: &str) -> String {
+        let candidates = self.coordinates.iter().chain(&self.parameters).chain(self.lets.keys()).map(String::as_str);
+        let mut message = format!("unknown symbol `{name}`");
+        if let Some(best) = closest(name, candidates) {
+            message.push_str(&format!("; did you mean `{best}`?"));
+        }
+        message.push_str(&format!(" (coordinates are {}", name_list(&self.coordinates)));
+        if !self.parameters.is_empty() {
+            message.push_str(&format!("; parameters are {}", name_list(&self.parameters)));
+        }
+        if !self.lets.is_empty() {
+            let mut lets: Vec<&str> = self.lets.keys().map(String::as_str).collect();
+            lets.sort_unstable();
+            message.push_str(&format!("; bindings are {}", name_list(&lets)));
+        }
+        message.push(')');
+        message
+    }
+}
+
+/// Lowers one expression; `None` when it had errors (already recorded in `cx`).
+pub fn lower(pool: &mut Pool, scope: &Scope, expr: &Expr, cx: &Ctxt) -> Option<Lowered> {
+    Lowerer { pool, scope, cx }.expr(expr)
+}
+
+struct Lowerer<'p, 's, 'c> {
+    pool: &'p mut Pool,
+    scope: &'s Scope,
+    cx: &'c Ctxt,
+}
+
+fn plain(series: Series) -> Lowered {
+    Lowered { series, velocity: None }
+}
+
+impl Lowerer<'_, '_, '_> {
+    fn expr(&mut self, expr: &Expr) -> Option<Lowered> {
+        match expr {
+            Expr::Lit(ExprLit { lit, .. }) => self.literal(lit),
+            Expr::Path(path) => self.path(path),
+            Expr::Paren(p) => self.expr(&p.expr),
+            Expr::Group(g) => self.expr(&g.expr),
+            Expr::Unary(ExprUnary { op: UnOp::Neg(_), expr, .. }) => {
+                let inner = self.expr(expr)?;
+                Some(Lowered { series: self.pool.neg(&inner.series), velocity: inner.velocity })
+            }
+            Expr::Unary(u) => {
+                self.cx.error(u.op.span(), "unsupported operator: expressions use `+`, `-`, `*`, `/` and unary `-`");
+                None
+            }
+            Expr::Binary(b) => self.binary(b),
+            Expr::Call(call) => self.call(call),
+            Expr::MethodCall(call) => self.method_call(call),
+            other => {
+                self.cx.error_spanned_by(
+                    other,
+                    "unsupported expression: expected arithmetic on numbers, coordinates, parameters, `let` bindings \
+                     and the functions of the expression language",
+                );
+                None
+            }
+        }
+    }
+
+    fn literal(&mut self, lit: &Lit) -> Option<Lowered> {
+        let digits = match lit {
+            Lit::Float(f) if matches!(f.suffix(), "" | "f64" | "f32") => f.base10_digits(),
+            Lit::Int(i) if matches!(i.suffix(), "" | "f64" | "f32") => i.base10_digits(),
+            _ => {
+                self.cx.error(lit.span(), "unsupported literal: expected a number such as `2`, `0.5` or `9.81`");
+                return None;
+            }
+        };
+        match Coeff::parse_decimal(digits) {
+            Some(c) if c.is_finite() => Some(plain(Pool::constant(c))),
+            _ => {
+                self.cx.error(lit.span(), format!("the literal `{digits}` is not a finite number"));
+                None
+            }
+        }
+    }
+
+    fn path(&mut self, path: &ExprPath) -> Option<Lowered> {
+        let segments: Vec<String> = path.path.segments.iter().map(|s| s.ident.to_string()).collect();
+        if path.qself.is_none() && segments.len() > 1 {
+            // `std::f64::consts::PI` and its shorter forms name the same constant.
+            let last = segments.last().map(String::as_str).unwrap_or_default();
+            let prefix_ok = segments.len() >= 2 && segments[segments.len() - 2] == "consts";
+            if let (true, Some((_, value))) = (prefix_ok, CONSTANTS.iter().find(|(c, _)| *c == last)) {
+                return Some(plain(Pool::constant(Coeff::float(*value))));
+            }
+            self.cx.error_spanned_by(path, "unsupported path: expected a coordinate, a parameter or a `let` binding");
+            return None;
+        }
+        let Some(ident) = path.path.get_ident() else {
+            self.cx.error_spanned_by(path, "unsupported path: expected a coordinate, a parameter or a `let` binding");
+            return None;
+        };
+        let name = ident.to_string();
+        if let Some(var) = self.scope.resolve(&name) {
+            return Some(plain(self.pool.var(var)));
+        }
+        if let Some(value) = self.scope.lets.get(&name) {
+            let velocity = value.velocity.as_ref().map(|_| Witness { span: ident.span(), via: Some(name.clone()) });
+            return Some(Lowered { series: value.series.clone(), velocity });
+        }
+        if let Some((_, value)) = CONSTANTS.iter().find(|(c, _)| *c == name) {
+            return Some(plain(Pool::constant(Coeff::float(*value))));
+        }
+        let message = if self.scope.all_lets.contains(&name) {
+            format!("`{name}` is used before its `let` binding; move `let {name} = ...;` above this use")
+        } else if name == "t" {
+            "explicit time `t` is not supported in `lagrangian!` declarations".to_owned()
+        } else if Function::from_name(&name).is_some() {
+            format!("`{name}` is a function: call it, as in `{name}(x)`")
+        } else {
+            self.scope.unknown_message(&name)
+        };
+        self.cx.error(ident.span(), message);
+        None
+    }
+
+    fn binary(&mut self, b: &ExprBinary) -> Option<Lowered> {
+        let op = match b.op {
+            BinOp::Add(_) | BinOp::Sub(_) | BinOp::Mul(_) | BinOp::Div(_) => b.op,
+            BinOp::BitXor(_) => {
+                self.cx.error(b.op.span(), "`^` is bitwise xor in Rust, not a power: write `x.powi(2)` or `x.powf(y)`");
+                // Lower the operands anyway so their own errors are reported too.
+                let _ = (self.expr(&b.left), self.expr(&b.right));
+                return None;
+            }
+            _ => {
+                self.cx.error(b.op.span(), "unsupported operator: expressions use `+`, `-`, `*` and `/`");
+                let _ = (self.expr(&b.left), self.expr(&b.right));
+                return None;
+            }
+        };
+        let (left, right) = (self.expr(&b.left), self.expr(&b.right));
+        let (left, right) = (left?, right?);
+        let velocity = left.velocity.clone().or(right.velocity.clone());
+        let series = match op {
+            BinOp::Add(_) => Ok(self.pool.add(&left.series, &right.series)),
+            BinOp::Sub(_) => Ok(self.pool.sub(&left.series, &right.series)),
+            BinOp::Mul(_) => self.pool.mul(&left.series, &right.series),
+            _ => {
+                if right.series.is_zero() {
+                    let message = if number_literal(&b.right).is_some() {
+                        "division by zero".to_owned()
+                    } else {
+                        "division by an expression that is identically zero".to_owned()
+                    };
+                    self.cx.error_spanned_by(&b.right, message);
+                    return None;
+                }
+                self.pool.div(&left.series, &right.series)
+            }
+        };
+        self.finish(series, velocity, b)
+    }
+
+    fn finish(&mut self, series: Result<Series, SymError>, velocity: Option<Witness>, node: &dyn quote::ToTokens) -> Option<Lowered> {
+        match series {
+            Ok(series) => Some(Lowered { series, velocity }),
+            Err(e) => {
+                self.cx.error_spanned_by(node.to_token_stream(), e.to_string());
+                None
+            }
+        }
+    }
+
+    fn call(&mut self, call: &ExprCall) -> Option<Lowered> {
+        let Expr::Path(ExprPath { path, qself: None, .. }) = &*call.func else {
+            self.cx.error_spanned_by(&call.func, "unsupported call: expected a function name such as `sin`");
+            return None;
+        };
+        let Some(ident) = path.get_ident() else {
+            self.cx.error_spanned_by(path, format!("unsupported function path; the supported functions are {}", function_list()));
+            return None;
+        };
+        let name = ident.to_string();
+        let Some(function) = Function::from_name(&name) else {
+            let hint = match closest(&name, Function::ALL.map(Function::name)) {
+                Some(best) => format!("; did you mean `{best}`?"),
+                None => String::new(),
+            };
+            self.cx.error(ident.span(), format!("unsupported function `{name}`{hint} (the supported functions are {})", function_list()));
+            for arg in &call.args {
+                let _ = self.expr(arg);
+            }
+            return None;
+        };
+        let args: Vec<&Expr> = call.args.iter().collect();
+        if args.len() != function.arity() {
+            let plural = if function.arity() == 1 { "argument" } else { "arguments" };
+            self.cx.error(ident.span(), format!("`{name}` takes {} {plural}, found {}", function.arity(), args.len()));
+            return None;
+        }
+        self.apply(function, ident.span(), args[0], args.get(1).copied(), call)
+    }
+
+    fn method_call(&mut self, call: &ExprMethodCall) -> Option<Lowered> {
+        let name = call.method.to_string();
+        if call.turbofish.is_some() {
+            self.cx.error_spanned_by(&call.turbofish, "unsupported turbofish: methods of the expression language take no type arguments");
+            return None;
+        }
+        let function = match Function::from_name(&name) {
+            Some(Function::Dot) | None => {
+                let hint = match closest(&name, Function::ALL.map(Function::name).into_iter().filter(|n| *n != "dot")) {
+                    Some(best) if name != "dot" => format!("; did you mean `{best}`?"),
+                    _ if name == "dot" => "; the time derivative is written `dot(x)`".to_owned(),
+                    _ => String::new(),
+                };
+                self.cx.error(call.method.span(), format!("unsupported method `{name}`{hint} (the supported functions are {})", function_list()));
+                let _ = self.expr(&call.receiver);
+                return None;
+            }
+            Some(f) => f,
+        };
+        let args: Vec<&Expr> = call.args.iter().collect();
+        if args.len() + 1 != function.arity() {
+            let expected = function.arity() - 1;
+            let plural = if expected == 1 { "argument" } else { "arguments" };
+            self.cx.error(call.method.span(), format!("`x.{name}()` takes {expected} {plural}, found {}", args.len()));
+            return None;
+        }
+        self.apply(function, call.method.span(), &call.receiver, args.first().copied(), call)
+    }
+
+    fn apply(&mut self, function: Function, span: Span, arg: &Expr, second: Option<&Expr>, node: &dyn quote::ToTokens) -> Option<Lowered> {
+        if function == Function::Powi {
+            let exponent = second.and_then(|e| integer_literal(e));
+            let base = self.expr(arg);
+            let Some(n) = exponent else {
+                let e = second.map_or_else(|| node.to_token_stream(), quote::ToTokens::to_token_stream);
+                self.cx.error_spanned_by(e, "`powi` takes an integer literal exponent such as `2`; use `powf` for a real exponent");
+                return None;
+            };
+            let base = base?;
+            let result = self.pool.powi(&base.series, n);
+            if matches!(result, Err(SymError::DivisionByZero)) {
+                self.cx.error(span, "negative power of zero");
+                return None;
+            }
+            return self.finish(result, base.velocity, node);
+        }
+        let x = self.expr(arg);
+        let y = second.map(|e| self.expr(e));
+        let x = x?;
+        if function == Function::Dot {
+            if let Some(w) = &x.velocity {
+                let via = w.via.as_ref().map(|l| format!(" (through `{l}`)")).unwrap_or_default();
+                self.cx.error(span, format!(
+                    "`dot` of an expression that already depends on a velocity{via} would need accelerations; \
+                     energies use first time derivatives only"
+                ));
+                return None;
+            }
+            let result = self.pool.time_derivative(&x.series, self.scope.coordinate_count());
+            let depends = result.as_ref().is_ok_and(|s| self.pool.depends_on_any(s, |v| matches!(v, Var::Vel(_))));
+            let velocity = depends.then_some(Witness { span, via: None });
+            return self.finish(result, velocity, node);
+        }
+        let result = match function {
+            Function::Sin => self.pool.sin(&x.series),
+            Function::Cos => self.pool.cos(&x.series),
+            Function::Tan => self.pool.tan(&x.series),
+            Function::Exp => self.pool.exp(&x.series),
+            Function::Ln => self.pool.ln(&x.series),
+            Function::Sqrt => self.pool.sqrt(&x.series),
+            Function::Powf => {
+                let y = y??;
+                let velocity = x.velocity.clone().or(y.velocity);
+                let result = self.pool.powf(&x.series, &y.series);
+                return self.finish(result, velocity, node);
+            }
+            Function::Powi | Function::Dot => unreachable_function(),
+        };
+        let result = result.map_err(|e| match e {
+            SymError::Domain(what) => SymError::Domain(what),
+            other => other,
+        });
+        self.finish(result, x.velocity, node)
+    }
+}
+
+/// `powi` and `dot` are handled before the match; this keeps the match exhaustive without a panic.
+fn unreachable_function() -> Result<Series, SymError> {
+    Err(SymError::Domain("internal error: function dispatched twice"))
+}
+
+/// The value of an integer literal, optionally negated, that fits `i32`.
+fn integer_literal(expr: &Expr) -> Option<i32> {
+    match expr {
+        Expr::Lit(ExprLit { lit: Lit::Int(i), .. }) if matches!(i.suffix(), "" | "i32") => i.base10_parse::<i32>().ok(),
+        Expr::Unary(ExprUnary { op: UnOp::Neg(_), expr, .. }) => integer_literal(expr)?.checked_neg(),
+        Expr::Paren(p) => integer_literal(&p.expr),
+        Expr::Group(g) => integer_literal(&g.expr),
+        _ => None,
+    }
+}

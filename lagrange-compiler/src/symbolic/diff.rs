@@ -1,0 +1,119 @@
+//! Differentiation of series: the product rule over monomial factors and the chain rule through atoms.
+//!
+//! Invariants: the derivative of a canonical series is canonical; derivatives of monomials are memoised per
+//! variable, so differentiating many expressions that share monomials does the work once.
+
+use super::{Atom, AtomId, Coeff, Func, Mono, MonoId, Pool, Series, SymError, TrigKind, Var};
+
+impl Pool {
+    /// The partial derivative `∂a/∂v`.
+    ///
+    /// # Errors
+    /// [`SymError::TooLarge`] on expression swell.
+    pub fn diff(&mut self, a: &Series, v: Var) -> Result<Series, SymError> {
+        let mut parts = Vec::new();
+        for &(m, c) in a.terms() {
+            if self.mono_vars(m).binary_search(&v).is_err() {
+                continue;
+            }
+            let d = self.diff_mono(m, v)?;
+            parts.push(self.scale(&d, c));
+        }
+        Ok(self.sum(&parts))
+    }
+
+    /// The total time derivative `Σᵢ ∂a/∂qᵢ · q̇ᵢ + ∂a/∂t` over the given coordinates.
+    ///
+    /// # Errors
+    /// [`SymError::TooLarge`] on expression swell.
+    pub fn time_derivative(&mut self, a: &Series, coordinates: u16) -> Result<Series, SymError> {
+        let mut parts = Vec::new();
+        for i in 0..coordinates {
+            let d = self.diff(a, Var::Coord(i))?;
+            if !d.is_zero() {
+                let v = self.var(Var::Vel(i));
+                parts.push(self.mul(&d, &v)?);
+            }
+        }
+        parts.push(self.diff(a, Var::Time)?);
+        Ok(self.sum(&parts))
+    }
+
+    fn diff_mono(&mut self, m: MonoId, v: Var) -> Result<Series, SymError> {
+        if let Some(d) = self.diff_cache.get(&(m, v)) {
+            return Ok(d.clone());
+        }
+        let mono = self.mono(m).clone();
+        let mut parts = Vec::new();
+        for (i, &(atom, e)) in mono.factors.iter().enumerate() {
+            if self.atom_vars(atom).binary_search(&v).is_err() {
+                continue;
+            }
+            // e · atom^(e−1) · (the other factors) · ∂atom/∂v
+            let mut factors = mono.factors.to_vec();
+            if e == 1 {
+                factors.remove(i);
+            } else {
+                factors[i].1 = e - 1;
+            }
+            let rest = self.normalize(factors, mono.trig.clone())?;
+            let d_atom = self.diff_atom(atom, v)?;
+            let product = self.mul(&rest, &d_atom)?;
+            parts.push(self.scale(&product, Coeff::int(i64::from(e))));
+        }
+        if let Some(trig) = &mono.trig {
+            if let Some(&(_, k)) = trig.freq.iter().find(|(w, _)| *w == v) {
+                // d cos(k·v)/dv = −k sin(k·v) and d sin(k·v)/dv = k cos(k·v), with the same canonical frequency.
+                let (kind, sign) = match trig.kind {
+                    TrigKind::Cos => (TrigKind::Sin, -1),
+                    TrigKind::Sin => (TrigKind::Cos, 1),
+                };
+                let flipped = super::Trig { kind, freq: trig.freq.clone() };
+                let s = self.normalize(mono.factors.to_vec(), Some(flipped))?;
+                parts.push(self.scale(&s, Coeff::int(i64::from(sign) * i64::from(k))));
+            }
+        }
+        let d = self.sum(&parts);
+        self.diff_cache.insert((m, v), d.clone());
+        Ok(d)
+    }
+
+    fn diff_atom(&mut self, atom: AtomId, v: Var) -> Result<Series, SymError> {
+        match self.atom(atom).clone() {
+            Atom::Var(w) => Ok(if w == v { Self::constant(Coeff::ONE) } else { Series::zero() }),
+            Atom::Root { base, den } => {
+                let e = self.series(base).clone();
+                let de = self.diff(&e, v)?;
+                if den == 1 {
+                    return Ok(de);
+                }
+                // d E^(1/n) = (1/n) · E^(1/n) · E⁻¹ · dE
+                let this = self.intern_mono(Mono { factors: Box::new([(atom, 1)]), trig: None });
+                let inv = self.recip(&e)?;
+                let product = self.mul(&Self::mono_series(this), &inv)?;
+                let product = self.mul(&product, &de)?;
+                let n = Coeff::ratio(1, i64::from(den)).ok_or(SymError::DivisionByZero)?;
+                Ok(self.scale(&product, n))
+            }
+            Atom::Func { func, arg } => {
+                let e = self.series(arg).clone();
+                let de = self.diff(&e, v)?;
+                let outer = match func {
+                    Func::Sin => self.cos(&e)?,
+                    Func::Cos => {
+                        let s = self.sin(&e)?;
+                        self.neg(&s)
+                    }
+                    Func::Tan => {
+                        let t = self.tan(&e)?;
+                        let t2 = self.mul(&t, &t)?;
+                        self.add(&Self::constant(Coeff::ONE), &t2)
+                    }
+                    Func::Exp => self.exp(&e)?,
+                    Func::Ln => self.recip(&e)?,
+                };
+                self.mul(&outer, &de)
+            }
+        }
+    }
+}

@@ -1,0 +1,353 @@
+//! The symbolic engine: a canonical normal form for the expressions of mechanics, hash-consed in a [`Pool`].
+//!
+//! An expression is a [`Series`]: a sum of terms `c · m` where `c` is a [`Coeff`] and `m` a monomial. A monomial
+//! ([`Mono`]) is a product of atoms raised to integer powers times at most one Fourier factor `cos(k·v)` or
+//! `sin(k·v)`, where `k` is an integer vector over the variables. Atoms are variables, roots and reciprocals of
+//! series, and functions of series that are not Fourier factors (for example `exp(x)` or `sin(x·y)`).
+//!
+//! Invariants, upheld by every operation of the pool:
+//! - atoms, monomials and series used as arguments are hash-consed: equal structure means equal id, so a common
+//!   subexpression exists once;
+//! - children are interned before their parents (the arena is in topological order);
+//! - a series has its terms sorted by monomial id, no two terms with the same monomial and no zero coefficient;
+//! - a monomial has its factors sorted by atom id, no zero exponent, and a Fourier factor whose frequency vector is
+//!   sorted by variable and starts with a positive entry (`cos(−a) = cos a`, `sin(−a) = −sin a`);
+//! - products of Fourier factors are reduced to sums by the product-to-sum formulas, so `sin²x + cos²x` is `1`
+//!   and `cos a cos b + sin a sin b` is `cos(a − b)`: trigonometric polynomials have a unique form;
+//! - a root `E^(1/n)` raised to a power of magnitude at least `n` is reduced, so `sqrt(E)²` is `E`.
+//!
+//! Within the polynomial-trigonometric fragment the form is canonical: two expressions are equal as functions if
+//! and only if their series are equal. Beyond it (roots, reciprocals of sums, other functions) it is a sound
+//! simplification, never a wrong one.
+
+mod arith;
+mod coeff;
+mod diff;
+mod eval;
+mod print;
+mod trig;
+
+use std::collections::HashMap;
+use std::fmt;
+
+pub use coeff::Coeff;
+pub use print::Names;
+pub use trig::{Freq, Trig, TrigKind};
+
+/// A variable of the symbolic engine.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Var {
+    /// The generalized coordinate of this index.
+    Coord(u16),
+    /// The generalized velocity of this index, the time derivative of the coordinate.
+    Vel(u16),
+    /// The parameter of this index.
+    Param(u16),
+    /// Time.
+    Time,
+    /// The input of this index.
+    Input(u16),
+}
+
+/// The id of an interned [`Atom`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct AtomId(u32);
+
+/// The id of an interned [`Mono`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct MonoId(u32);
+
+/// The id of an interned [`Series`] (only series used inside atoms are interned).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct SeriesId(u32);
+
+/// A function applied to a series that is not a Fourier factor.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Func {
+    /// The sine of an argument that is not an integer combination of variables.
+    Sin,
+    /// The cosine of an argument that is not an integer combination of variables.
+    Cos,
+    /// The tangent.
+    Tan,
+    /// The exponential.
+    Exp,
+    /// The natural logarithm.
+    Ln,
+}
+
+/// A factor of a monomial.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Atom {
+    /// A variable.
+    Var(Var),
+    /// `base^(1/den)`: a square root for `den = 2`; the base itself for `den = 1`, used with negative exponents for
+    /// the reciprocal of a series that is not a monomial.
+    Root {
+        /// The series under the root.
+        base: SeriesId,
+        /// The root's degree, at least 1.
+        den: u32,
+    },
+    /// A function of a series.
+    Func {
+        /// The function.
+        func: Func,
+        /// Its argument.
+        arg: SeriesId,
+    },
+}
+
+/// A monomial: a product of atoms with integer exponents and at most one Fourier factor.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Default)]
+pub struct Mono {
+    /// The factors, sorted by atom id, with nonzero exponents.
+    pub factors: Box<[(AtomId, i32)]>,
+    /// The Fourier factor, if any.
+    pub trig: Option<Trig>,
+}
+
+/// A sum of terms `coefficient · monomial` in canonical order.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Default)]
+pub struct Series {
+    terms: Vec<(MonoId, Coeff)>,
+}
+
+impl Series {
+    /// The zero series.
+    #[must_use]
+    pub fn zero() -> Series {
+        Series { terms: Vec::new() }
+    }
+
+    /// The terms, sorted by monomial id.
+    #[must_use]
+    pub fn terms(&self) -> &[(MonoId, Coeff)] {
+        &self.terms
+    }
+
+    /// Whether the series is identically zero.
+    #[must_use]
+    pub fn is_zero(&self) -> bool {
+        self.terms.is_empty()
+    }
+
+    /// The number of terms.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.terms.len()
+    }
+
+    /// Whether the series has no terms (is zero).
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.terms.is_empty()
+    }
+
+    /// The value when the series is a constant (zero included).
+    #[must_use]
+    pub fn as_constant(&self) -> Option<Coeff> {
+        match self.terms.as_slice() {
+            [] => Some(Coeff::ZERO),
+            [(MonoId::ONE, c)] => Some(*c),
+            _ => None,
+        }
+    }
+
+    /// Builds a series from terms that are already canonical: sorted, merged, nonzero.
+    fn from_sorted(terms: Vec<(MonoId, Coeff)>) -> Series {
+        debug_assert!(terms.windows(2).all(|w| w[0].0 < w[1].0));
+        debug_assert!(terms.iter().all(|(_, c)| !c.is_zero()));
+        Series { terms }
+    }
+}
+
+impl MonoId {
+    /// The empty monomial, the constant one.
+    pub const ONE: MonoId = MonoId(0);
+}
+
+/// Why an operation has no value: the expression is undefined for every value of its variables.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum SymError {
+    /// A division by an expression that is identically zero.
+    DivisionByZero,
+    /// A function applied outside its domain everywhere, for example `ln(0)` or `sqrt(-1)`.
+    Domain(&'static str),
+    /// An expansion would exceed [`MAX_TERMS`].
+    TooLarge,
+}
+
+impl fmt::Display for SymError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SymError::DivisionByZero => f.write_str("division by an expression that is identically zero"),
+            SymError::Domain(what) => write!(f, "{what}"),
+            SymError::TooLarge => write!(f, "the expanded expression would have more than {MAX_TERMS} terms"),
+        }
+    }
+}
+
+/// The largest number of terms an expanded series may have; beyond it derivation stops with an error rather than
+/// grinding through an expression swell. Mechanical systems of practical size stay far below it (the kinetic energy
+/// of a planar ten-link chain has under a thousand terms).
+pub const MAX_TERMS: usize = 200_000;
+
+/// The largest root degree kept exactly: `x.powf(p / q)` with `q` up to this becomes a root; beyond it, a general
+/// power `exp(y · ln x)`.
+pub const MAX_ROOT_DEGREE: u32 = 12;
+
+/// The hash-consing arena that owns every atom, monomial and interned series.
+#[derive(Debug)]
+pub struct Pool {
+    atoms: Vec<Atom>,
+    atom_ids: HashMap<Atom, AtomId>,
+    /// The variables each atom depends on, sorted.
+    atom_vars: Vec<Box<[Var]>>,
+    monos: Vec<Mono>,
+    mono_ids: HashMap<Mono, MonoId>,
+    /// The variables each monomial depends on, sorted.
+    mono_vars: Vec<Box<[Var]>>,
+    series: Vec<Series>,
+    series_ids: HashMap<Series, SeriesId>,
+    mul_cache: HashMap<(MonoId, MonoId), Series>,
+    diff_cache: HashMap<(MonoId, Var), Series>,
+}
+
+impl Default for Pool {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Pool {
+    /// A pool holding only the constant monomial.
+    #[must_use]
+    pub fn new() -> Pool {
+        let mut pool = Pool {
+            atoms: Vec::new(),
+            atom_ids: HashMap::new(),
+            atom_vars: Vec::new(),
+            monos: Vec::new(),
+            mono_ids: HashMap::new(),
+            mono_vars: Vec::new(),
+            series: Vec::new(),
+            series_ids: HashMap::new(),
+            mul_cache: HashMap::new(),
+            diff_cache: HashMap::new(),
+        };
+        let one = pool.intern_mono(Mono::default());
+        debug_assert_eq!(one, MonoId::ONE);
+        pool
+    }
+
+    /// The atom of an id.
+    #[must_use]
+    pub fn atom(&self, id: AtomId) -> &Atom {
+        &self.atoms[id.0 as usize]
+    }
+
+    /// The monomial of an id.
+    #[must_use]
+    pub fn mono(&self, id: MonoId) -> &Mono {
+        &self.monos[id.0 as usize]
+    }
+
+    /// The interned series of an id.
+    #[must_use]
+    pub fn series(&self, id: SeriesId) -> &Series {
+        &self.series[id.0 as usize]
+    }
+
+    /// The variables an atom depends on, sorted.
+    #[must_use]
+    pub fn atom_vars(&self, id: AtomId) -> &[Var] {
+        &self.atom_vars[id.0 as usize]
+    }
+
+    /// The variables a monomial depends on, sorted.
+    #[must_use]
+    pub fn mono_vars(&self, id: MonoId) -> &[Var] {
+        &self.mono_vars[id.0 as usize]
+    }
+
+    /// The variables a series depends on, sorted.
+    #[must_use]
+    pub fn vars(&self, s: &Series) -> Vec<Var> {
+        let mut vars: Vec<Var> = s.terms.iter().flat_map(|(m, _)| self.mono_vars(*m).iter().copied()).collect();
+        vars.sort_unstable();
+        vars.dedup();
+        vars
+    }
+
+    /// Whether a series depends on a variable.
+    #[must_use]
+    pub fn depends_on(&self, s: &Series, var: Var) -> bool {
+        s.terms.iter().any(|(m, _)| self.mono_vars(*m).binary_search(&var).is_ok())
+    }
+
+    /// Whether a series depends on any variable accepted by `pred`.
+    #[must_use]
+    pub fn depends_on_any(&self, s: &Series, pred: impl Fn(Var) -> bool) -> bool {
+        s.terms.iter().any(|(m, _)| self.mono_vars(*m).iter().any(|v| pred(*v)))
+    }
+
+    /// The number of atoms, monomials and interned series, a measure of the work done.
+    #[must_use]
+    pub fn size(&self) -> (usize, usize, usize) {
+        (self.atoms.len(), self.monos.len(), self.series.len())
+    }
+
+    fn intern_atom(&mut self, atom: Atom) -> AtomId {
+        if let Some(&id) = self.atom_ids.get(&atom) {
+            return id;
+        }
+        let vars: Box<[Var]> = match &atom {
+            Atom::Var(v) => Box::new([*v]),
+            Atom::Root { base: arg, .. } | Atom::Func { arg, .. } => self.vars(&self.series[arg.0 as usize].clone()).into(),
+        };
+        let id = AtomId(u32::try_from(self.atoms.len()).expect("fewer than 2^32 atoms"));
+        self.atoms.push(atom.clone());
+        self.atom_vars.push(vars);
+        self.atom_ids.insert(atom, id);
+        id
+    }
+
+    fn intern_mono(&mut self, mono: Mono) -> MonoId {
+        if let Some(&id) = self.mono_ids.get(&mono) {
+            return id;
+        }
+        let mut vars: Vec<Var> = mono.factors.iter().flat_map(|(a, _)| self.atom_vars(*a).iter().copied()).collect();
+        if let Some(trig) = &mono.trig {
+            vars.extend(trig.freq.iter().map(|(v, _)| *v));
+        }
+        vars.sort_unstable();
+        vars.dedup();
+        let id = MonoId(u32::try_from(self.monos.len()).expect("fewer than 2^32 monomials"));
+        self.monos.push(mono.clone());
+        self.mono_vars.push(vars.into());
+        self.mono_ids.insert(mono, id);
+        id
+    }
+
+    /// Interns a series so that an atom can refer to it.
+    pub fn intern_series(&mut self, s: &Series) -> SeriesId {
+        if let Some(&id) = self.series_ids.get(s) {
+            return id;
+        }
+        let id = SeriesId(u32::try_from(self.series.len()).expect("fewer than 2^32 series"));
+        self.series.push(s.clone());
+        self.series_ids.insert(s.clone(), id);
+        id
+    }
+
+    /// The monomial that is a single atom to the power one.
+    fn atom_mono(&mut self, atom: AtomId, exponent: i32) -> MonoId {
+        self.intern_mono(Mono { factors: Box::new([(atom, exponent)]), trig: None })
+    }
+
+    /// The series `1 · m`.
+    fn mono_series(m: MonoId) -> Series {
+        Series::from_sorted(vec![(m, Coeff::ONE)])
+    }
+}

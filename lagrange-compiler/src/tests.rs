@@ -1,0 +1,115 @@
+//! Data-driven tests of the symbolic engine: each case is an input and its expected normal form, side by side.
+
+use std::collections::HashSet;
+
+use crate::ctxt::Ctxt;
+use crate::lower::{Scope, lower};
+use crate::symbolic::{Pool, Series, Var};
+
+/// Lowers `text` with coordinates `x`, `y`, `z` and parameters `a`, `b`, `c`.
+fn parse(pool: &mut Pool, text: &str) -> Result<Series, String> {
+    let scope = Scope::new(
+        ["x", "y", "z"].map(String::from).to_vec(),
+        ["a", "b", "c"].map(String::from).to_vec(),
+        HashSet::new(),
+    );
+    let expr: syn::Expr = syn::parse_str(text).map_err(|e| e.to_string())?;
+    let cx = Ctxt::new();
+    let lowered = lower(pool, &scope, &expr, &cx);
+    cx.check().map_err(|e| e.to_string())?;
+    Ok(lowered.expect("no errors means a value").series)
+}
+
+fn names(v: Var) -> String {
+    match v {
+        Var::Coord(i) => ["x", "y", "z"][i as usize].to_owned(),
+        Var::Vel(i) => format!("dot({})", ["x", "y", "z"][i as usize]),
+        Var::Param(i) => ["a", "b", "c"][i as usize].to_owned(),
+        other => format!("{other:?}"),
+    }
+}
+
+/// Checks that `input` and `expected` have the same normal form.
+#[track_caller]
+fn check(input: &str, expected: &str) {
+    let mut pool = Pool::new();
+    let got = parse(&mut pool, input).unwrap();
+    let want = parse(&mut pool, expected).unwrap();
+    assert_eq!(
+        got,
+        want,
+        "\n input: {input}\n   got: {}\n  want: {}",
+        pool.to_text(&got, &names),
+        pool.to_text(&want, &names)
+    );
+}
+
+/// Checks that `input` has exactly `terms` terms in normal form.
+#[track_caller]
+fn check_terms(input: &str, terms: usize) {
+    let mut pool = Pool::new();
+    let got = parse(&mut pool, input).unwrap();
+    assert_eq!(got.len(), terms, "{input} became {}", pool.to_text(&got, &names));
+}
+
+#[test]
+fn polynomial_arithmetic() {
+    check("x + x", "2 * x");
+    check("x - x", "0");
+    check("(x + y) * (x - y)", "x.powi(2) - y.powi(2)");
+    check("(a + b).powi(2)", "a*a + 2.0*a*b + b*b");
+    check("x / x", "1");
+    check("x.powi(-2) * x.powi(3)", "x");
+    check("1.0 / 2.0 + 0.5", "1");
+    check("-(-x)", "x");
+    check("a * 0.0 + b", "b");
+    check_terms("(x + y + z).powi(4)", 15);
+}
+
+#[test]
+fn trigonometric_identities() {
+    check("sin(x).powi(2) + cos(x).powi(2)", "1");
+    check("cos(x) * cos(y) + sin(x) * sin(y)", "cos(x - y)");
+    check("sin(x) * cos(y) - cos(x) * sin(y)", "sin(x - y)");
+    check("cos(y - x)", "cos(x - y)");
+    check("sin(y - x)", "-sin(x - y)");
+    check("2.0 * sin(x) * cos(x)", "sin(2 * x)");
+    check("cos(x).powi(2) - sin(x).powi(2)", "cos(2 * x)");
+    check("sin(-x)", "-sin(x)");
+    check("cos(x + y + z) * 0.0", "0");
+    check("sin(0.0)", "0");
+    check("cos(0)", "1");
+    // The double pendulum's velocity: (l1 cos a ȧ + l2 cos b ḃ)² + (l1 sin a ȧ + l2 sin b ḃ)².
+    check(
+        "(a * cos(x) * dot(x) + b * cos(y) * dot(y)).powi(2) + (a * sin(x) * dot(x) + b * sin(y) * dot(y)).powi(2)",
+        "a*a*dot(x)*dot(x) + b*b*dot(y)*dot(y) + 2.0*a*b*cos(x - y)*dot(x)*dot(y)",
+    );
+}
+
+#[test]
+fn time_derivatives() {
+    check("dot(sin(x))", "cos(x) * dot(x)");
+    check("dot(x * y)", "dot(x) * y + x * dot(y)");
+    check("dot(a * x.powi(3))", "3.0 * a * x.powi(2) * dot(x)");
+    check("dot(a)", "0");
+    check("dot(sqrt(x))", "dot(x) / (2.0 * sqrt(x))");
+    check("dot(ln(x))", "dot(x) / x");
+    check("dot(exp(a * x))", "a * exp(a * x) * dot(x)");
+}
+
+#[test]
+fn roots_and_powers() {
+    check("sqrt(x).powi(2)", "x");
+    check("sqrt(x + y).powi(3)", "(x + y) * sqrt(x + y)");
+    check("sqrt(4.0)", "2");
+    check("sqrt(4.0 * (x + y))", "2.0 * sqrt(x + y)");
+    check("x.powf(0.5)", "sqrt(x)");
+    check("x.powf(2.0)", "x * x");
+    check("(x + y).powf(1.5)", "(x + y) * sqrt(x + y)");
+    // Sums are not cancelled against reciprocals of sums: rational functions are simplified, not canonical.
+    check_terms("1.0 / (x + y) * (x + y)", 2);
+    check("ln(exp(x + y))", "x + y");
+    check("sqrt(x + y) / (x + y)", "1.0 / sqrt(x + y)");
+    check("x.powi(-2) * sqrt(x)", "1.0 / (x * sqrt(x))");
+    check("dot(sqrt(x.powi(2) + y.powi(2)))", "(x * dot(x) + y * dot(y)) / sqrt(x.powi(2) + y.powi(2))");
+}
