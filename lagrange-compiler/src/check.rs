@@ -93,7 +93,10 @@ pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
         match item {
             Item::Section(s) => {
                 if seen.contains_key(&s.section) {
-                    cx.error(s.keyword.span(), format!("duplicate section `{}`: {} is already declared", s.section, s.section.meaning()));
+                    cx.error(
+                        s.keyword.span(),
+                        format!("duplicate section `{}`: {} is already declared", s.section, s.section.meaning()),
+                    );
                     continue;
                 }
                 seen.insert(s.section, s);
@@ -122,7 +125,9 @@ pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
                             }
                         }
                     }
-                    SectionValue::Expr(expr) => model.body.push(BodyItem::Expr { keyword: &s.keyword, section: s.section, expr }),
+                    SectionValue::Expr(expr) => {
+                        model.body.push(BodyItem::Expr { keyword: &s.keyword, section: s.section, expr })
+                    }
                 }
             }
             Item::Let(l) => {
@@ -136,7 +141,12 @@ pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
         if section.is_required() && !seen.contains_key(&section) {
             cx.error(
                 decl.name.span(),
-                format!("missing section `{section}` ({}) in `{}`: add `{}`", section.meaning(), decl.name, section.example()),
+                format!(
+                    "missing section `{section}` ({}) in `{}`: add `{}`",
+                    section.meaning(),
+                    decl.name,
+                    section.example()
+                ),
             );
         }
     }

@@ -15,10 +15,17 @@
 pub mod ast;
 pub mod check;
 pub mod ctxt;
+pub mod emit;
+pub mod expand;
+pub mod locate;
 pub mod lower;
+pub mod mechanics;
 pub mod parse;
+pub mod program;
 pub mod symbol;
 pub mod symbolic;
+
+pub use expand::{Options, lagrangian, lagrangian_with};
 
 #[cfg(test)]
 mod tests;

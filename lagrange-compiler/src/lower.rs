@@ -56,6 +56,12 @@ impl Scope {
         self.lets.insert(name, value);
     }
 
+    /// The value of a `let` binding bound so far.
+    #[must_use]
+    pub fn lookup_let(&self, name: &str) -> Option<&Lowered> {
+        self.lets.get(name)
+    }
+
     /// The number of coordinates.
     #[must_use]
     pub fn coordinate_count(&self) -> u16 {
@@ -232,7 +238,12 @@ impl Lowerer<'_, '_, '_> {
         self.finish(series, velocity, b)
     }
 
-    fn finish(&mut self, series: Result<Series, SymError>, velocity: Option<Witness>, node: &dyn quote::ToTokens) -> Option<Lowered> {
+    fn finish(
+        &mut self,
+        series: Result<Series, SymError>,
+        velocity: Option<Witness>,
+        node: &dyn quote::ToTokens,
+    ) -> Option<Lowered> {
         match series {
             Ok(series) => Some(Lowered { series, velocity }),
             Err(e) => {
@@ -248,7 +259,10 @@ impl Lowerer<'_, '_, '_> {
             return None;
         };
         let Some(ident) = path.get_ident() else {
-            self.cx.error_spanned_by(path, format!("unsupported function path; the supported functions are {}", function_list()));
+            self.cx.error_spanned_by(
+                path,
+                format!("unsupported function path; the supported functions are {}", function_list()),
+            );
             return None;
         };
         let name = ident.to_string();
@@ -257,7 +271,10 @@ impl Lowerer<'_, '_, '_> {
                 Some(best) => format!("; did you mean `{best}`?"),
                 None => String::new(),
             };
-            self.cx.error(ident.span(), format!("unsupported function `{name}`{hint} (the supported functions are {})", function_list()));
+            self.cx.error(
+                ident.span(),
+                format!("unsupported function `{name}`{hint} (the supported functions are {})", function_list()),
+            );
             for arg in &call.args {
                 let _ = self.expr(arg);
             }
@@ -275,7 +292,10 @@ impl Lowerer<'_, '_, '_> {
     fn method_call(&mut self, call: &ExprMethodCall) -> Option<Lowered> {
         let name = call.method.to_string();
         if call.turbofish.is_some() {
-            self.cx.error_spanned_by(&call.turbofish, "unsupported turbofish: methods of the expression language take no type arguments");
+            self.cx.error_spanned_by(
+                &call.turbofish,
+                "unsupported turbofish: methods of the expression language take no type arguments",
+            );
             return None;
         }
         let function = match Function::from_name(&name) {
@@ -285,7 +305,10 @@ impl Lowerer<'_, '_, '_> {
                     _ if name == "dot" => "; the time derivative is written `dot(x)`".to_owned(),
                     _ => String::new(),
                 };
-                self.cx.error(call.method.span(), format!("unsupported method `{name}`{hint} (the supported functions are {})", function_list()));
+                self.cx.error(
+                    call.method.span(),
+                    format!("unsupported method `{name}`{hint} (the supported functions are {})", function_list()),
+                );
                 let _ = self.expr(&call.receiver);
                 return None;
             }
@@ -301,13 +324,23 @@ impl Lowerer<'_, '_, '_> {
         self.apply(function, call.method.span(), &call.receiver, args.first().copied(), call)
     }
 
-    fn apply(&mut self, function: Function, span: Span, arg: &Expr, second: Option<&Expr>, node: &dyn quote::ToTokens) -> Option<Lowered> {
+    fn apply(
+        &mut self,
+        function: Function,
+        span: Span,
+        arg: &Expr,
+        second: Option<&Expr>,
+        node: &dyn quote::ToTokens,
+    ) -> Option<Lowered> {
         if function == Function::Powi {
             let exponent = second.and_then(|e| integer_literal(e));
             let base = self.expr(arg);
             let Some(n) = exponent else {
                 let e = second.map_or_else(|| node.to_token_stream(), quote::ToTokens::to_token_stream);
-                self.cx.error_spanned_by(e, "`powi` takes an integer literal exponent such as `2`; use `powf` for a real exponent");
+                self.cx.error_spanned_by(
+                    e,
+                    "`powi` takes an integer literal exponent such as `2`; use `powf` for a real exponent",
+                );
                 return None;
             };
             let base = base?;
@@ -324,10 +357,13 @@ impl Lowerer<'_, '_, '_> {
         if function == Function::Dot {
             if let Some(w) = &x.velocity {
                 let via = w.via.as_ref().map(|l| format!(" (through `{l}`)")).unwrap_or_default();
-                self.cx.error(span, format!(
-                    "`dot` of an expression that already depends on a velocity{via} would need accelerations; \
+                self.cx.error(
+                    span,
+                    format!(
+                        "`dot` of an expression that already depends on a velocity{via} would need accelerations; \
                      energies use first time derivatives only"
-                ));
+                    ),
+                );
                 return None;
             }
             let result = self.pool.time_derivative(&x.series, self.scope.coordinate_count());

@@ -52,7 +52,10 @@ fn parse_inner(input: ParseStream<'_>, cx: &Ctxt) -> Option<Declaration> {
     let body = match parse_body(input) {
         Ok(body) => body,
         Err(e) => {
-            cx.error(e.span(), format!("expected the body of `{name}` in braces: `struct {name} {{ coordinates: [...], ... }}`"));
+            cx.error(
+                e.span(),
+                format!("expected the body of `{name}` in braces: `struct {name} {{ coordinates: [...], ... }}`"),
+            );
             skip_rest(input);
             return Some(Declaration { attrs, vis, name, items: Vec::new() });
         }
@@ -127,11 +130,16 @@ fn parse_let(input: ParseStream<'_>) -> syn::Result<Let> {
     input.parse::<Token![let]>()?;
     let name: Ident = input.parse().map_err(|e| syn::Error::new(e.span(), "expected a name after `let`"))?;
     if input.peek(Token![:]) {
-        return Err(syn::Error::new(input.span(), "a `let` binding takes no type: every binding is a scalar expression"));
+        return Err(syn::Error::new(
+            input.span(),
+            "a `let` binding takes no type: every binding is a scalar expression",
+        ));
     }
     input.parse::<Token![=]>()?;
     let expr: Expr = input.parse()?;
-    input.parse::<Token![;]>().map_err(|e| syn::Error::new(e.span(), format!("expected `;` after `let {name} = ...`")))?;
+    input
+        .parse::<Token![;]>()
+        .map_err(|e| syn::Error::new(e.span(), format!("expected `;` after `let {name} = ...`")))?;
     Ok(Let { name, expr })
 }
 
@@ -183,9 +191,16 @@ fn skip_past_value(input: ParseStream<'_>) {
     }
 }
 
-fn parse_list<T>(input: ParseStream<'_>, word: &str, item: fn(ParseStream<'_>) -> syn::Result<T>) -> syn::Result<Vec<T>> {
+fn parse_list<T>(
+    input: ParseStream<'_>,
+    word: &str,
+    item: fn(ParseStream<'_>) -> syn::Result<T>,
+) -> syn::Result<Vec<T>> {
     if !input.peek(syn::token::Bracket) {
-        return Err(syn::Error::new(input.span(), format!("expected a list in brackets after `{word}:`, such as `[a, b]`")));
+        return Err(syn::Error::new(
+            input.span(),
+            format!("expected a list in brackets after `{word}:`, such as `[a, b]`"),
+        ));
     }
     let content;
     bracketed!(content in input);

@@ -2,6 +2,9 @@
 
 use thiserror::Error;
 
+use crate::integrate::Trajectory;
+use crate::scalar::Real;
+
 /// Why one evaluation of the dynamics failed.
 ///
 /// Every variant carries the offending values as `f64` so that the error type does not depend on the scalar type.
@@ -38,4 +41,94 @@ pub enum DynamicsError {
         /// The offending value.
         value: f64,
     },
+}
+
+/// Why an integration stopped before it reached the end of its time span.
+///
+/// Every variant that happens during the integration carries the time `t` (as `f64`) at which it happened. The
+/// integrators return it inside an [`IntegrationFailure`] together with the trajectory computed up to that time.
+#[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
+pub enum IntegrationError {
+    /// An evaluation of the dynamics failed, or returned a non-finite derivative at an accepted point.
+    #[error("the dynamics failed at t = {t}")]
+    Dynamics {
+        /// The time of the failed evaluation (a stage time, which may lie inside the step).
+        t: f64,
+        /// Why the evaluation failed.
+        source: DynamicsError,
+    },
+    /// A step produced a state with NaN or an infinity, or the initial state was not finite.
+    #[error("non-finite state at t = {t}: component {index} is {value}")]
+    NonFiniteState {
+        /// The time of the non-finite state.
+        t: f64,
+        /// The index of the first non-finite component.
+        index: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// The adaptive step size fell below the resolution of the time variable, 10·ε·max(|t|, 1).
+    ///
+    /// This usually means the solution has a singularity (a finite-time blow-up) near `t`, or the tolerances cannot
+    /// be met in floating point.
+    #[error("step size underflow at t = {t}: the step {step:e} is below the resolution of the time")]
+    StepSizeUnderflow {
+        /// The time at which the integration got stuck.
+        t: f64,
+        /// The step size that was too small.
+        step: f64,
+    },
+    /// The integration needed more steps than its `max_steps` option allows.
+    #[error("too many steps: the limit of {steps} steps was reached at t = {t}")]
+    TooManySteps {
+        /// The time reached with the last allowed step.
+        t: f64,
+        /// The limit that was reached.
+        steps: usize,
+    },
+    /// An argument or option was rejected before the integration started.
+    #[error("invalid argument: {reason}")]
+    InvalidArgument {
+        /// What was wrong, for example `the time span must be finite`.
+        reason: &'static str,
+    },
+}
+
+impl IntegrationError {
+    /// The time at which the integration failed, or `None` for [`IntegrationError::InvalidArgument`].
+    #[must_use]
+    pub fn time(&self) -> Option<f64> {
+        match *self {
+            Self::Dynamics { t, .. }
+            | Self::NonFiniteState { t, .. }
+            | Self::StepSizeUnderflow { t, .. }
+            | Self::TooManySteps { t, .. } => Some(t),
+            Self::InvalidArgument { .. } => None,
+        }
+    }
+}
+
+/// A failed integration: why it failed and the trajectory computed up to the failure.
+///
+/// `partial` holds every point accepted before the failure, starting with the initial point, and the statistics of
+/// the work done. It is empty when the arguments were rejected or the initial state was not finite. Its
+/// [`Display`](std::fmt::Display) names the progress made; the reason is [`error`](Self::error), which is also the
+/// [`source`](std::error::Error::source), so error reporters print both.
+#[derive(Clone, Debug, PartialEq, Error)]
+#[error("integration failed after {} accepted steps", .partial.stats.accepted_steps)]
+pub struct IntegrationFailure<T: Real, const NX: usize> {
+    /// Why the integration failed.
+    #[source]
+    pub error: IntegrationError,
+    /// The trajectory up to the failure.
+    pub partial: Trajectory<T, NX>,
+}
+
+impl<T: Real, const NX: usize> From<IntegrationFailure<T, NX>> for IntegrationError {
+    /// Drops the partial trajectory, keeping the reason, so that `?` works in functions returning
+    /// `Result<_, IntegrationError>`.
+    fn from(failure: IntegrationFailure<T, NX>) -> Self {
+        failure.error
+    }
 }

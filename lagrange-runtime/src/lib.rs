@@ -12,7 +12,8 @@ pub mod scalar;
 pub mod system;
 
 pub use controller::{Controller, ZeroInput};
-pub use error::DynamicsError;
+pub use error::{DynamicsError, IntegrationError, IntegrationFailure};
+pub use integrate::{DormandPrince, Euler, Integrator, Rk4, Stats, Trajectory};
 pub use scalar::Real;
 pub use system::{FirstOrderSystem, Lagrangian};
 

@@ -43,8 +43,8 @@ pub fn cholesky_solve<T: Real, const N: usize>(
         for k in 0..j {
             d -= l[(j, k)] * l[(j, k)];
         }
-        // `!(d > 0)` also rejects NaN.
-        if !(d > T::zero()) {
+        // A NaN pivot compares as unordered, so it is rejected with zero and negative pivots.
+        if d.partial_cmp(&T::zero()) != Some(core::cmp::Ordering::Greater) {
             return Err(NotPositiveDefinite { pivot: j, value: to_f64(d) });
         }
         let d = d.sqrt();

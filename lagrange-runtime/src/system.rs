@@ -66,11 +66,7 @@ pub trait Lagrangian<const N: usize> {
     ) -> SMatrix<Self::Scalar, N, N>;
 
     /// The Coriolis and centrifugal force C(q, q̇) q̇, computed directly rather than as a matrix product.
-    fn coriolis_vector(
-        &self,
-        q: &SVector<Self::Scalar, N>,
-        qd: &SVector<Self::Scalar, N>,
-    ) -> SVector<Self::Scalar, N>;
+    fn coriolis_vector(&self, q: &SVector<Self::Scalar, N>, qd: &SVector<Self::Scalar, N>) -> SVector<Self::Scalar, N>;
 
     /// The generalized gravity (potential) force g(q) = ∂(V − T₀)/∂q.
     fn gravity(&self, q: &SVector<Self::Scalar, N>) -> SVector<Self::Scalar, N>;

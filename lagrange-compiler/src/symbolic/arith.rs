@@ -411,7 +411,11 @@ impl Pool {
 
     /// Interns a monomial from sorted factors, first reducing roots raised to powers beyond their degree
     /// (`sqrt(E)³ = E · sqrt(E)`) and positive powers of reciprocal atoms (`(E⁻¹)⁻¹ = E`).
-    pub(super) fn normalize(&mut self, factors: Vec<(super::AtomId, i32)>, trig: Option<Trig>) -> Result<Series, SymError> {
+    pub(super) fn normalize(
+        &mut self,
+        factors: Vec<(super::AtomId, i32)>,
+        trig: Option<Trig>,
+    ) -> Result<Series, SymError> {
         let mut kept = Vec::with_capacity(factors.len());
         let mut extra = Vec::new();
         for (atom, e) in factors {

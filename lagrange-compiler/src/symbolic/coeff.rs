@@ -144,9 +144,10 @@ impl Coeff {
     #[must_use]
     pub fn add(self, other: Coeff) -> Coeff {
         match (self, other) {
-            (Coeff::Rational { num: a, den: b }, Coeff::Rational { num: c, den: d }) => {
-                Self::from_i128(i128::from(a) * i128::from(d) + i128::from(c) * i128::from(b), i128::from(b) * i128::from(d))
-            }
+            (Coeff::Rational { num: a, den: b }, Coeff::Rational { num: c, den: d }) => Self::from_i128(
+                i128::from(a) * i128::from(d) + i128::from(c) * i128::from(b),
+                i128::from(b) * i128::from(d),
+            ),
             _ => Coeff::float(self.to_f64() + other.to_f64()),
         }
     }
@@ -242,7 +243,9 @@ impl PartialOrd for Coeff {
 impl Ord for Coeff {
     /// Orders by value; ties between equal values of different kinds put rationals first.
     fn cmp(&self, other: &Coeff) -> Ordering {
-        self.to_f64().total_cmp(&other.to_f64()).then_with(|| matches!(self, Coeff::Float(_)).cmp(&matches!(other, Coeff::Float(_))))
+        self.to_f64()
+            .total_cmp(&other.to_f64())
+            .then_with(|| matches!(self, Coeff::Float(_)).cmp(&matches!(other, Coeff::Float(_))))
     }
 }
 

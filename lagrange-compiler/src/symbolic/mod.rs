@@ -154,6 +154,12 @@ impl Series {
         }
     }
 
+    /// The series of a single term.
+    #[must_use]
+    pub fn from_term(m: MonoId, c: Coeff) -> Series {
+        if c.is_zero() { Series::zero() } else { Series::from_sorted(vec![(m, c)]) }
+    }
+
     /// Builds a series from terms that are already canonical: sorted, merged, nonzero.
     fn from_sorted(terms: Vec<(MonoId, Coeff)>) -> Series {
         debug_assert!(terms.windows(2).all(|w| w[0].0 < w[1].0));
@@ -304,7 +310,9 @@ impl Pool {
         }
         let vars: Box<[Var]> = match &atom {
             Atom::Var(v) => Box::new([*v]),
-            Atom::Root { base: arg, .. } | Atom::Func { arg, .. } => self.vars(&self.series[arg.0 as usize].clone()).into(),
+            Atom::Root { base: arg, .. } | Atom::Func { arg, .. } => {
+                self.vars(&self.series[arg.0 as usize].clone()).into()
+            }
         };
         let id = AtomId(u32::try_from(self.atoms.len()).expect("fewer than 2^32 atoms"));
         self.atoms.push(atom.clone());

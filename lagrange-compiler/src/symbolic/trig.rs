@@ -138,9 +138,15 @@ mod tests {
     fn differences_are_canonical() {
         // cos x · sin y = ½ sin(x + y) − ½ sin(x − y) = ½ sin(x + y) − ½ sin(x − y).
         let got = product(&cos(&[(X, 1)]), &sin(&[(Y, 1)]));
-        assert_eq!(got, vec![(Coeff::HALF.neg(), Some(sin(&[(X, 1), (Y, -1)]))), (Coeff::HALF, Some(sin(&[(X, 1), (Y, 1)])))]);
+        assert_eq!(
+            got,
+            vec![(Coeff::HALF.neg(), Some(sin(&[(X, 1), (Y, -1)]))), (Coeff::HALF, Some(sin(&[(X, 1), (Y, 1)])))]
+        );
         // sin y · cos x: the difference y − x is stored as −(x − y) with the sign moved out of the sine.
         let got = product(&sin(&[(Y, 1)]), &cos(&[(X, 1)]));
-        assert_eq!(got, vec![(Coeff::HALF.neg(), Some(sin(&[(X, 1), (Y, -1)]))), (Coeff::HALF, Some(sin(&[(X, 1), (Y, 1)])))]);
+        assert_eq!(
+            got,
+            vec![(Coeff::HALF.neg(), Some(sin(&[(X, 1), (Y, -1)]))), (Coeff::HALF, Some(sin(&[(X, 1), (Y, 1)])))]
+        );
     }
 }

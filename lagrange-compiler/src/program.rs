@@ -1,0 +1,513 @@
+//! Straight-line programs: the derived series as a hash-consed DAG of scalar operations, ready for emission.
+//!
+//! Invariants: a node's operands are created before it (the node list is in topological order); equal nodes are
+//! one node, with the operands of `+` and `×` in a fixed order, so every common subexpression across all outputs
+//! of one function is computed once. Sums are factored greedily (a multivariate Horner scheme: the factor shared
+//! by the most terms first), and `cos(k·q)`, `sin(k·q)` are built from one `sin_cos` per coordinate by the
+//! angle-addition formulas instead of a trigonometric call per combination.
+
+use std::collections::HashMap;
+
+use crate::symbolic::{Atom, AtomId, Coeff, Func, Pool, Series, SeriesId, Trig, TrigKind, Var};
+
+/// The id of a node in a [`Program`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct NodeId(u32);
+
+impl NodeId {
+    /// The index of the node in topological order.
+    #[must_use]
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+
+    /// The id of the node at an index of a program's topological order.
+    #[must_use]
+    pub fn from_index(index: usize) -> NodeId {
+        NodeId(u32::try_from(index).expect("fewer than 2^32 nodes"))
+    }
+}
+
+/// One scalar operation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Node {
+    /// A variable: a coordinate, velocity, parameter, time or input.
+    Var(Var),
+    /// A constant, by its bits.
+    Const(u64),
+    /// `a + b`.
+    Add(NodeId, NodeId),
+    /// `a − b`.
+    Sub(NodeId, NodeId),
+    /// `a · b`.
+    Mul(NodeId, NodeId),
+    /// `a / b`.
+    Div(NodeId, NodeId),
+    /// `−a`.
+    Neg(NodeId),
+    /// `sin a`.
+    Sin(NodeId),
+    /// `cos a`.
+    Cos(NodeId),
+    /// `tan a`.
+    Tan(NodeId),
+    /// `exp a`.
+    Exp(NodeId),
+    /// `ln a`.
+    Ln(NodeId),
+    /// `√a`.
+    Sqrt(NodeId),
+    /// `aⁿ`.
+    Powi(NodeId, i32),
+    /// `a^b`.
+    Powf(NodeId, NodeId),
+}
+
+/// A straight-line program.
+#[derive(Debug, Default)]
+pub struct Program {
+    nodes: Vec<Node>,
+    ids: HashMap<Node, NodeId>,
+}
+
+/// Operation counts of the part of a program that some outputs need.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct OpCount {
+    /// Additions and subtractions.
+    pub add: usize,
+    /// Multiplications.
+    pub mul: usize,
+    /// Divisions.
+    pub div: usize,
+    /// Negations.
+    pub neg: usize,
+    /// Function calls, counting a `sin`/`cos` pair of one argument as one `sin_cos` call.
+    pub calls: usize,
+}
+
+impl OpCount {
+    /// The number of arithmetic operations: additions, multiplications, divisions and negations.
+    #[must_use]
+    pub fn arithmetic(&self) -> usize {
+        self.add + self.mul + self.div + self.neg
+    }
+
+    /// Arithmetic operations plus function calls.
+    #[must_use]
+    pub fn total(&self) -> usize {
+        self.arithmetic() + self.calls
+    }
+}
+
+impl Program {
+    /// The node of an id.
+    #[must_use]
+    pub fn node(&self, id: NodeId) -> Node {
+        self.nodes[id.index()]
+    }
+
+    /// The number of nodes.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Whether the program has no nodes.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// Adds a node, or finds the equal one.
+    pub fn push(&mut self, node: Node) -> NodeId {
+        let node = match node {
+            Node::Add(a, b) if b < a => Node::Add(b, a),
+            Node::Mul(a, b) if b < a => Node::Mul(b, a),
+            other => other,
+        };
+        if let Some(&id) = self.ids.get(&node) {
+            return id;
+        }
+        let id = NodeId(u32::try_from(self.nodes.len()).expect("fewer than 2^32 nodes"));
+        self.nodes.push(node);
+        self.ids.insert(node, id);
+        id
+    }
+
+    /// A constant.
+    pub fn constant(&mut self, value: f64) -> NodeId {
+        self.push(Node::Const(if value == 0.0 { 0.0f64.to_bits() } else { value.to_bits() }))
+    }
+
+    /// Marks the nodes `outputs` depend on.
+    #[must_use]
+    pub fn reachable(&self, outputs: &[NodeId]) -> Vec<bool> {
+        let mut live = vec![false; self.nodes.len()];
+        for o in outputs {
+            live[o.index()] = true;
+        }
+        for i in (0..self.nodes.len()).rev() {
+            if live[i] {
+                for operand in operands(self.nodes[i]) {
+                    live[operand.index()] = true;
+                }
+            }
+        }
+        live
+    }
+
+    /// The operation counts of what `outputs` need.
+    #[must_use]
+    pub fn count(&self, outputs: &[NodeId]) -> OpCount {
+        let live = self.reachable(outputs);
+        let mut count = OpCount::default();
+        let has_sin: Vec<NodeId> = self
+            .nodes
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| live[*i])
+            .filter_map(|(_, n)| match n {
+                Node::Sin(a) => Some(*a),
+                _ => None,
+            })
+            .collect();
+        for (i, node) in self.nodes.iter().enumerate() {
+            if !live[i] {
+                continue;
+            }
+            match node {
+                Node::Var(_) | Node::Const(_) => {}
+                Node::Add(..) | Node::Sub(..) => count.add += 1,
+                Node::Mul(..) => count.mul += 1,
+                Node::Div(..) => count.div += 1,
+                Node::Neg(_) => count.neg += 1,
+                // A cosine whose sine is also needed comes from the same `sin_cos` call.
+                Node::Cos(a) if has_sin.contains(a) => {}
+                _ => count.calls += 1,
+            }
+        }
+        count
+    }
+
+    /// Evaluates `outputs` in `f64` with the variables' values given by `env`.
+    #[must_use]
+    pub fn eval(&self, outputs: &[NodeId], env: &dyn Fn(Var) -> f64) -> Vec<f64> {
+        let mut values: Vec<f64> = Vec::with_capacity(self.nodes.len());
+        for node in &self.nodes {
+            let v = |id: &NodeId| values[id.index()];
+            let x: f64 = match node {
+                Node::Var(var) => env(*var),
+                Node::Const(bits) => f64::from_bits(*bits),
+                Node::Add(a, b) => v(a) + v(b),
+                Node::Sub(a, b) => v(a) - v(b),
+                Node::Mul(a, b) => v(a) * v(b),
+                Node::Div(a, b) => v(a) / v(b),
+                Node::Neg(a) => -v(a),
+                Node::Sin(a) => v(a).sin(),
+                Node::Cos(a) => v(a).cos(),
+                Node::Tan(a) => v(a).tan(),
+                Node::Exp(a) => v(a).exp(),
+                Node::Ln(a) => v(a).ln(),
+                Node::Sqrt(a) => v(a).sqrt(),
+                Node::Powi(a, n) => v(a).powi(*n),
+                Node::Powf(a, b) => v(a).powf(v(b)),
+            };
+            values.push(x);
+        }
+        outputs.iter().map(|o| values[o.index()]).collect()
+    }
+}
+
+/// The operands of a node.
+#[must_use]
+pub fn operands(node: Node) -> Vec<NodeId> {
+    match node {
+        Node::Var(_) | Node::Const(_) => vec![],
+        Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Powf(a, b) => vec![a, b],
+        Node::Neg(a)
+        | Node::Sin(a)
+        | Node::Cos(a)
+        | Node::Tan(a)
+        | Node::Exp(a)
+        | Node::Ln(a)
+        | Node::Sqrt(a)
+        | Node::Powi(a, _) => {
+            vec![a]
+        }
+    }
+}
+
+/// A node and a sign: the value is `−node` when `neg` is set. Signs travel up so that `a − b` is one subtraction.
+#[derive(Clone, Copy, Debug)]
+struct Signed {
+    node: NodeId,
+    neg: bool,
+}
+
+/// A factor of a term, ordered so that the factors most likely shared come first: parameters, then functions of
+/// the coordinates, then velocities.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+enum Key {
+    Atom(u8, AtomId),
+    Trig(Trig),
+}
+
+#[derive(Clone, Debug)]
+struct Term {
+    coeff: Coeff,
+    factors: Vec<(Key, i32)>,
+}
+
+/// Builds program nodes from series of one pool.
+pub struct Builder<'a> {
+    pool: &'a Pool,
+    /// The program being built.
+    pub program: Program,
+    key_nodes: HashMap<Key, NodeId>,
+    series_nodes: HashMap<SeriesId, NodeId>,
+}
+
+impl<'a> Builder<'a> {
+    /// A builder with an empty program.
+    #[must_use]
+    pub fn new(pool: &'a Pool) -> Builder<'a> {
+        Builder { pool, program: Program::default(), key_nodes: HashMap::new(), series_nodes: HashMap::new() }
+    }
+
+    /// The node computing a series.
+    pub fn series(&mut self, s: &Series) -> NodeId {
+        let terms = self.terms(s);
+        let signed = self.sum(terms);
+        self.apply_sign(signed)
+    }
+
+    fn apply_sign(&mut self, s: Signed) -> NodeId {
+        if s.neg { self.program.push(Node::Neg(s.node)) } else { s.node }
+    }
+
+    fn terms(&self, s: &Series) -> Vec<Term> {
+        s.terms()
+            .iter()
+            .map(|&(m, coeff)| {
+                let mono = self.pool.mono(m);
+                let mut factors: Vec<(Key, i32)> =
+                    mono.factors.iter().map(|&(a, e)| (Key::Atom(self.rank(a), a), e)).collect();
+                if let Some(trig) = &mono.trig {
+                    factors.push((Key::Trig(trig.clone()), 1));
+                }
+                factors.sort();
+                Term { coeff, factors }
+            })
+            .collect()
+    }
+
+    fn rank(&self, atom: AtomId) -> u8 {
+        match self.pool.atom(atom) {
+            Atom::Var(Var::Param(_)) => 0,
+            Atom::Var(Var::Coord(_) | Var::Time) => 1,
+            Atom::Root { .. } | Atom::Func { .. } => 2,
+            Atom::Var(Var::Vel(_)) => 4,
+            Atom::Var(Var::Input(_)) => 5,
+        }
+    }
+
+    /// A factored sum of terms.
+    fn sum(&mut self, mut terms: Vec<Term>) -> Signed {
+        match terms.len() {
+            0 => return Signed { node: self.program.constant(0.0), neg: false },
+            1 => return self.term(&terms[0]),
+            _ => {}
+        }
+        // A coefficient common to every term is multiplied once: ½(a + b) rather than ½a + ½b.
+        let k = terms[0].coeff.abs();
+        if !k.is_one() && terms.iter().all(|t| t.coeff.abs() == k) {
+            let inv = k.recip().unwrap_or(Coeff::ONE);
+            for t in &mut terms {
+                t.coeff = t.coeff.mul(inv);
+            }
+            let inner = self.sum(terms);
+            let c = self.program.constant(k.to_f64());
+            return Signed { node: self.program.push(Node::Mul(inner.node, c)), neg: inner.neg };
+        }
+        // The factor in the most terms is taken out: x·(terms with x) + (terms without x).
+        let mut counts: HashMap<&Key, usize> = HashMap::new();
+        for t in &terms {
+            for (key, e) in &t.factors {
+                if *e > 0 {
+                    *counts.entry(key).or_default() += 1;
+                }
+            }
+        }
+        let best = counts
+            .into_iter()
+            .filter(|(_, c)| *c >= 2)
+            .max_by(|(ka, ca), (kb, cb)| ca.cmp(cb).then_with(|| kb.cmp(ka)))
+            .map(|(k, _)| k.clone());
+        let Some(key) = best else {
+            return self.plain_sum(&terms);
+        };
+        let (mut with, without): (Vec<Term>, Vec<Term>) =
+            terms.into_iter().partition(|t| t.factors.iter().any(|(k, e)| *k == key && *e > 0));
+        for t in &mut with {
+            for f in &mut t.factors {
+                if f.0 == key {
+                    f.1 -= 1;
+                }
+            }
+            t.factors.retain(|(_, e)| *e != 0);
+        }
+        let factor = self.key(&key);
+        let inner = self.sum(with);
+        let product = Signed { node: self.program.push(Node::Mul(factor, inner.node)), neg: inner.neg };
+        if without.is_empty() {
+            return product;
+        }
+        let rest = self.sum(without);
+        self.combine(product, rest)
+    }
+
+    /// `a + b` for signed operands, as one addition or subtraction.
+    fn combine(&mut self, a: Signed, b: Signed) -> Signed {
+        match (a.neg, b.neg) {
+            (false, false) => Signed { node: self.program.push(Node::Add(a.node, b.node)), neg: false },
+            (false, true) => Signed { node: self.program.push(Node::Sub(a.node, b.node)), neg: false },
+            (true, false) => Signed { node: self.program.push(Node::Sub(b.node, a.node)), neg: false },
+            (true, true) => Signed { node: self.program.push(Node::Add(a.node, b.node)), neg: true },
+        }
+    }
+
+    /// A sum without common factors, folded from the last term so that sums sharing a tail share nodes.
+    fn plain_sum(&mut self, terms: &[Term]) -> Signed {
+        let mut parts: Vec<Signed> = terms.iter().rev().map(|t| self.term(t)).collect();
+        // Start from a positive term when there is one, so the sum needs no negation.
+        if let Some(i) = parts.iter().position(|p| !p.neg) {
+            let first = parts.remove(i);
+            parts.insert(0, first);
+        }
+        let mut acc = parts[0];
+        for p in &parts[1..] {
+            acc = self.combine(acc, *p);
+        }
+        acc
+    }
+
+    fn term(&mut self, t: &Term) -> Signed {
+        let mut numerator: Option<NodeId> = None;
+        let mut denominator: Option<NodeId> = None;
+        for (key, e) in &t.factors {
+            let base = self.key(key);
+            let power = self.power(base, e.unsigned_abs());
+            let slot = if *e > 0 { &mut numerator } else { &mut denominator };
+            *slot = Some(match *slot {
+                Some(acc) => self.program.push(Node::Mul(acc, power)),
+                None => power,
+            });
+        }
+        let magnitude = t.coeff.abs();
+        if !magnitude.is_one() {
+            let c = self.program.constant(magnitude.to_f64());
+            numerator = Some(match numerator {
+                Some(acc) => self.program.push(Node::Mul(acc, c)),
+                None => c,
+            });
+        }
+        let numerator = numerator.unwrap_or_else(|| self.program.constant(1.0));
+        let node = match denominator {
+            Some(d) => self.program.push(Node::Div(numerator, d)),
+            None => numerator,
+        };
+        Signed { node, neg: t.coeff.is_negative() }
+    }
+
+    /// `xⁿ` by repeated squaring for small `n`, `powi` beyond.
+    fn power(&mut self, x: NodeId, n: u32) -> NodeId {
+        match n {
+            0 => self.program.constant(1.0),
+            1 => x,
+            2..=8 => {
+                let half = self.power(x, n / 2);
+                let square = self.program.push(Node::Mul(half, half));
+                if n % 2 == 1 { self.program.push(Node::Mul(square, x)) } else { square }
+            }
+            _ => self.program.push(Node::Powi(x, i32::try_from(n).unwrap_or(i32::MAX))),
+        }
+    }
+
+    fn key(&mut self, key: &Key) -> NodeId {
+        if let Some(&id) = self.key_nodes.get(key) {
+            return id;
+        }
+        let id = match key {
+            Key::Atom(_, atom) => self.atom(*atom),
+            Key::Trig(trig) => self.trig(trig.kind, &trig.freq),
+        };
+        self.key_nodes.insert(key.clone(), id);
+        id
+    }
+
+    fn interned(&mut self, id: SeriesId) -> NodeId {
+        if let Some(&node) = self.series_nodes.get(&id) {
+            return node;
+        }
+        let node = self.series(&self.pool.series(id).clone());
+        self.series_nodes.insert(id, node);
+        node
+    }
+
+    fn atom(&mut self, atom: AtomId) -> NodeId {
+        match *self.pool.atom(atom) {
+            Atom::Var(v) => self.program.push(Node::Var(v)),
+            Atom::Root { base, den } => {
+                let b = self.interned(base);
+                match den {
+                    1 => b,
+                    2 => self.program.push(Node::Sqrt(b)),
+                    n => {
+                        let e = self.program.constant(1.0 / f64::from(n));
+                        self.program.push(Node::Powf(b, e))
+                    }
+                }
+            }
+            Atom::Func { func, arg } => {
+                let a = self.interned(arg);
+                self.program.push(match func {
+                    Func::Sin => Node::Sin(a),
+                    Func::Cos => Node::Cos(a),
+                    Func::Tan => Node::Tan(a),
+                    Func::Exp => Node::Exp(a),
+                    Func::Ln => Node::Ln(a),
+                })
+            }
+        }
+    }
+
+    /// `cos(k·v)` or `sin(k·v)` for a canonical frequency vector, by angle addition from the base angles:
+    /// with `k·v = r + s·u`, `cos = cos r cos u − s sin r sin u` and `sin = sin r cos u + s cos r sin u`.
+    fn trig(&mut self, kind: TrigKind, freq: &[(Var, i32)]) -> NodeId {
+        let key = Key::Trig(Trig { kind, freq: freq.into() });
+        if let Some(&id) = self.key_nodes.get(&key) {
+            return id;
+        }
+        let id = if let [(v, 1)] = freq {
+            let x = self.program.push(Node::Var(*v));
+            self.program.push(if kind == TrigKind::Cos { Node::Cos(x) } else { Node::Sin(x) })
+        } else {
+            let (&(last, k), init) = freq.split_last().expect("a Fourier factor has a nonzero frequency");
+            let s = k.signum();
+            let mut rest = init.to_vec();
+            if k != s {
+                rest.push((last, k - s));
+            }
+            let (cr, sr) = (self.trig(TrigKind::Cos, &rest), self.trig(TrigKind::Sin, &rest));
+            let (cu, su) = (self.trig(TrigKind::Cos, &[(last, 1)]), self.trig(TrigKind::Sin, &[(last, 1)]));
+            let (a, b) = match kind {
+                TrigKind::Cos => (self.program.push(Node::Mul(cr, cu)), self.program.push(Node::Mul(sr, su))),
+                TrigKind::Sin => (self.program.push(Node::Mul(sr, cu)), self.program.push(Node::Mul(cr, su))),
+            };
+            let plus = (kind == TrigKind::Sin) == (s > 0);
+            self.program.push(if plus { Node::Add(a, b) } else { Node::Sub(a, b) })
+        };
+        self.key_nodes.insert(key, id);
+        id
+    }
+}

@@ -1,0 +1,590 @@
+//! Dormand-Prince 5(4), DOPRI5: adaptive steps from an embedded error estimate, FSAL, and dense output.
+//!
+//! The step follows Hairer's code `DOPRI5` (Hairer, Nørsett & Wanner, *Solving Ordinary Differential Equations I*,
+//! 2nd ed., Sec. II.4–II.6): the fifth-order solution is propagated (local extrapolation), the error norm is the
+//! RMS of errᵢ / (atol + rtol·max(|xᵢ|, |x_newᵢ|)), the step size comes from the separate
+//! [`StepSizeController`], and the interpolant is Shampine's fourth-order continuous extension.
+
+use nalgebra::SVector;
+
+use crate::controller::Controller;
+use crate::error::{DynamicsError, IntegrationError, IntegrationFailure};
+use crate::integrate::explicit::{Coefficients, Evaluator, StageFailure, first_non_finite, stages};
+use crate::integrate::step_control::{PiControl, StepDecision, StepSizeController};
+use crate::integrate::tableau::{DORMAND_PRINCE_54, DORMAND_PRINCE_54_DENSE};
+use crate::integrate::{Integrator, Stats, Trajectory, check_initial_state, check_span, direction};
+use crate::scalar::{Real, constant, to_f64};
+use crate::system::FirstOrderSystem;
+
+/// The number of stages of DOPRI5.
+const STAGES: usize = 7;
+
+/// The adaptive Dormand-Prince 5(4) method (see [`DORMAND_PRINCE_54`]) and its options.
+///
+/// Each attempted step costs six evaluations of the dynamics thanks to FSAL (the last stage of a step is the first
+/// of the next). Over a whole integration the count is exactly
+/// `rhs_evaluations = 6·(accepted_steps + rejected_steps) + 1`, plus 1 when the initial step is selected
+/// automatically; a step rejected before its last stage costs fewer.
+///
+/// The step size is bounded below by 10·ε·max(|t|, 1): a smaller step fails with
+/// [`StepSizeUnderflow`](IntegrationError::StepSizeUnderflow), which is how a finite-time blow-up is reported. A
+/// step whose stages overflow, return NaN or fail to evaluate is rejected and retried smaller, because a trial step
+/// may overshoot out of the region where the model is defined; if the step then underflows, the last evaluation
+/// error is returned instead, so a model whose dynamics fail beyond t* reports
+/// [`Dynamics`](IntegrationError::Dynamics) just after t*, with the trajectory up to just before it. Only a failure
+/// at an accepted point (where no smaller step can help) is returned at once.
+///
+/// ```
+/// use lagrange_runtime::integrate::DormandPrince;
+///
+/// let tight = DormandPrince::<f64>::with_tolerances(1e-10, 1e-10);
+/// let capped = DormandPrince { max_step: Some(0.01), ..DormandPrince::<f64>::default() };
+/// # let _ = (tight, capped);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DormandPrince<T> {
+    /// The relative tolerance, finite and non-negative; default 1e-3, as SciPy's `solve_ivp` `RK45`.
+    pub rtol: T,
+    /// The absolute tolerance, finite and positive; default 1e-6, as SciPy's `solve_ivp` `RK45`.
+    pub atol: T,
+    /// The size of the first attempted step, positive; `None` (the default) selects it automatically by Hairer's
+    /// algorithm (Hairer, Nørsett & Wanner, Sec. II.4, "Starting step size"), at the cost of one evaluation.
+    pub initial_step: Option<T>,
+    /// The largest step size, positive; `None` (the default) bounds it by the length of the span only.
+    pub max_step: Option<T>,
+    /// The largest number of attempted (accepted or rejected) steps before the integration fails with
+    /// [`TooManySteps`](IntegrationError::TooManySteps); default 100 000.
+    pub max_steps: usize,
+    /// The parameters of the step-size controller; default Hairer's.
+    pub step_control: PiControl,
+}
+
+impl<T: Real> Default for DormandPrince<T> {
+    fn default() -> Self {
+        Self {
+            rtol: constant(1e-3),
+            atol: constant(1e-6),
+            initial_step: None,
+            max_step: None,
+            max_steps: 100_000,
+            step_control: PiControl::default(),
+        }
+    }
+}
+
+impl<T: Real> Integrator<T> for DormandPrince<T> {
+    fn integrate<S, C, const NX: usize, const NU: usize>(
+        &self,
+        system: &S,
+        span: (T, T),
+        x0: SVector<T, NX>,
+        controller: C,
+    ) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>>
+    where
+        S: FirstOrderSystem<NX, NU, Scalar = T>,
+        C: Controller<T, NX, NU>,
+    {
+        let mut recorder = Recorder { trajectory: Trajectory::default() };
+        let (stats, result) = self.run(system, span, x0, controller, &mut recorder);
+        finish(recorder.trajectory, stats, result)
+    }
+}
+
+impl<T: Real> DormandPrince<T> {
+    /// The default options: rtol = 1e-3, atol = 1e-6, automatic initial step, at most 100 000 steps.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The default options with the tolerances `rtol` and `atol`.
+    #[must_use]
+    pub fn with_tolerances(rtol: T, atol: T) -> Self {
+        Self { rtol, atol, ..Self::default() }
+    }
+
+    /// Integrates like [`Integrator::integrate`] but returns the solution at the times `t_eval` only, from the
+    /// fourth-order dense output of each step.
+    ///
+    /// The steps are the same as without `t_eval` and cost no extra evaluations. The times must lie within the span
+    /// and be ordered in the direction of integration (repeats are allowed); a time equal to the start or to the
+    /// end of a step returns that step's solution exactly. The returned trajectory holds one state per time in
+    /// `t_eval` and the statistics of the steps.
+    ///
+    /// # Errors
+    /// As [`Integrator::integrate`], with the samples computed before the failure as the partial trajectory, and
+    /// [`InvalidArgument`](IntegrationError::InvalidArgument) when `t_eval` is out of the span or out of order.
+    pub fn integrate_dense<S, C, const NX: usize, const NU: usize>(
+        &self,
+        system: &S,
+        span: (T, T),
+        x0: SVector<T, NX>,
+        controller: C,
+        t_eval: &[T],
+    ) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>>
+    where
+        S: FirstOrderSystem<NX, NU, Scalar = T>,
+        C: Controller<T, NX, NU>,
+    {
+        if let Err(error) = check_span(span).and_then(|()| check_samples(span, t_eval)) {
+            return Err(IntegrationFailure { error, partial: Trajectory::default() });
+        }
+        let mut sampler = Sampler {
+            t_eval,
+            next: 0,
+            dir: direction(span.0, span.1),
+            trajectory: Trajectory::with_capacity(t_eval.len()),
+        };
+        let (stats, result) = self.run(system, span, x0, controller, &mut sampler);
+        finish(sampler.trajectory, stats, result)
+    }
+
+    /// Checks the options.
+    fn validate(&self) -> Result<(), IntegrationError> {
+        let invalid = |reason| Err(IntegrationError::InvalidArgument { reason });
+        if !(self.rtol >= T::zero() && self.rtol.is_finite()) {
+            return invalid("the relative tolerance must be finite and non-negative");
+        }
+        if !(self.atol > T::zero() && self.atol.is_finite()) {
+            return invalid("the absolute tolerance must be finite and positive");
+        }
+        if let Some(h) = self.initial_step
+            && !(h > T::zero() && h.is_finite())
+        {
+            return invalid("the initial step must be positive and finite");
+        }
+        // An infinite maximum step is no bound at all, which is allowed; NaN is not positive.
+        if let Some(h) = self.max_step
+            && h.partial_cmp(&T::zero()) != Some(core::cmp::Ordering::Greater)
+        {
+            return invalid("the maximum step must be positive");
+        }
+        self.step_control.validate()
+    }
+
+    /// Runs the integration, reporting the initial point and every accepted step to `observer`.
+    fn run<S, C, O, const NX: usize, const NU: usize>(
+        &self,
+        system: &S,
+        span: (T, T),
+        x0: SVector<T, NX>,
+        controller: C,
+        observer: &mut O,
+    ) -> (Stats, Result<(), IntegrationError>)
+    where
+        S: FirstOrderSystem<NX, NU, Scalar = T>,
+        C: Controller<T, NX, NU>,
+        O: Observer<T, NX>,
+    {
+        let mut stats = Stats::default();
+        let mut rhs = Evaluator::new(system, controller);
+        let result = self.step_loop(&mut rhs, span, x0, observer, &mut stats);
+        stats.rhs_evaluations = rhs.evaluations;
+        (stats, result)
+    }
+
+    /// The body of [`run`](Self::run): validation, the first evaluation, then the loop of attempted steps.
+    fn step_loop<S, C, O, const NX: usize, const NU: usize>(
+        &self,
+        rhs: &mut Evaluator<'_, S, C, NU>,
+        (t0, t1): (T, T),
+        x0: SVector<T, NX>,
+        observer: &mut O,
+        stats: &mut Stats,
+    ) -> Result<(), IntegrationError>
+    where
+        S: FirstOrderSystem<NX, NU, Scalar = T>,
+        C: Controller<T, NX, NU>,
+        O: Observer<T, NX>,
+    {
+        self.validate()?;
+        check_span((t0, t1))?;
+        check_initial_state(t0, &x0)?;
+        observer.start(t0, &x0);
+        if t0 == t1 {
+            return Ok(());
+        }
+
+        let pair = &DORMAND_PRINCE_54;
+        let coefficients = Coefficients::new(&pair.method);
+        let e: [T; STAGES] = pair.e.map(constant);
+        let dense: [T; STAGES] = DORMAND_PRINCE_54_DENSE.map(constant);
+        let mut control = StepSizeController::new(&self.step_control, pair.embedded_order)?;
+        let dir = direction(t0, t1);
+        let length = (t1 - t0).abs();
+        let max_step = self.max_step.map_or(length, |h| h.min(length));
+        // Hairer's code stretches a step by up to 1% rather than leave a sliver before the end of the span.
+        let stretch = constant::<T>(1.01);
+        let resolution = constant::<T>(10.0) * T::default_epsilon();
+
+        let mut k = [SVector::<T, NX>::zeros(); STAGES];
+        k[0] = rhs.eval(t0, &x0)?;
+        // An accepted step always ends with a finite derivative (otherwise its error is not finite), so this
+        // check is needed only once: a non-finite first derivative would otherwise reject every step.
+        if let Some((index, value)) = first_non_finite(&k[0]) {
+            return Err(IntegrationError::Dynamics {
+                t: to_f64(t0),
+                source: DynamicsError::NonFiniteOutput { index, value },
+            });
+        }
+        let mut h = match self.initial_step {
+            Some(h) => h.min(max_step),
+            None => self.initial_step_size(rhs, t0, &x0, &k[0], dir, max_step),
+        };
+
+        let (mut t, mut x) = (t0, x0);
+        let mut attempts = 0;
+        // The last failed evaluation inside a step since the last accepted step, reported if the step underflows.
+        let mut stage_failure = None;
+        while t != t1 {
+            if attempts >= self.max_steps {
+                return Err(IntegrationError::TooManySteps { t: to_f64(t), steps: self.max_steps });
+            }
+            let remaining = (t1 - t).abs();
+            let last = h * stretch >= remaining;
+            // The last step may be shorter than the resolution of t; any other step may not. NaN is not resolved.
+            let resolved = h >= resolution * t.abs().max(T::one());
+            if !last && !resolved {
+                return Err(
+                    stage_failure.unwrap_or(IntegrationError::StepSizeUnderflow { t: to_f64(t), step: to_f64(h) })
+                );
+            }
+            let step = if last { remaining } else { h };
+            let signed = dir * step;
+            attempts += 1;
+            let x_new = match stages(&coefficients, rhs, t, &x, signed, &mut k) {
+                Ok(x_new) => x_new,
+                Err(failure) => {
+                    // The trial step overshot into overflow or out of the model's domain: retry with a smaller one.
+                    if let StageFailure::Failed(error) = failure {
+                        stage_failure = Some(error);
+                    }
+                    stats.rejected_steps += 1;
+                    h = control.reject(step);
+                    continue;
+                }
+            };
+            let error = self.error_norm(&x, &x_new, &k, &e, signed);
+            match control.decide(error, step) {
+                StepDecision::Accept { next_step } => {
+                    let t_new = if last { t1 } else { t + signed };
+                    stats.accepted_steps += 1;
+                    observer.step(&AcceptedStep {
+                        t0: t,
+                        t1: t_new,
+                        h: signed,
+                        x0: &x,
+                        x1: &x_new,
+                        k: &k,
+                        dense: &dense,
+                    });
+                    (t, x) = (t_new, x_new);
+                    k[0] = k[STAGES - 1];
+                    stage_failure = None;
+                    h = next_step.min(max_step);
+                }
+                StepDecision::Reject { next_step } => {
+                    stats.rejected_steps += 1;
+                    h = next_step;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The scaled RMS norm of the error estimate h·Σⱼ eⱼ·kⱼ of a step from `x` to `x_new`.
+    fn error_norm<const NX: usize>(
+        &self,
+        x: &SVector<T, NX>,
+        x_new: &SVector<T, NX>,
+        k: &[SVector<T, NX>; STAGES],
+        e: &[T; STAGES],
+        h: T,
+    ) -> T {
+        if NX == 0 {
+            return T::zero();
+        }
+        let mut sum = T::zero();
+        for i in 0..NX {
+            let mut estimate = T::zero();
+            for (ej, kj) in e.iter().zip(k) {
+                if *ej != T::zero() {
+                    estimate += *ej * kj[i];
+                }
+            }
+            let ratio = h * estimate / (self.atol + self.rtol * x[i].abs().max(x_new[i].abs()));
+            sum += ratio * ratio;
+        }
+        (sum / constant(NX as f64)).sqrt()
+    }
+
+    /// Hairer's automatic selection of the first step (Hairer, Nørsett & Wanner, Sec. II.4, "Starting step
+    /// size"): an explicit Euler trial step estimates the second derivative, at the cost of one evaluation.
+    fn initial_step_size<S, C, const NX: usize, const NU: usize>(
+        &self,
+        rhs: &mut Evaluator<'_, S, C, NU>,
+        t0: T,
+        x0: &SVector<T, NX>,
+        f0: &SVector<T, NX>,
+        dir: T,
+        max_step: T,
+    ) -> T
+    where
+        S: FirstOrderSystem<NX, NU, Scalar = T>,
+        C: Controller<T, NX, NU>,
+    {
+        let norm = |v: &SVector<T, NX>| {
+            if NX == 0 {
+                return T::zero();
+            }
+            let mut sum = T::zero();
+            for i in 0..NX {
+                let ratio = v[i] / (self.atol + self.rtol * x0[i].abs());
+                sum += ratio * ratio;
+            }
+            (sum / constant(NX as f64)).sqrt()
+        };
+        let (d0, d1) = (norm(x0), norm(f0));
+        let tiny = constant::<T>(1e-5);
+        let h0 = if d0 < tiny || d1 < tiny { constant(1e-6) } else { constant::<T>(0.01) * d0 / d1 };
+        let h0 = h0.min(max_step);
+        let x1 = x0 + f0 * (dir * h0);
+        // An overflowing trial state says nothing about the second derivative: keep the first guess.
+        if first_non_finite(&x1).is_some() {
+            return h0;
+        }
+        // A trial point outside the model's domain is no reason to fail: the step controller will shrink h0.
+        let Ok(f1) = rhs.eval(t0 + dir * h0, &x1) else {
+            return h0;
+        };
+        let d2 = norm(&(f1 - f0)) / h0;
+        if !d2.is_finite() {
+            return h0;
+        }
+        let d = d1.max(d2);
+        let h1 = if d <= constant(1e-15) {
+            constant::<T>(1e-6).max(h0 * constant(1e-3))
+        } else {
+            // The exponent is 1/(p + 1) with p = 4, the order of the error estimate.
+            (constant::<T>(0.01) / d).powf(constant(1.0 / (DORMAND_PRINCE_54.embedded_order as f64 + 1.0)))
+        };
+        (constant::<T>(100.0) * h0).min(h1).min(max_step)
+    }
+}
+
+/// Puts the statistics into the trajectory and pairs it with the error, if any.
+fn finish<T: Real, const NX: usize>(
+    mut trajectory: Trajectory<T, NX>,
+    stats: Stats,
+    result: Result<(), IntegrationError>,
+) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>> {
+    trajectory.stats = stats;
+    match result {
+        Ok(()) => Ok(trajectory),
+        Err(error) => Err(IntegrationFailure { error, partial: trajectory }),
+    }
+}
+
+/// Rejects sample times outside the span or out of order.
+fn check_samples<T: Real>((t0, t1): (T, T), t_eval: &[T]) -> Result<(), IntegrationError> {
+    let (low, high) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
+    let dir = direction(t0, t1);
+    for (i, &t) in t_eval.iter().enumerate() {
+        // The negated comparison also rejects NaN.
+        if !(t >= low && t <= high) {
+            return Err(IntegrationError::InvalidArgument { reason: "the sample times must lie within the span" });
+        }
+        if i > 0 && (t - t_eval[i - 1]) * dir < T::zero() {
+            return Err(IntegrationError::InvalidArgument {
+                reason: "the sample times must be ordered in the direction of integration",
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The fourth-order continuous extension of one DOPRI5 step, valid for t between `t0` and `t0 + h`.
+///
+/// With θ = (t − t0)/h and θ₁ = 1 − θ, the solution is
+/// c₀ + θ(c₁ + θ₁(c₂ + θ(c₃ + θ₁c₄))), where c₀ = x₀ is the state at the start of the step and
+/// c₀ + c₁ = x₁ the state at its end (see [`DORMAND_PRINCE_54_DENSE`]). It is C¹ across steps: its derivative at
+/// both ends is the step's FSAL derivative. Evaluating it outside the step extrapolates, with no accuracy
+/// guarantee.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dopri5Interpolant<T: Real, const NX: usize> {
+    /// The start of the step.
+    pub t0: T,
+    /// The signed size of the step: negative when integrating backwards.
+    pub h: T,
+    /// The coefficients c₀..c₄ of the polynomial in θ.
+    pub coefficients: [SVector<T, NX>; 5],
+}
+
+impl<T: Real, const NX: usize> Dopri5Interpolant<T, NX> {
+    /// The interpolant of the step of size `h` from (t0, x0) to x1 with stages `k` (k₇ = f(t0 + h, x1)).
+    fn new(
+        t0: T,
+        h: T,
+        x0: &SVector<T, NX>,
+        x1: &SVector<T, NX>,
+        k: &[SVector<T, NX>; STAGES],
+        dense: &[T; STAGES],
+    ) -> Self {
+        let delta = x1 - x0;
+        let c2 = k[0] * h - delta;
+        let c3 = delta - k[STAGES - 1] * h - c2;
+        let mut c4 = SVector::<T, NX>::zeros();
+        for (d, kj) in dense.iter().zip(k) {
+            if *d != T::zero() {
+                c4.axpy(h * *d, kj, T::one());
+            }
+        }
+        Self { t0, h, coefficients: [*x0, delta, c2, c3, c4] }
+    }
+
+    /// The end of the step, t0 + h.
+    #[must_use]
+    pub fn t_end(&self) -> T {
+        self.t0 + self.h
+    }
+
+    /// The interpolated state at time `t`.
+    #[must_use]
+    pub fn eval(&self, t: T) -> SVector<T, NX> {
+        let theta = (t - self.t0) / self.h;
+        let theta1 = T::one() - theta;
+        let [c0, c1, c2, c3, c4] = &self.coefficients;
+        c0 + (c1 + (c2 + (c3 + c4 * theta1) * theta) * theta1) * theta
+    }
+}
+
+/// One accepted step, as the step loop reports it to an [`Observer`].
+struct AcceptedStep<'a, T: Real, const NX: usize> {
+    t0: T,
+    t1: T,
+    h: T,
+    x0: &'a SVector<T, NX>,
+    x1: &'a SVector<T, NX>,
+    k: &'a [SVector<T, NX>; STAGES],
+    dense: &'a [T; STAGES],
+}
+
+impl<T: Real, const NX: usize> AcceptedStep<'_, T, NX> {
+    /// The dense output of this step (computed on demand: it costs five vector operations, no evaluation).
+    fn interpolant(&self) -> Dopri5Interpolant<T, NX> {
+        Dopri5Interpolant::new(self.t0, self.h, self.x0, self.x1, self.k, self.dense)
+    }
+}
+
+/// What the step loop reports its progress to: the initial point, then every accepted step.
+///
+/// Recording the steps, sampling at requested times and (later) locating events are observers of the same loop.
+trait Observer<T: Real, const NX: usize> {
+    /// The validated initial point.
+    fn start(&mut self, t: T, x: &SVector<T, NX>);
+    /// An accepted step.
+    fn step(&mut self, step: &AcceptedStep<'_, T, NX>);
+}
+
+/// Records the initial point and the end of every accepted step.
+struct Recorder<T: Real, const NX: usize> {
+    trajectory: Trajectory<T, NX>,
+}
+
+impl<T: Real, const NX: usize> Observer<T, NX> for Recorder<T, NX> {
+    fn start(&mut self, t: T, x: &SVector<T, NX>) {
+        self.trajectory.push(t, *x);
+    }
+
+    fn step(&mut self, step: &AcceptedStep<'_, T, NX>) {
+        self.trajectory.push(step.t1, *step.x1);
+    }
+}
+
+/// Samples the solution at the validated times `t_eval` from the dense output.
+struct Sampler<'a, T: Real, const NX: usize> {
+    t_eval: &'a [T],
+    next: usize,
+    dir: T,
+    trajectory: Trajectory<T, NX>,
+}
+
+impl<T: Real, const NX: usize> Observer<T, NX> for Sampler<'_, T, NX> {
+    fn start(&mut self, t: T, x: &SVector<T, NX>) {
+        while let Some(&sample) = self.t_eval.get(self.next) {
+            if sample != t {
+                break;
+            }
+            self.trajectory.push(sample, *x);
+            self.next += 1;
+        }
+    }
+
+    fn step(&mut self, step: &AcceptedStep<'_, T, NX>) {
+        let mut interpolant = None;
+        while let Some(&sample) = self.t_eval.get(self.next) {
+            if (sample - step.t1) * self.dir > T::zero() {
+                break;
+            }
+            let x = if sample == step.t1 {
+                *step.x1
+            } else {
+                interpolant.get_or_insert_with(|| step.interpolant()).eval(sample)
+            };
+            self.trajectory.push(sample, x);
+            self.next += 1;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector1;
+
+    /// ẋ = 4t³, so x = t⁴: a polynomial of degree 4, which the fourth-order dense output reproduces exactly.
+    struct Quartic;
+
+    impl FirstOrderSystem<1, 0> for Quartic {
+        type Scalar = f64;
+        const STATES: [&'static str; 1] = ["x"];
+        const INPUTS: [&'static str; 0] = [];
+        fn rhs(&self, t: f64, _x: &Vector1<f64>, _u: &SVector<f64, 0>) -> Result<Vector1<f64>, DynamicsError> {
+            Ok(Vector1::new(4.0 * t * t * t))
+        }
+    }
+
+    #[test]
+    fn interpolant_reproduces_a_quartic_and_matches_the_step_ends() {
+        let (t0, h): (f64, f64) = (0.5, 0.75);
+        let pair = &DORMAND_PRINCE_54;
+        let coefficients = Coefficients::<f64, STAGES>::new(&pair.method);
+        let mut rhs = Evaluator::new(&Quartic, crate::controller::ZeroInput);
+        let x0 = Vector1::new(t0.powi(4));
+        let mut k = [Vector1::zeros(); STAGES];
+        k[0] = rhs.eval(t0, &x0).unwrap();
+        let x1 = stages(&coefficients, &mut rhs, t0, &x0, h, &mut k).ok().unwrap();
+        assert!((x1[0] - (t0 + h).powi(4)).abs() < 1e-14);
+        let interpolant = Dopri5Interpolant::new(t0, h, &x0, &x1, &k, &DORMAND_PRINCE_54_DENSE);
+        assert_eq!(interpolant.eval(t0), x0);
+        assert!((interpolant.eval(t0 + h) - x1).norm() < 1e-15);
+        assert_eq!(interpolant.t_end(), t0 + h);
+        for i in 1..10 {
+            let t = t0 + h * f64::from(i) / 10.0;
+            assert!((interpolant.eval(t)[0] - t.powi(4)).abs() < 1e-14, "t = {t}");
+        }
+    }
+
+    #[test]
+    fn sample_times_are_validated() {
+        let ok = |span, t: &[f64]| check_samples(span, t).is_ok();
+        assert!(ok((0.0, 1.0), &[0.0, 0.5, 0.5, 1.0]));
+        assert!(ok((1.0, 0.0), &[1.0, 0.5, 0.0]));
+        assert!(ok((0.0, 1.0), &[]));
+        assert!(!ok((0.0, 1.0), &[0.5, 0.25]));
+        assert!(!ok((1.0, 0.0), &[0.25, 0.5]));
+        assert!(!ok((0.0, 1.0), &[1.5]));
+        assert!(!ok((0.0, 1.0), &[-0.1]));
+        assert!(!ok((0.0, 1.0), &[f64::NAN]));
+    }
+}
