@@ -451,6 +451,10 @@ fn emit_struct(model: &Model<'_>, names: &Names<'_>, derived: &Derived, pool: &P
     let phantom =
         model.parameters.is_empty().then(|| quote!(#[doc(hidden)] pub __scalar: ::core::marker::PhantomData<T>,));
     let all_defaults = model.parameters.iter().all(|p| p.default.is_some());
+    let new_doc = format!(
+        "The system in `f64` with every parameter at its declared default; for another scalar type use `Default`, \
+         as in `{name}::<f32>::default()`."
+    );
     let default_impl = all_defaults.then(|| {
         let inits = model.parameters.iter().map(|p| {
             let field = &p.decl.name;
@@ -463,6 +467,14 @@ fn emit_struct(model: &Model<'_>, names: &Names<'_>, derived: &Derived, pool: &P
                 /// The system with every parameter at its declared default.
                 fn default() -> Self {
                     Self { #(#inits)* #phantom_init }
+                }
+            }
+
+            impl #name<f64> {
+                #[doc = #new_doc]
+                #[must_use]
+                pub fn new() -> Self {
+                    <Self as #private::Default>::default()
                 }
             }
         }
