@@ -1,4 +1,8 @@
 //! lagrange: compile-time Lagrangian mechanics for Rust.
+//!
+//! The rest of this page is the README: how to declare a system with [`lagrangian!`], what is generated, and how
+//! to integrate it. Its examples run as doctests.
+#![doc = include_str!("../README.md")]
 
 pub use lagrange_macro::lagrangian;
 pub use lagrange_runtime::*;
@@ -6,9 +10,10 @@ pub use lagrange_runtime::*;
 /// The macro, the traits and the integrators, for `use lagrange::prelude::*`.
 pub mod prelude {
     pub use lagrange_macro::lagrangian;
+    pub use lagrange_runtime::nalgebra;
     pub use lagrange_runtime::{
-        Controller, DormandPrince, DynamicsError, Euler, FirstOrderSystem, IntegrationError, IntegrationFailure,
-        Integrator, Lagrangian, Real, Rk4, Trajectory, ZeroInput,
+        ConstantInput, Controller, DormandPrince, DynamicsError, Euler, FirstOrderSystem, IntegrationError,
+        IntegrationFailure, Integrator, Lagrangian, Real, Rk4, Trajectory, ZeroInput, feedback,
     };
 }
 

@@ -14,6 +14,8 @@ pub struct Declaration {
     pub name: Ident,
     /// The sections and `let` bindings in source order (a `let` is visible to the items after it).
     pub items: Vec<Item>,
+    /// Section keywords that were not recognised, with the section each most likely meant.
+    pub unknown_sections: Vec<(Ident, Option<Section>)>,
 }
 
 /// One item of the declaration body.
@@ -36,12 +38,14 @@ pub struct SectionItem {
 
 /// The value of a section.
 pub enum SectionValue {
-    /// `[a, b]`: the coordinates.
-    Names(Vec<NameDecl>),
+    /// `[a, b]`: the coordinates, and the span of the brackets.
+    Names(Vec<NameDecl>, proc_macro2::Span),
     /// `[m = 1.0, l]`: the parameters.
     Params(Vec<ParamDecl>),
     /// An expression: an energy or the dissipation function.
     Expr(Box<Expr>),
+    /// A value that did not parse; the error is already reported, and the section counts as present.
+    Invalid,
 }
 
 /// A declared name with its attributes (doc comments).

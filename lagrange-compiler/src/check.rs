@@ -5,7 +5,7 @@
 //! finite number; the required sections are present exactly once. Errors are recorded in the context; a model is
 //! still returned where possible so later passes can report independent errors too.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use proc_macro2::Span;
 use syn::{Expr, ExprLit, ExprUnary, Ident, Lit, UnOp};
@@ -25,6 +25,10 @@ pub struct Model<'a> {
     pub parameters: Vec<Param<'a>>,
     /// The `let` bindings and expression sections, in source order.
     pub body: Vec<BodyItem<'a>>,
+    /// Names whose declaration was rejected; their uses report nothing more.
+    pub rejected: HashSet<String>,
+    /// Whether the coordinates section was present and parsed; without it nothing can be lowered.
+    pub coordinates_valid: bool,
 }
 
 /// A validated parameter.
@@ -68,12 +72,21 @@ fn reserved(name: &str) -> Option<String> {
 pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
     let mut seen: HashMap<Section, &SectionItem> = HashMap::new();
     // Every name bound so far, with what kind of name it is.
-    let mut model = Model { decl, coordinates: Vec::new(), parameters: Vec::new(), body: Vec::new() };
+    let mut model = Model {
+        decl,
+        coordinates: Vec::new(),
+        parameters: Vec::new(),
+        body: Vec::new(),
+        rejected: HashSet::new(),
+        coordinates_valid: false,
+    };
+    let mut rejected = HashSet::new();
     let mut names: HashMap<String, (&'static str, Span)> = HashMap::new();
     let mut bind = |ident: &Ident, kind: &'static str| {
         let name = ident.to_string();
         if let Some(why) = reserved(&name) {
             cx.error(ident.span(), format!("`{name}` cannot be a {kind}: {why}; choose another name"));
+            rejected.insert(name);
             return false;
         }
         if let Some((previous, _)) = names.get(&name) {
@@ -101,9 +114,10 @@ pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
                 }
                 seen.insert(s.section, s);
                 match &s.value {
-                    SectionValue::Names(list) => {
+                    SectionValue::Names(list, brackets) => {
+                        model.coordinates_valid = !list.is_empty();
                         if list.is_empty() {
-                            cx.error(s.keyword.span(), "no coordinates: declare at least one generalized coordinate, such as `coordinates: [theta]`");
+                            cx.error(*brackets, "no coordinates: declare at least one generalized coordinate, such as `coordinates: [theta]`");
                         }
                         for n in list {
                             if bind(&n.name, "coordinate") {
@@ -128,6 +142,7 @@ pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
                     SectionValue::Expr(expr) => {
                         model.body.push(BodyItem::Expr { keyword: &s.keyword, section: s.section, expr })
                     }
+                    SectionValue::Invalid => {}
                 }
             }
             Item::Let(l) => {
@@ -138,7 +153,9 @@ pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
         }
     }
     for section in Section::ALL {
-        if section.is_required() && !seen.contains_key(&section) {
+        // A misspelt keyword that most likely meant this section has been reported already.
+        let misspelt = decl.unknown_sections.iter().any(|(_, guess)| *guess == Some(section));
+        if section.is_required() && !seen.contains_key(&section) && !misspelt {
             cx.error(
                 decl.name.span(),
                 format!(
@@ -150,7 +167,36 @@ pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
             );
         }
     }
+    check_derives(decl, cx);
+    model.rejected = rejected;
     model
+}
+
+/// The traits the generated struct always derives; a user derive of one of them would conflict.
+pub const DERIVED: [&str; 4] = ["Clone", "Copy", "Debug", "PartialEq"];
+
+/// Reports user derives of the traits the generated struct derives already.
+fn check_derives(decl: &Declaration, cx: &Ctxt) {
+    for attr in decl.attrs.iter().filter(|a| a.path().is_ident("derive")) {
+        let Ok(paths) =
+            attr.parse_args_with(syn::punctuated::Punctuated::<syn::Path, syn::Token![,]>::parse_terminated)
+        else {
+            continue;
+        };
+        for path in paths {
+            let Some(last) = path.segments.last() else { continue };
+            if DERIVED.contains(&last.ident.to_string().as_str()) {
+                cx.error_spanned_by(
+                    &path,
+                    format!(
+                        "`{}` is already derived: `lagrangian!` derives {} for every system",
+                        last.ident,
+                        crate::ctxt::name_list(&DERIVED)
+                    ),
+                );
+            }
+        }
+    }
 }
 
 /// The value and text of a number literal, optionally negated; `None` for anything else or a non-finite value.

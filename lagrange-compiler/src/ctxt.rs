@@ -75,7 +75,8 @@ pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) ->
     candidates
         .into_iter()
         .map(|c| (edit_distance(word, c), c))
-        .filter(|(d, _)| *d <= limit)
+        // A distance equal to the word's length means nothing is shared: `y` is not a typo of `x`.
+        .filter(|(d, _)| *d <= limit && *d < word.chars().count())
         .min_by_key(|(d, _)| *d)
         .map(|(_, c)| c)
 }
@@ -118,6 +119,7 @@ mod tests {
         assert_eq!(closest("kinetc", ["kinetic", "potential"]), Some("kinetic"));
         assert_eq!(closest("th3", ["th1", "th2", "m"]), Some("th1"));
         assert_eq!(closest("zzz", ["th1", "m"]), None);
+        assert_eq!(closest("y", ["x", "m"]), None);
         assert_eq!(name_list(&["a", "b", "c"]), "`a`, `b` and `c`");
     }
 }

@@ -315,6 +315,12 @@ pub fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &TokenStre
             /// The number of generalized coordinates (degrees of freedom).
             pub const DOF: usize = #n;
 
+            /// The names of the generalized coordinates, in declaration order.
+            pub const COORDINATES: [&'static str; #n] = [#(#coordinate_names),*];
+
+            /// The names of the phase-space state's components: the coordinates, then their velocities.
+            pub const STATES: [&'static str; #nx] = [#(#state_names),*];
+
             /// Joins coordinates and velocities into the phase-space state x = (q, q̇).
             #[must_use]
             pub fn state(#q: #vector, #qd: #vector) -> #state {

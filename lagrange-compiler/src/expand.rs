@@ -80,14 +80,20 @@ fn lower_model<'a>(model: &Model<'a>, cx: &Ctxt) -> Lowering<'a> {
         .collect();
     let mut pool = Pool::new();
     let mut scope = Scope::new(coordinates, parameters, lets);
+    for name in &model.rejected {
+        scope.poison(name.clone());
+    }
     let mut sections = Vec::new();
+    if !model.coordinates_valid {
+        // Every use of a coordinate would be an unknown symbol: the one error about the coordinates is enough.
+        return Lowering { pool, scope, sections };
+    }
     for item in &model.body {
         match item {
-            BodyItem::Let(l) => {
-                if let Some(value) = lower(&mut pool, &scope, &l.expr, cx) {
-                    scope.bind(l.name.to_string(), value);
-                }
-            }
+            BodyItem::Let(l) => match lower(&mut pool, &scope, &l.expr, cx) {
+                Some(value) => scope.bind(l.name.to_string(), value),
+                None => scope.poison(l.name.to_string()),
+            },
             BodyItem::Expr { keyword, section, expr } => {
                 if let Some(value) = lower(&mut pool, &scope, expr, cx) {
                     sections.push((*keyword, *section, *expr, value));
@@ -101,19 +107,22 @@ fn lower_model<'a>(model: &Model<'a>, cx: &Ctxt) -> Lowering<'a> {
 fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, crate::mechanics::Derived)> {
     let Lowering { mut pool, scope, sections } = lower_model(model, cx);
     let find = |section: Section| sections.iter().find(|s| s.1 == section);
-    if let Some((_, _, _, value)) = find(Section::Potential) {
-        if let Some(w) = &value.velocity {
-            let message = match &w.via {
-                Some(l) => format!("the potential energy must not depend on velocities, but `{l}` does: V is a function of the coordinates only"),
+    if let Some((_, _, _, value)) = find(Section::Potential)
+        && let Some(w) = &value.velocity
+    {
+        let message = match &w.via {
+                Some(l) => format!(
+                    "the potential energy must not depend on velocities, but `{l}` does: V is a function of the \
+                     coordinates only; move velocity-dependent terms into `kinetic`"
+                ),
                 None => "the potential energy must not depend on velocities: V is a function of the coordinates only; move velocity-dependent terms into `kinetic`".to_owned(),
             };
-            cx.error(w.span, message);
-        }
+        cx.error(w.span, message);
     }
-    if let Some((keyword, _, _, value)) = find(Section::Dissipation) {
-        if !pool.depends_on_any(&value.series, |v| matches!(v, Var::Vel(_))) {
-            cx.error(keyword.span(), "the dissipation function does not depend on any velocity, so it dissipates nothing: write R(q, q̇) such as `b / 2.0 * dot(x).powi(2)`");
-        }
+    if let Some((keyword, _, _, value)) = find(Section::Dissipation)
+        && !pool.depends_on_any(&value.series, |v| matches!(v, Var::Vel(_)))
+    {
+        cx.error(keyword.span(), "the dissipation function does not depend on any velocity, so it dissipates nothing: write R(q, q̇) such as `b / 2.0 * dot(x).powi(2)`");
     }
     let (kinetic, potential) = (find(Section::Kinetic)?, find(Section::Potential)?);
     if cx.has_errors() || model.coordinates.is_empty() {
@@ -192,9 +201,11 @@ fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
     let phantom =
         model.parameters.is_empty().then(|| quote!(#[doc(hidden)] pub __scalar: ::core::marker::PhantomData<T>,));
     let n = model.coordinates.len();
+    let derives = crate::check::DERIVED.map(|d| syn::Ident::new(d, proc_macro2::Span::call_site()));
     let mut out = quote! {
         #(#docs)*
         #[allow(dead_code)]
+        #[derive(#(#derives),*)]
         #vis struct #name<T = f64> {
             #(#fields)*
             #phantom

@@ -9,6 +9,7 @@
 use std::collections::{HashMap, HashSet};
 
 use proc_macro2::Span;
+use quote::ToTokens;
 use syn::spanned::Spanned;
 use syn::{BinOp, Expr, ExprBinary, ExprCall, ExprLit, ExprMethodCall, ExprPath, ExprUnary, Lit, UnOp};
 
@@ -42,13 +43,20 @@ pub struct Scope {
     lets: HashMap<String, Lowered>,
     /// Every `let` of the declaration, bound yet or not, to tell "used before its binding" from "unknown".
     all_lets: HashSet<String>,
+    /// Names whose declaration or binding failed: their uses are silent, the error was reported once.
+    poisoned: HashSet<String>,
 }
 
 impl Scope {
     /// A scope with these coordinates and parameters; `later_lets` names every `let` of the declaration.
     #[must_use]
     pub fn new(coordinates: Vec<String>, parameters: Vec<String>, later_lets: HashSet<String>) -> Scope {
-        Scope { coordinates, parameters, lets: HashMap::new(), all_lets: later_lets }
+        Scope { coordinates, parameters, lets: HashMap::new(), all_lets: later_lets, poisoned: HashSet::new() }
+    }
+
+    /// Marks a name whose declaration or binding failed, so that its uses add no further errors.
+    pub fn poison(&mut self, name: String) {
+        self.poisoned.insert(name);
     }
 
     /// Binds a `let`.
@@ -84,7 +92,11 @@ impl Scope {
         if let Some(best) = closest(name, candidates) {
             message.push_str(&format!("; did you mean `{best}`?"));
         }
-        message.push_str(&format!(" (coordinates are {}", name_list(&self.coordinates)));
+        if self.coordinates.is_empty() {
+            message.push_str(" (there are no coordinates");
+        } else {
+            message.push_str(&format!(" (coordinates are {}", name_list(&self.coordinates)));
+        }
         if !self.parameters.is_empty() {
             message.push_str(&format!("; parameters are {}", name_list(&self.parameters)));
         }
@@ -177,6 +189,9 @@ impl Lowerer<'_, '_, '_> {
             return None;
         };
         let name = ident.to_string();
+        if self.scope.poisoned.contains(&name) {
+            return None;
+        }
         if let Some(var) = self.scope.resolve(&name) {
             return Some(plain(self.pool.var(var)));
         }
@@ -190,7 +205,9 @@ impl Lowerer<'_, '_, '_> {
         let message = if self.scope.all_lets.contains(&name) {
             format!("`{name}` is used before its `let` binding; move `let {name} = ...;` above this use")
         } else if name == "t" {
-            "explicit time `t` is not supported in `lagrangian!` declarations".to_owned()
+            "explicit time `t` is not supported: energies must not depend on time explicitly; model a drive as a \
+             coordinate or apply it as an input force"
+                .to_owned()
         } else if Function::from_name(&name).is_some() {
             format!("`{name}` is a function: call it, as in `{name}(x)`")
         } else {
@@ -210,7 +227,11 @@ impl Lowerer<'_, '_, '_> {
                 return None;
             }
             _ => {
-                self.cx.error(b.op.span(), "unsupported operator: expressions use `+`, `-`, `*` and `/`");
+                let op = b.op.to_token_stream().to_string();
+                self.cx.error_spanned_by(
+                    b.op,
+                    format!("unsupported operator `{op}`: expressions use `+`, `-`, `*` and `/`"),
+                );
                 let _ = (self.expr(&b.left), self.expr(&b.right));
                 return None;
             }
@@ -224,8 +245,8 @@ impl Lowerer<'_, '_, '_> {
             BinOp::Mul(_) => self.pool.mul(&left.series, &right.series),
             _ => {
                 if right.series.is_zero() {
-                    let message = if number_literal(&b.right).is_some() {
-                        "division by zero".to_owned()
+                    let message = if let Some((_, text)) = number_literal(&b.right) {
+                        format!("division by the literal `{text}`")
                     } else {
                         "division by an expression that is identically zero".to_owned()
                     };
@@ -299,11 +320,15 @@ impl Lowerer<'_, '_, '_> {
             return None;
         }
         let function = match Function::from_name(&name) {
-            Some(Function::Dot) | None => {
-                let hint = match closest(&name, Function::ALL.map(Function::name).into_iter().filter(|n| *n != "dot")) {
-                    Some(best) if name != "dot" => format!("; did you mean `{best}`?"),
-                    _ if name == "dot" => "; the time derivative is written `dot(x)`".to_owned(),
-                    _ => String::new(),
+            Some(Function::Dot) => {
+                self.cx.error(call.method.span(), "`dot` is not a method: write `dot(x)` instead of `x.dot()`");
+                let _ = self.expr(&call.receiver);
+                return None;
+            }
+            None => {
+                let hint = match closest(&name, Function::ALL.map(Function::name)) {
+                    Some(best) => format!("; did you mean `{best}`?"),
+                    None => String::new(),
                 };
                 self.cx.error(
                     call.method.span(),
@@ -316,9 +341,12 @@ impl Lowerer<'_, '_, '_> {
         };
         let args: Vec<&Expr> = call.args.iter().collect();
         if args.len() + 1 != function.arity() {
-            let expected = function.arity() - 1;
-            let plural = if expected == 1 { "argument" } else { "arguments" };
-            self.cx.error(call.method.span(), format!("`x.{name}()` takes {expected} {plural}, found {}", args.len()));
+            let expected = match function.arity() - 1 {
+                0 => "no arguments".to_owned(),
+                1 => "1 argument".to_owned(),
+                n => format!("{n} arguments"),
+            };
+            self.cx.error(call.method.span(), format!("`{name}` takes {expected} as a method, found {}", args.len()));
             return None;
         }
         self.apply(function, call.method.span(), &call.receiver, args.first().copied(), call)
@@ -333,7 +361,7 @@ impl Lowerer<'_, '_, '_> {
         node: &dyn quote::ToTokens,
     ) -> Option<Lowered> {
         if function == Function::Powi {
-            let exponent = second.and_then(|e| integer_literal(e));
+            let exponent = second.and_then(integer_literal);
             let base = self.expr(arg);
             let Some(n) = exponent else {
                 let e = second.map_or_else(|| node.to_token_stream(), quote::ToTokens::to_token_stream);
@@ -386,10 +414,18 @@ impl Lowerer<'_, '_, '_> {
             }
             Function::Powi | Function::Dot => unreachable_function(),
         };
-        let result = result.map_err(|e| match e {
-            SymError::Domain(what) => SymError::Domain(what),
-            other => other,
-        });
+        if let Err(SymError::Domain(what)) = &result {
+            let value = number_literal(arg)
+                .map(|(_, text)| text)
+                .or_else(|| x.series.as_constant().map(|c| c.to_f64().to_string()))
+                .map(|text| format!(" `{text}`"))
+                .unwrap_or_default();
+            self.cx.error_spanned_by(
+                arg,
+                format!("the argument{value} of `{}` is outside its domain: {what}", function.name()),
+            );
+            return None;
+        }
         self.finish(result, x.velocity, node)
     }
 }

@@ -89,10 +89,10 @@ fn velocity_degree(pool: &Pool, m: crate::symbolic::MonoId) -> Option<i32> {
             _ => {}
         }
     }
-    if let Some(trig) = &mono.trig {
-        if trig.freq.iter().any(|(v, _)| matches!(v, Var::Vel(_))) {
-            return None;
-        }
+    if let Some(trig) = &mono.trig
+        && trig.freq.iter().any(|(v, _)| matches!(v, Var::Vel(_)))
+    {
+        return None;
     }
     Some(degree)
 }
@@ -107,10 +107,10 @@ pub fn split_kinetic(pool: &Pool, kinetic: &Series) -> Result<[Series; 3], Physi
     for &(m, c) in kinetic.terms() {
         let degree = velocity_degree(pool, m).ok_or(PhysicsError::KineticNotPolynomial)?;
         worst = worst.max(degree);
-        if let Ok(d) = usize::try_from(degree) {
-            if d <= 2 {
-                parts[2 - d].push(Series::from_term(m, c));
-            }
+        if let Ok(d) = usize::try_from(degree)
+            && d <= 2
+        {
+            parts[2 - d].push(Series::from_term(m, c));
         }
     }
     if worst > 2 {

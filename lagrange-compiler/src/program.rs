@@ -7,6 +7,7 @@
 //! angle-addition formulas instead of a trigonometric call per combination.
 
 use std::collections::HashMap;
+use std::ops::Mul as _;
 
 use crate::symbolic::{Atom, AtomId, Coeff, Func, Pool, Series, SeriesId, Trig, TrigKind, Var};
 

@@ -11,9 +11,11 @@ pub mod linalg;
 pub mod scalar;
 pub mod system;
 
-pub use controller::{Controller, ZeroInput};
+pub use controller::{ConstantInput, Controller, ZeroInput, feedback};
 pub use error::{DynamicsError, IntegrationError, IntegrationFailure};
 pub use integrate::{DormandPrince, Euler, Integrator, Rk4, Stats, Trajectory};
+/// The linear algebra crate of every signature here, re-exported so that users need not match its version.
+pub use nalgebra;
 pub use scalar::Real;
 pub use system::{FirstOrderSystem, Lagrangian};
 

@@ -4,6 +4,7 @@
 //! integer combinations under `sin` and `cos` become Fourier factors, and everything else becomes an atom.
 
 use std::collections::HashMap;
+use std::ops::{Add as _, Mul as _};
 
 use super::trig::{self, TrigValue};
 use super::{Atom, Coeff, Func, MAX_ROOT_DEGREE, MAX_TERMS, Mono, MonoId, Pool, Series, SymError, Trig, TrigKind, Var};
@@ -240,18 +241,17 @@ impl Pool {
     /// [`SymError::Domain`] when the power of constants is not a real number.
     pub fn powf(&mut self, a: &Series, b: &Series) -> Result<Series, SymError> {
         if let Some(exponent) = b.as_constant() {
-            if let Coeff::Rational { num, den } = exponent {
-                if let (Ok(num), Ok(den)) = (i32::try_from(num), u32::try_from(den)) {
-                    if den <= MAX_ROOT_DEGREE {
-                        let r = self.root(a, den)?;
-                        return self.powi(&r, num);
-                    }
-                }
+            if let Coeff::Rational { num, den } = exponent
+                && let (Ok(num), Ok(den)) = (i32::try_from(num), u32::try_from(den))
+                && den <= MAX_ROOT_DEGREE
+            {
+                let r = self.root(a, den)?;
+                return self.powi(&r, num);
             }
             if let Some(base) = a.as_constant() {
                 let value = base.to_f64().powf(exponent.to_f64());
                 if value.is_nan() {
-                    return Err(SymError::Domain("power of a negative constant to a non-integer exponent"));
+                    return Err(SymError::Domain("a negative number has no real power with a non-integer exponent"));
                 }
                 return Ok(Self::constant(Coeff::float(value)));
             }
@@ -327,18 +327,16 @@ impl Pool {
     pub fn ln(&mut self, a: &Series) -> Result<Series, SymError> {
         if let Some(c) = a.as_constant() {
             if c.is_negative() || c.is_zero() {
-                return Err(SymError::Domain("logarithm of a constant that is not positive"));
+                return Err(SymError::Domain("`ln` needs a positive argument"));
             }
             return Ok(Self::constant(Coeff::float(c.to_f64().ln())));
         }
-        if let &[(m, c)] = a.terms.as_slice() {
-            if c.is_one() {
-                if let (&[(atom, 1)], None) = (&*self.mono(m).factors, &self.mono(m).trig) {
-                    if let Atom::Func { func: Func::Exp, arg } = *self.atom(atom) {
-                        return Ok(self.series(arg).clone());
-                    }
-                }
-            }
+        if let &[(m, c)] = a.terms.as_slice()
+            && c.is_one()
+            && let (&[(atom, 1)], None) = (&*self.mono(m).factors, &self.mono(m).trig)
+            && let Atom::Func { func: Func::Exp, arg } = *self.atom(atom)
+        {
+            return Ok(self.series(arg).clone());
         }
         Ok(self.func_atom(Func::Ln, a))
     }
@@ -516,12 +514,12 @@ fn merge_factors(a: &[(super::AtomId, i32)], b: &[(super::AtomId, i32)]) -> Vec<
 /// `c^(1/n)` for a constant, exact when numerator and denominator are perfect powers.
 fn root_of_constant(c: Coeff, n: u32) -> Result<Coeff, SymError> {
     if c.is_negative() {
-        return Err(SymError::Domain("root of a negative constant"));
+        return Err(SymError::Domain("a root needs a non-negative argument"));
     }
-    if let Coeff::Rational { num, den } = c {
-        if let (Some(p), Some(q)) = (exact_root(num, n), exact_root(den, n)) {
-            return Ok(Coeff::ratio(p, q).expect("the root of a positive denominator is positive"));
-        }
+    if let Coeff::Rational { num, den } = c
+        && let (Some(p), Some(q)) = (exact_root(num, n), exact_root(den, n))
+    {
+        return Ok(Coeff::ratio(p, q).expect("the root of a positive denominator is positive"));
     }
     Ok(Coeff::float(c.to_f64().powf(1.0 / f64::from(n))))
 }

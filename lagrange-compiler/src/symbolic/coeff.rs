@@ -8,6 +8,7 @@
 use std::cmp::Ordering;
 use std::fmt;
 use std::hash::{Hash, Hasher};
+use std::ops::{Add, Mul, Neg};
 
 /// A numeric coefficient: an exact rational `num / den` or a float.
 #[derive(Clone, Copy, Debug)]
@@ -140,38 +141,6 @@ impl Coeff {
         }
     }
 
-    /// The sum.
-    #[must_use]
-    pub fn add(self, other: Coeff) -> Coeff {
-        match (self, other) {
-            (Coeff::Rational { num: a, den: b }, Coeff::Rational { num: c, den: d }) => Self::from_i128(
-                i128::from(a) * i128::from(d) + i128::from(c) * i128::from(b),
-                i128::from(b) * i128::from(d),
-            ),
-            _ => Coeff::float(self.to_f64() + other.to_f64()),
-        }
-    }
-
-    /// The product.
-    #[must_use]
-    pub fn mul(self, other: Coeff) -> Coeff {
-        match (self, other) {
-            (Coeff::Rational { num: a, den: b }, Coeff::Rational { num: c, den: d }) => {
-                Self::from_i128(i128::from(a) * i128::from(c), i128::from(b) * i128::from(d))
-            }
-            _ => Coeff::float(self.to_f64() * other.to_f64()),
-        }
-    }
-
-    /// The negation.
-    #[must_use]
-    pub fn neg(self) -> Coeff {
-        match self {
-            Coeff::Rational { num, den } => Self::from_i128(-i128::from(num), i128::from(den)),
-            Coeff::Float(x) => Coeff::Float(-x),
-        }
-    }
-
     /// The reciprocal; `None` for zero.
     #[must_use]
     pub fn recip(self) -> Option<Coeff> {
@@ -203,6 +172,46 @@ impl Coeff {
     #[must_use]
     pub fn abs(self) -> Coeff {
         if self.is_negative() { self.neg() } else { self }
+    }
+}
+
+impl Add for Coeff {
+    type Output = Coeff;
+
+    /// The sum, exact for rationals unless it overflows.
+    fn add(self, other: Coeff) -> Coeff {
+        match (self, other) {
+            (Coeff::Rational { num: a, den: b }, Coeff::Rational { num: c, den: d }) => Coeff::from_i128(
+                i128::from(a) * i128::from(d) + i128::from(c) * i128::from(b),
+                i128::from(b) * i128::from(d),
+            ),
+            _ => Coeff::float(self.to_f64() + other.to_f64()),
+        }
+    }
+}
+
+impl Mul for Coeff {
+    type Output = Coeff;
+
+    /// The product, exact for rationals unless it overflows.
+    fn mul(self, other: Coeff) -> Coeff {
+        match (self, other) {
+            (Coeff::Rational { num: a, den: b }, Coeff::Rational { num: c, den: d }) => {
+                Coeff::from_i128(i128::from(a) * i128::from(c), i128::from(b) * i128::from(d))
+            }
+            _ => Coeff::float(self.to_f64() * other.to_f64()),
+        }
+    }
+}
+
+impl Neg for Coeff {
+    type Output = Coeff;
+
+    fn neg(self) -> Coeff {
+        match self {
+            Coeff::Rational { num, den } => Coeff::from_i128(-i128::from(num), i128::from(den)),
+            Coeff::Float(x) => Coeff::Float(-x),
+        }
     }
 }
 

@@ -61,17 +61,17 @@ impl Pool {
             let product = self.mul(&rest, &d_atom)?;
             parts.push(self.scale(&product, Coeff::int(i64::from(e))));
         }
-        if let Some(trig) = &mono.trig {
-            if let Some(&(_, k)) = trig.freq.iter().find(|(w, _)| *w == v) {
-                // d cos(k·v)/dv = −k sin(k·v) and d sin(k·v)/dv = k cos(k·v), with the same canonical frequency.
-                let (kind, sign) = match trig.kind {
-                    TrigKind::Cos => (TrigKind::Sin, -1),
-                    TrigKind::Sin => (TrigKind::Cos, 1),
-                };
-                let flipped = super::Trig { kind, freq: trig.freq.clone() };
-                let s = self.normalize(mono.factors.to_vec(), Some(flipped))?;
-                parts.push(self.scale(&s, Coeff::int(i64::from(sign) * i64::from(k))));
-            }
+        if let Some(trig) = &mono.trig
+            && let Some(&(_, k)) = trig.freq.iter().find(|(w, _)| *w == v)
+        {
+            // d cos(k·v)/dv = −k sin(k·v) and d sin(k·v)/dv = k cos(k·v), with the same canonical frequency.
+            let (kind, sign) = match trig.kind {
+                TrigKind::Cos => (TrigKind::Sin, -1),
+                TrigKind::Sin => (TrigKind::Cos, 1),
+            };
+            let flipped = super::Trig { kind, freq: trig.freq.clone() };
+            let s = self.normalize(mono.factors.to_vec(), Some(flipped))?;
+            parts.push(self.scale(&s, Coeff::int(i64::from(sign) * i64::from(k))));
         }
         let d = self.sum(&parts);
         self.diff_cache.insert((m, v), d.clone());

@@ -5,6 +5,7 @@
 //! holds more than one Fourier factor.
 
 use super::{Coeff, Var};
+use std::ops::Add as _;
 
 /// An integer frequency vector `k`: the argument `k·v = Σ kᵢ vᵢ`, sorted by variable, without zero entries.
 pub type Freq = Box<[(Var, i32)]>;
@@ -129,7 +130,7 @@ mod tests {
         // cos²x = ½ + ½ cos 2x and sin²x = ½ − ½ cos 2x, so their sum is 1.
         let half = Coeff::HALF;
         assert_eq!(product(&cos(&[(X, 1)]), &cos(&[(X, 1)])), vec![(half, None), (half, Some(cos(&[(X, 2)])))]);
-        assert_eq!(product(&sin(&[(X, 1)]), &sin(&[(X, 1)])), vec![(half, None), (half.neg(), Some(cos(&[(X, 2)])))]);
+        assert_eq!(product(&sin(&[(X, 1)]), &sin(&[(X, 1)])), vec![(half, None), (-half, Some(cos(&[(X, 2)])))]);
         // sin x cos x = ½ sin 2x.
         assert_eq!(product(&sin(&[(X, 1)]), &cos(&[(X, 1)])), vec![(half, Some(sin(&[(X, 2)])))]);
     }
@@ -140,13 +141,13 @@ mod tests {
         let got = product(&cos(&[(X, 1)]), &sin(&[(Y, 1)]));
         assert_eq!(
             got,
-            vec![(Coeff::HALF.neg(), Some(sin(&[(X, 1), (Y, -1)]))), (Coeff::HALF, Some(sin(&[(X, 1), (Y, 1)])))]
+            vec![(-Coeff::HALF, Some(sin(&[(X, 1), (Y, -1)]))), (Coeff::HALF, Some(sin(&[(X, 1), (Y, 1)])))]
         );
         // sin y · cos x: the difference y − x is stored as −(x − y) with the sign moved out of the sine.
         let got = product(&sin(&[(Y, 1)]), &cos(&[(X, 1)]));
         assert_eq!(
             got,
-            vec![(Coeff::HALF.neg(), Some(sin(&[(X, 1), (Y, -1)]))), (Coeff::HALF, Some(sin(&[(X, 1), (Y, 1)])))]
+            vec![(-Coeff::HALF, Some(sin(&[(X, 1), (Y, -1)]))), (Coeff::HALF, Some(sin(&[(X, 1), (Y, 1)])))]
         );
     }
 }

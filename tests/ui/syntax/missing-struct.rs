@@ -1,0 +1,9 @@
+use lagrange::lagrangian;
+
+lagrangian! {
+    pub Spring {
+        coordinates: [x],
+    }
+}
+
+fn main() {}
