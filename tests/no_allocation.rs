@@ -1,0 +1,67 @@
+//! Generated code allocates nothing on the heap: a counting global allocator sees no allocation during thousands of
+//! evaluations of every generated function.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use lagrange::nalgebra::Vector2;
+use lagrange::prelude::*;
+
+/// Counts allocations made by this thread's test, on top of the system allocator.
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: every call is forwarded unchanged to the system allocator; only a counter is added.
+#[allow(unsafe_code)]
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: the caller's contract for `alloc` is passed on as is.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: the caller's contract for `dealloc` is passed on as is.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+lagrangian! {
+    /// The double pendulum with a damper.
+    pub struct DoublePendulum {
+        coordinates: [th1, th2],
+        parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81, b = 0.1],
+        let x2 = l1 * sin(th1) + l2 * sin(th1 + th2);
+        let y2 = -l1 * cos(th1) - l2 * cos(th1 + th2);
+        kinetic: m1 / 2.0 * (l1 * dot(th1)).powi(2) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
+        potential: -m1 * g * l1 * cos(th1) + m2 * g * y2,
+        dissipation: b / 2.0 * (dot(th1).powi(2) + dot(th2).powi(2)),
+    }
+}
+
+#[test]
+fn generated_functions_do_not_allocate() {
+    let system = DoublePendulum::new();
+    let mut sink = 0.0;
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for i in 0..1000 {
+        let x = f64::from(i) * 1e-3;
+        let (q, qd, tau) = (Vector2::new(x, 1.0 - x), Vector2::new(0.5, -x), Vector2::new(x, x));
+        sink += system.mass_matrix(&q).sum()
+            + system.coriolis_matrix(&q, &qd).sum()
+            + system.coriolis_vector(&q, &qd).sum();
+        sink += system.gravity(&q).sum() + system.kinetic_energy(&q, &qd) + system.potential_energy(&q);
+        sink += system.dissipation_function(&q, &qd) + system.dissipation_force(&q, &qd).sum();
+        sink += system.energy_function(&q, &qd) + system.mass_matrix_and_bias(&q, &qd).1.sum();
+        let qdd = system.forward_dynamics(&q, &qd, &tau).unwrap();
+        sink += system.inverse_dynamics(&q, &qd, &qdd).sum();
+        sink += system.rhs(0.0, &DoublePendulum::state(q, qd), &tau).unwrap().sum();
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert!(sink.is_finite());
+    assert_eq!(after - before, 0, "generated code allocated {} times", after - before);
+}
