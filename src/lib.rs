@@ -4,7 +4,7 @@
 //! to integrate it. Its examples run as doctests.
 #![doc = include_str!("../README.md")]
 
-pub use lagrange_macro::lagrangian;
+pub use lagrange_macro::{lagrangian, planar_chain};
 pub use lagrange_runtime::*;
 
 /// The macro, the traits and the integrators, for `use lagrange::prelude::*`.

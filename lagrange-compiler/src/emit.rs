@@ -7,10 +7,10 @@
 //! it is generic over the scalar type `T: Real` and compiles without warnings under `#![deny(warnings)]` and
 //! `#![deny(missing_docs)]`.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 use proc_macro2::{Ident, Span, TokenStream};
-use quote::{format_ident, quote};
+use quote::{ToTokens, format_ident, quote};
 
 use crate::check::Model;
 use crate::mechanics::Derived;
@@ -68,53 +68,69 @@ fn arg(name: &str) -> Ident {
     Ident::new(name, Span::mixed_site())
 }
 
-/// A function body: the statements and the expressions of its outputs.
-pub struct Body {
-    /// The `let` statements.
-    pub statements: TokenStream,
-    /// One expression per output.
-    pub outputs: Vec<TokenStream>,
-    /// The operation counts of the body.
-    pub count: OpCount,
+/// How a function's program reads its variables.
+pub struct Loads<'a> {
+    /// The path of the facade crate.
+    pub krate: &'a TokenStream,
+    /// The function's argument names, which locals avoid.
+    pub arguments: &'a [&'a str],
+    /// For each variable, the name of its local and the expression that loads it, such as `("th1", q[0])`.
+    pub load: &'a dyn Fn(Var) -> (String, TokenStream),
 }
 
-/// Emits a straight-line body computing `outputs`; `arguments` are the function's argument names, which locals
-/// avoid.
-pub fn body(pool: &Pool, names: &Names<'_>, outputs: &[&Series], arguments: &[&str]) -> Body {
-    let mut builder = Builder::new(pool);
-    let ids: Vec<NodeId> = outputs.iter().map(|s| builder.series(s)).collect();
-    let program = builder.program;
-    let count = program.count(&ids);
-    let (statements, outputs) = emit_program(&program, &ids, names, arguments);
-    Body { statements, outputs, count }
+/// How a mechanical system's functions read their variables: `q`, `qd`, `self.<parameter>` and, for
+/// `Var::Input`, the argument `input` with locals named `<prefix>_<coordinate>`.
+fn mechanical_load<'n>(
+    names: &'n Names<'n>,
+    input: (&'static str, &'static str),
+) -> impl Fn(Var) -> (String, TokenStream) + 'n {
+    move |v| {
+        let (q, qd) = (arg("q"), arg("qd"));
+        match v {
+            Var::Coord(k) => {
+                let k = k as usize;
+                (names.coordinates[k].to_string(), quote!(#q[#k]))
+            }
+            Var::Vel(k) => {
+                let k = k as usize;
+                (format!("dot_{}", names.coordinates[k]), quote!(#qd[#k]))
+            }
+            Var::Param(k) => {
+                let p = names.parameters[k as usize];
+                (p.to_string(), quote!(self.#p))
+            }
+            Var::Time => ("time".to_owned(), quote!(t)),
+            Var::Input(k) => {
+                let (argument, prefix) = input;
+                let a = arg(argument);
+                let k = k as usize;
+                let base = names.coordinates.get(k).map_or_else(|| k.to_string(), ToString::to_string);
+                (format!("{prefix}_{base}"), quote!(#a[#k]))
+            }
+        }
+    }
 }
 
-fn emit_program(
-    program: &Program,
-    outputs: &[NodeId],
-    names: &Names<'_>,
-    arguments: &[&str],
-) -> (TokenStream, Vec<TokenStream>) {
-    let krate = &names.krate;
+/// Emits the `let` statements of the part of `program` that `outputs` need, and one identifier per output.
+///
+/// Every local is hygienic and distinct; the sine and cosine of one argument come from one `sin_cos` call.
+pub fn emit_program(program: &Program, outputs: &[NodeId], loads: &Loads<'_>) -> (TokenStream, Vec<Ident>) {
+    let krate = loads.krate;
     let private = quote!(#krate::__private);
     let live = program.reachable(outputs);
-    let mut locals = Locals::new(arguments);
+    let mut locals = Locals::new(loads.arguments);
     let mut idents: Vec<Option<Ident>> = vec![None; program.len()];
     let mut statements = TokenStream::new();
     let mut temporaries = 0usize;
-    let (q, qd) = (arg("q"), arg("qd"));
     // The sine and the cosine of one argument come from one `sin_cos` call.
-    let mut sin_of = std::collections::HashMap::new();
-    let mut cos_of = std::collections::HashMap::new();
-    for i in 0..program.len() {
-        if !live[i] {
-            continue;
-        }
-        match program.node(node_id(i)) {
-            Node::Sin(a) => {
+    let mut sin_of = HashMap::new();
+    let mut cos_of = HashMap::new();
+    for (i, alive) in live.iter().enumerate() {
+        match (alive, program.node(NodeId::from_index(i))) {
+            (true, Node::Sin(a)) => {
                 sin_of.insert(a, i);
             }
-            Node::Cos(a) => {
+            (true, Node::Cos(a)) => {
                 cos_of.insert(a, i);
             }
             _ => {}
@@ -124,51 +140,28 @@ fn emit_program(
         if !live[i] || idents[i].is_some() {
             continue;
         }
-        let node = program.node(node_id(i));
+        let node = program.node(NodeId::from_index(i));
         let id = |n: NodeId, idents: &[Option<Ident>]| idents[n.index()].clone().expect("operands come first");
-        let mut temporary = |locals: &mut Locals| {
-            temporaries += 1;
-            locals.fresh(&format!("x{}", temporaries - 1))
-        };
         let statement = match node {
             Node::Var(v) => {
-                let (name, load) = match v {
-                    Var::Coord(k) => (names.coordinates[k as usize].to_string(), {
-                        let k = k as usize;
-                        quote!(#q[#k])
-                    }),
-                    Var::Vel(k) => (format!("dot_{}", names.coordinates[k as usize]), {
-                        let k = k as usize;
-                        quote!(#qd[#k])
-                    }),
-                    Var::Param(k) => {
-                        let p = names.parameters[k as usize];
-                        (p.to_string(), quote!(self.#p))
-                    }
-                    Var::Time => ("time".to_owned(), quote!(t)),
-                    Var::Input(k) => (format!("u{k}"), {
-                        let k = k as usize;
-                        quote!(u[#k])
-                    }),
-                };
+                let (name, load) = (loads.load)(v);
                 let ident = locals.fresh(&name);
                 let s = quote!(let #ident = #load;);
                 idents[i] = Some(ident);
                 s
             }
             Node::Const(bits) => {
-                let value = f64::from_bits(bits);
-                let ident = locals.fresh(&format!("c{}", temporaries));
+                let ident = locals.fresh(&format!("c{temporaries}"));
                 temporaries += 1;
-                let literal = float_literal(value);
+                let literal = float_literal(f64::from_bits(bits));
                 let s = quote!(let #ident: T = #private::constant::<T>(#literal););
                 idents[i] = Some(ident);
                 s
             }
             Node::Sin(a) | Node::Cos(a) if sin_of.contains_key(&a) && cos_of.contains_key(&a) => {
                 let base = match program.node(a) {
-                    Node::Var(Var::Coord(k)) => names.coordinates[k as usize].to_string(),
-                    _ => format!("x{}", temporaries),
+                    Node::Var(v) => (loads.load)(v).0,
+                    _ => format!("x{temporaries}"),
                 };
                 let (s_ident, c_ident) = (locals.fresh(&format!("sin_{base}")), locals.fresh(&format!("cos_{base}")));
                 let x = id(a, &idents);
@@ -202,7 +195,8 @@ fn emit_program(
                     }
                     Node::Var(_) | Node::Const(_) => TokenStream::new(),
                 };
-                let ident = temporary(&mut locals);
+                let ident = locals.fresh(&format!("x{temporaries}"));
+                temporaries += 1;
                 let s = quote!(let #ident = #expr;);
                 idents[i] = Some(ident);
                 s
@@ -210,15 +204,8 @@ fn emit_program(
         };
         statements.extend(statement);
     }
-    let outputs = outputs.iter().map(|o| {
-        let ident = idents[o.index()].clone().expect("outputs are live");
-        quote!(#ident)
-    });
-    (statements, outputs.collect())
-}
-
-fn node_id(i: usize) -> NodeId {
-    NodeId::from_index(i)
+    let outputs = outputs.iter().map(|o| idents[o.index()].clone().expect("outputs are live")).collect();
+    (statements, outputs)
 }
 
 fn binary(op: TokenStream, a: Ident, b: Ident) -> TokenStream {
@@ -244,8 +231,25 @@ fn float_literal(value: f64) -> TokenStream {
     }
 }
 
-/// Emits the struct, its inherent items and the runtime trait implementations.
-pub fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &TokenStream) -> TokenStream {
+/// The largest number of coordinates for which forward dynamics is emitted with an unrolled LDLᵀ solve; beyond it
+/// the runtime's Cholesky loop is used, since unrolled code grows as n³.
+pub const MAX_UNROLLED_SOLVE: usize = 16;
+
+/// One emitted function: its name, body and size.
+struct Function {
+    name: &'static str,
+    body: TokenStream,
+    count: OpCount,
+}
+
+/// Emits the struct, its inherent items and the runtime trait implementations, and returns the operation counts
+/// of every generated function.
+pub fn emit(
+    pool: &Pool,
+    model: &Model<'_>,
+    derived: &Derived,
+    krate: &TokenStream,
+) -> (TokenStream, Vec<(&'static str, OpCount)>) {
     let names = Names {
         krate: krate.clone(),
         coordinates: model.coordinates.iter().map(|c| &c.name).collect(),
@@ -254,61 +258,174 @@ pub fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &TokenStre
     let n = derived.n;
     let private = quote!(#krate::__private);
     let name = &model.decl.name;
-    let scalar = quote!(T);
-    let vector = quote!(#private::SVector<#scalar, #n>);
-    let matrix = quote!(#private::SMatrix<#scalar, #n, #n>);
-    let (q, qd) = (arg("q"), arg("qd"));
+    let vector = quote!(#private::SVector<T, #n>);
+    let matrix = quote!(#private::SMatrix<T, #n, #n>);
+    let (q, qd, tau, qdd) = (arg("q"), arg("qd"), arg("tau"), arg("qdd"));
 
-    let function = |outputs: &[&Series], uses_qd: bool, shape: Shape| -> (TokenStream, OpCount) {
-        let args: &[&str] = if uses_qd { &["q", "qd"] } else { &["q"] };
-        let b = body(pool, &names, outputs, args);
-        let used = used_arguments(outputs, pool);
-        let mut silence = TokenStream::new();
-        if !used.0 {
-            silence.extend(quote!(let _ = #q;));
-        }
-        if uses_qd && !used.1 {
-            silence.extend(quote!(let _ = #qd;));
-        }
-        let statements = b.statements;
-        let value = shape.construct(&private, n, &b.outputs);
-        (quote!(#silence #statements #value), b.count)
+    // A function of series: the program of its outputs, shaped as a scalar, vector or matrix.
+    let series_function = |name: &'static str, outputs: &[&Series], uses_qd: bool, shape: Shape| -> Function {
+        let arguments: &'static [&'static str] = if uses_qd { &["q", "qd"] } else { &["q"] };
+        let mut builder = Builder::new(pool);
+        let ids = builder.outputs(outputs);
+        let program = builder.program;
+        let count = program.count(&ids);
+        let load = mechanical_load(&names, ("u", "u"));
+        let (statements, values) = emit_program(&program, &ids, &Loads { krate, arguments, load: &load });
+        let (uses_q, uses_v) = used_variables(&program, &ids);
+        let silence_q = (!uses_q).then(|| quote!(let _ = #q;));
+        let silence_qd = (uses_qd && !uses_v).then(|| quote!(let _ = #qd;));
+        let value = shape.construct(&private, n, &values);
+        Function { name, body: quote!(#silence_q #silence_qd #statements #value), count }
     };
 
     let mass: Vec<&Series> = derived.mass.iter().flatten().collect();
     let coriolis: Vec<&Series> = derived.coriolis.iter().flatten().collect();
-    let (mass_body, _) = function(&mass, false, Shape::Matrix);
-    let (coriolis_body, _) = function(&coriolis, true, Shape::Matrix);
-    let cv: Vec<&Series> = derived.coriolis_vector.iter().collect();
-    let (coriolis_vector_body, _) = function(&cv, true, Shape::Vector);
-    let g: Vec<&Series> = derived.gravity.iter().collect();
-    let (gravity_body, _) = function(&g, false, Shape::Vector);
-    let (dissipation_body, _) = function(&[&derived.dissipation], true, Shape::Scalar);
     let force: Vec<Series> = derived.dissipation_gradient.iter().map(|s| pool.neg(s)).collect();
-    let force_refs: Vec<&Series> = force.iter().collect();
-    let (dissipation_force_body, _) = function(&force_refs, true, Shape::Vector);
-    let (kinetic_body, _) = function(&[&derived.kinetic], true, Shape::Scalar);
-    let (potential_body, _) = function(&[&derived.potential], false, Shape::Scalar);
-    let (energy_function_body, _) = function(&[&derived.energy_function], true, Shape::Scalar);
     let mut fused: Vec<&Series> = mass.clone();
     fused.extend(derived.bias.iter());
-    let (fused_body, _) = function(&fused, true, Shape::MatrixAndVector);
+    let mut functions = vec![
+        series_function("mass_matrix", &mass, false, Shape::Matrix),
+        series_function("coriolis_matrix", &coriolis, true, Shape::Matrix),
+        series_function("coriolis_vector", &derived.coriolis_vector.iter().collect::<Vec<_>>(), true, Shape::Vector),
+        series_function("gravity", &derived.gravity.iter().collect::<Vec<_>>(), false, Shape::Vector),
+        series_function("dissipation_function", &[&derived.dissipation], true, Shape::Scalar),
+        series_function("dissipation_force", &force.iter().collect::<Vec<_>>(), true, Shape::Vector),
+        series_function("kinetic_energy", &[&derived.kinetic], true, Shape::Scalar),
+        series_function("potential_energy", &[&derived.potential], false, Shape::Scalar),
+        series_function("energy_function", &[&derived.energy_function], true, Shape::Scalar),
+        series_function("mass_matrix_and_bias", &fused, true, Shape::MatrixAndVector),
+    ];
+
+    // Inverse dynamics: τ_i = Σ_j M_ij q̈_j + b_i, one program with M and b.
+    {
+        let mut builder = Builder::new(pool);
+        let m: Vec<Vec<NodeId>> =
+            derived.mass.iter().map(|row| row.iter().map(|s| builder.series(s)).collect()).collect();
+        let b: Vec<NodeId> = derived.bias.iter().map(|s| builder.series(s)).collect();
+        let mut program = builder.program;
+        let acc: Vec<NodeId> = (0..n).map(|k| program.push(Node::Var(Var::Input(index(k))))).collect();
+        let tau_nodes: Vec<NodeId> = (0..n)
+            .map(|i| {
+                let mut sum = b[i];
+                for j in 0..n {
+                    let p = program.push(Node::Mul(m[i][j], acc[j]));
+                    sum = program.push(Node::Add(sum, p));
+                }
+                sum
+            })
+            .collect();
+        let count = program.count(&tau_nodes);
+        let load = mechanical_load(&names, ("qdd", "ddot"));
+        let loads = Loads { krate, arguments: &["q", "qd", "qdd"], load: &load };
+        let (statements, values) = emit_program(&program, &tau_nodes, &loads);
+        let (uses_q, uses_v) = used_variables(&program, &tau_nodes);
+        let silence = [(!uses_q).then(|| quote!(let _ = #q;)), (!uses_v).then(|| quote!(let _ = #qd;))];
+        let value = Shape::Vector.construct(&private, n, &values);
+        functions.push(Function { name: "inverse_dynamics", body: quote!(#(#silence)* #statements #value), count });
+    }
+
+    // Forward dynamics: M and b in one program, then an unrolled LDLᵀ solve of M q̈ = τ − b.
+    if n <= MAX_UNROLLED_SOLVE {
+        let mut builder = Builder::new(pool);
+        let m: Vec<Vec<NodeId>> =
+            derived.mass.iter().map(|row| row.iter().map(|s| builder.series(s)).collect()).collect();
+        let b: Vec<NodeId> = derived.bias.iter().map(|s| builder.series(s)).collect();
+        let mut program = builder.program;
+        let rhs: Vec<NodeId> = (0..n)
+            .map(|i| {
+                let t = program.push(Node::Var(Var::Input(index(i))));
+                program.push(Node::Sub(t, b[i]))
+            })
+            .collect();
+        let (solution, pivots) = crate::program::ldl_solve(&mut program, &m, &rhs);
+        let mut outputs = solution.clone();
+        outputs.extend(&pivots);
+        let count = program.count(&outputs);
+        let load = mechanical_load(&names, ("tau", "tau"));
+        let loads = Loads { krate, arguments: &["q", "qd", "tau"], load: &load };
+        let (statements, values) = emit_program(&program, &outputs, &loads);
+        let (uses_q, uses_v) = used_variables(&program, &outputs);
+        let silence = [(!uses_q).then(|| quote!(let _ = #q;)), (!uses_v).then(|| quote!(let _ = #qd;))];
+        let (x, d) = values.split_at(n);
+        let value = Shape::Vector.construct(&private, n, x);
+        let checks = d.iter().enumerate().map(|(k, dk)| {
+            let coordinate = names.coordinates[k].to_string();
+            quote! {
+                if #private::PartialOrd::partial_cmp(&#dk, &#private::constant::<T>(0.0)) != #private::Some(#private::Ordering::Greater) {
+                    return #private::Err(#private::DynamicsError::MassMatrixNotPositiveDefinite {
+                        pivot: #k,
+                        coordinate: #coordinate,
+                        value: #private::to_f64(#dk),
+                    });
+                }
+            }
+        });
+        let solved = arg("solved");
+        let body = quote! {
+            #private::check_finite("q", #q)?;
+            #private::check_finite("qd", #qd)?;
+            #private::check_finite("tau", #tau)?;
+            #(#silence)*
+            #statements
+            #(#checks)*
+            let #solved = #value;
+            #private::check_output(&#solved)?;
+            #private::Ok(#solved)
+        };
+        functions.push(Function { name: "forward_dynamics", body, count });
+    }
 
     let coordinate_names: Vec<String> = names.coordinates.iter().map(ToString::to_string).collect();
     let state_names: Vec<String> =
         coordinate_names.iter().cloned().chain(coordinate_names.iter().map(|c| format!("dot({c})"))).collect();
     let input_names: Vec<String> = coordinate_names.iter().map(|c| format!("tau_{c}")).collect();
     let nx = 2 * n;
-    let state = quote!(#private::SVector<#scalar, #nx>);
-
-    let struct_def = emit_struct(model, &names, derived, pool);
-    let x = arg("x");
-    let u = arg("u");
+    let state = quote!(#private::SVector<T, #nx>);
+    let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.name, f.count)).collect();
+    let struct_def = emit_struct(model, &names, derived, pool, &counts);
+    let (x, u) = (arg("x"), arg("u"));
     let indices: Vec<usize> = (0..n).collect();
     let shifted: Vec<usize> = (n..2 * n).collect();
-    let qdd = arg("qdd");
+    let body_of = |f: &str| functions.iter().find(|g| g.name == f).map(|g| g.body.clone());
+    let [
+        mass_body,
+        coriolis_body,
+        coriolis_vector_body,
+        gravity_body,
+        dissipation_body,
+        dissipation_force_body,
+        kinetic_body,
+        potential_body,
+        energy_function_body,
+        fused_body,
+        inverse_body,
+    ] = [
+        "mass_matrix",
+        "coriolis_matrix",
+        "coriolis_vector",
+        "gravity",
+        "dissipation_function",
+        "dissipation_force",
+        "kinetic_energy",
+        "potential_energy",
+        "energy_function",
+        "mass_matrix_and_bias",
+        "inverse_dynamics",
+    ]
+    .map(|f| body_of(f).unwrap_or_default());
+    let forward = body_of("forward_dynamics").map(|body| {
+        quote! {
+            #[inline]
+            fn forward_dynamics(&self, #q: &#vector, #qd: &#vector, #tau: &#vector) -> #private::Result<#vector, #private::DynamicsError> { #body }
+        }
+    });
+    let count_items = counts.iter().map(|(f, c)| {
+        let OpCount { add, mul, div, neg, calls } = *c;
+        quote!(#private::OperationCount { function: #f, additions: #add, multiplications: #mul, divisions: #div, negations: #neg, calls: #calls })
+    });
+    let count_len = counts.len();
 
-    quote! {
+    let tokens = quote! {
         #struct_def
 
         impl<T: #private::Real> #name<T> {
@@ -321,18 +438,22 @@ pub fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &TokenStre
             /// The names of the phase-space state's components: the coordinates, then their velocities.
             pub const STATES: [&'static str; #nx] = [#(#state_names),*];
 
+            /// The size of every generated function: arithmetic operations and function calls, a `sin`/`cos` pair of
+            /// one angle counted as one `sin_cos` call.
+            pub const OPERATION_COUNTS: [#private::OperationCount; #count_len] = [#(#count_items),*];
+
             /// Joins coordinates and velocities into the phase-space state x = (q, q̇).
             #[must_use]
             pub fn state(#q: #vector, #qd: #vector) -> #state {
-                #private::SVector::<#scalar, #nx>::from_array_storage(#private::ArrayStorage([[#(#q[#indices],)* #(#qd[#indices],)*]]))
+                #private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#q[#indices],)* #(#qd[#indices],)*]]))
             }
 
             /// Splits a phase-space state x = (q, q̇) into coordinates and velocities.
             #[must_use]
             pub fn split_state(#x: &#state) -> (#vector, #vector) {
                 (
-                    #private::SVector::<#scalar, #n>::from_array_storage(#private::ArrayStorage([[#(#x[#indices],)*]])),
-                    #private::SVector::<#scalar, #n>::from_array_storage(#private::ArrayStorage([[#(#x[#shifted],)*]])),
+                    #private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#x[#indices],)*]])),
+                    #private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#x[#shifted],)*]])),
                 )
             }
         }
@@ -361,6 +482,9 @@ pub fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &TokenStre
             fn energy_function(&self, #q: &#vector, #qd: &#vector) -> T { #energy_function_body }
             #[inline]
             fn mass_matrix_and_bias(&self, #q: &#vector, #qd: &#vector) -> (#matrix, #vector) { #fused_body }
+            #forward
+            #[inline]
+            fn inverse_dynamics(&self, #q: &#vector, #qd: &#vector, #qdd: &#vector) -> #vector { #inverse_body }
         }
 
         impl<T: #private::Real> #private::FirstOrderSystem<#nx, #n> for #name<T> {
@@ -374,17 +498,29 @@ pub fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &TokenStre
                 #private::check_finite("u", #u)?;
                 let (#q, #qd) = Self::split_state(#x);
                 let #qdd = <Self as #private::Lagrangian<#n>>::forward_dynamics(self, &#q, &#qd, #u)?;
-                #private::Ok(#private::SVector::<#scalar, #nx>::from_array_storage(#private::ArrayStorage([[#(#qd[#indices],)* #(#qdd[#indices],)*]])))
+                #private::Ok(#private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#qd[#indices],)* #(#qdd[#indices],)*]])))
             }
         }
-    }
+    };
+    (tokens, counts)
 }
 
-/// Which variables among the coordinates and velocities some outputs use.
-fn used_arguments(outputs: &[&Series], pool: &Pool) -> (bool, bool) {
-    let coordinates = outputs.iter().any(|s| pool.depends_on_any(s, |v| matches!(v, Var::Coord(_))));
-    let velocities = outputs.iter().any(|s| pool.depends_on_any(s, |v| matches!(v, Var::Vel(_))));
-    (coordinates, velocities)
+fn index(k: usize) -> u16 {
+    u16::try_from(k).unwrap_or(u16::MAX)
+}
+
+/// Whether the part of a program that `outputs` need reads any coordinate, and any velocity.
+fn used_variables(program: &Program, outputs: &[NodeId]) -> (bool, bool) {
+    let live = program.reachable(outputs);
+    let mut used = (false, false);
+    for (i, alive) in live.iter().enumerate() {
+        match (alive, program.node(NodeId::from_index(i))) {
+            (true, Node::Var(Var::Coord(_))) => used.0 = true,
+            (true, Node::Var(Var::Vel(_))) => used.1 = true,
+            _ => {}
+        }
+    }
+    used
 }
 
 /// The shape of a function's result.
@@ -397,18 +533,18 @@ enum Shape {
 }
 
 impl Shape {
-    fn construct(self, private: &TokenStream, n: usize, values: &[TokenStream]) -> TokenStream {
+    fn construct(self, private: &TokenStream, n: usize, values: &[Ident]) -> TokenStream {
         // nalgebra stores matrices by column; `values` holds a matrix by row.
-        let matrix = |values: &[TokenStream]| {
+        let matrix = |values: &[Ident]| {
             let columns = (0..n).map(|j| {
                 let column = (0..n).map(|i| &values[i * n + j]);
                 quote!([#(#column),*])
             });
             quote!(#private::SMatrix::<T, #n, #n>::from_array_storage(#private::ArrayStorage([#(#columns),*])))
         };
-        let vector = |values: &[TokenStream]| quote!(#private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#values),*]])));
+        let vector = |values: &[Ident]| quote!(#private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#values),*]])));
         match self {
-            Shape::Scalar => values[0].clone(),
+            Shape::Scalar => values[0].to_token_stream(),
             Shape::Vector => vector(values),
             Shape::Matrix => matrix(values),
             Shape::MatrixAndVector => {
@@ -419,7 +555,13 @@ impl Shape {
     }
 }
 
-fn emit_struct(model: &Model<'_>, names: &Names<'_>, derived: &Derived, pool: &Pool) -> TokenStream {
+fn emit_struct(
+    model: &Model<'_>,
+    names: &Names<'_>,
+    derived: &Derived,
+    pool: &Pool,
+    counts: &[(&'static str, OpCount)],
+) -> TokenStream {
     let krate = &names.krate;
     let private = quote!(#krate::__private);
     let decl = model.decl;
@@ -443,6 +585,12 @@ fn emit_struct(model: &Model<'_>, names: &Names<'_>, derived: &Derived, pool: &P
         doc.push(format!("g[{i}] = {}", text(&derived.gravity[i])));
     }
     doc.push("```".to_owned());
+    doc.extend(["".to_owned(), "# Generated code".to_owned(), String::new()]);
+    doc.push("| function | + − | × | ÷ | negations | calls |".to_owned());
+    doc.push("|---|---:|---:|---:|---:|---:|".to_owned());
+    for (f, c) in counts {
+        doc.push(format!("| `{f}` | {} | {} | {} | {} | {} |", c.add, c.mul, c.div, c.neg, c.calls));
+    }
     let fields = model.parameters.iter().map(|p| {
         let field = &p.decl.name;
         let field_attrs = &p.decl.attrs;

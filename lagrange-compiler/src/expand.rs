@@ -15,6 +15,7 @@ use crate::ctxt::Ctxt;
 use crate::lower::{Lowered, Scope, lower};
 use crate::mechanics::{Energies, PhysicsError, derive};
 use crate::parse::parse_declaration;
+use crate::program::OpCount;
 use crate::symbol::Section;
 use crate::symbolic::{Pool, Series, Var};
 
@@ -45,7 +46,9 @@ pub fn lagrangian_with(input: TokenStream, options: &Options) -> TokenStream {
         Some(decl) => {
             let model = check(&decl, &cx);
             match derive_model(&model, &cx) {
-                Some((pool, derived)) if !cx.has_errors() => crate::emit::emit(&pool, &model, &derived, &options.krate),
+                Some((pool, derived)) if !cx.has_errors() => {
+                    crate::emit::emit(&pool, &model, &derived, &options.krate).0
+                }
                 _ => stub(&model, &options.krate),
             }
         }
@@ -58,6 +61,45 @@ pub fn lagrangian_with(input: TokenStream, options: &Options) -> TokenStream {
             quote!(#errors #output)
         }
     }
+}
+
+/// What a successful expansion produced, for tools and benchmarks: the code and the size of each function.
+#[derive(Clone, Debug)]
+pub struct Report {
+    /// The struct's name.
+    pub name: String,
+    /// The generated code.
+    pub tokens: TokenStream,
+    /// The operation counts of every generated function.
+    pub counts: Vec<(&'static str, OpCount)>,
+}
+
+/// Runs the whole pipeline on the input of `lagrangian!` and reports what it generates.
+///
+/// # Errors
+/// The combined compile errors of the declaration.
+pub fn report(input: TokenStream) -> Result<Report, syn::Error> {
+    report_with(input, &Options::default())
+}
+
+/// [`report`] with options.
+///
+/// # Errors
+/// The combined compile errors of the declaration.
+pub fn report_with(input: TokenStream, options: &Options) -> Result<Report, syn::Error> {
+    let cx = Ctxt::new();
+    let mut result = None;
+    if let Some(decl) = parse_declaration(input, &cx) {
+        let model = check(&decl, &cx);
+        if let Some((pool, derived)) = derive_model(&model, &cx) {
+            if !cx.has_errors() {
+                let (tokens, counts) = crate::emit::emit(&pool, &model, &derived, &options.krate);
+                result = Some(Report { name: decl.name.to_string(), tokens, counts });
+            }
+        }
+    }
+    cx.check()?;
+    result.ok_or_else(|| syn::Error::new(proc_macro2::Span::call_site(), "the declaration could not be read"))
 }
 
 /// The sections of a declaration after lowering.
@@ -137,14 +179,14 @@ fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, crate::mechanics:
         Ok(derived) => Some((pool, derived)),
         Err(errors) => {
             for e in errors {
-                report(model, &pool, &scope, kinetic, &e, cx);
+                report_physics(model, &pool, &scope, kinetic, &e, cx);
             }
             None
         }
     }
 }
 
-fn report(
+fn report_physics(
     model: &Model<'_>,
     pool: &Pool,
     scope: &Scope,

@@ -13,6 +13,7 @@
 //! `proc_macro2::TokenStream` so it can be tested and benchmarked as an ordinary library.
 
 pub mod ast;
+pub mod chain;
 pub mod check;
 pub mod ctxt;
 pub mod emit;
@@ -25,6 +26,7 @@ pub mod program;
 pub mod symbol;
 pub mod symbolic;
 
+pub use chain::{planar_chain, planar_chain_with};
 pub use expand::{Options, lagrangian, lagrangian_with};
 
 #[cfg(test)]

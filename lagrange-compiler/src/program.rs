@@ -120,7 +120,26 @@ impl Program {
     }
 
     /// Adds a node, or finds the equal one.
+    ///
+    /// Structural zeros and ones are folded (`x · 0 = 0`, `x + 0 = x`, `x · 1 = x`), the same algebra the
+    /// symbolic normal form uses, so that a solve over a matrix with zero entries does no work on them.
     pub fn push(&mut self, node: Node) -> NodeId {
+        let (zero, one) = (Node::Const(0.0f64.to_bits()), Node::Const(1.0f64.to_bits()));
+        let is = |id: NodeId, c: Node| self.nodes[id.index()] == c;
+        match node {
+            Node::Mul(a, b) if is(a, zero) || is(b, zero) => return self.constant(0.0),
+            Node::Mul(a, b) if is(a, one) => return b,
+            Node::Mul(a, b) | Node::Div(a, b) if is(b, one) => return a,
+            Node::Add(a, b) if is(a, zero) => return b,
+            Node::Add(a, b) | Node::Sub(a, b) if is(b, zero) => return a,
+            Node::Sub(a, b) if is(a, zero) => return self.push(Node::Neg(b)),
+            Node::Neg(a) => {
+                if let Node::Neg(inner) = self.nodes[a.index()] {
+                    return inner;
+                }
+            }
+            _ => {}
+        }
         let node = match node {
             Node::Add(a, b) if b < a => Node::Add(b, a),
             Node::Mul(a, b) if b < a => Node::Mul(b, a),
@@ -219,6 +238,59 @@ impl Program {
     }
 }
 
+/// The solution of `m x = r` for a symmetric positive definite `m` by an unrolled LDLᵀ factorization, and the
+/// pivots `d`, which are all positive exactly when `m` is positive definite.
+///
+/// `m` is given by rows; only its lower triangle is read. With `w_ij = L_ij d_j` kept from the elimination,
+/// `d_j = m_jj − Σ_k L_jk w_jk` and `L_ij = (m_ij − Σ_k L_ik w_jk) / d_j`, then `L y = r`, `z = y / d`, `Lᵀ x = z`:
+/// one division per pivot and no square root.
+pub fn ldl_solve(program: &mut Program, m: &[Vec<NodeId>], r: &[NodeId]) -> (Vec<NodeId>, Vec<NodeId>) {
+    let n = r.len();
+    let one = program.constant(1.0);
+    let mut l = vec![vec![one; n]; n];
+    let mut w = vec![vec![one; n]; n];
+    let mut d = Vec::with_capacity(n);
+    let mut inv = Vec::with_capacity(n);
+    for j in 0..n {
+        let mut dj = m[j][j];
+        for k in 0..j {
+            let p = program.push(Node::Mul(l[j][k], w[j][k]));
+            dj = program.push(Node::Sub(dj, p));
+        }
+        let ij = program.push(Node::Div(one, dj));
+        d.push(dj);
+        inv.push(ij);
+        for i in j + 1..n {
+            let mut sij = m[i][j];
+            for k in 0..j {
+                let p = program.push(Node::Mul(l[i][k], w[j][k]));
+                sij = program.push(Node::Sub(sij, p));
+            }
+            w[i][j] = sij;
+            l[i][j] = program.push(Node::Mul(sij, ij));
+        }
+    }
+    let mut y = Vec::with_capacity(n);
+    for i in 0..n {
+        let mut yi = r[i];
+        for k in 0..i {
+            let p = program.push(Node::Mul(l[i][k], y[k]));
+            yi = program.push(Node::Sub(yi, p));
+        }
+        y.push(yi);
+    }
+    let mut x = vec![one; n];
+    for i in (0..n).rev() {
+        let mut xi = program.push(Node::Mul(y[i], inv[i]));
+        for k in i + 1..n {
+            let p = program.push(Node::Mul(l[k][i], x[k]));
+            xi = program.push(Node::Sub(xi, p));
+        }
+        x[i] = xi;
+    }
+    (x, d)
+}
+
 /// The operands of a node.
 #[must_use]
 pub fn operands(node: Node) -> Vec<NodeId> {
@@ -273,6 +345,11 @@ impl<'a> Builder<'a> {
     #[must_use]
     pub fn new(pool: &'a Pool) -> Builder<'a> {
         Builder { pool, program: Program::default(), key_nodes: HashMap::new(), series_nodes: HashMap::new() }
+    }
+
+    /// The nodes computing several outputs of one function, sharing every common subexpression among them.
+    pub fn outputs(&mut self, outputs: &[&Series]) -> Vec<NodeId> {
+        outputs.iter().map(|s| self.series(s)).collect()
     }
 
     /// The node computing a series.

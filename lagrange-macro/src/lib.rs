@@ -12,3 +12,13 @@ use proc_macro::TokenStream;
 pub fn lagrangian(input: TokenStream) -> TokenStream {
     lagrange_compiler::lagrangian(input.into()).into()
 }
+
+/// Declares a planar chain of `n` pendulum links: `planar_chain! { pub struct Chain8 { links: 8 } }`.
+///
+/// It expands to the `lagrangian!` declaration of point masses `m1…mn` at the ends of links `l1…ln` with absolute
+/// angles `q1…qn` from the downward vertical and gravity `g`, every parameter defaulting to 1 (and `g` to 9.81):
+/// the reference workload of the benchmarks, declared for any `n` without writing it out.
+#[proc_macro]
+pub fn planar_chain(input: TokenStream) -> TokenStream {
+    lagrange_compiler::planar_chain(input.into()).into()
+}

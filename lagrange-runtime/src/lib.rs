@@ -4,6 +4,7 @@
 //! [`FirstOrderSystem`]; this crate integrates any [`FirstOrderSystem`] with explicit Euler, classical RK4 or
 //! adaptive Dormand-Prince 5(4). It never depends on the compiler.
 
+pub mod chain;
 pub mod controller;
 pub mod error;
 pub mod integrate;
@@ -11,22 +12,25 @@ pub mod linalg;
 pub mod scalar;
 pub mod system;
 
+pub use chain::PlanarChain;
 pub use controller::{ConstantInput, Controller, ZeroInput, feedback};
 pub use error::{DynamicsError, IntegrationError, IntegrationFailure};
 pub use integrate::{DormandPrince, Euler, Integrator, Rk4, Stats, Trajectory};
 /// The linear algebra crate of every signature here, re-exported so that users need not match its version.
 pub use nalgebra;
 pub use scalar::Real;
-pub use system::{FirstOrderSystem, Lagrangian};
+pub use system::{FirstOrderSystem, Lagrangian, OperationCount};
 
 /// Items generated code refers to by absolute path. Not public API: it may change in any release.
 #[doc(hidden)]
 pub mod __private {
     pub use crate::linalg::{check_finite, check_output, cholesky_solve};
-    pub use crate::scalar::{Real, constant};
-    pub use crate::{DynamicsError, FirstOrderSystem, Lagrangian};
+    pub use crate::scalar::{Real, constant, to_f64};
+    pub use crate::{DynamicsError, FirstOrderSystem, Lagrangian, OperationCount};
     pub use core::clone::Clone;
+    pub use core::cmp::{Ordering, PartialOrd};
     pub use core::default::Default;
+    pub use core::option::Option::Some;
     pub use core::result::Result::{self, Err, Ok};
     pub use nalgebra::{ArrayStorage, ComplexField, RealField, SMatrix, SVector};
 }

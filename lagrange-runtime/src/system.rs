@@ -137,3 +137,53 @@ pub trait Lagrangian<const N: usize> {
         m * qdd + bias
     }
 }
+
+/// The size of one generated function: how many arithmetic operations and function calls it performs.
+///
+/// Generated systems list one per function in `OPERATION_COUNTS`; a `sin`/`cos` pair of one argument counts as one
+/// `sin_cos` call.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct OperationCount {
+    /// The function's name, for example `mass_matrix`.
+    pub function: &'static str,
+    /// Additions and subtractions.
+    pub additions: usize,
+    /// Multiplications.
+    pub multiplications: usize,
+    /// Divisions.
+    pub divisions: usize,
+    /// Negations.
+    pub negations: usize,
+    /// Calls of `sin_cos`, `sin`, `cos`, `sqrt` and the other functions.
+    pub calls: usize,
+}
+
+impl OperationCount {
+    /// The arithmetic operations: additions, multiplications, divisions and negations.
+    #[must_use]
+    pub const fn arithmetic(&self) -> usize {
+        self.additions + self.multiplications + self.divisions + self.negations
+    }
+
+    /// Arithmetic operations plus function calls.
+    #[must_use]
+    pub const fn total(&self) -> usize {
+        self.arithmetic() + self.calls
+    }
+}
+
+impl core::fmt::Display for OperationCount {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(
+            f,
+            "{}: {} operations ({} +/−, {} ×, {} ÷, {} negations) and {} calls",
+            self.function,
+            self.arithmetic(),
+            self.additions,
+            self.multiplications,
+            self.divisions,
+            self.negations,
+            self.calls
+        )
+    }
+}
