@@ -4,16 +4,17 @@
 //! to integrate it. Its examples run as doctests.
 #![doc = include_str!("../README.md")]
 
-pub use lagrange_macro::{lagrangian, planar_chain};
+pub use lagrange_macro::{control_system, lagrangian, planar_chain};
 pub use lagrange_runtime::*;
 
 /// The macro, the traits and the integrators, for `use lagrange::prelude::*`.
 pub mod prelude {
-    pub use lagrange_macro::lagrangian;
+    pub use lagrange_macro::{control_system, lagrangian};
     pub use lagrange_runtime::nalgebra;
     pub use lagrange_runtime::{
-        ConstantInput, Controller, DormandPrince, DynamicsError, Euler, FirstOrderSystem, IntegrationError,
-        IntegrationFailure, Integrator, Lagrangian, Real, Rk4, Trajectory, ZeroInput, feedback,
+        ConstantInput, ControlAffine, ControlSystem, Controller, DormandPrince, DynamicsError, Euler, FirstOrderSystem,
+        IntegrationError, IntegrationFailure, Integrator, Lagrangian, LieBrackets, Real, Rk4, Trajectory, ZeroInput,
+        feedback,
     };
 }
 

@@ -95,18 +95,25 @@ pub fn planar_chain(input: TokenStream) -> TokenStream {
 /// Expands `planar_chain!` with options.
 #[must_use]
 pub fn planar_chain_with(input: TokenStream, options: &Options) -> TokenStream {
-    let parsed = match syn::parse2::<ChainInput>(input) {
-        Ok(p) => p,
-        Err(e) => return e.to_compile_error(),
-    };
+    match chain_input(input) {
+        Ok(declaration) => lagrangian_with(declaration, options),
+        Err(e) => e.to_compile_error(),
+    }
+}
+
+/// The `lagrangian!` declaration that `planar_chain! { ... }` stands for, for tools that inspect it.
+///
+/// # Errors
+/// When the input is not `struct Name { links: n }` with `n` from 1 to [`MAX_LINKS`].
+pub fn chain_input(input: TokenStream) -> syn::Result<TokenStream> {
+    let parsed = syn::parse2::<ChainInput>(input)?;
     let n = match parsed.links.base10_parse::<usize>() {
         Ok(n) if (1..=MAX_LINKS).contains(&n) => n,
         _ => {
-            return syn::Error::new(
+            return Err(syn::Error::new(
                 parsed.links.span(),
                 format!("`links` must be a whole number from 1 to {MAX_LINKS}"),
-            )
-            .to_compile_error();
+            ));
         }
     };
     let ChainInput { attrs, vis, name, .. } = parsed;
@@ -118,5 +125,5 @@ pub fn planar_chain_with(input: TokenStream, options: &Options) -> TokenStream {
         );
         quote!(#[doc = #doc])
     });
-    lagrangian_with(quote!(#(#attrs)* #doc #vis struct #name { #body }), options)
+    Ok(quote!(#(#attrs)* #doc #vis struct #name { #body }))
 }

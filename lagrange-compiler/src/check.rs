@@ -55,7 +55,7 @@ pub enum BodyItem<'a> {
 }
 
 /// The names no declaration may bind: functions, constants and time.
-fn reserved(name: &str) -> Option<String> {
+pub(crate) fn reserved(name: &str) -> Option<String> {
     if Function::from_name(name).is_some() {
         return Some(format!("`{name}` is a function of the expression language"));
     }

@@ -340,33 +340,38 @@ pub fn emit(
         let (solution, pivots) = crate::program::ldl_solve(&mut program, &m, &rhs);
         let mut outputs = solution.clone();
         outputs.extend(&pivots);
+        outputs.extend((0..n).map(|k| m[k][k]));
         let count = program.count(&outputs);
         let load = mechanical_load(&names, ("tau", "tau"));
         let loads = Loads { krate, arguments: &["q", "qd", "tau"], load: &load };
         let (statements, values) = emit_program(&program, &outputs, &loads);
         let (uses_q, uses_v) = used_variables(&program, &outputs);
         let silence = [(!uses_q).then(|| quote!(let _ = #q;)), (!uses_v).then(|| quote!(let _ = #qd;))];
-        let (x, d) = values.split_at(n);
+        let (x, rest) = values.split_at(n);
+        let (d, diagonal_idents) = rest.split_at(n);
         let value = Shape::Vector.construct(&private, n, x);
-        let checks = d.iter().enumerate().map(|(k, dk)| {
+        let resolution = arg("resolution");
+        let inputs = quote!([("q", #q), ("qd", #qd), ("tau", #tau)]);
+        let checks = d.iter().zip(diagonal_idents).enumerate().map(|(k, (dk, mkk))| {
             let coordinate = names.coordinates[k].to_string();
+            // The test of `check_pivot`, inline. NaN fails it, comparing as unordered; `abs` is not needed, since
+            // with the earlier pivots positive d_k ≤ m_kk, so a negative m_kk fails too.
             quote! {
-                if #private::PartialOrd::partial_cmp(&#dk, &#private::constant::<T>(0.0)) != #private::Some(#private::Ordering::Greater) {
-                    return #private::Err(#private::DynamicsError::MassMatrixNotPositiveDefinite {
-                        pivot: #k,
-                        coordinate: #coordinate,
-                        value: #private::to_f64(#dk),
-                    });
+                if #private::PartialOrd::partial_cmp(&#dk, &(#resolution * #mkk)) != #private::Some(#private::Ordering::Greater) {
+                    return #private::Err(#private::pivot_error(#inputs, #k, #coordinate, #dk));
                 }
             }
         });
         let solved = arg("solved");
+        // Inputs are checked first, so that a non-finite input is named rather than the pivot it spoils; each
+        // pivot is tested inline and only a failure calls out of line.
         let body = quote! {
             #private::check_finite("q", #q)?;
             #private::check_finite("qd", #qd)?;
             #private::check_finite("tau", #tau)?;
             #(#silence)*
             #statements
+            let #resolution: T = #private::pivot_resolution::<T>(#n);
             #(#checks)*
             let #solved = #value;
             #private::check_output(&#solved)?;
@@ -566,24 +571,18 @@ fn emit_struct(
     let private = quote!(#krate::__private);
     let decl = model.decl;
     let (attrs, vis, name) = (&decl.attrs, &decl.vis, &decl.name);
-    let text = |s: &Series| pool.to_text(s, &|v| names.display(v));
+    let symbols = crate::symbolic::Symbols::new(
+        names.coordinates.iter().map(ToString::to_string).collect(),
+        names.parameters.iter().map(ToString::to_string).collect(),
+    );
+    let equations = crate::equations::equations(pool, derived, &symbols, crate::equations::MAX_SHOWN_TERMS);
+    // The equations as text, which reads anywhere, then in LaTeX, which the README's KaTeX header renders.
     let mut doc = vec![String::new(), "# Derived equations".to_owned(), String::new(), "```text".to_owned()];
-    doc.push(format!("T = {}", text(&derived.kinetic)));
-    doc.push(format!("V = {}", text(&derived.potential)));
-    if !derived.dissipation.is_zero() {
-        doc.push(format!("R = {}", text(&derived.dissipation)));
-    }
-    for i in 0..derived.n {
-        for j in i..derived.n {
-            doc.push(format!("M[{i}][{j}] = {}", text(&derived.mass[i][j])));
-        }
-    }
-    for i in 0..derived.n {
-        doc.push(format!("(C qd)[{i}] = {}", text(&derived.coriolis_vector[i])));
-    }
-    for i in 0..derived.n {
-        doc.push(format!("g[{i}] = {}", text(&derived.gravity[i])));
-    }
+    doc.extend(equations.equations.iter().map(ToString::to_string));
+    doc.extend(["```".to_owned(), String::new()]);
+    doc.push("The same in LaTeX, rendered where the documentation loads KaTeX (see the lagrange README):".to_owned());
+    doc.extend([String::new(), "```math".to_owned()]);
+    doc.extend(equations.to_aligned().lines().map(str::to_owned));
     doc.push("```".to_owned());
     doc.extend(["".to_owned(), "# Generated code".to_owned(), String::new()]);
     doc.push("| function | + − | × | ÷ | negations | calls |".to_owned());
@@ -633,6 +632,12 @@ fn emit_struct(
             }
         }
     });
+    let system = name.to_string();
+    let entries = equations.equations.iter().map(|e| {
+        let (n, s, t, l) = (&e.name, &e.symbol, &e.text, &e.latex);
+        quote!(#private::Equation::new(#n, #s, #t, #l))
+    });
+    let table = Ident::new("EQUATIONS", Span::mixed_site());
     quote! {
         #(#attrs)*
         #(#[doc = #doc])*
@@ -643,5 +648,15 @@ fn emit_struct(
         }
 
         #default_impl
+
+        impl #name<f64> {
+            /// The derived equations of this system, the ones its documentation shows: T, V, M, C, g and the rest,
+            /// printable as text (`Display`) and as LaTeX (`to_latex`).
+            #[must_use]
+            pub const fn equations() -> #private::Equations {
+                const #table: &[#private::Equation] = &[#(#entries),*];
+                #private::Equations::new(#system, #table)
+            }
+        }
     }
 }

@@ -12,12 +12,13 @@ use syn::Expr;
 
 use crate::check::{BodyItem, Model, check};
 use crate::ctxt::Ctxt;
+use crate::equations::Equations;
 use crate::lower::{Lowered, Scope, lower};
 use crate::mechanics::{Energies, PhysicsError, derive};
 use crate::parse::parse_declaration;
 use crate::program::OpCount;
 use crate::symbol::Section;
-use crate::symbolic::{Pool, Series, Var};
+use crate::symbolic::{Pool, Series, Symbols, Var};
 
 /// Options of an expansion.
 #[derive(Clone, Debug)]
@@ -63,7 +64,8 @@ pub fn lagrangian_with(input: TokenStream, options: &Options) -> TokenStream {
     }
 }
 
-/// What a successful expansion produced, for tools and benchmarks: the code and the size of each function.
+/// What a successful expansion produced, for tools and benchmarks: the code, the size of each function and the
+/// derived equations.
 #[derive(Clone, Debug)]
 pub struct Report {
     /// The struct's name.
@@ -72,6 +74,9 @@ pub struct Report {
     pub tokens: TokenStream,
     /// The operation counts of every generated function.
     pub counts: Vec<(&'static str, OpCount)>,
+    /// The derived equations as text and LaTeX, whole: the struct's docs and `Name::equations()` show the same,
+    /// each equation cut after [`crate::equations::MAX_SHOWN_TERMS`] terms.
+    pub equations: Equations,
 }
 
 /// Runs the whole pipeline on the input of `lagrangian!` and reports what it generates.
@@ -91,11 +96,16 @@ pub fn report_with(input: TokenStream, options: &Options) -> Result<Report, syn:
     let mut result = None;
     if let Some(decl) = parse_declaration(input, &cx) {
         let model = check(&decl, &cx);
-        if let Some((pool, derived)) = derive_model(&model, &cx) {
-            if !cx.has_errors() {
-                let (tokens, counts) = crate::emit::emit(&pool, &model, &derived, &options.krate);
-                result = Some(Report { name: decl.name.to_string(), tokens, counts });
-            }
+        if let Some((pool, derived)) = derive_model(&model, &cx)
+            && !cx.has_errors()
+        {
+            let (tokens, counts) = crate::emit::emit(&pool, &model, &derived, &options.krate);
+            let symbols = Symbols::new(
+                model.coordinates.iter().map(|c| c.name.to_string()).collect(),
+                model.parameters.iter().map(|p| p.decl.name.to_string()).collect(),
+            );
+            let equations = crate::equations::equations(&pool, &derived, &symbols, usize::MAX);
+            result = Some(Report { name: decl.name.to_string(), tokens, counts, equations });
         }
     }
     cx.check()?;

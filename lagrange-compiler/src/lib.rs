@@ -7,7 +7,7 @@
 //! 3. [`lower`]: expressions to the [`symbolic`] normal form, names resolved;
 //! 4. [`mechanics`]: the Euler-Lagrange derivation of M, C, g and the rest, with the physical checks;
 //! 5. [`program`]: the derived quantities as a straight-line program, factored, with common subexpressions once;
-//! 6. [`emit`]: the program as Rust tokens.
+//! 6. [`emit`]: the program as Rust tokens, with the derived [`equations`] in the struct's docs and at run time.
 //!
 //! The macro crate `lagrange-macro` is a shim over [`expand::lagrangian`]; everything here works on
 //! `proc_macro2::TokenStream` so it can be tested and benchmarked as an ordinary library.
@@ -15,8 +15,10 @@
 pub mod ast;
 pub mod chain;
 pub mod check;
+pub mod control;
 pub mod ctxt;
 pub mod emit;
+pub mod equations;
 pub mod expand;
 pub mod locate;
 pub mod lower;
@@ -27,6 +29,7 @@ pub mod symbol;
 pub mod symbolic;
 
 pub use chain::{planar_chain, planar_chain_with};
+pub use control::{control_system, control_system_with};
 pub use expand::{Options, lagrangian, lagrangian_with};
 
 #[cfg(test)]

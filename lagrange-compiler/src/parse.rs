@@ -27,7 +27,7 @@ pub fn parse_declaration(input: TokenStream, cx: &Ctxt) -> Option<Declaration> {
     }
 }
 
-fn parse_header(input: ParseStream<'_>) -> syn::Result<(Vec<Attribute>, Visibility, Ident)> {
+pub(crate) fn parse_header(input: ParseStream<'_>) -> syn::Result<(Vec<Attribute>, Visibility, Ident)> {
     let attrs = input.call(Attribute::parse_outer)?;
     let vis: Visibility = input.parse()?;
     input
@@ -74,13 +74,13 @@ fn parse_inner(input: ParseStream<'_>, cx: &Ctxt) -> Option<Declaration> {
     Some(decl)
 }
 
-fn parse_body<'a>(input: ParseStream<'a>) -> syn::Result<syn::parse::ParseBuffer<'a>> {
+pub(crate) fn parse_body<'a>(input: ParseStream<'a>) -> syn::Result<syn::parse::ParseBuffer<'a>> {
     let content;
     braced!(content in input);
     Ok(content)
 }
 
-fn skip_rest(input: ParseStream<'_>) {
+pub(crate) fn skip_rest(input: ParseStream<'_>) {
     while !input.is_empty() {
         if input.parse::<TokenTree>().is_err() {
             break;
@@ -89,12 +89,12 @@ fn skip_rest(input: ParseStream<'_>) {
 }
 
 /// Whether the input is at the start of an item: `let` or a section keyword followed by a single `:`.
-fn at_item_start(input: ParseStream<'_>) -> bool {
+pub(crate) fn at_item_start(input: ParseStream<'_>) -> bool {
     input.peek(Token![let]) || (input.peek(Ident) && input.peek2(Token![:]) && !input.peek2(Token![::]))
 }
 
 /// Skips tokens to the next item: past a top-level `,` or `;`, or up to the start of a section or `let`.
-fn recover(input: ParseStream<'_>) {
+pub(crate) fn recover(input: ParseStream<'_>) {
     while !input.is_empty() {
         if input.peek(Token![,]) || input.peek(Token![;]) {
             let _ = input.parse::<TokenTree>();
@@ -110,7 +110,7 @@ fn recover(input: ParseStream<'_>) {
 }
 
 /// The span of the last token of a syntax node, where a missing `,` or `;` belongs.
-fn end_span(node: &dyn ToTokens) -> Span {
+pub(crate) fn end_span(node: &dyn ToTokens) -> Span {
     node.to_token_stream().into_iter().last().map_or_else(Span::call_site, |t| t.span())
 }
 
@@ -160,7 +160,7 @@ fn parse_items(input: ParseStream<'_>, decl: &mut Declaration, cx: &Ctxt) {
     }
 }
 
-fn parse_let(input: ParseStream<'_>, cx: &Ctxt) -> syn::Result<Let> {
+pub(crate) fn parse_let(input: ParseStream<'_>, cx: &Ctxt) -> syn::Result<Let> {
     input.parse::<Token![let]>()?;
     let name: Ident = input.parse().map_err(|e| syn::Error::new(e.span(), "expected a name after `let`"))?;
     if input.peek(Token![:]) {
@@ -218,11 +218,11 @@ fn parse_section(input: ParseStream<'_>, decl: &mut Declaration, cx: &Ctxt) -> s
     Ok(Some(SectionItem { keyword, section, value }))
 }
 
-fn parse_name(input: ParseStream<'_>) -> syn::Result<NameDecl> {
+pub(crate) fn parse_name(input: ParseStream<'_>) -> syn::Result<NameDecl> {
     Ok(NameDecl { attrs: input.call(Attribute::parse_outer)?, name: input.parse()? })
 }
 
-fn parse_param(input: ParseStream<'_>) -> syn::Result<ParamDecl> {
+pub(crate) fn parse_param(input: ParseStream<'_>) -> syn::Result<ParamDecl> {
     let attrs = input.call(Attribute::parse_outer)?;
     let name: Ident = input.parse()?;
     let default = if input.peek(Token![=]) {
@@ -234,7 +234,7 @@ fn parse_param(input: ParseStream<'_>) -> syn::Result<ParamDecl> {
     Ok(ParamDecl { attrs, name, default })
 }
 
-fn parse_list<T>(
+pub(crate) fn parse_list<T>(
     input: ParseStream<'_>,
     word: &str,
     item: fn(ParseStream<'_>) -> syn::Result<T>,

@@ -7,7 +7,6 @@
 //! angle-addition formulas instead of a trigonometric call per combination.
 
 use std::collections::HashMap;
-use std::ops::Mul as _;
 
 use crate::symbolic::{Atom, AtomId, Coeff, Func, Pool, Series, SeriesId, Trig, TrigKind, Var};
 
@@ -136,6 +135,20 @@ impl Program {
             Node::Neg(a) => {
                 if let Node::Neg(inner) = self.nodes[a.index()] {
                     return inner;
+                }
+            }
+            // A negated operand becomes the other operation: a − (−b) = a + b, a + (−b) = a − b.
+            Node::Sub(a, b) => {
+                if let Node::Neg(inner) = self.nodes[b.index()] {
+                    return self.push(Node::Add(a, inner));
+                }
+            }
+            Node::Add(a, b) => {
+                if let Node::Neg(inner) = self.nodes[b.index()] {
+                    return self.push(Node::Sub(a, inner));
+                }
+                if let Node::Neg(inner) = self.nodes[a.index()] {
+                    return self.push(Node::Sub(b, inner));
                 }
             }
             _ => {}
@@ -317,45 +330,95 @@ struct Signed {
     neg: bool,
 }
 
-/// A factor of a term, ordered so that the factors most likely shared come first: parameters, then functions of
-/// the coordinates, then velocities.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+/// The largest `Σ|kᵢ|` of a Fourier factor `cos(k·q)` built by angle addition from the base angles' `sin_cos`;
+/// beyond it one trigonometric call of `k·q` is cheaper than the additions, and the recursion stays shallow.
+pub const MAX_ANGLE_ADDITIONS: i64 = 16;
+
+/// The id of a factor in a [`Builder`]'s key table.
+type KeyId = u32;
+
+/// A factor of a term: an atom of the pool or a Fourier factor.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 enum Key {
-    Atom(u8, AtomId),
+    Atom(AtomId),
     Trig(Trig),
 }
 
+/// The factors of a term, sorted by key id.
+type Factors = Vec<(KeyId, i32)>;
+
+/// A term `coefficient · Π key^exponent`, its factors sorted by key id.
 #[derive(Clone, Debug)]
 struct Term {
     coeff: Coeff,
-    factors: Vec<(Key, i32)>,
+    factors: Vec<(KeyId, i32)>,
 }
 
 /// Builds program nodes from series of one pool.
+///
+/// A sum is emitted in two stages. Its terms are first grouped by the polynomial in the parameters that multiplies
+/// each function of the state: `Σ_k P_k(p) · R_k(q, q̇)`, and the `R_k` that share one `P` (up to a constant) are
+/// summed before multiplying, so that `l1 l2 (m2 + m3) (cos(q1 − q2) q̇1 + …)` multiplies the parameters once. Each
+/// polynomial is then factored greedily, the factor shared by the most terms first (a multivariate Horner scheme),
+/// with ties broken towards the first-declared variable so that related outputs factor alike and share nodes.
 pub struct Builder<'a> {
     pool: &'a Pool,
     /// The program being built.
     pub program: Program,
-    key_nodes: HashMap<Key, NodeId>,
+    keys: Vec<Key>,
+    key_ids: HashMap<Key, KeyId>,
+    /// Per key: whether it is a parameter (grouped apart), and its order for factoring ties.
+    key_info: Vec<(bool, (u8, u32))>,
+    key_nodes: HashMap<KeyId, NodeId>,
     series_nodes: HashMap<SeriesId, NodeId>,
+    trig_nodes: HashMap<Trig, NodeId>,
+    counts: Vec<u32>,
+    /// Per key, the number of terms of the current function's outputs that contain it.
+    frequency: Vec<u32>,
 }
 
 impl<'a> Builder<'a> {
     /// A builder with an empty program.
     #[must_use]
     pub fn new(pool: &'a Pool) -> Builder<'a> {
-        Builder { pool, program: Program::default(), key_nodes: HashMap::new(), series_nodes: HashMap::new() }
+        Builder {
+            pool,
+            program: Program::default(),
+            keys: Vec::new(),
+            key_ids: HashMap::new(),
+            key_info: Vec::new(),
+            key_nodes: HashMap::new(),
+            series_nodes: HashMap::new(),
+            trig_nodes: HashMap::new(),
+            counts: Vec::new(),
+            frequency: Vec::new(),
+        }
     }
 
     /// The nodes computing several outputs of one function, sharing every common subexpression among them.
+    ///
+    /// How often each factor occurs across all the outputs decides the order of the products within a term: the
+    /// most frequent factors are multiplied first, innermost, so that their partial products are shared.
     pub fn outputs(&mut self, outputs: &[&Series]) -> Vec<NodeId> {
-        outputs.iter().map(|s| self.series(s)).collect()
+        let all: Vec<Vec<Term>> = outputs.iter().map(|s| self.terms(s)).collect();
+        self.frequency = vec![0; self.keys.len()];
+        for t in all.iter().flatten() {
+            for &(k, _) in &t.factors {
+                self.frequency[k as usize] += 1;
+            }
+        }
+        all.into_iter()
+            .map(|terms| {
+                let signed = self.grouped_sum(terms);
+                self.apply_sign(signed)
+            })
+            .collect()
     }
 
     /// The node computing a series.
     pub fn series(&mut self, s: &Series) -> NodeId {
         let terms = self.terms(s);
-        let signed = self.sum(terms);
+        let signed = self.grouped_sum(terms);
         self.apply_sign(signed)
     }
 
@@ -363,30 +426,101 @@ impl<'a> Builder<'a> {
         if s.neg { self.program.push(Node::Neg(s.node)) } else { s.node }
     }
 
-    fn terms(&self, s: &Series) -> Vec<Term> {
+    fn key_id(&mut self, key: Key) -> KeyId {
+        if let Some(&id) = self.key_ids.get(&key) {
+            return id;
+        }
+        let info = match &key {
+            Key::Atom(atom) => match self.pool.atom(*atom) {
+                Atom::Var(Var::Param(i)) => (true, (0, u32::from(*i))),
+                Atom::Var(Var::Coord(i)) => (false, (1, u32::from(*i))),
+                Atom::Var(Var::Time) => (false, (1, u32::MAX)),
+                Atom::Root { .. } | Atom::Func { .. } => (false, (3, atom.index())),
+                Atom::Var(Var::Vel(i)) => (false, (4, u32::from(*i))),
+                Atom::Var(Var::Input(i)) => (false, (5, u32::from(*i))),
+            },
+            Key::Trig(_) => (false, (2, u32::try_from(self.keys.len()).unwrap_or(u32::MAX))),
+        };
+        let id = KeyId::try_from(self.keys.len()).expect("fewer than 2^32 keys");
+        self.keys.push(key.clone());
+        self.key_ids.insert(key, id);
+        self.key_info.push(info);
+        self.counts.push(0);
+        id
+    }
+
+    fn terms(&mut self, s: &Series) -> Vec<Term> {
         s.terms()
             .iter()
             .map(|&(m, coeff)| {
                 let mono = self.pool.mono(m);
-                let mut factors: Vec<(Key, i32)> =
-                    mono.factors.iter().map(|&(a, e)| (Key::Atom(self.rank(a), a), e)).collect();
+                let mut factors: Vec<(KeyId, i32)> =
+                    mono.factors.iter().map(|&(a, e)| (self.key_id(Key::Atom(a)), e)).collect();
                 if let Some(trig) = &mono.trig {
-                    factors.push((Key::Trig(trig.clone()), 1));
+                    factors.push((self.key_id(Key::Trig(trig.clone())), 1));
                 }
-                factors.sort();
+                factors.sort_unstable_by_key(|(k, _)| *k);
                 Term { coeff, factors }
             })
             .collect()
     }
 
-    fn rank(&self, atom: AtomId) -> u8 {
-        match self.pool.atom(atom) {
-            Atom::Var(Var::Param(_)) => 0,
-            Atom::Var(Var::Coord(_) | Var::Time) => 1,
-            Atom::Root { .. } | Atom::Func { .. } => 2,
-            Atom::Var(Var::Vel(_)) => 4,
-            Atom::Var(Var::Input(_)) => 5,
+    /// `Σ_k P_k · R_k`, with the state-dependent parts `R` that share a parameter polynomial `P` summed first.
+    fn grouped_sum(&mut self, terms: Vec<Term>) -> Signed {
+        if terms.is_empty() {
+            return self.sum(terms);
         }
+        // First, R → P_R: the parameter polynomial multiplying each state-dependent monomial.
+        let mut by_rest: Vec<(Factors, Vec<Term>)> = Vec::new();
+        let mut rest_index: HashMap<Factors, usize> = HashMap::new();
+        for t in terms {
+            let (params, rest): (Factors, Factors) = t.factors.iter().partition(|(k, _)| self.key_info[*k as usize].0);
+            let slot = *rest_index.entry(rest.clone()).or_insert_with(|| {
+                by_rest.push((rest, Vec::new()));
+                by_rest.len() - 1
+            });
+            by_rest[slot].1.push(Term { coeff: t.coeff, factors: params });
+        }
+        if by_rest.len() == 1 {
+            let (rest, params) = by_rest.pop().expect("one group");
+            return self.product_of(params, vec![Term { coeff: Coeff::ONE, factors: rest }]);
+        }
+        // Then, P → the R's it multiplies, with P scaled so that its first coefficient is one.
+        let mut groups: Vec<(Vec<Term>, Vec<Term>)> = Vec::new();
+        let mut group_index: HashMap<Vec<(KeyId, i32, Coeff)>, usize> = HashMap::new();
+        for (rest, mut params) in by_rest {
+            params.sort_by(|a, b| a.factors.cmp(&b.factors));
+            let lead = params[0].coeff;
+            let inv = lead.recip().unwrap_or(Coeff::ONE);
+            for p in &mut params {
+                p.coeff = p.coeff * inv;
+            }
+            let signature: Vec<(KeyId, i32, Coeff)> = params
+                .iter()
+                .flat_map(|p| p.factors.iter().map(|&(k, e)| (k, e, p.coeff)).chain([(u32::MAX, 0, p.coeff)]))
+                .collect();
+            let slot = *group_index.entry(signature).or_insert_with(|| {
+                groups.push((params, Vec::new()));
+                groups.len() - 1
+            });
+            groups[slot].1.push(Term { coeff: lead, factors: rest });
+        }
+        let parts: Vec<Signed> = groups.into_iter().map(|(params, rests)| self.product_of(params, rests)).collect();
+        self.fold(parts)
+    }
+
+    /// `(Σ params) · (Σ rests)`, each factored.
+    fn product_of(&mut self, params: Vec<Term>, rests: Vec<Term>) -> Signed {
+        let p = self.sum(params);
+        let r = self.sum(rests);
+        let one = self.program.constant(1.0);
+        if p.node == one {
+            return Signed { node: r.node, neg: p.neg != r.neg };
+        }
+        if r.node == one {
+            return Signed { node: p.node, neg: p.neg != r.neg };
+        }
+        Signed { node: self.program.push(Node::Mul(p.node, r.node)), neg: p.neg != r.neg }
     }
 
     /// A factored sum of terms.
@@ -401,31 +535,43 @@ impl<'a> Builder<'a> {
         if !k.is_one() && terms.iter().all(|t| t.coeff.abs() == k) {
             let inv = k.recip().unwrap_or(Coeff::ONE);
             for t in &mut terms {
-                t.coeff = t.coeff.mul(inv);
+                t.coeff = t.coeff * inv;
             }
             let inner = self.sum(terms);
             let c = self.program.constant(k.to_f64());
             return Signed { node: self.program.push(Node::Mul(inner.node, c)), neg: inner.neg };
         }
         // The factor in the most terms is taken out: x·(terms with x) + (terms without x).
-        let mut counts: HashMap<&Key, usize> = HashMap::new();
+        let mut seen = Vec::new();
         for t in &terms {
-            for (key, e) in &t.factors {
-                if *e > 0 {
-                    *counts.entry(key).or_default() += 1;
+            for &(key, e) in &t.factors {
+                if e > 0 {
+                    if self.counts[key as usize] == 0 {
+                        seen.push(key);
+                    }
+                    self.counts[key as usize] += 1;
                 }
             }
         }
-        let best = counts
-            .into_iter()
-            .filter(|(_, c)| *c >= 2)
-            .max_by(|(ka, ca), (kb, cb)| ca.cmp(cb).then_with(|| kb.cmp(ka)))
-            .map(|(k, _)| k.clone());
-        let Some(key) = best else {
+        let mut best: Option<(u32, KeyId)> = None;
+        for &key in &seen {
+            let c = self.counts[key as usize];
+            let better = match best {
+                None => c >= 2,
+                Some((bc, bk)) => c > bc || (c == bc && self.key_info[key as usize].1 < self.key_info[bk as usize].1),
+            };
+            if better {
+                best = Some((c, key));
+            }
+        }
+        for &key in &seen {
+            self.counts[key as usize] = 0;
+        }
+        let Some((_, key)) = best else {
             return self.plain_sum(&terms);
         };
         let (mut with, without): (Vec<Term>, Vec<Term>) =
-            terms.into_iter().partition(|t| t.factors.iter().any(|(k, e)| *k == key && *e > 0));
+            terms.into_iter().partition(|t| t.factors.iter().any(|&(k, e)| k == key && e > 0));
         for t in &mut with {
             for f in &mut t.factors {
                 if f.0 == key {
@@ -434,7 +580,7 @@ impl<'a> Builder<'a> {
             }
             t.factors.retain(|(_, e)| *e != 0);
         }
-        let factor = self.key(&key);
+        let factor = self.key(key);
         let inner = self.sum(with);
         let product = Signed { node: self.program.push(Node::Mul(factor, inner.node)), neg: inner.neg };
         if without.is_empty() {
@@ -444,20 +590,30 @@ impl<'a> Builder<'a> {
         self.combine(product, rest)
     }
 
-    /// `a + b` for signed operands, as one addition or subtraction.
+    /// `a + b` for signed operands, as one addition or subtraction. A subtraction is oriented by operand order, so
+    /// that `y − x` is the negation of the node `x − y` and the two share it.
     fn combine(&mut self, a: Signed, b: Signed) -> Signed {
         match (a.neg, b.neg) {
             (false, false) => Signed { node: self.program.push(Node::Add(a.node, b.node)), neg: false },
-            (false, true) => Signed { node: self.program.push(Node::Sub(a.node, b.node)), neg: false },
-            (true, false) => Signed { node: self.program.push(Node::Sub(b.node, a.node)), neg: false },
             (true, true) => Signed { node: self.program.push(Node::Add(a.node, b.node)), neg: true },
+            (false, true) => self.difference(a.node, b.node),
+            (true, false) => self.difference(b.node, a.node),
         }
     }
 
-    /// A sum without common factors, folded from the last term so that sums sharing a tail share nodes.
-    fn plain_sum(&mut self, terms: &[Term]) -> Signed {
-        let mut parts: Vec<Signed> = terms.iter().rev().map(|t| self.term(t)).collect();
-        // Start from a positive term when there is one, so the sum needs no negation.
+    /// `x − y`, as the node `min − max` with a sign.
+    fn difference(&mut self, x: NodeId, y: NodeId) -> Signed {
+        if x <= y {
+            Signed { node: self.program.push(Node::Sub(x, y)), neg: false }
+        } else {
+            Signed { node: self.program.push(Node::Sub(y, x)), neg: true }
+        }
+    }
+
+    /// A sum of signed parts folded from the last, so that sums sharing a tail share nodes.
+    fn fold(&mut self, mut parts: Vec<Signed>) -> Signed {
+        parts.reverse();
+        // Start from a positive part when there is one, so the sum needs no negation.
         if let Some(i) = parts.iter().position(|p| !p.neg) {
             let first = parts.remove(i);
             parts.insert(0, first);
@@ -469,15 +625,29 @@ impl<'a> Builder<'a> {
         acc
     }
 
+    /// A sum without common factors.
+    fn plain_sum(&mut self, terms: &[Term]) -> Signed {
+        let parts: Vec<Signed> = terms.iter().map(|t| self.term(t)).collect();
+        self.fold(parts)
+    }
+
     fn term(&mut self, t: &Term) -> Signed {
+        // The most frequent factors first, innermost: `l1·(l3·m3)` shares `l3·m3` with `l2·(l3·m3)`.
+        let mut factors = t.factors.clone();
+        let frequency = |k: KeyId| self.frequency.get(k as usize).copied().unwrap_or(0);
+        factors.sort_by(|a, b| {
+            frequency(b.0)
+                .cmp(&frequency(a.0))
+                .then_with(|| self.key_info[b.0 as usize].1.cmp(&self.key_info[a.0 as usize].1))
+        });
         let mut numerator: Option<NodeId> = None;
         let mut denominator: Option<NodeId> = None;
-        for (key, e) in &t.factors {
+        for (key, e) in factors {
             let base = self.key(key);
             let power = self.power(base, e.unsigned_abs());
-            let slot = if *e > 0 { &mut numerator } else { &mut denominator };
+            let slot = if e > 0 { &mut numerator } else { &mut denominator };
             *slot = Some(match *slot {
-                Some(acc) => self.program.push(Node::Mul(acc, power)),
+                Some(acc) => self.program.push(Node::Mul(power, acc)),
                 None => power,
             });
         }
@@ -511,15 +681,15 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn key(&mut self, key: &Key) -> NodeId {
-        if let Some(&id) = self.key_nodes.get(key) {
+    fn key(&mut self, key: KeyId) -> NodeId {
+        if let Some(&id) = self.key_nodes.get(&key) {
             return id;
         }
-        let id = match key {
-            Key::Atom(_, atom) => self.atom(*atom),
+        let id = match self.keys[key as usize].clone() {
+            Key::Atom(atom) => self.atom(atom),
             Key::Trig(trig) => self.trig(trig.kind, &trig.freq),
         };
-        self.key_nodes.insert(key.clone(), id);
+        self.key_nodes.insert(key, id);
         id
     }
 
@@ -562,13 +732,28 @@ impl<'a> Builder<'a> {
     /// `cos(k·v)` or `sin(k·v)` for a canonical frequency vector, by angle addition from the base angles:
     /// with `k·v = r + s·u`, `cos = cos r cos u − s sin r sin u` and `sin = sin r cos u + s cos r sin u`.
     fn trig(&mut self, kind: TrigKind, freq: &[(Var, i32)]) -> NodeId {
-        let key = Key::Trig(Trig { kind, freq: freq.into() });
-        if let Some(&id) = self.key_nodes.get(&key) {
+        let key = Trig { kind, freq: freq.into() };
+        if let Some(&id) = self.trig_nodes.get(&key) {
             return id;
         }
+        let order: i64 = freq.iter().map(|(_, k)| i64::from(k.unsigned_abs())).sum();
         let id = if let [(v, 1)] = freq {
             let x = self.program.push(Node::Var(*v));
             self.program.push(if kind == TrigKind::Cos { Node::Cos(x) } else { Node::Sin(x) })
+        } else if order > MAX_ANGLE_ADDITIONS {
+            // A high multiple costs more by angle addition than by one call, and would recurse too deep.
+            let mut argument: Option<NodeId> = None;
+            for &(v, k) in freq {
+                let x = self.program.push(Node::Var(v));
+                let c = self.program.constant(f64::from(k));
+                let term = self.program.push(Node::Mul(c, x));
+                argument = Some(match argument {
+                    Some(a) => self.program.push(Node::Add(a, term)),
+                    None => term,
+                });
+            }
+            let a = argument.unwrap_or_else(|| self.program.constant(0.0));
+            self.program.push(if kind == TrigKind::Cos { Node::Cos(a) } else { Node::Sin(a) })
         } else {
             let (&(last, k), init) = freq.split_last().expect("a Fourier factor has a nonzero frequency");
             let s = k.signum();
@@ -585,7 +770,7 @@ impl<'a> Builder<'a> {
             let plus = (kind == TrigKind::Sin) == (s > 0);
             self.program.push(if plus { Node::Add(a, b) } else { Node::Sub(a, b) })
         };
-        self.key_nodes.insert(key, id);
+        self.trig_nodes.insert(key, id);
         id
     }
 }

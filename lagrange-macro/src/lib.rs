@@ -22,3 +22,11 @@ pub fn lagrangian(input: TokenStream) -> TokenStream {
 pub fn planar_chain(input: TokenStream) -> TokenStream {
     lagrange_compiler::planar_chain(input.into()).into()
 }
+
+/// Declares a kinematic control system ẋ = f(x, u) and derives its Jacobians and Lie brackets at compile time.
+///
+/// See `lagrange::kinematic` for the declaration language, what is generated and the controllability test.
+#[proc_macro]
+pub fn control_system(input: TokenStream) -> TokenStream {
+    lagrange_compiler::control_system(input.into()).into()
+}

@@ -30,7 +30,7 @@ pub enum DynamicsError {
         pivot: usize,
         /// The name of the coordinate of that pivot (empty when unknown).
         coordinate: &'static str,
-        /// The value of that pivot (zero, negative or NaN).
+        /// The value of that pivot: zero, negative, NaN, infinite, or positive but lost in rounding.
         value: f64,
     },
     /// The result of an evaluation contained NaN or an infinity although every input was finite.
@@ -68,10 +68,11 @@ pub enum IntegrationError {
         /// The offending value.
         value: f64,
     },
-    /// The adaptive step size fell below the resolution of the time variable, 10·ε·max(|t|, 1).
+    /// The adaptive step size fell below the resolution of the time variable, 10·ε·max(|t|, 1), or a fixed step
+    /// is so small next to |t| that it does not advance the time at all.
     ///
-    /// This usually means the solution has a singularity (a finite-time blow-up) near `t`, or the tolerances cannot
-    /// be met in floating point.
+    /// For an adaptive method this usually means the solution has a singularity (a finite-time blow-up) near `t`,
+    /// or the tolerances cannot be met in floating point.
     #[error("step size underflow at t = {t}: the step {step:e} is below the resolution of the time")]
     StepSizeUnderflow {
         /// The time at which the integration got stuck.

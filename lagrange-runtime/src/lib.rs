@@ -2,20 +2,29 @@
 //!
 //! The `lagrangian!` macro of the `lagrange` crate emits plain Rust that implements [`Lagrangian`] and
 //! [`FirstOrderSystem`]; this crate integrates any [`FirstOrderSystem`] with explicit Euler, classical RK4 or
-//! adaptive Dormand-Prince 5(4). It never depends on the compiler.
+//! adaptive Dormand-Prince 5(4). It never depends on the compiler. [`phase`] computes phase portraits, time series
+//! and the divergence of nearby trajectories; with the `plot` feature, the module `plot` draws them
+//! as SVG or PNG files.
 
 pub mod chain;
 pub mod controller;
+pub mod equations;
 pub mod error;
 pub mod integrate;
+pub mod kinematic;
 pub mod linalg;
+pub mod phase;
+#[cfg(feature = "plot")]
+pub mod plot;
 pub mod scalar;
 pub mod system;
 
 pub use chain::PlanarChain;
 pub use controller::{ConstantInput, Controller, ZeroInput, feedback};
+pub use equations::{Equation, Equations};
 pub use error::{DynamicsError, IntegrationError, IntegrationFailure};
 pub use integrate::{DormandPrince, Euler, Integrator, Rk4, Stats, Trajectory};
+pub use kinematic::{ControlAffine, ControlSystem, Controllability, LieBrackets, RankReport, integrate_piecewise};
 /// The linear algebra crate of every signature here, re-exported so that users need not match its version.
 pub use nalgebra;
 pub use scalar::Real;
@@ -24,9 +33,9 @@ pub use system::{FirstOrderSystem, Lagrangian, OperationCount};
 /// Items generated code refers to by absolute path. Not public API: it may change in any release.
 #[doc(hidden)]
 pub mod __private {
-    pub use crate::linalg::{check_finite, check_output, cholesky_solve};
+    pub use crate::linalg::{check_finite, check_output, check_pivot, cholesky_solve, pivot_error, pivot_resolution};
     pub use crate::scalar::{Real, constant, to_f64};
-    pub use crate::{DynamicsError, FirstOrderSystem, Lagrangian, OperationCount};
+    pub use crate::{DynamicsError, Equation, Equations, FirstOrderSystem, Lagrangian, OperationCount};
     pub use core::clone::Clone;
     pub use core::cmp::{Ordering, PartialOrd};
     pub use core::default::Default;

@@ -3,14 +3,14 @@
 use nalgebra::{SMatrix, SVector};
 
 use crate::error::DynamicsError;
-use crate::scalar::{Real, to_f64};
+use crate::scalar::{Real, constant, to_f64};
 
 /// A Cholesky factorization met a pivot that is not positive: the matrix is not positive definite.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NotPositiveDefinite {
     /// The index of the failing pivot.
     pub pivot: usize,
-    /// The value of the failing pivot (zero, negative or NaN).
+    /// The value of the failing pivot: zero, negative, NaN, infinite, or positive but lost in rounding.
     pub value: f64,
 }
 
@@ -31,20 +31,27 @@ impl NotPositiveDefinite {
 /// Only the lower triangle of `m` is read. The factorization works on a copy on the stack; nothing is allocated.
 ///
 /// # Errors
-/// [`NotPositiveDefinite`] when a pivot is not positive (or NaN), so a singular or indefinite matrix never yields
-/// silent garbage.
+/// [`NotPositiveDefinite`] when a pivot is not positive, NaN or infinite, or is no larger than 4·N·ε times its
+/// diagonal entry, so a singular or indefinite matrix never yields silent garbage.
+///
+/// Pivot j is m_jj − Σₖ l_jk², whose rounding error is a few ε·m_jj per term: a smaller pivot cannot be told from
+/// zero, and the matrix is singular to working precision. That is how a rank-deficient matrix whose entries are not
+/// exact zeros is caught, such as the mass matrix a·[1 1; 1 1] of a double pendulum with a massless first link,
+/// whose second pivot comes out as about ±ε·a rather than 0.
 pub fn cholesky_solve<T: Real, const N: usize>(
     m: &SMatrix<T, N, N>,
     b: &SVector<T, N>,
 ) -> Result<SVector<T, N>, NotPositiveDefinite> {
+    let resolution = constant::<T>(4.0 * N as f64) * T::default_epsilon();
     let mut l = *m;
     for j in 0..N {
         let mut d = l[(j, j)];
         for k in 0..j {
             d -= l[(j, k)] * l[(j, k)];
         }
-        // A NaN pivot compares as unordered, so it is rejected with zero and negative pivots.
-        if d.partial_cmp(&T::zero()) != Some(core::cmp::Ordering::Greater) {
+        // `l[(j, j)]` still holds m_jj. NaN compares as unordered and an infinite m_jj gives an infinite bound, so
+        // both are rejected with zero, negative and rounding-level pivots.
+        if d.partial_cmp(&(resolution * l[(j, j)].abs())) != Some(core::cmp::Ordering::Greater) {
             return Err(NotPositiveDefinite { pivot: j, value: to_f64(d) });
         }
         let d = d.sqrt();
@@ -98,6 +105,58 @@ pub fn check_output<T: Real, const D: usize>(x: &SVector<T, D>) -> Result<(), Dy
     }
 }
 
+/// Checks pivot `pivot` of an LDLᵀ or Cholesky factorization: it must exceed 4·N·ε times its diagonal entry, the
+/// same criterion as [`cholesky_solve`], so that a matrix singular to working precision is reported.
+///
+/// Generated forward dynamics calls this once per coordinate after its unrolled factorization.
+///
+/// # Errors
+/// [`DynamicsError::MassMatrixNotPositiveDefinite`] naming the pivot's coordinate.
+#[inline]
+pub fn check_pivot<T: Real>(
+    pivot: usize,
+    coordinate: &'static str,
+    value: T,
+    diagonal: T,
+    n: usize,
+) -> Result<(), DynamicsError> {
+    let resolution = constant::<T>(4.0 * n as f64) * T::default_epsilon();
+    if value.partial_cmp(&(resolution * diagonal.abs())) == Some(core::cmp::Ordering::Greater) {
+        Ok(())
+    } else {
+        Err(DynamicsError::MassMatrixNotPositiveDefinite { pivot, coordinate, value: to_f64(value) })
+    }
+}
+
+/// The error of a forward-dynamics evaluation whose pivot `pivot` failed the test of [`check_pivot`]: a non-finite
+/// input spoils the pivots, so it is reported first (generated code checks the inputs before, so this is a second
+/// line of defence); otherwise the mass matrix is not positive definite.
+///
+/// Generated code tests each pivot inline and calls this, out of line, only on failure.
+#[cold]
+#[inline(never)]
+#[must_use]
+pub fn pivot_error<T: Real, const N: usize>(
+    inputs: [(&'static str, &SVector<T, N>); 3],
+    pivot: usize,
+    coordinate: &'static str,
+    value: T,
+) -> DynamicsError {
+    for (argument, x) in inputs {
+        if let Err(e) = check_finite(argument, x) {
+            return e;
+        }
+    }
+    DynamicsError::MassMatrixNotPositiveDefinite { pivot, coordinate, value: to_f64(value) }
+}
+
+/// The smallest admissible pivot of an `n` × `n` factorization relative to its diagonal entry, 4·n·ε.
+#[inline(always)]
+#[must_use]
+pub fn pivot_resolution<T: Real>(n: usize) -> T {
+    constant::<T>(4.0 * n as f64) * T::default_epsilon()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -120,5 +179,22 @@ mod tests {
         assert_eq!((err.pivot, err.value), (1, -1.0));
         let nan = Matrix3::new(f64::NAN, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0);
         assert_eq!(cholesky_solve(&nan, &Vector3::zeros()).unwrap_err().pivot, 0);
+        let infinite = Matrix3::new(1.0, 0.0, 0.0, 0.0, f64::INFINITY, 0.0, 0.0, 0.0, 1.0);
+        assert_eq!(cholesky_solve(&infinite, &Vector3::zeros()).unwrap_err().pivot, 1);
+    }
+
+    #[test]
+    fn rejects_a_rank_deficient_matrix_lost_in_rounding() {
+        // a·[1 1; 1 1]: the second pivot a − (a/√a)² is a rounding error, not always exactly 0.
+        for a in [0.09931917246041991, 2.0, 3.0, 0.1, 1e-300, 1e300] {
+            let m = nalgebra::Matrix2::new(a, a, a, a);
+            let err = cholesky_solve(&m, &nalgebra::Vector2::new(1.0, 0.0)).unwrap_err();
+            assert_eq!(err.pivot, 1, "a = {a}");
+        }
+        // A well-conditioned matrix of any scale is still solved.
+        for scale in [1e-300, 1.0, 1e300] {
+            let m = nalgebra::Matrix2::new(2.0, 1.0, 1.0, 2.0) * scale;
+            assert!(cholesky_solve(&m, &nalgebra::Vector2::new(scale, 0.0)).is_ok(), "scale {scale}");
+        }
     }
 }

@@ -122,6 +122,10 @@ impl Pool {
         if let Some(k) = b.as_constant() {
             return Ok(self.scale(a, k));
         }
+        self.work = self.work.saturating_add(a.len() * b.len());
+        if self.work > super::MAX_WORK {
+            return Err(SymError::TooLarge);
+        }
         let mut acc = Acc::default();
         for &(ma, ca) in &a.terms {
             for &(mb, cb) in &b.terms {

@@ -24,6 +24,7 @@ mod arith;
 mod coeff;
 mod diff;
 mod eval;
+pub mod latex;
 mod print;
 mod trig;
 
@@ -31,6 +32,7 @@ use std::collections::HashMap;
 use std::fmt;
 
 pub use coeff::Coeff;
+pub use latex::{LatexNames, Symbols};
 pub use print::Names;
 pub use trig::{Freq, Trig, TrigKind};
 
@@ -168,6 +170,14 @@ impl Series {
     }
 }
 
+impl AtomId {
+    /// The atom's index in the pool, in interning order.
+    #[must_use]
+    pub fn index(self) -> u32 {
+        self.0
+    }
+}
+
 impl MonoId {
     /// The empty monomial, the constant one.
     pub const ONE: MonoId = MonoId(0);
@@ -189,7 +199,11 @@ impl fmt::Display for SymError {
         match self {
             SymError::DivisionByZero => f.write_str("division by an expression that is identically zero"),
             SymError::Domain(what) => write!(f, "{what}"),
-            SymError::TooLarge => write!(f, "the expanded expression would have more than {MAX_TERMS} terms"),
+            SymError::TooLarge => write!(
+                f,
+                "the expression is too large to expand: beyond {MAX_TERMS} terms or {MAX_WORK} monomial products; \
+                 keep powers of long sums small or introduce intermediate coordinates"
+            ),
         }
     }
 }
@@ -197,7 +211,12 @@ impl fmt::Display for SymError {
 /// The largest number of terms an expanded series may have; beyond it derivation stops with an error rather than
 /// grinding through an expression swell. Mechanical systems of practical size stay far below it (the kinetic energy
 /// of a planar ten-link chain has under a thousand terms).
-pub const MAX_TERMS: usize = 200_000;
+pub const MAX_TERMS: usize = 50_000;
+
+/// The largest number of monomial products one derivation may compute; beyond it the derivation stops with
+/// [`SymError::TooLarge`] in a fraction of a second rather than grinding through an expansion that would fail
+/// [`MAX_TERMS`] anyway. A planar ten-link chain needs about 1% of it.
+pub const MAX_WORK: usize = 20_000_000;
 
 /// The largest root degree kept exactly: `x.powf(p / q)` with `q` up to this becomes a root; beyond it, a general
 /// power `exp(y · ln x)`.
@@ -218,6 +237,8 @@ pub struct Pool {
     series_ids: HashMap<Series, SeriesId>,
     mul_cache: HashMap<(MonoId, MonoId), Series>,
     diff_cache: HashMap<(MonoId, Var), Series>,
+    /// The number of monomial products computed, bounded by [`MAX_WORK`].
+    work: usize,
 }
 
 impl Default for Pool {
@@ -241,6 +262,7 @@ impl Pool {
             series_ids: HashMap::new(),
             mul_cache: HashMap::new(),
             diff_cache: HashMap::new(),
+            work: 0,
         };
         let one = pool.intern_mono(Mono::default());
         debug_assert_eq!(one, MonoId::ONE);
@@ -302,6 +324,12 @@ impl Pool {
     #[must_use]
     pub fn size(&self) -> (usize, usize, usize) {
         (self.atoms.len(), self.monos.len(), self.series.len())
+    }
+
+    /// The number of monomial products computed so far.
+    #[must_use]
+    pub fn work(&self) -> usize {
+        self.work
     }
 
     fn intern_atom(&mut self, atom: Atom) -> AtomId {

@@ -108,6 +108,12 @@ where
         }
         let t_next = grid.time(accepted + 1);
         let h = t_next - t;
+        // Far from t = 0 a step below the spacing of the floating-point times rounds to no step at all, which
+        // would repeat a time; there is no smaller step to take, so the step underflows.
+        let advances = if grid.signed_step > T::zero() { t_next > t } else { t_next < t };
+        if !advances {
+            break Err(IntegrationError::StepSizeUnderflow { t: to_f64(t), step: to_f64(step) });
+        }
         k[0] = match rhs.eval(t, &x) {
             Ok(k0) => k0,
             Err(error) => break Err(error),

@@ -1,0 +1,64 @@
+//! Generated double pendulum against the hand-written one, side by side in one run.
+//!
+//! `cargo bench --bench double_pendulum`; the ratios are recorded in BENCHMARKS.md.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use lagrange::nalgebra::Vector2;
+use lagrange::prelude::*;
+
+#[path = "support/handwritten.rs"]
+mod handwritten;
+
+lagrangian! {
+    /// The double pendulum with absolute angles.
+    pub struct DoublePendulum {
+        coordinates: [q1, q2],
+        parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81],
+        let x1 = l1 * sin(q1);
+        let y1 = -l1 * cos(q1);
+        let x2 = x1 + l2 * sin(q2);
+        let y2 = y1 - l2 * cos(q2);
+        kinetic: m1 / 2.0 * (dot(x1).powi(2) + dot(y1).powi(2)) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
+        potential: g * (m1 * y1 + m2 * y2),
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let generated = DoublePendulum::new();
+    let p = handwritten::Params::default();
+    let (q, qd, tau) = (Vector2::new(0.7, -1.3), Vector2::new(0.4, 2.1), Vector2::new(0.3, -0.2));
+
+    let mut group = c.benchmark_group("double pendulum forward dynamics");
+    group.bench_function("generated", |b| {
+        b.iter(|| generated.forward_dynamics(black_box(&q), black_box(&qd), black_box(&tau)).unwrap())
+    });
+    group.bench_function("hand-written, closed-form solve", |b| {
+        b.iter(|| handwritten::forward_dynamics(black_box(&p), black_box(&q), black_box(&qd), black_box(&tau)))
+    });
+    group.bench_function("hand-written, nalgebra Cholesky", |b| {
+        b.iter(|| handwritten::forward_dynamics_nalgebra(black_box(&p), black_box(&q), black_box(&qd), black_box(&tau)))
+    });
+    group.finish();
+
+    let mut group = c.benchmark_group("double pendulum mass matrix");
+    group.bench_function("generated", |b| b.iter(|| generated.mass_matrix(black_box(&q))));
+    group.bench_function("hand-written", |b| b.iter(|| handwritten::mass_matrix(black_box(&p), black_box(&q))));
+    group.finish();
+
+    let mut group = c.benchmark_group("double pendulum Coriolis matrix");
+    group.bench_function("generated", |b| b.iter(|| generated.coriolis_matrix(black_box(&q), black_box(&qd))));
+    group.bench_function("hand-written", |b| {
+        b.iter(|| handwritten::coriolis_matrix(black_box(&p), black_box(&q), black_box(&qd)))
+    });
+    group.finish();
+
+    let mut group = c.benchmark_group("double pendulum gravity");
+    group.bench_function("generated", |b| b.iter(|| generated.gravity(black_box(&q))));
+    group.bench_function("hand-written", |b| b.iter(|| handwritten::gravity(black_box(&p), black_box(&q))));
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

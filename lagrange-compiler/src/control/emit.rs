@@ -1,0 +1,351 @@
+//! Emission of a control system: the struct with its parameters and the runtime's control traits.
+//!
+//! Invariants of the emitted code, as for `lagrangian!` ([`crate::emit`]): it reaches the runtime only through
+//! absolute paths under the configured crate path (`::lagrange::__private` and `::lagrange::kinematic`); every
+//! function's body is one straight-line program built by [`Builder`] and written by [`emit_program`], so every
+//! common subexpression is computed once and every local is hygienic; it allocates nothing; it is generic over the
+//! scalar `T: Real` and compiles without warnings under `#![deny(warnings, missing_docs)]`.
+
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::quote;
+
+use super::check::Model;
+use super::lie::{Affine, Bracket, Derived};
+use crate::emit::{Loads, emit_program};
+use crate::program::{Builder, Node, NodeId, OpCount, Program};
+use crate::symbolic::{Pool, Series, Var};
+
+/// The identifier of a function argument.
+fn arg(name: &str) -> Ident {
+    Ident::new(name, Span::mixed_site())
+}
+
+/// One emitted function: its name, body and size.
+struct Function {
+    name: &'static str,
+    body: TokenStream,
+    count: OpCount,
+}
+
+/// What every function of one system shares: the names and the pool.
+struct Emitter<'a> {
+    pool: &'a Pool,
+    krate: &'a TokenStream,
+    states: Vec<&'a Ident>,
+    inputs: Vec<&'a Ident>,
+    parameters: Vec<&'a Ident>,
+}
+
+impl Emitter<'_> {
+    /// The function computing `outputs`, a `rows × cols` matrix given by rows (a vector when `cols` is 1), from
+    /// `x`, and from `u` when `with_input` is set.
+    fn function(
+        &self,
+        name: &'static str,
+        outputs: &[&Series],
+        with_input: bool,
+        rows: usize,
+        cols: usize,
+    ) -> Function {
+        let krate = self.krate;
+        let private = quote!(#krate::__private);
+        let (x, u) = (arg("x"), arg("u"));
+        let mut builder = Builder::new(self.pool);
+        let ids = builder.outputs(outputs);
+        let program = builder.program;
+        let count = program.count(&ids);
+        let load = |v: Var| -> (String, TokenStream) {
+            match v {
+                Var::Coord(i) => {
+                    let i = i as usize;
+                    (self.states[i].to_string(), quote!(#x[#i]))
+                }
+                Var::Input(k) => {
+                    let k = k as usize;
+                    (self.inputs[k].to_string(), quote!(#u[#k]))
+                }
+                Var::Param(j) => {
+                    let p = self.parameters[j as usize];
+                    (p.to_string(), quote!(self.#p))
+                }
+                // Lowering rejects `dot` and `t`, so these never occur.
+                Var::Vel(_) | Var::Time => ("zero".to_owned(), quote!(#private::constant::<T>(0.0))),
+            }
+        };
+        let arguments: &[&str] = if with_input { &["x", "u"] } else { &["x"] };
+        let (statements, values) = emit_program(&program, &ids, &Loads { krate, arguments, load: &load });
+        let (uses_x, uses_u) = used(&program, &ids);
+        let silence_x = (!uses_x).then(|| quote!(let _ = #x;));
+        let silence_u = (with_input && !uses_u).then(|| quote!(let _ = #u;));
+        let columns = (0..cols).map(|j| {
+            let column = (0..rows).map(|i| &values[i * cols + j]);
+            quote!([#(#column),*])
+        });
+        let value =
+            quote!(#private::SMatrix::<T, #rows, #cols>::from_array_storage(#private::ArrayStorage([#(#columns),*])));
+        Function { name, body: quote!(#silence_x #silence_u #statements #value), count }
+    }
+
+    fn text(&self, s: &Series) -> String {
+        self.pool.to_text(s, &|v: Var| match v {
+            Var::Coord(i) => self.states[i as usize].to_string(),
+            Var::Input(k) => self.inputs[k as usize].to_string(),
+            Var::Param(j) => self.parameters[j as usize].to_string(),
+            Var::Vel(i) => format!("dot(q{i})"),
+            Var::Time => "t".to_owned(),
+        })
+    }
+
+    fn vector_text(&self, field: &[Series]) -> String {
+        let parts: Vec<String> = field.iter().map(|s| self.text(s)).collect();
+        format!("({})", parts.join(", "))
+    }
+}
+
+/// Whether the part of a program that `outputs` need reads any state, and any input.
+fn used(program: &Program, outputs: &[NodeId]) -> (bool, bool) {
+    let live = program.reachable(outputs);
+    let mut used = (false, false);
+    for (i, alive) in live.iter().enumerate() {
+        match (alive, program.node(NodeId::from_index(i))) {
+            (true, Node::Var(Var::Coord(_))) => used.0 = true,
+            (true, Node::Var(Var::Input(_))) => used.1 = true,
+            _ => {}
+        }
+    }
+    used
+}
+
+/// An `f64` literal token for a finite parameter default.
+fn float_literal(value: f64) -> TokenStream {
+    let lit = proc_macro2::Literal::f64_suffixed(value);
+    quote!(#lit)
+}
+
+/// Emits the struct, its inherent items and the runtime's control traits.
+pub fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &TokenStream) -> TokenStream {
+    let e = Emitter {
+        pool,
+        krate,
+        states: model.states.iter().map(|n| &n.name).collect(),
+        inputs: model.inputs.iter().map(|n| &n.name).collect(),
+        parameters: model.parameters.iter().map(|p| &p.decl.name).collect(),
+    };
+    let private = quote!(#krate::__private);
+    let kinematic = quote!(#krate::kinematic);
+    let (nx, nu) = (derived.nx, derived.nu);
+    let name = &model.decl.name;
+    let (x, u, value) = (arg("x"), arg("u"), arg("value"));
+    let state = quote!(#private::SVector<T, #nx>);
+    let input = quote!(#private::SVector<T, #nu>);
+
+    let rows = |m: &[Vec<Series>]| -> Vec<Series> { m.iter().flatten().cloned().collect() };
+    let refs = |v: &[Series]| -> Vec<Series> { v.to_vec() };
+    let a = rows(&derived.state_jacobian);
+    let b = rows(&derived.input_jacobian);
+    let f = refs(&derived.dynamics);
+    let mut functions = vec![
+        e.function("dynamics", &f.iter().collect::<Vec<_>>(), true, nx, 1),
+        e.function("state_jacobian", &a.iter().collect::<Vec<_>>(), true, nx, nx),
+        e.function("input_jacobian", &b.iter().collect::<Vec<_>>(), true, nx, nu),
+    ];
+    let brackets: &[Bracket] = derived.affine.as_ref().and_then(|a| a.brackets.as_deref()).unwrap_or(&[]);
+    if let Some(Affine { drift, fields, .. }) = &derived.affine {
+        let g: Vec<&Series> = (0..nx).flat_map(|i| fields.iter().map(move |field| &field[i])).collect();
+        functions.push(e.function("drift", &drift.iter().collect::<Vec<_>>(), false, nx, 1));
+        functions.push(e.function("input_fields", &g, false, nx, nu));
+        if !brackets.is_empty() {
+            let nb = brackets.len();
+            let columns: Vec<&Series> = (0..nx).flat_map(|i| brackets.iter().map(move |br| &br.field[i])).collect();
+            functions.push(e.function("brackets", &columns, false, nx, nb));
+        }
+    }
+    let body = |f: &str| functions.iter().find(|g| g.name == f).map(|g| g.body.clone()).unwrap_or_default();
+    let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.name, f.count)).collect();
+    let state_names: Vec<String> = e.states.iter().map(ToString::to_string).collect();
+    let input_names: Vec<String> = e.inputs.iter().map(ToString::to_string).collect();
+    let struct_def = emit_struct(model, &e, derived, &counts);
+
+    let count_items = counts.iter().map(|(f, c)| {
+        let OpCount { add, mul, div, neg, calls } = *c;
+        quote!(#private::OperationCount { function: #f, additions: #add, multiplications: #mul, divisions: #div, negations: #neg, calls: #calls })
+    });
+    let count_len = counts.len();
+    let (dynamics_body, a_body, b_body) = (body("dynamics"), body("state_jacobian"), body("input_jacobian"));
+
+    let affine_impl = derived.affine.as_ref().map(|affine| {
+        let driftless = affine.drift.iter().all(Series::is_zero);
+        let (drift_body, fields_body) = (body("drift"), body("input_fields"));
+        quote! {
+            impl<T: #private::Real> #kinematic::ControlAffine<#nx, #nu> for #name<T> {
+                const DRIFTLESS: bool = #driftless;
+                #[inline]
+                fn drift(&self, #x: &#state) -> #state { #drift_body }
+                #[inline]
+                fn input_fields(&self, #x: &#state) -> #private::SMatrix<T, #nx, #nu> { #fields_body }
+            }
+        }
+    });
+    let bracket_items = (!brackets.is_empty()).then(|| {
+        let nb = brackets.len();
+        let names: Vec<&str> = brackets.iter().map(|b| b.name.as_str()).collect();
+        let lengths: Vec<usize> = brackets.iter().map(|b| b.length).collect();
+        let brackets_body = body("brackets");
+        let inherent = quote! {
+            /// The names of the Lie brackets, in the order of the columns of `brackets` (`f` is the drift).
+            pub const BRACKETS: [&'static str; #nb] = [#(#names),*];
+        };
+        let implementation = quote! {
+            impl<T: #private::Real> #kinematic::LieBrackets<#nx, #nu, #nb> for #name<T> {
+                const BRACKETS: [&'static str; #nb] = [#(#names),*];
+                const LENGTHS: [usize; #nb] = [#(#lengths),*];
+                #[inline]
+                fn brackets(&self, #x: &#state) -> #private::SMatrix<T, #nx, #nb> { #brackets_body }
+            }
+        };
+        (inherent, implementation)
+    });
+    let (bracket_consts, bracket_impl) = bracket_items.unzip();
+
+    quote! {
+        #struct_def
+
+        // On `f64` only, so that `Name::STATES` needs no type annotation; generic code reads the traits' constants.
+        impl #name<f64> {
+            /// The names of the states, in declaration order.
+            pub const STATES: [&'static str; #nx] = [#(#state_names),*];
+
+            /// The names of the inputs, in declaration order.
+            pub const INPUTS: [&'static str; #nu] = [#(#input_names),*];
+
+            #bracket_consts
+
+            /// The size of every generated function: arithmetic operations and function calls, a `sin`/`cos` pair of
+            /// one angle counted as one `sin_cos` call.
+            pub const OPERATION_COUNTS: [#private::OperationCount; #count_len] = [#(#count_items),*];
+        }
+
+        impl<T: #private::Real> #private::FirstOrderSystem<#nx, #nu> for #name<T> {
+            type Scalar = T;
+            const STATES: [&'static str; #nx] = [#(#state_names),*];
+            const INPUTS: [&'static str; #nu] = [#(#input_names),*];
+
+            #[inline]
+            fn rhs(&self, _t: T, #x: &#state, #u: &#input) -> #private::Result<#state, #private::DynamicsError> {
+                #private::check_finite("x", #x)?;
+                #private::check_finite("u", #u)?;
+                let #value = <Self as #kinematic::ControlSystem<#nx, #nu>>::dynamics(self, #x, #u);
+                #private::check_output(&#value)?;
+                #private::Ok(#value)
+            }
+        }
+
+        impl<T: #private::Real> #kinematic::ControlSystem<#nx, #nu> for #name<T> {
+            #[inline]
+            fn dynamics(&self, #x: &#state, #u: &#input) -> #state { #dynamics_body }
+            #[inline]
+            fn state_jacobian(&self, #x: &#state, #u: &#input) -> #private::SMatrix<T, #nx, #nx> { #a_body }
+            #[inline]
+            fn input_jacobian(&self, #x: &#state, #u: &#input) -> #private::SMatrix<T, #nx, #nu> { #b_body }
+        }
+
+        #affine_impl
+        #bracket_impl
+    }
+}
+
+fn emit_struct(
+    model: &Model<'_>,
+    e: &Emitter<'_>,
+    derived: &Derived,
+    counts: &[(&'static str, OpCount)],
+) -> TokenStream {
+    let krate = e.krate;
+    let private = quote!(#krate::__private);
+    let decl = model.decl;
+    let (attrs, vis, name) = (&decl.attrs, &decl.vis, &decl.name);
+    let mut doc = vec![String::new(), "# Derived".to_owned(), String::new(), "```text".to_owned()];
+    for (i, f) in derived.dynamics.iter().enumerate() {
+        doc.push(format!("dot({}) = {}", e.states[i], e.text(f)));
+    }
+    match &derived.affine {
+        Some(affine) => {
+            doc.push(String::new());
+            if affine.drift.iter().all(Series::is_zero) {
+                doc.push("driftless: f = Σ gk(x) uk".to_owned());
+            } else {
+                doc.push(format!("drift f = {}", e.vector_text(&affine.drift)));
+            }
+            for (k, g) in affine.fields.iter().enumerate() {
+                doc.push(format!("g{} ({}) = {}", k + 1, e.inputs[k], e.vector_text(g)));
+            }
+            for b in affine.brackets.iter().flatten().filter(|b| b.length > 1) {
+                doc.push(format!("{} = {}", b.name, e.vector_text(&b.field)));
+            }
+        }
+        None => {
+            doc.push(String::new());
+            doc.push("not control-affine: f is not affine in the inputs".to_owned());
+        }
+    }
+    doc.push("```".to_owned());
+    doc.extend([String::new(), "# Generated code".to_owned(), String::new()]);
+    doc.push("| function | + − | × | ÷ | negations | calls |".to_owned());
+    doc.push("|---|---:|---:|---:|---:|---:|".to_owned());
+    for (f, c) in counts {
+        doc.push(format!("| `{f}` | {} | {} | {} | {} | {} |", c.add, c.mul, c.div, c.neg, c.calls));
+    }
+    let fields = model.parameters.iter().map(|p| {
+        let field = &p.decl.name;
+        let field_attrs = &p.decl.attrs;
+        let about = match &p.default {
+            Some((_, literal)) => format!("Parameter `{field}` (default `{literal}`)."),
+            None => format!("Parameter `{field}`."),
+        };
+        let has_doc = field_attrs.iter().any(|a| a.path().is_ident("doc"));
+        let about = if has_doc { format!("\n{about}") } else { about };
+        quote!(#(#field_attrs)* #[doc = #about] pub #field: T,)
+    });
+    let phantom =
+        model.parameters.is_empty().then(|| quote!(#[doc(hidden)] pub __scalar: ::core::marker::PhantomData<T>,));
+    let all_defaults = model.parameters.iter().all(|p| p.default.is_some());
+    let new_doc = format!(
+        "The system in `f64` with every parameter at its declared default; for another scalar type use `Default`, \
+         as in `{name}::<f32>::default()`."
+    );
+    let default_impl = all_defaults.then(|| {
+        let inits = model.parameters.iter().map(|p| {
+            let field = &p.decl.name;
+            let value = float_literal(p.default.as_ref().map_or(0.0, |d| d.0));
+            quote!(#field: #private::constant::<T>(#value),)
+        });
+        let phantom_init = model.parameters.is_empty().then(|| quote!(__scalar: ::core::marker::PhantomData,));
+        quote! {
+            impl<T: #private::Real> #private::Default for #name<T> {
+                /// The system with every parameter at its declared default.
+                fn default() -> Self {
+                    Self { #(#inits)* #phantom_init }
+                }
+            }
+
+            impl #name<f64> {
+                #[doc = #new_doc]
+                #[must_use]
+                pub fn new() -> Self {
+                    <Self as #private::Default>::default()
+                }
+            }
+        }
+    });
+    quote! {
+        #(#attrs)*
+        #(#[doc = #doc])*
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        #vis struct #name<T = f64> {
+            #(#fields)*
+            #phantom
+        }
+
+        #default_impl
+    }
+}

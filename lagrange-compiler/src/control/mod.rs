@@ -1,0 +1,279 @@
+//! The `control_system!` compiler: a first-order system ẋ = f(x, u) to Rust for f, its Jacobians, its
+//! control-affine structure and its Lie brackets.
+//!
+//! The passes, each a pure function in its own module, chained in [`control_system_with`]:
+//!
+//! 1. [`parse`]: syn syntax to the [`ast`], recovering after errors (reusing the `lagrangian!` parsers);
+//! 2. [`check`]: sections, names, the dynamics' length and the bracket length validated into a [`check::Model`];
+//! 3. [`lower`]: the dynamics to the [`symbolic`](crate::symbolic) normal form with the shared lowering, inputs
+//!    renamed to `Var::Input`;
+//! 4. [`lie`]: the Jacobians, the affine split and the Lie brackets; [`locate`] finds where an input enters
+//!    non-linearly when brackets are requested of a system that is not control-affine;
+//! 5. [`emit`]: straight-line programs ([`crate::program`]) written as Rust ([`crate::emit::emit_program`]).
+//!
+//! Invariants of the expansion: it never panics; on errors it emits every error at once, next to a stub of the
+//! struct and its trait implementations so that uses of the system elsewhere add no cascade of errors.
+
+pub mod ast;
+pub mod check;
+pub mod emit;
+pub mod lie;
+pub mod locate;
+pub mod lower;
+pub mod parse;
+pub mod symbol;
+
+use proc_macro2::TokenStream;
+use quote::quote;
+
+use crate::ctxt::Ctxt;
+use crate::expand::Options;
+use crate::symbolic::Pool;
+use check::{BodyItem, Model};
+use lie::{Derived, LieError, hall_basis};
+use symbol::MAX_BRACKETS;
+
+/// Expands `control_system! { ... }` with the default options.
+#[must_use]
+pub fn control_system(input: TokenStream) -> TokenStream {
+    control_system_with(input, &Options::default())
+}
+
+/// Expands `control_system! { ... }`.
+#[must_use]
+pub fn control_system_with(input: TokenStream, options: &Options) -> TokenStream {
+    let cx = Ctxt::new();
+    let output = match parse::parse_declaration(input, &cx) {
+        Some(decl) => {
+            let model = check::check(&decl, &cx);
+            match derive_model(&model, &cx) {
+                Some((pool, derived)) if !cx.has_errors() => emit::emit(&pool, &model, &derived, &options.krate),
+                _ => stub(&model, &options.krate),
+            }
+        }
+        None => TokenStream::new(),
+    };
+    match cx.check() {
+        Ok(()) => output,
+        Err(e) => {
+            let errors = e.to_compile_error();
+            quote!(#errors #output)
+        }
+    }
+}
+
+fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, Derived)> {
+    let lower::Lowering { mut pool, scope, nx, dynamics } = lower::lower_model(model, cx);
+    let dynamics = dynamics?;
+    if cx.has_errors() {
+        return None;
+    }
+    let length = model.brackets.map(|(_, l)| l);
+    match lie::derive(&mut pool, model.inputs.len(), dynamics, length) {
+        Ok(derived) => Some((pool, derived)),
+        Err(errors) => {
+            let exprs = model.body.iter().find_map(|item| match item {
+                BodyItem::Dynamics { exprs, .. } => Some(*exprs),
+                BodyItem::Let(_) => None,
+            });
+            for e in errors {
+                report(model, &mut pool, &scope, nx, exprs.unwrap_or_default(), &e, cx);
+            }
+            None
+        }
+    }
+}
+
+fn report(
+    model: &Model<'_>,
+    pool: &mut Pool,
+    scope: &crate::lower::Scope,
+    nx: u16,
+    exprs: &[syn::Expr],
+    e: &LieError,
+    cx: &Ctxt,
+) {
+    let names = |list: &[usize]| -> String {
+        let names: Vec<String> = list.iter().map(|&k| model.inputs[k].name.to_string()).collect();
+        let plural = if names.len() == 1 { "input" } else { "inputs" };
+        format!("{plural} {}", crate::ctxt::name_list(&names))
+    };
+    match e {
+        LieError::NotAffine { state, inputs } => {
+            let Some(expr) = exprs.get(*state) else { return };
+            let (at, inputs) = locate::locate_nonlinear(pool, scope, nx, model.inputs.len(), expr)
+                .map_or_else(|| (expr, inputs.clone()), |(at, found)| (at, found));
+            let verb = if inputs.len() == 1 { "enters" } else { "enter" };
+            let through = match at {
+                syn::Expr::Path(p) => p.path.get_ident().filter(|i| scope.lookup_let(&i.to_string()).is_some()),
+                _ => None,
+            }
+            .map(|binding| format!(" (through `{binding}`)"))
+            .unwrap_or_default();
+            cx.error_spanned_by(
+                at,
+                format!(
+                    "`brackets` needs dynamics affine in the inputs, ẋ = f₀(x) + Σₖ gₖ(x) uₖ, but the {} {verb} the \
+                     derivative of `{}` non-linearly here{through}",
+                    names(&inputs),
+                    model.states[*state].name
+                ),
+            );
+        }
+        LieError::TooManyBrackets(count) => {
+            let Some((keyword, length)) = model.brackets else { return };
+            cx.error(
+                keyword.span(),
+                format!(
+                    "the brackets up to length {length} number {count}, more than the limit of {MAX_BRACKETS}: \
+                     request a shorter length"
+                ),
+            );
+        }
+        LieError::Symbolic(e) => cx.error(model.decl.name.span(), format!("the derivation stopped: {e}")),
+    }
+}
+
+/// The struct and trait implementations with bodies that are never run, emitted next to the errors.
+fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
+    let private = quote!(#krate::__private);
+    let kinematic = quote!(#krate::kinematic);
+    let decl = model.decl;
+    let (attrs, vis, name) = (&decl.attrs, &decl.vis, &decl.name);
+    let docs = attrs.iter().filter(|a| a.path().is_ident("doc"));
+    let fields = model.parameters.iter().map(|p| {
+        let f = &p.decl.name;
+        quote!(#[allow(missing_docs)] pub #f: T,)
+    });
+    // The stub has the real struct's fields so that struct literals elsewhere do not add errors.
+    let phantom =
+        model.parameters.is_empty().then(|| quote!(#[doc(hidden)] pub __scalar: ::core::marker::PhantomData<T>,));
+    let derives = crate::check::DERIVED.map(|d| syn::Ident::new(d, proc_macro2::Span::call_site()));
+    let mut out = quote! {
+        #(#docs)*
+        #[allow(dead_code)]
+        #[derive(#(#derives),*)]
+        #vis struct #name<T = f64> {
+            #(#fields)*
+            #phantom
+        }
+    };
+    if model.parameters.iter().all(|p| p.default.is_some()) {
+        out.extend(quote! {
+            impl<T: #private::Real> #private::Default for #name<T> {
+                fn default() -> Self { ::core::unimplemented!("this system failed to compile") }
+            }
+            impl #name<f64> {
+                #[allow(missing_docs)]
+                pub fn new() -> Self { ::core::unimplemented!("this system failed to compile") }
+            }
+        });
+    }
+    let (nx, nu) = (model.nx, model.nu);
+    if nx == 0 || nu == 0 {
+        return out;
+    }
+    let states: Vec<String> = model.states.iter().map(|n| n.name.to_string()).collect();
+    let inputs: Vec<String> = model.inputs.iter().map(|n| n.name.to_string()).collect();
+    // Rejected names leave gaps; the stub's name lists only need the right length.
+    let pad = |mut names: Vec<String>, n: usize| {
+        names.resize(n, String::new());
+        names
+    };
+    let (states, inputs) = (pad(states, nx), pad(inputs, nu));
+    let bracket_count = model.brackets.map(|(_, length)| hall_basis(nu, length).len().min(MAX_BRACKETS));
+    let bracket_names = bracket_count.map(|nb| {
+        let names = vec![""; nb];
+        quote!(#[allow(missing_docs)] pub const BRACKETS: [&'static str; #nb] = [#(#names),*];)
+    });
+    out.extend(quote! {
+        impl #name<f64> {
+            #[allow(missing_docs)]
+            pub const STATES: [&'static str; #nx] = [#(#states),*];
+            #[allow(missing_docs)]
+            pub const INPUTS: [&'static str; #nu] = [#(#inputs),*];
+            #bracket_names
+        }
+    });
+    let state = quote!(#private::SVector<T, #nx>);
+    let input = quote!(#private::SVector<T, #nu>);
+    let never = quote!(::core::unimplemented!("this system failed to compile"));
+    out.extend(quote! {
+        impl<T: #private::Real> #private::FirstOrderSystem<#nx, #nu> for #name<T> {
+            type Scalar = T;
+            const STATES: [&'static str; #nx] = [#(#states),*];
+            const INPUTS: [&'static str; #nu] = [#(#inputs),*];
+            fn rhs(&self, _: T, _: &#state, _: &#input) -> #private::Result<#state, #private::DynamicsError> { #never }
+        }
+        impl<T: #private::Real> #kinematic::ControlSystem<#nx, #nu> for #name<T> {
+            fn dynamics(&self, _: &#state, _: &#input) -> #state { #never }
+            fn state_jacobian(&self, _: &#state, _: &#input) -> #private::SMatrix<T, #nx, #nx> { #never }
+            fn input_jacobian(&self, _: &#state, _: &#input) -> #private::SMatrix<T, #nx, #nu> { #never }
+        }
+        impl<T: #private::Real> #kinematic::ControlAffine<#nx, #nu> for #name<T> {
+            const DRIFTLESS: bool = true;
+            fn drift(&self, _: &#state) -> #state { #never }
+            fn input_fields(&self, _: &#state) -> #private::SMatrix<T, #nx, #nu> { #never }
+        }
+    });
+    if let Some(nb) = bracket_count {
+        let names = vec![""; nb];
+        let lengths = vec![1usize; nb];
+        out.extend(quote! {
+            impl<T: #private::Real> #kinematic::LieBrackets<#nx, #nu, #nb> for #name<T> {
+                const BRACKETS: [&'static str; #nb] = [#(#names),*];
+                const LENGTHS: [usize; #nb] = [#(#lengths),*];
+                fn brackets(&self, _: &#state) -> #private::SMatrix<T, #nx, #nb> { #never }
+            }
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The expansion of a declaration, checked to be valid Rust, pretty-printed.
+    fn expand(input: TokenStream) -> String {
+        let tokens = control_system(input);
+        let file: syn::File = syn::parse2(tokens).expect("the expansion is valid Rust");
+        prettyplease::unparse(&file)
+    }
+
+    #[test]
+    fn unicycle_expands_to_straight_line_code() {
+        let code = expand(quote! {
+            pub struct Unicycle {
+                states: [x, y, theta],
+                inputs: [v, omega],
+                dynamics: [v * cos(theta), v * sin(theta), omega],
+                brackets: 2,
+            }
+        });
+        if std::env::var_os("SHOW_EXPANSION").is_some() {
+            println!("{code}");
+        }
+        assert!(
+            code.contains("ControlAffine<3usize, 2usize>") && code.contains("LieBrackets<3usize, 2usize, 3usize>"),
+            "{code}"
+        );
+        assert!(code.contains("const DRIFTLESS: bool = true"), "{code}");
+        assert!(!code.contains("compile_error"), "{code}");
+    }
+
+    #[test]
+    fn errors_come_with_a_stub() {
+        let code = expand(quote! {
+            pub struct Car {
+                states: [x, y, theta],
+                inputs: [v, phi],
+                dynamics: [v * cos(theta), v * sin(theta), v * tan(phi)],
+                brackets: 2,
+            }
+        });
+        assert!(code.contains("compile_error"), "{code}");
+        assert!(code.contains("unimplemented"), "{code}");
+        assert!(code.contains("LieBrackets<3usize, 2usize, 3usize>"), "{code}");
+    }
+}

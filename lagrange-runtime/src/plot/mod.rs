@@ -1,0 +1,104 @@
+//! Pictures of the dynamics as SVG or PNG files: phase portraits, time series and generic charts (feature `plot`).
+//!
+//! A [`Chart`] is plain data: a title, two labelled axes (the vertical one optionally logarithmic), a legend and
+//! layers of vector-field arrows, polylines and point markers. Recipes build the usual figures from the data of
+//! [`crate::phase`] ([`Chart::phase_portrait`], [`Chart::time_series`], [`Chart::scatter`]); the layer methods
+//! ([`Chart::field`], [`Chart::lines`], [`Chart::points`]) build any other, such as the path of a mechanism over a
+//! vector field. [`Chart::save`] draws one chart and [`save_panels`] several side by side, as SVG or PNG by the
+//! file's extension. Nothing here panics on bad input: every failure is a [`PlotError`].
+//!
+//! The drawing is done by `plotters`. Text in a PNG is rendered from DejaVu Sans, bundled with this crate and
+//! registered with plotters' pure-Rust `ab_glyph` renderer at the first drawing, rather than through plotters'
+//! `ttf` feature, which finds fonts with fontconfig and FreeType: the bundled font makes a PNG look the same on
+//! every machine, and building needs no system library.
+//!
+//! ```no_run
+//! use lagrange_runtime::phase::TimeSeries;
+//! use lagrange_runtime::plot::Chart;
+//!
+//! let times: Vec<f64> = (0..200).map(|k| f64::from(k) * 0.05).collect();
+//! let decay = TimeSeries { label: "e^(−t)".into(), values: times.iter().map(|t| (-t).exp()).collect(), times };
+//! Chart::time_series("Exponential decay", "t (s)", "x", &[decay]).with_log_y().save("decay.png", (800, 500))?;
+//! # Ok::<(), lagrange_runtime::plot::PlotError>(())
+//! ```
+
+mod chart;
+mod render;
+mod style;
+
+use std::path::{Path, PathBuf};
+
+use thiserror::Error;
+
+pub use chart::{Chart, Layer, LegendPosition};
+pub use style::{LineStyle, Marker, MarkerStyle, PALETTE, Rgb, palette};
+
+/// Why a picture could not be drawn or written.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum PlotError {
+    /// The file name does not end in `.svg` or `.png`.
+    #[error("unsupported picture format `{}`: the file name must end in `.svg` or `.png`", .path.display())]
+    UnsupportedFormat {
+        /// The file's path.
+        path: PathBuf,
+    },
+    /// The picture would be empty or too large.
+    #[error("invalid picture size {width}×{height}: both sides must be between 1 and {} pixels", render::MAX_SIDE)]
+    InvalidSize {
+        /// The requested width in pixels.
+        width: u32,
+        /// The requested height in pixels.
+        height: u32,
+    },
+    /// A figure needs at least one chart.
+    #[error("nothing to draw: a figure needs at least one chart")]
+    NoCharts,
+    /// An axis range is not finite or not increasing, or a logarithmic range does not start above zero.
+    #[error("invalid {axis} range ({}, {}): it must be finite and increasing, and positive on a log axis", .range.0, .range.1)]
+    InvalidRange {
+        /// `x` or `y`.
+        axis: &'static str,
+        /// The rejected range.
+        range: (f64, f64),
+    },
+    /// The bundled font could not be parsed.
+    #[error("the bundled font could not be loaded")]
+    Font,
+    /// plotters reported an error while drawing.
+    #[error("drawing failed: {message}")]
+    Drawing {
+        /// plotters' description of the error.
+        message: String,
+    },
+    /// The file could not be written.
+    #[error("could not write `{}`", .path.display())]
+    Io {
+        /// The file's path.
+        path: PathBuf,
+        /// The error of the file system.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The PNG encoder failed.
+    #[error("could not encode `{}` as PNG: {message}", .path.display())]
+    Encoding {
+        /// The file's path.
+        path: PathBuf,
+        /// The encoder's description of the error.
+        message: String,
+    },
+}
+
+/// Draws `charts` side by side, in equal panels from left to right, into the file at `path` of `size` = (width,
+/// height) pixels: SVG when the name ends in `.svg`, PNG when it ends in `.png` (in any case).
+///
+/// The file is replaced. Its folder must exist.
+///
+/// # Errors
+/// [`PlotError::UnsupportedFormat`] for another extension, [`PlotError::NoCharts`] for no chart,
+/// [`PlotError::InvalidSize`] for a side of 0 or above 4096 pixels, [`PlotError::InvalidRange`] for a bad axis
+/// range, and the errors of drawing, encoding and writing the file.
+pub fn save_panels(charts: &[Chart], path: impl AsRef<Path>, size: (u32, u32)) -> Result<(), PlotError> {
+    render::save(charts, path.as_ref(), size)
+}
