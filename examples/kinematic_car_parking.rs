@@ -1,7 +1,8 @@
 //! Parallel parking a kinematic car: the Lie brackets say which maneuvers move it where its wheels cannot roll.
 //!
 //! The car (rear axle reference, wheelbase L) has the steering angle φ as a state driven by its rate ω, so it is
-//! control-affine: g₁ drives (v), g₂ steers (ω). Following ε·g₁, ε·g₂, −ε·g₁, −ε·g₂ moves it by ε²[g₁, g₂] + O(ε³),
+//! control-affine: g₁ drives (v), g₂ steers (ω). With φ as an input instead, θ̇ = v tan φ / L is not affine in the
+//! inputs (asking for `brackets` is then a compile error at `tan(phi)`), and a real steering angle cannot jump. Following ε·g₁, ε·g₂, −ε·g₁, −ε·g₂ moves it by ε²[g₁, g₂] + O(ε³),
 //! which for the car is a turn in place; the sideways motion is the length-3 bracket [g₁, [g₁, g₂]], reached by the
 //! commutator of driving with that four-move maneuver: nine moves, displacement ε³[g₁, [g₁, g₂]] + O(ε⁴).
 //!

@@ -48,13 +48,15 @@ struct Locals {
 
 impl Locals {
     fn new(arguments: &[&str]) -> Locals {
-        let mut taken: HashSet<String> = arguments.iter().map(|s| (*s).to_owned()).collect();
+        let mut taken: HashSet<String> = arguments.iter().map(|s| format!("__{s}")).collect();
         taken.insert("self".to_owned());
         Locals { taken }
     }
 
     fn fresh(&mut self, base: &str) -> Ident {
-        let mut name = base.to_owned();
+        // Mixed-site hygiene keeps locals apart from the user's variables but not from the user's constants: a
+        // `const g` in scope would turn `let g = …` into a pattern. No one names a constant with two underscores.
+        let mut name = format!("__{base}");
         while self.taken.contains(&name) {
             name.push('_');
         }
@@ -63,9 +65,10 @@ impl Locals {
     }
 }
 
-/// The identifier of a function argument.
+/// The identifier of a function argument or a fixed local, prefixed like every generated local (see
+/// `Locals::fresh`).
 fn arg(name: &str) -> Ident {
-    Ident::new(name, Span::mixed_site())
+    Ident::new(&format!("__{name}"), Span::mixed_site())
 }
 
 /// How a function's program reads its variables.

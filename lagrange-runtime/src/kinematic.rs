@@ -26,7 +26,8 @@
 //! }
 //! ```
 //!
-//! Expressions are those of `lagrangian!` (numbers, names, `+ - * /`, `powi`, `powf`, `sqrt`, `sin`, `cos`, `tan`,
+//! The dynamics are a list, like the states, so that a missing or extra derivative is a compile error that names
+//! it. Expressions are those of `lagrangian!` (numbers, names, `+ - * /`, `powi`, `powf`, `sqrt`, `sin`, `cos`, `tan`,
 //! `exp`, `ln`, `PI`, `TAU`) over the states, inputs, parameters and earlier `let`s; `dot` and time `t` do not
 //! appear, since the dynamics section is the time derivative. `brackets: L` requires f to be affine in the inputs;
 //! otherwise the compile error points at the subexpression where an input enters non-linearly.

@@ -15,9 +15,10 @@ use crate::emit::{Loads, emit_program};
 use crate::program::{Builder, Node, NodeId, OpCount, Program};
 use crate::symbolic::{Pool, Series, Var};
 
-/// The identifier of a function argument.
+/// The identifier of a function argument, prefixed like every generated local so that no user constant can turn
+/// it into a pattern.
 fn arg(name: &str) -> Ident {
-    Ident::new(name, Span::mixed_site())
+    Ident::new(&format!("__{name}"), Span::mixed_site())
 }
 
 /// One emitted function: its name, body and size.

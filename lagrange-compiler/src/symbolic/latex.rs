@@ -42,34 +42,44 @@ impl LatexNames for () {
 }
 
 /// The names of a declaration's variables, plain as written (`th1`, `dot(th1)`) and in LaTeX by [`identifier`].
+///
+/// Every name is computed once, when the table is made: printing looks names up for every factor of every term.
 #[derive(Clone, Debug, Default)]
 pub struct Symbols {
     coordinates: Vec<String>,
     parameters: Vec<String>,
+    velocities: Vec<String>,
+    coordinates_latex: Vec<String>,
+    velocities_latex: Vec<String>,
+    parameters_latex: Vec<String>,
 }
 
 impl Symbols {
     /// The names of a system with these coordinates and parameters, in declaration order.
     #[must_use]
     pub fn new(coordinates: Vec<String>, parameters: Vec<String>) -> Symbols {
-        Symbols { coordinates, parameters }
+        Symbols {
+            velocities: coordinates.iter().map(|c| format!("dot({c})")).collect(),
+            coordinates_latex: coordinates.iter().map(|c| identifier(c)).collect(),
+            velocities_latex: coordinates.iter().map(|c| dotted(c)).collect(),
+            parameters_latex: parameters.iter().map(|p| identifier(p)).collect(),
+            coordinates,
+            parameters,
+        }
     }
+}
 
-    fn coordinate(&self, i: u16) -> String {
-        self.coordinates.get(usize::from(i)).cloned().unwrap_or_else(|| format!("q{i}"))
-    }
-
-    fn parameter(&self, i: u16) -> String {
-        self.parameters.get(usize::from(i)).cloned().unwrap_or_else(|| format!("p{i}"))
-    }
+/// The name at an index, or a numbered fallback for a variable the table does not know.
+fn lookup(names: &[String], i: u16, fallback: impl FnOnce() -> String) -> String {
+    names.get(usize::from(i)).cloned().unwrap_or_else(fallback)
 }
 
 impl Names for Symbols {
     fn name(&self, v: Var) -> String {
         match v {
-            Var::Coord(i) => self.coordinate(i),
-            Var::Vel(i) => format!("dot({})", self.coordinate(i)),
-            Var::Param(i) => self.parameter(i),
+            Var::Coord(i) => lookup(&self.coordinates, i, || format!("q{i}")),
+            Var::Vel(i) => lookup(&self.velocities, i, || format!("dot(q{i})")),
+            Var::Param(i) => lookup(&self.parameters, i, || format!("p{i}")),
             Var::Time => "t".to_owned(),
             Var::Input(i) => format!("u{i}"),
         }
@@ -79,9 +89,9 @@ impl Names for Symbols {
 impl LatexNames for Symbols {
     fn latex(&self, v: Var) -> String {
         match v {
-            Var::Coord(i) => identifier(&self.coordinate(i)),
-            Var::Vel(i) => dotted(&self.coordinate(i)),
-            Var::Param(i) => identifier(&self.parameter(i)),
+            Var::Coord(i) => lookup(&self.coordinates_latex, i, || format!("q_{{{i}}}")),
+            Var::Vel(i) => lookup(&self.velocities_latex, i, || format!("\\dot{{q}}_{{{i}}}")),
+            Var::Param(i) => lookup(&self.parameters_latex, i, || format!("p_{{{i}}}")),
             Var::Time => "t".to_owned(),
             Var::Input(i) => format!("u_{{{i}}}"),
         }

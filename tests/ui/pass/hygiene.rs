@@ -38,6 +38,19 @@ enum Option {
 /// A local `T`, the name of the generated scalar parameter.
 struct T;
 
+/// Lowercase constants named like the parameters, coordinates and arguments: generated `let`s and function
+/// arguments must not become patterns matching them.
+#[allow(non_upper_case_globals)]
+const m: f64 = 2.0;
+#[allow(non_upper_case_globals)]
+const theta: f64 = 0.5;
+#[allow(non_upper_case_globals)]
+const q: f64 = 0.5;
+#[allow(non_upper_case_globals)]
+const qd: f64 = 0.5;
+#[allow(non_upper_case_globals)]
+const x0: f64 = 0.5;
+
 lagrangian! {
     /// A spherical pendulum: every function of the expression language in one declaration.
     pub struct SphericalPendulum {
@@ -68,9 +81,10 @@ lagrangian! {
 fn main() {
     use lagrange::Lagrangian;
     let system = SphericalPendulum::new();
-    let q = lagrange::nalgebra::Vector2::new(1.0, 0.5);
-    let m = system.mass_matrix(&q);
-    assert!((m[(0, 0)] - 1.0).abs() < 1e-12);
+    let position = lagrange::nalgebra::Vector2::new(1.0, 0.5);
+    let mass = system.mass_matrix(&position);
+    assert!((mass[(0, 0)] - 1.0).abs() < 1e-12);
     let _ = (Vector, Option::None, T, sin as fn(f64) -> f64, cos as fn(f64) -> f64, sqrt as fn(f64) -> f64);
     let _: Result<()> = Ok(());
+    let _ = (m, theta, q, qd, x0);
 }
