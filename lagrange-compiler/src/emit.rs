@@ -7,7 +7,7 @@
 //! it is generic over the scalar type `T: Real` and compiles without warnings under `#![deny(warnings)]` and
 //! `#![deny(missing_docs)]`.
 
-use std::collections::{HashMap, HashSet};
+use crate::hash::{FxHashMap, FxHashSet};
 
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::{ToTokens, format_ident, quote};
@@ -37,18 +37,20 @@ impl Names<'_> {
             Var::Param(i) => self.parameters[i as usize].to_string(),
             Var::Time => "t".to_owned(),
             Var::Input(i) => format!("u{i}"),
+            Var::Acc(i) => format!("ddot({})", self.coordinates[i as usize]),
+            Var::Force(i) => format!("tau_{}", self.coordinates[i as usize]),
         }
     }
 }
 
 /// Hands out distinct hygienic identifiers.
 struct Locals {
-    taken: HashSet<String>,
+    taken: FxHashSet<String>,
 }
 
 impl Locals {
     fn new(arguments: &[&str]) -> Locals {
-        let mut taken: HashSet<String> = arguments.iter().map(|s| format!("__{s}")).collect();
+        let mut taken: FxHashSet<String> = arguments.iter().map(|s| format!("__{s}")).collect();
         taken.insert("self".to_owned());
         Locals { taken }
     }
@@ -81,36 +83,29 @@ pub struct Loads<'a> {
     pub load: &'a dyn Fn(Var) -> (String, TokenStream),
 }
 
-/// How a mechanical system's functions read their variables: `q`, `qd`, `self.<parameter>` and, for
-/// `Var::Input`, the argument `input` with locals named `<prefix>_<coordinate>`.
-fn mechanical_load<'n>(
-    names: &'n Names<'n>,
-    input: (&'static str, &'static str),
-) -> impl Fn(Var) -> (String, TokenStream) + 'n {
+/// How a mechanical system's functions read their variables: `q`, `qd`, `self.<parameter>`, `qdd` for
+/// accelerations, `tau` for generalized forces, `u` for inputs and `t` for time.
+fn mechanical_load<'n>(names: &'n Names<'n>) -> impl Fn(Var) -> (String, TokenStream) + 'n {
     move |v| {
-        let (q, qd) = (arg("q"), arg("qd"));
-        match v {
-            Var::Coord(k) => {
-                let k = k as usize;
-                (names.coordinates[k].to_string(), quote!(#q[#k]))
-            }
-            Var::Vel(k) => {
-                let k = k as usize;
-                (format!("dot_{}", names.coordinates[k]), quote!(#qd[#k]))
-            }
+        let coordinate =
+            |k: u16| names.coordinates.get(usize::from(k)).map_or_else(|| k.to_string(), ToString::to_string);
+        let (argument, name, k) = match v {
             Var::Param(k) => {
                 let p = names.parameters[k as usize];
-                (p.to_string(), quote!(self.#p))
+                return (p.to_string(), quote!(self.#p));
             }
-            Var::Time => ("time".to_owned(), quote!(t)),
-            Var::Input(k) => {
-                let (argument, prefix) = input;
-                let a = arg(argument);
-                let k = k as usize;
-                let base = names.coordinates.get(k).map_or_else(|| k.to_string(), ToString::to_string);
-                (format!("{prefix}_{base}"), quote!(#a[#k]))
+            Var::Time => {
+                let t = arg("t");
+                return ("time".to_owned(), quote!(#t));
             }
-        }
+            Var::Coord(k) => ("q", coordinate(k), k),
+            Var::Vel(k) => ("qd", format!("dot_{}", coordinate(k)), k),
+            Var::Acc(k) => ("qdd", format!("ddot_{}", coordinate(k)), k),
+            Var::Force(k) => ("tau", format!("tau_{}", coordinate(k)), k),
+            Var::Input(k) => ("u", format!("u{k}"), k),
+        };
+        let (a, k) = (arg(argument), usize::from(k));
+        (name, quote!(#a[#k]))
     }
 }
 
@@ -118,97 +113,159 @@ fn mechanical_load<'n>(
 ///
 /// Every local is hygienic and distinct; the sine and cosine of one argument come from one `sin_cos` call.
 pub fn emit_program(program: &Program, outputs: &[NodeId], loads: &Loads<'_>) -> (TokenStream, Vec<Ident>) {
-    let krate = loads.krate;
-    let private = quote!(#krate::__private);
-    let live = program.reachable(outputs);
-    let mut locals = Locals::new(loads.arguments);
-    let mut idents: Vec<Option<Ident>> = vec![None; program.len()];
-    let mut statements = TokenStream::new();
-    let mut temporaries = 0usize;
-    // The sine and the cosine of one argument come from one `sin_cos` call.
-    let mut sin_of = HashMap::new();
-    let mut cos_of = HashMap::new();
-    for (i, alive) in live.iter().enumerate() {
-        match (alive, program.node(NodeId::from_index(i))) {
-            (true, Node::Sin(a)) => {
-                sin_of.insert(a, i);
+    let name = |v: Var| (loads.load)(v).0;
+    let shared = SharedEmission::new(program, &[outputs], loads.krate, loads.arguments, &name);
+    shared.function(outputs, loads)
+}
+
+/// The emission of several functions from one program: every node gets one local name and one statement, computed
+/// once, and each function emits the statements of the nodes it needs. Variables are loaded per function, since
+/// one variable can come from different arguments in different functions.
+pub struct SharedEmission<'p> {
+    program: &'p Program,
+    idents: Vec<Option<Ident>>,
+    statements: Vec<Option<TokenStream>>,
+    /// For a node computed by a `sin_cos` call, the node of its partner (a sine's cosine or the reverse).
+    partner: FxHashMap<usize, usize>,
+}
+
+impl<'p> SharedEmission<'p> {
+    /// Names and emits every node that any of `uses` (the outputs of each function) needs; locals avoid every
+    /// name in `arguments`, and a variable's local is named `name(variable)`.
+    pub fn new(
+        program: &'p Program,
+        uses: &[&[NodeId]],
+        krate: &TokenStream,
+        arguments: &[&str],
+        name: &dyn Fn(Var) -> String,
+    ) -> SharedEmission<'p> {
+        let private = quote!(#krate::__private);
+        let all: Vec<NodeId> = uses.iter().flat_map(|u| u.iter().copied()).collect();
+        let live = program.reachable(&all);
+        let mut locals = Locals::new(arguments);
+        let mut idents: Vec<Option<Ident>> = vec![None; program.len()];
+        let mut statements: Vec<Option<TokenStream>> = vec![None; program.len()];
+        let mut temporaries = 0usize;
+        let mut sin_of = FxHashMap::default();
+        let mut cos_of = FxHashMap::default();
+        for (i, alive) in live.iter().enumerate() {
+            match (alive, program.node(NodeId::from_index(i))) {
+                (true, Node::Sin(a)) => {
+                    sin_of.insert(a, i);
+                }
+                (true, Node::Cos(a)) => {
+                    cos_of.insert(a, i);
+                }
+                _ => {}
             }
-            (true, Node::Cos(a)) => {
-                cos_of.insert(a, i);
-            }
-            _ => {}
         }
-    }
-    for i in 0..program.len() {
-        if !live[i] || idents[i].is_some() {
-            continue;
+        let mut partner = FxHashMap::default();
+        for i in 0..program.len() {
+            if !live[i] || idents[i].is_some() {
+                continue;
+            }
+            let node = program.node(NodeId::from_index(i));
+            let id = |n: NodeId, idents: &[Option<Ident>]| idents[n.index()].clone().expect("operands come first");
+            let statement = match node {
+                Node::Var(v) => {
+                    idents[i] = Some(locals.fresh(&name(v)));
+                    continue;
+                }
+                Node::Const(bits) => {
+                    let ident = locals.fresh(&format!("c{temporaries}"));
+                    temporaries += 1;
+                    let literal = float_literal(f64::from_bits(bits));
+                    let s = quote!(let #ident: T = #private::constant::<T>(#literal););
+                    idents[i] = Some(ident);
+                    s
+                }
+                Node::Sin(a) | Node::Cos(a) if sin_of.contains_key(&a) && cos_of.contains_key(&a) => {
+                    let base = match (program.node(a), &idents[a.index()]) {
+                        (Node::Var(_), Some(ident)) => ident.to_string().trim_start_matches("__").to_owned(),
+                        _ => format!("x{temporaries}"),
+                    };
+                    let (s_ident, c_ident) =
+                        (locals.fresh(&format!("sin_{base}")), locals.fresh(&format!("cos_{base}")));
+                    let x = id(a, &idents);
+                    let (si, ci) = (sin_of[&a], cos_of[&a]);
+                    idents[si] = Some(s_ident.clone());
+                    idents[ci] = Some(c_ident.clone());
+                    partner.insert(si, ci);
+                    partner.insert(ci, si);
+                    let s = quote!(let (#s_ident, #c_ident) = #private::ComplexField::sin_cos(#x););
+                    // The statement belongs to whichever of the two comes first; the other is its partner.
+                    statements[si.min(ci)] = Some(s);
+                    continue;
+                }
+                _ => {
+                    let expr = match node {
+                        Node::Add(a, b) => binary(quote!(+), id(a, &idents), id(b, &idents)),
+                        Node::Sub(a, b) => binary(quote!(-), id(a, &idents), id(b, &idents)),
+                        Node::Mul(a, b) => binary(quote!(*), id(a, &idents), id(b, &idents)),
+                        Node::Div(a, b) => binary(quote!(/), id(a, &idents), id(b, &idents)),
+                        Node::Neg(a) => {
+                            let a = id(a, &idents);
+                            quote!(-#a)
+                        }
+                        Node::Sin(a) => call(&private, "sin", id(a, &idents)),
+                        Node::Cos(a) => call(&private, "cos", id(a, &idents)),
+                        Node::Tan(a) => call(&private, "tan", id(a, &idents)),
+                        Node::Exp(a) => call(&private, "exp", id(a, &idents)),
+                        Node::Ln(a) => call(&private, "ln", id(a, &idents)),
+                        Node::Sqrt(a) => call(&private, "sqrt", id(a, &idents)),
+                        Node::Powi(a, n) => {
+                            let a = id(a, &idents);
+                            quote!(#private::ComplexField::powi(#a, #n))
+                        }
+                        Node::Powf(a, b) => {
+                            let (a, b) = (id(a, &idents), id(b, &idents));
+                            quote!(#private::ComplexField::powf(#a, #b))
+                        }
+                        Node::Var(_) | Node::Const(_) => TokenStream::new(),
+                    };
+                    let ident = locals.fresh(&format!("x{temporaries}"));
+                    temporaries += 1;
+                    let s = quote!(let #ident = #expr;);
+                    idents[i] = Some(ident);
+                    s
+                }
+            };
+            statements[i] = Some(statement);
         }
-        let node = program.node(NodeId::from_index(i));
-        let id = |n: NodeId, idents: &[Option<Ident>]| idents[n.index()].clone().expect("operands come first");
-        let statement = match node {
-            Node::Var(v) => {
-                let (name, load) = (loads.load)(v);
-                let ident = locals.fresh(&name);
-                let s = quote!(let #ident = #load;);
-                idents[i] = Some(ident);
-                s
-            }
-            Node::Const(bits) => {
-                let ident = locals.fresh(&format!("c{temporaries}"));
-                temporaries += 1;
-                let literal = float_literal(f64::from_bits(bits));
-                let s = quote!(let #ident: T = #private::constant::<T>(#literal););
-                idents[i] = Some(ident);
-                s
-            }
-            Node::Sin(a) | Node::Cos(a) if sin_of.contains_key(&a) && cos_of.contains_key(&a) => {
-                let base = match program.node(a) {
-                    Node::Var(v) => (loads.load)(v).0,
-                    _ => format!("x{temporaries}"),
-                };
-                let (s_ident, c_ident) = (locals.fresh(&format!("sin_{base}")), locals.fresh(&format!("cos_{base}")));
-                let x = id(a, &idents);
-                idents[sin_of[&a]] = Some(s_ident.clone());
-                idents[cos_of[&a]] = Some(c_ident.clone());
-                quote!(let (#s_ident, #c_ident) = #private::ComplexField::sin_cos(#x);)
-            }
-            _ => {
-                let expr = match node {
-                    Node::Add(a, b) => binary(quote!(+), id(a, &idents), id(b, &idents)),
-                    Node::Sub(a, b) => binary(quote!(-), id(a, &idents), id(b, &idents)),
-                    Node::Mul(a, b) => binary(quote!(*), id(a, &idents), id(b, &idents)),
-                    Node::Div(a, b) => binary(quote!(/), id(a, &idents), id(b, &idents)),
-                    Node::Neg(a) => {
-                        let a = id(a, &idents);
-                        quote!(-#a)
-                    }
-                    Node::Sin(a) => call(&private, "sin", id(a, &idents)),
-                    Node::Cos(a) => call(&private, "cos", id(a, &idents)),
-                    Node::Tan(a) => call(&private, "tan", id(a, &idents)),
-                    Node::Exp(a) => call(&private, "exp", id(a, &idents)),
-                    Node::Ln(a) => call(&private, "ln", id(a, &idents)),
-                    Node::Sqrt(a) => call(&private, "sqrt", id(a, &idents)),
-                    Node::Powi(a, n) => {
-                        let a = id(a, &idents);
-                        quote!(#private::ComplexField::powi(#a, #n))
-                    }
-                    Node::Powf(a, b) => {
-                        let (a, b) = (id(a, &idents), id(b, &idents));
-                        quote!(#private::ComplexField::powf(#a, #b))
-                    }
-                    Node::Var(_) | Node::Const(_) => TokenStream::new(),
-                };
-                let ident = locals.fresh(&format!("x{temporaries}"));
-                temporaries += 1;
-                let s = quote!(let #ident = #expr;);
-                idents[i] = Some(ident);
-                s
-            }
-        };
-        statements.extend(statement);
+        SharedEmission { program, idents, statements, partner }
     }
-    let outputs = outputs.iter().map(|o| idents[o.index()].clone().expect("outputs are live")).collect();
-    (statements, outputs)
+
+    /// The statements one function needs for `outputs`, variables loaded as `loads` says, and the outputs' locals.
+    #[must_use]
+    pub fn function(&self, outputs: &[NodeId], loads: &Loads<'_>) -> (TokenStream, Vec<Ident>) {
+        let mut live = self.program.reachable(outputs);
+        // A `sin_cos` statement defines both locals; its partner is needed as soon as one of them is.
+        for i in 0..live.len() {
+            if let (true, Some(&j)) = (live[i], self.partner.get(&i)) {
+                live[j] = true;
+            }
+        }
+        let mut statements = TokenStream::new();
+        for (i, alive) in live.iter().enumerate() {
+            if !alive {
+                continue;
+            }
+            match self.program.node(NodeId::from_index(i)) {
+                Node::Var(v) => {
+                    let ident = self.idents[i].clone().expect("every live node is named");
+                    let (_, load) = (loads.load)(v);
+                    statements.extend(quote!(let #ident = #load;));
+                }
+                _ => {
+                    if let Some(s) = &self.statements[i] {
+                        statements.extend(s.clone());
+                    }
+                }
+            }
+        }
+        let outputs = outputs.iter().map(|o| self.idents[o.index()].clone().expect("outputs are live")).collect();
+        (statements, outputs)
+    }
 }
 
 fn binary(op: TokenStream, a: Ident, b: Ident) -> TokenStream {
@@ -265,122 +322,88 @@ pub fn emit(
     let matrix = quote!(#private::SMatrix<T, #n, #n>);
     let (q, qd, tau, qdd) = (arg("q"), arg("qd"), arg("tau"), arg("qdd"));
 
-    // A function of series: the program of its outputs, shaped as a scalar, vector or matrix.
-    let series_function = |name: &'static str, outputs: &[&Series], uses_qd: bool, shape: Shape| -> Function {
-        let arguments: &'static [&'static str] = if uses_qd { &["q", "qd"] } else { &["q"] };
-        let mut builder = Builder::new(pool);
-        let ids = builder.outputs(outputs);
-        let program = builder.program;
-        let count = program.count(&ids);
-        let load = mechanical_load(&names, ("u", "u"));
-        let (statements, values) = emit_program(&program, &ids, &Loads { krate, arguments, load: &load });
-        let (uses_q, uses_v) = used_variables(&program, &ids);
-        let silence_q = (!uses_q).then(|| quote!(let _ = #q;));
-        let silence_qd = (uses_qd && !uses_v).then(|| quote!(let _ = #qd;));
-        let value = shape.construct(&private, n, &values);
-        Function { name, body: quote!(#silence_q #silence_qd #statements #value), count }
-    };
-
+    // One program for every function, so each common subexpression is built once; each function emits the part
+    // it needs.
     let mass: Vec<&Series> = derived.mass.iter().flatten().collect();
     let coriolis: Vec<&Series> = derived.coriolis.iter().flatten().collect();
     let force: Vec<Series> = derived.dissipation_gradient.iter().map(|s| pool.neg(s)).collect();
-    let mut fused: Vec<&Series> = mass.clone();
-    fused.extend(derived.bias.iter());
-    let mut functions = vec![
-        series_function("mass_matrix", &mass, false, Shape::Matrix),
-        series_function("coriolis_matrix", &coriolis, true, Shape::Matrix),
-        series_function("coriolis_vector", &derived.coriolis_vector.iter().collect::<Vec<_>>(), true, Shape::Vector),
-        series_function("gravity", &derived.gravity.iter().collect::<Vec<_>>(), false, Shape::Vector),
-        series_function("dissipation_function", &[&derived.dissipation], true, Shape::Scalar),
-        series_function("dissipation_force", &force.iter().collect::<Vec<_>>(), true, Shape::Vector),
-        series_function("kinetic_energy", &[&derived.kinetic], true, Shape::Scalar),
-        series_function("potential_energy", &[&derived.potential], false, Shape::Scalar),
-        series_function("energy_function", &[&derived.energy_function], true, Shape::Scalar),
-        series_function("mass_matrix_and_bias", &fused, true, Shape::MatrixAndVector),
+    let series_functions: Vec<(&'static str, Vec<&Series>, Shape)> = vec![
+        ("mass_matrix", mass.clone(), Shape::Matrix),
+        ("coriolis_matrix", coriolis, Shape::Matrix),
+        ("coriolis_vector", derived.coriolis_vector.iter().collect(), Shape::Vector),
+        ("gravity", derived.gravity.iter().collect(), Shape::Vector),
+        ("dissipation_function", vec![&derived.dissipation], Shape::Scalar),
+        ("dissipation_force", force.iter().collect(), Shape::Vector),
+        ("kinetic_energy", vec![&derived.kinetic], Shape::Scalar),
+        ("potential_energy", vec![&derived.potential], Shape::Scalar),
+        ("energy_function", vec![&derived.energy_function], Shape::Scalar),
+        ("mass_matrix_and_bias", mass.iter().copied().chain(derived.bias.iter()).collect(), Shape::MatrixAndVector),
     ];
+    let mut builder = Builder::new(pool);
+    let everything: Vec<&Series> =
+        series_functions.iter().flat_map(|(_, outputs, _)| outputs.iter().copied()).collect();
+    builder.prime(&everything);
+    let mut uses: Vec<(&'static str, Vec<NodeId>)> =
+        series_functions.iter().map(|(name, outputs, _)| (*name, builder.outputs(outputs))).collect();
+    let m: Vec<Vec<NodeId>> = derived.mass.iter().map(|row| builder.outputs(&row.iter().collect::<Vec<_>>())).collect();
+    let b: Vec<NodeId> = builder.outputs(&derived.bias.iter().collect::<Vec<_>>());
+    let mut program = builder.program;
 
-    // Inverse dynamics: τ_i = Σ_j M_ij q̈_j + b_i, one program with M and b.
-    {
-        let mut builder = Builder::new(pool);
-        let m: Vec<Vec<NodeId>> =
-            derived.mass.iter().map(|row| row.iter().map(|s| builder.series(s)).collect()).collect();
-        let b: Vec<NodeId> = derived.bias.iter().map(|s| builder.series(s)).collect();
-        let mut program = builder.program;
-        let acc: Vec<NodeId> = (0..n).map(|k| program.push(Node::Var(Var::Input(index(k))))).collect();
-        let tau_nodes: Vec<NodeId> = (0..n)
-            .map(|i| {
-                let mut sum = b[i];
-                for j in 0..n {
-                    let p = program.push(Node::Mul(m[i][j], acc[j]));
-                    sum = program.push(Node::Add(sum, p));
-                }
-                sum
-            })
-            .collect();
-        let count = program.count(&tau_nodes);
-        let load = mechanical_load(&names, ("qdd", "ddot"));
-        let loads = Loads { krate, arguments: &["q", "qd", "qdd"], load: &load };
-        let (statements, values) = emit_program(&program, &tau_nodes, &loads);
-        let (uses_q, uses_v) = used_variables(&program, &tau_nodes);
-        let silence = [(!uses_q).then(|| quote!(let _ = #q;)), (!uses_v).then(|| quote!(let _ = #qd;))];
-        let value = Shape::Vector.construct(&private, n, &values);
-        functions.push(Function { name: "inverse_dynamics", body: quote!(#(#silence)* #statements #value), count });
-    }
+    // Inverse dynamics: τ_i = Σ_j M_ij q̈_j + b_i.
+    let acc: Vec<NodeId> = (0..n).map(|k| program.push(Node::Var(Var::Acc(index(k))))).collect();
+    let inverse: Vec<NodeId> = (0..n)
+        .map(|i| {
+            let mut sum = b[i];
+            for j in 0..n {
+                let p = program.push(Node::Mul(m[i][j], acc[j]));
+                sum = program.push(Node::Add(sum, p));
+            }
+            sum
+        })
+        .collect();
+    uses.push(("inverse_dynamics", inverse));
 
-    // Forward dynamics: M and b in one program, then an unrolled LDLᵀ solve of M q̈ = τ − b.
+    // Forward dynamics: an unrolled LDLᵀ solve of M q̈ = τ − b; its outputs are q̈, the pivots and M's diagonal.
     if n <= MAX_UNROLLED_SOLVE {
-        let mut builder = Builder::new(pool);
-        let m: Vec<Vec<NodeId>> =
-            derived.mass.iter().map(|row| row.iter().map(|s| builder.series(s)).collect()).collect();
-        let b: Vec<NodeId> = derived.bias.iter().map(|s| builder.series(s)).collect();
-        let mut program = builder.program;
         let rhs: Vec<NodeId> = (0..n)
             .map(|i| {
-                let t = program.push(Node::Var(Var::Input(index(i))));
+                let t = program.push(Node::Var(Var::Force(index(i))));
                 program.push(Node::Sub(t, b[i]))
             })
             .collect();
         let (solution, pivots) = crate::program::ldl_solve(&mut program, &m, &rhs);
-        let mut outputs = solution.clone();
+        let mut outputs = solution;
         outputs.extend(&pivots);
         outputs.extend((0..n).map(|k| m[k][k]));
-        let count = program.count(&outputs);
-        let load = mechanical_load(&names, ("tau", "tau"));
-        let loads = Loads { krate, arguments: &["q", "qd", "tau"], load: &load };
-        let (statements, values) = emit_program(&program, &outputs, &loads);
-        let (uses_q, uses_v) = used_variables(&program, &outputs);
-        let silence = [(!uses_q).then(|| quote!(let _ = #q;)), (!uses_v).then(|| quote!(let _ = #qd;))];
-        let (x, rest) = values.split_at(n);
-        let (d, diagonal_idents) = rest.split_at(n);
-        let value = Shape::Vector.construct(&private, n, x);
-        let resolution = arg("resolution");
-        let inputs = quote!([("q", #q), ("qd", #qd), ("tau", #tau)]);
-        let checks = d.iter().zip(diagonal_idents).enumerate().map(|(k, (dk, mkk))| {
-            let coordinate = names.coordinates[k].to_string();
-            // The test of `check_pivot`, inline. NaN fails it, comparing as unordered; `abs` is not needed, since
-            // with the earlier pivots positive d_k ≤ m_kk, so a negative m_kk fails too.
-            quote! {
-                if #private::PartialOrd::partial_cmp(&#dk, &(#resolution * #mkk)) != #private::Some(#private::Ordering::Greater) {
-                    return #private::Err(#private::pivot_error(#inputs, #k, #coordinate, #dk));
-                }
+        uses.push(("forward_dynamics", outputs));
+    }
+
+    let load = mechanical_load(&names);
+    let name_of = |v: Var| load(v).0;
+    let all_uses: Vec<&[NodeId]> = uses.iter().map(|(_, u)| u.as_slice()).collect();
+    let shared = SharedEmission::new(&program, &all_uses, krate, &["q", "qd", "qdd", "tau", "t", "u", "x"], &name_of);
+    let loads = Loads { krate, arguments: &[], load: &load };
+    let mut functions = Vec::new();
+    for (name, outputs) in &uses {
+        let (statements, values) = shared.function(outputs, &loads);
+        let count = program.count(outputs);
+        let body = match *name {
+            "inverse_dynamics" => {
+                let value = Shape::Vector.construct(&private, n, &values);
+                quote!(#statements #value)
             }
-        });
-        let solved = arg("solved");
-        // Inputs are checked first, so that a non-finite input is named rather than the pivot it spoils; each
-        // pivot is tested inline and only a failure calls out of line.
-        let body = quote! {
-            #private::check_finite("q", #q)?;
-            #private::check_finite("qd", #qd)?;
-            #private::check_finite("tau", #tau)?;
-            #(#silence)*
-            #statements
-            let #resolution: T = #private::pivot_resolution::<T>(#n);
-            #(#checks)*
-            let #solved = #value;
-            #private::check_output(&#solved)?;
-            #private::Ok(#solved)
+            "forward_dynamics" => {
+                let (x, rest) = values.split_at(n);
+                let (d, diagonal) = rest.split_at(n);
+                forward_body(&private, &names, n, &statements, x, d, diagonal)
+            }
+            _ => {
+                let shape = series_functions.iter().find(|(f, _, _)| f == name).map_or(Shape::Vector, |(_, _, s)| *s);
+                let value = shape.construct(&private, n, &values);
+                quote!(#statements #value)
+            }
         };
-        functions.push(Function { name: "forward_dynamics", body, count });
+        functions.push(Function { name, body, count });
     }
 
     let coordinate_names: Vec<String> = names.coordinates.iter().map(ToString::to_string).collect();
@@ -513,22 +536,48 @@ pub fn emit(
     (tokens, counts)
 }
 
-fn index(k: usize) -> u16 {
-    u16::try_from(k).unwrap_or(u16::MAX)
+/// The body of the unrolled forward dynamics: the inputs checked first, so that a non-finite input is named rather
+/// than the pivot it spoils; each pivot tested inline against the resolution of `check_pivot`, only a failure
+/// calling out of line; the result checked for overflow.
+fn forward_body(
+    private: &TokenStream,
+    names: &Names<'_>,
+    n: usize,
+    statements: &TokenStream,
+    x: &[Ident],
+    d: &[Ident],
+    diagonal: &[Ident],
+) -> TokenStream {
+    let (q, qd, tau) = (arg("q"), arg("qd"), arg("tau"));
+    let value = Shape::Vector.construct(private, n, x);
+    let resolution = arg("resolution");
+    let inputs = quote!([("q", #q), ("qd", #qd), ("tau", #tau)]);
+    let checks = d.iter().zip(diagonal).enumerate().map(|(k, (dk, mkk))| {
+        let coordinate = names.coordinates[k].to_string();
+        // NaN fails the test, comparing as unordered; `abs` is not needed, since with the earlier pivots positive
+        // d_k ≤ m_kk, so a negative m_kk fails too.
+        quote! {
+            if #private::PartialOrd::partial_cmp(&#dk, &(#resolution * #mkk)) != #private::Some(#private::Ordering::Greater) {
+                return #private::Err(#private::pivot_error(#inputs, #k, #coordinate, #dk));
+            }
+        }
+    });
+    let solved = arg("solved");
+    quote! {
+        #private::check_finite("q", #q)?;
+        #private::check_finite("qd", #qd)?;
+        #private::check_finite("tau", #tau)?;
+        #statements
+        let #resolution: T = #private::pivot_resolution::<T>(#n);
+        #(#checks)*
+        let #solved = #value;
+        #private::check_output(&#solved)?;
+        #private::Ok(#solved)
+    }
 }
 
-/// Whether the part of a program that `outputs` need reads any coordinate, and any velocity.
-fn used_variables(program: &Program, outputs: &[NodeId]) -> (bool, bool) {
-    let live = program.reachable(outputs);
-    let mut used = (false, false);
-    for (i, alive) in live.iter().enumerate() {
-        match (alive, program.node(NodeId::from_index(i))) {
-            (true, Node::Var(Var::Coord(_))) => used.0 = true,
-            (true, Node::Var(Var::Vel(_))) => used.1 = true,
-            _ => {}
-        }
-    }
-    used
+fn index(k: usize) -> u16 {
+    u16::try_from(k).unwrap_or(u16::MAX)
 }
 
 /// The shape of a function's result.
@@ -593,6 +642,8 @@ fn emit_struct(
     for (f, c) in counts {
         doc.push(format!("| `{f}` | {} | {} | {} | {} | {} |", c.add, c.mul, c.div, c.neg, c.calls));
     }
+    // One attribute for the whole section: rustdoc joins attributes by lines anyway, and one literal is cheaper.
+    let doc = doc.join("\n");
     let fields = model.parameters.iter().map(|p| {
         let field = &p.decl.name;
         let field_attrs = &p.decl.attrs;
@@ -643,7 +694,7 @@ fn emit_struct(
     let table = Ident::new("EQUATIONS", Span::mixed_site());
     quote! {
         #(#attrs)*
-        #(#[doc = #doc])*
+        #[doc = #doc]
         #[derive(Clone, Copy, Debug, PartialEq)]
         #vis struct #name<T = f64> {
             #(#fields)*

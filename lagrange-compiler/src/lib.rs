@@ -20,6 +20,7 @@ pub mod ctxt;
 pub mod emit;
 pub mod equations;
 pub mod expand;
+pub mod hash;
 pub mod locate;
 pub mod lower;
 pub mod mechanics;

@@ -6,7 +6,7 @@
 //! by the most terms first), and `cos(k·q)`, `sin(k·q)` are built from one `sin_cos` per coordinate by the
 //! angle-addition formulas instead of a trigonometric call per combination.
 
-use std::collections::HashMap;
+use crate::hash::FxHashMap;
 
 use crate::symbolic::{Atom, AtomId, Coeff, Func, Pool, Series, SeriesId, Trig, TrigKind, Var};
 
@@ -67,7 +67,7 @@ pub enum Node {
 #[derive(Debug, Default)]
 pub struct Program {
     nodes: Vec<Node>,
-    ids: HashMap<Node, NodeId>,
+    ids: FxHashMap<Node, NodeId>,
 }
 
 /// Operation counts of the part of a program that some outputs need.
@@ -366,15 +366,19 @@ pub struct Builder<'a> {
     /// The program being built.
     pub program: Program,
     keys: Vec<Key>,
-    key_ids: HashMap<Key, KeyId>,
+    key_ids: FxHashMap<Key, KeyId>,
     /// Per key: whether it is a parameter (grouped apart), and its order for factoring ties.
     key_info: Vec<(bool, (u8, u32))>,
-    key_nodes: HashMap<KeyId, NodeId>,
-    series_nodes: HashMap<SeriesId, NodeId>,
-    trig_nodes: HashMap<Trig, NodeId>,
+    key_nodes: FxHashMap<KeyId, NodeId>,
+    series_nodes: FxHashMap<SeriesId, NodeId>,
+    trig_nodes: FxHashMap<Trig, NodeId>,
     counts: Vec<u32>,
     /// Per key, the number of terms of the current function's outputs that contain it.
     frequency: Vec<u32>,
+    /// Whether `frequency` was set by [`Builder::prime`] for every function to come.
+    primed: bool,
+    /// The node of every series built so far, so that functions sharing outputs build them once.
+    built: FxHashMap<Series, NodeId>,
 }
 
 impl<'a> Builder<'a> {
@@ -385,14 +389,29 @@ impl<'a> Builder<'a> {
             pool,
             program: Program::default(),
             keys: Vec::new(),
-            key_ids: HashMap::new(),
+            key_ids: FxHashMap::default(),
             key_info: Vec::new(),
-            key_nodes: HashMap::new(),
-            series_nodes: HashMap::new(),
-            trig_nodes: HashMap::new(),
+            key_nodes: FxHashMap::default(),
+            series_nodes: FxHashMap::default(),
+            trig_nodes: FxHashMap::default(),
             counts: Vec::new(),
             frequency: Vec::new(),
+            primed: false,
+            built: FxHashMap::default(),
         }
+    }
+
+    /// Counts how often each factor occurs in `series`, the outputs of every function this builder will build,
+    /// so that products are ordered alike in all of them (see [`Builder::outputs`]).
+    pub fn prime(&mut self, series: &[&Series]) {
+        let all: Vec<Vec<Term>> = series.iter().map(|s| self.terms(s)).collect();
+        self.frequency = vec![0; self.keys.len()];
+        for t in all.iter().flatten() {
+            for &(k, _) in &t.factors {
+                self.frequency[k as usize] += 1;
+            }
+        }
+        self.primed = true;
     }
 
     /// The nodes computing several outputs of one function, sharing every common subexpression among them.
@@ -400,26 +419,23 @@ impl<'a> Builder<'a> {
     /// How often each factor occurs across all the outputs decides the order of the products within a term: the
     /// most frequent factors are multiplied first, innermost, so that their partial products are shared.
     pub fn outputs(&mut self, outputs: &[&Series]) -> Vec<NodeId> {
-        let all: Vec<Vec<Term>> = outputs.iter().map(|s| self.terms(s)).collect();
-        self.frequency = vec![0; self.keys.len()];
-        for t in all.iter().flatten() {
-            for &(k, _) in &t.factors {
-                self.frequency[k as usize] += 1;
-            }
+        if !self.primed {
+            self.prime(outputs);
+            self.primed = false;
         }
-        all.into_iter()
-            .map(|terms| {
-                let signed = self.grouped_sum(terms);
-                self.apply_sign(signed)
-            })
-            .collect()
+        outputs.iter().map(|s| self.series(s)).collect()
     }
 
     /// The node computing a series.
     pub fn series(&mut self, s: &Series) -> NodeId {
+        if let Some(&node) = self.built.get(s) {
+            return node;
+        }
         let terms = self.terms(s);
         let signed = self.grouped_sum(terms);
-        self.apply_sign(signed)
+        let node = self.apply_sign(signed);
+        self.built.insert(s.clone(), node);
+        node
     }
 
     fn apply_sign(&mut self, s: Signed) -> NodeId {
@@ -437,7 +453,7 @@ impl<'a> Builder<'a> {
                 Atom::Var(Var::Time) => (false, (1, u32::MAX)),
                 Atom::Root { .. } | Atom::Func { .. } => (false, (3, atom.index())),
                 Atom::Var(Var::Vel(i)) => (false, (4, u32::from(*i))),
-                Atom::Var(Var::Input(i)) => (false, (5, u32::from(*i))),
+                Atom::Var(Var::Input(i) | Var::Acc(i) | Var::Force(i)) => (false, (5, u32::from(*i))),
             },
             Key::Trig(_) => (false, (2, u32::try_from(self.keys.len()).unwrap_or(u32::MAX))),
         };
@@ -472,7 +488,7 @@ impl<'a> Builder<'a> {
         }
         // First, R → P_R: the parameter polynomial multiplying each state-dependent monomial.
         let mut by_rest: Vec<(Factors, Vec<Term>)> = Vec::new();
-        let mut rest_index: HashMap<Factors, usize> = HashMap::new();
+        let mut rest_index: FxHashMap<Factors, usize> = FxHashMap::default();
         for t in terms {
             let (params, rest): (Factors, Factors) = t.factors.iter().partition(|(k, _)| self.key_info[*k as usize].0);
             let slot = *rest_index.entry(rest.clone()).or_insert_with(|| {
@@ -487,7 +503,7 @@ impl<'a> Builder<'a> {
         }
         // Then, P → the R's it multiplies, with P scaled so that its first coefficient is one.
         let mut groups: Vec<(Vec<Term>, Vec<Term>)> = Vec::new();
-        let mut group_index: HashMap<Vec<(KeyId, i32, Coeff)>, usize> = HashMap::new();
+        let mut group_index: FxHashMap<Vec<(KeyId, i32, Coeff)>, usize> = FxHashMap::default();
         for (rest, mut params) in by_rest {
             params.sort_by(|a, b| a.factors.cmp(&b.factors));
             let lead = params[0].coeff;

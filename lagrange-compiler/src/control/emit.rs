@@ -69,8 +69,11 @@ impl Emitter<'_> {
                     let p = self.parameters[j as usize];
                     (p.to_string(), quote!(self.#p))
                 }
-                // Lowering rejects `dot` and `t`, so these never occur.
-                Var::Vel(_) | Var::Time => ("zero".to_owned(), quote!(#private::constant::<T>(0.0))),
+                // Lowering rejects `dot` and `t`, and control systems have no accelerations or generalized forces,
+                // so these never occur.
+                Var::Vel(_) | Var::Time | Var::Acc(_) | Var::Force(_) => {
+                    ("zero".to_owned(), quote!(#private::constant::<T>(0.0)))
+                }
             }
         };
         let arguments: &[&str] = if with_input { &["x", "u"] } else { &["x"] };
@@ -94,6 +97,8 @@ impl Emitter<'_> {
             Var::Param(j) => self.parameters[j as usize].to_string(),
             Var::Vel(i) => format!("dot(q{i})"),
             Var::Time => "t".to_owned(),
+            Var::Acc(i) => format!("ddot(q{i})"),
+            Var::Force(i) => format!("tau{i}"),
         })
     }
 

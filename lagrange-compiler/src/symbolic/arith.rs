@@ -3,28 +3,38 @@
 //! Every function returns a canonical series (see the module invariants in `symbolic`). Constants are folded,
 //! integer combinations under `sin` and `cos` become Fourier factors, and everything else becomes an atom.
 
-use std::collections::HashMap;
 use std::ops::{Add as _, Mul as _};
 
 use super::trig::{self, TrigValue};
 use super::{Atom, Coeff, Func, MAX_ROOT_DEGREE, MAX_TERMS, Mono, MonoId, Pool, Series, SymError, Trig, TrigKind, Var};
 
-/// Accumulates terms into a canonical series.
+/// Accumulates terms into a canonical series: pushes are appended, and `finish` sorts once and merges equal
+/// monomials, which is cheaper than hashing for the short sums of mechanics.
 #[derive(Default)]
 struct Acc {
-    terms: HashMap<MonoId, Coeff>,
+    terms: Vec<(MonoId, Coeff)>,
 }
 
 impl Acc {
-    fn push(&mut self, m: MonoId, c: Coeff) {
-        let entry = self.terms.entry(m).or_insert(Coeff::ZERO);
-        *entry = entry.add(c);
+    fn with_capacity(n: usize) -> Acc {
+        Acc { terms: Vec::with_capacity(n) }
     }
 
-    fn finish(self) -> Series {
-        let mut terms: Vec<(MonoId, Coeff)> = self.terms.into_iter().filter(|(_, c)| !c.is_zero()).collect();
-        terms.sort_unstable_by_key(|(m, _)| *m);
-        Series::from_sorted(terms)
+    fn push(&mut self, m: MonoId, c: Coeff) {
+        self.terms.push((m, c));
+    }
+
+    fn finish(mut self) -> Series {
+        self.terms.sort_unstable_by_key(|(m, _)| *m);
+        let mut out: Vec<(MonoId, Coeff)> = Vec::with_capacity(self.terms.len());
+        for (m, c) in self.terms {
+            match out.last_mut() {
+                Some((last, sum)) if *last == m => *sum = sum.add(c),
+                _ => out.push((m, c)),
+            }
+        }
+        out.retain(|(_, c)| !c.is_zero());
+        Series::from_sorted(out)
     }
 }
 
@@ -126,14 +136,11 @@ impl Pool {
         if self.work > super::MAX_WORK {
             return Err(SymError::TooLarge);
         }
-        let mut acc = Acc::default();
+        let mut acc = Acc::with_capacity(a.len() * b.len());
         for &(ma, ca) in &a.terms {
             for &(mb, cb) in &b.terms {
                 let c = ca.mul(cb);
-                let product = self.mul_mono(ma, mb)?;
-                for &(m, k) in &product.terms {
-                    acc.push(m, c.mul(k));
-                }
+                self.mul_mono_into(ma, mb, c, &mut acc)?;
             }
         }
         let out = acc.finish();
@@ -377,6 +384,26 @@ impl Pool {
         }
         freq.sort_unstable_by_key(|(v, _)| *v);
         Some(freq)
+    }
+
+    /// Adds `c` times the product of two monomials to an accumulator, from the product cache when it is there.
+    fn mul_mono_into(&mut self, a: MonoId, b: MonoId, c: Coeff, acc: &mut Acc) -> Result<(), SymError> {
+        if a == MonoId::ONE || b == MonoId::ONE {
+            acc.push(if a == MonoId::ONE { b } else { a }, c);
+            return Ok(());
+        }
+        let key = if a <= b { (a, b) } else { (b, a) };
+        if let Some(s) = self.mul_cache.get(&key) {
+            for &(m, k) in &s.terms {
+                acc.push(m, c.mul(k));
+            }
+            return Ok(());
+        }
+        let product = self.mul_mono(a, b)?;
+        for &(m, k) in &product.terms {
+            acc.push(m, c.mul(k));
+        }
+        Ok(())
     }
 
     /// The product of two monomials as a series (a Fourier product gives two terms; a reduced root may give more).

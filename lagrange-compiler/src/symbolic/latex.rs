@@ -37,6 +37,8 @@ impl LatexNames for () {
             Var::Param(i) => format!("p_{{{i}}}"),
             Var::Time => "t".to_owned(),
             Var::Input(i) => format!("u_{{{i}}}"),
+            Var::Acc(i) => format!("\\ddot{{q}}_{{{i}}}"),
+            Var::Force(i) => format!("\\tau_{{{i}}}"),
         }
     }
 }
@@ -82,6 +84,8 @@ impl Names for Symbols {
             Var::Param(i) => lookup(&self.parameters, i, || format!("p{i}")),
             Var::Time => "t".to_owned(),
             Var::Input(i) => format!("u{i}"),
+            Var::Acc(i) => format!("ddot(q{i})"),
+            Var::Force(i) => format!("tau{i}"),
         }
     }
 }
@@ -94,6 +98,8 @@ impl LatexNames for Symbols {
             Var::Param(i) => lookup(&self.parameters_latex, i, || format!("p_{{{i}}}")),
             Var::Time => "t".to_owned(),
             Var::Input(i) => format!("u_{{{i}}}"),
+            Var::Acc(i) => format!("\\ddot{{q}}_{{{i}}}"),
+            Var::Force(i) => format!("\\tau_{{{i}}}"),
         }
     }
 }

@@ -28,7 +28,7 @@ pub mod latex;
 mod print;
 mod trig;
 
-use std::collections::HashMap;
+use crate::hash::FxHashMap;
 use std::fmt;
 
 pub use coeff::Coeff;
@@ -49,6 +49,10 @@ pub enum Var {
     Time,
     /// The input of this index.
     Input(u16),
+    /// The generalized acceleration of this index, an argument of emitted inverse dynamics.
+    Acc(u16),
+    /// The generalized force of this index, an argument of emitted forward dynamics.
+    Force(u16),
 }
 
 /// The id of an interned [`Atom`].
@@ -226,17 +230,17 @@ pub const MAX_ROOT_DEGREE: u32 = 12;
 #[derive(Debug)]
 pub struct Pool {
     atoms: Vec<Atom>,
-    atom_ids: HashMap<Atom, AtomId>,
+    atom_ids: FxHashMap<Atom, AtomId>,
     /// The variables each atom depends on, sorted.
     atom_vars: Vec<Box<[Var]>>,
     monos: Vec<Mono>,
-    mono_ids: HashMap<Mono, MonoId>,
+    mono_ids: FxHashMap<Mono, MonoId>,
     /// The variables each monomial depends on, sorted.
     mono_vars: Vec<Box<[Var]>>,
     series: Vec<Series>,
-    series_ids: HashMap<Series, SeriesId>,
-    mul_cache: HashMap<(MonoId, MonoId), Series>,
-    diff_cache: HashMap<(MonoId, Var), Series>,
+    series_ids: FxHashMap<Series, SeriesId>,
+    mul_cache: FxHashMap<(MonoId, MonoId), Series>,
+    diff_cache: FxHashMap<(MonoId, Var), Series>,
     /// The number of monomial products computed, bounded by [`MAX_WORK`].
     work: usize,
 }
@@ -253,15 +257,15 @@ impl Pool {
     pub fn new() -> Pool {
         let mut pool = Pool {
             atoms: Vec::new(),
-            atom_ids: HashMap::new(),
+            atom_ids: FxHashMap::default(),
             atom_vars: Vec::new(),
             monos: Vec::new(),
-            mono_ids: HashMap::new(),
+            mono_ids: FxHashMap::default(),
             mono_vars: Vec::new(),
             series: Vec::new(),
-            series_ids: HashMap::new(),
-            mul_cache: HashMap::new(),
-            diff_cache: HashMap::new(),
+            series_ids: FxHashMap::default(),
+            mul_cache: FxHashMap::default(),
+            diff_cache: FxHashMap::default(),
             work: 0,
         };
         let one = pool.intern_mono(Mono::default());

@@ -26,6 +26,8 @@ impl Names for () {
             Var::Param(i) => format!("p{i}"),
             Var::Time => "t".to_owned(),
             Var::Input(i) => format!("u{i}"),
+            Var::Acc(i) => format!("ddot(q{i})"),
+            Var::Force(i) => format!("tau{i}"),
         }
     }
 }
@@ -60,7 +62,7 @@ fn group_of(vars: impl IntoIterator<Item = Var>) -> Group {
     for v in vars {
         let g = match v {
             Var::Param(_) => Group::Parameters,
-            Var::Coord(_) | Var::Time | Var::Input(_) => Group::Coordinates,
+            Var::Coord(_) | Var::Time | Var::Input(_) | Var::Acc(_) | Var::Force(_) => Group::Coordinates,
             Var::Vel(_) => Group::Velocities,
         };
         group = group.max(g);
