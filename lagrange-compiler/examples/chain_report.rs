@@ -22,7 +22,7 @@ fn main() {
         let (m, c, g) = (count("mass_matrix"), count("coriolis_matrix"), count("gravity"));
         println!(
             "{n:>3} {micros:>12.0} {m:>8} {c:>8} {g:>8} {:>8} {:>8} {:>8}",
-            m + c + g,
+            count(lagrange_compiler::emit::JOINT_MASS_CORIOLIS_GRAVITY),
             count("mass_matrix_and_bias"),
             count("forward_dynamics")
         );

@@ -533,8 +533,19 @@ pub fn emit(
             }
         }
     };
+    // M, C and g as one program, sharing their subexpressions: the size a user comparing with other tools (which
+    // count the three together after common-subexpression elimination) would measure. Reported, not emitted.
+    let mut counts = counts;
+    let joint: Vec<NodeId> = ["mass_matrix", "coriolis_matrix", "gravity"]
+        .iter()
+        .flat_map(|f| uses.iter().find(|(g, _)| g == f).map(|(_, o)| o.clone()).unwrap_or_default())
+        .collect();
+    counts.push((JOINT_MASS_CORIOLIS_GRAVITY, program.count(&joint)));
     (tokens, counts)
 }
+
+/// The name under which [`emit`] reports the operation count of M, C and g together, sharing subexpressions.
+pub const JOINT_MASS_CORIOLIS_GRAVITY: &str = "M, C and g together";
 
 /// The body of the unrolled forward dynamics: the inputs checked first, so that a non-finite input is named rather
 /// than the pivot it spoils; each pivot tested inline against the resolution of `check_pivot`, only a failure

@@ -439,7 +439,20 @@ impl<'a> Builder<'a> {
     }
 
     fn apply_sign(&mut self, s: Signed) -> NodeId {
-        if s.neg { self.program.push(Node::Neg(s.node)) } else { s.node }
+        if !s.neg {
+            return s.node;
+        }
+        // −(a · v) = a · (−v) for a variable v: the negated variable is shared by every output that needs it, as
+        // the entries of a Coriolis column `−P·sin(q1 − q2)·q̇1` all multiply `−q̇1`.
+        if let Node::Mul(a, b) = self.program.node(s.node) {
+            for (x, v) in [(a, b), (b, a)] {
+                if matches!(self.program.node(v), Node::Var(_)) {
+                    let negated = self.program.push(Node::Neg(v));
+                    return self.program.push(Node::Mul(x, negated));
+                }
+            }
+        }
+        self.program.push(Node::Neg(s.node))
     }
 
     fn key_id(&mut self, key: Key) -> KeyId {
@@ -526,17 +539,32 @@ impl<'a> Builder<'a> {
     }
 
     /// `(Σ params) · (Σ rests)`, each factored.
-    fn product_of(&mut self, params: Vec<Term>, rests: Vec<Term>) -> Signed {
+    fn product_of(&mut self, params: Vec<Term>, mut rests: Vec<Term>) -> Signed {
         let p = self.sum(params);
+        // A single state-dependent monomial is split into its part in the coordinates and its part in the
+        // velocities, multiplied in that order: `(P·sin(q1 − q2))·q̇2` shares `P·sin(q1 − q2)` with `…·q̇1`.
+        let mut velocity_part = None;
+        if let [only] = rests.as_mut_slice() {
+            let (state, velocities): (Factors, Factors) =
+                only.factors.iter().partition(|(k, _)| self.key_info[*k as usize].1.0 < 4);
+            if !state.is_empty() && !velocities.is_empty() {
+                only.factors = state;
+                velocity_part = Some(self.term(&Term { coeff: Coeff::ONE, factors: velocities }));
+            }
+        }
         let r = self.sum(rests);
         let one = self.program.constant(1.0);
-        if p.node == one {
-            return Signed { node: r.node, neg: p.neg != r.neg };
+        let mut product = if p.node == one {
+            Signed { node: r.node, neg: p.neg != r.neg }
+        } else if r.node == one {
+            Signed { node: p.node, neg: p.neg != r.neg }
+        } else {
+            Signed { node: self.program.push(Node::Mul(p.node, r.node)), neg: p.neg != r.neg }
+        };
+        if let Some(w) = velocity_part {
+            product = Signed { node: self.program.push(Node::Mul(product.node, w.node)), neg: product.neg != w.neg };
         }
-        if r.node == one {
-            return Signed { node: p.node, neg: p.neg != r.neg };
-        }
-        Signed { node: self.program.push(Node::Mul(p.node, r.node)), neg: p.neg != r.neg }
+        product
     }
 
     /// A factored sum of terms.
