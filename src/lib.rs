@@ -11,6 +11,10 @@ pub use lagrange_runtime::*;
 pub mod prelude {
     pub use lagrange_macro::{control_system, lagrangian};
     pub use lagrange_runtime::nalgebra;
+    // Inputs, time, constraints, linearisation and the Hamiltonian (issue 4).
+    pub use lagrange_runtime::{
+        Actuated, Constrained, Hamiltonian, HamiltonianFlow, Linearize, SolveError, Stability, TimeVaryingLagrangian,
+    };
     pub use lagrange_runtime::{
         ConstantInput, ControlAffine, ControlSystem, Controller, DormandPrince, DynamicsError, Euler, FirstOrderSystem,
         IntegrationError, IntegrationFailure, Integrator, Lagrangian, LieBrackets, Real, Rk4, Trajectory, ZeroInput,

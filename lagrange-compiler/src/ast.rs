@@ -38,12 +38,14 @@ pub struct SectionItem {
 
 /// The value of a section.
 pub enum SectionValue {
-    /// `[a, b]`: the coordinates, and the span of the brackets.
+    /// `[a, b]`: the coordinates or the inputs, and the span of the brackets.
     Names(Vec<NameDecl>, proc_macro2::Span),
     /// `[m = 1.0, l]`: the parameters.
     Params(Vec<ParamDecl>),
-    /// An expression: an energy or the dissipation function.
+    /// An expression: an energy, the dissipation function, the power or the Baumgarte rate.
     Expr(Box<Expr>),
+    /// `[e1, e2]`: a list of expressions (forces, constraints), and the span of the brackets.
+    Exprs(Vec<Expr>, proc_macro2::Span),
     /// A value that did not parse; the error is already reported, and the section counts as present.
     Invalid,
 }

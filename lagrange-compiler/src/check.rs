@@ -1,8 +1,9 @@
 //! Validation of a parsed declaration: sections present once, names unique and not reserved, defaults numeric.
 //!
-//! Invariants of the returned [`Model`]: there is at least one coordinate; every name among coordinates,
+//! Invariants of the returned [`Model`]: there is at least one coordinate; every name among coordinates, inputs,
 //! parameters and `let` bindings is distinct and is not a function, a constant or `t`; every parameter default is a
-//! finite number; the required sections are present exactly once. Errors are recorded in the context; a model is
+//! finite number; the required sections are present exactly once and no section twice; a list section (`inputs`,
+//! `forces`, `constraints`, `velocity_constraints`) is not empty; `baumgarte` comes with some constraint. Errors are recorded in the context; a model is
 //! still returned where possible so later passes can report independent errors too.
 
 use std::collections::{HashMap, HashSet};
@@ -21,6 +22,12 @@ pub struct Model<'a> {
     pub decl: &'a Declaration,
     /// The generalized coordinates, in order.
     pub coordinates: Vec<&'a NameDecl>,
+    /// The declared inputs, in order; empty without an `inputs` section.
+    pub inputs: Vec<&'a NameDecl>,
+    /// Whether an `inputs` section is present (even if it did not parse).
+    pub has_inputs: bool,
+    /// The sections present, each once.
+    pub sections: HashSet<Section>,
     /// The parameters, in order.
     pub parameters: Vec<Param<'a>>,
     /// The `let` bindings and expression sections, in source order.
@@ -52,6 +59,17 @@ pub enum BodyItem<'a> {
         /// The expression.
         expr: &'a Expr,
     },
+    /// `forces: [...]` and the other sections that list expressions.
+    List {
+        /// The section's keyword token.
+        keyword: &'a Ident,
+        /// The section.
+        section: Section,
+        /// The expressions, in order.
+        exprs: &'a [Expr],
+        /// The span of the brackets.
+        brackets: Span,
+    },
 }
 
 /// The names no declaration may bind: functions, constants and time.
@@ -68,6 +86,11 @@ pub(crate) fn reserved(name: &str) -> Option<String> {
     None
 }
 
+/// The indefinite article of a kind of name: "an input", "a coordinate".
+fn article(kind: &str) -> &'static str {
+    if kind.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" }
+}
+
 /// Validates a declaration.
 pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
     let mut seen: HashMap<Section, &SectionItem> = HashMap::new();
@@ -75,6 +98,9 @@ pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
     let mut model = Model {
         decl,
         coordinates: Vec::new(),
+        inputs: Vec::new(),
+        has_inputs: false,
+        sections: HashSet::new(),
         parameters: Vec::new(),
         body: Vec::new(),
         rejected: HashSet::new(),
@@ -85,15 +111,19 @@ pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
     let mut bind = |ident: &Ident, kind: &'static str| {
         let name = ident.to_string();
         if let Some(why) = reserved(&name) {
-            cx.error(ident.span(), format!("`{name}` cannot be a {kind}: {why}; choose another name"));
+            cx.error(ident.span(), format!("`{name}` cannot be {} {kind}: {why}; choose another name", article(kind)));
             rejected.insert(name);
             return false;
         }
         if let Some((previous, _)) = names.get(&name) {
             let message = if *previous == kind {
-                format!("`{name}` is declared twice as a {kind}")
+                format!("`{name}` is declared twice as {} {kind}", article(kind))
             } else {
-                format!("`{name}` is declared as a {previous} and again as a {kind}; every name must be distinct")
+                format!(
+                    "`{name}` is declared as {} {previous} and again as {} {kind}; every name must be distinct",
+                    article(previous),
+                    article(kind)
+                )
             };
             cx.error(ident.span(), message);
             return false;
@@ -114,6 +144,16 @@ pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
                 }
                 seen.insert(s.section, s);
                 match &s.value {
+                    SectionValue::Names(list, brackets) if s.section == Section::Inputs => {
+                        if list.is_empty() {
+                            cx.error(*brackets, "no inputs: list at least one input, such as `inputs: [torque]`, or remove the section to have one generalized force per coordinate");
+                        }
+                        for n in list {
+                            if bind(&n.name, "input") {
+                                model.inputs.push(n);
+                            }
+                        }
+                    }
                     SectionValue::Names(list, brackets) => {
                         model.coordinates_valid = !list.is_empty();
                         if list.is_empty() {
@@ -123,6 +163,21 @@ pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
                             if bind(&n.name, "coordinate") {
                                 model.coordinates.push(n);
                             }
+                        }
+                    }
+                    SectionValue::Exprs(exprs, brackets) => {
+                        if exprs.is_empty() {
+                            cx.error(
+                                *brackets,
+                                format!("`{}` is empty: list {} or remove the section", s.section, s.section.meaning()),
+                            );
+                        } else {
+                            model.body.push(BodyItem::List {
+                                keyword: &s.keyword,
+                                section: s.section,
+                                exprs,
+                                brackets: *brackets,
+                            });
                         }
                     }
                     SectionValue::Params(list) => {
@@ -167,6 +222,18 @@ pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
             );
         }
     }
+    if let Some(item) = seen.get(&Section::Baumgarte)
+        && !seen.contains_key(&Section::Constraints)
+        && !seen.contains_key(&Section::VelocityConstraints)
+    {
+        cx.error(
+            item.keyword.span(),
+            "`baumgarte` stabilises constraints, but there are none: add `constraints` or `velocity_constraints`, or \
+             remove it",
+        );
+    }
+    model.has_inputs = seen.contains_key(&Section::Inputs);
+    model.sections = seen.keys().copied().collect();
     check_derives(decl, cx);
     model.rejected = rejected;
     model

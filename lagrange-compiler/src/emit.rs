@@ -13,7 +13,6 @@ use proc_macro2::{Ident, Span, TokenStream};
 use quote::{ToTokens, format_ident, quote};
 
 use crate::check::Model;
-use crate::mechanics::Derived;
 use crate::program::{Builder, Node, NodeId, OpCount, Program};
 use crate::symbolic::{Pool, Series, Var};
 
@@ -304,12 +303,19 @@ struct Function {
 
 /// Emits the struct, its inherent items and the runtime trait implementations, and returns the operation counts
 /// of every generated function.
+///
+/// A system whose energies depend on time implements `TimeVaryingLagrangian` with the same bodies, each function
+/// taking `t` first (the bodies load time from it), instead of `Lagrangian`. The traits of inputs, forces,
+/// constraints, linearisation and the Hamiltonian come from [`crate::emit_system`], which also emits the
+/// `FirstOrderSystem` of every system that is not [classic](crate::expand::System::is_classic).
 pub fn emit(
     pool: &Pool,
     model: &Model<'_>,
-    derived: &Derived,
+    system: &crate::expand::System,
     krate: &TokenStream,
 ) -> (TokenStream, Vec<(&'static str, OpCount)>) {
+    let derived = &system.derived;
+    let extension = crate::emit_system::emit_system(pool, model, system, krate);
     let names = Names {
         krate: krate.clone(),
         coordinates: model.coordinates.iter().map(|c| &c.name).collect(),
@@ -412,8 +418,9 @@ pub fn emit(
     let input_names: Vec<String> = coordinate_names.iter().map(|c| format!("tau_{c}")).collect();
     let nx = 2 * n;
     let state = quote!(#private::SVector<T, #nx>);
-    let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.name, f.count)).collect();
-    let struct_def = emit_struct(model, &names, derived, pool, &counts);
+    let counts: Vec<(&'static str, OpCount)> =
+        functions.iter().map(|f| (f.name, f.count)).chain(extension.counts.iter().copied()).collect();
+    let struct_def = emit_struct(model, &names, system, pool, &counts);
     let (x, u) = (arg("x"), arg("u"));
     let indices: Vec<usize> = (0..n).collect();
     let shifted: Vec<usize> = (n..2 * n).collect();
@@ -444,10 +451,23 @@ pub fn emit(
         "inverse_dynamics",
     ]
     .map(|f| body_of(f).unwrap_or_default());
+    // A time-varying system takes the time first in every method; bodies that do not read it silence it.
+    let t = arg("t");
+    let (time, silence_time, lagrangian) = if derived.time_varying {
+        (quote!(#t: T,), quote!(let _ = #t;), quote!(#private::TimeVaryingLagrangian<#n>))
+    } else {
+        (TokenStream::new(), TokenStream::new(), quote!(#private::Lagrangian<#n>))
+    };
     let forward = body_of("forward_dynamics").map(|body| {
         quote! {
             #[inline]
-            fn forward_dynamics(&self, #q: &#vector, #qd: &#vector, #tau: &#vector) -> #private::Result<#vector, #private::DynamicsError> { #body }
+            fn forward_dynamics(&self, #time #q: &#vector, #qd: &#vector, #tau: &#vector) -> #private::Result<#vector, #private::DynamicsError> { #silence_time #body }
+        }
+    });
+    let explicit_momentum_rate = extension.explicit_momentum_rate.as_ref().map(|body| {
+        quote! {
+            #[inline]
+            fn explicit_momentum_rate(&self, #time #q: &#vector, #qd: &#vector) -> #vector { #silence_time #body }
         }
     });
     let count_items = counts.iter().map(|(f, c)| {
@@ -455,6 +475,26 @@ pub fn emit(
         quote!(#private::OperationCount { function: #f, additions: #add, multiplications: #mul, divisions: #div, negations: #neg, calls: #calls })
     });
     let count_len = counts.len();
+    // The phase-space dynamics of a classic system, u = τ; every other system gets its own from `emit_system`.
+    let first_order = (!extension.first_order).then(|| {
+        quote! {
+            impl<T: #private::Real> #private::FirstOrderSystem<#nx, #n> for #name<T> {
+                type Scalar = T;
+                const STATES: [&'static str; #nx] = [#(#state_names),*];
+                const INPUTS: [&'static str; #n] = [#(#input_names),*];
+
+                #[inline]
+                fn rhs(&self, _t: T, #x: &#state, #u: &#vector) -> #private::Result<#state, #private::DynamicsError> {
+                    #private::check_finite("x", #x)?;
+                    #private::check_finite("u", #u)?;
+                    let (#q, #qd) = Self::split_state(#x);
+                    let #qdd = <Self as #private::Lagrangian<#n>>::forward_dynamics(self, &#q, &#qd, #u)?;
+                    #private::Ok(#private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#qd[#indices],)* #(#qdd[#indices],)*]])))
+                }
+            }
+        }
+    });
+    let extension_tokens = &extension.tokens;
 
     let tokens = quote! {
         #struct_def
@@ -489,49 +529,39 @@ pub fn emit(
             }
         }
 
-        impl<T: #private::Real> #private::Lagrangian<#n> for #name<T> {
+        impl<T: #private::Real> #lagrangian for #name<T> {
             type Scalar = T;
             const COORDINATES: [&'static str; #n] = [#(#coordinate_names),*];
 
             #[inline]
-            fn mass_matrix(&self, #q: &#vector) -> #matrix { #mass_body }
+            fn mass_matrix(&self, #time #q: &#vector) -> #matrix { #silence_time #mass_body }
             #[inline]
-            fn coriolis_matrix(&self, #q: &#vector, #qd: &#vector) -> #matrix { #coriolis_body }
+            fn coriolis_matrix(&self, #time #q: &#vector, #qd: &#vector) -> #matrix { #silence_time #coriolis_body }
             #[inline]
-            fn coriolis_vector(&self, #q: &#vector, #qd: &#vector) -> #vector { #coriolis_vector_body }
+            fn coriolis_vector(&self, #time #q: &#vector, #qd: &#vector) -> #vector { #silence_time #coriolis_vector_body }
+            #explicit_momentum_rate
             #[inline]
-            fn gravity(&self, #q: &#vector) -> #vector { #gravity_body }
+            fn gravity(&self, #time #q: &#vector) -> #vector { #silence_time #gravity_body }
             #[inline]
-            fn dissipation_function(&self, #q: &#vector, #qd: &#vector) -> T { #dissipation_body }
+            fn dissipation_function(&self, #time #q: &#vector, #qd: &#vector) -> T { #silence_time #dissipation_body }
             #[inline]
-            fn dissipation_force(&self, #q: &#vector, #qd: &#vector) -> #vector { #dissipation_force_body }
+            fn dissipation_force(&self, #time #q: &#vector, #qd: &#vector) -> #vector { #silence_time #dissipation_force_body }
             #[inline]
-            fn kinetic_energy(&self, #q: &#vector, #qd: &#vector) -> T { #kinetic_body }
+            fn kinetic_energy(&self, #time #q: &#vector, #qd: &#vector) -> T { #silence_time #kinetic_body }
             #[inline]
-            fn potential_energy(&self, #q: &#vector) -> T { #potential_body }
+            fn potential_energy(&self, #time #q: &#vector) -> T { #silence_time #potential_body }
             #[inline]
-            fn energy_function(&self, #q: &#vector, #qd: &#vector) -> T { #energy_function_body }
+            fn energy_function(&self, #time #q: &#vector, #qd: &#vector) -> T { #silence_time #energy_function_body }
             #[inline]
-            fn mass_matrix_and_bias(&self, #q: &#vector, #qd: &#vector) -> (#matrix, #vector) { #fused_body }
+            fn mass_matrix_and_bias(&self, #time #q: &#vector, #qd: &#vector) -> (#matrix, #vector) { #silence_time #fused_body }
             #forward
             #[inline]
-            fn inverse_dynamics(&self, #q: &#vector, #qd: &#vector, #qdd: &#vector) -> #vector { #inverse_body }
+            fn inverse_dynamics(&self, #time #q: &#vector, #qd: &#vector, #qdd: &#vector) -> #vector { #silence_time #inverse_body }
         }
 
-        impl<T: #private::Real> #private::FirstOrderSystem<#nx, #n> for #name<T> {
-            type Scalar = T;
-            const STATES: [&'static str; #nx] = [#(#state_names),*];
-            const INPUTS: [&'static str; #n] = [#(#input_names),*];
+        #first_order
 
-            #[inline]
-            fn rhs(&self, _t: T, #x: &#state, #u: &#vector) -> #private::Result<#state, #private::DynamicsError> {
-                #private::check_finite("x", #x)?;
-                #private::check_finite("u", #u)?;
-                let (#q, #qd) = Self::split_state(#x);
-                let #qdd = <Self as #private::Lagrangian<#n>>::forward_dynamics(self, &#q, &#qd, #u)?;
-                #private::Ok(#private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#qd[#indices],)* #(#qdd[#indices],)*]])))
-            }
-        }
+        #extension_tokens
     };
     // M, C and g as one program, sharing their subexpressions: the size a user comparing with other tools (which
     // count the three together after common-subexpression elimination) would measure. Reported, not emitted.
@@ -626,10 +656,11 @@ impl Shape {
 fn emit_struct(
     model: &Model<'_>,
     names: &Names<'_>,
-    derived: &Derived,
+    system: &crate::expand::System,
     pool: &Pool,
     counts: &[(&'static str, OpCount)],
 ) -> TokenStream {
+    let derived = &system.derived;
     let krate = &names.krate;
     let private = quote!(#krate::__private);
     let decl = model.decl;
@@ -638,7 +669,13 @@ fn emit_struct(
         names.coordinates.iter().map(ToString::to_string).collect(),
         names.parameters.iter().map(ToString::to_string).collect(),
     );
-    let equations = crate::equations::equations(pool, derived, &symbols, crate::equations::MAX_SHOWN_TERMS);
+    let mut equations = crate::equations::equations(pool, derived, &symbols, crate::equations::MAX_SHOWN_TERMS);
+    equations.equations.extend(crate::equations::system_equations(
+        pool,
+        system,
+        &symbols,
+        crate::equations::MAX_SHOWN_TERMS,
+    ));
     // The equations as text, which reads anywhere, then in LaTeX, which the README's KaTeX header renders.
     let mut doc = vec![String::new(), "# Derived equations".to_owned(), String::new(), "```text".to_owned()];
     doc.extend(equations.equations.iter().map(ToString::to_string));

@@ -6,13 +6,19 @@
 //! (when there is a dissipation function). Text names use the code's 0-based indices (`M[0][1]` is
 //! `mass_matrix(q)[(0, 1)]`); LaTeX symbols use the mathematical 1-based ones (`M_{12}`).
 //!
+//! [`system_equations`] continues the list for the newer sections, each group only when it applies: ∂²L/∂q̇∂t when
+//! the energies depend on time; the generalized forces Q and the nonzero entries of B when the declaration has
+//! inputs, forces or a power; φ, ψ, the nonzero entries of J and γ when it has constraints. A declaration without
+//! those sections has exactly the equations it had before they existed.
+//!
 //! What the generated docs and `equations()` hold is limited to [`MAX_SHOWN_TERMS`] terms an equation, so that a
 //! long chain does not embed megabytes of text; [`crate::expand::report`] and the inspection tool have them whole.
 
 use std::fmt;
 
+use crate::expand::System;
 use crate::mechanics::Derived;
-use crate::symbolic::{Pool, Series, Symbols};
+use crate::symbolic::{LatexNames, Names, Pool, Series, Symbols, Var};
 
 /// One derived equation: a named quantity and its value.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -97,21 +103,7 @@ pub fn equations(pool: &Pool, derived: &Derived, symbols: &Symbols, max_terms: u
     let n = derived.n;
     let mut list = Vec::new();
     let mut push = |name: String, symbol: String, s: &Series| {
-        let equation = if s.len() > max_terms {
-            let shown: Vec<Series> = s.terms()[..max_terms].iter().map(|&(m, c)| Series::from_term(m, c)).collect();
-            let shown = pool.sum(&shown);
-            let (all, text) = (s.len(), pool.to_text(&shown, symbols));
-            let latex = pool.to_latex(&shown, symbols);
-            Equation {
-                name,
-                symbol,
-                text: format!("{text} + … ({all} terms, {max_terms} shown)"),
-                latex: format!("{latex} + \\dots"),
-            }
-        } else {
-            Equation { name, symbol, text: pool.to_text(s, symbols), latex: pool.to_latex(s, symbols) }
-        };
-        list.push(equation);
+        list.push(equation(pool, name, symbol, s, symbols, max_terms));
     };
     let dissipative = !derived.dissipation.is_zero();
     push("T".to_owned(), "T".to_owned(), &derived.kinetic);
@@ -147,6 +139,118 @@ pub fn equations(pool: &Pool, derived: &Derived, symbols: &Symbols, max_terms: u
         }
     }
     Equations { equations: list }
+}
+
+/// One equation, its value cut after `max_terms` terms.
+fn equation(
+    pool: &Pool,
+    name: String,
+    symbol: String,
+    s: &Series,
+    names: &dyn LatexNames,
+    max_terms: usize,
+) -> Equation {
+    if s.len() > max_terms {
+        let shown: Vec<Series> = s.terms()[..max_terms].iter().map(|&(m, c)| Series::from_term(m, c)).collect();
+        let shown = pool.sum(&shown);
+        let (all, text) = (s.len(), pool.to_text(&shown, names));
+        let latex = pool.to_latex(&shown, names);
+        Equation {
+            name,
+            symbol,
+            text: format!("{text} + … ({all} terms, {max_terms} shown)"),
+            latex: format!("{latex} + \\dots"),
+        }
+    } else {
+        Equation { name, symbol, text: pool.to_text(s, names), latex: pool.to_latex(s, names) }
+    }
+}
+
+/// The names of a system's variables with its inputs named as declared (`tau_x` for the generalized force on `x`
+/// when the inputs are not declared).
+pub struct SystemSymbols<'a> {
+    symbols: &'a Symbols,
+    inputs: Vec<(String, String)>,
+}
+
+impl<'a> SystemSymbols<'a> {
+    /// The names of `symbols` with these inputs.
+    #[must_use]
+    pub fn new(symbols: &'a Symbols, inputs: &[String]) -> SystemSymbols<'a> {
+        let inputs = inputs.iter().map(|u| (u.clone(), crate::symbolic::latex::identifier(u))).collect();
+        SystemSymbols { symbols, inputs }
+    }
+}
+
+impl Names for SystemSymbols<'_> {
+    fn name(&self, v: Var) -> String {
+        match v {
+            Var::Input(i) if usize::from(i) < self.inputs.len() => self.inputs[usize::from(i)].0.clone(),
+            _ => self.symbols.name(v),
+        }
+    }
+}
+
+impl LatexNames for SystemSymbols<'_> {
+    fn latex(&self, v: Var) -> String {
+        match v {
+            Var::Input(i) if usize::from(i) < self.inputs.len() => self.inputs[usize::from(i)].1.clone(),
+            _ => self.symbols.latex(v),
+        }
+    }
+}
+
+/// The equations of the newer sections (see the module documentation), after those of [`equations`].
+#[must_use]
+pub fn system_equations(pool: &Pool, system: &System, symbols: &Symbols, max_terms: usize) -> Vec<Equation> {
+    let names = SystemSymbols::new(symbols, &system.inputs);
+    let n = system.derived.n;
+    let mut list = Vec::new();
+    let mut push = |name: String, symbol: String, s: &Series| {
+        list.push(equation(pool, name, symbol, s, &names, max_terms));
+    };
+    if system.derived.time_varying {
+        for i in 0..n {
+            let symbol = format!("\\frac{{\\partial^2 L}}{{\\partial \\dot{{q}}_{{{}}}\\,\\partial t}}", i + 1);
+            push(format!("(d2L/dqd dt)[{i}]"), symbol, &system.derived.explicit_time[i]);
+        }
+    }
+    let forces = &system.forces;
+    if forces.applied || forces.declared_inputs {
+        for i in 0..n {
+            push(format!("Q[{i}]"), format!("Q_{{{}}}", i + 1), &forces.total[i]);
+        }
+    }
+    if forces.declared_inputs {
+        for i in 0..n {
+            for k in 0..forces.inputs {
+                if !forces.input_matrix[i][k].is_zero() {
+                    let symbol = format!("B_{{{}}}", subscript(n.max(forces.inputs), &[i, k]));
+                    push(format!("B[{i}][{k}]"), symbol, &forces.input_matrix[i][k]);
+                }
+            }
+        }
+    }
+    if let Some(c) = &system.constraints {
+        let k = c.velocity.len();
+        for r in 0..c.holonomic {
+            push(format!("phi[{r}]"), format!("\\phi_{{{}}}", r + 1), &c.position[r]);
+        }
+        for r in 0..k {
+            push(format!("psi[{r}]"), format!("\\psi_{{{}}}", r + 1), &c.velocity[r]);
+        }
+        for r in 0..k {
+            for i in 0..n {
+                if !c.jacobian[r][i].is_zero() {
+                    push(format!("J[{r}][{i}]"), format!("J_{{{}}}", subscript(n.max(k), &[r, i])), &c.jacobian[r][i]);
+                }
+            }
+        }
+        for r in 0..k {
+            push(format!("gamma[{r}]"), format!("\\gamma_{{{}}}", r + 1), &c.bias[r]);
+        }
+    }
+    list
 }
 
 #[cfg(test)]

@@ -15,12 +15,16 @@
 pub mod ast;
 pub mod chain;
 pub mod check;
+pub mod constraints;
 pub mod control;
 pub mod ctxt;
 pub mod emit;
+pub mod emit_system;
 pub mod equations;
 pub mod expand;
+pub mod forces;
 pub mod hash;
+pub mod linearize;
 pub mod locate;
 pub mod lower;
 pub mod mechanics;

@@ -3,8 +3,11 @@
 //! Invariants: every name is resolved against the coordinates, the parameters and the `let` bindings bound before
 //! the expression; every error is recorded with the span of the offending token and lowering goes on with the
 //! sibling subexpressions, so independent errors in one expression are all reported. A lowered expression carries
-//! a witness of where it first depends on a velocity, so that sections which must not depend on velocities can
-//! point at the `dot` (or at the `let` that hides it).
+//! witnesses of where it first depends on a velocity, on time, on an input and on a coordinate, so that sections
+//! which must not depend on one of them can point at the `dot`, the `t`, the input (or at the `let` that hides it).
+//!
+//! Time `t` and inputs resolve only in a scope that declares them ([`Scope::with_time`], [`Scope::with_inputs`]):
+//! `lagrangian!` has both, other users of the lowering decide for themselves.
 
 use std::collections::{HashMap, HashSet};
 
@@ -34,12 +37,55 @@ pub struct Lowered {
     pub series: Series,
     /// Where it first depends on a velocity, if it does.
     pub velocity: Option<Witness>,
+    /// Where it first depends on time `t`, if it does.
+    pub time: Option<Witness>,
+    /// Where it first depends on an input, if it does.
+    pub input: Option<Witness>,
+    /// Where it first depends on a coordinate, if it does.
+    pub coordinate: Option<Witness>,
+}
+
+/// The witnesses of a lowered expression, without its value.
+#[derive(Clone, Debug, Default)]
+struct Deps {
+    velocity: Option<Witness>,
+    time: Option<Witness>,
+    input: Option<Witness>,
+    coordinate: Option<Witness>,
+}
+
+impl Deps {
+    fn of(l: &Lowered) -> Deps {
+        Deps {
+            velocity: l.velocity.clone(),
+            time: l.time.clone(),
+            input: l.input.clone(),
+            coordinate: l.coordinate.clone(),
+        }
+    }
+
+    /// The first witness of each kind, from `self` before `other`.
+    fn or(self, other: Deps) -> Deps {
+        Deps {
+            velocity: self.velocity.or(other.velocity),
+            time: self.time.or(other.time),
+            input: self.input.or(other.input),
+            coordinate: self.coordinate.or(other.coordinate),
+        }
+    }
+
+    fn with(self, series: Series) -> Lowered {
+        Lowered { series, velocity: self.velocity, time: self.time, input: self.input, coordinate: self.coordinate }
+    }
 }
 
 /// The names visible to an expression.
 pub struct Scope {
     coordinates: Vec<String>,
     parameters: Vec<String>,
+    inputs: Vec<String>,
+    /// Whether `t` names time.
+    time: bool,
     lets: HashMap<String, Lowered>,
     /// Every `let` of the declaration, bound yet or not, to tell "used before its binding" from "unknown".
     all_lets: HashSet<String>,
@@ -51,7 +97,29 @@ impl Scope {
     /// A scope with these coordinates and parameters; `later_lets` names every `let` of the declaration.
     #[must_use]
     pub fn new(coordinates: Vec<String>, parameters: Vec<String>, later_lets: HashSet<String>) -> Scope {
-        Scope { coordinates, parameters, lets: HashMap::new(), all_lets: later_lets, poisoned: HashSet::new() }
+        Scope {
+            coordinates,
+            parameters,
+            inputs: Vec::new(),
+            time: false,
+            lets: HashMap::new(),
+            all_lets: later_lets,
+            poisoned: HashSet::new(),
+        }
+    }
+
+    /// The scope with these inputs, which resolve to `Var::Input` in order.
+    #[must_use]
+    pub fn with_inputs(mut self, inputs: Vec<String>) -> Scope {
+        self.inputs = inputs;
+        self
+    }
+
+    /// The scope in which `t` names time, `Var::Time`.
+    #[must_use]
+    pub fn with_time(mut self) -> Scope {
+        self.time = true;
+        self
     }
 
     /// Marks a name whose declaration or binding failed, so that its uses add no further errors.
@@ -83,11 +151,20 @@ impl Scope {
         if let Some(i) = self.parameters.iter().position(|p| p == name) {
             return Some(Var::Param(u16::try_from(i).ok()?));
         }
-        None
+        if let Some(i) = self.inputs.iter().position(|u| u == name) {
+            return Some(Var::Input(u16::try_from(i).ok()?));
+        }
+        (self.time && name == "t").then_some(Var::Time)
     }
 
     fn unknown_message(&self, name: &str) -> String {
-        let candidates = self.coordinates.iter().chain(&self.parameters).chain(self.lets.keys()).map(String::as_str);
+        let candidates = self
+            .coordinates
+            .iter()
+            .chain(&self.inputs)
+            .chain(&self.parameters)
+            .chain(self.lets.keys())
+            .map(String::as_str);
         let mut message = format!("unknown symbol `{name}`");
         if let Some(best) = closest(name, candidates) {
             message.push_str(&format!("; did you mean `{best}`?"));
@@ -96,6 +173,9 @@ impl Scope {
             message.push_str(" (there are no coordinates");
         } else {
             message.push_str(&format!(" (coordinates are {}", name_list(&self.coordinates)));
+        }
+        if !self.inputs.is_empty() {
+            message.push_str(&format!("; inputs are {}", name_list(&self.inputs)));
         }
         if !self.parameters.is_empty() {
             message.push_str(&format!("; parameters are {}", name_list(&self.parameters)));
@@ -122,7 +202,7 @@ struct Lowerer<'p, 's, 'c> {
 }
 
 fn plain(series: Series) -> Lowered {
-    Lowered { series, velocity: None }
+    Deps::default().with(series)
 }
 
 impl Lowerer<'_, '_, '_> {
@@ -134,7 +214,8 @@ impl Lowerer<'_, '_, '_> {
             Expr::Group(g) => self.expr(&g.expr),
             Expr::Unary(ExprUnary { op: UnOp::Neg(_), expr, .. }) => {
                 let inner = self.expr(expr)?;
-                Some(Lowered { series: self.pool.neg(&inner.series), velocity: inner.velocity })
+                let series = self.pool.neg(&inner.series);
+                Some(Lowered { series, ..inner })
             }
             Expr::Unary(u) => {
                 self.cx.error(u.op.span(), "unsupported operator: expressions use `+`, `-`, `*`, `/` and unary `-`");
@@ -193,11 +274,24 @@ impl Lowerer<'_, '_, '_> {
             return None;
         }
         if let Some(var) = self.scope.resolve(&name) {
-            return Some(plain(self.pool.var(var)));
+            let here = Some(Witness { span: ident.span(), via: None });
+            let deps = match var {
+                Var::Coord(_) => Deps { coordinate: here, ..Deps::default() },
+                Var::Input(_) => Deps { input: here, ..Deps::default() },
+                Var::Time => Deps { time: here, ..Deps::default() },
+                _ => Deps::default(),
+            };
+            return Some(deps.with(self.pool.var(var)));
         }
         if let Some(value) = self.scope.lets.get(&name) {
-            let velocity = value.velocity.as_ref().map(|_| Witness { span: ident.span(), via: Some(name.clone()) });
-            return Some(Lowered { series: value.series.clone(), velocity });
+            let via = |w: &Option<Witness>| w.as_ref().map(|_| Witness { span: ident.span(), via: Some(name.clone()) });
+            let deps = Deps {
+                velocity: via(&value.velocity),
+                time: via(&value.time),
+                input: via(&value.input),
+                coordinate: via(&value.coordinate),
+            };
+            return Some(deps.with(value.series.clone()));
         }
         if let Some((_, value)) = CONSTANTS.iter().find(|(c, _)| *c == name) {
             return Some(plain(Pool::constant(Coeff::float(*value))));
@@ -238,7 +332,7 @@ impl Lowerer<'_, '_, '_> {
         };
         let (left, right) = (self.expr(&b.left), self.expr(&b.right));
         let (left, right) = (left?, right?);
-        let velocity = left.velocity.clone().or(right.velocity.clone());
+        let deps = Deps::of(&left).or(Deps::of(&right));
         let series = match op {
             BinOp::Add(_) => Ok(self.pool.add(&left.series, &right.series)),
             BinOp::Sub(_) => Ok(self.pool.sub(&left.series, &right.series)),
@@ -256,17 +350,12 @@ impl Lowerer<'_, '_, '_> {
                 self.pool.div(&left.series, &right.series)
             }
         };
-        self.finish(series, velocity, b)
+        self.finish(series, deps, b)
     }
 
-    fn finish(
-        &mut self,
-        series: Result<Series, SymError>,
-        velocity: Option<Witness>,
-        node: &dyn quote::ToTokens,
-    ) -> Option<Lowered> {
+    fn finish(&mut self, series: Result<Series, SymError>, deps: Deps, node: &dyn quote::ToTokens) -> Option<Lowered> {
         match series {
-            Ok(series) => Some(Lowered { series, velocity }),
+            Ok(series) => Some(deps.with(series)),
             Err(e) => {
                 self.cx.error_spanned_by(node.to_token_stream(), e.to_string());
                 None
@@ -377,12 +466,23 @@ impl Lowerer<'_, '_, '_> {
                 self.cx.error(span, "negative power of zero");
                 return None;
             }
-            return self.finish(result, base.velocity, node);
+            return self.finish(result, Deps::of(&base), node);
         }
         let x = self.expr(arg);
         let y = second.map(|e| self.expr(e));
         let x = x?;
         if function == Function::Dot {
+            if let Some(w) = &x.input {
+                let via = w.via.as_ref().map(|l| format!(" (through `{l}`)")).unwrap_or_default();
+                self.cx.error(
+                    span,
+                    format!(
+                        "`dot` of an expression that depends on an input{via}: inputs have no time derivative in the \
+                         equations of motion; they act through `forces` and `power`"
+                    ),
+                );
+                return None;
+            }
             if let Some(w) = &x.velocity {
                 let via = w.via.as_ref().map(|l| format!(" (through `{l}`)")).unwrap_or_default();
                 self.cx.error(
@@ -397,7 +497,7 @@ impl Lowerer<'_, '_, '_> {
             let result = self.pool.time_derivative(&x.series, self.scope.coordinate_count());
             let depends = result.as_ref().is_ok_and(|s| self.pool.depends_on_any(s, |v| matches!(v, Var::Vel(_))));
             let velocity = depends.then_some(Witness { span, via: None });
-            return self.finish(result, velocity, node);
+            return self.finish(result, Deps { velocity, ..Deps::of(&x) }, node);
         }
         let result = match function {
             Function::Sin => self.pool.sin(&x.series),
@@ -408,9 +508,9 @@ impl Lowerer<'_, '_, '_> {
             Function::Sqrt => self.pool.sqrt(&x.series),
             Function::Powf => {
                 let y = y??;
-                let velocity = x.velocity.clone().or(y.velocity);
+                let deps = Deps::of(&x).or(Deps::of(&y));
                 let result = self.pool.powf(&x.series, &y.series);
-                return self.finish(result, velocity, node);
+                return self.finish(result, deps, node);
             }
             Function::Powi | Function::Dot => unreachable_function(),
         };
@@ -426,7 +526,7 @@ impl Lowerer<'_, '_, '_> {
             );
             return None;
         }
-        self.finish(result, x.velocity, node)
+        self.finish(result, Deps::of(&x), node)
     }
 }
 

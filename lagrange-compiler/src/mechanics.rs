@@ -9,7 +9,11 @@
 //!   G_ij = ∂a_i/∂q_j − ∂a_j/∂q_i (skew-symmetric, so Ṁ − 2C stays skew-symmetric);
 //! - g = ∂(V − T₀)/∂q, the gradient of the effective potential.
 //!
-//! Invariants: every output is canonical; `coriolis_vector` is computed as d/dt(∂T₂/∂q̇)|_(q̈=0) − ∂T₂/∂q + G q̇,
+//! When the energies depend on time `t` explicitly, d/dt(∂L/∂q̇) also has the term ∂²L/∂q̇∂t = ∂M/∂t q̇ + ∂a/∂t
+//! (`explicit_time`), which joins the bias force; C and C q̇ are the same functions of (q, q̇) at frozen t as without
+//! time, so Ṁ − 2C (with Ṁ the change of M along q̇) stays skew-symmetric.
+//!
+//! Invariants: every output is canonical; `coriolis_vector` is computed as d/dt(∂T₂/∂q̇)|_(q̈=0, t frozen) − ∂T₂/∂q + G q̇,
 //! independently of `coriolis`, and the two agree exactly (`Σ_j C_ij q̇_j` has the same normal form), which the tests
 //! assert. Errors name the physical reason and which coordinate is at fault.
 
@@ -47,8 +51,12 @@ pub struct Derived {
     pub gravity: Vec<Series>,
     /// ∂R/∂q̇.
     pub dissipation_gradient: Vec<Series>,
-    /// C q̇ + g + ∂R/∂q̇.
+    /// ∂²L/∂q̇∂t = ∂M/∂t q̇ + ∂a/∂t, zero unless the kinetic energy depends on time.
+    pub explicit_time: Vec<Series>,
+    /// C q̇ + ∂²L/∂q̇∂t + g + ∂R/∂q̇.
     pub bias: Vec<Series>,
+    /// Whether T, V or R depends on time explicitly.
+    pub time_varying: bool,
     /// The energy function h = T₂ − T₀ + V.
     pub energy_function: Series,
 }
@@ -203,10 +211,13 @@ fn derive_checked(pool: &mut Pool, n: usize, energies: Energies, parts: [Series;
         }
     }
 
-    // C q̇ = d/dt(∂T₂/∂q̇)|_(q̈=0) − ∂T₂/∂q + G q̇, computed without the matrix.
+    // C q̇ = d/dt(∂T₂/∂q̇)|_(q̈=0) − ∂T₂/∂q + G q̇, computed without the matrix. The total time derivative includes
+    // ∂/∂t, which is not part of C q̇ but of the explicit-time term below.
     let mut coriolis_vector = Vec::with_capacity(n);
     for i in 0..n {
-        let transport = pool.time_derivative(&momenta[i], count)?;
+        let total = pool.time_derivative(&momenta[i], count)?;
+        let explicit = pool.diff(&momenta[i], Var::Time)?;
+        let transport = pool.sub(&total, &explicit);
         let force = pool.diff(t2, coord(i))?;
         let mut terms = vec![pool.sub(&transport, &force)];
         for j in 0..n {
@@ -219,8 +230,17 @@ fn derive_checked(pool: &mut Pool, n: usize, energies: Energies, parts: [Series;
     let gravity: Vec<Series> = (0..n).map(|i| pool.diff(&effective, coord(i))).collect::<Result<_, _>>()?;
     let dissipation_gradient: Vec<Series> =
         (0..n).map(|i| pool.diff(&energies.dissipation, vel(i))).collect::<Result<_, _>>()?;
-    let bias: Vec<Series> =
-        (0..n).map(|i| pool.sum([&coriolis_vector[i], &gravity[i], &dissipation_gradient[i]])).collect();
+    // ∂²L/∂q̇∂t = ∂(M q̇ + a)/∂t, the explicit time rate of the momenta of T₂ + T₁.
+    let mut explicit_time = Vec::with_capacity(n);
+    for i in 0..n {
+        let (quadratic, linear) = (pool.diff(&momenta[i], Var::Time)?, pool.diff(&a[i], Var::Time)?);
+        explicit_time.push(pool.add(&quadratic, &linear));
+    }
+    let bias: Vec<Series> = (0..n)
+        .map(|i| pool.sum([&coriolis_vector[i], &explicit_time[i], &gravity[i], &dissipation_gradient[i]]))
+        .collect();
+    let time_varying =
+        [&energies.kinetic, &energies.potential, &energies.dissipation].iter().any(|e| pool.depends_on(e, Var::Time));
     let energy_function = pool.sum([t2, &pool.neg(t0), &energies.potential]);
 
     let derived = Derived {
@@ -234,7 +254,9 @@ fn derive_checked(pool: &mut Pool, n: usize, energies: Energies, parts: [Series;
         coriolis_vector,
         gravity,
         dissipation_gradient,
+        explicit_time,
         bias,
+        time_varying,
         energy_function,
     };
     for (what, series) in derived.all() {
@@ -259,7 +281,8 @@ impl Derived {
             .iter()
             .map(|s| ("gravity vector", s))
             .chain(self.coriolis_vector.iter().map(|s| ("Coriolis vector", s)))
-            .chain(self.dissipation_gradient.iter().map(|s| ("dissipation force", s)));
+            .chain(self.dissipation_gradient.iter().map(|s| ("dissipation force", s)))
+            .chain(self.explicit_time.iter().map(|s| ("explicit-time force", s)));
         let scalars = [
             ("kinetic energy", &self.kinetic),
             ("potential energy", &self.potential),

@@ -202,11 +202,14 @@ fn parse_section(input: ParseStream<'_>, decl: &mut Declaration, cx: &Ctxt) -> s
     };
     input.parse::<Token![:]>().map_err(|e| syn::Error::new(e.span(), format!("expected `:` after `{word}`")))?;
     let value = match section {
-        Section::Coordinates => {
+        Section::Coordinates | Section::Inputs => {
             parse_list(input, &word, parse_name).map(|(names, span)| SectionValue::Names(names, span))
         }
         Section::Parameters => parse_list(input, &word, parse_param).map(|(params, _)| SectionValue::Params(params)),
-        Section::Kinetic | Section::Potential | Section::Dissipation => {
+        Section::Forces | Section::Constraints | Section::VelocityConstraints => {
+            parse_list(input, &word, |i| i.parse::<Expr>()).map(|(exprs, span)| SectionValue::Exprs(exprs, span))
+        }
+        Section::Kinetic | Section::Potential | Section::Dissipation | Section::Power | Section::Baumgarte => {
             input.parse().map(|e| SectionValue::Expr(Box::new(e)))
         }
     };

@@ -41,6 +41,39 @@ pub enum DynamicsError {
         /// The offending value.
         value: f64,
     },
+    /// The constraints of a constrained system are not independent at this configuration: the constraint Jacobian
+    /// J(q) has lost rank, so J M⁻¹ Jᵀ is singular and the multipliers λ are undefined (a four-bar linkage at a
+    /// dead point, or the same constraint declared twice).
+    #[error("the constraints are not independent at this configuration: pivot {constraint} of J M⁻¹ Jᵀ is {value}")]
+    DependentConstraints {
+        /// The index of the first constraint whose pivot is not positive.
+        constraint: usize,
+        /// The value of that pivot.
+        value: f64,
+    },
+}
+
+/// Why an iterative solve (an equilibrium search, a projection onto the constraints) gave no answer.
+#[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
+pub enum SolveError {
+    /// Newton's method did not converge within its iteration limit.
+    #[error("no convergence after {iterations} iterations: the residual is still {residual:e}")]
+    NotConverged {
+        /// The iterations done.
+        iterations: usize,
+        /// The norm of the last residual.
+        residual: f64,
+    },
+    /// The linear system of a Newton step was singular or not finite.
+    #[error("singular Newton step at iteration {iteration}")]
+    Singular {
+        /// The iteration at which the step failed.
+        iteration: usize,
+    },
+    /// An evaluation of the dynamics failed.
+    #[error("the dynamics failed during the solve")]
+    Dynamics(#[from] DynamicsError),
 }
 
 /// Why an integration stopped before it reached the end of its time span.

@@ -26,3 +26,10 @@ pub fn constant<T: Real>(value: f64) -> T {
 pub fn to_f64<T: Real>(value: T) -> f64 {
     value.to_subset().unwrap_or(f64::NAN)
 }
+
+/// The machine epsilon of the scalar type `T`, for tolerances that scale with its precision.
+#[inline(always)]
+#[must_use]
+pub fn epsilon<T: Real>() -> T {
+    T::default_epsilon()
+}

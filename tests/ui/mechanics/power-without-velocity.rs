@@ -1,11 +1,13 @@
 use lagrange::lagrangian;
 
 lagrangian! {
-    pub struct Driven {
+    pub struct Mass {
         coordinates: [x],
-        parameters: [m = 1.0, k = 1.0],
+        inputs: [u],
+        parameters: [m = 1.0],
         kinetic: m / 2.0 * dot(x).powi(2),
-        potential: k / 2.0 * x.powi(2) - x * cos(t),
+        potential: 0.0,
+        power: u * x,
     }
 }
 

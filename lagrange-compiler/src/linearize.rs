@@ -1,0 +1,72 @@
+//! The derivations behind linearisation and the Hamiltonian: the residual of the equations of motion with its
+//! partial derivatives, the momenta and ∂L/∂q.
+//!
+//! The residual r(q, q̇, q̈, t, u) = M q̈ + b − Q vanishes along every motion; its partial derivatives ∂r/∂q,
+//! ∂r/∂q̇ and ∂r/∂u are taken symbolically here, and the runtime turns them into A = ∂f/∂x and B = ∂f/∂u with one
+//! numeric solve with M, so M is never inverted symbolically. The accelerations are `Var::Acc`, the inputs
+//! `Var::Input`. For the Hamiltonian picture: p = ∂L/∂q̇ = M q̇ + a with a = ∂T₁/∂q̇, L = T − V, ∂L/∂q, and the rate
+//! of the momenta ṗ = ∂L/∂q − ∂R/∂q̇ + Q.
+
+use crate::forces::Forces;
+use crate::mechanics::Derived;
+use crate::symbolic::{Pool, Series, SymError, Var};
+
+/// The residual of the equations of motion, its partial derivatives and the Hamiltonian quantities.
+pub struct Analysis {
+    /// r = M q̈ + b − Q.
+    pub residual: Vec<Series>,
+    /// ∂r/∂q, by rows.
+    pub position: Vec<Vec<Series>>,
+    /// ∂r/∂q̇, by rows.
+    pub velocity: Vec<Vec<Series>>,
+    /// ∂r/∂u = −B, by rows.
+    pub input: Vec<Vec<Series>>,
+    /// p = ∂L/∂q̇.
+    pub momenta: Vec<Series>,
+    /// a = ∂T₁/∂q̇, the momenta at rest.
+    pub momentum_offset: Vec<Series>,
+    /// L = T − V.
+    pub lagrangian: Series,
+    /// ṗ = ∂L/∂q − ∂R/∂q̇ + Q.
+    pub canonical_force: Vec<Series>,
+}
+
+fn index(i: usize) -> u16 {
+    u16::try_from(i).unwrap_or(u16::MAX)
+}
+
+/// Derives the residual's Jacobians and the Hamiltonian quantities.
+///
+/// # Errors
+/// [`SymError::TooLarge`] on expression swell.
+pub fn derive(pool: &mut Pool, derived: &Derived, forces: &Forces) -> Result<Analysis, SymError> {
+    let n = derived.n;
+    let mut residual = Vec::with_capacity(n);
+    for i in 0..n {
+        let mut terms = vec![derived.bias[i].clone(), pool.neg(&forces.total[i])];
+        for j in 0..n {
+            let acceleration = pool.var(Var::Acc(index(j)));
+            terms.push(pool.mul(&derived.mass[i][j], &acceleration)?);
+        }
+        residual.push(pool.sum(&terms));
+    }
+    let jacobian =
+        |pool: &mut Pool, var: &dyn Fn(usize) -> Var, columns: usize| -> Result<Vec<Vec<Series>>, SymError> {
+            residual.iter().map(|r| (0..columns).map(|k| pool.diff(r, var(k))).collect()).collect()
+        };
+    let position = jacobian(pool, &|k| Var::Coord(index(k)), n)?;
+    let velocity = jacobian(pool, &|k| Var::Vel(index(k)), n)?;
+    let input = jacobian(pool, &|k| Var::Input(index(k)), forces.inputs)?;
+
+    let momenta: Vec<Series> =
+        (0..n).map(|i| pool.diff(&derived.kinetic, Var::Vel(index(i)))).collect::<Result<_, _>>()?;
+    let momentum_offset: Vec<Series> =
+        (0..n).map(|i| pool.diff(&derived.kinetic_parts[1], Var::Vel(index(i)))).collect::<Result<_, _>>()?;
+    let lagrangian = pool.sub(&derived.kinetic, &derived.potential);
+    let mut canonical_force = Vec::with_capacity(n);
+    for i in 0..n {
+        let gradient = pool.diff(&lagrangian, Var::Coord(index(i)))?;
+        canonical_force.push(pool.sum([&gradient, &pool.neg(&derived.dissipation_gradient[i]), &forces.total[i]]));
+    }
+    Ok(Analysis { residual, position, velocity, input, momenta, momentum_offset, lagrangian, canonical_force })
+}

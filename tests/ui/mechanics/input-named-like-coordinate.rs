@@ -1,0 +1,14 @@
+use lagrange::lagrangian;
+
+lagrangian! {
+    pub struct Mass {
+        coordinates: [x],
+        inputs: [x, t],
+        parameters: [m = 1.0],
+        kinetic: m / 2.0 * dot(x).powi(2),
+        potential: 0.0,
+        forces: [x],
+    }
+}
+
+fn main() {}

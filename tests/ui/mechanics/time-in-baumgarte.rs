@@ -1,0 +1,14 @@
+use lagrange::lagrangian;
+
+lagrangian! {
+    pub struct CartesianPendulum {
+        coordinates: [x, y],
+        parameters: [m = 1.0, l = 1.0, g = 9.81, w = 10.0],
+        kinetic: m / 2.0 * (dot(x).powi(2) + dot(y).powi(2)),
+        potential: m * g * y,
+        constraints: [x.powi(2) + y.powi(2) - l.powi(2)],
+        baumgarte: w * (1.0 + t),
+    }
+}
+
+fn main() {}
