@@ -8,6 +8,9 @@ pub use lagrange_macro::{control_system, lagrangian, planar_chain};
 pub use lagrange_runtime::*;
 
 /// The macro, the traits and the integrators, for `use lagrange::prelude::*`.
+///
+/// The [`Strategy`](lagrange_runtime::Strategy) trait of games is not in it, so that it does not clash with
+/// proptest's `Strategy` in a test that imports both preludes; `strategy` and closures need no import.
 pub mod prelude {
     pub use lagrange_macro::{control_system, lagrangian};
     pub use lagrange_runtime::nalgebra;
@@ -16,9 +19,9 @@ pub mod prelude {
         Actuated, Constrained, Hamiltonian, HamiltonianFlow, Linearize, SolveError, Stability, TimeVaryingLagrangian,
     };
     pub use lagrange_runtime::{
-        ConstantInput, ControlAffine, ControlSystem, Controller, DormandPrince, DynamicsError, Euler, FirstOrderSystem,
-        IntegrationError, IntegrationFailure, Integrator, Lagrangian, LieBrackets, Real, Rk4, Trajectory, ZeroInput,
-        feedback,
+        ConstantInput, ControlAffine, ControlSystem, Controller, DormandPrince, DynamicsError, Euler, Event,
+        EventIntegrator, FirstOrderSystem, Game, IntegrationError, IntegrationFailure, Integrator, Lagrangian,
+        LieBrackets, Real, Rk4, Trajectory, ZeroInput, feedback, strategy,
     };
 }
 

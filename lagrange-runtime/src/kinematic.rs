@@ -17,7 +17,7 @@
 //!     /// Doc comments and other attributes go on the generated struct.
 //!     pub struct Unicycle {
 //!         states: [x, y, theta],              // required, at least one
-//!         inputs: [v, omega],                 // required, at least one
+//!         inputs: [v, omega],                 // required, at least one; or by player: [car: [v, omega], ...]
 //!         parameters: [l = 1.0],              // optional; `= number` gives a default
 //!         let c = cos(theta);                 // any number, each visible to the items after it
 //!         dynamics: [v * c, v * sin(theta), omega],  // required: ẋ, one expression per state, in order
@@ -30,7 +30,8 @@
 //! it. Expressions are those of `lagrangian!` (numbers, names, `+ - * /`, `powi`, `powf`, `sqrt`, `sin`, `cos`, `tan`,
 //! `exp`, `ln`, `PI`, `TAU`) over the states, inputs, parameters and earlier `let`s; `dot` and time `t` do not
 //! appear, since the dynamics section is the time derivative. `brackets: L` requires f to be affine in the inputs;
-//! otherwise the compile error points at the subexpression where an input enters non-linearly.
+//! otherwise the compile error points at the subexpression where an input enters non-linearly. Inputs grouped by
+//! player, `inputs: [pursuer: [phi], evader: [psi]]`, declare a differential game: see [`crate::game`].
 //!
 //! # Brackets
 //!

@@ -12,6 +12,7 @@ pub mod constrained;
 pub mod controller;
 pub mod equations;
 pub mod error;
+pub mod game;
 pub mod hamilton;
 pub mod integrate;
 pub mod kinematic;
@@ -30,8 +31,12 @@ pub use constrained::{Constrained, ConstrainedAcceleration, saddle_point_solve};
 pub use controller::{ConstantInput, Controller, ZeroInput, feedback};
 pub use equations::{Equation, Equations};
 pub use error::{DynamicsError, IntegrationError, IntegrationFailure, SolveError};
+pub use game::{Game, Player, Strategy, strategy};
 pub use hamilton::{Hamiltonian, HamiltonianFlow};
-pub use integrate::{DormandPrince, Euler, Integrator, Rk4, Stats, Trajectory};
+pub use integrate::{
+    Crossing, Direction, DormandPrince, Euler, Event, EventIntegrator, EventSolution, Integrator, Rk4, Stats,
+    Trajectory,
+};
 pub use kinematic::{ControlAffine, ControlSystem, Controllability, LieBrackets, RankReport, integrate_piecewise};
 pub use linearize::{Equilibrium, Linearization, Linearize, Lqr, ResidualJacobians, Stability};
 /// The linear algebra crate of every signature here, re-exported so that users need not match its version.

@@ -43,6 +43,8 @@ pub struct SectionItem {
 pub enum SectionValue {
     /// `[x, y]`: the states or the inputs, and the span of the brackets.
     Names(Vec<NameDecl>, Span),
+    /// `[pursuer: [phi], evader: [psi]]`: the inputs grouped by player, and the span of the brackets.
+    Players(Vec<PlayerGroup>, Span),
     /// `[l = 1.0, m]`: the parameters.
     Params(Vec<ParamDecl>),
     /// `[e1, e2]`: the dynamics, and the span of the brackets.
@@ -51,4 +53,17 @@ pub enum SectionValue {
     Length(LitInt),
     /// A value that did not parse; the error is already reported, and the section counts as present.
     Invalid,
+}
+
+/// One player's group of inputs, `name: [inputs]`, in an `inputs` section of a game.
+pub struct PlayerGroup {
+    /// The player's name.
+    pub name: Ident,
+    /// The player's inputs, in order.
+    pub inputs: Vec<NameDecl>,
+    /// The span of the brackets around the inputs.
+    pub span: Span,
+    /// Whether the group was written as a bare input in a list of groups, which is an error already reported: the
+    /// group stands for that input alone, named after it, so that later passes see the input.
+    pub implicit: bool,
 }

@@ -3,7 +3,9 @@
 //!
 //! Invariants of the returned [`Model`]: every name among states, inputs, parameters and `let` bindings is distinct
 //! and is not a function, a constant or `t` (as for `lagrangian!`); every parameter default is a finite number;
-//! `brackets`, when present and valid, is from 1 to [`MAX_BRACKET_LENGTH`]; [`Model::complete`] holds only when
+//! `brackets`, when present and valid, is from 1 to [`MAX_BRACKET_LENGTH`]; when the inputs are grouped by player,
+//! [`Model::players`] has one entry per group, with consecutive input ranges covering the declared inputs, and
+//! every player name other than a reported duplicate is distinct; [`Model::complete`] holds only when
 //! there is at least one state and one input and the dynamics have one expression per state. Errors are recorded
 //! in the context; a model is still returned so later passes can report independent errors too.
 
@@ -26,6 +28,8 @@ pub struct Model<'a> {
     pub states: Vec<&'a NameDecl>,
     /// The inputs, in order.
     pub inputs: Vec<&'a NameDecl>,
+    /// The players of a game, in order, when the inputs are grouped by player; empty otherwise.
+    pub players: Vec<PlayerModel<'a>>,
     /// The parameters, in order.
     pub parameters: Vec<Param<'a>>,
     /// The `let` bindings and the dynamics, in source order.
@@ -42,6 +46,15 @@ pub struct Model<'a> {
     pub names_valid: bool,
     /// Whether, in addition, every state and input was accepted and the dynamics have one expression per state.
     pub complete: bool,
+}
+
+/// One player of a game: its name and the positions of its inputs among all the inputs.
+pub struct PlayerModel<'a> {
+    /// The player's name.
+    pub name: &'a Ident,
+    /// The positions of its inputs as declared, rejected names included, so that the ranges of the players are
+    /// consecutive and cover the declared inputs.
+    pub inputs: std::ops::Range<usize>,
 }
 
 /// A `let` binding or the dynamics, in source order.
@@ -63,6 +76,7 @@ pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
         decl,
         states: Vec::new(),
         inputs: Vec::new(),
+        players: Vec::new(),
         parameters: Vec::new(),
         body: Vec::new(),
         brackets: None,
@@ -136,6 +150,33 @@ pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
                         target.push(n);
                     }
                 }
+            }
+            (SectionValue::Players(groups, _), Section::Inputs) => {
+                let mut players: HashSet<String> = HashSet::new();
+                for group in groups {
+                    let start = model.nu;
+                    model.nu += group.inputs.len();
+                    if group.implicit {
+                        // A bare input in a list of groups, reported by the parser.
+                    } else if !players.insert(group.name.to_string()) {
+                        cx.error(group.name.span(), format!("player `{}` is declared twice", group.name));
+                    } else if group.inputs.is_empty() {
+                        cx.error(
+                            group.span,
+                            format!(
+                                "player `{0}` has no inputs: give every player at least one, such as `{0}: [u]`",
+                                group.name
+                            ),
+                        );
+                    }
+                    for n in &group.inputs {
+                        if bind(&n.name, "an input") {
+                            model.inputs.push(n);
+                        }
+                    }
+                    model.players.push(PlayerModel { name: &group.name, inputs: start..model.nu });
+                }
+                inputs_ok = model.nu > 0;
             }
             (SectionValue::Params(list), _) => {
                 for p in list {

@@ -212,6 +212,7 @@ pub fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &TokenStre
         (inherent, implementation)
     });
     let (bracket_consts, bracket_impl) = bracket_items.unzip();
+    let game_items = super::players::emit(name, &model.players, nx, nu, krate, false);
 
     quote! {
         #struct_def
@@ -257,6 +258,7 @@ pub fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &TokenStre
 
         #affine_impl
         #bracket_impl
+        #game_items
     }
 }
 
@@ -293,6 +295,11 @@ fn emit_struct(
             doc.push(String::new());
             doc.push("not control-affine: f is not affine in the inputs".to_owned());
         }
+    }
+    if !model.players.is_empty() {
+        let inputs: Vec<String> = e.inputs.iter().map(ToString::to_string).collect();
+        doc.push(String::new());
+        doc.extend(super::players::doc_lines(&model.players, &inputs));
     }
     doc.push("```".to_owned());
     doc.extend([String::new(), "# Generated code".to_owned(), String::new()]);

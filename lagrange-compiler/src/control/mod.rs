@@ -9,7 +9,8 @@
 //!    renamed to `Var::Input`;
 //! 4. [`lie`]: the Jacobians, the affine split and the Lie brackets; [`locate`] finds where an input enters
 //!    non-linearly when brackets are requested of a system that is not control-affine;
-//! 5. [`emit`]: straight-line programs ([`crate::program`]) written as Rust ([`crate::emit::emit_program`]).
+//! 5. [`emit`]: straight-line programs ([`crate::program`]) written as Rust ([`crate::emit::emit_program`]), and
+//!    for a game (inputs grouped by player) [`players`]: the `Game` implementation and the `play` method.
 //!
 //! Invariants of the expansion: it never panics; on errors it emits every error at once, next to a stub of the
 //! struct and its trait implementations so that uses of the system elsewhere add no cascade of errors.
@@ -21,6 +22,7 @@ pub mod lie;
 pub mod locate;
 pub mod lower;
 pub mod parse;
+pub mod players;
 pub mod symbol;
 
 use proc_macro2::TokenStream;
@@ -216,6 +218,7 @@ fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
             fn input_fields(&self, _: &#state) -> #private::SMatrix<T, #nx, #nu> { #never }
         }
     });
+    out.extend(players::emit(name, &model.players, nx, nu, krate, true));
     if let Some(nb) = bracket_count {
         let names = vec![""; nb];
         let lengths = vec![1usize; nb];
@@ -260,6 +263,28 @@ mod tests {
         );
         assert!(code.contains("const DRIFTLESS: bool = true"), "{code}");
         assert!(!code.contains("compile_error"), "{code}");
+    }
+
+    #[test]
+    fn players_give_a_game_and_play() {
+        let code = expand(quote! {
+            pub struct Duel {
+                states: [x, y],
+                inputs: [pursuer: [phi], evader: [psi, speed]],
+                dynamics: [speed * cos(psi) - cos(phi), speed * sin(psi) - sin(phi)],
+            }
+        });
+        assert!(code.contains("Game<2usize, 3usize, 2usize>"), "{code}");
+        assert!(code.contains("inputs: 0usize..1usize") && code.contains("inputs: 1usize..3usize"), "{code}");
+        assert!(code.contains("pub fn play<__P0, __P1>(") && code.contains("__evader: __P1"), "{code}");
+        assert!(code.contains("Strategy<T, 2usize, 2usize>"), "{code}");
+        assert!(code.contains("player evader: psi, speed"), "{code}");
+        assert!(!code.contains("compile_error"), "{code}");
+        // Without groups, nothing of the kind.
+        let plain = expand(quote! {
+            pub struct Plain { states: [x], inputs: [u], dynamics: [u] }
+        });
+        assert!(!plain.contains("Game<") && !plain.contains("fn play"), "{plain}");
     }
 
     #[test]

@@ -8,10 +8,11 @@
 
 use proc_macro2::{TokenStream, TokenTree};
 use syn::parse::{ParseStream, Parser};
-use syn::{Expr, Ident, LitInt, Token};
+use syn::{Attribute, Expr, Ident, LitInt, Token};
 
-use super::ast::{Declaration, Item, SectionItem, SectionValue};
+use super::ast::{Declaration, Item, PlayerGroup, SectionItem, SectionValue};
 use super::symbol::{LAGRANGIAN_SECTIONS, Section};
+use crate::ast::NameDecl;
 use crate::ctxt::{Ctxt, closest, name_list};
 use crate::parse::{
     at_item_start, parse_body, parse_header, parse_let, parse_list, parse_name, parse_param, recover, skip_rest,
@@ -135,9 +136,8 @@ fn parse_section(input: ParseStream<'_>, decl: &mut Declaration, cx: &Ctxt) -> s
     };
     input.parse::<Token![:]>().map_err(|e| syn::Error::new(e.span(), format!("expected `:` after `{word}`")))?;
     let value = match section {
-        Section::States | Section::Inputs => {
-            parse_list(input, &word, parse_name).map(|(names, span)| SectionValue::Names(names, span))
-        }
+        Section::States => parse_list(input, &word, parse_name).map(|(names, span)| SectionValue::Names(names, span)),
+        Section::Inputs => parse_list(input, &word, parse_input).map(|(items, span)| inputs_value(items, span, cx)),
         Section::Parameters => parse_list(input, &word, parse_param).map(|(params, _)| SectionValue::Params(params)),
         Section::Dynamics => {
             parse_list(input, &word, <Expr as syn::parse::Parse>::parse).map(|(e, span)| SectionValue::Exprs(e, span))
@@ -162,4 +162,63 @@ fn parse_length(input: ParseStream<'_>) -> syn::Result<SectionValue> {
         Ok(e) => Err(syn::Error::new_spanned(&e, message)),
         Err(e) => Err(syn::Error::new(e.span(), message)),
     }
+}
+
+/// One entry of the `inputs` list: an input `u`, or a player's group `player: [u1, u2]`.
+enum InputEntry {
+    Name(NameDecl),
+    /// A group and the attributes written before it, which are an error (reported with the context).
+    Group(Vec<Attribute>, PlayerGroup),
+}
+
+/// Parses one entry of the `inputs` list.
+fn parse_input(input: ParseStream<'_>) -> syn::Result<InputEntry> {
+    let attrs = input.call(Attribute::parse_outer)?;
+    let name: Ident = input.parse()?;
+    if !input.peek(Token![:]) {
+        return Ok(InputEntry::Name(NameDecl { attrs, name }));
+    }
+    input.parse::<Token![:]>()?;
+    let (inputs, span) = parse_list(input, &name.to_string(), parse_name)?;
+    Ok(InputEntry::Group(attrs, PlayerGroup { name, inputs, span, implicit: false }))
+}
+
+/// The value of the `inputs` section: plain names, or the players' groups when any entry is a group, in which
+/// case a bare name is reported and kept as a group of its own.
+fn inputs_value(entries: Vec<InputEntry>, span: proc_macro2::Span, cx: &Ctxt) -> SectionValue {
+    let grouped = entries.iter().find_map(|e| match e {
+        InputEntry::Group(_, g) => Some(g.name.to_string()),
+        InputEntry::Name(_) => None,
+    });
+    let Some(example) = grouped else {
+        // No groups: plain inputs, unchanged.
+        let names = entries.into_iter().filter_map(|e| if let InputEntry::Name(n) = e { Some(n) } else { None });
+        return SectionValue::Names(names.collect(), span);
+    };
+    let groups = entries
+        .into_iter()
+        .map(|entry| match entry {
+            InputEntry::Group(attrs, group) => {
+                if let Some(attr) = attrs.first() {
+                    cx.error_spanned_by(
+                        attr,
+                        format!("attributes go on the inputs of player `{}`, not on the player", group.name),
+                    );
+                }
+                group
+            }
+            InputEntry::Name(n) => {
+                cx.error(
+                    n.name.span(),
+                    format!(
+                        "input `{0}` belongs to no player: when the inputs are grouped by player, every input is in \
+                         a group, such as `{example}: [{0}]`",
+                        n.name
+                    ),
+                );
+                PlayerGroup { name: n.name.clone(), span: n.name.span(), inputs: vec![n], implicit: true }
+            }
+        })
+        .collect();
+    SectionValue::Players(groups, span)
 }

@@ -5,6 +5,8 @@
 //! RMS of errᵢ / (atol + rtol·max(|xᵢ|, |x_newᵢ|)), the step size comes from the separate
 //! [`StepSizeController`], and the interpolant is Shampine's fourth-order continuous extension.
 
+use core::ops::ControlFlow;
+
 use nalgebra::SVector;
 
 use crate::controller::Controller;
@@ -162,8 +164,9 @@ impl<T: Real> DormandPrince<T> {
         self.step_control.validate()
     }
 
-    /// Runs the integration, reporting the initial point and every accepted step to `observer`.
-    fn run<S, C, O, const NX: usize, const NU: usize>(
+    /// Runs the integration, reporting the initial point and every accepted step to `observer`, until the end of
+    /// the span or until the observer asks to stop.
+    pub(crate) fn run<S, C, O, const NX: usize, const NU: usize>(
         &self,
         system: &S,
         span: (T, T),
@@ -269,7 +272,7 @@ impl<T: Real> DormandPrince<T> {
                 StepDecision::Accept { next_step } => {
                     let t_new = if last { t1 } else { t + signed };
                     stats.accepted_steps += 1;
-                    observer.step(&AcceptedStep {
+                    let flow = observer.step(&AcceptedStep {
                         t0: t,
                         t1: t_new,
                         h: signed,
@@ -278,6 +281,10 @@ impl<T: Real> DormandPrince<T> {
                         k: &k,
                         dense: &dense,
                     });
+                    // A terminal event ends the integration inside this step.
+                    if flow.is_break() {
+                        return Ok(());
+                    }
                     (t, x) = (t_new, x_new);
                     k[0] = k[STAGES - 1];
                     stage_failure = None;
@@ -373,7 +380,7 @@ impl<T: Real> DormandPrince<T> {
 }
 
 /// Puts the statistics into the trajectory and pairs it with the error, if any.
-fn finish<T: Real, const NX: usize>(
+pub(crate) fn finish<T: Real, const NX: usize>(
     mut trajectory: Trajectory<T, NX>,
     stats: Stats,
     result: Result<(), IntegrationError>,
@@ -459,31 +466,32 @@ impl<T: Real, const NX: usize> Dopri5Interpolant<T, NX> {
 }
 
 /// One accepted step, as the step loop reports it to an [`Observer`].
-struct AcceptedStep<'a, T: Real, const NX: usize> {
-    t0: T,
-    t1: T,
+pub(crate) struct AcceptedStep<'a, T: Real, const NX: usize> {
+    pub(crate) t0: T,
+    pub(crate) t1: T,
     h: T,
-    x0: &'a SVector<T, NX>,
-    x1: &'a SVector<T, NX>,
+    pub(crate) x0: &'a SVector<T, NX>,
+    pub(crate) x1: &'a SVector<T, NX>,
     k: &'a [SVector<T, NX>; STAGES],
     dense: &'a [T; STAGES],
 }
 
 impl<T: Real, const NX: usize> AcceptedStep<'_, T, NX> {
     /// The dense output of this step (computed on demand: it costs five vector operations, no evaluation).
-    fn interpolant(&self) -> Dopri5Interpolant<T, NX> {
+    pub(crate) fn interpolant(&self) -> Dopri5Interpolant<T, NX> {
         Dopri5Interpolant::new(self.t0, self.h, self.x0, self.x1, self.k, self.dense)
     }
 }
 
 /// What the step loop reports its progress to: the initial point, then every accepted step.
 ///
-/// Recording the steps, sampling at requested times and (later) locating events are observers of the same loop.
-trait Observer<T: Real, const NX: usize> {
+/// Recording the steps, sampling at requested times and locating events ([`super::events`]) are observers of the
+/// same loop.
+pub(crate) trait Observer<T: Real, const NX: usize> {
     /// The validated initial point.
     fn start(&mut self, t: T, x: &SVector<T, NX>);
-    /// An accepted step.
-    fn step(&mut self, step: &AcceptedStep<'_, T, NX>);
+    /// An accepted step; [`ControlFlow::Break`] ends the integration after it (a terminal event).
+    fn step(&mut self, step: &AcceptedStep<'_, T, NX>) -> ControlFlow<()>;
 }
 
 /// Records the initial point and the end of every accepted step.
@@ -496,8 +504,9 @@ impl<T: Real, const NX: usize> Observer<T, NX> for Recorder<T, NX> {
         self.trajectory.push(t, *x);
     }
 
-    fn step(&mut self, step: &AcceptedStep<'_, T, NX>) {
+    fn step(&mut self, step: &AcceptedStep<'_, T, NX>) -> ControlFlow<()> {
         self.trajectory.push(step.t1, *step.x1);
+        ControlFlow::Continue(())
     }
 }
 
@@ -520,7 +529,7 @@ impl<T: Real, const NX: usize> Observer<T, NX> for Sampler<'_, T, NX> {
         }
     }
 
-    fn step(&mut self, step: &AcceptedStep<'_, T, NX>) {
+    fn step(&mut self, step: &AcceptedStep<'_, T, NX>) -> ControlFlow<()> {
         let mut interpolant = None;
         while let Some(&sample) = self.t_eval.get(self.next) {
             if (sample - step.t1) * self.dir > T::zero() {
@@ -534,6 +543,7 @@ impl<T: Real, const NX: usize> Observer<T, NX> for Sampler<'_, T, NX> {
             self.trajectory.push(sample, x);
             self.next += 1;
         }
+        ControlFlow::Continue(())
     }
 }
 

@@ -1,5 +1,7 @@
 //! The driver of the fixed-step methods: the time grid, the step loop and its checks.
 
+use core::ops::ControlFlow;
+
 use nalgebra::SVector;
 
 use crate::controller::Controller;
@@ -60,6 +62,47 @@ impl<T: Real> Grid<T> {
     }
 }
 
+/// One step of a fixed-step integration, as the step loop reports it to a [`StepObserver`].
+pub(crate) struct GridStep<'a, T: Real, const NX: usize> {
+    pub(crate) t0: T,
+    pub(crate) x0: &'a SVector<T, NX>,
+    /// The derivative f(t0, x0), the step's first stage.
+    pub(crate) f0: &'a SVector<T, NX>,
+    pub(crate) t1: T,
+    pub(crate) x1: &'a SVector<T, NX>,
+}
+
+/// The counted right-hand side, for an observer that needs the derivative at the end of a step.
+pub(crate) type Rhs<'r, T, const NX: usize> =
+    dyn FnMut(T, &SVector<T, NX>) -> Result<SVector<T, NX>, IntegrationError> + 'r;
+
+/// What the fixed-step loop reports every step to before recording it (locating events, [`super::events`]).
+pub(crate) trait StepObserver<T: Real, const NX: usize> {
+    /// A completed step. [`ControlFlow::Break`] with a point between its ends records that point instead of the
+    /// step's end and ends the integration (a terminal event).
+    ///
+    /// # Errors
+    /// A failed evaluation of `rhs`, which fails the integration.
+    fn step(
+        &mut self,
+        step: &GridStep<'_, T, NX>,
+        rhs: &mut Rhs<'_, T, NX>,
+    ) -> Result<ControlFlow<(T, SVector<T, NX>)>, IntegrationError>;
+}
+
+/// The observer of a plain integration: it never stops early.
+struct Unobserved;
+
+impl<T: Real, const NX: usize> StepObserver<T, NX> for Unobserved {
+    fn step(
+        &mut self,
+        _: &GridStep<'_, T, NX>,
+        _: &mut Rhs<'_, T, NX>,
+    ) -> Result<ControlFlow<(T, SVector<T, NX>)>, IntegrationError> {
+        Ok(ControlFlow::Continue(()))
+    }
+}
+
 /// Integrates with the explicit Runge-Kutta method `tableau` at fixed step `step`.
 pub(crate) fn integrate<T, S, C, const NX: usize, const NU: usize, const ST: usize>(
     tableau: &ButcherTableau<ST>,
@@ -74,6 +117,27 @@ where
     T: Real,
     S: FirstOrderSystem<NX, NU, Scalar = T>,
     C: Controller<T, NX, NU>,
+{
+    run(tableau, step, max_steps, system, span, x0, controller, &mut Unobserved)
+}
+
+/// [`integrate`], reporting every step to `observer`, which may end the integration inside a step.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run<T, S, C, O, const NX: usize, const NU: usize, const ST: usize>(
+    tableau: &ButcherTableau<ST>,
+    step: T,
+    max_steps: usize,
+    system: &S,
+    span: (T, T),
+    x0: SVector<T, NX>,
+    controller: C,
+    observer: &mut O,
+) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>>
+where
+    T: Real,
+    S: FirstOrderSystem<NX, NU, Scalar = T>,
+    C: Controller<T, NX, NU>,
+    O: StepObserver<T, NX>,
 {
     let fail = |error, partial| Err(IntegrationFailure { error, partial });
     let (t0, t1) = span;
@@ -129,6 +193,17 @@ where
         let x_next = combine(&x, h, &coefficients.b, &k);
         if let Some((index, value)) = first_non_finite(&x_next) {
             break Err(IntegrationError::NonFiniteState { t: to_f64(t_next), index, value });
+        }
+        let grid_step = GridStep { t0: t, x0: &x, f0: &k[0], t1: t_next, x1: &x_next };
+        let flow = observer.step(&grid_step, &mut |t, x| rhs.eval(t, x));
+        match flow {
+            Ok(ControlFlow::Continue(())) => {}
+            Ok(ControlFlow::Break((t_stop, x_stop))) => {
+                trajectory.push(t_stop, x_stop);
+                accepted += 1;
+                break Ok(());
+            }
+            Err(error) => break Err(error),
         }
         (t, x) = (t_next, x_next);
         trajectory.push(t, x);

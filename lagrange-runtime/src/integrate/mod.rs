@@ -1,4 +1,5 @@
-//! Integrators for first-order systems: explicit Euler, classical RK4 and adaptive Dormand-Prince 5(4).
+//! Integrators for first-order systems: explicit Euler, classical RK4 and adaptive Dormand-Prince 5(4), with
+//! located events ([`events`]).
 //!
 //! Every method implements [`Integrator`]. An integration returns the [`Trajectory`] from the initial point to the
 //! end of the span, whose last time is exactly the end of the span, or an [`IntegrationFailure`] holding the
@@ -10,6 +11,7 @@
 
 mod dopri5;
 mod euler;
+pub mod events;
 mod explicit;
 mod fixed_step;
 mod rk4;
@@ -19,6 +21,7 @@ mod trajectory;
 
 pub use dopri5::{Dopri5Interpolant, DormandPrince};
 pub use euler::Euler;
+pub use events::{Crossing, Direction, Event, EventIntegrator, EventSolution};
 pub use rk4::Rk4;
 pub use trajectory::{Iter, Stats, Trajectory};
 
