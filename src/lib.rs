@@ -14,7 +14,7 @@ pub use lagrange_runtime::*;
 pub mod prelude {
     pub use lagrange_macro::{control_system, lagrangian};
     pub use lagrange_runtime::nalgebra;
-    // Inputs, time, constraints, linearisation and the Hamiltonian (issue 4).
+    // Inputs, time, constraints, linearisation and the Hamiltonian.
     pub use lagrange_runtime::{
         Actuated, Constrained, Hamiltonian, HamiltonianFlow, Linearize, SolveError, Stability, TimeVaryingLagrangian,
     };

@@ -20,7 +20,7 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::actuated::Actuated;
 use crate::error::{DynamicsError, SolveError};
-use crate::linalg::NotPositiveDefinite;
+use crate::linalg::{backward_substitute, cholesky_factor, cholesky_factor_with, forward_substitute};
 use crate::scalar::{Real, constant, epsilon, to_f64};
 
 /// The solution of the constrained equations of motion at one state: the accelerations and the multipliers.
@@ -208,66 +208,6 @@ pub fn saddle_point_solve<T: Real, const N: usize, const K: usize>(
     let mut x = y + y_matrix * lambda;
     backward_substitute(&l, &mut x);
     Ok((x, lambda))
-}
-
-/// The lower Cholesky factor L of a symmetric positive definite matrix, M = L Lᵀ, reading the lower triangle; the
-/// pivot test is that of [`cholesky_solve`](crate::linalg::cholesky_solve).
-pub(crate) fn cholesky_factor<T: Real, const N: usize>(
-    m: &SMatrix<T, N, N>,
-) -> Result<SMatrix<T, N, N>, NotPositiveDefinite> {
-    cholesky_factor_with(m, constant::<T>(4.0 * N as f64) * T::default_epsilon())
-}
-
-fn cholesky_factor_with<T: Real, const N: usize>(
-    m: &SMatrix<T, N, N>,
-    resolution: T,
-) -> Result<SMatrix<T, N, N>, NotPositiveDefinite> {
-    let mut l = *m;
-    for j in 0..N {
-        let mut d = l[(j, j)];
-        for k in 0..j {
-            d -= l[(j, k)] * l[(j, k)];
-        }
-        // NaN compares as unordered, so it is rejected with zero, negative and rounding-level pivots.
-        if d.partial_cmp(&(resolution * l[(j, j)].abs())) != Some(core::cmp::Ordering::Greater) {
-            return Err(NotPositiveDefinite { pivot: j, value: to_f64(d) });
-        }
-        let d = d.sqrt();
-        l[(j, j)] = d;
-        for i in (j + 1)..N {
-            let mut s = l[(i, j)];
-            for k in 0..j {
-                s -= l[(i, k)] * l[(j, k)];
-            }
-            l[(i, j)] = s / d;
-        }
-        for i in 0..j {
-            l[(i, j)] = T::zero();
-        }
-    }
-    Ok(l)
-}
-
-/// Solves L y = b in place for a lower-triangular L.
-pub(crate) fn forward_substitute<T: Real, const N: usize>(l: &SMatrix<T, N, N>, b: &mut SVector<T, N>) {
-    for i in 0..N {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[(i, k)] * b[k];
-        }
-        b[i] = s / l[(i, i)];
-    }
-}
-
-/// Solves Lᵀ x = b in place for a lower-triangular L.
-pub(crate) fn backward_substitute<T: Real, const N: usize>(l: &SMatrix<T, N, N>, b: &mut SVector<T, N>) {
-    for i in (0..N).rev() {
-        let mut s = b[i];
-        for k in (i + 1)..N {
-            s -= l[(k, i)] * b[k];
-        }
-        b[i] = s / l[(i, i)];
-    }
 }
 
 #[cfg(test)]

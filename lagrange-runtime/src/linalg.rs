@@ -42,7 +42,27 @@ pub fn cholesky_solve<T: Real, const N: usize>(
     m: &SMatrix<T, N, N>,
     b: &SVector<T, N>,
 ) -> Result<SVector<T, N>, NotPositiveDefinite> {
-    let resolution = constant::<T>(4.0 * N as f64) * T::default_epsilon();
+    let l = cholesky_factor(m)?;
+    let mut x = *b;
+    forward_substitute(&l, &mut x);
+    backward_substitute(&l, &mut x);
+    Ok(x)
+}
+
+/// The lower Cholesky factor L of a symmetric positive definite matrix, M = L Lᵀ, with the pivot test of
+/// [`cholesky_solve`]. Only the lower triangle is read, and only the lower triangle of the result is L: the strict
+/// upper triangle keeps the entries of `m`, which the substitutions never read.
+pub(crate) fn cholesky_factor<T: Real, const N: usize>(
+    m: &SMatrix<T, N, N>,
+) -> Result<SMatrix<T, N, N>, NotPositiveDefinite> {
+    cholesky_factor_with(m, constant::<T>(4.0 * N as f64) * T::default_epsilon())
+}
+
+/// [`cholesky_factor`] with the pivot test `pivot > resolution · |m_jj|`.
+pub(crate) fn cholesky_factor_with<T: Real, const N: usize>(
+    m: &SMatrix<T, N, N>,
+    resolution: T,
+) -> Result<SMatrix<T, N, N>, NotPositiveDefinite> {
     let mut l = *m;
     for j in 0..N {
         let mut d = l[(j, j)];
@@ -64,23 +84,29 @@ pub fn cholesky_solve<T: Real, const N: usize>(
             l[(i, j)] = s / d;
         }
     }
-    // Forward substitution L y = b, then back substitution Lᵀ x = y.
-    let mut x = *b;
+    Ok(l)
+}
+
+/// Solves L y = b in place, reading the lower triangle of `l`.
+pub(crate) fn forward_substitute<T: Real, const N: usize>(l: &SMatrix<T, N, N>, b: &mut SVector<T, N>) {
     for i in 0..N {
-        let mut s = x[i];
+        let mut s = b[i];
         for k in 0..i {
-            s -= l[(i, k)] * x[k];
+            s -= l[(i, k)] * b[k];
         }
-        x[i] = s / l[(i, i)];
+        b[i] = s / l[(i, i)];
     }
+}
+
+/// Solves Lᵀ x = b in place, reading the lower triangle of `l`.
+pub(crate) fn backward_substitute<T: Real, const N: usize>(l: &SMatrix<T, N, N>, b: &mut SVector<T, N>) {
     for i in (0..N).rev() {
-        let mut s = x[i];
+        let mut s = b[i];
         for k in (i + 1)..N {
-            s -= l[(k, i)] * x[k];
+            s -= l[(k, i)] * b[k];
         }
-        x[i] = s / l[(i, i)];
+        b[i] = s / l[(i, i)];
     }
-    Ok(x)
 }
 
 /// Reports the first non-finite component of `x` as a [`DynamicsError::NonFiniteInput`] of `argument`.

@@ -23,8 +23,8 @@
 use nalgebra::{Complex, DMatrix, SMatrix, SVector};
 
 use crate::actuated::Actuated;
-use crate::constrained::{backward_substitute, cholesky_factor, forward_substitute};
 use crate::error::{DynamicsError, SolveError};
+use crate::linalg::{backward_substitute, cholesky_factor, forward_substitute};
 use crate::scalar::{Real, constant, epsilon, to_f64};
 
 /// The partial derivatives of the residual r = M q̈ + b − Q at one point (q, q̇, q̈, t, u).

@@ -32,7 +32,7 @@ use crate::controller::Controller;
 use crate::error::{IntegrationError, IntegrationFailure};
 use crate::integrate::dopri5::{AcceptedStep, Observer, finish};
 use crate::integrate::fixed_step::{self, GridStep, Rhs, StepObserver};
-use crate::integrate::tableau::{CLASSICAL_RK4, EXPLICIT_EULER};
+use crate::integrate::tableau::{ButcherTableau, CLASSICAL_RK4, EXPLICIT_EULER};
 use crate::integrate::{DormandPrince, Euler, Integrator, Rk4, Trajectory, direction};
 use crate::scalar::{Real, constant};
 use crate::system::FirstOrderSystem;
@@ -238,11 +238,7 @@ impl<T: Real> EventIntegrator<T> for Rk4<T> {
         S: FirstOrderSystem<NX, NU, Scalar = T>,
         C: Controller<T, NX, NU>,
     {
-        let mut observer = HermiteEvents { locator: Locator::new(events, direction(span.0, span.1)) };
-        observer.locator.start(span.0, &x0);
-        let trajectory =
-            fixed_step::run(&CLASSICAL_RK4, self.step, self.max_steps, system, span, x0, controller, &mut observer)?;
-        Ok(observer.locator.into_solution(trajectory))
+        fixed_step_events(&CLASSICAL_RK4, self.step, self.max_steps, system, span, x0, controller, events)
     }
 }
 
@@ -259,12 +255,31 @@ impl<T: Real> EventIntegrator<T> for Euler<T> {
         S: FirstOrderSystem<NX, NU, Scalar = T>,
         C: Controller<T, NX, NU>,
     {
-        let mut observer = HermiteEvents { locator: Locator::new(events, direction(span.0, span.1)) };
-        observer.locator.start(span.0, &x0);
-        let trajectory =
-            fixed_step::run(&EXPLICIT_EULER, self.step, self.max_steps, system, span, x0, controller, &mut observer)?;
-        Ok(observer.locator.into_solution(trajectory))
+        fixed_step_events(&EXPLICIT_EULER, self.step, self.max_steps, system, span, x0, controller, events)
     }
+}
+
+/// Integrates with a fixed-step method, locating events on the cubic Hermite interpolant of each step.
+#[allow(clippy::too_many_arguments)]
+fn fixed_step_events<T, S, C, const NX: usize, const NU: usize, const ST: usize>(
+    tableau: &ButcherTableau<ST>,
+    step: T,
+    max_steps: usize,
+    system: &S,
+    span: (T, T),
+    x0: SVector<T, NX>,
+    controller: C,
+    events: &[Event<'_, T, NX>],
+) -> Result<EventSolution<T, NX>, IntegrationFailure<T, NX>>
+where
+    T: Real,
+    S: FirstOrderSystem<NX, NU, Scalar = T>,
+    C: Controller<T, NX, NU>,
+{
+    let mut observer = HermiteEvents { locator: Locator::new(events, direction(span.0, span.1)) };
+    observer.locator.start(span.0, &x0);
+    let trajectory = fixed_step::run(tableau, step, max_steps, system, span, x0, controller, &mut observer)?;
+    Ok(observer.locator.into_solution(trajectory))
 }
 
 /// Locates events on the dense output of Dormand-Prince and records the trajectory up to a terminal one.
