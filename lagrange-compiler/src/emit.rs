@@ -9,7 +9,7 @@
 
 use crate::hash::{FxHashMap, FxHashSet};
 
-use proc_macro2::{Ident, Span, TokenStream};
+use proc_macro2::{Delimiter, Group, Ident, Span, TokenStream};
 use quote::{ToTokens, format_ident, quote};
 
 use crate::check::Model;
@@ -24,6 +24,8 @@ pub struct Names<'a> {
     pub coordinates: Vec<&'a Ident>,
     /// The parameters' names.
     pub parameters: Vec<&'a Ident>,
+    /// The inputs' names.
+    pub inputs: &'a [String],
 }
 
 impl Names<'_> {
@@ -35,7 +37,7 @@ impl Names<'_> {
             Var::Vel(i) => format!("dot({})", self.coordinates[i as usize]),
             Var::Param(i) => self.parameters[i as usize].to_string(),
             Var::Time => "t".to_owned(),
-            Var::Input(i) => format!("u{i}"),
+            Var::Input(i) => self.inputs.get(i as usize).cloned().unwrap_or_else(|| format!("u{i}")),
             Var::Acc(i) => format!("ddot({})", self.coordinates[i as usize]),
             Var::Force(i) => format!("tau_{}", self.coordinates[i as usize]),
         }
@@ -101,7 +103,10 @@ fn mechanical_load<'n>(names: &'n Names<'n>) -> impl Fn(Var) -> (String, TokenSt
             Var::Vel(k) => ("qd", format!("dot_{}", coordinate(k)), k),
             Var::Acc(k) => ("qdd", format!("ddot_{}", coordinate(k)), k),
             Var::Force(k) => ("tau", format!("tau_{}", coordinate(k)), k),
-            Var::Input(k) => ("u", format!("u{k}"), k),
+            Var::Input(k) => {
+                let name = names.inputs.get(usize::from(k)).cloned().unwrap_or_else(|| format!("u{k}"));
+                ("u", name, k)
+            }
         };
         let (a, k) = (arg(argument), usize::from(k));
         (name, quote!(#a[#k]))
@@ -115,6 +120,16 @@ pub fn emit_program(program: &Program, outputs: &[NodeId], loads: &Loads<'_>) ->
     let name = |v: Var| (loads.load)(v).0;
     let shared = SharedEmission::new(program, &[outputs], loads.krate, loads.arguments, &name);
     shared.function(outputs, loads)
+}
+
+/// `{ prefix statements tail }` as one block, built by moving `statements` into it. Interpolating a stream into
+/// `quote!` copies each of its tokens, and the statements are most of the generated code, so a function's body is
+/// assembled by moves and copied once, when its statements are gathered from the shared emission.
+pub(crate) fn block(prefix: TokenStream, statements: TokenStream, tail: TokenStream) -> Group {
+    let mut body = prefix;
+    body.extend(statements);
+    body.extend(tail);
+    Group::new(Delimiter::Brace, body)
 }
 
 /// The emission of several functions from one program: every node gets one local name and one statement, computed
@@ -297,7 +312,7 @@ pub const MAX_UNROLLED_SOLVE: usize = 16;
 /// One emitted function: its name, body and size.
 struct Function {
     name: &'static str,
-    body: TokenStream,
+    body: Group,
     count: OpCount,
 }
 
@@ -315,11 +330,12 @@ pub fn emit(
     krate: &TokenStream,
 ) -> (TokenStream, Vec<(&'static str, OpCount)>) {
     let derived = &system.derived;
-    let extension = crate::emit_system::emit_system(pool, model, system, krate);
+    let plan = crate::emit_system::plan(pool, system);
     let names = Names {
         krate: krate.clone(),
         coordinates: model.coordinates.iter().map(|c| &c.name).collect(),
         parameters: model.parameters.iter().map(|p| &p.decl.name).collect(),
+        inputs: &system.inputs,
     };
     let n = derived.n;
     let private = quote!(#krate::__private);
@@ -353,6 +369,9 @@ pub fn emit(
         series_functions.iter().map(|(name, outputs, _)| (*name, builder.outputs(outputs))).collect();
     let m: Vec<Vec<NodeId>> = derived.mass.iter().map(|row| builder.outputs(&row.iter().collect::<Vec<_>>())).collect();
     let b: Vec<NodeId> = builder.outputs(&derived.bias.iter().collect::<Vec<_>>());
+    // The functions of the other traits join the same program, built after M, C and g so that their factoring
+    // (primed by the functions above) is unchanged by them.
+    let planned = plan.build(&mut builder);
     let mut program = builder.program;
 
     // Inverse dynamics: τ_i = Σ_j M_ij q̈_j + b_i.
@@ -386,9 +405,27 @@ pub fn emit(
 
     let load = mechanical_load(&names);
     let name_of = |v: Var| load(v).0;
-    let all_uses: Vec<&[NodeId]> = uses.iter().map(|(_, u)| u.as_slice()).collect();
-    let shared = SharedEmission::new(&program, &all_uses, krate, &["q", "qd", "qdd", "tau", "t", "u", "x"], &name_of);
+    let all_uses: Vec<&[NodeId]> =
+        uses.iter().map(|(_, u)| u.as_slice()).chain(planned.iter().map(Vec::as_slice)).collect();
+    let mut arguments = vec!["q", "qd", "qdd", "tau", "t", "u", "x"];
+    arguments.extend(crate::emit_system::RESERVED);
+    let shared = SharedEmission::new(&program, &all_uses, krate, &arguments, &name_of);
     let loads = Loads { krate, arguments: &[], load: &load };
+    let extension = crate::emit_system::emit_system(
+        pool,
+        model,
+        system,
+        krate,
+        &plan,
+        crate::emit_system::Shared { program: &program, emission: &shared, loads: &loads, outputs: &planned },
+    );
+    // A time-varying system takes the time first in every method; bodies that do not read it silence it.
+    let t = arg("t");
+    let (time, silence_time, lagrangian) = if derived.time_varying {
+        (quote!(#t: T,), quote!(let _ = #t;), quote!(#private::TimeVaryingLagrangian<#n>))
+    } else {
+        (TokenStream::new(), TokenStream::new(), quote!(#private::Lagrangian<#n>))
+    };
     let mut functions = Vec::new();
     for (name, outputs) in &uses {
         let (statements, values) = shared.function(outputs, &loads);
@@ -396,17 +433,13 @@ pub fn emit(
         let body = match *name {
             "inverse_dynamics" => {
                 let value = Shape::Vector.construct(&private, n, &values);
-                quote!(#statements #value)
+                block(silence_time.clone(), statements, value)
             }
-            "forward_dynamics" => {
-                let (x, rest) = values.split_at(n);
-                let (d, diagonal) = rest.split_at(n);
-                forward_body(&private, &names, n, &statements, x, d, diagonal)
-            }
+            "forward_dynamics" => forward_body(&private, &names, n, silence_time.clone(), statements, &values),
             _ => {
                 let shape = series_functions.iter().find(|(f, _, _)| f == name).map_or(Shape::Vector, |(_, _, s)| *s);
                 let value = shape.construct(&private, n, &values);
-                quote!(#statements #value)
+                block(silence_time.clone(), statements, value)
             }
         };
         functions.push(Function { name, body, count });
@@ -450,24 +483,18 @@ pub fn emit(
         "mass_matrix_and_bias",
         "inverse_dynamics",
     ]
-    .map(|f| body_of(f).unwrap_or_default());
-    // A time-varying system takes the time first in every method; bodies that do not read it silence it.
-    let t = arg("t");
-    let (time, silence_time, lagrangian) = if derived.time_varying {
-        (quote!(#t: T,), quote!(let _ = #t;), quote!(#private::TimeVaryingLagrangian<#n>))
-    } else {
-        (TokenStream::new(), TokenStream::new(), quote!(#private::Lagrangian<#n>))
-    };
+    .map(|f| body_of(f).expect("every function of the Lagrangian trait is emitted"));
     let forward = body_of("forward_dynamics").map(|body| {
         quote! {
             #[inline]
-            fn forward_dynamics(&self, #time #q: &#vector, #qd: &#vector, #tau: &#vector) -> #private::Result<#vector, #private::DynamicsError> { #silence_time #body }
+            fn forward_dynamics(&self, #time #q: &#vector, #qd: &#vector, #tau: &#vector) -> #private::Result<#vector, #private::DynamicsError> #body
         }
     });
-    let explicit_momentum_rate = extension.explicit_momentum_rate.as_ref().map(|body| {
+    let explicit_momentum_rate = extension.explicit_momentum_rate.map(|body| {
+        let body = block(silence_time.clone(), body, TokenStream::new());
         quote! {
             #[inline]
-            fn explicit_momentum_rate(&self, #time #q: &#vector, #qd: &#vector) -> #vector { #silence_time #body }
+            fn explicit_momentum_rate(&self, #time #q: &#vector, #qd: &#vector) -> #vector #body
         }
     });
     let count_items = counts.iter().map(|(f, c)| {
@@ -534,29 +561,29 @@ pub fn emit(
             const COORDINATES: [&'static str; #n] = [#(#coordinate_names),*];
 
             #[inline]
-            fn mass_matrix(&self, #time #q: &#vector) -> #matrix { #silence_time #mass_body }
+            fn mass_matrix(&self, #time #q: &#vector) -> #matrix #mass_body
             #[inline]
-            fn coriolis_matrix(&self, #time #q: &#vector, #qd: &#vector) -> #matrix { #silence_time #coriolis_body }
+            fn coriolis_matrix(&self, #time #q: &#vector, #qd: &#vector) -> #matrix #coriolis_body
             #[inline]
-            fn coriolis_vector(&self, #time #q: &#vector, #qd: &#vector) -> #vector { #silence_time #coriolis_vector_body }
+            fn coriolis_vector(&self, #time #q: &#vector, #qd: &#vector) -> #vector #coriolis_vector_body
             #explicit_momentum_rate
             #[inline]
-            fn gravity(&self, #time #q: &#vector) -> #vector { #silence_time #gravity_body }
+            fn gravity(&self, #time #q: &#vector) -> #vector #gravity_body
             #[inline]
-            fn dissipation_function(&self, #time #q: &#vector, #qd: &#vector) -> T { #silence_time #dissipation_body }
+            fn dissipation_function(&self, #time #q: &#vector, #qd: &#vector) -> T #dissipation_body
             #[inline]
-            fn dissipation_force(&self, #time #q: &#vector, #qd: &#vector) -> #vector { #silence_time #dissipation_force_body }
+            fn dissipation_force(&self, #time #q: &#vector, #qd: &#vector) -> #vector #dissipation_force_body
             #[inline]
-            fn kinetic_energy(&self, #time #q: &#vector, #qd: &#vector) -> T { #silence_time #kinetic_body }
+            fn kinetic_energy(&self, #time #q: &#vector, #qd: &#vector) -> T #kinetic_body
             #[inline]
-            fn potential_energy(&self, #time #q: &#vector) -> T { #silence_time #potential_body }
+            fn potential_energy(&self, #time #q: &#vector) -> T #potential_body
             #[inline]
-            fn energy_function(&self, #time #q: &#vector, #qd: &#vector) -> T { #silence_time #energy_function_body }
+            fn energy_function(&self, #time #q: &#vector, #qd: &#vector) -> T #energy_function_body
             #[inline]
-            fn mass_matrix_and_bias(&self, #time #q: &#vector, #qd: &#vector) -> (#matrix, #vector) { #silence_time #fused_body }
+            fn mass_matrix_and_bias(&self, #time #q: &#vector, #qd: &#vector) -> (#matrix, #vector) #fused_body
             #forward
             #[inline]
-            fn inverse_dynamics(&self, #time #q: &#vector, #qd: &#vector, #qdd: &#vector) -> #vector { #silence_time #inverse_body }
+            fn inverse_dynamics(&self, #time #q: &#vector, #qd: &#vector, #qdd: &#vector) -> #vector #inverse_body
         }
 
         #first_order
@@ -584,11 +611,13 @@ fn forward_body(
     private: &TokenStream,
     names: &Names<'_>,
     n: usize,
-    statements: &TokenStream,
-    x: &[Ident],
-    d: &[Ident],
-    diagonal: &[Ident],
-) -> TokenStream {
+    prefix: TokenStream,
+    statements: TokenStream,
+    values: &[Ident],
+) -> Group {
+    // The outputs are q̈, then the pivots, then M's diagonal.
+    let (x, rest) = values.split_at(n);
+    let (d, diagonal) = rest.split_at(n);
     let (q, qd, tau) = (arg("q"), arg("qd"), arg("tau"));
     let value = Shape::Vector.construct(private, n, x);
     let resolution = arg("resolution");
@@ -604,17 +633,20 @@ fn forward_body(
         }
     });
     let solved = arg("solved");
-    quote! {
+    let mut checks_first = prefix;
+    checks_first.extend(quote! {
         #private::check_finite("q", #q)?;
         #private::check_finite("qd", #qd)?;
         #private::check_finite("tau", #tau)?;
-        #statements
+    });
+    let tail = quote! {
         let #resolution: T = #private::pivot_resolution::<T>(#n);
         #(#checks)*
         let #solved = #value;
         #private::check_output(&#solved)?;
         #private::Ok(#solved)
-    }
+    };
+    block(checks_first, statements, tail)
 }
 
 fn index(k: usize) -> u16 {

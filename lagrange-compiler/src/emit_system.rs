@@ -2,9 +2,11 @@
 //! system with inputs, forces, time or constraints, the linearisation ([`Linearize`]), the Hamiltonian picture
 //! ([`Hamiltonian`]) and the constrained dynamics ([`Constrained`]).
 //!
-//! Every function is one straight-line program from [`Builder`] written by [`emit_program`], with the invariants
-//! of [`crate::emit`]: absolute paths into the runtime, hygienic locals with a `__` prefix distinct from every
-//! argument, no heap allocation. Arguments a function does not read are silenced with `let _ = arg;`, so the
+//! Emission is in two steps: [`plan`] lists every function with its outputs and arguments; [`crate::emit`] builds
+//! their outputs into the one program of all generated functions, after M, C and g, so a subexpression any two
+//! functions share is built and named once; [`emit_system`] then writes each function from that shared emission,
+//! with the invariants of [`crate::emit`]: absolute paths into the runtime, hygienic locals with a `__` prefix
+//! distinct from every argument and from [`RESERVED`], no heap allocation. Arguments a function does not read are silenced with `let _ = arg;`, so the
 //! code compiles without warnings whatever the declaration uses. The names `t`, `q`, `qd`, `qdd`, `u` of the
 //! arguments are those of the runtime's traits.
 //!
@@ -13,11 +15,11 @@
 //! [`Hamiltonian`]: https://docs.rs/lagrange-runtime
 //! [`Constrained`]: https://docs.rs/lagrange-runtime
 
-use proc_macro2::{Ident, Span, TokenStream};
-use quote::quote;
+use proc_macro2::{Group, Ident, Span, TokenStream};
+use quote::{ToTokens, quote};
 
 use crate::check::Model;
-use crate::emit::{Loads, emit_program};
+use crate::emit::{Loads, SharedEmission};
 use crate::equations::SystemSymbols;
 use crate::expand::System;
 use crate::program::{Builder, Node, NodeId, OpCount, Program};
@@ -68,67 +70,124 @@ fn ident(name: &str) -> Ident {
 }
 
 /// Names that the locals of a program must avoid besides the arguments: the locals this module introduces.
-const RESERVED: [&str; 6] = ["mass", "jacobian", "force", "rhs", "solved", "lambda"];
+pub const RESERVED: [&str; 6] = ["mass", "jacobian", "force", "rhs", "solved", "lambda"];
+
+/// The functions emitted here, planned before any is built: each one's name, outputs and arguments. Their outputs
+/// join the program of [`crate::emit`], so a subexpression shared with M, C or g (M itself, in the residual's
+/// Jacobians and the momentum map) is built and named once.
+pub struct Plan {
+    functions: Vec<Planned>,
+}
+
+struct Planned {
+    name: &'static str,
+    outputs: Vec<Series>,
+    args: Vec<Arg>,
+}
+
+impl Plan {
+    /// Every output of every planned function.
+    pub fn series(&self) -> impl Iterator<Item = &Series> {
+        self.functions.iter().flat_map(|f| f.outputs.iter())
+    }
+
+    /// Builds the outputs of every planned function with `builder`, in the order of the plan.
+    pub fn build(&self, builder: &mut Builder<'_>) -> Vec<Vec<NodeId>> {
+        self.functions.iter().map(|f| builder.outputs(&f.outputs.iter().collect::<Vec<_>>())).collect()
+    }
+
+    fn add(&mut self, name: &'static str, outputs: impl IntoIterator<Item = Series>, args: &[Arg]) {
+        self.functions.push(Planned { name, outputs: outputs.into_iter().collect(), args: args.to_vec() });
+    }
+}
+
+/// Plans the functions of [`emit_system`] for a derived system.
+#[must_use]
+pub fn plan(pool: &Pool, system: &System) -> Plan {
+    use Arg::{Q, Qd, Qdd, Time, U};
+    let (derived, forces) = (&system.derived, &system.forces);
+    let n = derived.n;
+    let mass = || derived.mass.iter().flatten().cloned();
+    let mut plan = Plan { functions: Vec::new() };
+    plan.add("generalized_force", forces.total.iter().cloned(), &[Time, Q, Qd, U]);
+    plan.add("input_matrix", forces.input_matrix.iter().flatten().cloned(), &[Time, Q, Qd]);
+    plan.add("unactuated_force", forces.unactuated.iter().cloned(), &[Time, Q, Qd]);
+    if derived.time_varying {
+        plan.add("explicit_momentum_rate", derived.explicit_time.iter().cloned(), &[Time, Q, Qd]);
+    }
+    match &system.constraints {
+        None => {
+            let analysis = system.analysis.as_ref().expect("a system without constraints has its analysis");
+            let five = [Time, Q, Qd, Qdd, U];
+            plan.add("residual", analysis.residual.iter().cloned(), &five);
+            let jacobians = mass()
+                .chain(analysis.position.iter().flatten().cloned())
+                .chain(analysis.velocity.iter().flatten().cloned())
+                .chain(analysis.input.iter().flatten().cloned());
+            plan.add("residual_jacobians", jacobians, &five);
+            plan.add("momenta", analysis.momenta.iter().cloned(), &[Time, Q, Qd]);
+            plan.add("momentum_map", mass().chain(analysis.momentum_offset.iter().cloned()), &[Time, Q]);
+            plan.add("lagrangian", [analysis.lagrangian.clone()], &[Time, Q, Qd]);
+            plan.add("canonical_force", analysis.canonical_force.iter().cloned(), &[Time, Q, Qd, U]);
+        }
+        Some(c) => {
+            plan.add("inertia", mass(), &[Time, Q]);
+            plan.add("constraint_residual", c.position.iter().cloned(), &[Time, Q]);
+            plan.add("constraint_velocity", c.velocity.iter().cloned(), &[Time, Q, Qd]);
+            plan.add("constraint_jacobian", c.jacobian.iter().flatten().cloned(), &[Time, Q]);
+            plan.add("constraint_bias", c.bias.iter().cloned(), &[Time, Q, Qd]);
+            plan.add("stabilization_rate", [c.rate.clone().unwrap_or_else(Series::zero)], &[]);
+            // The saddle-point system's blocks in one function: M, f = Q − b, J and the right side −γ − s.
+            let f = (0..n).map(|i| pool.sub(&forces.total[i], &derived.bias[i]));
+            let rhs = (0..c.velocity.len()).map(|r| pool.neg(&pool.add(&c.bias[r], &c.stabilization[r])));
+            let blocks: Vec<Series> = mass().chain(f).chain(c.jacobian.iter().flatten().cloned()).chain(rhs).collect();
+            plan.add("constrained_dynamics", blocks, &[Time, Q, Qd, U]);
+        }
+    }
+    plan
+}
+
+/// The program shared with [`crate::emit`], once every planned function is built into it.
+pub struct Shared<'a> {
+    /// The program of every generated function.
+    pub program: &'a Program,
+    /// Its statements and locals.
+    pub emission: &'a SharedEmission<'a>,
+    /// How variables are loaded.
+    pub loads: &'a Loads<'a>,
+    /// The outputs of the planned functions, as [`Plan::build`] returned them.
+    pub outputs: &'a [Vec<NodeId>],
+}
 
 /// What every function of one system shares.
 struct Emitter<'a> {
-    pool: &'a Pool,
     krate: &'a TokenStream,
     coordinates: Vec<String>,
     parameters: Vec<&'a Ident>,
-    inputs: Vec<String>,
+    plan: &'a Plan,
+    shared: Shared<'a>,
 }
 
-/// The body of one function: its statements, the locals of its outputs and its size.
+/// The body of one function: its statements and the locals of its outputs.
 struct Body {
     statements: TokenStream,
     values: Vec<Ident>,
-    count: OpCount,
+}
+
+impl Body {
+    /// `{ prefix statements tail }`, moving the statements into the block (see [`crate::emit::block`]).
+    fn block(self, prefix: TokenStream, tail: TokenStream) -> Group {
+        crate::emit::block(prefix, self.statements, tail)
+    }
 }
 
 impl Emitter<'_> {
-    fn load(&self, v: Var) -> (String, TokenStream) {
-        let indexed = |argument: &str, k: u16| {
-            let (a, k) = (ident(argument), usize::from(k));
-            quote!(#a[#k])
-        };
-        let coordinate = |k: u16| self.coordinates.get(usize::from(k)).cloned().unwrap_or_else(|| k.to_string());
-        match v {
-            Var::Coord(k) => (coordinate(k), indexed("q", k)),
-            Var::Vel(k) => (format!("dot_{}", coordinate(k)), indexed("qd", k)),
-            Var::Acc(k) => (format!("ddot_{}", coordinate(k)), indexed("qdd", k)),
-            Var::Input(k) => {
-                let name = self.inputs.get(usize::from(k)).cloned().unwrap_or_else(|| format!("u{k}"));
-                (name, indexed("u", k))
-            }
-            Var::Param(k) => {
-                let p = self.parameters[usize::from(k)];
-                (p.to_string(), quote!(self.#p))
-            }
-            Var::Time => {
-                let t = ident("t");
-                ("time".to_owned(), quote!(#t))
-            }
-            // Generalized forces are never variables of these functions; the load keeps the match total.
-            Var::Force(k) => (format!("tau_{}", coordinate(k)), indexed("tau", k)),
-        }
-    }
-
-    /// The program of `outputs` over the arguments `args`, with the unused arguments silenced.
-    fn body(&self, outputs: &[&Series], args: &[Arg]) -> Body {
-        let mut builder = Builder::new(self.pool);
-        let ids = builder.outputs(outputs);
-        let program = builder.program;
-        self.body_of(&program, &ids, args)
-    }
-
-    fn body_of(&self, program: &Program, ids: &[NodeId], args: &[Arg]) -> Body {
-        let count = program.count(ids);
-        let mut arguments: Vec<&str> = args.iter().map(|a| a.name()).collect();
-        arguments.extend(RESERVED);
-        let load = |v: Var| self.load(v);
-        let loads = Loads { krate: self.krate, arguments: &arguments, load: &load };
-        let (statements, values) = emit_program(program, ids, &loads);
+    /// The body of the planned function `name`, with the arguments it does not read silenced.
+    fn body(&self, name: &str) -> Body {
+        let k = self.plan.functions.iter().position(|f| f.name == name).expect("every emitted function is planned");
+        let (ids, args) = (&self.shared.outputs[k], &self.plan.functions[k].args);
+        let (statements, values) = self.shared.emission.function(ids, self.shared.loads);
+        let program = self.shared.program;
         let live = program.reachable(ids);
         let read: Vec<Var> = (0..program.len())
             .filter(|&i| live[i])
@@ -141,7 +200,9 @@ impl Emitter<'_> {
             let a = ident(a.name());
             quote!(let _ = #a;)
         });
-        Body { statements: quote!(#(#silence)* #statements), values, count }
+        let mut silenced = quote!(#(#silence)*);
+        silenced.extend(statements);
+        Body { statements: silenced, values }
     }
 
     fn private(&self) -> TokenStream {
@@ -193,14 +254,23 @@ pub struct Emitted {
 /// Emits the implementations of `Actuated` and, as they apply, `FirstOrderSystem`, `Linearize`, `Hamiltonian` and
 /// `Constrained` for a derived system.
 #[must_use]
-pub fn emit_system(pool: &Pool, model: &Model<'_>, system: &System, krate: &TokenStream) -> Emitted {
+pub fn emit_system(
+    pool: &Pool,
+    model: &Model<'_>,
+    system: &System,
+    krate: &TokenStream,
+    plan: &Plan,
+    shared: Shared<'_>,
+) -> Emitted {
     let coordinates: Vec<String> = model.coordinates.iter().map(|c| c.name.to_string()).collect();
+    let counts: Vec<(&'static str, OpCount)> =
+        plan.functions.iter().zip(shared.outputs).map(|(f, ids)| (f.name, shared.program.count(ids))).collect();
     let e = Emitter {
-        pool,
         krate,
         coordinates: coordinates.clone(),
         parameters: model.parameters.iter().map(|p| &p.decl.name).collect(),
-        inputs: system.inputs.clone(),
+        plan,
+        shared,
     };
     let private = e.private();
     let name = &model.decl.name;
@@ -209,12 +279,7 @@ pub fn emit_system(pool: &Pool, model: &Model<'_>, system: &System, krate: &Toke
     let (n, nu) = (derived.n, forces.inputs);
     let nx = 2 * n;
     let vector = quote!(#private::SVector<T, #n>);
-    let mut counts = Vec::new();
-    let mut function = |fname: &'static str, outputs: Vec<&Series>, args: &[Arg]| -> Body {
-        let body = e.body(&outputs, args);
-        counts.push((fname, body.count));
-        body
-    };
+    let function = |fname: &'static str| e.body(fname);
     let signature = |args: &[Arg]| {
         let params = args.iter().map(|a| parameter(&private, *a, n, nu));
         quote!(#(#params),*)
@@ -222,64 +287,83 @@ pub fn emit_system(pool: &Pool, model: &Model<'_>, system: &System, krate: &Toke
     use Arg::{Q, Qd, Qdd, Time, U};
 
     // Actuated: Q, B and Q₀.
-    let q_body = function("generalized_force", forces.total.iter().collect(), &[Time, Q, Qd, U]);
-    let b_body = function("input_matrix", forces.input_matrix.iter().flatten().collect(), &[Time, Q, Qd]);
-    let q0_body = function("unactuated_force", forces.unactuated.iter().collect(), &[Time, Q, Qd]);
+    let q_body = function("generalized_force");
+    let b_body = function("input_matrix");
+    let q0_body = function("unactuated_force");
     let (q_sig, b_sig, q0_sig) = (signature(&[Time, Q, Qd, U]), signature(&[Time, Q, Qd]), signature(&[Time, Q, Qd]));
-    let (q_stmts, q_value) = (&q_body.statements, e.vector(&q_body.values));
-    let (b_stmts, b_value) = (&b_body.statements, e.matrix(n, nu, &b_body.values));
-    let (q0_stmts, q0_value) = (&q0_body.statements, e.vector(&q0_body.values));
+    let q_block = {
+        let value = e.vector(&q_body.values);
+        q_body.block(TokenStream::new(), value)
+    };
+    let b_block = {
+        let value = e.matrix(n, nu, &b_body.values);
+        b_body.block(TokenStream::new(), value)
+    };
+    let q0_block = {
+        let value = e.vector(&q0_body.values);
+        q0_body.block(TokenStream::new(), value)
+    };
     let mut tokens = quote! {
         impl<T: #private::Real> #private::Actuated<#n, #nx, #nu> for #name<T> {
             #[inline]
-            fn generalized_force(&self, #q_sig) -> #vector { #q_stmts #q_value }
+            fn generalized_force(&self, #q_sig) -> #vector #q_block
             #[inline]
-            fn input_matrix(&self, #b_sig) -> #private::SMatrix<T, #n, #nu> { #b_stmts #b_value }
+            fn input_matrix(&self, #b_sig) -> #private::SMatrix<T, #n, #nu> #b_block
             #[inline]
-            fn unactuated_force(&self, #q0_sig) -> #vector { #q0_stmts #q0_value }
+            fn unactuated_force(&self, #q0_sig) -> #vector #q0_block
         }
     };
 
     let explicit_momentum_rate = derived.time_varying.then(|| {
-        let body = function("explicit_momentum_rate", derived.explicit_time.iter().collect(), &[Time, Q, Qd]);
-        let (statements, value) = (&body.statements, e.vector(&body.values));
-        quote!(#statements #value)
+        let body = function("explicit_momentum_rate");
+        let value = e.vector(&body.values);
+        let mut statements = body.statements;
+        statements.extend(value);
+        statements
     });
 
     let coordinate_list = quote!([#(#coordinates),*]);
     match &system.constraints {
         None => {
-            let analysis = system.analysis.as_ref().expect("a system without constraints has its analysis");
             let five = [Time, Q, Qd, Qdd, U];
-            let residual = function("residual", analysis.residual.iter().collect(), &five);
-            let mut jacobians: Vec<&Series> = derived.mass.iter().flatten().collect();
-            jacobians.extend(analysis.position.iter().flatten());
-            jacobians.extend(analysis.velocity.iter().flatten());
-            jacobians.extend(analysis.input.iter().flatten());
-            let jac = function("residual_jacobians", jacobians, &five);
+            let residual = function("residual");
+            let jac = function("residual_jacobians");
             let sig5 = signature(&five);
-            let (r_stmts, r_value) = (&residual.statements, e.vector(&residual.values));
-            let (j_stmts, values) = (&jac.statements, &jac.values);
-            let (mass, rest) = values.split_at(n * n);
+            let r_block = {
+                let value = e.vector(&residual.values);
+                residual.block(TokenStream::new(), value)
+            };
+            let (mass, rest) = jac.values.split_at(n * n);
             let (position, rest) = rest.split_at(n * n);
             let (velocity, input) = rest.split_at(n * n);
             let (mass, position, velocity, input) =
                 (e.matrix(n, n, mass), e.matrix(n, n, position), e.matrix(n, n, velocity), e.matrix(n, nu, input));
+            let j_block = jac.block(
+                TokenStream::new(),
+                quote!(#private::ResidualJacobians { mass: #mass, position: #position, velocity: #velocity, input: #input }),
+            );
 
-            let momenta = function("momenta", analysis.momenta.iter().collect(), &[Time, Q, Qd]);
-            let mut map: Vec<&Series> = derived.mass.iter().flatten().collect();
-            map.extend(analysis.momentum_offset.iter());
-            let map = function("momentum_map", map, &[Time, Q]);
-            let lagrangian = function("lagrangian", vec![&analysis.lagrangian], &[Time, Q, Qd]);
-            let canonical = function("canonical_force", analysis.canonical_force.iter().collect(), &[Time, Q, Qd, U]);
-            let (p_stmts, p_value) = (&momenta.statements, e.vector(&momenta.values));
-            let (map_m, map_a) = map.values.split_at(n * n);
-            let (map_stmts, map_value) = (&map.statements, {
+            let momenta = function("momenta");
+            let map = function("momentum_map");
+            let lagrangian = function("lagrangian");
+            let canonical = function("canonical_force");
+            let p_block = {
+                let value = e.vector(&momenta.values);
+                momenta.block(TokenStream::new(), value)
+            };
+            let map_block = {
+                let (map_m, map_a) = map.values.split_at(n * n);
                 let (m, a) = (e.matrix(n, n, map_m), e.vector(map_a));
-                quote!((#m, #a))
-            });
-            let (l_stmts, l_value) = (&lagrangian.statements, &lagrangian.values[0]);
-            let (c_stmts, c_value) = (&canonical.statements, e.vector(&canonical.values));
+                map.block(TokenStream::new(), quote!((#m, #a)))
+            };
+            let l_block = {
+                let value = lagrangian.values[0].to_token_stream();
+                lagrangian.block(TokenStream::new(), value)
+            };
+            let c_block = {
+                let value = e.vector(&canonical.values);
+                canonical.block(TokenStream::new(), value)
+            };
             let canonical_states: Vec<String> =
                 coordinates.iter().cloned().chain(coordinates.iter().map(|c| format!("p_{c}"))).collect();
             let (sig_tqqd, sig_tq, sig_tqqdu) =
@@ -287,24 +371,21 @@ pub fn emit_system(pool: &Pool, model: &Model<'_>, system: &System, krate: &Toke
             tokens.extend(quote! {
                 impl<T: #private::Real> #private::Linearize<#n, #nx, #nu> for #name<T> {
                     #[inline]
-                    fn residual(&self, #sig5) -> #vector { #r_stmts #r_value }
+                    fn residual(&self, #sig5) -> #vector #r_block
                     #[inline]
-                    fn residual_jacobians(&self, #sig5) -> #private::ResidualJacobians<T, #n, #nu> {
-                        #j_stmts
-                        #private::ResidualJacobians { mass: #mass, position: #position, velocity: #velocity, input: #input }
-                    }
+                    fn residual_jacobians(&self, #sig5) -> #private::ResidualJacobians<T, #n, #nu> #j_block
                 }
 
                 impl<T: #private::Real> #private::Hamiltonian<#n, #nx, #nu> for #name<T> {
                     const CANONICAL_STATES: [&'static str; #nx] = [#(#canonical_states),*];
                     #[inline]
-                    fn momenta(&self, #sig_tqqd) -> #vector { #p_stmts #p_value }
+                    fn momenta(&self, #sig_tqqd) -> #vector #p_block
                     #[inline]
-                    fn momentum_map(&self, #sig_tq) -> (#private::SMatrix<T, #n, #n>, #vector) { #map_stmts #map_value }
+                    fn momentum_map(&self, #sig_tq) -> (#private::SMatrix<T, #n, #n>, #vector) #map_block
                     #[inline]
-                    fn lagrangian(&self, #sig_tqqd) -> T { #l_stmts #l_value }
+                    fn lagrangian(&self, #sig_tqqd) -> T #l_block
                     #[inline]
-                    fn canonical_force(&self, #sig_tqqdu) -> #vector { #c_stmts #c_value }
+                    fn canonical_force(&self, #sig_tqqdu) -> #vector #c_block
                 }
             });
         }
@@ -319,21 +400,13 @@ pub fn emit_system(pool: &Pool, model: &Model<'_>, system: &System, krate: &Toke
                     format!("{} = 0", pool.to_text(s, &names))
                 })
                 .collect();
-            let inertia = function("inertia", derived.mass.iter().flatten().collect(), &[Time, Q]);
-            let residual = function("constraint_residual", c.position.iter().collect(), &[Time, Q]);
-            let velocity = function("constraint_velocity", c.velocity.iter().collect(), &[Time, Q, Qd]);
-            let jacobian = function("constraint_jacobian", c.jacobian.iter().flatten().collect(), &[Time, Q]);
-            let bias = function("constraint_bias", c.bias.iter().collect(), &[Time, Q, Qd]);
-            let zero = Series::zero();
-            let rate = function("stabilization_rate", vec![c.rate.as_ref().unwrap_or(&zero)], &[]);
-            // The saddle-point system's blocks in one program: M, f = Q − b, J and the right side −γ − s.
-            let f: Vec<Series> = (0..n).map(|i| pool.sub(&forces.total[i], &derived.bias[i])).collect();
-            let rhs: Vec<Series> = (0..k).map(|r| pool.neg(&pool.add(&c.bias[r], &c.stabilization[r]))).collect();
-            let mut blocks: Vec<&Series> = derived.mass.iter().flatten().collect();
-            blocks.extend(f.iter());
-            blocks.extend(c.jacobian.iter().flatten());
-            blocks.extend(rhs.iter());
-            let dynamics = function("constrained_dynamics", blocks, &[Time, Q, Qd, U]);
+            let inertia = function("inertia");
+            let residual = function("constraint_residual");
+            let velocity = function("constraint_velocity");
+            let jacobian = function("constraint_jacobian");
+            let bias = function("constraint_bias");
+            let rate = function("stabilization_rate");
+            let dynamics = function("constrained_dynamics");
             let (m_vals, rest) = dynamics.values.split_at(n * n);
             let (f_vals, rest) = rest.split_at(n);
             let (j_vals, c_vals) = rest.split_at(k * n);
@@ -341,14 +414,48 @@ pub fn emit_system(pool: &Pool, model: &Model<'_>, system: &System, krate: &Toke
                 (ident("mass"), ident("jacobian"), ident("force"), ident("rhs"), ident("solved"), ident("lambda"));
             let (m_value, j_value, f_value, c_value) =
                 (e.matrix(n, n, m_vals), e.matrix(k, n, j_vals), e.vector(f_vals), e.vector(c_vals));
-            let d_stmts = &dynamics.statements;
             let (q, qd, u) = (ident("q"), ident("qd"), ident("u"));
-            let (i_stmts, i_value) = (&inertia.statements, e.matrix(n, n, &inertia.values));
-            let (r_stmts, r_value) = (&residual.statements, e.vector(&residual.values));
-            let (v_stmts, v_value) = (&velocity.statements, e.vector(&velocity.values));
-            let (jac_stmts, jac_value) = (&jacobian.statements, e.matrix(k, n, &jacobian.values));
-            let (g_stmts, g_value) = (&bias.statements, e.vector(&bias.values));
-            let (w_stmts, w_value) = (&rate.statements, &rate.values[0]);
+            let d_block = dynamics.block(
+                quote! {
+                    #private::check_finite("q", #q)?;
+                    #private::check_finite("qd", #qd)?;
+                    #private::check_finite("u", #u)?;
+                },
+                quote! {
+                    let #m_id = #m_value;
+                    let #j_id = #j_value;
+                    let #f_id = #f_value;
+                    let #c_id = #c_value;
+                    let (#solved, #lambda) = #private::saddle_point_solve(&#m_id, &#j_id, &#f_id, &#c_id, &#coordinate_list)?;
+                    #private::check_output(&#solved)?;
+                    #private::check_output(&#lambda)?;
+                    #private::Ok(#private::ConstrainedAcceleration { qdd: #solved, lambda: #lambda })
+                },
+            );
+            let i_block = {
+                let value = e.matrix(n, n, &inertia.values);
+                inertia.block(TokenStream::new(), value)
+            };
+            let r_block = {
+                let value = e.vector(&residual.values);
+                residual.block(TokenStream::new(), value)
+            };
+            let v_block = {
+                let value = e.vector(&velocity.values);
+                velocity.block(TokenStream::new(), value)
+            };
+            let jac_block = {
+                let value = e.matrix(k, n, &jacobian.values);
+                jacobian.block(TokenStream::new(), value)
+            };
+            let g_block = {
+                let value = e.vector(&bias.values);
+                bias.block(TokenStream::new(), value)
+            };
+            let w_block = {
+                let value = rate.values[0].to_token_stream();
+                rate.block(TokenStream::new(), value)
+            };
             let (sig_tq, sig_tqqd, sig_tqqdu) =
                 (signature(&[Time, Q]), signature(&[Time, Q, Qd]), signature(&[Time, Q, Qd, U]));
             let kvector = quote!(#private::SVector<T, #k>);
@@ -357,32 +464,19 @@ pub fn emit_system(pool: &Pool, model: &Model<'_>, system: &System, krate: &Toke
                     const CONSTRAINTS: [&'static str; #k] = [#(#texts),*];
                     const HOLONOMIC: usize = #holonomic;
                     #[inline]
-                    fn inertia(&self, #sig_tq) -> #private::SMatrix<T, #n, #n> { #i_stmts #i_value }
+                    fn inertia(&self, #sig_tq) -> #private::SMatrix<T, #n, #n> #i_block
                     #[inline]
-                    fn constraint_residual(&self, #sig_tq) -> #kvector { #r_stmts #r_value }
+                    fn constraint_residual(&self, #sig_tq) -> #kvector #r_block
                     #[inline]
-                    fn constraint_velocity(&self, #sig_tqqd) -> #kvector { #v_stmts #v_value }
+                    fn constraint_velocity(&self, #sig_tqqd) -> #kvector #v_block
                     #[inline]
-                    fn constraint_jacobian(&self, #sig_tq) -> #private::SMatrix<T, #k, #n> { #jac_stmts #jac_value }
+                    fn constraint_jacobian(&self, #sig_tq) -> #private::SMatrix<T, #k, #n> #jac_block
                     #[inline]
-                    fn constraint_bias(&self, #sig_tqqd) -> #kvector { #g_stmts #g_value }
+                    fn constraint_bias(&self, #sig_tqqd) -> #kvector #g_block
                     #[inline]
-                    fn stabilization_rate(&self) -> T { #w_stmts #w_value }
+                    fn stabilization_rate(&self) -> T #w_block
                     #[inline]
-                    fn constrained_dynamics(&self, #sig_tqqdu) -> #private::Result<#private::ConstrainedAcceleration<T, #n, #k>, #private::DynamicsError> {
-                        #private::check_finite("q", #q)?;
-                        #private::check_finite("qd", #qd)?;
-                        #private::check_finite("u", #u)?;
-                        #d_stmts
-                        let #m_id = #m_value;
-                        let #j_id = #j_value;
-                        let #f_id = #f_value;
-                        let #c_id = #c_value;
-                        let (#solved, #lambda) = #private::saddle_point_solve(&#m_id, &#j_id, &#f_id, &#c_id, &#coordinate_list)?;
-                        #private::check_output(&#solved)?;
-                        #private::check_output(&#lambda)?;
-                        #private::Ok(#private::ConstrainedAcceleration { qdd: #solved, lambda: #lambda })
-                    }
+                    fn constrained_dynamics(&self, #sig_tqqdu) -> #private::Result<#private::ConstrainedAcceleration<T, #n, #k>, #private::DynamicsError> #d_block
                 }
             });
         }
