@@ -225,39 +225,30 @@ impl<T: Real> EventIntegrator<T> for DormandPrince<T> {
     }
 }
 
-impl<T: Real> EventIntegrator<T> for Rk4<T> {
-    fn integrate_with_events<S, C, const NX: usize, const NU: usize>(
-        &self,
-        system: &S,
-        span: (T, T),
-        x0: SVector<T, NX>,
-        controller: C,
-        events: &[Event<'_, T, NX>],
-    ) -> Result<EventSolution<T, NX>, IntegrationFailure<T, NX>>
-    where
-        S: FirstOrderSystem<NX, NU, Scalar = T>,
-        C: Controller<T, NX, NU>,
-    {
-        fixed_step_events(&CLASSICAL_RK4, self.step, self.max_steps, system, span, x0, controller, events)
-    }
+/// Implements [`EventIntegrator`] for a fixed-step method with the given tableau.
+macro_rules! fixed_step_event_integrator {
+    ($method:ident, $tableau:expr) => {
+        impl<T: Real> EventIntegrator<T> for $method<T> {
+            fn integrate_with_events<S, C, const NX: usize, const NU: usize>(
+                &self,
+                system: &S,
+                span: (T, T),
+                x0: SVector<T, NX>,
+                controller: C,
+                events: &[Event<'_, T, NX>],
+            ) -> Result<EventSolution<T, NX>, IntegrationFailure<T, NX>>
+            where
+                S: FirstOrderSystem<NX, NU, Scalar = T>,
+                C: Controller<T, NX, NU>,
+            {
+                fixed_step_events(&$tableau, self.step, self.max_steps, system, span, x0, controller, events)
+            }
+        }
+    };
 }
 
-impl<T: Real> EventIntegrator<T> for Euler<T> {
-    fn integrate_with_events<S, C, const NX: usize, const NU: usize>(
-        &self,
-        system: &S,
-        span: (T, T),
-        x0: SVector<T, NX>,
-        controller: C,
-        events: &[Event<'_, T, NX>],
-    ) -> Result<EventSolution<T, NX>, IntegrationFailure<T, NX>>
-    where
-        S: FirstOrderSystem<NX, NU, Scalar = T>,
-        C: Controller<T, NX, NU>,
-    {
-        fixed_step_events(&EXPLICIT_EULER, self.step, self.max_steps, system, span, x0, controller, events)
-    }
-}
+fixed_step_event_integrator!(Rk4, CLASSICAL_RK4);
+fixed_step_event_integrator!(Euler, EXPLICIT_EULER);
 
 /// Integrates with a fixed-step method, locating events on the cubic Hermite interpolant of each step.
 #[allow(clippy::too_many_arguments)]
