@@ -86,11 +86,6 @@ struct Planned {
 }
 
 impl Plan {
-    /// Every output of every planned function.
-    pub fn series(&self) -> impl Iterator<Item = &Series> {
-        self.functions.iter().flat_map(|f| f.outputs.iter())
-    }
-
     /// Builds the outputs of every planned function with `builder`, in the order of the plan.
     pub fn build(&self, builder: &mut Builder<'_>) -> Vec<Vec<NodeId>> {
         self.functions.iter().map(|f| builder.outputs(&f.outputs.iter().collect::<Vec<_>>())).collect()
