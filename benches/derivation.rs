@@ -12,7 +12,7 @@ fn bench(c: &mut Criterion) {
     group.sample_size(20);
     for n in 1..=10 {
         let name = quote::format_ident!("Chain{}", n);
-        let input = lagrange_compiler::chain::chain_declaration(&name, n);
+        let input = lagrange_compiler::chain_declaration(&name, n);
         group.bench_function(format!("n={n:02}"), |b| {
             b.iter(|| lagrange_compiler::lagrangian(black_box(input.clone())))
         });

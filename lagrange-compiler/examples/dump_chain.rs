@@ -5,8 +5,7 @@ fn main() {
     let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(3);
     let function = args.next().unwrap_or_else(|| "mass_matrix".to_owned());
     let name = quote::format_ident!("Chain{}", n);
-    let report =
-        lagrange_compiler::expand::report(lagrange_compiler::chain::chain_declaration(&name, n)).expect("derives");
+    let report = lagrange_compiler::report(lagrange_compiler::chain_declaration(&name, n)).expect("derives");
     let file: syn::File = syn::parse2(report.tokens).expect("valid Rust");
     for item in &file.items {
         if let syn::Item::Impl(imp) = item {

@@ -1,41 +1,48 @@
-//! The lagrange compiler: turns a `lagrangian!` declaration into Rust for M(q), C(q, q̇), g(q) and the dynamics.
+//! The lagrange compiler: turns the declarations of `lagrangian!`, `control_system!` and `planar_chain!` into Rust.
 //!
-//! The passes, each a pure function in its own module, chained in [`expand`]:
+//! The rooms, in pipeline order:
 //!
-//! 1. [`parse`]: syn syntax to the [`ast`], recovering after errors;
-//! 2. [`check`]: sections, names and defaults validated into a [`check::Model`];
-//! 3. [`lower`]: expressions to the [`symbolic`] normal form, names resolved;
-//! 4. [`mechanics`]: the Euler-Lagrange derivation of M, C, g and the rest, with the physical checks;
-//! 5. [`program`]: the derived quantities as a straight-line program, factored, with common subexpressions once;
-//! 6. [`emit`]: the program as Rust tokens, with the derived [`equations`] in the struct's docs and at run time.
+//! - [`front`](crate::front) (private): the one front end every declaration macro shares: the syntax tree generic
+//!   over a macro's section vocabulary, the parser with error recovery, the one item loop that binds names and
+//!   checks sections, defaults and derives, and the lowering of expressions in a scope of declared name classes;
+//! - `lagrangian`, `control`, `chain`: one folder per macro, each holding only its own sections, their meaning, its
+//!   derivation and its emission, with a short driver that reads like its pipeline;
+//! - `symbolic`: the symbolic engine, a hash-consed normal form with differentiation;
+//! - `program`: the straight-line program, with common subexpressions once, factoring, and the solves it emits;
+//! - `emit`: the shared emission of programs and of the struct shell every macro generates.
 //!
-//! The macro crate `lagrange-macro` is a shim over [`expand::lagrangian`]; everything here works on
-//! `proc_macro2::TokenStream` so it can be tested and benchmarked as an ordinary library.
+//! The macro crate `lagrange-macro` is a shim over [`lagrangian`], [`control_system`] and [`planar_chain`];
+//! everything works on `proc_macro2::TokenStream` so it can be tested and benchmarked as an ordinary library.
+//! Every module is private: what tools, benchmarks, fuzz targets and tests use is the list below.
 
-pub mod ast;
-pub mod chain;
-pub mod check;
-pub mod constraints;
-pub mod control;
-pub mod ctxt;
-pub mod emit;
-pub mod emit_system;
-pub mod equations;
-pub mod expand;
-pub mod forces;
-pub mod hash;
-pub mod linearize;
-pub mod locate;
-pub mod lower;
-pub mod mechanics;
-pub mod parse;
-pub mod program;
-pub mod symbol;
-pub mod symbolic;
+mod chain;
+mod control;
+mod ctxt;
+mod emit;
+mod front;
+mod hash;
+mod lagrangian;
+mod program;
+mod symbolic;
 
-pub use chain::{planar_chain, planar_chain_with};
+// The expansions of the declaration macros, and what they report.
+pub use chain::{MAX_LINKS, chain_declaration, chain_input, planar_chain, planar_chain_with};
 pub use control::{control_system, control_system_with};
-pub use expand::{Options, lagrangian, lagrangian_with};
+pub use front::Options;
+pub use lagrangian::emit::JOINT_MASS_CORIOLIS_GRAVITY;
+pub use lagrangian::equations::{Equation, Equations, MAX_SHOWN_TERMS};
+pub use lagrangian::{Report, lagrangian, lagrangian_with, report, report_with};
+pub use program::OpCount;
+
+/// The symbolic engine and the lowering of expressions, for property tests, fuzzing and benchmarks of the
+/// derivation itself.
+pub mod engine {
+    pub use crate::ctxt::Ctxt;
+    pub use crate::front::lower::{Lowered, Witness, lower};
+    pub use crate::front::scope::Scope;
+    pub use crate::program::Builder;
+    pub use crate::symbolic::{Atom, AtomId, Coeff, Func, MonoId, Pool, Series, SymError, TrigKind, Var};
+}
 
 #[cfg(test)]
 mod tests;

@@ -257,7 +257,7 @@ impl Program {
 /// `m` is given by rows; only its lower triangle is read. With `w_ij = L_ij d_j` kept from the elimination,
 /// `d_j = m_jj − Σ_k L_jk w_jk` and `L_ij = (m_ij − Σ_k L_ik w_jk) / d_j`, then `L y = r`, `z = y / d`, `Lᵀ x = z`:
 /// one division per pivot and no square root.
-pub fn ldl_solve(program: &mut Program, m: &[Vec<NodeId>], r: &[NodeId]) -> (Vec<NodeId>, Vec<NodeId>) {
+pub(crate) fn ldl_solve(program: &mut Program, m: &[Vec<NodeId>], r: &[NodeId]) -> (Vec<NodeId>, Vec<NodeId>) {
     let n = r.len();
     let one = program.constant(1.0);
     let mut l = vec![vec![one; n]; n];
@@ -306,7 +306,7 @@ pub fn ldl_solve(program: &mut Program, m: &[Vec<NodeId>], r: &[NodeId]) -> (Vec
 
 /// The operands of a node.
 #[must_use]
-pub fn operands(node: Node) -> Vec<NodeId> {
+pub(crate) fn operands(node: Node) -> Vec<NodeId> {
     match node {
         Node::Var(_) | Node::Const(_) => vec![],
         Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Powf(a, b) => vec![a, b],
@@ -332,7 +332,7 @@ struct Signed {
 
 /// The largest `Σ|kᵢ|` of a Fourier factor `cos(k·q)` built by angle addition from the base angles' `sin_cos`;
 /// beyond it one trigonometric call of `k·q` is cheaper than the additions, and the recursion stays shallow.
-pub const MAX_ANGLE_ADDITIONS: i64 = 16;
+pub(crate) const MAX_ANGLE_ADDITIONS: i64 = 16;
 
 /// The id of a factor in a [`Builder`]'s key table.
 type KeyId = u32;

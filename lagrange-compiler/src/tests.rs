@@ -3,7 +3,8 @@
 use std::collections::HashSet;
 
 use crate::ctxt::Ctxt;
-use crate::lower::{Scope, lower};
+use crate::front::lower::lower;
+use crate::front::scope::Scope;
 use crate::symbolic::{Pool, Series, Var};
 
 /// Lowers `text` with coordinates `x`, `y`, `z` and parameters `a`, `b`, `c`.

@@ -69,10 +69,10 @@ use std::collections::{BTreeMap, HashMap, HashSet};
 use std::fmt;
 use std::sync::Mutex;
 
-use lagrange_compiler::ctxt::Ctxt;
-use lagrange_compiler::lower::{Scope, lower};
-use lagrange_compiler::program::Builder;
-use lagrange_compiler::symbolic::{Atom, AtomId, Coeff, Func, MonoId, Pool, Series, SymError, TrigKind, Var};
+use lagrange_compiler::engine::Builder;
+use lagrange_compiler::engine::Ctxt;
+use lagrange_compiler::engine::{Atom, AtomId, Coeff, Func, MonoId, Pool, Series, SymError, TrigKind, Var};
+use lagrange_compiler::engine::{Scope, lower};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 

@@ -13,7 +13,7 @@
 //!
 //! (`cargo insta review` works too where cargo-insta is installed, but is not needed.)
 
-use lagrange_compiler::expand::{Report, report};
+use lagrange_compiler::{Report, report};
 use proc_macro2::TokenStream;
 use quote::quote;
 

@@ -8,7 +8,7 @@
 
 use std::fmt::Write;
 
-use lagrange_compiler::equations::Equations;
+use lagrange_compiler::Equations;
 use proc_macro2::{Span, TokenStream, TokenTree};
 use syn::visit::Visit;
 
@@ -16,7 +16,7 @@ use syn::visit::Visit;
 #[derive(Clone, Copy, Debug)]
 pub enum Expander {
     /// A macro whose input stands for a `lagrangian!` declaration (given by the function), run through
-    /// [`lagrange_compiler::expand::report`]: its equations come as text and LaTeX.
+    /// [`lagrange_compiler::report`]: its equations come as text and LaTeX.
     Lagrangian(fn(TokenStream) -> syn::Result<TokenStream>),
     /// Any other macro, by its expansion function: the errors are its `compile_error!`s, the equations the first
     /// `text` block of the generated struct's docs (there is no LaTeX), the counts its `OPERATION_COUNTS`.
@@ -26,7 +26,7 @@ pub enum Expander {
 /// Every function-like macro that lagrange-macro exports, and how each is expanded.
 pub const MACROS: [(&str, Expander); 3] = [
     ("lagrangian", Expander::Lagrangian(Ok)),
-    ("planar_chain", Expander::Lagrangian(lagrange_compiler::chain::chain_input)),
+    ("planar_chain", Expander::Lagrangian(lagrange_compiler::chain_input)),
     ("control_system", Expander::Expansion(lagrange_compiler::control_system)),
 ];
 
@@ -124,7 +124,7 @@ impl Invocation {
         };
         match expander.unwrap_or(Expander::Lagrangian(Ok)) {
             Expander::Lagrangian(declaration) => {
-                let report = declaration(self.tokens.clone()).and_then(lagrange_compiler::expand::report);
+                let report = declaration(self.tokens.clone()).and_then(lagrange_compiler::report);
                 let report = report.map_err(|errors| {
                     errors
                         .into_iter()
@@ -152,11 +152,7 @@ impl Invocation {
     }
 }
 
-fn from_report(
-    equations: Equations,
-    tokens: TokenStream,
-    counts: &[(&str, lagrange_compiler::program::OpCount)],
-) -> Expanded {
+fn from_report(equations: Equations, tokens: TokenStream, counts: &[(&str, lagrange_compiler::OpCount)]) -> Expanded {
     let counts = counts
         .iter()
         .map(|(f, c)| Count {

@@ -33,7 +33,7 @@ fn runtime_equations_are_the_tools() {
     let found = find(&file);
     assert_eq!(found.len(), 2);
     for (invocation, runtime) in found.iter().zip([Spring::equations(), Hoop::equations()]) {
-        let report = lagrange_compiler::expand::report(invocation.tokens.clone()).expect("the declaration derives");
+        let report = lagrange_compiler::report(invocation.tokens.clone()).expect("the declaration derives");
         assert_eq!(report.name, runtime.system());
         assert_eq!(report.equations.equations.len(), runtime.as_slice().len());
         for (compiled, run) in report.equations.equations.iter().zip(runtime) {

@@ -9,149 +9,138 @@
 //! there is at least one state and one input and the dynamics have one expression per state. Errors are recorded
 //! in the context; a model is still returned so later passes can report independent errors too.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashSet;
 
 use proc_macro2::Span;
 use syn::{Expr, Ident, LitInt};
 
-use super::ast::{Declaration, Item, SectionItem, SectionValue};
-use super::symbol::{MAX_BRACKET_LENGTH, Section};
-use crate::ast::{Let, NameDecl};
-use crate::check::{DERIVED, Param, number_literal, reserved};
+use super::sections::{MAX_BRACKET_LENGTH, Section};
 use crate::ctxt::{Ctxt, name_list};
+use crate::front::ast::{Declaration, Let, NameDecl, SectionItem, SectionValue};
+use crate::front::namespace::{Checker, NameKind, Namespace, Param, check_items};
+
+/// The parsed declaration of `control_system!`.
+pub(crate) type Decl = Declaration<Section>;
 
 /// A validated declaration, borrowing the syntax it came from.
-pub struct Model<'a> {
+pub(crate) struct Model<'a> {
     /// The declaration.
-    pub decl: &'a Declaration,
+    pub(crate) decl: &'a Decl,
     /// The states, in order.
-    pub states: Vec<&'a NameDecl>,
+    pub(crate) states: Vec<&'a NameDecl>,
     /// The inputs, in order.
-    pub inputs: Vec<&'a NameDecl>,
+    pub(crate) inputs: Vec<&'a NameDecl>,
     /// The players of a game, in order, when the inputs are grouped by player; empty otherwise.
-    pub players: Vec<PlayerModel<'a>>,
+    pub(crate) players: Vec<PlayerModel<'a>>,
     /// The parameters, in order.
-    pub parameters: Vec<Param<'a>>,
+    pub(crate) parameters: Vec<Param<'a>>,
     /// The `let` bindings and the dynamics, in source order.
-    pub body: Vec<BodyItem<'a>>,
+    pub(crate) body: Vec<BodyItem<'a>>,
     /// The `brackets` section: its keyword and the longest length, when present and valid.
-    pub brackets: Option<(&'a Ident, usize)>,
+    pub(crate) brackets: Option<(&'a Ident, usize)>,
     /// Names whose declaration was rejected; their uses report nothing more.
-    pub rejected: HashSet<String>,
+    pub(crate) rejected: HashSet<String>,
     /// The number of states as declared, rejected names included.
-    pub nx: usize,
+    pub(crate) nx: usize,
     /// The number of inputs as declared, rejected names included.
-    pub nu: usize,
+    pub(crate) nu: usize,
     /// Whether the states and the inputs were declared and are not empty, so expressions can be lowered.
-    pub names_valid: bool,
+    pub(crate) names_valid: bool,
     /// Whether, in addition, every state and input was accepted and the dynamics have one expression per state.
-    pub complete: bool,
+    pub(crate) complete: bool,
 }
 
 /// One player of a game: its name and the positions of its inputs among all the inputs.
-pub struct PlayerModel<'a> {
+pub(crate) struct PlayerModel<'a> {
     /// The player's name.
-    pub name: &'a Ident,
+    pub(crate) name: &'a Ident,
     /// The positions of its inputs as declared, rejected names included, so that the ranges of the players are
     /// consecutive and cover the declared inputs.
-    pub inputs: std::ops::Range<usize>,
+    pub(crate) inputs: std::ops::Range<usize>,
 }
 
 /// A `let` binding or the dynamics, in source order.
-pub enum BodyItem<'a> {
+pub(crate) enum BodyItem<'a> {
     /// `let name = expr;`.
     Let(&'a Let),
     /// `dynamics: [...]`.
     Dynamics {
-        /// The section's keyword token.
-        keyword: &'a Ident,
         /// One expression per state.
         exprs: &'a [Expr],
     },
 }
 
 /// Validates a declaration.
-pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
-    let mut model = Model {
-        decl,
-        states: Vec::new(),
-        inputs: Vec::new(),
-        players: Vec::new(),
-        parameters: Vec::new(),
-        body: Vec::new(),
-        brackets: None,
-        rejected: HashSet::new(),
-        nx: 0,
-        nu: 0,
-        names_valid: false,
-        complete: false,
+pub(crate) fn check<'a>(decl: &'a Decl, cx: &Ctxt) -> Model<'a> {
+    let mut checker = ControlChecker {
+        model: Model {
+            decl,
+            states: Vec::new(),
+            inputs: Vec::new(),
+            players: Vec::new(),
+            parameters: Vec::new(),
+            body: Vec::new(),
+            brackets: None,
+            rejected: HashSet::new(),
+            nx: 0,
+            nu: 0,
+            names_valid: false,
+            complete: false,
+        },
+        states_ok: false,
+        inputs_ok: false,
+        dynamics: None,
+        declared_states: &[],
     };
-    let mut seen: HashMap<Section, &SectionItem> = HashMap::new();
-    let mut rejected = HashSet::new();
-    let mut names: HashMap<String, &'static str> = HashMap::new();
-    let mut bind = |ident: &Ident, kind: &'static str| {
-        let name = ident.to_string();
-        if let Some(why) = reserved(&name) {
-            cx.error(ident.span(), format!("`{name}` cannot be {kind}: {why}; choose another name"));
-            rejected.insert(name);
-            return false;
-        }
-        if let Some(previous) = names.get(&name) {
-            let message = if *previous == kind {
-                format!("`{name}` is declared twice as {kind}")
-            } else {
-                format!("`{name}` is declared as {previous} and again as {kind}; every name must be distinct")
-            };
-            cx.error(ident.span(), message);
-            return false;
-        }
-        names.insert(name, kind);
-        true
+    let checked = check_items(decl, cx, &mut checker);
+    let ControlChecker { mut model, states_ok, inputs_ok, dynamics, declared_states } = checker;
+    let matches = match dynamics {
+        Some((exprs, span)) if states_ok => dynamics_match(declared_states, exprs, span, cx),
+        _ => false,
     };
-    let (mut states_ok, mut inputs_ok) = (false, false);
-    let mut dynamics: Option<(&[Expr], Span)> = None;
-    let mut declared_states: &[NameDecl] = &[];
-    for item in &decl.items {
-        let s = match item {
-            Item::Let(l) => {
-                if bind(&l.name, "a `let` binding") {
-                    model.body.push(BodyItem::Let(l));
-                }
-                continue;
-            }
-            Item::Section(s) => s,
-        };
-        if seen.contains_key(&s.section) {
-            cx.error(
-                s.keyword.span(),
-                format!("duplicate section `{}`: {} are already declared", s.section, s.section.meaning()),
-            );
-            continue;
-        }
-        seen.insert(s.section, s);
+    model.names_valid = states_ok && inputs_ok;
+    model.complete = model.names_valid && matches && model.states.len() == model.nx && model.inputs.len() == model.nu;
+    model.rejected = checked.rejected;
+    model
+}
+
+/// The model under construction and what the checks after the item loop need.
+struct ControlChecker<'a> {
+    model: Model<'a>,
+    states_ok: bool,
+    inputs_ok: bool,
+    dynamics: Option<(&'a [Expr], Span)>,
+    declared_states: &'a [NameDecl],
+}
+
+impl<'a> Checker<'a, Section> for ControlChecker<'a> {
+    fn section(&mut self, ns: &mut Namespace<'a, '_, Section>, s: &'a SectionItem<Section>) {
+        let model = &mut self.model;
         match (&s.value, s.section) {
             (SectionValue::Names(list, brackets), Section::States | Section::Inputs) => {
-                let (kind, article, example) = if s.section == Section::States {
-                    states_ok = !list.is_empty();
-                    declared_states = list;
+                let (kind, example) = if s.section == Section::States {
+                    self.states_ok = !list.is_empty();
+                    self.declared_states = list;
                     model.nx = list.len();
-                    ("state", "a state", "states: [x]")
+                    (NameKind::State, "states: [x]")
                 } else {
-                    inputs_ok = !list.is_empty();
+                    self.inputs_ok = !list.is_empty();
                     model.nu = list.len();
-                    ("input", "an input", "inputs: [u]")
+                    (NameKind::Input, "inputs: [u]")
                 };
                 if list.is_empty() {
-                    cx.error(*brackets, format!("no {kind}s: declare at least one {kind}, such as `{example}`"));
+                    let plural = kind.plural();
+                    let one = &plural[..plural.len() - 1];
+                    ns.cx().error(*brackets, format!("no {plural}: declare at least one {one}, such as `{example}`"));
                 }
                 let target = if s.section == Section::States { &mut model.states } else { &mut model.inputs };
                 for n in list {
-                    if bind(&n.name, article) {
+                    if ns.bind(&n.name, kind) {
                         target.push(n);
                     }
                 }
             }
-            (SectionValue::Players(groups, _), Section::Inputs) => {
+            (SectionValue::Players(groups), Section::Inputs) => {
                 let mut players: HashSet<String> = HashSet::new();
                 for group in groups {
                     let start = model.nu;
@@ -159,9 +148,9 @@ pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
                     if group.implicit {
                         // A bare input in a list of groups, reported by the parser.
                     } else if !players.insert(group.name.to_string()) {
-                        cx.error(group.name.span(), format!("player `{}` is declared twice", group.name));
+                        ns.cx().error(group.name.span(), format!("player `{}` is declared twice", group.name));
                     } else if group.inputs.is_empty() {
-                        cx.error(
+                        ns.cx().error(
                             group.span,
                             format!(
                                 "player `{0}` has no inputs: give every player at least one, such as `{0}: [u]`",
@@ -170,66 +159,32 @@ pub fn check<'a>(decl: &'a Declaration, cx: &Ctxt) -> Model<'a> {
                         );
                     }
                     for n in &group.inputs {
-                        if bind(&n.name, "an input") {
+                        if ns.bind(&n.name, NameKind::Input) {
                             model.inputs.push(n);
                         }
                     }
                     model.players.push(PlayerModel { name: &group.name, inputs: start..model.nu });
                 }
-                inputs_ok = model.nu > 0;
+                self.inputs_ok = model.nu > 0;
             }
             (SectionValue::Params(list), _) => {
-                for p in list {
-                    let default = p.default.as_ref().and_then(|e| {
-                        let value = number_literal(e);
-                        if value.is_none() {
-                            cx.error_spanned_by(
-                                e,
-                                format!(
-                                    "the default of parameter `{}` must be a number literal such as `1.0` or `-9.81`",
-                                    p.name
-                                ),
-                            );
-                        }
-                        value
-                    });
-                    if bind(&p.name, "a parameter") {
-                        model.parameters.push(Param { decl: p, default });
-                    }
-                }
+                let parameters = ns.parameters(list);
+                model.parameters.extend(parameters);
             }
             (SectionValue::Exprs(exprs, span), _) => {
-                dynamics = Some((exprs, *span));
-                model.body.push(BodyItem::Dynamics { keyword: &s.keyword, exprs });
+                self.dynamics = Some((exprs, *span));
+                model.body.push(BodyItem::Dynamics { exprs });
             }
-            (SectionValue::Length(lit), _) => model.brackets = bracket_length(lit, cx).map(|l| (&s.keyword, l)),
+            (SectionValue::Length(lit), _) => {
+                model.brackets = bracket_length(lit, ns.cx()).map(|l| (&s.keyword, l));
+            }
             _ => {}
         }
     }
-    for section in Section::ALL {
-        // A misspelt keyword that most likely meant this section has been reported already.
-        let misspelt = decl.unknown_sections.iter().any(|(_, guess)| *guess == Some(section));
-        if section.is_required() && !seen.contains_key(&section) && !misspelt {
-            cx.error(
-                decl.name.span(),
-                format!(
-                    "missing section `{section}` ({}) in `{}`: add `{}`",
-                    section.meaning(),
-                    decl.name,
-                    section.example()
-                ),
-            );
-        }
+
+    fn binding(&mut self, binding: &'a Let) {
+        self.model.body.push(BodyItem::Let(binding));
     }
-    let matches = match dynamics {
-        Some((exprs, span)) if states_ok => dynamics_match(declared_states, exprs, span, cx),
-        _ => false,
-    };
-    check_derives(decl, cx);
-    model.names_valid = states_ok && inputs_ok;
-    model.complete = model.names_valid && matches && model.states.len() == model.nx && model.inputs.len() == model.nu;
-    model.rejected = rejected;
-    model
 }
 
 /// Reports a dynamics list whose length is not the number of states.
@@ -275,30 +230,6 @@ fn bracket_length(lit: &LitInt, cx: &Ctxt) -> Option<usize> {
                 ),
             );
             None
-        }
-    }
-}
-
-/// Reports user derives of the traits the generated struct derives already.
-fn check_derives(decl: &Declaration, cx: &Ctxt) {
-    for attr in decl.attrs.iter().filter(|a| a.path().is_ident("derive")) {
-        let Ok(paths) =
-            attr.parse_args_with(syn::punctuated::Punctuated::<syn::Path, syn::Token![,]>::parse_terminated)
-        else {
-            continue;
-        };
-        for path in paths {
-            let Some(last) = path.segments.last() else { continue };
-            if DERIVED.contains(&last.ident.to_string().as_str()) {
-                cx.error_spanned_by(
-                    &path,
-                    format!(
-                        "`{}` is already derived: `control_system!` derives {} for every system",
-                        last.ident,
-                        name_list(&DERIVED)
-                    ),
-                );
-            }
         }
     }
 }

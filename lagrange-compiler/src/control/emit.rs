@@ -129,7 +129,7 @@ fn float_literal(value: f64) -> TokenStream {
 }
 
 /// Emits the struct, its inherent items and the runtime's control traits.
-pub fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &TokenStream) -> TokenStream {
+pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &TokenStream) -> TokenStream {
     let e = Emitter {
         pool,
         krate,

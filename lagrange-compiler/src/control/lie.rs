@@ -14,10 +14,10 @@
 
 use crate::symbolic::{Pool, Series, SymError, Var};
 
-use super::symbol::MAX_BRACKETS;
+use super::sections::MAX_BRACKETS;
 
 /// Everything derived from the dynamics, in normal form.
-pub struct Derived {
+pub(super) struct Derived {
     /// The number of states.
     pub nx: usize,
     /// The number of inputs.
@@ -33,7 +33,7 @@ pub struct Derived {
 }
 
 /// f(x, u) = f₀(x) + Σₖ gₖ(x) uₖ.
-pub struct Affine {
+pub(super) struct Affine {
     /// The drift f₀.
     pub drift: Vec<Series>,
     /// The input fields, `fields[k]` = gₖ.
@@ -43,7 +43,7 @@ pub struct Affine {
 }
 
 /// One element of the bracket basis.
-pub struct Bracket {
+pub(super) struct Bracket {
     /// Its name, such as `g1`, `f` or `[g1, [g1, g2]]`.
     pub name: String,
     /// Its length: 1 for a generator.
@@ -54,7 +54,7 @@ pub struct Bracket {
 
 /// An element of a Hall basis.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum HallElement {
+pub(super) enum HallElement {
     /// The generator of this index.
     Generator(usize),
     /// The bracket of the elements at these indices of the basis, the left one smaller.
@@ -68,7 +68,7 @@ pub enum HallElement {
 /// bracket `[a, b]` of basis elements is in it when `a < b` and either `b` is a generator or `b = [c, d]` with
 /// `c ≤ a`. Its size per length is Witt's formula: for two generators 2, 1, 2, 3, 6, 9, …
 #[must_use]
-pub fn hall_basis(generators: usize, max_length: usize) -> Vec<(HallElement, usize)> {
+pub(super) fn hall_basis(generators: usize, max_length: usize) -> Vec<(HallElement, usize)> {
     let mut basis: Vec<(HallElement, usize)> = (0..generators).map(|g| (HallElement::Generator(g), 1)).collect();
     if generators == 0 {
         return basis;
@@ -100,7 +100,7 @@ pub fn hall_basis(generators: usize, max_length: usize) -> Vec<(HallElement, usi
 
 /// Why the brackets cannot be derived.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub enum LieError {
+pub(super) enum LieError {
     /// The derivative of state `state` is not affine in these inputs (each appears non-linearly).
     NotAffine {
         /// The index of the state.
@@ -132,7 +132,7 @@ fn input(k: usize) -> Var {
 ///
 /// # Errors
 /// [`SymError::TooLarge`] on expression swell.
-pub fn nonlinear_inputs(pool: &mut Pool, s: &Series, nu: usize) -> Result<Vec<usize>, SymError> {
+pub(super) fn nonlinear_inputs(pool: &mut Pool, s: &Series, nu: usize) -> Result<Vec<usize>, SymError> {
     let mut out = Vec::new();
     for k in 0..nu {
         let d = pool.diff(s, input(k))?;
@@ -148,7 +148,7 @@ pub fn nonlinear_inputs(pool: &mut Pool, s: &Series, nu: usize) -> Result<Vec<us
 /// # Errors
 /// Every reason the requested derivation is impossible: with `brackets`, each state whose dynamics are not affine
 /// in the inputs.
-pub fn derive(
+pub(super) fn derive(
     pool: &mut Pool,
     nu: usize,
     dynamics: Vec<Series>,

@@ -8,25 +8,24 @@
 use syn::Expr;
 
 use super::lie::nonlinear_inputs;
-use super::lower::to_inputs;
 use crate::ctxt::Ctxt;
-use crate::lower::{Scope, lower};
+use crate::front::lower::lower;
+use crate::front::scope::Scope;
 use crate::symbolic::Pool;
 
 /// The innermost subexpression of `expr` in which an input enters non-linearly, and those inputs.
-pub fn locate_nonlinear<'e>(
+pub(crate) fn locate_nonlinear<'e>(
     pool: &mut Pool,
     scope: &Scope,
-    nx: u16,
     nu: usize,
     expr: &'e Expr,
 ) -> Option<(&'e Expr, Vec<usize>)> {
-    let inputs = nonlinear(pool, scope, nx, nu, expr)?;
+    let inputs = nonlinear(pool, scope, nu, expr)?;
     if inputs.is_empty() {
         return None;
     }
     for child in operands(expr) {
-        if let Some(found) = locate_nonlinear(pool, scope, nx, nu, child) {
+        if let Some(found) = locate_nonlinear(pool, scope, nu, child) {
             return Some(found);
         }
     }
@@ -34,13 +33,12 @@ pub fn locate_nonlinear<'e>(
 }
 
 /// The inputs that enter `expr` non-linearly; `None` when it does not lower (its errors are reported already).
-fn nonlinear(pool: &mut Pool, scope: &Scope, nx: u16, nu: usize, expr: &Expr) -> Option<Vec<usize>> {
+fn nonlinear(pool: &mut Pool, scope: &Scope, nu: usize, expr: &Expr) -> Option<Vec<usize>> {
     let cx = Ctxt::new();
     let lowered = lower(pool, scope, expr, &cx);
     // Every subexpression of an expression that lowered lowers too; a failure here only means "not the culprit".
     let _ = cx.check();
-    let series = to_inputs(pool, &lowered?.series, nx).ok()?;
-    nonlinear_inputs(pool, &series, nu).ok()
+    nonlinear_inputs(pool, &lowered?.series, nu).ok()
 }
 
 /// The operands of an expression of the expression language.

@@ -3,10 +3,10 @@
 //!
 //! The passes, each a pure function in its own module, chained in [`control_system_with`]:
 //!
-//! 1. [`parse`]: syn syntax to the [`ast`], recovering after errors (reusing the `lagrangian!` parsers);
-//! 2. [`check`]: sections, names, the dynamics' length and the bracket length validated into a [`check::Model`];
-//! 3. [`lower`]: the dynamics to the [`symbolic`](crate::symbolic) normal form with the shared lowering, inputs
-//!    renamed to `Var::Input`;
+//! 1. the shared front end ([`crate::front`]) parses the declaration with this macro's [`sections`];
+//! 2. [`check`]: the dynamics' length, the players and the bracket length, on top of the shared item loop, into a
+//!    [`check::Model`];
+//! 3. [`lower`]: the dynamics to the [`symbolic`](crate::symbolic) normal form with the shared lowering;
 //! 4. [`lie`]: the Jacobians, the affine split and the Lie brackets; [`locate`] finds where an input enters
 //!    non-linearly when brackets are requested of a system that is not control-affine;
 //! 5. [`emit`]: straight-line programs ([`crate::program`]) written as Rust ([`crate::emit::emit_program`]), and
@@ -15,25 +15,24 @@
 //! Invariants of the expansion: it never panics; on errors it emits every error at once, next to a stub of the
 //! struct and its trait implementations so that uses of the system elsewhere add no cascade of errors.
 
-pub mod ast;
-pub mod check;
-pub mod emit;
-pub mod lie;
-pub mod locate;
-pub mod lower;
-pub mod parse;
-pub mod players;
-pub mod symbol;
+mod check;
+mod emit;
+mod lie;
+mod locate;
+mod lower;
+mod players;
+mod sections;
 
 use proc_macro2::TokenStream;
 use quote::quote;
 
 use crate::ctxt::Ctxt;
-use crate::expand::Options;
+use crate::front::Options;
+use crate::front::parse::parse_declaration;
 use crate::symbolic::Pool;
 use check::{BodyItem, Model};
 use lie::{Derived, LieError, hall_basis};
-use symbol::MAX_BRACKETS;
+use sections::MAX_BRACKETS;
 
 /// Expands `control_system! { ... }` with the default options.
 #[must_use]
@@ -44,28 +43,18 @@ pub fn control_system(input: TokenStream) -> TokenStream {
 /// Expands `control_system! { ... }`.
 #[must_use]
 pub fn control_system_with(input: TokenStream, options: &Options) -> TokenStream {
-    let cx = Ctxt::new();
-    let output = match parse::parse_declaration(input, &cx) {
-        Some(decl) => {
-            let model = check::check(&decl, &cx);
-            match derive_model(&model, &cx) {
-                Some((pool, derived)) if !cx.has_errors() => emit::emit(&pool, &model, &derived, &options.krate),
-                _ => stub(&model, &options.krate),
-            }
+    crate::front::expand(|cx| {
+        let Some(decl) = parse_declaration(input, cx) else { return TokenStream::new() };
+        let model = check::check(&decl, cx);
+        match derive_model(&model, cx) {
+            Some((pool, derived)) if !cx.has_errors() => emit::emit(&pool, &model, &derived, &options.krate),
+            _ => stub(&model, &options.krate),
         }
-        None => TokenStream::new(),
-    };
-    match cx.check() {
-        Ok(()) => output,
-        Err(e) => {
-            let errors = e.to_compile_error();
-            quote!(#errors #output)
-        }
-    }
+    })
 }
 
 fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, Derived)> {
-    let lower::Lowering { mut pool, scope, nx, dynamics } = lower::lower_model(model, cx);
+    let lower::Lowering { mut pool, scope, dynamics } = lower::lower_model(model, cx);
     let dynamics = dynamics?;
     if cx.has_errors() {
         return None;
@@ -79,7 +68,7 @@ fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, Derived)> {
                 BodyItem::Let(_) => None,
             });
             for e in errors {
-                report(model, &mut pool, &scope, nx, exprs.unwrap_or_default(), &e, cx);
+                report(model, &mut pool, &scope, exprs.unwrap_or_default(), &e, cx);
             }
             None
         }
@@ -89,8 +78,7 @@ fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, Derived)> {
 fn report(
     model: &Model<'_>,
     pool: &mut Pool,
-    scope: &crate::lower::Scope,
-    nx: u16,
+    scope: &crate::front::scope::Scope,
     exprs: &[syn::Expr],
     e: &LieError,
     cx: &Ctxt,
@@ -103,7 +91,7 @@ fn report(
     match e {
         LieError::NotAffine { state, inputs } => {
             let Some(expr) = exprs.get(*state) else { return };
-            let (at, inputs) = locate::locate_nonlinear(pool, scope, nx, model.inputs.len(), expr)
+            let (at, inputs) = locate::locate_nonlinear(pool, scope, model.inputs.len(), expr)
                 .map_or_else(|| (expr, inputs.clone()), |(at, found)| (at, found));
             let verb = if inputs.len() == 1 { "enters" } else { "enter" };
             let through = match at {
@@ -150,7 +138,7 @@ fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
     // The stub has the real struct's fields so that struct literals elsewhere do not add errors.
     let phantom =
         model.parameters.is_empty().then(|| quote!(#[doc(hidden)] pub __scalar: ::core::marker::PhantomData<T>,));
-    let derives = crate::check::DERIVED.map(|d| syn::Ident::new(d, proc_macro2::Span::call_site()));
+    let derives = crate::front::namespace::DERIVED.map(|d| syn::Ident::new(d, proc_macro2::Span::call_site()));
     let mut out = quote! {
         #(#docs)*
         #[allow(dead_code)]

@@ -24,7 +24,7 @@ fn local(name: &str) -> Ident {
 
 /// The `Game` implementation, the inherent `PLAYERS` and the `play` method of a game with `nx` states and `nu`
 /// inputs; `stub` makes `play` return a controller that panics, for a declaration that failed to compile.
-pub fn emit(
+pub(super) fn emit(
     name: &Ident,
     players: &[PlayerModel<'_>],
     nx: usize,
@@ -127,7 +127,7 @@ fn input_range(player: &PlayerModel<'_>) -> String {
 }
 
 /// The lines naming the players and their inputs, for the generated struct's documentation.
-pub fn doc_lines(players: &[PlayerModel<'_>], inputs: &[String]) -> Vec<String> {
+pub(super) fn doc_lines(players: &[PlayerModel<'_>], inputs: &[String]) -> Vec<String> {
     players
         .iter()
         .map(|p| {

@@ -47,7 +47,7 @@ impl LatexNames for () {
 ///
 /// Every name is computed once, when the table is made: printing looks names up for every factor of every term.
 #[derive(Clone, Debug, Default)]
-pub struct Symbols {
+pub(crate) struct Symbols {
     coordinates: Vec<String>,
     parameters: Vec<String>,
     velocities: Vec<String>,
@@ -59,7 +59,7 @@ pub struct Symbols {
 impl Symbols {
     /// The names of a system with these coordinates and parameters, in declaration order.
     #[must_use]
-    pub fn new(coordinates: Vec<String>, parameters: Vec<String>) -> Symbols {
+    pub(crate) fn new(coordinates: Vec<String>, parameters: Vec<String>) -> Symbols {
         Symbols {
             velocities: coordinates.iter().map(|c| format!("dot({c})")).collect(),
             coordinates_latex: coordinates.iter().map(|c| identifier(c)).collect(),
@@ -165,14 +165,14 @@ fn with_subscript(base: String, subscript: Option<String>) -> String {
 
 /// The LaTeX of a name written in a declaration: `th1` is `\theta_{1}`, `m_cart` is `m_{\mathrm{cart}}`.
 #[must_use]
-pub fn identifier(name: &str) -> String {
+pub(crate) fn identifier(name: &str) -> String {
     let (base, subscript) = split(name);
     with_subscript(base, subscript)
 }
 
 /// The LaTeX of the velocity of a coordinate: `th1` gives `\dot{\theta}_{1}`.
 #[must_use]
-pub fn dotted(name: &str) -> String {
+pub(crate) fn dotted(name: &str) -> String {
     let (base, subscript) = split(name);
     with_subscript(format!("\\dot{{{base}}}"), subscript)
 }
@@ -329,7 +329,8 @@ mod tests {
 
     use super::{Symbols, dotted, identifier};
     use crate::ctxt::Ctxt;
-    use crate::lower::{Scope, lower};
+    use crate::front::lower::lower;
+    use crate::front::scope::Scope;
     use crate::symbolic::{Pool, Series};
 
     const COORDINATES: [&str; 3] = ["th1", "th2", "x"];

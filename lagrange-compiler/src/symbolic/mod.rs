@@ -24,7 +24,7 @@ mod arith;
 mod coeff;
 mod diff;
 mod eval;
-pub mod latex;
+pub(crate) mod latex;
 mod print;
 mod trig;
 
@@ -32,9 +32,10 @@ use crate::hash::FxHashMap;
 use std::fmt;
 
 pub use coeff::Coeff;
-pub use latex::{LatexNames, Symbols};
-pub use print::Names;
-pub use trig::{Freq, Trig, TrigKind};
+pub(crate) use latex::{LatexNames, Symbols};
+pub(crate) use print::Names;
+pub(crate) use trig::Trig;
+pub use trig::TrigKind;
 
 /// A variable of the symbolic engine.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -215,16 +216,16 @@ impl fmt::Display for SymError {
 /// The largest number of terms an expanded series may have; beyond it derivation stops with an error rather than
 /// grinding through an expression swell. Mechanical systems of practical size stay far below it (the kinetic energy
 /// of a planar ten-link chain has under a thousand terms).
-pub const MAX_TERMS: usize = 50_000;
+pub(crate) const MAX_TERMS: usize = 50_000;
 
 /// The largest number of monomial products one derivation may compute; beyond it the derivation stops with
 /// [`SymError::TooLarge`] in a fraction of a second rather than grinding through an expansion that would fail
 /// [`MAX_TERMS`] anyway. A planar ten-link chain needs about 1% of it.
-pub const MAX_WORK: usize = 20_000_000;
+pub(crate) const MAX_WORK: usize = 20_000_000;
 
 /// The largest root degree kept exactly: `x.powf(p / q)` with `q` up to this becomes a root; beyond it, a general
 /// power `exp(y · ln x)`.
-pub const MAX_ROOT_DEGREE: u32 = 12;
+pub(crate) const MAX_ROOT_DEGREE: u32 = 12;
 
 /// The hash-consing arena that owns every atom, monomial and interned series.
 #[derive(Debug)]

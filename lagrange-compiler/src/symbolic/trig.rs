@@ -8,7 +8,7 @@ use super::{Coeff, Var};
 use std::ops::Add as _;
 
 /// An integer frequency vector `k`: the argument `k·v = Σ kᵢ vᵢ`, sorted by variable, without zero entries.
-pub type Freq = Box<[(Var, i32)]>;
+pub(crate) type Freq = Box<[(Var, i32)]>;
 
 /// Which trigonometric function a Fourier factor is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

@@ -20,7 +20,7 @@
 use crate::symbolic::{Atom, Pool, Series, SymError, Var};
 
 /// The energies of a declaration in normal form.
-pub struct Energies {
+pub(super) struct Energies {
     /// The kinetic energy T(q, q̇).
     pub kinetic: Series,
     /// The potential energy V(q).
@@ -30,7 +30,7 @@ pub struct Energies {
 }
 
 /// Everything derived from the energies, in normal form.
-pub struct Derived {
+pub(crate) struct Derived {
     /// The number of coordinates.
     pub n: usize,
     /// The kinetic energy T.
@@ -63,7 +63,7 @@ pub struct Derived {
 
 /// Why the energies do not define a mechanical system.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub enum PhysicsError {
+pub(super) enum PhysicsError {
     /// T is not a polynomial in the velocities (a velocity under a function, a root or a division).
     KineticNotPolynomial,
     /// T has a term of this degree (3 or more) in the velocities.
@@ -109,7 +109,7 @@ fn velocity_degree(pool: &Pool, m: crate::symbolic::MonoId) -> Option<i32> {
 ///
 /// # Errors
 /// When T is not a polynomial of degree at most 2 in q̇.
-pub fn split_kinetic(pool: &Pool, kinetic: &Series) -> Result<[Series; 3], PhysicsError> {
+pub(super) fn split_kinetic(pool: &Pool, kinetic: &Series) -> Result<[Series; 3], PhysicsError> {
     let mut parts: [Vec<Series>; 3] = Default::default();
     let mut worst = 0;
     for &(m, c) in kinetic.terms() {
@@ -131,7 +131,7 @@ pub fn split_kinetic(pool: &Pool, kinetic: &Series) -> Result<[Series; 3], Physi
 ///
 /// # Errors
 /// Every physical reason the energies do not define a system, all at once.
-pub fn derive(pool: &mut Pool, n: usize, energies: Energies) -> Result<Derived, Vec<PhysicsError>> {
+pub(super) fn derive(pool: &mut Pool, n: usize, energies: Energies) -> Result<Derived, Vec<PhysicsError>> {
     let [t2, t1, t0] = split_kinetic(pool, &energies.kinetic).map_err(|e| vec![e])?;
     if t2.is_zero() {
         return Err(vec![PhysicsError::NoQuadraticPart]);
@@ -269,7 +269,7 @@ fn derive_checked(pool: &mut Pool, n: usize, energies: Energies, parts: [Series;
 
 impl Derived {
     /// Every derived series with the name of the quantity it belongs to.
-    pub fn all(&self) -> impl Iterator<Item = (&'static str, &Series)> {
+    pub(crate) fn all(&self) -> impl Iterator<Item = (&'static str, &Series)> {
         let matrices = self
             .mass
             .iter()

@@ -9,11 +9,11 @@
 //! Invariants of the result: the holonomic rows come first, in declaration order, then the Pfaffian ones; J does not
 //! depend on the velocities; there are fewer constraints than coordinates.
 
-use crate::mechanics::split_kinetic;
+use super::mechanics::split_kinetic;
 use crate::symbolic::{Coeff, Pool, Series, SymError, Var};
 
 /// The constraints of a system in normal form.
-pub struct Constraints {
+pub(crate) struct Constraints {
     /// The number of holonomic constraints, the first rows.
     pub holonomic: usize,
     /// φ of the holonomic rows, zero in the Pfaffian rows.
@@ -32,7 +32,7 @@ pub struct Constraints {
 
 /// Why the declared constraints do not define constraints.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub enum ConstraintError {
+pub(super) enum ConstraintError {
     /// Holonomic constraint `k` depends on no coordinate.
     NoCoordinate(usize),
     /// Velocity constraint `k` depends on no velocity.
@@ -63,7 +63,7 @@ fn index(i: usize) -> u16 {
 ///
 /// # Errors
 /// Every reason the constraints are not admissible, all at once.
-pub fn derive(
+pub(super) fn derive(
     pool: &mut Pool,
     n: usize,
     holonomic: &[Series],

@@ -1,10 +1,12 @@
-//! The keywords of the declaration language as typed constants: section names, functions and constants.
+//! The sections of `lagrangian!` as typed constants: its vocabulary for the shared front end.
 
 use std::fmt;
 
+use crate::front::{ValueKind, Vocabulary};
+
 /// A section of a `lagrangian!` declaration, introduced by `name:`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Section {
+pub(crate) enum Section {
     /// `coordinates: [q1, q2]`, the generalized coordinates.
     Coordinates,
     /// `inputs: [u1, u2]`, the named inputs u; without it the inputs are one generalized force per coordinate.
@@ -29,9 +31,9 @@ pub enum Section {
     Baumgarte,
 }
 
-impl Section {
-    /// Every section, in the order the documentation lists them.
-    pub const ALL: [Section; 11] = [
+impl Vocabulary for Section {
+    const MACRO: &'static str = "lagrangian!";
+    const ALL: &'static [Section] = &[
         Section::Coordinates,
         Section::Inputs,
         Section::Parameters,
@@ -44,10 +46,10 @@ impl Section {
         Section::VelocityConstraints,
         Section::Baumgarte,
     ];
+    const BODY_EXAMPLE: &'static str = "coordinates: [...], ...";
+    const ITEM_EXAMPLE: &'static str = "`kinetic: <expression>`";
 
-    /// The keyword that introduces the section.
-    #[must_use]
-    pub fn keyword(self) -> &'static str {
+    fn keyword(self) -> &'static str {
         match self {
             Section::Coordinates => "coordinates",
             Section::Inputs => "inputs",
@@ -63,27 +65,22 @@ impl Section {
         }
     }
 
-    /// The section a keyword introduces.
-    #[must_use]
-    pub fn from_keyword(word: &str) -> Option<Section> {
-        Section::ALL.into_iter().find(|s| s.keyword() == word)
+    fn value_kind(self) -> ValueKind {
+        match self {
+            Section::Coordinates | Section::Inputs => ValueKind::Names,
+            Section::Parameters => ValueKind::Params,
+            Section::Forces | Section::Constraints | Section::VelocityConstraints => ValueKind::Exprs,
+            Section::Kinetic | Section::Potential | Section::Dissipation | Section::Power | Section::Baumgarte => {
+                ValueKind::Expr
+            }
+        }
     }
 
-    /// Whether a declaration must have this section.
-    #[must_use]
-    pub fn is_required(self) -> bool {
+    fn is_required(self) -> bool {
         matches!(self, Section::Coordinates | Section::Kinetic | Section::Potential)
     }
 
-    /// Whether the section's value is a list in brackets of expressions.
-    #[must_use]
-    pub fn is_expression_list(self) -> bool {
-        matches!(self, Section::Forces | Section::Constraints | Section::VelocityConstraints)
-    }
-
-    /// What the section holds, for messages such as "missing section `kinetic` (the kinetic energy)".
-    #[must_use]
-    pub fn meaning(self) -> &'static str {
+    fn meaning(self) -> &'static str {
         match self {
             Section::Coordinates => "the generalized coordinates",
             Section::Inputs => "the inputs",
@@ -99,9 +96,19 @@ impl Section {
         }
     }
 
-    /// An example of the section, for help messages.
-    #[must_use]
-    pub fn example(self) -> &'static str {
+    fn meaning_is_plural(self) -> bool {
+        matches!(
+            self,
+            Section::Coordinates
+                | Section::Inputs
+                | Section::Parameters
+                | Section::Forces
+                | Section::Constraints
+                | Section::VelocityConstraints
+        )
+    }
+
+    fn example(self) -> &'static str {
         match self {
             Section::Coordinates => "coordinates: [theta],",
             Section::Inputs => "inputs: [torque],",
@@ -117,87 +124,8 @@ impl Section {
         }
     }
 }
-
 impl fmt::Display for Section {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.keyword())
     }
-}
-
-/// A function of the expression language, called as `f(x)` or as a method `x.f()`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Function {
-    /// `sin(x)`.
-    Sin,
-    /// `cos(x)`.
-    Cos,
-    /// `tan(x)`.
-    Tan,
-    /// `exp(x)`.
-    Exp,
-    /// `ln(x)`, the natural logarithm.
-    Ln,
-    /// `sqrt(x)`.
-    Sqrt,
-    /// `powi(x, n)` or `x.powi(n)` with an integer literal `n`.
-    Powi,
-    /// `powf(x, y)` or `x.powf(y)`.
-    Powf,
-    /// `dot(x)`, the total time derivative.
-    Dot,
-}
-
-impl Function {
-    /// Every function.
-    pub const ALL: [Function; 9] = [
-        Function::Sin,
-        Function::Cos,
-        Function::Tan,
-        Function::Exp,
-        Function::Ln,
-        Function::Sqrt,
-        Function::Powi,
-        Function::Powf,
-        Function::Dot,
-    ];
-
-    /// The function's name.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Function::Sin => "sin",
-            Function::Cos => "cos",
-            Function::Tan => "tan",
-            Function::Exp => "exp",
-            Function::Ln => "ln",
-            Function::Sqrt => "sqrt",
-            Function::Powi => "powi",
-            Function::Powf => "powf",
-            Function::Dot => "dot",
-        }
-    }
-
-    /// The function of a name.
-    #[must_use]
-    pub fn from_name(name: &str) -> Option<Function> {
-        Function::ALL.into_iter().find(|f| f.name() == name)
-    }
-
-    /// The number of arguments of the call form `f(a, ...)`.
-    #[must_use]
-    pub fn arity(self) -> usize {
-        match self {
-            Function::Powi | Function::Powf => 2,
-            _ => 1,
-        }
-    }
-}
-
-/// Named mathematical constants usable in expressions.
-pub const CONSTANTS: [(&str, f64); 2] = [("PI", std::f64::consts::PI), ("TAU", std::f64::consts::TAU)];
-
-/// The list of supported functions for messages: "`sin`, `cos`, ...".
-#[must_use]
-pub fn function_list() -> String {
-    Function::ALL.iter().map(|f| format!("`{}`", f.name())).collect::<Vec<_>>().join(", ")
 }

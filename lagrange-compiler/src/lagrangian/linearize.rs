@@ -7,12 +7,12 @@
 //! `Var::Input`. For the Hamiltonian picture: p = ∂L/∂q̇ = M q̇ + a with a = ∂T₁/∂q̇, L = T − V, ∂L/∂q, and the rate
 //! of the momenta ṗ = ∂L/∂q − ∂R/∂q̇ + Q.
 
-use crate::forces::Forces;
-use crate::mechanics::Derived;
+use super::forces::Forces;
+use super::mechanics::Derived;
 use crate::symbolic::{Pool, Series, SymError, Var};
 
 /// The residual of the equations of motion, its partial derivatives and the Hamiltonian quantities.
-pub struct Analysis {
+pub(crate) struct Analysis {
     /// r = M q̈ + b − Q.
     pub residual: Vec<Series>,
     /// ∂r/∂q, by rows.
@@ -39,7 +39,7 @@ fn index(i: usize) -> u16 {
 ///
 /// # Errors
 /// [`SymError::TooLarge`] on expression swell.
-pub fn derive(pool: &mut Pool, derived: &Derived, forces: &Forces) -> Result<Analysis, SymError> {
+pub(super) fn derive(pool: &mut Pool, derived: &Derived, forces: &Forces) -> Result<Analysis, SymError> {
     let n = derived.n;
     let mut residual = Vec::with_capacity(n);
     for i in 0..n {

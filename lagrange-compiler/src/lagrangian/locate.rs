@@ -7,7 +7,7 @@
 
 use syn::{BinOp, Expr, ExprLit, ExprUnary, Lit, UnOp};
 
-use crate::lower::Scope;
+use crate::front::scope::Scope;
 use crate::symbolic::{Pool, Series, Var};
 
 /// The degree of an expression in the velocities.
@@ -27,7 +27,7 @@ impl Degree {
 
 /// The innermost subexpression of `expr` whose degree in the velocities exceeds 2 or is not polynomial.
 #[must_use]
-pub fn locate_degree<'e>(pool: &Pool, scope: &Scope, expr: &'e Expr) -> Option<&'e Expr> {
+pub(super) fn locate_degree<'e>(pool: &Pool, scope: &Scope, expr: &'e Expr) -> Option<&'e Expr> {
     let mut found = None;
     walk(pool, scope, expr, &mut found);
     found

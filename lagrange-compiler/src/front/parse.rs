@@ -3,20 +3,21 @@
 //! Invariants: every syntax error is recorded in the context with the span of the offending tokens; after an error
 //! in one item, parsing resumes at the next item (a top-level `,` or `;`, or the start of a section `name:` or of a
 //! `let`), so the returned declaration holds every item that parsed, and a recognised section whose value did not
-//! parse is kept as [`SectionValue::Invalid`] so it is not also reported missing.
+//! parse is kept as [`SectionValue::Invalid`] so it is not also reported missing. The parser knows a macro only
+//! through its [`Vocabulary`].
 
 use proc_macro2::{Span, TokenStream, TokenTree};
 use quote::ToTokens;
 use syn::parse::{ParseStream, Parser};
 use syn::punctuated::Punctuated;
-use syn::{Attribute, Expr, Ident, Token, Visibility, braced, bracketed};
+use syn::{Attribute, Expr, Ident, LitInt, Token, Visibility, braced, bracketed};
 
-use crate::ast::{Declaration, Item, Let, NameDecl, ParamDecl, SectionItem, SectionValue};
+use super::ast::{Declaration, Item, Let, NameDecl, ParamDecl, PlayerGroup, SectionItem, SectionValue};
+use super::{ValueKind, Vocabulary};
 use crate::ctxt::{Ctxt, closest, name_list};
-use crate::symbol::Section;
 
-/// Parses the input of `lagrangian!`. Returns `None` only when not even the struct header could be read.
-pub fn parse_declaration(input: TokenStream, cx: &Ctxt) -> Option<Declaration> {
+/// Parses the input of a declaration macro. Returns `None` only when not even the struct header could be read.
+pub(crate) fn parse_declaration<S: Vocabulary>(input: TokenStream, cx: &Ctxt) -> Option<Declaration<S>> {
     let parser = |input: ParseStream<'_>| Ok(parse_inner(input, cx));
     match parser.parse2(input) {
         Ok(decl) => decl,
@@ -27,6 +28,7 @@ pub fn parse_declaration(input: TokenStream, cx: &Ctxt) -> Option<Declaration> {
     }
 }
 
+/// Parses `#[attrs] pub struct Name`, rejecting generic parameters.
 pub(crate) fn parse_header(input: ParseStream<'_>) -> syn::Result<(Vec<Attribute>, Visibility, Ident)> {
     let attrs = input.call(Attribute::parse_outer)?;
     let vis: Visibility = input.parse()?;
@@ -44,7 +46,7 @@ pub(crate) fn parse_header(input: ParseStream<'_>) -> syn::Result<(Vec<Attribute
     Ok((attrs, vis, name))
 }
 
-fn parse_inner(input: ParseStream<'_>, cx: &Ctxt) -> Option<Declaration> {
+fn parse_inner<S: Vocabulary>(input: ParseStream<'_>, cx: &Ctxt) -> Option<Declaration<S>> {
     let (attrs, vis, name) = match parse_header(input) {
         Ok(h) => h,
         Err(e) => {
@@ -60,7 +62,7 @@ fn parse_inner(input: ParseStream<'_>, cx: &Ctxt) -> Option<Declaration> {
             let name = &decl.name;
             cx.error(
                 e.span(),
-                format!("expected the body of `{name}` in braces: `struct {name} {{ coordinates: [...], ... }}`"),
+                format!("expected the body of `{name}` in braces: `struct {name} {{ {} }}`", S::BODY_EXAMPLE),
             );
             skip_rest(input);
             return Some(decl);
@@ -69,17 +71,22 @@ fn parse_inner(input: ParseStream<'_>, cx: &Ctxt) -> Option<Declaration> {
     parse_items(&body, &mut decl, cx);
     if !input.is_empty() {
         let rest: TokenStream = input.parse().unwrap_or_default();
-        cx.error_spanned_by(rest, "unexpected tokens after the declaration: `lagrangian!` takes exactly one struct");
+        cx.error_spanned_by(
+            rest,
+            format!("unexpected tokens after the declaration: `{}` takes exactly one struct", S::MACRO),
+        );
     }
     Some(decl)
 }
 
+/// The contents of the braces after the header.
 pub(crate) fn parse_body<'a>(input: ParseStream<'a>) -> syn::Result<syn::parse::ParseBuffer<'a>> {
     let content;
     braced!(content in input);
     Ok(content)
 }
 
+/// Consumes the rest of the input.
 pub(crate) fn skip_rest(input: ParseStream<'_>) {
     while !input.is_empty() {
         if input.parse::<TokenTree>().is_err() {
@@ -89,12 +96,12 @@ pub(crate) fn skip_rest(input: ParseStream<'_>) {
 }
 
 /// Whether the input is at the start of an item: `let` or a section keyword followed by a single `:`.
-pub(crate) fn at_item_start(input: ParseStream<'_>) -> bool {
+fn at_item_start(input: ParseStream<'_>) -> bool {
     input.peek(Token![let]) || (input.peek(Ident) && input.peek2(Token![:]) && !input.peek2(Token![::]))
 }
 
 /// Skips tokens to the next item: past a top-level `,` or `;`, or up to the start of a section or `let`.
-pub(crate) fn recover(input: ParseStream<'_>) {
+fn recover(input: ParseStream<'_>) {
     while !input.is_empty() {
         if input.peek(Token![,]) || input.peek(Token![;]) {
             let _ = input.parse::<TokenTree>();
@@ -110,11 +117,12 @@ pub(crate) fn recover(input: ParseStream<'_>) {
 }
 
 /// The span of the last token of a syntax node, where a missing `,` or `;` belongs.
-pub(crate) fn end_span(node: &dyn ToTokens) -> Span {
+fn end_span(node: &dyn ToTokens) -> Span {
     node.to_token_stream().into_iter().last().map_or_else(Span::call_site, |t| t.span())
 }
 
-fn parse_items(input: ParseStream<'_>, decl: &mut Declaration, cx: &Ctxt) {
+/// The one item loop: sections and `let` bindings until the end of the body.
+fn parse_items<S: Vocabulary>(input: ParseStream<'_>, decl: &mut Declaration<S>, cx: &Ctxt) {
     while !input.is_empty() {
         if input.peek(Token![let]) {
             match parse_let(input, cx) {
@@ -137,6 +145,7 @@ fn parse_items(input: ParseStream<'_>, decl: &mut Declaration, cx: &Ctxt) {
         };
         let end = match &section.value {
             SectionValue::Expr(e) => end_span(e),
+            SectionValue::Length(lit) => lit.span(),
             // The error is reported and the input already skipped to the next item.
             SectionValue::Invalid => {
                 decl.items.push(Item::Section(section));
@@ -160,7 +169,7 @@ fn parse_items(input: ParseStream<'_>, decl: &mut Declaration, cx: &Ctxt) {
     }
 }
 
-pub(crate) fn parse_let(input: ParseStream<'_>, cx: &Ctxt) -> syn::Result<Let> {
+fn parse_let(input: ParseStream<'_>, cx: &Ctxt) -> syn::Result<Let> {
     input.parse::<Token![let]>()?;
     let name: Ident = input.parse().map_err(|e| syn::Error::new(e.span(), "expected a name after `let`"))?;
     if input.peek(Token![:]) {
@@ -183,35 +192,42 @@ pub(crate) fn parse_let(input: ParseStream<'_>, cx: &Ctxt) -> syn::Result<Let> {
 
 /// Parses `keyword: value`. An unknown keyword is recorded and its value skipped, returning `Ok(None)`; a known
 /// keyword whose value does not parse gives [`SectionValue::Invalid`] after recording the error.
-fn parse_section(input: ParseStream<'_>, decl: &mut Declaration, cx: &Ctxt) -> syn::Result<Option<SectionItem>> {
+fn parse_section<S: Vocabulary>(
+    input: ParseStream<'_>,
+    decl: &mut Declaration<S>,
+    cx: &Ctxt,
+) -> syn::Result<Option<SectionItem<S>>> {
     let keyword: Ident = input.parse().map_err(|e| {
-        syn::Error::new(e.span(), "expected a section such as `kinetic: <expression>` or a `let` binding")
+        syn::Error::new(e.span(), format!("expected a section such as {} or a `let` binding", S::ITEM_EXAMPLE))
     })?;
     let word = keyword.to_string();
-    let Some(section) = Section::from_keyword(&word) else {
-        let keywords = Section::ALL.map(Section::keyword);
-        let guess = closest(&word, keywords);
-        let hint = match guess {
-            Some(s) => format!("; did you mean `{s}`?"),
-            None => format!("; the sections are {}", name_list(&keywords)),
+    let Some(section) = S::from_keyword(&word) else {
+        let keywords: Vec<&str> = S::ALL.iter().map(|s| s.keyword()).collect();
+        let guess = closest(&word, keywords.iter().copied());
+        let foreign = S::foreign(&word);
+        let hint = match (guess, foreign) {
+            (_, Some((instead, _))) => format!(": {instead}"),
+            (Some(s), None) => format!("; did you mean `{s}`?"),
+            (None, None) => format!("; the sections are {}", name_list(&keywords)),
         };
         cx.error(keyword.span(), format!("unknown section `{word}`{hint}"));
-        decl.unknown_sections.push((keyword, guess.and_then(Section::from_keyword)));
+        let meant = guess.and_then(S::from_keyword).or(foreign.and_then(|(_, meant)| meant));
+        decl.unknown_sections.push((keyword, meant));
         recover(input);
         return Ok(None);
     };
     input.parse::<Token![:]>().map_err(|e| syn::Error::new(e.span(), format!("expected `:` after `{word}`")))?;
-    let value = match section {
-        Section::Coordinates | Section::Inputs => {
-            parse_list(input, &word, parse_name).map(|(names, span)| SectionValue::Names(names, span))
+    let value = match section.value_kind() {
+        ValueKind::Names => parse_list(input, &word, parse_name).map(|(names, span)| SectionValue::Names(names, span)),
+        ValueKind::GroupedNames => {
+            parse_list(input, &word, parse_input).map(|(items, span)| inputs_value(items, span, cx))
         }
-        Section::Parameters => parse_list(input, &word, parse_param).map(|(params, _)| SectionValue::Params(params)),
-        Section::Forces | Section::Constraints | Section::VelocityConstraints => {
+        ValueKind::Params => parse_list(input, &word, parse_param).map(|(params, _)| SectionValue::Params(params)),
+        ValueKind::Exprs => {
             parse_list(input, &word, |i| i.parse::<Expr>()).map(|(exprs, span)| SectionValue::Exprs(exprs, span))
         }
-        Section::Kinetic | Section::Potential | Section::Dissipation | Section::Power | Section::Baumgarte => {
-            input.parse().map(|e| SectionValue::Expr(Box::new(e)))
-        }
+        ValueKind::Expr => input.parse().map(|e| SectionValue::Expr(Box::new(e))),
+        ValueKind::Length => parse_length(input, section),
     };
     let value = value.unwrap_or_else(|e| {
         cx.push(e);
@@ -221,11 +237,12 @@ fn parse_section(input: ParseStream<'_>, decl: &mut Declaration, cx: &Ctxt) -> s
     Ok(Some(SectionItem { keyword, section, value }))
 }
 
-pub(crate) fn parse_name(input: ParseStream<'_>) -> syn::Result<NameDecl> {
-    Ok(NameDecl { attrs: input.call(Attribute::parse_outer)?, name: input.parse()? })
+fn parse_name(input: ParseStream<'_>) -> syn::Result<NameDecl> {
+    let _attrs = input.call(Attribute::parse_outer)?;
+    Ok(NameDecl { name: input.parse()? })
 }
 
-pub(crate) fn parse_param(input: ParseStream<'_>) -> syn::Result<ParamDecl> {
+fn parse_param(input: ParseStream<'_>) -> syn::Result<ParamDecl> {
     let attrs = input.call(Attribute::parse_outer)?;
     let name: Ident = input.parse()?;
     let default = if input.peek(Token![=]) {
@@ -237,7 +254,7 @@ pub(crate) fn parse_param(input: ParseStream<'_>) -> syn::Result<ParamDecl> {
     Ok(ParamDecl { attrs, name, default })
 }
 
-pub(crate) fn parse_list<T>(
+fn parse_list<T>(
     input: ParseStream<'_>,
     word: &str,
     item: fn(ParseStream<'_>) -> syn::Result<T>,
@@ -252,4 +269,81 @@ pub(crate) fn parse_list<T>(
     let bracket = bracketed!(content in input);
     let list = Punctuated::<T, Token![,]>::parse_terminated_with(&content, item)?;
     Ok((list.into_iter().collect(), bracket.span.join()))
+}
+
+/// Parses an integer literal, such as the value of `brackets:`.
+fn parse_length<S: Vocabulary>(input: ParseStream<'_>, section: S) -> syn::Result<SectionValue> {
+    if input.peek(syn::LitInt) {
+        return input.parse::<LitInt>().map(SectionValue::Length);
+    }
+    let message = format!(
+        "expected {} as an integer literal, such as `{}`",
+        section.meaning(),
+        section.example().trim_end_matches(',')
+    );
+    match input.parse::<Expr>() {
+        Ok(e) => Err(syn::Error::new_spanned(&e, message)),
+        Err(e) => Err(syn::Error::new(e.span(), message)),
+    }
+}
+
+/// One entry of a list of names that may be grouped: a name `u`, or a player's group `player: [u1, u2]`.
+enum InputEntry {
+    Name(NameDecl),
+    /// A group and the attributes written before it, which are an error (reported with the context).
+    Group(Vec<Attribute>, PlayerGroup),
+}
+
+/// Parses one entry of a list of names that may be grouped.
+fn parse_input(input: ParseStream<'_>) -> syn::Result<InputEntry> {
+    let attrs = input.call(Attribute::parse_outer)?;
+    let name: Ident = input.parse()?;
+    if !input.peek(Token![:]) {
+        // As for every declared name, attributes are accepted and read by nothing yet.
+        let _ = attrs;
+        return Ok(InputEntry::Name(NameDecl { name }));
+    }
+    input.parse::<Token![:]>()?;
+    let (inputs, span) = parse_list(input, &name.to_string(), parse_name)?;
+    Ok(InputEntry::Group(attrs, PlayerGroup { name, inputs, span, implicit: false }))
+}
+
+/// The value of a list of names that may be grouped: plain names, or the players' groups when any entry is a
+/// group, in which case a bare name is reported and kept as a group of its own.
+fn inputs_value(entries: Vec<InputEntry>, span: Span, cx: &Ctxt) -> SectionValue {
+    let grouped = entries.iter().find_map(|e| match e {
+        InputEntry::Group(_, g) => Some(g.name.to_string()),
+        InputEntry::Name(_) => None,
+    });
+    let Some(example) = grouped else {
+        // No groups: plain inputs, unchanged.
+        let names = entries.into_iter().filter_map(|e| if let InputEntry::Name(n) = e { Some(n) } else { None });
+        return SectionValue::Names(names.collect(), span);
+    };
+    let groups = entries
+        .into_iter()
+        .map(|entry| match entry {
+            InputEntry::Group(attrs, group) => {
+                if let Some(attr) = attrs.first() {
+                    cx.error_spanned_by(
+                        attr,
+                        format!("attributes go on the inputs of player `{}`, not on the player", group.name),
+                    );
+                }
+                group
+            }
+            InputEntry::Name(n) => {
+                cx.error(
+                    n.name.span(),
+                    format!(
+                        "input `{0}` belongs to no player: when the inputs are grouped by player, every input is in \
+                         a group, such as `{example}: [{0}]`",
+                        n.name
+                    ),
+                );
+                PlayerGroup { name: n.name.clone(), span: n.name.span(), inputs: vec![n], implicit: true }
+            }
+        })
+        .collect();
+    SectionValue::Players(groups)
 }

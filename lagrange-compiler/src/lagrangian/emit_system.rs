@@ -18,10 +18,10 @@
 use proc_macro2::{Group, Ident, Span, TokenStream};
 use quote::{ToTokens, quote};
 
-use crate::check::Model;
+use super::check::Model;
+use super::equations::SystemSymbols;
+use super::system::System;
 use crate::emit::{Loads, SharedEmission};
-use crate::equations::SystemSymbols;
-use crate::expand::System;
 use crate::program::{Builder, Node, NodeId, OpCount, Program};
 use crate::symbolic::{Pool, Series, Symbols, Var};
 
@@ -70,12 +70,12 @@ fn ident(name: &str) -> Ident {
 }
 
 /// Names that the locals of a program must avoid besides the arguments: the locals this module introduces.
-pub const RESERVED: [&str; 6] = ["mass", "jacobian", "force", "rhs", "solved", "lambda"];
+pub(super) const RESERVED: [&str; 6] = ["mass", "jacobian", "force", "rhs", "solved", "lambda"];
 
 /// The functions emitted here, planned before any is built: each one's name, outputs and arguments. Their outputs
 /// join the program of [`crate::emit`], so a subexpression shared with M, C or g (M itself, in the residual's
 /// Jacobians and the momentum map) is built and named once.
-pub struct Plan {
+pub(super) struct Plan {
     functions: Vec<Planned>,
 }
 
@@ -87,7 +87,7 @@ struct Planned {
 
 impl Plan {
     /// Builds the outputs of every planned function with `builder`, in the order of the plan.
-    pub fn build(&self, builder: &mut Builder<'_>) -> Vec<Vec<NodeId>> {
+    pub(super) fn build(&self, builder: &mut Builder<'_>) -> Vec<Vec<NodeId>> {
         self.functions.iter().map(|f| builder.outputs(&f.outputs.iter().collect::<Vec<_>>())).collect()
     }
 
@@ -98,7 +98,7 @@ impl Plan {
 
 /// Plans the functions of [`emit_system`] for a derived system.
 #[must_use]
-pub fn plan(pool: &Pool, system: &System) -> Plan {
+pub(super) fn plan(pool: &Pool, system: &System) -> Plan {
     use Arg::{Q, Qd, Qdd, Time, U};
     let (derived, forces) = (&system.derived, &system.forces);
     let n = derived.n;
@@ -143,7 +143,7 @@ pub fn plan(pool: &Pool, system: &System) -> Plan {
 }
 
 /// The program shared with [`crate::emit`], once every planned function is built into it.
-pub struct Shared<'a> {
+pub(super) struct Shared<'a> {
     /// The program of every generated function.
     pub program: &'a Program,
     /// Its statements and locals.
@@ -234,7 +234,7 @@ fn parameter(private: &TokenStream, arg: Arg, n: usize, nu: usize) -> TokenStrea
 }
 
 /// What [`emit_system`] produces.
-pub struct Emitted {
+pub(super) struct Emitted {
     /// The trait implementations.
     pub tokens: TokenStream,
     /// The operation counts of the functions emitted here.
@@ -249,7 +249,7 @@ pub struct Emitted {
 /// Emits the implementations of `Actuated` and, as they apply, `FirstOrderSystem`, `Linearize`, `Hamiltonian` and
 /// `Constrained` for a derived system.
 #[must_use]
-pub fn emit_system(
+pub(super) fn emit_system(
     pool: &Pool,
     model: &Model<'_>,
     system: &System,

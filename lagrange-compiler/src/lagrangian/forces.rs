@@ -13,11 +13,11 @@
 //! Invariants of the result: `total` is `unactuated + input_matrix · u` exactly; every declared input appears in
 //! some column of B.
 
-use crate::mechanics::split_kinetic;
+use super::mechanics::split_kinetic;
 use crate::symbolic::{Pool, Series, SymError, Var};
 
 /// The declared sources of generalized forces, lowered.
-pub struct Sources<'a> {
+pub(super) struct Sources<'a> {
     /// The `forces` list, one per coordinate.
     pub forces: Option<&'a [Series]>,
     /// The `power` expression.
@@ -27,7 +27,7 @@ pub struct Sources<'a> {
 }
 
 /// The generalized forces of a system.
-pub struct Forces {
+pub(crate) struct Forces {
     /// The number of inputs NU: the declared inputs, or one per coordinate.
     pub inputs: usize,
     /// Whether the inputs are declared (`inputs: [...]`); otherwise they are the generalized forces τ.
@@ -44,7 +44,7 @@ pub struct Forces {
 
 /// Where a generalized force came from, for error messages.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Source {
+pub(super) enum Source {
     /// Entry `i` of `forces`.
     Entry(usize),
     /// The `power` expression.
@@ -53,7 +53,7 @@ pub enum Source {
 
 /// Why the declared forces do not define generalized forces.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub enum ForceError {
+pub(super) enum ForceError {
     /// The power is not linear in the velocities (a square, a product of two, a velocity under a function).
     PowerNotLinear,
     /// The power has terms free of velocities, which do no virtual work.
@@ -80,7 +80,7 @@ fn index(i: usize) -> u16 {
 ///
 /// # Errors
 /// Every reason the sources do not define affine generalized forces, all at once.
-pub fn derive(pool: &mut Pool, n: usize, sources: &Sources<'_>) -> Result<Forces, Vec<ForceError>> {
+pub(super) fn derive(pool: &mut Pool, n: usize, sources: &Sources<'_>) -> Result<Forces, Vec<ForceError>> {
     let mut errors = Vec::new();
     let mut parts: Vec<(Source, Vec<Series>)> = Vec::new();
     if let Some(forces) = sources.forces {

@@ -7,17 +7,17 @@
 //! it is generic over the scalar type `T: Real` and compiles without warnings under `#![deny(warnings)]` and
 //! `#![deny(missing_docs)]`.
 
-use crate::hash::{FxHashMap, FxHashSet};
+use proc_macro2::{Group, Ident, Span, TokenStream};
+use quote::{ToTokens, quote};
 
-use proc_macro2::{Delimiter, Group, Ident, Span, TokenStream};
-use quote::{ToTokens, format_ident, quote};
-
-use crate::check::Model;
-use crate::program::{Builder, Node, NodeId, OpCount, Program};
+use super::check::Model;
+use super::system::System;
+use crate::emit::{Loads, SharedEmission, arg, block, float_literal};
+use crate::program::{Builder, Node, NodeId, OpCount};
 use crate::symbolic::{Pool, Series, Var};
 
 /// What the emitter needs to know about names.
-pub struct Names<'a> {
+pub(crate) struct Names<'a> {
     /// The path of the facade crate, `::lagrange` unless configured otherwise.
     pub krate: TokenStream,
     /// The coordinates' names.
@@ -26,62 +26,6 @@ pub struct Names<'a> {
     pub parameters: Vec<&'a Ident>,
     /// The inputs' names.
     pub inputs: &'a [String],
-}
-
-impl Names<'_> {
-    /// The display name of a variable, as the user wrote it.
-    #[must_use]
-    pub fn display(&self, v: Var) -> String {
-        match v {
-            Var::Coord(i) => self.coordinates[i as usize].to_string(),
-            Var::Vel(i) => format!("dot({})", self.coordinates[i as usize]),
-            Var::Param(i) => self.parameters[i as usize].to_string(),
-            Var::Time => "t".to_owned(),
-            Var::Input(i) => self.inputs.get(i as usize).cloned().unwrap_or_else(|| format!("u{i}")),
-            Var::Acc(i) => format!("ddot({})", self.coordinates[i as usize]),
-            Var::Force(i) => format!("tau_{}", self.coordinates[i as usize]),
-        }
-    }
-}
-
-/// Hands out distinct hygienic identifiers.
-struct Locals {
-    taken: FxHashSet<String>,
-}
-
-impl Locals {
-    fn new(arguments: &[&str]) -> Locals {
-        let mut taken: FxHashSet<String> = arguments.iter().map(|s| format!("__{s}")).collect();
-        taken.insert("self".to_owned());
-        Locals { taken }
-    }
-
-    fn fresh(&mut self, base: &str) -> Ident {
-        // Mixed-site hygiene keeps locals apart from the user's variables but not from the user's constants: a
-        // `const g` in scope would turn `let g = …` into a pattern. No one names a constant with two underscores.
-        let mut name = format!("__{base}");
-        while self.taken.contains(&name) {
-            name.push('_');
-        }
-        self.taken.insert(name.clone());
-        Ident::new(&name, Span::mixed_site())
-    }
-}
-
-/// The identifier of a function argument or a fixed local, prefixed like every generated local (see
-/// `Locals::fresh`).
-fn arg(name: &str) -> Ident {
-    Ident::new(&format!("__{name}"), Span::mixed_site())
-}
-
-/// How a function's program reads its variables.
-pub struct Loads<'a> {
-    /// The path of the facade crate.
-    pub krate: &'a TokenStream,
-    /// The function's argument names, which locals avoid.
-    pub arguments: &'a [&'a str],
-    /// For each variable, the name of its local and the expression that loads it, such as `("th1", q[0])`.
-    pub load: &'a dyn Fn(Var) -> (String, TokenStream),
 }
 
 /// How a mechanical system's functions read their variables: `q`, `qd`, `self.<parameter>`, `qdd` for
@@ -113,201 +57,9 @@ fn mechanical_load<'n>(names: &'n Names<'n>) -> impl Fn(Var) -> (String, TokenSt
     }
 }
 
-/// Emits the `let` statements of the part of `program` that `outputs` need, and one identifier per output.
-///
-/// Every local is hygienic and distinct; the sine and cosine of one argument come from one `sin_cos` call.
-pub fn emit_program(program: &Program, outputs: &[NodeId], loads: &Loads<'_>) -> (TokenStream, Vec<Ident>) {
-    let name = |v: Var| (loads.load)(v).0;
-    let shared = SharedEmission::new(program, &[outputs], loads.krate, loads.arguments, &name);
-    shared.function(outputs, loads)
-}
-
-/// `{ prefix statements tail }` as one block, built by moving `statements` into it. Interpolating a stream into
-/// `quote!` copies each of its tokens, and the statements are most of the generated code, so a function's body is
-/// assembled by moves and copied once, when its statements are gathered from the shared emission.
-pub(crate) fn block(prefix: TokenStream, statements: TokenStream, tail: TokenStream) -> Group {
-    let mut body = prefix;
-    body.extend(statements);
-    body.extend(tail);
-    Group::new(Delimiter::Brace, body)
-}
-
-/// The emission of several functions from one program: every node gets one local name and one statement, computed
-/// once, and each function emits the statements of the nodes it needs. Variables are loaded per function, since
-/// one variable can come from different arguments in different functions.
-pub struct SharedEmission<'p> {
-    program: &'p Program,
-    idents: Vec<Option<Ident>>,
-    statements: Vec<Option<TokenStream>>,
-    /// For a node computed by a `sin_cos` call, the node of its partner (a sine's cosine or the reverse).
-    partner: FxHashMap<usize, usize>,
-}
-
-impl<'p> SharedEmission<'p> {
-    /// Names and emits every node that any of `uses` (the outputs of each function) needs; locals avoid every
-    /// name in `arguments`, and a variable's local is named `name(variable)`.
-    pub fn new(
-        program: &'p Program,
-        uses: &[&[NodeId]],
-        krate: &TokenStream,
-        arguments: &[&str],
-        name: &dyn Fn(Var) -> String,
-    ) -> SharedEmission<'p> {
-        let private = quote!(#krate::__private);
-        let all: Vec<NodeId> = uses.iter().flat_map(|u| u.iter().copied()).collect();
-        let live = program.reachable(&all);
-        let mut locals = Locals::new(arguments);
-        let mut idents: Vec<Option<Ident>> = vec![None; program.len()];
-        let mut statements: Vec<Option<TokenStream>> = vec![None; program.len()];
-        let mut temporaries = 0usize;
-        let mut sin_of = FxHashMap::default();
-        let mut cos_of = FxHashMap::default();
-        for (i, alive) in live.iter().enumerate() {
-            match (alive, program.node(NodeId::from_index(i))) {
-                (true, Node::Sin(a)) => {
-                    sin_of.insert(a, i);
-                }
-                (true, Node::Cos(a)) => {
-                    cos_of.insert(a, i);
-                }
-                _ => {}
-            }
-        }
-        let mut partner = FxHashMap::default();
-        for i in 0..program.len() {
-            if !live[i] || idents[i].is_some() {
-                continue;
-            }
-            let node = program.node(NodeId::from_index(i));
-            let id = |n: NodeId, idents: &[Option<Ident>]| idents[n.index()].clone().expect("operands come first");
-            let statement = match node {
-                Node::Var(v) => {
-                    idents[i] = Some(locals.fresh(&name(v)));
-                    continue;
-                }
-                Node::Const(bits) => {
-                    let ident = locals.fresh(&format!("c{temporaries}"));
-                    temporaries += 1;
-                    let literal = float_literal(f64::from_bits(bits));
-                    let s = quote!(let #ident: T = #private::constant::<T>(#literal););
-                    idents[i] = Some(ident);
-                    s
-                }
-                Node::Sin(a) | Node::Cos(a) if sin_of.contains_key(&a) && cos_of.contains_key(&a) => {
-                    let base = match (program.node(a), &idents[a.index()]) {
-                        (Node::Var(_), Some(ident)) => ident.to_string().trim_start_matches("__").to_owned(),
-                        _ => format!("x{temporaries}"),
-                    };
-                    let (s_ident, c_ident) =
-                        (locals.fresh(&format!("sin_{base}")), locals.fresh(&format!("cos_{base}")));
-                    let x = id(a, &idents);
-                    let (si, ci) = (sin_of[&a], cos_of[&a]);
-                    idents[si] = Some(s_ident.clone());
-                    idents[ci] = Some(c_ident.clone());
-                    partner.insert(si, ci);
-                    partner.insert(ci, si);
-                    let s = quote!(let (#s_ident, #c_ident) = #private::ComplexField::sin_cos(#x););
-                    // The statement belongs to whichever of the two comes first; the other is its partner.
-                    statements[si.min(ci)] = Some(s);
-                    continue;
-                }
-                _ => {
-                    let expr = match node {
-                        Node::Add(a, b) => binary(quote!(+), id(a, &idents), id(b, &idents)),
-                        Node::Sub(a, b) => binary(quote!(-), id(a, &idents), id(b, &idents)),
-                        Node::Mul(a, b) => binary(quote!(*), id(a, &idents), id(b, &idents)),
-                        Node::Div(a, b) => binary(quote!(/), id(a, &idents), id(b, &idents)),
-                        Node::Neg(a) => {
-                            let a = id(a, &idents);
-                            quote!(-#a)
-                        }
-                        Node::Sin(a) => call(&private, "sin", id(a, &idents)),
-                        Node::Cos(a) => call(&private, "cos", id(a, &idents)),
-                        Node::Tan(a) => call(&private, "tan", id(a, &idents)),
-                        Node::Exp(a) => call(&private, "exp", id(a, &idents)),
-                        Node::Ln(a) => call(&private, "ln", id(a, &idents)),
-                        Node::Sqrt(a) => call(&private, "sqrt", id(a, &idents)),
-                        Node::Powi(a, n) => {
-                            let a = id(a, &idents);
-                            quote!(#private::ComplexField::powi(#a, #n))
-                        }
-                        Node::Powf(a, b) => {
-                            let (a, b) = (id(a, &idents), id(b, &idents));
-                            quote!(#private::ComplexField::powf(#a, #b))
-                        }
-                        Node::Var(_) | Node::Const(_) => TokenStream::new(),
-                    };
-                    let ident = locals.fresh(&format!("x{temporaries}"));
-                    temporaries += 1;
-                    let s = quote!(let #ident = #expr;);
-                    idents[i] = Some(ident);
-                    s
-                }
-            };
-            statements[i] = Some(statement);
-        }
-        SharedEmission { program, idents, statements, partner }
-    }
-
-    /// The statements one function needs for `outputs`, variables loaded as `loads` says, and the outputs' locals.
-    #[must_use]
-    pub fn function(&self, outputs: &[NodeId], loads: &Loads<'_>) -> (TokenStream, Vec<Ident>) {
-        let mut live = self.program.reachable(outputs);
-        // A `sin_cos` statement defines both locals; its partner is needed as soon as one of them is.
-        for i in 0..live.len() {
-            if let (true, Some(&j)) = (live[i], self.partner.get(&i)) {
-                live[j] = true;
-            }
-        }
-        let mut statements = TokenStream::new();
-        for (i, alive) in live.iter().enumerate() {
-            if !alive {
-                continue;
-            }
-            match self.program.node(NodeId::from_index(i)) {
-                Node::Var(v) => {
-                    let ident = self.idents[i].clone().expect("every live node is named");
-                    let (_, load) = (loads.load)(v);
-                    statements.extend(quote!(let #ident = #load;));
-                }
-                _ => {
-                    if let Some(s) = &self.statements[i] {
-                        statements.extend(s.clone());
-                    }
-                }
-            }
-        }
-        let outputs = outputs.iter().map(|o| self.idents[o.index()].clone().expect("outputs are live")).collect();
-        (statements, outputs)
-    }
-}
-
-fn binary(op: TokenStream, a: Ident, b: Ident) -> TokenStream {
-    quote!(#a #op #b)
-}
-
-fn call(private: &TokenStream, name: &str, a: Ident) -> TokenStream {
-    let f = format_ident!("{}", name);
-    quote!(#private::ComplexField::#f(#a))
-}
-
-/// An `f64` literal token that round-trips exactly.
-fn float_literal(value: f64) -> TokenStream {
-    if value.is_finite() {
-        let lit = proc_macro2::Literal::f64_suffixed(value);
-        quote!(#lit)
-    } else if value.is_nan() {
-        quote!(f64::NAN)
-    } else if value > 0.0 {
-        quote!(f64::INFINITY)
-    } else {
-        quote!(f64::NEG_INFINITY)
-    }
-}
-
 /// The largest number of coordinates for which forward dynamics is emitted with an unrolled LDLᵀ solve; beyond it
 /// the runtime's Cholesky loop is used, since unrolled code grows as n³.
-pub const MAX_UNROLLED_SOLVE: usize = 16;
+pub(crate) const MAX_UNROLLED_SOLVE: usize = 16;
 
 /// One emitted function: its name, body and size.
 struct Function {
@@ -322,15 +74,15 @@ struct Function {
 /// A system whose energies depend on time implements `TimeVaryingLagrangian` with the same bodies, each function
 /// taking `t` first (the bodies load time from it), instead of `Lagrangian`. The traits of inputs, forces,
 /// constraints, linearisation and the Hamiltonian come from [`crate::emit_system`], which also emits the
-/// `FirstOrderSystem` of every system that is not [classic](crate::expand::System::is_classic).
-pub fn emit(
+/// `FirstOrderSystem` of every system that is not [classic](super::system::System::is_classic).
+pub(crate) fn emit(
     pool: &Pool,
     model: &Model<'_>,
-    system: &crate::expand::System,
+    system: &System,
     krate: &TokenStream,
 ) -> (TokenStream, Vec<(&'static str, OpCount)>) {
     let derived = &system.derived;
-    let plan = crate::emit_system::plan(pool, system);
+    let plan = super::emit_system::plan(pool, system);
     let names = Names {
         krate: krate.clone(),
         coordinates: model.coordinates.iter().map(|c| &c.name).collect(),
@@ -408,16 +160,16 @@ pub fn emit(
     let all_uses: Vec<&[NodeId]> =
         uses.iter().map(|(_, u)| u.as_slice()).chain(planned.iter().map(Vec::as_slice)).collect();
     let mut arguments = vec!["q", "qd", "qdd", "tau", "t", "u", "x"];
-    arguments.extend(crate::emit_system::RESERVED);
+    arguments.extend(super::emit_system::RESERVED);
     let shared = SharedEmission::new(&program, &all_uses, krate, &arguments, &name_of);
     let loads = Loads { krate, arguments: &[], load: &load };
-    let extension = crate::emit_system::emit_system(
+    let extension = super::emit_system::emit_system(
         pool,
         model,
         system,
         krate,
         &plan,
-        crate::emit_system::Shared { program: &program, emission: &shared, loads: &loads, outputs: &planned },
+        super::emit_system::Shared { program: &program, emission: &shared, loads: &loads, outputs: &planned },
     );
     // A time-varying system takes the time first in every method; bodies that do not read it silence it.
     let t = arg("t");
@@ -688,7 +440,7 @@ impl Shape {
 fn emit_struct(
     model: &Model<'_>,
     names: &Names<'_>,
-    system: &crate::expand::System,
+    system: &System,
     pool: &Pool,
     counts: &[(&'static str, OpCount)],
 ) -> TokenStream {
@@ -701,12 +453,12 @@ fn emit_struct(
         names.coordinates.iter().map(ToString::to_string).collect(),
         names.parameters.iter().map(ToString::to_string).collect(),
     );
-    let mut equations = crate::equations::equations(pool, derived, &symbols, crate::equations::MAX_SHOWN_TERMS);
-    equations.equations.extend(crate::equations::system_equations(
+    let mut equations = super::equations::equations(pool, derived, &symbols, super::equations::MAX_SHOWN_TERMS);
+    equations.equations.extend(super::equations::system_equations(
         pool,
         system,
         &symbols,
-        crate::equations::MAX_SHOWN_TERMS,
+        super::equations::MAX_SHOWN_TERMS,
     ));
     // The equations as text, which reads anywhere, then in LaTeX, which the README's KaTeX header renders.
     let mut doc = vec![String::new(), "# Derived equations".to_owned(), String::new(), "```text".to_owned()];

@@ -16,8 +16,8 @@
 
 use std::fmt;
 
-use crate::expand::System;
-use crate::mechanics::Derived;
+use super::mechanics::Derived;
+use super::system::System;
 use crate::symbolic::{LatexNames, Names, Pool, Series, Symbols, Var};
 
 /// One derived equation: a named quantity and its value.
@@ -99,7 +99,7 @@ fn subscript(n: usize, indices: &[usize]) -> String {
 /// The equations of a derived system whose variables are named by `symbols`, each cut after `max_terms` terms
 /// (`usize::MAX` for all of them, [`MAX_SHOWN_TERMS`] for what the generated code embeds).
 #[must_use]
-pub fn equations(pool: &Pool, derived: &Derived, symbols: &Symbols, max_terms: usize) -> Equations {
+pub(crate) fn equations(pool: &Pool, derived: &Derived, symbols: &Symbols, max_terms: usize) -> Equations {
     let n = derived.n;
     let mut list = Vec::new();
     let mut push = |name: String, symbol: String, s: &Series| {
@@ -168,7 +168,7 @@ fn equation(
 
 /// The names of a system's variables with its inputs named as declared (`tau_x` for the generalized force on `x`
 /// when the inputs are not declared).
-pub struct SystemSymbols<'a> {
+pub(crate) struct SystemSymbols<'a> {
     symbols: &'a Symbols,
     inputs: Vec<(String, String)>,
 }
@@ -176,7 +176,7 @@ pub struct SystemSymbols<'a> {
 impl<'a> SystemSymbols<'a> {
     /// The names of `symbols` with these inputs.
     #[must_use]
-    pub fn new(symbols: &'a Symbols, inputs: &[String]) -> SystemSymbols<'a> {
+    pub(crate) fn new(symbols: &'a Symbols, inputs: &[String]) -> SystemSymbols<'a> {
         let inputs = inputs.iter().map(|u| (u.clone(), crate::symbolic::latex::identifier(u))).collect();
         SystemSymbols { symbols, inputs }
     }
@@ -202,7 +202,7 @@ impl LatexNames for SystemSymbols<'_> {
 
 /// The equations of the newer sections (see the module documentation), after those of [`equations`].
 #[must_use]
-pub fn system_equations(pool: &Pool, system: &System, symbols: &Symbols, max_terms: usize) -> Vec<Equation> {
+pub(crate) fn system_equations(pool: &Pool, system: &System, symbols: &Symbols, max_terms: usize) -> Vec<Equation> {
     let names = SystemSymbols::new(symbols, &system.inputs);
     let n = system.derived.n;
     let mut list = Vec::new();
@@ -259,8 +259,9 @@ mod tests {
 
     use super::{MAX_SHOWN_TERMS, equations};
     use crate::ctxt::Ctxt;
-    use crate::lower::{Scope, lower};
-    use crate::mechanics::{Energies, derive};
+    use crate::front::lower::lower;
+    use crate::front::scope::Scope;
+    use crate::lagrangian::mechanics::{Energies, derive};
     use crate::symbolic::{Pool, Series, Symbols};
 
     /// The equations of a one-coordinate system `x` with parameters `m` and `k`, cut after `max_terms` terms.

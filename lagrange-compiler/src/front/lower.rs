@@ -9,16 +9,15 @@
 //! Time `t` and inputs resolve only in a scope that declares them ([`Scope::with_time`], [`Scope::with_inputs`]):
 //! `lagrangian!` has both, other users of the lowering decide for themselves.
 
-use std::collections::{HashMap, HashSet};
-
 use proc_macro2::Span;
 use quote::ToTokens;
 use syn::spanned::Spanned;
 use syn::{BinOp, Expr, ExprBinary, ExprCall, ExprLit, ExprMethodCall, ExprPath, ExprUnary, Lit, UnOp};
 
-use crate::check::number_literal;
-use crate::ctxt::{Ctxt, closest, name_list};
-use crate::symbol::{CONSTANTS, Function, function_list};
+use super::namespace::number_literal;
+use super::scope::Scope;
+use super::symbol::{CONSTANTS, Function, function_list};
+use crate::ctxt::{Ctxt, closest};
 use crate::symbolic::{Coeff, Pool, Series, SymError, Var};
 
 /// Where an expression first depends on a velocity.
@@ -76,117 +75,6 @@ impl Deps {
 
     fn with(self, series: Series) -> Lowered {
         Lowered { series, velocity: self.velocity, time: self.time, input: self.input, coordinate: self.coordinate }
-    }
-}
-
-/// The names visible to an expression.
-pub struct Scope {
-    coordinates: Vec<String>,
-    parameters: Vec<String>,
-    inputs: Vec<String>,
-    /// Whether `t` names time.
-    time: bool,
-    lets: HashMap<String, Lowered>,
-    /// Every `let` of the declaration, bound yet or not, to tell "used before its binding" from "unknown".
-    all_lets: HashSet<String>,
-    /// Names whose declaration or binding failed: their uses are silent, the error was reported once.
-    poisoned: HashSet<String>,
-}
-
-impl Scope {
-    /// A scope with these coordinates and parameters; `later_lets` names every `let` of the declaration.
-    #[must_use]
-    pub fn new(coordinates: Vec<String>, parameters: Vec<String>, later_lets: HashSet<String>) -> Scope {
-        Scope {
-            coordinates,
-            parameters,
-            inputs: Vec::new(),
-            time: false,
-            lets: HashMap::new(),
-            all_lets: later_lets,
-            poisoned: HashSet::new(),
-        }
-    }
-
-    /// The scope with these inputs, which resolve to `Var::Input` in order.
-    #[must_use]
-    pub fn with_inputs(mut self, inputs: Vec<String>) -> Scope {
-        self.inputs = inputs;
-        self
-    }
-
-    /// The scope in which `t` names time, `Var::Time`.
-    #[must_use]
-    pub fn with_time(mut self) -> Scope {
-        self.time = true;
-        self
-    }
-
-    /// Marks a name whose declaration or binding failed, so that its uses add no further errors.
-    pub fn poison(&mut self, name: String) {
-        self.poisoned.insert(name);
-    }
-
-    /// Binds a `let`.
-    pub fn bind(&mut self, name: String, value: Lowered) {
-        self.lets.insert(name, value);
-    }
-
-    /// The value of a `let` binding bound so far.
-    #[must_use]
-    pub fn lookup_let(&self, name: &str) -> Option<&Lowered> {
-        self.lets.get(name)
-    }
-
-    /// The number of coordinates.
-    #[must_use]
-    pub fn coordinate_count(&self) -> u16 {
-        u16::try_from(self.coordinates.len()).unwrap_or(u16::MAX)
-    }
-
-    fn resolve(&self, name: &str) -> Option<Var> {
-        if let Some(i) = self.coordinates.iter().position(|c| c == name) {
-            return Some(Var::Coord(u16::try_from(i).ok()?));
-        }
-        if let Some(i) = self.parameters.iter().position(|p| p == name) {
-            return Some(Var::Param(u16::try_from(i).ok()?));
-        }
-        if let Some(i) = self.inputs.iter().position(|u| u == name) {
-            return Some(Var::Input(u16::try_from(i).ok()?));
-        }
-        (self.time && name == "t").then_some(Var::Time)
-    }
-
-    fn unknown_message(&self, name: &str) -> String {
-        let candidates = self
-            .coordinates
-            .iter()
-            .chain(&self.inputs)
-            .chain(&self.parameters)
-            .chain(self.lets.keys())
-            .map(String::as_str);
-        let mut message = format!("unknown symbol `{name}`");
-        if let Some(best) = closest(name, candidates) {
-            message.push_str(&format!("; did you mean `{best}`?"));
-        }
-        if self.coordinates.is_empty() {
-            message.push_str(" (there are no coordinates");
-        } else {
-            message.push_str(&format!(" (coordinates are {}", name_list(&self.coordinates)));
-        }
-        if !self.inputs.is_empty() {
-            message.push_str(&format!("; inputs are {}", name_list(&self.inputs)));
-        }
-        if !self.parameters.is_empty() {
-            message.push_str(&format!("; parameters are {}", name_list(&self.parameters)));
-        }
-        if !self.lets.is_empty() {
-            let mut lets: Vec<&str> = self.lets.keys().map(String::as_str).collect();
-            lets.sort_unstable();
-            message.push_str(&format!("; bindings are {}", name_list(&lets)));
-        }
-        message.push(')');
-        message
     }
 }
 
@@ -299,9 +187,7 @@ impl Lowerer<'_, '_, '_> {
         let message = if self.scope.all_lets.contains(&name) {
             format!("`{name}` is used before its `let` binding; move `let {name} = ...;` above this use")
         } else if name == "t" {
-            "explicit time `t` is not supported: energies must not depend on time explicitly; model a drive as a \
-             coordinate or apply it as an input force"
-                .to_owned()
+            self.scope.time_rejection().to_owned()
         } else if Function::from_name(&name).is_some() {
             format!("`{name}` is a function: call it, as in `{name}(x)`")
         } else {
@@ -390,6 +276,10 @@ impl Lowerer<'_, '_, '_> {
             }
             return None;
         };
+        if let (Function::Dot, Some(message)) = (function, self.scope.dot_rejection()) {
+            self.cx.error(ident.span(), message);
+            return None;
+        }
         let args: Vec<&Expr> = call.args.iter().collect();
         if args.len() != function.arity() {
             let plural = if function.arity() == 1 { "argument" } else { "arguments" };
@@ -410,6 +300,10 @@ impl Lowerer<'_, '_, '_> {
         }
         let function = match Function::from_name(&name) {
             Some(Function::Dot) => {
+                if let Some(message) = self.scope.dot_rejection() {
+                    self.cx.error(call.method.span(), message);
+                    return None;
+                }
                 self.cx.error(call.method.span(), "`dot` is not a method: write `dot(x)` instead of `x.dot()`");
                 let _ = self.expr(&call.receiver);
                 return None;

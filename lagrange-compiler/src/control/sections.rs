@@ -1,17 +1,19 @@
-//! The keywords of the `control_system!` declaration as typed constants: its sections and their meaning.
+//! The sections of `control_system!` as typed constants: its vocabulary for the shared front end.
 
 use std::fmt;
 
+use crate::front::{ValueKind, Vocabulary};
+
 /// The longest bracket length `brackets:` accepts; the number of brackets grows about as mᴸ/L for m generators.
-pub const MAX_BRACKET_LENGTH: usize = 6;
+pub(crate) const MAX_BRACKET_LENGTH: usize = 6;
 
 /// The most brackets one declaration may generate, generators included: each is a vector field of straight-line
 /// code, and beyond this the generated functions grow faster than any rank test needs.
-pub const MAX_BRACKETS: usize = 64;
+pub(crate) const MAX_BRACKETS: usize = 64;
 
 /// A section of a `control_system!` declaration, introduced by `name:`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Section {
+pub(crate) enum Section {
     /// `states: [x, y]`, the state variables.
     States,
     /// `inputs: [u]`, the control inputs.
@@ -24,14 +26,14 @@ pub enum Section {
     Brackets,
 }
 
-impl Section {
-    /// Every section, in the order the documentation lists them.
-    pub const ALL: [Section; 5] =
-        [Section::States, Section::Inputs, Section::Parameters, Section::Dynamics, Section::Brackets];
+impl Vocabulary for Section {
+    const MACRO: &'static str = "control_system!";
+    const ALL: &'static [Section] =
+        &[Section::States, Section::Inputs, Section::Parameters, Section::Dynamics, Section::Brackets];
+    const BODY_EXAMPLE: &'static str = "states: [...], ...";
+    const ITEM_EXAMPLE: &'static str = "`dynamics: [...]`";
 
-    /// The keyword that introduces the section.
-    #[must_use]
-    pub fn keyword(self) -> &'static str {
+    fn keyword(self) -> &'static str {
         match self {
             Section::States => "states",
             Section::Inputs => "inputs",
@@ -41,33 +43,35 @@ impl Section {
         }
     }
 
-    /// The section a keyword introduces.
-    #[must_use]
-    pub fn from_keyword(word: &str) -> Option<Section> {
-        Section::ALL.into_iter().find(|s| s.keyword() == word)
+    fn value_kind(self) -> ValueKind {
+        match self {
+            Section::States => ValueKind::Names,
+            Section::Inputs => ValueKind::GroupedNames,
+            Section::Parameters => ValueKind::Params,
+            Section::Dynamics => ValueKind::Exprs,
+            Section::Brackets => ValueKind::Length,
+        }
     }
 
-    /// Whether a declaration must have this section.
-    #[must_use]
-    pub fn is_required(self) -> bool {
+    fn is_required(self) -> bool {
         matches!(self, Section::States | Section::Inputs | Section::Dynamics)
     }
 
-    /// What the section holds, for messages such as "missing section `dynamics` (the state derivatives)".
-    #[must_use]
-    pub fn meaning(self) -> &'static str {
+    fn meaning(self) -> &'static str {
         match self {
             Section::States => "the state variables",
             Section::Inputs => "the control inputs",
             Section::Parameters => "the parameters",
             Section::Dynamics => "the state derivatives",
-            Section::Brackets => "the longest Lie bracket",
+            Section::Brackets => "the longest bracket length",
         }
     }
 
-    /// An example of the section, for help messages.
-    #[must_use]
-    pub fn example(self) -> &'static str {
+    fn meaning_is_plural(self) -> bool {
+        !matches!(self, Section::Brackets)
+    }
+
+    fn example(self) -> &'static str {
         match self {
             Section::States => "states: [x, y, theta],",
             Section::Inputs => "inputs: [v, omega],",
@@ -76,6 +80,20 @@ impl Section {
             Section::Brackets => "brackets: 2,",
         }
     }
+
+    fn foreign(word: &str) -> Option<(&'static str, Option<Section>)> {
+        let instead = match word {
+            "coordinates" => "a control system declares `states: [...]`",
+            "kinetic" | "potential" | "dissipation" => "a control system declares its `dynamics: [...]`, not energies",
+            _ => return None,
+        };
+        let meant = match word {
+            "coordinates" => Some(Section::States),
+            "kinetic" | "potential" => Some(Section::Dynamics),
+            _ => None,
+        };
+        Some((instead, meant))
+    }
 }
 
 impl fmt::Display for Section {
@@ -83,11 +101,3 @@ impl fmt::Display for Section {
         f.write_str(self.keyword())
     }
 }
-
-/// Sections of `lagrangian!` that a control system does not have, with what to write instead.
-pub const LAGRANGIAN_SECTIONS: [(&str, &str); 4] = [
-    ("coordinates", "a control system declares `states: [...]`"),
-    ("kinetic", "a control system declares its `dynamics: [...]`, not energies"),
-    ("potential", "a control system declares its `dynamics: [...]`, not energies"),
-    ("dissipation", "a control system declares its `dynamics: [...]`, not energies"),
-];

@@ -1,0 +1,246 @@
+//! The shared emission of every declaration macro: straight-line programs written as Rust statements, with
+//! hygienic locals, one `sin_cos` per angle and each common subexpression once.
+//!
+//! Invariants of the emitted code: it reaches the runtime and nalgebra only through absolute paths under the
+//! configured crate path (`::lagrange::__private` by default), so user code may shadow any name; every local it
+//! introduces has `Span::mixed_site()` hygiene and a name distinct from every other local; it allocates nothing on
+//! the heap.
+
+use proc_macro2::{Delimiter, Group, Ident, Span, TokenStream};
+use quote::{format_ident, quote};
+
+use crate::hash::{FxHashMap, FxHashSet};
+use crate::program::{Node, NodeId, Program};
+use crate::symbolic::Var;
+
+/// Hands out distinct hygienic identifiers.
+struct Locals {
+    taken: FxHashSet<String>,
+}
+
+impl Locals {
+    fn new(arguments: &[&str]) -> Locals {
+        let mut taken: FxHashSet<String> = arguments.iter().map(|s| format!("__{s}")).collect();
+        taken.insert("self".to_owned());
+        Locals { taken }
+    }
+
+    fn fresh(&mut self, base: &str) -> Ident {
+        // Mixed-site hygiene keeps locals apart from the user's variables but not from the user's constants: a
+        // `const g` in scope would turn `let g = …` into a pattern. No one names a constant with two underscores.
+        let mut name = format!("__{base}");
+        while self.taken.contains(&name) {
+            name.push('_');
+        }
+        self.taken.insert(name.clone());
+        Ident::new(&name, Span::mixed_site())
+    }
+}
+
+/// The identifier of a function argument or a fixed local, prefixed like every generated local (see
+/// `Locals::fresh`).
+pub(crate) fn arg(name: &str) -> Ident {
+    Ident::new(&format!("__{name}"), Span::mixed_site())
+}
+
+/// How a function's program reads its variables.
+pub(crate) struct Loads<'a> {
+    /// The path of the facade crate.
+    pub krate: &'a TokenStream,
+    /// The function's argument names, which locals avoid.
+    pub arguments: &'a [&'a str],
+    /// For each variable, the name of its local and the expression that loads it, such as `("th1", q[0])`.
+    pub load: &'a dyn Fn(Var) -> (String, TokenStream),
+}
+
+/// Emits the `let` statements of the part of `program` that `outputs` need, and one identifier per output.
+///
+/// Every local is hygienic and distinct; the sine and cosine of one argument come from one `sin_cos` call.
+pub(crate) fn emit_program(program: &Program, outputs: &[NodeId], loads: &Loads<'_>) -> (TokenStream, Vec<Ident>) {
+    let name = |v: Var| (loads.load)(v).0;
+    let shared = SharedEmission::new(program, &[outputs], loads.krate, loads.arguments, &name);
+    shared.function(outputs, loads)
+}
+
+/// `{ prefix statements tail }` as one block, built by moving `statements` into it. Interpolating a stream into
+/// `quote!` copies each of its tokens, and the statements are most of the generated code, so a function's body is
+/// assembled by moves and copied once, when its statements are gathered from the shared emission.
+pub(crate) fn block(prefix: TokenStream, statements: TokenStream, tail: TokenStream) -> Group {
+    let mut body = prefix;
+    body.extend(statements);
+    body.extend(tail);
+    Group::new(Delimiter::Brace, body)
+}
+
+/// The emission of several functions from one program: every node gets one local name and one statement, computed
+/// once, and each function emits the statements of the nodes it needs. Variables are loaded per function, since
+/// one variable can come from different arguments in different functions.
+pub(crate) struct SharedEmission<'p> {
+    program: &'p Program,
+    idents: Vec<Option<Ident>>,
+    statements: Vec<Option<TokenStream>>,
+    /// For a node computed by a `sin_cos` call, the node of its partner (a sine's cosine or the reverse).
+    partner: FxHashMap<usize, usize>,
+}
+
+impl<'p> SharedEmission<'p> {
+    /// Names and emits every node that any of `uses` (the outputs of each function) needs; locals avoid every
+    /// name in `arguments`, and a variable's local is named `name(variable)`.
+    pub(crate) fn new(
+        program: &'p Program,
+        uses: &[&[NodeId]],
+        krate: &TokenStream,
+        arguments: &[&str],
+        name: &dyn Fn(Var) -> String,
+    ) -> SharedEmission<'p> {
+        let private = quote!(#krate::__private);
+        let all: Vec<NodeId> = uses.iter().flat_map(|u| u.iter().copied()).collect();
+        let live = program.reachable(&all);
+        let mut locals = Locals::new(arguments);
+        let mut idents: Vec<Option<Ident>> = vec![None; program.len()];
+        let mut statements: Vec<Option<TokenStream>> = vec![None; program.len()];
+        let mut temporaries = 0usize;
+        let mut sin_of = FxHashMap::default();
+        let mut cos_of = FxHashMap::default();
+        for (i, alive) in live.iter().enumerate() {
+            match (alive, program.node(NodeId::from_index(i))) {
+                (true, Node::Sin(a)) => {
+                    sin_of.insert(a, i);
+                }
+                (true, Node::Cos(a)) => {
+                    cos_of.insert(a, i);
+                }
+                _ => {}
+            }
+        }
+        let mut partner = FxHashMap::default();
+        for i in 0..program.len() {
+            if !live[i] || idents[i].is_some() {
+                continue;
+            }
+            let node = program.node(NodeId::from_index(i));
+            let id = |n: NodeId, idents: &[Option<Ident>]| idents[n.index()].clone().expect("operands come first");
+            let statement = match node {
+                Node::Var(v) => {
+                    idents[i] = Some(locals.fresh(&name(v)));
+                    continue;
+                }
+                Node::Const(bits) => {
+                    let ident = locals.fresh(&format!("c{temporaries}"));
+                    temporaries += 1;
+                    let literal = float_literal(f64::from_bits(bits));
+                    let s = quote!(let #ident: T = #private::constant::<T>(#literal););
+                    idents[i] = Some(ident);
+                    s
+                }
+                Node::Sin(a) | Node::Cos(a) if sin_of.contains_key(&a) && cos_of.contains_key(&a) => {
+                    let base = match (program.node(a), &idents[a.index()]) {
+                        (Node::Var(_), Some(ident)) => ident.to_string().trim_start_matches("__").to_owned(),
+                        _ => format!("x{temporaries}"),
+                    };
+                    let (s_ident, c_ident) =
+                        (locals.fresh(&format!("sin_{base}")), locals.fresh(&format!("cos_{base}")));
+                    let x = id(a, &idents);
+                    let (si, ci) = (sin_of[&a], cos_of[&a]);
+                    idents[si] = Some(s_ident.clone());
+                    idents[ci] = Some(c_ident.clone());
+                    partner.insert(si, ci);
+                    partner.insert(ci, si);
+                    let s = quote!(let (#s_ident, #c_ident) = #private::ComplexField::sin_cos(#x););
+                    // The statement belongs to whichever of the two comes first; the other is its partner.
+                    statements[si.min(ci)] = Some(s);
+                    continue;
+                }
+                _ => {
+                    let expr = match node {
+                        Node::Add(a, b) => binary(quote!(+), id(a, &idents), id(b, &idents)),
+                        Node::Sub(a, b) => binary(quote!(-), id(a, &idents), id(b, &idents)),
+                        Node::Mul(a, b) => binary(quote!(*), id(a, &idents), id(b, &idents)),
+                        Node::Div(a, b) => binary(quote!(/), id(a, &idents), id(b, &idents)),
+                        Node::Neg(a) => {
+                            let a = id(a, &idents);
+                            quote!(-#a)
+                        }
+                        Node::Sin(a) => call(&private, "sin", id(a, &idents)),
+                        Node::Cos(a) => call(&private, "cos", id(a, &idents)),
+                        Node::Tan(a) => call(&private, "tan", id(a, &idents)),
+                        Node::Exp(a) => call(&private, "exp", id(a, &idents)),
+                        Node::Ln(a) => call(&private, "ln", id(a, &idents)),
+                        Node::Sqrt(a) => call(&private, "sqrt", id(a, &idents)),
+                        Node::Powi(a, n) => {
+                            let a = id(a, &idents);
+                            quote!(#private::ComplexField::powi(#a, #n))
+                        }
+                        Node::Powf(a, b) => {
+                            let (a, b) = (id(a, &idents), id(b, &idents));
+                            quote!(#private::ComplexField::powf(#a, #b))
+                        }
+                        Node::Var(_) | Node::Const(_) => TokenStream::new(),
+                    };
+                    let ident = locals.fresh(&format!("x{temporaries}"));
+                    temporaries += 1;
+                    let s = quote!(let #ident = #expr;);
+                    idents[i] = Some(ident);
+                    s
+                }
+            };
+            statements[i] = Some(statement);
+        }
+        SharedEmission { program, idents, statements, partner }
+    }
+
+    /// The statements one function needs for `outputs`, variables loaded as `loads` says, and the outputs' locals.
+    #[must_use]
+    pub(crate) fn function(&self, outputs: &[NodeId], loads: &Loads<'_>) -> (TokenStream, Vec<Ident>) {
+        let mut live = self.program.reachable(outputs);
+        // A `sin_cos` statement defines both locals; its partner is needed as soon as one of them is.
+        for i in 0..live.len() {
+            if let (true, Some(&j)) = (live[i], self.partner.get(&i)) {
+                live[j] = true;
+            }
+        }
+        let mut statements = TokenStream::new();
+        for (i, alive) in live.iter().enumerate() {
+            if !alive {
+                continue;
+            }
+            match self.program.node(NodeId::from_index(i)) {
+                Node::Var(v) => {
+                    let ident = self.idents[i].clone().expect("every live node is named");
+                    let (_, load) = (loads.load)(v);
+                    statements.extend(quote!(let #ident = #load;));
+                }
+                _ => {
+                    if let Some(s) = &self.statements[i] {
+                        statements.extend(s.clone());
+                    }
+                }
+            }
+        }
+        let outputs = outputs.iter().map(|o| self.idents[o.index()].clone().expect("outputs are live")).collect();
+        (statements, outputs)
+    }
+}
+
+fn binary(op: TokenStream, a: Ident, b: Ident) -> TokenStream {
+    quote!(#a #op #b)
+}
+
+fn call(private: &TokenStream, name: &str, a: Ident) -> TokenStream {
+    let f = format_ident!("{}", name);
+    quote!(#private::ComplexField::#f(#a))
+}
+
+/// An `f64` literal token that round-trips exactly.
+pub(crate) fn float_literal(value: f64) -> TokenStream {
+    if value.is_finite() {
+        let lit = proc_macro2::Literal::f64_suffixed(value);
+        quote!(#lit)
+    } else if value.is_nan() {
+        quote!(f64::NAN)
+    } else if value > 0.0 {
+        quote!(f64::INFINITY)
+    } else {
+        quote!(f64::NEG_INFINITY)
+    }
+}

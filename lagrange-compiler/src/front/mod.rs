@@ -1,0 +1,103 @@
+//! The one front end of every declaration macro: syntax tree, parser, namespace and lowering scope.
+//!
+//! A declaration macro describes its sections once, as a [`Vocabulary`]; everything else here is shared:
+//!
+//! 1. [`parse`]: syn syntax to the generic [`ast`], recovering after errors;
+//! 2. [`namespace`]: the one item loop, binding every declared name (reserved names, duplicates), sections present
+//!    once, required sections present, parameter defaults numeric, user derives that would conflict;
+//! 3. [`lower`]: expressions to the symbolic normal form in a [`scope::Scope`] built from the declared name classes.
+//!
+//! A macro then keeps only the meaning of its own sections (its `check` pass), its derivation and its emission.
+
+pub(crate) mod ast;
+pub(crate) mod lower;
+pub(crate) mod namespace;
+pub(crate) mod parse;
+pub(crate) mod scope;
+pub(crate) mod symbol;
+
+use std::fmt::Display;
+use std::hash::Hash;
+
+/// How the value of a section is written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum ValueKind {
+    /// `[a, b]`: names.
+    Names,
+    /// `[a, b]` or `[player: [a], other: [b]]`: names, optionally grouped by player.
+    GroupedNames,
+    /// `[m = 1.0, l]`: parameters with optional defaults.
+    Params,
+    /// One expression.
+    Expr,
+    /// `[e1, e2]`: expressions.
+    Exprs,
+    /// An integer literal.
+    Length,
+}
+
+/// The sections of one declaration macro, as typed constants: every fact the shared front end needs of them.
+pub(crate) trait Vocabulary: Copy + Eq + Hash + Display + 'static {
+    /// The macro, for messages: "`lagrangian!`".
+    const MACRO: &'static str;
+    /// Every section, in the order the documentation lists them.
+    const ALL: &'static [Self];
+    /// The start of a body, for the message about a missing body: "coordinates: [...], ...".
+    const BODY_EXAMPLE: &'static str;
+    /// An item, for the message about a token that starts none: "`kinetic: <expression>`".
+    const ITEM_EXAMPLE: &'static str;
+
+    /// The keyword that introduces the section.
+    fn keyword(self) -> &'static str;
+    /// How the section's value is written.
+    fn value_kind(self) -> ValueKind;
+    /// Whether a declaration must have this section.
+    fn is_required(self) -> bool;
+    /// What the section holds, for messages such as "missing section `kinetic` (the kinetic energy)".
+    fn meaning(self) -> &'static str;
+    /// Whether [`meaning`](Self::meaning) is plural, for "… are already declared".
+    fn meaning_is_plural(self) -> bool;
+    /// An example of the section, for help messages.
+    fn example(self) -> &'static str;
+
+    /// A keyword of another macro's vocabulary that this one does not have: what to write instead, and the section
+    /// of this vocabulary it most likely stands for.
+    fn foreign(word: &str) -> Option<(&'static str, Option<Self>)> {
+        let _ = word;
+        None
+    }
+
+    /// The section a keyword introduces.
+    fn from_keyword(word: &str) -> Option<Self> {
+        Self::ALL.iter().copied().find(|s| s.keyword() == word)
+    }
+}
+
+/// Options of an expansion, for every declaration macro.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// The path of the facade crate the generated code refers to, `::lagrange` by default.
+    pub krate: proc_macro2::TokenStream,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { krate: quote::quote!(::lagrange) }
+    }
+}
+
+/// Runs a macro's pipeline under one error context: its output, preceded by every recorded error as a
+/// `compile_error!`.
+pub(crate) fn expand(
+    pipeline: impl FnOnce(&crate::ctxt::Ctxt) -> proc_macro2::TokenStream,
+) -> proc_macro2::TokenStream {
+    let cx = crate::ctxt::Ctxt::new();
+    let output = pipeline(&cx);
+    match cx.check() {
+        Ok(()) => output,
+        Err(e) => {
+            let errors = e.to_compile_error();
+            quote::quote!(#errors #output)
+        }
+    }
+}

@@ -1,0 +1,187 @@
+//! What `lagrangian!` emits next to its errors: the struct and its trait implementations with bodies that are never
+//! run, so that uses of the system elsewhere add no cascade of secondary errors.
+
+use proc_macro2::TokenStream;
+use quote::quote;
+
+use super::check::{BodyItem, Model};
+use super::sections::Section;
+
+/// The struct and trait implementations with bodies that are never run, emitted next to the errors.
+pub(super) fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
+    let private = quote!(#krate::__private);
+    let decl = model.decl;
+    let (attrs, vis, name) = (&decl.attrs, &decl.vis, &decl.name);
+    let docs = attrs.iter().filter(|a| a.path().is_ident("doc"));
+    let fields = model.parameters.iter().map(|p| {
+        let f = &p.decl.name;
+        quote!(#[allow(missing_docs)] pub #f: T,)
+    });
+    // The stub has the real struct's fields so that struct literals elsewhere do not add errors.
+    let phantom =
+        model.parameters.is_empty().then(|| quote!(#[doc(hidden)] pub __scalar: ::core::marker::PhantomData<T>,));
+    let n = model.coordinates.len();
+    let derives = crate::front::namespace::DERIVED.map(|d| syn::Ident::new(d, proc_macro2::Span::call_site()));
+    let mut out = quote! {
+        #(#docs)*
+        #[allow(dead_code)]
+        #[derive(#(#derives),*)]
+        #vis struct #name<T = f64> {
+            #(#fields)*
+            #phantom
+        }
+    };
+    if model.parameters.iter().all(|p| p.default.is_some()) {
+        out.extend(quote! {
+            impl<T: #private::Real> #private::Default for #name<T> {
+                fn default() -> Self { ::core::unimplemented!("this system failed to compile") }
+            }
+            impl #name<f64> {
+                #[allow(dead_code)]
+                pub fn new() -> Self { ::core::unimplemented!("this system failed to compile") }
+            }
+        });
+    }
+    if n > 0 {
+        let nx = 2 * n;
+        let vector = quote!(#private::SVector<T, #n>);
+        let state = quote!(#private::SVector<T, #nx>);
+        out.extend(quote! {
+            #[allow(dead_code)]
+            impl<T: #private::Real> #name<T> {
+                pub const DOF: usize = #n;
+                pub fn state(_: #vector, _: #vector) -> #state { ::core::unimplemented!("this system failed to compile") }
+                pub fn split_state(_: &#state) -> (#vector, #vector) { ::core::unimplemented!("this system failed to compile") }
+            }
+        });
+    }
+    if n > 0 {
+        out.extend(stub_traits(model, krate, n));
+    }
+    out
+}
+
+/// Whether a syntax node mentions the identifier `t`, the stub's guess of a time-varying system.
+fn mentions_time(tokens: TokenStream) -> bool {
+    tokens.into_iter().any(|tree| match tree {
+        proc_macro2::TokenTree::Ident(i) => i == "t",
+        proc_macro2::TokenTree::Group(g) => mentions_time(g.stream()),
+        _ => false,
+    })
+}
+
+/// The stub's trait implementations, with the sizes the real ones would have: the inputs as declared, the
+/// constraints as listed, `TimeVaryingLagrangian` when an energy or a `let` mentions `t`.
+fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream {
+    let private = quote!(#krate::__private);
+    let name = &model.decl.name;
+    let nx = 2 * n;
+    let names: Vec<String> = model.coordinates.iter().map(|c| c.name.to_string()).collect();
+    let states: Vec<String> = names.iter().cloned().chain(names.iter().map(|c| format!("dot({c})"))).collect();
+    let inputs: Vec<String> = if model.has_inputs && !model.inputs.is_empty() {
+        model.inputs.iter().map(|u| u.name.to_string()).collect()
+    } else {
+        names.iter().map(|c| format!("tau_{c}")).collect()
+    };
+    let nu = inputs.len();
+    let (mut time_varying, mut constraints) = (false, 0usize);
+    for item in &model.body {
+        match item {
+            BodyItem::Let(l) => time_varying |= mentions_time(quote::ToTokens::to_token_stream(&l.expr)),
+            BodyItem::Expr { section: Section::Kinetic | Section::Potential | Section::Dissipation, expr, .. } => {
+                time_varying |= mentions_time(quote::ToTokens::to_token_stream(*expr));
+            }
+            BodyItem::List { section: Section::Constraints | Section::VelocityConstraints, exprs, .. } => {
+                constraints += exprs.len();
+            }
+            BodyItem::Expr { .. } | BodyItem::List { .. } => {}
+        }
+    }
+    let vector = quote!(#private::SVector<T, #n>);
+    let matrix = quote!(#private::SMatrix<T, #n, #n>);
+    let uvector = quote!(#private::SVector<T, #nu>);
+    let never = quote!(::core::unimplemented!("this system failed to compile"));
+    let lagrangian = if time_varying {
+        quote! {
+            impl<T: #private::Real> #private::TimeVaryingLagrangian<#n> for #name<T> {
+                type Scalar = T;
+                const COORDINATES: [&'static str; #n] = [#(#names),*];
+                fn mass_matrix(&self, _: T, _: &#vector) -> #matrix { #never }
+                fn coriolis_matrix(&self, _: T, _: &#vector, _: &#vector) -> #matrix { #never }
+                fn coriolis_vector(&self, _: T, _: &#vector, _: &#vector) -> #vector { #never }
+                fn explicit_momentum_rate(&self, _: T, _: &#vector, _: &#vector) -> #vector { #never }
+                fn gravity(&self, _: T, _: &#vector) -> #vector { #never }
+                fn dissipation_function(&self, _: T, _: &#vector, _: &#vector) -> T { #never }
+                fn dissipation_force(&self, _: T, _: &#vector, _: &#vector) -> #vector { #never }
+                fn kinetic_energy(&self, _: T, _: &#vector, _: &#vector) -> T { #never }
+                fn potential_energy(&self, _: T, _: &#vector) -> T { #never }
+                fn energy_function(&self, _: T, _: &#vector, _: &#vector) -> T { #never }
+                fn mass_matrix_and_bias(&self, _: T, _: &#vector, _: &#vector) -> (#matrix, #vector) { #never }
+            }
+        }
+    } else {
+        quote! {
+            impl<T: #private::Real> #private::Lagrangian<#n> for #name<T> {
+                type Scalar = T;
+                const COORDINATES: [&'static str; #n] = [#(#names),*];
+                fn mass_matrix(&self, _: &#vector) -> #matrix { #never }
+                fn coriolis_matrix(&self, _: &#vector, _: &#vector) -> #matrix { #never }
+                fn coriolis_vector(&self, _: &#vector, _: &#vector) -> #vector { #never }
+                fn gravity(&self, _: &#vector) -> #vector { #never }
+                fn dissipation_function(&self, _: &#vector, _: &#vector) -> T { #never }
+                fn dissipation_force(&self, _: &#vector, _: &#vector) -> #vector { #never }
+                fn kinetic_energy(&self, _: &#vector, _: &#vector) -> T { #never }
+                fn potential_energy(&self, _: &#vector) -> T { #never }
+                fn energy_function(&self, _: &#vector, _: &#vector) -> T { #never }
+                fn mass_matrix_and_bias(&self, _: &#vector, _: &#vector) -> (#matrix, #vector) { #never }
+            }
+        }
+    };
+    let analysis = if constraints > 0 {
+        let k = constraints;
+        let kvector = quote!(#private::SVector<T, #k>);
+        let texts = vec![String::new(); k];
+        quote! {
+            impl<T: #private::Real> #private::Constrained<#n, #nx, #nu, #k> for #name<T> {
+                const CONSTRAINTS: [&'static str; #k] = [#(#texts),*];
+                const HOLONOMIC: usize = 0;
+                fn inertia(&self, _: T, _: &#vector) -> #matrix { #never }
+                fn constraint_residual(&self, _: T, _: &#vector) -> #kvector { #never }
+                fn constraint_velocity(&self, _: T, _: &#vector, _: &#vector) -> #kvector { #never }
+                fn constraint_jacobian(&self, _: T, _: &#vector) -> #private::SMatrix<T, #k, #n> { #never }
+                fn constraint_bias(&self, _: T, _: &#vector, _: &#vector) -> #kvector { #never }
+                fn stabilization_rate(&self) -> T { #never }
+                fn constrained_dynamics(&self, _: T, _: &#vector, _: &#vector, _: &#uvector) -> #private::Result<#private::ConstrainedAcceleration<T, #n, #k>, #private::DynamicsError> { #never }
+            }
+        }
+    } else {
+        quote! {
+            impl<T: #private::Real> #private::Linearize<#n, #nx, #nu> for #name<T> {
+                fn residual(&self, _: T, _: &#vector, _: &#vector, _: &#vector, _: &#uvector) -> #vector { #never }
+                fn residual_jacobians(&self, _: T, _: &#vector, _: &#vector, _: &#vector, _: &#uvector) -> #private::ResidualJacobians<T, #n, #nu> { #never }
+            }
+            impl<T: #private::Real> #private::Hamiltonian<#n, #nx, #nu> for #name<T> {
+                const CANONICAL_STATES: [&'static str; #nx] = [#(#states),*];
+                fn momenta(&self, _: T, _: &#vector, _: &#vector) -> #vector { #never }
+                fn momentum_map(&self, _: T, _: &#vector) -> (#matrix, #vector) { #never }
+                fn lagrangian(&self, _: T, _: &#vector, _: &#vector) -> T { #never }
+                fn canonical_force(&self, _: T, _: &#vector, _: &#vector, _: &#uvector) -> #vector { #never }
+            }
+        }
+    };
+    quote! {
+        #lagrangian
+        impl<T: #private::Real> #private::FirstOrderSystem<#nx, #nu> for #name<T> {
+            type Scalar = T;
+            const STATES: [&'static str; #nx] = [#(#states),*];
+            const INPUTS: [&'static str; #nu] = [#(#inputs),*];
+            fn rhs(&self, _: T, _: &#private::SVector<T, #nx>, _: &#uvector) -> #private::Result<#private::SVector<T, #nx>, #private::DynamicsError> { #never }
+        }
+        impl<T: #private::Real> #private::Actuated<#n, #nx, #nu> for #name<T> {
+            fn generalized_force(&self, _: T, _: &#vector, _: &#vector, _: &#uvector) -> #vector { #never }
+            fn input_matrix(&self, _: T, _: &#vector, _: &#vector) -> #private::SMatrix<T, #n, #nu> { #never }
+            fn unactuated_force(&self, _: T, _: &#vector, _: &#vector) -> #vector { #never }
+        }
+        #analysis
+    }
+}

@@ -1,0 +1,121 @@
+//! The `lagrangian!` compiler: energies to Rust for M(q), C(q, q̇), g(q), the forces, constraints and the rest.
+//!
+//! The passes, each a pure function in its own module, in pipeline order:
+//!
+//! 1. the shared front end ([`crate::front`]) parses the declaration with this macro's [`sections`];
+//! 2. [`check`]: the meaning of the sections, on top of the shared item loop, into a [`check::Model`];
+//! 3. [`lower`]: every `let` and section to the symbolic normal form;
+//! 4. [`derive`]: the [`dependences`] rules, then [`mechanics`] (M, C, g), [`forces`], [`constraints`] and
+//!    [`linearize`] into one [`system::System`], with every failure rendered by [`diagnostics`];
+//! 5. [`emit`] and [`emit_system`]: the system as one straight-line program ([`crate::program`]) written as the
+//!    runtime traits' functions, with the derived [`equations`] in the docs;
+//! 6. on any error, [`fallback`]: a stub of the struct and its traits next to the errors, so no cascade follows.
+//!
+//! Invariants of the expansion: it never panics on any input; on errors it emits every error at once.
+
+mod check;
+mod constraints;
+mod dependences;
+mod derive;
+mod diagnostics;
+pub(crate) mod emit;
+mod emit_system;
+pub(crate) mod equations;
+mod fallback;
+mod forces;
+mod linearize;
+mod locate;
+mod lower;
+pub(crate) mod mechanics;
+mod sections;
+mod system;
+
+use proc_macro2::TokenStream;
+
+use crate::front::Options;
+use crate::front::parse::parse_declaration;
+use crate::program::OpCount;
+use crate::symbolic::{Pool, Symbols};
+use check::{Model, check};
+use derive::derive_model;
+use equations::Equations;
+use fallback::stub;
+use system::System;
+
+/// Expands `lagrangian! { ... }` with the default options.
+#[must_use]
+pub fn lagrangian(input: TokenStream) -> TokenStream {
+    lagrangian_with(input, &Options::default())
+}
+
+/// Expands `lagrangian! { ... }`.
+#[must_use]
+pub fn lagrangian_with(input: TokenStream, options: &Options) -> TokenStream {
+    crate::front::expand(|cx| {
+        let Some(decl) = parse_declaration(input, cx) else { return TokenStream::new() };
+        let model = check(&decl, cx);
+        match derive_model(&model, cx) {
+            Some((pool, system)) if !cx.has_errors() => generate(&pool, &model, &system, &options.krate).0,
+            _ => stub(&model, &options.krate),
+        }
+    })
+}
+
+/// The generated code of a derived system and the operation counts of its functions.
+fn generate(
+    pool: &Pool,
+    model: &Model<'_>,
+    system: &System,
+    krate: &TokenStream,
+) -> (TokenStream, Vec<(&'static str, OpCount)>) {
+    emit::emit(pool, model, system, krate)
+}
+
+/// What a successful expansion produced, for tools and benchmarks: the code, the size of each function and the
+/// derived equations.
+#[derive(Clone, Debug)]
+pub struct Report {
+    /// The struct's name.
+    pub name: String,
+    /// The generated code.
+    pub tokens: TokenStream,
+    /// The operation counts of every generated function.
+    pub counts: Vec<(&'static str, OpCount)>,
+    /// The derived equations as text and LaTeX, whole: the struct's docs and `Name::equations()` show the same,
+    /// each equation cut after [`equations::MAX_SHOWN_TERMS`] terms.
+    pub equations: Equations,
+}
+
+/// Runs the whole pipeline on the input of `lagrangian!` and reports what it generates.
+///
+/// # Errors
+/// The combined compile errors of the declaration.
+pub fn report(input: TokenStream) -> Result<Report, syn::Error> {
+    report_with(input, &Options::default())
+}
+
+/// [`report`] with options.
+///
+/// # Errors
+/// The combined compile errors of the declaration.
+pub fn report_with(input: TokenStream, options: &Options) -> Result<Report, syn::Error> {
+    let cx = crate::ctxt::Ctxt::new();
+    let mut result = None;
+    if let Some(decl) = parse_declaration(input, &cx) {
+        let model = check(&decl, &cx);
+        if let Some((pool, system)) = derive_model(&model, &cx)
+            && !cx.has_errors()
+        {
+            let (tokens, counts) = generate(&pool, &model, &system, &options.krate);
+            let symbols = Symbols::new(
+                model.coordinates.iter().map(|c| c.name.to_string()).collect(),
+                model.parameters.iter().map(|p| p.decl.name.to_string()).collect(),
+            );
+            let mut equations = equations::equations(&pool, &system.derived, &symbols, usize::MAX);
+            equations.equations.extend(equations::system_equations(&pool, &system, &symbols, usize::MAX));
+            result = Some(Report { name: decl.name.to_string(), tokens, counts, equations });
+        }
+    }
+    cx.check()?;
+    result.ok_or_else(|| syn::Error::new(proc_macro2::Span::call_site(), "the declaration could not be read"))
+}
