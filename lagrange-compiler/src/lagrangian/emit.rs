@@ -12,6 +12,7 @@ use quote::{ToTokens, quote};
 
 use super::check::Model;
 use super::system::System;
+use super::table::{LagrangianFn, Shape, signature};
 use crate::emit::{Loads, SharedEmission, arg, block, float_literal};
 use crate::program::{Builder, Node, NodeId, OpCount};
 use crate::symbolic::{Pool, Series, Var};
@@ -61,9 +62,9 @@ fn mechanical_load<'n>(names: &'n Names<'n>) -> impl Fn(Var) -> (String, TokenSt
 /// the runtime's Cholesky loop is used, since unrolled code grows as n³.
 pub(crate) const MAX_UNROLLED_SOLVE: usize = 16;
 
-/// One emitted function: its name, body and size.
-struct Function {
-    name: &'static str,
+/// One emitted function of the `Lagrangian` family: which, its body and size.
+struct Emitted {
+    function: LagrangianFn,
     body: Group,
     count: OpCount,
 }
@@ -93,32 +94,40 @@ pub(crate) fn emit(
     let private = quote!(#krate::__private);
     let name = &model.decl.name;
     let vector = quote!(#private::SVector<T, #n>);
-    let matrix = quote!(#private::SMatrix<T, #n, #n>);
-    let (q, qd, tau, qdd) = (arg("q"), arg("qd"), arg("tau"), arg("qdd"));
+    let (q, qd, qdd) = (arg("q"), arg("qd"), arg("qdd"));
 
     // One program for every function, so each common subexpression is built once; each function emits the part
     // it needs.
     let mass: Vec<&Series> = derived.mass.iter().flatten().collect();
     let coriolis: Vec<&Series> = derived.coriolis.iter().flatten().collect();
     let force: Vec<Series> = derived.dissipation_gradient.iter().map(|s| pool.neg(s)).collect();
-    let series_functions: Vec<(&'static str, Vec<&Series>, Shape)> = vec![
-        ("mass_matrix", mass.clone(), Shape::Matrix),
-        ("coriolis_matrix", coriolis, Shape::Matrix),
-        ("coriolis_vector", derived.coriolis_vector.iter().collect(), Shape::Vector),
-        ("gravity", derived.gravity.iter().collect(), Shape::Vector),
-        ("dissipation_function", vec![&derived.dissipation], Shape::Scalar),
-        ("dissipation_force", force.iter().collect(), Shape::Vector),
-        ("kinetic_energy", vec![&derived.kinetic], Shape::Scalar),
-        ("potential_energy", vec![&derived.potential], Shape::Scalar),
-        ("energy_function", vec![&derived.energy_function], Shape::Scalar),
-        ("mass_matrix_and_bias", mass.iter().copied().chain(derived.bias.iter()).collect(), Shape::MatrixAndVector),
-    ];
+    // The functions whose outputs are derived series; inverse and forward dynamics are solves built on M and b.
+    let series_functions: Vec<(LagrangianFn, Vec<&Series>)> = LagrangianFn::LAGRANGIAN
+        .into_iter()
+        .filter_map(|f| {
+            let outputs: Vec<&Series> = match f {
+                LagrangianFn::MassMatrix => mass.clone(),
+                LagrangianFn::CoriolisMatrix => coriolis.clone(),
+                LagrangianFn::CoriolisVector => derived.coriolis_vector.iter().collect(),
+                LagrangianFn::Gravity => derived.gravity.iter().collect(),
+                LagrangianFn::DissipationFunction => vec![&derived.dissipation],
+                LagrangianFn::DissipationForce => force.iter().collect(),
+                LagrangianFn::KineticEnergy => vec![&derived.kinetic],
+                LagrangianFn::PotentialEnergy => vec![&derived.potential],
+                LagrangianFn::EnergyFunction => vec![&derived.energy_function],
+                LagrangianFn::MassMatrixAndBias => mass.iter().copied().chain(derived.bias.iter()).collect(),
+                LagrangianFn::InverseDynamics | LagrangianFn::ForwardDynamics | LagrangianFn::ExplicitMomentumRate => {
+                    return None;
+                }
+            };
+            Some((f, outputs))
+        })
+        .collect();
     let mut builder = Builder::new(pool);
-    let everything: Vec<&Series> =
-        series_functions.iter().flat_map(|(_, outputs, _)| outputs.iter().copied()).collect();
+    let everything: Vec<&Series> = series_functions.iter().flat_map(|(_, outputs)| outputs.iter().copied()).collect();
     builder.prime(&everything);
-    let mut uses: Vec<(&'static str, Vec<NodeId>)> =
-        series_functions.iter().map(|(name, outputs, _)| (*name, builder.outputs(outputs))).collect();
+    let mut uses: Vec<(LagrangianFn, Vec<NodeId>)> =
+        series_functions.iter().map(|(f, outputs)| (*f, builder.outputs(outputs))).collect();
     let m: Vec<Vec<NodeId>> = derived.mass.iter().map(|row| builder.outputs(&row.iter().collect::<Vec<_>>())).collect();
     let b: Vec<NodeId> = builder.outputs(&derived.bias.iter().collect::<Vec<_>>());
     // The functions of the other traits join the same program, built after M, C and g so that their factoring
@@ -138,7 +147,7 @@ pub(crate) fn emit(
             sum
         })
         .collect();
-    uses.push(("inverse_dynamics", inverse));
+    uses.push((LagrangianFn::InverseDynamics, inverse));
 
     // Forward dynamics: an unrolled LDLᵀ solve of M q̈ = τ − b; its outputs are q̈, the pivots and M's diagonal.
     if n <= MAX_UNROLLED_SOLVE {
@@ -152,7 +161,7 @@ pub(crate) fn emit(
         let mut outputs = solution;
         outputs.extend(&pivots);
         outputs.extend((0..n).map(|k| m[k][k]));
-        uses.push(("forward_dynamics", outputs));
+        uses.push((LagrangianFn::ForwardDynamics, outputs));
     }
 
     let load = mechanical_load(&names);
@@ -173,28 +182,29 @@ pub(crate) fn emit(
     );
     // A time-varying system takes the time first in every method; bodies that do not read it silence it.
     let t = arg("t");
-    let (time, silence_time, lagrangian) = if derived.time_varying {
-        (quote!(#t: T,), quote!(let _ = #t;), quote!(#private::TimeVaryingLagrangian<#n>))
+    let (silence_time, lagrangian) = if derived.time_varying {
+        (quote!(let _ = #t;), quote!(#private::TimeVaryingLagrangian<#n>))
     } else {
-        (TokenStream::new(), TokenStream::new(), quote!(#private::Lagrangian<#n>))
+        (TokenStream::new(), quote!(#private::Lagrangian<#n>))
     };
     let mut functions = Vec::new();
-    for (name, outputs) in &uses {
+    for (function, outputs) in &uses {
         let (statements, values) = shared.function(outputs, &loads);
         let count = program.count(outputs);
-        let body = match *name {
-            "inverse_dynamics" => {
-                let value = Shape::Vector.construct(&private, n, &values);
-                block(silence_time.clone(), statements, value)
+        let body = match function {
+            LagrangianFn::ForwardDynamics => {
+                forward_body(&private, &names, n, silence_time.clone(), statements, &values)
             }
-            "forward_dynamics" => forward_body(&private, &names, n, silence_time.clone(), statements, &values),
-            _ => {
-                let shape = series_functions.iter().find(|(f, _, _)| f == name).map_or(Shape::Vector, |(_, _, s)| *s);
-                let value = shape.construct(&private, n, &values);
+            f => {
+                let value = f.shape().construct(&private, n, &values);
                 block(silence_time.clone(), statements, value)
             }
         };
-        functions.push(Function { name, body, count });
+        functions.push(Emitted { function: *function, body, count });
+    }
+    if let Some(body) = extension.explicit_momentum_rate {
+        let body = block(silence_time.clone(), body, TokenStream::new());
+        functions.push(Emitted { function: LagrangianFn::ExplicitMomentumRate, body, count: OpCount::default() });
     }
 
     let coordinate_names: Vec<String> = names.coordinates.iter().map(ToString::to_string).collect();
@@ -203,51 +213,23 @@ pub(crate) fn emit(
     let input_names: Vec<String> = coordinate_names.iter().map(|c| format!("tau_{c}")).collect();
     let nx = 2 * n;
     let state = quote!(#private::SVector<T, #nx>);
-    let counts: Vec<(&'static str, OpCount)> =
-        functions.iter().map(|f| (f.name, f.count)).chain(extension.counts.iter().copied()).collect();
+    let counts: Vec<(&'static str, OpCount)> = functions
+        .iter()
+        .filter(|f| f.function != LagrangianFn::ExplicitMomentumRate)
+        .map(|f| (f.function.name(), f.count))
+        .chain(extension.counts.iter().copied())
+        .collect();
     let struct_def = emit_struct(model, &names, system, pool, &counts);
     let (x, u) = (arg("x"), arg("u"));
     let indices: Vec<usize> = (0..n).collect();
     let shifted: Vec<usize> = (n..2 * n).collect();
-    let body_of = |f: &str| functions.iter().find(|g| g.name == f).map(|g| g.body.clone());
-    let [
-        mass_body,
-        coriolis_body,
-        coriolis_vector_body,
-        gravity_body,
-        dissipation_body,
-        dissipation_force_body,
-        kinetic_body,
-        potential_body,
-        energy_function_body,
-        fused_body,
-        inverse_body,
-    ] = [
-        "mass_matrix",
-        "coriolis_matrix",
-        "coriolis_vector",
-        "gravity",
-        "dissipation_function",
-        "dissipation_force",
-        "kinetic_energy",
-        "potential_energy",
-        "energy_function",
-        "mass_matrix_and_bias",
-        "inverse_dynamics",
-    ]
-    .map(|f| body_of(f).expect("every function of the Lagrangian trait is emitted"));
-    let forward = body_of("forward_dynamics").map(|body| {
-        quote! {
-            #[inline]
-            fn forward_dynamics(&self, #time #q: &#vector, #qd: &#vector, #tau: &#vector) -> #private::Result<#vector, #private::DynamicsError> #body
-        }
-    });
-    let explicit_momentum_rate = extension.explicit_momentum_rate.map(|body| {
-        let body = block(silence_time.clone(), body, TokenStream::new());
-        quote! {
-            #[inline]
-            fn explicit_momentum_rate(&self, #time #q: &#vector, #qd: &#vector) -> #vector #body
-        }
+    // The trait's functions in its order, each signature from the table; forward dynamics is absent beyond
+    // `MAX_UNROLLED_SOLVE` coordinates, where the trait's default solve is used.
+    let trait_functions = LagrangianFn::in_trait(derived.time_varying).filter_map(|f| {
+        let emitted = functions.iter().find(|e| e.function == f)?;
+        let signature = signature(f, &private, n, derived.time_varying, true);
+        let body = &emitted.body;
+        Some(quote!(#[inline] #signature #body))
     });
     let count_items = counts.iter().map(|(f, c)| {
         let OpCount { add, mul, div, neg, calls } = *c;
@@ -312,30 +294,7 @@ pub(crate) fn emit(
             type Scalar = T;
             const COORDINATES: [&'static str; #n] = [#(#coordinate_names),*];
 
-            #[inline]
-            fn mass_matrix(&self, #time #q: &#vector) -> #matrix #mass_body
-            #[inline]
-            fn coriolis_matrix(&self, #time #q: &#vector, #qd: &#vector) -> #matrix #coriolis_body
-            #[inline]
-            fn coriolis_vector(&self, #time #q: &#vector, #qd: &#vector) -> #vector #coriolis_vector_body
-            #explicit_momentum_rate
-            #[inline]
-            fn gravity(&self, #time #q: &#vector) -> #vector #gravity_body
-            #[inline]
-            fn dissipation_function(&self, #time #q: &#vector, #qd: &#vector) -> T #dissipation_body
-            #[inline]
-            fn dissipation_force(&self, #time #q: &#vector, #qd: &#vector) -> #vector #dissipation_force_body
-            #[inline]
-            fn kinetic_energy(&self, #time #q: &#vector, #qd: &#vector) -> T #kinetic_body
-            #[inline]
-            fn potential_energy(&self, #time #q: &#vector) -> T #potential_body
-            #[inline]
-            fn energy_function(&self, #time #q: &#vector, #qd: &#vector) -> T #energy_function_body
-            #[inline]
-            fn mass_matrix_and_bias(&self, #time #q: &#vector, #qd: &#vector) -> (#matrix, #vector) #fused_body
-            #forward
-            #[inline]
-            fn inverse_dynamics(&self, #time #q: &#vector, #qd: &#vector, #qdd: &#vector) -> #vector #inverse_body
+            #(#trait_functions)*
         }
 
         #first_order
@@ -345,7 +304,7 @@ pub(crate) fn emit(
     // M, C and g as one program, sharing their subexpressions: the size a user comparing with other tools (which
     // count the three together after common-subexpression elimination) would measure. Reported, not emitted.
     let mut counts = counts;
-    let joint: Vec<NodeId> = ["mass_matrix", "coriolis_matrix", "gravity"]
+    let joint: Vec<NodeId> = [LagrangianFn::MassMatrix, LagrangianFn::CoriolisMatrix, LagrangianFn::Gravity]
         .iter()
         .flat_map(|f| uses.iter().find(|(g, _)| g == f).map(|(_, o)| o.clone()).unwrap_or_default())
         .collect();
@@ -405,15 +364,6 @@ fn index(k: usize) -> u16 {
     u16::try_from(k).unwrap_or(u16::MAX)
 }
 
-/// The shape of a function's result.
-#[derive(Clone, Copy)]
-enum Shape {
-    Scalar,
-    Vector,
-    Matrix,
-    MatrixAndVector,
-}
-
 impl Shape {
     fn construct(self, private: &TokenStream, n: usize, values: &[Ident]) -> TokenStream {
         // nalgebra stores matrices by column; `values` holds a matrix by row.
@@ -427,7 +377,8 @@ impl Shape {
         let vector = |values: &[Ident]| quote!(#private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#values),*]])));
         match self {
             Shape::Scalar => values[0].to_token_stream(),
-            Shape::Vector => vector(values),
+            // The fallible shape wraps the vector in `Ok` after its checks, which the caller writes.
+            Shape::Vector | Shape::FallibleVector => vector(values),
             Shape::Matrix => matrix(values),
             Shape::MatrixAndVector => {
                 let (m, v) = (matrix(&values[..n * n]), vector(&values[n * n..]));

@@ -6,6 +6,7 @@ use quote::quote;
 
 use super::check::{BodyItem, Model};
 use super::sections::Section;
+use super::table::{LagrangianFn, signature};
 
 /// The struct and trait implementations with bodies that are never run, emitted next to the errors.
 pub(super) fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
@@ -101,40 +102,19 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
     let matrix = quote!(#private::SMatrix<T, #n, #n>);
     let uvector = quote!(#private::SVector<T, #nu>);
     let never = quote!(::core::unimplemented!("this system failed to compile"));
-    let lagrangian = if time_varying {
-        quote! {
-            impl<T: #private::Real> #private::TimeVaryingLagrangian<#n> for #name<T> {
-                type Scalar = T;
-                const COORDINATES: [&'static str; #n] = [#(#names),*];
-                fn mass_matrix(&self, _: T, _: &#vector) -> #matrix { #never }
-                fn coriolis_matrix(&self, _: T, _: &#vector, _: &#vector) -> #matrix { #never }
-                fn coriolis_vector(&self, _: T, _: &#vector, _: &#vector) -> #vector { #never }
-                fn explicit_momentum_rate(&self, _: T, _: &#vector, _: &#vector) -> #vector { #never }
-                fn gravity(&self, _: T, _: &#vector) -> #vector { #never }
-                fn dissipation_function(&self, _: T, _: &#vector, _: &#vector) -> T { #never }
-                fn dissipation_force(&self, _: T, _: &#vector, _: &#vector) -> #vector { #never }
-                fn kinetic_energy(&self, _: T, _: &#vector, _: &#vector) -> T { #never }
-                fn potential_energy(&self, _: T, _: &#vector) -> T { #never }
-                fn energy_function(&self, _: T, _: &#vector, _: &#vector) -> T { #never }
-                fn mass_matrix_and_bias(&self, _: T, _: &#vector, _: &#vector) -> (#matrix, #vector) { #never }
-            }
-        }
+    // The functions of the trait from the one table, forward and inverse dynamics too (the trait's defaults
+    // would do, but the stub need not know which have one).
+    let (trait_name, functions) = if time_varying {
+        (quote!(TimeVaryingLagrangian), LagrangianFn::in_trait(true).collect::<Vec<_>>())
     } else {
-        quote! {
-            impl<T: #private::Real> #private::Lagrangian<#n> for #name<T> {
-                type Scalar = T;
-                const COORDINATES: [&'static str; #n] = [#(#names),*];
-                fn mass_matrix(&self, _: &#vector) -> #matrix { #never }
-                fn coriolis_matrix(&self, _: &#vector, _: &#vector) -> #matrix { #never }
-                fn coriolis_vector(&self, _: &#vector, _: &#vector) -> #vector { #never }
-                fn gravity(&self, _: &#vector) -> #vector { #never }
-                fn dissipation_function(&self, _: &#vector, _: &#vector) -> T { #never }
-                fn dissipation_force(&self, _: &#vector, _: &#vector) -> #vector { #never }
-                fn kinetic_energy(&self, _: &#vector, _: &#vector) -> T { #never }
-                fn potential_energy(&self, _: &#vector) -> T { #never }
-                fn energy_function(&self, _: &#vector, _: &#vector) -> T { #never }
-                fn mass_matrix_and_bias(&self, _: &#vector, _: &#vector) -> (#matrix, #vector) { #never }
-            }
+        (quote!(Lagrangian), LagrangianFn::in_trait(false).collect())
+    };
+    let signatures = functions.into_iter().map(|f| signature(f, &private, n, time_varying, false));
+    let lagrangian = quote! {
+        impl<T: #private::Real> #private::#trait_name<#n> for #name<T> {
+            type Scalar = T;
+            const COORDINATES: [&'static str; #n] = [#(#names),*];
+            #(#signatures { #never })*
         }
     };
     let analysis = if constraints > 0 {

@@ -29,6 +29,7 @@ mod lower;
 pub(crate) mod mechanics;
 mod sections;
 mod system;
+mod table;
 
 use proc_macro2::TokenStream;
 
