@@ -11,6 +11,7 @@ use quote::quote;
 
 use super::check::Model;
 use super::lie::{Affine, Bracket, Derived};
+use crate::emit::shell::Shell;
 use crate::emit::{Loads, emit_program};
 use crate::program::{Builder, Node, NodeId, OpCount, Program};
 use crate::symbolic::{Pool, Series, Var};
@@ -120,12 +121,6 @@ fn used(program: &Program, outputs: &[NodeId]) -> (bool, bool) {
         }
     }
     used
-}
-
-/// An `f64` literal token for a finite parameter default.
-fn float_literal(value: f64) -> TokenStream {
-    let lit = proc_macro2::Literal::f64_suffixed(value);
-    quote!(#lit)
 }
 
 /// Emits the struct, its inherent items and the runtime's control traits.
@@ -269,7 +264,6 @@ fn emit_struct(
     counts: &[(&'static str, OpCount)],
 ) -> TokenStream {
     let krate = e.krate;
-    let private = quote!(#krate::__private);
     let decl = model.decl;
     let (attrs, vis, name) = (&decl.attrs, &decl.vis, &decl.name);
     let mut doc = vec![String::new(), "# Derived".to_owned(), String::new(), "```text".to_owned()];
@@ -303,62 +297,6 @@ fn emit_struct(
     }
     doc.push("```".to_owned());
     doc.extend([String::new(), "# Generated code".to_owned(), String::new()]);
-    doc.push("| function | + − | × | ÷ | negations | calls |".to_owned());
-    doc.push("|---|---:|---:|---:|---:|---:|".to_owned());
-    for (f, c) in counts {
-        doc.push(format!("| `{f}` | {} | {} | {} | {} | {} |", c.add, c.mul, c.div, c.neg, c.calls));
-    }
-    let fields = model.parameters.iter().map(|p| {
-        let field = &p.decl.name;
-        let field_attrs = &p.decl.attrs;
-        let about = match &p.default {
-            Some((_, literal)) => format!("Parameter `{field}` (default `{literal}`)."),
-            None => format!("Parameter `{field}`."),
-        };
-        let has_doc = field_attrs.iter().any(|a| a.path().is_ident("doc"));
-        let about = if has_doc { format!("\n{about}") } else { about };
-        quote!(#(#field_attrs)* #[doc = #about] pub #field: T,)
-    });
-    let phantom =
-        model.parameters.is_empty().then(|| quote!(#[doc(hidden)] pub __scalar: ::core::marker::PhantomData<T>,));
-    let all_defaults = model.parameters.iter().all(|p| p.default.is_some());
-    let new_doc = format!(
-        "The system in `f64` with every parameter at its declared default; for another scalar type use `Default`, \
-         as in `{name}::<f32>::default()`."
-    );
-    let default_impl = all_defaults.then(|| {
-        let inits = model.parameters.iter().map(|p| {
-            let field = &p.decl.name;
-            let value = float_literal(p.default.as_ref().map_or(0.0, |d| d.0));
-            quote!(#field: #private::constant::<T>(#value),)
-        });
-        let phantom_init = model.parameters.is_empty().then(|| quote!(__scalar: ::core::marker::PhantomData,));
-        quote! {
-            impl<T: #private::Real> #private::Default for #name<T> {
-                /// The system with every parameter at its declared default.
-                fn default() -> Self {
-                    Self { #(#inits)* #phantom_init }
-                }
-            }
-
-            impl #name<f64> {
-                #[doc = #new_doc]
-                #[must_use]
-                pub fn new() -> Self {
-                    <Self as #private::Default>::default()
-                }
-            }
-        }
-    });
-    quote! {
-        #(#attrs)*
-        #(#[doc = #doc])*
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        #vis struct #name<T = f64> {
-            #(#fields)*
-            #phantom
-        }
-
-        #default_impl
-    }
+    doc.extend(crate::emit::shell::count_table(counts));
+    Shell { attrs, vis, name, parameters: &model.parameters }.emit(krate, &doc.join("\n"))
 }

@@ -27,6 +27,7 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use crate::ctxt::Ctxt;
+use crate::emit::shell::Shell;
 use crate::front::Options;
 use crate::front::parse::parse_declaration;
 use crate::symbolic::Pool;
@@ -129,36 +130,8 @@ fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
     let private = quote!(#krate::__private);
     let kinematic = quote!(#krate::kinematic);
     let decl = model.decl;
-    let (attrs, vis, name) = (&decl.attrs, &decl.vis, &decl.name);
-    let docs = attrs.iter().filter(|a| a.path().is_ident("doc"));
-    let fields = model.parameters.iter().map(|p| {
-        let f = &p.decl.name;
-        quote!(#[allow(missing_docs)] pub #f: T,)
-    });
-    // The stub has the real struct's fields so that struct literals elsewhere do not add errors.
-    let phantom =
-        model.parameters.is_empty().then(|| quote!(#[doc(hidden)] pub __scalar: ::core::marker::PhantomData<T>,));
-    let derives = crate::front::namespace::DERIVED.map(|d| syn::Ident::new(d, proc_macro2::Span::call_site()));
-    let mut out = quote! {
-        #(#docs)*
-        #[allow(dead_code)]
-        #[derive(#(#derives),*)]
-        #vis struct #name<T = f64> {
-            #(#fields)*
-            #phantom
-        }
-    };
-    if model.parameters.iter().all(|p| p.default.is_some()) {
-        out.extend(quote! {
-            impl<T: #private::Real> #private::Default for #name<T> {
-                fn default() -> Self { ::core::unimplemented!("this system failed to compile") }
-            }
-            impl #name<f64> {
-                #[allow(missing_docs)]
-                pub fn new() -> Self { ::core::unimplemented!("this system failed to compile") }
-            }
-        });
-    }
+    let name = &decl.name;
+    let mut out = Shell { attrs: &decl.attrs, vis: &decl.vis, name, parameters: &model.parameters }.stub(krate);
     let (nx, nu) = (model.nx, model.nu);
     if nx == 0 || nu == 0 {
         return out;

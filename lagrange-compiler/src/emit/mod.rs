@@ -13,6 +13,8 @@ use crate::hash::{FxHashMap, FxHashSet};
 use crate::program::{Node, NodeId, Program};
 use crate::symbolic::Var;
 
+pub(crate) mod shell;
+
 /// Hands out distinct hygienic identifiers.
 struct Locals {
     taken: FxHashSet<String>,

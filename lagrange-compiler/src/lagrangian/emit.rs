@@ -13,7 +13,8 @@ use quote::{ToTokens, quote};
 use super::check::Model;
 use super::system::System;
 use super::table::{LagrangianFn, Shape, signature};
-use crate::emit::{Loads, SharedEmission, arg, block, float_literal};
+use crate::emit::shell::Shell;
+use crate::emit::{Loads, SharedEmission, arg, block};
 use crate::program::{Builder, Node, NodeId, OpCount};
 use crate::symbolic::{Pool, Series, Var};
 
@@ -420,55 +421,10 @@ fn emit_struct(
     doc.extend(equations.to_aligned().lines().map(str::to_owned));
     doc.push("```".to_owned());
     doc.extend(["".to_owned(), "# Generated code".to_owned(), String::new()]);
-    doc.push("| function | + − | × | ÷ | negations | calls |".to_owned());
-    doc.push("|---|---:|---:|---:|---:|---:|".to_owned());
-    for (f, c) in counts {
-        doc.push(format!("| `{f}` | {} | {} | {} | {} | {} |", c.add, c.mul, c.div, c.neg, c.calls));
-    }
+    doc.extend(crate::emit::shell::count_table(counts));
     // One attribute for the whole section: rustdoc joins attributes by lines anyway, and one literal is cheaper.
     let doc = doc.join("\n");
-    let fields = model.parameters.iter().map(|p| {
-        let field = &p.decl.name;
-        let field_attrs = &p.decl.attrs;
-        let about = match &p.default {
-            Some((_, literal)) => format!("Parameter `{field}` (default `{literal}`)."),
-            None => format!("Parameter `{field}`."),
-        };
-        let has_doc = field_attrs.iter().any(|a| a.path().is_ident("doc"));
-        let about = if has_doc { format!("\n{about}") } else { about };
-        quote!(#(#field_attrs)* #[doc = #about] pub #field: T,)
-    });
-    let phantom =
-        model.parameters.is_empty().then(|| quote!(#[doc(hidden)] pub __scalar: ::core::marker::PhantomData<T>,));
-    let all_defaults = model.parameters.iter().all(|p| p.default.is_some());
-    let new_doc = format!(
-        "The system in `f64` with every parameter at its declared default; for another scalar type use `Default`, \
-         as in `{name}::<f32>::default()`."
-    );
-    let default_impl = all_defaults.then(|| {
-        let inits = model.parameters.iter().map(|p| {
-            let field = &p.decl.name;
-            let value = float_literal(p.default.as_ref().map_or(0.0, |d| d.0));
-            quote!(#field: #private::constant::<T>(#value),)
-        });
-        let phantom_init = model.parameters.is_empty().then(|| quote!(__scalar: ::core::marker::PhantomData,));
-        quote! {
-            impl<T: #private::Real> #private::Default for #name<T> {
-                /// The system with every parameter at its declared default.
-                fn default() -> Self {
-                    Self { #(#inits)* #phantom_init }
-                }
-            }
-
-            impl #name<f64> {
-                #[doc = #new_doc]
-                #[must_use]
-                pub fn new() -> Self {
-                    <Self as #private::Default>::default()
-                }
-            }
-        }
-    });
+    let shell = Shell { attrs, vis, name, parameters: &model.parameters }.emit(krate, &doc);
     let system = name.to_string();
     let entries = equations.equations.iter().map(|e| {
         let (n, s, t, l) = (&e.name, &e.symbol, &e.text, &e.latex);
@@ -476,15 +432,7 @@ fn emit_struct(
     });
     let table = Ident::new("EQUATIONS", Span::mixed_site());
     quote! {
-        #(#attrs)*
-        #[doc = #doc]
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        #vis struct #name<T = f64> {
-            #(#fields)*
-            #phantom
-        }
-
-        #default_impl
+        #shell
 
         impl #name<f64> {
             /// The derived equations of this system, the ones its documentation shows: T, V, M, C, g and the rest,

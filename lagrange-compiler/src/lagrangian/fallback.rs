@@ -7,42 +7,15 @@ use quote::quote;
 use super::check::{BodyItem, Model};
 use super::sections::Section;
 use super::table::{LagrangianFn, signature};
+use crate::emit::shell::Shell;
 
 /// The struct and trait implementations with bodies that are never run, emitted next to the errors.
 pub(super) fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
     let private = quote!(#krate::__private);
     let decl = model.decl;
-    let (attrs, vis, name) = (&decl.attrs, &decl.vis, &decl.name);
-    let docs = attrs.iter().filter(|a| a.path().is_ident("doc"));
-    let fields = model.parameters.iter().map(|p| {
-        let f = &p.decl.name;
-        quote!(#[allow(missing_docs)] pub #f: T,)
-    });
-    // The stub has the real struct's fields so that struct literals elsewhere do not add errors.
-    let phantom =
-        model.parameters.is_empty().then(|| quote!(#[doc(hidden)] pub __scalar: ::core::marker::PhantomData<T>,));
+    let (vis, name) = (&decl.vis, &decl.name);
+    let mut out = Shell { attrs: &decl.attrs, vis, name, parameters: &model.parameters }.stub(krate);
     let n = model.coordinates.len();
-    let derives = crate::front::namespace::DERIVED.map(|d| syn::Ident::new(d, proc_macro2::Span::call_site()));
-    let mut out = quote! {
-        #(#docs)*
-        #[allow(dead_code)]
-        #[derive(#(#derives),*)]
-        #vis struct #name<T = f64> {
-            #(#fields)*
-            #phantom
-        }
-    };
-    if model.parameters.iter().all(|p| p.default.is_some()) {
-        out.extend(quote! {
-            impl<T: #private::Real> #private::Default for #name<T> {
-                fn default() -> Self { ::core::unimplemented!("this system failed to compile") }
-            }
-            impl #name<f64> {
-                #[allow(dead_code)]
-                pub fn new() -> Self { ::core::unimplemented!("this system failed to compile") }
-            }
-        });
-    }
     if n > 0 {
         let nx = 2 * n;
         let vector = quote!(#private::SVector<T, #n>);
