@@ -5,7 +5,7 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main, measurement::WallTime};
-use lagrange::PlanarChain;
+use lagrange_test_support::PlanarChain;
 use lagrange::nalgebra::SVector;
 use lagrange::prelude::*;
 

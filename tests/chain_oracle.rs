@@ -5,7 +5,7 @@
 mod common;
 
 use common::{Rng, rel_diff};
-use lagrange::PlanarChain;
+use lagrange_test_support::PlanarChain;
 use lagrange::nalgebra::SVector;
 use lagrange::prelude::*;
 
