@@ -8,11 +8,11 @@
 //! `#![deny(missing_docs)]`.
 
 use proc_macro2::{Group, Ident, Span, TokenStream};
-use quote::{ToTokens, quote};
+use quote::quote;
 
 use super::check::Model;
 use super::system::System;
-use super::table::{LagrangianFn, Shape, signature};
+use super::table::{Dims, Generated, Local, reserved, signature};
 use crate::emit::shell::Shell;
 use crate::emit::{Loads, SharedEmission, arg, block};
 use crate::program::{Builder, Node, NodeId, OpCount};
@@ -65,7 +65,7 @@ pub(crate) const MAX_UNROLLED_SOLVE: usize = 16;
 
 /// One emitted function of the `Lagrangian` family: which, its body and size.
 struct Emitted {
-    function: LagrangianFn,
+    function: Generated,
     body: Group,
     count: OpCount,
 }
@@ -92,6 +92,7 @@ pub(crate) fn emit(
         inputs: &system.inputs,
     };
     let n = derived.n;
+    let dims = Dims { n, nu: system.forces.inputs, k: 0 };
     let private = quote!(#krate::__private);
     let name = &model.decl.name;
     let vector = quote!(#private::SVector<T, #n>);
@@ -103,23 +104,22 @@ pub(crate) fn emit(
     let coriolis: Vec<&Series> = derived.coriolis.iter().flatten().collect();
     let force: Vec<Series> = derived.dissipation_gradient.iter().map(|s| pool.neg(s)).collect();
     // The functions whose outputs are derived series; inverse and forward dynamics are solves built on M and b.
-    let series_functions: Vec<(LagrangianFn, Vec<&Series>)> = LagrangianFn::LAGRANGIAN
+    let series_functions: Vec<(Generated, Vec<&Series>)> = Generated::LAGRANGIAN
         .into_iter()
         .filter_map(|f| {
             let outputs: Vec<&Series> = match f {
-                LagrangianFn::MassMatrix => mass.clone(),
-                LagrangianFn::CoriolisMatrix => coriolis.clone(),
-                LagrangianFn::CoriolisVector => derived.coriolis_vector.iter().collect(),
-                LagrangianFn::Gravity => derived.gravity.iter().collect(),
-                LagrangianFn::DissipationFunction => vec![&derived.dissipation],
-                LagrangianFn::DissipationForce => force.iter().collect(),
-                LagrangianFn::KineticEnergy => vec![&derived.kinetic],
-                LagrangianFn::PotentialEnergy => vec![&derived.potential],
-                LagrangianFn::EnergyFunction => vec![&derived.energy_function],
-                LagrangianFn::MassMatrixAndBias => mass.iter().copied().chain(derived.bias.iter()).collect(),
-                LagrangianFn::InverseDynamics | LagrangianFn::ForwardDynamics | LagrangianFn::ExplicitMomentumRate => {
-                    return None;
-                }
+                Generated::MassMatrix => mass.clone(),
+                Generated::CoriolisMatrix => coriolis.clone(),
+                Generated::CoriolisVector => derived.coriolis_vector.iter().collect(),
+                Generated::Gravity => derived.gravity.iter().collect(),
+                Generated::Dissipation => vec![&derived.dissipation],
+                Generated::DissipationForce => force.iter().collect(),
+                Generated::KineticEnergy => vec![&derived.kinetic],
+                Generated::PotentialEnergy => vec![&derived.potential],
+                Generated::EnergyFunction => vec![&derived.energy_function],
+                Generated::MassMatrixAndBias => mass.iter().copied().chain(derived.bias.iter()).collect(),
+                // Inverse and forward dynamics are built below; the rest belong to other traits.
+                _ => return None,
             };
             Some((f, outputs))
         })
@@ -127,7 +127,7 @@ pub(crate) fn emit(
     let mut builder = Builder::new(pool);
     let everything: Vec<&Series> = series_functions.iter().flat_map(|(_, outputs)| outputs.iter().copied()).collect();
     builder.prime(&everything);
-    let mut uses: Vec<(LagrangianFn, Vec<NodeId>)> =
+    let mut uses: Vec<(Generated, Vec<NodeId>)> =
         series_functions.iter().map(|(f, outputs)| (*f, builder.outputs(outputs))).collect();
     let m: Vec<Vec<NodeId>> = derived.mass.iter().map(|row| builder.outputs(&row.iter().collect::<Vec<_>>())).collect();
     let b: Vec<NodeId> = builder.outputs(&derived.bias.iter().collect::<Vec<_>>());
@@ -148,7 +148,7 @@ pub(crate) fn emit(
             sum
         })
         .collect();
-    uses.push((LagrangianFn::InverseDynamics, inverse));
+    uses.push((Generated::InverseDynamics, inverse));
 
     // Forward dynamics: an unrolled LDLᵀ solve of M q̈ = τ − b; its outputs are q̈, the pivots and M's diagonal.
     if n <= MAX_UNROLLED_SOLVE {
@@ -162,15 +162,14 @@ pub(crate) fn emit(
         let mut outputs = solution;
         outputs.extend(&pivots);
         outputs.extend((0..n).map(|k| m[k][k]));
-        uses.push((LagrangianFn::ForwardDynamics, outputs));
+        uses.push((Generated::ForwardDynamics, outputs));
     }
 
     let load = mechanical_load(&names);
     let name_of = |v: Var| load(v).0;
     let all_uses: Vec<&[NodeId]> =
         uses.iter().map(|(_, u)| u.as_slice()).chain(planned.iter().map(Vec::as_slice)).collect();
-    let mut arguments = vec!["q", "qd", "qdd", "tau", "t", "u", "x"];
-    arguments.extend(super::emit_system::RESERVED);
+    let arguments = reserved();
     let shared = SharedEmission::new(&program, &all_uses, krate, &arguments, &name_of);
     let loads = Loads { krate, arguments: &[], load: &load };
     let extension = super::emit_system::emit_system(
@@ -193,11 +192,9 @@ pub(crate) fn emit(
         let (statements, values) = shared.function(outputs, &loads);
         let count = program.count(outputs);
         let body = match function {
-            LagrangianFn::ForwardDynamics => {
-                forward_body(&private, &names, n, silence_time.clone(), statements, &values)
-            }
+            Generated::ForwardDynamics => forward_body(&private, &names, n, silence_time.clone(), statements, &values),
             f => {
-                let value = f.shape().construct(&private, n, &values);
+                let value = f.shape().construct(&private, dims, &values);
                 block(silence_time.clone(), statements, value)
             }
         };
@@ -205,7 +202,7 @@ pub(crate) fn emit(
     }
     if let Some(body) = extension.explicit_momentum_rate {
         let body = block(silence_time.clone(), body, TokenStream::new());
-        functions.push(Emitted { function: LagrangianFn::ExplicitMomentumRate, body, count: OpCount::default() });
+        functions.push(Emitted { function: Generated::ExplicitMomentumRate, body, count: OpCount::default() });
     }
 
     let coordinate_names: Vec<String> = names.coordinates.iter().map(ToString::to_string).collect();
@@ -216,7 +213,7 @@ pub(crate) fn emit(
     let state = quote!(#private::SVector<T, #nx>);
     let counts: Vec<(&'static str, OpCount)> = functions
         .iter()
-        .filter(|f| f.function != LagrangianFn::ExplicitMomentumRate)
+        .filter(|f| f.function != Generated::ExplicitMomentumRate)
         .map(|f| (f.function.name(), f.count))
         .chain(extension.counts.iter().copied())
         .collect();
@@ -226,9 +223,9 @@ pub(crate) fn emit(
     let shifted: Vec<usize> = (n..2 * n).collect();
     // The trait's functions in its order, each signature from the table; forward dynamics is absent beyond
     // `MAX_UNROLLED_SOLVE` coordinates, where the trait's default solve is used.
-    let trait_functions = LagrangianFn::in_trait(derived.time_varying).filter_map(|f| {
+    let trait_functions = Generated::in_lagrangian(derived.time_varying).filter_map(|f| {
         let emitted = functions.iter().find(|e| e.function == f)?;
-        let signature = signature(f, &private, n, derived.time_varying, true);
+        let signature = signature(f, &private, dims, derived.time_varying, true);
         let body = &emitted.body;
         Some(quote!(#[inline] #signature #body))
     });
@@ -305,7 +302,7 @@ pub(crate) fn emit(
     // M, C and g as one program, sharing their subexpressions: the size a user comparing with other tools (which
     // count the three together after common-subexpression elimination) would measure. Reported, not emitted.
     let mut counts = counts;
-    let joint: Vec<NodeId> = [LagrangianFn::MassMatrix, LagrangianFn::CoriolisMatrix, LagrangianFn::Gravity]
+    let joint: Vec<NodeId> = [Generated::MassMatrix, Generated::CoriolisMatrix, Generated::Gravity]
         .iter()
         .flat_map(|f| uses.iter().find(|(g, _)| g == f).map(|(_, o)| o.clone()).unwrap_or_default())
         .collect();
@@ -331,8 +328,8 @@ fn forward_body(
     let (x, rest) = values.split_at(n);
     let (d, diagonal) = rest.split_at(n);
     let (q, qd, tau) = (arg("q"), arg("qd"), arg("tau"));
-    let value = Shape::Vector.construct(private, n, x);
-    let resolution = arg("resolution");
+    let value = crate::lagrangian::table::vector(private, x);
+    let resolution = Local::Resolution.ident();
     let inputs = quote!([("q", #q), ("qd", #qd), ("tau", #tau)]);
     let checks = d.iter().zip(diagonal).enumerate().map(|(k, (dk, mkk))| {
         let coordinate = names.coordinates[k].to_string();
@@ -344,7 +341,7 @@ fn forward_body(
             }
         }
     });
-    let solved = arg("solved");
+    let solved = Local::Solved.ident();
     let mut checks_first = prefix;
     checks_first.extend(quote! {
         #private::check_finite("q", #q)?;
@@ -363,30 +360,6 @@ fn forward_body(
 
 fn index(k: usize) -> u16 {
     u16::try_from(k).unwrap_or(u16::MAX)
-}
-
-impl Shape {
-    fn construct(self, private: &TokenStream, n: usize, values: &[Ident]) -> TokenStream {
-        // nalgebra stores matrices by column; `values` holds a matrix by row.
-        let matrix = |values: &[Ident]| {
-            let columns = (0..n).map(|j| {
-                let column = (0..n).map(|i| &values[i * n + j]);
-                quote!([#(#column),*])
-            });
-            quote!(#private::SMatrix::<T, #n, #n>::from_array_storage(#private::ArrayStorage([#(#columns),*])))
-        };
-        let vector = |values: &[Ident]| quote!(#private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#values),*]])));
-        match self {
-            Shape::Scalar => values[0].to_token_stream(),
-            // The fallible shape wraps the vector in `Ok` after its checks, which the caller writes.
-            Shape::Vector | Shape::FallibleVector => vector(values),
-            Shape::Matrix => matrix(values),
-            Shape::MatrixAndVector => {
-                let (m, v) = (matrix(&values[..n * n]), vector(&values[n * n..]));
-                quote!((#m, #v))
-            }
-        }
-    }
 }
 
 fn emit_struct(

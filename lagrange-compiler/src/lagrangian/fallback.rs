@@ -6,7 +6,7 @@ use quote::quote;
 
 use super::check::{BodyItem, Model};
 use super::sections::Section;
-use super::table::{LagrangianFn, signature};
+use super::table::{Dims, Generated, signature};
 use crate::emit::shell::Shell;
 
 /// The struct and trait implementations with bodies that are never run, emitted next to the errors.
@@ -71,57 +71,49 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
             BodyItem::Expr { .. } | BodyItem::List { .. } => {}
         }
     }
-    let vector = quote!(#private::SVector<T, #n>);
-    let matrix = quote!(#private::SMatrix<T, #n, #n>);
     let uvector = quote!(#private::SVector<T, #nu>);
     let never = quote!(::core::unimplemented!("this system failed to compile"));
-    // The functions of the trait from the one table, forward and inverse dynamics too (the trait's defaults
+    let dims = Dims { n, nu, k: constraints };
+    // Every function of a trait from the one table, forward and inverse dynamics too (the trait's defaults
     // would do, but the stub need not know which have one).
-    let (trait_name, functions) = if time_varying {
-        (quote!(TimeVaryingLagrangian), LagrangianFn::in_trait(true).collect::<Vec<_>>())
-    } else {
-        (quote!(Lagrangian), LagrangianFn::in_trait(false).collect())
+    let stubs = |functions: &mut dyn Iterator<Item = Generated>| -> TokenStream {
+        let signatures = functions.map(|f| signature(f, &private, dims, time_varying, false));
+        quote!(#(#signatures { #never })*)
     };
-    let signatures = functions.into_iter().map(|f| signature(f, &private, n, time_varying, false));
+    let trait_name = if time_varying { quote!(TimeVaryingLagrangian) } else { quote!(Lagrangian) };
+    let lagrangian_functions = stubs(&mut Generated::in_lagrangian(time_varying));
     let lagrangian = quote! {
         impl<T: #private::Real> #private::#trait_name<#n> for #name<T> {
             type Scalar = T;
             const COORDINATES: [&'static str; #n] = [#(#names),*];
-            #(#signatures { #never })*
+            #lagrangian_functions
         }
     };
     let analysis = if constraints > 0 {
         let k = constraints;
-        let kvector = quote!(#private::SVector<T, #k>);
         let texts = vec![String::new(); k];
+        let functions = stubs(&mut Generated::CONSTRAINED.into_iter());
         quote! {
             impl<T: #private::Real> #private::Constrained<#n, #nx, #nu, #k> for #name<T> {
                 const CONSTRAINTS: [&'static str; #k] = [#(#texts),*];
                 const HOLONOMIC: usize = 0;
-                fn inertia(&self, _: T, _: &#vector) -> #matrix { #never }
-                fn constraint_residual(&self, _: T, _: &#vector) -> #kvector { #never }
-                fn constraint_velocity(&self, _: T, _: &#vector, _: &#vector) -> #kvector { #never }
-                fn constraint_jacobian(&self, _: T, _: &#vector) -> #private::SMatrix<T, #k, #n> { #never }
-                fn constraint_bias(&self, _: T, _: &#vector, _: &#vector) -> #kvector { #never }
-                fn stabilization_rate(&self) -> T { #never }
-                fn constrained_dynamics(&self, _: T, _: &#vector, _: &#vector, _: &#uvector) -> #private::Result<#private::ConstrainedAcceleration<T, #n, #k>, #private::DynamicsError> { #never }
+                #functions
             }
         }
     } else {
+        let (linearize, hamiltonian) =
+            (stubs(&mut Generated::LINEARIZE.into_iter()), stubs(&mut Generated::HAMILTONIAN.into_iter()));
         quote! {
             impl<T: #private::Real> #private::Linearize<#n, #nx, #nu> for #name<T> {
-                fn residual(&self, _: T, _: &#vector, _: &#vector, _: &#vector, _: &#uvector) -> #vector { #never }
-                fn residual_jacobians(&self, _: T, _: &#vector, _: &#vector, _: &#vector, _: &#uvector) -> #private::ResidualJacobians<T, #n, #nu> { #never }
+                #linearize
             }
             impl<T: #private::Real> #private::Hamiltonian<#n, #nx, #nu> for #name<T> {
                 const CANONICAL_STATES: [&'static str; #nx] = [#(#states),*];
-                fn momenta(&self, _: T, _: &#vector, _: &#vector) -> #vector { #never }
-                fn momentum_map(&self, _: T, _: &#vector) -> (#matrix, #vector) { #never }
-                fn lagrangian(&self, _: T, _: &#vector, _: &#vector) -> T { #never }
-                fn canonical_force(&self, _: T, _: &#vector, _: &#vector, _: &#uvector) -> #vector { #never }
+                #hamiltonian
             }
         }
     };
+    let actuated = stubs(&mut Generated::ACTUATED.into_iter());
     quote! {
         #lagrangian
         impl<T: #private::Real> #private::FirstOrderSystem<#nx, #nu> for #name<T> {
@@ -131,9 +123,7 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
             fn rhs(&self, _: T, _: &#private::SVector<T, #nx>, _: &#uvector) -> #private::Result<#private::SVector<T, #nx>, #private::DynamicsError> { #never }
         }
         impl<T: #private::Real> #private::Actuated<#n, #nx, #nu> for #name<T> {
-            fn generalized_force(&self, _: T, _: &#vector, _: &#vector, _: &#uvector) -> #vector { #never }
-            fn input_matrix(&self, _: T, _: &#vector, _: &#vector) -> #private::SMatrix<T, #n, #nu> { #never }
-            fn unactuated_force(&self, _: T, _: &#vector, _: &#vector) -> #vector { #never }
+            #actuated
         }
         #analysis
     }

@@ -1,37 +1,73 @@
-//! The one table of the `Lagrangian` family's functions: name, arguments and result shape, from which both the
-//! real implementations ([`super::emit`]) and the stubs next to errors ([`super::fallback`]) write their
-//! signatures, so no signature of these traits is typed twice.
+//! The one table of the runtime traits' functions that `lagrangian!` implements: each function's trait, name,
+//! arguments and result shape. The real implementations ([`super::emit`], [`super::emit_system`]) and the stubs
+//! next to errors ([`super::fallback`]) write their signatures from it, and emission finds each function's body by
+//! its entry here, so no signature is typed twice and no body is looked up by a string.
 //!
-//! A time-varying system implements `TimeVaryingLagrangian`, whose functions are the same with the time `t`
-//! first; [`signature`] adds it.
+//! The functions of `Lagrangian` take no time; a time-varying system implements `TimeVaryingLagrangian`, whose
+//! functions are the same with the time `t` first, which [`signature`] adds. The other traits take `t` wherever the
+//! runtime declares it. The fixed locals emission introduces besides the arguments are the [`Local`]s, so the
+//! names that generated locals avoid are derived from this table, not kept by hand.
 
 use proc_macro2::{Ident, TokenStream};
-use quote::{format_ident, quote};
+use quote::{ToTokens, format_ident, quote};
 
 use crate::emit::arg;
 
-/// A function of the `Lagrangian` and `TimeVaryingLagrangian` traits, in the order they are emitted.
+/// A runtime trait `lagrangian!` implements.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum LagrangianFn {
+pub(super) enum Trait {
+    /// `Lagrangian<N>` or, for a time-varying system, `TimeVaryingLagrangian<N>`.
+    Lagrangian,
+    /// `Actuated<N, NX, NU>`.
+    Actuated,
+    /// `Linearize<N, NX, NU>`.
+    Linearize,
+    /// `Hamiltonian<N, NX, NU>`.
+    Hamiltonian,
+    /// `Constrained<N, NX, NU, K>`.
+    Constrained,
+}
+
+/// A generated function of a runtime trait.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Generated {
     MassMatrix,
     CoriolisMatrix,
     CoriolisVector,
+    /// Only in `TimeVaryingLagrangian`: ∂²L/∂q̇∂t.
+    ExplicitMomentumRate,
     Gravity,
-    DissipationFunction,
+    Dissipation,
     DissipationForce,
     KineticEnergy,
     PotentialEnergy,
     EnergyFunction,
     MassMatrixAndBias,
-    InverseDynamics,
     ForwardDynamics,
-    /// Only in `TimeVaryingLagrangian`: ∂²L/∂q̇∂t.
-    ExplicitMomentumRate,
+    InverseDynamics,
+    GeneralizedForce,
+    InputMatrix,
+    UnactuatedForce,
+    Residual,
+    ResidualJacobians,
+    Momenta,
+    MomentumMap,
+    Lagrangian,
+    CanonicalForce,
+    Inertia,
+    ConstraintResidual,
+    ConstraintVelocity,
+    ConstraintJacobian,
+    ConstraintBias,
+    StabilizationRate,
+    ConstrainedDynamics,
 }
 
 /// An argument of a generated function, named as in the runtime's traits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Arg {
+    /// The time `t`.
+    Time,
     /// The coordinates `q`.
     Q,
     /// The velocities `qd`.
@@ -40,131 +76,398 @@ pub(super) enum Arg {
     Qdd,
     /// The generalized forces `tau`.
     Tau,
+    /// The inputs `u`.
+    U,
+    /// The phase-space state `x`, of `FirstOrderSystem::rhs`.
+    X,
 }
 
-/// The shape of a function's result, for an `n`-coordinate system.
+/// A size of a generated value: the coordinates, the inputs or the constraints.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Dim {
+    /// `N`, the number of coordinates.
+    N,
+    /// `NU`, the number of inputs.
+    Nu,
+    /// `K`, the number of constraints.
+    K,
+}
+
+/// The shape of a function's result.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Shape {
     /// A scalar `T`.
     Scalar,
-    /// An `n`-vector.
-    Vector,
-    /// An `n × n` matrix.
-    Matrix,
-    /// The pair of an `n × n` matrix and an `n`-vector.
+    /// A vector.
+    Vector(Dim),
+    /// A matrix, rows by columns.
+    Matrix(Dim, Dim),
+    /// The pair of an `N × N` matrix and an `N`-vector.
     MatrixAndVector,
-    /// `Result` of an `n`-vector and a `DynamicsError`.
+    /// `Result` of an `N`-vector and a `DynamicsError`.
     FallibleVector,
+    /// The runtime's `ResidualJacobians<T, N, NU>`.
+    ResidualJacobians,
+    /// `Result` of the runtime's `ConstrainedAcceleration<T, N, K>` and a `DynamicsError`.
+    FallibleConstrained,
 }
 
-impl LagrangianFn {
-    /// Every function of `Lagrangian`, in the order of the trait; `TimeVaryingLagrangian` adds
-    /// [`LagrangianFn::ExplicitMomentumRate`] after [`LagrangianFn::CoriolisVector`] ([`LagrangianFn::in_trait`]).
-    pub(super) const LAGRANGIAN: [LagrangianFn; 12] = [
-        LagrangianFn::MassMatrix,
-        LagrangianFn::CoriolisMatrix,
-        LagrangianFn::CoriolisVector,
-        LagrangianFn::Gravity,
-        LagrangianFn::DissipationFunction,
-        LagrangianFn::DissipationForce,
-        LagrangianFn::KineticEnergy,
-        LagrangianFn::PotentialEnergy,
-        LagrangianFn::EnergyFunction,
-        LagrangianFn::MassMatrixAndBias,
-        LagrangianFn::ForwardDynamics,
-        LagrangianFn::InverseDynamics,
-    ];
+/// A fixed local that emission introduces besides the arguments; generated locals avoid these names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Local {
+    /// The pivot resolution of the unrolled forward dynamics.
+    Resolution,
+    /// A checked solution.
+    Solved,
+    /// The mass matrix of the saddle-point system.
+    Mass,
+    /// The constraint Jacobian of the saddle-point system.
+    Jacobian,
+    /// The force side of the saddle-point system.
+    Force,
+    /// The constraint side of the saddle-point system.
+    Rhs,
+    /// The multipliers of the saddle-point system.
+    Lambda,
+}
 
-    /// The functions of the trait a system implements, in the order of the trait.
-    pub(super) fn in_trait(time_varying: bool) -> impl Iterator<Item = LagrangianFn> {
-        LagrangianFn::LAGRANGIAN.into_iter().flat_map(move |f| {
-            let extra =
-                (time_varying && f == LagrangianFn::CoriolisVector).then_some(LagrangianFn::ExplicitMomentumRate);
-            std::iter::once(f).chain(extra)
-        })
-    }
+impl Local {
+    /// Every fixed local.
+    pub(super) const ALL: [Local; 7] =
+        [Local::Resolution, Local::Solved, Local::Mass, Local::Jacobian, Local::Force, Local::Rhs, Local::Lambda];
 
-    /// The function's name in the traits, also its name in the operation counts.
+    /// The local's name before the prefix of every generated local.
     pub(super) fn name(self) -> &'static str {
         match self {
-            LagrangianFn::MassMatrix => "mass_matrix",
-            LagrangianFn::CoriolisMatrix => "coriolis_matrix",
-            LagrangianFn::CoriolisVector => "coriolis_vector",
-            LagrangianFn::Gravity => "gravity",
-            LagrangianFn::DissipationFunction => "dissipation_function",
-            LagrangianFn::DissipationForce => "dissipation_force",
-            LagrangianFn::KineticEnergy => "kinetic_energy",
-            LagrangianFn::PotentialEnergy => "potential_energy",
-            LagrangianFn::EnergyFunction => "energy_function",
-            LagrangianFn::MassMatrixAndBias => "mass_matrix_and_bias",
-            LagrangianFn::InverseDynamics => "inverse_dynamics",
-            LagrangianFn::ForwardDynamics => "forward_dynamics",
-            LagrangianFn::ExplicitMomentumRate => "explicit_momentum_rate",
+            Local::Resolution => "resolution",
+            Local::Solved => "solved",
+            Local::Mass => "mass",
+            Local::Jacobian => "jacobian",
+            Local::Force => "force",
+            Local::Rhs => "rhs",
+            Local::Lambda => "lambda",
         }
     }
 
-    /// The arguments after `&self` (and after `t` in the time-varying trait).
-    pub(super) fn args(self) -> &'static [Arg] {
+    /// The local's identifier.
+    pub(super) fn ident(self) -> Ident {
+        arg(self.name())
+    }
+}
+
+/// The names generated locals must avoid: every argument and every fixed local.
+pub(super) fn reserved() -> Vec<&'static str> {
+    Arg::ALL.iter().map(|a| a.name()).chain(Local::ALL.iter().map(|l| l.name())).collect()
+}
+
+impl Generated {
+    /// Every function of `Lagrangian` (and `TimeVaryingLagrangian`, with [`Generated::ExplicitMomentumRate`]), in
+    /// the order of the trait.
+    pub(super) const LAGRANGIAN: [Generated; 13] = [
+        Generated::MassMatrix,
+        Generated::CoriolisMatrix,
+        Generated::CoriolisVector,
+        Generated::ExplicitMomentumRate,
+        Generated::Gravity,
+        Generated::Dissipation,
+        Generated::DissipationForce,
+        Generated::KineticEnergy,
+        Generated::PotentialEnergy,
+        Generated::EnergyFunction,
+        Generated::MassMatrixAndBias,
+        Generated::ForwardDynamics,
+        Generated::InverseDynamics,
+    ];
+    /// The functions of `Actuated`.
+    pub(super) const ACTUATED: [Generated; 3] =
+        [Generated::GeneralizedForce, Generated::InputMatrix, Generated::UnactuatedForce];
+    /// The functions of `Linearize`.
+    pub(super) const LINEARIZE: [Generated; 2] = [Generated::Residual, Generated::ResidualJacobians];
+    /// The functions of `Hamiltonian`.
+    pub(super) const HAMILTONIAN: [Generated; 4] =
+        [Generated::Momenta, Generated::MomentumMap, Generated::Lagrangian, Generated::CanonicalForce];
+    /// The functions of `Constrained`.
+    pub(super) const CONSTRAINED: [Generated; 7] = [
+        Generated::Inertia,
+        Generated::ConstraintResidual,
+        Generated::ConstraintVelocity,
+        Generated::ConstraintJacobian,
+        Generated::ConstraintBias,
+        Generated::StabilizationRate,
+        Generated::ConstrainedDynamics,
+    ];
+
+    /// The functions of the Lagrangian trait a system implements, in the order of the trait.
+    pub(super) fn in_lagrangian(time_varying: bool) -> impl Iterator<Item = Generated> {
+        Generated::LAGRANGIAN.into_iter().filter(move |f| time_varying || *f != Generated::ExplicitMomentumRate)
+    }
+
+    /// The trait the function belongs to.
+    pub(super) fn owner(self) -> Trait {
+        if Generated::ACTUATED.contains(&self) {
+            Trait::Actuated
+        } else if Generated::LINEARIZE.contains(&self) {
+            Trait::Linearize
+        } else if Generated::HAMILTONIAN.contains(&self) {
+            Trait::Hamiltonian
+        } else if Generated::CONSTRAINED.contains(&self) {
+            Trait::Constrained
+        } else {
+            Trait::Lagrangian
+        }
+    }
+
+    /// The function's name in its trait, also its name in the operation counts.
+    pub(super) fn name(self) -> &'static str {
         match self {
-            LagrangianFn::MassMatrix | LagrangianFn::Gravity | LagrangianFn::PotentialEnergy => &[Arg::Q],
-            LagrangianFn::InverseDynamics => &[Arg::Q, Arg::Qd, Arg::Qdd],
-            LagrangianFn::ForwardDynamics => &[Arg::Q, Arg::Qd, Arg::Tau],
-            _ => &[Arg::Q, Arg::Qd],
+            Generated::MassMatrix => "mass_matrix",
+            Generated::CoriolisMatrix => "coriolis_matrix",
+            Generated::CoriolisVector => "coriolis_vector",
+            Generated::ExplicitMomentumRate => "explicit_momentum_rate",
+            Generated::Gravity => "gravity",
+            Generated::Dissipation => "dissipation_function",
+            Generated::DissipationForce => "dissipation_force",
+            Generated::KineticEnergy => "kinetic_energy",
+            Generated::PotentialEnergy => "potential_energy",
+            Generated::EnergyFunction => "energy_function",
+            Generated::MassMatrixAndBias => "mass_matrix_and_bias",
+            Generated::ForwardDynamics => "forward_dynamics",
+            Generated::InverseDynamics => "inverse_dynamics",
+            Generated::GeneralizedForce => "generalized_force",
+            Generated::InputMatrix => "input_matrix",
+            Generated::UnactuatedForce => "unactuated_force",
+            Generated::Residual => "residual",
+            Generated::ResidualJacobians => "residual_jacobians",
+            Generated::Momenta => "momenta",
+            Generated::MomentumMap => "momentum_map",
+            Generated::Lagrangian => "lagrangian",
+            Generated::CanonicalForce => "canonical_force",
+            Generated::Inertia => "inertia",
+            Generated::ConstraintResidual => "constraint_residual",
+            Generated::ConstraintVelocity => "constraint_velocity",
+            Generated::ConstraintJacobian => "constraint_jacobian",
+            Generated::ConstraintBias => "constraint_bias",
+            Generated::StabilizationRate => "stabilization_rate",
+            Generated::ConstrainedDynamics => "constrained_dynamics",
+        }
+    }
+
+    /// The arguments after `&self`; for the Lagrangian trait, without the time a time-varying system adds first.
+    pub(super) fn args(self) -> &'static [Arg] {
+        use Arg::{Q, Qd, Qdd, Tau, Time, U};
+        match self {
+            Generated::MassMatrix | Generated::Gravity | Generated::PotentialEnergy => &[Q],
+            Generated::InverseDynamics => &[Q, Qd, Qdd],
+            Generated::ForwardDynamics => &[Q, Qd, Tau],
+            Generated::CoriolisMatrix
+            | Generated::CoriolisVector
+            | Generated::ExplicitMomentumRate
+            | Generated::Dissipation
+            | Generated::DissipationForce
+            | Generated::KineticEnergy
+            | Generated::EnergyFunction
+            | Generated::MassMatrixAndBias => &[Q, Qd],
+            Generated::GeneralizedForce | Generated::CanonicalForce | Generated::ConstrainedDynamics => {
+                &[Time, Q, Qd, U]
+            }
+            Generated::InputMatrix
+            | Generated::UnactuatedForce
+            | Generated::Momenta
+            | Generated::Lagrangian
+            | Generated::ConstraintVelocity
+            | Generated::ConstraintBias => &[Time, Q, Qd],
+            Generated::Residual | Generated::ResidualJacobians => &[Time, Q, Qd, Qdd, U],
+            Generated::MomentumMap
+            | Generated::Inertia
+            | Generated::ConstraintResidual
+            | Generated::ConstraintJacobian => &[Time, Q],
+            Generated::StabilizationRate => &[],
         }
     }
 
     /// The shape of the result.
     pub(super) fn shape(self) -> Shape {
+        use Dim::{K, N, Nu};
         match self {
-            LagrangianFn::MassMatrix | LagrangianFn::CoriolisMatrix => Shape::Matrix,
-            LagrangianFn::DissipationFunction
-            | LagrangianFn::KineticEnergy
-            | LagrangianFn::PotentialEnergy
-            | LagrangianFn::EnergyFunction => Shape::Scalar,
-            LagrangianFn::MassMatrixAndBias => Shape::MatrixAndVector,
-            LagrangianFn::ForwardDynamics => Shape::FallibleVector,
-            LagrangianFn::CoriolisVector
-            | LagrangianFn::Gravity
-            | LagrangianFn::DissipationForce
-            | LagrangianFn::InverseDynamics
-            | LagrangianFn::ExplicitMomentumRate => Shape::Vector,
+            Generated::MassMatrix | Generated::CoriolisMatrix | Generated::Inertia => Shape::Matrix(N, N),
+            Generated::Dissipation
+            | Generated::KineticEnergy
+            | Generated::PotentialEnergy
+            | Generated::EnergyFunction
+            | Generated::Lagrangian
+            | Generated::StabilizationRate => Shape::Scalar,
+            Generated::MassMatrixAndBias | Generated::MomentumMap => Shape::MatrixAndVector,
+            Generated::ForwardDynamics => Shape::FallibleVector,
+            Generated::InputMatrix => Shape::Matrix(N, Nu),
+            Generated::ResidualJacobians => Shape::ResidualJacobians,
+            Generated::ConstraintResidual | Generated::ConstraintVelocity | Generated::ConstraintBias => {
+                Shape::Vector(K)
+            }
+            Generated::ConstraintJacobian => Shape::Matrix(K, N),
+            Generated::ConstrainedDynamics => Shape::FallibleConstrained,
+            Generated::CoriolisVector
+            | Generated::ExplicitMomentumRate
+            | Generated::Gravity
+            | Generated::DissipationForce
+            | Generated::InverseDynamics
+            | Generated::GeneralizedForce
+            | Generated::UnactuatedForce
+            | Generated::Residual
+            | Generated::Momenta
+            | Generated::CanonicalForce => Shape::Vector(N),
         }
     }
 }
 
 impl Arg {
-    /// The argument's identifier, with the prefix and hygiene of every generated local.
-    pub(super) fn ident(self) -> Ident {
-        arg(match self {
+    /// Every argument.
+    pub(super) const ALL: [Arg; 7] = [Arg::Time, Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau, Arg::U, Arg::X];
+
+    /// The argument's name in the runtime's traits.
+    pub(super) fn name(self) -> &'static str {
+        match self {
+            Arg::Time => "t",
             Arg::Q => "q",
             Arg::Qd => "qd",
             Arg::Qdd => "qdd",
             Arg::Tau => "tau",
-        })
+            Arg::U => "u",
+            Arg::X => "x",
+        }
+    }
+
+    /// The argument's identifier, with the prefix and hygiene of every generated local.
+    pub(super) fn ident(self) -> Ident {
+        arg(self.name())
     }
 }
 
-/// `fn name(&self, [t: T,] q: &SVector<T, n>, …) -> Result` for an `n`-coordinate system. With `named` false the
-/// arguments are `_`, as in the stubs, whose bodies read none of them.
-pub(super) fn signature(f: LagrangianFn, private: &TokenStream, n: usize, time: bool, named: bool) -> TokenStream {
-    let vector = quote!(#private::SVector<T, #n>);
-    let matrix = quote!(#private::SMatrix<T, #n, #n>);
+/// The sizes of one system's generated values.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Dims {
+    /// The number of coordinates.
+    pub(super) n: usize,
+    /// The number of inputs.
+    pub(super) nu: usize,
+    /// The number of constraints.
+    pub(super) k: usize,
+}
+
+impl Dims {
+    fn of(self, d: Dim) -> usize {
+        match d {
+            Dim::N => self.n,
+            Dim::Nu => self.nu,
+            Dim::K => self.k,
+        }
+    }
+}
+
+/// `fn name(&self, …) -> Result` of a generated function. `time_varying` adds `t: T` first to the functions of the
+/// Lagrangian trait; with `named` false the arguments are `_`, as in the stubs, whose bodies read none of them.
+pub(super) fn signature(
+    f: Generated,
+    private: &TokenStream,
+    dims: Dims,
+    time_varying: bool,
+    named: bool,
+) -> TokenStream {
+    let n = dims.n;
+    let vector = |d: Dim| {
+        let d = dims.of(d);
+        quote!(#private::SVector<T, #d>)
+    };
+    let matrix = |r: Dim, c: Dim| {
+        let (r, c) = (dims.of(r), dims.of(c));
+        quote!(#private::SMatrix<T, #r, #c>)
+    };
     let name = format_ident!("{}", f.name());
-    let binding = |ident: Ident| if named { quote!(#ident) } else { quote!(_) };
-    let t = time.then(|| {
-        let t = binding(arg("t"));
-        quote!(#t: T,)
+    let binding = |a: Arg| if named { a.ident().into_token_stream() } else { quote!(_) };
+    let time = (time_varying && f.owner() == Trait::Lagrangian).then_some(Arg::Time);
+    let args = time.into_iter().chain(f.args().iter().copied()).map(|a| {
+        let b = binding(a);
+        let ty = match a {
+            Arg::Time => quote!(T),
+            Arg::U => {
+                let v = vector(Dim::Nu);
+                quote!(&#v)
+            }
+            Arg::X => {
+                let nx = 2 * n;
+                quote!(&#private::SVector<T, #nx>)
+            }
+            Arg::Q | Arg::Qd | Arg::Qdd | Arg::Tau => {
+                let v = vector(Dim::N);
+                quote!(&#v)
+            }
+        };
+        quote!(#b: #ty)
     });
-    let args = f.args().iter().map(|a| {
-        let a = binding(a.ident());
-        quote!(#a: &#vector)
-    });
+    let (nu, k) = (dims.nu, dims.k);
     let result = match f.shape() {
         Shape::Scalar => quote!(T),
-        Shape::Vector => vector.clone(),
-        Shape::Matrix => matrix.clone(),
-        Shape::MatrixAndVector => quote!((#matrix, #vector)),
-        Shape::FallibleVector => quote!(#private::Result<#vector, #private::DynamicsError>),
+        Shape::Vector(d) => vector(d),
+        Shape::Matrix(r, c) => matrix(r, c),
+        Shape::MatrixAndVector => {
+            let (m, v) = (matrix(Dim::N, Dim::N), vector(Dim::N));
+            quote!((#m, #v))
+        }
+        Shape::FallibleVector => {
+            let v = vector(Dim::N);
+            quote!(#private::Result<#v, #private::DynamicsError>)
+        }
+        Shape::ResidualJacobians => quote!(#private::ResidualJacobians<T, #n, #nu>),
+        Shape::FallibleConstrained => {
+            quote!(#private::Result<#private::ConstrainedAcceleration<T, #n, #k>, #private::DynamicsError>)
+        }
     };
-    quote!(fn #name(&self, #t #(#args),*) -> #result)
+    quote!(fn #name(&self, #(#args),*) -> #result)
+}
+
+impl Shape {
+    /// The result built from the locals of a function's outputs, in the order the program lists them (matrices
+    /// by rows). The fallible shapes' functions check their results first and write them themselves.
+    pub(super) fn construct(self, private: &TokenStream, dims: Dims, values: &[Ident]) -> TokenStream {
+        let n = dims.n;
+        match self {
+            Shape::Scalar => values[0].to_token_stream(),
+            // A fallible vector's function wraps this in `Ok` after its checks.
+            Shape::Vector(_) | Shape::FallibleVector => vector(private, values),
+            Shape::Matrix(r, c) => matrix(private, dims.of(r), dims.of(c), values),
+            Shape::MatrixAndVector => {
+                let (m, v) = (matrix(private, n, n, &values[..n * n]), vector(private, &values[n * n..]));
+                quote!((#m, #v))
+            }
+            Shape::ResidualJacobians => {
+                let (mass, rest) = values.split_at(n * n);
+                let (position, rest) = rest.split_at(n * n);
+                let (velocity, input) = rest.split_at(n * n);
+                let (mass, position, velocity, input) = (
+                    matrix(private, n, n, mass),
+                    matrix(private, n, n, position),
+                    matrix(private, n, n, velocity),
+                    matrix(private, n, dims.nu, input),
+                );
+                quote!(#private::ResidualJacobians { mass: #mass, position: #position, velocity: #velocity, input: #input })
+            }
+            // The saddle-point blocks, which `constrained_dynamics` solves; never a plain value.
+            Shape::FallibleConstrained => vector(private, values),
+        }
+    }
+}
+
+/// A `rows` × `cols` matrix of the locals `values`, given by rows.
+pub(super) fn matrix(private: &TokenStream, rows: usize, cols: usize, values: &[Ident]) -> TokenStream {
+    // nalgebra stores matrices by column.
+    let columns = (0..cols).map(|j| {
+        let column = (0..rows).map(|i| &values[i * cols + j]);
+        quote!([#(#column),*])
+    });
+    quote!(#private::SMatrix::<T, #rows, #cols>::from_array_storage(#private::ArrayStorage([#(#columns),*])))
+}
+
+/// A vector of the locals `values`.
+pub(super) fn vector(private: &TokenStream, values: &[Ident]) -> TokenStream {
+    let n = values.len();
+    quote!(#private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#values),*]])))
 }
