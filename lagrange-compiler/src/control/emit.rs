@@ -6,25 +6,20 @@
 //! common subexpression is computed once and every local is hygienic; it allocates nothing; it is generic over the
 //! scalar `T: Real` and compiles without warnings under `#![deny(warnings, missing_docs)]`.
 
-use proc_macro2::{Ident, Span, TokenStream};
+use proc_macro2::{Ident, TokenStream};
 use quote::quote;
 
 use super::check::Model;
 use super::lie::{Affine, Bracket, Derived};
+use super::table::{ControlFn, Sizes, signature};
 use crate::emit::shell::Shell;
-use crate::emit::{Loads, emit_program};
+use crate::emit::{Loads, arg, emit_program, rhs_signature};
 use crate::program::{Builder, Node, NodeId, OpCount, Program};
 use crate::symbolic::{Pool, Series, Var};
 
-/// The identifier of a function argument, prefixed like every generated local so that no user constant can turn
-/// it into a pattern.
-fn arg(name: &str) -> Ident {
-    Ident::new(&format!("__{name}"), Span::mixed_site())
-}
-
-/// One emitted function: its name, body and size.
+/// One emitted function: which, its body and size.
 struct Function {
-    name: &'static str,
+    function: ControlFn,
     body: TokenStream,
     count: OpCount,
 }
@@ -41,14 +36,9 @@ struct Emitter<'a> {
 impl Emitter<'_> {
     /// The function computing `outputs`, a `rows × cols` matrix given by rows (a vector when `cols` is 1), from
     /// `x`, and from `u` when `with_input` is set.
-    fn function(
-        &self,
-        name: &'static str,
-        outputs: &[&Series],
-        with_input: bool,
-        rows: usize,
-        cols: usize,
-    ) -> Function {
+    fn function(&self, function: ControlFn, outputs: &[&Series], sizes: Sizes) -> Function {
+        let with_input = function.takes_input();
+        let (rows, cols) = function.size(sizes);
         let krate = self.krate;
         let private = quote!(#krate::__private);
         let (x, u) = (arg("x"), arg("u"));
@@ -88,7 +78,7 @@ impl Emitter<'_> {
         });
         let value =
             quote!(#private::SMatrix::<T, #rows, #cols>::from_array_storage(#private::ArrayStorage([#(#columns),*])));
-        Function { name, body: quote!(#silence_x #silence_u #statements #value), count }
+        Function { function, body: quote!(#silence_x #silence_u #statements #value), count }
     }
 
     fn text(&self, s: &Series) -> String {
@@ -136,33 +126,40 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
     let kinematic = quote!(#krate::kinematic);
     let (nx, nu) = (derived.nx, derived.nu);
     let name = &model.decl.name;
-    let (x, u, value) = (arg("x"), arg("u"), arg("value"));
-    let state = quote!(#private::SVector<T, #nx>);
-    let input = quote!(#private::SVector<T, #nu>);
+    let (t, x, u, value) = (arg("t"), arg("x"), arg("u"), arg("value"));
+    let rhs = rhs_signature(&private, nx, nu, true);
 
     let rows = |m: &[Vec<Series>]| -> Vec<Series> { m.iter().flatten().cloned().collect() };
     let refs = |v: &[Series]| -> Vec<Series> { v.to_vec() };
     let a = rows(&derived.state_jacobian);
     let b = rows(&derived.input_jacobian);
     let f = refs(&derived.dynamics);
-    let mut functions = vec![
-        e.function("dynamics", &f.iter().collect::<Vec<_>>(), true, nx, 1),
-        e.function("state_jacobian", &a.iter().collect::<Vec<_>>(), true, nx, nx),
-        e.function("input_jacobian", &b.iter().collect::<Vec<_>>(), true, nx, nu),
-    ];
     let brackets: &[Bracket] = derived.affine.as_ref().and_then(|a| a.brackets.as_deref()).unwrap_or(&[]);
+    let sizes = Sizes { nx, nu, nb: brackets.len() };
+    let mut functions = vec![
+        e.function(ControlFn::Dynamics, &f.iter().collect::<Vec<_>>(), sizes),
+        e.function(ControlFn::StateJacobian, &a.iter().collect::<Vec<_>>(), sizes),
+        e.function(ControlFn::InputJacobian, &b.iter().collect::<Vec<_>>(), sizes),
+    ];
     if let Some(Affine { drift, fields, .. }) = &derived.affine {
         let g: Vec<&Series> = (0..nx).flat_map(|i| fields.iter().map(move |field| &field[i])).collect();
-        functions.push(e.function("drift", &drift.iter().collect::<Vec<_>>(), false, nx, 1));
-        functions.push(e.function("input_fields", &g, false, nx, nu));
+        functions.push(e.function(ControlFn::Drift, &drift.iter().collect::<Vec<_>>(), sizes));
+        functions.push(e.function(ControlFn::InputFields, &g, sizes));
         if !brackets.is_empty() {
-            let nb = brackets.len();
             let columns: Vec<&Series> = (0..nx).flat_map(|i| brackets.iter().map(move |br| &br.field[i])).collect();
-            functions.push(e.function("brackets", &columns, false, nx, nb));
+            functions.push(e.function(ControlFn::Brackets, &columns, sizes));
         }
     }
-    let body = |f: &str| functions.iter().find(|g| g.name == f).map(|g| g.body.clone()).unwrap_or_default();
-    let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.name, f.count)).collect();
+    // Each function of a trait that was emitted, its signature from the table.
+    let implement = |list: &[ControlFn]| -> TokenStream {
+        let items = list.iter().filter_map(|&f| {
+            let emitted = functions.iter().find(|g| g.function == f)?;
+            let (signature, body) = (signature(f, &private, sizes, true), &emitted.body);
+            Some(quote!(#[inline] #signature { #body }))
+        });
+        quote!(#(#items)*)
+    };
+    let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
     let state_names: Vec<String> = e.states.iter().map(ToString::to_string).collect();
     let input_names: Vec<String> = e.inputs.iter().map(ToString::to_string).collect();
     let struct_def = emit_struct(model, &e, derived, &counts);
@@ -172,18 +169,14 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
         quote!(#private::OperationCount { function: #f, additions: #add, multiplications: #mul, divisions: #div, negations: #neg, calls: #calls })
     });
     let count_len = counts.len();
-    let (dynamics_body, a_body, b_body) = (body("dynamics"), body("state_jacobian"), body("input_jacobian"));
 
     let affine_impl = derived.affine.as_ref().map(|affine| {
         let driftless = affine.drift.iter().all(Series::is_zero);
-        let (drift_body, fields_body) = (body("drift"), body("input_fields"));
+        let functions = implement(&ControlFn::CONTROL_AFFINE);
         quote! {
             impl<T: #private::Real> #kinematic::ControlAffine<#nx, #nu> for #name<T> {
                 const DRIFTLESS: bool = #driftless;
-                #[inline]
-                fn drift(&self, #x: &#state) -> #state { #drift_body }
-                #[inline]
-                fn input_fields(&self, #x: &#state) -> #private::SMatrix<T, #nx, #nu> { #fields_body }
+                #functions
             }
         }
     });
@@ -191,7 +184,7 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
         let nb = brackets.len();
         let names: Vec<&str> = brackets.iter().map(|b| b.name.as_str()).collect();
         let lengths: Vec<usize> = brackets.iter().map(|b| b.length).collect();
-        let brackets_body = body("brackets");
+        let functions = implement(&[ControlFn::Brackets]);
         let inherent = quote! {
             /// The names of the Lie brackets, in the order of the columns of `brackets` (`f` is the drift).
             pub const BRACKETS: [&'static str; #nb] = [#(#names),*];
@@ -200,13 +193,13 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
             impl<T: #private::Real> #kinematic::LieBrackets<#nx, #nu, #nb> for #name<T> {
                 const BRACKETS: [&'static str; #nb] = [#(#names),*];
                 const LENGTHS: [usize; #nb] = [#(#lengths),*];
-                #[inline]
-                fn brackets(&self, #x: &#state) -> #private::SMatrix<T, #nx, #nb> { #brackets_body }
+                #functions
             }
         };
         (inherent, implementation)
     });
     let (bracket_consts, bracket_impl) = bracket_items.unzip();
+    let control_system = implement(&ControlFn::CONTROL_SYSTEM);
     let game_items = super::players::emit(name, &model.players, nx, nu, krate, false);
 
     quote! {
@@ -233,7 +226,8 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
             const INPUTS: [&'static str; #nu] = [#(#input_names),*];
 
             #[inline]
-            fn rhs(&self, _t: T, #x: &#state, #u: &#input) -> #private::Result<#state, #private::DynamicsError> {
+            #rhs {
+                let _ = #t;
                 #private::check_finite("x", #x)?;
                 #private::check_finite("u", #u)?;
                 let #value = <Self as #kinematic::ControlSystem<#nx, #nu>>::dynamics(self, #x, #u);
@@ -243,12 +237,7 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
         }
 
         impl<T: #private::Real> #kinematic::ControlSystem<#nx, #nu> for #name<T> {
-            #[inline]
-            fn dynamics(&self, #x: &#state, #u: &#input) -> #state { #dynamics_body }
-            #[inline]
-            fn state_jacobian(&self, #x: &#state, #u: &#input) -> #private::SMatrix<T, #nx, #nx> { #a_body }
-            #[inline]
-            fn input_jacobian(&self, #x: &#state, #u: &#input) -> #private::SMatrix<T, #nx, #nu> { #b_body }
+            #control_system
         }
 
         #affine_impl

@@ -22,11 +22,13 @@ mod locate;
 mod lower;
 mod players;
 mod sections;
+mod table;
 
 use proc_macro2::TokenStream;
 use quote::quote;
 
 use crate::ctxt::Ctxt;
+use crate::emit::rhs_signature;
 use crate::emit::shell::Shell;
 use crate::front::Options;
 use crate::front::parse::parse_declaration;
@@ -34,6 +36,7 @@ use crate::symbolic::Pool;
 use check::{BodyItem, Model};
 use lie::{Derived, LieError, hall_basis};
 use sections::MAX_BRACKETS;
+use table::{ControlFn, Sizes, signature};
 
 /// Expands `control_system! { ... }` with the default options.
 #[must_use]
@@ -158,36 +161,39 @@ fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
             #bracket_names
         }
     });
-    let state = quote!(#private::SVector<T, #nx>);
-    let input = quote!(#private::SVector<T, #nu>);
     let never = quote!(::core::unimplemented!("this system failed to compile"));
+    let sizes = Sizes { nx, nu, nb: bracket_count.unwrap_or(0) };
+    let stubs = |list: &[ControlFn]| -> TokenStream {
+        let signatures = list.iter().map(|&f| signature(f, &private, sizes, false));
+        quote!(#(#signatures { #never })*)
+    };
+    let (rhs, control, affine) =
+        (rhs_signature(&private, nx, nu, false), stubs(&ControlFn::CONTROL_SYSTEM), stubs(&ControlFn::CONTROL_AFFINE));
     out.extend(quote! {
         impl<T: #private::Real> #private::FirstOrderSystem<#nx, #nu> for #name<T> {
             type Scalar = T;
             const STATES: [&'static str; #nx] = [#(#states),*];
             const INPUTS: [&'static str; #nu] = [#(#inputs),*];
-            fn rhs(&self, _: T, _: &#state, _: &#input) -> #private::Result<#state, #private::DynamicsError> { #never }
+            #rhs { #never }
         }
         impl<T: #private::Real> #kinematic::ControlSystem<#nx, #nu> for #name<T> {
-            fn dynamics(&self, _: &#state, _: &#input) -> #state { #never }
-            fn state_jacobian(&self, _: &#state, _: &#input) -> #private::SMatrix<T, #nx, #nx> { #never }
-            fn input_jacobian(&self, _: &#state, _: &#input) -> #private::SMatrix<T, #nx, #nu> { #never }
+            #control
         }
         impl<T: #private::Real> #kinematic::ControlAffine<#nx, #nu> for #name<T> {
             const DRIFTLESS: bool = true;
-            fn drift(&self, _: &#state) -> #state { #never }
-            fn input_fields(&self, _: &#state) -> #private::SMatrix<T, #nx, #nu> { #never }
+            #affine
         }
     });
     out.extend(players::emit(name, &model.players, nx, nu, krate, true));
     if let Some(nb) = bracket_count {
         let names = vec![""; nb];
         let lengths = vec![1usize; nb];
+        let brackets = stubs(&[ControlFn::Brackets]);
         out.extend(quote! {
             impl<T: #private::Real> #kinematic::LieBrackets<#nx, #nu, #nb> for #name<T> {
                 const BRACKETS: [&'static str; #nb] = [#(#names),*];
                 const LENGTHS: [usize; #nb] = [#(#lengths),*];
-                fn brackets(&self, _: &#state) -> #private::SMatrix<T, #nx, #nb> { #never }
+                #brackets
             }
         });
     }

@@ -246,3 +246,14 @@ pub(crate) fn float_literal(value: f64) -> TokenStream {
         quote!(f64::NEG_INFINITY)
     }
 }
+
+/// `fn rhs(&self, t: T, x: &SVector<T, NX>, u: &SVector<T, NU>) -> Result<SVector<T, NX>, DynamicsError>`, the one
+/// function of the runtime's `FirstOrderSystem` that every macro implements; with `named` false the arguments are
+/// `_`, as in the stubs.
+pub(crate) fn rhs_signature(private: &TokenStream, nx: usize, nu: usize, named: bool) -> TokenStream {
+    let [t, x, u] = ["t", "x", "u"].map(|a| if named { quote::ToTokens::into_token_stream(arg(a)) } else { quote!(_) });
+    quote! {
+        fn rhs(&self, #t: T, #x: &#private::SVector<T, #nx>, #u: &#private::SVector<T, #nu>)
+            -> #private::Result<#private::SVector<T, #nx>, #private::DynamicsError>
+    }
+}

@@ -14,7 +14,7 @@ use super::check::Model;
 use super::system::System;
 use super::table::{Dims, Generated, Local, reserved, signature};
 use crate::emit::shell::Shell;
-use crate::emit::{Loads, SharedEmission, arg, block};
+use crate::emit::{Loads, SharedEmission, arg, block, rhs_signature};
 use crate::program::{Builder, Node, NodeId, OpCount};
 use crate::symbolic::{Pool, Series, Var};
 
@@ -235,6 +235,7 @@ pub(crate) fn emit(
     });
     let count_len = counts.len();
     // The phase-space dynamics of a classic system, u = τ; every other system gets its own from `emit_system`.
+    let rhs = rhs_signature(&private, nx, n, true);
     let first_order = (!extension.first_order).then(|| {
         quote! {
             impl<T: #private::Real> #private::FirstOrderSystem<#nx, #n> for #name<T> {
@@ -243,7 +244,8 @@ pub(crate) fn emit(
                 const INPUTS: [&'static str; #n] = [#(#input_names),*];
 
                 #[inline]
-                fn rhs(&self, _t: T, #x: &#state, #u: &#vector) -> #private::Result<#state, #private::DynamicsError> {
+                #rhs {
+                    let _ = #t;
                     #private::check_finite("x", #x)?;
                     #private::check_finite("u", #u)?;
                     let (#q, #qd) = Self::split_state(#x);

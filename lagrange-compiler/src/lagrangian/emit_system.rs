@@ -22,7 +22,7 @@ use super::check::Model;
 use super::equations::SystemSymbols;
 use super::system::System;
 use super::table::{Arg, Dims, Generated, Local, matrix, signature, vector};
-use crate::emit::{Loads, SharedEmission};
+use crate::emit::{Loads, SharedEmission, rhs_signature};
 use crate::program::{Builder, Node, NodeId, OpCount, Program};
 use crate::symbolic::{Pool, Series, Symbols, Var};
 
@@ -352,7 +352,7 @@ fn first_order_system(e: &Emitter<'_>, model: &Model<'_>, system: &System) -> To
         Arg::Qdd.ident(),
         Arg::Tau.ident(),
     );
-    let state = quote!(#private::SVector<T, #nx>);
+    let rhs = rhs_signature(&private, nx, nu, true);
     let acceleration = match &system.constraints {
         Some(c) => {
             let k = c.velocity.len();
@@ -378,7 +378,7 @@ fn first_order_system(e: &Emitter<'_>, model: &Model<'_>, system: &System) -> To
             const INPUTS: [&'static str; #nu] = [#(#input_names),*];
 
             #[inline]
-            fn rhs(&self, #t: T, #x: &#state, #u: &#private::SVector<T, #nu>) -> #private::Result<#state, #private::DynamicsError> {
+            #rhs {
                 #private::check_finite("x", #x)?;
                 #private::check_finite("u", #u)?;
                 let (#q, #qd) = Self::split_state(#x);

@@ -7,6 +7,7 @@ use quote::quote;
 use super::check::{BodyItem, Model};
 use super::sections::Section;
 use super::table::{Dims, Generated, signature};
+use crate::emit::rhs_signature;
 use crate::emit::shell::Shell;
 
 /// The struct and trait implementations with bodies that are never run, emitted next to the errors.
@@ -71,7 +72,6 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
             BodyItem::Expr { .. } | BodyItem::List { .. } => {}
         }
     }
-    let uvector = quote!(#private::SVector<T, #nu>);
     let never = quote!(::core::unimplemented!("this system failed to compile"));
     let dims = Dims { n, nu, k: constraints };
     // Every function of a trait from the one table, forward and inverse dynamics too (the trait's defaults
@@ -114,13 +114,14 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
         }
     };
     let actuated = stubs(&mut Generated::ACTUATED.into_iter());
+    let rhs = rhs_signature(&private, nx, nu, false);
     quote! {
         #lagrangian
         impl<T: #private::Real> #private::FirstOrderSystem<#nx, #nu> for #name<T> {
             type Scalar = T;
             const STATES: [&'static str; #nx] = [#(#states),*];
             const INPUTS: [&'static str; #nu] = [#(#inputs),*];
-            fn rhs(&self, _: T, _: &#private::SVector<T, #nx>, _: &#uvector) -> #private::Result<#private::SVector<T, #nx>, #private::DynamicsError> { #never }
+            #rhs { #never }
         }
         impl<T: #private::Real> #private::Actuated<#n, #nx, #nu> for #name<T> {
             #actuated
