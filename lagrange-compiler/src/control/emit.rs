@@ -14,8 +14,9 @@ use super::lie::{Affine, Bracket, Derived};
 use super::table::{ControlFn, Sizes, signature};
 use crate::emit::shell::Shell;
 use crate::emit::{Loads, arg, emit_program, rhs_signature};
+use crate::front::variables::Variables;
 use crate::program::{Builder, Node, NodeId, OpCount, Program};
-use crate::symbolic::{Pool, Series, Var};
+use crate::symbolic::{Names as _, Pool, Series, Var};
 
 /// One emitted function: which, its body and size.
 struct Function {
@@ -28,8 +29,9 @@ struct Function {
 struct Emitter<'a> {
     pool: &'a Pool,
     krate: &'a TokenStream,
-    states: Vec<&'a Ident>,
-    inputs: Vec<&'a Ident>,
+    /// The one table of the declaration's variables.
+    variables: Variables,
+    /// The parameters' identifiers, which keep the spans the user wrote for `self.<parameter>`.
     parameters: Vec<&'a Ident>,
 }
 
@@ -50,15 +52,15 @@ impl Emitter<'_> {
             match v {
                 Var::Coord(i) => {
                     let i = i as usize;
-                    (self.states[i].to_string(), quote!(#x[#i]))
+                    (self.variables.local(v), quote!(#x[#i]))
                 }
                 Var::Input(k) => {
                     let k = k as usize;
-                    (self.inputs[k].to_string(), quote!(#u[#k]))
+                    (self.variables.local(v), quote!(#u[#k]))
                 }
                 Var::Param(j) => {
                     let p = self.parameters[j as usize];
-                    (p.to_string(), quote!(self.#p))
+                    (self.variables.local(v), quote!(self.#p))
                 }
                 // Lowering rejects `dot` and `t`, and control systems have no accelerations or generalized forces,
                 // so these never occur.
@@ -82,15 +84,7 @@ impl Emitter<'_> {
     }
 
     fn text(&self, s: &Series) -> String {
-        self.pool.to_text(s, &|v: Var| match v {
-            Var::Coord(i) => self.states[i as usize].to_string(),
-            Var::Input(k) => self.inputs[k as usize].to_string(),
-            Var::Param(j) => self.parameters[j as usize].to_string(),
-            Var::Vel(i) => format!("dot(q{i})"),
-            Var::Time => "t".to_owned(),
-            Var::Acc(i) => format!("ddot(q{i})"),
-            Var::Force(i) => format!("tau{i}"),
-        })
+        self.pool.to_text(s, &self.variables)
     }
 
     fn vector_text(&self, field: &[Series]) -> String {
@@ -115,11 +109,14 @@ fn used(program: &Program, outputs: &[NodeId]) -> (bool, bool) {
 
 /// Emits the struct, its inherent items and the runtime's control traits.
 pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &TokenStream) -> TokenStream {
+    let names =
+        |list: &[&crate::front::ast::NameDecl]| -> Vec<String> { list.iter().map(|n| n.name.to_string()).collect() };
+    let (states, inputs) = (names(&model.states), names(&model.inputs));
+    let parameters: Vec<String> = model.parameters.iter().map(|p| p.decl.name.to_string()).collect();
     let e = Emitter {
         pool,
         krate,
-        states: model.states.iter().map(|n| &n.name).collect(),
-        inputs: model.inputs.iter().map(|n| &n.name).collect(),
+        variables: Variables::new(&states, &parameters, &inputs),
         parameters: model.parameters.iter().map(|p| &p.decl.name).collect(),
     };
     let private = quote!(#krate::__private);
@@ -160,8 +157,7 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
         quote!(#(#items)*)
     };
     let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
-    let state_names: Vec<String> = e.states.iter().map(ToString::to_string).collect();
-    let input_names: Vec<String> = e.inputs.iter().map(ToString::to_string).collect();
+    let (state_names, input_names) = (states, inputs);
     let struct_def = emit_struct(model, &e, derived, &counts);
 
     let count_items = counts.iter().map(|(f, c)| {
@@ -257,7 +253,7 @@ fn emit_struct(
     let (attrs, vis, name) = (&decl.attrs, &decl.vis, &decl.name);
     let mut doc = vec![String::new(), "# Derived".to_owned(), String::new(), "```text".to_owned()];
     for (i, f) in derived.dynamics.iter().enumerate() {
-        doc.push(format!("dot({}) = {}", e.states[i], e.text(f)));
+        doc.push(format!("dot({}) = {}", e.variables.name(Var::Coord(i as u16)), e.text(f)));
     }
     match &derived.affine {
         Some(affine) => {
@@ -268,7 +264,7 @@ fn emit_struct(
                 doc.push(format!("drift f = {}", e.vector_text(&affine.drift)));
             }
             for (k, g) in affine.fields.iter().enumerate() {
-                doc.push(format!("g{} ({}) = {}", k + 1, e.inputs[k], e.vector_text(g)));
+                doc.push(format!("g{} ({}) = {}", k + 1, e.variables.name(Var::Input(k as u16)), e.vector_text(g)));
             }
             for b in affine.brackets.iter().flatten().filter(|b| b.length > 1) {
                 doc.push(format!("{} = {}", b.name, e.vector_text(&b.field)));
@@ -280,7 +276,7 @@ fn emit_struct(
         }
     }
     if !model.players.is_empty() {
-        let inputs: Vec<String> = e.inputs.iter().map(ToString::to_string).collect();
+        let inputs = e.variables.inputs();
         doc.push(String::new());
         doc.extend(super::players::doc_lines(&model.players, &inputs));
     }

@@ -15,6 +15,7 @@ pub(crate) mod namespace;
 pub(crate) mod parse;
 pub(crate) mod scope;
 pub(crate) mod symbol;
+pub(crate) mod variables;
 
 use std::fmt::Display;
 use std::hash::Hash;

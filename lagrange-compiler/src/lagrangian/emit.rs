@@ -15,47 +15,43 @@ use super::system::System;
 use super::table::{Dims, Generated, Local, reserved, signature};
 use crate::emit::shell::Shell;
 use crate::emit::{Loads, SharedEmission, arg, block, rhs_signature};
+use crate::front::variables::Variables;
 use crate::program::{Builder, Node, NodeId, OpCount};
-use crate::symbolic::{Pool, Series, Var};
+use crate::symbolic::{Names as _, Pool, Series, Var};
 
-/// What the emitter needs to know about names.
+/// What the emitter needs to know about names: the variables' table, and the parameters' identifiers, which
+/// keep the spans the user wrote for `self.<parameter>`.
 pub(crate) struct Names<'a> {
     /// The path of the facade crate, `::lagrange` unless configured otherwise.
-    pub krate: TokenStream,
-    /// The coordinates' names.
-    pub coordinates: Vec<&'a Ident>,
-    /// The parameters' names.
-    pub parameters: Vec<&'a Ident>,
-    /// The inputs' names.
-    pub inputs: &'a [String],
+    pub(crate) krate: TokenStream,
+    /// The parameters' identifiers.
+    pub(crate) parameters: Vec<&'a Ident>,
+    /// The one table of the declaration's variables.
+    pub(crate) variables: &'a Variables,
 }
 
 /// How a mechanical system's functions read their variables: `q`, `qd`, `self.<parameter>`, `qdd` for
 /// accelerations, `tau` for generalized forces, `u` for inputs and `t` for time.
 fn mechanical_load<'n>(names: &'n Names<'n>) -> impl Fn(Var) -> (String, TokenStream) + 'n {
     move |v| {
-        let coordinate =
-            |k: u16| names.coordinates.get(usize::from(k)).map_or_else(|| k.to_string(), ToString::to_string);
-        let (argument, name, k) = match v {
+        let local = names.variables.local(v);
+        let (argument, k) = match v {
             Var::Param(k) => {
                 let p = names.parameters[k as usize];
-                return (p.to_string(), quote!(self.#p));
+                return (local, quote!(self.#p));
             }
             Var::Time => {
                 let t = arg("t");
-                return ("time".to_owned(), quote!(#t));
+                return (local, quote!(#t));
             }
-            Var::Coord(k) => ("q", coordinate(k), k),
-            Var::Vel(k) => ("qd", format!("dot_{}", coordinate(k)), k),
-            Var::Acc(k) => ("qdd", format!("ddot_{}", coordinate(k)), k),
-            Var::Force(k) => ("tau", format!("tau_{}", coordinate(k)), k),
-            Var::Input(k) => {
-                let name = names.inputs.get(usize::from(k)).cloned().unwrap_or_else(|| format!("u{k}"));
-                ("u", name, k)
-            }
+            Var::Coord(k) => ("q", k),
+            Var::Vel(k) => ("qd", k),
+            Var::Acc(k) => ("qdd", k),
+            Var::Force(k) => ("tau", k),
+            Var::Input(k) => ("u", k),
         };
         let (a, k) = (arg(argument), usize::from(k));
-        (name, quote!(#a[#k]))
+        (local, quote!(#a[#k]))
     }
 }
 
@@ -81,16 +77,13 @@ pub(crate) fn emit(
     pool: &Pool,
     model: &Model<'_>,
     system: &System,
+    variables: &Variables,
     krate: &TokenStream,
 ) -> (TokenStream, Vec<(&'static str, OpCount)>) {
     let derived = &system.derived;
     let plan = super::emit_system::plan(pool, system);
-    let names = Names {
-        krate: krate.clone(),
-        coordinates: model.coordinates.iter().map(|c| &c.name).collect(),
-        parameters: model.parameters.iter().map(|p| &p.decl.name).collect(),
-        inputs: &system.inputs,
-    };
+    let names =
+        Names { krate: krate.clone(), parameters: model.parameters.iter().map(|p| &p.decl.name).collect(), variables };
     let n = derived.n;
     let dims = Dims { n, nu: system.forces.inputs, k: 0 };
     let private = quote!(#krate::__private);
@@ -176,6 +169,7 @@ pub(crate) fn emit(
         pool,
         model,
         system,
+        variables,
         krate,
         &plan,
         super::emit_system::Shared { program: &program, emission: &shared, loads: &loads, outputs: &planned },
@@ -205,10 +199,9 @@ pub(crate) fn emit(
         functions.push(Emitted { function: Generated::ExplicitMomentumRate, body, count: OpCount::default() });
     }
 
-    let coordinate_names: Vec<String> = names.coordinates.iter().map(ToString::to_string).collect();
-    let state_names: Vec<String> =
-        coordinate_names.iter().cloned().chain(coordinate_names.iter().map(|c| format!("dot({c})"))).collect();
-    let input_names: Vec<String> = coordinate_names.iter().map(|c| format!("tau_{c}")).collect();
+    let coordinate_names: Vec<&str> = variables.coordinates().collect();
+    let state_names = variables.states();
+    let input_names = variables.inputs();
     let nx = 2 * n;
     let state = quote!(#private::SVector<T, #nx>);
     let counts: Vec<(&'static str, OpCount)> = functions
@@ -334,7 +327,7 @@ fn forward_body(
     let resolution = Local::Resolution.ident();
     let inputs = quote!([("q", #q), ("qd", #qd), ("tau", #tau)]);
     let checks = d.iter().zip(diagonal).enumerate().map(|(k, (dk, mkk))| {
-        let coordinate = names.coordinates[k].to_string();
+        let coordinate = names.variables.name(Var::Coord(index(k)));
         // NaN fails the test, comparing as unordered; `abs` is not needed, since with the earlier pivots positive
         // d_k ≤ m_kk, so a negative m_kk fails too.
         quote! {
@@ -376,15 +369,12 @@ fn emit_struct(
     let private = quote!(#krate::__private);
     let decl = model.decl;
     let (attrs, vis, name) = (&decl.attrs, &decl.vis, &decl.name);
-    let symbols = crate::symbolic::Symbols::new(
-        names.coordinates.iter().map(ToString::to_string).collect(),
-        names.parameters.iter().map(ToString::to_string).collect(),
-    );
-    let mut equations = super::equations::equations(pool, derived, &symbols, super::equations::MAX_SHOWN_TERMS);
+    let symbols = names.variables;
+    let mut equations = super::equations::equations(pool, derived, symbols, super::equations::MAX_SHOWN_TERMS);
     equations.equations.extend(super::equations::system_equations(
         pool,
         system,
-        &symbols,
+        symbols,
         super::equations::MAX_SHOWN_TERMS,
     ));
     // The equations as text, which reads anywhere, then in LaTeX, which the README's KaTeX header renders.

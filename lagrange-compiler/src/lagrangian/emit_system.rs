@@ -19,12 +19,12 @@ use proc_macro2::{Group, Ident, TokenStream};
 use quote::quote;
 
 use super::check::Model;
-use super::equations::SystemSymbols;
 use super::system::System;
 use super::table::{Arg, Dims, Generated, Local, matrix, signature, vector};
 use crate::emit::{Loads, SharedEmission, rhs_signature};
+use crate::front::variables::Variables;
 use crate::program::{Builder, Node, NodeId, OpCount, Program};
-use crate::symbolic::{Pool, Series, Symbols, Var};
+use crate::symbolic::{Pool, Series, Var};
 
 /// The functions emitted here, planned before any is built: each one's name, outputs and arguments. Their outputs
 /// join the program of [`crate::emit`], so a subexpression shared with M, C or g (M itself, in the residual's
@@ -109,8 +109,7 @@ pub(super) struct Shared<'a> {
 /// What every function of one system shares.
 struct Emitter<'a> {
     krate: &'a TokenStream,
-    coordinates: Vec<String>,
-    parameters: Vec<&'a Ident>,
+    variables: &'a Variables,
     plan: &'a Plan,
     shared: Shared<'a>,
 }
@@ -192,24 +191,19 @@ pub(super) fn emit_system(
     pool: &Pool,
     model: &Model<'_>,
     system: &System,
+    variables: &Variables,
     krate: &TokenStream,
     plan: &Plan,
     shared: Shared<'_>,
 ) -> Emitted {
-    let coordinates: Vec<String> = model.coordinates.iter().map(|c| c.name.to_string()).collect();
+    let coordinates: Vec<&str> = variables.coordinates().collect();
     let counts: Vec<(&'static str, OpCount)> = plan
         .functions
         .iter()
         .zip(shared.outputs)
         .map(|(f, ids)| (f.function.name(), shared.program.count(ids)))
         .collect();
-    let e = Emitter {
-        krate,
-        coordinates: coordinates.clone(),
-        parameters: model.parameters.iter().map(|p| &p.decl.name).collect(),
-        plan,
-        shared,
-    };
+    let e = Emitter { krate, variables, plan, shared };
     let private = e.private();
     let name = &model.decl.name;
     let derived = &system.derived;
@@ -251,8 +245,11 @@ pub(super) fn emit_system(
         None => {
             let linearize = functions(&Generated::LINEARIZE);
             let hamiltonian = functions(&Generated::HAMILTONIAN);
-            let canonical_states: Vec<String> =
-                coordinates.iter().cloned().chain(coordinates.iter().map(|c| format!("p_{c}"))).collect();
+            let canonical_states: Vec<String> = coordinates
+                .iter()
+                .map(|c| (*c).to_owned())
+                .chain(coordinates.iter().map(|c| format!("p_{c}")))
+                .collect();
             tokens.extend(quote! {
                 impl<T: #private::Real> #private::Linearize<#n, #nx, #nu> for #name<T> {
                     #linearize
@@ -266,12 +263,10 @@ pub(super) fn emit_system(
         }
         Some(c) => {
             let holonomic = c.holonomic;
-            let symbols = Symbols::new(coordinates.clone(), e.parameters.iter().map(ToString::to_string).collect());
-            let names = SystemSymbols::new(&symbols, &system.inputs);
             let texts: Vec<String> = (0..k)
                 .map(|r| {
                     let s = if r < holonomic { &c.position[r] } else { &c.velocity[r] };
-                    format!("{} = 0", pool.to_text(s, &names))
+                    format!("{} = 0", pool.to_text(s, variables))
                 })
                 .collect();
             let constrained = functions(&Generated::CONSTRAINED);
@@ -340,9 +335,8 @@ fn first_order_system(e: &Emitter<'_>, model: &Model<'_>, system: &System) -> To
     let name = &model.decl.name;
     let (n, nu) = (system.derived.n, system.forces.inputs);
     let nx = 2 * n;
-    let state_names: Vec<String> =
-        e.coordinates.iter().cloned().chain(e.coordinates.iter().map(|c| format!("dot({c})"))).collect();
-    let input_names = &system.inputs;
+    let state_names = e.variables.states();
+    let input_names = e.variables.inputs();
     let (t, x, u, q, qd, qdd, tau) = (
         Arg::Time.ident(),
         Arg::X.ident(),

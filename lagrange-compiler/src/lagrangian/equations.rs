@@ -18,7 +18,8 @@ use std::fmt;
 
 use super::mechanics::Derived;
 use super::system::System;
-use crate::symbolic::{LatexNames, Names, Pool, Series, Symbols, Var};
+use crate::front::variables::Variables;
+use crate::symbolic::{LatexNames, Pool, Series};
 
 /// One derived equation: a named quantity and its value.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -99,7 +100,7 @@ fn subscript(n: usize, indices: &[usize]) -> String {
 /// The equations of a derived system whose variables are named by `symbols`, each cut after `max_terms` terms
 /// (`usize::MAX` for all of them, [`MAX_SHOWN_TERMS`] for what the generated code embeds).
 #[must_use]
-pub(crate) fn equations(pool: &Pool, derived: &Derived, symbols: &Symbols, max_terms: usize) -> Equations {
+pub(crate) fn equations(pool: &Pool, derived: &Derived, symbols: &Variables, max_terms: usize) -> Equations {
     let n = derived.n;
     let mut list = Vec::new();
     let mut push = |name: String, symbol: String, s: &Series| {
@@ -166,48 +167,13 @@ fn equation(
     }
 }
 
-/// The names of a system's variables with its inputs named as declared (`tau_x` for the generalized force on `x`
-/// when the inputs are not declared).
-pub(crate) struct SystemSymbols<'a> {
-    symbols: &'a Symbols,
-    inputs: Vec<(String, String)>,
-}
-
-impl<'a> SystemSymbols<'a> {
-    /// The names of `symbols` with these inputs.
-    #[must_use]
-    pub(crate) fn new(symbols: &'a Symbols, inputs: &[String]) -> SystemSymbols<'a> {
-        let inputs = inputs.iter().map(|u| (u.clone(), crate::symbolic::latex::identifier(u))).collect();
-        SystemSymbols { symbols, inputs }
-    }
-}
-
-impl Names for SystemSymbols<'_> {
-    fn name(&self, v: Var) -> String {
-        match v {
-            Var::Input(i) if usize::from(i) < self.inputs.len() => self.inputs[usize::from(i)].0.clone(),
-            _ => self.symbols.name(v),
-        }
-    }
-}
-
-impl LatexNames for SystemSymbols<'_> {
-    fn latex(&self, v: Var) -> String {
-        match v {
-            Var::Input(i) if usize::from(i) < self.inputs.len() => self.inputs[usize::from(i)].1.clone(),
-            _ => self.symbols.latex(v),
-        }
-    }
-}
-
 /// The equations of the newer sections (see the module documentation), after those of [`equations`].
 #[must_use]
-pub(crate) fn system_equations(pool: &Pool, system: &System, symbols: &Symbols, max_terms: usize) -> Vec<Equation> {
-    let names = SystemSymbols::new(symbols, &system.inputs);
+pub(crate) fn system_equations(pool: &Pool, system: &System, names: &Variables, max_terms: usize) -> Vec<Equation> {
     let n = system.derived.n;
     let mut list = Vec::new();
     let mut push = |name: String, symbol: String, s: &Series| {
-        list.push(equation(pool, name, symbol, s, &names, max_terms));
+        list.push(equation(pool, name, symbol, s, names, max_terms));
     };
     if system.derived.time_varying {
         for i in 0..n {
@@ -261,8 +227,9 @@ mod tests {
     use crate::ctxt::Ctxt;
     use crate::front::lower::lower;
     use crate::front::scope::Scope;
+    use crate::front::variables::Variables;
     use crate::lagrangian::mechanics::{Energies, derive};
-    use crate::symbolic::{Pool, Series, Symbols};
+    use crate::symbolic::{Pool, Series};
 
     /// The equations of a one-coordinate system `x` with parameters `m` and `k`, cut after `max_terms` terms.
     fn derived(kinetic: &str, potential: &str, max_terms: usize) -> super::Equations {
@@ -277,7 +244,7 @@ mod tests {
         let energies = Energies { kinetic: series(kinetic), potential: series(potential), dissipation: Series::zero() };
         cx.check().expect("no errors");
         let derived = derive(&mut pool, 1, energies).expect("the system derives");
-        equations(&pool, &derived, &Symbols::new(names(&["x"]), names(&["m", "k"])), max_terms)
+        equations(&pool, &derived, &Variables::new(&names(&["x"]), &names(&["m", "k"]), &[]), max_terms)
     }
 
     #[test]

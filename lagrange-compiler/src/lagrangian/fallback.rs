@@ -9,6 +9,7 @@ use super::sections::Section;
 use super::table::{Dims, Generated, signature};
 use crate::emit::rhs_signature;
 use crate::emit::shell::Shell;
+use crate::front::variables::Variables;
 
 /// The struct and trait implementations with bodies that are never run, emitted next to the errors.
 pub(super) fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
@@ -52,12 +53,14 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
     let name = &model.decl.name;
     let nx = 2 * n;
     let names: Vec<String> = model.coordinates.iter().map(|c| c.name.to_string()).collect();
-    let states: Vec<String> = names.iter().cloned().chain(names.iter().map(|c| format!("dot({c})"))).collect();
     let inputs: Vec<String> = if model.has_inputs && !model.inputs.is_empty() {
         model.inputs.iter().map(|u| u.name.to_string()).collect()
     } else {
         names.iter().map(|c| format!("tau_{c}")).collect()
     };
+    // The stub's names only need the right number of entries; the table gives them as the real system would.
+    let variables = Variables::new(&names, &[], &inputs);
+    let states = variables.states();
     let nu = inputs.len();
     let (mut time_varying, mut constraints) = (false, 0usize);
     for item in &model.body {

@@ -35,8 +35,9 @@ use proc_macro2::TokenStream;
 
 use crate::front::Options;
 use crate::front::parse::parse_declaration;
+use crate::front::variables::Variables;
 use crate::program::OpCount;
-use crate::symbolic::{Pool, Symbols};
+use crate::symbolic::Pool;
 use check::{Model, check};
 use derive::derive_model;
 use equations::Equations;
@@ -69,7 +70,14 @@ fn generate(
     system: &System,
     krate: &TokenStream,
 ) -> (TokenStream, Vec<(&'static str, OpCount)>) {
-    emit::emit(pool, model, system, krate)
+    emit::emit(pool, model, system, &variables(model, system), krate)
+}
+
+/// The one table of the declaration's variables, which every printer and emitter reads.
+fn variables(model: &Model<'_>, system: &System) -> Variables {
+    let coordinates: Vec<String> = model.coordinates.iter().map(|c| c.name.to_string()).collect();
+    let parameters: Vec<String> = model.parameters.iter().map(|p| p.decl.name.to_string()).collect();
+    Variables::new(&coordinates, &parameters, &system.inputs)
 }
 
 /// What a successful expansion produced, for tools and benchmarks: the code, the size of each function and the
@@ -108,10 +116,7 @@ pub fn report_with(input: TokenStream, options: &Options) -> Result<Report, syn:
             && !cx.has_errors()
         {
             let (tokens, counts) = generate(&pool, &model, &system, &options.krate);
-            let symbols = Symbols::new(
-                model.coordinates.iter().map(|c| c.name.to_string()).collect(),
-                model.parameters.iter().map(|p| p.decl.name.to_string()).collect(),
-            );
+            let symbols = variables(&model, &system);
             let mut equations = equations::equations(&pool, &system.derived, &symbols, usize::MAX);
             equations.equations.extend(equations::system_equations(&pool, &system, &symbols, usize::MAX));
             result = Some(Report { name: decl.name.to_string(), tokens, counts, equations });

@@ -43,67 +43,6 @@ impl LatexNames for () {
     }
 }
 
-/// The names of a declaration's variables, plain as written (`th1`, `dot(th1)`) and in LaTeX by [`identifier`].
-///
-/// Every name is computed once, when the table is made: printing looks names up for every factor of every term.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct Symbols {
-    coordinates: Vec<String>,
-    parameters: Vec<String>,
-    velocities: Vec<String>,
-    coordinates_latex: Vec<String>,
-    velocities_latex: Vec<String>,
-    parameters_latex: Vec<String>,
-}
-
-impl Symbols {
-    /// The names of a system with these coordinates and parameters, in declaration order.
-    #[must_use]
-    pub(crate) fn new(coordinates: Vec<String>, parameters: Vec<String>) -> Symbols {
-        Symbols {
-            velocities: coordinates.iter().map(|c| format!("dot({c})")).collect(),
-            coordinates_latex: coordinates.iter().map(|c| identifier(c)).collect(),
-            velocities_latex: coordinates.iter().map(|c| dotted(c)).collect(),
-            parameters_latex: parameters.iter().map(|p| identifier(p)).collect(),
-            coordinates,
-            parameters,
-        }
-    }
-}
-
-/// The name at an index, or a numbered fallback for a variable the table does not know.
-fn lookup(names: &[String], i: u16, fallback: impl FnOnce() -> String) -> String {
-    names.get(usize::from(i)).cloned().unwrap_or_else(fallback)
-}
-
-impl Names for Symbols {
-    fn name(&self, v: Var) -> String {
-        match v {
-            Var::Coord(i) => lookup(&self.coordinates, i, || format!("q{i}")),
-            Var::Vel(i) => lookup(&self.velocities, i, || format!("dot(q{i})")),
-            Var::Param(i) => lookup(&self.parameters, i, || format!("p{i}")),
-            Var::Time => "t".to_owned(),
-            Var::Input(i) => format!("u{i}"),
-            Var::Acc(i) => format!("ddot(q{i})"),
-            Var::Force(i) => format!("tau{i}"),
-        }
-    }
-}
-
-impl LatexNames for Symbols {
-    fn latex(&self, v: Var) -> String {
-        match v {
-            Var::Coord(i) => lookup(&self.coordinates_latex, i, || format!("q_{{{i}}}")),
-            Var::Vel(i) => lookup(&self.velocities_latex, i, || format!("\\dot{{q}}_{{{i}}}")),
-            Var::Param(i) => lookup(&self.parameters_latex, i, || format!("p_{{{i}}}")),
-            Var::Time => "t".to_owned(),
-            Var::Input(i) => format!("u_{{{i}}}"),
-            Var::Acc(i) => format!("\\ddot{{q}}_{{{i}}}"),
-            Var::Force(i) => format!("\\tau_{{{i}}}"),
-        }
-    }
-}
-
 /// The Greek letters LaTeX has commands for, by name; `th` is the usual abbreviation of theta.
 const GREEK: [&str; 34] = [
     "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa", "lambda", "mu", "nu", "xi",
@@ -327,10 +266,11 @@ fn trig_latex(trig: &Trig, names: &dyn LatexNames) -> String {
 mod tests {
     use std::collections::HashSet;
 
-    use super::{Symbols, dotted, identifier};
+    use super::{dotted, identifier};
     use crate::ctxt::Ctxt;
     use crate::front::lower::lower;
     use crate::front::scope::Scope;
+    use crate::front::variables::Variables;
     use crate::symbolic::{Pool, Series};
 
     const COORDINATES: [&str; 3] = ["th1", "th2", "x"];
@@ -346,8 +286,8 @@ mod tests {
         value.expect("no errors means a value").series
     }
 
-    fn symbols() -> Symbols {
-        Symbols::new(COORDINATES.map(String::from).to_vec(), PARAMETERS.map(String::from).to_vec())
+    fn symbols() -> Variables {
+        Variables::new(&COORDINATES.map(String::from), &PARAMETERS.map(String::from), &[])
     }
 
     /// Checks the text and the LaTeX of `input` in normal form.

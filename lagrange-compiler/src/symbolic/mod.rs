@@ -32,7 +32,7 @@ use crate::hash::FxHashMap;
 use std::fmt;
 
 pub use coeff::Coeff;
-pub(crate) use latex::{LatexNames, Symbols};
+pub(crate) use latex::LatexNames;
 pub(crate) use print::Names;
 pub(crate) use trig::Trig;
 pub use trig::TrigKind;
