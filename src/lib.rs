@@ -18,6 +18,10 @@ pub mod prelude {
     pub use lagrange_runtime::{
         Actuated, Constrained, Hamiltonian, HamiltonianFlow, Linearize, SolveError, Stability, TimeVaryingLagrangian,
     };
+    // Long runs and stiff systems: the symplectic methods and their derivatives.
+    pub use lagrange_runtime::{
+        CanonicalIntegrator, GeneralizedLeapfrog, StormerVerlet, Variational, VariationalDerivatives,
+    };
     pub use lagrange_runtime::{
         ConstantInput, ControlAffine, ControlSystem, Controller, DormandPrince, DynamicsError, Euler, Event,
         EventIntegrator, FirstOrderSystem, Game, IntegrationError, IntegrationFailure, Integrator, Lagrangian,

@@ -121,6 +121,38 @@ pub enum IntegrationError {
         /// The limit that was reached.
         steps: usize,
     },
+    /// Newton's method for the implicit equations of a step (a variational or implicit symplectic step, the stages
+    /// of Radau IIA) did not bring the residual below its tolerance within its iteration limit.
+    ///
+    /// A fixed-step method returns it at once; an adaptive one first retries with smaller steps and returns it
+    /// only when the step size underflows.
+    #[error("Newton's method did not converge at t = {t}: after {iterations} iterations the residual is {residual:e}")]
+    NewtonNotConverged {
+        /// The time at the start of the step.
+        t: f64,
+        /// The iterations done.
+        iterations: usize,
+        /// The norm of the last residual (for the methods in momentum form, in the units of the momenta; for Radau
+        /// IIA, the scaled norm of the last Newton correction).
+        residual: f64,
+    },
+    /// The linear system of a Newton iteration was singular or not finite, so no correction could be computed.
+    #[error("singular Newton matrix at t = {t} (iteration {iteration})")]
+    SingularNewtonMatrix {
+        /// The time at the start of the step.
+        t: f64,
+        /// The iteration at which the factorization failed.
+        iteration: usize,
+    },
+    /// A method that needs a constant mass matrix (Störmer-Verlet) met a configuration where M(q, t) differs from
+    /// M(q₀, t₀).
+    #[error("the mass matrix is not constant: at t = {t} it differs from its initial value by {change:e} (relative)")]
+    MassMatrixNotConstant {
+        /// The time of the configuration.
+        t: f64,
+        /// The largest entry of |M(q, t) − M(q₀, t₀)| relative to the largest entry of M(q₀, t₀).
+        change: f64,
+    },
     /// An argument or option was rejected before the integration started.
     #[error("invalid argument: {reason}")]
     InvalidArgument {
@@ -137,7 +169,10 @@ impl IntegrationError {
             Self::Dynamics { t, .. }
             | Self::NonFiniteState { t, .. }
             | Self::StepSizeUnderflow { t, .. }
-            | Self::TooManySteps { t, .. } => Some(t),
+            | Self::TooManySteps { t, .. }
+            | Self::NewtonNotConverged { t, .. }
+            | Self::SingularNewtonMatrix { t, .. }
+            | Self::MassMatrixNotConstant { t, .. } => Some(t),
             Self::InvalidArgument { .. } => None,
         }
     }

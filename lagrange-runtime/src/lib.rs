@@ -34,8 +34,9 @@ pub use error::{DynamicsError, IntegrationError, IntegrationFailure, SolveError}
 pub use game::{Game, Player, Strategy, strategy};
 pub use hamilton::{Hamiltonian, HamiltonianFlow};
 pub use integrate::{
-    Crossing, Direction, DormandPrince, Euler, Event, EventIntegrator, EventSolution, Integrator, Rk4, Stats,
-    Trajectory,
+    CanonicalIntegrator, Crossing, Direction, DormandPrince, Euler, Event, EventIntegrator, EventSolution,
+    GeneralizedLeapfrog, Integrator, NewtonOptions, Rk4, Stats, StormerVerlet, Trajectory, Variational,
+    VariationalDerivatives,
 };
 pub use kinematic::{ControlAffine, ControlSystem, Controllability, LieBrackets, RankReport, integrate_piecewise};
 pub use linearize::{Equilibrium, Linearization, Linearize, Lqr, ResidualJacobians, Stability};
@@ -50,9 +51,10 @@ pub use time_varying::TimeVaryingLagrangian;
 pub mod __private {
     pub use crate::linalg::{check_finite, check_output, check_pivot, cholesky_solve, pivot_error, pivot_resolution};
     pub use crate::scalar::{Real, constant, to_f64};
+    pub use crate::integrate::CanonicalForceJacobians;
     pub use crate::{
-        Actuated, Constrained, ConstrainedAcceleration, Hamiltonian, Linearize, ResidualJacobians,
-        TimeVaryingLagrangian, saddle_point_solve,
+        Actuated, Constrained, ConstrainedAcceleration, Hamiltonian, Linearize,
+        ResidualJacobians, TimeVaryingLagrangian, VariationalDerivatives, saddle_point_solve,
     };
     pub use crate::{DynamicsError, Equation, Equations, FirstOrderSystem, Lagrangian, OperationCount};
     pub use core::clone::Clone;

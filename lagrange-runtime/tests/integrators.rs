@@ -193,7 +193,7 @@ enum Cost {
 /// Checks the invariants of a successful trajectory: it starts at x₀, ends exactly on t₁, moves monotonically in
 /// the direction of integration, and its statistics match the method's cost exactly.
 fn check_trajectory<const NX: usize>(name: &str, trajectory: &Trajectory<f64, NX>, span: (f64, f64), cost: Cost) {
-    let Stats { rhs_evaluations, accepted_steps, rejected_steps } = trajectory.stats;
+    let Stats { rhs_evaluations, accepted_steps, rejected_steps, .. } = trajectory.stats;
     assert_eq!(trajectory.times.len(), trajectory.states.len(), "{name}");
     assert_eq!(trajectory.times[0], span.0, "{name}: first time");
     assert_eq!(trajectory.last().unwrap().0, span.1, "{name}: the last time must be t1 exactly");

@@ -467,7 +467,7 @@ fn check_outcome<const NX: usize>(
             (&failure.partial, Some(&failure.error))
         }
     };
-    let Stats { rhs_evaluations, accepted_steps, rejected_steps } = trajectory.stats;
+    let Stats { rhs_evaluations, accepted_steps, rejected_steps, .. } = trajectory.stats;
     prop_assert_eq!(rhs_evaluations, calls, "the statistics count every evaluation");
     prop_assert!(accepted_steps + rejected_steps <= request.max_steps);
     prop_assert!(calls <= request.extra + request.per_step * request.max_steps, "{calls} evaluations");

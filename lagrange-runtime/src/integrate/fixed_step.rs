@@ -25,15 +25,16 @@ const MAX_RESERVED_POINTS: usize = 1 << 16;
 /// span is a whole number of steps up to rounding (the remainder is below 1e-12 of the span or 8 ulp of the largest
 /// time, whichever is larger, and below 1% of a step), the remainder is merged into the last step instead of
 /// becoming a tiny extra step.
-struct Grid<T> {
+pub(crate) struct Grid<T> {
     t0: T,
     t1: T,
     signed_step: T,
-    steps: usize,
+    /// The number of steps.
+    pub(crate) steps: usize,
 }
 
 impl<T: Real> Grid<T> {
-    fn new(t0: T, t1: T, step: T) -> Self {
+    pub(crate) fn new(t0: T, t1: T, step: T) -> Self {
         let dir = direction(t0, t1);
         let length = (t1 - t0).abs();
         let quotient = to_f64(length / step);
@@ -57,7 +58,7 @@ impl<T: Real> Grid<T> {
     }
 
     /// The time of grid point `k`, exactly t₁ for the last one.
-    fn time(&self, k: usize) -> T {
+    pub(crate) fn time(&self, k: usize) -> T {
         if k >= self.steps { self.t1 } else { self.t0 + self.signed_step * constant::<T>(k as f64) }
     }
 }
@@ -209,7 +210,8 @@ where
         trajectory.push(t, x);
         accepted += 1;
     };
-    trajectory.stats = Stats { rhs_evaluations: rhs.evaluations, accepted_steps: accepted, rejected_steps: 0 };
+    trajectory.stats =
+        Stats { rhs_evaluations: rhs.evaluations, accepted_steps: accepted, rejected_steps: 0, ..Stats::default() };
     match result {
         Ok(()) => Ok(trajectory),
         Err(error) => fail(error, trajectory),

@@ -9,21 +9,31 @@
 //! The controller is evaluated at every stage of every step, at the stage's time and state, so u = k(t, x) is true
 //! state feedback and the methods keep their order of accuracy under it.
 
+pub mod canonical;
+pub mod differences;
 mod dopri5;
 mod euler;
 pub mod events;
 mod explicit;
 mod fixed_step;
+mod leapfrog;
+mod lu;
 mod rk4;
 pub mod step_control;
 pub mod tableau;
 mod trajectory;
+mod variational;
+mod verlet;
 
 pub use dopri5::{Dopri5Interpolant, DormandPrince};
 pub use euler::Euler;
 pub use events::{Crossing, Direction, Event, EventIntegrator, EventSolution};
+pub use canonical::{CanonicalForceJacobians, CanonicalIntegrator, NewtonOptions, VariationalDerivatives};
+pub use leapfrog::GeneralizedLeapfrog;
 pub use rk4::Rk4;
 pub use trajectory::{Iter, Stats, Trajectory};
+pub use variational::Variational;
+pub use verlet::StormerVerlet;
 
 use nalgebra::SVector;
 

@@ -16,6 +16,18 @@ pub struct Stats {
     pub accepted_steps: usize,
     /// Steps an adaptive method rejected and retried with a smaller step; always zero for fixed-step methods.
     pub rejected_steps: usize,
+    /// Evaluations of a Jacobian: ∂f/∂x for Radau IIA, the derivatives of the momenta and of the canonical force
+    /// for the implicit symplectic methods; zero for explicit methods.
+    pub jacobian_evaluations: usize,
+    /// LU factorizations of a Newton matrix (for Radau IIA, one real and one complex factorization count as one).
+    pub factorizations: usize,
+    /// Newton iterations, summed over all steps.
+    pub newton_iterations: usize,
+    /// Accepted steps taken by the stiff method of an automatic switch ([`AutoSwitch`](super::AutoSwitch)); the
+    /// other accepted steps were taken by Dormand-Prince.
+    pub stiff_steps: usize,
+    /// Switches between the explicit and the stiff method of an [`AutoSwitch`](super::AutoSwitch), both ways.
+    pub method_switches: usize,
 }
 
 /// A solution sampled at increasing (or, for a reversed span, decreasing) times.
