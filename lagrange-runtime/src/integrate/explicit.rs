@@ -34,6 +34,19 @@ impl<'a, S, C, const NU: usize> Evaluator<'a, S, C, NU> {
         Self { system, controller, evaluations: 0 }
     }
 
+    /// The system.
+    pub(crate) fn system(&self) -> &'a S {
+        self.system
+    }
+
+    /// The controller's input u = controller(t, x), without evaluating the dynamics.
+    pub(crate) fn input<T: Real, const NX: usize>(&mut self, t: T, x: &SVector<T, NX>) -> SVector<T, NU>
+    where
+        C: Controller<T, NX, NU>,
+    {
+        self.controller.input(t, x)
+    }
+
     /// Evaluates ẋ = f(t, x, u) with u = controller(t, x), so the input is state feedback at every stage.
     pub(crate) fn eval<T: Real, const NX: usize>(
         &mut self,
