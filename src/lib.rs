@@ -20,7 +20,8 @@ pub mod prelude {
     };
     // Long runs and stiff systems: the symplectic methods and their derivatives.
     pub use lagrange_runtime::{
-        CanonicalIntegrator, GeneralizedLeapfrog, StormerVerlet, Variational, VariationalDerivatives,
+        AutoSwitch, CanonicalIntegrator, GeneralizedLeapfrog, Linearized, Radau5, StormerVerlet, Variational,
+        VariationalDerivatives,
     };
     pub use lagrange_runtime::{
         ConstantInput, ControlAffine, ControlSystem, Controller, DormandPrince, DynamicsError, Euler, Event,

@@ -1,8 +1,10 @@
 //! Runtime of lagrange: the traits generated systems implement, integrators, trajectories and errors.
 //!
 //! The `lagrangian!` macro of the `lagrange` crate emits plain Rust that implements [`Lagrangian`] and
-//! [`FirstOrderSystem`]; this crate integrates any [`FirstOrderSystem`] with explicit Euler, classical RK4 or
-//! adaptive Dormand-Prince 5(4). It never depends on the compiler. [`phase`] computes phase portraits, time series
+//! [`FirstOrderSystem`]; this crate integrates any [`FirstOrderSystem`] with explicit Euler, classical RK4,
+//! adaptive Dormand-Prince 5(4), the stiff Radau IIA of order 5 or an automatic switch between the last two, and a
+//! mechanical system in its canonical state with the symplectic [`Variational`], [`GeneralizedLeapfrog`] and
+//! [`StormerVerlet`]. It never depends on the compiler. [`phase`] computes phase portraits, time series
 //! and the divergence of nearby trajectories; with the `plot` feature, the module `plot` draws them
 //! as SVG or PNG files.
 
@@ -34,9 +36,9 @@ pub use error::{DynamicsError, IntegrationError, IntegrationFailure, SolveError}
 pub use game::{Game, Player, Strategy, strategy};
 pub use hamilton::{Hamiltonian, HamiltonianFlow};
 pub use integrate::{
-    CanonicalIntegrator, Crossing, Direction, DormandPrince, Euler, Event, EventIntegrator, EventSolution,
-    GeneralizedLeapfrog, Integrator, NewtonOptions, Rk4, Stats, StormerVerlet, Trajectory, Variational,
-    VariationalDerivatives,
+    AutoSwitch, CanonicalIntegrator, Crossing, Direction, DormandPrince, Euler, Event, EventIntegrator, EventSolution,
+    FiniteDifferences, GeneralizedLeapfrog, Integrator, JacobianSource, Linearized, NewtonOptions, Radau5, Rk4, Stats,
+    StormerVerlet, Trajectory, Variational, VariationalDerivatives,
 };
 pub use kinematic::{ControlAffine, ControlSystem, Controllability, LieBrackets, RankReport, integrate_piecewise};
 pub use linearize::{Equilibrium, Linearization, Linearize, Lqr, ResidualJacobians, Stability};

@@ -2,7 +2,7 @@
 //! Prothero-Robinson equation, whose solution is a smooth function however stiff it is, and a linear system with
 //! eigenvalues −1 and −10⁴, solved exactly by its eigenvectors.
 
-use lagrange_runtime::integrate::{DormandPrince, Integrator, Radau5};
+use lagrange_runtime::integrate::{AutoSwitch, DormandPrince, Integrator, Radau5};
 use lagrange_runtime::{DynamicsError, FirstOrderSystem};
 use nalgebra::{SVector, Vector1, Vector2};
 
@@ -102,4 +102,40 @@ fn radau_error_decreases_with_the_tolerance() {
         let worst = stiff.iter().map(|(t, x)| (x - two_scales_exact(t, &x0)).amax()).fold(0.0, f64::max);
         assert!(worst < 30.0 * tol, "two scales, tol {tol:e}: {worst:e}");
     }
+}
+
+/// Prothero-Robinson with a stiffness that rises and falls: λ(t) = −1 − 10⁵·e^(−(t − 5)²), stiff around t = 5
+/// only; the solution is still x = sin t.
+struct Pulse;
+
+impl FirstOrderSystem<1, 0> for Pulse {
+    type Scalar = f64;
+    const STATES: [&'static str; 1] = ["x"];
+    const INPUTS: [&'static str; 0] = [];
+    fn rhs(&self, t: f64, x: &Vector1<f64>, _u: &SVector<f64, 0>) -> Result<Vector1<f64>, DynamicsError> {
+        let lambda = -1.0 - 1e5 * (-(t - 5.0).powi(2)).exp();
+        Ok(Vector1::new(lambda * (x[0] - t.sin()) + t.cos()))
+    }
+}
+
+#[test]
+fn the_automatic_switch_goes_stiff_and_back() {
+    let span = (0.0, 10.0);
+    let auto = AutoSwitch::with_tolerances(1e-8, 1e-10).integrate_free(&Pulse, span, Vector1::zeros()).unwrap();
+    let dp = DormandPrince::with_tolerances(1e-8, 1e-10).integrate_free(&Pulse, span, Vector1::zeros()).unwrap();
+    let error = |run: &lagrange_runtime::Trajectory<f64, 1>| {
+        run.iter().map(|(t, x)| (x[0] - t.sin()).abs()).fold(0.0, f64::max)
+    };
+    let (stats, dp_stats) = (auto.stats, dp.stats);
+    // Dormand-Prince to the stiff region, Radau IIA through it, Dormand-Prince after it.
+    assert_eq!(stats.method_switches, 2, "{stats:?}");
+    assert!(stats.stiff_steps > 0 && stats.stiff_steps < stats.accepted_steps, "{stats:?}");
+    assert!(stats.rhs_evaluations * 5 < dp_stats.rhs_evaluations, "{stats:?} vs {dp_stats:?}");
+    assert!(error(&auto) < 1e-6 && error(&dp) < 1e-6, "{:e} {:e}", error(&auto), error(&dp));
+    // The trajectory is one sequence of increasing times from t₀ to t₁.
+    assert!(auto.times.windows(2).all(|w| w[0] < w[1]));
+    assert_eq!((auto.times[0], *auto.times.last().unwrap()), span);
+    // A problem that is never stiff never switches.
+    let calm = AutoSwitch::with_tolerances(1e-8, 1e-10).integrate_free(&Oscillator, (0.0, 10.0), Vector2::new(1.0, 0.0));
+    assert_eq!(calm.unwrap().stats.method_switches, 0);
 }

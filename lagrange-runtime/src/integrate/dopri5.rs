@@ -469,10 +469,10 @@ impl<T: Real, const NX: usize> Dopri5Interpolant<T, NX> {
 pub(crate) struct AcceptedStep<'a, T: Real, const NX: usize> {
     pub(crate) t0: T,
     pub(crate) t1: T,
-    h: T,
+    pub(crate) h: T,
     pub(crate) x0: &'a SVector<T, NX>,
     pub(crate) x1: &'a SVector<T, NX>,
-    k: &'a [SVector<T, NX>; STAGES],
+    pub(crate) k: &'a [SVector<T, NX>; STAGES],
     dense: &'a [T; STAGES],
 }
 

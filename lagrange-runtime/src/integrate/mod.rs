@@ -1,5 +1,7 @@
 //! Integrators for first-order systems: explicit Euler, classical RK4 and adaptive Dormand-Prince 5(4), with
-//! located events ([`events`]).
+//! located events ([`events`]); the stiff [`Radau5`] and the automatic switch [`AutoSwitch`]; and for mechanical
+//! systems in the canonical state z = (q, p) the symplectic [`Variational`], [`GeneralizedLeapfrog`] and
+//! [`StormerVerlet`] ([`CanonicalIntegrator`], [`canonical`]).
 //!
 //! Every method implements [`Integrator`]. An integration returns the [`Trajectory`] from the initial point to the
 //! end of the span, whose last time is exactly the end of the span, or an [`IntegrationFailure`] holding the
@@ -9,6 +11,7 @@
 //! The controller is evaluated at every stage of every step, at the stage's time and state, so u = k(t, x) is true
 //! state feedback and the methods keep their order of accuracy under it.
 
+mod auto;
 pub mod canonical;
 pub mod differences;
 mod dopri5;
@@ -31,6 +34,7 @@ mod verlet;
 pub use dopri5::{Dopri5Interpolant, DormandPrince};
 pub use euler::Euler;
 pub use events::{Crossing, Direction, Event, EventIntegrator, EventSolution};
+pub use auto::AutoSwitch;
 pub use canonical::{CanonicalForceJacobians, CanonicalIntegrator, NewtonOptions, VariationalDerivatives};
 pub use jacobian::{FiniteDifferences, JacobianSource, Linearized};
 pub use leapfrog::GeneralizedLeapfrog;
