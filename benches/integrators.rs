@@ -1,0 +1,210 @@
+//! The integrators side by side in one run: work-precision tables (the error at the end against the evaluations of
+//! the dynamics) of every method on the double pendulum and on the stiff elastic pendulum, with the peer crate
+//! `ode_solvers` (its `Dopri5`) on the same problems, then criterion's cost of a fixed amount of integration.
+//!
+//! `cargo bench --bench integrators`; the tables print first. The figures are recorded in BENCHMARKS.md.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use lagrange::nalgebra::{SVector, Vector2};
+use lagrange::prelude::*;
+use lagrange::{FiniteDifferences, Stats};
+
+lagrangian! {
+    /// The double pendulum with point masses and absolute angles.
+    pub struct DoublePendulum {
+        coordinates: [th1, th2],
+        parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81],
+        let x1 = l1 * sin(th1);
+        let y1 = -l1 * cos(th1);
+        let x2 = x1 + l2 * sin(th2);
+        let y2 = y1 - l2 * cos(th2);
+        kinetic: m1 / 2.0 * (dot(x1).powi(2) + dot(y1).powi(2)) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
+        potential: g * (m1 * y1 + m2 * y2),
+    }
+}
+
+impl VariationalDerivatives<2, 4, 2> for DoublePendulum<f64> {}
+
+lagrangian! {
+    /// A pendulum on a damped spring: k·l0/(m·g) = 10⁶, damping ratio 0.1 on the spring.
+    pub struct ElasticPendulum {
+        coordinates: [r, theta],
+        parameters: [m = 1.0, l0 = 1.0, g = 9.81, k = 9.81e6, c = 626.4],
+        kinetic: m / 2.0 * (dot(r).powi(2) + r.powi(2) * dot(theta).powi(2)),
+        potential: -m * g * r * cos(theta) + k / 2.0 * (r - l0).powi(2),
+        dissipation: c / 2.0 * dot(r).powi(2),
+    }
+}
+
+/// A system seen by `ode_solvers`, whose states are its own nalgebra's vectors.
+struct Peer<'a, S>(&'a S);
+
+type PeerState = ode_solvers::SVector<f64, 4>;
+
+impl<S: FirstOrderSystem<4, 2, Scalar = f64>> ode_solvers::System<f64, PeerState> for Peer<'_, S> {
+    fn system(&self, t: f64, y: &PeerState, dy: &mut PeerState) {
+        let x = SVector::<f64, 4>::from_iterator(y.iter().copied());
+        let f = self.0.rhs(t, &x, &Vector2::zeros()).expect("the peer's states stay in the domain");
+        for i in 0..4 {
+            dy[i] = f[i];
+        }
+    }
+}
+
+/// `ode_solvers`' Dopri5 at the tolerance `tol`: its evaluations and final state.
+fn peer<S: FirstOrderSystem<4, 2, Scalar = f64>>(system: &S, span: (f64, f64), x0: SVector<f64, 4>, tol: f64) -> (Stats, SVector<f64, 4>) {
+    let y0 = PeerState::from_iterator(x0.iter().copied());
+    let mut solver = ode_solvers::Dopri5::from_param(
+        Peer(system),
+        span.0,
+        span.1,
+        span.1 - span.0,
+        y0,
+        tol,
+        tol,
+        0.9,
+        0.04,
+        0.2,
+        10.0,
+        span.1 - span.0,
+        0.0,
+        10_000_000,
+        1000,
+        ode_solvers::dop_shared::OutputType::Sparse,
+    );
+    let stats = solver.integrate().expect("ode_solvers' Dopri5 completes");
+    let end = solver.y_out().last().expect("a final state");
+    let stats = Stats {
+        rhs_evaluations: stats.num_eval as usize,
+        accepted_steps: stats.accepted_steps as usize,
+        rejected_steps: stats.rejected_steps as usize,
+        ..Stats::default()
+    };
+    (stats, SVector::from_iterator(end.iter().copied()))
+}
+
+/// One row of a work-precision table.
+fn row(method: &str, setting: &str, stats: Stats, end: &SVector<f64, 4>, exact: &SVector<f64, 4>) {
+    println!(
+        "| {method} | {setting} | {} | {} | {} | {:.2e} |",
+        stats.accepted_steps,
+        stats.rhs_evaluations,
+        stats.jacobian_evaluations,
+        (end - exact).amax()
+    );
+}
+
+fn header(title: &str) {
+    println!("\n{title}\n\n| method | step or tolerance | steps | evaluations | Jacobians | error at the end |");
+    println!("|---|---|---:|---:|---:|---:|");
+}
+
+fn work_precision() {
+    let system = DoublePendulum::new();
+    let x0 = DoublePendulum::state(Vector2::new(1.0, 0.5), Vector2::zeros());
+    let span = (0.0, 10.0);
+    let tight = DormandPrince { max_steps: 10_000_000, ..DormandPrince::with_tolerances(1e-13, 1e-13) };
+    let exact = *tight.integrate_free(&system, span, x0).unwrap().final_state().unwrap();
+    header("Double pendulum from (1.0, 0.5) at rest over 10 s, largest state error at t = 10 against Dormand-Prince at 1e-13");
+    let end = |run: Trajectory<f64, 4>| (run.stats, *run.final_state().unwrap());
+    for h in [1e-3, 1e-4] {
+        let (stats, x) = end(Euler::new(h).integrate_free(&system, span, x0).unwrap());
+        row("Euler", &format!("h = {h:e}"), stats, &x, &exact);
+    }
+    for h in [1e-2, 5e-3, 2.5e-3, 1e-3] {
+        let (stats, x) = end(Rk4::new(h).integrate_free(&system, span, x0).unwrap());
+        row("RK4", &format!("h = {h:e}"), stats, &x, &exact);
+    }
+    for h in [1e-2, 5e-3, 2.5e-3, 1e-3] {
+        let (stats, x) = end(Variational::new(h).integrate_free(&system, span, x0).unwrap());
+        row("variational (finite-difference derivatives)", &format!("h = {h:e}"), stats, &x, &exact);
+    }
+    for h in [1e-2, 5e-3, 2.5e-3, 1e-3] {
+        let (stats, x) = end(GeneralizedLeapfrog::new(h).integrate_free(&system, span, x0).unwrap());
+        row("generalized leapfrog (finite differences)", &format!("h = {h:e}"), stats, &x, &exact);
+    }
+    for tol in [1e-4, 1e-6, 1e-8, 1e-10] {
+        let (stats, x) = end(DormandPrince::with_tolerances(tol, tol).integrate_free(&system, span, x0).unwrap());
+        row("Dormand-Prince", &format!("tol = {tol:e}"), stats, &x, &exact);
+        let (stats, x) = peer(&system, span, x0, tol);
+        row("ode_solvers Dopri5", &format!("tol = {tol:e}"), stats, &x, &exact);
+        let radau = Radau5::with_tolerances(tol, tol);
+        let (stats, x) = end(radau.integrate_with(&system, span, x0, ZeroInput, Linearized::new()).unwrap());
+        row("Radau IIA (symbolic Jacobian)", &format!("tol = {tol:e}"), stats, &x, &exact);
+    }
+
+    let system = ElasticPendulum::new();
+    let stretch = system.m * system.g * 0.5f64.cos() / system.k;
+    let x0 = ElasticPendulum::state(Vector2::new(system.l0 + stretch, 0.5), Vector2::zeros());
+    let span = (0.0, 1.0);
+    let exact = *tight.integrate_free(&system, span, x0).unwrap().final_state().unwrap();
+    header("Stiff elastic pendulum (k·l0/(m·g) = 10⁶) over 1 s, against Dormand-Prince at 1e-13");
+    for tol in [1e-4, 1e-6, 1e-8] {
+        let (stats, x) = end(DormandPrince::with_tolerances(tol, tol).integrate_free(&system, span, x0).unwrap());
+        row("Dormand-Prince", &format!("tol = {tol:e}"), stats, &x, &exact);
+        let (stats, x) = peer(&system, span, x0, tol);
+        row("ode_solvers Dopri5", &format!("tol = {tol:e}"), stats, &x, &exact);
+        let radau = Radau5::with_tolerances(tol, tol);
+        let (stats, x) = end(radau.integrate_with(&system, span, x0, ZeroInput, Linearized::new()).unwrap());
+        row("Radau IIA (symbolic Jacobian)", &format!("tol = {tol:e}"), stats, &x, &exact);
+        let (stats, x) = end(radau.integrate_with(&system, span, x0, ZeroInput, FiniteDifferences).unwrap());
+        row("Radau IIA (finite differences)", &format!("tol = {tol:e}"), stats, &x, &exact);
+        let auto = AutoSwitch::with_tolerances(tol, tol);
+        let (stats, x) = end(auto.integrate_with(&system, span, x0, ZeroInput, Linearized::new()).unwrap());
+        row("automatic switch", &format!("tol = {tol:e}"), stats, &x, &exact);
+    }
+    println!();
+}
+
+fn bench(c: &mut Criterion) {
+    work_precision();
+    let system = DoublePendulum::new();
+    let x0 = DoublePendulum::state(Vector2::new(1.0, 0.5), Vector2::zeros());
+    let span = (0.0, 1.0);
+    let mut group = c.benchmark_group("double pendulum, 100 steps of 0.01 s");
+    group.sample_size(20);
+    group.bench_function("Euler", |b| b.iter(|| Euler::new(0.01).integrate_free(&system, span, black_box(x0))));
+    group.bench_function("RK4", |b| b.iter(|| Rk4::new(0.01).integrate_free(&system, span, black_box(x0))));
+    group.bench_function("variational", |b| b.iter(|| Variational::new(0.01).integrate_free(&system, span, black_box(x0))));
+    group.bench_function("generalized leapfrog", |b| {
+        b.iter(|| GeneralizedLeapfrog::new(0.01).integrate_free(&system, span, black_box(x0)))
+    });
+    group.finish();
+
+    let mut group = c.benchmark_group("double pendulum, 1 s adaptive at tol 1e-6");
+    group.sample_size(20);
+    let tol = 1e-6;
+    group.bench_function("Dormand-Prince", |b| {
+        b.iter(|| DormandPrince::with_tolerances(tol, tol).integrate_free(&system, span, black_box(x0)))
+    });
+    group.bench_function("ode_solvers Dopri5", |b| b.iter(|| peer(&system, span, black_box(x0), tol)));
+    group.bench_function("Radau IIA (symbolic Jacobian)", |b| {
+        b.iter(|| Radau5::with_tolerances(tol, tol).integrate_with(&system, span, black_box(x0), ZeroInput, Linearized::new()))
+    });
+    group.finish();
+
+    let system = ElasticPendulum::new();
+    let stretch = system.m * system.g * 0.5f64.cos() / system.k;
+    let x0 = ElasticPendulum::state(Vector2::new(system.l0 + stretch, 0.5), Vector2::zeros());
+    let mut group = c.benchmark_group("stiff elastic pendulum, 1 s at tol 1e-6");
+    group.sample_size(20);
+    group.bench_function("Dormand-Prince", |b| {
+        b.iter(|| DormandPrince::with_tolerances(tol, tol).integrate_free(&system, span, black_box(x0)))
+    });
+    group.bench_function("ode_solvers Dopri5", |b| b.iter(|| peer(&system, span, black_box(x0), tol)));
+    group.bench_function("Radau IIA (symbolic Jacobian)", |b| {
+        b.iter(|| Radau5::with_tolerances(tol, tol).integrate_with(&system, span, black_box(x0), ZeroInput, Linearized::new()))
+    });
+    group.bench_function("Radau IIA (finite differences)", |b| {
+        b.iter(|| Radau5::with_tolerances(tol, tol).integrate_free(&system, span, black_box(x0)))
+    });
+    group.bench_function("automatic switch", |b| {
+        b.iter(|| AutoSwitch::with_tolerances(tol, tol).integrate_with(&system, span, black_box(x0), ZeroInput, Linearized::new()))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
