@@ -71,7 +71,9 @@ fn peer<S: FirstOrderSystem<4, 2, Scalar = f64>>(system: &S, span: (f64, f64), x
         span.1 - span.0,
         0.0,
         10_000_000,
-        1000,
+        // Its stiffness test would stop the stiff pendulum with `StiffnessDetected` (at t = 0.87 s for 1e-6);
+        // testing never lets it run to the end like our Dormand-Prince.
+        u32::MAX,
         ode_solvers::dop_shared::OutputType::Sparse,
     );
     let stats = solver.integrate().expect("ode_solvers' Dopri5 completes");
