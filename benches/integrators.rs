@@ -54,7 +54,12 @@ impl<S: FirstOrderSystem<4, 2, Scalar = f64>> ode_solvers::System<f64, PeerState
 }
 
 /// `ode_solvers`' Dopri5 at the tolerance `tol`: its evaluations and final state.
-fn peer<S: FirstOrderSystem<4, 2, Scalar = f64>>(system: &S, span: (f64, f64), x0: SVector<f64, 4>, tol: f64) -> (Stats, SVector<f64, 4>) {
+fn peer<S: FirstOrderSystem<4, 2, Scalar = f64>>(
+    system: &S,
+    span: (f64, f64),
+    x0: SVector<f64, 4>,
+    tol: f64,
+) -> (Stats, SVector<f64, 4>) {
     let y0 = PeerState::from_iterator(x0.iter().copied());
     let mut solver = ode_solvers::Dopri5::from_param(
         Peer(system),
@@ -109,7 +114,9 @@ fn work_precision() {
     let span = (0.0, 10.0);
     let tight = DormandPrince { max_steps: 10_000_000, ..DormandPrince::with_tolerances(1e-13, 1e-13) };
     let exact = *tight.integrate_free(&system, span, x0).unwrap().final_state().unwrap();
-    header("Double pendulum from (1.0, 0.5) at rest over 10 s, largest state error at t = 10 against Dormand-Prince at 1e-13");
+    header(
+        "Double pendulum from (1.0, 0.5) at rest over 10 s, largest state error at t = 10 against Dormand-Prince at 1e-13",
+    );
     let end = |run: Trajectory<f64, 4>| (run.stats, *run.final_state().unwrap());
     for h in [1e-3, 1e-4] {
         let (stats, x) = end(Euler::new(h).integrate_free(&system, span, x0).unwrap());
@@ -169,7 +176,9 @@ fn bench(c: &mut Criterion) {
     group.sample_size(20);
     group.bench_function("Euler", |b| b.iter(|| Euler::new(0.01).integrate_free(&system, span, black_box(x0))));
     group.bench_function("RK4", |b| b.iter(|| Rk4::new(0.01).integrate_free(&system, span, black_box(x0))));
-    group.bench_function("variational", |b| b.iter(|| Variational::new(0.01).integrate_free(&system, span, black_box(x0))));
+    group.bench_function("variational", |b| {
+        b.iter(|| Variational::new(0.01).integrate_free(&system, span, black_box(x0)))
+    });
     group.bench_function("generalized leapfrog", |b| {
         b.iter(|| GeneralizedLeapfrog::new(0.01).integrate_free(&system, span, black_box(x0)))
     });
@@ -183,7 +192,9 @@ fn bench(c: &mut Criterion) {
     });
     group.bench_function("ode_solvers Dopri5", |b| b.iter(|| peer(&system, span, black_box(x0), tol)));
     group.bench_function("Radau IIA (symbolic Jacobian)", |b| {
-        b.iter(|| Radau5::with_tolerances(tol, tol).integrate_with(&system, span, black_box(x0), ZeroInput, Linearized::new()))
+        b.iter(|| {
+            Radau5::with_tolerances(tol, tol).integrate_with(&system, span, black_box(x0), ZeroInput, Linearized::new())
+        })
     });
     group.finish();
 
@@ -197,13 +208,23 @@ fn bench(c: &mut Criterion) {
     });
     group.bench_function("ode_solvers Dopri5", |b| b.iter(|| peer(&system, span, black_box(x0), tol)));
     group.bench_function("Radau IIA (symbolic Jacobian)", |b| {
-        b.iter(|| Radau5::with_tolerances(tol, tol).integrate_with(&system, span, black_box(x0), ZeroInput, Linearized::new()))
+        b.iter(|| {
+            Radau5::with_tolerances(tol, tol).integrate_with(&system, span, black_box(x0), ZeroInput, Linearized::new())
+        })
     });
     group.bench_function("Radau IIA (finite differences)", |b| {
         b.iter(|| Radau5::with_tolerances(tol, tol).integrate_free(&system, span, black_box(x0)))
     });
     group.bench_function("automatic switch", |b| {
-        b.iter(|| AutoSwitch::with_tolerances(tol, tol).integrate_with(&system, span, black_box(x0), ZeroInput, Linearized::new()))
+        b.iter(|| {
+            AutoSwitch::with_tolerances(tol, tol).integrate_with(
+                &system,
+                span,
+                black_box(x0),
+                ZeroInput,
+                Linearized::new(),
+            )
+        })
     });
     group.finish();
 }

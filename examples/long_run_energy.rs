@@ -46,7 +46,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let e0 = energy(&x0);
     println!("double pendulum from (th1, th2) = (1.0, 0.5) at rest, E₀ = {e0:.6} J, {STEPS} steps of {STEP} s");
-    println!("{:<34} {:>12} {:>12} {:>12} {:>12} {:>9}", "method", "|ΔE/E| 1st %", "last %", "max", "evaluations", "time");
+    println!(
+        "{:<34} {:>12} {:>12} {:>12} {:>12} {:>9}",
+        "method", "|ΔE/E| 1st %", "last %", "max", "evaluations", "time"
+    );
 
     let mut series = Vec::new();
     let mut report = |name: &str, run: Result<Trajectory<f64, 4>, IntegrationFailure<f64, 4>>, elapsed: f64| {

@@ -56,7 +56,11 @@ where
         score(DormandPrince::with_tolerances(tol, tol).integrate_free(system, span, x0).unwrap()),
         score(radau.integrate_with(system, span, x0, ZeroInput, Linearized::new()).unwrap()),
         score(radau.integrate_with(system, span, x0, ZeroInput, FiniteDifferences).unwrap()),
-        score(AutoSwitch::with_tolerances(tol, tol).integrate_with(system, span, x0, ZeroInput, Linearized::new()).unwrap()),
+        score(
+            AutoSwitch::with_tolerances(tol, tol)
+                .integrate_with(system, span, x0, ZeroInput, Linearized::new())
+                .unwrap(),
+        ),
     ]
 }
 

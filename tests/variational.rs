@@ -292,7 +292,8 @@ fn stormer_verlet_for_a_constant_mass_matrix_matches_the_leapfrog_and_the_closed
         let w = ([system.kx, system.ky][i] / system.m).sqrt();
         x0[i] * (w * t).cos() + x0[2 + i] / w * (w * t).sin()
     };
-    let worst = verlet.iter().map(|(t, x)| (x[0] - exact(t, 0)).abs().max((x[1] - exact(t, 1)).abs())).fold(0.0, f64::max);
+    let worst =
+        verlet.iter().map(|(t, x)| (x[0] - exact(t, 0)).abs().max((x[1] - exact(t, 1)).abs())).fold(0.0, f64::max);
     assert!(worst < 1e-3, "{worst:e}");
 }
 
@@ -313,7 +314,10 @@ fn stormer_verlet_refuses_a_mass_matrix_that_depends_on_q() {
 fn newton_failure_is_an_error_with_the_time_and_the_residual() {
     let system = DoublePendulum::new();
     let x0 = DoublePendulum::state(Vector2::new(2.5, -1.0), Vector2::new(3.0, -4.0));
-    let method = Variational { newton: NewtonOptions { max_iterations: 1, ..NewtonOptions::default() }, ..Variational::new(0.2) };
+    let method = Variational {
+        newton: NewtonOptions { max_iterations: 1, ..NewtonOptions::default() },
+        ..Variational::new(0.2)
+    };
     let failure = method.integrate_free(&system, (0.0, 10.0), x0).unwrap_err();
     match failure.error {
         IntegrationError::NewtonNotConverged { t, iterations, residual } => {
@@ -325,6 +329,10 @@ fn newton_failure_is_an_error_with_the_time_and_the_residual() {
     }
     assert_eq!(failure.error.time(), failure.partial.times.last().copied());
     // An invalid option is rejected before the first step.
-    let zero = Variational { newton: NewtonOptions { tolerance: 0.0, ..NewtonOptions::default() }, ..Variational::new(0.01) };
-    assert!(matches!(zero.integrate_free(&system, (0.0, 1.0), x0).unwrap_err().error, IntegrationError::InvalidArgument { .. }));
+    let zero =
+        Variational { newton: NewtonOptions { tolerance: 0.0, ..NewtonOptions::default() }, ..Variational::new(0.01) };
+    assert!(matches!(
+        zero.integrate_free(&system, (0.0, 1.0), x0).unwrap_err().error,
+        IntegrationError::InvalidArgument { .. }
+    ));
 }

@@ -51,12 +51,12 @@ pub use time_varying::TimeVaryingLagrangian;
 /// Items generated code refers to by absolute path. Not public API: it may change in any release.
 #[doc(hidden)]
 pub mod __private {
+    pub use crate::integrate::CanonicalForceJacobians;
     pub use crate::linalg::{check_finite, check_output, check_pivot, cholesky_solve, pivot_error, pivot_resolution};
     pub use crate::scalar::{Real, constant, to_f64};
-    pub use crate::integrate::CanonicalForceJacobians;
     pub use crate::{
-        Actuated, Constrained, ConstrainedAcceleration, Hamiltonian, Linearize,
-        ResidualJacobians, TimeVaryingLagrangian, VariationalDerivatives, saddle_point_solve,
+        Actuated, Constrained, ConstrainedAcceleration, Hamiltonian, Linearize, ResidualJacobians,
+        TimeVaryingLagrangian, VariationalDerivatives, saddle_point_solve,
     };
     pub use crate::{DynamicsError, Equation, Equations, FirstOrderSystem, Lagrangian, OperationCount};
     pub use core::clone::Clone;

@@ -93,7 +93,8 @@ impl FirstOrderSystem<2, 0> for Oscillator {
 fn radau_error_decreases_with_the_tolerance() {
     let x0 = Vector2::new(1.0, 3.0);
     for tol in [1e-4, 1e-6, 1e-8, 1e-10] {
-        let oscillator = Radau5::with_tolerances(tol, tol).integrate_free(&Oscillator, (0.0, 10.0), Vector2::new(1.0, 0.0));
+        let oscillator =
+            Radau5::with_tolerances(tol, tol).integrate_free(&Oscillator, (0.0, 10.0), Vector2::new(1.0, 0.0));
         let oscillator = oscillator.unwrap();
         let worst = oscillator.iter().map(|(t, x)| (x[0] - t.cos()).abs()).fold(0.0, f64::max);
         // RADAU5's tolerances mean about the accuracy they say, within a factor 30 either way.
@@ -136,6 +137,7 @@ fn the_automatic_switch_goes_stiff_and_back() {
     assert!(auto.times.windows(2).all(|w| w[0] < w[1]));
     assert_eq!((auto.times[0], *auto.times.last().unwrap()), span);
     // A problem that is never stiff never switches.
-    let calm = AutoSwitch::with_tolerances(1e-8, 1e-10).integrate_free(&Oscillator, (0.0, 10.0), Vector2::new(1.0, 0.0));
+    let calm =
+        AutoSwitch::with_tolerances(1e-8, 1e-10).integrate_free(&Oscillator, (0.0, 10.0), Vector2::new(1.0, 0.0));
     assert_eq!(calm.unwrap().stats.method_switches, 0);
 }

@@ -101,7 +101,8 @@ impl<T: Real> AutoSwitch<T> {
         loop {
             let resume = !trajectory.is_empty();
             let (stats, result, switched) = if stiff {
-                let mut phase = StiffPhase { trajectory: &mut trajectory, resume, quiet: 0, limit: self.nonstiff_verdicts };
+                let mut phase =
+                    StiffPhase { trajectory: &mut trajectory, resume, quiet: 0, limit: self.nonstiff_verdicts };
                 let mut rhs = Evaluator::new(system, Borrowed(&mut controller));
                 let mut stats = Stats::default();
                 let result = self.stiff.run(&mut rhs, (t, t1), x, &mut jacobian, &mut phase, &mut stats);

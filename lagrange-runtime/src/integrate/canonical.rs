@@ -119,7 +119,9 @@ impl<T: Real> NewtonOptions<T> {
     /// Checks the options.
     pub(crate) fn validate(&self) -> Result<(), IntegrationError> {
         if !(self.tolerance > T::zero() && self.tolerance.is_finite()) {
-            return Err(IntegrationError::InvalidArgument { reason: "the Newton tolerance must be positive and finite" });
+            return Err(IntegrationError::InvalidArgument {
+                reason: "the Newton tolerance must be positive and finite",
+            });
         }
         if self.max_iterations == 0 {
             return Err(IntegrationError::InvalidArgument { reason: "Newton's method needs at least one iteration" });
@@ -309,7 +311,12 @@ where
 
     /// The first Newton iterate of a step from (t, q, p): the linear extrapolation of the last two solved
     /// velocities, the last one alone after the first step, and q̇ = M⁻¹(p − a) at the first step.
-    pub(crate) fn predict(&self, t: T, q: &SVector<T, N>, p: &SVector<T, N>) -> Result<SVector<T, N>, IntegrationError> {
+    pub(crate) fn predict(
+        &self,
+        t: T,
+        q: &SVector<T, N>,
+        p: &SVector<T, N>,
+    ) -> Result<SVector<T, N>, IntegrationError> {
         match self.velocities {
             [Some(last), Some(before)] => Ok(last * constant::<T>(2.0) - before),
             [Some(last), None] => Ok(last),
@@ -338,7 +345,12 @@ where
     }
 
     /// The velocities q̇ = M⁻¹(p − a) at (t, q, p).
-    pub(crate) fn velocities(&self, t: T, q: &SVector<T, N>, p: &SVector<T, N>) -> Result<SVector<T, N>, IntegrationError> {
+    pub(crate) fn velocities(
+        &self,
+        t: T,
+        q: &SVector<T, N>,
+        p: &SVector<T, N>,
+    ) -> Result<SVector<T, N>, IntegrationError> {
         self.system.velocities(t, q, p).map_err(|source| IntegrationError::Dynamics { t: to_f64(t), source })
     }
 

@@ -90,7 +90,7 @@ mod tests {
         let c = a.map(|v| Complex::new(v, 0.5 * v - 1.0));
         let z = Vector3::new(Complex::new(1.0, 1.0), Complex::new(-0.5, 2.0), Complex::new(0.0, -1.0));
         let got = Lu::factor(c).unwrap().solve(&(c * z));
-        assert!((got - z).amax() < 1e-14, "{got}");
+        assert!((got - z).camax() < 1e-14, "{got}");
 
         let singular = Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 1.0);
         assert!(Lu::factor(singular).is_none());

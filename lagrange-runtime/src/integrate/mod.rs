@@ -31,11 +31,11 @@ mod trajectory;
 mod variational;
 mod verlet;
 
+pub use auto::AutoSwitch;
+pub use canonical::{CanonicalForceJacobians, CanonicalIntegrator, NewtonOptions, VariationalDerivatives};
 pub use dopri5::{Dopri5Interpolant, DormandPrince};
 pub use euler::Euler;
 pub use events::{Crossing, Direction, Event, EventIntegrator, EventSolution};
-pub use auto::AutoSwitch;
-pub use canonical::{CanonicalForceJacobians, CanonicalIntegrator, NewtonOptions, VariationalDerivatives};
 pub use jacobian::{FiniteDifferences, JacobianSource, Linearized};
 pub use leapfrog::GeneralizedLeapfrog;
 pub use radau::Radau5;

@@ -31,6 +31,7 @@
 //! through [`Radau5::integrate_with`]. The statistics count the evaluations of the dynamics (those of a
 //! finite-difference Jacobian included), the Jacobians, the pairs of factorizations and the Newton iterations.
 
+use core::cmp::Ordering;
 use core::ops::ControlFlow;
 
 use nalgebra::{Complex, SMatrix, SVector};
@@ -303,7 +304,10 @@ impl<T: Real> Radau5<T> {
             }
             let remaining = (t1 - t).abs();
             let last = h * k(1.0001) >= remaining;
-            if !last && !(h >= resolution * t.abs().max(T::one())) {
+            // NaN is not resolved either.
+            let unresolved =
+                matches!(h.partial_cmp(&(resolution * t.abs().max(T::one()))), None | Some(Ordering::Less));
+            if !last && unresolved {
                 return Err(failure.unwrap_or(IntegrationError::StepSizeUnderflow { t: to_f64(t), step: to_f64(h) }));
             }
             let step = if last { remaining } else { h };

@@ -9,6 +9,9 @@
 //! weights `error` (ibid., eq. (8.19) and (8.20)). The decimal values of T, T⁻¹, γ̂, α and β are those of `RADAU5`;
 //! the tests below check them against A to the last digits.
 
+// The decimals are copied as published, with more digits than an `f64` holds; the compiler rounds each correctly.
+#![allow(clippy::excessive_precision)]
+
 /// The coefficients of a three-stage Radau IIA method and of its implementation by eigenvalue decoupling.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RadauTableau {

@@ -49,7 +49,6 @@ use crate::integrate::canonical::{
 use crate::integrate::fixed_step::DEFAULT_MAX_STEPS;
 use crate::scalar::{Real, constant};
 
-
 /// The midpoint variational integrator with a fixed step (see the [module documentation](self)): symplectic,
 /// second order, one nonlinear solve per step.
 ///

@@ -26,7 +26,9 @@ use nalgebra::SVector;
 use crate::controller::Controller;
 use crate::error::{IntegrationError, IntegrationFailure};
 use crate::integrate::Trajectory;
-use crate::integrate::canonical::{Canonical, CanonicalIntegrator, CanonicalStep, Context, VariationalDerivatives, run};
+use crate::integrate::canonical::{
+    Canonical, CanonicalIntegrator, CanonicalStep, Context, VariationalDerivatives, run,
+};
 use crate::integrate::fixed_step::DEFAULT_MAX_STEPS;
 use crate::linalg::cholesky_solve;
 use crate::scalar::{Real, constant, epsilon, to_f64};
@@ -64,8 +66,9 @@ impl<T: Real> CanonicalStep<T> for StormerVerlet<T> {
         let (m0, a0) = *context.initial_map.get_or_insert((mass, offset));
         let relative = |change: T, scale: T| if scale > T::zero() { change / scale } else { change };
         let change = relative((mass - m0).amax(), m0.amax()).max(relative((offset - a0).amax(), a0.amax()));
-        // NaN fails the comparison too.
-        if !(change <= constant::<T>(64.0) * epsilon::<T>()) {
+        // NaN is not constant either.
+        let bound = constant::<T>(64.0) * epsilon::<T>();
+        if matches!(change.partial_cmp(&bound), None | Some(core::cmp::Ordering::Greater)) {
             return Err(IntegrationError::MassMatrixNotConstant { t: to_f64(t), change: to_f64(change) });
         }
         let velocity = |momenta: SVector<T, N>| {
