@@ -29,9 +29,9 @@ use crate::controller::{Controller, ZeroInput};
 use crate::error::{IntegrationError, IntegrationFailure};
 use crate::hamilton::{Hamiltonian, HamiltonianFlow};
 use crate::integrate::differences::central_jacobian_infallible;
-use crate::integrate::fixed_step::Grid;
+use crate::integrate::fixed_step::start;
 use crate::integrate::lu::Lu;
-use crate::integrate::{Stats, Trajectory, check_initial_state, check_span};
+use crate::integrate::{Stats, Trajectory, check_initial_state};
 use crate::scalar::{Real, constant, epsilon, to_f64};
 
 /// The partial derivatives of the canonical force F = ∂L/∂q − ∂R/∂q̇ + Q at one point (q, q̇, t, u).
@@ -52,7 +52,7 @@ pub struct CanonicalForceJacobians<T: Real, const N: usize> {
 /// [`central_jacobian`](super::differences::central_jacobian)), so an empty implementation makes any Hamiltonian
 /// system usable today:
 ///
-/// ```ignore
+/// ```text
 /// impl VariationalDerivatives<2, 4, 2> for DoublePendulum<f64> {}
 /// ```
 ///
@@ -233,6 +233,9 @@ pub(crate) type Canonical<T, const N: usize> = (SVector<T, N>, SVector<T, N>);
 
 /// One step of a canonical method, as the shared driver [`run`] calls it.
 pub(crate) trait CanonicalStep<T: Real> {
+    /// The step size, the step limit and the Newton options.
+    fn settings(&self) -> (T, usize, NewtonOptions<T>);
+
     /// The step of size `h` (signed) from (t, q, p).
     fn advance<S, C, const N: usize, const NX: usize, const NU: usize>(
         &self,
@@ -448,6 +451,29 @@ where
     }
 }
 
+/// Implements [`CanonicalIntegrator`] for fixed-step canonical methods by the shared driver [`run`].
+macro_rules! canonical_integrator {
+    ($($method:ident),*) => {$(
+        impl<T: Real> CanonicalIntegrator<T> for super::$method<T> {
+            fn integrate_canonical<S, C, const N: usize, const NX: usize, const NU: usize>(
+                &self,
+                system: &S,
+                span: (T, T),
+                z0: SVector<T, NX>,
+                controller: C,
+            ) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>>
+            where
+                S: VariationalDerivatives<N, NX, NU, Scalar = T>,
+                C: Controller<T, NX, NU>,
+            {
+                run(self, self.settings(), system, span, z0, controller)
+            }
+        }
+    )*};
+}
+
+canonical_integrator!(Variational, GeneralizedLeapfrog, StormerVerlet);
+
 /// The fixed-step driver of every canonical method: validation, the time grid, the step loop and its checks.
 pub(crate) fn run<M, S, C, T, const N: usize, const NX: usize, const NU: usize>(
     method: &M,
@@ -466,19 +492,10 @@ where
     const { assert!(NX == 2 * N, "the canonical state is (q, p)") };
     let fail = |error, partial| Err(IntegrationFailure { error, partial });
     let (t0, t1) = span;
-    if let Err(error) = check_span(span).and_then(|()| newton.validate()) {
-        return fail(error, Trajectory::default());
-    }
-    if !(step > T::zero() && step.is_finite()) {
-        let error = IntegrationError::InvalidArgument { reason: "the step must be positive and finite" };
-        return fail(error, Trajectory::default());
-    }
-    if let Err(error) = check_initial_state(t0, &z0) {
-        return fail(error, Trajectory::default());
-    }
-    let grid = Grid::new(t0, t1, step);
-    let mut trajectory = Trajectory::with_capacity(grid.steps.min(max_steps).min(1 << 16) + 1);
-    trajectory.push(t0, z0);
+    let (grid, mut trajectory) = match newton.validate().and_then(|()| start(span, step, max_steps, z0)) {
+        Ok(started) => started,
+        Err(error) => return fail(error, Trajectory::default()),
+    };
     if t0 == t1 {
         return Ok(trajectory);
     }

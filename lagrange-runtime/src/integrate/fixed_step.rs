@@ -104,6 +104,25 @@ impl<T: Real, const NX: usize> StepObserver<T, NX> for Unobserved {
     }
 }
 
+/// The checks and the setup every fixed-step method starts with: a finite span, a positive finite step and a
+/// finite initial state, then the time grid and the trajectory holding the initial point.
+pub(crate) fn start<T: Real, const NX: usize>(
+    span: (T, T),
+    step: T,
+    max_steps: usize,
+    x0: SVector<T, NX>,
+) -> Result<(Grid<T>, Trajectory<T, NX>), IntegrationError> {
+    check_span(span)?;
+    if !(step > T::zero() && step.is_finite()) {
+        return Err(IntegrationError::InvalidArgument { reason: "the step must be positive and finite" });
+    }
+    check_initial_state(span.0, &x0)?;
+    let grid = Grid::new(span.0, span.1, step);
+    let mut trajectory = Trajectory::with_capacity(grid.steps.min(max_steps).min(MAX_RESERVED_POINTS) + 1);
+    trajectory.push(span.0, x0);
+    Ok((grid, trajectory))
+}
+
 /// Integrates with the explicit Runge-Kutta method `tableau` at fixed step `step`.
 pub(crate) fn integrate<T, S, C, const NX: usize, const NU: usize, const ST: usize>(
     tableau: &ButcherTableau<ST>,
@@ -142,19 +161,10 @@ where
 {
     let fail = |error, partial| Err(IntegrationFailure { error, partial });
     let (t0, t1) = span;
-    if let Err(error) = check_span(span) {
-        return fail(error, Trajectory::default());
-    }
-    if !(step > T::zero() && step.is_finite()) {
-        let error = IntegrationError::InvalidArgument { reason: "the step must be positive and finite" };
-        return fail(error, Trajectory::default());
-    }
-    if let Err(error) = check_initial_state(t0, &x0) {
-        return fail(error, Trajectory::default());
-    }
-    let grid = Grid::new(t0, t1, step);
-    let mut trajectory = Trajectory::with_capacity(grid.steps.min(max_steps).min(MAX_RESERVED_POINTS) + 1);
-    trajectory.push(t0, x0);
+    let (grid, mut trajectory) = match start(span, step, max_steps, x0) {
+        Ok(started) => started,
+        Err(error) => return fail(error, Trajectory::default()),
+    };
     if t0 == t1 {
         return Ok(trajectory);
     }

@@ -17,14 +17,10 @@
 //! method solves them in one iteration: the method is then [`StormerVerlet`](super::StormerVerlet), which needs no
 //! solve at all. It is the variational integrator of a discrete Lagrangian of the trapezoidal kind.
 
-use nalgebra::SVector;
-
 use crate::controller::Controller;
-use crate::error::{IntegrationError, IntegrationFailure};
-use crate::integrate::Trajectory;
+use crate::error::IntegrationError;
 use crate::integrate::canonical::{
-    Canonical, CanonicalIntegrator, CanonicalStep, Context, MomentumEquation, NewtonOptions, VariationalDerivatives,
-    run,
+    Canonical, CanonicalStep, Context, MomentumEquation, NewtonOptions, VariationalDerivatives,
 };
 use crate::integrate::fixed_step::DEFAULT_MAX_STEPS;
 use crate::scalar::{Real, constant};
@@ -52,6 +48,10 @@ impl<T: Real> GeneralizedLeapfrog<T> {
 }
 
 impl<T: Real> CanonicalStep<T> for GeneralizedLeapfrog<T> {
+    fn settings(&self) -> (T, usize, NewtonOptions<T>) {
+        (self.step, self.max_steps, self.newton)
+    }
+
     fn advance<S, C, const N: usize, const NX: usize, const NU: usize>(
         &self,
         context: &mut Context<'_, S, C, T, N, NX, NU>,
@@ -73,21 +73,5 @@ impl<T: Real> CanonicalStep<T> for GeneralizedLeapfrog<T> {
         let second = context.solve(&drift, first.w)?;
         context.record(second.w);
         Ok((q + (first.w + second.w) * half, p_half + second.force * half))
-    }
-}
-
-impl<T: Real> CanonicalIntegrator<T> for GeneralizedLeapfrog<T> {
-    fn integrate_canonical<S, C, const N: usize, const NX: usize, const NU: usize>(
-        &self,
-        system: &S,
-        span: (T, T),
-        z0: SVector<T, NX>,
-        controller: C,
-    ) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>>
-    where
-        S: VariationalDerivatives<N, NX, NU, Scalar = T>,
-        C: Controller<T, NX, NU>,
-    {
-        run(self, (self.step, self.max_steps, self.newton), system, span, z0, controller)
     }
 }

@@ -37,14 +37,10 @@
 //! long times, and the momentum of a symmetry, p_φ for a coordinate φ absent from L (∂L/∂φ = 0), is conserved to
 //! the Newton tolerance: pₖ₊₁,φ − pₖ,φ = h·F_φ = 0 exactly by the two formulas above.
 
-use nalgebra::SVector;
-
 use crate::controller::Controller;
-use crate::error::{IntegrationError, IntegrationFailure};
-use crate::integrate::Trajectory;
+use crate::error::IntegrationError;
 use crate::integrate::canonical::{
-    Canonical, CanonicalIntegrator, CanonicalStep, Context, MomentumEquation, NewtonOptions, VariationalDerivatives,
-    run,
+    Canonical, CanonicalStep, Context, MomentumEquation, NewtonOptions, VariationalDerivatives,
 };
 use crate::integrate::fixed_step::DEFAULT_MAX_STEPS;
 use crate::scalar::{Real, constant};
@@ -89,6 +85,10 @@ impl<T: Real> Variational<T> {
 }
 
 impl<T: Real> CanonicalStep<T> for Variational<T> {
+    fn settings(&self) -> (T, usize, NewtonOptions<T>) {
+        (self.step, self.max_steps, self.newton)
+    }
+
     fn advance<S, C, const N: usize, const NX: usize, const NU: usize>(
         &self,
         context: &mut Context<'_, S, C, T, N, NX, NU>,
@@ -108,21 +108,5 @@ impl<T: Real> CanonicalStep<T> for Variational<T> {
         // pₖ₊₁ = p(q̄, v) + h/2·F equals pₖ + h·F up to the Newton residual; the second form keeps a component
         // whose force is exactly zero (the momentum of a symmetry) exactly constant.
         Ok((q + solution.w * h, p + solution.force * h))
-    }
-}
-
-impl<T: Real> CanonicalIntegrator<T> for Variational<T> {
-    fn integrate_canonical<S, C, const N: usize, const NX: usize, const NU: usize>(
-        &self,
-        system: &S,
-        span: (T, T),
-        z0: SVector<T, NX>,
-        controller: C,
-    ) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>>
-    where
-        S: VariationalDerivatives<N, NX, NU, Scalar = T>,
-        C: Controller<T, NX, NU>,
-    {
-        run(self, (self.step, self.max_steps, self.newton), system, span, z0, controller)
     }
 }

@@ -24,11 +24,8 @@
 use nalgebra::SVector;
 
 use crate::controller::Controller;
-use crate::error::{IntegrationError, IntegrationFailure};
-use crate::integrate::Trajectory;
-use crate::integrate::canonical::{
-    Canonical, CanonicalIntegrator, CanonicalStep, Context, VariationalDerivatives, run,
-};
+use crate::error::IntegrationError;
+use crate::integrate::canonical::{Canonical, CanonicalStep, Context, NewtonOptions, VariationalDerivatives};
 use crate::integrate::fixed_step::DEFAULT_MAX_STEPS;
 use crate::linalg::cholesky_solve;
 use crate::scalar::{Real, constant, epsilon, to_f64};
@@ -51,6 +48,10 @@ impl<T: Real> StormerVerlet<T> {
 }
 
 impl<T: Real> CanonicalStep<T> for StormerVerlet<T> {
+    fn settings(&self) -> (T, usize, NewtonOptions<T>) {
+        (self.step, self.max_steps, NewtonOptions::default())
+    }
+
     fn advance<S, C, const N: usize, const NX: usize, const NU: usize>(
         &self,
         context: &mut Context<'_, S, C, T, N, NX, NU>,
@@ -89,21 +90,5 @@ impl<T: Real> CanonicalStep<T> for StormerVerlet<T> {
         let end = context.force(t + h, &q1, &w);
         context.carried_force = Some(end);
         Ok((q1, p_half + end * half))
-    }
-}
-
-impl<T: Real> CanonicalIntegrator<T> for StormerVerlet<T> {
-    fn integrate_canonical<S, C, const N: usize, const NX: usize, const NU: usize>(
-        &self,
-        system: &S,
-        span: (T, T),
-        z0: SVector<T, NX>,
-        controller: C,
-    ) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>>
-    where
-        S: VariationalDerivatives<N, NX, NU, Scalar = T>,
-        C: Controller<T, NX, NU>,
-    {
-        run(self, (self.step, self.max_steps, Default::default()), system, span, z0, controller)
     }
 }
