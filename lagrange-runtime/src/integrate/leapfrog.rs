@@ -11,11 +11,12 @@
 //! ```
 //!
 //! with −∂H/∂q = ∂L/∂q (the Legendre identity) extended by the non-conservative forces to the canonical force
-//! F = ∂L/∂q − ∂R/∂q̇ + Q. Both implicit equations are [`MomentumEquation`]s for a velocity: the first for
-//! w = ∂H/∂p(qₖ, p½), p(qₖ, w) − h/2·F(qₖ, w) = pₖ (c_q = 0, c_F = h/2); the second for w′ = ∂H/∂p(qₖ₊₁, p½),
-//! p(qₖ + h/2·(w + w′), w′) = p½ (c_q = h/2, c_F = 0). With a constant mass matrix both are linear and Newton's
-//! method solves them in one iteration: the method is then [`StormerVerlet`](super::StormerVerlet), which needs no
-//! solve at all. It is the variational integrator of a discrete Lagrangian of the trapezoidal kind.
+//! F = ∂L/∂q − ∂R/∂q̇ + Q. Both implicit equations are momentum equations of [`super::canonical`] for a
+//! velocity: the first for w = ∂H/∂p(qₖ, p½), p(qₖ, w) − h/2·F(qₖ, w) = pₖ (c_q = 0, c_F = h/2); the second for
+//! w′ = ∂H/∂p(qₖ₊₁, p½), p(qₖ + h/2·(w + w′), w′) = p½ (c_q = h/2, c_F = 0). With a constant mass matrix both
+//! are linear and Newton's method solves them in one iteration: the method is then
+//! [`StormerVerlet`](super::StormerVerlet), which needs no solve at all. It is the variational integrator of a
+//! discrete Lagrangian of the trapezoidal kind.
 
 use crate::controller::Controller;
 use crate::error::IntegrationError;

@@ -11,7 +11,7 @@
 //! The controller is evaluated at every stage of every step, at the stage's time and state, so u = k(t, x) is true
 //! state feedback and the methods keep their order of accuracy under it.
 
-mod auto;
+pub mod auto;
 pub mod canonical;
 pub mod differences;
 mod dopri5;
@@ -20,16 +20,16 @@ pub mod events;
 mod explicit;
 mod fixed_step;
 pub mod jacobian;
-mod leapfrog;
+pub mod leapfrog;
 mod lu;
-mod radau;
+pub mod radau;
 pub mod radau_tableau;
 mod rk4;
 pub mod step_control;
 pub mod tableau;
 mod trajectory;
-mod variational;
-mod verlet;
+pub mod variational;
+pub mod verlet;
 
 pub use auto::AutoSwitch;
 pub use canonical::{CanonicalForceJacobians, CanonicalIntegrator, NewtonOptions, VariationalDerivatives};

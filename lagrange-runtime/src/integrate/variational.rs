@@ -26,7 +26,7 @@
 //! pₖ   = p(q̄, v) − h/2 · F(q̄, v),       pₖ₊₁ = p(q̄, v) + h/2 · F(q̄, v),
 //! ```
 //!
-//! so the unknown is the mean velocity v, with q̄ = qₖ + h/2·v (the [`MomentumEquation`] of [`super::canonical`]
+//! so the unknown is the mean velocity v, with q̄ = qₖ + h/2·v (the momentum equation of [`super::canonical`]
 //! with c_q = c_F = h/2). Written with p̄ = (pₖ + pₖ₊₁)/2 = p(q̄, v), the step is q₁ = q₀ + h·∂H/∂p(q̄, p̄),
 //! p₁ = p₀ + h·F(q̄, ∂H/∂p(q̄, p̄)): the implicit midpoint rule of Hamilton's equations, which this integrator
 //! therefore also is.
