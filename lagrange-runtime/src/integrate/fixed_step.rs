@@ -25,15 +25,16 @@ const MAX_RESERVED_POINTS: usize = 1 << 16;
 /// span is a whole number of steps up to rounding (the remainder is below 1e-12 of the span or 8 ulp of the largest
 /// time, whichever is larger, and below 1% of a step), the remainder is merged into the last step instead of
 /// becoming a tiny extra step.
-struct Grid<T> {
+pub(crate) struct Grid<T> {
     t0: T,
     t1: T,
     signed_step: T,
-    steps: usize,
+    /// The number of steps.
+    pub(crate) steps: usize,
 }
 
 impl<T: Real> Grid<T> {
-    fn new(t0: T, t1: T, step: T) -> Self {
+    pub(crate) fn new(t0: T, t1: T, step: T) -> Self {
         let dir = direction(t0, t1);
         let length = (t1 - t0).abs();
         let quotient = to_f64(length / step);
@@ -57,7 +58,7 @@ impl<T: Real> Grid<T> {
     }
 
     /// The time of grid point `k`, exactly t₁ for the last one.
-    fn time(&self, k: usize) -> T {
+    pub(crate) fn time(&self, k: usize) -> T {
         if k >= self.steps { self.t1 } else { self.t0 + self.signed_step * constant::<T>(k as f64) }
     }
 }
@@ -103,6 +104,25 @@ impl<T: Real, const NX: usize> StepObserver<T, NX> for Unobserved {
     }
 }
 
+/// The checks and the setup every fixed-step method starts with: a finite span, a positive finite step and a
+/// finite initial state, then the time grid and the trajectory holding the initial point.
+pub(crate) fn start<T: Real, const NX: usize>(
+    span: (T, T),
+    step: T,
+    max_steps: usize,
+    x0: SVector<T, NX>,
+) -> Result<(Grid<T>, Trajectory<T, NX>), IntegrationError> {
+    check_span(span)?;
+    if !(step > T::zero() && step.is_finite()) {
+        return Err(IntegrationError::InvalidArgument { reason: "the step must be positive and finite" });
+    }
+    check_initial_state(span.0, &x0)?;
+    let grid = Grid::new(span.0, span.1, step);
+    let mut trajectory = Trajectory::with_capacity(grid.steps.min(max_steps).min(MAX_RESERVED_POINTS) + 1);
+    trajectory.push(span.0, x0);
+    Ok((grid, trajectory))
+}
+
 /// Integrates with the explicit Runge-Kutta method `tableau` at fixed step `step`.
 pub(crate) fn integrate<T, S, C, const NX: usize, const NU: usize, const ST: usize>(
     tableau: &ButcherTableau<ST>,
@@ -141,19 +161,10 @@ where
 {
     let fail = |error, partial| Err(IntegrationFailure { error, partial });
     let (t0, t1) = span;
-    if let Err(error) = check_span(span) {
-        return fail(error, Trajectory::default());
-    }
-    if !(step > T::zero() && step.is_finite()) {
-        let error = IntegrationError::InvalidArgument { reason: "the step must be positive and finite" };
-        return fail(error, Trajectory::default());
-    }
-    if let Err(error) = check_initial_state(t0, &x0) {
-        return fail(error, Trajectory::default());
-    }
-    let grid = Grid::new(t0, t1, step);
-    let mut trajectory = Trajectory::with_capacity(grid.steps.min(max_steps).min(MAX_RESERVED_POINTS) + 1);
-    trajectory.push(t0, x0);
+    let (grid, mut trajectory) = match start(span, step, max_steps, x0) {
+        Ok(started) => started,
+        Err(error) => return fail(error, Trajectory::default()),
+    };
     if t0 == t1 {
         return Ok(trajectory);
     }
@@ -209,7 +220,8 @@ where
         trajectory.push(t, x);
         accepted += 1;
     };
-    trajectory.stats = Stats { rhs_evaluations: rhs.evaluations, accepted_steps: accepted, rejected_steps: 0 };
+    trajectory.stats =
+        Stats { rhs_evaluations: rhs.evaluations, accepted_steps: accepted, rejected_steps: 0, ..Stats::default() };
     match result {
         Ok(()) => Ok(trajectory),
         Err(error) => fail(error, trajectory),

@@ -1,5 +1,7 @@
 //! Integrators for first-order systems: explicit Euler, classical RK4 and adaptive Dormand-Prince 5(4), with
-//! located events ([`events`]).
+//! located events ([`events`]); the stiff [`Radau5`] and the automatic switch [`AutoSwitch`]; and for mechanical
+//! systems in the canonical state z = (q, p) the symplectic [`Variational`], [`GeneralizedLeapfrog`] and
+//! [`StormerVerlet`] ([`CanonicalIntegrator`], [`canonical`]).
 //!
 //! Every method implements [`Integrator`]. An integration returns the [`Trajectory`] from the initial point to the
 //! end of the span, whose last time is exactly the end of the span, or an [`IntegrationFailure`] holding the
@@ -9,21 +11,38 @@
 //! The controller is evaluated at every stage of every step, at the stage's time and state, so u = k(t, x) is true
 //! state feedback and the methods keep their order of accuracy under it.
 
+pub mod auto;
+pub mod canonical;
+pub mod differences;
 mod dopri5;
 mod euler;
 pub mod events;
 mod explicit;
 mod fixed_step;
+pub mod jacobian;
+pub mod leapfrog;
+mod lu;
+pub mod radau;
+pub mod radau_tableau;
 mod rk4;
 pub mod step_control;
 pub mod tableau;
 mod trajectory;
+pub mod variational;
+pub mod verlet;
 
+pub use auto::AutoSwitch;
+pub use canonical::{CanonicalForceJacobians, CanonicalIntegrator, NewtonOptions, VariationalDerivatives};
 pub use dopri5::{Dopri5Interpolant, DormandPrince};
 pub use euler::Euler;
 pub use events::{Crossing, Direction, Event, EventIntegrator, EventSolution};
+pub use jacobian::{FiniteDifferences, JacobianSource, Linearized};
+pub use leapfrog::GeneralizedLeapfrog;
+pub use radau::Radau5;
 pub use rk4::Rk4;
 pub use trajectory::{Iter, Stats, Trajectory};
+pub use variational::Variational;
+pub use verlet::StormerVerlet;
 
 use nalgebra::SVector;
 
