@@ -25,8 +25,6 @@ lagrangian! {
     }
 }
 
-impl VariationalDerivatives<2, 4, 2> for DoublePendulum<f64> {}
-
 lagrangian! {
     /// A pendulum on a damped spring: k·l0/(m·g) = 10⁶, damping ratio 0.1 on the spring.
     pub struct ElasticPendulum {

@@ -25,8 +25,6 @@ lagrangian! {
     }
 }
 
-impl VariationalDerivatives<2, 4, 2> for DoublePendulum<f64> {}
-
 /// The step of the fixed-step methods, in seconds.
 const STEP: f64 = 0.01;
 

@@ -22,9 +22,6 @@ lagrangian! {
     }
 }
 
-// The finite-difference defaults until `lagrangian!` emits exact derivatives.
-impl VariationalDerivatives<2, 4, 2> for DoublePendulum<f64> {}
-
 lagrangian! {
     /// A unit mass in the central potential −μ/r − ε/r², in polar coordinates: φ is cyclic.
     pub struct Kepler {
@@ -34,8 +31,6 @@ lagrangian! {
         potential: -mu / r - eps / r.powi(2),
     }
 }
-
-impl VariationalDerivatives<2, 4, 2> for Kepler<f64> {}
 
 lagrangian! {
     /// A particle on an anisotropic spring in the plane: a constant mass matrix.
@@ -47,8 +42,6 @@ lagrangian! {
     }
 }
 
-impl VariationalDerivatives<2, 4, 2> for PlaneSpring<f64> {}
-
 lagrangian! {
     /// A damped oscillator, driven by the generalized force u.
     pub struct Damped {
@@ -59,8 +52,6 @@ lagrangian! {
         dissipation: c / 2.0 * dot(x).powi(2),
     }
 }
-
-impl VariationalDerivatives<1, 2, 1> for Damped<f64> {}
 
 /// The largest |E − E₀|/|E₀| over the first and over the last tenth of a trajectory.
 fn energy_error_ends(system: &DoublePendulum, trajectory: &Trajectory<f64, 4>) -> (f64, f64) {
@@ -335,4 +326,47 @@ fn newton_failure_is_an_error_with_the_time_and_the_residual() {
         zero.integrate_free(&system, (0.0, 1.0), x0).unwrap_err().error,
         IntegrationError::InvalidArgument { .. }
     ));
+}
+
+/// Central differences of a vector function of one vector argument, written here so that the oracle shares no
+/// code with the runtime's defaults nor with the generated derivatives.
+fn central<const N: usize>(
+    x: &SVector<f64, N>,
+    f: impl Fn(&SVector<f64, N>) -> SVector<f64, N>,
+) -> nalgebra::SMatrix<f64, N, N> {
+    let mut jacobian = nalgebra::SMatrix::<f64, N, N>::zeros();
+    for j in 0..N {
+        let h = 1e-6 * x[j].abs().max(1.0);
+        let (mut plus, mut minus) = (*x, *x);
+        plus[j] += h;
+        minus[j] -= h;
+        jacobian.set_column(j, &((f(&plus) - f(&minus)) / (2.0 * h)));
+    }
+    jacobian
+}
+
+#[test]
+fn generated_variational_derivatives_match_central_differences() {
+    let pendulum = DoublePendulum::new();
+    let damped = Damped::new();
+    for (k, (q, qd)) in
+        [(Vector2::new(0.3, -1.1), Vector2::new(0.7, 0.2)), (Vector2::new(2.0, 0.4), Vector2::new(-1.3, 0.9))]
+            .into_iter()
+            .enumerate()
+    {
+        let exact = pendulum.momentum_jacobian(0.0, &q, &qd);
+        let numeric = central(&q, |q| pendulum.momenta(0.0, q, &qd));
+        assert!((exact - numeric).amax() < 1e-7, "state {k}: ∂p/∂q {exact} vs {numeric}");
+        let u = Vector2::new(0.5, -0.25);
+        let exact = pendulum.canonical_force_jacobians(0.0, &q, &qd, &u);
+        let position = central(&q, |q| pendulum.canonical_force(0.0, q, &qd, &u));
+        let velocity = central(&qd, |qd| pendulum.canonical_force(0.0, &q, qd, &u));
+        assert!((exact.position - position).amax() < 1e-6, "state {k}: ∂F/∂q {} vs {position}", exact.position);
+        assert!((exact.velocity - velocity).amax() < 1e-6, "state {k}: ∂F/∂q̇ {} vs {velocity}", exact.velocity);
+    }
+    // Dissipation enters ∂F/∂q̇: −c for the damped oscillator, whatever the state.
+    let jacobians = damped.canonical_force_jacobians(0.0, &Vector1::new(0.3), &Vector1::new(-2.0), &Vector1::new(1.0));
+    assert!(
+        (jacobians.velocity[(0, 0)] + damped.c).abs() < 1e-15 && (jacobians.position[(0, 0)] + damped.k).abs() < 1e-15
+    );
 }

@@ -76,6 +76,10 @@ pub(super) fn plan(pool: &Pool, system: &System) -> Plan {
             plan.add(G::MomentumMap, mass().chain(analysis.momentum_offset.iter().cloned()));
             plan.add(G::Lagrangian, [analysis.lagrangian.clone()]);
             plan.add(G::CanonicalForce, analysis.canonical_force.iter().cloned());
+            plan.add(G::MomentumJacobian, analysis.momentum_jacobian.iter().flatten().cloned());
+            let force_jacobians =
+                analysis.force_position.iter().flatten().chain(analysis.force_velocity.iter().flatten()).cloned();
+            plan.add(G::CanonicalForceJacobians, force_jacobians);
         }
         Some(c) => {
             plan.add(G::Inertia, mass());
@@ -245,6 +249,7 @@ pub(super) fn emit_system(
         None => {
             let linearize = functions(&Generated::LINEARIZE);
             let hamiltonian = functions(&Generated::HAMILTONIAN);
+            let variational = functions(&Generated::VARIATIONAL);
             let canonical_states: Vec<String> = coordinates
                 .iter()
                 .map(|c| (*c).to_owned())
@@ -258,6 +263,10 @@ pub(super) fn emit_system(
                 impl<T: #private::Real> #private::Hamiltonian<#n, #nx, #nu> for #name<T> {
                     const CANONICAL_STATES: [&'static str; #nx] = [#(#canonical_states),*];
                     #hamiltonian
+                }
+
+                impl<T: #private::Real> #private::VariationalDerivatives<#n, #nx, #nu> for #name<T> {
+                    #variational
                 }
             });
         }

@@ -104,8 +104,11 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
             }
         }
     } else {
-        let (linearize, hamiltonian) =
-            (stubs(&mut Generated::LINEARIZE.into_iter()), stubs(&mut Generated::HAMILTONIAN.into_iter()));
+        let (linearize, hamiltonian, variational) = (
+            stubs(&mut Generated::LINEARIZE.into_iter()),
+            stubs(&mut Generated::HAMILTONIAN.into_iter()),
+            stubs(&mut Generated::VARIATIONAL.into_iter()),
+        );
         quote! {
             impl<T: #private::Real> #private::Linearize<#n, #nx, #nu> for #name<T> {
                 #linearize
@@ -113,6 +116,9 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
             impl<T: #private::Real> #private::Hamiltonian<#n, #nx, #nu> for #name<T> {
                 const CANONICAL_STATES: [&'static str; #nx] = [#(#states),*];
                 #hamiltonian
+            }
+            impl<T: #private::Real> #private::VariationalDerivatives<#n, #nx, #nu> for #name<T> {
+                #variational
             }
         }
     };

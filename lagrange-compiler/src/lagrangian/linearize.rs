@@ -5,7 +5,8 @@
 //! ∂r/∂q̇ and ∂r/∂u are taken symbolically here, and the runtime turns them into A = ∂f/∂x and B = ∂f/∂u with one
 //! numeric solve with M, so M is never inverted symbolically. The accelerations are `Var::Acc`, the inputs
 //! `Var::Input`. For the Hamiltonian picture: p = ∂L/∂q̇ = M q̇ + a with a = ∂T₁/∂q̇, L = T − V, ∂L/∂q, and the rate
-//! of the momenta ṗ = ∂L/∂q − ∂R/∂q̇ + Q.
+//! of the momenta ṗ = ∂L/∂q − ∂R/∂q̇ + Q; for variational integrators, the partial derivatives ∂p/∂q, ∂ṗ/∂q and
+//! ∂ṗ/∂q̇ that their Newton iteration needs.
 
 use super::forces::Forces;
 use super::mechanics::Derived;
@@ -29,6 +30,12 @@ pub(crate) struct Analysis {
     pub lagrangian: Series,
     /// ṗ = ∂L/∂q − ∂R/∂q̇ + Q.
     pub canonical_force: Vec<Series>,
+    /// ∂p/∂q at fixed q̇, by rows, for the Newton iteration of variational integrators.
+    pub momentum_jacobian: Vec<Vec<Series>>,
+    /// ∂ṗ/∂q of the canonical force, by rows.
+    pub force_position: Vec<Vec<Series>>,
+    /// ∂ṗ/∂q̇ of the canonical force, by rows.
+    pub force_velocity: Vec<Vec<Series>>,
 }
 
 fn index(i: usize) -> u16 {
@@ -68,5 +75,23 @@ pub(super) fn derive(pool: &mut Pool, derived: &Derived, forces: &Forces) -> Res
         let gradient = pool.diff(&lagrangian, Var::Coord(index(i)))?;
         canonical_force.push(pool.sum([&gradient, &pool.neg(&derived.dissipation_gradient[i]), &forces.total[i]]));
     }
-    Ok(Analysis { residual, position, velocity, input, momenta, momentum_offset, lagrangian, canonical_force })
+    let partials = |pool: &mut Pool, rows: &[Series], var: fn(u16) -> Var| -> Result<Vec<Vec<Series>>, SymError> {
+        rows.iter().map(|r| (0..n).map(|k| pool.diff(r, var(index(k)))).collect()).collect()
+    };
+    let momentum_jacobian = partials(pool, &momenta, Var::Coord)?;
+    let force_position = partials(pool, &canonical_force, Var::Coord)?;
+    let force_velocity = partials(pool, &canonical_force, Var::Vel)?;
+    Ok(Analysis {
+        residual,
+        position,
+        velocity,
+        input,
+        momenta,
+        momentum_offset,
+        lagrangian,
+        canonical_force,
+        momentum_jacobian,
+        force_position,
+        force_velocity,
+    })
 }

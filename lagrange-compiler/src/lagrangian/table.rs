@@ -26,6 +26,8 @@ pub(super) enum Trait {
     Hamiltonian,
     /// `Constrained<N, NX, NU, K>`.
     Constrained,
+    /// `VariationalDerivatives<N, NX, NU>`.
+    VariationalDerivatives,
 }
 
 /// A generated function of a runtime trait.
@@ -61,6 +63,8 @@ pub(super) enum Generated {
     ConstraintBias,
     StabilizationRate,
     ConstrainedDynamics,
+    MomentumJacobian,
+    CanonicalForceJacobians,
 }
 
 /// An argument of a generated function, named as in the runtime's traits.
@@ -110,6 +114,8 @@ pub(super) enum Shape {
     ResidualJacobians,
     /// `Result` of the runtime's `ConstrainedAcceleration<T, N, K>` and a `DynamicsError`.
     FallibleConstrained,
+    /// The runtime's `CanonicalForceJacobians<T, N>`.
+    CanonicalForceJacobians,
 }
 
 /// A fixed local that emission introduces besides the arguments; generated locals avoid these names.
@@ -197,6 +203,9 @@ impl Generated {
         Generated::ConstrainedDynamics,
     ];
 
+    /// The functions of `VariationalDerivatives`.
+    pub(super) const VARIATIONAL: [Generated; 2] = [Generated::MomentumJacobian, Generated::CanonicalForceJacobians];
+
     /// The functions of the Lagrangian trait a system implements, in the order of the trait.
     pub(super) fn in_lagrangian(time_varying: bool) -> impl Iterator<Item = Generated> {
         Generated::LAGRANGIAN.into_iter().filter(move |f| time_varying || *f != Generated::ExplicitMomentumRate)
@@ -212,6 +221,8 @@ impl Generated {
             Trait::Hamiltonian
         } else if Generated::CONSTRAINED.contains(&self) {
             Trait::Constrained
+        } else if Generated::VARIATIONAL.contains(&self) {
+            Trait::VariationalDerivatives
         } else {
             Trait::Lagrangian
         }
@@ -249,6 +260,8 @@ impl Generated {
             Generated::ConstraintBias => "constraint_bias",
             Generated::StabilizationRate => "stabilization_rate",
             Generated::ConstrainedDynamics => "constrained_dynamics",
+            Generated::MomentumJacobian => "momentum_jacobian",
+            Generated::CanonicalForceJacobians => "canonical_force_jacobians",
         }
     }
 
@@ -267,15 +280,17 @@ impl Generated {
             | Generated::KineticEnergy
             | Generated::EnergyFunction
             | Generated::MassMatrixAndBias => &[Q, Qd],
-            Generated::GeneralizedForce | Generated::CanonicalForce | Generated::ConstrainedDynamics => {
-                &[Time, Q, Qd, U]
-            }
+            Generated::GeneralizedForce
+            | Generated::CanonicalForce
+            | Generated::ConstrainedDynamics
+            | Generated::CanonicalForceJacobians => &[Time, Q, Qd, U],
             Generated::InputMatrix
             | Generated::UnactuatedForce
             | Generated::Momenta
             | Generated::Lagrangian
             | Generated::ConstraintVelocity
-            | Generated::ConstraintBias => &[Time, Q, Qd],
+            | Generated::ConstraintBias
+            | Generated::MomentumJacobian => &[Time, Q, Qd],
             Generated::Residual | Generated::ResidualJacobians => &[Time, Q, Qd, Qdd, U],
             Generated::MomentumMap
             | Generated::Inertia
@@ -289,7 +304,10 @@ impl Generated {
     pub(super) fn shape(self) -> Shape {
         use Dim::{K, N, Nu};
         match self {
-            Generated::MassMatrix | Generated::CoriolisMatrix | Generated::Inertia => Shape::Matrix(N, N),
+            Generated::MassMatrix | Generated::CoriolisMatrix | Generated::Inertia | Generated::MomentumJacobian => {
+                Shape::Matrix(N, N)
+            }
+            Generated::CanonicalForceJacobians => Shape::CanonicalForceJacobians,
             Generated::Dissipation
             | Generated::KineticEnergy
             | Generated::PotentialEnergy
@@ -420,6 +438,7 @@ pub(super) fn signature(
         Shape::FallibleConstrained => {
             quote!(#private::Result<#private::ConstrainedAcceleration<T, #n, #k>, #private::DynamicsError>)
         }
+        Shape::CanonicalForceJacobians => quote!(#private::CanonicalForceJacobians<T, #n>),
     };
     quote!(fn #name(&self, #(#args),*) -> #result)
 }
@@ -449,6 +468,11 @@ impl Shape {
                     matrix(private, n, dims.nu, input),
                 );
                 quote!(#private::ResidualJacobians { mass: #mass, position: #position, velocity: #velocity, input: #input })
+            }
+            Shape::CanonicalForceJacobians => {
+                let (position, velocity) = values.split_at(n * n);
+                let (position, velocity) = (matrix(private, n, n, position), matrix(private, n, n, velocity));
+                quote!(#private::CanonicalForceJacobians { position: #position, velocity: #velocity })
             }
             // The saddle-point blocks, which `constrained_dynamics` solves; never a plain value.
             Shape::FallibleConstrained => vector(private, values),

@@ -47,14 +47,11 @@ pub struct CanonicalForceJacobians<T: Real, const N: usize> {
 /// Jacobians of the canonical force. With ∂p/∂q̇ = M from [`Hamiltonian::momentum_map`] they make the Newton matrix
 /// of every implicit step (see the [module documentation](self)).
 ///
-/// Both methods have defaults by central finite differences of [`Hamiltonian::momenta`] and
+/// `lagrangian!` implements it for every system without constraints with the exact symbolic derivatives. Both
+/// methods also have defaults by central finite differences of [`Hamiltonian::momenta`] and
 /// [`Hamiltonian::canonical_force`] (steps ε^(1/3)·max(|xⱼ|, 1), relative error about ε^(2/3); see
-/// [`central_jacobian`](super::differences::central_jacobian)), so an empty implementation makes any Hamiltonian
-/// system usable today:
-///
-/// ```text
-/// impl VariationalDerivatives<2, 4, 2> for DoublePendulum<f64> {}
-/// ```
+/// [`central_jacobian`](super::differences::central_jacobian)), so a hand-written [`Hamiltonian`] system can use
+/// the implicit methods with an empty implementation.
 ///
 /// The default [`momentum_jacobian`](Self::momentum_jacobian) costs 2N evaluations of the momenta and the default
 /// [`canonical_force_jacobians`](Self::canonical_force_jacobians) 4N evaluations of the canonical force. Exact
