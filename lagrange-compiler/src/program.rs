@@ -251,13 +251,52 @@ impl Program {
     }
 }
 
+/// Inverse dynamics τ = M q̈ + b in the program, from M (by rows) and the bias b: its outputs are τ, reading the
+/// accelerations as `Var::Acc`.
+pub(crate) fn inverse_dynamics(program: &mut Program, m: &[Vec<NodeId>], b: &[NodeId]) -> Vec<NodeId> {
+    let n = b.len();
+    let acc: Vec<NodeId> = (0..n).map(|k| program.push(Node::Var(Var::Acc(index(k))))).collect();
+    (0..n)
+        .map(|i| {
+            let mut sum = b[i];
+            for j in 0..n {
+                let p = program.push(Node::Mul(m[i][j], acc[j]));
+                sum = program.push(Node::Add(sum, p));
+            }
+            sum
+        })
+        .collect()
+}
+
+/// Forward dynamics in the program: the unrolled LDLᵀ solve of M q̈ = τ − b, reading the generalized forces as
+/// `Var::Force`. Its outputs are q̈, then the pivots, then M's diagonal, which the emitted pivot tests compare.
+pub(crate) fn forward_dynamics(program: &mut Program, m: &[Vec<NodeId>], b: &[NodeId]) -> Vec<NodeId> {
+    let n = b.len();
+    let rhs: Vec<NodeId> = (0..n)
+        .map(|i| {
+            let t = program.push(Node::Var(Var::Force(index(i))));
+            program.push(Node::Sub(t, b[i]))
+        })
+        .collect();
+    let (solution, pivots) = ldl_solve(program, m, &rhs);
+    let mut outputs = solution;
+    outputs.extend(&pivots);
+    outputs.extend((0..n).map(|k| m[k][k]));
+    outputs
+}
+
+/// A variable's index.
+fn index(k: usize) -> u16 {
+    u16::try_from(k).unwrap_or(u16::MAX)
+}
+
 /// The solution of `m x = r` for a symmetric positive definite `m` by an unrolled LDLᵀ factorization, and the
 /// pivots `d`, which are all positive exactly when `m` is positive definite.
 ///
 /// `m` is given by rows; only its lower triangle is read. With `w_ij = L_ij d_j` kept from the elimination,
 /// `d_j = m_jj − Σ_k L_jk w_jk` and `L_ij = (m_ij − Σ_k L_ik w_jk) / d_j`, then `L y = r`, `z = y / d`, `Lᵀ x = z`:
 /// one division per pivot and no square root.
-pub(crate) fn ldl_solve(program: &mut Program, m: &[Vec<NodeId>], r: &[NodeId]) -> (Vec<NodeId>, Vec<NodeId>) {
+fn ldl_solve(program: &mut Program, m: &[Vec<NodeId>], r: &[NodeId]) -> (Vec<NodeId>, Vec<NodeId>) {
     let n = r.len();
     let one = program.constant(1.0);
     let mut l = vec![vec![one; n]; n];

@@ -16,7 +16,7 @@ use super::table::{Dims, Generated, Local, reserved, signature};
 use crate::emit::shell::Shell;
 use crate::emit::{Loads, SharedEmission, arg, block, rhs_signature};
 use crate::front::variables::Variables;
-use crate::program::{Builder, Node, NodeId, OpCount};
+use crate::program::{Builder, NodeId, OpCount};
 use crate::symbolic::{Names as _, Pool, Series, Var};
 
 /// What the emitter needs to know about names: the variables' table, and the parameters' identifiers, which
@@ -129,33 +129,10 @@ pub(crate) fn emit(
     let planned = plan.build(&mut builder);
     let mut program = builder.program;
 
-    // Inverse dynamics: τ_i = Σ_j M_ij q̈_j + b_i.
-    let acc: Vec<NodeId> = (0..n).map(|k| program.push(Node::Var(Var::Acc(index(k))))).collect();
-    let inverse: Vec<NodeId> = (0..n)
-        .map(|i| {
-            let mut sum = b[i];
-            for j in 0..n {
-                let p = program.push(Node::Mul(m[i][j], acc[j]));
-                sum = program.push(Node::Add(sum, p));
-            }
-            sum
-        })
-        .collect();
-    uses.push((Generated::InverseDynamics, inverse));
-
-    // Forward dynamics: an unrolled LDLᵀ solve of M q̈ = τ − b; its outputs are q̈, the pivots and M's diagonal.
+    // The solves the program owns: inverse dynamics, and forward dynamics while an unrolled LDLᵀ stays small.
+    uses.push((Generated::InverseDynamics, crate::program::inverse_dynamics(&mut program, &m, &b)));
     if n <= MAX_UNROLLED_SOLVE {
-        let rhs: Vec<NodeId> = (0..n)
-            .map(|i| {
-                let t = program.push(Node::Var(Var::Force(index(i))));
-                program.push(Node::Sub(t, b[i]))
-            })
-            .collect();
-        let (solution, pivots) = crate::program::ldl_solve(&mut program, &m, &rhs);
-        let mut outputs = solution;
-        outputs.extend(&pivots);
-        outputs.extend((0..n).map(|k| m[k][k]));
-        uses.push((Generated::ForwardDynamics, outputs));
+        uses.push((Generated::ForwardDynamics, crate::program::forward_dynamics(&mut program, &m, &b)));
     }
 
     let load = mechanical_load(&names);
