@@ -33,3 +33,30 @@ fn an_expansion_beyond_the_limits_is_an_error_not_a_long_wait() {
     );
     assert!(out.contains("too large to expand"), "{out}");
 }
+
+/// Runs `f` on a thread with the 8 MiB stack rustc gives the thread that expands macros, so that a test fails where
+/// a build would crash, not earlier or later.
+fn on_rustc_stack<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
+    std::thread::Builder::new().stack_size(8 << 20).spawn(f).expect("a thread").join().expect("no stack overflow")
+}
+
+#[test]
+fn a_potential_of_ten_thousand_terms_lowers_without_deep_recursion() {
+    // Pasted computer-algebra output: a left-deep chain of `+`, once lowered with one recursion per term.
+    let terms: Vec<String> = (1..=10_000).map(|k| format!("{k}.0 * x.powi({})", k % 7)).collect();
+    let text =
+        format!("pub struct S {{ coordinates: [x], kinetic: dot(x).powi(2), potential: {}, }}", terms.join(" + "));
+    let out = on_rustc_stack(move || expand(&text));
+    assert!(!out.contains("compile_error"), "{}", &out[..out.len().min(2000)]);
+}
+
+#[test]
+fn two_thousand_nested_parentheses_are_an_error_not_a_crash() {
+    let text = format!(
+        "pub struct S {{ coordinates: [x], kinetic: dot(x).powi(2), potential: {}x{}, }}",
+        "(".repeat(2000),
+        ")".repeat(2000)
+    );
+    let out = on_rustc_stack(move || expand(&text));
+    assert!(out.contains("nested more than"), "{}", &out[..out.len().min(2000)]);
+}

@@ -14,6 +14,7 @@ use quote::ToTokens;
 use syn::spanned::Spanned;
 use syn::{BinOp, Expr, ExprBinary, ExprCall, ExprLit, ExprMethodCall, ExprPath, ExprUnary, Lit, UnOp};
 
+use super::depth;
 use super::namespace::number_literal;
 use super::scope::Scope;
 use super::symbol::{CONSTANTS, Function, function_list};
@@ -197,7 +198,46 @@ impl Lowerer<'_, '_, '_> {
         None
     }
 
+    /// A chain of `+` and `-`, which pasted computer-algebra output makes thousands of terms long and which syn
+    /// nests to the left: lowered by walking its left spine in a loop and summing once, so the stack does not
+    /// grow with the number of terms and the sum costs one merge.
+    fn sum_chain(&mut self, b: &ExprBinary) -> Option<Lowered> {
+        let mut links = vec![b];
+        let mut leftmost = &*b.left;
+        while let Expr::Binary(inner) = leftmost
+            && matches!(inner.op, BinOp::Add(_) | BinOp::Sub(_))
+        {
+            links.push(inner);
+            leftmost = &inner.left;
+        }
+        let first = self.expr(leftmost);
+        let mut failed = first.is_none();
+        let mut deps = first.as_ref().map(Deps::of).unwrap_or_default();
+        let mut terms: Vec<Series> = first.into_iter().map(|l| l.series).collect();
+        for link in links.iter().rev() {
+            match self.expr(&link.right) {
+                Some(right) => {
+                    deps = deps.or(Deps::of(&right));
+                    terms.push(if matches!(link.op, BinOp::Sub(_)) {
+                        self.pool.neg(&right.series)
+                    } else {
+                        right.series
+                    });
+                }
+                None => failed = true,
+            }
+        }
+        if failed {
+            return None;
+        }
+        let series = self.pool.sum(&terms);
+        self.finish(Ok(series), deps, Node::Binary(b))
+    }
+
     fn binary(&mut self, b: &ExprBinary) -> Option<Lowered> {
+        if matches!(b.op, BinOp::Add(_) | BinOp::Sub(_)) {
+            return self.sum_chain(b);
+        }
         let op = match b.op {
             BinOp::Add(_) | BinOp::Sub(_) | BinOp::Mul(_) | BinOp::Div(_) => b.op,
             BinOp::BitXor(_) => {
@@ -236,14 +276,14 @@ impl Lowerer<'_, '_, '_> {
                 self.pool.div(&left.series, &right.series)
             }
         };
-        self.finish(series, deps, b)
+        self.finish(series, deps, Node::Binary(b))
     }
 
-    fn finish(&mut self, series: Result<Series, SymError>, deps: Deps, node: &dyn quote::ToTokens) -> Option<Lowered> {
+    fn finish(&mut self, series: Result<Series, SymError>, deps: Deps, node: Node<'_>) -> Option<Lowered> {
         match series {
             Ok(series) => Some(deps.with(series)),
             Err(e) => {
-                self.cx.error_spanned_by(node.to_token_stream(), e.to_string());
+                self.cx.error_spanned_by(node.spanning(), e.to_string());
                 None
             }
         }
@@ -286,7 +326,7 @@ impl Lowerer<'_, '_, '_> {
             self.cx.error(ident.span(), format!("`{name}` takes {} {plural}, found {}", function.arity(), args.len()));
             return None;
         }
-        self.apply(function, ident.span(), args[0], args.get(1).copied(), call)
+        self.apply(function, ident.span(), args[0], args.get(1).copied(), Node::Call(call))
     }
 
     fn method_call(&mut self, call: &ExprMethodCall) -> Option<Lowered> {
@@ -332,7 +372,7 @@ impl Lowerer<'_, '_, '_> {
             self.cx.error(call.method.span(), format!("`{name}` takes {expected} as a method, found {}", args.len()));
             return None;
         }
-        self.apply(function, call.method.span(), &call.receiver, args.first().copied(), call)
+        self.apply(function, call.method.span(), &call.receiver, args.first().copied(), Node::Method(call))
     }
 
     fn apply(
@@ -341,13 +381,13 @@ impl Lowerer<'_, '_, '_> {
         span: Span,
         arg: &Expr,
         second: Option<&Expr>,
-        node: &dyn quote::ToTokens,
+        node: Node<'_>,
     ) -> Option<Lowered> {
         if function == Function::Powi {
             let exponent = second.and_then(integer_literal);
             let base = self.expr(arg);
             let Some(n) = exponent else {
-                let e = second.map_or_else(|| node.to_token_stream(), quote::ToTokens::to_token_stream);
+                let e = second.map_or_else(|| node.spanning(), depth::spanning);
                 self.cx.error_spanned_by(
                     e,
                     "`powi` takes an integer literal exponent such as `2`; use `powf` for a real exponent",
@@ -425,6 +465,26 @@ impl Lowerer<'_, '_, '_> {
 }
 
 /// `powi` and `dot` are handled before the match; this keeps the match exhaustive without a panic.
+/// The syntax node an error of a lowered operation spans.
+#[derive(Clone, Copy)]
+enum Node<'e> {
+    Binary(&'e ExprBinary),
+    Call(&'e ExprCall),
+    Method(&'e ExprMethodCall),
+}
+
+impl Node<'_> {
+    /// Two tokens spanning the node, found without printing it (see [`depth::spanning`]).
+    fn spanning(self) -> proc_macro2::TokenStream {
+        let (start, end) = match self {
+            Node::Binary(b) => (depth::first(&b.left), depth::last(&b.right)),
+            Node::Call(c) => (depth::first(&c.func), c.paren_token.span.join()),
+            Node::Method(m) => (depth::first(&m.receiver), m.paren_token.span.join()),
+        };
+        depth::span_tokens(start, end)
+    }
+}
+
 fn unreachable_function() -> Result<Series, SymError> {
     Err(SymError::Domain("internal error: function dispatched twice"))
 }

@@ -10,6 +10,7 @@
 //! A macro then keeps only the meaning of its own sections (its `check` pass), its derivation and its emission.
 
 pub(crate) mod ast;
+pub(crate) mod depth;
 pub(crate) mod lower;
 pub(crate) mod namespace;
 pub(crate) mod parse;

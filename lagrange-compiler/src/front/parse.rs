@@ -7,17 +7,21 @@
 //! through its [`Vocabulary`].
 
 use proc_macro2::{Span, TokenStream, TokenTree};
-use quote::ToTokens;
 use syn::parse::{ParseStream, Parser};
 use syn::punctuated::Punctuated;
 use syn::{Attribute, Expr, Ident, LitInt, Token, Visibility, braced, bracketed};
 
 use super::ast::{Declaration, Item, Let, NameDecl, ParamDecl, PlayerGroup, SectionItem, SectionValue};
-use super::{ValueKind, Vocabulary};
+use super::{ValueKind, Vocabulary, depth};
 use crate::ctxt::{Ctxt, closest, name_list};
 
 /// Parses the input of a declaration macro. Returns `None` only when not even the struct header could be read.
 pub(crate) fn parse_declaration<S: Vocabulary>(input: TokenStream, cx: &Ctxt) -> Option<Declaration<S>> {
+    // syn's parser recurses into groups and prefix operators: stop before it could overflow the stack.
+    if let Some(span) = depth::too_deep_tokens(input.clone()) {
+        cx.error(span, depth::too_deep());
+        return None;
+    }
     let parser = |input: ParseStream<'_>| Ok(parse_inner(input, cx));
     match parser.parse2(input) {
         Ok(decl) => decl,
@@ -116,9 +120,47 @@ fn recover(input: ParseStream<'_>) {
     }
 }
 
-/// The span of the last token of a syntax node, where a missing `,` or `;` belongs.
-fn end_span(node: &dyn ToTokens) -> Span {
-    node.to_token_stream().into_iter().last().map_or_else(Span::call_site, |t| t.span())
+/// The span of the last token of an expression, where a missing `,` or `;` belongs.
+fn end_span(expr: &Expr) -> Span {
+    depth::last(expr)
+}
+
+/// The expression, or after reporting it the literal `0` in its place when it is nested too deeply for the
+/// passes after parsing; the declaration then has an error, so the placeholder is never derived.
+fn guarded(expr: Expr, cx: &Ctxt) -> Expr {
+    if depth::depth(&expr).is_some() {
+        return expr;
+    }
+    cx.error_spanned_by(depth::spanning(&expr), depth::too_deep());
+    let zero = syn::LitInt::new("0", depth::first(&expr));
+    dismantle(expr);
+    Expr::Lit(syn::ExprLit { attrs: Vec::new(), lit: syn::Lit::Int(zero) })
+}
+
+/// Drops an expression without recursing once per level, as syn's own drop would.
+fn dismantle(expr: Expr) {
+    let mut stack = vec![expr];
+    while let Some(mut e) = stack.pop() {
+        let placeholder = || Box::new(Expr::Verbatim(TokenStream::new()));
+        match &mut e {
+            Expr::Binary(b) => {
+                stack.push(*std::mem::replace(&mut b.left, placeholder()));
+                stack.push(*std::mem::replace(&mut b.right, placeholder()));
+            }
+            Expr::Unary(u) => stack.push(*std::mem::replace(&mut u.expr, placeholder())),
+            Expr::Paren(p) => stack.push(*std::mem::replace(&mut p.expr, placeholder())),
+            Expr::Group(g) => stack.push(*std::mem::replace(&mut g.expr, placeholder())),
+            Expr::MethodCall(m) => {
+                stack.push(*std::mem::replace(&mut m.receiver, placeholder()));
+                stack.extend(std::mem::take(&mut m.args));
+            }
+            Expr::Call(c) => {
+                stack.push(*std::mem::replace(&mut c.func, placeholder()));
+                stack.extend(std::mem::take(&mut c.args));
+            }
+            _ => {}
+        }
+    }
 }
 
 /// The one item loop: sections and `let` bindings until the end of the body.
@@ -179,7 +221,7 @@ fn parse_let(input: ParseStream<'_>, cx: &Ctxt) -> syn::Result<Let> {
         ));
     }
     input.parse::<Token![=]>().map_err(|e| syn::Error::new(e.span(), format!("expected `=` after `let {name}`")))?;
-    let expr: Expr = input.parse()?;
+    let expr = guarded(input.parse()?, cx);
     if input.parse::<Token![;]>().is_err() {
         // Report at the end of the expression and go on: the next item is most likely intact.
         cx.error(end_span(&expr), format!("expected `;` after `let {name} = ...`"));
@@ -223,10 +265,9 @@ fn parse_section<S: Vocabulary>(
             parse_list(input, &word, parse_input).map(|(items, span)| inputs_value(items, span, cx))
         }
         ValueKind::Params => parse_list(input, &word, parse_param).map(|(params, _)| SectionValue::Params(params)),
-        ValueKind::Exprs => {
-            parse_list(input, &word, |i| i.parse::<Expr>()).map(|(exprs, span)| SectionValue::Exprs(exprs, span))
-        }
-        ValueKind::Expr => input.parse().map(|e| SectionValue::Expr(Box::new(e))),
+        ValueKind::Exprs => parse_list(input, &word, |i| i.parse::<Expr>())
+            .map(|(exprs, span)| SectionValue::Exprs(exprs.into_iter().map(|e| guarded(e, cx)).collect(), span)),
+        ValueKind::Expr => input.parse().map(|e| SectionValue::Expr(Box::new(guarded(e, cx)))),
         ValueKind::Length => parse_length(input, section),
     };
     let value = value.unwrap_or_else(|e| {

@@ -10,6 +10,7 @@ use super::lower::{LoweredList, LoweredSection};
 use super::mechanics::PhysicsError;
 use super::sections::Section;
 use crate::ctxt::Ctxt;
+use crate::front::depth::spanning;
 use crate::front::lower::Lowered;
 use crate::front::scope::Scope;
 use crate::symbolic::Pool;
@@ -21,7 +22,7 @@ pub(super) fn report_forces(
     power: Option<&LoweredSection<'_>>,
     cx: &Ctxt,
 ) {
-    let power_expr = power.map(|p| p.2);
+    let power_expr = power.map(|p| spanning(p.2));
     match e {
         ForceError::PowerNotLinear => cx.error_spanned_by(
             power_expr,
@@ -37,7 +38,7 @@ pub(super) fn report_forces(
             let message = "the generalized forces must be affine in the inputs, Q = Q₀(q, q̇, t) + B(q, q̇, t) u: an \
                            input enters this expression non-linearly";
             match (source, forces, power_expr) {
-                (Source::Entry(i), Some(l), _) => cx.error_spanned_by(l.entries[*i].0, message),
+                (Source::Entry(i), Some(l), _) => cx.error_spanned_by(spanning(l.entries[*i].0), message),
                 (_, _, Some(p)) => cx.error_spanned_by(p, message),
                 _ => cx.error(model.decl.name.span(), message),
             }
@@ -68,7 +69,7 @@ pub(super) fn report_constraints(
         if k < count { holonomic.map(|l| l.entries[k].0) } else { pfaffian.map(|l| l.entries[k - count].0) }
     };
     let at = |k: usize, message: &str| match entry(k) {
-        Some(expr) => cx.error_spanned_by(expr, message),
+        Some(expr) => cx.error_spanned_by(spanning(expr), message),
         None => cx.error(model.decl.name.span(), message),
     };
     match e {
@@ -121,8 +122,8 @@ pub(super) fn report_physics(
                  T = ½ q̇ᵀM(q)q̇ + a(q)·q̇ + T₀(q)"
             );
             match super::locate::locate_degree(pool, scope, expr) {
-                Some(cause) => cx.error_spanned_by(cause, message),
-                None => cx.error_spanned_by(expr, message),
+                Some(cause) => cx.error_spanned_by(spanning(cause), message),
+                None => cx.error_spanned_by(spanning(expr), message),
             }
         }
         PhysicsError::NoQuadraticPart => cx.error(
