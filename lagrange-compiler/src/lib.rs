@@ -38,7 +38,8 @@ pub use program::OpCount;
 /// derivation itself.
 pub mod engine {
     pub use crate::ctxt::Ctxt;
-    pub use crate::front::lower::{Lowered, Witness, lower};
+    pub use crate::front::lower::lower;
+    pub use crate::front::lowered::{Lowered, Witness};
     pub use crate::front::scope::Scope;
     pub use crate::program::Builder;
     pub use crate::symbolic::{Atom, AtomId, Coeff, Func, MonoId, Pool, Series, SymError, TrigKind, Var};

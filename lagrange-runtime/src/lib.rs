@@ -50,12 +50,14 @@ pub use time_varying::TimeVaryingLagrangian;
 #[doc(hidden)]
 pub mod __private {
     pub use crate::integrate::CanonicalForceJacobians;
+    pub use crate::kinematic::{ControlAffine, ControlSystem, LieBrackets};
     pub use crate::linalg::{check_finite, check_output, check_pivot, cholesky_solve, pivot_error, pivot_resolution};
     pub use crate::scalar::{Real, constant, to_f64};
     pub use crate::{
         Actuated, Constrained, ConstrainedAcceleration, Hamiltonian, Linearize, ResidualJacobians,
         TimeVaryingLagrangian, VariationalDerivatives, saddle_point_solve,
     };
+    pub use crate::{Controller, Game, Player, Strategy};
     pub use crate::{DynamicsError, Equation, Equations, FirstOrderSystem, Lagrangian, OperationCount};
     pub use core::clone::Clone;
     pub use core::cmp::{Ordering, PartialOrd};

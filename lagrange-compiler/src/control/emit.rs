@@ -1,7 +1,7 @@
 //! Emission of a control system: the struct with its parameters and the runtime's control traits.
 //!
 //! Invariants of the emitted code, as for `lagrangian!` ([`crate::emit`]): it reaches the runtime only through
-//! absolute paths under the configured crate path (`::lagrange::__private` and `::lagrange::kinematic`); every
+//! absolute paths under the configured crate path (`::lagrange::__private` only); every
 //! function's body is one straight-line program built by [`Builder`] and written by [`emit_program`], so every
 //! common subexpression is computed once and every local is hygienic; it allocates nothing; it is generic over the
 //! scalar `T: Real` and compiles without warnings under `#![deny(warnings, missing_docs)]`.
@@ -120,7 +120,6 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
         parameters: model.parameters.iter().map(|p| &p.decl.name).collect(),
     };
     let private = quote!(#krate::__private);
-    let kinematic = quote!(#krate::kinematic);
     let (nx, nu) = (derived.nx, derived.nu);
     let name = &model.decl.name;
     let (t, x, u, value) = (arg("t"), arg("x"), arg("u"), arg("value"));
@@ -170,7 +169,7 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
         let driftless = affine.drift.iter().all(Series::is_zero);
         let functions = implement(&ControlFn::CONTROL_AFFINE);
         quote! {
-            impl<T: #private::Real> #kinematic::ControlAffine<#nx, #nu> for #name<T> {
+            impl<T: #private::Real> #private::ControlAffine<#nx, #nu> for #name<T> {
                 const DRIFTLESS: bool = #driftless;
                 #functions
             }
@@ -186,7 +185,7 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
             pub const BRACKETS: [&'static str; #nb] = [#(#names),*];
         };
         let implementation = quote! {
-            impl<T: #private::Real> #kinematic::LieBrackets<#nx, #nu, #nb> for #name<T> {
+            impl<T: #private::Real> #private::LieBrackets<#nx, #nu, #nb> for #name<T> {
                 const BRACKETS: [&'static str; #nb] = [#(#names),*];
                 const LENGTHS: [usize; #nb] = [#(#lengths),*];
                 #functions
@@ -226,13 +225,13 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
                 let _ = #t;
                 #private::check_finite("x", #x)?;
                 #private::check_finite("u", #u)?;
-                let #value = <Self as #kinematic::ControlSystem<#nx, #nu>>::dynamics(self, #x, #u);
+                let #value = <Self as #private::ControlSystem<#nx, #nu>>::dynamics(self, #x, #u);
                 #private::check_output(&#value)?;
                 #private::Ok(#value)
             }
         }
 
-        impl<T: #private::Real> #kinematic::ControlSystem<#nx, #nu> for #name<T> {
+        impl<T: #private::Real> #private::ControlSystem<#nx, #nu> for #name<T> {
             #control_system
         }
 

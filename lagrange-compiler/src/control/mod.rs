@@ -131,7 +131,6 @@ fn report(
 /// The struct and trait implementations with bodies that are never run, emitted next to the errors.
 fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
     let private = quote!(#krate::__private);
-    let kinematic = quote!(#krate::kinematic);
     let decl = model.decl;
     let name = &decl.name;
     let mut out = Shell { attrs: &decl.attrs, vis: &decl.vis, name, parameters: &model.parameters }.stub(krate);
@@ -176,10 +175,10 @@ fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
             const INPUTS: [&'static str; #nu] = [#(#inputs),*];
             #rhs { #never }
         }
-        impl<T: #private::Real> #kinematic::ControlSystem<#nx, #nu> for #name<T> {
+        impl<T: #private::Real> #private::ControlSystem<#nx, #nu> for #name<T> {
             #control
         }
-        impl<T: #private::Real> #kinematic::ControlAffine<#nx, #nu> for #name<T> {
+        impl<T: #private::Real> #private::ControlAffine<#nx, #nu> for #name<T> {
             const DRIFTLESS: bool = true;
             #affine
         }
@@ -190,7 +189,7 @@ fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
         let lengths = vec![1usize; nb];
         let brackets = stubs(&[ControlFn::Brackets]);
         out.extend(quote! {
-            impl<T: #private::Real> #kinematic::LieBrackets<#nx, #nu, #nb> for #name<T> {
+            impl<T: #private::Real> #private::LieBrackets<#nx, #nu, #nb> for #name<T> {
                 const BRACKETS: [&'static str; #nb] = [#(#names),*];
                 const LENGTHS: [usize; #nb] = [#(#lengths),*];
                 #brackets

@@ -36,7 +36,7 @@ pub(super) fn emit(
         return TokenStream::new();
     }
     let private = quote!(#krate::__private);
-    let game = quote!(#krate::game);
+    let game = quote!(#krate::__private);
     let np = players.len();
     let entries = players.iter().map(|p| {
         let (player, start, end) = (player_name(p), p.inputs.start, p.inputs.end);
@@ -110,7 +110,7 @@ pub(super) fn emit(
             #[doc = #doc]
             #[allow(clippy::unused_self)]
             pub fn play<#(#strategy_types),*>(&self, #(#arguments: #strategy_types),*)
-                -> impl #krate::controller::Controller<T, #nx, #nu> + use<T, #(#strategy_types),*>
+                -> impl #krate::__private::Controller<T, #nx, #nu> + use<T, #(#strategy_types),*>
             where
                 #(#bounds),*
             {

@@ -15,69 +15,14 @@ use syn::spanned::Spanned;
 use syn::{BinOp, Expr, ExprBinary, ExprCall, ExprLit, ExprMethodCall, ExprPath, ExprUnary, Lit, UnOp};
 
 use super::depth;
+use super::lowered::Deps;
+pub(crate) use super::lowered::Lowered;
+use super::lowered::Witness;
 use super::namespace::number_literal;
 use super::scope::Scope;
 use super::symbol::{CONSTANTS, Function, function_list};
 use crate::ctxt::{Ctxt, closest};
 use crate::symbolic::{Coeff, Pool, Series, SymError, Var};
-
-/// Where an expression first depends on a velocity.
-#[derive(Clone, Debug)]
-pub struct Witness {
-    /// The `dot` token, or the name of the `let` binding that depends on a velocity.
-    pub span: Span,
-    /// The `let` binding through which the dependence comes, if any.
-    pub via: Option<String>,
-}
-
-/// A lowered expression.
-#[derive(Clone, Debug)]
-pub struct Lowered {
-    /// The expression in normal form.
-    pub series: Series,
-    /// Where it first depends on a velocity, if it does.
-    pub velocity: Option<Witness>,
-    /// Where it first depends on time `t`, if it does.
-    pub time: Option<Witness>,
-    /// Where it first depends on an input, if it does.
-    pub input: Option<Witness>,
-    /// Where it first depends on a coordinate, if it does.
-    pub coordinate: Option<Witness>,
-}
-
-/// The witnesses of a lowered expression, without its value.
-#[derive(Clone, Debug, Default)]
-struct Deps {
-    velocity: Option<Witness>,
-    time: Option<Witness>,
-    input: Option<Witness>,
-    coordinate: Option<Witness>,
-}
-
-impl Deps {
-    fn of(l: &Lowered) -> Deps {
-        Deps {
-            velocity: l.velocity.clone(),
-            time: l.time.clone(),
-            input: l.input.clone(),
-            coordinate: l.coordinate.clone(),
-        }
-    }
-
-    /// The first witness of each kind, from `self` before `other`.
-    fn or(self, other: Deps) -> Deps {
-        Deps {
-            velocity: self.velocity.or(other.velocity),
-            time: self.time.or(other.time),
-            input: self.input.or(other.input),
-            coordinate: self.coordinate.or(other.coordinate),
-        }
-    }
-
-    fn with(self, series: Series) -> Lowered {
-        Lowered { series, velocity: self.velocity, time: self.time, input: self.input, coordinate: self.coordinate }
-    }
-}
 
 /// Lowers one expression; `None` when it had errors (already recorded in `cx`).
 pub fn lower(pool: &mut Pool, scope: &Scope, expr: &Expr, cx: &Ctxt) -> Option<Lowered> {

@@ -12,6 +12,7 @@
 pub(crate) mod ast;
 pub(crate) mod depth;
 pub(crate) mod lower;
+pub(crate) mod lowered;
 pub(crate) mod namespace;
 pub(crate) mod parse;
 pub(crate) mod scope;

@@ -7,7 +7,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use super::lower::Lowered;
+use super::lowered::Lowered;
 use super::namespace::NameKind;
 use crate::ctxt::{closest, name_list};
 use crate::symbolic::Var;

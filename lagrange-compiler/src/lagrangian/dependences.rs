@@ -3,7 +3,7 @@
 
 use super::sections::Section;
 use crate::ctxt::Ctxt;
-use crate::front::lower::{Lowered, Witness};
+use crate::front::lowered::{Lowered, Witness};
 
 /// What a section must not depend on, for its messages: the subject of the sentence, such as "the kinetic energy".
 fn subject(section: Section) -> &'static str {

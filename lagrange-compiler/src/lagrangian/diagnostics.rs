@@ -11,7 +11,7 @@ use super::mechanics::PhysicsError;
 use super::sections::Section;
 use crate::ctxt::Ctxt;
 use crate::front::depth::spanning;
-use crate::front::lower::Lowered;
+use crate::front::lowered::Lowered;
 use crate::front::scope::Scope;
 use crate::symbolic::Pool;
 

@@ -11,7 +11,8 @@ use syn::Expr;
 use super::check::{BodyItem, Model};
 use super::sections::Section;
 use crate::ctxt::Ctxt;
-use crate::front::lower::{Lowered, lower};
+use crate::front::lower::lower;
+use crate::front::lowered::Lowered;
 use crate::front::scope::Scope;
 use crate::symbolic::{Pool, Series};
 

@@ -1,0 +1,64 @@
+//! The value of a lowered expression: its normal form and the witnesses of what it depends on, shared by the
+//! lowering ([`super::lower`]) and the scope that binds `let`s to such values ([`super::scope`]).
+
+use proc_macro2::Span;
+
+use crate::symbolic::Series;
+
+/// Where an expression first depends on a velocity.
+#[derive(Clone, Debug)]
+pub struct Witness {
+    /// The `dot` token, or the name of the `let` binding that depends on a velocity.
+    pub span: Span,
+    /// The `let` binding through which the dependence comes, if any.
+    pub via: Option<String>,
+}
+
+/// A lowered expression.
+#[derive(Clone, Debug)]
+pub struct Lowered {
+    /// The expression in normal form.
+    pub series: Series,
+    /// Where it first depends on a velocity, if it does.
+    pub velocity: Option<Witness>,
+    /// Where it first depends on time `t`, if it does.
+    pub time: Option<Witness>,
+    /// Where it first depends on an input, if it does.
+    pub input: Option<Witness>,
+    /// Where it first depends on a coordinate, if it does.
+    pub coordinate: Option<Witness>,
+}
+
+/// The witnesses of a lowered expression, without its value.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Deps {
+    pub(super) velocity: Option<Witness>,
+    pub(super) time: Option<Witness>,
+    pub(super) input: Option<Witness>,
+    pub(super) coordinate: Option<Witness>,
+}
+
+impl Deps {
+    pub(super) fn of(l: &Lowered) -> Deps {
+        Deps {
+            velocity: l.velocity.clone(),
+            time: l.time.clone(),
+            input: l.input.clone(),
+            coordinate: l.coordinate.clone(),
+        }
+    }
+
+    /// The first witness of each kind, from `self` before `other`.
+    pub(super) fn or(self, other: Deps) -> Deps {
+        Deps {
+            velocity: self.velocity.or(other.velocity),
+            time: self.time.or(other.time),
+            input: self.input.or(other.input),
+            coordinate: self.coordinate.or(other.coordinate),
+        }
+    }
+
+    pub(super) fn with(self, series: Series) -> Lowered {
+        Lowered { series, velocity: self.velocity, time: self.time, input: self.input, coordinate: self.coordinate }
+    }
+}
