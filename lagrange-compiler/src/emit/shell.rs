@@ -53,10 +53,6 @@ impl Shell<'_> {
             quote!(#(#field_attrs)* #[doc = #about] pub #field: T,)
         });
         let phantom = self.phantom();
-        let new_doc = format!(
-            "The system in `f64` with every parameter at its declared default; for another scalar type use \
-             `Default`, as in `{name}::<f32>::default()`."
-        );
         let default_impl = self.all_defaults().then(|| {
             let inits = self.parameters.iter().map(|p| {
                 let field = &p.decl.name;
@@ -64,22 +60,7 @@ impl Shell<'_> {
                 quote!(#field: #private::constant::<T>(#value),)
             });
             let phantom_init = self.parameters.is_empty().then(|| quote!(__scalar: ::core::marker::PhantomData,));
-            quote! {
-                impl<T: #private::Real> #private::Default for #name<T> {
-                    /// The system with every parameter at its declared default.
-                    fn default() -> Self {
-                        Self { #(#inits)* #phantom_init }
-                    }
-                }
-
-                impl #name<f64> {
-                    #[doc = #new_doc]
-                    #[must_use]
-                    pub fn new() -> Self {
-                        <Self as #private::Default>::default()
-                    }
-                }
-            }
+            self.default_and_new(&private, quote!({ Self { #(#inits)* #phantom_init } }), None)
         });
         quote! {
             #(#attrs)*
@@ -115,17 +96,37 @@ impl Shell<'_> {
             }
         };
         if self.all_defaults() {
-            out.extend(quote! {
-                impl<T: #private::Real> #private::Default for #name<T> {
-                    fn default() -> Self { ::core::unimplemented!("this system failed to compile") }
-                }
-                impl #name<f64> {
-                    #[allow(dead_code, missing_docs)]
-                    pub fn new() -> Self { ::core::unimplemented!("this system failed to compile") }
-                }
-            });
+            let never = quote!({ ::core::unimplemented!("this system failed to compile") });
+            out.extend(self.default_and_new(&private, never.clone(), Some(never)));
         }
         out
+    }
+
+    /// `Default` with the body `default`, and `new()` on `f64`, which returns the default unless a `stub` body is
+    /// given: the one place these two signatures are written.
+    fn default_and_new(&self, private: &TokenStream, default: TokenStream, stub: Option<TokenStream>) -> TokenStream {
+        let name = self.name;
+        let (allow, new_body) = match stub {
+            Some(body) => (quote!(#[allow(dead_code, missing_docs)]), body),
+            None => {
+                let doc = format!(
+                    "The system in `f64` with every parameter at its declared default; for another scalar type use \
+                     `Default`, as in `{name}::<f32>::default()`."
+                );
+                (quote!(#[doc = #doc] #[must_use]), quote!({ <Self as #private::Default>::default() }))
+            }
+        };
+        quote! {
+            impl<T: #private::Real> #private::Default for #name<T> {
+                /// The system with every parameter at its declared default.
+                fn default() -> Self #default
+            }
+
+            impl #name<f64> {
+                #allow
+                pub fn new() -> Self #new_body
+            }
+        }
     }
 }
 
