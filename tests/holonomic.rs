@@ -35,7 +35,8 @@ lagrangian! {
     /// The Cartesian pendulum with its constraint given at the velocity level, d/dt(x² + y²)/2 = 0.
     pub struct PfaffianPendulum {
         coordinates: [x, y],
-        parameters: [m = 1.0, l = 1.0, g = 9.81],
+        // The length is only the initial radius: the constraint holds it at the velocity level.
+        parameters: [m = 1.0, #[allow(unused)] l = 1.0, g = 9.81],
         kinetic: m / 2.0 * (dot(x).powi(2) + dot(y).powi(2)),
         potential: m * g * y,
         velocity_constraints: [x * dot(x) + y * dot(y)],

@@ -13,13 +13,38 @@ use quote::ToTokens;
 #[derive(Default)]
 pub struct Ctxt {
     errors: RefCell<Option<Vec<syn::Error>>>,
+    warnings: RefCell<Vec<(Span, String)>>,
 }
 
 impl Ctxt {
     /// A context with no errors.
     #[must_use]
     pub fn new() -> Ctxt {
-        Ctxt { errors: RefCell::new(Some(Vec::new())) }
+        Ctxt { errors: RefCell::new(Some(Vec::new())), warnings: RefCell::new(Vec::new()) }
+    }
+
+    /// Records a warning at a span; it is emitted with the expansion when there is no error (see
+    /// [`Ctxt::warnings`]).
+    pub fn warn(&self, span: Span, message: impl Display) {
+        self.warnings.borrow_mut().push((span, message.to_string()));
+    }
+
+    /// The recorded warnings as items that make rustc warn at their spans on stable Rust: each is a use of a
+    /// `#[deprecated]` constant whose note is the message, spanned at the offending token.
+    pub fn warnings(&self) -> proc_macro2::TokenStream {
+        let warnings = std::mem::take(&mut *self.warnings.borrow_mut());
+        let items = warnings.into_iter().map(|(span, message)| {
+            let name = proc_macro2::Ident::new("__lagrange_warning", span);
+            quote::quote_spanned! {span=>
+                const _: () = {
+                    #[deprecated(note = #message)]
+                    #[allow(non_upper_case_globals)]
+                    const #name: () = ();
+                    #name
+                };
+            }
+        });
+        items.collect()
     }
 
     /// Records an error at a span.

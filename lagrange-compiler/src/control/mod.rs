@@ -59,6 +59,11 @@ pub fn control_system_with(input: TokenStream, options: &Options) -> TokenStream
 
 fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, Derived)> {
     let lower::Lowering { mut pool, scope, dynamics } = lower::lower_model(model, cx);
+    let lets = model.body.iter().filter_map(|item| match item {
+        BodyItem::Let(l) => Some(&l.name),
+        BodyItem::Dynamics { .. } => None,
+    });
+    crate::front::scope::warn_unused(&scope, model.parameters.iter().map(|p| p.decl), lets, cx);
     let dynamics = dynamics?;
     if cx.has_errors() {
         return None;

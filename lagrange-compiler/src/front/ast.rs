@@ -39,6 +39,8 @@ pub(crate) struct SectionItem<S: Vocabulary> {
     pub(crate) section: S,
     /// The value.
     pub(crate) value: SectionValue,
+    /// The closing bracket of a list value, where a missing `,` after the section belongs.
+    pub(crate) close: Option<Span>,
 }
 
 /// The value of a section, in the form its vocabulary entry's [`ValueKind`](super::ValueKind) asks for.

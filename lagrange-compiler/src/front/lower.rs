@@ -108,6 +108,7 @@ impl Lowerer<'_, '_, '_> {
             return None;
         }
         if let Some(var) = self.scope.resolve(&name) {
+            self.scope.mark_used(&name);
             let here = Some(Witness { span: ident.span(), via: None });
             let deps = match var {
                 Var::Coord(_) => Deps { coordinate: here, ..Deps::default() },
@@ -118,6 +119,7 @@ impl Lowerer<'_, '_, '_> {
             return Some(deps.with(self.pool.var(var)));
         }
         if let Some(value) = self.scope.lets.get(&name) {
+            self.scope.mark_used(&name);
             let via = |w: &Option<Witness>| w.as_ref().map(|_| Witness { span: ident.span(), via: Some(name.clone()) });
             let deps = Deps {
                 velocity: via(&value.velocity),
@@ -183,6 +185,21 @@ impl Lowerer<'_, '_, '_> {
         if matches!(b.op, BinOp::Add(_) | BinOp::Sub(_)) {
             return self.sum_chain(b);
         }
+        // `x**2` from Python or Fortran reads as `x * (*2)` in Rust.
+        if let (BinOp::Mul(star), Expr::Unary(ExprUnary { op: UnOp::Deref(second), expr: exponent, .. })) =
+            (b.op, &*b.right)
+        {
+            let exponent = match number_literal(exponent) {
+                Some((_, text)) if !text.contains('.') => format!("`x.powi({text})`"),
+                _ => "`x.powi(n)` for an integer literal `n`, `x.powf(y)` otherwise".to_owned(),
+            };
+            self.cx.error_spanned_by(
+                depth::span_tokens(star.span, second.span),
+                format!("`**` is not a power in Rust: write {exponent}"),
+            );
+            let _ = (self.expr(&b.left), self.expr(exponent_expr(&b.right)));
+            return None;
+        }
         let op = match b.op {
             BinOp::Add(_) | BinOp::Sub(_) | BinOp::Mul(_) | BinOp::Div(_) => b.op,
             BinOp::BitXor(_) => {
@@ -240,10 +257,16 @@ impl Lowerer<'_, '_, '_> {
             return None;
         };
         let Some(ident) = path.get_ident() else {
-            self.cx.error_spanned_by(
-                path,
-                format!("unsupported function path; the supported functions are {}", function_list()),
-            );
+            // `f64::cos(x)` or `std::f64::consts::PI.sin()` style: Rust's own functions, by path.
+            let last = path.segments.last().map(|s| s.ident.to_string()).unwrap_or_default();
+            let message = match Function::from_name(&last) {
+                Some(f) if f != Function::Dot => format!(
+                    "write `{last}(x)` or `x.{last}()`: `{}` names Rust's function, and the declaration has its own",
+                    quote::ToTokens::to_token_stream(path).to_string().replace(' ', "")
+                ),
+                _ => format!("unsupported function path; the supported functions are {}", function_list()),
+            };
+            self.cx.error_spanned_by(path, message);
             return None;
         };
         let name = ident.to_string();
@@ -252,9 +275,18 @@ impl Lowerer<'_, '_, '_> {
                 Some(best) => format!("; did you mean `{best}`?"),
                 None => String::new(),
             };
+            // Without a close match, most often a Rust `fn` from around the macro, which it cannot see.
+            let outside = if hint.is_empty() {
+                "; the macro cannot see Rust functions around it: write the formula in a `let`"
+            } else {
+                ""
+            };
             self.cx.error(
                 ident.span(),
-                format!("unsupported function `{name}`{hint} (the supported functions are {})", function_list()),
+                format!(
+                    "unsupported function `{name}`{hint} (the supported functions are {}){outside}",
+                    function_list()
+                ),
             );
             for arg in &call.args {
                 let _ = self.expr(arg);
@@ -427,6 +459,14 @@ impl Node<'_> {
             Node::Method(m) => (depth::first(&m.receiver), m.paren_token.span.join()),
         };
         depth::span_tokens(start, end)
+    }
+}
+
+/// The operand of a unary operator.
+fn exponent_expr(e: &Expr) -> &Expr {
+    match e {
+        Expr::Unary(u) => &u.expr,
+        other => other,
     }
 }
 

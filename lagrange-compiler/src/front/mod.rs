@@ -95,9 +95,14 @@ pub(crate) fn expand(
     pipeline: impl FnOnce(&crate::ctxt::Ctxt) -> proc_macro2::TokenStream,
 ) -> proc_macro2::TokenStream {
     let cx = crate::ctxt::Ctxt::new();
-    let output = pipeline(&cx);
+    let mut output = pipeline(&cx);
+    // Warnings only where there is no error: after an error they would add noise to a declaration being fixed.
+    let warnings = cx.warnings();
     match cx.check() {
-        Ok(()) => output,
+        Ok(()) => {
+            output.extend(warnings);
+            output
+        }
         Err(e) => {
             let errors = e.to_compile_error();
             quote::quote!(#errors #output)

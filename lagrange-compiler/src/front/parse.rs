@@ -188,12 +188,16 @@ fn parse_items<S: Vocabulary>(input: ParseStream<'_>, decl: &mut Declaration<S>,
         let end = match &section.value {
             SectionValue::Expr(e) => end_span(e),
             SectionValue::Length(lit) => lit.span(),
+            // The closing bracket of a list is where a missing `,` belongs.
+            SectionValue::Names(..)
+            | SectionValue::Params(..)
+            | SectionValue::Exprs(..)
+            | SectionValue::Players(..) => section.close.unwrap_or_else(|| section.keyword.span()),
             // The error is reported and the input already skipped to the next item.
             SectionValue::Invalid => {
                 decl.items.push(Item::Section(section));
                 continue;
             }
-            _ => section.keyword.span(),
         };
         let keyword = section.section;
         decl.items.push(Item::Section(section));
@@ -258,7 +262,20 @@ fn parse_section<S: Vocabulary>(
         recover(input);
         return Ok(None);
     };
-    input.parse::<Token![:]>().map_err(|e| syn::Error::new(e.span(), format!("expected `:` after `{word}`")))?;
+    if input.peek(Token![=]) && !input.peek(Token![==]) {
+        // `kinetic = …` from assignment-minded languages: say how to write it, and read the value anyway, so the
+        // section counts as present and no "missing section" follows.
+        let eq: Token![=] = input.parse()?;
+        cx.error(eq.span, format!("sections are written with a colon: `{word}: …`, not `{word} = …`"));
+    } else {
+        input.parse::<Token![:]>().map_err(|e| syn::Error::new(e.span(), format!("expected `:` after `{word}`")))?;
+    }
+    // The closing bracket of a list value, read ahead without consuming it.
+    let close = input
+        .peek(syn::token::Bracket)
+        .then(|| input.fork().parse::<proc_macro2::Group>().ok())
+        .flatten()
+        .map(|g| g.span_close());
     let value = match section.value_kind() {
         ValueKind::Names => parse_list(input, &word, parse_name).map(|(names, span)| SectionValue::Names(names, span)),
         ValueKind::GroupedNames => {
@@ -275,7 +292,7 @@ fn parse_section<S: Vocabulary>(
         recover(input);
         SectionValue::Invalid
     });
-    Ok(Some(SectionItem { keyword, section, value }))
+    Ok(Some(SectionItem { keyword, section, value, close }))
 }
 
 fn parse_name(input: ParseStream<'_>) -> syn::Result<NameDecl> {

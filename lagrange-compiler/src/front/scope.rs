@@ -9,6 +9,7 @@ use std::collections::{HashMap, HashSet};
 
 use super::lowered::Lowered;
 use super::namespace::NameKind;
+use super::symbol::CONSTANTS;
 use crate::ctxt::{closest, name_list};
 use crate::symbolic::Var;
 
@@ -25,6 +26,8 @@ pub struct Scope {
     inputs: Vec<String>,
     /// Whether `t` names time.
     time: bool,
+    /// Whether the declaration could declare inputs it has not, for the hint of an unknown name.
+    inputs_declarable: bool,
     /// The message for `t` in a scope without time.
     time_rejection: &'static str,
     /// The message for `dot` in a scope without time derivatives; `None` where `dot` is allowed.
@@ -34,6 +37,8 @@ pub struct Scope {
     pub(super) all_lets: HashSet<String>,
     /// Names whose declaration or binding failed: their uses are silent, the error was reported once.
     pub(super) poisoned: HashSet<String>,
+    /// Every declared name an expression has used so far, for the warnings about names nothing uses.
+    used: std::cell::RefCell<HashSet<String>>,
 }
 
 impl Scope {
@@ -46,11 +51,13 @@ impl Scope {
             parameters,
             inputs: Vec::new(),
             time: false,
+            inputs_declarable: false,
             time_rejection: NO_TIME,
             dot_rejection: None,
             lets: HashMap::new(),
             all_lets: later_lets,
             poisoned: HashSet::new(),
+            used: std::cell::RefCell::new(HashSet::new()),
         }
     }
 
@@ -65,6 +72,7 @@ impl Scope {
     #[must_use]
     pub fn with_inputs(mut self, inputs: Vec<String>) -> Scope {
         self.inputs = inputs;
+        self.inputs_declarable = true;
         self
     }
 
@@ -106,6 +114,18 @@ impl Scope {
         self.lets.get(name)
     }
 
+    /// Records that an expression used a declared name.
+    pub(super) fn mark_used(&self, name: &str) {
+        if !self.used.borrow().contains(name) {
+            self.used.borrow_mut().insert(name.to_owned());
+        }
+    }
+
+    /// Whether any expression lowered so far used this declared name.
+    pub(crate) fn is_used(&self, name: &str) -> bool {
+        self.used.borrow().contains(name)
+    }
+
     /// The number of coordinates.
     #[must_use]
     pub fn coordinate_count(&self) -> u16 {
@@ -145,8 +165,14 @@ impl Scope {
             .chain(self.lets.keys())
             .map(String::as_str);
         let mut message = format!("unknown symbol `{name}`");
-        if let Some(best) = closest(name, candidates) {
-            message.push_str(&format!("; did you mean `{best}`?"));
+        let best = closest(name, candidates);
+        let velocity = self.dot_rejection.is_none().then(|| velocity_of(name, &self.coordinates)).flatten();
+        let constant = CONSTANTS.iter().find(|(c, _)| c.eq_ignore_ascii_case(name)).map(|(c, _)| *c);
+        match (velocity, constant, best) {
+            (Some(c), _, _) => message.push_str(&format!("; a velocity is written `dot({c})`")),
+            (None, Some(c), _) => message.push_str(&format!("; did you mean the constant `{c}`?")),
+            (None, None, Some(best)) => message.push_str(&format!("; did you mean `{best}`?")),
+            (None, None, None) => {}
         }
         let primary = self.primary.plural();
         if self.coordinates.is_empty() {
@@ -166,6 +192,65 @@ impl Scope {
             message.push_str(&format!("; bindings are {}", name_list(&lets)));
         }
         message.push(')');
+        if velocity.is_none() && constant.is_none() && best.is_none() {
+            // Most often a Rust item from around the macro, which it cannot see, or an input not declared.
+            message.push_str(&format!(
+                "; the macro cannot see Rust items around it: declare `{name}` in `parameters: [{name} = …]` or \
+                 bind it with `let`"
+            ));
+            if self.inputs_declarable && self.inputs.is_empty() {
+                message.push_str(&format!(", or, for an input, in `inputs: [{name}]`"));
+            }
+        }
         message
+    }
+}
+
+/// The coordinate a name most likely means the velocity of, written the way other tools write velocities:
+/// `theta_dot`, `thetadot`, `dtheta`, `dot_theta`, `theta_d`, `omega_theta` is not guessed.
+fn velocity_of<'a>(name: &str, coordinates: &'a [String]) -> Option<&'a str> {
+    let stripped = [
+        name.strip_suffix("_dot"),
+        name.strip_suffix("dot"),
+        name.strip_suffix("_d"),
+        name.strip_prefix("dot_"),
+        name.strip_prefix("d_"),
+        name.strip_prefix('d'),
+        name.strip_suffix('d'),
+    ];
+    stripped.into_iter().flatten().find_map(|c| coordinates.iter().find(|k| *k == c)).map(String::as_str)
+}
+
+/// Warns about every parameter and `let` binding that no expression uses, at its name: a `damping` declared and
+/// `dissipation:` forgotten compiles, but not silently. A parameter that is data for the Rust code around the
+/// system (an initial radius, say) is kept quiet with `#[allow(unused)]` on it, which also goes on its field.
+pub(crate) fn warn_unused<'a>(
+    scope: &Scope,
+    parameters: impl IntoIterator<Item = &'a super::ast::ParamDecl>,
+    lets: impl IntoIterator<Item = &'a syn::Ident>,
+    cx: &crate::ctxt::Ctxt,
+) {
+    let allowed = |attrs: &[syn::Attribute]| {
+        attrs.iter().any(|a| {
+            a.path().is_ident("allow")
+                && a.parse_args_with(syn::punctuated::Punctuated::<syn::Path, syn::Token![,]>::parse_terminated)
+                    .is_ok_and(|lints| lints.iter().any(|l| l.is_ident("unused") || l.is_ident("dead_code")))
+        })
+    };
+    for decl in parameters {
+        let p = &decl.name;
+        if !allowed(&decl.attrs) && !scope.is_used(&p.to_string()) {
+            cx.warn(
+                p.span(),
+                format!(
+                    "parameter `{p}` is never used: no expression of the declaration reads it; use it or remove it"
+                ),
+            );
+        }
+    }
+    for l in lets {
+        if !scope.is_used(&l.to_string()) {
+            cx.warn(l.span(), format!("`let {l}` is never used: no later expression reads it; use it or remove it"));
+        }
     }
 }

@@ -13,6 +13,11 @@ use crate::symbolic::{Pool, Series, Var};
 
 pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System)> {
     let Lowering { mut pool, scope, sections, lists } = lower_model(model, cx);
+    let lets = model.body.iter().filter_map(|item| match item {
+        super::check::BodyItem::Let(l) => Some(&l.name),
+        _ => None,
+    });
+    crate::front::scope::warn_unused(&scope, model.parameters.iter().map(|p| p.decl), lets, cx);
     let find = |section: Section| sections.iter().find(|s| s.1 == section);
     let list = |section: Section| lists.iter().find(|l| l.section == section);
     for (_, section, _, value) in &sections {
@@ -89,6 +94,7 @@ pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System
             return None;
         }
     };
+    check_constant_mass(model, &pool, &derived, kinetic.0, cx);
     let sources = super::forces::Sources {
         forces: forces_series.as_deref(),
         power: power.as_ref(),
@@ -139,4 +145,54 @@ pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System
         model.coordinates.iter().map(|c| format!("tau_{}", c.name)).collect()
     };
     Some((pool, System { derived, forces, constraints, analysis, inputs }))
+}
+
+/// Rejects a mass matrix that is constant (no coordinate, no time) and not positive definite at the parameters'
+/// defaults, such as the one of a kinetic energy written with the wrong sign: it would compile and fail at the first
+/// call of the forward dynamics. The test is an LDLᵀ factorization in `f64`; the coordinate whose pivot is not
+/// positive is named. A matrix that depends on a parameter without a default is not judged.
+fn check_constant_mass(
+    model: &Model<'_>,
+    pool: &Pool,
+    derived: &super::mechanics::Derived,
+    keyword: &syn::Ident,
+    cx: &Ctxt,
+) {
+    let n = derived.n;
+    let varying = |s: &Series| pool.depends_on_any(s, |v| matches!(v, Var::Coord(_) | Var::Time));
+    if derived.mass.iter().flatten().any(varying) {
+        return;
+    }
+    let defaults: Option<Vec<f64>> = model.parameters.iter().map(|p| p.default.as_ref().map(|d| d.0)).collect();
+    let Some(defaults) = defaults else { return };
+    let env = |v: Var| match v {
+        Var::Param(k) => defaults.get(usize::from(k)).copied().unwrap_or(f64::NAN),
+        _ => f64::NAN,
+    };
+    let m: Vec<Vec<f64>> = derived.mass.iter().map(|row| row.iter().map(|s| pool.eval(s, &env)).collect()).collect();
+    // LDLᵀ: d_j = m_jj − Σ_k L_jk² d_k, L_ij = (m_ij − Σ_k L_ik L_jk d_k) / d_j.
+    let mut l = vec![vec![0.0; n]; n];
+    let mut d = vec![0.0; n];
+    for j in 0..n {
+        d[j] = m[j][j] - (0..j).map(|k| l[j][k] * l[j][k] * d[k]).sum::<f64>();
+        let scale = m[j][j].abs().max(f64::MIN_POSITIVE);
+        // NaN fails the test too, comparing as unordered.
+        if d[j].partial_cmp(&(1e-12 * scale)) != Some(std::cmp::Ordering::Greater) {
+            let c = &model.coordinates[j].name;
+            let signs = if d[j] < 0.0 { "negative" } else { "zero" };
+            cx.error(
+                keyword.span(),
+                format!(
+                    "the mass matrix is constant and not positive definite at the parameters' defaults: the pivot of \
+                     coordinate `{c}` is {signs} ({:.3e}), so no motion of `{c}` has positive kinetic energy; check \
+                     the sign of `kinetic` and that every velocity enters it squared",
+                    d[j]
+                ),
+            );
+            return;
+        }
+        for i in j + 1..n {
+            l[i][j] = (m[i][j] - (0..j).map(|k| l[i][k] * l[j][k] * d[k]).sum::<f64>()) / d[j];
+        }
+    }
 }

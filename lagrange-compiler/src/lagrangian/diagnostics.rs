@@ -133,14 +133,69 @@ pub(super) fn report_physics(
         ),
         PhysicsError::NoKineticEnergy(i) => {
             let c = &model.coordinates[*i].name;
-            cx.error(c.span(), format!(
-                "coordinate `{c}` has no kinetic energy: `dot({c})` does not appear in the quadratic part of `kinetic`, \
-                 so the mass matrix is singular for every q"
-            ));
+            // Most often a forgotten `dot`: point at the term that uses the position where a velocity was meant.
+            match undotted_use(expr, *i, &c.to_string(), pool, scope) {
+                Some(term) => cx.error(
+                    term.span(),
+                    format!(
+                        "coordinate `{c}` has no kinetic energy: `kinetic` uses `{term}` here, a position, but no \
+                         velocity `dot({c})`; did you mean `dot({term})`?"
+                    ),
+                ),
+                None => cx.error(
+                    c.span(),
+                    format!(
+                        "coordinate `{c}` has no kinetic energy: `dot({c})` does not appear in the quadratic part of \
+                     `kinetic`, so the mass matrix is singular for every q"
+                    ),
+                ),
+            }
         }
         PhysicsError::NonFinite(what) => {
             cx.error(model.decl.name.span(), format!("the derived {what} has a coefficient that is not finite"))
         }
         PhysicsError::Symbolic(e) => cx.error(model.decl.name.span(), format!("the derivation stopped: {e}")),
     }
+}
+
+/// The first name in `expr`, outside every `dot(..)`, that is the coordinate `coordinate` or a `let` depending on
+/// it: where a velocity was most likely meant. The syntax is walked with an explicit stack.
+fn undotted_use<'e>(
+    expr: &'e Expr,
+    index: usize,
+    coordinate: &str,
+    pool: &Pool,
+    scope: &Scope,
+) -> Option<&'e syn::Ident> {
+    let var = crate::symbolic::Var::Coord(u16::try_from(index).unwrap_or(u16::MAX));
+    let mut stack = vec![expr];
+    while let Some(e) = stack.pop() {
+        match e {
+            Expr::Path(p) => {
+                let Some(ident) = p.path.get_ident() else { continue };
+                let name = ident.to_string();
+                let through_let = scope
+                    .lookup_let(&name)
+                    .is_some_and(|l| l.velocity.is_none() && pool.depends_on_any(&l.series, |v| v == var));
+                if name == coordinate || through_let {
+                    return Some(ident);
+                }
+            }
+            Expr::Call(c) if matches!(&*c.func, Expr::Path(p) if p.path.is_ident("dot")) => {}
+            Expr::Call(c) => stack.extend(c.args.iter().rev()),
+            Expr::MethodCall(m) => {
+                stack.extend(m.args.iter().rev());
+                stack.push(&m.receiver);
+            }
+            Expr::Binary(b) => {
+                stack.push(&b.right);
+                stack.push(&b.left);
+            }
+            Expr::Unary(u) => stack.push(&u.expr),
+            Expr::Paren(p) => stack.push(&p.expr),
+            Expr::Group(g) => stack.push(&g.expr),
+            _ => {}
+        }
+    }
+    None
 }
