@@ -65,4 +65,14 @@ pub mod __private {
     pub use core::option::Option::Some;
     pub use core::result::Result::{self, Err, Ok};
     pub use nalgebra::{ArrayStorage, ComplexField, RealField, SMatrix, SVector};
+
+    /// Implemented by no type: the bound of the `new()` that a system with a parameter without default has, so
+    /// that calling it is an error in lagrange's words rather than rustc's "no function `new` found".
+    #[diagnostic::on_unimplemented(
+        message = "`{Self}` has no `new()`: some of its parameters have no default",
+        label = "`new()` needs a default for every parameter",
+        note = "give every parameter a default, such as `parameters: [m = 1.0]`, or build the system with a struct \
+                literal naming every parameter"
+    )]
+    pub trait EveryParameterHasADefault {}
 }

@@ -62,9 +62,12 @@ impl Shell<'_> {
             let phantom_init = self.parameters.is_empty().then(|| quote!(__scalar: ::core::marker::PhantomData,));
             self.default_and_new(&private, quote!({ Self { #(#inits)* #phantom_init } }), None)
         });
+        let default_impl = default_impl.unwrap_or_else(|| self.no_new(&private));
         quote! {
             #(#attrs)*
             #[doc = #doc]
+            // Textbooks name parameters `M`, `L`, `J`; the fields keep the names of the declaration.
+            #[allow(non_snake_case)]
             #[derive(Clone, Copy, Debug, PartialEq)]
             #vis struct #name<T = f64> {
                 #(#fields)*
@@ -88,7 +91,7 @@ impl Shell<'_> {
         let derives = DERIVED.map(|d| Ident::new(d, Span::call_site()));
         let mut out = quote! {
             #(#docs)*
-            #[allow(dead_code)]
+            #[allow(dead_code, non_snake_case)]
             #[derive(#(#derives),*)]
             #vis struct #name<T = f64> {
                 #(#fields)*
@@ -98,8 +101,28 @@ impl Shell<'_> {
         if self.all_defaults() {
             let never = quote!({ ::core::unimplemented!("this system failed to compile") });
             out.extend(self.default_and_new(&private, never.clone(), Some(never)));
+        } else {
+            out.extend(self.no_new(&private));
         }
         out
+    }
+
+    /// The `new()` of a system with a parameter without default: its bound holds for no type, so a call is an error
+    /// that says why (the bound is higher-ranked so that rustc does not reject it where it is written).
+    fn no_new(&self, private: &TokenStream) -> TokenStream {
+        let name = self.name;
+        quote! {
+            impl #name<f64> {
+                #[doc(hidden)]
+                #[allow(clippy::new_without_default)]
+                pub fn new() -> Self
+                where
+                    for<'__a> Self: #private::EveryParameterHasADefault,
+                {
+                    ::core::unreachable!("no type implements `EveryParameterHasADefault`")
+                }
+            }
+        }
     }
 
     /// `Default` with the body `default`, and `new()` on `f64`, which returns the default unless a `stub` body is

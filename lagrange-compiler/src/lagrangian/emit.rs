@@ -230,7 +230,8 @@ pub(crate) fn emit(
     let tokens = quote! {
         #struct_def
 
-        impl<T: #private::Real> #name<T> {
+        // On `f64` only, so that `Name::STATES` needs no type annotation; generic code reads the traits' constants.
+        impl #name<f64> {
             /// The number of generalized coordinates (degrees of freedom).
             pub const DOF: usize = #n;
 
@@ -243,6 +244,9 @@ pub(crate) fn emit(
             /// The size of every generated function: arithmetic operations and function calls, a `sin`/`cos` pair of
             /// one angle counted as one `sin_cos` call.
             pub const OPERATION_COUNTS: [#private::OperationCount; #count_len] = [#(#count_items),*];
+        }
+
+        impl<T: #private::Real> #name<T> {
 
             /// Joins coordinates and velocities into the phase-space state x = (q, q̇).
             #[must_use]

@@ -22,10 +22,19 @@ pub(super) fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
         let nx = 2 * n;
         let vector = quote!(#private::SVector<T, #n>);
         let state = quote!(#private::SVector<T, #nx>);
+        let names: Vec<String> = model.coordinates.iter().map(|c| c.name.to_string()).collect();
+        let states = Variables::new(&names, &[], &[]).states();
+        let names = pad(names, n);
+        let states = pad(states, nx);
         out.extend(quote! {
+            #[allow(dead_code, missing_docs)]
+            impl #name<f64> {
+                pub const DOF: usize = #n;
+                pub const COORDINATES: [&'static str; #n] = [#(#names),*];
+                pub const STATES: [&'static str; #nx] = [#(#states),*];
+            }
             #[allow(dead_code)]
             impl<T: #private::Real> #name<T> {
-                pub const DOF: usize = #n;
                 pub fn state(_: #vector, _: #vector) -> #state { ::core::unimplemented!("this system failed to compile") }
                 pub fn split_state(_: &#state) -> (#vector, #vector) { ::core::unimplemented!("this system failed to compile") }
             }
@@ -137,4 +146,10 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
         }
         #analysis
     }
+}
+
+/// Names padded or cut to the length the real system's constant would have: a rejected name leaves a gap.
+fn pad(mut names: Vec<String>, n: usize) -> Vec<String> {
+    names.resize(n, String::new());
+    names
 }

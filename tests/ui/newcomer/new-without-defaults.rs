@@ -1,0 +1,14 @@
+use lagrange::lagrangian;
+
+lagrangian! {
+    pub struct Spring {
+        coordinates: [x],
+        parameters: [m, k = 1.0],
+        kinetic: m / 2.0 * dot(x).powi(2),
+        potential: k / 2.0 * x.powi(2),
+    }
+}
+
+fn main() {
+    let _spring = Spring::new();
+}
