@@ -5,9 +5,9 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main, measurement::WallTime};
-use lagrange::PlanarChain;
 use lagrange::nalgebra::SVector;
 use lagrange::prelude::*;
+use lagrange_test_support::PlanarChain;
 
 lagrange::planar_chain! { pub struct Chain1 { links: 1 } }
 lagrange::planar_chain! { pub struct Chain2 { links: 2 } }

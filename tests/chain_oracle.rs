@@ -5,9 +5,9 @@
 mod common;
 
 use common::{Rng, rel_diff};
-use lagrange::PlanarChain;
 use lagrange::nalgebra::SVector;
 use lagrange::prelude::*;
+use lagrange_test_support::PlanarChain;
 
 lagrange::planar_chain! { pub struct Chain1 { links: 1 } }
 lagrange::planar_chain! { pub struct Chain2 { links: 2 } }

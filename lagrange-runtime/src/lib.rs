@@ -7,7 +7,6 @@
 //! as SVG or PNG files.
 
 pub mod actuated;
-pub mod chain;
 pub mod constrained;
 pub mod controller;
 pub mod equations;
@@ -26,7 +25,6 @@ pub mod system;
 pub mod time_varying;
 
 pub use actuated::Actuated;
-pub use chain::PlanarChain;
 pub use constrained::{Constrained, ConstrainedAcceleration, saddle_point_solve};
 pub use controller::{ConstantInput, Controller, ZeroInput, feedback};
 pub use equations::{Equation, Equations};

@@ -1,7 +1,8 @@
 //! The Newton-Euler planar chain integrated: energy conservation of the free chain and power balance under forcing.
 
 use lagrange_runtime::integrate::{DormandPrince, Integrator, Rk4};
-use lagrange_runtime::{DynamicsError, FirstOrderSystem, PlanarChain};
+use lagrange_runtime::{DynamicsError, FirstOrderSystem};
+use lagrange_test_support::PlanarChain;
 use nalgebra::{SVector, Vector3};
 
 /// A five-link chain in phase space, x = (q, q̇), with the generalized forces Q as its input.

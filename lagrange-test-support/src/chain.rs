@@ -57,9 +57,9 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::error::DynamicsError;
-use crate::linalg;
-use crate::scalar::Real;
+use lagrange_runtime::error::DynamicsError;
+use lagrange_runtime::linalg;
+use lagrange_runtime::scalar::Real;
 
 /// A planar chain of `N` massless links with point masses at their ends, in absolute angles from the downward
 /// vertical (see the [module documentation](self) for the model and its derivation).
@@ -67,7 +67,7 @@ use crate::scalar::Real;
 /// The base joint is at the origin, link k points along (sin q_k, −cos q_k) and gravity `g` points along −y.
 ///
 /// ```
-/// use lagrange_runtime::PlanarChain;
+/// use lagrange_test_support::PlanarChain;
 /// use nalgebra::Vector2;
 ///
 /// let chain = PlanarChain::new([1.0, 0.5], [1.0, 0.8], 9.81);
@@ -161,7 +161,7 @@ impl<T: Real, const N: usize> PlanarChain<T, N> {
     /// [`DynamicsError::MassMatrixNotPositiveDefinite`] when M(q) is singular (a zero mass or length), with an empty
     /// coordinate name, and [`DynamicsError::NonFiniteOutput`] when the result overflows.
     ///
-    /// [`Lagrangian::forward_dynamics`]: crate::Lagrangian::forward_dynamics
+    /// [`Lagrangian::forward_dynamics`]: lagrange_runtime::Lagrangian::forward_dynamics
     pub fn forward_dynamics(
         &self,
         q: &SVector<T, N>,
