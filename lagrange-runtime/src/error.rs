@@ -1,9 +1,11 @@
-//! Errors of the runtime: failures of one dynamics evaluation and failures of an integration.
+//! Errors of the runtime: failures of one dynamics evaluation, of an iterative solve and of an integration.
+//!
+//! Every error carries its values as `f64`, so that no error type depends on the scalar type, and this module
+//! depends on nothing else of the crate: every room reports through it. The failure of an integration that keeps
+//! the partial trajectory, [`IntegrationFailure`](crate::IntegrationFailure), lives next to the trajectory in
+//! `integrate`.
 
 use thiserror::Error;
-
-use crate::integrate::Trajectory;
-use crate::scalar::Real;
 
 /// Why one evaluation of the dynamics failed.
 ///
@@ -79,7 +81,8 @@ pub enum SolveError {
 /// Why an integration stopped before it reached the end of its time span.
 ///
 /// Every variant that happens during the integration carries the time `t` (as `f64`) at which it happened. The
-/// integrators return it inside an [`IntegrationFailure`] together with the trajectory computed up to that time.
+/// integrators return it inside an [`IntegrationFailure`](crate::IntegrationFailure) together with the trajectory
+/// computed up to that time.
 #[derive(Clone, Debug, PartialEq, Error)]
 #[non_exhaustive]
 pub enum IntegrationError {
@@ -140,29 +143,5 @@ impl IntegrationError {
             | Self::TooManySteps { t, .. } => Some(t),
             Self::InvalidArgument { .. } => None,
         }
-    }
-}
-
-/// A failed integration: why it failed and the trajectory computed up to the failure.
-///
-/// `partial` holds every point accepted before the failure, starting with the initial point, and the statistics of
-/// the work done. It is empty when the arguments were rejected or the initial state was not finite. Its
-/// [`Display`](std::fmt::Display) names the progress made; the reason is [`error`](Self::error), which is also the
-/// [`source`](std::error::Error::source), so error reporters print both.
-#[derive(Clone, Debug, PartialEq, Error)]
-#[error("integration failed after {} accepted steps", .partial.stats.accepted_steps)]
-pub struct IntegrationFailure<T: Real, const NX: usize> {
-    /// Why the integration failed.
-    #[source]
-    pub error: IntegrationError,
-    /// The trajectory up to the failure.
-    pub partial: Trajectory<T, NX>,
-}
-
-impl<T: Real, const NX: usize> From<IntegrationFailure<T, NX>> for IntegrationError {
-    /// Drops the partial trajectory, keeping the reason, so that `?` works in functions returning
-    /// `Result<_, IntegrationError>`.
-    fn from(failure: IntegrationFailure<T, NX>) -> Self {
-        failure.error
     }
 }

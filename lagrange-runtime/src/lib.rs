@@ -1,39 +1,70 @@
-//! Runtime of lagrange: the traits generated systems implement, integrators, trajectories and errors.
+//! Runtime of lagrange: the traits generated systems implement, integrators, trajectories, analysis and pictures.
 //!
-//! The `lagrangian!` macro of the `lagrange` crate emits plain Rust that implements [`Lagrangian`] and
-//! [`FirstOrderSystem`]; this crate integrates any [`FirstOrderSystem`] with explicit Euler, classical RK4 or
-//! adaptive Dormand-Prince 5(4). It never depends on the compiler. [`phase`] computes phase portraits, time series
-//! and the divergence of nearby trajectories; with the `plot` feature, the module `plot` draws them
-//! as SVG or PNG files.
+//! The macros of the `lagrange` crate emit plain Rust that implements the traits of this crate ([`Lagrangian`] and
+//! [`FirstOrderSystem`] among them); the runtime integrates any [`FirstOrderSystem`] with explicit Euler,
+//! classical RK4 or adaptive Dormand-Prince 5(4), analyses it ([`phase`], [`linearize`]) and, with the `plot`
+//! feature, draws it as SVG or PNG files (the module `plot`). It never depends on the compiler.
+//!
+//! # Layout
+//!
+//! The source is in rooms by concern. Each room uses only the rooms above it in this table, so the modules form no
+//! import cycle (the workspace's `tests/module_graph.rs` checks it):
+//!
+//! | room | what it holds | public modules |
+//! | --- | --- | --- |
+//! | `scalar.rs`, `error.rs`, `linalg.rs` | the scalar type, every error, fixed-size checks and Cholesky solves | [`scalar`], [`error`], [`linalg`] |
+//! | `controller.rs` | the inputs the integrators evaluate at every stage: [`Controller`], [`feedback`] | [`controller`] |
+//! | `mechanics/` | [`FirstOrderSystem`], the Lagrangian traits, inputs, constraints, Hamiltonian, linearisation and stability, the derived equations | [`system`], [`time_varying`], [`actuated`], [`constrained`], [`hamilton`], [`linearize`], [`equations`] |
+//! | `integrate/` | the integrators, events, trajectories and [`IntegrationFailure`] | [`integrate`] |
+//! | `analysis/` | phase portraits, time series and divergence (`phase/`, one file a topic), discretisation and LQR (`lqr.rs`) | [`phase`], [`linearize`] |
+//! | `plot/` | pictures of the analysis (feature `plot`) | `plot` |
+//! | `control/` | kinematic control systems and differential games, which `control_system!` implements | [`kinematic`], [`game`] |
+//!
+//! Every file starts with a line saying what it holds, and each room's `mod.rs` states the invariants of its
+//! traits. The rooms `mechanics`, `control` and `analysis` are private: the public modules keep their paths of the
+//! flat layout, `lagrange_runtime::system`, `lagrange_runtime::kinematic`, `lagrange_runtime::phase` and so on, and
+//! [`linearize`] gathers the linearisation of `mechanics` with the control design of `analysis`. Generated code
+//! names the runtime only through the hidden module `__private`, so that moving a file breaks no user's build.
 
-pub mod actuated;
-pub mod constrained;
+mod analysis;
+mod control;
+mod mechanics;
+
 pub mod controller;
-pub mod equations;
 pub mod error;
-pub mod game;
-pub mod hamilton;
 pub mod integrate;
-pub mod kinematic;
 pub mod linalg;
-pub mod linearize;
-pub mod phase;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod scalar;
-pub mod system;
-pub mod time_varying;
+
+pub use analysis::phase;
+pub use control::{game, kinematic};
+pub use mechanics::{actuated, constrained, equations, hamilton, system, time_varying};
+
+pub mod linearize {
+    //! Linearisation of the phase-space dynamics, equilibria and their stability, and the discrete LQR gain.
+    //!
+    //! [`Linearize`] turns the symbolic Jacobians of a system's equations of motion into A = ∂f/∂x and B = ∂f/∂u
+    //! and finds the rest points (its documentation has the derivation); [`eigenvalues`] and [`classify`] decide
+    //! their [`Stability`]; [`discretize`] and [`discrete_lqr`] design a sampled state feedback on a linearisation.
+    //! The first part is mechanics, the last analysis: this module gathers both under the one path.
+
+    pub use crate::analysis::lqr::{Lqr, discrete_lqr, discretize};
+    pub use crate::mechanics::linearize::{Equilibrium, Linearization, Linearize, ResidualJacobians};
+    pub use crate::mechanics::stability::{Stability, ZERO_REAL_PART, classify, eigenvalues};
+}
 
 pub use actuated::Actuated;
 pub use constrained::{Constrained, ConstrainedAcceleration, saddle_point_solve};
 pub use controller::{ConstantInput, Controller, ZeroInput, feedback};
 pub use equations::{Equation, Equations};
-pub use error::{DynamicsError, IntegrationError, IntegrationFailure, SolveError};
+pub use error::{DynamicsError, IntegrationError, SolveError};
 pub use game::{Game, Player, Strategy, strategy};
 pub use hamilton::{Hamiltonian, HamiltonianFlow};
 pub use integrate::{
-    Crossing, Direction, DormandPrince, Euler, Event, EventIntegrator, EventSolution, Integrator, Rk4, Stats,
-    Trajectory,
+    Crossing, Direction, DormandPrince, Euler, Event, EventIntegrator, EventSolution, IntegrationFailure, Integrator,
+    Rk4, Stats, Trajectory,
 };
 pub use kinematic::{ControlAffine, ControlSystem, Controllability, LieBrackets, RankReport, integrate_piecewise};
 pub use linearize::{Equilibrium, Linearization, Linearize, Lqr, ResidualJacobians, Stability};
@@ -52,6 +83,9 @@ pub mod __private {
         Actuated, Constrained, ConstrainedAcceleration, Hamiltonian, Linearize, ResidualJacobians,
         TimeVaryingLagrangian, saddle_point_solve,
     };
+    // What `control_system!` implements and calls: the kinematic traits, the game's players and strategies, and the
+    // controller its `play` returns.
+    pub use crate::{ControlAffine, ControlSystem, Controller, Game, LieBrackets, Player, Strategy};
     pub use crate::{DynamicsError, Equation, Equations, FirstOrderSystem, Lagrangian, OperationCount};
     pub use core::clone::Clone;
     pub use core::cmp::{Ordering, PartialOrd};

@@ -20,7 +20,7 @@
 //! The inputs are the groups' inputs in order (here u = (φ, ψ)), so everything a control system has is generated
 //! as before; in addition the system implements [`Game`], whose [`PLAYERS`](Game::PLAYERS) name each player and
 //! the range of inputs it sets, and has a method `play` taking one [`Strategy`] per player, named and ordered as
-//! the players, which returns the joint feedback u = (k₁(t, x), …, k_N(t, x)) as a [`Controller`] for any
+//! the players, which returns the joint feedback u = (k₁(t, x), …, k_N(t, x)) as a [`Controller`](crate::Controller) for any
 //! integrator, [`EventIntegrator`](crate::integrate::EventIntegrator) included:
 //!
 //! ```text
@@ -39,8 +39,8 @@ use core::ops::Range;
 
 use nalgebra::SVector;
 
+use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::Real;
-use crate::system::FirstOrderSystem;
 
 /// One player of a [`Game`]: its name and the inputs it sets.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]

@@ -53,10 +53,10 @@
 use nalgebra::{DMatrix, SMatrix, SVector};
 
 use crate::controller::ConstantInput;
-use crate::error::IntegrationFailure;
+use crate::integrate::IntegrationFailure;
 use crate::integrate::{Integrator, Trajectory};
+use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, to_f64};
-use crate::system::FirstOrderSystem;
 
 /// A first-order control system ẋ = f(x, u) with its Jacobians, as `control_system!` generates it.
 pub trait ControlSystem<const NX: usize, const NU: usize>: FirstOrderSystem<NX, NU> {

@@ -10,13 +10,14 @@ use core::ops::ControlFlow;
 use nalgebra::SVector;
 
 use crate::controller::Controller;
-use crate::error::{DynamicsError, IntegrationError, IntegrationFailure};
+use crate::error::{DynamicsError, IntegrationError};
+use crate::integrate::IntegrationFailure;
 use crate::integrate::explicit::{Coefficients, Evaluator, StageFailure, first_non_finite, stages};
 use crate::integrate::step_control::{PiControl, StepDecision, StepSizeController};
 use crate::integrate::tableau::{DORMAND_PRINCE_54, DORMAND_PRINCE_54_DENSE};
 use crate::integrate::{Integrator, Stats, Trajectory, check_initial_state, check_span, direction};
+use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant, to_f64};
-use crate::system::FirstOrderSystem;
 
 /// The number of stages of DOPRI5.
 const STAGES: usize = 7;

@@ -3,11 +3,11 @@
 use nalgebra::SVector;
 
 use crate::controller::Controller;
-use crate::error::IntegrationFailure;
+use crate::integrate::IntegrationFailure;
 use crate::integrate::tableau::EXPLICIT_EULER;
 use crate::integrate::{Integrator, Trajectory, fixed_step};
+use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::Real;
-use crate::system::FirstOrderSystem;
 
 /// Explicit Euler with a fixed step (see [`EXPLICIT_EULER`]): one evaluation per step, global error O(h).
 ///

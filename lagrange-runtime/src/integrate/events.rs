@@ -29,13 +29,14 @@ use core::ops::ControlFlow;
 use nalgebra::SVector;
 
 use crate::controller::Controller;
-use crate::error::{IntegrationError, IntegrationFailure};
+use crate::error::IntegrationError;
+use crate::integrate::IntegrationFailure;
 use crate::integrate::dopri5::{AcceptedStep, Observer, finish};
 use crate::integrate::fixed_step::{self, GridStep, Rhs, StepObserver};
 use crate::integrate::tableau::{ButcherTableau, CLASSICAL_RK4, EXPLICIT_EULER};
 use crate::integrate::{DormandPrince, Euler, Integrator, Rk4, Trajectory, direction};
+use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant};
-use crate::system::FirstOrderSystem;
 
 /// The most iterations of Brent's method for one crossing; bisection alone needs about 60 for `f64`.
 const MAX_ROOT_ITERATIONS: usize = 200;

@@ -5,8 +5,8 @@ use nalgebra::SVector;
 use crate::controller::Controller;
 use crate::error::IntegrationError;
 use crate::integrate::tableau::ButcherTableau;
+use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant, to_f64};
-use crate::system::FirstOrderSystem;
 
 /// A Butcher tableau converted to the scalar type of an integration, once, before the first step.
 pub(crate) struct Coefficients<T, const S: usize> {

@@ -5,12 +5,13 @@ use core::ops::ControlFlow;
 use nalgebra::SVector;
 
 use crate::controller::Controller;
-use crate::error::{IntegrationError, IntegrationFailure};
+use crate::error::IntegrationError;
+use crate::integrate::IntegrationFailure;
 use crate::integrate::explicit::{Coefficients, Evaluator, StageFailure, combine, first_non_finite, stages};
 use crate::integrate::tableau::ButcherTableau;
 use crate::integrate::{Stats, Trajectory, check_initial_state, check_span, direction};
+use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant, to_f64};
-use crate::system::FirstOrderSystem;
 
 /// The default limit on the number of steps of a fixed-step method.
 pub(crate) const DEFAULT_MAX_STEPS: usize = 1_000_000;

@@ -1,5 +1,5 @@
 //! Integrators for first-order systems: explicit Euler, classical RK4 and adaptive Dormand-Prince 5(4), with
-//! located events ([`events`]).
+//! located events ([`events`]), the trajectories they return and the failures that keep a partial trajectory.
 //!
 //! Every method implements [`Integrator`]. An integration returns the [`Trajectory`] from the initial point to the
 //! end of the span, whose last time is exactly the end of the span, or an [`IntegrationFailure`] holding the
@@ -13,6 +13,7 @@ mod dopri5;
 mod euler;
 pub mod events;
 mod explicit;
+mod failure;
 mod fixed_step;
 mod rk4;
 pub mod step_control;
@@ -22,15 +23,16 @@ mod trajectory;
 pub use dopri5::{Dopri5Interpolant, DormandPrince};
 pub use euler::Euler;
 pub use events::{Crossing, Direction, Event, EventIntegrator, EventSolution};
+pub use failure::IntegrationFailure;
 pub use rk4::Rk4;
 pub use trajectory::{Iter, Stats, Trajectory};
 
 use nalgebra::SVector;
 
 use crate::controller::{Controller, ZeroInput};
-use crate::error::{IntegrationError, IntegrationFailure};
+use crate::error::IntegrationError;
+use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::Real;
-use crate::system::FirstOrderSystem;
 
 /// A method that integrates a [`FirstOrderSystem`] over a time span.
 pub trait Integrator<T: Real> {

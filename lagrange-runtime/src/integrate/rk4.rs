@@ -3,11 +3,11 @@
 use nalgebra::SVector;
 
 use crate::controller::Controller;
-use crate::error::IntegrationFailure;
+use crate::integrate::IntegrationFailure;
 use crate::integrate::tableau::CLASSICAL_RK4;
 use crate::integrate::{Integrator, Trajectory, fixed_step};
+use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::Real;
-use crate::system::FirstOrderSystem;
 
 /// Classical RK4 with a fixed step (see [`CLASSICAL_RK4`]): four evaluations per step, global error O(h⁴).
 ///

@@ -2,7 +2,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::system::FirstOrderSystem;
+use crate::mechanics::system::FirstOrderSystem;
 
 /// The generalized forces of a mechanical system with `N` coordinates, state x = (q, q̇) of size `NX` = 2N and
 /// `NU` inputs.

@@ -18,9 +18,9 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::actuated::Actuated;
 use crate::error::{DynamicsError, SolveError};
 use crate::linalg::{backward_substitute, cholesky_factor, cholesky_factor_with, forward_substitute};
+use crate::mechanics::actuated::Actuated;
 use crate::scalar::{Real, constant, epsilon, to_f64};
 
 /// The solution of the constrained equations of motion at one state: the accelerations and the multipliers.

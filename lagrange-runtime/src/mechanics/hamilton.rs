@@ -15,10 +15,10 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::actuated::Actuated;
 use crate::error::DynamicsError;
 use crate::linalg;
-use crate::system::FirstOrderSystem;
+use crate::mechanics::actuated::Actuated;
+use crate::mechanics::system::FirstOrderSystem;
 
 /// The rates (q̇, ṗ) of Hamilton's equations.
 pub type CanonicalRates<T, const N: usize> = (SVector<T, N>, SVector<T, N>);

@@ -1,4 +1,5 @@
-//! The traits generated systems implement: first-order dynamics ẋ = f(t, x, u) and Lagrangian mechanics.
+//! The traits generated systems implement: first-order dynamics ẋ = f(t, x, u), what every integrator consumes, and
+//! time-invariant Lagrangian mechanics.
 
 use nalgebra::{SMatrix, SVector};
 
@@ -117,13 +118,7 @@ pub trait Lagrangian<const N: usize> {
         qd: &SVector<Self::Scalar, N>,
         tau: &SVector<Self::Scalar, N>,
     ) -> Result<SVector<Self::Scalar, N>, DynamicsError> {
-        linalg::check_finite("q", q)?;
-        linalg::check_finite("qd", qd)?;
-        linalg::check_finite("tau", tau)?;
-        let (m, bias) = self.mass_matrix_and_bias(q, qd);
-        let qdd = linalg::cholesky_solve(&m, &(tau - bias)).map_err(|e| e.into_error(&Self::COORDINATES))?;
-        linalg::check_output(&qdd)?;
-        Ok(qdd)
+        solve_forward_dynamics(&Self::COORDINATES, q, qd, tau, || self.mass_matrix_and_bias(q, qd))
     }
 
     /// Inverse dynamics: the generalized forces τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + ∂R/∂q̇ that produce `qdd`.
@@ -136,6 +131,28 @@ pub trait Lagrangian<const N: usize> {
         let (m, bias) = self.mass_matrix_and_bias(q, qd);
         m * qdd + bias
     }
+}
+
+/// Forward dynamics from the fused mass matrix and bias force, the default method of both
+/// [`Lagrangian::forward_dynamics`] and
+/// [`TimeVaryingLagrangian::forward_dynamics`](crate::TimeVaryingLagrangian::forward_dynamics): the arguments are
+/// checked before `mass_matrix_and_bias` is evaluated, M q̈ = τ − b is solved by a Cholesky factorization that names
+/// the failing pivot's coordinate, and the result is checked.
+#[inline]
+pub(super) fn solve_forward_dynamics<T: Real, const N: usize>(
+    coordinates: &[&'static str; N],
+    q: &SVector<T, N>,
+    qd: &SVector<T, N>,
+    tau: &SVector<T, N>,
+    mass_matrix_and_bias: impl FnOnce() -> (SMatrix<T, N, N>, SVector<T, N>),
+) -> Result<SVector<T, N>, DynamicsError> {
+    linalg::check_finite("q", q)?;
+    linalg::check_finite("qd", qd)?;
+    linalg::check_finite("tau", tau)?;
+    let (m, bias) = mass_matrix_and_bias();
+    let qdd = linalg::cholesky_solve(&m, &(tau - bias)).map_err(|e| e.into_error(coordinates))?;
+    linalg::check_output(&qdd)?;
+    Ok(qdd)
 }
 
 /// The size of one generated function: how many arithmetic operations and function calls it performs.

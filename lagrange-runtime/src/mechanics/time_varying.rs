@@ -1,11 +1,27 @@
 //! Mechanical systems whose energies depend on time explicitly: the [`Lagrangian`] contract with `t` in every method.
 //!
+//! # Why a second trait
+//!
+//! [`TimeVaryingLagrangian`] has the methods of [`Lagrangian`], each with the time first. They stay two traits
+//! rather than one with a time argument:
+//!
+//! - a time-invariant system's M(q), C(q, q̇) and g(q) take no `t` that they would have to ignore, so their calls
+//!   read as the mathematics does and a `t` passed by mistake cannot look meaningful;
+//! - `lagrangian!` implements exactly one of them, chosen by whether the declaration uses `t`;
+//! - a blanket implementation of one for the other would make every method call ambiguous wherever both traits are
+//!   imported, as they are by `lagrange::prelude`.
+//!
+//! Nothing is written twice for them: the integrators and the analysis take the [`FirstOrderSystem`] that both
+//! kinds of system implement, and the one default method with a body, the checked Cholesky solve of
+//! [`forward_dynamics`](TimeVaryingLagrangian::forward_dynamics), is shared with `Lagrangian`'s.
+//!
 //! [`Lagrangian`]: crate::Lagrangian
+//! [`FirstOrderSystem`]: crate::FirstOrderSystem
 
 use nalgebra::{SMatrix, SVector};
 
 use crate::error::DynamicsError;
-use crate::linalg;
+use crate::mechanics::system::solve_forward_dynamics;
 use crate::scalar::Real;
 
 /// A mechanical system whose Lagrangian L(q, q̇, t) = T − V depends on time explicitly, with `N` coordinates.
@@ -124,13 +140,7 @@ pub trait TimeVaryingLagrangian<const N: usize> {
         qd: &SVector<Self::Scalar, N>,
         tau: &SVector<Self::Scalar, N>,
     ) -> Result<SVector<Self::Scalar, N>, DynamicsError> {
-        linalg::check_finite("q", q)?;
-        linalg::check_finite("qd", qd)?;
-        linalg::check_finite("tau", tau)?;
-        let (m, bias) = self.mass_matrix_and_bias(t, q, qd);
-        let qdd = linalg::cholesky_solve(&m, &(tau - bias)).map_err(|e| e.into_error(&Self::COORDINATES))?;
-        linalg::check_output(&qdd)?;
-        Ok(qdd)
+        solve_forward_dynamics(&Self::COORDINATES, q, qd, tau, || self.mass_matrix_and_bias(t, q, qd))
     }
 
     /// Inverse dynamics: the generalized forces τ = M q̈ + b that produce `qdd`.

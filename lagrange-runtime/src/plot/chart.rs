@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use crate::phase::{EquilibriumKind, PhasePortrait, Polyline, TimeSeries, VectorField};
+use crate::analysis::phase::{EquilibriumKind, PhasePortrait, Polyline, TimeSeries, VectorField};
 use crate::plot::PlotError;
 use crate::plot::style::{LineStyle, Marker, MarkerStyle, Rgb, palette};
 

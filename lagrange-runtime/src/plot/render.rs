@@ -15,7 +15,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
-use crate::phase::{Polyline, VectorField};
+use crate::analysis::phase::{Polyline, VectorField};
 use crate::plot::PlotError;
 use crate::plot::chart::{Chart, Layer, LegendPosition};
 use crate::plot::style::{LineStyle, Marker, MarkerStyle, Rgb};

@@ -1,0 +1,31 @@
+//! A failed integration: why it failed, and the trajectory computed up to the failure.
+
+use thiserror::Error;
+
+use crate::error::IntegrationError;
+use crate::integrate::Trajectory;
+use crate::scalar::Real;
+
+/// A failed integration: why it failed and the trajectory computed up to the failure.
+///
+/// `partial` holds every point accepted before the failure, starting with the initial point, and the statistics of
+/// the work done. It is empty when the arguments were rejected or the initial state was not finite. Its
+/// [`Display`](std::fmt::Display) names the progress made; the reason is [`error`](Self::error), which is also the
+/// [`source`](std::error::Error::source), so error reporters print both.
+#[derive(Clone, Debug, PartialEq, Error)]
+#[error("integration failed after {} accepted steps", .partial.stats.accepted_steps)]
+pub struct IntegrationFailure<T: Real, const NX: usize> {
+    /// Why the integration failed.
+    #[source]
+    pub error: IntegrationError,
+    /// The trajectory up to the failure.
+    pub partial: Trajectory<T, NX>,
+}
+
+impl<T: Real, const NX: usize> From<IntegrationFailure<T, NX>> for IntegrationError {
+    /// Drops the partial trajectory, keeping the reason, so that `?` works in functions returning
+    /// `Result<_, IntegrationError>`.
+    fn from(failure: IntegrationFailure<T, NX>) -> Self {
+        failure.error
+    }
+}
