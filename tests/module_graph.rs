@@ -1,0 +1,77 @@
+//! No import cycles among the modules of the workspace's crates, checked from their sources.
+//!
+//! The rule (see `lagrange_test_support::module_graph`): at each crate's top level and in every folder, the modules
+//! directly inside it, each standing for itself and everything below it, form a directed acyclic graph of `use` and
+//! inline paths; `lib.rs` and a folder's `mod.rs` are the front doors of their level and not part of it.
+
+use std::path::Path;
+
+use lagrange_test_support::module_graph::{ModuleGraph, display};
+
+/// The crates whose modules must form no cycle, as directories of the workspace (`.` is the facade). A new crate
+/// joins this list; [`every_workspace_member_is_checked`] fails until it does.
+const ACYCLIC: [&str; 5] = [".", "lagrange-expand", "lagrange-macro", "lagrange-runtime", "lagrange-test-support"];
+
+/// The compiler, the one crate that is not in [`ACYCLIC`] yet: today `emit`, `emit_system`, `equations` and `expand`
+/// import each other, which issue 11's redesign removes.
+const COMPILER_DIR: &str = "lagrange-compiler";
+
+/// The crates `compiler_has_no_import_cycle` requires to be acyclic: empty while the compiler is redesigned. To
+/// enable the check when the redesign lands, put [`COMPILER_DIR`] here (or move it into [`ACYCLIC`]).
+const COMPILER: [&str; 0] = [];
+
+fn graph(dir: &str) -> ModuleGraph {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
+    ModuleGraph::read(&path).unwrap_or_else(|e| panic!("{dir}: {e}"))
+}
+
+/// Every cycle of the crates in `dirs`, one report per crate that has any.
+fn cycles(dirs: &[&str]) -> Vec<String> {
+    dirs.iter()
+        .filter_map(|dir| {
+            let cycles = graph(dir).cycles();
+            (!cycles.is_empty()).then(|| {
+                let lines: Vec<String> = cycles.iter().map(ToString::to_string).collect();
+                format!("{dir}:\n{}", lines.join("\n"))
+            })
+        })
+        .collect()
+}
+
+#[test]
+fn workspace_crates_have_no_import_cycle() {
+    let found = cycles(&ACYCLIC);
+    assert!(found.is_empty(), "import cycles:\n{}", found.join("\n"));
+}
+
+#[test]
+fn compiler_has_no_import_cycle() {
+    let found = cycles(&COMPILER);
+    assert!(found.is_empty(), "import cycles:\n{}", found.join("\n"));
+    if !COMPILER.contains(&COMPILER_DIR) {
+        // Until then, the cycles the redesign is to remove, for `cargo test --test module_graph -- --nocapture`.
+        for report in cycles(&[COMPILER_DIR]) {
+            eprintln!("not checked yet: {report}");
+        }
+    }
+}
+
+#[test]
+fn every_workspace_member_is_checked() {
+    let manifest = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.toml")).unwrap();
+    let members = manifest.lines().find_map(|line| line.strip_prefix("members = ")).expect("a members list");
+    for member in members.trim_matches(['[', ']']).split(',').map(|m| m.trim().trim_matches('"')) {
+        assert!(ACYCLIC.contains(&member) || member == COMPILER_DIR, "`{member}` is not in ACYCLIC");
+    }
+}
+
+#[test]
+fn the_runtime_is_read_whole() {
+    // A guard against a reader that silently finds nothing: the runtime's rooms and their dependencies are there.
+    let runtime = graph("lagrange-runtime");
+    let files: Vec<String> = runtime.files().iter().map(|f| display(f)).collect();
+    for room in ["integrate", "integrate::dopri5", "plot", "linalg"] {
+        assert!(files.iter().any(|f| f == room), "no `{room}` in {files:?}");
+    }
+    assert!(runtime.edges.iter().any(|e| display(&e.from) == "integrate::dopri5" && display(&e.to) == "controller"));
+}
