@@ -14,21 +14,9 @@
 mod common;
 
 use common::Rng;
+use common::systems::DoublePendulumRelative;
 use lagrange::prelude::*;
 use nalgebra::SVector;
-
-lagrangian! {
-    /// The double pendulum with `th2` relative to link 1.
-    pub struct DoublePendulum {
-        coordinates: [th1, th2],
-        parameters: [m1 = 1.3, m2 = 0.7, l1 = 1.1, l2 = 0.9, g = 9.81],
-        let x2 = l1 * sin(th1) + l2 * sin(th1 + th2);
-        let y2 = -l1 * cos(th1) - l2 * cos(th1 + th2);
-        kinetic: m1 / 2.0 * (l1 * dot(th1)).powi(2) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
-        potential: -m1 * g * l1 * cos(th1) + m2 * g * y2,
-        dissipation: 0.05 / 2.0 * (dot(th1).powi(2) + dot(th2).powi(2)),
-    }
-}
 
 lagrangian! {
     /// A spring pendulum: a mass on a spring of rest length `r0` swinging in the plane, in polar coordinates.
@@ -123,7 +111,7 @@ fn along_trajectory<S, const N: usize, const NX: usize>(
 
 #[test]
 fn double_pendulum() {
-    let s = DoublePendulum::new();
+    let s = DoublePendulumRelative { m1: 1.3, m2: 0.7, l1: 1.1, l2: 0.9, g: 9.81, b: 0.05 };
     let lagrangian = move |q: &SVector<f64, 2>, qd: &SVector<f64, 2>| {
         // Positions of the two masses and their velocities by the chain rule, written out by hand.
         let (a, b) = (q[0], q[0] + q[1]);

@@ -6,22 +6,9 @@
 mod common;
 
 use common::Rng;
+use common::systems::DoublePendulum;
 use lagrange::prelude::*;
 use nalgebra::{SVector, Vector2};
-
-lagrangian! {
-    /// The double pendulum with absolute angles.
-    pub struct DoublePendulum {
-        coordinates: [th1, th2],
-        parameters: [m1 = 1.0, m2 = 1.5, l1 = 1.0, l2 = 0.7, g = 9.81],
-        let x1 = l1 * sin(th1);
-        let y1 = -l1 * cos(th1);
-        let x2 = x1 + l2 * sin(th2);
-        let y2 = y1 - l2 * cos(th2);
-        kinetic: m1 / 2.0 * (dot(x1).powi(2) + dot(y1).powi(2)) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
-        potential: g * (m1 * y1 + m2 * y2),
-    }
-}
 
 lagrangian! {
     /// A particle on an anisotropic spring seen from a frame rotating at the rate `w`.
@@ -97,7 +84,11 @@ where
 fn hamiltons_equations_reproduce_the_trajectory_and_conserve_h() {
     // The double pendulum at this energy is chaotic, so two formulations drift apart at the Lyapunov rate; 5 s keep
     // the amplified integration errors small.
-    let (distance, drift) = flows_agree(&DoublePendulum::new(), SVector::from([1.5, -0.5, 0.0, 2.0]), 5.0);
+    let (distance, drift) = flows_agree(
+        &DoublePendulum { m2: 1.5, l2: 0.7, ..DoublePendulum::new() },
+        SVector::from([1.5, -0.5, 0.0, 2.0]),
+        5.0,
+    );
     assert!(distance < 1e-7 && drift < 1e-9, "double pendulum: {distance:e}, {drift:e}");
     let (distance, drift) = flows_agree(&Rotating::new(), SVector::from([1.0, 0.5, -0.3, 0.8]), 20.0);
     assert!(distance < 1e-7 && drift < 1e-9, "rotating frame: {distance:e}, {drift:e}");

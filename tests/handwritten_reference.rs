@@ -1,25 +1,13 @@
 //! The benchmark's hand-written double pendulum (benches/support/handwritten.rs) agrees with the generated one, so
 //! the benchmark compares two implementations of the same dynamics.
 
+mod common;
 #[path = "../benches/support/handwritten.rs"]
 mod handwritten;
 
+use common::systems::DoublePendulum;
 use lagrange::nalgebra::Vector2;
 use lagrange::prelude::*;
-
-lagrangian! {
-    /// The double pendulum with absolute angles.
-    pub struct DoublePendulum {
-        coordinates: [q1, q2],
-        parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81],
-        let x1 = l1 * sin(q1);
-        let y1 = -l1 * cos(q1);
-        let x2 = x1 + l2 * sin(q2);
-        let y2 = y1 - l2 * cos(q2);
-        kinetic: m1 / 2.0 * (dot(x1).powi(2) + dot(y1).powi(2)) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
-        potential: g * (m1 * y1 + m2 * y2),
-    }
-}
 
 #[test]
 fn the_hand_written_reference_matches_the_generated_system() {

@@ -1,20 +1,11 @@
 //! Integrating generated systems: conservation of energy, measured orders of convergence, dissipation, and the
 //! pendulum's separatrix.
 
+mod common;
+
+use common::systems::DoublePendulumRelative;
 use lagrange::prelude::*;
 use nalgebra::{SVector, Vector2, Vector4};
-
-lagrangian! {
-    /// The double pendulum with `th2` relative to link 1.
-    pub struct DoublePendulum {
-        coordinates: [th1, th2],
-        parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81],
-        let x2 = l1 * sin(th1) + l2 * sin(th1 + th2);
-        let y2 = -l1 * cos(th1) - l2 * cos(th1 + th2);
-        kinetic: m1 / 2.0 * (l1 * dot(th1)).powi(2) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
-        potential: -m1 * g * l1 * cos(th1) + m2 * g * y2,
-    }
-}
 
 lagrangian! {
     /// A pendulum with its potential zero at the bottom, V = m g l (1 − cos θ), and viscous damping `b`.
@@ -27,15 +18,15 @@ lagrangian! {
     }
 }
 
-fn energy(system: &DoublePendulum, x: &Vector4<f64>) -> f64 {
-    let (q, qd) = DoublePendulum::split_state(x);
+fn energy(system: &DoublePendulumRelative, x: &Vector4<f64>) -> f64 {
+    let (q, qd) = DoublePendulumRelative::split_state(x);
     system.total_energy(&q, &qd)
 }
 
 #[test]
 fn dormand_prince_conserves_the_double_pendulums_energy() {
-    let system = DoublePendulum::new();
-    let x0 = DoublePendulum::state(Vector2::new(3.0, 0.5), Vector2::zeros());
+    let system = DoublePendulumRelative::new();
+    let x0 = DoublePendulumRelative::state(Vector2::new(3.0, 0.5), Vector2::zeros());
     let trajectory = DormandPrince::with_tolerances(1e-10, 1e-10).integrate_free(&system, (0.0, 10.0), x0).unwrap();
     let e0 = energy(&system, &x0);
     let drift = trajectory.states.iter().map(|x| ((energy(&system, x) - e0) / e0).abs()).fold(0.0, f64::max);

@@ -4,6 +4,9 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+mod common;
+
+use common::systems::DoublePendulumRelative;
 use lagrange::nalgebra::Vector2;
 use lagrange::prelude::*;
 
@@ -30,22 +33,9 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-lagrangian! {
-    /// The double pendulum with a damper.
-    pub struct DoublePendulum {
-        coordinates: [th1, th2],
-        parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81, b = 0.1],
-        let x2 = l1 * sin(th1) + l2 * sin(th1 + th2);
-        let y2 = -l1 * cos(th1) - l2 * cos(th1 + th2);
-        kinetic: m1 / 2.0 * (l1 * dot(th1)).powi(2) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
-        potential: -m1 * g * l1 * cos(th1) + m2 * g * y2,
-        dissipation: b / 2.0 * (dot(th1).powi(2) + dot(th2).powi(2)),
-    }
-}
-
 #[test]
 fn generated_functions_do_not_allocate() {
-    let system = DoublePendulum::new();
+    let system = DoublePendulumRelative { b: 0.1, ..DoublePendulumRelative::new() };
     let mut sink = 0.0;
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     for i in 0..1000 {
@@ -59,7 +49,7 @@ fn generated_functions_do_not_allocate() {
         sink += system.energy_function(&q, &qd) + system.mass_matrix_and_bias(&q, &qd).1.sum();
         let qdd = system.forward_dynamics(&q, &qd, &tau).unwrap();
         sink += system.inverse_dynamics(&q, &qd, &qdd).sum();
-        sink += system.rhs(0.0, &DoublePendulum::state(q, qd), &tau).unwrap().sum();
+        sink += system.rhs(0.0, &DoublePendulumRelative::state(q, qd), &tau).unwrap().sum();
     }
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert!(sink.is_finite());

@@ -2,8 +2,11 @@
 //! constant torque; the spring-mass-damper's decay rate; level sets; the divergence of the double pendulum; CSV
 //! headers; and, with the `plot` feature, that the pictures are written.
 
+mod common;
+
 use std::f64::consts::PI;
 
+use common::systems::DoublePendulum;
 use lagrange::phase::{
     EquilibriumKind, PhaseGrid, PhasePortrait, TimeSeries, TrajectoryOptions, divergence, equilibria, level_sets,
     level_through, orbit, orbits, peak_decay_rate, phase_energy, vector_field,
@@ -30,20 +33,6 @@ lagrangian! {
         kinetic: m / 2.0 * dot(x).powi(2),
         potential: k / 2.0 * x.powi(2),
         dissipation: b / 2.0 * dot(x).powi(2),
-    }
-}
-
-lagrangian! {
-    /// The double pendulum with absolute angles.
-    pub struct DoublePendulum {
-        coordinates: [th1, th2],
-        parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81],
-        let x1 = l1 * sin(th1);
-        let y1 = -l1 * cos(th1);
-        let x2 = x1 + l2 * sin(th2);
-        let y2 = y1 - l2 * cos(th2);
-        kinetic: m1 / 2.0 * (dot(x1).powi(2) + dot(y1).powi(2)) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
-        potential: g * (m1 * y1 + m2 * y2),
     }
 }
 

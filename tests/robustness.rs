@@ -6,8 +6,11 @@
 //! negative, NaN, ±∞, 1e300, 1e-300 and subnormals. Each property is one function with [`CASES`] cases and checks
 //! every system; a panic anywhere fails it.
 
+mod common;
+
 use std::fmt::Debug;
 
+use common::systems::{CartPole, DoublePendulumRelative};
 use lagrange::prelude::*;
 use nalgebra::{SMatrix, SVector, Vector1, Vector2};
 use proptest::prelude::*;
@@ -25,32 +28,6 @@ fn config() -> ProptestConfig {
         rng_seed: RngSeed::Fixed(0x1a9_7a49e),
         failure_persistence: None,
         ..ProptestConfig::default()
-    }
-}
-
-lagrangian! {
-    /// The double pendulum with `th2` relative to link 1, with viscous damping `b` at both joints.
-    pub struct DoublePendulum {
-        coordinates: [th1, th2],
-        parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81, b = 0.1],
-        let x2 = l1 * sin(th1) + l2 * sin(th1 + th2);
-        let y2 = -l1 * cos(th1) - l2 * cos(th1 + th2);
-        kinetic: m1 / 2.0 * (l1 * dot(th1)).powi(2) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
-        potential: -m1 * g * l1 * cos(th1) + m2 * g * y2,
-        dissipation: b / 2.0 * (dot(th1).powi(2) + dot(th2).powi(2)),
-    }
-}
-
-lagrangian! {
-    /// A cart with a pendulum measured from upright, and friction `b` on the cart.
-    pub struct CartPole {
-        coordinates: [x, theta],
-        parameters: [mc = 1.0, mp = 0.1, l = 0.5, g = 9.81, b = 0.1],
-        let px = x + l * sin(theta);
-        let py = l * cos(theta);
-        kinetic: mc / 2.0 * dot(x).powi(2) + mp / 2.0 * (dot(px).powi(2) + dot(py).powi(2)),
-        potential: mp * g * py,
-        dissipation: b / 2.0 * dot(x).powi(2),
     }
 }
 
@@ -203,7 +180,7 @@ trait Subject<const N: usize, const NX: usize>: Generated<N, NX> + Sized + 'stat
     }
 }
 
-impl Subject<2, 4> for DoublePendulum {
+impl Subject<2, 4> for DoublePendulumRelative {
     fn arbitrary() -> BoxedStrategy<Self> {
         (real(), real(), real(), real(), real(), real())
             .prop_map(|(m1, m2, l1, l2, g, b)| Self { m1, m2, l1, l2, g, b })
@@ -292,7 +269,13 @@ impl Subject<2, 4> for RotatingFrame {
 /// The five two-coordinate systems, each drawn from its `$kind` strategy (`arbitrary`, `physical`, `degenerate`).
 macro_rules! systems {
     ($kind:ident) => {
-        (DoublePendulum::$kind(), CartPole::$kind(), SpringPendulum::$kind(), Polar::$kind(), RotatingFrame::$kind())
+        (
+            DoublePendulumRelative::$kind(),
+            CartPole::$kind(),
+            SpringPendulum::$kind(),
+            Polar::$kind(),
+            RotatingFrame::$kind(),
+        )
     };
 }
 
@@ -518,12 +501,12 @@ proptest! {
     /// solved to a rounding-error pivot.
     #[test]
     fn massless_first_link_is_singular(
-        system in DoublePendulum::physical(),
+        system in DoublePendulumRelative::physical(),
         q in vector::<2>(-3.0..3.0),
         qd in vector::<2>(-3.0..3.0),
         tau in vector::<2>(-10.0..10.0),
     ) {
-        not_positive_definite(&DoublePendulum { l1: 0.0, ..system }, &q, &qd, &tau)?;
+        not_positive_definite(&DoublePendulumRelative { l1: 0.0, ..system }, &q, &qd, &tau)?;
     }
 
     /// The polar particle's M = diag(m, m r²) is singular at r = 0 for any mass: reported, not divided by.

@@ -7,9 +7,11 @@
 //! They fail if the compiler derives a wrong g or C, and they prove a user's `RealField` type compiles and runs
 //! through the generated code, the Cholesky solve and an integrator.
 
+mod common;
 #[path = "support/dual.rs"]
 mod dual;
 
+use common::systems::DoublePendulumRelative;
 use dual::Dual;
 use lagrange::prelude::*;
 use nalgebra::{SMatrix, SVector};
@@ -22,18 +24,6 @@ lagrangian! {
         kinetic: m / 2.0 * (l * dot(theta)).powi(2),
         potential: m * g * l * (1.0 - cos(theta)),
         dissipation: b / 2.0 * dot(theta).powi(2),
-    }
-}
-
-lagrangian! {
-    /// The double pendulum with `th2` measured relative to link 1, as in the textbook's derivation.
-    pub struct DoublePendulumRelative {
-        coordinates: [th1, th2],
-        parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81],
-        let x2 = l1 * sin(th1) + l2 * sin(th1 + th2);
-        let y2 = -l1 * cos(th1) - l2 * cos(th1 + th2);
-        kinetic: m1 / 2.0 * (l1 * dot(th1)).powi(2) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
-        potential: -m1 * g * l1 * cos(th1) + m2 * g * y2,
     }
 }
 
@@ -84,7 +74,7 @@ fn pendulum<T: Real>() -> Pendulum<T> {
 /// A double pendulum with parameters away from the defaults, in any scalar type.
 fn double_pendulum<T: Real>() -> DoublePendulumRelative<T> {
     let c = nalgebra::convert::<f64, T>;
-    DoublePendulumRelative { m1: c(1.2), m2: c(0.7), l1: c(0.9), l2: c(1.4), g: c(9.81) }
+    DoublePendulumRelative { m1: c(1.2), m2: c(0.7), l1: c(0.9), l2: c(1.4), g: c(9.81), b: c(0.0) }
 }
 
 // ---------------------------------------------------------------------------------------------------------------

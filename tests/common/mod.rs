@@ -1,6 +1,9 @@
-//! Shared test support: a small deterministic random number generator and comparison helpers.
+//! Shared test support: the systems many tests need ([`systems`]), a small deterministic random number generator
+//! and comparison helpers.
 
 #![allow(dead_code, unreachable_pub)]
+
+pub mod systems;
 
 use nalgebra::{SMatrix, SVector};
 
