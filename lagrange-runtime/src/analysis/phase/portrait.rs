@@ -1,10 +1,10 @@
 //! A phase portrait's contents in one value: the vector field, the rest points, families of orbits, level sets and
 //! separatrices, ready for `plot` to draw.
 
+use crate::analysis::phase::contours::LevelSet;
 use crate::analysis::phase::field::{Equilibrium, VectorField, equilibria, vector_field};
 use crate::analysis::phase::grid::{PhaseError, PhaseGrid};
-use crate::analysis::phase::level_sets::LevelSet;
-use crate::analysis::phase::orbits::{Orbit, TrajectoryOptions, orbits};
+use crate::analysis::phase::trajectories::{Orbit, TrajectoryOptions, orbits};
 use crate::controller::Controller;
 use crate::mechanics::system::FirstOrderSystem;
 

@@ -3,8 +3,8 @@
 
 use nalgebra::SVector;
 
-use crate::analysis::phase::orbits::{Orbit, TrajectoryOptions, orbit};
 use crate::analysis::phase::time_series::{ExponentialFit, TimeSeries, exponential_fit};
+use crate::analysis::phase::trajectories::{Orbit, TrajectoryOptions, orbit};
 use crate::controller::Controller;
 use crate::mechanics::system::FirstOrderSystem;
 
