@@ -23,8 +23,9 @@
 //! Every file starts with a line saying what it holds, and each room's `mod.rs` states the invariants of its
 //! traits. The rooms `mechanics`, `control` and `analysis` are private: the public modules keep their paths of the
 //! flat layout, `lagrange_runtime::system`, `lagrange_runtime::kinematic`, `lagrange_runtime::phase` and so on, and
-//! [`linearize`] gathers the linearisation of `mechanics` with the control design of `analysis`. Generated code
-//! names the runtime only through the hidden module `__private`, so that moving a file breaks no user's build.
+//! [`linearize`] gathers the linearisation of `mechanics` with the control design of `analysis`. The hidden module
+//! `__private` re-exports every item generated code names, so that generated code need not know which room an item
+//! lives in, and moving a file breaks no user's build.
 
 mod analysis;
 mod control;
