@@ -13,9 +13,11 @@
 //!
 //! - A mechanical system with `N` coordinates has the phase-space state x = (q, q̇), coordinates first, so
 //!   `NX = 2N`; methods that split or join a state assert it at compile time.
-//! - The required methods are implemented by generated code (`lagrangian!`, `planar_chain!`), never by the
-//!   runtime; the default methods are the only runtime code, evaluate on the stack for fixed sizes and allocate
-//!   nothing, except the eigenvalues of [`stability`], which are analysis in `f64`.
+//! - The required methods are implemented by generated code (`lagrangian!`, `planar_chain!`); the runtime itself
+//!   implements only [`FirstOrderSystem`](system::FirstOrderSystem), for its adaptor
+//!   [`HamiltonianFlow`](hamilton::HamiltonianFlow). The default methods evaluate on the stack for fixed sizes and
+//!   allocate nothing, except the eigenvalues of [`stability`] that `find_equilibrium` classifies by, which are
+//!   analysis in `f64`.
 //! - Nothing here integrates or draws: mechanics depends only on the numbers below it (`scalar`, `linalg`,
 //!   `error`), so the integrators, the analysis and the control systems can all build on it.
 //!
