@@ -8,7 +8,7 @@
 //!
 //! The facade and `lagrange-runtime` take this crate as a path dev-dependency, so nothing here reaches a user.
 
-mod chain;
+pub mod chain;
 pub mod module_graph;
 
 pub use chain::PlanarChain;
