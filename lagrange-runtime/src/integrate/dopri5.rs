@@ -13,6 +13,8 @@ use crate::controller::Controller;
 use crate::error::{DynamicsError, IntegrationError};
 use crate::integrate::IntegrationFailure;
 use crate::integrate::explicit::{Coefficients, Evaluator, StageFailure, first_non_finite, stages};
+use crate::integrate::failure::finish;
+use crate::integrate::observer::{Observer, Recorder, Step};
 use crate::integrate::step_control::{PiControl, StepDecision, StepSizeController};
 use crate::integrate::tableau::{DORMAND_PRINCE_54, DORMAND_PRINCE_54_DENSE};
 use crate::integrate::{Integrator, Stats, Trajectory, check_initial_state, check_span, direction};
@@ -87,7 +89,7 @@ impl<T: Real> Integrator<T> for DormandPrince<T> {
         S: FirstOrderSystem<NX, NU, Scalar = T>,
         C: Controller<T, NX, NU>,
     {
-        let mut recorder = Recorder { trajectory: Trajectory::default() };
+        let mut recorder = Recorder::with_capacity(0);
         let (stats, result) = self.run(system, span, x0, controller, &mut recorder);
         finish(recorder.trajectory, stats, result)
     }
@@ -178,7 +180,7 @@ impl<T: Real> DormandPrince<T> {
     where
         S: FirstOrderSystem<NX, NU, Scalar = T>,
         C: Controller<T, NX, NU>,
-        O: Observer<T, NX>,
+        O: for<'s> Observer<T, NX, AcceptedStep<'s, T, NX>>,
     {
         let mut stats = Stats::default();
         let mut rhs = Evaluator::new(system, controller);
@@ -199,7 +201,7 @@ impl<T: Real> DormandPrince<T> {
     where
         S: FirstOrderSystem<NX, NU, Scalar = T>,
         C: Controller<T, NX, NU>,
-        O: Observer<T, NX>,
+        O: for<'s> Observer<T, NX, AcceptedStep<'s, T, NX>>,
     {
         self.validate()?;
         check_span((t0, t1))?;
@@ -273,7 +275,7 @@ impl<T: Real> DormandPrince<T> {
                 StepDecision::Accept { next_step } => {
                     let t_new = if last { t1 } else { t + signed };
                     stats.accepted_steps += 1;
-                    let flow = observer.step(&AcceptedStep {
+                    let flow = observer.step(&mut AcceptedStep {
                         t0: t,
                         t1: t_new,
                         h: signed,
@@ -281,7 +283,7 @@ impl<T: Real> DormandPrince<T> {
                         x1: &x_new,
                         k: &k,
                         dense: &dense,
-                    });
+                    })?;
                     // A terminal event ends the integration inside this step.
                     if flow.is_break() {
                         return Ok(());
@@ -380,19 +382,6 @@ impl<T: Real> DormandPrince<T> {
     }
 }
 
-/// Puts the statistics into the trajectory and pairs it with the error, if any.
-pub(crate) fn finish<T: Real, const NX: usize>(
-    mut trajectory: Trajectory<T, NX>,
-    stats: Stats,
-    result: Result<(), IntegrationError>,
-) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>> {
-    trajectory.stats = stats;
-    match result {
-        Ok(()) => Ok(trajectory),
-        Err(error) => Err(IntegrationFailure { error, partial: trajectory }),
-    }
-}
-
 /// Rejects sample times outside the span or out of order.
 fn check_samples<T: Real>((t0, t1): (T, T), t_eval: &[T]) -> Result<(), IntegrationError> {
     let (low, high) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
@@ -466,7 +455,7 @@ impl<T: Real, const NX: usize> Dopri5Interpolant<T, NX> {
     }
 }
 
-/// One accepted step, as the step loop reports it to an [`Observer`].
+/// One accepted step of Dormand-Prince, as the step loop reports it to its [`Observer`].
 pub(crate) struct AcceptedStep<'a, T: Real, const NX: usize> {
     pub(crate) t0: T,
     pub(crate) t1: T,
@@ -477,41 +466,27 @@ pub(crate) struct AcceptedStep<'a, T: Real, const NX: usize> {
     dense: &'a [T; STAGES],
 }
 
-impl<T: Real, const NX: usize> AcceptedStep<'_, T, NX> {
-    /// The dense output of this step (computed on demand: it costs five vector operations, no evaluation).
-    pub(crate) fn interpolant(&self) -> Dopri5Interpolant<T, NX> {
-        Dopri5Interpolant::new(self.t0, self.h, self.x0, self.x1, self.k, self.dense)
+impl<'a, T: Real, const NX: usize> Step<T, NX> for AcceptedStep<'a, T, NX> {
+    fn t0(&self) -> T {
+        self.t0
+    }
+
+    fn t1(&self) -> T {
+        self.t1
+    }
+
+    fn x1(&self) -> &SVector<T, NX> {
+        self.x1
+    }
+
+    /// The dense output of this step, computed on demand: five vector operations, no evaluation.
+    fn extension(&mut self) -> Result<impl Fn(T) -> SVector<T, NX> + use<'a, T, NX>, IntegrationError> {
+        let interpolant = Dopri5Interpolant::new(self.t0, self.h, self.x0, self.x1, self.k, self.dense);
+        Ok(move |t| interpolant.eval(t))
     }
 }
 
-/// What the step loop reports its progress to: the initial point, then every accepted step.
-///
-/// Recording the steps, sampling at requested times and locating events ([`super::events`]) are observers of the
-/// same loop.
-pub(crate) trait Observer<T: Real, const NX: usize> {
-    /// The validated initial point.
-    fn start(&mut self, t: T, x: &SVector<T, NX>);
-    /// An accepted step; [`ControlFlow::Break`] ends the integration after it (a terminal event).
-    fn step(&mut self, step: &AcceptedStep<'_, T, NX>) -> ControlFlow<()>;
-}
-
-/// Records the initial point and the end of every accepted step.
-struct Recorder<T: Real, const NX: usize> {
-    trajectory: Trajectory<T, NX>,
-}
-
-impl<T: Real, const NX: usize> Observer<T, NX> for Recorder<T, NX> {
-    fn start(&mut self, t: T, x: &SVector<T, NX>) {
-        self.trajectory.push(t, *x);
-    }
-
-    fn step(&mut self, step: &AcceptedStep<'_, T, NX>) -> ControlFlow<()> {
-        self.trajectory.push(step.t1, *step.x1);
-        ControlFlow::Continue(())
-    }
-}
-
-/// Samples the solution at the validated times `t_eval` from the dense output.
+/// Samples the solution at the validated times `t_eval` from the continuous extension of each step.
 struct Sampler<'a, T: Real, const NX: usize> {
     t_eval: &'a [T],
     next: usize,
@@ -519,7 +494,7 @@ struct Sampler<'a, T: Real, const NX: usize> {
     trajectory: Trajectory<T, NX>,
 }
 
-impl<T: Real, const NX: usize> Observer<T, NX> for Sampler<'_, T, NX> {
+impl<T: Real, const NX: usize, S: Step<T, NX>> Observer<T, NX, S> for Sampler<'_, T, NX> {
     fn start(&mut self, t: T, x: &SVector<T, NX>) {
         while let Some(&sample) = self.t_eval.get(self.next) {
             if sample != t {
@@ -530,21 +505,26 @@ impl<T: Real, const NX: usize> Observer<T, NX> for Sampler<'_, T, NX> {
         }
     }
 
-    fn step(&mut self, step: &AcceptedStep<'_, T, NX>) -> ControlFlow<()> {
-        let mut interpolant = None;
+    fn step(&mut self, step: &mut S) -> Result<ControlFlow<()>, IntegrationError> {
+        let (t1, x1) = (step.t1(), *step.x1());
+        let mut extension = None;
         while let Some(&sample) = self.t_eval.get(self.next) {
-            if (sample - step.t1) * self.dir > T::zero() {
+            if (sample - t1) * self.dir > T::zero() {
                 break;
             }
-            let x = if sample == step.t1 {
-                *step.x1
+            let x = if sample == t1 {
+                x1
             } else {
-                interpolant.get_or_insert_with(|| step.interpolant()).eval(sample)
+                let x_of = match extension {
+                    Some(ref x_of) => x_of,
+                    None => extension.insert(step.extension()?),
+                };
+                x_of(sample)
             };
             self.trajectory.push(sample, x);
             self.next += 1;
         }
-        ControlFlow::Continue(())
+        Ok(ControlFlow::Continue(()))
     }
 }
 

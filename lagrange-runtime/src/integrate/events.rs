@@ -31,10 +31,11 @@ use nalgebra::SVector;
 use crate::controller::Controller;
 use crate::error::IntegrationError;
 use crate::integrate::IntegrationFailure;
-use crate::integrate::dopri5::{AcceptedStep, Observer, finish};
-use crate::integrate::fixed_step::{self, GridStep, Rhs, StepObserver};
+use crate::integrate::failure::finish;
+use crate::integrate::fixed_step;
+use crate::integrate::observer::{Observer, Step};
 use crate::integrate::tableau::{ButcherTableau, CLASSICAL_RK4, EXPLICIT_EULER};
-use crate::integrate::{DormandPrince, Euler, Integrator, Rk4, Trajectory, direction};
+use crate::integrate::{DormandPrince, Euler, Integrator, Rk4, Stats, Trajectory, direction};
 use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant};
 
@@ -218,11 +219,9 @@ impl<T: Real> EventIntegrator<T> for DormandPrince<T> {
         S: FirstOrderSystem<NX, NU, Scalar = T>,
         C: Controller<T, NX, NU>,
     {
-        let mut observer =
-            DenseEvents { locator: Locator::new(events, direction(span.0, span.1)), trajectory: Trajectory::default() };
+        let mut observer = Events::new(events, span);
         let (stats, result) = self.run(system, span, x0, controller, &mut observer);
-        let trajectory = finish(observer.trajectory, stats, result)?;
-        Ok(observer.locator.into_solution(trajectory))
+        observer.into_solution(stats, result)
     }
 }
 
@@ -268,84 +267,51 @@ where
     S: FirstOrderSystem<NX, NU, Scalar = T>,
     C: Controller<T, NX, NU>,
 {
-    let mut observer = HermiteEvents { locator: Locator::new(events, direction(span.0, span.1)) };
-    observer.locator.start(span.0, &x0);
-    let trajectory = fixed_step::run(tableau, step, max_steps, system, span, x0, controller, &mut observer)?;
-    Ok(observer.locator.into_solution(trajectory))
+    let mut observer = Events::new(events, span);
+    let (stats, result) = fixed_step::run(tableau, step, max_steps, system, span, x0, controller, &mut observer);
+    observer.into_solution(stats, result)
 }
 
-/// Locates events on the dense output of Dormand-Prince and records the trajectory up to a terminal one.
-struct DenseEvents<'e, 'a, T: Real, const NX: usize> {
+/// Locates events on the continuous extension of every step and records the trajectory up to a terminal one.
+struct Events<'e, 'a, T: Real, const NX: usize> {
     locator: Locator<'e, 'a, T, NX>,
     trajectory: Trajectory<T, NX>,
 }
 
-impl<T: Real, const NX: usize> Observer<T, NX> for DenseEvents<'_, '_, T, NX> {
+impl<'e, 'a, T: Real, const NX: usize> Events<'e, 'a, T, NX> {
+    fn new(events: &'e [Event<'a, T, NX>], span: (T, T)) -> Self {
+        Self { locator: Locator::new(events, direction(span.0, span.1)), trajectory: Trajectory::default() }
+    }
+
+    /// The solution of a finished integration, or its failure with the trajectory up to it.
+    fn into_solution(
+        self,
+        stats: Stats,
+        result: Result<(), IntegrationError>,
+    ) -> Result<EventSolution<T, NX>, IntegrationFailure<T, NX>> {
+        let trajectory = finish(self.trajectory, stats, result)?;
+        Ok(EventSolution { trajectory, crossings: self.locator.crossings, stopped_by: self.locator.stopped_by })
+    }
+}
+
+impl<T: Real, const NX: usize, S: Step<T, NX>> Observer<T, NX, S> for Events<'_, '_, T, NX> {
     fn start(&mut self, t: T, x: &SVector<T, NX>) {
         self.trajectory.push(t, *x);
         self.locator.start(t, x);
     }
 
-    fn step(&mut self, step: &AcceptedStep<'_, T, NX>) -> ControlFlow<()> {
-        let dense = || {
-            let interpolant = step.interpolant();
-            Ok::<_, core::convert::Infallible>(move |t| interpolant.eval(t))
-        };
-        match self.locator.step(step.t0, step.t1, step.x1, dense) {
-            Ok(Some((t, x))) => {
+    fn step(&mut self, step: &mut S) -> Result<ControlFlow<()>, IntegrationError> {
+        Ok(match self.locator.step(step)? {
+            Some((t, x)) => {
                 self.trajectory.push(t, x);
                 ControlFlow::Break(())
             }
-            Ok(None) => {
-                self.trajectory.push(step.t1, *step.x1);
+            None => {
+                self.trajectory.push(step.t1(), *step.x1());
                 ControlFlow::Continue(())
             }
-        }
-    }
-}
-
-/// Locates events on the cubic Hermite interpolant of a fixed step.
-struct HermiteEvents<'e, 'a, T: Real, const NX: usize> {
-    locator: Locator<'e, 'a, T, NX>,
-}
-
-impl<T: Real, const NX: usize> StepObserver<T, NX> for HermiteEvents<'_, '_, T, NX> {
-    fn step(
-        &mut self,
-        step: &GridStep<'_, T, NX>,
-        rhs: &mut Rhs<'_, T, NX>,
-    ) -> Result<ControlFlow<(T, SVector<T, NX>)>, IntegrationError> {
-        let hermite = || {
-            let f1 = rhs(step.t1, step.x1)?;
-            let (t0, h, x0, x1, f0) = (step.t0, step.t1 - step.t0, *step.x0, *step.x1, *step.f0);
-            Ok::<_, IntegrationError>(move |t| hermite(t0, h, &x0, &f0, &x1, &f1, t))
-        };
-        Ok(match self.locator.step(step.t0, step.t1, step.x1, hermite)? {
-            Some(point) => ControlFlow::Break(point),
-            None => ControlFlow::Continue(()),
         })
     }
-}
-
-/// The cubic Hermite interpolant at `t` of the step of signed size `h` from (t0, x0) to x1 with derivatives f0
-/// and f1 at its ends.
-fn hermite<T: Real, const NX: usize>(
-    t0: T,
-    h: T,
-    x0: &SVector<T, NX>,
-    f0: &SVector<T, NX>,
-    x1: &SVector<T, NX>,
-    f1: &SVector<T, NX>,
-    t: T,
-) -> SVector<T, NX> {
-    let s = (t - t0) / h;
-    let (one, two, three) = (T::one(), constant::<T>(2.0), constant::<T>(3.0));
-    let r = one - s;
-    let h00 = (one + two * s) * r * r;
-    let h10 = s * r * r * h;
-    let h01 = s * s * (three - two * s);
-    let h11 = -(s * s * r) * h;
-    x0 * h00 + f0 * h10 + x1 * h01 + f1 * h11
 }
 
 /// The sign of a value: 1, −1, or 0 for zero and NaN.
@@ -385,18 +351,11 @@ impl<'e, 'a, T: Real, const NX: usize> Locator<'e, 'a, T, NX> {
         self.values = self.events.iter().map(|e| e.value(t, x)).collect();
     }
 
-    /// Looks for crossings in the step from t0 to (t1, x1), building the continuous extension with `extension`
-    /// only when some function changed sign. Returns the crossing of a terminal event, where the integration stops.
-    fn step<F, E>(
-        &mut self,
-        t0: T,
-        t1: T,
-        x1: &SVector<T, NX>,
-        extension: impl FnOnce() -> Result<F, E>,
-    ) -> Result<Option<(T, SVector<T, NX>)>, E>
-    where
-        F: Fn(T) -> SVector<T, NX>,
-    {
+    /// Looks for crossings in `step`, building its continuous extension only when some function changed sign.
+    /// Returns the crossing of a terminal event, where the integration stops.
+    fn step(&mut self, step: &mut impl Step<T, NX>) -> Result<Option<(T, SVector<T, NX>)>, IntegrationError> {
+        let (t0, t1, x1) = (step.t0(), step.t1(), *step.x1());
+        let x1 = &x1;
         let next: Vec<T> = self.events.iter().map(|e| e.value(t1, x1)).collect();
         // An event crosses when its function was non-zero and is now zero or of the other sign.
         let candidates: Vec<(usize, bool)> = (0..self.events.len())
@@ -409,7 +368,7 @@ impl<'e, 'a, T: Real, const NX: usize> Locator<'e, 'a, T, NX> {
             .collect();
         let mut stop = None;
         if !candidates.is_empty() {
-            let x_of = extension()?;
+            let x_of = step.extension()?;
             let tolerance = T::default_epsilon() * (t1 - t0).abs();
             let mut found: Vec<Crossing<T, NX>> = candidates
                 .into_iter()
@@ -449,10 +408,6 @@ impl<'e, 'a, T: Real, const NX: usize> Locator<'e, 'a, T, NX> {
             }
         }
         Ok(stop)
-    }
-
-    fn into_solution(self, trajectory: Trajectory<T, NX>) -> EventSolution<T, NX> {
-        EventSolution { trajectory, crossings: self.crossings, stopped_by: self.stopped_by }
     }
 }
 
@@ -535,20 +490,6 @@ mod tests {
         assert!((root - 1.0).abs() < 1e-5, "{root}");
         let root = brent(|t: f64| t - 1.0, (0.0, -1.0), (1.0, 0.0), 1e-16);
         assert_eq!(root, 1.0);
-    }
-
-    #[test]
-    fn hermite_reproduces_a_cubic_and_the_ends() {
-        // x = t³ on [1, 3]: a cubic is reproduced exactly by its Hermite interpolant.
-        let x = |t: f64| SVector::<f64, 1>::new(t * t * t);
-        let f = |t: f64| SVector::<f64, 1>::new(3.0 * t * t);
-        for t in [1.0, 1.5, 2.25, 3.0] {
-            let y = hermite(1.0, 2.0, &x(1.0), &f(1.0), &x(3.0), &f(3.0), t);
-            assert!((y - x(t)).norm() < 1e-13, "t = {t}");
-        }
-        // Backwards, with a negative step.
-        let y = hermite(3.0, -2.0, &x(3.0), &f(3.0), &x(1.0), &f(1.0), 2.0);
-        assert!((y - x(2.0)).norm() < 1e-13);
     }
 
     #[test]

@@ -3,7 +3,7 @@
 use thiserror::Error;
 
 use crate::error::IntegrationError;
-use crate::integrate::Trajectory;
+use crate::integrate::{Stats, Trajectory};
 use crate::scalar::Real;
 
 /// A failed integration: why it failed and the trajectory computed up to the failure.
@@ -27,5 +27,18 @@ impl<T: Real, const NX: usize> From<IntegrationFailure<T, NX>> for IntegrationEr
     /// `Result<_, IntegrationError>`.
     fn from(failure: IntegrationFailure<T, NX>) -> Self {
         failure.error
+    }
+}
+
+/// Puts the statistics into the trajectory and pairs it with the error, if any.
+pub(crate) fn finish<T: Real, const NX: usize>(
+    mut trajectory: Trajectory<T, NX>,
+    stats: Stats,
+    result: Result<(), IntegrationError>,
+) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>> {
+    trajectory.stats = stats;
+    match result {
+        Ok(()) => Ok(trajectory),
+        Err(error) => Err(IntegrationFailure { error, partial: trajectory }),
     }
 }

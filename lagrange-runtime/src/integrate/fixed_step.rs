@@ -1,15 +1,14 @@
 //! The driver of the fixed-step methods: the time grid, the step loop and its checks.
 
-use core::ops::ControlFlow;
-
 use nalgebra::SVector;
 
 use crate::controller::Controller;
 use crate::error::IntegrationError;
-use crate::integrate::IntegrationFailure;
 use crate::integrate::explicit::{Coefficients, Evaluator, StageFailure, combine, first_non_finite, stages};
+use crate::integrate::failure::finish;
+use crate::integrate::observer::{Observer, Recorder, Step};
 use crate::integrate::tableau::ButcherTableau;
-use crate::integrate::{Stats, Trajectory, check_initial_state, check_span, direction};
+use crate::integrate::{IntegrationFailure, Stats, Trajectory, check_initial_state, check_span, direction};
 use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant, to_f64};
 
@@ -63,45 +62,80 @@ impl<T: Real> Grid<T> {
     }
 }
 
-/// One step of a fixed-step integration, as the step loop reports it to a [`StepObserver`].
+/// One step of a fixed-step integration, as the step loop reports it to its [`Observer`].
 pub(crate) struct GridStep<'a, T: Real, const NX: usize> {
-    pub(crate) t0: T,
-    pub(crate) x0: &'a SVector<T, NX>,
+    t0: T,
+    x0: &'a SVector<T, NX>,
     /// The derivative f(t0, x0), the step's first stage.
-    pub(crate) f0: &'a SVector<T, NX>,
-    pub(crate) t1: T,
-    pub(crate) x1: &'a SVector<T, NX>,
+    f0: &'a SVector<T, NX>,
+    t1: T,
+    x1: &'a SVector<T, NX>,
+    /// The counted right-hand side, for the derivative at the end of the step that the extension needs.
+    rhs: &'a mut Rhs<'a, T, NX>,
 }
 
-/// The counted right-hand side, for an observer that needs the derivative at the end of a step.
-pub(crate) type Rhs<'r, T, const NX: usize> =
-    dyn FnMut(T, &SVector<T, NX>) -> Result<SVector<T, NX>, IntegrationError> + 'r;
+/// The counted right-hand side f(t, x) of a step loop.
+type Rhs<'r, T, const NX: usize> = dyn FnMut(T, &SVector<T, NX>) -> Result<SVector<T, NX>, IntegrationError> + 'r;
 
-/// What the fixed-step loop reports every step to before recording it (locating events, [`super::events`]).
-pub(crate) trait StepObserver<T: Real, const NX: usize> {
-    /// A completed step. [`ControlFlow::Break`] with a point between its ends records that point instead of the
-    /// step's end and ends the integration (a terminal event).
-    ///
-    /// # Errors
-    /// A failed evaluation of `rhs`, which fails the integration.
-    fn step(
-        &mut self,
-        step: &GridStep<'_, T, NX>,
-        rhs: &mut Rhs<'_, T, NX>,
-    ) -> Result<ControlFlow<(T, SVector<T, NX>)>, IntegrationError>;
-}
-
-/// The observer of a plain integration: it never stops early.
-struct Unobserved;
-
-impl<T: Real, const NX: usize> StepObserver<T, NX> for Unobserved {
-    fn step(
-        &mut self,
-        _: &GridStep<'_, T, NX>,
-        _: &mut Rhs<'_, T, NX>,
-    ) -> Result<ControlFlow<(T, SVector<T, NX>)>, IntegrationError> {
-        Ok(ControlFlow::Continue(()))
+impl<'a, T: Real, const NX: usize> Step<T, NX> for GridStep<'a, T, NX> {
+    fn t0(&self) -> T {
+        self.t0
     }
+
+    fn t1(&self) -> T {
+        self.t1
+    }
+
+    fn x1(&self) -> &SVector<T, NX> {
+        self.x1
+    }
+
+    /// The cubic Hermite interpolant of the step's ends and their derivatives, f(t₀, x₀) (the first stage) and
+    /// f(t₁, x₁), which costs this one evaluation. Its error is O(h⁴), below RK4's own global error.
+    fn extension(&mut self) -> Result<impl Fn(T) -> SVector<T, NX> + use<'a, T, NX>, IntegrationError> {
+        let f1 = (self.rhs)(self.t1, self.x1)?;
+        let (t0, h, x0, x1, f0) = (self.t0, self.t1 - self.t0, *self.x0, *self.x1, *self.f0);
+        Ok(move |t| hermite(t0, h, &x0, &f0, &x1, &f1, t))
+    }
+}
+
+/// The cubic Hermite interpolant at `t` of the step of signed size `h` from (t0, x0) to x1 with derivatives f0
+/// and f1 at its ends.
+fn hermite<T: Real, const NX: usize>(
+    t0: T,
+    h: T,
+    x0: &SVector<T, NX>,
+    f0: &SVector<T, NX>,
+    x1: &SVector<T, NX>,
+    f1: &SVector<T, NX>,
+    t: T,
+) -> SVector<T, NX> {
+    let s = (t - t0) / h;
+    let (one, two, three) = (T::one(), constant::<T>(2.0), constant::<T>(3.0));
+    let r = one - s;
+    let h00 = (one + two * s) * r * r;
+    let h10 = s * r * r * h;
+    let h01 = s * s * (three - two * s);
+    let h11 = -(s * s * r) * h;
+    x0 * h00 + f0 * h10 + x1 * h01 + f1 * h11
+}
+
+/// Rejects a step that is not positive and finite.
+fn check_step<T: Real>(step: T) -> Result<(), IntegrationError> {
+    if step > T::zero() && step.is_finite() {
+        Ok(())
+    } else {
+        Err(IntegrationError::InvalidArgument { reason: "the step must be positive and finite" })
+    }
+}
+
+/// The number of points a fixed-step integration records, at most [`MAX_RESERVED_POINTS`], to reserve them up
+/// front; zero for arguments the integration rejects.
+fn expected_points<T: Real>(span: (T, T), step: T, max_steps: usize) -> usize {
+    if check_span(span).is_err() || check_step(step).is_err() {
+        return 0;
+    }
+    Grid::new(span.0, span.1, step).steps.min(max_steps).min(MAX_RESERVED_POINTS) + 1
 }
 
 /// Integrates with the explicit Runge-Kutta method `tableau` at fixed step `step`.
@@ -119,10 +153,13 @@ where
     S: FirstOrderSystem<NX, NU, Scalar = T>,
     C: Controller<T, NX, NU>,
 {
-    run(tableau, step, max_steps, system, span, x0, controller, &mut Unobserved)
+    let mut recorder = Recorder::with_capacity(expected_points(span, step, max_steps));
+    let (stats, result) = run(tableau, step, max_steps, system, span, x0, controller, &mut recorder);
+    finish(recorder.trajectory, stats, result)
 }
 
-/// [`integrate`], reporting every step to `observer`, which may end the integration inside a step.
+/// Runs the fixed-step integration with the explicit Runge-Kutta method `tableau`, reporting the initial point and
+/// every step to `observer`, until the end of the span or until the observer asks to stop.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn run<T, S, C, O, const NX: usize, const NU: usize, const ST: usize>(
     tableau: &ButcherTableau<ST>,
@@ -133,93 +170,103 @@ pub(crate) fn run<T, S, C, O, const NX: usize, const NU: usize, const ST: usize>
     x0: SVector<T, NX>,
     controller: C,
     observer: &mut O,
-) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>>
+) -> (Stats, Result<(), IntegrationError>)
 where
     T: Real,
     S: FirstOrderSystem<NX, NU, Scalar = T>,
     C: Controller<T, NX, NU>,
-    O: StepObserver<T, NX>,
+    O: for<'s> Observer<T, NX, GridStep<'s, T, NX>>,
 {
-    let fail = |error, partial| Err(IntegrationFailure { error, partial });
-    let (t0, t1) = span;
-    if let Err(error) = check_span(span) {
-        return fail(error, Trajectory::default());
-    }
-    if !(step > T::zero() && step.is_finite()) {
-        let error = IntegrationError::InvalidArgument { reason: "the step must be positive and finite" };
-        return fail(error, Trajectory::default());
-    }
-    if let Err(error) = check_initial_state(t0, &x0) {
-        return fail(error, Trajectory::default());
-    }
-    let grid = Grid::new(t0, t1, step);
-    let mut trajectory = Trajectory::with_capacity(grid.steps.min(max_steps).min(MAX_RESERVED_POINTS) + 1);
-    trajectory.push(t0, x0);
+    let mut rhs = Evaluator::new(system, controller);
+    let mut accepted = 0;
+    let result = step_loop(tableau, step, max_steps, &mut rhs, span, x0, observer, &mut accepted);
+    (Stats { rhs_evaluations: rhs.evaluations, accepted_steps: accepted, rejected_steps: 0 }, result)
+}
+
+/// The body of [`run`]: validation, then the steps of the time grid, counting the accepted ones in `accepted`.
+#[allow(clippy::too_many_arguments)]
+fn step_loop<T, S, C, O, const NX: usize, const NU: usize, const ST: usize>(
+    tableau: &ButcherTableau<ST>,
+    step: T,
+    max_steps: usize,
+    rhs: &mut Evaluator<'_, S, C, NU>,
+    (t0, t1): (T, T),
+    x0: SVector<T, NX>,
+    observer: &mut O,
+    accepted: &mut usize,
+) -> Result<(), IntegrationError>
+where
+    T: Real,
+    S: FirstOrderSystem<NX, NU, Scalar = T>,
+    C: Controller<T, NX, NU>,
+    O: for<'s> Observer<T, NX, GridStep<'s, T, NX>>,
+{
+    check_span((t0, t1))?;
+    check_step(step)?;
+    check_initial_state(t0, &x0)?;
+    observer.start(t0, &x0);
     if t0 == t1 {
-        return Ok(trajectory);
+        return Ok(());
     }
 
+    let grid = Grid::new(t0, t1, step);
     let coefficients = Coefficients::new(tableau);
-    let mut rhs = Evaluator::new(system, controller);
     let mut k = [SVector::<T, NX>::zeros(); ST];
     let (mut t, mut x) = (t0, x0);
-    let mut accepted = 0;
-    let result = loop {
-        if accepted == grid.steps {
-            break Ok(());
+    while *accepted < grid.steps {
+        if *accepted >= max_steps {
+            return Err(IntegrationError::TooManySteps { t: to_f64(t), steps: max_steps });
         }
-        if accepted >= max_steps {
-            break Err(IntegrationError::TooManySteps { t: to_f64(t), steps: max_steps });
-        }
-        let t_next = grid.time(accepted + 1);
+        let t_next = grid.time(*accepted + 1);
         let h = t_next - t;
         // Far from t = 0 a step below the spacing of the floating-point times rounds to no step at all, which
         // would repeat a time; there is no smaller step to take, so the step underflows.
         let advances = if grid.signed_step > T::zero() { t_next > t } else { t_next < t };
         if !advances {
-            break Err(IntegrationError::StepSizeUnderflow { t: to_f64(t), step: to_f64(step) });
+            return Err(IntegrationError::StepSizeUnderflow { t: to_f64(t), step: to_f64(step) });
         }
-        k[0] = match rhs.eval(t, &x) {
-            Ok(k0) => k0,
-            Err(error) => break Err(error),
-        };
+        k[0] = rhs.eval(t, &x)?;
         // A non-finite stage state is reported as a non-finite state at the stage time: with a fixed step there
         // is no smaller step to retry.
-        if let Err(failure) = stages(&coefficients, &mut rhs, t, &x, h, &mut k) {
-            break Err(match failure {
+        if let Err(failure) = stages(&coefficients, rhs, t, &x, h, &mut k) {
+            return Err(match failure {
                 StageFailure::NonFinite { t, index, value } => IntegrationError::NonFiniteState { t, index, value },
                 StageFailure::Failed(error) => error,
             });
         }
         let x_next = combine(&x, h, &coefficients.b, &k);
         if let Some((index, value)) = first_non_finite(&x_next) {
-            break Err(IntegrationError::NonFiniteState { t: to_f64(t_next), index, value });
+            return Err(IntegrationError::NonFiniteState { t: to_f64(t_next), index, value });
         }
-        let grid_step = GridStep { t0: t, x0: &x, f0: &k[0], t1: t_next, x1: &x_next };
-        let flow = observer.step(&grid_step, &mut |t, x| rhs.eval(t, x));
-        match flow {
-            Ok(ControlFlow::Continue(())) => {}
-            Ok(ControlFlow::Break((t_stop, x_stop))) => {
-                trajectory.push(t_stop, x_stop);
-                accepted += 1;
-                break Ok(());
-            }
-            Err(error) => break Err(error),
+        let mut eval = |t, x: &SVector<T, NX>| rhs.eval(t, x);
+        let flow =
+            observer.step(&mut GridStep { t0: t, x0: &x, f0: &k[0], t1: t_next, x1: &x_next, rhs: &mut eval })?;
+        *accepted += 1;
+        if flow.is_break() {
+            return Ok(());
         }
         (t, x) = (t_next, x_next);
-        trajectory.push(t, x);
-        accepted += 1;
-    };
-    trajectory.stats = Stats { rhs_evaluations: rhs.evaluations, accepted_steps: accepted, rejected_steps: 0 };
-    match result {
-        Ok(()) => Ok(trajectory),
-        Err(error) => fail(error, trajectory),
     }
+    Ok(())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn hermite_reproduces_a_cubic_and_the_ends() {
+        // x = t³ on [1, 3]: a cubic is reproduced exactly by its Hermite interpolant.
+        let x = |t: f64| SVector::<f64, 1>::new(t * t * t);
+        let f = |t: f64| SVector::<f64, 1>::new(3.0 * t * t);
+        for t in [1.0, 1.5, 2.25, 3.0] {
+            let y = hermite(1.0, 2.0, &x(1.0), &f(1.0), &x(3.0), &f(3.0), t);
+            assert!((y - x(t)).norm() < 1e-13, "t = {t}");
+        }
+        // Backwards, with a negative step.
+        let y = hermite(3.0, -2.0, &x(3.0), &f(3.0), &x(1.0), &f(1.0), 2.0);
+        assert!((y - x(2.0)).norm() < 1e-13);
+    }
 
     #[test]
     fn grid_ends_exactly_on_t1_without_a_tiny_step() {

@@ -15,6 +15,7 @@ pub mod events;
 mod explicit;
 mod failure;
 mod fixed_step;
+mod observer;
 mod rk4;
 pub mod step_control;
 pub mod tableau;

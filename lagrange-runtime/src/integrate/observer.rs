@@ -1,0 +1,73 @@
+//! What the step loops report to: one [`Observer`] trait for every method's loop, and the [`Step`] it is shown.
+//!
+//! A step loop validates its arguments, reports the initial point to [`Observer::start`], then every accepted step
+//! to [`Observer::step`], which records what it needs and may end the integration inside that step (a terminal
+//! event) or fail it. Recording the steps ([`Recorder`]), sampling the solution at requested times, locating events
+//! and watching for stiffness are observers of the same loops. An observer that needs only the ends of a step and
+//! its continuous extension is written once for every method, over the [`Step`] trait; one that needs a method's
+//! own quantities (the stages of Dormand-Prince) observes that method's step type alone.
+
+use core::ops::ControlFlow;
+
+use nalgebra::SVector;
+
+use crate::error::IntegrationError;
+use crate::integrate::Trajectory;
+use crate::scalar::Real;
+
+/// One accepted step as a step loop shows it to its observer: its ends and, on demand, its continuous extension.
+pub(crate) trait Step<T: Real, const NX: usize> {
+    /// The time at the start of the step.
+    fn t0(&self) -> T;
+
+    /// The time at the end of the step.
+    fn t1(&self) -> T;
+
+    /// The state at the end of the step.
+    fn x1(&self) -> &SVector<T, NX>;
+
+    /// The step's continuous extension x̃(t), for t between its ends: Dormand-Prince's dense output, which costs no
+    /// evaluation, or for a fixed-step method the cubic Hermite interpolant of the ends and their derivatives, which
+    /// costs one evaluation of the dynamics.
+    ///
+    /// # Errors
+    /// The failure of that evaluation.
+    fn extension(&mut self) -> Result<impl Fn(T) -> SVector<T, NX> + use<Self, T, NX>, IntegrationError>;
+}
+
+/// What a step loop reports its progress to: the validated initial point, then every accepted step of type `S`.
+pub(crate) trait Observer<T: Real, const NX: usize, S> {
+    /// The validated initial point.
+    fn start(&mut self, t: T, x: &SVector<T, NX>);
+
+    /// An accepted step. [`ControlFlow::Break`] ends the integration inside it, at the point the observer recorded
+    /// last (a terminal event).
+    ///
+    /// # Errors
+    /// A failed evaluation of the dynamics the observer asked for, which fails the integration there.
+    fn step(&mut self, step: &mut S) -> Result<ControlFlow<()>, IntegrationError>;
+}
+
+/// Records the initial point and the end of every accepted step: the trajectory of a plain integration.
+pub(crate) struct Recorder<T: Real, const NX: usize> {
+    /// The points recorded so far.
+    pub(crate) trajectory: Trajectory<T, NX>,
+}
+
+impl<T: Real, const NX: usize> Recorder<T, NX> {
+    /// A recorder with room for `points` points.
+    pub(crate) fn with_capacity(points: usize) -> Self {
+        Self { trajectory: Trajectory::with_capacity(points) }
+    }
+}
+
+impl<T: Real, const NX: usize, S: Step<T, NX>> Observer<T, NX, S> for Recorder<T, NX> {
+    fn start(&mut self, t: T, x: &SVector<T, NX>) {
+        self.trajectory.push(t, *x);
+    }
+
+    fn step(&mut self, step: &mut S) -> Result<ControlFlow<()>, IntegrationError> {
+        self.trajectory.push(step.t1(), *step.x1());
+        Ok(ControlFlow::Continue(()))
+    }
+}
