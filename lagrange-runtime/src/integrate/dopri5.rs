@@ -14,7 +14,7 @@ use crate::error::{DynamicsError, IntegrationError};
 use crate::integrate::IntegrationFailure;
 use crate::integrate::explicit::{Coefficients, Evaluator, StageFailure, first_non_finite, stages};
 use crate::integrate::failure::finish;
-use crate::integrate::observer::{Observer, Recorder, Step};
+use crate::integrate::observer::{Ends, Observer, Recorder, Step};
 use crate::integrate::step_control::{PiControl, StepDecision, StepSizeController};
 use crate::integrate::tableau::{DORMAND_PRINCE_54, DORMAND_PRINCE_54_DENSE};
 use crate::integrate::{Integrator, Stats, Trajectory, check_initial_state, check_span, direction};
@@ -467,16 +467,8 @@ pub(crate) struct AcceptedStep<'a, T: Real, const NX: usize> {
 }
 
 impl<'a, T: Real, const NX: usize> Step<T, NX> for AcceptedStep<'a, T, NX> {
-    fn t0(&self) -> T {
-        self.t0
-    }
-
-    fn t1(&self) -> T {
-        self.t1
-    }
-
-    fn x1(&self) -> &SVector<T, NX> {
-        self.x1
+    fn ends(&self) -> Ends<'_, T, NX> {
+        Ends { t0: self.t0, t1: self.t1, x1: self.x1 }
     }
 
     /// The dense output of this step, computed on demand: five vector operations, no evaluation.
@@ -506,7 +498,8 @@ impl<T: Real, const NX: usize, S: Step<T, NX>> Observer<T, NX, S> for Sampler<'_
     }
 
     fn step(&mut self, step: &mut S) -> Result<ControlFlow<()>, IntegrationError> {
-        let (t1, x1) = (step.t1(), *step.x1());
+        let Ends { t1, x1, .. } = step.ends();
+        let x1 = *x1;
         let mut extension = None;
         while let Some(&sample) = self.t_eval.get(self.next) {
             if (sample - t1) * self.dir > T::zero() {

@@ -33,7 +33,7 @@ use crate::error::IntegrationError;
 use crate::integrate::IntegrationFailure;
 use crate::integrate::failure::finish;
 use crate::integrate::fixed_step;
-use crate::integrate::observer::{Observer, Step};
+use crate::integrate::observer::{Ends, Observer, Step};
 use crate::integrate::tableau::{ButcherTableau, CLASSICAL_RK4, EXPLICIT_EULER};
 use crate::integrate::{DormandPrince, Euler, Integrator, Rk4, Stats, Trajectory, direction};
 use crate::mechanics::system::FirstOrderSystem;
@@ -307,7 +307,8 @@ impl<T: Real, const NX: usize, S: Step<T, NX>> Observer<T, NX, S> for Events<'_,
                 ControlFlow::Break(())
             }
             None => {
-                self.trajectory.push(step.t1(), *step.x1());
+                let Ends { t1, x1, .. } = step.ends();
+                self.trajectory.push(t1, *x1);
                 ControlFlow::Continue(())
             }
         })
@@ -354,8 +355,9 @@ impl<'e, 'a, T: Real, const NX: usize> Locator<'e, 'a, T, NX> {
     /// Looks for crossings in `step`, building its continuous extension only when some function changed sign.
     /// Returns the crossing of a terminal event, where the integration stops.
     fn step(&mut self, step: &mut impl Step<T, NX>) -> Result<Option<(T, SVector<T, NX>)>, IntegrationError> {
-        let (t0, t1, x1) = (step.t0(), step.t1(), *step.x1());
-        let x1 = &x1;
+        // The end state is copied, so that the step is free to build its extension below.
+        let Ends { t0, t1, x1 } = step.ends();
+        let x1 = &{ *x1 };
         let next: Vec<T> = self.events.iter().map(|e| e.value(t1, x1)).collect();
         // An event crosses when its function was non-zero and is now zero or of the other sign.
         let candidates: Vec<(usize, bool)> = (0..self.events.len())

@@ -6,7 +6,7 @@ use crate::controller::Controller;
 use crate::error::IntegrationError;
 use crate::integrate::explicit::{Coefficients, Evaluator, StageFailure, combine, first_non_finite, stages};
 use crate::integrate::failure::finish;
-use crate::integrate::observer::{Observer, Recorder, Step};
+use crate::integrate::observer::{Ends, Observer, Recorder, Step};
 use crate::integrate::tableau::ButcherTableau;
 use crate::integrate::{IntegrationFailure, Stats, Trajectory, check_initial_state, check_span, direction};
 use crate::mechanics::system::FirstOrderSystem;
@@ -78,16 +78,8 @@ pub(crate) struct GridStep<'a, T: Real, const NX: usize> {
 type Rhs<'r, T, const NX: usize> = dyn FnMut(T, &SVector<T, NX>) -> Result<SVector<T, NX>, IntegrationError> + 'r;
 
 impl<'a, T: Real, const NX: usize> Step<T, NX> for GridStep<'a, T, NX> {
-    fn t0(&self) -> T {
-        self.t0
-    }
-
-    fn t1(&self) -> T {
-        self.t1
-    }
-
-    fn x1(&self) -> &SVector<T, NX> {
-        self.x1
+    fn ends(&self) -> Ends<'_, T, NX> {
+        Ends { t0: self.t0, t1: self.t1, x1: self.x1 }
     }
 
     /// The cubic Hermite interpolant of the step's ends and their derivatives, f(t₀, x₀) (the first stage) and

@@ -15,16 +15,20 @@ use crate::error::IntegrationError;
 use crate::integrate::Trajectory;
 use crate::scalar::Real;
 
+/// The ends of an accepted step, all that most observers need.
+pub(crate) struct Ends<'a, T: Real, const NX: usize> {
+    /// The time at the start of the step.
+    pub(crate) t0: T,
+    /// The time at the end of the step.
+    pub(crate) t1: T,
+    /// The state at the end of the step.
+    pub(crate) x1: &'a SVector<T, NX>,
+}
+
 /// One accepted step as a step loop shows it to its observer: its ends and, on demand, its continuous extension.
 pub(crate) trait Step<T: Real, const NX: usize> {
-    /// The time at the start of the step.
-    fn t0(&self) -> T;
-
-    /// The time at the end of the step.
-    fn t1(&self) -> T;
-
-    /// The state at the end of the step.
-    fn x1(&self) -> &SVector<T, NX>;
+    /// The times at both ends of the step and the state at its end.
+    fn ends(&self) -> Ends<'_, T, NX>;
 
     /// The step's continuous extension x̃(t), for t between its ends: Dormand-Prince's dense output, which costs no
     /// evaluation, or for a fixed-step method the cubic Hermite interpolant of the ends and their derivatives, which
@@ -67,7 +71,8 @@ impl<T: Real, const NX: usize, S: Step<T, NX>> Observer<T, NX, S> for Recorder<T
     }
 
     fn step(&mut self, step: &mut S) -> Result<ControlFlow<()>, IntegrationError> {
-        self.trajectory.push(step.t1(), *step.x1());
+        let Ends { t1, x1, .. } = step.ends();
+        self.trajectory.push(t1, *x1);
         Ok(ControlFlow::Continue(()))
     }
 }
