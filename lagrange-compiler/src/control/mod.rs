@@ -3,10 +3,10 @@
 //!
 //! The passes, each a pure function in its own module, chained in [`control_system_with`]:
 //!
-//! 1. [`parse`]: syn syntax to the [`ast`], recovering after errors (reusing the `lagrangian!` parsers);
-//! 2. [`check`]: sections, names, the dynamics' length and the bracket length validated into a [`check::Model`];
-//! 3. [`lower`]: the dynamics to the [`symbolic`](crate::symbolic) normal form with the shared lowering, inputs
-//!    renamed to `Var::Input`;
+//! 1. the shared front end ([`crate::front`]) parses the declaration with this macro's [`sections`];
+//! 2. [`check`]: the dynamics' length, the players and the bracket length, on top of the shared item loop, into a
+//!    [`check::Model`];
+//! 3. [`lower`]: the dynamics to the [`symbolic`](crate::symbolic) normal form with the shared lowering;
 //! 4. [`lie`]: the Jacobians, the affine split and the Lie brackets; [`locate`] finds where an input enters
 //!    non-linearly when brackets are requested of a system that is not control-affine;
 //! 5. [`emit`]: straight-line programs ([`crate::program`]) written as Rust ([`crate::emit::emit_program`]), and
@@ -15,25 +15,28 @@
 //! Invariants of the expansion: it never panics; on errors it emits every error at once, next to a stub of the
 //! struct and its trait implementations so that uses of the system elsewhere add no cascade of errors.
 
-pub mod ast;
-pub mod check;
-pub mod emit;
-pub mod lie;
-pub mod locate;
-pub mod lower;
-pub mod parse;
-pub mod players;
-pub mod symbol;
+mod check;
+mod emit;
+mod lie;
+mod locate;
+mod lower;
+mod players;
+mod sections;
+mod table;
 
 use proc_macro2::TokenStream;
 use quote::quote;
 
 use crate::ctxt::Ctxt;
-use crate::expand::Options;
+use crate::emit::rhs_signature;
+use crate::emit::shell::Shell;
+use crate::front::Options;
+use crate::front::parse::parse_declaration;
 use crate::symbolic::Pool;
 use check::{BodyItem, Model};
 use lie::{Derived, LieError, hall_basis};
-use symbol::MAX_BRACKETS;
+use sections::MAX_BRACKETS;
+use table::{ControlFn, Sizes, signature};
 
 /// Expands `control_system! { ... }` with the default options.
 #[must_use]
@@ -44,28 +47,18 @@ pub fn control_system(input: TokenStream) -> TokenStream {
 /// Expands `control_system! { ... }`.
 #[must_use]
 pub fn control_system_with(input: TokenStream, options: &Options) -> TokenStream {
-    let cx = Ctxt::new();
-    let output = match parse::parse_declaration(input, &cx) {
-        Some(decl) => {
-            let model = check::check(&decl, &cx);
-            match derive_model(&model, &cx) {
-                Some((pool, derived)) if !cx.has_errors() => emit::emit(&pool, &model, &derived, &options.krate),
-                _ => stub(&model, &options.krate),
-            }
+    crate::front::expand(|cx| {
+        let Some(decl) = parse_declaration(input, cx) else { return TokenStream::new() };
+        let model = check::check(&decl, cx);
+        match derive_model(&model, cx) {
+            Some((pool, derived)) if !cx.has_errors() => emit::emit(&pool, &model, &derived, &options.krate),
+            _ => stub(&model, &options.krate),
         }
-        None => TokenStream::new(),
-    };
-    match cx.check() {
-        Ok(()) => output,
-        Err(e) => {
-            let errors = e.to_compile_error();
-            quote!(#errors #output)
-        }
-    }
+    })
 }
 
 fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, Derived)> {
-    let lower::Lowering { mut pool, scope, nx, dynamics } = lower::lower_model(model, cx);
+    let lower::Lowering { mut pool, scope, dynamics } = lower::lower_model(model, cx);
     let dynamics = dynamics?;
     if cx.has_errors() {
         return None;
@@ -79,7 +72,7 @@ fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, Derived)> {
                 BodyItem::Let(_) => None,
             });
             for e in errors {
-                report(model, &mut pool, &scope, nx, exprs.unwrap_or_default(), &e, cx);
+                report(model, &mut pool, &scope, exprs.unwrap_or_default(), &e, cx);
             }
             None
         }
@@ -89,8 +82,7 @@ fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, Derived)> {
 fn report(
     model: &Model<'_>,
     pool: &mut Pool,
-    scope: &crate::lower::Scope,
-    nx: u16,
+    scope: &crate::front::scope::Scope,
     exprs: &[syn::Expr],
     e: &LieError,
     cx: &Ctxt,
@@ -103,7 +95,7 @@ fn report(
     match e {
         LieError::NotAffine { state, inputs } => {
             let Some(expr) = exprs.get(*state) else { return };
-            let (at, inputs) = locate::locate_nonlinear(pool, scope, nx, model.inputs.len(), expr)
+            let (at, inputs) = locate::locate_nonlinear(pool, scope, model.inputs.len(), expr)
                 .map_or_else(|| (expr, inputs.clone()), |(at, found)| (at, found));
             let verb = if inputs.len() == 1 { "enters" } else { "enter" };
             let through = match at {
@@ -141,36 +133,8 @@ fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
     let private = quote!(#krate::__private);
     let kinematic = quote!(#krate::kinematic);
     let decl = model.decl;
-    let (attrs, vis, name) = (&decl.attrs, &decl.vis, &decl.name);
-    let docs = attrs.iter().filter(|a| a.path().is_ident("doc"));
-    let fields = model.parameters.iter().map(|p| {
-        let f = &p.decl.name;
-        quote!(#[allow(missing_docs)] pub #f: T,)
-    });
-    // The stub has the real struct's fields so that struct literals elsewhere do not add errors.
-    let phantom =
-        model.parameters.is_empty().then(|| quote!(#[doc(hidden)] pub __scalar: ::core::marker::PhantomData<T>,));
-    let derives = crate::check::DERIVED.map(|d| syn::Ident::new(d, proc_macro2::Span::call_site()));
-    let mut out = quote! {
-        #(#docs)*
-        #[allow(dead_code)]
-        #[derive(#(#derives),*)]
-        #vis struct #name<T = f64> {
-            #(#fields)*
-            #phantom
-        }
-    };
-    if model.parameters.iter().all(|p| p.default.is_some()) {
-        out.extend(quote! {
-            impl<T: #private::Real> #private::Default for #name<T> {
-                fn default() -> Self { ::core::unimplemented!("this system failed to compile") }
-            }
-            impl #name<f64> {
-                #[allow(missing_docs)]
-                pub fn new() -> Self { ::core::unimplemented!("this system failed to compile") }
-            }
-        });
-    }
+    let name = &decl.name;
+    let mut out = Shell { attrs: &decl.attrs, vis: &decl.vis, name, parameters: &model.parameters }.stub(krate);
     let (nx, nu) = (model.nx, model.nu);
     if nx == 0 || nu == 0 {
         return out;
@@ -197,36 +161,39 @@ fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
             #bracket_names
         }
     });
-    let state = quote!(#private::SVector<T, #nx>);
-    let input = quote!(#private::SVector<T, #nu>);
     let never = quote!(::core::unimplemented!("this system failed to compile"));
+    let sizes = Sizes { nx, nu, nb: bracket_count.unwrap_or(0) };
+    let stubs = |list: &[ControlFn]| -> TokenStream {
+        let signatures = list.iter().map(|&f| signature(f, &private, sizes, false));
+        quote!(#(#signatures { #never })*)
+    };
+    let (rhs, control, affine) =
+        (rhs_signature(&private, nx, nu, false), stubs(&ControlFn::CONTROL_SYSTEM), stubs(&ControlFn::CONTROL_AFFINE));
     out.extend(quote! {
         impl<T: #private::Real> #private::FirstOrderSystem<#nx, #nu> for #name<T> {
             type Scalar = T;
             const STATES: [&'static str; #nx] = [#(#states),*];
             const INPUTS: [&'static str; #nu] = [#(#inputs),*];
-            fn rhs(&self, _: T, _: &#state, _: &#input) -> #private::Result<#state, #private::DynamicsError> { #never }
+            #rhs { #never }
         }
         impl<T: #private::Real> #kinematic::ControlSystem<#nx, #nu> for #name<T> {
-            fn dynamics(&self, _: &#state, _: &#input) -> #state { #never }
-            fn state_jacobian(&self, _: &#state, _: &#input) -> #private::SMatrix<T, #nx, #nx> { #never }
-            fn input_jacobian(&self, _: &#state, _: &#input) -> #private::SMatrix<T, #nx, #nu> { #never }
+            #control
         }
         impl<T: #private::Real> #kinematic::ControlAffine<#nx, #nu> for #name<T> {
             const DRIFTLESS: bool = true;
-            fn drift(&self, _: &#state) -> #state { #never }
-            fn input_fields(&self, _: &#state) -> #private::SMatrix<T, #nx, #nu> { #never }
+            #affine
         }
     });
     out.extend(players::emit(name, &model.players, nx, nu, krate, true));
     if let Some(nb) = bracket_count {
         let names = vec![""; nb];
         let lengths = vec![1usize; nb];
+        let brackets = stubs(&[ControlFn::Brackets]);
         out.extend(quote! {
             impl<T: #private::Real> #kinematic::LieBrackets<#nx, #nu, #nb> for #name<T> {
                 const BRACKETS: [&'static str; #nb] = [#(#names),*];
                 const LENGTHS: [usize; #nb] = [#(#lengths),*];
-                fn brackets(&self, _: &#state) -> #private::SMatrix<T, #nx, #nb> { #never }
+                #brackets
             }
         });
     }

@@ -1,0 +1,422 @@
+//! Emission: the derived quantities as Rust source, a struct with the parameters and the runtime's traits.
+//!
+//! Invariants of the emitted code: it reaches the runtime and nalgebra only through absolute paths under the
+//! configured crate path (`::lagrange::__private` by default), so user code may shadow any name; every local it
+//! introduces has `Span::mixed_site()` hygiene and a name distinct from every other local; it allocates nothing on
+//! the heap; each function's body is one straight-line [`Program`], so each common subexpression is computed once;
+//! it is generic over the scalar type `T: Real` and compiles without warnings under `#![deny(warnings)]` and
+//! `#![deny(missing_docs)]`.
+
+use proc_macro2::{Group, Ident, Span, TokenStream};
+use quote::quote;
+
+use super::check::Model;
+use super::system::System;
+use super::table::{Dims, Generated, Local, reserved, signature};
+use crate::emit::shell::Shell;
+use crate::emit::{Loads, SharedEmission, arg, block, rhs_signature};
+use crate::program::{Builder, Node, NodeId, OpCount};
+use crate::symbolic::{Pool, Series, Var};
+
+/// What the emitter needs to know about names.
+pub(crate) struct Names<'a> {
+    /// The path of the facade crate, `::lagrange` unless configured otherwise.
+    pub krate: TokenStream,
+    /// The coordinates' names.
+    pub coordinates: Vec<&'a Ident>,
+    /// The parameters' names.
+    pub parameters: Vec<&'a Ident>,
+    /// The inputs' names.
+    pub inputs: &'a [String],
+}
+
+/// How a mechanical system's functions read their variables: `q`, `qd`, `self.<parameter>`, `qdd` for
+/// accelerations, `tau` for generalized forces, `u` for inputs and `t` for time.
+fn mechanical_load<'n>(names: &'n Names<'n>) -> impl Fn(Var) -> (String, TokenStream) + 'n {
+    move |v| {
+        let coordinate =
+            |k: u16| names.coordinates.get(usize::from(k)).map_or_else(|| k.to_string(), ToString::to_string);
+        let (argument, name, k) = match v {
+            Var::Param(k) => {
+                let p = names.parameters[k as usize];
+                return (p.to_string(), quote!(self.#p));
+            }
+            Var::Time => {
+                let t = arg("t");
+                return ("time".to_owned(), quote!(#t));
+            }
+            Var::Coord(k) => ("q", coordinate(k), k),
+            Var::Vel(k) => ("qd", format!("dot_{}", coordinate(k)), k),
+            Var::Acc(k) => ("qdd", format!("ddot_{}", coordinate(k)), k),
+            Var::Force(k) => ("tau", format!("tau_{}", coordinate(k)), k),
+            Var::Input(k) => {
+                let name = names.inputs.get(usize::from(k)).cloned().unwrap_or_else(|| format!("u{k}"));
+                ("u", name, k)
+            }
+        };
+        let (a, k) = (arg(argument), usize::from(k));
+        (name, quote!(#a[#k]))
+    }
+}
+
+/// The largest number of coordinates for which forward dynamics is emitted with an unrolled LDLᵀ solve; beyond it
+/// the runtime's Cholesky loop is used, since unrolled code grows as n³.
+pub(crate) const MAX_UNROLLED_SOLVE: usize = 16;
+
+/// One emitted function of the `Lagrangian` family: which, its body and size.
+struct Emitted {
+    function: Generated,
+    body: Group,
+    count: OpCount,
+}
+
+/// Emits the struct, its inherent items and the runtime trait implementations, and returns the operation counts
+/// of every generated function.
+///
+/// A system whose energies depend on time implements `TimeVaryingLagrangian` with the same bodies, each function
+/// taking `t` first (the bodies load time from it), instead of `Lagrangian`. The traits of inputs, forces,
+/// constraints, linearisation and the Hamiltonian come from [`crate::emit_system`], which also emits the
+/// `FirstOrderSystem` of every system that is not [classic](super::system::System::is_classic).
+pub(crate) fn emit(
+    pool: &Pool,
+    model: &Model<'_>,
+    system: &System,
+    krate: &TokenStream,
+) -> (TokenStream, Vec<(&'static str, OpCount)>) {
+    let derived = &system.derived;
+    let plan = super::emit_system::plan(pool, system);
+    let names = Names {
+        krate: krate.clone(),
+        coordinates: model.coordinates.iter().map(|c| &c.name).collect(),
+        parameters: model.parameters.iter().map(|p| &p.decl.name).collect(),
+        inputs: &system.inputs,
+    };
+    let n = derived.n;
+    let dims = Dims { n, nu: system.forces.inputs, k: 0 };
+    let private = quote!(#krate::__private);
+    let name = &model.decl.name;
+    let vector = quote!(#private::SVector<T, #n>);
+    let (q, qd, qdd) = (arg("q"), arg("qd"), arg("qdd"));
+
+    // One program for every function, so each common subexpression is built once; each function emits the part
+    // it needs.
+    let mass: Vec<&Series> = derived.mass.iter().flatten().collect();
+    let coriolis: Vec<&Series> = derived.coriolis.iter().flatten().collect();
+    let force: Vec<Series> = derived.dissipation_gradient.iter().map(|s| pool.neg(s)).collect();
+    // The functions whose outputs are derived series; inverse and forward dynamics are solves built on M and b.
+    let series_functions: Vec<(Generated, Vec<&Series>)> = Generated::LAGRANGIAN
+        .into_iter()
+        .filter_map(|f| {
+            let outputs: Vec<&Series> = match f {
+                Generated::MassMatrix => mass.clone(),
+                Generated::CoriolisMatrix => coriolis.clone(),
+                Generated::CoriolisVector => derived.coriolis_vector.iter().collect(),
+                Generated::Gravity => derived.gravity.iter().collect(),
+                Generated::Dissipation => vec![&derived.dissipation],
+                Generated::DissipationForce => force.iter().collect(),
+                Generated::KineticEnergy => vec![&derived.kinetic],
+                Generated::PotentialEnergy => vec![&derived.potential],
+                Generated::EnergyFunction => vec![&derived.energy_function],
+                Generated::MassMatrixAndBias => mass.iter().copied().chain(derived.bias.iter()).collect(),
+                // Inverse and forward dynamics are built below; the rest belong to other traits.
+                _ => return None,
+            };
+            Some((f, outputs))
+        })
+        .collect();
+    let mut builder = Builder::new(pool);
+    let everything: Vec<&Series> = series_functions.iter().flat_map(|(_, outputs)| outputs.iter().copied()).collect();
+    builder.prime(&everything);
+    let mut uses: Vec<(Generated, Vec<NodeId>)> =
+        series_functions.iter().map(|(f, outputs)| (*f, builder.outputs(outputs))).collect();
+    let m: Vec<Vec<NodeId>> = derived.mass.iter().map(|row| builder.outputs(&row.iter().collect::<Vec<_>>())).collect();
+    let b: Vec<NodeId> = builder.outputs(&derived.bias.iter().collect::<Vec<_>>());
+    // The functions of the other traits join the same program, built after M, C and g so that their factoring
+    // (primed by the functions above) is unchanged by them.
+    let planned = plan.build(&mut builder);
+    let mut program = builder.program;
+
+    // Inverse dynamics: τ_i = Σ_j M_ij q̈_j + b_i.
+    let acc: Vec<NodeId> = (0..n).map(|k| program.push(Node::Var(Var::Acc(index(k))))).collect();
+    let inverse: Vec<NodeId> = (0..n)
+        .map(|i| {
+            let mut sum = b[i];
+            for j in 0..n {
+                let p = program.push(Node::Mul(m[i][j], acc[j]));
+                sum = program.push(Node::Add(sum, p));
+            }
+            sum
+        })
+        .collect();
+    uses.push((Generated::InverseDynamics, inverse));
+
+    // Forward dynamics: an unrolled LDLᵀ solve of M q̈ = τ − b; its outputs are q̈, the pivots and M's diagonal.
+    if n <= MAX_UNROLLED_SOLVE {
+        let rhs: Vec<NodeId> = (0..n)
+            .map(|i| {
+                let t = program.push(Node::Var(Var::Force(index(i))));
+                program.push(Node::Sub(t, b[i]))
+            })
+            .collect();
+        let (solution, pivots) = crate::program::ldl_solve(&mut program, &m, &rhs);
+        let mut outputs = solution;
+        outputs.extend(&pivots);
+        outputs.extend((0..n).map(|k| m[k][k]));
+        uses.push((Generated::ForwardDynamics, outputs));
+    }
+
+    let load = mechanical_load(&names);
+    let name_of = |v: Var| load(v).0;
+    let all_uses: Vec<&[NodeId]> =
+        uses.iter().map(|(_, u)| u.as_slice()).chain(planned.iter().map(Vec::as_slice)).collect();
+    let arguments = reserved();
+    let shared = SharedEmission::new(&program, &all_uses, krate, &arguments, &name_of);
+    let loads = Loads { krate, arguments: &[], load: &load };
+    let extension = super::emit_system::emit_system(
+        pool,
+        model,
+        system,
+        krate,
+        &plan,
+        super::emit_system::Shared { program: &program, emission: &shared, loads: &loads, outputs: &planned },
+    );
+    // A time-varying system takes the time first in every method; bodies that do not read it silence it.
+    let t = arg("t");
+    let (silence_time, lagrangian) = if derived.time_varying {
+        (quote!(let _ = #t;), quote!(#private::TimeVaryingLagrangian<#n>))
+    } else {
+        (TokenStream::new(), quote!(#private::Lagrangian<#n>))
+    };
+    let mut functions = Vec::new();
+    for (function, outputs) in &uses {
+        let (statements, values) = shared.function(outputs, &loads);
+        let count = program.count(outputs);
+        let body = match function {
+            Generated::ForwardDynamics => forward_body(&private, &names, n, silence_time.clone(), statements, &values),
+            f => {
+                let value = f.shape().construct(&private, dims, &values);
+                block(silence_time.clone(), statements, value)
+            }
+        };
+        functions.push(Emitted { function: *function, body, count });
+    }
+    if let Some(body) = extension.explicit_momentum_rate {
+        let body = block(silence_time.clone(), body, TokenStream::new());
+        functions.push(Emitted { function: Generated::ExplicitMomentumRate, body, count: OpCount::default() });
+    }
+
+    let coordinate_names: Vec<String> = names.coordinates.iter().map(ToString::to_string).collect();
+    let state_names: Vec<String> =
+        coordinate_names.iter().cloned().chain(coordinate_names.iter().map(|c| format!("dot({c})"))).collect();
+    let input_names: Vec<String> = coordinate_names.iter().map(|c| format!("tau_{c}")).collect();
+    let nx = 2 * n;
+    let state = quote!(#private::SVector<T, #nx>);
+    let counts: Vec<(&'static str, OpCount)> = functions
+        .iter()
+        .filter(|f| f.function != Generated::ExplicitMomentumRate)
+        .map(|f| (f.function.name(), f.count))
+        .chain(extension.counts.iter().copied())
+        .collect();
+    let struct_def = emit_struct(model, &names, system, pool, &counts);
+    let (x, u) = (arg("x"), arg("u"));
+    let indices: Vec<usize> = (0..n).collect();
+    let shifted: Vec<usize> = (n..2 * n).collect();
+    // The trait's functions in its order, each signature from the table; forward dynamics is absent beyond
+    // `MAX_UNROLLED_SOLVE` coordinates, where the trait's default solve is used.
+    let trait_functions = Generated::in_lagrangian(derived.time_varying).filter_map(|f| {
+        let emitted = functions.iter().find(|e| e.function == f)?;
+        let signature = signature(f, &private, dims, derived.time_varying, true);
+        let body = &emitted.body;
+        Some(quote!(#[inline] #signature #body))
+    });
+    let count_items = counts.iter().map(|(f, c)| {
+        let OpCount { add, mul, div, neg, calls } = *c;
+        quote!(#private::OperationCount { function: #f, additions: #add, multiplications: #mul, divisions: #div, negations: #neg, calls: #calls })
+    });
+    let count_len = counts.len();
+    // The phase-space dynamics of a classic system, u = τ; every other system gets its own from `emit_system`.
+    let rhs = rhs_signature(&private, nx, n, true);
+    let first_order = (!extension.first_order).then(|| {
+        quote! {
+            impl<T: #private::Real> #private::FirstOrderSystem<#nx, #n> for #name<T> {
+                type Scalar = T;
+                const STATES: [&'static str; #nx] = [#(#state_names),*];
+                const INPUTS: [&'static str; #n] = [#(#input_names),*];
+
+                #[inline]
+                #rhs {
+                    let _ = #t;
+                    #private::check_finite("x", #x)?;
+                    #private::check_finite("u", #u)?;
+                    let (#q, #qd) = Self::split_state(#x);
+                    let #qdd = <Self as #private::Lagrangian<#n>>::forward_dynamics(self, &#q, &#qd, #u)?;
+                    #private::Ok(#private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#qd[#indices],)* #(#qdd[#indices],)*]])))
+                }
+            }
+        }
+    });
+    let extension_tokens = &extension.tokens;
+
+    let tokens = quote! {
+        #struct_def
+
+        impl<T: #private::Real> #name<T> {
+            /// The number of generalized coordinates (degrees of freedom).
+            pub const DOF: usize = #n;
+
+            /// The names of the generalized coordinates, in declaration order.
+            pub const COORDINATES: [&'static str; #n] = [#(#coordinate_names),*];
+
+            /// The names of the phase-space state's components: the coordinates, then their velocities.
+            pub const STATES: [&'static str; #nx] = [#(#state_names),*];
+
+            /// The size of every generated function: arithmetic operations and function calls, a `sin`/`cos` pair of
+            /// one angle counted as one `sin_cos` call.
+            pub const OPERATION_COUNTS: [#private::OperationCount; #count_len] = [#(#count_items),*];
+
+            /// Joins coordinates and velocities into the phase-space state x = (q, q̇).
+            #[must_use]
+            pub fn state(#q: #vector, #qd: #vector) -> #state {
+                #private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#q[#indices],)* #(#qd[#indices],)*]]))
+            }
+
+            /// Splits a phase-space state x = (q, q̇) into coordinates and velocities.
+            #[must_use]
+            pub fn split_state(#x: &#state) -> (#vector, #vector) {
+                (
+                    #private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#x[#indices],)*]])),
+                    #private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#x[#shifted],)*]])),
+                )
+            }
+        }
+
+        impl<T: #private::Real> #lagrangian for #name<T> {
+            type Scalar = T;
+            const COORDINATES: [&'static str; #n] = [#(#coordinate_names),*];
+
+            #(#trait_functions)*
+        }
+
+        #first_order
+
+        #extension_tokens
+    };
+    // M, C and g as one program, sharing their subexpressions: the size a user comparing with other tools (which
+    // count the three together after common-subexpression elimination) would measure. Reported, not emitted.
+    let mut counts = counts;
+    let joint: Vec<NodeId> = [Generated::MassMatrix, Generated::CoriolisMatrix, Generated::Gravity]
+        .iter()
+        .flat_map(|f| uses.iter().find(|(g, _)| g == f).map(|(_, o)| o.clone()).unwrap_or_default())
+        .collect();
+    counts.push((JOINT_MASS_CORIOLIS_GRAVITY, program.count(&joint)));
+    (tokens, counts)
+}
+
+/// The name under which [`emit`] reports the operation count of M, C and g together, sharing subexpressions.
+pub const JOINT_MASS_CORIOLIS_GRAVITY: &str = "M, C and g together";
+
+/// The body of the unrolled forward dynamics: the inputs checked first, so that a non-finite input is named rather
+/// than the pivot it spoils; each pivot tested inline against the resolution of `check_pivot`, only a failure
+/// calling out of line; the result checked for overflow.
+fn forward_body(
+    private: &TokenStream,
+    names: &Names<'_>,
+    n: usize,
+    prefix: TokenStream,
+    statements: TokenStream,
+    values: &[Ident],
+) -> Group {
+    // The outputs are q̈, then the pivots, then M's diagonal.
+    let (x, rest) = values.split_at(n);
+    let (d, diagonal) = rest.split_at(n);
+    let (q, qd, tau) = (arg("q"), arg("qd"), arg("tau"));
+    let value = crate::lagrangian::table::vector(private, x);
+    let resolution = Local::Resolution.ident();
+    let inputs = quote!([("q", #q), ("qd", #qd), ("tau", #tau)]);
+    let checks = d.iter().zip(diagonal).enumerate().map(|(k, (dk, mkk))| {
+        let coordinate = names.coordinates[k].to_string();
+        // NaN fails the test, comparing as unordered; `abs` is not needed, since with the earlier pivots positive
+        // d_k ≤ m_kk, so a negative m_kk fails too.
+        quote! {
+            if #private::PartialOrd::partial_cmp(&#dk, &(#resolution * #mkk)) != #private::Some(#private::Ordering::Greater) {
+                return #private::Err(#private::pivot_error(#inputs, #k, #coordinate, #dk));
+            }
+        }
+    });
+    let solved = Local::Solved.ident();
+    let mut checks_first = prefix;
+    checks_first.extend(quote! {
+        #private::check_finite("q", #q)?;
+        #private::check_finite("qd", #qd)?;
+        #private::check_finite("tau", #tau)?;
+    });
+    let tail = quote! {
+        let #resolution: T = #private::pivot_resolution::<T>(#n);
+        #(#checks)*
+        let #solved = #value;
+        #private::check_output(&#solved)?;
+        #private::Ok(#solved)
+    };
+    block(checks_first, statements, tail)
+}
+
+fn index(k: usize) -> u16 {
+    u16::try_from(k).unwrap_or(u16::MAX)
+}
+
+fn emit_struct(
+    model: &Model<'_>,
+    names: &Names<'_>,
+    system: &System,
+    pool: &Pool,
+    counts: &[(&'static str, OpCount)],
+) -> TokenStream {
+    let derived = &system.derived;
+    let krate = &names.krate;
+    let private = quote!(#krate::__private);
+    let decl = model.decl;
+    let (attrs, vis, name) = (&decl.attrs, &decl.vis, &decl.name);
+    let symbols = crate::symbolic::Symbols::new(
+        names.coordinates.iter().map(ToString::to_string).collect(),
+        names.parameters.iter().map(ToString::to_string).collect(),
+    );
+    let mut equations = super::equations::equations(pool, derived, &symbols, super::equations::MAX_SHOWN_TERMS);
+    equations.equations.extend(super::equations::system_equations(
+        pool,
+        system,
+        &symbols,
+        super::equations::MAX_SHOWN_TERMS,
+    ));
+    // The equations as text, which reads anywhere, then in LaTeX, which the README's KaTeX header renders.
+    let mut doc = vec![String::new(), "# Derived equations".to_owned(), String::new(), "```text".to_owned()];
+    doc.extend(equations.equations.iter().map(ToString::to_string));
+    doc.extend(["```".to_owned(), String::new()]);
+    doc.push("The same in LaTeX, rendered where the documentation loads KaTeX (see the lagrange README):".to_owned());
+    doc.extend([String::new(), "```math".to_owned()]);
+    doc.extend(equations.to_aligned().lines().map(str::to_owned));
+    doc.push("```".to_owned());
+    doc.extend(["".to_owned(), "# Generated code".to_owned(), String::new()]);
+    doc.extend(crate::emit::shell::count_table(counts));
+    // One attribute for the whole section: rustdoc joins attributes by lines anyway, and one literal is cheaper.
+    let doc = doc.join("\n");
+    let shell = Shell { attrs, vis, name, parameters: &model.parameters }.emit(krate, &doc);
+    let system = name.to_string();
+    let entries = equations.equations.iter().map(|e| {
+        let (n, s, t, l) = (&e.name, &e.symbol, &e.text, &e.latex);
+        quote!(#private::Equation::new(#n, #s, #t, #l))
+    });
+    let table = Ident::new("EQUATIONS", Span::mixed_site());
+    quote! {
+        #shell
+
+        impl #name<f64> {
+            /// The derived equations of this system, the ones its documentation shows: T, V, M, C, g and the rest,
+            /// printable as text (`Display`) and as LaTeX (`to_latex`).
+            #[must_use]
+            pub const fn equations() -> #private::Equations {
+                const #table: &[#private::Equation] = &[#(#entries),*];
+                #private::Equations::new(#system, #table)
+            }
+        }
+    }
+}

@@ -1,0 +1,390 @@
+//! Emission of the traits beyond `Lagrangian`: the generalized forces ([`Actuated`]), the phase-space dynamics of a
+//! system with inputs, forces, time or constraints, the linearisation ([`Linearize`]), the Hamiltonian picture
+//! ([`Hamiltonian`]) and the constrained dynamics ([`Constrained`]).
+//!
+//! Emission is in two steps: [`plan`] lists every function with its outputs and arguments; [`crate::emit`] builds
+//! their outputs into the one program of all generated functions, after M, C and g, so a subexpression any two
+//! functions share is built and named once; [`emit_system`] then writes each function from that shared emission,
+//! with the invariants of [`crate::emit`]: absolute paths into the runtime, hygienic locals with a `__` prefix
+//! distinct from every argument and from [`RESERVED`], no heap allocation. Arguments a function does not read are silenced with `let _ = arg;`, so the
+//! code compiles without warnings whatever the declaration uses. The names `t`, `q`, `qd`, `qdd`, `u` of the
+//! arguments are those of the runtime's traits.
+//!
+//! [`Actuated`]: https://docs.rs/lagrange-runtime
+//! [`Linearize`]: https://docs.rs/lagrange-runtime
+//! [`Hamiltonian`]: https://docs.rs/lagrange-runtime
+//! [`Constrained`]: https://docs.rs/lagrange-runtime
+
+use proc_macro2::{Group, Ident, TokenStream};
+use quote::quote;
+
+use super::check::Model;
+use super::equations::SystemSymbols;
+use super::system::System;
+use super::table::{Arg, Dims, Generated, Local, matrix, signature, vector};
+use crate::emit::{Loads, SharedEmission, rhs_signature};
+use crate::program::{Builder, Node, NodeId, OpCount, Program};
+use crate::symbolic::{Pool, Series, Symbols, Var};
+
+/// The functions emitted here, planned before any is built: each one's name, outputs and arguments. Their outputs
+/// join the program of [`crate::emit`], so a subexpression shared with M, C or g (M itself, in the residual's
+/// Jacobians and the momentum map) is built and named once.
+pub(super) struct Plan {
+    functions: Vec<Planned>,
+}
+
+struct Planned {
+    function: Generated,
+    outputs: Vec<Series>,
+}
+
+impl Plan {
+    /// Builds the outputs of every planned function with `builder`, in the order of the plan.
+    pub(super) fn build(&self, builder: &mut Builder<'_>) -> Vec<Vec<NodeId>> {
+        self.functions.iter().map(|f| builder.outputs(&f.outputs.iter().collect::<Vec<_>>())).collect()
+    }
+
+    fn add(&mut self, function: Generated, outputs: impl IntoIterator<Item = Series>) {
+        self.functions.push(Planned { function, outputs: outputs.into_iter().collect() });
+    }
+}
+
+/// Plans the functions of [`emit_system`] for a derived system.
+#[must_use]
+pub(super) fn plan(pool: &Pool, system: &System) -> Plan {
+    use Generated as G;
+    let (derived, forces) = (&system.derived, &system.forces);
+    let n = derived.n;
+    let mass = || derived.mass.iter().flatten().cloned();
+    let mut plan = Plan { functions: Vec::new() };
+    plan.add(G::GeneralizedForce, forces.total.iter().cloned());
+    plan.add(G::InputMatrix, forces.input_matrix.iter().flatten().cloned());
+    plan.add(G::UnactuatedForce, forces.unactuated.iter().cloned());
+    if derived.time_varying {
+        plan.add(G::ExplicitMomentumRate, derived.explicit_time.iter().cloned());
+    }
+    match &system.constraints {
+        None => {
+            let analysis = system.analysis.as_ref().expect("a system without constraints has its analysis");
+            plan.add(G::Residual, analysis.residual.iter().cloned());
+            let jacobians = mass()
+                .chain(analysis.position.iter().flatten().cloned())
+                .chain(analysis.velocity.iter().flatten().cloned())
+                .chain(analysis.input.iter().flatten().cloned());
+            plan.add(G::ResidualJacobians, jacobians);
+            plan.add(G::Momenta, analysis.momenta.iter().cloned());
+            plan.add(G::MomentumMap, mass().chain(analysis.momentum_offset.iter().cloned()));
+            plan.add(G::Lagrangian, [analysis.lagrangian.clone()]);
+            plan.add(G::CanonicalForce, analysis.canonical_force.iter().cloned());
+        }
+        Some(c) => {
+            plan.add(G::Inertia, mass());
+            plan.add(G::ConstraintResidual, c.position.iter().cloned());
+            plan.add(G::ConstraintVelocity, c.velocity.iter().cloned());
+            plan.add(G::ConstraintJacobian, c.jacobian.iter().flatten().cloned());
+            plan.add(G::ConstraintBias, c.bias.iter().cloned());
+            plan.add(G::StabilizationRate, [c.rate.clone().unwrap_or_else(Series::zero)]);
+            // The saddle-point system's blocks in one function: M, f = Q − b, J and the right side −γ − s.
+            let f = (0..n).map(|i| pool.sub(&forces.total[i], &derived.bias[i]));
+            let rhs = (0..c.velocity.len()).map(|r| pool.neg(&pool.add(&c.bias[r], &c.stabilization[r])));
+            let blocks: Vec<Series> = mass().chain(f).chain(c.jacobian.iter().flatten().cloned()).chain(rhs).collect();
+            plan.add(G::ConstrainedDynamics, blocks);
+        }
+    }
+    plan
+}
+
+/// The program shared with [`crate::emit`], once every planned function is built into it.
+pub(super) struct Shared<'a> {
+    /// The program of every generated function.
+    pub program: &'a Program,
+    /// Its statements and locals.
+    pub emission: &'a SharedEmission<'a>,
+    /// How variables are loaded.
+    pub loads: &'a Loads<'a>,
+    /// The outputs of the planned functions, as [`Plan::build`] returned them.
+    pub outputs: &'a [Vec<NodeId>],
+}
+
+/// What every function of one system shares.
+struct Emitter<'a> {
+    krate: &'a TokenStream,
+    coordinates: Vec<String>,
+    parameters: Vec<&'a Ident>,
+    plan: &'a Plan,
+    shared: Shared<'a>,
+}
+
+/// The body of one function: its statements and the locals of its outputs.
+struct Body {
+    statements: TokenStream,
+    values: Vec<Ident>,
+}
+
+impl Body {
+    /// `{ prefix statements tail }`, moving the statements into the block (see [`crate::emit::block`]).
+    fn block(self, prefix: TokenStream, tail: TokenStream) -> Group {
+        crate::emit::block(prefix, self.statements, tail)
+    }
+}
+
+impl Emitter<'_> {
+    /// The body of a planned function, with the arguments it does not read silenced; `None` when the function is
+    /// not planned for this system.
+    fn body(&self, function: Generated) -> Option<Body> {
+        let k = self.plan.functions.iter().position(|f| f.function == function)?;
+        let ids = &self.shared.outputs[k];
+        let (statements, values) = self.shared.emission.function(ids, self.shared.loads);
+        let program = self.shared.program;
+        let live = program.reachable(ids);
+        let read: Vec<Var> = (0..program.len())
+            .filter(|&i| live[i])
+            .filter_map(|i| match program.node(NodeId::from_index(i)) {
+                Node::Var(v) => Some(v),
+                _ => None,
+            })
+            .collect();
+        let silence = function.args().iter().filter(|a| !read.iter().any(|v| reads(**a, *v))).map(|a| {
+            let a = a.ident();
+            quote!(let _ = #a;)
+        });
+        let mut silenced = quote!(#(#silence)*);
+        silenced.extend(statements);
+        Some(Body { statements: silenced, values })
+    }
+
+    fn private(&self) -> TokenStream {
+        let krate = self.krate;
+        quote!(#krate::__private)
+    }
+}
+
+/// Whether a variable is read from an argument.
+fn reads(a: Arg, v: Var) -> bool {
+    matches!(
+        (a, v),
+        (Arg::Time, Var::Time)
+            | (Arg::Q, Var::Coord(_))
+            | (Arg::Qd, Var::Vel(_))
+            | (Arg::Qdd, Var::Acc(_))
+            | (Arg::Tau, Var::Force(_))
+            | (Arg::U, Var::Input(_))
+    )
+}
+
+/// What [`emit_system`] produces.
+pub(super) struct Emitted {
+    /// The trait implementations.
+    pub tokens: TokenStream,
+    /// The operation counts of the functions emitted here.
+    pub counts: Vec<(&'static str, OpCount)>,
+    /// Whether `tokens` has the system's `FirstOrderSystem` implementation (for every system that is not
+    /// [classic](System::is_classic)).
+    pub first_order: bool,
+    /// For a time-varying system, the body of `explicit_momentum_rate(t, q, qd)`.
+    pub explicit_momentum_rate: Option<TokenStream>,
+}
+
+/// Emits the implementations of `Actuated` and, as they apply, `FirstOrderSystem`, `Linearize`, `Hamiltonian` and
+/// `Constrained` for a derived system.
+#[must_use]
+pub(super) fn emit_system(
+    pool: &Pool,
+    model: &Model<'_>,
+    system: &System,
+    krate: &TokenStream,
+    plan: &Plan,
+    shared: Shared<'_>,
+) -> Emitted {
+    let coordinates: Vec<String> = model.coordinates.iter().map(|c| c.name.to_string()).collect();
+    let counts: Vec<(&'static str, OpCount)> = plan
+        .functions
+        .iter()
+        .zip(shared.outputs)
+        .map(|(f, ids)| (f.function.name(), shared.program.count(ids)))
+        .collect();
+    let e = Emitter {
+        krate,
+        coordinates: coordinates.clone(),
+        parameters: model.parameters.iter().map(|p| &p.decl.name).collect(),
+        plan,
+        shared,
+    };
+    let private = e.private();
+    let name = &model.decl.name;
+    let derived = &system.derived;
+    let (n, nu) = (derived.n, system.forces.inputs);
+    let k = system.constraints.as_ref().map_or(0, |c| c.velocity.len());
+    let dims = Dims { n, nu, k };
+    let nx = 2 * n;
+    let coordinate_list = quote!([#(#coordinates),*]);
+    // Every planned function of a trait, its signature from the table and its body from the shared program.
+    let functions = |list: &[Generated]| -> TokenStream {
+        let items = list.iter().filter_map(|&f| {
+            let body = e.body(f)?;
+            let signature = signature(f, &private, dims, false, true);
+            let block = match f {
+                Generated::ConstrainedDynamics => constrained_body(&private, dims, body, &coordinate_list),
+                _ => {
+                    let value = f.shape().construct(&private, dims, &body.values);
+                    body.block(TokenStream::new(), value)
+                }
+            };
+            Some(quote!(#[inline] #signature #block))
+        });
+        quote!(#(#items)*)
+    };
+
+    let actuated = functions(&Generated::ACTUATED);
+    let mut tokens = quote! {
+        impl<T: #private::Real> #private::Actuated<#n, #nx, #nu> for #name<T> {
+            #actuated
+        }
+    };
+    let explicit_momentum_rate = e.body(Generated::ExplicitMomentumRate).map(|body| {
+        let value = Generated::ExplicitMomentumRate.shape().construct(&private, dims, &body.values);
+        let mut statements = body.statements;
+        statements.extend(value);
+        statements
+    });
+    match &system.constraints {
+        None => {
+            let linearize = functions(&Generated::LINEARIZE);
+            let hamiltonian = functions(&Generated::HAMILTONIAN);
+            let canonical_states: Vec<String> =
+                coordinates.iter().cloned().chain(coordinates.iter().map(|c| format!("p_{c}"))).collect();
+            tokens.extend(quote! {
+                impl<T: #private::Real> #private::Linearize<#n, #nx, #nu> for #name<T> {
+                    #linearize
+                }
+
+                impl<T: #private::Real> #private::Hamiltonian<#n, #nx, #nu> for #name<T> {
+                    const CANONICAL_STATES: [&'static str; #nx] = [#(#canonical_states),*];
+                    #hamiltonian
+                }
+            });
+        }
+        Some(c) => {
+            let holonomic = c.holonomic;
+            let symbols = Symbols::new(coordinates.clone(), e.parameters.iter().map(ToString::to_string).collect());
+            let names = SystemSymbols::new(&symbols, &system.inputs);
+            let texts: Vec<String> = (0..k)
+                .map(|r| {
+                    let s = if r < holonomic { &c.position[r] } else { &c.velocity[r] };
+                    format!("{} = 0", pool.to_text(s, &names))
+                })
+                .collect();
+            let constrained = functions(&Generated::CONSTRAINED);
+            tokens.extend(quote! {
+                impl<T: #private::Real> #private::Constrained<#n, #nx, #nu, #k> for #name<T> {
+                    const CONSTRAINTS: [&'static str; #k] = [#(#texts),*];
+                    const HOLONOMIC: usize = #holonomic;
+                    #constrained
+                }
+            });
+        }
+    }
+
+    let first_order = !system.is_classic();
+    if first_order {
+        tokens.extend(first_order_system(&e, model, system));
+    }
+    Emitted { tokens, counts, first_order, explicit_momentum_rate }
+}
+
+/// The body of `constrained_dynamics`: the inputs checked, the saddle-point system's blocks from the program, its
+/// solve for q̈ and λ, and the outputs checked.
+fn constrained_body(private: &TokenStream, dims: Dims, body: Body, coordinates: &TokenStream) -> Group {
+    let Dims { n, k, .. } = dims;
+    let (m_vals, rest) = body.values.split_at(n * n);
+    let (f_vals, rest) = rest.split_at(n);
+    let (j_vals, c_vals) = rest.split_at(k * n);
+    let (m_id, j_id, f_id, c_id, solved, lambda) = (
+        Local::Mass.ident(),
+        Local::Jacobian.ident(),
+        Local::Force.ident(),
+        Local::Rhs.ident(),
+        Local::Solved.ident(),
+        Local::Lambda.ident(),
+    );
+    let (m_value, j_value, f_value, c_value) = (
+        matrix(private, n, n, m_vals),
+        matrix(private, k, n, j_vals),
+        vector(private, f_vals),
+        vector(private, c_vals),
+    );
+    let (q, qd, u) = (Arg::Q.ident(), Arg::Qd.ident(), Arg::U.ident());
+    body.block(
+        quote! {
+            #private::check_finite("q", #q)?;
+            #private::check_finite("qd", #qd)?;
+            #private::check_finite("u", #u)?;
+        },
+        quote! {
+            let #m_id = #m_value;
+            let #j_id = #j_value;
+            let #f_id = #f_value;
+            let #c_id = #c_value;
+            let (#solved, #lambda) = #private::saddle_point_solve(&#m_id, &#j_id, &#f_id, &#c_id, &#coordinates)?;
+            #private::check_output(&#solved)?;
+            #private::check_output(&#lambda)?;
+            #private::Ok(#private::ConstrainedAcceleration { qdd: #solved, lambda: #lambda })
+        },
+    )
+}
+
+/// `FirstOrderSystem<2N, NU>` of a system that is not classic: ẋ = (q̇, q̈) with q̈ from the forward dynamics under
+/// τ = Q(q, q̇, t, u), or from the constrained dynamics.
+fn first_order_system(e: &Emitter<'_>, model: &Model<'_>, system: &System) -> TokenStream {
+    let private = e.private();
+    let name = &model.decl.name;
+    let (n, nu) = (system.derived.n, system.forces.inputs);
+    let nx = 2 * n;
+    let state_names: Vec<String> =
+        e.coordinates.iter().cloned().chain(e.coordinates.iter().map(|c| format!("dot({c})"))).collect();
+    let input_names = &system.inputs;
+    let (t, x, u, q, qd, qdd, tau) = (
+        Arg::Time.ident(),
+        Arg::X.ident(),
+        Arg::U.ident(),
+        Arg::Q.ident(),
+        Arg::Qd.ident(),
+        Arg::Qdd.ident(),
+        Arg::Tau.ident(),
+    );
+    let rhs = rhs_signature(&private, nx, nu, true);
+    let acceleration = match &system.constraints {
+        Some(c) => {
+            let k = c.velocity.len();
+            quote!(<Self as #private::Constrained<#n, #nx, #nu, #k>>::constrained_dynamics(self, #t, &#q, &#qd, #u)?.qdd)
+        }
+        None => {
+            let forward = if system.derived.time_varying {
+                quote!(<Self as #private::TimeVaryingLagrangian<#n>>::forward_dynamics(self, #t, &#q, &#qd, &#tau)?)
+            } else {
+                quote!(<Self as #private::Lagrangian<#n>>::forward_dynamics(self, &#q, &#qd, &#tau)?)
+            };
+            quote! {{
+                let #tau = <Self as #private::Actuated<#n, #nx, #nu>>::generalized_force(self, #t, &#q, &#qd, #u);
+                #forward
+            }}
+        }
+    };
+    let indices: Vec<usize> = (0..n).collect();
+    quote! {
+        impl<T: #private::Real> #private::FirstOrderSystem<#nx, #nu> for #name<T> {
+            type Scalar = T;
+            const STATES: [&'static str; #nx] = [#(#state_names),*];
+            const INPUTS: [&'static str; #nu] = [#(#input_names),*];
+
+            #[inline]
+            #rhs {
+                #private::check_finite("x", #x)?;
+                #private::check_finite("u", #u)?;
+                let (#q, #qd) = Self::split_state(#x);
+                let #qdd = #acceleration;
+                #private::Ok(#private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#qd[#indices],)* #(#qdd[#indices],)*]])))
+            }
+        }
+    }
+}

@@ -1,0 +1,131 @@
+//! What `lagrangian!` emits next to its errors: the struct and its trait implementations with bodies that are never
+//! run, so that uses of the system elsewhere add no cascade of secondary errors.
+
+use proc_macro2::TokenStream;
+use quote::quote;
+
+use super::check::{BodyItem, Model};
+use super::sections::Section;
+use super::table::{Dims, Generated, signature};
+use crate::emit::rhs_signature;
+use crate::emit::shell::Shell;
+
+/// The struct and trait implementations with bodies that are never run, emitted next to the errors.
+pub(super) fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
+    let private = quote!(#krate::__private);
+    let decl = model.decl;
+    let (vis, name) = (&decl.vis, &decl.name);
+    let mut out = Shell { attrs: &decl.attrs, vis, name, parameters: &model.parameters }.stub(krate);
+    let n = model.coordinates.len();
+    if n > 0 {
+        let nx = 2 * n;
+        let vector = quote!(#private::SVector<T, #n>);
+        let state = quote!(#private::SVector<T, #nx>);
+        out.extend(quote! {
+            #[allow(dead_code)]
+            impl<T: #private::Real> #name<T> {
+                pub const DOF: usize = #n;
+                pub fn state(_: #vector, _: #vector) -> #state { ::core::unimplemented!("this system failed to compile") }
+                pub fn split_state(_: &#state) -> (#vector, #vector) { ::core::unimplemented!("this system failed to compile") }
+            }
+        });
+    }
+    if n > 0 {
+        out.extend(stub_traits(model, krate, n));
+    }
+    out
+}
+
+/// Whether a syntax node mentions the identifier `t`, the stub's guess of a time-varying system.
+fn mentions_time(tokens: TokenStream) -> bool {
+    tokens.into_iter().any(|tree| match tree {
+        proc_macro2::TokenTree::Ident(i) => i == "t",
+        proc_macro2::TokenTree::Group(g) => mentions_time(g.stream()),
+        _ => false,
+    })
+}
+
+/// The stub's trait implementations, with the sizes the real ones would have: the inputs as declared, the
+/// constraints as listed, `TimeVaryingLagrangian` when an energy or a `let` mentions `t`.
+fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream {
+    let private = quote!(#krate::__private);
+    let name = &model.decl.name;
+    let nx = 2 * n;
+    let names: Vec<String> = model.coordinates.iter().map(|c| c.name.to_string()).collect();
+    let states: Vec<String> = names.iter().cloned().chain(names.iter().map(|c| format!("dot({c})"))).collect();
+    let inputs: Vec<String> = if model.has_inputs && !model.inputs.is_empty() {
+        model.inputs.iter().map(|u| u.name.to_string()).collect()
+    } else {
+        names.iter().map(|c| format!("tau_{c}")).collect()
+    };
+    let nu = inputs.len();
+    let (mut time_varying, mut constraints) = (false, 0usize);
+    for item in &model.body {
+        match item {
+            BodyItem::Let(l) => time_varying |= mentions_time(quote::ToTokens::to_token_stream(&l.expr)),
+            BodyItem::Expr { section: Section::Kinetic | Section::Potential | Section::Dissipation, expr, .. } => {
+                time_varying |= mentions_time(quote::ToTokens::to_token_stream(*expr));
+            }
+            BodyItem::List { section: Section::Constraints | Section::VelocityConstraints, exprs, .. } => {
+                constraints += exprs.len();
+            }
+            BodyItem::Expr { .. } | BodyItem::List { .. } => {}
+        }
+    }
+    let never = quote!(::core::unimplemented!("this system failed to compile"));
+    let dims = Dims { n, nu, k: constraints };
+    // Every function of a trait from the one table, forward and inverse dynamics too (the trait's defaults
+    // would do, but the stub need not know which have one).
+    let stubs = |functions: &mut dyn Iterator<Item = Generated>| -> TokenStream {
+        let signatures = functions.map(|f| signature(f, &private, dims, time_varying, false));
+        quote!(#(#signatures { #never })*)
+    };
+    let trait_name = if time_varying { quote!(TimeVaryingLagrangian) } else { quote!(Lagrangian) };
+    let lagrangian_functions = stubs(&mut Generated::in_lagrangian(time_varying));
+    let lagrangian = quote! {
+        impl<T: #private::Real> #private::#trait_name<#n> for #name<T> {
+            type Scalar = T;
+            const COORDINATES: [&'static str; #n] = [#(#names),*];
+            #lagrangian_functions
+        }
+    };
+    let analysis = if constraints > 0 {
+        let k = constraints;
+        let texts = vec![String::new(); k];
+        let functions = stubs(&mut Generated::CONSTRAINED.into_iter());
+        quote! {
+            impl<T: #private::Real> #private::Constrained<#n, #nx, #nu, #k> for #name<T> {
+                const CONSTRAINTS: [&'static str; #k] = [#(#texts),*];
+                const HOLONOMIC: usize = 0;
+                #functions
+            }
+        }
+    } else {
+        let (linearize, hamiltonian) =
+            (stubs(&mut Generated::LINEARIZE.into_iter()), stubs(&mut Generated::HAMILTONIAN.into_iter()));
+        quote! {
+            impl<T: #private::Real> #private::Linearize<#n, #nx, #nu> for #name<T> {
+                #linearize
+            }
+            impl<T: #private::Real> #private::Hamiltonian<#n, #nx, #nu> for #name<T> {
+                const CANONICAL_STATES: [&'static str; #nx] = [#(#states),*];
+                #hamiltonian
+            }
+        }
+    };
+    let actuated = stubs(&mut Generated::ACTUATED.into_iter());
+    let rhs = rhs_signature(&private, nx, nu, false);
+    quote! {
+        #lagrangian
+        impl<T: #private::Real> #private::FirstOrderSystem<#nx, #nu> for #name<T> {
+            type Scalar = T;
+            const STATES: [&'static str; #nx] = [#(#states),*];
+            const INPUTS: [&'static str; #nu] = [#(#inputs),*];
+            #rhs { #never }
+        }
+        impl<T: #private::Real> #private::Actuated<#n, #nx, #nu> for #name<T> {
+            #actuated
+        }
+        #analysis
+    }
+}
