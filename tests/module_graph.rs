@@ -12,8 +12,8 @@ use lagrange_test_support::module_graph::{ModuleGraph, display};
 /// joins this list; [`every_workspace_member_is_checked`] fails until it does.
 const ACYCLIC: [&str; 5] = [".", "lagrange-expand", "lagrange-macro", "lagrange-runtime", "lagrange-test-support"];
 
-/// The compiler, the one crate that is not in [`ACYCLIC`] yet: today `emit`, `emit_system`, `equations` and `expand`
-/// import each other, which issue 11's redesign removes.
+/// The compiler, the one crate that is not in [`ACYCLIC`] yet: issue 11's redesign removes its import cycles, and
+/// `cargo test --test module_graph -- --nocapture` prints those that are left.
 const COMPILER_DIR: &str = "lagrange-compiler";
 
 /// The crates `compiler_has_no_import_cycle` requires to be acyclic: empty while the compiler is redesigned. To
