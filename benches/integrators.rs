@@ -11,30 +11,10 @@ use lagrange::nalgebra::{SVector, Vector2};
 use lagrange::prelude::*;
 use lagrange::{FiniteDifferences, Stats};
 
-lagrangian! {
-    /// The double pendulum with point masses and absolute angles.
-    pub struct DoublePendulum {
-        coordinates: [th1, th2],
-        parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81],
-        let x1 = l1 * sin(th1);
-        let y1 = -l1 * cos(th1);
-        let x2 = x1 + l2 * sin(th2);
-        let y2 = y1 - l2 * cos(th2);
-        kinetic: m1 / 2.0 * (dot(x1).powi(2) + dot(y1).powi(2)) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
-        potential: g * (m1 * y1 + m2 * y2),
-    }
-}
+#[path = "../tests/common/systems.rs"]
+mod systems;
 
-lagrangian! {
-    /// A pendulum on a damped spring: k·l0/(m·g) = 10⁶, damping ratio 0.1 on the spring.
-    pub struct ElasticPendulum {
-        coordinates: [r, theta],
-        parameters: [m = 1.0, l0 = 1.0, g = 9.81, k = 9.81e6, c = 626.4],
-        kinetic: m / 2.0 * (dot(r).powi(2) + r.powi(2) * dot(theta).powi(2)),
-        potential: -m * g * r * cos(theta) + k / 2.0 * (r - l0).powi(2),
-        dissipation: c / 2.0 * dot(r).powi(2),
-    }
-}
+use systems::{DoublePendulum, ElasticPendulum};
 
 /// A system seen by `ode_solvers`, whose states are its own nalgebra's vectors.
 struct Peer<'a, S>(&'a S);

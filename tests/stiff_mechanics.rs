@@ -3,20 +3,12 @@
 //! `Linearize` and with finite differences) and the automatic switch against Dormand-Prince at the same
 //! tolerances: steps and evaluations, and the accuracy against a Dormand-Prince reference at tight tolerances.
 
+mod common;
+
+use common::systems::ElasticPendulum;
 use lagrange::prelude::*;
 use lagrange::{FiniteDifferences, JacobianSource, Stats};
 use nalgebra::{SVector, Vector2};
-
-lagrangian! {
-    /// A pendulum on a damped spring: k·l0/(m·g) = 10⁶, damping ratio 0.1 on the spring.
-    pub struct ElasticPendulum {
-        coordinates: [r, theta],
-        parameters: [m = 1.0, l0 = 1.0, g = 9.81, k = 9.81e6, c = 626.4],
-        kinetic: m / 2.0 * (dot(r).powi(2) + r.powi(2) * dot(theta).powi(2)),
-        potential: -m * g * r * cos(theta) + k / 2.0 * (r - l0).powi(2),
-        dissipation: c / 2.0 * dot(r).powi(2),
-    }
-}
 
 lagrangian! {
     /// A double pendulum whose second joint is a stiff torsional spring with a damper, 10⁶ times stiffer than

@@ -26,12 +26,13 @@ use core::marker::PhantomData;
 use nalgebra::{SMatrix, SVector};
 
 use crate::controller::{Controller, ZeroInput};
-use crate::error::{IntegrationError, IntegrationFailure};
-use crate::hamilton::{Hamiltonian, HamiltonianFlow};
+use crate::error::IntegrationError;
 use crate::integrate::differences::central_jacobian_infallible;
+use crate::integrate::failure::finish;
 use crate::integrate::fixed_step::start;
 use crate::integrate::lu::Lu;
-use crate::integrate::{Stats, Trajectory, check_initial_state};
+use crate::integrate::{IntegrationFailure, Stats, Trajectory, check_initial_state};
+use crate::mechanics::hamilton::{Hamiltonian, HamiltonianFlow};
 use crate::scalar::{Real, constant, epsilon, to_f64};
 
 /// The partial derivatives of the canonical force F = ∂L/∂q − ∂R/∂q̇ + Q at one point (q, q̇, t, u).
@@ -487,12 +488,13 @@ where
     C: Controller<T, NX, NU>,
 {
     const { assert!(NX == 2 * N, "the canonical state is (q, p)") };
-    let fail = |error, partial| Err(IntegrationFailure { error, partial });
     let (t0, t1) = span;
-    let (grid, mut trajectory) = match newton.validate().and_then(|()| start(span, step, max_steps, z0)) {
-        Ok(started) => started,
-        Err(error) => return fail(error, Trajectory::default()),
+    let grid = match newton.validate().and_then(|()| start(span, step, &z0)) {
+        Ok(grid) => grid,
+        Err(error) => return Err(IntegrationFailure { error, partial: Trajectory::default() }),
     };
+    let mut trajectory = Trajectory::with_capacity(grid.reserved_points(max_steps));
+    trajectory.push(t0, z0);
     if t0 == t1 {
         return Ok(trajectory);
     }
@@ -526,9 +528,5 @@ where
         trajectory.push(t, state);
         accepted += 1;
     };
-    trajectory.stats = Stats { accepted_steps: accepted, ..context.stats };
-    match result {
-        Ok(()) => Ok(trajectory),
-        Err(error) => fail(error, trajectory),
-    }
+    finish(trajectory, Stats { accepted_steps: accepted, ..context.stats }, result)
 }

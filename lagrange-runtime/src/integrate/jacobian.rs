@@ -12,9 +12,9 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::error::DynamicsError;
 use crate::integrate::differences::central_jacobian;
-use crate::linearize::Linearize;
+use crate::mechanics::linearize::Linearize;
+use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::Real;
-use crate::system::FirstOrderSystem;
 
 /// The closed-loop right-hand side y ↦ f(t, y, k(t, y)) at the time of a Jacobian, each call counted as one
 /// evaluation of the dynamics.

@@ -1,7 +1,8 @@
 //! Integrators for first-order systems: explicit Euler, classical RK4 and adaptive Dormand-Prince 5(4), with
-//! located events ([`events`]); the stiff [`Radau5`] and the automatic switch [`AutoSwitch`]; and for mechanical
+//! located events ([`events`]); the stiff [`Radau5`] and the automatic switch [`AutoSwitch`]; for mechanical
 //! systems in the canonical state z = (q, p) the symplectic [`Variational`], [`GeneralizedLeapfrog`] and
-//! [`StormerVerlet`] ([`CanonicalIntegrator`], [`canonical`]).
+//! [`StormerVerlet`] ([`CanonicalIntegrator`], [`canonical`]); the trajectories they return and the failures that
+//! keep a partial trajectory.
 //!
 //! Every method implements [`Integrator`]. An integration returns the [`Trajectory`] from the initial point to the
 //! end of the span, whose last time is exactly the end of the span, or an [`IntegrationFailure`] holding the
@@ -18,10 +19,12 @@ mod dopri5;
 mod euler;
 pub mod events;
 mod explicit;
+mod failure;
 mod fixed_step;
 pub mod jacobian;
 pub mod leapfrog;
 mod lu;
+mod observer;
 pub mod radau;
 pub mod radau_tableau;
 mod rk4;
@@ -36,6 +39,7 @@ pub use canonical::{CanonicalForceJacobians, CanonicalIntegrator, NewtonOptions,
 pub use dopri5::{Dopri5Interpolant, DormandPrince};
 pub use euler::Euler;
 pub use events::{Crossing, Direction, Event, EventIntegrator, EventSolution};
+pub use failure::IntegrationFailure;
 pub use jacobian::{FiniteDifferences, JacobianSource, Linearized};
 pub use leapfrog::GeneralizedLeapfrog;
 pub use radau::Radau5;
@@ -47,9 +51,9 @@ pub use verlet::StormerVerlet;
 use nalgebra::SVector;
 
 use crate::controller::{Controller, ZeroInput};
-use crate::error::{IntegrationError, IntegrationFailure};
+use crate::error::IntegrationError;
+use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::Real;
-use crate::system::FirstOrderSystem;
 
 /// A method that integrates a [`FirstOrderSystem`] over a time span.
 pub trait Integrator<T: Real> {
