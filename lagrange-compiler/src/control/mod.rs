@@ -59,6 +59,11 @@ pub fn control_system_with(input: TokenStream, options: &Options) -> TokenStream
 
 fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, Derived)> {
     let lower::Lowering { mut pool, scope, dynamics } = lower::lower_model(model, cx);
+    let lets = model.body.iter().filter_map(|item| match item {
+        BodyItem::Let(l) => Some(&l.name),
+        BodyItem::Dynamics { .. } => None,
+    });
+    crate::front::scope::warn_unused(&scope, model.parameters.iter().map(|p| p.decl), lets, cx);
     let dynamics = dynamics?;
     if cx.has_errors() {
         return None;
@@ -131,7 +136,6 @@ fn report(
 /// The struct and trait implementations with bodies that are never run, emitted next to the errors.
 fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
     let private = quote!(#krate::__private);
-    let kinematic = quote!(#krate::kinematic);
     let decl = model.decl;
     let name = &decl.name;
     let mut out = Shell { attrs: &decl.attrs, vis: &decl.vis, name, parameters: &model.parameters }.stub(krate);
@@ -176,10 +180,10 @@ fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
             const INPUTS: [&'static str; #nu] = [#(#inputs),*];
             #rhs { #never }
         }
-        impl<T: #private::Real> #kinematic::ControlSystem<#nx, #nu> for #name<T> {
+        impl<T: #private::Real> #private::ControlSystem<#nx, #nu> for #name<T> {
             #control
         }
-        impl<T: #private::Real> #kinematic::ControlAffine<#nx, #nu> for #name<T> {
+        impl<T: #private::Real> #private::ControlAffine<#nx, #nu> for #name<T> {
             const DRIFTLESS: bool = true;
             #affine
         }
@@ -190,7 +194,7 @@ fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
         let lengths = vec![1usize; nb];
         let brackets = stubs(&[ControlFn::Brackets]);
         out.extend(quote! {
-            impl<T: #private::Real> #kinematic::LieBrackets<#nx, #nu, #nb> for #name<T> {
+            impl<T: #private::Real> #private::LieBrackets<#nx, #nu, #nb> for #name<T> {
                 const BRACKETS: [&'static str; #nb] = [#(#names),*];
                 const LENGTHS: [usize; #nb] = [#(#lengths),*];
                 #brackets

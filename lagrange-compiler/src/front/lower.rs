@@ -15,69 +15,14 @@ use syn::spanned::Spanned;
 use syn::{BinOp, Expr, ExprBinary, ExprCall, ExprLit, ExprMethodCall, ExprPath, ExprUnary, Lit, UnOp};
 
 use super::depth;
+use super::lowered::Deps;
+pub(crate) use super::lowered::Lowered;
+use super::lowered::Witness;
 use super::namespace::number_literal;
 use super::scope::Scope;
 use super::symbol::{CONSTANTS, Function, function_list};
 use crate::ctxt::{Ctxt, closest};
 use crate::symbolic::{Coeff, Pool, Series, SymError, Var};
-
-/// Where an expression first depends on a velocity.
-#[derive(Clone, Debug)]
-pub struct Witness {
-    /// The `dot` token, or the name of the `let` binding that depends on a velocity.
-    pub span: Span,
-    /// The `let` binding through which the dependence comes, if any.
-    pub via: Option<String>,
-}
-
-/// A lowered expression.
-#[derive(Clone, Debug)]
-pub struct Lowered {
-    /// The expression in normal form.
-    pub series: Series,
-    /// Where it first depends on a velocity, if it does.
-    pub velocity: Option<Witness>,
-    /// Where it first depends on time `t`, if it does.
-    pub time: Option<Witness>,
-    /// Where it first depends on an input, if it does.
-    pub input: Option<Witness>,
-    /// Where it first depends on a coordinate, if it does.
-    pub coordinate: Option<Witness>,
-}
-
-/// The witnesses of a lowered expression, without its value.
-#[derive(Clone, Debug, Default)]
-struct Deps {
-    velocity: Option<Witness>,
-    time: Option<Witness>,
-    input: Option<Witness>,
-    coordinate: Option<Witness>,
-}
-
-impl Deps {
-    fn of(l: &Lowered) -> Deps {
-        Deps {
-            velocity: l.velocity.clone(),
-            time: l.time.clone(),
-            input: l.input.clone(),
-            coordinate: l.coordinate.clone(),
-        }
-    }
-
-    /// The first witness of each kind, from `self` before `other`.
-    fn or(self, other: Deps) -> Deps {
-        Deps {
-            velocity: self.velocity.or(other.velocity),
-            time: self.time.or(other.time),
-            input: self.input.or(other.input),
-            coordinate: self.coordinate.or(other.coordinate),
-        }
-    }
-
-    fn with(self, series: Series) -> Lowered {
-        Lowered { series, velocity: self.velocity, time: self.time, input: self.input, coordinate: self.coordinate }
-    }
-}
 
 /// Lowers one expression; `None` when it had errors (already recorded in `cx`).
 pub fn lower(pool: &mut Pool, scope: &Scope, expr: &Expr, cx: &Ctxt) -> Option<Lowered> {
@@ -163,6 +108,7 @@ impl Lowerer<'_, '_, '_> {
             return None;
         }
         if let Some(var) = self.scope.resolve(&name) {
+            self.scope.mark_used(&name);
             let here = Some(Witness { span: ident.span(), via: None });
             let deps = match var {
                 Var::Coord(_) => Deps { coordinate: here, ..Deps::default() },
@@ -173,6 +119,7 @@ impl Lowerer<'_, '_, '_> {
             return Some(deps.with(self.pool.var(var)));
         }
         if let Some(value) = self.scope.lets.get(&name) {
+            self.scope.mark_used(&name);
             let via = |w: &Option<Witness>| w.as_ref().map(|_| Witness { span: ident.span(), via: Some(name.clone()) });
             let deps = Deps {
                 velocity: via(&value.velocity),
@@ -238,6 +185,21 @@ impl Lowerer<'_, '_, '_> {
         if matches!(b.op, BinOp::Add(_) | BinOp::Sub(_)) {
             return self.sum_chain(b);
         }
+        // `x**2` from Python or Fortran reads as `x * (*2)` in Rust.
+        if let (BinOp::Mul(star), Expr::Unary(ExprUnary { op: UnOp::Deref(second), expr: exponent, .. })) =
+            (b.op, &*b.right)
+        {
+            let exponent = match number_literal(exponent) {
+                Some((_, text)) if !text.contains('.') => format!("`x.powi({text})`"),
+                _ => "`x.powi(n)` for an integer literal `n`, `x.powf(y)` otherwise".to_owned(),
+            };
+            self.cx.error_spanned_by(
+                depth::span_tokens(star.span, second.span),
+                format!("`**` is not a power in Rust: write {exponent}"),
+            );
+            let _ = (self.expr(&b.left), self.expr(exponent_expr(&b.right)));
+            return None;
+        }
         let op = match b.op {
             BinOp::Add(_) | BinOp::Sub(_) | BinOp::Mul(_) | BinOp::Div(_) => b.op,
             BinOp::BitXor(_) => {
@@ -295,10 +257,16 @@ impl Lowerer<'_, '_, '_> {
             return None;
         };
         let Some(ident) = path.get_ident() else {
-            self.cx.error_spanned_by(
-                path,
-                format!("unsupported function path; the supported functions are {}", function_list()),
-            );
+            // `f64::cos(x)` or `std::f64::consts::PI.sin()` style: Rust's own functions, by path.
+            let last = path.segments.last().map(|s| s.ident.to_string()).unwrap_or_default();
+            let message = match Function::from_name(&last) {
+                Some(f) if f != Function::Dot => format!(
+                    "write `{last}(x)` or `x.{last}()`: `{}` names Rust's function, and the declaration has its own",
+                    quote::ToTokens::to_token_stream(path).to_string().replace(' ', "")
+                ),
+                _ => format!("unsupported function path; the supported functions are {}", function_list()),
+            };
+            self.cx.error_spanned_by(path, message);
             return None;
         };
         let name = ident.to_string();
@@ -307,9 +275,18 @@ impl Lowerer<'_, '_, '_> {
                 Some(best) => format!("; did you mean `{best}`?"),
                 None => String::new(),
             };
+            // Without a close match, most often a Rust `fn` from around the macro, which it cannot see.
+            let outside = if hint.is_empty() {
+                "; the macro cannot see Rust functions around it: write the formula in a `let`"
+            } else {
+                ""
+            };
             self.cx.error(
                 ident.span(),
-                format!("unsupported function `{name}`{hint} (the supported functions are {})", function_list()),
+                format!(
+                    "unsupported function `{name}`{hint} (the supported functions are {}){outside}",
+                    function_list()
+                ),
             );
             for arg in &call.args {
                 let _ = self.expr(arg);
@@ -482,6 +459,14 @@ impl Node<'_> {
             Node::Method(m) => (depth::first(&m.receiver), m.paren_token.span.join()),
         };
         depth::span_tokens(start, end)
+    }
+}
+
+/// The operand of a unary operator.
+fn exponent_expr(e: &Expr) -> &Expr {
+    match e {
+        Expr::Unary(u) => &u.expr,
+        other => other,
     }
 }
 
