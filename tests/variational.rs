@@ -4,23 +4,12 @@
 //! action of a computed trajectory, evaluated from a hand-written Lagrangian, is stationary under variations with
 //! fixed ends) and errors that carry the time and the residual.
 
+mod common;
+
+use common::systems::DoublePendulum;
 use lagrange::integrate::NewtonOptions;
 use lagrange::prelude::*;
 use nalgebra::{SVector, Vector1, Vector2, Vector4};
-
-lagrangian! {
-    /// The double pendulum with point masses and absolute angles.
-    pub struct DoublePendulum {
-        coordinates: [th1, th2],
-        parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81],
-        let x1 = l1 * sin(th1);
-        let y1 = -l1 * cos(th1);
-        let x2 = x1 + l2 * sin(th2);
-        let y2 = y1 - l2 * cos(th2);
-        kinetic: m1 / 2.0 * (dot(x1).powi(2) + dot(y1).powi(2)) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
-        potential: g * (m1 * y1 + m2 * y2),
-    }
-}
 
 lagrangian! {
     /// A unit mass in the central potential −μ/r − ε/r², in polar coordinates: φ is cyclic.

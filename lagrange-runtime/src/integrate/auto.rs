@@ -21,15 +21,17 @@ use core::ops::ControlFlow;
 use nalgebra::SVector;
 
 use crate::controller::Controller;
-use crate::error::IntegrationFailure;
-use crate::integrate::dopri5::{AcceptedStep, Observer, finish};
+use crate::error::IntegrationError;
+use crate::integrate::dopri5::AcceptedStep;
 use crate::integrate::explicit::Evaluator;
+use crate::integrate::failure::finish;
 use crate::integrate::jacobian::{FiniteDifferences, JacobianSource};
-use crate::integrate::radau::{RadauObserver, RadauStep};
+use crate::integrate::observer::{Ends, Observer, Step};
+use crate::integrate::radau::RadauStep;
 use crate::integrate::tableau::DORMAND_PRINCE_54;
-use crate::integrate::{DormandPrince, Integrator, Radau5, Stats, Trajectory};
+use crate::integrate::{DormandPrince, IntegrationFailure, Integrator, Radau5, Stats, Trajectory};
+use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant};
-use crate::system::FirstOrderSystem;
 
 /// The bound on |hλ| beyond which a step is limited by stability: Dormand-Prince's stability region reaches about
 /// −3.3 on the negative real axis; `DOPRI5` tests against 3.25.
@@ -188,14 +190,14 @@ struct ExplicitPhase<'a, T: Real, const NX: usize> {
     row: [T; 7],
 }
 
-impl<T: Real, const NX: usize> Observer<T, NX> for ExplicitPhase<'_, T, NX> {
+impl<'s, T: Real, const NX: usize> Observer<T, NX, AcceptedStep<'s, T, NX>> for ExplicitPhase<'_, T, NX> {
     fn start(&mut self, t: T, x: &SVector<T, NX>) {
         if !self.resume {
             self.trajectory.push(t, *x);
         }
     }
 
-    fn step(&mut self, step: &AcceptedStep<'_, T, NX>) -> ControlFlow<()> {
+    fn step(&mut self, step: &mut AcceptedStep<'s, T, NX>) -> Result<ControlFlow<()>, IntegrationError> {
         self.trajectory.push(step.t1, *step.x1);
         let mut sixth = *step.x0;
         for (a, k) in self.row.iter().zip(step.k).take(5) {
@@ -207,7 +209,7 @@ impl<T: Real, const NX: usize> Observer<T, NX> for ExplicitPhase<'_, T, NX> {
             self.clear = 0;
             self.stiff += 1;
             if self.stiff >= self.limit {
-                return ControlFlow::Break(());
+                return Ok(ControlFlow::Break(()));
             }
         } else {
             self.clear += 1;
@@ -215,7 +217,7 @@ impl<T: Real, const NX: usize> Observer<T, NX> for ExplicitPhase<'_, T, NX> {
                 self.stiff = 0;
             }
         }
-        ControlFlow::Continue(())
+        Ok(ControlFlow::Continue(()))
     }
 }
 
@@ -227,23 +229,24 @@ struct StiffPhase<'a, T: Real, const NX: usize> {
     limit: usize,
 }
 
-impl<T: Real, const NX: usize> RadauObserver<T, NX> for StiffPhase<'_, T, NX> {
+impl<'s, T: Real, const NX: usize> Observer<T, NX, RadauStep<'s, T, NX>> for StiffPhase<'_, T, NX> {
     fn start(&mut self, t: T, x: &SVector<T, NX>) {
         if !self.resume {
             self.trajectory.push(t, *x);
         }
     }
 
-    fn step(&mut self, step: &RadauStep<'_, T, NX>) -> ControlFlow<()> {
-        self.trajectory.push(step.t1, *step.x1);
+    fn step(&mut self, step: &mut RadauStep<'s, T, NX>) -> Result<ControlFlow<()>, IntegrationError> {
+        let Ends { t1, x1, .. } = step.ends();
+        self.trajectory.push(t1, *x1);
         if step.stiffness < constant(STABILITY_LIMIT) {
             self.quiet += 1;
             if self.quiet >= self.limit {
-                return ControlFlow::Break(());
+                return Ok(ControlFlow::Break(()));
             }
         } else {
             self.quiet = 0;
         }
-        ControlFlow::Continue(())
+        Ok(ControlFlow::Continue(()))
     }
 }

@@ -32,20 +32,20 @@
 //! finite-difference Jacobian included), the Jacobians, the pairs of factorizations and the Newton iterations.
 
 use core::cmp::Ordering;
-use core::ops::ControlFlow;
 
 use nalgebra::{Complex, SMatrix, SVector};
 
 use crate::controller::Controller;
-use crate::error::{DynamicsError, IntegrationError, IntegrationFailure};
-use crate::integrate::dopri5::finish;
+use crate::error::{DynamicsError, IntegrationError};
 use crate::integrate::explicit::{Evaluator, first_non_finite};
+use crate::integrate::failure::finish;
 use crate::integrate::jacobian::{FiniteDifferences, JacobianSource, infinity_norm};
 use crate::integrate::lu::Lu;
+use crate::integrate::observer::{Ends, Observer, Recorder, Step};
 use crate::integrate::radau_tableau::RADAU_IIA_5;
-use crate::integrate::{Integrator, Stats, Trajectory, check_initial_state, check_span, direction};
+use crate::integrate::{IntegrationFailure, Integrator, Stats, Trajectory, check_initial_state, check_span, direction};
+use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant, to_f64};
-use crate::system::FirstOrderSystem;
 
 /// The Radau IIA method of order 5 with adaptive steps (see the [module documentation](self)) and its options.
 ///
@@ -87,34 +87,35 @@ impl<T: Real> Default for Radau5<T> {
     }
 }
 
-/// One accepted step of Radau IIA, as the step loop reports it.
+/// One accepted step of Radau IIA, as the step loop reports it to its [`Observer`].
 pub(crate) struct RadauStep<'a, T: Real, const NX: usize> {
-    pub(crate) t1: T,
-    pub(crate) x1: &'a SVector<T, NX>,
+    t0: T,
+    t1: T,
+    /// The signed step size t₁ − t₀.
+    h: T,
+    x1: &'a SVector<T, NX>,
+    /// The coefficients of the step's collocation polynomial about (t₁, x₁), in Newton form.
+    cont: &'a [SVector<T, NX>; 3],
     /// |h|·‖J‖∞, an upper bound of |h| times the spectral radius of the Jacobian in use: below about 3.3 the step
     /// is inside the stability region of Dormand-Prince.
     pub(crate) stiffness: T,
 }
 
-/// What the Radau step loop reports its progress to.
-pub(crate) trait RadauObserver<T: Real, const NX: usize> {
-    /// The validated initial point.
-    fn start(&mut self, t: T, x: &SVector<T, NX>);
-    /// An accepted step; [`ControlFlow::Break`] ends the integration after it.
-    fn step(&mut self, step: &RadauStep<'_, T, NX>) -> ControlFlow<()>;
-}
-
-/// Records the initial point and the end of every accepted step.
-struct Recorder<T: Real, const NX: usize>(Trajectory<T, NX>);
-
-impl<T: Real, const NX: usize> RadauObserver<T, NX> for Recorder<T, NX> {
-    fn start(&mut self, t: T, x: &SVector<T, NX>) {
-        self.0.push(t, *x);
+impl<'a, T: Real, const NX: usize> Step<T, NX> for RadauStep<'a, T, NX> {
+    fn ends(&self) -> Ends<'_, T, NX> {
+        Ends { t0: self.t0, t1: self.t1, x1: self.x1 }
     }
 
-    fn step(&mut self, step: &RadauStep<'_, T, NX>) -> ControlFlow<()> {
-        self.0.push(step.t1, *step.x1);
-        ControlFlow::Continue(())
+    /// The collocation polynomial of the step, the dense output of `RADAU5` (its `CONTR5`): a cubic through x₀
+    /// and the three stages, the last of which is x₁, of order 3 between them; it costs no evaluation.
+    fn extension(&mut self) -> Result<impl Fn(T) -> SVector<T, NX> + use<'a, T, NX>, IntegrationError> {
+        let [c1, c2, _] = RADAU_IIA_5.c.map(constant::<T>);
+        let (c1m1, c2m1) = (c1 - T::one(), c2 - T::one());
+        let (t1, h, x1, cont) = (self.t1, self.h, *self.x1, *self.cont);
+        Ok(move |t| {
+            let s = (t - t1) / h;
+            x1 + (cont[0] + (cont[1] + cont[2] * (s - c1m1)) * (s - c2m1)) * s
+        })
     }
 }
 
@@ -174,12 +175,12 @@ impl<T: Real> Radau5<T> {
         C: Controller<T, NX, NU>,
         J: JacobianSource<S, NX, NU>,
     {
-        let mut recorder = Recorder(Trajectory::default());
+        let mut recorder = Recorder::with_capacity(0);
         let mut rhs = Evaluator::new(system, controller);
         let mut stats = Stats::default();
         let result = self.run(&mut rhs, span, x0, &mut jacobian, &mut recorder, &mut stats);
         stats.rhs_evaluations = rhs.evaluations;
-        finish(recorder.0, stats, result)
+        finish(recorder.trajectory, stats, result)
     }
 
     /// Checks the options.
@@ -223,7 +224,7 @@ impl<T: Real> Radau5<T> {
         S: FirstOrderSystem<NX, NU, Scalar = T>,
         C: Controller<T, NX, NU>,
         J: JacobianSource<S, NX, NU>,
-        O: RadauObserver<T, NX>,
+        O: for<'s> Observer<T, NX, RadauStep<'s, T, NX>>,
     {
         self.validate()?;
         check_span((t0, t1))?;
@@ -491,7 +492,14 @@ impl<T: Real> Radau5<T> {
                 h_old = hs;
                 f0 = rhs.eval(t_new, &x_new)?;
                 stats.accepted_steps += 1;
-                let flow = observer.step(&RadauStep { t1: t_new, x1: &x_new, stiffness: step * jac_norm });
+                let flow = observer.step(&mut RadauStep {
+                    t0: t,
+                    t1: t_new,
+                    h: hs,
+                    x1: &x_new,
+                    cont: &cont,
+                    stiffness: step * jac_norm,
+                })?;
                 (t, x) = (t_new, x_new);
                 if flow.is_break() {
                     return Ok(());
@@ -525,4 +533,65 @@ impl<T: Real> Radau5<T> {
 /// (M ⊗ I) v for a 3 × 3 matrix M and three stage vectors.
 fn transform<T: Real, const NX: usize>(m: &[[T; 3]; 3], v: &[SVector<T, NX>; 3]) -> [SVector<T, NX>; 3] {
     core::array::from_fn(|i| v[0] * m[i][0] + v[1] * m[i][1] + v[2] * m[i][2])
+}
+
+#[cfg(test)]
+mod tests {
+    use core::ops::ControlFlow;
+
+    use nalgebra::Vector1;
+
+    use super::*;
+    use crate::controller::ZeroInput;
+
+    /// ẋ = 3t², so x = t³: a cubic satisfies the collocation conditions of the three stages, so the collocation
+    /// polynomial of every step is the solution itself.
+    struct Cubic;
+
+    impl FirstOrderSystem<1, 0> for Cubic {
+        type Scalar = f64;
+        const STATES: [&'static str; 1] = ["x"];
+        const INPUTS: [&'static str; 0] = [];
+        fn rhs(&self, t: f64, _x: &Vector1<f64>, _u: &SVector<f64, 0>) -> Result<Vector1<f64>, DynamicsError> {
+            Ok(Vector1::new(3.0 * t * t))
+        }
+    }
+
+    /// Compares the continuous extension of every step with t³ and with the ends of the step.
+    #[derive(Default)]
+    struct Check {
+        steps: usize,
+        worst: f64,
+    }
+
+    impl<'s> Observer<f64, 1, RadauStep<'s, f64, 1>> for Check {
+        fn start(&mut self, _t: f64, _x: &Vector1<f64>) {}
+
+        fn step(&mut self, step: &mut RadauStep<'s, f64, 1>) -> Result<ControlFlow<()>, IntegrationError> {
+            let Ends { t0, t1, x1 } = step.ends();
+            let x1 = *x1;
+            let x_of = step.extension()?;
+            assert_eq!(x_of(t1), x1);
+            for s in [0.0, 0.2, 0.5, 0.8] {
+                let t = t0 + s * (t1 - t0);
+                self.worst = self.worst.max((x_of(t)[0] - t.powi(3)).abs());
+            }
+            self.steps += 1;
+            Ok(ControlFlow::Continue(()))
+        }
+    }
+
+    #[test]
+    fn extension_is_the_collocation_polynomial_through_the_step_ends() {
+        for span in [(0.5_f64, 2.0), (2.0, -1.0)] {
+            let mut check = Check::default();
+            let mut rhs = Evaluator::new(&Cubic, ZeroInput);
+            let mut stats = Stats::default();
+            let x0 = Vector1::new(span.0.powi(3));
+            let radau = Radau5 { max_step: Some(0.3), ..Radau5::default() };
+            radau.run(&mut rhs, span, x0, &mut FiniteDifferences, &mut check, &mut stats).unwrap();
+            assert!(check.steps >= 5, "{span:?}: {} steps", check.steps);
+            assert!(check.worst < 1e-12, "{span:?}: {:e}", check.worst);
+        }
+    }
 }
