@@ -15,7 +15,7 @@ npm install --silent --prefix "$work" "katex@$version" >/dev/null
 # The documentation exactly as a user builds it, the header included.
 RUSTDOCFLAGS="--html-in-header $PWD/katex-header.html" cargo doc -q --no-deps --examples
 
-NODE_PATH="$work/node_modules" node - "$PWD/target/doc" <<'JS'
+NODE_PATH="$work/node_modules" node - "${CARGO_TARGET_DIR:-$PWD/target}/doc" <<'JS'
 const fs = require("fs");
 const path = require("path");
 const katex = require("katex");

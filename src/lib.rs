@@ -9,7 +9,7 @@ pub use lagrange_runtime::*;
 
 /// The macro, the traits and the integrators, for `use lagrange::prelude::*`.
 ///
-/// The [`Strategy`](lagrange_runtime::Strategy) trait of games is not in it, so that it does not clash with
+/// The `Strategy` trait of games is not in it, so that it does not clash with
 /// proptest's `Strategy` in a test that imports both preludes; `strategy` and closures need no import.
 pub mod prelude {
     pub use lagrange_macro::{control_system, lagrangian};

@@ -10,15 +10,8 @@ use lagrange_test_support::module_graph::{ModuleGraph, display};
 
 /// The crates whose modules must form no cycle, as directories of the workspace (`.` is the facade). A new crate
 /// joins this list; [`every_workspace_member_is_checked`] fails until it does.
-const ACYCLIC: [&str; 5] = [".", "lagrange-expand", "lagrange-macro", "lagrange-runtime", "lagrange-test-support"];
-
-/// The compiler, the one crate that is not in [`ACYCLIC`] yet: issue 11's redesign removes its import cycles, and
-/// `cargo test --test module_graph -- --nocapture` prints those that are left.
-const COMPILER_DIR: &str = "lagrange-compiler";
-
-/// The crates `compiler_has_no_import_cycle` requires to be acyclic: empty while the compiler is redesigned. To
-/// enable the check when the redesign lands, put [`COMPILER_DIR`] here (or move it into [`ACYCLIC`]).
-const COMPILER: [&str; 0] = [];
+const ACYCLIC: [&str; 6] =
+    [".", "lagrange-compiler", "lagrange-expand", "lagrange-macro", "lagrange-runtime", "lagrange-test-support"];
 
 fn graph(dir: &str) -> ModuleGraph {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
@@ -45,23 +38,11 @@ fn workspace_crates_have_no_import_cycle() {
 }
 
 #[test]
-fn compiler_has_no_import_cycle() {
-    let found = cycles(&COMPILER);
-    assert!(found.is_empty(), "import cycles:\n{}", found.join("\n"));
-    if !COMPILER.contains(&COMPILER_DIR) {
-        // Until then, the cycles the redesign is to remove, for `cargo test --test module_graph -- --nocapture`.
-        for report in cycles(&[COMPILER_DIR]) {
-            eprintln!("not checked yet: {report}");
-        }
-    }
-}
-
-#[test]
 fn every_workspace_member_is_checked() {
     let manifest = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.toml")).unwrap();
     let members = manifest.lines().find_map(|line| line.strip_prefix("members = ")).expect("a members list");
     for member in members.trim_matches(['[', ']']).split(',').map(|m| m.trim().trim_matches('"')) {
-        assert!(ACYCLIC.contains(&member) || member == COMPILER_DIR, "`{member}` is not in ACYCLIC");
+        assert!(ACYCLIC.contains(&member), "`{member}` is not in ACYCLIC");
     }
 }
 
@@ -71,6 +52,11 @@ fn the_runtime_is_read_whole() {
     let runtime = graph("lagrange-runtime");
     let files: Vec<String> = runtime.files().iter().map(|f| display(f)).collect();
     for room in ["integrate", "integrate::dopri5", "plot", "linalg"] {
+        assert!(files.iter().any(|f| f == room), "no `{room}` in {files:?}");
+    }
+    let compiler = graph("lagrange-compiler");
+    let files: Vec<String> = compiler.files().iter().map(|f| display(f)).collect();
+    for room in ["front", "front::namespace", "lagrangian", "lagrangian::table", "control", "symbolic", "emit"] {
         assert!(files.iter().any(|f| f == room), "no `{room}` in {files:?}");
     }
     assert!(runtime.edges.iter().any(|e| display(&e.from) == "integrate::dopri5" && display(&e.to) == "controller"));

@@ -2,7 +2,7 @@
 //!
 //! The rooms, in pipeline order:
 //!
-//! - [`front`](crate::front) (private): the one front end every declaration macro shares: the syntax tree generic
+//! - `front`: the one front end every declaration macro shares: the syntax tree generic
 //!   over a macro's section vocabulary, the parser with error recovery, the one item loop that binds names and
 //!   checks sections, defaults and derives, and the lowering of expressions in a scope of declared name classes;
 //! - `lagrangian`, `control`, `chain`: one folder per macro, each holding only its own sections, their meaning, its

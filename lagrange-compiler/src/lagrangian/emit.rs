@@ -286,7 +286,7 @@ pub(crate) fn emit(
     (tokens, counts)
 }
 
-/// The name under which [`emit`] reports the operation count of M, C and g together, sharing subexpressions.
+/// The name under which `emit` reports the operation count of M, C and g together, sharing subexpressions.
 pub const JOINT_MASS_CORIOLIS_GRAVITY: &str = "M, C and g together";
 
 /// The body of the unrolled forward dynamics: the inputs checked first, so that a non-finite input is named rather

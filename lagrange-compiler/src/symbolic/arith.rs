@@ -121,7 +121,7 @@ impl Pool {
     /// The product `a · b`, expanded.
     ///
     /// # Errors
-    /// [`SymError::TooLarge`] when the expansion would exceed [`MAX_TERMS`] terms.
+    /// [`SymError::TooLarge`] when the expansion would exceed `MAX_TERMS` terms.
     pub fn mul(&mut self, a: &Series, b: &Series) -> Result<Series, SymError> {
         if a.len().saturating_mul(b.len()) > MAX_TERMS.saturating_mul(4) {
             return Err(SymError::TooLarge);

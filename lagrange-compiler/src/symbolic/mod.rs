@@ -60,7 +60,7 @@ pub enum Var {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct AtomId(u32);
 
-/// The id of an interned [`Mono`].
+/// The id of an interned `Mono`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct MonoId(u32);
 
@@ -195,7 +195,7 @@ pub enum SymError {
     DivisionByZero,
     /// A function applied outside its domain everywhere, for example `ln(0)` or `sqrt(-1)`.
     Domain(&'static str),
-    /// An expansion would exceed [`MAX_TERMS`].
+    /// An expansion would exceed `MAX_TERMS`.
     TooLarge,
 }
 

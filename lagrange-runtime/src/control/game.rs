@@ -109,7 +109,7 @@ where
 ///
 /// Each node (x, y) of the grid is one chase from the initial state that the caller builds from (x, y); the
 /// caller's function returns the capture time, `None` when there is no capture within [`limit`](Self::limit).
-/// With the `plot` feature, [`chart`](Self::chart) draws the region.
+/// With the `plot` feature, `chart` draws the region.
 ///
 /// ```
 /// use lagrange_runtime::game::CaptureRegion;
