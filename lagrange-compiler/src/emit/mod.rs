@@ -80,7 +80,7 @@ pub(crate) fn block(prefix: TokenStream, statements: TokenStream, tail: TokenStr
 pub(crate) struct SharedEmission<'p> {
     program: &'p Program,
     idents: Vec<Option<Ident>>,
-    statements: Vec<Option<TokenStream>>,
+    statements: Vec<Option<Statement>>,
     /// For a node computed by a `sin_cos` call, the node of its partner (a sine's cosine or the reverse).
     partner: FxHashMap<usize, usize>,
 }
@@ -100,7 +100,7 @@ impl<'p> SharedEmission<'p> {
         let live = program.reachable(&all);
         let mut locals = Locals::new(arguments);
         let mut idents: Vec<Option<Ident>> = vec![None; program.len()];
-        let mut statements: Vec<Option<TokenStream>> = vec![None; program.len()];
+        let mut statements: Vec<Option<Statement>> = vec![None; program.len()];
         let mut temporaries = 0usize;
         let mut sin_of = FxHashMap::default();
         let mut cos_of = FxHashMap::default();
@@ -131,7 +131,11 @@ impl<'p> SharedEmission<'p> {
                     let ident = locals.fresh(&format!("c{temporaries}"));
                     temporaries += 1;
                     let literal = float_literal(f64::from_bits(bits));
-                    let s = quote!(let #ident: T = #private::constant::<T>(#literal););
+                    let s = Statement {
+                        names: vec![ident.clone()],
+                        value: quote!(#private::constant::<T>(#literal)),
+                        typed: true,
+                    };
                     idents[i] = Some(ident);
                     s
                 }
@@ -148,7 +152,11 @@ impl<'p> SharedEmission<'p> {
                     idents[ci] = Some(c_ident.clone());
                     partner.insert(si, ci);
                     partner.insert(ci, si);
-                    let s = quote!(let (#s_ident, #c_ident) = #private::ComplexField::sin_cos(#x););
+                    let s = Statement {
+                        names: vec![s_ident, c_ident],
+                        value: quote!(#private::ComplexField::sin_cos(#x)),
+                        typed: false,
+                    };
                     // The statement belongs to whichever of the two comes first; the other is its partner.
                     statements[si.min(ci)] = Some(s);
                     continue;
@@ -181,7 +189,7 @@ impl<'p> SharedEmission<'p> {
                     };
                     let ident = locals.fresh(&format!("x{temporaries}"));
                     temporaries += 1;
-                    let s = quote!(let #ident = #expr;);
+                    let s = Statement { names: vec![ident.clone()], value: expr, typed: false };
                     idents[i] = Some(ident);
                     s
                 }
@@ -201,7 +209,7 @@ impl<'p> SharedEmission<'p> {
                 live[j] = true;
             }
         }
-        let mut statements = TokenStream::new();
+        let mut body: Vec<Statement> = Vec::new();
         for (i, alive) in live.iter().enumerate() {
             if !alive {
                 continue;
@@ -210,18 +218,65 @@ impl<'p> SharedEmission<'p> {
                 Node::Var(v) => {
                     let ident = self.idents[i].clone().expect("every live node is named");
                     let (_, load) = (loads.load)(v);
-                    statements.extend(quote!(let #ident = #load;));
+                    body.push(Statement { names: vec![ident], value: load, typed: false });
                 }
                 _ => {
                     if let Some(s) = &self.statements[i] {
-                        statements.extend(s.clone());
+                        body.push(s.clone());
                     }
                 }
             }
         }
+        let statements = write_statements(body);
         let outputs = outputs.iter().map(|o| self.idents[o.index()].clone().expect("outputs are live")).collect();
         (statements, outputs)
     }
+}
+
+/// One statement of a function: the locals it defines (one, or a sine and a cosine) and their value.
+#[derive(Clone)]
+struct Statement {
+    names: Vec<Ident>,
+    value: TokenStream,
+    /// Whether the `let` states the type `T`, which a constant needs for inference.
+    typed: bool,
+}
+
+/// Beyond this many statements a body declares its locals in groups up front and assigns them after: every `let`
+/// opens a lexical scope nested in the previous one, and LLVM writes the debug information of nested scopes
+/// recursively, so a default debug build of a body of thousands of `let`s (the linearisation of a 30-link chain)
+/// overflowed rustc's stack. Smaller bodies keep one `let` per local, which reads best.
+pub(crate) const MAX_NESTED_LETS: usize = 256;
+
+/// How many locals one grouped declaration declares; the scopes nest once per group.
+const LOCALS_PER_DECLARATION: usize = 64;
+
+/// The statements as Rust: `let x = v;` each, or, for a long body, the locals declared in groups of
+/// [`LOCALS_PER_DECLARATION`] (`let (a, b, …): (T, T, …);`) and then assigned (`a = v;`, `(s, c) = x.sin_cos();`).
+fn write_statements(body: Vec<Statement>) -> TokenStream {
+    let mut out = TokenStream::new();
+    if body.len() <= MAX_NESTED_LETS {
+        for Statement { names, value, typed } in body {
+            match (names.as_slice(), typed) {
+                ([one], true) => out.extend(quote!(let #one: T = #value;)),
+                ([one], false) => out.extend(quote!(let #one = #value;)),
+                (many, _) => out.extend(quote!(let (#(#many),*) = #value;)),
+            }
+        }
+        return out;
+    }
+    let names: Vec<&Ident> = body.iter().flat_map(|s| &s.names).collect();
+    for group in names.chunks(LOCALS_PER_DECLARATION) {
+        let types = group.iter().map(|_| quote!(T));
+        out.extend(quote!(let (#(#group,)*): (#(#types,)*);));
+    }
+    for Statement { names, value, .. } in body {
+        match names.as_slice() {
+            [one] => out.extend(quote!(#one = #value;)),
+            many => out.extend(quote!((#(#many),*) = #value;)),
+        }
+    }
+    out
 }
 
 fn binary(op: TokenStream, a: Ident, b: Ident) -> TokenStream {
