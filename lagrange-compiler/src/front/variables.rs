@@ -78,7 +78,7 @@ impl Variables {
         match (v, self.entry(v)) {
             (_, Some(e)) => e.local.clone(),
             (Var::Time, None) => "time".to_owned(),
-            (v, None) => fallback_text(v),
+            (v, None) => ().name(v),
         }
     }
 
@@ -98,22 +98,9 @@ impl Variables {
     }
 }
 
-/// The name of a variable no table knows: `q0`, `dot(q0)`, `p0`, `u0`.
-fn fallback_text(v: Var) -> String {
-    match v {
-        Var::Coord(i) => format!("q{i}"),
-        Var::Vel(i) => format!("dot(q{i})"),
-        Var::Param(i) => format!("p{i}"),
-        Var::Time => "t".to_owned(),
-        Var::Input(i) => format!("u{i}"),
-        Var::Acc(i) => format!("ddot(q{i})"),
-        Var::Force(i) => format!("tau{i}"),
-    }
-}
-
 impl Names for Variables {
     fn name(&self, v: Var) -> String {
-        self.entry(v).map_or_else(|| fallback_text(v), |e| e.text.clone())
+        self.entry(v).map_or_else(|| ().name(v), |e| e.text.clone())
     }
 }
 
