@@ -13,7 +13,7 @@ use super::check::Model;
 use super::lie::{Affine, Bracket, Derived};
 use super::table::{ControlFn, Sizes, signature};
 use crate::emit::shell::Shell;
-use crate::emit::{Loads, arg, emit_program, rhs_signature};
+use crate::emit::{Loads, arg, emit_program};
 use crate::front::variables::Variables;
 use crate::program::{Builder, Node, NodeId, OpCount, Program};
 use crate::symbolic::{Names as _, Pool, Series, Var};
@@ -123,7 +123,6 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
     let (nx, nu) = (derived.nx, derived.nu);
     let name = &model.decl.name;
     let (t, x, u, value) = (arg("t"), arg("x"), arg("u"), arg("value"));
-    let rhs = rhs_signature(&private, nx, nu, true);
 
     let rows = |m: &[Vec<Series>]| -> Vec<Series> { m.iter().flatten().cloned().collect() };
     let refs = |v: &[Series]| -> Vec<Series> { v.to_vec() };
@@ -159,11 +158,7 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
     let (state_names, input_names) = (states, inputs);
     let struct_def = emit_struct(model, &e, derived, &counts);
 
-    let count_items = counts.iter().map(|(f, c)| {
-        let OpCount { add, mul, div, neg, calls } = *c;
-        quote!(#private::OperationCount { function: #f, additions: #add, multiplications: #mul, divisions: #div, negations: #neg, calls: #calls })
-    });
-    let count_len = counts.len();
+    let operation_counts = crate::emit::operation_counts(&private, &counts);
 
     let affine_impl = derived.affine.as_ref().map(|affine| {
         let driftless = affine.drift.iter().all(Series::is_zero);
@@ -195,6 +190,20 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
     });
     let (bracket_consts, bracket_impl) = bracket_items.unzip();
     let control_system = implement(&ControlFn::CONTROL_SYSTEM);
+    let first_order = crate::emit::first_order_system(
+        &private,
+        name,
+        (nx, nu),
+        (&state_names, &input_names),
+        Some(quote! {
+            let _ = #t;
+            #private::check_finite("x", #x)?;
+            #private::check_finite("u", #u)?;
+            let #value = <Self as #private::ControlSystem<#nx, #nu>>::dynamics(self, #x, #u);
+            #private::check_output(&#value)?;
+            #private::Ok(#value)
+        }),
+    );
     let game_items = super::players::emit(name, &model.players, nx, nu, krate, false);
 
     quote! {
@@ -210,26 +219,10 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
 
             #bracket_consts
 
-            /// The size of every generated function: arithmetic operations and function calls, a `sin`/`cos` pair of
-            /// one angle counted as one `sin_cos` call.
-            pub const OPERATION_COUNTS: [#private::OperationCount; #count_len] = [#(#count_items),*];
+            #operation_counts
         }
 
-        impl<T: #private::Real> #private::FirstOrderSystem<#nx, #nu> for #name<T> {
-            type Scalar = T;
-            const STATES: [&'static str; #nx] = [#(#state_names),*];
-            const INPUTS: [&'static str; #nu] = [#(#input_names),*];
-
-            #[inline]
-            #rhs {
-                let _ = #t;
-                #private::check_finite("x", #x)?;
-                #private::check_finite("u", #u)?;
-                let #value = <Self as #private::ControlSystem<#nx, #nu>>::dynamics(self, #x, #u);
-                #private::check_output(&#value)?;
-                #private::Ok(#value)
-            }
-        }
+        #first_order
 
         impl<T: #private::Real> #private::ControlSystem<#nx, #nu> for #name<T> {
             #control_system

@@ -28,7 +28,6 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use crate::ctxt::Ctxt;
-use crate::emit::rhs_signature;
 use crate::emit::shell::Shell;
 use crate::front::Options;
 use crate::front::parse::parse_declaration;
@@ -171,15 +170,10 @@ fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
         let signatures = list.iter().map(|&f| signature(f, &private, sizes, false));
         quote!(#(#signatures { #never })*)
     };
-    let (rhs, control, affine) =
-        (rhs_signature(&private, nx, nu, false), stubs(&ControlFn::CONTROL_SYSTEM), stubs(&ControlFn::CONTROL_AFFINE));
+    let first_order = crate::emit::first_order_system(&private, name, (nx, nu), (&states, &inputs), None);
+    let (control, affine) = (stubs(&ControlFn::CONTROL_SYSTEM), stubs(&ControlFn::CONTROL_AFFINE));
     out.extend(quote! {
-        impl<T: #private::Real> #private::FirstOrderSystem<#nx, #nu> for #name<T> {
-            type Scalar = T;
-            const STATES: [&'static str; #nx] = [#(#states),*];
-            const INPUTS: [&'static str; #nu] = [#(#inputs),*];
-            #rhs { #never }
-        }
+        #first_order
         impl<T: #private::Real> #private::ControlSystem<#nx, #nu> for #name<T> {
             #control
         }

@@ -305,10 +305,57 @@ pub(crate) fn float_literal(value: f64) -> TokenStream {
 /// `fn rhs(&self, t: T, x: &SVector<T, NX>, u: &SVector<T, NU>) -> Result<SVector<T, NX>, DynamicsError>`, the one
 /// function of the runtime's `FirstOrderSystem` that every macro implements; with `named` false the arguments are
 /// `_`, as in the stubs.
-pub(crate) fn rhs_signature(private: &TokenStream, nx: usize, nu: usize, named: bool) -> TokenStream {
+fn rhs_signature(private: &TokenStream, nx: usize, nu: usize, named: bool) -> TokenStream {
     let [t, x, u] = ["t", "x", "u"].map(|a| if named { quote::ToTokens::into_token_stream(arg(a)) } else { quote!(_) });
     quote! {
         fn rhs(&self, #t: T, #x: &#private::SVector<T, #nx>, #u: &#private::SVector<T, #nu>)
             -> #private::Result<#private::SVector<T, #nx>, #private::DynamicsError>
+    }
+}
+
+/// The implementation of the runtime's `FirstOrderSystem<NX, NU>` for `name`, with its state and input names, and
+/// `rhs` written from [`rhs_signature`] with `body` as its block's contents; without a body, the stub that is
+/// never run.
+pub(crate) fn first_order_system(
+    private: &TokenStream,
+    name: &Ident,
+    (nx, nu): (usize, usize),
+    (states, inputs): (&[String], &[String]),
+    body: Option<TokenStream>,
+) -> TokenStream {
+    let rhs = match body {
+        Some(body) => {
+            let signature = rhs_signature(private, nx, nu, true);
+            quote!(#[inline] #signature { #body })
+        }
+        None => {
+            let signature = rhs_signature(private, nx, nu, false);
+            quote!(#signature { ::core::unimplemented!("this system failed to compile") })
+        }
+    };
+    quote! {
+        impl<T: #private::Real> #private::FirstOrderSystem<#nx, #nu> for #name<T> {
+            type Scalar = T;
+            const STATES: [&'static str; #nx] = [#(#states),*];
+            const INPUTS: [&'static str; #nu] = [#(#inputs),*];
+            #rhs
+        }
+    }
+}
+
+/// The inherent constant `OPERATION_COUNTS` of a generated struct: the size of every generated function.
+pub(crate) fn operation_counts(
+    private: &TokenStream,
+    counts: &[(&'static str, crate::program::OpCount)],
+) -> TokenStream {
+    let items = counts.iter().map(|(f, c)| {
+        let crate::program::OpCount { add, mul, div, neg, calls } = *c;
+        quote!(#private::OperationCount { function: #f, additions: #add, multiplications: #mul, divisions: #div, negations: #neg, calls: #calls })
+    });
+    let len = counts.len();
+    quote! {
+        /// The size of every generated function: arithmetic operations and function calls, a `sin`/`cos` pair of
+        /// one angle counted as one `sin_cos` call.
+        pub const OPERATION_COUNTS: [#private::OperationCount; #len] = [#(#items),*];
     }
 }

@@ -14,7 +14,7 @@ use super::check::Model;
 use super::system::System;
 use super::table::{Dims, Generated, Local, reserved, signature};
 use crate::emit::shell::Shell;
-use crate::emit::{Loads, SharedEmission, arg, block, rhs_signature};
+use crate::emit::{Loads, SharedEmission, arg, block};
 use crate::front::variables::Variables;
 use crate::program::{Builder, NodeId, OpCount};
 use crate::symbolic::{Names as _, Pool, Series, Var};
@@ -199,31 +199,18 @@ pub(crate) fn emit(
         let body = &emitted.body;
         Some(quote!(#[inline] #signature #body))
     });
-    let count_items = counts.iter().map(|(f, c)| {
-        let OpCount { add, mul, div, neg, calls } = *c;
-        quote!(#private::OperationCount { function: #f, additions: #add, multiplications: #mul, divisions: #div, negations: #neg, calls: #calls })
-    });
-    let count_len = counts.len();
+    let operation_counts = crate::emit::operation_counts(&private, &counts);
     // The phase-space dynamics of a classic system, u = τ; every other system gets its own from `emit_system`.
-    let rhs = rhs_signature(&private, nx, n, true);
     let first_order = (!extension.first_order).then(|| {
-        quote! {
-            impl<T: #private::Real> #private::FirstOrderSystem<#nx, #n> for #name<T> {
-                type Scalar = T;
-                const STATES: [&'static str; #nx] = [#(#state_names),*];
-                const INPUTS: [&'static str; #n] = [#(#input_names),*];
-
-                #[inline]
-                #rhs {
+        let body = quote! {
                     let _ = #t;
                     #private::check_finite("x", #x)?;
                     #private::check_finite("u", #u)?;
                     let (#q, #qd) = Self::split_state(#x);
                     let #qdd = <Self as #private::Lagrangian<#n>>::forward_dynamics(self, &#q, &#qd, #u)?;
                     #private::Ok(#private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#qd[#indices],)* #(#qdd[#indices],)*]])))
-                }
-            }
-        }
+        };
+        crate::emit::first_order_system(&private, name, (nx, n), (&state_names, &input_names), Some(body))
     });
     let extension_tokens = &extension.tokens;
 
@@ -241,9 +228,7 @@ pub(crate) fn emit(
             /// The names of the phase-space state's components: the coordinates, then their velocities.
             pub const STATES: [&'static str; #nx] = [#(#state_names),*];
 
-            /// The size of every generated function: arithmetic operations and function calls, a `sin`/`cos` pair of
-            /// one angle counted as one `sin_cos` call.
-            pub const OPERATION_COUNTS: [#private::OperationCount; #count_len] = [#(#count_items),*];
+            #operation_counts
         }
 
         impl<T: #private::Real> #name<T> {

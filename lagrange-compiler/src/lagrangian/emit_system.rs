@@ -21,7 +21,7 @@ use quote::quote;
 use super::check::Model;
 use super::system::System;
 use super::table::{Arg, Dims, Generated, Local, matrix, signature, vector};
-use crate::emit::{Loads, SharedEmission, rhs_signature};
+use crate::emit::{Loads, SharedEmission};
 use crate::front::variables::Variables;
 use crate::program::{Builder, Node, NodeId, OpCount, Program};
 use crate::symbolic::{Pool, Series, Var};
@@ -355,7 +355,6 @@ fn first_order_system(e: &Emitter<'_>, model: &Model<'_>, system: &System) -> To
         Arg::Qdd.ident(),
         Arg::Tau.ident(),
     );
-    let rhs = rhs_signature(&private, nx, nu, true);
     let acceleration = match &system.constraints {
         Some(c) => {
             let k = c.velocity.len();
@@ -374,20 +373,12 @@ fn first_order_system(e: &Emitter<'_>, model: &Model<'_>, system: &System) -> To
         }
     };
     let indices: Vec<usize> = (0..n).collect();
-    quote! {
-        impl<T: #private::Real> #private::FirstOrderSystem<#nx, #nu> for #name<T> {
-            type Scalar = T;
-            const STATES: [&'static str; #nx] = [#(#state_names),*];
-            const INPUTS: [&'static str; #nu] = [#(#input_names),*];
-
-            #[inline]
-            #rhs {
-                #private::check_finite("x", #x)?;
-                #private::check_finite("u", #u)?;
-                let (#q, #qd) = Self::split_state(#x);
-                let #qdd = #acceleration;
-                #private::Ok(#private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#qd[#indices],)* #(#qdd[#indices],)*]])))
-            }
-        }
-    }
+    let body = quote! {
+        #private::check_finite("x", #x)?;
+        #private::check_finite("u", #u)?;
+        let (#q, #qd) = Self::split_state(#x);
+        let #qdd = #acceleration;
+        #private::Ok(#private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#qd[#indices],)* #(#qdd[#indices],)*]])))
+    };
+    crate::emit::first_order_system(&private, name, (nx, nu), (&state_names, &input_names), Some(body))
 }

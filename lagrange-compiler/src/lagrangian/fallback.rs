@@ -7,7 +7,6 @@ use quote::quote;
 use super::check::{BodyItem, Model};
 use super::sections::Section;
 use super::table::{Dims, Generated, signature};
-use crate::emit::rhs_signature;
 use crate::emit::shell::Shell;
 use crate::front::variables::Variables;
 
@@ -132,15 +131,10 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
         }
     };
     let actuated = stubs(&mut Generated::ACTUATED.into_iter());
-    let rhs = rhs_signature(&private, nx, nu, false);
+    let first_order = crate::emit::first_order_system(&private, name, (nx, nu), (&states, &inputs), None);
     quote! {
         #lagrangian
-        impl<T: #private::Real> #private::FirstOrderSystem<#nx, #nu> for #name<T> {
-            type Scalar = T;
-            const STATES: [&'static str; #nx] = [#(#states),*];
-            const INPUTS: [&'static str; #nu] = [#(#inputs),*];
-            #rhs { #never }
-        }
+        #first_order
         impl<T: #private::Real> #private::Actuated<#n, #nx, #nu> for #name<T> {
             #actuated
         }
