@@ -18,6 +18,8 @@ pub mod prelude {
     pub use lagrange_runtime::{
         Actuated, Constrained, Hamiltonian, HamiltonianFlow, Linearize, SolveError, Stability, TimeVaryingLagrangian,
     };
+    // Hybrid systems: modes, guards, resets and impacts.
+    pub use lagrange_runtime::{Contact, HybridSystem, Impact, ResetMap, Transition, ZenoDetection, contact};
     // Long runs and stiff systems: the symplectic methods and their derivatives.
     pub use lagrange_runtime::{
         AutoSwitch, CanonicalIntegrator, GeneralizedLeapfrog, Linearized, Radau5, StormerVerlet, Variational,

@@ -156,6 +156,44 @@ pub enum IntegrationError {
         /// The largest entry of |M(q, t) − M(q₀, t₀)| relative to the largest entry of M(q₀, t₀).
         change: f64,
     },
+    /// The resets of a hybrid integration accumulate in finite time (Zeno behaviour): the intervals between the
+    /// latest jumps shrink geometrically, and the accumulation point they converge to lies within the span, so
+    /// integrating on would take unboundedly many jumps (a bouncing ball with restitution below 1).
+    #[error(
+        "Zeno behaviour in mode {mode}: {jumps} jumps by t = {t}, accumulating at t ≈ {accumulation} (jump intervals shrink geometrically)"
+    )]
+    Zeno {
+        /// The time of the latest jump.
+        t: f64,
+        /// The mode entered by the latest jump.
+        mode: usize,
+        /// The number of jumps made so far.
+        jumps: usize,
+        /// The estimated accumulation time t∞, from the ratio of the latest jump intervals.
+        accumulation: f64,
+    },
+    /// A hybrid integration needed more jumps than its limit allows.
+    #[error("too many jumps: the limit of {jumps} jumps was reached at t = {t} in mode {mode}")]
+    TooManyJumps {
+        /// The time of the jump that exceeded the limit.
+        t: f64,
+        /// The mode entered by that jump.
+        mode: usize,
+        /// The limit that was reached.
+        jumps: usize,
+    },
+    /// The reset map of a hybrid transition failed, or returned a state that is not finite.
+    #[error("the reset map of transition {transition} failed at t = {t} in mode {mode}")]
+    Reset {
+        /// The time of the jump.
+        t: f64,
+        /// The mode the jump leaves.
+        mode: usize,
+        /// The index of the transition.
+        transition: usize,
+        /// Why the reset failed.
+        source: DynamicsError,
+    },
     /// An argument or option was rejected before the integration started.
     #[error("invalid argument: {reason}")]
     InvalidArgument {
@@ -175,7 +213,10 @@ impl IntegrationError {
             | Self::TooManySteps { t, .. }
             | Self::NewtonNotConverged { t, .. }
             | Self::SingularNewtonMatrix { t, .. }
-            | Self::MassMatrixNotConstant { t, .. } => Some(t),
+            | Self::MassMatrixNotConstant { t, .. }
+            | Self::Zeno { t, .. }
+            | Self::TooManyJumps { t, .. }
+            | Self::Reset { t, .. } => Some(t),
             Self::InvalidArgument { .. } => None,
         }
     }

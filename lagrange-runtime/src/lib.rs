@@ -4,7 +4,8 @@
 //! [`FirstOrderSystem`] among them); the runtime integrates any [`FirstOrderSystem`] with explicit Euler,
 //! classical RK4, adaptive Dormand-Prince 5(4), the stiff Radau IIA of order 5 or an automatic switch between the
 //! last two, and a mechanical system in its canonical state with the symplectic [`Variational`],
-//! [`GeneralizedLeapfrog`] and [`StormerVerlet`]; it analyses a system ([`phase`], [`linearize`]) and, with the
+//! [`GeneralizedLeapfrog`] and [`StormerVerlet`], and a hybrid system through its guards, resets and impacts
+//! ([`hybrid`]); it analyses a system ([`phase`], [`linearize`]) and, with the
 //! `plot` feature, draws it as SVG or PNG files (the module `plot`). It never depends on the compiler.
 //!
 //! # Layout
@@ -18,6 +19,7 @@
 //! | `controller.rs` | the inputs the integrators evaluate at every stage: [`Controller`], [`feedback`] | [`controller`] |
 //! | `mechanics/` | [`FirstOrderSystem`], the Lagrangian traits, inputs, constraints, Hamiltonian, linearisation and stability, the derived equations | [`system`], [`time_varying`], [`actuated`], [`constrained`], [`hamilton`], [`linearize`], [`equations`] |
 //! | `integrate/` | the explicit, stiff and symplectic integrators, events, trajectories and [`IntegrationFailure`] | [`integrate`] |
+//! | `hybrid/` | hybrid automata: modes, guards, reset maps, impacts from the mass matrix, Zeno detection | [`hybrid`] |
 //! | `analysis/` | phase portraits, time series and divergence (`phase/`, one file a topic), discretisation and LQR (`lqr.rs`) | [`phase`], [`linearize`] |
 //! | `plot/` | pictures of the analysis (feature `plot`) | `plot` |
 //! | `control/` | kinematic control systems and differential games, which `control_system!` implements | [`kinematic`], [`game`] |
@@ -35,6 +37,7 @@ mod mechanics;
 
 pub mod controller;
 pub mod error;
+pub mod hybrid;
 pub mod integrate;
 pub mod linalg;
 #[cfg(feature = "plot")]
@@ -65,6 +68,9 @@ pub use equations::{Equation, Equations};
 pub use error::{DynamicsError, IntegrationError, SolveError};
 pub use game::{Game, Player, Strategy, strategy};
 pub use hamilton::{Hamiltonian, HamiltonianFlow};
+pub use hybrid::{
+    Contact, HybridFailure, HybridSystem, HybridTrajectory, Impact, ResetMap, Transition, ZenoDetection, contact,
+};
 pub use integrate::{
     AutoSwitch, CanonicalIntegrator, Crossing, Direction, DormandPrince, Euler, Event, EventIntegrator, EventSolution,
     FiniteDifferences, GeneralizedLeapfrog, IntegrationFailure, Integrator, JacobianSource, Linearized, NewtonOptions,

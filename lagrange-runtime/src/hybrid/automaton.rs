@@ -1,0 +1,255 @@
+//! The hybrid automaton: modes with their flows, transitions with a guard and a reset, and the integration through
+//! any number of jumps on the integrators' event location.
+
+use nalgebra::SVector;
+
+use crate::controller::Controller;
+use crate::error::IntegrationError;
+use crate::hybrid::reset::ResetMap;
+use crate::hybrid::trajectory::{HybridFailure, HybridTrajectory, Jump, Observation, Segment};
+use crate::hybrid::zeno::ZenoDetection;
+use crate::integrate::{Event, EventIntegrator};
+use crate::linalg::check_output;
+use crate::mechanics::system::FirstOrderSystem;
+use crate::scalar::{Real, to_f64};
+
+/// The default limit on the jumps of one hybrid integration.
+pub const DEFAULT_MAX_JUMPS: usize = 10_000;
+
+/// A transition of a hybrid automaton: in mode `from`, when the guard crosses zero in its direction, the state
+/// jumps to x⁺ = Δ(t, x⁻) and the flow continues in mode `to`.
+pub struct Transition<'a, T: Real, const NX: usize> {
+    /// The mode in which the guard is watched.
+    pub from: usize,
+    /// The mode entered by the jump.
+    pub to: usize,
+    /// The guard g(t, x), located like any event; its direction filters the crossings that fire (a falling guard
+    /// for a contact φ(q) ≥ 0). Whether it is terminal does not matter: a guard always stops the arc.
+    pub guard: Event<'a, T, NX>,
+    reset: Box<dyn ResetMap<T, NX> + 'a>,
+}
+
+impl<'a, T: Real, const NX: usize> Transition<'a, T, NX> {
+    /// A transition from mode `from` to mode `to` on `guard`, with the reset map `reset`.
+    pub fn new(from: usize, to: usize, guard: Event<'a, T, NX>, reset: impl ResetMap<T, NX> + 'a) -> Self {
+        Self { from, to, guard, reset: Box::new(reset) }
+    }
+
+    /// The reset map applied at time `t` to the state `x` on the guard.
+    ///
+    /// # Errors
+    /// As the reset map.
+    pub fn reset(&self, t: T, x: &SVector<T, NX>) -> Result<SVector<T, NX>, crate::error::DynamicsError> {
+        self.reset.reset(t, x)
+    }
+}
+
+impl<T: Real, const NX: usize> core::fmt::Debug for Transition<'_, T, NX> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Transition")
+            .field("from", &self.from)
+            .field("to", &self.to)
+            .field("guard", &self.guard)
+            .finish_non_exhaustive()
+    }
+}
+
+/// A hybrid automaton: one flow per mode, transitions between them, and events observed along the way.
+///
+/// Every mode's flow is a value of the same type `S`: the same generated system with other parameters, a system
+/// with a mode field, or an `enum` of generated systems whose [`FirstOrderSystem`] implementation dispatches on the
+/// variant. Modes are the indices into [`new`](Self::new)'s list.
+///
+/// [`integrate`](Self::integrate) integrates the flow of the current mode with an [`EventIntegrator`], its guards
+/// as terminal events; when one fires, it applies the reset at the located crossing and continues in the new mode,
+/// until the end of the span. Zeno behaviour ([`ZenoDetection`]) and more than [`max_jumps`](Self::max_jumps)
+/// jumps are errors, so the integration always ends.
+pub struct HybridSystem<'a, S, T: Real, const NX: usize> {
+    modes: Vec<S>,
+    transitions: Vec<Transition<'a, T, NX>>,
+    observed: Vec<Event<'a, T, NX>>,
+    zeno: ZenoDetection<T>,
+    max_jumps: usize,
+}
+
+impl<S, T: Real, const NX: usize> core::fmt::Debug for HybridSystem<'_, S, T, NX> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("HybridSystem")
+            .field("modes", &self.modes.len())
+            .field("transitions", &self.transitions)
+            .field("observed", &self.observed)
+            .field("zeno", &self.zeno)
+            .field("max_jumps", &self.max_jumps)
+            .finish()
+    }
+}
+
+impl<'a, S, T: Real, const NX: usize> HybridSystem<'a, S, T, NX> {
+    /// An automaton with the flows `modes` (mode `i` is the `i`-th) and no transitions yet.
+    pub fn new(modes: impl IntoIterator<Item = S>) -> Self {
+        Self {
+            modes: modes.into_iter().collect(),
+            transitions: Vec::new(),
+            observed: Vec::new(),
+            zeno: ZenoDetection::default(),
+            max_jumps: DEFAULT_MAX_JUMPS,
+        }
+    }
+
+    /// The automaton with one more transition; transitions are numbered in the order they are added.
+    #[must_use]
+    pub fn transition(mut self, transition: Transition<'a, T, NX>) -> Self {
+        self.transitions.push(transition);
+        self
+    }
+
+    /// The automaton with one more observed event, recorded in every mode and never stopping the integration;
+    /// observed events are numbered in the order they are added.
+    #[must_use]
+    pub fn observe(mut self, mut event: Event<'a, T, NX>) -> Self {
+        event.terminal = false;
+        self.observed.push(event);
+        self
+    }
+
+    /// The automaton with other options of Zeno detection.
+    #[must_use]
+    pub fn zeno(self, zeno: ZenoDetection<T>) -> Self {
+        Self { zeno, ..self }
+    }
+
+    /// The automaton with another limit on the jumps of one integration (default [`DEFAULT_MAX_JUMPS`]).
+    #[must_use]
+    pub fn max_jumps(self, max_jumps: usize) -> Self {
+        Self { max_jumps, ..self }
+    }
+
+    /// The flows, by mode.
+    #[must_use]
+    pub fn modes(&self) -> &[S] {
+        &self.modes
+    }
+
+    /// The transitions, in order.
+    #[must_use]
+    pub fn transitions(&self) -> &[Transition<'a, T, NX>] {
+        &self.transitions
+    }
+
+    /// Integrates from `x0` in mode `mode` at `span.0` to `span.1` with `method`, through every jump, with the
+    /// input u = `controller`(t, x) in every mode.
+    ///
+    /// Each arc is one [`EventIntegrator::integrate_with_events`] call on the current mode's flow, with the guards
+    /// of the transitions leaving that mode (terminal, in their directions) and the observed events. At the first
+    /// guard crossing, located on the method's continuous extension, the reset is applied to the located state and
+    /// the next arc starts there, at the same time. A guard that is zero at the start of an arc counts no crossing
+    /// there, so a state left on the guard by its reset does not fire again at once; a guard that fires in either
+    /// direction may still fire again as the state leaves it, which is why guards usually have a direction.
+    ///
+    /// # Errors
+    /// A [`HybridFailure`] with the hybrid trajectory up to the failure: [`IntegrationError::Zeno`] when the jumps
+    /// accumulate within the span, [`IntegrationError::TooManyJumps`] beyond the jump limit,
+    /// [`IntegrationError::Reset`] when a reset fails or returns a non-finite state, any error of the method in an
+    /// arc, and [`IntegrationError::InvalidArgument`] for a mode or a transition naming a mode that does not exist,
+    /// or invalid Zeno options.
+    pub fn integrate<I, C, const NU: usize>(
+        &self,
+        method: &I,
+        span: (T, T),
+        mode: usize,
+        x0: SVector<T, NX>,
+        mut controller: C,
+    ) -> Result<HybridTrajectory<T, NX>, HybridFailure<T, NX>>
+    where
+        I: EventIntegrator<T>,
+        S: FirstOrderSystem<NX, NU, Scalar = T>,
+        C: Controller<T, NX, NU>,
+    {
+        let mut trajectory = HybridTrajectory::default();
+        if let Err(reason) = self.check(mode) {
+            return Err(HybridFailure {
+                error: IntegrationError::InvalidArgument { reason },
+                mode,
+                partial: trajectory,
+            });
+        }
+        let dir = if span.1 < span.0 { -T::one() } else { T::one() };
+        let (mut t, mut x, mut mode) = (span.0, x0, mode);
+        let mut jump_times = Vec::new();
+        loop {
+            let leaving: Vec<usize> =
+                (0..self.transitions.len()).filter(|&i| self.transitions[i].from == mode).collect();
+            let events: Vec<Event<'_, T, NX>> = leaving
+                .iter()
+                .map(|&i| proxy(&self.transitions[i].guard, true))
+                .chain(self.observed.iter().map(|e| proxy(e, false)))
+                .collect();
+            let input = |t: T, x: &SVector<T, NX>| controller.input(t, x);
+            let solution = match method.integrate_with_events(&self.modes[mode], (t, span.1), x, input, &events) {
+                Ok(solution) => solution,
+                Err(failure) => {
+                    trajectory.segments.push(Segment { mode, trajectory: failure.partial });
+                    return Err(HybridFailure { error: failure.error, mode, partial: trajectory });
+                }
+            };
+            let observations = solution.crossings.iter().filter(|c| c.event >= leaving.len()).map(|c| Observation {
+                mode,
+                crossing: crate::integrate::Crossing { event: c.event - leaving.len(), ..c.clone() },
+            });
+            trajectory.observations.extend(observations);
+            let fired = solution.stopped_by.map(|k| (leaving[k], solution.terminal_crossing().cloned()));
+            trajectory.segments.push(Segment { mode, trajectory: solution.trajectory });
+            let Some((index, Some(crossing))) = fired else { return Ok(trajectory) };
+            let transition = &self.transitions[index];
+            let after = match transition.reset(crossing.t, &crossing.x).and_then(|x| check_output(&x).map(|()| x)) {
+                Ok(after) => after,
+                Err(source) => {
+                    let error = IntegrationError::Reset { t: to_f64(crossing.t), mode, transition: index, source };
+                    return Err(HybridFailure { error, mode, partial: trajectory });
+                }
+            };
+            trajectory.jumps.push(Jump {
+                t: crossing.t,
+                transition: index,
+                from: mode,
+                to: transition.to,
+                before: crossing.x,
+                after,
+            });
+            (t, x, mode) = (crossing.t, after, transition.to);
+            jump_times.push(t);
+            let jumps = jump_times.len();
+            if jumps > self.max_jumps {
+                let error = IntegrationError::TooManyJumps { t: to_f64(t), mode, jumps: self.max_jumps };
+                return Err(HybridFailure { error, mode, partial: trajectory });
+            }
+            if let Some(accumulation) = self.zeno.accumulation(&jump_times, dir, span.1) {
+                let error = IntegrationError::Zeno { t: to_f64(t), mode, jumps, accumulation: to_f64(accumulation) };
+                return Err(HybridFailure { error, mode, partial: trajectory });
+            }
+        }
+    }
+
+    /// Rejects an initial mode or a transition that names a mode that does not exist, and bad Zeno options.
+    fn check(&self, mode: usize) -> Result<(), &'static str> {
+        let modes = self.modes.len();
+        if mode >= modes {
+            return Err("the initial mode does not exist");
+        }
+        if self.transitions.iter().any(|t| t.from >= modes || t.to >= modes) {
+            return Err("a transition names a mode that does not exist");
+        }
+        if !self.zeno.is_valid() {
+            return Err("Zeno detection needs a window of at least 1, a ratio in (0, 1) and a positive agreement");
+        }
+        Ok(())
+    }
+}
+
+/// An event that evaluates `event`, in its direction, terminal or not as asked.
+fn proxy<'e, T: Real, const NX: usize>(event: &'e Event<'_, T, NX>, terminal: bool) -> Event<'e, T, NX> {
+    let mut proxy = Event::new(move |t, x: &SVector<T, NX>| event.value(t, x));
+    proxy.direction = event.direction;
+    proxy.terminal = terminal;
+    proxy
+}
