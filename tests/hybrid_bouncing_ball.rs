@@ -46,7 +46,7 @@ fn bouncing<'a>(
     ball: &'a Ball,
     impact: &'a Impact<'a, Ball, impl Contact<f64, 1, 1>, f64, 1, 1>,
 ) -> HybridSystem<'a, Ball, f64, 2> {
-    HybridSystem::new([ball.clone()])
+    HybridSystem::new([*ball])
         .transition(Transition::new(0, 0, impact.guard(0), impact))
         .observe(Event::new(|_t, x: &Vector2<f64>| x[1]).falling().named("apex"))
 }
@@ -170,7 +170,7 @@ fn modes_switch_and_the_sequence_is_recorded() {
     let impact = with_restitution(&moon, 0.5);
     let half = Event::new(|_t, x: &Vector2<f64>| x[0] - 0.5).falling();
     let up = Event::new(|_t, x: &Vector2<f64>| x[0] - 0.5).rising();
-    let system = HybridSystem::new([earth, moon.clone()])
+    let system = HybridSystem::new([earth, moon])
         .transition(Transition::new(0, 1, half, Identity))
         .transition(Transition::new(1, 1, impact.guard(0), &impact))
         .transition(Transition::new(1, 0, up, Identity));
@@ -199,7 +199,7 @@ fn bad_arguments_and_failing_resets_are_errors() {
     let failure = system.integrate(&tight(), (0.0, 1.0), 3, Vector2::new(H0, 0.0), ZeroInput).unwrap_err();
     assert!(matches!(failure.error, IntegrationError::InvalidArgument { .. }) && failure.partial.segments.is_empty());
     let nan = |_t: f64, x: &Vector2<f64>| Vector2::new(x[0], f64::NAN);
-    let system = HybridSystem::new([ball.clone()]).transition(Transition::new(0, 0, impact.guard(0), nan));
+    let system = HybridSystem::new([ball]).transition(Transition::new(0, 0, impact.guard(0), nan));
     let failure = system.integrate(&tight(), (0.0, 2.0), 0, Vector2::new(H0, 0.0), ZeroInput).unwrap_err();
     let IntegrationError::Reset { t, mode: 0, transition: 0, .. } = failure.error else { panic!("{}", failure.error) };
     assert!((t - first_bounce().0).abs() < 1e-14);

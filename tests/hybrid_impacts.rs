@@ -57,7 +57,7 @@ fn an_impact_on_a_slope_keeps_the_momentum_along_it() {
 fn a_bounce_on_the_slope_in_a_hybrid_integration() {
     let mass = PointMass::new();
     let impact = Impact::new(&mass, slope(), 0.6).unwrap();
-    let system = HybridSystem::new([mass.clone()]).transition(Transition::new(0, 0, impact.guard(0), &impact));
+    let system = HybridSystem::new([mass]).transition(Transition::new(0, 0, impact.guard(0), &impact));
     // Dropped from rest at height 1 above the slope's point at x = 0: it lands at the origin after √(2/g).
     let x0 = Vector4::new(0.0, 1.0, 0.0, 0.0);
     let t1 = (2.0 / mass.g).sqrt();

@@ -11,6 +11,8 @@
 //! interval below the resolution of the time (64ε·max(|t|, 1)), after at least two jumps, is Zeno at once with the
 //! estimate t∞ = t, and the hybrid integration's jump limit ends any other run of jumps.
 
+use core::cmp::Ordering;
+
 use crate::scalar::{Real, constant, epsilon};
 
 /// The options of Zeno detection; [`Default`] detects the geometric accumulation of a bouncing ball after six
@@ -61,8 +63,8 @@ impl<T: Real> ZenoDetection<T> {
         for i in (first + 2)..n {
             let (previous, interval) = ((times[i - 1] - times[i - 2]).abs(), (times[i] - times[i - 1]).abs());
             let ratio = interval / previous;
-            // NaN (0/0) compares false and is rejected with ratios near or above 1.
-            if !(ratio <= self.max_ratio) {
+            // NaN (0/0) is unordered and rejected with the ratios near or above 1.
+            if !matches!(ratio.partial_cmp(&self.max_ratio), Some(Ordering::Less | Ordering::Equal)) {
                 return None;
             }
             estimates.push(times[i] + dir * interval * ratio / (T::one() - ratio));
