@@ -91,21 +91,7 @@ impl<T: Real, const NX: usize> HybridTrajectory<T, NX> {
     /// The work of all segments together.
     #[must_use]
     pub fn stats(&self) -> Stats {
-        self.segments.iter().fold(Stats::default(), |sum, s| add(sum, s.trajectory.stats))
-    }
-}
-
-/// The field-wise sum of two work statistics.
-fn add(a: Stats, b: Stats) -> Stats {
-    Stats {
-        rhs_evaluations: a.rhs_evaluations + b.rhs_evaluations,
-        accepted_steps: a.accepted_steps + b.accepted_steps,
-        rejected_steps: a.rejected_steps + b.rejected_steps,
-        jacobian_evaluations: a.jacobian_evaluations + b.jacobian_evaluations,
-        factorizations: a.factorizations + b.factorizations,
-        newton_iterations: a.newton_iterations + b.newton_iterations,
-        stiff_steps: a.stiff_steps + b.stiff_steps,
-        method_switches: a.method_switches + b.method_switches,
+        self.segments.iter().fold(Stats::default(), |sum, s| sum + s.trajectory.stats)
     }
 }
 

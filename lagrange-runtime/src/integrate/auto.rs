@@ -125,7 +125,7 @@ impl<T: Real> AutoSwitch<T> {
                 let switched = phase.stiff >= self.stiff_verdicts;
                 (stats, result, switched)
             };
-            total = add(total, stats);
+            total = total + stats;
             if result.is_err() || !switched {
                 return finish(trajectory, total, result);
             }
@@ -152,20 +152,6 @@ impl<T: Real> Integrator<T> for AutoSwitch<T> {
         C: Controller<T, NX, NU>,
     {
         self.integrate_with(system, span, x0, controller, FiniteDifferences)
-    }
-}
-
-/// The work of two phases together.
-fn add(a: Stats, b: Stats) -> Stats {
-    Stats {
-        rhs_evaluations: a.rhs_evaluations + b.rhs_evaluations,
-        accepted_steps: a.accepted_steps + b.accepted_steps,
-        rejected_steps: a.rejected_steps + b.rejected_steps,
-        jacobian_evaluations: a.jacobian_evaluations + b.jacobian_evaluations,
-        factorizations: a.factorizations + b.factorizations,
-        newton_iterations: a.newton_iterations + b.newton_iterations,
-        stiff_steps: a.stiff_steps + b.stiff_steps,
-        method_switches: a.method_switches + b.method_switches,
     }
 }
 

@@ -30,6 +30,24 @@ pub struct Stats {
     pub method_switches: usize,
 }
 
+impl core::ops::Add for Stats {
+    type Output = Stats;
+
+    /// The work of two integrations together (the phases of an automatic switch, the arcs of a hybrid system).
+    fn add(self, other: Stats) -> Stats {
+        Stats {
+            rhs_evaluations: self.rhs_evaluations + other.rhs_evaluations,
+            accepted_steps: self.accepted_steps + other.accepted_steps,
+            rejected_steps: self.rejected_steps + other.rejected_steps,
+            jacobian_evaluations: self.jacobian_evaluations + other.jacobian_evaluations,
+            factorizations: self.factorizations + other.factorizations,
+            newton_iterations: self.newton_iterations + other.newton_iterations,
+            stiff_steps: self.stiff_steps + other.stiff_steps,
+            method_switches: self.method_switches + other.method_switches,
+        }
+    }
+}
+
 /// A solution sampled at increasing (or, for a reversed span, decreasing) times.
 ///
 /// `times[i]` is the time of `states[i]`; both vectors always have the same length. An integration stores the
