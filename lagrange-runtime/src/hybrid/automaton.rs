@@ -146,6 +146,11 @@ impl<'a, S, T: Real, const NX: usize> HybridSystem<'a, S, T, NX> {
     /// there, so a state left on the guard by its reset does not fire again at once; a guard that fires in either
     /// direction may still fire again as the state leaves it, which is why guards usually have a direction.
     ///
+    /// A reset that leaves the state on its guard with the flow pushing into it (a plastic impact of a ball at
+    /// rest on the ground) is a contact that persists, not a jump: give it a transition to a mode that holds the
+    /// contact as a constraint. Without one, the next arc starts with the guard at rounding level and fails, chatters
+    /// into the jump limit, or passes through the guard, depending on the sign of that rounding.
+    ///
     /// # Errors
     /// A [`HybridFailure`] with the hybrid trajectory up to the failure: [`IntegrationError::Zeno`] when the jumps
     /// accumulate within the span, [`IntegrationError::TooManyJumps`] beyond the jump limit,
