@@ -1,7 +1,7 @@
 //! A bouncing ball with restitution e as a hybrid system, against its closed form: the bounce times tₖ, the apex
 //! heights hₖ = e²ᵏ h₀, the kinetic energy lost at each bounce (the fraction 1 − e²), and the Zeno accumulation time
 //! t∞ = t₁ + 2 e v₁ / (g (1 − e)) reported as an error, never a hang; the jump limit, mode switches and the errors
-//! of bad arguments and failing resets.
+//! of bad arguments and failing resets; the same bounces with fixed-step RK4.
 //!
 //! Between bounces the motion is a parabola, which Dormand-Prince integrates exactly up to rounding (its order is
 //! above 2), so the bounce times are located on the dense output to a few ulps.
@@ -204,4 +204,21 @@ fn bad_arguments_and_failing_resets_are_errors() {
     let IntegrationError::Reset { t, mode: 0, transition: 0, .. } = failure.error else { panic!("{}", failure.error) };
     assert!((t - first_bounce().0).abs() < 1e-14);
     assert_eq!(failure.partial.segments.len(), 1);
+}
+
+#[test]
+fn fixed_step_rk4_locates_the_bounces_on_its_hermite_interpolant() {
+    // RK4 and its cubic Hermite interpolant are exact on a parabola too, so its bounce times are as accurate.
+    let ball = Ball::new();
+    let e = 0.8;
+    let impact = with_restitution(&ball, e);
+    let end = bounce_time(e, 8) + 0.5 * (bounce_time(e, 9) - bounce_time(e, 8));
+    let rk4 = Rk4::new(0.01);
+    let solution = bouncing(&ball, &impact).integrate(&rk4, (0.0, end), 0, Vector2::new(H0, 0.0), ZeroInput).unwrap();
+    let times = solution.jump_times();
+    assert_eq!(times.len(), 8);
+    for (k, t) in times.iter().enumerate() {
+        let exact = bounce_time(e, k + 1);
+        assert!((t - exact).abs() < 1e-12 * exact, "bounce {}: {t} vs {exact}", k + 1);
+    }
 }
