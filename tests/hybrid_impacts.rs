@@ -118,3 +118,55 @@ fn a_corner_contact_stops_or_reverses_a_point_mass() {
     let err = impact_velocity(&mass, &twice, 0.5, &q, &v).unwrap_err();
     assert!(matches!(err, DynamicsError::DependentConstraints { constraint: 1, .. }), "{err}");
 }
+
+lagrangian! {
+    /// The point mass with the slope declared as its contact: φ(q) = n·q, with J = ∂φ/∂q derived.
+    pub struct PointMassOnSlope {
+        coordinates: [x, y],
+        parameters: [m = 2.0, g = 9.81, alpha = 0.3],
+        kinetic: m / 2.0 * (dot(x).powi(2) + dot(y).powi(2)),
+        potential: m * g * y,
+        contacts: [-sin(alpha) * x + cos(alpha) * y],
+    }
+}
+
+lagrangian! {
+    /// The double pendulum of tests/common/systems.rs with its tip's height above a floor at y = −h as a contact.
+    pub struct PendulumOverFloor {
+        coordinates: [th1, th2],
+        parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81, h = 1.5],
+        let x1 = l1 * sin(th1);
+        let y1 = -l1 * cos(th1);
+        let x2 = x1 + l2 * sin(th2);
+        let y2 = y1 - l2 * cos(th2);
+        kinetic: m1 / 2.0 * (dot(x1).powi(2) + dot(y1).powi(2)) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
+        potential: g * (m1 * y1 + m2 * y2),
+        contacts: [y2 + h],
+    }
+}
+
+#[test]
+fn a_declared_contact_is_the_hand_written_one() {
+    // The generated gap and Jacobian against the slope written above, and the same impact.
+    let declared = PointMassOnSlope::new();
+    let (q, v) = (Vector2::new(1.0, ALPHA.tan() + 0.2), Vector2::new(1.5, -4.0));
+    assert!((declared.gap(&q)[0] - normal().dot(&q)).abs() < 1e-15);
+    assert!((Contact::jacobian(&declared, &q) - normal().transpose()).norm() < 1e-15);
+    let by_hand = impact_velocity(&PointMass::new(), &slope(), 0.6, &q, &v).unwrap();
+    let generated = impact_velocity(&declared, &declared, 0.6, &q, &v).unwrap();
+    assert!((by_hand.qd - generated.qd).norm() < 1e-14 && (by_hand.impulse - generated.impulse).norm() < 1e-13);
+
+    // The tip's Jacobian, derived, against central differences of the derived gap.
+    let pendulum = PendulumOverFloor::new();
+    let q = Vector2::new(0.4, -1.2);
+    let j = Contact::jacobian(&pendulum, &q);
+    for k in 0..2 {
+        let mut dq = Vector2::zeros();
+        dq[k] = 1e-6;
+        let numeric = (pendulum.gap(&(q + dq))[0] - pendulum.gap(&(q - dq))[0]) / 2e-6;
+        assert!((j[(0, k)] - numeric).abs() < 1e-8, "∂φ/∂q{k}: {} vs {numeric}", j[(0, k)]);
+    }
+    // With the tip at the floor, the gap is zero: l1 cos th1 + l2 cos th2 = h.
+    let at_floor = Vector2::new(0.0, (pendulum.h - pendulum.l1).acos());
+    assert!(pendulum.gap(&at_floor)[0].abs() < 1e-15);
+}

@@ -13,6 +13,7 @@ fn subject(section: Section) -> &'static str {
         Section::Dissipation => "the dissipation function",
         Section::Constraints => "a holonomic constraint",
         Section::VelocityConstraints => "a velocity constraint",
+        Section::Contacts => "a contact",
         _ => "this expression",
     }
 }
@@ -31,6 +32,7 @@ pub(super) fn check_dependences(section: Section, value: &Lowered, cx: &Ctxt) {
             | Section::Dissipation
             | Section::Constraints
             | Section::VelocityConstraints
+            | Section::Contacts
     );
     if forbids_inputs && let Some(w) = &value.input {
         cx.error(
@@ -62,6 +64,20 @@ pub(super) fn check_dependences(section: Section, value: &Lowered, cx: &Ctxt) {
                     format!(
                         "a holonomic constraint must not depend on velocities{}: `constraints` restrict positions, \
                          φ(q, t) = 0; a condition on velocities belongs in `velocity_constraints`",
+                        through(w)
+                    ),
+                );
+            }
+        }
+        Section::Contacts => {
+            // A contact's gap is a function of the configuration: the impact map reads φ(q) and J(q) = ∂φ/∂q.
+            let found = [(&value.velocity, "velocities"), (&value.time, "time `t`")];
+            if let Some((Some(w), what)) = found.into_iter().find(|(w, _)| w.is_some()) {
+                cx.error(
+                    w.span,
+                    format!(
+                        "a contact must not depend on {what}{}: `contacts` lists gaps φ(q) ≥ 0 of the coordinates \
+                         alone, such as `contacts: [y]` for a floor at y = 0",
                         through(w)
                     ),
                 );

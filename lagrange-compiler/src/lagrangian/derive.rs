@@ -69,6 +69,10 @@ pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System
         Some(l) => l.series()?,
         None => Vec::new(),
     };
+    let contacts = match list(Section::Contacts) {
+        Some(l) => Some(contact_gaps(&mut pool, n, l, cx)?),
+        None => None,
+    };
     let power = match (model.sections.contains(&Section::Power), find(Section::Power)) {
         (true, None) => return None,
         (_, found) => found.map(|s| s.3.series.clone()),
@@ -144,7 +148,7 @@ pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System
     } else {
         model.coordinates.iter().map(|c| format!("tau_{}", c.name)).collect()
     };
-    Some((pool, System { derived, forces, constraints, analysis, inputs }))
+    Some((pool, System { derived, forces, constraints, analysis, inputs, contacts }))
 }
 
 /// Rejects a mass matrix that is constant (no coordinate, no time) and not positive definite at the parameters'
@@ -195,4 +199,37 @@ fn check_constant_mass(
             l[i][j] = (m[i][j] - (0..j).map(|k| l[i][k] * l[j][k] * d[k]).sum::<f64>()) / d[j];
         }
     }
+}
+
+/// The gaps of `contacts: [...]` and their Jacobian; a gap that depends on no coordinate is reported at its entry.
+fn contact_gaps(
+    pool: &mut Pool,
+    n: usize,
+    list: &super::lower::LoweredList<'_>,
+    cx: &Ctxt,
+) -> Option<super::system::Contacts> {
+    let gap = list.series()?;
+    let mut jacobian = Vec::with_capacity(gap.len());
+    let mut ok = true;
+    for (phi, (expr, _)) in gap.iter().zip(&list.entries) {
+        if !pool.depends_on_any(phi, |v| matches!(v, Var::Coord(_))) {
+            cx.error_spanned_by(
+                crate::front::depth::spanning(expr),
+                "this contact depends on no coordinate, so nothing can ever touch: write the gap φ(q) ≥ 0 as an \
+                 expression of the coordinates, such as `contacts: [y]` for a floor at y = 0",
+            );
+            ok = false;
+            continue;
+        }
+        let row: Result<Vec<Series>, _> =
+            (0..n).map(|k| pool.diff(phi, Var::Coord(u16::try_from(k).unwrap_or(u16::MAX)))).collect();
+        match row {
+            Ok(row) => jacobian.push(row),
+            Err(e) => {
+                cx.error_spanned_by(crate::front::depth::spanning(expr), format!("the derivation stopped: {e}"));
+                ok = false;
+            }
+        }
+    }
+    ok.then_some(super::system::Contacts { gap, jacobian })
 }

@@ -85,7 +85,7 @@ pub(crate) fn emit(
     let names =
         Names { krate: krate.clone(), parameters: model.parameters.iter().map(|p| &p.decl.name).collect(), variables };
     let n = derived.n;
-    let dims = Dims { n, nu: system.forces.inputs, k: 0 };
+    let dims = Dims { n, nu: system.forces.inputs, k: 0, c: 0 };
     let private = quote!(#krate::__private);
     let name = &model.decl.name;
     let vector = quote!(#private::SVector<T, #n>);

@@ -63,6 +63,10 @@ pub(super) fn plan(pool: &Pool, system: &System) -> Plan {
     if derived.time_varying {
         plan.add(G::ExplicitMomentumRate, derived.explicit_time.iter().cloned());
     }
+    if let Some(contacts) = &system.contacts {
+        plan.add(G::ContactGap, contacts.gap.iter().cloned());
+        plan.add(G::ContactJacobian, contacts.jacobian.iter().flatten().cloned());
+    }
     match &system.constraints {
         None => {
             let analysis = system.analysis.as_ref().expect("a system without constraints has its analysis");
@@ -213,7 +217,8 @@ pub(super) fn emit_system(
     let derived = &system.derived;
     let (n, nu) = (derived.n, system.forces.inputs);
     let k = system.constraints.as_ref().map_or(0, |c| c.velocity.len());
-    let dims = Dims { n, nu, k };
+    let c = system.contacts.as_ref().map_or(0, |c| c.gap.len());
+    let dims = Dims { n, nu, k, c };
     let nx = 2 * n;
     let coordinate_list = quote!([#(#coordinates),*]);
     // Every planned function of a trait, its signature from the table and its body from the shared program.
@@ -287,6 +292,15 @@ pub(super) fn emit_system(
                 }
             });
         }
+    }
+
+    if system.contacts.is_some() {
+        let contact = functions(&Generated::CONTACT);
+        tokens.extend(quote! {
+            impl<T: #private::Real> #private::Contact<T, #n, #c> for #name<T> {
+                #contact
+            }
+        });
     }
 
     let first_order = !system.is_classic();

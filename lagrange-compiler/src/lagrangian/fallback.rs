@@ -70,7 +70,7 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
     let variables = Variables::new(&names, &[], &inputs);
     let states = variables.states();
     let nu = inputs.len();
-    let (mut time_varying, mut constraints) = (false, 0usize);
+    let (mut time_varying, mut constraints, mut contacts) = (false, 0usize, 0usize);
     for item in &model.body {
         match item {
             BodyItem::Let(l) => time_varying |= mentions_time(quote::ToTokens::to_token_stream(&l.expr)),
@@ -80,11 +80,12 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
             BodyItem::List { section: Section::Constraints | Section::VelocityConstraints, exprs, .. } => {
                 constraints += exprs.len();
             }
+            BodyItem::List { section: Section::Contacts, exprs, .. } => contacts = exprs.len(),
             BodyItem::Expr { .. } | BodyItem::List { .. } => {}
         }
     }
     let never = quote!(::core::unimplemented!("this system failed to compile"));
-    let dims = Dims { n, nu, k: constraints };
+    let dims = Dims { n, nu, k: constraints, c: contacts };
     // Every function of a trait from the one table, forward and inverse dynamics too (the trait's defaults
     // would do, but the stub need not know which have one).
     let stubs = |functions: &mut dyn Iterator<Item = Generated>| -> TokenStream {
@@ -131,6 +132,10 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
         }
     };
     let actuated = stubs(&mut Generated::ACTUATED.into_iter());
+    let contact = (contacts > 0).then(|| {
+        let functions = stubs(&mut Generated::CONTACT.into_iter());
+        quote!(impl<T: #private::Real> #private::Contact<T, #n, #contacts> for #name<T> { #functions })
+    });
     let first_order = crate::emit::first_order_system(&private, name, (nx, nu), (&states, &inputs), None);
     quote! {
         #lagrangian
@@ -139,6 +144,7 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
             #actuated
         }
         #analysis
+        #contact
     }
 }
 

@@ -29,6 +29,8 @@ pub(crate) enum Section {
     VelocityConstraints,
     /// `baumgarte: expr`, the rate ω of Baumgarte's stabilisation of the constraints.
     Baumgarte,
+    /// `contacts: [phi1, ...]`, unilateral contacts φ(q) ≥ 0, for impacts (`hybrid::Contact`).
+    Contacts,
 }
 
 impl Vocabulary for Section {
@@ -45,6 +47,7 @@ impl Vocabulary for Section {
         Section::Constraints,
         Section::VelocityConstraints,
         Section::Baumgarte,
+        Section::Contacts,
     ];
     const BODY_EXAMPLE: &'static str = "coordinates: [...], ...";
     const ITEM_EXAMPLE: &'static str = "`kinetic: <expression>`";
@@ -62,6 +65,7 @@ impl Vocabulary for Section {
             Section::Constraints => "constraints",
             Section::VelocityConstraints => "velocity_constraints",
             Section::Baumgarte => "baumgarte",
+            Section::Contacts => "contacts",
         }
     }
 
@@ -69,7 +73,9 @@ impl Vocabulary for Section {
         match self {
             Section::Coordinates | Section::Inputs => ValueKind::Names,
             Section::Parameters => ValueKind::Params,
-            Section::Forces | Section::Constraints | Section::VelocityConstraints => ValueKind::Exprs,
+            Section::Forces | Section::Constraints | Section::VelocityConstraints | Section::Contacts => {
+                ValueKind::Exprs
+            }
             Section::Kinetic | Section::Potential | Section::Dissipation | Section::Power | Section::Baumgarte => {
                 ValueKind::Expr
             }
@@ -93,6 +99,7 @@ impl Vocabulary for Section {
             Section::Constraints => "the holonomic constraints",
             Section::VelocityConstraints => "the velocity constraints",
             Section::Baumgarte => "the Baumgarte stabilisation rate",
+            Section::Contacts => "the unilateral contacts",
         }
     }
 
@@ -105,6 +112,7 @@ impl Vocabulary for Section {
                 | Section::Forces
                 | Section::Constraints
                 | Section::VelocityConstraints
+                | Section::Contacts
         )
     }
 
@@ -121,6 +129,7 @@ impl Vocabulary for Section {
             Section::Constraints => "constraints: [x.powi(2) + y.powi(2) - l.powi(2)],",
             Section::VelocityConstraints => "velocity_constraints: [dot(x) * sin(theta) - dot(y) * cos(theta)],",
             Section::Baumgarte => "baumgarte: 10.0,",
+            Section::Contacts => "contacts: [y],",
         }
     }
 }

@@ -18,6 +18,16 @@ pub(crate) struct System {
     pub analysis: Option<Analysis>,
     /// The names of the inputs: the declared ones, or `tau_<coordinate>`.
     pub inputs: Vec<String>,
+    /// The unilateral contacts φ(q) ≥ 0 and their Jacobian ∂φ/∂q (by rows), when the declaration has any.
+    pub contacts: Option<Contacts>,
+}
+
+/// The gaps of a declaration's contacts and their Jacobian, for impacts.
+pub(crate) struct Contacts {
+    /// φ(q), one per contact.
+    pub gap: Vec<crate::symbolic::Series>,
+    /// ∂φ/∂q, one row per contact.
+    pub jacobian: Vec<Vec<crate::symbolic::Series>>,
 }
 
 impl System {

@@ -28,6 +28,8 @@ pub(super) enum Trait {
     Constrained,
     /// `VariationalDerivatives<N, NX, NU>`.
     VariationalDerivatives,
+    /// `hybrid::Contact<T, N, C>`, of a declaration with `contacts`.
+    Contact,
 }
 
 /// A generated function of a runtime trait.
@@ -65,6 +67,8 @@ pub(super) enum Generated {
     ConstrainedDynamics,
     MomentumJacobian,
     CanonicalForceJacobians,
+    ContactGap,
+    ContactJacobian,
 }
 
 /// An argument of a generated function, named as in the runtime's traits.
@@ -95,6 +99,8 @@ pub(super) enum Dim {
     Nu,
     /// `K`, the number of constraints.
     K,
+    /// `C`, the number of contacts.
+    C,
 }
 
 /// The shape of a function's result.
@@ -206,6 +212,9 @@ impl Generated {
     /// The functions of `VariationalDerivatives`.
     pub(super) const VARIATIONAL: [Generated; 2] = [Generated::MomentumJacobian, Generated::CanonicalForceJacobians];
 
+    /// The functions of `Contact`.
+    pub(super) const CONTACT: [Generated; 2] = [Generated::ContactGap, Generated::ContactJacobian];
+
     /// The functions of the Lagrangian trait a system implements, in the order of the trait.
     pub(super) fn in_lagrangian(time_varying: bool) -> impl Iterator<Item = Generated> {
         Generated::LAGRANGIAN.into_iter().filter(move |f| time_varying || *f != Generated::ExplicitMomentumRate)
@@ -223,6 +232,8 @@ impl Generated {
             Trait::Constrained
         } else if Generated::VARIATIONAL.contains(&self) {
             Trait::VariationalDerivatives
+        } else if Generated::CONTACT.contains(&self) {
+            Trait::Contact
         } else {
             Trait::Lagrangian
         }
@@ -262,6 +273,8 @@ impl Generated {
             Generated::ConstrainedDynamics => "constrained_dynamics",
             Generated::MomentumJacobian => "momentum_jacobian",
             Generated::CanonicalForceJacobians => "canonical_force_jacobians",
+            Generated::ContactGap => "gap",
+            Generated::ContactJacobian => "jacobian",
         }
     }
 
@@ -269,7 +282,11 @@ impl Generated {
     pub(super) fn args(self) -> &'static [Arg] {
         use Arg::{Q, Qd, Qdd, Tau, Time, U};
         match self {
-            Generated::MassMatrix | Generated::Gravity | Generated::PotentialEnergy => &[Q],
+            Generated::MassMatrix
+            | Generated::Gravity
+            | Generated::PotentialEnergy
+            | Generated::ContactGap
+            | Generated::ContactJacobian => &[Q],
             Generated::InverseDynamics => &[Q, Qd, Qdd],
             Generated::ForwardDynamics => &[Q, Qd, Tau],
             Generated::CoriolisMatrix
@@ -308,6 +325,8 @@ impl Generated {
                 Shape::Matrix(N, N)
             }
             Generated::CanonicalForceJacobians => Shape::CanonicalForceJacobians,
+            Generated::ContactGap => Shape::Vector(Dim::C),
+            Generated::ContactJacobian => Shape::Matrix(Dim::C, N),
             Generated::Dissipation
             | Generated::KineticEnergy
             | Generated::PotentialEnergy
@@ -369,6 +388,8 @@ pub(super) struct Dims {
     pub(super) nu: usize,
     /// The number of constraints.
     pub(super) k: usize,
+    /// The number of contacts.
+    pub(super) c: usize,
 }
 
 impl Dims {
@@ -377,6 +398,7 @@ impl Dims {
             Dim::N => self.n,
             Dim::Nu => self.nu,
             Dim::K => self.k,
+            Dim::C => self.c,
         }
     }
 }
