@@ -251,6 +251,20 @@ impl Lowerer<'_, '_, '_> {
         }
     }
 
+    /// sinh, cosh or tanh of `x`: (eˣ ∓ e⁻ˣ)/2, and their ratio.
+    fn hyperbolic(&mut self, function: Function, x: &Series) -> Result<Series, SymError> {
+        let plus = self.pool.exp(x)?;
+        let minus = self.pool.exp(&self.pool.neg(x))?;
+        let half = Coeff::ratio(1, 2).unwrap_or_else(|| Coeff::float(0.5));
+        let sinh = self.pool.scale(&self.pool.sub(&plus, &minus), half);
+        let cosh = self.pool.scale(&self.pool.add(&plus, &minus), half);
+        match function {
+            Function::Sinh => Ok(sinh),
+            Function::Cosh => Ok(cosh),
+            _ => self.pool.div(&sinh, &cosh),
+        }
+    }
+
     fn call(&mut self, call: &ExprCall) -> Option<Lowered> {
         let Expr::Path(ExprPath { path, qself: None, .. }) = &*call.func else {
             self.cx.error_spanned_by(&call.func, "unsupported call: expected a function name such as `sin`");
@@ -417,6 +431,8 @@ impl Lowerer<'_, '_, '_> {
             Function::Exp => self.pool.exp(&x.series),
             Function::Ln => self.pool.ln(&x.series),
             Function::Sqrt => self.pool.sqrt(&x.series),
+            // The hyperbolic functions through the exponential, whose derivatives and simplification the engine has.
+            Function::Sinh | Function::Cosh | Function::Tanh => self.hyperbolic(function, &x.series),
             Function::Powf => {
                 let y = y??;
                 let deps = Deps::of(&x).or(Deps::of(&y));

@@ -15,6 +15,12 @@ pub(crate) enum Function {
     Ln,
     /// `sqrt(x)`.
     Sqrt,
+    /// `sinh(x)`, (eˣ − e⁻ˣ)/2.
+    Sinh,
+    /// `cosh(x)`, (eˣ + e⁻ˣ)/2.
+    Cosh,
+    /// `tanh(x)`, sinh x / cosh x.
+    Tanh,
     /// `powi(x, n)` or `x.powi(n)` with an integer literal `n`.
     Powi,
     /// `powf(x, y)` or `x.powf(y)`.
@@ -25,13 +31,16 @@ pub(crate) enum Function {
 
 impl Function {
     /// Every function.
-    pub(crate) const ALL: [Function; 9] = [
+    pub(crate) const ALL: [Function; 12] = [
         Function::Sin,
         Function::Cos,
         Function::Tan,
         Function::Exp,
         Function::Ln,
         Function::Sqrt,
+        Function::Sinh,
+        Function::Cosh,
+        Function::Tanh,
         Function::Powi,
         Function::Powf,
         Function::Dot,
@@ -47,6 +56,9 @@ impl Function {
             Function::Exp => "exp",
             Function::Ln => "ln",
             Function::Sqrt => "sqrt",
+            Function::Sinh => "sinh",
+            Function::Cosh => "cosh",
+            Function::Tanh => "tanh",
             Function::Powi => "powi",
             Function::Powf => "powf",
             Function::Dot => "dot",
