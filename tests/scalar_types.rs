@@ -151,6 +151,55 @@ fn f32_rk4_integrates_and_tracks_f64() {
     assert!((e1 - e0).abs() <= 1e-5 * e0.abs().max(1.0), "f32 energy drift {e0} -> {e1}");
 }
 
+/// Every adaptive method rejects, before its first evaluation, tolerances that `f32` cannot resolve.
+#[test]
+fn f32_tolerances_below_precision_are_rejected_by_every_adaptive_method() {
+    let system = DoublePendulumRelative::<f32>::default();
+    let x0 = DoublePendulumRelative::<f32>::state(SVector::from([0.8, -0.5]), SVector::from([0.3, 0.0]));
+    let (rtol, atol) = (1e-10f32, 1e-10f32);
+    let failures = [
+        ("Dormand-Prince", DormandPrince::with_tolerances(rtol, atol).integrate_free(&system, (0.0, 1.0), x0)),
+        ("Radau IIA", Radau5::with_tolerances(rtol, atol).integrate_free(&system, (0.0, 1.0), x0)),
+        ("AutoSwitch", AutoSwitch::with_tolerances(rtol, atol).integrate_free(&system, (0.0, 1.0), x0)),
+    ];
+    for (name, result) in failures {
+        let failure = result.expect_err(name);
+        assert_eq!(
+            failure.error,
+            IntegrationError::ToleranceBelowPrecision {
+                rtol: f64::from(rtol),
+                atol: f64::from(atol),
+                epsilon: f64::from(f32::EPSILON),
+                scale: 0.8f32.into(),
+            },
+            "{name}"
+        );
+        assert_eq!(failure.error.time(), None, "{name}");
+        assert!(failure.partial.is_empty(), "{name}: nothing is integrated");
+        assert_eq!(failure.partial.stats.rhs_evaluations, 0, "{name}");
+    }
+    // The same tolerances in f64, and f32's own ε as rtol, are within reach and integrate.
+    let x64 = x0.cast::<f64>();
+    let double = DoublePendulumRelative::<f64>::default();
+    let run = DormandPrince::with_tolerances(1e-10, 1e-10).integrate_free(&double, (0.0, 1.0), x64);
+    assert_eq!(run.expect("f64 resolves 1e-10").last().map(|(t, _)| t), Some(1.0));
+    let loose = DormandPrince::with_tolerances(f32::EPSILON, 1e-6).integrate_free(&system, (0.0, 1.0), x0);
+    assert_eq!(loose.expect("rtol = ε is within f32's reach").last().map(|(t, _)| t), Some(1.0));
+}
+
+/// With rtol = 0 the absolute tolerance alone must resolve the initial state: 10⁻⁶ does at |x| = 0.8 in `f32`,
+/// not at |x| = 100, where the spacing of `f32` is 7.6·10⁻⁶.
+#[test]
+fn f32_absolute_tolerance_is_judged_at_the_initial_state() {
+    let system = DoublePendulumRelative::<f32>::default();
+    let method = DormandPrince::with_tolerances(0.0f32, 1e-6);
+    let near = DoublePendulumRelative::<f32>::state(SVector::from([0.8, -0.5]), SVector::from([0.3, 0.0]));
+    assert!(method.integrate_free(&system, (0.0, 0.1), near).is_ok());
+    let far = DoublePendulumRelative::<f32>::state(SVector::from([0.8, -0.5]), SVector::from([100.0, 0.0]));
+    let error = method.integrate_free(&system, (0.0, 0.1), far).expect_err("1e-6 is below f32's spacing at 100").error;
+    assert!(matches!(error, IntegrationError::ToleranceBelowPrecision { scale: 100.0, .. }), "{error}");
+}
+
 // ---------------------------------------------------------------------------------------------------------------
 // Dual numbers
 

@@ -156,6 +156,24 @@ pub enum IntegrationError {
         /// The largest entry of |M(q, t) − M(q₀, t₀)| relative to the largest entry of M(q₀, t₀).
         change: f64,
     },
+    /// The tolerances ask for more accuracy than the scalar type holds: at the largest component of the initial
+    /// state, |x| = `scale`, the tolerance atol + rtol·|x| of a step's error is below ε·|x|, the spacing of the
+    /// floating-point numbers there, so no step could be shown to meet it (for example rtol = atol = 10⁻¹⁰ with
+    /// `f32`, whose ε is 1.2·10⁻⁷). Rejected before the integration starts, by every adaptive method.
+    #[error(
+        "the tolerances rtol = {rtol:e}, atol = {atol:e} are below the precision of the scalar type (ε = {epsilon:e}) \
+         at the initial state's scale {scale:e}: loosen them to at least rtol = ε, or integrate in a wider type"
+    )]
+    ToleranceBelowPrecision {
+        /// The relative tolerance.
+        rtol: f64,
+        /// The absolute tolerance.
+        atol: f64,
+        /// The machine epsilon of the scalar type.
+        epsilon: f64,
+        /// The largest |xᵢ| of the initial state.
+        scale: f64,
+    },
     /// An argument or option was rejected before the integration started.
     #[error("invalid argument: {reason}")]
     InvalidArgument {
@@ -165,7 +183,9 @@ pub enum IntegrationError {
 }
 
 impl IntegrationError {
-    /// The time at which the integration failed, or `None` for [`IntegrationError::InvalidArgument`].
+    /// The time at which the integration failed, or `None` for an argument rejected before it started
+    /// ([`InvalidArgument`](IntegrationError::InvalidArgument),
+    /// [`ToleranceBelowPrecision`](IntegrationError::ToleranceBelowPrecision)).
     #[must_use]
     pub fn time(&self) -> Option<f64> {
         match *self {
@@ -176,7 +196,7 @@ impl IntegrationError {
             | Self::NewtonNotConverged { t, .. }
             | Self::SingularNewtonMatrix { t, .. }
             | Self::MassMatrixNotConstant { t, .. } => Some(t),
-            Self::InvalidArgument { .. } => None,
+            Self::InvalidArgument { .. } | Self::ToleranceBelowPrecision { .. } => None,
         }
     }
 }

@@ -398,12 +398,21 @@ fn sample_times((t0, t1): (f64, f64), fractions: &[f64], reverse: bool) -> Vec<f
     times
 }
 
+/// Whether Dormand-Prince's tolerances are within `f64`'s precision at `x0`, as the documentation of
+/// [`IntegrationError::ToleranceBelowPrecision`] defines it: atol + rtol·s ≥ ε·s for s = ‖x₀‖∞.
+fn resolvable<const NX: usize>(dp: &DormandPrince<f64>, x0: &SVector<f64, NX>) -> bool {
+    let scale = x0.amax();
+    (dp.atol + dp.rtol * scale).partial_cmp(&(f64::EPSILON * scale)) != Some(std::cmp::Ordering::Less)
+}
+
 /// What an integration was asked to do, to judge its outcome by.
 struct Request<'a, const NX: usize> {
     span: (f64, f64),
     x0: SVector<f64, NX>,
     /// Whether the span and the options are valid, as the documentation defines it.
     valid: bool,
+    /// Whether the tolerances, if any, are within the scalar's precision at `x0`.
+    resolvable: bool,
     /// The step limit.
     max_steps: usize,
     /// The evaluations one attempted step may cost.
@@ -492,7 +501,7 @@ fn check_outcome<const NX: usize>(
     }
     let x0_finite = first_non_finite(&request.x0).is_none();
     let Some(error) = error else {
-        prop_assert!(request.valid && x0_finite);
+        prop_assert!(request.valid && x0_finite && request.resolvable);
         match request.samples {
             // Equal as numbers: for t₀ = −0 and t₁ = +0 the span is empty and the one point is at t₀.
             None => prop_assert_eq!(trajectory.last().map(|(t, _)| t), Some(t1)),
@@ -511,6 +520,11 @@ fn check_outcome<const NX: usize>(
                 if t.to_bits() == t0.to_bits() && i == index && same(v, value)),
             "{error:?}"
         );
+        prop_assert!(trajectory.is_empty() && calls == 0);
+        return Ok(());
+    }
+    if !request.resolvable {
+        prop_assert!(matches!(error, IntegrationError::ToleranceBelowPrecision { .. }), "{error:?}");
         prop_assert!(trajectory.is_empty() && calls == 0);
         return Ok(());
     }
@@ -563,7 +577,8 @@ where
     C: Controller<f64, NX, NU>,
 {
     calls.set(0);
-    let mut request = Request { span, x0, valid: false, max_steps: 0, per_step: 0, extra: 0, samples: None };
+    let mut request =
+        Request { span, x0, valid: false, resolvable: true, max_steps: 0, per_step: 0, extra: 0, samples: None };
     let samples;
     let result = match method {
         Method::Euler(euler) => {
@@ -578,6 +593,7 @@ where
         Method::DormandPrince(dp) => {
             (request.valid, request.max_steps, request.per_step, request.extra) =
                 (dormand_prince_valid(span, dp), dp.max_steps, 6, 2);
+            request.resolvable = resolvable(dp, &x0);
             dp.integrate(system, span, x0, controller)
         }
         Method::Dense(dp, fractions, reverse) => {
@@ -585,6 +601,7 @@ where
             request.valid = dormand_prince_valid(span, dp) && samples_valid(span, &samples);
             (request.max_steps, request.per_step, request.extra, request.samples) =
                 (dp.max_steps, 6, 2, Some(&samples[..]));
+            request.resolvable = resolvable(dp, &x0);
             dp.integrate_dense(system, span, x0, controller, &samples)
         }
     };

@@ -29,7 +29,10 @@ use crate::integrate::jacobian::{FiniteDifferences, JacobianSource};
 use crate::integrate::observer::{Ends, Observer, Step};
 use crate::integrate::radau::RadauStep;
 use crate::integrate::tableau::DORMAND_PRINCE_54;
-use crate::integrate::{DormandPrince, IntegrationFailure, Integrator, Radau5, Stats, Trajectory};
+use crate::integrate::{
+    DormandPrince, IntegrationFailure, Integrator, Radau5, Stats, Trajectory, check_initial_state, check_precision,
+    check_span,
+};
 use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant};
 
@@ -82,7 +85,8 @@ impl<T: Real> AutoSwitch<T> {
     /// Integrates like [`Integrator::integrate`], with the Jacobian of the stiff phases from `jacobian`.
     ///
     /// # Errors
-    /// The first failure of either method, with the trajectory of both up to it.
+    /// The first failure of either method, with the trajectory of both up to it. The options of both methods,
+    /// their tolerances included, are checked before the first step, not only when a phase begins.
     pub fn integrate_with<S, C, J, const NX: usize, const NU: usize>(
         &self,
         system: &S,
@@ -96,6 +100,9 @@ impl<T: Real> AutoSwitch<T> {
         C: Controller<T, NX, NU>,
         J: JacobianSource<S, NX, NU>,
     {
+        if let Err(error) = self.check((t0, t1), &x0) {
+            return Err(IntegrationFailure { error, partial: Trajectory::default() });
+        }
         let mut trajectory = Trajectory::default();
         let mut total = Stats::default();
         let (mut t, mut x) = (t0, x0);
@@ -136,6 +143,18 @@ impl<T: Real> AutoSwitch<T> {
             total.method_switches += 1;
             stiff = !stiff;
         }
+    }
+}
+
+impl<T: Real> AutoSwitch<T> {
+    /// Checks the arguments of both methods, as each would before its first step.
+    fn check<const NX: usize>(&self, span: (T, T), x0: &SVector<T, NX>) -> Result<(), IntegrationError> {
+        self.explicit.validate()?;
+        self.stiff.validate()?;
+        check_span(span)?;
+        check_initial_state(span.0, x0)?;
+        check_precision(self.explicit.rtol, self.explicit.atol, x0)?;
+        check_precision(self.stiff.rtol, self.stiff.atol, x0)
     }
 }
 

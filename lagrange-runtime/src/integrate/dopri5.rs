@@ -17,7 +17,7 @@ use crate::integrate::failure::finish;
 use crate::integrate::observer::{Ends, Observer, Recorder, Step};
 use crate::integrate::step_control::{PiControl, StepDecision, StepSizeController};
 use crate::integrate::tableau::{DORMAND_PRINCE_54, DORMAND_PRINCE_54_DENSE};
-use crate::integrate::{Integrator, Stats, Trajectory, check_initial_state, check_span, direction};
+use crate::integrate::{Integrator, Stats, Trajectory, check_initial_state, check_precision, check_span, direction};
 use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant, to_f64};
 
@@ -145,7 +145,7 @@ impl<T: Real> DormandPrince<T> {
     }
 
     /// Checks the options.
-    fn validate(&self) -> Result<(), IntegrationError> {
+    pub(crate) fn validate(&self) -> Result<(), IntegrationError> {
         let invalid = |reason| Err(IntegrationError::InvalidArgument { reason });
         if !(self.rtol >= T::zero() && self.rtol.is_finite()) {
             return invalid("the relative tolerance must be finite and non-negative");
@@ -206,6 +206,7 @@ impl<T: Real> DormandPrince<T> {
         self.validate()?;
         check_span((t0, t1))?;
         check_initial_state(t0, &x0)?;
+        check_precision(self.rtol, self.atol, &x0)?;
         observer.start(t0, &x0);
         if t0 == t1 {
             return Ok(());

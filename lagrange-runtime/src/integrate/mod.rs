@@ -62,7 +62,9 @@ pub trait Integrator<T: Real> {
     /// # Errors
     /// An [`IntegrationFailure`] with the trajectory up to the failure when the dynamics fail, a state becomes
     /// non-finite, the step size underflows or the step limit is reached; with an empty trajectory when an argument
-    /// is invalid (a non-finite span, a bad step or tolerance) or `x0` is not finite.
+    /// is invalid (a non-finite span, a bad step or tolerance) or `x0` is not finite, and for an adaptive method
+    /// with [`ToleranceBelowPrecision`](IntegrationError::ToleranceBelowPrecision) when its tolerances are finer
+    /// than the scalar type resolves at `x0`.
     fn integrate<S, C, const NX: usize, const NU: usize>(
         &self,
         system: &S,
@@ -107,6 +109,26 @@ fn check_initial_state<T: Real, const NX: usize>(t0: T, x0: &SVector<T, NX>) -> 
     match explicit::first_non_finite(x0) {
         Some((index, value)) => Err(IntegrationError::NonFiniteState { t: crate::scalar::to_f64(t0), index, value }),
         None => Ok(()),
+    }
+}
+
+/// Rejects tolerances finer than the scalar type resolves at the initial state: with s = ‖x₀‖∞, the tolerance of
+/// the largest component, atol + rtol·s, must be at least ε·s (which always holds for rtol ≥ ε).
+///
+/// A NaN tolerance or state is left to the other checks, which reject it first.
+fn check_precision<T: Real, const NX: usize>(rtol: T, atol: T, x0: &SVector<T, NX>) -> Result<(), IntegrationError> {
+    let epsilon = crate::scalar::epsilon::<T>();
+    let scale = x0.amax();
+    if atol + rtol * scale < epsilon * scale {
+        let f = crate::scalar::to_f64;
+        Err(IntegrationError::ToleranceBelowPrecision {
+            rtol: f(rtol),
+            atol: f(atol),
+            epsilon: f(epsilon),
+            scale: f(scale),
+        })
+    } else {
+        Ok(())
     }
 }
 

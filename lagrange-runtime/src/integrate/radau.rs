@@ -43,7 +43,9 @@ use crate::integrate::jacobian::{FiniteDifferences, JacobianSource, infinity_nor
 use crate::integrate::lu::Lu;
 use crate::integrate::observer::{Ends, Observer, Recorder, Step};
 use crate::integrate::radau_tableau::RADAU_IIA_5;
-use crate::integrate::{IntegrationFailure, Integrator, Stats, Trajectory, check_initial_state, check_span, direction};
+use crate::integrate::{
+    IntegrationFailure, Integrator, Stats, Trajectory, check_initial_state, check_precision, check_span, direction,
+};
 use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant, to_f64};
 
@@ -184,7 +186,7 @@ impl<T: Real> Radau5<T> {
     }
 
     /// Checks the options.
-    fn validate(&self) -> Result<(), IntegrationError> {
+    pub(crate) fn validate(&self) -> Result<(), IntegrationError> {
         let invalid = |reason| Err(IntegrationError::InvalidArgument { reason });
         if !(self.rtol > T::zero() && self.rtol.is_finite()) {
             return invalid("the relative tolerance of Radau IIA must be finite and positive");
@@ -229,6 +231,7 @@ impl<T: Real> Radau5<T> {
         self.validate()?;
         check_span((t0, t1))?;
         check_initial_state(t0, &x0)?;
+        check_precision(self.rtol, self.atol, &x0)?;
         observer.start(t0, &x0);
         if t0 == t1 {
             return Ok(());
