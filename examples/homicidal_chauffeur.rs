@@ -188,6 +188,7 @@ mod pictures {
         let mut chases = Chart::new("Two chases in the car's frame", "x (right of the car)", "y (ahead of the car)")
             .with_x_range((-4.0, 4.0))
             .with_y_range((-4.0, 6.6))
+            .with_equal_aspect()
             .with_legend(LegendPosition::UpperLeft);
         outlines(&mut chases);
         for (k, (gamma, start)) in

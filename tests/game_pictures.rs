@@ -1,5 +1,5 @@
 //! The picture of the homicidal chauffeur's capture region (feature `plot`): the files are written, every node of
-//! the grid is drawn in the band of its capture time, and the region drawn is what the chases say (mirror
+//! the grid is drawn in the band of its capture time with equal aspect, and the region drawn is what the chases say (mirror
 //! symmetric, the tail chase dead ahead taking (y − β)/(w₁ − w₂) before any swerve, nothing beyond the limit).
 #![cfg(feature = "plot")]
 
@@ -7,7 +7,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use lagrange::game::CaptureRegion;
 use lagrange::nalgebra::{Vector1, Vector2};
-use lagrange::plot::save_panels;
+use lagrange::plot::{Chart, save_panels};
 use lagrange::prelude::*;
 
 control_system! {
@@ -74,6 +74,18 @@ fn the_capture_region_is_drawn() {
     let dir = std::env::temp_dir().join(format!("lagrange-game-pictures-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let chart = region.chart("Captured within 30", "x", "y", 5, 8.0);
+    // Equal aspect in the panels of the figure below (500 × 500) and of the example's (600 × 640): a unit of the
+    // plane takes as many pixels across as up, so the capture circle is drawn round, and the grid's window (the
+    // nodes ± half a cell, −4.25..4.25) stays whole.
+    for panel in [(500, 500), (600, 640), (1800, 640)] {
+        let area = chart.plot_area(panel).unwrap();
+        let (ux, uy) = area.units_per_pixel();
+        assert!((ux - uy).abs() <= 1e-12 * uy, "{panel:?}: {ux} vs {uy} units per pixel");
+        assert!(area.x_range.0 <= -4.25 && area.x_range.1 >= 4.25 && area.y_range.0 <= -4.25 && area.y_range.1 >= 4.25);
+        assert!(area.size.0 > 300 && area.size.1 > 300, "{panel:?}: {:?}", area.size);
+    }
+    let stretched = Chart { equal_aspect: false, ..chart.clone() }.plot_area((1800, 640)).unwrap().units_per_pixel();
+    assert!(stretched.1 > 2.0 * stretched.0, "without equal aspect the circle would be an ellipse: {stretched:?}");
     for extension in ["svg", "png"] {
         let path = dir.join(format!("capture_region.{extension}"));
         save_panels(&[chart.clone(), chart.clone()], &path, (1000, 500)).unwrap();

@@ -291,7 +291,7 @@ mod pictures {
     //! With the `plot` feature: the pictures are written, and bad requests are errors.
 
     use super::*;
-    use lagrange::plot::{Chart, LineStyle, Marker, MarkerStyle, PlotError, Rgb, save_panels};
+    use lagrange::plot::{Chart, LineStyle, Marker, MarkerStyle, PlotError, Rgb, save_grid, save_panels};
 
     fn folder(name: &str) -> std::path::PathBuf {
         let dir = std::env::temp_dir().join(format!("lagrange-phase-portraits-{}-{name}", std::process::id()));
@@ -362,6 +362,61 @@ mod pictures {
         let path = dir.join("panels.png");
         save_panels(&[linear, log, scatter, portrait()], &path, (2000, 500)).unwrap();
         assert_written(&path);
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    /// The width and height of a PNG file, from its IHDR chunk.
+    fn png_size(path: &std::path::Path) -> (u32, u32) {
+        let bytes = std::fs::read(path).unwrap();
+        assert_eq!(&bytes[12..16], b"IHDR");
+        let word = |at: usize| u32::from_be_bytes(bytes[at..at + 4].try_into().unwrap());
+        (word(16), word(20))
+    }
+
+    /// The (x, y) of the SVG text element that reads `text`.
+    fn text_position(svg: &str, text: &str) -> (f64, f64) {
+        let (tag, _) = svg
+            .split("<text")
+            .skip(1)
+            .filter_map(|element| element.split_once('>'))
+            .find(|(_, rest)| rest.split("</text>").next().is_some_and(|content| content.trim() == text))
+            .unwrap_or_else(|| panic!("no text {text:?}"));
+        let number = |name: &str| {
+            let value = tag.split(&format!(" {name}=\"")).nth(1).and_then(|v| v.split('"').next()).unwrap();
+            value.parse::<f64>().unwrap()
+        };
+        (number("x"), number("y"))
+    }
+
+    #[test]
+    fn panels_are_laid_out_in_a_grid() {
+        let dir = folder("grid");
+        let charts: Vec<Chart> =
+            (1..=4).map(|k| Chart::new(format!("panel {k}"), "x", "y").with_x_range((0.0, 1.0))).collect();
+        // Four charts in 1000 × 800: 2 × 2 panels of 500 × 400, titles centred at the top of each.
+        let svg = dir.join("grid.svg");
+        save_panels(&charts, &svg, (1000, 800)).unwrap();
+        let text = std::fs::read_to_string(&svg).unwrap();
+        let at: Vec<(f64, f64)> = (1..=4).map(|k| text_position(&text, &format!("panel {k}"))).collect();
+        assert_eq!((at[0].0, at[1].0, at[2].0, at[3].0), (250.0, 750.0, 250.0, 750.0), "{at:?}");
+        assert!(at[0].1 == at[1].1 && at[2].1 == at[3].1 && at[2].1 - at[0].1 == 400.0, "{at:?}");
+        let png = dir.join("grid.png");
+        save_panels(&charts, &png, (1000, 800)).unwrap();
+        assert_eq!(png_size(&png), (1000, 800));
+        // The same four in one row when the figure is wide, and in three columns when asked: the fourth starts
+        // the second row.
+        save_panels(&charts, &svg, (2000, 500)).unwrap();
+        let text = std::fs::read_to_string(&svg).unwrap();
+        let row: Vec<(f64, f64)> = (1..=4).map(|k| text_position(&text, &format!("panel {k}"))).collect();
+        assert_eq!(row.iter().map(|p| p.0).collect::<Vec<_>>(), [250.0, 750.0, 1250.0, 1750.0]);
+        assert!(row.iter().all(|p| p.1 == row[0].1));
+        save_grid(&charts, 3, &svg, (1200, 800)).unwrap();
+        let text = std::fs::read_to_string(&svg).unwrap();
+        let (first, fourth) = (text_position(&text, "panel 1"), text_position(&text, "panel 4"));
+        assert_eq!((first.0, fourth.0, fourth.1 - first.1), (200.0, 200.0, 400.0));
+        save_grid(&charts, 3, &png, (1200, 800)).unwrap();
+        assert_eq!(png_size(&png), (1200, 800));
+        assert!(matches!(save_grid(&charts, 0, &png, (1200, 800)), Err(PlotError::NoColumns)));
         std::fs::remove_dir_all(dir).unwrap();
     }
 

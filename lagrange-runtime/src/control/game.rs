@@ -195,7 +195,9 @@ impl CaptureRegion {
 
     /// The region as a chart: one filled square of radius `cell` pixels per node, coloured by its capture time in
     /// `bands` equal bands from 0 to the limit (dark early, bright late), each a legend entry, and light grey for
-    /// the nodes not captured within the limit. The window is the grid's, widened by half a cell; choose `cell` at
+    /// the nodes not captured within the limit. The window is the grid's, widened by half a cell, and drawn with
+    /// [equal aspect](crate::plot::Chart::with_equal_aspect) (one axis widened further to fit the panel), so that
+    /// distances in the plane look the same in every direction and the capture circle is round; choose `cell` at
     /// least half the spacing of the nodes in pixels so that the squares meet.
     #[cfg(feature = "plot")]
     #[must_use]
@@ -208,7 +210,8 @@ impl CaptureRegion {
         };
         let mut chart = Chart::new(title, x_label, y_label)
             .with_x_range(half(self.x_range, self.points.0))
-            .with_y_range(half(self.y_range, self.points.1));
+            .with_y_range(half(self.y_range, self.points.1))
+            .with_equal_aspect();
         let width = self.limit / bands as f64;
         for band in 0..bands {
             let (lo, hi) = (width * band as f64, width * (band + 1) as f64);

@@ -3,8 +3,8 @@
 use std::path::Path;
 
 use crate::analysis::phase::{EquilibriumKind, PhasePortrait, Polyline, TimeSeries, VectorField};
-use crate::plot::PlotError;
 use crate::plot::style::{LineStyle, Marker, MarkerStyle, Rgb, palette};
+use crate::plot::{PlotArea, PlotError, render};
 
 /// Where the legend goes inside the plotting area.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -58,7 +58,7 @@ pub enum Layer {
 ///
 /// Build it with [`Chart::new`] and the layer methods, or with a recipe ([`phase_portrait`](Self::phase_portrait),
 /// [`time_series`](Self::time_series), [`scatter`](Self::scatter)), then [`save`](Self::save) it, or save several
-/// side by side with [`save_panels`](crate::plot::save_panels).
+/// in a grid with [`save_panels`](crate::plot::save_panels).
 ///
 /// ```no_run
 /// use lagrange_runtime::phase::Polyline;
@@ -86,6 +86,10 @@ pub struct Chart {
     pub y_range: Option<(f64, f64)>,
     /// Whether the vertical axis is logarithmic; non-positive values are then left out.
     pub log_y: bool,
+    /// Whether a data unit takes as many pixels on both axes, so that circles are drawn round: the range with fewer
+    /// units per pixel is then widened about its centre (see [`plot_area`](Self::plot_area)). Ignored on a
+    /// logarithmic axis.
+    pub equal_aspect: bool,
     /// Where the legend goes.
     pub legend: LegendPosition,
     /// The layers, drawn in order.
@@ -103,6 +107,7 @@ impl Chart {
             x_range: None,
             y_range: None,
             log_y: false,
+            equal_aspect: false,
             legend: LegendPosition::default(),
             layers: Vec::new(),
         }
@@ -126,6 +131,14 @@ impl Chart {
     #[must_use]
     pub fn with_log_y(mut self) -> Self {
         self.log_y = true;
+        self
+    }
+
+    /// The chart drawn with equal aspect: as many pixels per data unit on both axes (see
+    /// [`equal_aspect`](Self::equal_aspect)).
+    #[must_use]
+    pub fn with_equal_aspect(mut self) -> Self {
+        self.equal_aspect = true;
         self
     }
 
@@ -236,6 +249,32 @@ impl Chart {
     /// As [`save_panels`](crate::plot::save_panels).
     pub fn save(&self, path: impl AsRef<Path>, size: (u32, u32)) -> Result<(), PlotError> {
         crate::plot::save_panels(std::slice::from_ref(self), path, size)
+    }
+}
+
+impl Chart {
+    /// The ranges and the plotting area of the chart drawn in a panel of `panel` = (width, height) pixels, the
+    /// size of a [`save`](Self::save) or one cell of [`save_panels`](crate::plot::save_panels)' grid.
+    ///
+    /// ```
+    /// use lagrange_runtime::plot::Chart;
+    ///
+    /// let chart = Chart::new("", "x", "y").with_x_range((-1.0, 1.0)).with_y_range((-1.0, 3.0)).with_equal_aspect();
+    /// let area = chart.plot_area((600, 400))?;
+    /// let (ux, uy) = area.units_per_pixel();
+    /// assert!((ux - uy).abs() < 1e-12 * uy && area.y_range == (-1.0, 3.0));
+    /// # Ok::<(), lagrange_runtime::plot::PlotError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`PlotError::InvalidRange`] for a bad axis range, [`PlotError::Font`] when the bundled font cannot be
+    /// loaded to measure the title.
+    pub fn plot_area(&self, panel: (u32, u32)) -> Result<PlotArea, PlotError> {
+        let ranges = render::resolve_ranges(self)?;
+        let size = render::plotting_size(panel, &self.title, 1.0)?;
+        let (x_range, y_range) =
+            if self.equal_aspect && !self.log_y { render::equal_aspect(ranges, size) } else { ranges };
+        Ok(PlotArea { x_range, y_range, size })
     }
 }
 

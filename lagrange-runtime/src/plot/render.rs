@@ -67,8 +67,14 @@ fn drawing(error: impl std::fmt::Display) -> PlotError {
     PlotError::Drawing { message: error.to_string() }
 }
 
-/// Draws `charts` side by side into the file at `path`.
-pub(crate) fn save(charts: &[Chart], path: &Path, (width, height): (u32, u32)) -> Result<(), PlotError> {
+/// Draws `charts` into the file at `path`, in a grid of `columns` columns (by default those of
+/// [`near_square_columns`]), row by row from the upper left.
+pub(crate) fn save(
+    charts: &[Chart],
+    path: &Path,
+    (width, height): (u32, u32),
+    columns: Option<usize>,
+) -> Result<(), PlotError> {
     let format = format_of(path)?;
     if charts.is_empty() {
         return Err(PlotError::NoCharts);
@@ -76,6 +82,12 @@ pub(crate) fn save(charts: &[Chart], path: &Path, (width, height): (u32, u32)) -
     if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
         return Err(PlotError::InvalidSize { width, height });
     }
+    let columns = match columns {
+        Some(0) => return Err(PlotError::NoColumns),
+        Some(columns) => columns,
+        None => near_square_columns(charts.len(), (width, height)),
+    };
+    let grid = (charts.len().div_ceil(columns), columns);
     // Ranges are resolved before any drawing so that a bad range leaves no half-written file.
     let resolved = charts.iter().map(|c| resolve_ranges(c).map(|r| (c, r))).collect::<Result<Vec<_>, _>>()?;
     register_font()?;
@@ -85,7 +97,7 @@ pub(crate) fn save(charts: &[Chart], path: &Path, (width, height): (u32, u32)) -
             let mut text = String::new();
             {
                 let root = SVGBackend::with_string(&mut text, (width, height)).into_drawing_area();
-                draw_figure(&root, &resolved, 1.0)?;
+                draw_figure(&root, &resolved, grid, 1.0)?;
                 root.present().map_err(drawing)?;
             }
             std::fs::write(path, text).map_err(io)
@@ -95,7 +107,7 @@ pub(crate) fn save(charts: &[Chart], path: &Path, (width, height): (u32, u32)) -
             let mut pixels = vec![255u8; 3 * w as usize * h as usize];
             {
                 let root = BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area();
-                draw_figure(&root, &resolved, f64::from(SUPERSAMPLING))?;
+                draw_figure(&root, &resolved, grid, f64::from(SUPERSAMPLING))?;
                 root.present().map_err(drawing)?;
             }
             let small = downsample(&pixels, w as usize, h as usize, SUPERSAMPLING as usize);
@@ -107,18 +119,74 @@ pub(crate) fn save(charts: &[Chart], path: &Path, (width, height): (u32, u32)) -
 /// The x and y ranges of a chart: the given ones, checked, or those spanning its data.
 type Ranges = ((f64, f64), (f64, f64));
 
-/// Fills the background and draws each chart in its panel.
+/// The number of columns of a grid of `n` panels in a figure of `size` pixels that gives its panels the largest
+/// inscribed square, min(panel width, panel height), with ⌈n/columns⌉ rows; the fewest columns on a tie.
+///
+/// A wide figure of a few panels is one row, a square figure of four is 2 × 2, a tall one is one column.
+pub(crate) fn near_square_columns(n: usize, (width, height): (u32, u32)) -> usize {
+    let side = |columns: usize| {
+        let rows = n.div_ceil(columns);
+        (f64::from(width) / columns as f64).min(f64::from(height) / rows as f64)
+    };
+    // `max_by` keeps the last of equal elements: reversed, that is the fewest columns.
+    (1..=n.max(1)).rev().max_by(|&a, &b| side(a).total_cmp(&side(b))).unwrap_or(1)
+}
+
+/// Fills the background and draws each chart in its panel of a grid of (rows, columns), row by row.
 fn draw_figure<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     charts: &[(&Chart, Ranges)],
+    grid: (usize, usize),
     scale: f64,
 ) -> Result<(), PlotError> {
     root.fill(&WHITE).map_err(drawing)?;
-    let panels = root.split_evenly((1, charts.len()));
+    let panels = root.split_evenly(grid);
     for (area, (chart, ranges)) in panels.iter().zip(charts) {
         draw_chart(area, chart, *ranges, scale)?;
     }
     Ok(())
+}
+
+/// The margin around a chart in its panel, in pixels at scale 1.
+const MARGIN: f64 = 16.0;
+/// The height of the area below the plot for the x tick labels and description.
+const X_LABEL_AREA: f64 = 52.0;
+/// The width of the area left of the plot for the y tick labels and description.
+const Y_LABEL_AREA: f64 = 72.0;
+/// The font size of a chart's title.
+const TITLE_SIZE: f64 = 21.0;
+
+/// The size in pixels of the plotting area of a chart with `title` in a panel of `panel` pixels at scale `s`: the
+/// panel less the margins, the title and the label areas, as plotters' `ChartBuilder` lays them out (a title takes
+/// its text height plus twice min(height/2, 5) pixels of padding).
+pub(crate) fn plotting_size((width, height): (u32, u32), title: &str, s: f64) -> Result<(u32, u32), PlotError> {
+    let margin = 2 * px(MARGIN, s);
+    let title_height = if title.is_empty() {
+        0
+    } else {
+        register_font()?;
+        let font: FontDesc<'_> = (FAMILY, f64::from(px(TITLE_SIZE, s))).into_font();
+        let (_, text) = font.box_size(title).map_err(drawing)?;
+        let text = i32::try_from(text).unwrap_or(i32::MAX);
+        text + 2 * (text / 2).min(5)
+    };
+    let w = i64::from(width) - i64::from(margin) - i64::from(px(Y_LABEL_AREA, s));
+    let h = i64::from(height) - i64::from(margin) - i64::from(title_height) - i64::from(px(X_LABEL_AREA, s));
+    let side = |v: i64| u32::try_from(v.max(0)).unwrap_or(0);
+    Ok((side(w), side(h)))
+}
+
+/// `ranges` widened about their centres so that a data unit takes as many pixels on both axes of a plotting area
+/// of `size` pixels: the axis with fewer units per pixel is stretched to the other's, so the requested window
+/// stays visible. A degenerate area keeps the ranges.
+pub(crate) fn equal_aspect(((x0, x1), (y0, y1)): Ranges, (width, height): (u32, u32)) -> Ranges {
+    if width == 0 || height == 0 {
+        return ((x0, x1), (y0, y1));
+    }
+    let (w, h) = (f64::from(width), f64::from(height));
+    let (ux, uy) = ((x1 - x0) / w, (y1 - y0) / h);
+    let around = |lo: f64, hi: f64, half: f64| (0.5 * (lo + hi) - half, 0.5 * (lo + hi) + half);
+    if ux < uy { (around(x0, x1, 0.5 * uy * w), (y0, y1)) } else { ((x0, x1), around(y0, y1, 0.5 * ux * h)) }
 }
 
 /// A length in pixels at the drawing's scale.
@@ -133,11 +201,16 @@ fn draw_chart<DB: DrawingBackend>(
     ranges: Ranges,
     s: f64,
 ) -> Result<(), PlotError> {
+    let ranges = if chart.equal_aspect && !chart.log_y {
+        equal_aspect(ranges, plotting_size(area.dim_in_pixel(), &chart.title, s)?)
+    } else {
+        ranges
+    };
     let ((x0, x1), (y0, y1)) = ranges;
     let mut builder = ChartBuilder::on(area);
-    builder.margin(px(16.0, s)).x_label_area_size(px(52.0, s)).y_label_area_size(px(72.0, s));
+    builder.margin(px(MARGIN, s)).x_label_area_size(px(X_LABEL_AREA, s)).y_label_area_size(px(Y_LABEL_AREA, s));
     if !chart.title.is_empty() {
-        builder.caption(&chart.title, (FAMILY, px(21.0, s)));
+        builder.caption(&chart.title, (FAMILY, px(TITLE_SIZE, s)));
     }
     if chart.log_y {
         let mut ctx = builder.build_cartesian_2d(x0..x1, (y0..y1).log_scale()).map_err(drawing)?;
@@ -671,6 +744,51 @@ mod tests {
         assert_eq!(power_label(1e-9), "10⁻⁹");
         assert_eq!(power_label(100.0), "10²");
         assert_eq!(power_label(2e-3), "2e-3");
+    }
+
+    #[test]
+    fn the_predicted_plotting_area_is_the_one_plotters_builds() {
+        for (panel, title, s) in [((600, 640), "Captured within 25, γ = 0.6", 1.0), ((1200, 1280), "A title", 2.0)]
+            .into_iter()
+            .chain([((333, 250), "", 1.0), ((500, 400), "Åg", 2.0)])
+        {
+            let mut text = String::new();
+            let built = {
+                let root = SVGBackend::with_string(&mut text, panel).into_drawing_area();
+                let mut builder = ChartBuilder::on(&root);
+                builder
+                    .margin(px(MARGIN, s))
+                    .x_label_area_size(px(X_LABEL_AREA, s))
+                    .y_label_area_size(px(Y_LABEL_AREA, s));
+                register_font().unwrap();
+                if !title.is_empty() {
+                    builder.caption(title, (FAMILY, px(TITLE_SIZE, s)));
+                }
+                let ctx = builder.build_cartesian_2d(0.0..1.0, 0.0..1.0).unwrap();
+                ctx.plotting_area().dim_in_pixel()
+            };
+            assert_eq!(plotting_size(panel, title, s).unwrap(), built, "{panel:?} {title:?} at scale {s}");
+        }
+    }
+
+    #[test]
+    fn equal_aspect_widens_the_axis_with_fewer_units_per_pixel() {
+        assert_eq!(equal_aspect(((0.0, 2.0), (-1.0, 1.0)), (400, 100)), ((-3.0, 5.0), (-1.0, 1.0)));
+        assert_eq!(equal_aspect(((0.0, 2.0), (-1.0, 1.0)), (100, 100)), ((0.0, 2.0), (-1.0, 1.0)));
+        assert_eq!(equal_aspect(((0.0, 1.0), (0.0, 4.0)), (200, 100)), ((-3.5, 4.5), (0.0, 4.0)));
+        assert_eq!(equal_aspect(((0.0, 4.0), (0.0, 1.0)), (100, 100)), ((0.0, 4.0), (-1.5, 2.5)));
+        assert_eq!(equal_aspect(((0.0, 1.0), (0.0, 1.0)), (0, 100)), ((0.0, 1.0), (0.0, 1.0)));
+    }
+
+    #[test]
+    fn the_grid_is_the_one_of_nearest_square_panels() {
+        assert_eq!(near_square_columns(1, (640, 480)), 1);
+        assert_eq!(near_square_columns(3, (1800, 640)), 3);
+        assert_eq!(near_square_columns(4, (1000, 800)), 2);
+        assert_eq!(near_square_columns(4, (2000, 500)), 4);
+        assert_eq!(near_square_columns(3, (400, 1200)), 1);
+        assert_eq!(near_square_columns(6, (1200, 800)), 3);
+        assert_eq!(near_square_columns(5, (1000, 1000)), 2);
     }
 
     #[test]
