@@ -5,6 +5,8 @@
 #![doc = include_str!("../README.md")]
 
 pub use lagrange_macro::{control_system, lagrangian, planar_chain};
+
+pub mod guide;
 pub use lagrange_runtime::*;
 
 /// The macro, the traits and the integrators, for `use lagrange::prelude::*`.

@@ -1,0 +1,234 @@
+//! A guide for newcomers: from the energies of a mechanism to its equations of motion, its simulation and its
+//! control, in three systems: the pendulum, the double pendulum and the cart-pole balanced by LQR.
+//!
+//! Every code block below is a doctest: it compiles and its assertions, which compare what `lagrangian!` derived
+//! with the closed forms of the textbook, run with `cargo test --doc`. The pictures are drawn by
+//! `cargo run --release --features plot --example guide_pictures` from the same systems.
+//!
+//! # The recipe
+//!
+//! The Lagrangian L(q, q̇) = T(q, q̇) − V(q) holds the whole dynamics in one scalar, and the recipe asks for
+//! nothing but energies:
+//!
+//! 1. **Choose generalized coordinates** q = (q₁, …, qₙ), one per degree of freedom: angles for a pendulum, a
+//!    position for a cart. They are the `coordinates` of the declaration.
+//! 2. **Write the positions** of the masses in terms of q, each as a `let`: the bob of a pendulum is at
+//!    (l sin θ, −l cos θ).
+//! 3. **Write the kinetic energy T** from the velocities of those positions: `dot(x)` is the total time derivative
+//!    of the expression `x`, Σᵢ ∂x/∂qᵢ q̇ᵢ (plus ∂x/∂t when it depends on time), so T = ½ m (ẋ² + ẏ²) is
+//!    `m / 2.0 * (dot(x).powi(2) + dot(y).powi(2))`, and no velocity has to be worked out by hand.
+//! 4. **Write the potential energy V(q)**: heights times weights, spring energies.
+//! 5. **Let the macro apply Euler-Lagrange**, d/dt(∂L/∂q̇ᵢ) − ∂L/∂qᵢ = τᵢ. It differentiates T and V
+//!    symbolically while the crate compiles and emits the manipulator equation
+//!    M(q) q̈ + C(q, q̇) q̇ + g(q) = τ: the mass matrix M = ∂²T/∂q̇², the Coriolis matrix C from the Christoffel
+//!    symbols of M, and g = ∂V/∂q, as plain Rust functions of q and q̇.
+//!
+//! Numbers are exact while the macro derives (`1/2` is one half), and every function it emits is generic over the
+//! scalar; the systems below use `f64`.
+//!
+//! # 1. The pendulum
+//!
+//! One coordinate, the angle θ from the downward vertical; the bob of mass m at (l sin θ, −l cos θ); V = m g y.
+//! The textbook's result is M = m l², g(θ) = m g l sin θ, so θ̈ = −(g/l) sin θ, whose small swings have the
+//! period 2π √(l/g).
+//!
+//! ```
+//! use lagrange::nalgebra::Vector1;
+//! use lagrange::prelude::*;
+//!
+//! lagrangian! {
+//!     /// A point mass `m` on a massless rod of length `l`; `theta` from the downward vertical.
+//!     pub struct Pendulum {
+//!         coordinates: [theta],
+//!         parameters: [m = 1.0, l = 1.0, g = 9.81],
+//!         let x = l * sin(theta);
+//!         let y = -l * cos(theta);
+//!         kinetic: m / 2.0 * (dot(x).powi(2) + dot(y).powi(2)),
+//!         potential: m * g * y,
+//!     }
+//! }
+//!
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     let p: Pendulum = Pendulum { m: 0.5, l: 2.0, g: 9.81 };
+//!     let (theta, theta_dot) = (0.7_f64, 1.3);
+//!     let (q, qd) = (Vector1::new(theta), Vector1::new(theta_dot));
+//!     assert!((p.mass_matrix(&q)[0] - p.m * p.l.powi(2)).abs() < 1e-12);
+//!     assert!((p.gravity(&q)[0] - p.m * p.g * p.l * theta.sin()).abs() < 1e-12);
+//!     assert_eq!(p.coriolis_vector(&q, &qd)[0], 0.0);
+//!     let qdd = p.forward_dynamics(&q, &qd, &Vector1::zeros())?;
+//!     assert!((qdd[0] + p.g / p.l * theta.sin()).abs() < 1e-12);
+//!
+//!     // A swing of θ₀ = 0.01 rad is back at θ₀ after one small-angle period 2π/ω, ω = √(g/l), to 10⁻¹¹ rad. It
+//!     // is not yet at rest: the true period is longer by the factor 1 + θ₀²/16, and θ = θ₀ cos ω′t with
+//!     // ω′ = ω/(1 + θ₀²/16) predicts the velocity left, 8.7·10⁻⁷ rad/s, to 10⁻¹¹.
+//!     let (theta0, omega) = (0.01, (p.g / p.l).sqrt());
+//!     let x0 = Pendulum::state(Vector1::new(theta0), Vector1::zeros());
+//!     let period = std::f64::consts::TAU / omega;
+//!     let run = DormandPrince::with_tolerances(1e-12, 1e-12).integrate_free(&p, (0.0, period), x0)?;
+//!     let end = run.final_state().unwrap();
+//!     let slower = omega / (1.0 + theta0 * theta0 / 16.0);
+//!     let left = -theta0 * slower * (slower * period).sin();
+//!     assert!((end[0] - theta0).abs() < 1e-10 && (end[1] - left).abs() < 1e-11, "{end} vs {left}");
+//!     Ok(())
+//! }
+//! ```
+//!
+//! From 0.2 rad (blue) the swing follows the small-angle law θ₀ cos ωt, ω = √(g/l) (dashed); from 2 rad (green)
+//! the period is 33 % longer: it is 4 K(sin(θ₀/2)) √(l/g), K the complete elliptic integral of the first kind,
+//! 1.329 times 2π √(l/g) at θ₀ = 2:
+//!
+#![doc = concat!("![The pendulum from 0.2 and 2 rad against θ₀ cos ωt](data:image/png;base64,", include_str!("../docs/guide/pendulum.png.b64"), ")")]
+//!
+//! # 2. The double pendulum
+//!
+//! Two coordinates: θ₁ of link 1 from the vertical and θ₂ of link 2 relative to link 1, as in the textbook's
+//! derivation. The positions chain: the second bob hangs from the first. The textbook's M, with
+//! h = m₂ l₁ l₂ cos θ₂, is
+//!
+//! ```text
+//! M = [ (m₁ + m₂) l₁² + m₂ l₂² + 2h    m₂ l₂² + h ]
+//!     [  m₂ l₂² + h                    m₂ l₂²     ]
+//! ```
+//!
+//! with g = ((m₁ + m₂) g l₁ sin θ₁ + m₂ g l₂ sin(θ₁ + θ₂), m₂ g l₂ sin(θ₁ + θ₂)) and, with s = m₂ l₁ l₂ sin θ₂,
+//! C q̇ = (−s (2 θ̇₁ θ̇₂ + θ̇₂²), s θ̇₁²). For equal masses and lengths the small oscillations have the two normal
+//! modes ω² = (2 ∓ √2) g/l; the slow one moves the absolute angles in the ratio 1 : √2, so θ₂ = (√2 − 1) θ₁.
+//!
+//! ```
+//! use lagrange::nalgebra::Vector2;
+//! use lagrange::prelude::*;
+//!
+//! lagrangian! {
+//!     /// Two point masses on massless rods; `th2` is measured relative to link 1.
+//!     pub struct DoublePendulum {
+//!         coordinates: [th1, th2],
+//!         parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81],
+//!         let x1 = l1 * sin(th1);
+//!         let y1 = -l1 * cos(th1);
+//!         let x2 = x1 + l2 * sin(th1 + th2);
+//!         let y2 = y1 - l2 * cos(th1 + th2);
+//!         kinetic: m1 / 2.0 * (dot(x1).powi(2) + dot(y1).powi(2)) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
+//!         potential: g * (m1 * y1 + m2 * y2),
+//!     }
+//! }
+//!
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     let p: DoublePendulum = DoublePendulum { m1: 1.2, m2: 0.7, l1: 0.9, l2: 1.4, g: 9.81 };
+//!     let (q, qd) = (Vector2::new(0.4_f64, -1.1), Vector2::new(0.8, 2.3));
+//!     let (h, s) = (p.m2 * p.l1 * p.l2 * q[1].cos(), p.m2 * p.l1 * p.l2 * q[1].sin());
+//!     let m = p.mass_matrix(&q);
+//!     let m22 = p.m2 * p.l2.powi(2);
+//!     let want = [(p.m1 + p.m2) * p.l1.powi(2) + m22 + 2.0 * h, m22 + h, m22 + h, m22];
+//!     assert!(m.iter().zip(want).all(|(got, want)| (got - want).abs() < 1e-12), "{m}");
+//!     let outer = p.m2 * p.g * p.l2 * (q[0] + q[1]).sin();
+//!     let g = p.gravity(&q);
+//!     assert!((g[0] - (p.m1 + p.m2) * p.g * p.l1 * q[0].sin() - outer).abs() < 1e-12 && (g[1] - outer).abs() < 1e-12);
+//!     let c = p.coriolis_vector(&q, &qd);
+//!     assert!((c[0] + s * (2.0 * qd[0] * qd[1] + qd[1].powi(2))).abs() < 1e-12 && (c[1] - s * qd[0].powi(2)).abs() < 1e-12);
+//!
+//!     // The slow normal mode of the equal pendulum returns after one period 2π/ω, ω² = (2 − √2) g/l, up to the
+//!     // cubic terms of an amplitude of 10⁻³ rad.
+//!     let equal = DoublePendulum::new();
+//!     let omega = ((2.0 - 2f64.sqrt()) * equal.g / equal.l1).sqrt();
+//!     let x0 = DoublePendulum::state(Vector2::new(1e-3, 1e-3 * (2f64.sqrt() - 1.0)), Vector2::zeros());
+//!     let dp = DormandPrince::with_tolerances(1e-12, 1e-12);
+//!     let run = dp.integrate_free(&equal, (0.0, std::f64::consts::TAU / omega), x0)?;
+//!     assert!((run.final_state().unwrap() - x0).amax() < 1e-8);
+//!
+//!     // Released from (3, 0.5) the motion is chaotic, and the energy still holds to 10⁻⁸ over ten seconds.
+//!     let x0 = DoublePendulum::state(Vector2::new(3.0, 0.5), Vector2::zeros());
+//!     let run = DormandPrince::with_tolerances(1e-11, 1e-11).integrate_free(&equal, (0.0, 10.0), x0)?;
+//!     let energy = |x| {
+//!         let (q, qd) = DoublePendulum::split_state(x);
+//!         equal.total_energy(&q, &qd)
+//!     };
+//!     let (e0, e1) = (energy(&x0), energy(run.final_state().unwrap()));
+//!     assert!((e1 - e0).abs() < 1e-8 * e0.abs(), "{e0} → {e1}");
+//!     Ok(())
+//! }
+//! ```
+//!
+//! Left, the slow mode at 0.05 rad on its closed form (dashed); right, the path of the second bob after the
+//! release from (3, 0.5), drawn with equal aspect:
+//!
+#![doc = concat!("![The slow normal mode and the chaotic release of the double pendulum](data:image/png;base64,", include_str!("../docs/guide/double_pendulum.png.b64"), ")")]
+//!
+//! # 3. The cart-pole, balanced by LQR
+//!
+//! A cart at x pushed by the force f, with a pole at θ from upright: two coordinates, one input. `inputs` names u
+//! and `forces` gives the generalized force of each coordinate, Q = (f, 0). Upright and at rest is an equilibrium, a
+//! saddle, and its linearisation ẋ = A x + B u (state x = (x, θ, ẋ, θ̇)) has, for a point mass m_p on a rod of
+//! length l, A₂₁ = −m_p g/m_c, A₃₁ = (m_c + m_p) g/(m_c l), B = (0, 0, 1/m_c, −1/(m_c l)) and the eigenvalues
+//! 0, 0, ±√((m_c + m_p) g/(m_c l)). The steps of the design are [`Linearize::find_equilibrium`], which finds
+//! the rest point by Newton's method and linearises there from the symbolic Jacobians,
+//! [`linearize::discretize`], the zero-order hold of period Δt, and [`linearize::discrete_lqr`], the gain K of
+//! u = −K x that minimises Σ (xᵀQx + uᵀRu).
+//!
+//! [`Linearize::find_equilibrium`]: crate::Linearize::find_equilibrium
+//! [`linearize::discretize`]: crate::linearize::discretize
+//! [`linearize::discrete_lqr`]: crate::linearize::discrete_lqr
+//!
+//! ```
+//! use lagrange::linearize::{discrete_lqr, discretize, eigenvalues};
+//! use lagrange::nalgebra::{Matrix1, Matrix4, Vector1, Vector2, Vector4};
+//! use lagrange::prelude::*;
+//!
+//! lagrangian! {
+//!     /// A cart of mass `mc` pushed by `f`, with a point mass `mp` on a rod of length `l`; `theta` from upright.
+//!     pub struct CartPole {
+//!         coordinates: [x, theta],
+//!         inputs: [f],
+//!         parameters: [mc = 1.0, mp = 0.1, l = 0.5, g = 9.81],
+//!         let px = x + l * sin(theta);
+//!         let py = l * cos(theta);
+//!         kinetic: mc / 2.0 * dot(x).powi(2) + mp / 2.0 * (dot(px).powi(2) + dot(py).powi(2)),
+//!         potential: mp * g * py,
+//!         forces: [f, 0.0],
+//!     }
+//! }
+//!
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     let p = CartPole::new();
+//!     let upright = p.find_equilibrium(0.0, &Vector2::new(0.0, 0.1), &Vector1::zeros())?;
+//!     assert!(upright.q.amax() < 1e-12 && upright.stability == Stability::Saddle);
+//!     let (a, b) = (upright.linearization.a, upright.linearization.b);
+//!     assert!((a[(2, 1)] + p.mp * p.g / p.mc).abs() < 1e-12);
+//!     assert!((a[(3, 1)] - (p.mc + p.mp) * p.g / (p.mc * p.l)).abs() < 1e-12);
+//!     assert!((b - Vector4::new(0.0, 0.0, 1.0 / p.mc, -1.0 / (p.mc * p.l))).amax() < 1e-12);
+//!     let rate = ((p.mc + p.mp) * p.g / (p.mc * p.l)).sqrt();
+//!     assert!((upright.eigenvalues[0].re - rate).abs() < 1e-9);
+//!
+//!     // Sampled every 10 ms, the unstable eigenvalue becomes e^(rate·Δt); the gain makes every closed-loop
+//!     // eigenvalue of A_d − B_d K lie inside the unit circle.
+//!     let dt = 0.01;
+//!     let (ad, bd) = discretize(&upright.linearization, dt);
+//!     let largest = eigenvalues(&ad).iter().map(|z| z.norm()).fold(0.0, f64::max);
+//!     assert!((largest - (rate * dt).exp()).abs() < 1e-9);
+//!     let lqr = discrete_lqr(&ad, &bd, &Matrix4::from_diagonal(&Vector4::new(1.0, 10.0, 1.0, 1.0)), &Matrix1::new(0.1), 100_000)?;
+//!     assert!(eigenvalues(&(ad - bd * lqr.gain)).iter().all(|z| z.norm() < 1.0));
+//!
+//!     // The nonlinear cart-pole from 0.3 rad at rest, the force held over each sample: back within 1 cm and
+//!     // 0.01 rad (in the norm of the state) in six seconds.
+//!     let mut x = CartPole::state(Vector2::new(0.0, 0.3), Vector2::zeros());
+//!     for step in 0..600 {
+//!         let t = f64::from(step) * dt;
+//!         let u = -lqr.gain * x;
+//!         x = *Rk4::new(dt / 10.0).integrate(&p, (t, t + dt), x, ConstantInput(u))?.final_state().unwrap();
+//!     }
+//!     assert!(x.norm() < 1e-2, "{x}");
+//!     Ok(())
+//! }
+//! ```
+//!
+//! The pole and the cart under the feedback (left) and the force it takes (right): the cart first runs under the
+//! pole to catch it, then comes back:
+//!
+#![doc = concat!("![The cart-pole balanced by LQR from 0.3 rad](data:image/png;base64,", include_str!("../docs/guide/cart_pole_lqr.png.b64"), ")")]
+//!
+//! # Where next
+//!
+//! Damping is a Rayleigh function `dissipation: R`; time-dependent energies and forces use `t`; constraints,
+//! symplectic and stiff integrators, kinematic systems and games are in the [crate documentation](crate) and the
+//! `examples/` folder. A picture is not part of these doctests: the pictures above are files in `docs/guide/`,
+//! each embedded in this page as a data URI, so the page shows them wherever it is read (docs.rs only serves the
+//! HTML rustdoc writes, so a link to a file of the package would break there).
