@@ -61,8 +61,11 @@ fn pendulum_swing(theta0: f64, t_end: f64) -> Result<Curve, Box<dyn std::error::
     Ok(run.times.iter().zip(&run.states).map(|(t, x)| [*t, x[0]]).collect())
 }
 
+/// Sampled states: (t, x) pairs.
+type Samples = Vec<(f64, Vector4<f64>)>;
+
 /// The double pendulum's (θ₁, θ₂) over `t_end` seconds from rest at `q0`, every 0.01 s.
-fn double_swing(q0: Vector2<f64>, t_end: f64) -> Result<Vec<(f64, Vector4<f64>)>, Box<dyn std::error::Error>> {
+fn double_swing(q0: Vector2<f64>, t_end: f64) -> Result<Samples, Box<dyn std::error::Error>> {
     let times: Vec<f64> = (0..=(t_end * 100.0).round() as usize).map(|k| k as f64 * 0.01).collect();
     let x0 = DoublePendulum::state(q0, Vector2::zeros());
     let dp = DormandPrince::with_tolerances(1e-10, 1e-10);

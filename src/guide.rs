@@ -18,8 +18,8 @@
 //!    of the expression `x`, Σᵢ ∂x/∂qᵢ q̇ᵢ (plus ∂x/∂t when it depends on time), so T = ½ m (ẋ² + ẏ²) is
 //!    `m / 2.0 * (dot(x).powi(2) + dot(y).powi(2))`, and no velocity has to be worked out by hand.
 //! 4. **Write the potential energy V(q)**: heights times weights, spring energies.
-//! 5. **Let the macro apply Euler-Lagrange**, d/dt(∂L/∂q̇ᵢ) − ∂L/∂qᵢ = τᵢ. It differentiates T and V
-//!    symbolically while the crate compiles and emits the manipulator equation
+//! 5. **Let the macro form L = T − V and apply Euler-Lagrange**, d/dt(∂L/∂q̇ᵢ) − ∂L/∂qᵢ = τᵢ. It
+//!    differentiates T and V symbolically while the crate compiles and emits the manipulator equation
 //!    M(q) q̈ + C(q, q̇) q̇ + g(q) = τ: the mass matrix M = ∂²T/∂q̇², the Coriolis matrix C from the Christoffel
 //!    symbols of M, and g = ∂V/∂q, as plain Rust functions of q and q̇.
 //!
@@ -77,7 +77,11 @@
 //! the period is 33 % longer: it is 4 K(sin(θ₀/2)) √(l/g), K the complete elliptic integral of the first kind,
 //! 1.329 times 2π √(l/g) at θ₀ = 2:
 //!
-#![doc = concat!("![The pendulum from 0.2 and 2 rad against θ₀ cos ωt](data:image/png;base64,", include_str!("../docs/guide/pendulum.png.b64"), ")")]
+#![doc = concat!(
+    "![The pendulum from 0.2 and 2 rad against θ₀ cos ωt](data:image/png;base64,",
+    include_str!("../docs/guide/pendulum.png.b64"),
+    ")"
+)]
 //!
 //! # 2. The double pendulum
 //!
@@ -122,9 +126,11 @@
 //!     assert!(m.iter().zip(want).all(|(got, want)| (got - want).abs() < 1e-12), "{m}");
 //!     let outer = p.m2 * p.g * p.l2 * (q[0] + q[1]).sin();
 //!     let g = p.gravity(&q);
-//!     assert!((g[0] - (p.m1 + p.m2) * p.g * p.l1 * q[0].sin() - outer).abs() < 1e-12 && (g[1] - outer).abs() < 1e-12);
+//!     assert!((g[0] - (p.m1 + p.m2) * p.g * p.l1 * q[0].sin() - outer).abs() < 1e-12);
+//!     assert!((g[1] - outer).abs() < 1e-12);
 //!     let c = p.coriolis_vector(&q, &qd);
-//!     assert!((c[0] + s * (2.0 * qd[0] * qd[1] + qd[1].powi(2))).abs() < 1e-12 && (c[1] - s * qd[0].powi(2)).abs() < 1e-12);
+//!     assert!((c[0] + s * (2.0 * qd[0] * qd[1] + qd[1].powi(2))).abs() < 1e-12);
+//!     assert!((c[1] - s * qd[0].powi(2)).abs() < 1e-12);
 //!
 //!     // The slow normal mode of the equal pendulum returns after one period 2π/ω, ω² = (2 − √2) g/l, up to the
 //!     // cubic terms of an amplitude of 10⁻³ rad.
@@ -151,18 +157,22 @@
 //! Left, the slow mode at 0.05 rad on its closed form (dashed); right, the path of the second bob after the
 //! release from (3, 0.5), drawn with equal aspect:
 //!
-#![doc = concat!("![The slow normal mode and the chaotic release of the double pendulum](data:image/png;base64,", include_str!("../docs/guide/double_pendulum.png.b64"), ")")]
+#![doc = concat!(
+    "![The slow normal mode and the chaotic release of the double pendulum](data:image/png;base64,",
+    include_str!("../docs/guide/double_pendulum.png.b64"),
+    ")"
+)]
 //!
 //! # 3. The cart-pole, balanced by LQR
 //!
 //! A cart at x pushed by the force f, with a pole at θ from upright: two coordinates, one input. `inputs` names u
-//! and `forces` gives the generalized force of each coordinate, Q = (f, 0). Upright and at rest is an equilibrium, a
-//! saddle, and its linearisation ẋ = A x + B u (state x = (x, θ, ẋ, θ̇)) has, for a point mass m_p on a rod of
-//! length l, A₂₁ = −m_p g/m_c, A₃₁ = (m_c + m_p) g/(m_c l), B = (0, 0, 1/m_c, −1/(m_c l)) and the eigenvalues
-//! 0, 0, ±√((m_c + m_p) g/(m_c l)). The steps of the design are [`Linearize::find_equilibrium`], which finds
+//! and `forces` gives the generalized force of each coordinate, Q = (f, 0). Upright and at rest is an
+//! equilibrium, a saddle, and its linearisation ẋ = A x + B u (state x = (x, θ, ẋ, θ̇)) has, for a point mass m_p on
+//! a rod of length l, ∂ẍ/∂θ = −m_p g/m_c, ∂θ̈/∂θ = (m_c + m_p) g/(m_c l), B = (0, 0, 1/m_c, −1/(m_c l)) and the
+//! eigenvalues 0, 0, ±√((m_c + m_p) g/(m_c l)). The steps of the design are [`Linearize::find_equilibrium`], which finds
 //! the rest point by Newton's method and linearises there from the symbolic Jacobians,
 //! [`linearize::discretize`], the zero-order hold of period Δt, and [`linearize::discrete_lqr`], the gain K of
-//! u = −K x that minimises Σ (xᵀQx + uᵀRu).
+//! uₖ = −K xₖ that minimises Σₖ (xₖᵀQxₖ + uₖᵀRuₖ) over the samples.
 //!
 //! [`Linearize::find_equilibrium`]: crate::Linearize::find_equilibrium
 //! [`linearize::discretize`]: crate::linearize::discretize
@@ -204,11 +214,12 @@
 //!     let (ad, bd) = discretize(&upright.linearization, dt);
 //!     let largest = eigenvalues(&ad).iter().map(|z| z.norm()).fold(0.0, f64::max);
 //!     assert!((largest - (rate * dt).exp()).abs() < 1e-9);
-//!     let lqr = discrete_lqr(&ad, &bd, &Matrix4::from_diagonal(&Vector4::new(1.0, 10.0, 1.0, 1.0)), &Matrix1::new(0.1), 100_000)?;
+//!     let weights = Matrix4::from_diagonal(&Vector4::new(1.0, 10.0, 1.0, 1.0));
+//!     let lqr = discrete_lqr(&ad, &bd, &weights, &Matrix1::new(0.1), 100_000)?;
 //!     assert!(eigenvalues(&(ad - bd * lqr.gain)).iter().all(|z| z.norm() < 1.0));
 //!
-//!     // The nonlinear cart-pole from 0.3 rad at rest, the force held over each sample: back within 1 cm and
-//!     // 0.01 rad (in the norm of the state) in six seconds.
+//!     // The nonlinear cart-pole from 0.3 rad at rest, the force held over each sample: within six seconds the
+//!     // state (x, θ, ẋ, θ̇) is back within 10⁻² of upright, in its Euclidean norm.
 //!     let mut x = CartPole::state(Vector2::new(0.0, 0.3), Vector2::zeros());
 //!     for step in 0..600 {
 //!         let t = f64::from(step) * dt;
@@ -223,7 +234,11 @@
 //! The pole and the cart under the feedback (left) and the force it takes (right): the cart first runs under the
 //! pole to catch it, then comes back:
 //!
-#![doc = concat!("![The cart-pole balanced by LQR from 0.3 rad](data:image/png;base64,", include_str!("../docs/guide/cart_pole_lqr.png.b64"), ")")]
+#![doc = concat!(
+    "![The cart-pole balanced by LQR from 0.3 rad](data:image/png;base64,",
+    include_str!("../docs/guide/cart_pole_lqr.png.b64"),
+    ")"
+)]
 //!
 //! # Where next
 //!

@@ -3,8 +3,8 @@
 use std::path::Path;
 
 use crate::analysis::phase::{EquilibriumKind, PhasePortrait, Polyline, TimeSeries, VectorField};
+use crate::plot::PlotError;
 use crate::plot::style::{LineStyle, Marker, MarkerStyle, Rgb, palette};
-use crate::plot::{PlotArea, PlotError, render};
 
 /// Where the legend goes inside the plotting area.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -249,32 +249,6 @@ impl Chart {
     /// As [`save_panels`](crate::plot::save_panels).
     pub fn save(&self, path: impl AsRef<Path>, size: (u32, u32)) -> Result<(), PlotError> {
         crate::plot::save_panels(std::slice::from_ref(self), path, size)
-    }
-}
-
-impl Chart {
-    /// The ranges and the plotting area of the chart drawn in a panel of `panel` = (width, height) pixels, the
-    /// size of a [`save`](Self::save) or one cell of [`save_panels`](crate::plot::save_panels)' grid.
-    ///
-    /// ```
-    /// use lagrange_runtime::plot::Chart;
-    ///
-    /// let chart = Chart::new("", "x", "y").with_x_range((-1.0, 1.0)).with_y_range((-1.0, 3.0)).with_equal_aspect();
-    /// let area = chart.plot_area((600, 400))?;
-    /// let (ux, uy) = area.units_per_pixel();
-    /// assert!((ux - uy).abs() < 1e-12 * uy && area.y_range == (-1.0, 3.0));
-    /// # Ok::<(), lagrange_runtime::plot::PlotError>(())
-    /// ```
-    ///
-    /// # Errors
-    /// [`PlotError::InvalidRange`] for a bad axis range, [`PlotError::Font`] when the bundled font cannot be
-    /// loaded to measure the title.
-    pub fn plot_area(&self, panel: (u32, u32)) -> Result<PlotArea, PlotError> {
-        let ranges = render::resolve_ranges(self)?;
-        let size = render::plotting_size(panel, &self.title, 1.0)?;
-        let (x_range, y_range) =
-            if self.equal_aspect && !self.log_y { render::equal_aspect(ranges, size) } else { ranges };
-        Ok(PlotArea { x_range, y_range, size })
     }
 }
 

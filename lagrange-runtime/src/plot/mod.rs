@@ -150,3 +150,29 @@ impl PlotArea {
         ((self.x_range.1 - self.x_range.0) / w, (self.y_range.1 - self.y_range.0) / h)
     }
 }
+
+impl Chart {
+    /// The ranges and the plotting area of the chart drawn in a panel of `panel` = (width, height) pixels, the
+    /// size of a [`save`](Self::save) or one cell of [`save_panels`](crate::plot::save_panels)' grid.
+    ///
+    /// ```
+    /// use lagrange_runtime::plot::Chart;
+    ///
+    /// let chart = Chart::new("", "x", "y").with_x_range((-1.0, 1.0)).with_y_range((-1.0, 3.0)).with_equal_aspect();
+    /// let area = chart.plot_area((600, 400))?;
+    /// let (ux, uy) = area.units_per_pixel();
+    /// assert!((ux - uy).abs() < 1e-12 * uy && area.y_range == (-1.0, 3.0));
+    /// # Ok::<(), lagrange_runtime::plot::PlotError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`PlotError::InvalidRange`] for a bad axis range, [`PlotError::Font`] when the bundled font cannot be
+    /// loaded to measure the title.
+    pub fn plot_area(&self, panel: (u32, u32)) -> Result<PlotArea, PlotError> {
+        let ranges = render::resolve_ranges(self)?;
+        let size = render::plotting_size(panel, &self.title, 1.0)?;
+        let (x_range, y_range) =
+            if self.equal_aspect && !self.log_y { render::equal_aspect(ranges, size) } else { ranges };
+        Ok(PlotArea { x_range, y_range, size })
+    }
+}
