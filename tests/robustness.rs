@@ -583,6 +583,18 @@ impl Method {
             }
     }
 
+    /// Whether the tolerances, if any, are within `f64`'s precision at `x0`, as
+    /// [`IntegrationError::ToleranceBelowPrecision`] defines it: atol + rtol·s ≥ ε·s for s = ‖x₀‖∞.
+    fn resolvable<const NX: usize>(&self, x0: &SVector<f64, NX>) -> bool {
+        match *self {
+            Method::Euler(_) | Method::Rk4(_) => true,
+            Method::DormandPrince(dp) => {
+                let scale = x0.amax();
+                (dp.atol + dp.rtol * scale).partial_cmp(&(f64::EPSILON * scale)) != Some(std::cmp::Ordering::Less)
+            }
+        }
+    }
+
     /// The step limit, and the largest number of evaluations the method may make.
     fn limits(&self) -> (usize, usize) {
         match *self {
@@ -614,8 +626,8 @@ impl Method {
 /// Integrates `system` under the constant input `tau` and checks the outcome.
 ///
 /// `Ok`: valid options, finite x₀, finite states from (t₀, x₀) to t₁ exactly, strictly monotone times. `Err`:
-/// `InvalidArgument` exactly for invalid options, `NonFiniteState` at t₀ for a non-finite x₀, both with nothing
-/// integrated; otherwise a time within the span not before the last point of a partial trajectory that starts at
+/// `InvalidArgument` exactly for invalid options, `NonFiniteState` at t₀ for a non-finite x₀,
+/// `ToleranceBelowPrecision` for tolerances finer than `f64` resolves at x₀, all with nothing integrated; otherwise a time within the span not before the last point of a partial trajectory that starts at
 /// (t₀, x₀), is finite and strictly monotone. A `NonFiniteInput` from the dynamics can only be a non-finite τ. The
 /// work stays within the step limit.
 fn integration<S: Generated<N, NX>, const N: usize, const NX: usize>(
@@ -645,7 +657,7 @@ fn integration<S: Generated<N, NX>, const N: usize, const NX: usize>(
     let valid = method.valid(span);
     let x0_error = first_non_finite(x0);
     let Some(error) = error else {
-        prop_assert!(valid && x0_error.is_none(), "{}", context());
+        prop_assert!(valid && x0_error.is_none() && method.resolvable(x0), "{}", context());
         prop_assert!(trajectory.last().map(|(t, _)| t) == Some(t1), "{}", context());
         return Ok(());
     };
@@ -661,6 +673,11 @@ fn integration<S: Generated<N, NX>, const N: usize, const NX: usize>(
             "{}",
             context()
         );
+        prop_assert!(trajectory.is_empty(), "{}", context());
+        return Ok(());
+    }
+    if !method.resolvable(x0) {
+        prop_assert!(matches!(error, IntegrationError::ToleranceBelowPrecision { .. }), "{}", context());
         prop_assert!(trajectory.is_empty(), "{}", context());
         return Ok(());
     }
