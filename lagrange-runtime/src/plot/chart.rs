@@ -58,7 +58,7 @@ pub enum Layer {
 ///
 /// Build it with [`Chart::new`] and the layer methods, or with a recipe ([`phase_portrait`](Self::phase_portrait),
 /// [`time_series`](Self::time_series), [`scatter`](Self::scatter)), then [`save`](Self::save) it, or save several
-/// side by side with [`save_panels`](crate::plot::save_panels).
+/// in a grid with [`save_panels`](crate::plot::save_panels).
 ///
 /// ```no_run
 /// use lagrange_runtime::phase::Polyline;
@@ -86,6 +86,10 @@ pub struct Chart {
     pub y_range: Option<(f64, f64)>,
     /// Whether the vertical axis is logarithmic; non-positive values are then left out.
     pub log_y: bool,
+    /// Whether a data unit takes as many pixels on both axes, so that circles are drawn round: the range with fewer
+    /// units per pixel is then widened about its centre (see [`plot_area`](Self::plot_area)). Ignored on a
+    /// logarithmic axis.
+    pub equal_aspect: bool,
     /// Where the legend goes.
     pub legend: LegendPosition,
     /// The layers, drawn in order.
@@ -103,6 +107,7 @@ impl Chart {
             x_range: None,
             y_range: None,
             log_y: false,
+            equal_aspect: false,
             legend: LegendPosition::default(),
             layers: Vec::new(),
         }
@@ -126,6 +131,14 @@ impl Chart {
     #[must_use]
     pub fn with_log_y(mut self) -> Self {
         self.log_y = true;
+        self
+    }
+
+    /// The chart drawn with equal aspect: as many pixels per data unit on both axes (see
+    /// [`equal_aspect`](Self::equal_aspect)).
+    #[must_use]
+    pub fn with_equal_aspect(mut self) -> Self {
+        self.equal_aspect = true;
         self
     }
 
