@@ -114,3 +114,124 @@ fn roots_and_powers() {
     check("x.powi(-2) * sqrt(x)", "1.0 / (x * sqrt(x))");
     check("dot(sqrt(x.powi(2) + y.powi(2)))", "(x * dot(x) + y * dot(y)) / sqrt(x.powi(2) + y.powi(2))");
 }
+
+#[test]
+fn pythagorean_identity_for_every_argument() {
+    // Arguments that are not integer combinations of variables are atoms, not Fourier factors.
+    check("sin(a * x).powi(2) + cos(a * x).powi(2)", "1");
+    check("sin(x * y).powi(2) + cos(x * y).powi(2)", "1");
+    check("cos(a * x).powi(3) + cos(a * x) * sin(a * x).powi(2)", "cos(a * x)");
+    check("cos(x / 2.0).powi(4) - sin(x / 2.0).powi(4)", "cos(x / 2.0).powi(2) - sin(x / 2.0).powi(2)");
+    check("dot(x).powi(2) * (sin(a * y).powi(2) + cos(a * y).powi(2))", "dot(x).powi(2)");
+    // The derivative of sin²u + cos²u is zero, so the form is closed under differentiation.
+    check("dot(sin(a * x).powi(2)) + dot(cos(a * x).powi(2))", "0");
+}
+
+#[test]
+fn vectors_and_matrices() {
+    check("[x, y, z].dot([a, b, c])", "a * x + b * y + c * z");
+    check("[x, y, z].transpose() * [a, b, c]", "a * x + b * y + c * z");
+    check("[x, 0.0, 0.0].cross([0.0, y, 0.0]).z", "x * y");
+    check("[x, y, z].cross([a, b, c])[0]", "y * c - z * b");
+    check("[x, y].norm_squared()", "x.powi(2) + y.powi(2)");
+    check("[3.0, 4.0].norm()", "5");
+    check("([[a, b], [c, a]] * [x, y]).y", "c * x + a * y");
+    check("([[a, b], [c, a]].transpose())[(0, 1)]", "c");
+    check("(2.0 * [x, y] - [x, y] / 2.0)[1]", "1.5 * y");
+    check("-[x, y].x", "-x");
+    check("dot([x * y, z]).x", "dot(x) * y + x * dot(y)");
+    check("diag(a, b, c)[(1, 1)] + diag(a, b, c)[(0, 1)]", "b");
+    check("inertia(a, b, c, x, y, z)[(2, 1)]", "y");
+    check("(skew([x, y, z]) * [a, b, c] - [x, y, z].cross([a, b, c])).norm_squared()", "0");
+}
+
+#[test]
+fn rotations() {
+    // Orthogonality and determinant one, entry by entry.
+    for r in ["rot_x(x)", "rot_y(x)", "rot_z(x)", "rot_z(x) * rot_x(y) * rot_z(z)", "rot_z(a * x) * rot_y(x * y)"] {
+        check(&format!("(({r}).transpose() * ({r}) - diag(1.0, 1.0, 1.0)).norm_squared()"), "0");
+        check(&format!("(({r}) * [1.0, 0.0, 0.0]).cross(({r}) * [0.0, 1.0, 0.0]).dot(({r}) * [0.0, 0.0, 1.0])"), "1");
+    }
+    check("(rot_z(x) * [1.0, 0.0, 0.0]).y", "sin(x)");
+    check("(rot_x(x) * [0.0, 1.0, 0.0]).z", "sin(x)");
+    check("(rot_y(x) * [0.0, 0.0, 1.0]).x", "sin(x)");
+    check("(axis_angle([0.0, 0.0, 1.0], x) - rot_z(x)).norm_squared()", "0");
+    check("(axis_angle([0.6, 0.0, 0.8], x) * [0.6, 0.0, 0.8] - [0.6, 0.0, 0.8]).norm_squared()", "0");
+    // A unit quaternion of half angle x about z is the rotation by 2x.
+    check("(quaternion_rotation(cos(x), 0.0, 0.0, sin(x)) - rot_z(2.0 * x)).norm_squared()", "0");
+}
+
+#[test]
+fn angular_velocities() {
+    check("(body_angular_velocity(rot_z(x)) - [0.0, 0.0, dot(x)]).norm_squared()", "0");
+    // Space frame of R = Rz(x) Rx(y): ẋ e_z plus Rz(x) ẏ e_x.
+    check(
+        "(spatial_angular_velocity(rot_z(x) * rot_x(y)) - [dot(y) * cos(x), dot(y) * sin(x), dot(x)]).norm_squared()",
+        "0",
+    );
+    // Body frame of the z-x-z Euler angles (φ, θ, ψ) = (x, y, z), as in Goldstein's (4.87).
+    check(
+        "(body_angular_velocity(rot_z(x) * rot_x(y) * rot_z(z)) - [dot(x) * sin(y) * sin(z) + dot(y) * cos(z), \
+         dot(x) * sin(y) * cos(z) - dot(y) * sin(z), dot(x) * cos(y) + dot(z)]).norm_squared()",
+        "0",
+    );
+    // |ω| is frame independent.
+    check(
+        "body_angular_velocity(rot_y(a * x) * rot_x(y)).norm_squared() - \
+         spatial_angular_velocity(rot_y(a * x) * rot_x(y)).norm_squared()",
+        "0",
+    );
+}
+
+#[test]
+fn shape_errors_name_both_shapes() {
+    let mut pool = Pool::new();
+    for (text, needle) in [
+        ("[x, y] + x", "cannot add a scalar and a 2-vector"),
+        ("[x, y] * [a, b]", "cannot multiply a 2-vector by a 2-vector"),
+        ("[x, y, z].cross([a, b])", "`cross` takes two 3-vectors, found a 3-vector and a 2-vector"),
+        ("sin([x, y])", "`sin` takes a scalar, found a 2-vector"),
+        ("x / [a, b]", "cannot divide by a 2-vector"),
+        ("rot_x([x, y])", "`rot_x` takes a scalar angle here, found a 2-vector"),
+        ("[x, y]", "this expression is a 2-vector, but a scalar is expected"),
+        ("[x, y].w", "the components of a vector are `.x`, `.y` and `.z`"),
+        ("[x, y][2]", "outside a 2-vector"),
+        ("axis_angle([1.0, 1.0, 0.0], x)[(0, 0)]", "must be a unit vector"),
+        ("[[x, y], [z]]", "must have one shape"),
+    ] {
+        let err = parse(&mut pool, text).expect_err(text);
+        assert!(err.contains(needle), "{text}: {err}");
+    }
+}
+
+proptest::proptest! {
+    /// Polynomials in sin u and cos u of a random product u = k·v₁·v₂ keep their value through the normal form,
+    /// and sin²u + cos²u is 1 whatever the product.
+    #[test]
+    fn pythagorean_normal_form_of_random_products(
+        k in 1i32..5, v1 in 0usize..6, v2 in 0usize..6, powers in proptest::collection::vec((0i32..4, 0i32..4, -3i32..4), 1..5),
+        values in proptest::collection::vec(-2.0f64..2.0, 6),
+    ) {
+        let names = ["x", "y", "z", "a", "b", "c"];
+        let u = format!("{k}.0 * {} * {}", names[v1], names[v2]);
+        let mut pool = Pool::new();
+        let one = parse(&mut pool, &format!("sin({u}).powi(2) + cos({u}).powi(2)")).unwrap();
+        proptest::prop_assert_eq!(one.as_constant().map(|c| c.to_f64()), Some(1.0));
+        let text = powers
+            .iter()
+            .map(|(p, q, c)| format!("{c}.0 * sin({u}).powi({p}) * cos({u}).powi({q})"))
+            .collect::<Vec<_>>()
+            .join(" + ");
+        let series = parse(&mut pool, &text).unwrap();
+        let env = |v: Var| match v {
+            Var::Coord(i) => values[i as usize],
+            Var::Param(i) => values[3 + i as usize],
+            _ => 0.0,
+        };
+        let value = |i: usize| values[i];
+        let uu = f64::from(k) * value(v1) * value(v2);
+        let direct: f64 = powers.iter().map(|(p, q, c)| f64::from(*c) * uu.sin().powi(*p) * uu.cos().powi(*q)).sum();
+        let got = pool.eval(&series, &env);
+        proptest::prop_assert!((got - direct).abs() <= 1e-12 * (1.0 + direct.abs()), "{text}: {got} vs {direct}");
+    }
+}

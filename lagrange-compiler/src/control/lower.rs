@@ -14,7 +14,7 @@
 
 use super::check::{BodyItem, Model};
 use crate::ctxt::Ctxt;
-use crate::front::lower::lower;
+use crate::front::lower::{lower, lower_value};
 use crate::front::namespace::NameKind;
 use crate::front::scope::Scope;
 use crate::symbolic::{Pool, Series};
@@ -71,7 +71,7 @@ pub(crate) fn lower_model(model: &Model<'_>, cx: &Ctxt) -> Lowering {
     let mut dynamics = None;
     for item in &model.body {
         match item {
-            BodyItem::Let(l) => match lower(&mut pool, &scope, &l.expr, cx) {
+            BodyItem::Let(l) => match lower_value(&mut pool, &scope, &l.expr, cx) {
                 Some(value) => scope.bind(l.name.to_string(), value),
                 None => scope.poison(l.name.to_string()),
             },

@@ -3,6 +3,7 @@
 
 use proc_macro2::Span;
 
+use super::tensor::Tensor;
 use crate::symbolic::Series;
 
 /// Where an expression first depends on a velocity.
@@ -29,25 +30,43 @@ pub struct Lowered {
     pub coordinate: Option<Witness>,
 }
 
+/// A lowered expression of any shape, a scalar, a vector or a matrix: the value of a `let` and of every
+/// subexpression.
+#[derive(Clone, Debug)]
+pub struct Value {
+    /// The entries in normal form.
+    pub(crate) tensor: Tensor,
+    /// Where it first depends on what.
+    pub(crate) deps: Deps,
+}
+
+impl Value {
+    /// The scalar value, `None` for a vector or matrix.
+    pub(crate) fn to_scalar(&self) -> Option<Lowered> {
+        Some(self.deps.clone().with(self.tensor.as_scalar()?.clone()))
+    }
+
+    /// Every entry.
+    pub(crate) fn entries(&self) -> &[Series] {
+        &self.tensor.entries
+    }
+
+    /// Where it first depends on a velocity, if it does.
+    pub(crate) fn velocity(&self) -> Option<&Witness> {
+        self.deps.velocity.as_ref()
+    }
+}
+
 /// The witnesses of a lowered expression, without its value.
 #[derive(Clone, Debug, Default)]
-pub(super) struct Deps {
-    pub(super) velocity: Option<Witness>,
-    pub(super) time: Option<Witness>,
-    pub(super) input: Option<Witness>,
-    pub(super) coordinate: Option<Witness>,
+pub(crate) struct Deps {
+    pub(crate) velocity: Option<Witness>,
+    pub(crate) time: Option<Witness>,
+    pub(crate) input: Option<Witness>,
+    pub(crate) coordinate: Option<Witness>,
 }
 
 impl Deps {
-    pub(super) fn of(l: &Lowered) -> Deps {
-        Deps {
-            velocity: l.velocity.clone(),
-            time: l.time.clone(),
-            input: l.input.clone(),
-            coordinate: l.coordinate.clone(),
-        }
-    }
-
     /// The first witness of each kind, from `self` before `other`.
     pub(super) fn or(self, other: Deps) -> Deps {
         Deps {
@@ -60,5 +79,9 @@ impl Deps {
 
     pub(super) fn with(self, series: Series) -> Lowered {
         Lowered { series, velocity: self.velocity, time: self.time, input: self.input, coordinate: self.coordinate }
+    }
+
+    pub(super) fn holding(self, tensor: Tensor) -> Value {
+        Value { tensor, deps: self }
     }
 }

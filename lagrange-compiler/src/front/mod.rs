@@ -11,12 +11,14 @@
 
 pub(crate) mod ast;
 pub(crate) mod depth;
+pub(crate) mod geometry;
 pub(crate) mod lower;
 pub(crate) mod lowered;
 pub(crate) mod namespace;
 pub(crate) mod parse;
 pub(crate) mod scope;
 pub(crate) mod symbol;
+pub(crate) mod tensor;
 pub(crate) mod variables;
 
 use std::fmt::Display;

@@ -7,7 +7,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use super::lowered::Lowered;
+use super::lowered::Value;
 use super::namespace::NameKind;
 use super::symbol::CONSTANTS;
 use crate::ctxt::{closest, name_list};
@@ -32,7 +32,7 @@ pub struct Scope {
     time_rejection: &'static str,
     /// The message for `dot` in a scope without time derivatives; `None` where `dot` is allowed.
     dot_rejection: Option<&'static str>,
-    pub(super) lets: HashMap<String, Lowered>,
+    pub(super) lets: HashMap<String, Value>,
     /// Every `let` of the declaration, bound yet or not, to tell "used before its binding" from "unknown".
     pub(super) all_lets: HashSet<String>,
     /// Names whose declaration or binding failed: their uses are silent, the error was reported once.
@@ -104,13 +104,13 @@ impl Scope {
     }
 
     /// Binds a `let`.
-    pub fn bind(&mut self, name: String, value: Lowered) {
+    pub fn bind(&mut self, name: String, value: Value) {
         self.lets.insert(name, value);
     }
 
     /// The value of a `let` binding bound so far.
     #[must_use]
-    pub fn lookup_let(&self, name: &str) -> Option<&Lowered> {
+    pub fn lookup_let(&self, name: &str) -> Option<&Value> {
         self.lets.get(name)
     }
 

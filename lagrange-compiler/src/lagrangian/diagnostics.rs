@@ -174,9 +174,9 @@ fn undotted_use<'e>(
             Expr::Path(p) => {
                 let Some(ident) = p.path.get_ident() else { continue };
                 let name = ident.to_string();
-                let through_let = scope
-                    .lookup_let(&name)
-                    .is_some_and(|l| l.velocity.is_none() && pool.depends_on_any(&l.series, |v| v == var));
+                let through_let = scope.lookup_let(&name).is_some_and(|l| {
+                    l.velocity().is_none() && l.entries().iter().any(|s| pool.depends_on_any(s, |v| v == var))
+                });
                 if name == coordinate || through_let {
                     return Some(ident);
                 }

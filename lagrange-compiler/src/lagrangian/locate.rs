@@ -23,6 +23,14 @@ impl Degree {
     fn bad(self) -> bool {
         !matches!(self, Degree::Poly(d) if d <= 2)
     }
+
+    /// The worse of two degrees, for the entries of a vector.
+    fn worst(self, other: Degree) -> Degree {
+        match (self, other) {
+            (Degree::Poly(a), Degree::Poly(b)) => Degree::Poly(a.max(b)),
+            _ => Degree::Other,
+        }
+    }
 }
 
 /// The innermost subexpression of `expr` whose degree in the velocities exceeds 2 or is not polynomial.
@@ -59,7 +67,7 @@ fn walk<'e>(pool: &Pool, scope: &Scope, expr: &'e Expr, found: &mut Option<&'e E
     let degree = match expr {
         Expr::Lit(_) => Degree::Poly(0),
         Expr::Path(p) => match p.path.get_ident().and_then(|i| scope.lookup_let(&i.to_string())) {
-            Some(value) => series_degree(pool, &value.series),
+            Some(value) => value.entries().iter().map(|s| series_degree(pool, s)).fold(Degree::Poly(0), Degree::worst),
             None => Degree::Poly(0),
         },
         Expr::Paren(p) => return walk(pool, scope, &p.expr, found),

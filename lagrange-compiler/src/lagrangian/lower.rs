@@ -11,7 +11,7 @@ use syn::Expr;
 use super::check::{BodyItem, Model};
 use super::sections::Section;
 use crate::ctxt::Ctxt;
-use crate::front::lower::lower;
+use crate::front::lower::{lower, lower_value};
 use crate::front::lowered::Lowered;
 use crate::front::scope::Scope;
 use crate::symbolic::{Pool, Series};
@@ -66,7 +66,7 @@ pub(super) fn lower_model<'a>(model: &Model<'a>, cx: &Ctxt) -> Lowering<'a> {
     }
     for item in &model.body {
         match item {
-            BodyItem::Let(l) => match lower(&mut pool, &scope, &l.expr, cx) {
+            BodyItem::Let(l) => match lower_value(&mut pool, &scope, &l.expr, cx) {
                 Some(value) => scope.bind(l.name.to_string(), value),
                 None => scope.poison(l.name.to_string()),
             },

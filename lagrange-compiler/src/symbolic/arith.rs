@@ -439,7 +439,8 @@ impl Pool {
     }
 
     /// Interns a monomial from sorted factors, first reducing roots raised to powers beyond their degree
-    /// (`sqrt(E)³ = E · sqrt(E)`) and positive powers of reciprocal atoms (`(E⁻¹)⁻¹ = E`).
+    /// (`sqrt(E)³ = E · sqrt(E)`), positive powers of reciprocal atoms (`(E⁻¹)⁻¹ = E`) and squares of cosines that
+    /// are not Fourier factors (`cos²u = 1 − sin²u`).
     pub(super) fn normalize(
         &mut self,
         factors: Vec<(super::AtomId, i32)>,
@@ -447,6 +448,7 @@ impl Pool {
     ) -> Result<Series, SymError> {
         let mut kept = Vec::with_capacity(factors.len());
         let mut extra = Vec::new();
+        let mut pythagorean = Vec::new();
         for (atom, e) in factors {
             match *self.atom(atom) {
                 Atom::Root { base, den } if (den == 1 && e > 0) || (den > 1 && e.unsigned_abs() >= den) => {
@@ -457,6 +459,14 @@ impl Pool {
                     }
                     extra.push((base, q));
                 }
+                // cos²u = 1 − sin²u for an argument that is not a Fourier frequency (`a·θ`, `ω·t`), so that
+                // polynomials in sin u and cos u have one form, with cos u to at most the first power.
+                Atom::Func { func: Func::Cos, arg } if e >= 2 => {
+                    if e % 2 != 0 {
+                        kept.push((atom, 1));
+                    }
+                    pythagorean.push((arg, e / 2));
+                }
                 _ => kept.push((atom, e)),
             }
         }
@@ -466,6 +476,13 @@ impl Pool {
         for (base, q) in extra {
             let base = self.series(base).clone();
             let power = self.powi(&base, q)?;
+            out = self.mul(&out, &power)?;
+        }
+        for (arg, q) in pythagorean {
+            let sin = self.func_atom(Func::Sin, &self.series(arg).clone());
+            let sin2 = self.mul(&sin, &sin)?;
+            let cos2 = self.sub(&Self::constant(Coeff::ONE), &sin2);
+            let power = self.powi(&cos2, q)?;
             out = self.mul(&out, &power)?;
         }
         Ok(out)

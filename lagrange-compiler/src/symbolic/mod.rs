@@ -14,7 +14,9 @@
 //!   sorted by variable and starts with a positive entry (`cos(−a) = cos a`, `sin(−a) = −sin a`);
 //! - products of Fourier factors are reduced to sums by the product-to-sum formulas, so `sin²x + cos²x` is `1`
 //!   and `cos a cos b + sin a sin b` is `cos(a − b)`: trigonometric polynomials have a unique form;
-//! - a root `E^(1/n)` raised to a power of magnitude at least `n` is reduced, so `sqrt(E)²` is `E`.
+//! - a root `E^(1/n)` raised to a power of magnitude at least `n` is reduced, so `sqrt(E)²` is `E`;
+//! - a cosine atom (of an argument that is not an integer combination of variables, such as `a·θ`) appears to at
+//!   most the first power: `cos²u` is `1 − sin²u`, so `sin²u + cos²u` is `1` for every argument.
 //!
 //! Within the polynomial-trigonometric fragment the form is canonical: two expressions are equal as functions if
 //! and only if their series are equal. Beyond it (roots, reciprocals of sums, other functions) it is a sound
