@@ -58,6 +58,11 @@ pub(crate) trait Vocabulary: Copy + Eq + Hash + Display + 'static {
     fn value_kind(self) -> ValueKind;
     /// Whether a declaration must have this section.
     fn is_required(self) -> bool;
+    /// A section that supplies what this required one holds, so that either may be written: `bodies` for
+    /// `kinetic` and `potential`.
+    fn supplied_by(self) -> Option<Self> {
+        None
+    }
     /// What the section holds, for messages such as "missing section `kinetic` (the kinetic energy)".
     fn meaning(self) -> &'static str;
     /// Whether [`meaning`](Self::meaning) is plural, for "… are already declared".

@@ -194,7 +194,8 @@ pub(crate) fn check_items<'a, S: Vocabulary>(
     for &section in S::ALL {
         // A misspelt keyword that most likely meant this section has been reported already.
         let misspelt = decl.unknown_sections.iter().any(|(_, guess)| *guess == Some(section));
-        if section.is_required() && !ns.seen.contains_key(&section) && !misspelt {
+        let supplied = section.supplied_by().is_some_and(|s| ns.seen.contains_key(&s));
+        if section.is_required() && !ns.seen.contains_key(&section) && !misspelt && !supplied {
             cx.error(
                 decl.name.span(),
                 format!(

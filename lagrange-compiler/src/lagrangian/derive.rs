@@ -1,18 +1,20 @@
 //! The derivation of `lagrangian!`: the lowered sections checked against their dependence rules, then the
 //! mechanics, the forces, the constraints and the analysis derived into one [`System`].
 
+use super::bodies::{LoweredBody, gravity_potential};
 use super::check::Model;
 use super::dependences::check_dependences;
-use super::diagnostics::{report_constraints, report_forces, report_physics};
+use super::diagnostics::{report_body_physics, report_constraints, report_forces, report_physics};
 use super::lower::{Lowering, lower_model};
 use super::mechanics::{Energies, derive};
+use super::outputs::derive_outputs;
 use super::sections::Section;
 use super::system::System;
 use crate::ctxt::Ctxt;
 use crate::symbolic::{Pool, Series, Var};
 
 pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System)> {
-    let Lowering { mut pool, scope, sections, lists } = lower_model(model, cx);
+    let Lowering { mut pool, scope, sections, lists, bodies, gravity, outputs } = lower_model(model, cx);
     let lets = model.body.iter().filter_map(|item| match item {
         super::check::BodyItem::Let(l) => Some(&l.name),
         _ => None,
@@ -53,10 +55,19 @@ pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System
             ),
         );
     }
-    let (kinetic, potential) = (find(Section::Kinetic)?, find(Section::Potential)?);
+    let (kinetic, potential) = (find(Section::Kinetic), find(Section::Potential));
+    let has_bodies = model.sections.contains(&Section::Bodies);
+    if (kinetic.is_none() || potential.is_none()) && !has_bodies {
+        return None;
+    }
+    let bodies: Vec<LoweredBody<'_>> = bodies.into_iter().collect::<Option<_>>()?;
+    let body_energies = body_energies(&mut pool, &bodies, gravity, cx);
+    let outputs: Vec<_> = outputs.into_iter().collect::<Option<_>>()?;
+    let outputs = derive_outputs(&mut pool, model.coordinates.len(), &outputs, cx);
     if cx.has_errors() || model.coordinates.is_empty() {
         return None;
     }
+    let ((body_kinetic, body_potential), outputs) = (body_energies?, outputs?);
     let forces_series = match list(Section::Forces) {
         Some(l) => Some(l.series()?),
         None => None,
@@ -85,20 +96,26 @@ pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System
         return None;
     }
     let energies = Energies {
-        kinetic: kinetic.3.series.clone(),
-        potential: potential.3.series.clone(),
+        kinetic: pool.add(&kinetic.map_or_else(Series::zero, |k| k.3.series.clone()), &body_kinetic),
+        potential: pool.add(&potential.map_or_else(Series::zero, |v| v.3.series.clone()), &body_potential),
         dissipation: find(Section::Dissipation).map_or_else(Series::zero, |s| s.3.series.clone()),
     };
     let derived = match derive(&mut pool, n, energies) {
         Ok(derived) => derived,
         Err(errors) => {
             for e in errors {
-                report_physics(model, &pool, &scope, kinetic, &e, cx);
+                match kinetic {
+                    Some(kinetic) => report_physics(model, &pool, &scope, kinetic, &e, cx),
+                    None => report_body_physics(model, &e, cx),
+                }
             }
             return None;
         }
     };
-    check_constant_mass(model, &pool, &derived, kinetic.0, cx);
+    let keyword = kinetic.map(|k| k.0).or_else(|| section_keyword(model, Section::Bodies));
+    if let Some(keyword) = keyword {
+        check_constant_mass(model, &pool, &derived, keyword, cx);
+    }
     let sources = super::forces::Sources {
         forces: forces_series.as_deref(),
         power: power.as_ref(),
@@ -148,7 +165,7 @@ pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System
     } else {
         model.coordinates.iter().map(|c| format!("tau_{}", c.name)).collect()
     };
-    Some((pool, System { derived, forces, constraints, analysis, inputs, contacts }))
+    Some((pool, System { derived, forces, constraints, analysis, inputs, contacts, outputs }))
 }
 
 /// Rejects a mass matrix that is constant (no coordinate, no time) and not positive definite at the parameters'
@@ -232,4 +249,57 @@ fn contact_gaps(
         }
     }
     ok.then_some(super::system::Contacts { gap, jacobian })
+}
+
+/// The kinetic and potential energies of the bodies; `gravity` must be a vector of the bodies' length that depends
+/// on parameters only.
+fn body_energies(
+    pool: &mut Pool,
+    bodies: &[LoweredBody<'_>],
+    gravity: Option<(&syn::Ident, &syn::Expr, Option<crate::front::lowered::Value>)>,
+    cx: &Ctxt,
+) -> Option<(Series, Series)> {
+    let kinetic = pool.sum(bodies.iter().map(|b| &b.kinetic));
+    let Some((keyword, expr, gravity)) = gravity else {
+        return Some((kinetic, Series::zero()));
+    };
+    let gravity = gravity?;
+    let deps = &gravity.deps;
+    if let Some(w) = deps.coordinate.as_ref().or(deps.velocity.as_ref()).or(deps.input.as_ref()).or(deps.time.as_ref())
+    {
+        cx.error(w.span, "`gravity` is a constant vector: it may depend on parameters only, as in `[0.0, 0.0, -g]`");
+        return None;
+    }
+    if gravity.tensor.shape.vector_len().is_none() {
+        cx.error_spanned_by(
+            crate::front::depth::spanning(expr),
+            format!("`gravity` is a vector such as `[0.0, 0.0, -g]`, found {}", gravity.tensor.shape),
+        );
+        return None;
+    }
+    if bodies.is_empty() {
+        cx.error(
+            keyword.span(),
+            "`gravity` acts on `bodies`, and there are none: add `bodies: [...]` or write the weight into `potential`",
+        );
+        return None;
+    }
+    match gravity_potential(pool, bodies, &gravity.tensor) {
+        Ok(potential) => Some((kinetic, potential)),
+        Err((body, message)) => {
+            match body {
+                Some(k) => cx.error_spanned_by(crate::front::depth::spanning(bodies[k].expr), message),
+                None => cx.error(keyword.span(), message),
+            }
+            None
+        }
+    }
+}
+
+/// The keyword token of a section, if the declaration has it.
+fn section_keyword<'a>(model: &Model<'a>, section: Section) -> Option<&'a syn::Ident> {
+    model.decl.items.iter().find_map(|item| match item {
+        crate::front::ast::Item::Section(s) if s.section == section => Some(&s.keyword),
+        _ => None,
+    })
 }

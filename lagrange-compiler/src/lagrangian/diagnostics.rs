@@ -199,3 +199,24 @@ fn undotted_use<'e>(
     }
     None
 }
+
+/// Reports a physics error of a declaration whose kinetic energy comes from its `bodies` only.
+pub(super) fn report_body_physics(model: &Model<'_>, e: &PhysicsError, cx: &Ctxt) {
+    match e {
+        PhysicsError::NoKineticEnergy(i) => {
+            let c = &model.coordinates[*i].name;
+            cx.error(
+                c.span(),
+                format!(
+                    "coordinate `{c}` has no kinetic energy: no body's position or rotation depends on it, so the \
+                     mass matrix is singular for every q"
+                ),
+            );
+        }
+        PhysicsError::NoQuadraticPart => cx.error(
+            model.decl.name.span(),
+            "the bodies have no kinetic energy: their positions and rotations depend on no coordinate",
+        ),
+        other => cx.error(model.decl.name.span(), format!("the derivation of the bodies' energies failed: {other:?}")),
+    }
+}

@@ -32,7 +32,7 @@ pub(crate) struct Names<'a> {
 
 /// How a mechanical system's functions read their variables: `q`, `qd`, `self.<parameter>`, `qdd` for
 /// accelerations, `tau` for generalized forces, `u` for inputs and `t` for time.
-fn mechanical_load<'n>(names: &'n Names<'n>) -> impl Fn(Var) -> (String, TokenStream) + 'n {
+pub(super) fn mechanical_load<'n>(names: &'n Names<'n>) -> impl Fn(Var) -> (String, TokenStream) + 'n {
     move |v| {
         let local = names.variables.local(v);
         let (argument, k) = match v {
@@ -213,6 +213,7 @@ pub(crate) fn emit(
         crate::emit::first_order_system(&private, name, (nx, n), (&state_names, &input_names), Some(body))
     });
     let extension_tokens = &extension.tokens;
+    let outputs = super::emit_outputs::emit_outputs(pool, &system.outputs, n, &names, name);
 
     let tokens = quote! {
         #struct_def
@@ -259,6 +260,8 @@ pub(crate) fn emit(
         #first_order
 
         #extension_tokens
+
+        #outputs
     };
     // M, C and g as one program, sharing their subexpressions: the size a user comparing with other tools (which
     // count the three together after common-subexpression elimination) would measure. Reported, not emitted.

@@ -8,11 +8,13 @@ use std::collections::HashSet;
 
 use syn::Expr;
 
+use super::bodies::{LoweredBody, lower_body};
 use super::check::{BodyItem, Model};
+use super::outputs::{LoweredOutput, lower_output};
 use super::sections::Section;
 use crate::ctxt::Ctxt;
 use crate::front::lower::{lower, lower_value};
-use crate::front::lowered::Lowered;
+use crate::front::lowered::{Lowered, Value};
 use crate::front::scope::Scope;
 use crate::symbolic::{Pool, Series};
 
@@ -40,6 +42,12 @@ pub(super) struct Lowering<'a> {
     pub(super) scope: Scope,
     pub(super) sections: Vec<LoweredSection<'a>>,
     pub(super) lists: Vec<LoweredList<'a>>,
+    /// The rigid bodies, `None` where one failed.
+    pub(super) bodies: Vec<Option<LoweredBody<'a>>>,
+    /// The gravity vector, with its keyword and expression.
+    pub(super) gravity: Option<(&'a syn::Ident, &'a Expr, Option<Value>)>,
+    /// The outputs, `None` where one failed.
+    pub(super) outputs: Vec<Option<LoweredOutput<'a>>>,
 }
 
 pub(super) fn lower_model<'a>(model: &Model<'a>, cx: &Ctxt) -> Lowering<'a> {
@@ -60,9 +68,10 @@ pub(super) fn lower_model<'a>(model: &Model<'a>, cx: &Ctxt) -> Lowering<'a> {
         scope.poison(name.clone());
     }
     let (mut sections, mut lists) = (Vec::new(), Vec::new());
+    let (mut bodies, mut gravity, mut outputs) = (Vec::new(), None, Vec::new());
     if !model.coordinates_valid {
         // Every use of a coordinate would be an unknown symbol: the one error about the coordinates is enough.
-        return Lowering { pool, scope, sections, lists };
+        return Lowering { pool, scope, sections, lists, bodies, gravity, outputs };
     }
     for item in &model.body {
         match item {
@@ -70,6 +79,15 @@ pub(super) fn lower_model<'a>(model: &Model<'a>, cx: &Ctxt) -> Lowering<'a> {
                 Some(value) => scope.bind(l.name.to_string(), value),
                 None => scope.poison(l.name.to_string()),
             },
+            BodyItem::Expr { keyword, section: Section::Gravity, expr } => {
+                gravity = Some((*keyword, *expr, lower_value(&mut pool, &scope, expr, cx)));
+            }
+            BodyItem::List { section: Section::Bodies, exprs, .. } => {
+                bodies.extend(exprs.iter().map(|e| lower_body(&mut pool, &scope, e, cx)));
+            }
+            BodyItem::List { section: Section::Outputs, exprs, .. } => {
+                outputs.extend(exprs.iter().map(|e| lower_output(&mut pool, &scope, e, cx)));
+            }
             BodyItem::Expr { keyword, section, expr } => {
                 if let Some(value) = lower(&mut pool, &scope, expr, cx) {
                     sections.push((*keyword, *section, *expr, value));
@@ -81,5 +99,5 @@ pub(super) fn lower_model<'a>(model: &Model<'a>, cx: &Ctxt) -> Lowering<'a> {
             }
         }
     }
-    Lowering { pool, scope, sections, lists }
+    Lowering { pool, scope, sections, lists, bodies, gravity, outputs }
 }

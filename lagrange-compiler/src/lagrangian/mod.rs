@@ -13,12 +13,14 @@
 //!
 //! Invariants of the expansion: it never panics on any input; on errors it emits every error at once.
 
+mod bodies;
 mod check;
 mod constraints;
 mod dependences;
 mod derive;
 mod diagnostics;
 pub(crate) mod emit;
+mod emit_outputs;
 mod emit_system;
 pub(crate) mod equations;
 mod fallback;
@@ -27,6 +29,7 @@ mod linearize;
 mod locate;
 mod lower;
 pub(crate) mod mechanics;
+mod outputs;
 mod sections;
 mod system;
 mod table;

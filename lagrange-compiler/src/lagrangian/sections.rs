@@ -31,6 +31,13 @@ pub(crate) enum Section {
     Baumgarte,
     /// `contacts: [phi1, ...]`, unilateral contacts φ(q) ≥ 0, for impacts (`hybrid::Contact`).
     Contacts,
+    /// `bodies: [Body { mass: m, position: p, rotation: R, inertia: I }, ...]`, rigid bodies whose kinetic and
+    /// potential energies join `kinetic` and `potential`.
+    Bodies,
+    /// `gravity: [0.0, 0.0, -g]`, the acceleration of gravity acting on the `bodies`.
+    Gravity,
+    /// `outputs: [tip = p, ...]`, named expressions emitted with their Jacobians.
+    Outputs,
 }
 
 impl Vocabulary for Section {
@@ -48,6 +55,9 @@ impl Vocabulary for Section {
         Section::VelocityConstraints,
         Section::Baumgarte,
         Section::Contacts,
+        Section::Bodies,
+        Section::Gravity,
+        Section::Outputs,
     ];
     const BODY_EXAMPLE: &'static str = "coordinates: [...], ...";
     const ITEM_EXAMPLE: &'static str = "`kinetic: <expression>`";
@@ -66,6 +76,9 @@ impl Vocabulary for Section {
             Section::VelocityConstraints => "velocity_constraints",
             Section::Baumgarte => "baumgarte",
             Section::Contacts => "contacts",
+            Section::Bodies => "bodies",
+            Section::Gravity => "gravity",
+            Section::Outputs => "outputs",
         }
     }
 
@@ -73,17 +86,27 @@ impl Vocabulary for Section {
         match self {
             Section::Coordinates | Section::Inputs => ValueKind::Names,
             Section::Parameters => ValueKind::Params,
-            Section::Forces | Section::Constraints | Section::VelocityConstraints | Section::Contacts => {
-                ValueKind::Exprs
-            }
-            Section::Kinetic | Section::Potential | Section::Dissipation | Section::Power | Section::Baumgarte => {
-                ValueKind::Expr
-            }
+            Section::Forces
+            | Section::Constraints
+            | Section::VelocityConstraints
+            | Section::Contacts
+            | Section::Bodies
+            | Section::Outputs => ValueKind::Exprs,
+            Section::Kinetic
+            | Section::Potential
+            | Section::Dissipation
+            | Section::Power
+            | Section::Baumgarte
+            | Section::Gravity => ValueKind::Expr,
         }
     }
 
     fn is_required(self) -> bool {
         matches!(self, Section::Coordinates | Section::Kinetic | Section::Potential)
+    }
+
+    fn supplied_by(self) -> Option<Section> {
+        matches!(self, Section::Kinetic | Section::Potential).then_some(Section::Bodies)
     }
 
     fn meaning(self) -> &'static str {
@@ -100,6 +123,9 @@ impl Vocabulary for Section {
             Section::VelocityConstraints => "the velocity constraints",
             Section::Baumgarte => "the Baumgarte stabilisation rate",
             Section::Contacts => "the unilateral contacts",
+            Section::Bodies => "the rigid bodies",
+            Section::Gravity => "the acceleration of gravity",
+            Section::Outputs => "the outputs",
         }
     }
 
@@ -113,6 +139,8 @@ impl Vocabulary for Section {
                 | Section::Constraints
                 | Section::VelocityConstraints
                 | Section::Contacts
+                | Section::Bodies
+                | Section::Outputs
         )
     }
 
@@ -130,6 +158,11 @@ impl Vocabulary for Section {
             Section::VelocityConstraints => "velocity_constraints: [dot(x) * sin(theta) - dot(y) * cos(theta)],",
             Section::Baumgarte => "baumgarte: 10.0,",
             Section::Contacts => "contacts: [y],",
+            Section::Bodies => {
+                "bodies: [Body { mass: m, position: p, rotation: rot_z(theta), inertia: diag(i1, i2, i3) }],"
+            }
+            Section::Gravity => "gravity: [0.0, 0.0, -g],",
+            Section::Outputs => "outputs: [tip = [l * cos(theta), l * sin(theta), 0.0]],",
         }
     }
 }

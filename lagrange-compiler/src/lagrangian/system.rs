@@ -20,6 +20,8 @@ pub(crate) struct System {
     pub inputs: Vec<String>,
     /// The unilateral contacts φ(q) ≥ 0 and their Jacobian ∂φ/∂q (by rows), when the declaration has any.
     pub contacts: Option<Contacts>,
+    /// The named outputs with their Jacobians, in declaration order.
+    pub outputs: Vec<super::outputs::Output>,
 }
 
 /// The gaps of a declaration's contacts and their Jacobian, for impacts.

@@ -1,0 +1,216 @@
+//! Rigid bodies of `lagrangian!`: each `Body { mass, position, rotation, inertia }` lowered to its kinetic energy
+//! ½ m |ṗ|² + ½ ωᵀ I ω and, with `gravity`, its potential energy −m g · p.
+//!
+//! Invariants: `position` is the centre of mass in the space frame; `rotation` maps body to space coordinates and
+//! `inertia` is the tensor about the centre of mass in body axes, so ω is the body-frame angular velocity
+//! (ω̂ = Rᵀ Ṙ); a body's fields depend on neither velocities nor inputs, and every error points at the field or the
+//! body that causes it.
+
+use syn::{Expr, ExprStruct, Member};
+
+use crate::ctxt::Ctxt;
+use crate::front::depth::spanning;
+use crate::front::geometry::{self, Geometry};
+use crate::front::lower::{Value, lower_value};
+use crate::front::scope::Scope;
+use crate::front::tensor::{Shape, Tensor};
+use crate::symbolic::{Coeff, Pool, Series, SymError};
+
+/// The fields of a body, for messages.
+const FIELDS: &str = "`mass`, `position`, `rotation` and `inertia`";
+
+/// A lowered rigid body.
+pub(super) struct LoweredBody<'a> {
+    /// The body's syntax, for messages.
+    pub(super) expr: &'a Expr,
+    /// Its mass.
+    pub(super) mass: Series,
+    /// The position of its centre of mass.
+    pub(super) position: Tensor,
+    /// Its kinetic energy.
+    pub(super) kinetic: Series,
+}
+
+/// Lowers one entry of `bodies: [...]`; `None` after an error, recorded in `cx`.
+pub(super) fn lower_body<'a>(pool: &mut Pool, scope: &Scope, expr: &'a Expr, cx: &Ctxt) -> Option<LoweredBody<'a>> {
+    let Expr::Struct(body) = expr else {
+        cx.error_spanned_by(
+            spanning(expr),
+            "a body is written `Body { mass: m, position: p, rotation: R, inertia: I }`, with `rotation` and \
+             `inertia` optional for a point mass",
+        );
+        return None;
+    };
+    if !body.path.is_ident("Body") {
+        cx.error_spanned_by(&body.path, "a body is written `Body { mass: ..., position: ... }`");
+        return None;
+    }
+    if let Some(rest) = &body.rest {
+        cx.error_spanned_by(rest, "a body has no `..` rest: write each of its fields");
+        return None;
+    }
+    let fields = Fields::lower(pool, scope, body, cx)?;
+    let n = scope.coordinate_count();
+    let kinetic = body_kinetic(pool, n, &fields).map_err(|e| cx.error_spanned_by(spanning(expr), e)).ok()?;
+    Some(LoweredBody { expr, mass: fields.mass, position: fields.position, kinetic })
+}
+
+/// The lowered fields of a body.
+struct Fields {
+    mass: Series,
+    position: Tensor,
+    rotation: Option<(Tensor, Tensor)>,
+}
+
+impl Fields {
+    fn lower(pool: &mut Pool, scope: &Scope, body: &ExprStruct, cx: &Ctxt) -> Option<Fields> {
+        let (mut mass, mut position, mut rotation, mut inertia) = (None, None, None, None);
+        let mut ok = true;
+        for field in &body.fields {
+            let Member::Named(name) = &field.member else {
+                cx.error_spanned_by(&field.member, format!("a body's fields are {FIELDS}"));
+                ok = false;
+                continue;
+            };
+            let (slot, shape) = match name.to_string().as_str() {
+                "mass" => (&mut mass, None),
+                "position" => (&mut position, None),
+                "rotation" => (&mut rotation, Some(Shape { rows: 3, cols: 3 })),
+                "inertia" => (&mut inertia, Some(Shape { rows: 3, cols: 3 })),
+                other => {
+                    let hint = crate::ctxt::closest(other, ["mass", "position", "rotation", "inertia"])
+                        .map(|b| format!("; did you mean `{b}`?"))
+                        .unwrap_or_default();
+                    cx.error(name.span(), format!("unknown field `{other}` of a body{hint} (its fields are {FIELDS})"));
+                    ok = false;
+                    continue;
+                }
+            };
+            let Some(value) = lower_value(pool, scope, &field.expr, cx) else {
+                ok = false;
+                continue;
+            };
+            ok &= depends_on_positions_only(name, &value, cx);
+            let shape_ok = match (name.to_string().as_str(), shape) {
+                ("mass", _) => value.tensor.shape.is_scalar(),
+                ("position", _) => value.tensor.shape.vector_len().is_some(),
+                (_, Some(s)) => value.tensor.shape == s,
+                _ => true,
+            };
+            if !shape_ok {
+                let expected = match name.to_string().as_str() {
+                    "mass" => "a scalar",
+                    "position" => "a vector such as `[x, y, z]`",
+                    _ => "a 3×3 matrix",
+                };
+                cx.error_spanned_by(
+                    spanning(&field.expr),
+                    format!("a body's `{name}` is {expected}, found {}", value.tensor.shape),
+                );
+                ok = false;
+                continue;
+            }
+            *slot = Some(value.tensor);
+        }
+        let missing: Vec<&str> = [("mass", mass.is_none()), ("position", position.is_none())]
+            .into_iter()
+            .filter_map(|(f, m)| m.then_some(f))
+            .collect();
+        if ok && !missing.is_empty() {
+            cx.error_spanned_by(
+                &body.path,
+                format!("this body has no `{}`: add `{}: ...`", missing.join("` and no `"), missing[0]),
+            );
+            return None;
+        }
+        let rotation = match (rotation, inertia) {
+            (Some(r), Some(i)) => Some((r, i)),
+            (None, None) => None,
+            (r, _) => {
+                let (has, lacks) = if r.is_some() { ("a rotation", "inertia") } else { ("an inertia", "rotation") };
+                cx.error_spanned_by(
+                    &body.path,
+                    format!("this body has {has} but no `{lacks}`: a rotating body needs both, a point mass neither"),
+                );
+                return None;
+            }
+        };
+        if !ok {
+            return None;
+        }
+        let mass = mass?.entries.pop()?;
+        Some(Fields { mass, position: position?, rotation })
+    }
+}
+
+/// Reports a field that depends on a velocity or an input, which a body's pose and inertia cannot.
+fn depends_on_positions_only(name: &syn::Ident, value: &Value, cx: &Ctxt) -> bool {
+    let through =
+        |w: &crate::front::lowered::Witness| w.via.as_ref().map(|l| format!(", but `{l}` does")).unwrap_or_default();
+    if let Some(w) = &value.deps.velocity {
+        cx.error(
+            w.span,
+            format!(
+                "a body's `{name}` must not depend on velocities{}: the pose is a function of the coordinates, and \
+                 the body's velocities are derived from it",
+                through(w)
+            ),
+        );
+        return false;
+    }
+    if let Some(w) = &value.deps.input {
+        cx.error(
+            w.span,
+            format!(
+                "a body's `{name}` must not depend on an input{}: inputs act through `forces` and `power`",
+                through(w)
+            ),
+        );
+        return false;
+    }
+    true
+}
+
+/// ½ m ṗ·ṗ + ½ ωᵀ I ω with ω̂ = Rᵀ Ṙ.
+fn body_kinetic(pool: &mut Pool, n: u16, fields: &Fields) -> Result<Series, String> {
+    let half = Coeff::ratio(1, 2).unwrap_or_else(|| Coeff::float(0.5));
+    let velocity = fields.position.try_map(|e| pool.time_derivative(e, n)).map_err(|e| e.to_string())?;
+    let speed2 = velocity.norm_squared(pool).map_err(|e| e.to_string())?;
+    let translation = pool.mul(&fields.mass, &speed2).map_err(|e| e.to_string())?;
+    let mut kinetic = pool.scale(&translation, half);
+    if let Some((r, inertia)) = &fields.rotation {
+        let rate = r.try_map(|e| pool.time_derivative(e, n)).map_err(|e| e.to_string())?;
+        let omega = geometry::apply(pool, Geometry::BodyAngularVelocity, std::slice::from_ref(r), Some(&rate))
+            .map_err(|e| e.to_string())?;
+        let spin = inertia.mul(pool, &omega).map_err(|e| e.to_string())?;
+        let rotational = omega.dot(pool, &spin).map_err(|e| e.to_string())?;
+        kinetic = pool.add(&kinetic, &pool.scale(&rotational, half));
+    }
+    Ok(kinetic)
+}
+
+/// The potential energy of the bodies in gravity: −Σ m g · p.
+///
+/// # Errors
+/// The body whose position's length differs from the gravity's, with the message; a symbolic failure.
+pub(super) fn gravity_potential(
+    pool: &mut Pool,
+    bodies: &[LoweredBody<'_>],
+    gravity: &Tensor,
+) -> Result<Series, (Option<usize>, String)> {
+    let mut parts = Vec::with_capacity(bodies.len());
+    for (k, body) in bodies.iter().enumerate() {
+        let work = gravity.dot(pool, &body.position).map_err(|_| {
+            (
+                Some(k),
+                format!(
+                    "this body's position is {}, and `gravity` is {}: both must have the same length",
+                    body.position.shape, gravity.shape
+                ),
+            )
+        })?;
+        let weight = pool.mul(&body.mass, &work).map_err(|e: SymError| (Some(k), e.to_string()))?;
+        parts.push(pool.neg(&weight));
+    }
+    Ok(pool.sum(&parts))
+}
