@@ -187,7 +187,8 @@ fn angular_velocities() {
 fn shape_errors_name_both_shapes() {
     let mut pool = Pool::new();
     for (text, needle) in [
-        ("[x, y] + x", "cannot add a scalar and a 2-vector"),
+        ("[x, y] + x", "cannot add a 2-vector and a scalar"),
+        ("x - [x, y]", "cannot subtract a 2-vector from a scalar"),
         ("[x, y] * [a, b]", "cannot multiply a 2-vector by a 2-vector"),
         ("[x, y, z].cross([a, b])", "`cross` takes two 3-vectors, found a 3-vector and a 2-vector"),
         ("sin([x, y])", "`sin` takes a scalar, found a 2-vector"),

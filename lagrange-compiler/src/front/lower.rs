@@ -298,12 +298,15 @@ impl Lowerer<'_, '_, '_> {
                 Some(right) => {
                     match shape {
                         Some(s) if s != right.tensor.shape => {
-                            let verb = if matches!(link.op, BinOp::Sub(_)) { "subtract" } else { "add" };
                             self.cx.error_spanned_by(
                                 link.op,
                                 format!(
-                                    "cannot {verb} {} and {s}: both sides of `{}` must have one shape",
-                                    right.tensor.shape,
+                                    "{}: both sides of `{}` must have one shape",
+                                    if matches!(link.op, BinOp::Sub(_)) {
+                                        format!("cannot subtract {} from {s}", right.tensor.shape)
+                                    } else {
+                                        format!("cannot add {s} and {}", right.tensor.shape)
+                                    },
                                     link.op.to_token_stream()
                                 ),
                             );

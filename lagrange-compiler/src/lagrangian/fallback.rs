@@ -137,7 +137,9 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
         quote!(impl<T: #private::Real> #private::Contact<T, #n, #contacts> for #name<T> { #functions })
     });
     let first_order = crate::emit::first_order_system(&private, name, (nx, nu), (&states, &inputs), None);
+    let outputs = stub_outputs(model, krate, n);
     quote! {
+        #outputs
         #lagrangian
         #first_order
         impl<T: #private::Real> #private::Actuated<#n, #nx, #nu> for #name<T> {
@@ -152,4 +154,53 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
 fn pad(mut names: Vec<String>, n: usize) -> Vec<String> {
     names.resize(n, String::new());
     names
+}
+
+/// The methods of the declared outputs, generic in their result so that any use of them type-checks: their shapes
+/// are unknown when the declaration failed. An output is taken to need velocities when its expression mentions
+/// `dot` or an angular velocity, and time when it mentions `t`.
+fn stub_outputs(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream {
+    let private = quote!(#krate::__private);
+    let name = &model.decl.name;
+    let vector = quote!(&#private::SVector<T, #n>);
+    let never = quote!(::core::unimplemented!("this system failed to compile"));
+    let entries = model.body.iter().flat_map(|item| match item {
+        BodyItem::List { section: Section::Outputs, exprs, .. } => exprs.iter().collect::<Vec<_>>(),
+        _ => Vec::new(),
+    });
+    // The real emission reports a taken or repeated name; the stub defines each free name once.
+    let mut seen = std::collections::HashSet::new();
+    let methods = entries.filter_map(|e| {
+        let syn::Expr::Assign(a) = e else { return None };
+        let syn::Expr::Path(p) = &*a.left else { return None };
+        let method = p.path.get_ident()?;
+        if super::outputs::TAKEN.contains(&method.to_string().as_str()) || !seen.insert(method.to_string()) {
+            return None;
+        }
+        let tokens = quote::ToTokens::to_token_stream(&a.right);
+        let time = mentions_time(tokens.clone()).then(|| quote!(_: T,));
+        let velocity = mentions(tokens, &["dot", "body_angular_velocity", "spatial_angular_velocity"]);
+        let value_args = if velocity { quote!(_: #vector, _: #vector) } else { quote!(_: #vector) };
+        let (jacobian, bias) = (quote::format_ident!("{}_jacobian", method), quote::format_ident!("{}_bias", method));
+        Some(quote! {
+            pub fn #method<R>(&self, #time #value_args) -> R { #never }
+            pub fn #jacobian<R>(&self, #time _: #vector) -> R { #never }
+            pub fn #bias<R>(&self, #time _: #vector, _: #vector) -> R { #never }
+        })
+    });
+    quote! {
+        #[allow(dead_code, missing_docs)]
+        impl<T: #private::Real> #name<T> {
+            #(#methods)*
+        }
+    }
+}
+
+/// Whether a syntax node mentions one of these identifiers.
+fn mentions(tokens: TokenStream, names: &[&str]) -> bool {
+    tokens.into_iter().any(|tree| match tree {
+        proc_macro2::TokenTree::Ident(i) => names.iter().any(|n| i == n),
+        proc_macro2::TokenTree::Group(g) => mentions(g.stream(), names),
+        _ => false,
+    })
 }

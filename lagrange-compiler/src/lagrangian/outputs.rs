@@ -20,7 +20,8 @@ use crate::front::tensor::{Shape, Tensor};
 use crate::symbolic::{Pool, Series, SymError, Var};
 
 /// The names of the items every generated struct has already, which an output's methods must not take.
-const TAKEN: [&str; 8] = ["new", "state", "split_state", "equations", "DOF", "COORDINATES", "STATES", "OPERATIONS"];
+pub(super) const TAKEN: [&str; 8] =
+    ["new", "state", "split_state", "equations", "DOF", "COORDINATES", "STATES", "OPERATIONS"];
 
 /// A lowered entry of `outputs: [...]`.
 pub(super) struct LoweredOutput<'a> {
