@@ -4,7 +4,7 @@
 //! to integrate it. Its examples run as doctests.
 #![doc = include_str!("../README.md")]
 
-pub use lagrange_macro::{control_system, lagrangian, planar_chain};
+pub use lagrange_macro::{control_system, lagrangian, planar_chain, robot};
 
 pub mod guide;
 pub use lagrange_runtime::*;
@@ -14,7 +14,7 @@ pub use lagrange_runtime::*;
 /// The `Strategy` trait of games is not in it, so that it does not clash with
 /// proptest's `Strategy` in a test that imports both preludes; `strategy` and closures need no import.
 pub mod prelude {
-    pub use lagrange_macro::{control_system, lagrangian};
+    pub use lagrange_macro::{control_system, lagrangian, robot};
     pub use lagrange_runtime::nalgebra;
     // Inputs, time, constraints, linearisation and the Hamiltonian.
     pub use lagrange_runtime::{

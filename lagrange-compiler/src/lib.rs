@@ -5,7 +5,7 @@
 //! - `front`: the one front end every declaration macro shares: the syntax tree generic
 //!   over a macro's section vocabulary, the parser with error recovery, the one item loop that binds names and
 //!   checks sections, defaults and derives, and the lowering of expressions in a scope of declared name classes;
-//! - `lagrangian`, `control`, `chain`: one folder per macro, each holding only its own sections, their meaning, its
+//! - `lagrangian`, `control`, `chain`, `robot`: one folder per macro, each holding only its own sections, their meaning, its
 //!   derivation and its emission, with a short driver that reads like its pipeline;
 //! - `symbolic`: the symbolic engine, a hash-consed normal form with differentiation;
 //! - `program`: the straight-line program, with common subexpressions once, factoring, and the solves it emits;
@@ -23,6 +23,7 @@ mod front;
 mod hash;
 mod lagrangian;
 mod program;
+mod robot;
 mod symbolic;
 
 // The expansions of the declaration macros, and what they report.
@@ -33,6 +34,7 @@ pub use lagrangian::emit::JOINT_MASS_CORIOLIS_GRAVITY;
 pub use lagrangian::equations::{Equation, Equations, MAX_SHOWN_TERMS};
 pub use lagrangian::{Report, lagrangian, lagrangian_with, report, report_with};
 pub use program::OpCount;
+pub use robot::{robot, robot_with};
 
 /// The symbolic engine and the lowering of expressions, for property tests, fuzzing and benchmarks of the
 /// derivation itself.

@@ -30,3 +30,12 @@ pub fn planar_chain(input: TokenStream) -> TokenStream {
 pub fn control_system(input: TokenStream) -> TokenStream {
     lagrange_compiler::control_system(input.into()).into()
 }
+
+/// Declares a robot from its URDF description file, read at compile time: `robot! { pub struct Panda { urdf:
+/// "robots/panda/panda.urdf" } }`.
+///
+/// See the documentation of `lagrange::robot!` for what is read and what is generated.
+#[proc_macro]
+pub fn robot(input: TokenStream) -> TokenStream {
+    lagrange_compiler::robot(input.into()).into()
+}

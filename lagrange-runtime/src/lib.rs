@@ -103,7 +103,7 @@ pub mod __private {
     pub use core::clone::Clone;
     pub use core::cmp::{Ordering, PartialOrd};
     pub use core::default::Default;
-    pub use core::option::Option::Some;
+    pub use core::option::Option::{self, None, Some};
     pub use core::result::Result::{self, Err, Ok};
     pub use nalgebra::{ArrayStorage, ComplexField, RealField, SMatrix, SVector};
 

@@ -32,7 +32,7 @@ pub(crate) struct Names<'a> {
 
 /// How a mechanical system's functions read their variables: `q`, `qd`, `self.<parameter>`, `qdd` for
 /// accelerations, `tau` for generalized forces, `u` for inputs and `t` for time.
-pub(super) fn mechanical_load<'n>(names: &'n Names<'n>) -> impl Fn(Var) -> (String, TokenStream) + 'n {
+pub(crate) fn mechanical_load<'n>(names: &'n Names<'n>) -> impl Fn(Var) -> (String, TokenStream) + 'n {
     move |v| {
         let local = names.variables.local(v);
         let (argument, k) = match v {
@@ -280,7 +280,7 @@ pub const JOINT_MASS_CORIOLIS_GRAVITY: &str = "M, C and g together";
 /// The body of the unrolled forward dynamics: the inputs checked first, so that a non-finite input is named rather
 /// than the pivot it spoils; each pivot tested inline against the resolution of `check_pivot`, only a failure
 /// calling out of line; the result checked for overflow.
-fn forward_body(
+pub(crate) fn forward_body(
     private: &TokenStream,
     names: &Names<'_>,
     n: usize,

@@ -32,7 +32,7 @@ pub(crate) mod mechanics;
 mod outputs;
 mod sections;
 mod system;
-mod table;
+pub(crate) mod table;
 
 use proc_macro2::TokenStream;
 

@@ -15,7 +15,7 @@ use crate::emit::arg;
 
 /// A runtime trait `lagrangian!` implements.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Trait {
+pub(crate) enum Trait {
     /// `Lagrangian<N>` or, for a time-varying system, `TimeVaryingLagrangian<N>`.
     Lagrangian,
     /// `Actuated<N, NX, NU>`.
@@ -34,7 +34,7 @@ pub(super) enum Trait {
 
 /// A generated function of a runtime trait.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Generated {
+pub(crate) enum Generated {
     MassMatrix,
     CoriolisMatrix,
     CoriolisVector,
@@ -73,7 +73,7 @@ pub(super) enum Generated {
 
 /// An argument of a generated function, named as in the runtime's traits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Arg {
+pub(crate) enum Arg {
     /// The time `t`.
     Time,
     /// The coordinates `q`.
@@ -92,7 +92,7 @@ pub(super) enum Arg {
 
 /// A size of a generated value: the coordinates, the inputs or the constraints.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Dim {
+pub(crate) enum Dim {
     /// `N`, the number of coordinates.
     N,
     /// `NU`, the number of inputs.
@@ -105,7 +105,7 @@ pub(super) enum Dim {
 
 /// The shape of a function's result.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Shape {
+pub(crate) enum Shape {
     /// A scalar `T`.
     Scalar,
     /// A vector.
@@ -126,7 +126,7 @@ pub(super) enum Shape {
 
 /// A fixed local that emission introduces besides the arguments; generated locals avoid these names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Local {
+pub(crate) enum Local {
     /// The pivot resolution of the unrolled forward dynamics.
     Resolution,
     /// A checked solution.
@@ -145,11 +145,11 @@ pub(super) enum Local {
 
 impl Local {
     /// Every fixed local.
-    pub(super) const ALL: [Local; 7] =
+    pub(crate) const ALL: [Local; 7] =
         [Local::Resolution, Local::Solved, Local::Mass, Local::Jacobian, Local::Force, Local::Rhs, Local::Lambda];
 
     /// The local's name before the prefix of every generated local.
-    pub(super) fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Local::Resolution => "resolution",
             Local::Solved => "solved",
@@ -162,20 +162,20 @@ impl Local {
     }
 
     /// The local's identifier.
-    pub(super) fn ident(self) -> Ident {
+    pub(crate) fn ident(self) -> Ident {
         arg(self.name())
     }
 }
 
 /// The names generated locals must avoid: every argument and every fixed local.
-pub(super) fn reserved() -> Vec<&'static str> {
+pub(crate) fn reserved() -> Vec<&'static str> {
     Arg::ALL.iter().map(|a| a.name()).chain(Local::ALL.iter().map(|l| l.name())).collect()
 }
 
 impl Generated {
     /// Every function of `Lagrangian` (and `TimeVaryingLagrangian`, with [`Generated::ExplicitMomentumRate`]), in
     /// the order of the trait.
-    pub(super) const LAGRANGIAN: [Generated; 13] = [
+    pub(crate) const LAGRANGIAN: [Generated; 13] = [
         Generated::MassMatrix,
         Generated::CoriolisMatrix,
         Generated::CoriolisVector,
@@ -191,15 +191,15 @@ impl Generated {
         Generated::InverseDynamics,
     ];
     /// The functions of `Actuated`.
-    pub(super) const ACTUATED: [Generated; 3] =
+    pub(crate) const ACTUATED: [Generated; 3] =
         [Generated::GeneralizedForce, Generated::InputMatrix, Generated::UnactuatedForce];
     /// The functions of `Linearize`.
-    pub(super) const LINEARIZE: [Generated; 2] = [Generated::Residual, Generated::ResidualJacobians];
+    pub(crate) const LINEARIZE: [Generated; 2] = [Generated::Residual, Generated::ResidualJacobians];
     /// The functions of `Hamiltonian`.
-    pub(super) const HAMILTONIAN: [Generated; 4] =
+    pub(crate) const HAMILTONIAN: [Generated; 4] =
         [Generated::Momenta, Generated::MomentumMap, Generated::Lagrangian, Generated::CanonicalForce];
     /// The functions of `Constrained`.
-    pub(super) const CONSTRAINED: [Generated; 7] = [
+    pub(crate) const CONSTRAINED: [Generated; 7] = [
         Generated::Inertia,
         Generated::ConstraintResidual,
         Generated::ConstraintVelocity,
@@ -210,18 +210,18 @@ impl Generated {
     ];
 
     /// The functions of `VariationalDerivatives`.
-    pub(super) const VARIATIONAL: [Generated; 2] = [Generated::MomentumJacobian, Generated::CanonicalForceJacobians];
+    pub(crate) const VARIATIONAL: [Generated; 2] = [Generated::MomentumJacobian, Generated::CanonicalForceJacobians];
 
     /// The functions of `Contact`.
-    pub(super) const CONTACT: [Generated; 2] = [Generated::ContactGap, Generated::ContactJacobian];
+    pub(crate) const CONTACT: [Generated; 2] = [Generated::ContactGap, Generated::ContactJacobian];
 
     /// The functions of the Lagrangian trait a system implements, in the order of the trait.
-    pub(super) fn in_lagrangian(time_varying: bool) -> impl Iterator<Item = Generated> {
+    pub(crate) fn in_lagrangian(time_varying: bool) -> impl Iterator<Item = Generated> {
         Generated::LAGRANGIAN.into_iter().filter(move |f| time_varying || *f != Generated::ExplicitMomentumRate)
     }
 
     /// The trait the function belongs to.
-    pub(super) fn owner(self) -> Trait {
+    pub(crate) fn owner(self) -> Trait {
         if Generated::ACTUATED.contains(&self) {
             Trait::Actuated
         } else if Generated::LINEARIZE.contains(&self) {
@@ -240,7 +240,7 @@ impl Generated {
     }
 
     /// The function's name in its trait, also its name in the operation counts.
-    pub(super) fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Generated::MassMatrix => "mass_matrix",
             Generated::CoriolisMatrix => "coriolis_matrix",
@@ -279,7 +279,7 @@ impl Generated {
     }
 
     /// The arguments after `&self`; for the Lagrangian trait, without the time a time-varying system adds first.
-    pub(super) fn args(self) -> &'static [Arg] {
+    pub(crate) fn args(self) -> &'static [Arg] {
         use Arg::{Q, Qd, Qdd, Tau, Time, U};
         match self {
             Generated::MassMatrix
@@ -318,7 +318,7 @@ impl Generated {
     }
 
     /// The shape of the result.
-    pub(super) fn shape(self) -> Shape {
+    pub(crate) fn shape(self) -> Shape {
         use Dim::{K, N, Nu};
         match self {
             Generated::MassMatrix | Generated::CoriolisMatrix | Generated::Inertia | Generated::MomentumJacobian => {
@@ -358,10 +358,10 @@ impl Generated {
 
 impl Arg {
     /// Every argument.
-    pub(super) const ALL: [Arg; 7] = [Arg::Time, Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau, Arg::U, Arg::X];
+    pub(crate) const ALL: [Arg; 7] = [Arg::Time, Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau, Arg::U, Arg::X];
 
     /// The argument's name in the runtime's traits.
-    pub(super) fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Arg::Time => "t",
             Arg::Q => "q",
@@ -374,22 +374,22 @@ impl Arg {
     }
 
     /// The argument's identifier, with the prefix and hygiene of every generated local.
-    pub(super) fn ident(self) -> Ident {
+    pub(crate) fn ident(self) -> Ident {
         arg(self.name())
     }
 }
 
 /// The sizes of one system's generated values.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Dims {
+pub(crate) struct Dims {
     /// The number of coordinates.
-    pub(super) n: usize,
+    pub(crate) n: usize,
     /// The number of inputs.
-    pub(super) nu: usize,
+    pub(crate) nu: usize,
     /// The number of constraints.
-    pub(super) k: usize,
+    pub(crate) k: usize,
     /// The number of contacts.
-    pub(super) c: usize,
+    pub(crate) c: usize,
 }
 
 impl Dims {
@@ -405,7 +405,7 @@ impl Dims {
 
 /// `fn name(&self, …) -> Result` of a generated function. `time_varying` adds `t: T` first to the functions of the
 /// Lagrangian trait; with `named` false the arguments are `_`, as in the stubs, whose bodies read none of them.
-pub(super) fn signature(
+pub(crate) fn signature(
     f: Generated,
     private: &TokenStream,
     dims: Dims,
@@ -468,7 +468,7 @@ pub(super) fn signature(
 impl Shape {
     /// The result built from the locals of a function's outputs, in the order the program lists them (matrices
     /// by rows). The fallible shapes' functions check their results first and write them themselves.
-    pub(super) fn construct(self, private: &TokenStream, dims: Dims, values: &[Ident]) -> TokenStream {
+    pub(crate) fn construct(self, private: &TokenStream, dims: Dims, values: &[Ident]) -> TokenStream {
         let n = dims.n;
         match self {
             Shape::Scalar => values[0].to_token_stream(),
@@ -503,7 +503,7 @@ impl Shape {
 }
 
 /// A `rows` × `cols` matrix of the locals `values`, given by rows.
-pub(super) fn matrix(private: &TokenStream, rows: usize, cols: usize, values: &[Ident]) -> TokenStream {
+pub(crate) fn matrix(private: &TokenStream, rows: usize, cols: usize, values: &[Ident]) -> TokenStream {
     // nalgebra stores matrices by column.
     let columns = (0..cols).map(|j| {
         let column = (0..rows).map(|i| &values[i * cols + j]);
@@ -513,7 +513,7 @@ pub(super) fn matrix(private: &TokenStream, rows: usize, cols: usize, values: &[
 }
 
 /// A vector of the locals `values`.
-pub(super) fn vector(private: &TokenStream, values: &[Ident]) -> TokenStream {
+pub(crate) fn vector(private: &TokenStream, values: &[Ident]) -> TokenStream {
     let n = values.len();
     quote!(#private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#values),*]])))
 }

@@ -1,0 +1,343 @@
+//! The dynamics of a kinematic tree, evaluated symbolically into one straight-line program: forward kinematics, the
+//! composite-rigid-body mass matrix, the recursive Newton-Euler bias, gravity, energies and every link frame's
+//! placement and Jacobian, all in world coordinates with the fixed geometry folded into constants.
+//!
+//! Conventions (Featherstone's, in the world frame): a spatial motion is (ω, v₀), v₀ the velocity of the body
+//! point at the world origin; a spatial force is (n₀, f), n₀ the moment about the origin. A joint's motion subspace
+//! is S = (a, o × a) for a rotation about the unit axis a through o, and (0, a) for a translation. A body of mass
+//! m, centre c and inertia I_c has the spatial inertia (m, h = m c, Ī = I_c + m(|c|² 1 − c cᵀ)), acting as
+//! I·(ω, v) = (Ī ω + h × v, m v − h × ω).
+//!
+//! Invariants: M is symmetric by construction (only i ≤ j is computed) and M_ij = S_iᵀ I^c_j S_j for the deeper
+//! joint j of an ancestor pair, zero otherwise; the bias is C q̇ + g + d ∘ q̇ with gravity as a base acceleration
+//! −g⃗; gravity alone is Sᵀ of the composite weight wrench; frame Jacobians are world-aligned, linear rows first.
+
+use super::spatial::{Graph, M3, V3, rpy_matrix};
+use super::tree::{JointKind, Tree};
+use crate::program::NodeId;
+use crate::symbolic::Var;
+
+/// A spatial vector (angular or moment part, linear or force part).
+type Sv = (V3, V3);
+
+/// The spatial inertia (m, h, Ī) of a body or a composite about the world origin.
+#[derive(Clone, Copy)]
+struct Inertia {
+    m: NodeId,
+    h: V3,
+    i: M3,
+}
+
+/// One link frame's placement and Jacobian.
+pub(crate) struct Frame {
+    /// The link's name.
+    pub(crate) name: String,
+    /// Its rotation, link to world.
+    pub(crate) rotation: M3,
+    /// Its origin in the world.
+    pub(crate) translation: V3,
+    /// Its world-aligned Jacobian, by rows: three linear, then three angular, each of n entries.
+    pub(crate) jacobian: Vec<Vec<NodeId>>,
+}
+
+/// The program of every function of a robot.
+pub(crate) struct Dynamics {
+    /// The program.
+    pub(crate) graph: Graph,
+    /// The number of coordinates.
+    pub(crate) n: usize,
+    /// M(q), by rows.
+    pub(crate) mass: Vec<Vec<NodeId>>,
+    /// C(q, q̇) q̇ + g(q) + d ∘ q̇.
+    pub(crate) bias: Vec<NodeId>,
+    /// C(q, q̇) q̇.
+    pub(crate) coriolis_vector: Vec<NodeId>,
+    /// g(q).
+    pub(crate) gravity: Vec<NodeId>,
+    /// The joints' viscous damping coefficients, by coordinate.
+    pub(crate) damping: Vec<f64>,
+    /// The kinetic energy ½ q̇ᵀ M q̇.
+    pub(crate) kinetic: NodeId,
+    /// The potential energy −Σ m g⃗ · c.
+    pub(crate) potential: NodeId,
+    /// Every link's frame.
+    pub(crate) frames: Vec<Frame>,
+}
+
+/// Evaluates the dynamics of `tree` under gravity `g` (the acceleration of gravity, such as (0, 0, −9.81)).
+pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3]) -> Dynamics {
+    let mut g = Graph::default();
+    let n = tree.dof();
+    let links = tree.links.len();
+    let identity = g.cm([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
+    let zero = g.c(0.0);
+    let origin = [zero; 3];
+    // Forward kinematics in depth-first order: each joint's parent pose is known when it is reached.
+    let mut rotation = vec![identity; links];
+    let mut translation = vec![origin; links];
+    let mut subspace: Vec<Option<Sv>> = vec![None; tree.joints.len()];
+    for (k, joint) in tree.joints.iter().enumerate() {
+        let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
+        let fixed = g.cm(rpy_matrix(joint.origin.rpy));
+        let r_joint = g.mm(&rotation[parent], &fixed);
+        let offset = g.cv(joint.origin.xyz);
+        let moved = g.mv(&rotation[parent], offset);
+        let p_joint = g.vadd(translation[parent], moved);
+        let axis = g.cv(joint.axis);
+        let world_axis = g.mv(&r_joint, axis);
+        match (joint.kind, tree.coordinate[k]) {
+            (JointKind::Revolute | JointKind::Continuous, Some(c)) => {
+                let q = g.var(Var::Coord(index(c)));
+                let turn = g.axis_rotation(joint.axis, q);
+                rotation[child] = g.mm(&r_joint, &turn);
+                translation[child] = p_joint;
+                subspace[k] = Some((world_axis, g.cross(p_joint, world_axis)));
+            }
+            (JointKind::Prismatic, Some(c)) => {
+                let q = g.var(Var::Coord(index(c)));
+                let slide = g.vscale(q, world_axis);
+                rotation[child] = r_joint;
+                translation[child] = g.vadd(p_joint, slide);
+                subspace[k] = Some(([zero; 3], world_axis));
+            }
+            _ => {
+                rotation[child] = r_joint;
+                translation[child] = p_joint;
+            }
+        }
+    }
+    // Each link's spatial inertia about the world origin, and its centre of mass for the potential.
+    let mut inertia: Vec<Option<Inertia>> = vec![None; links];
+    let mut weight = Vec::new();
+    for (l, link) in tree.links.iter().enumerate() {
+        let Some(inertial) = &link.inertial else { continue };
+        let m = g.c(inertial.mass);
+        let offset = g.cv(inertial.origin.xyz);
+        let moved = g.mv(&rotation[l], offset);
+        let c = g.vadd(translation[l], moved);
+        let [ixx, ixy, ixz, iyy, iyz, izz] = inertial.inertia;
+        let local = g.cm([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]);
+        let axes = g.cm(rpy_matrix(inertial.origin.rpy));
+        let r = g.mm(&rotation[l], &axes);
+        let i_c = g.congruence(&r, &local);
+        // Ī = I_c + m (|c|² 1 − c cᵀ), the parallel-axis theorem about the origin.
+        let h = g.vscale(m, c);
+        let mut i = i_c;
+        for a in 0..3 {
+            for b in a..3 {
+                let hc = g.mul(h[a], c[b]);
+                let e = if a == b {
+                    let hh = g.dot(h, c);
+                    let d = g.sub(hh, hc);
+                    g.add(i[a][b], d)
+                } else {
+                    g.sub(i[a][b], hc)
+                };
+                i[a][b] = e;
+                i[b][a] = e;
+            }
+        }
+        inertia[l] = Some(Inertia { m, h, i });
+        let grav = g.cv(gravity);
+        let work = g.dot(c, grav);
+        weight.push(g.mul(m, work));
+    }
+    let potential = {
+        let total = g.sum(weight);
+        g.neg(total)
+    };
+    // Composite inertias, children before parents (reverse depth-first order).
+    let mut composite: Vec<Option<Inertia>> = inertia.clone();
+    for joint in tree.joints.iter().rev() {
+        let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
+        if let Some(c) = composite[child] {
+            composite[parent] = Some(match composite[parent] {
+                Some(p) => add_inertia(&mut g, &p, &c),
+                None => c,
+            });
+        }
+    }
+    let moving: Vec<usize> = (0..tree.joints.len()).filter(|&k| tree.coordinate[k].is_some()).collect();
+    let child_of = |k: usize| tree.link(&tree.joints[k].child);
+    // M_ij = S_iᵀ I^c_j S_j for i an ancestor of (or equal to) j.
+    let mut mass = vec![vec![zero; n]; n];
+    for &j in &moving {
+        let cj = tree.coordinate[j].unwrap_or(0);
+        let Some(sj) = subspace[j] else { continue };
+        let force = match composite[child_of(j)] {
+            Some(ic) => apply_inertia(&mut g, &ic, sj),
+            None => ([zero; 3], [zero; 3]),
+        };
+        for &i in &tree.path(child_of(j)) {
+            let ci = tree.coordinate[i].unwrap_or(0);
+            let Some(si) = subspace[i] else { continue };
+            let e = pair(&mut g, si, force);
+            mass[ci][cj] = e;
+            mass[cj][ci] = e;
+        }
+    }
+    // Gravity: τ_k = S_kᵀ (−h_c × g⃗, −m_c g⃗) of the composite below joint k.
+    let grav = g.cv(gravity);
+    let mut gravity_torque = vec![zero; n];
+    for &k in &moving {
+        let (Some(s), Some(ic)) = (subspace[k], composite[child_of(k)]) else { continue };
+        let moment = g.cross(ic.h, grav);
+        let moment = [0, 1, 2].map(|a| g.neg(moment[a]));
+        let force = g.vscale(ic.m, grav);
+        let force = [0, 1, 2].map(|a| g.neg(force[a]));
+        gravity_torque[tree.coordinate[k].unwrap_or(0)] = pair(&mut g, s, (moment, force));
+    }
+    let coriolis_vector = newton_euler(&mut g, tree, &subspace, &inertia);
+    let damping: Vec<f64> = moving.iter().map(|&k| tree.joints[k].damping).collect();
+    let bias: Vec<NodeId> = (0..n)
+        .map(|c| {
+            let cg = g.add(coriolis_vector[c], gravity_torque[c]);
+            let qd = g.var(Var::Vel(index(c)));
+            let d = g.c(damping[c]);
+            let friction = g.mul(d, qd);
+            g.add(cg, friction)
+        })
+        .collect();
+    let kinetic = {
+        let mut terms = Vec::with_capacity(n * n);
+        for a in 0..n {
+            let qa = g.var(Var::Vel(index(a)));
+            let row: Vec<NodeId> = (0..n)
+                .map(|b| {
+                    let qb = g.var(Var::Vel(index(b)));
+                    g.mul(mass[a][b], qb)
+                })
+                .collect();
+            let mqa = g.sum(row);
+            terms.push(g.mul(qa, mqa));
+        }
+        let total = g.sum(terms);
+        let half = g.c(0.5);
+        g.mul(half, total)
+    };
+    let frames = tree
+        .links
+        .iter()
+        .enumerate()
+        .map(|(l, link)| {
+            let mut jacobian = vec![vec![zero; n]; 6];
+            for k in tree.path(l) {
+                let (Some(c), Some((w, v))) = (tree.coordinate[k], subspace[k]) else { continue };
+                // A translation's subspace is (0, a), a rotation's (a, o × a).
+                let a = if tree.joints[k].kind == JointKind::Prismatic { v } else { w };
+                let linear = if tree.joints[k].kind == JointKind::Prismatic {
+                    a
+                } else {
+                    let o = tree_joint_point(&mut g, tree, k, &rotation, &translation);
+                    let arm = g.vsub(translation[l], o);
+                    g.cross(a, arm)
+                };
+                let angular = if tree.joints[k].kind == JointKind::Prismatic { [zero; 3] } else { a };
+                for r in 0..3 {
+                    jacobian[r][c] = linear[r];
+                    jacobian[3 + r][c] = angular[r];
+                }
+            }
+            Frame { name: link.name.clone(), rotation: rotation[l], translation: translation[l], jacobian }
+        })
+        .collect();
+    Dynamics { graph: g, n, mass, bias, coriolis_vector, gravity: gravity_torque, damping, kinetic, potential, frames }
+}
+
+/// The world point on a joint's axis: the joint frame's origin.
+fn tree_joint_point(g: &mut Graph, tree: &Tree, k: usize, rotation: &[M3], translation: &[V3]) -> V3 {
+    let parent = tree.link(&tree.joints[k].parent);
+    let offset = g.cv(tree.joints[k].origin.xyz);
+    let moved = g.mv(&rotation[parent], offset);
+    g.vadd(translation[parent], moved)
+}
+
+/// C(q, q̇) q̇ by the recursive Newton-Euler algorithm at q̈ = 0 without gravity: velocities and velocity-product
+/// accelerations outward, forces inward.
+fn newton_euler(g: &mut Graph, tree: &Tree, subspace: &[Option<Sv>], inertia: &[Option<Inertia>]) -> Vec<NodeId> {
+    let zero = g.c(0.0);
+    let z = ([zero; 3], [zero; 3]);
+    let links = tree.links.len();
+    let mut velocity = vec![z; links];
+    let mut acceleration = vec![z; links];
+    for (k, joint) in tree.joints.iter().enumerate() {
+        let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
+        let (vp, ap) = (velocity[parent], acceleration[parent]);
+        match (subspace[k], tree.coordinate[k]) {
+            (Some(s), Some(c)) => {
+                let qd = g.var(Var::Vel(index(c)));
+                let sq = (g.vscale(qd, s.0), g.vscale(qd, s.1));
+                velocity[child] = (g.vadd(vp.0, sq.0), g.vadd(vp.1, sq.1));
+                // Ṡ q̇ = v_parent ×m (S q̇).
+                let product = cross_motion(g, vp, sq);
+                acceleration[child] = (g.vadd(ap.0, product.0), g.vadd(ap.1, product.1));
+            }
+            _ => {
+                velocity[child] = vp;
+                acceleration[child] = ap;
+            }
+        }
+    }
+    // f = I a + v ×f I v, summed inward.
+    let mut force: Vec<Sv> = vec![z; links];
+    for l in 0..links {
+        if let Some(i) = &inertia[l] {
+            let ia = apply_inertia(g, i, acceleration[l]);
+            let iv = apply_inertia(g, i, velocity[l]);
+            let gyro = cross_force(g, velocity[l], iv);
+            force[l] = (g.vadd(ia.0, gyro.0), g.vadd(ia.1, gyro.1));
+        }
+    }
+    let n = tree.dof();
+    let mut tau = vec![zero; n];
+    for (k, joint) in tree.joints.iter().enumerate().rev() {
+        let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
+        if let (Some(s), Some(c)) = (subspace[k], tree.coordinate[k]) {
+            tau[c] = pair(g, s, force[child]);
+        }
+        let f = force[child];
+        force[parent] = (g.vadd(force[parent].0, f.0), g.vadd(force[parent].1, f.1));
+    }
+    tau
+}
+
+/// I·(ω, v) = (Ī ω + h × v, m v − h × ω).
+fn apply_inertia(g: &mut Graph, i: &Inertia, (w, v): Sv) -> Sv {
+    let iw = g.mv(&i.i, w);
+    let hv = g.cross(i.h, v);
+    let mv = g.vscale(i.m, v);
+    let hw = g.cross(i.h, w);
+    (g.vadd(iw, hv), g.vsub(mv, hw))
+}
+
+/// The sum of two spatial inertias.
+fn add_inertia(g: &mut Graph, a: &Inertia, b: &Inertia) -> Inertia {
+    Inertia { m: g.add(a.m, b.m), h: g.vadd(a.h, b.h), i: g.madd(&a.i, &b.i) }
+}
+
+/// The power of a motion on a force: ω · n₀ + v₀ · f.
+fn pair(g: &mut Graph, (w, v): Sv, (n, f): Sv) -> NodeId {
+    let a = g.dot(w, n);
+    let b = g.dot(v, f);
+    g.add(a, b)
+}
+
+/// (ω, v) ×m (ω₂, v₂) = (ω × ω₂, ω × v₂ + v × ω₂).
+fn cross_motion(g: &mut Graph, (w, v): Sv, (w2, v2): Sv) -> Sv {
+    let a = g.cross(w, w2);
+    let b = g.cross(w, v2);
+    let c = g.cross(v, w2);
+    (a, g.vadd(b, c))
+}
+
+/// (ω, v) ×f (n, f) = (ω × n + v × f, ω × f).
+fn cross_force(g: &mut Graph, (w, v): Sv, (n, f): Sv) -> Sv {
+    let a = g.cross(w, n);
+    let b = g.cross(v, f);
+    let c = g.cross(w, f);
+    (g.vadd(a, b), c)
+}
+
+fn index(k: usize) -> u16 {
+    u16::try_from(k).unwrap_or(u16::MAX)
+}

@@ -1,0 +1,278 @@
+//! Emission of a robot: the struct, `Lagrangian<N>` and `FirstOrderSystem<2N, N>` from the robot's program, the
+//! joints' names and limits as constants, and every link frame's placement and Jacobian.
+//!
+//! Invariants: the same as `lagrangian!`'s emission (absolute `__private` paths, hygienic locals, no allocation, one
+//! straight-line body per function with each common subexpression once, generic over `T: Real`); the signatures
+//! come from the one table of generated functions ([`crate::lagrangian::table`]); the crate is rebuilt when the
+//! description file changes, through an `include_bytes!` of it.
+
+use proc_macro2::{Ident, TokenStream};
+use quote::quote;
+
+use super::christoffel::coriolis_matrix;
+use super::dynamics::Dynamics;
+use super::tree::Tree;
+use crate::emit::shell::Shell;
+use crate::emit::{Loads, SharedEmission, arg, block};
+use crate::front::variables::Variables;
+use crate::lagrangian::emit::{MAX_UNROLLED_SOLVE, Names, forward_body, mechanical_load};
+use crate::lagrangian::table::{Dims, Generated, matrix, reserved, signature, vector};
+use crate::program::{NodeId, OpCount};
+use crate::symbolic::Var;
+
+/// The declaration's parts the emission needs.
+pub(crate) struct Declared<'a> {
+    /// The attributes, doc comments included.
+    pub(crate) attrs: &'a [syn::Attribute],
+    /// The visibility.
+    pub(crate) vis: &'a syn::Visibility,
+    /// The struct's name.
+    pub(crate) name: &'a Ident,
+    /// The description file's absolute path, for `include_bytes!`.
+    pub(crate) path: String,
+    /// The path as written, for the documentation.
+    pub(crate) written: String,
+}
+
+/// Emits the robot; `None` when the program has an operation without a derivative (never for a URDF tree).
+pub(crate) fn emit(
+    tree: &Tree,
+    mut dynamics: Dynamics,
+    declared: &Declared<'_>,
+    krate: &TokenStream,
+) -> Option<TokenStream> {
+    let private = quote!(#krate::__private);
+    let n = dynamics.n;
+    let coriolis = coriolis_matrix(&mut dynamics.graph, &dynamics.mass)?;
+    let g = &mut dynamics.graph;
+    let velocities: Vec<NodeId> = (0..n).map(|k| g.var(Var::Vel(index(k)))).collect();
+    let dissipation = {
+        let terms: Vec<NodeId> = (0..n)
+            .map(|k| {
+                let d = g.c(dynamics.damping[k] / 2.0);
+                let v2 = g.mul(velocities[k], velocities[k]);
+                g.mul(d, v2)
+            })
+            .collect();
+        g.sum(terms)
+    };
+    let dissipation_force: Vec<NodeId> = (0..n)
+        .map(|k| {
+            let d = g.c(-dynamics.damping[k]);
+            g.mul(d, velocities[k])
+        })
+        .collect();
+    let energy = g.add(dynamics.kinetic, dynamics.potential);
+    let mass: Vec<NodeId> = dynamics.mass.iter().flatten().copied().collect();
+    let coriolis_flat: Vec<NodeId> = coriolis.iter().flatten().copied().collect();
+    let mut uses: Vec<(Generated, Vec<NodeId>)> = vec![
+        (Generated::MassMatrix, mass.clone()),
+        (Generated::CoriolisMatrix, coriolis_flat),
+        (Generated::CoriolisVector, dynamics.coriolis_vector.clone()),
+        (Generated::Gravity, dynamics.gravity.clone()),
+        (Generated::Dissipation, vec![dissipation]),
+        (Generated::DissipationForce, dissipation_force),
+        (Generated::KineticEnergy, vec![dynamics.kinetic]),
+        (Generated::PotentialEnergy, vec![dynamics.potential]),
+        (Generated::EnergyFunction, vec![energy]),
+        (Generated::MassMatrixAndBias, mass.iter().copied().chain(dynamics.bias.iter().copied()).collect()),
+    ];
+    let program = &mut dynamics.graph.program;
+    uses.push((Generated::InverseDynamics, crate::program::inverse_dynamics(program, &dynamics.mass, &dynamics.bias)));
+    if n <= MAX_UNROLLED_SOLVE {
+        uses.push((
+            Generated::ForwardDynamics,
+            crate::program::forward_dynamics(program, &dynamics.mass, &dynamics.bias),
+        ));
+    }
+    let frames: Vec<Vec<NodeId>> =
+        dynamics.frames.iter().map(|f| f.rotation.iter().flatten().chain(&f.translation).copied().collect()).collect();
+    let jacobians: Vec<Vec<NodeId>> =
+        dynamics.frames.iter().map(|f| f.jacobian.iter().flatten().copied().collect()).collect();
+    let program = &dynamics.graph.program;
+
+    let coordinates: Vec<String> = tree.joints.iter().filter(|j| j.moves()).map(|j| local_name(&j.name)).collect();
+    let inputs: Vec<String> = coordinates.iter().map(|c| format!("tau_{c}")).collect();
+    let variables = Variables::new(&coordinates, &[], &inputs);
+    let names = Names { krate: krate.clone(), parameters: Vec::new(), variables: &variables };
+    let load = mechanical_load(&names);
+    let name_of = |v: Var| load(v).0;
+    let all: Vec<&[NodeId]> = uses
+        .iter()
+        .map(|(_, u)| u.as_slice())
+        .chain(frames.iter().map(Vec::as_slice))
+        .chain(jacobians.iter().map(Vec::as_slice))
+        .collect();
+    let arguments = reserved();
+    let shared = SharedEmission::new(program, &all, krate, &arguments, &name_of);
+    let loads = Loads { krate, arguments: &[], load: &load };
+    let dims = Dims { n, nu: n, k: 0, c: 0 };
+    let mut counts: Vec<(&'static str, OpCount)> = Vec::new();
+    let functions = uses.iter().map(|(f, outputs)| {
+        let (statements, values) = shared.function(outputs, &loads);
+        counts.push((f.name(), program.count(outputs)));
+        let body = match f {
+            Generated::ForwardDynamics => forward_body(&private, &names, n, TokenStream::new(), statements, &values),
+            f => {
+                let value = f.shape().construct(&private, dims, &values);
+                block(TokenStream::new(), statements, value)
+            }
+        };
+        let signature = signature(*f, &private, dims, false, true);
+        quote!(#[inline] #signature #body)
+    });
+    let functions: Vec<TokenStream> = functions.collect();
+    let q = arg("q");
+    let frame = Ident::new("frame", proc_macro2::Span::mixed_site());
+    let placements = frames.iter().enumerate().map(|(k, outputs)| {
+        let (statements, values) = shared.function(outputs, &loads);
+        let (r, p) = (matrix(&private, 3, 3, &values[..9]), vector(&private, &values[9..]));
+        let body = block(TokenStream::new(), statements, quote!(#private::Some((#r, #p))));
+        quote!(#k => #body,)
+    });
+    let frame_jacobians = jacobians.iter().enumerate().map(|(k, outputs)| {
+        let (statements, values) = shared.function(outputs, &loads);
+        let j = matrix(&private, 6, n, &values);
+        let body = block(TokenStream::new(), statements, quote!(#private::Some(#j)));
+        quote!(#k => #body,)
+    });
+    let frame_names: Vec<&str> = dynamics.frames.iter().map(|f| f.name.as_str()).collect();
+    let frame_count = frame_names.len();
+    let joint_names: Vec<&str> = tree.joints.iter().filter(|j| j.moves()).map(|j| j.name.as_str()).collect();
+    let limit = |f: &dyn Fn(&super::tree::Joint) -> Option<f64>, default: f64| -> Vec<f64> {
+        tree.joints.iter().filter(|j| j.moves()).map(|j| f(j).unwrap_or(default)).collect()
+    };
+    let lower = limit(&|j| j.limits.lower.filter(|_| j.kind != super::tree::JointKind::Continuous), f64::NEG_INFINITY);
+    let upper = limit(&|j| j.limits.upper.filter(|_| j.kind != super::tree::JointKind::Continuous), f64::INFINITY);
+    let effort = limit(&|j| j.limits.effort, f64::INFINITY);
+    let speed = limit(&|j| j.limits.velocity, f64::INFINITY);
+    let floats = |v: &[f64]| -> Vec<TokenStream> { v.iter().map(|x| float(*x)).collect() };
+    let (lower, upper, effort, speed) = (floats(&lower), floats(&upper), floats(&effort), floats(&speed));
+    let damping = floats(&dynamics.damping);
+    let operation_counts = crate::emit::operation_counts(&private, &counts);
+    let nx = 2 * n;
+    let state_names = variables.states();
+    let (x, u, qd, qdd, t) = (arg("x"), arg("u"), arg("qd"), arg("qdd"), arg("t"));
+    let indices: Vec<usize> = (0..n).collect();
+    let shifted: Vec<usize> = (n..nx).collect();
+    let first_order_body = quote! {
+        let _ = #t;
+        #private::check_finite("x", #x)?;
+        #private::check_finite("u", #u)?;
+        let (#q, #qd) = Self::split_state(#x);
+        let #qdd = <Self as #private::Lagrangian<#n>>::forward_dynamics(self, &#q, &#qd, #u)?;
+        #private::Ok(#private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#qd[#indices],)* #(#qdd[#indices],)*]])))
+    };
+    let name = declared.name;
+    let first_order =
+        crate::emit::first_order_system(&private, name, (nx, n), (&state_names, &inputs), Some(first_order_body));
+    let doc = format!(
+        "\n\nGenerated by `robot!` from `{}`: {n} joints ({}), {} links.\n\n# Generated code\n\n{}",
+        declared.written,
+        joint_names.iter().map(|j| format!("`{j}`")).collect::<Vec<_>>().join(", "),
+        tree.links.len(),
+        crate::emit::shell::count_table(&counts).join("\n")
+    );
+    let shell = Shell { attrs: declared.attrs, vis: declared.vis, name, parameters: &[] }.emit(krate, &doc);
+    let path = &declared.path;
+    let vector_n = quote!(#private::SVector<T, #n>);
+    let state = quote!(#private::SVector<T, #nx>);
+    let coordinate_names = &joint_names;
+    Some(quote! {
+        #shell
+
+        // The description file is read at compile time; this makes cargo rebuild the crate when it changes.
+        const _: &[u8] = ::core::include_bytes!(#path);
+
+        impl #name<f64> {
+            /// The number of joints with a coordinate (degrees of freedom).
+            pub const DOF: usize = #n;
+            /// The moving joints' names, in coordinate order.
+            pub const COORDINATES: [&'static str; #n] = [#(#coordinate_names),*];
+            /// The names of the phase-space state's components: the coordinates, then their velocities.
+            pub const STATES: [&'static str; #nx] = [#(#state_names),*];
+            /// The links' names, the frames of [`frame_placement`](Self::frame_placement), in the file's order.
+            pub const FRAMES: [&'static str; #frame_count] = [#(#frame_names),*];
+            /// The joints' lower position limits (−∞ for continuous joints and where the file gives none).
+            pub const LOWER_LIMITS: [f64; #n] = [#(#lower),*];
+            /// The joints' upper position limits (+∞ for continuous joints and where the file gives none).
+            pub const UPPER_LIMITS: [f64; #n] = [#(#upper),*];
+            /// The joints' effort limits, torque or force (+∞ where the file gives none).
+            pub const EFFORT_LIMITS: [f64; #n] = [#(#effort),*];
+            /// The joints' velocity limits (+∞ where the file gives none).
+            pub const VELOCITY_LIMITS: [f64; #n] = [#(#speed),*];
+            /// The joints' viscous damping, the dissipation ½ Σ dᵢ q̇ᵢ².
+            pub const DAMPING: [f64; #n] = [#(#damping),*];
+
+            #operation_counts
+        }
+
+        impl<T: #private::Real> #name<T> {
+            /// Joins coordinates and velocities into the phase-space state x = (q, q̇).
+            #[must_use]
+            pub fn state(#q: #vector_n, #qd: #vector_n) -> #state {
+                #private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#q[#indices],)* #(#qd[#indices],)*]]))
+            }
+
+            /// Splits a phase-space state x = (q, q̇) into coordinates and velocities.
+            #[must_use]
+            pub fn split_state(#x: &#state) -> (#vector_n, #vector_n) {
+                (
+                    #private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#x[#indices],)*]])),
+                    #private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#x[#shifted],)*]])),
+                )
+            }
+
+            /// The placement of a link frame (an index into `FRAMES`) in the world: its rotation (link to world)
+            /// and its origin; `None` for an index beyond the frames.
+            #[must_use]
+            pub fn frame_placement(&self, #frame: usize, #q: &#vector_n) -> #private::Option<(#private::SMatrix<T, 3, 3>, #private::SVector<T, 3>)> {
+                match #frame {
+                    #(#placements)*
+                    _ => #private::None,
+                }
+            }
+
+            /// The world-aligned Jacobian of a link frame's origin: rows 0–2 map q̇ to the origin's linear velocity,
+            /// rows 3–5 to the link's angular velocity, both in world axes; `None` for an index beyond the frames.
+            #[must_use]
+            pub fn frame_jacobian(&self, #frame: usize, #q: &#vector_n) -> #private::Option<#private::SMatrix<T, 6, #n>> {
+                match #frame {
+                    #(#frame_jacobians)*
+                    _ => #private::None,
+                }
+            }
+        }
+
+        impl<T: #private::Real> #private::Lagrangian<#n> for #name<T> {
+            type Scalar = T;
+            const COORDINATES: [&'static str; #n] = [#(#coordinate_names),*];
+
+            #(#functions)*
+        }
+
+        #first_order
+    })
+}
+
+/// A joint's name as a local variable's name: letters, digits and underscores.
+fn local_name(name: &str) -> String {
+    let s: String = name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+    if s.starts_with(|c: char| c.is_ascii_digit()) { format!("j_{s}") } else { s }
+}
+
+/// An `f64` literal, infinities included.
+fn float(x: f64) -> TokenStream {
+    if x == f64::INFINITY {
+        quote!(::core::f64::INFINITY)
+    } else if x == f64::NEG_INFINITY {
+        quote!(::core::f64::NEG_INFINITY)
+    } else {
+        let lit = proc_macro2::Literal::f64_suffixed(x);
+        quote!(#lit)
+    }
+}
+
+fn index(k: usize) -> u16 {
+    u16::try_from(k).unwrap_or(u16::MAX)
+}

@@ -1,0 +1,236 @@
+//! A robot's kinematic tree: links with inertials, joints between them, and the order of the moving joints.
+//!
+//! Invariants of a [`Tree`] built by [`Tree::new`]: link and joint names are unique; exactly one link (the root,
+//! fixed to the world) is no joint's child; every other link has exactly one parent joint; there are no loops; the
+//! joints are in depth-first order from the root, children in the order of the file, so a joint comes after every
+//! joint between it and the root; the moving joints are numbered in that order, which is Pinocchio's for a chain.
+
+use std::collections::HashMap;
+
+use super::urdf::{UrdfError, by_name};
+
+/// A placement `xyz` then roll-pitch-yaw `rpy` (R = Rz(yaw) Ry(pitch) Rx(roll)), as URDF writes origins.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Pose {
+    /// The translation.
+    pub(crate) xyz: [f64; 3],
+    /// Roll, pitch, yaw.
+    pub(crate) rpy: [f64; 3],
+}
+
+/// The mass properties of a link.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Inertial {
+    /// The mass.
+    pub(crate) mass: f64,
+    /// The centre of mass and the axes of the inertia tensor in the link's frame.
+    pub(crate) origin: Pose,
+    /// `ixx, ixy, ixz, iyy, iyz, izz` about the centre of mass in the inertial axes.
+    pub(crate) inertia: [f64; 6],
+}
+
+/// A link.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Link {
+    /// Its name.
+    pub(crate) name: String,
+    /// Its line in the file.
+    pub(crate) line: u32,
+    /// Its mass properties; none for a massless frame.
+    pub(crate) inertial: Option<Inertial>,
+}
+
+/// The kind of a joint.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum JointKind {
+    /// A rotation about the axis, within limits.
+    Revolute,
+    /// A rotation about the axis without limits.
+    Continuous,
+    /// A translation along the axis.
+    Prismatic,
+    /// No motion.
+    Fixed,
+}
+
+/// Joint limits as the file gives them.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Limits {
+    /// The lower position limit.
+    pub(crate) lower: Option<f64>,
+    /// The upper position limit.
+    pub(crate) upper: Option<f64>,
+    /// The largest effort (torque or force).
+    pub(crate) effort: Option<f64>,
+    /// The largest speed.
+    pub(crate) velocity: Option<f64>,
+}
+
+/// A joint.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Joint {
+    /// Its name.
+    pub(crate) name: String,
+    /// Its line in the file.
+    pub(crate) line: u32,
+    /// Its kind.
+    pub(crate) kind: JointKind,
+    /// The parent link's name.
+    pub(crate) parent: String,
+    /// The child link's name.
+    pub(crate) child: String,
+    /// The joint frame in the parent link's frame.
+    pub(crate) origin: Pose,
+    /// The unit axis in the joint frame.
+    pub(crate) axis: [f64; 3],
+    /// The limits.
+    pub(crate) limits: Limits,
+    /// Viscous damping, a torque (or force) −d q̇.
+    pub(crate) damping: f64,
+    /// Coulomb friction, which the smooth dynamics does not model.
+    pub(crate) friction: f64,
+}
+
+impl Joint {
+    /// Whether the joint has a coordinate.
+    pub(crate) fn moves(&self) -> bool {
+        self.kind != JointKind::Fixed
+    }
+}
+
+/// A checked kinematic tree.
+#[derive(Clone, Debug)]
+pub(crate) struct Tree {
+    /// The links, in the order of the file.
+    pub(crate) links: Vec<Link>,
+    /// The joints, in depth-first order from the root.
+    pub(crate) joints: Vec<Joint>,
+    /// The root link's index.
+    pub(crate) root: usize,
+    /// For each link, the index of its parent joint (`None` for the root).
+    pub(crate) parent_joint: Vec<Option<usize>>,
+    /// For each joint, its coordinate's index if it moves.
+    pub(crate) coordinate: Vec<Option<usize>>,
+}
+
+impl Tree {
+    /// Checks the links and joints and orders the joints depth-first.
+    ///
+    /// # Errors
+    /// Repeated names, unknown links, a link with two parents, several roots or none, and loops, at their lines.
+    pub(crate) fn new(links: Vec<Link>, joints: Vec<Joint>) -> Result<Tree, UrdfError> {
+        let index = by_name(&links);
+        if index.len() != links.len() {
+            let mut seen = HashMap::new();
+            for l in &links {
+                if seen.insert(l.name.as_str(), l.line).is_some() {
+                    return Err(UrdfError { line: l.line, message: format!("link `{}` is declared twice", l.name) });
+                }
+            }
+        }
+        let mut joint_names = HashMap::new();
+        let mut parent_joint = vec![None; links.len()];
+        for (k, j) in joints.iter().enumerate() {
+            if joint_names.insert(j.name.as_str(), k).is_some() {
+                return Err(UrdfError { line: j.line, message: format!("joint `{}` is declared twice", j.name) });
+            }
+            for link in [&j.parent, &j.child] {
+                if !index.contains_key(link.as_str()) {
+                    return Err(UrdfError {
+                        line: j.line,
+                        message: format!("joint `{}` names the link `{link}`, which the file does not declare", j.name),
+                    });
+                }
+            }
+            let c = index[j.child.as_str()];
+            if let Some(other) = parent_joint[c] {
+                let other: &Joint = &joints[other];
+                return Err(UrdfError {
+                    line: j.line,
+                    message: format!(
+                        "link `{}` is the child of joints `{}` and `{}`: closed chains are not supported yet",
+                        j.child, other.name, j.name
+                    ),
+                });
+            }
+            parent_joint[c] = Some(k);
+        }
+        let roots: Vec<usize> = (0..links.len()).filter(|&l| parent_joint[l].is_none()).collect();
+        let root = match roots.as_slice() {
+            [r] => *r,
+            [] => {
+                return Err(UrdfError { line: 0, message: "every link has a parent joint: the tree has a loop".into() });
+            }
+            [a, b, ..] => {
+                return Err(UrdfError {
+                    line: links[*b].line,
+                    message: format!(
+                        "links `{}` and `{}` both have no parent joint: a robot has one root link fixed to the world",
+                        links[*a].name, links[*b].name
+                    ),
+                });
+            }
+        };
+        let joints = depth_first(&joints, &index, root);
+        if joints.len() != parent_joint.iter().filter(|p| p.is_some()).count() {
+            return Err(UrdfError { line: 0, message: "some joints are not reachable from the root link".into() });
+        }
+        let mut parent_joint = vec![None; links.len()];
+        for (k, j) in joints.iter().enumerate() {
+            parent_joint[index[j.child.as_str()]] = Some(k);
+        }
+        let mut next = 0;
+        let coordinate = joints
+            .iter()
+            .map(|j| {
+                j.moves().then(|| {
+                    next += 1;
+                    next - 1
+                })
+            })
+            .collect();
+        Ok(Tree { links, joints, root, parent_joint, coordinate })
+    }
+
+    /// The number of coordinates.
+    pub(crate) fn dof(&self) -> usize {
+        self.coordinate.iter().flatten().count()
+    }
+
+    /// The index of a link by name.
+    pub(crate) fn link(&self, name: &str) -> usize {
+        self.links.iter().position(|l| l.name == name).unwrap_or(self.root)
+    }
+
+    /// The moving joints on the path from the root to a link, nearest the root first.
+    pub(crate) fn path(&self, link: usize) -> Vec<usize> {
+        let mut path = Vec::new();
+        let mut at = link;
+        while let Some(j) = self.parent_joint[at] {
+            if self.joints[j].moves() {
+                path.push(j);
+            }
+            at = self.link(&self.joints[j].parent);
+        }
+        path.reverse();
+        path
+    }
+}
+
+/// The joints in depth-first order from `root`, each link's children in the order of the file.
+fn depth_first(joints: &[Joint], index: &HashMap<&str, usize>, root: usize) -> Vec<Joint> {
+    let mut out = Vec::with_capacity(joints.len());
+    let mut stack: Vec<usize> = Vec::new();
+    let children = |link: usize| -> Vec<usize> {
+        (0..joints.len()).filter(|&k| index[joints[k].parent.as_str()] == link).collect()
+    };
+    stack.extend(children(root).into_iter().rev());
+    while let Some(k) = stack.pop() {
+        out.push(joints[k].clone());
+        stack.extend(children(index[joints[k].child.as_str()]).into_iter().rev());
+        if out.len() > joints.len() {
+            break;
+        }
+    }
+    out
+}
