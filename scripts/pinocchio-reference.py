@@ -43,8 +43,13 @@ def urdf_joints(path):
         def number(element, key):
             return None if element is None or element.get(key) is None else float(element.get(key))
 
+        axis = joint.find("axis")
         joints[joint.get("name")] = {
             "type": joint.get("type"),
+            "parent": joint.find("parent").get("link"),
+            "child": joint.find("child").get("link"),
+            # URDF's default axis is x.
+            "axis": [float(x) for x in (axis.get("xyz") if axis is not None else "1 0 0").split()],
             "lower": number(limit, "lower"),
             "upper": number(limit, "upper"),
             "effort": number(limit, "effort"),
