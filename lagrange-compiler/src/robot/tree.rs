@@ -159,7 +159,10 @@ impl Tree {
         let root = match roots.as_slice() {
             [r] => *r,
             [] => {
-                return Err(UrdfError { line: 0, message: "every link has a parent joint: the tree has a loop".into() });
+                return Err(UrdfError {
+                    line: 0,
+                    message: "every link has a parent joint: the tree has a loop".into(),
+                });
             }
             [a, b, ..] => {
                 return Err(UrdfError {
