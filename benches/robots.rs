@@ -1,0 +1,83 @@
+//! `robot!`'s generated dynamics of the UR5 and the Franka Panda, at the states Pinocchio's reference was recorded
+//! at (`tests/data/pinocchio/`), so that `benches/pinocchio/run.sh` times Pinocchio's C++ on the same inputs.
+//!
+//! `cargo bench --bench robots`; the figures beside Pinocchio's are in BENCHMARKS.md.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use lagrange::nalgebra::SVector;
+use lagrange::prelude::*;
+
+#[path = "../tests/common/pinocchio.rs"]
+mod pinocchio;
+
+robot! {
+    /// The Franka Emika Panda.
+    pub struct Panda { urdf: "robots/panda/panda.urdf" }
+}
+
+robot! {
+    /// The UR5.
+    pub struct Ur5 { urdf: "robots/ur5/ur5.urdf" }
+}
+
+/// The recorded states: q, v, a, τ.
+type States<const N: usize> = Vec<[SVector<f64, N>; 4]>;
+
+fn states<const N: usize>(robot: &str) -> States<N> {
+    let reference = pinocchio::load(robot).unwrap_or_else(|e| panic!("{e}"));
+    let s = |v: &lagrange::nalgebra::DVector<f64>| SVector::<f64, N>::from_column_slice(v.as_slice());
+    reference.states.iter().map(|st| [s(&st.q), s(&st.v), s(&st.a), s(&st.tau)]).collect()
+}
+
+fn bench_robot<const N: usize, R: Lagrangian<N, Scalar = f64>>(c: &mut Criterion, name: &str, robot: &R) {
+    let states = states::<N>(name);
+    let mut group = c.benchmark_group(format!("{name}"));
+    // Each iteration runs every recorded state once, so the figure is per call times the number of states.
+    let per = states.len();
+    group.bench_function(format!("forward dynamics (×{per})"), |b| {
+        b.iter(|| {
+            for [q, v, _, tau] in &states {
+                black_box(robot.forward_dynamics(black_box(q), black_box(v), black_box(tau)).unwrap());
+            }
+        })
+    });
+    group.bench_function(format!("inverse dynamics (×{per})"), |b| {
+        b.iter(|| {
+            for [q, v, a, _] in &states {
+                black_box(robot.inverse_dynamics(black_box(q), black_box(v), black_box(a)));
+            }
+        })
+    });
+    group.bench_function(format!("mass matrix (×{per})"), |b| {
+        b.iter(|| {
+            for [q, ..] in &states {
+                black_box(robot.mass_matrix(black_box(q)));
+            }
+        })
+    });
+    group.bench_function(format!("Coriolis matrix (×{per})"), |b| {
+        b.iter(|| {
+            for [q, v, ..] in &states {
+                black_box(robot.coriolis_matrix(black_box(q), black_box(v)));
+            }
+        })
+    });
+    group.bench_function(format!("gravity (×{per})"), |b| {
+        b.iter(|| {
+            for [q, ..] in &states {
+                black_box(robot.gravity(black_box(q)));
+            }
+        })
+    });
+    group.finish();
+}
+
+fn bench(c: &mut Criterion) {
+    bench_robot::<6, _>(c, "ur5", &Ur5::new());
+    bench_robot::<7, _>(c, "panda", &Panda::new());
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
