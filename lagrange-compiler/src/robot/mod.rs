@@ -172,7 +172,12 @@ fn pipeline(input: TokenStream, options: &Options, cx: &Ctxt) -> Option<TokenStr
     let text = match std::fs::read_to_string(&path) {
         Ok(text) => text,
         Err(e) => {
-            cx.error(span, format!("cannot read `{}`: {e} (the path is relative to `{base}`)", path.display()));
+            cx.error(
+                span,
+                format!(
+                    "cannot read `{written}`: {e}; the path is relative to the directory of the crate's Cargo.toml"
+                ),
+            );
             return None;
         }
     };
