@@ -138,3 +138,13 @@ fn free_body_follows_eulers_equations() {
         assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-12);
     }
 }
+
+#[test]
+fn equations_print_in_textbook_form() {
+    // The normal form holds cos(2θ); the printed T has sin(θ)² (or cos(θ)²) where that is shorter, as a textbook.
+    let equations = HeavyTopByHand::equations().to_string();
+    let kinetic = equations.lines().find(|l| l.trim_start().starts_with("T =")).unwrap();
+    eprintln!("{kinetic}");
+    assert!(!kinetic.contains("cos(2*theta)"), "{kinetic}");
+    assert!(kinetic.contains("sin(theta)^2") || kinetic.contains("cos(theta)^2"), "{kinetic}");
+}

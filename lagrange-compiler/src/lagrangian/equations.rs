@@ -103,8 +103,9 @@ fn subscript(n: usize, indices: &[usize]) -> String {
 pub(crate) fn equations(pool: &Pool, derived: &Derived, symbols: &Variables, max_terms: usize) -> Equations {
     let n = derived.n;
     let mut list = Vec::new();
+    let mut pool = pool.clone();
     let mut push = |name: String, symbol: String, s: &Series| {
-        list.push(equation(pool, name, symbol, s, symbols, max_terms));
+        list.push(textbook_equation(&mut pool, name, symbol, s, symbols, max_terms));
     };
     let dissipative = !derived.dissipation.is_zero();
     push("T".to_owned(), "T".to_owned(), &derived.kinetic);
@@ -167,13 +168,28 @@ fn equation(
     }
 }
 
+/// An equation in textbook form ([`Pool::textbook`]), printed from a copy of the pool so that the display atoms
+/// stay out of the derivation's.
+fn textbook_equation(
+    pool: &mut Pool,
+    name: String,
+    symbol: String,
+    s: &Series,
+    names: &dyn LatexNames,
+    max_terms: usize,
+) -> Equation {
+    let shown = pool.textbook(s);
+    equation(pool, name, symbol, &shown, names, max_terms)
+}
+
 /// The equations of the newer sections (see the module documentation), after those of [`equations`].
 #[must_use]
 pub(crate) fn system_equations(pool: &Pool, system: &System, names: &Variables, max_terms: usize) -> Vec<Equation> {
     let n = system.derived.n;
     let mut list = Vec::new();
+    let mut pool = pool.clone();
     let mut push = |name: String, symbol: String, s: &Series| {
-        list.push(equation(pool, name, symbol, s, names, max_terms));
+        list.push(textbook_equation(&mut pool, name, symbol, s, names, max_terms));
     };
     if system.derived.time_varying {
         for i in 0..n {

@@ -28,6 +28,7 @@ mod diff;
 mod eval;
 pub(crate) mod latex;
 mod print;
+mod textbook;
 mod trig;
 
 use crate::hash::FxHashMap;
@@ -230,7 +231,7 @@ pub(crate) const MAX_WORK: usize = 20_000_000;
 pub(crate) const MAX_ROOT_DEGREE: u32 = 12;
 
 /// The hash-consing arena that owns every atom, monomial and interned series.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct Pool {
     atoms: Vec<Atom>,
     atom_ids: FxHashMap<Atom, AtomId>,
