@@ -90,6 +90,57 @@ fn robot_matches_the_lagrangian_of_its_bodies() {
     }
 }
 
+robot! {
+    /// The test arm again, its tree written in the declaration instead of read from the file.
+    pub struct TestArmInRust {
+        links: [
+            Link { name: base },
+            Link {
+                name: upper,
+                mass: 2.0,
+                center: [0.01, 0.02, 0.1],
+                axes: [0.1, 0.2, 0.3],
+                inertia: inertia(0.03, 0.001, 0.002, 0.04, 0.003, 0.02),
+            },
+            Link { name: fore, mass: 1.5, center: [0.2, 0.0, 0.01], inertia: diag(0.002, 0.03, 0.03) },
+            Link { name: rod, mass: 0.5, center: [0.05, 0.0, 0.0], inertia: diag(0.0001, 0.001, 0.001) },
+            Link { name: tool, mass: 0.2, center: [0.05, 0.0, 0.0], inertia: inertia(0.0002, 0.00001, 0.0, 0.0003, 0.0, 0.0002) },
+        ],
+        joints: [
+            Joint {
+                name: yaw, kind: revolute, parent: base, child: upper, origin: [0.0, 0.0, 0.3], axis: [0.0, 0.0, 1.0],
+                lower: -2.9, upper: 2.9, effort: 87.0, velocity: 2.1, damping: 0.1,
+            },
+            Joint {
+                name: pitch, kind: continuous, parent: upper, child: fore, origin: [0.0, 0.05, 0.2],
+                rpy: [1.5707963267948966, 0.0, 0.0], axis: [0.0, 0.0, 1.0], damping: 0.05,
+            },
+            Joint {
+                name: slide, kind: prismatic, parent: fore, child: rod, origin: [0.4, 0.0, 0.0], rpy: [0.0, 0.3, 0.0],
+                axis: [0.6, 0.8, 0.0], lower: 0.0, upper: 0.3, effort: 100.0, velocity: 0.5,
+            },
+            Joint { name: tool_mount, kind: fixed, parent: rod, child: tool, origin: [0.1, 0.0, 0.0], rpy: [0.0, 0.0, 0.5] },
+        ],
+    }
+}
+
+#[test]
+fn a_tree_written_in_rust_is_the_tree_of_the_file() {
+    let (file, rust) = (TestArm::new(), TestArmInRust::new());
+    assert_eq!(TestArm::COORDINATES, TestArmInRust::COORDINATES);
+    assert_eq!(TestArm::FRAMES, TestArmInRust::FRAMES);
+    assert_eq!(TestArm::LOWER_LIMITS, TestArmInRust::LOWER_LIMITS);
+    assert_eq!(TestArm::DAMPING, TestArmInRust::DAMPING);
+    let mut rng = Rng::new(15);
+    for _ in 0..10 {
+        let q: Vector3<f64> = rng.vector(-2.0, 2.0);
+        let qd: Vector3<f64> = rng.vector(-3.0, 3.0);
+        // The same numbers read the same way give the same program, so the results are equal to the last bit.
+        assert_eq!(file.mass_matrix_and_bias(&q, &qd), rust.mass_matrix_and_bias(&q, &qd));
+        assert_eq!(file.frame_jacobian(4, &q), rust.frame_jacobian(4, &q));
+    }
+}
+
 #[test]
 fn robot_reads_names_and_limits() {
     assert_eq!(TestArm::COORDINATES, ["yaw", "pitch", "slide"]);

@@ -28,7 +28,7 @@ fn closed_chains_and_unknown_links_are_errors() {
     let out = expand(r#"urdf: "tests/robots/tree.urdf""#);
     assert!(out.contains("tree.urdf:9: link `b` is the child of joints `ab` and `cb`: closed chains"), "{out}");
     let out = expand(r#"urdf: "tests/robots/unknown_link.urdf""#);
-    assert!(out.contains("unknown_link.urdf:3: joint `ab` names the link `missing`"), "{out}");
+    assert!(out.contains("unknown_link.urdf:3: joint `ab` names the link `missing`, which is not declared"), "{out}");
 }
 
 #[test]
@@ -63,4 +63,26 @@ fn coulomb_friction_is_a_warning_and_the_robot_is_generated() {
     assert!(!out.contains("compile_error"), "{out}");
     assert!(out.contains("friction.urdf:10: joint `ab` has Coulomb friction 0.5"), "{out}");
     assert!(out.contains("Lagrangian"), "{out}");
+}
+
+#[test]
+fn a_tree_written_in_rust_reports_every_bad_field() {
+    let out = expand(
+        "links: [Link { name: base }, Link { name: arm, mass: 1.0, centre: [0.0, 0.0, 1.0] }], \
+         joints: [Joint { name: j, kind: hinge, parent: base, child: arm }, Joint { name: k, parent: base }]",
+    );
+    let errors = errors(&out);
+    assert!(errors.iter().any(|e| e.contains("unknown field `centre` of a link")), "{errors:#?}");
+    assert!(errors.iter().any(|e| e.contains("a joint's `kind` is `revolute`")), "{errors:#?}");
+    assert!(errors.iter().any(|e| e.contains("this joint has no `kind`, no `child`")), "{errors:#?}");
+    let out = expand(
+        "links: [Link { name: a }, Link { name: b }], joints: [Joint { name: j, kind: fixed, parent: a, child: c }]",
+    );
+    assert!(out.contains("joint `j` names the link `c`, which is not declared"), "{out}");
+    let out = expand("joints: [Joint { name: j, kind: revolute, parent: a, child: b }]");
+    assert!(out.contains("`joints` connect `links`"), "{out}");
+    let out = expand(
+        r#"urdf: "tests/robots/friction.urdf", links: [Link { name: a }], joints: [Joint { name: j, kind: fixed, parent: a, child: a }]"#,
+    );
+    assert!(out.contains("use one or the other"), "{out}");
 }

@@ -27,6 +27,7 @@
 mod christoffel;
 mod dynamics;
 mod emit;
+mod rust_tree;
 mod spatial;
 mod tree;
 mod urdf;
@@ -49,11 +50,15 @@ pub(crate) enum Section {
     Urdf,
     /// `gravity: [0.0, 0.0, -9.81]`, the acceleration of gravity in the world frame.
     Gravity,
+    /// `links: [Link { ... }, ...]`, the links of a tree written in the declaration.
+    Links,
+    /// `joints: [Joint { ... }, ...]`, the joints of a tree written in the declaration.
+    Joints,
 }
 
 impl Vocabulary for Section {
     const MACRO: &'static str = "robot!";
-    const ALL: &'static [Section] = &[Section::Urdf, Section::Gravity];
+    const ALL: &'static [Section] = &[Section::Urdf, Section::Gravity, Section::Links, Section::Joints];
     const BODY_EXAMPLE: &'static str = "urdf: \"robots/arm.urdf\"";
     const ITEM_EXAMPLE: &'static str = "`urdf: \"robots/arm.urdf\"`";
 
@@ -61,32 +66,47 @@ impl Vocabulary for Section {
         match self {
             Section::Urdf => "urdf",
             Section::Gravity => "gravity",
+            Section::Links => "links",
+            Section::Joints => "joints",
         }
     }
 
     fn value_kind(self) -> ValueKind {
-        ValueKind::Expr
+        match self {
+            Section::Urdf | Section::Gravity => ValueKind::Expr,
+            Section::Links | Section::Joints => ValueKind::Exprs,
+        }
     }
 
     fn is_required(self) -> bool {
         self == Section::Urdf
     }
 
+    fn supplied_by(self) -> Option<Section> {
+        (self == Section::Urdf).then_some(Section::Joints)
+    }
+
     fn meaning(self) -> &'static str {
         match self {
             Section::Urdf => "the robot description file",
             Section::Gravity => "the acceleration of gravity",
+            Section::Links => "the links",
+            Section::Joints => "the joints",
         }
     }
 
     fn meaning_is_plural(self) -> bool {
-        false
+        matches!(self, Section::Links | Section::Joints)
     }
 
     fn example(self) -> &'static str {
         match self {
             Section::Urdf => "urdf: \"robots/arm.urdf\",",
             Section::Gravity => "gravity: [0.0, 0.0, -9.81],",
+            Section::Links => "links: [Link { name: base }, Link { name: upper, mass: 1.0, center: [0.0, 0.0, 0.1] }],",
+            Section::Joints => {
+                "joints: [Joint { name: shoulder, kind: revolute, parent: base, child: upper, axis: [0.0, 0.0, 1.0] }],"
+            }
         }
     }
 }
@@ -97,15 +117,25 @@ impl fmt::Display for Section {
     }
 }
 
-/// The meaning of the sections: the file's path and the gravity vector.
+/// The meaning of the sections: the file's path or the tree written out, and the gravity vector.
 #[derive(Default)]
 struct Model {
     path: Option<(String, Span)>,
     gravity: Option<[f64; 3]>,
+    links: Option<(Vec<tree::Link>, Span)>,
+    joints: Option<(Vec<tree::Joint>, Span)>,
 }
 
 impl<'a> Checker<'a, Section> for Model {
     fn section(&mut self, ns: &mut Namespace<'a, '_, Section>, item: &'a SectionItem<Section>) {
+        if let SectionValue::Exprs(exprs, _) = &item.value {
+            let span = item.keyword.span();
+            match item.section {
+                Section::Links => self.links = Some((rust_tree::links(exprs, ns.cx()), span)),
+                _ => self.joints = Some((rust_tree::joints(exprs, ns.cx()), span)),
+            }
+            return;
+        }
         let SectionValue::Expr(expr) = &item.value else { return };
         match item.section {
             Section::Urdf => match &**expr {
@@ -124,6 +154,7 @@ impl<'a> Checker<'a, Section> for Model {
                      `gravity: [0.0, 0.0, -9.81]`",
                 ),
             },
+            Section::Links | Section::Joints => {}
         }
     }
 
@@ -165,32 +196,61 @@ fn pipeline(input: TokenStream, options: &Options, cx: &Ctxt) -> Option<TokenStr
             "`robot!` takes `urdf: \"...\"` and `gravity: [...]` only: the file describes the robot",
         );
     }
-    let (written, span) = model.path.clone()?;
-    let gravity = model.gravity.unwrap_or([0.0, 0.0, -9.81]);
-    let base = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".to_owned());
-    let path = std::path::Path::new(&base).join(&written);
-    let text = match std::fs::read_to_string(&path) {
-        Ok(text) => text,
-        Err(e) => {
-            cx.error(
-                span,
-                format!(
-                    "cannot read `{written}`: {e}; the path is relative to the directory of the crate's Cargo.toml"
-                ),
-            );
-            return None;
-        }
-    };
-    let tree = match urdf::read(&text) {
-        Ok(tree) => tree,
-        Err(errors) => {
-            for e in errors {
-                let at = if e.line > 0 { format!("{written}:{}: ", e.line) } else { format!("{written}: ") };
-                cx.error(span, format!("{at}{}", e.message));
+    let (tree, written, path, span) = match (model.path.clone(), model.joints.take()) {
+        (Some((written, span)), None) => {
+            if let Some((_, links)) = &model.links {
+                cx.error(*links, "`links` and `joints` write the tree that `urdf` would read: use one or the other");
+                return None;
             }
+            let base = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".to_owned());
+            let path = std::path::Path::new(&base).join(&written);
+            let text = match std::fs::read_to_string(&path) {
+                Ok(text) => text,
+                Err(e) => {
+                    cx.error(
+                        span,
+                        format!(
+                            "cannot read `{written}`: {e}; the path is relative to the directory of the crate's \
+                             Cargo.toml"
+                        ),
+                    );
+                    return None;
+                }
+            };
+            match urdf::read(&text) {
+                Ok(tree) => (tree, written, Some(path.display().to_string()), span),
+                Err(errors) => {
+                    for e in errors {
+                        let at = if e.line > 0 { format!("{written}:{}: ", e.line) } else { format!("{written}: ") };
+                        cx.error(span, format!("{at}{}", e.message));
+                    }
+                    return None;
+                }
+            }
+        }
+        (None, Some((joints, span))) => {
+            let Some((links, _)) = model.links.take() else {
+                cx.error(span, "`joints` connect `links`: add `links: [Link { name: base }, ...]`");
+                return None;
+            };
+            if cx.has_errors() {
+                return None;
+            }
+            match tree::Tree::new(links, joints) {
+                Ok(tree) => (tree, "the declaration".to_owned(), None, span),
+                Err(e) => {
+                    cx.error(span, e.message);
+                    return None;
+                }
+            }
+        }
+        (Some((_, span)), Some(_)) => {
+            cx.error(span, "`urdf` reads the tree that `links` and `joints` write: use one or the other");
             return None;
         }
+        (None, None) => return None,
     };
+    let gravity = model.gravity.unwrap_or([0.0, 0.0, -9.81]);
     if tree.dof() == 0 {
         cx.error(span, format!("{written}: the robot has no moving joint"));
         return None;
@@ -209,13 +269,7 @@ fn pipeline(input: TokenStream, options: &Options, cx: &Ctxt) -> Option<TokenStr
         return None;
     }
     let dynamics = dynamics::dynamics(&tree, gravity);
-    let declared = emit::Declared {
-        attrs: &decl.attrs,
-        vis: &decl.vis,
-        name: &decl.name,
-        path: path.display().to_string(),
-        written,
-    };
+    let declared = emit::Declared { attrs: &decl.attrs, vis: &decl.vis, name: &decl.name, path, written };
     let out = emit::emit(&tree, dynamics, &declared, &options.krate);
     if out.is_none() {
         cx.error(span, "internal error: the robot's program has an operation without a derivative");

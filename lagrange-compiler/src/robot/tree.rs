@@ -138,7 +138,7 @@ impl Tree {
                 if !index.contains_key(link.as_str()) {
                     return Err(UrdfError {
                         line: j.line,
-                        message: format!("joint `{}` names the link `{link}`, which the file does not declare", j.name),
+                        message: format!("joint `{}` names the link `{link}`, which is not declared", j.name),
                     });
                 }
             }
