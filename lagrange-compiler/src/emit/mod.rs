@@ -359,3 +359,46 @@ pub(crate) fn operation_counts(
         pub const OPERATION_COUNTS: [#private::OperationCount; #len] = [#(#items),*];
     }
 }
+
+/// `Name::state(q, qd)` and `Name::split_state(&x)`, the inherent functions between coordinates and velocities and
+/// the phase-space state of every mechanical system.
+pub(crate) fn state_functions(private: &TokenStream, n: usize) -> TokenStream {
+    let (q, qd, x) = (arg("q"), arg("qd"), arg("x"));
+    let nx = 2 * n;
+    let vector = quote::quote!(#private::SVector<T, #n>);
+    let state = quote::quote!(#private::SVector<T, #nx>);
+    let indices: Vec<usize> = (0..n).collect();
+    let shifted: Vec<usize> = (n..nx).collect();
+    quote::quote! {
+        /// Joins coordinates and velocities into the phase-space state x = (q, q̇).
+        #[must_use]
+        pub fn state(#q: #vector, #qd: #vector) -> #state {
+            #private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#q[#indices],)* #(#qd[#indices],)*]]))
+        }
+
+        /// Splits a phase-space state x = (q, q̇) into coordinates and velocities.
+        #[must_use]
+        pub fn split_state(#x: &#state) -> (#vector, #vector) {
+            (
+                #private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#x[#indices],)*]])),
+                #private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#x[#shifted],)*]])),
+            )
+        }
+    }
+}
+
+/// The body of the phase-space dynamics ẋ = (q̇, q̈) of a system driven by generalized forces u = τ, through its
+/// `Lagrangian<N>` forward dynamics.
+pub(crate) fn classic_first_order_body(private: &TokenStream, n: usize) -> TokenStream {
+    let (t, x, u, q, qd, qdd) = (arg("t"), arg("x"), arg("u"), arg("q"), arg("qd"), arg("qdd"));
+    let nx = 2 * n;
+    let indices: Vec<usize> = (0..n).collect();
+    quote::quote! {
+        let _ = #t;
+        #private::check_finite("x", #x)?;
+        #private::check_finite("u", #u)?;
+        let (#q, #qd) = Self::split_state(#x);
+        let #qdd = <Self as #private::Lagrangian<#n>>::forward_dynamics(self, &#q, &#qd, #u)?;
+        #private::Ok(#private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#qd[#indices],)* #(#qdd[#indices],)*]])))
+    }
+}

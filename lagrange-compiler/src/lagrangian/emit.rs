@@ -88,8 +88,6 @@ pub(crate) fn emit(
     let dims = Dims { n, nu: system.forces.inputs, k: 0, c: 0 };
     let private = quote!(#krate::__private);
     let name = &model.decl.name;
-    let vector = quote!(#private::SVector<T, #n>);
-    let (q, qd, qdd) = (arg("q"), arg("qd"), arg("qdd"));
 
     // One program for every function, so each common subexpression is built once; each function emits the part
     // it needs.
@@ -180,7 +178,6 @@ pub(crate) fn emit(
     let state_names = variables.states();
     let input_names = variables.inputs();
     let nx = 2 * n;
-    let state = quote!(#private::SVector<T, #nx>);
     let counts: Vec<(&'static str, OpCount)> = functions
         .iter()
         .filter(|f| f.function != Generated::ExplicitMomentumRate)
@@ -188,9 +185,6 @@ pub(crate) fn emit(
         .chain(extension.counts.iter().copied())
         .collect();
     let struct_def = emit_struct(model, &names, system, pool, &counts);
-    let (x, u) = (arg("x"), arg("u"));
-    let indices: Vec<usize> = (0..n).collect();
-    let shifted: Vec<usize> = (n..2 * n).collect();
     // The trait's functions in its order, each signature from the table; forward dynamics is absent beyond
     // `MAX_UNROLLED_SOLVE` coordinates, where the trait's default solve is used.
     let trait_functions = Generated::in_lagrangian(derived.time_varying).filter_map(|f| {
@@ -202,17 +196,11 @@ pub(crate) fn emit(
     let operation_counts = crate::emit::operation_counts(&private, &counts);
     // The phase-space dynamics of a classic system, u = τ; every other system gets its own from `emit_system`.
     let first_order = (!extension.first_order).then(|| {
-        let body = quote! {
-                    let _ = #t;
-                    #private::check_finite("x", #x)?;
-                    #private::check_finite("u", #u)?;
-                    let (#q, #qd) = Self::split_state(#x);
-                    let #qdd = <Self as #private::Lagrangian<#n>>::forward_dynamics(self, &#q, &#qd, #u)?;
-                    #private::Ok(#private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#qd[#indices],)* #(#qdd[#indices],)*]])))
-        };
+        let body = crate::emit::classic_first_order_body(&private, n);
         crate::emit::first_order_system(&private, name, (nx, n), (&state_names, &input_names), Some(body))
     });
     let extension_tokens = &extension.tokens;
+    let state_functions = crate::emit::state_functions(&private, n);
     let outputs = super::emit_outputs::emit_outputs(pool, &system.outputs, n, &names, name);
 
     let tokens = quote! {
@@ -233,21 +221,7 @@ pub(crate) fn emit(
         }
 
         impl<T: #private::Real> #name<T> {
-
-            /// Joins coordinates and velocities into the phase-space state x = (q, q̇).
-            #[must_use]
-            pub fn state(#q: #vector, #qd: #vector) -> #state {
-                #private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#q[#indices],)* #(#qd[#indices],)*]]))
-            }
-
-            /// Splits a phase-space state x = (q, q̇) into coordinates and velocities.
-            #[must_use]
-            pub fn split_state(#x: &#state) -> (#vector, #vector) {
-                (
-                    #private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#x[#indices],)*]])),
-                    #private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#x[#shifted],)*]])),
-                )
-            }
+            #state_functions
         }
 
         impl<T: #private::Real> #lagrangian for #name<T> {

@@ -105,7 +105,7 @@ pub(crate) fn equations(pool: &Pool, derived: &Derived, symbols: &Variables, max
     let mut list = Vec::new();
     let mut pool = pool.clone();
     let mut push = |name: String, symbol: String, s: &Series| {
-        list.push(textbook_equation(&mut pool, name, symbol, s, symbols, max_terms));
+        list.push(equation(&mut pool, name, symbol, s, symbols, max_terms));
     };
     let dissipative = !derived.dissipation.is_zero();
     push("T".to_owned(), "T".to_owned(), &derived.kinetic);
@@ -143,15 +143,17 @@ pub(crate) fn equations(pool: &Pool, derived: &Derived, symbols: &Variables, max
     Equations { equations: list }
 }
 
-/// One equation, its value cut after `max_terms` terms.
+/// One equation in textbook form ([`Pool::textbook`]), its value cut after `max_terms` terms. The pool is a copy
+/// of the derivation's, so that the display atoms of the textbook form stay out of it.
 fn equation(
-    pool: &Pool,
+    pool: &mut Pool,
     name: String,
     symbol: String,
     s: &Series,
     names: &dyn LatexNames,
     max_terms: usize,
 ) -> Equation {
+    let s = &pool.textbook(s);
     if s.len() > max_terms {
         let shown: Vec<Series> = s.terms()[..max_terms].iter().map(|&(m, c)| Series::from_term(m, c)).collect();
         let shown = pool.sum(&shown);
@@ -168,20 +170,6 @@ fn equation(
     }
 }
 
-/// An equation in textbook form ([`Pool::textbook`]), printed from a copy of the pool so that the display atoms
-/// stay out of the derivation's.
-fn textbook_equation(
-    pool: &mut Pool,
-    name: String,
-    symbol: String,
-    s: &Series,
-    names: &dyn LatexNames,
-    max_terms: usize,
-) -> Equation {
-    let shown = pool.textbook(s);
-    equation(pool, name, symbol, &shown, names, max_terms)
-}
-
 /// The equations of the newer sections (see the module documentation), after those of [`equations`].
 #[must_use]
 pub(crate) fn system_equations(pool: &Pool, system: &System, names: &Variables, max_terms: usize) -> Vec<Equation> {
@@ -189,7 +177,7 @@ pub(crate) fn system_equations(pool: &Pool, system: &System, names: &Variables, 
     let mut list = Vec::new();
     let mut pool = pool.clone();
     let mut push = |name: String, symbol: String, s: &Series| {
-        list.push(textbook_equation(&mut pool, name, symbol, s, names, max_terms));
+        list.push(equation(&mut pool, name, symbol, s, names, max_terms));
     };
     if system.derived.time_varying {
         for i in 0..n {

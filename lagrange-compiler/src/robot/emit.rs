@@ -152,18 +152,9 @@ pub(crate) fn emit(
     let operation_counts = crate::emit::operation_counts(&private, &counts);
     let nx = 2 * n;
     let state_names = variables.states();
-    let (x, u, qd, qdd, t) = (arg("x"), arg("u"), arg("qd"), arg("qdd"), arg("t"));
-    let indices: Vec<usize> = (0..n).collect();
-    let shifted: Vec<usize> = (n..nx).collect();
-    let first_order_body = quote! {
-        let _ = #t;
-        #private::check_finite("x", #x)?;
-        #private::check_finite("u", #u)?;
-        let (#q, #qd) = Self::split_state(#x);
-        let #qdd = <Self as #private::Lagrangian<#n>>::forward_dynamics(self, &#q, &#qd, #u)?;
-        #private::Ok(#private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#qd[#indices],)* #(#qdd[#indices],)*]])))
-    };
+    let first_order_body = crate::emit::classic_first_order_body(&private, n);
     let name = declared.name;
+    let state_functions = crate::emit::state_functions(&private, n);
     let first_order =
         crate::emit::first_order_system(&private, name, (nx, n), (&state_names, &inputs), Some(first_order_body));
     let doc = format!(
@@ -181,7 +172,6 @@ pub(crate) fn emit(
         )
     });
     let vector_n = quote!(#private::SVector<T, #n>);
-    let state = quote!(#private::SVector<T, #nx>);
     let coordinate_names = &joint_names;
     Some(quote! {
         #shell
@@ -212,20 +202,7 @@ pub(crate) fn emit(
         }
 
         impl<T: #private::Real> #name<T> {
-            /// Joins coordinates and velocities into the phase-space state x = (q, q̇).
-            #[must_use]
-            pub fn state(#q: #vector_n, #qd: #vector_n) -> #state {
-                #private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#q[#indices],)* #(#qd[#indices],)*]]))
-            }
-
-            /// Splits a phase-space state x = (q, q̇) into coordinates and velocities.
-            #[must_use]
-            pub fn split_state(#x: &#state) -> (#vector_n, #vector_n) {
-                (
-                    #private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#x[#indices],)*]])),
-                    #private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#x[#shifted],)*]])),
-                )
-            }
+            #state_functions
 
             /// The placement of a link frame (an index into `FRAMES`) in the world: its rotation (link to world)
             /// and its origin; `None` for an index beyond the frames.
