@@ -87,6 +87,11 @@ fn robot_matches_the_lagrangian_of_its_bodies() {
         assert_close("tool linear Jacobian", &linear, &bodies.tool_jacobian(&q), 1e-12);
         assert_close("tool angular Jacobian", &angular, &bodies.tool_attitude_jacobian(&q), 1e-12);
         assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-12);
+        let bias = arm.frame_bias(tool, &q, &qd).unwrap();
+        let (linear, angular): (Vector3<f64>, Vector3<f64>) =
+            (bias.fixed_rows::<3>(0).into(), bias.fixed_rows::<3>(3).into());
+        assert_close("tool linear bias", &linear, &bodies.tool_bias(&q, &qd), 1e-12);
+        assert_close("tool angular bias", &angular, &bodies.tool_attitude_bias(&q, &qd), 1e-12);
     }
 }
 

@@ -38,6 +38,8 @@ pub(crate) struct Frame {
     pub(crate) translation: V3,
     /// Its world-aligned Jacobian, by rows: three linear, then three angular, each of n entries.
     pub(crate) jacobian: Vec<Vec<NodeId>>,
+    /// Its bias J̇ q̇: the origin's linear acceleration, then the angular acceleration, at q̈ = 0.
+    pub(crate) bias: [NodeId; 6],
 }
 
 /// The program of every function of a robot.
@@ -187,7 +189,7 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3]) -> Dynamics {
         let force = [0, 1, 2].map(|a| g.neg(force[a]));
         gravity_torque[tree.coordinate[k].unwrap_or(0)] = pair(&mut g, s, (moment, force));
     }
-    let coriolis_vector = newton_euler(&mut g, tree, &subspace, &inertia);
+    let (coriolis_vector, velocity, acceleration) = newton_euler(&mut g, tree, &subspace, &inertia);
     let damping: Vec<f64> = moving.iter().map(|&k| tree.joints[k].damping).collect();
     let bias: Vec<NodeId> = (0..n)
         .map(|c| {
@@ -238,7 +240,17 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3]) -> Dynamics {
                     jacobian[3 + r][c] = angular[r];
                 }
             }
-            Frame { name: link.name.clone(), rotation: rotation[l], translation: translation[l], jacobian }
+            // The classical acceleration of the origin p from the spatial (ω̇, a₀) at q̈ = 0:
+            // p̈ = a₀ + ω̇ × p + ω × v_p, with v_p = v₀ + ω × p.
+            let ((w, v0), (w_dot, a0)) = (velocity[l], acceleration[l]);
+            let p = translation[l];
+            let wp = g.cross(w, p);
+            let vp = g.vadd(v0, wp);
+            let (turn, spin) = (g.cross(w_dot, p), g.cross(w, vp));
+            let linear = g.vadd(a0, turn);
+            let linear = g.vadd(linear, spin);
+            let bias = [linear[0], linear[1], linear[2], w_dot[0], w_dot[1], w_dot[2]];
+            Frame { name: link.name.clone(), rotation: rotation[l], translation: translation[l], jacobian, bias }
         })
         .collect();
     Dynamics { graph: g, n, mass, bias, coriolis_vector, gravity: gravity_torque, damping, kinetic, potential, frames }
@@ -253,8 +265,13 @@ fn tree_joint_point(g: &mut Graph, tree: &Tree, k: usize, rotation: &[M3], trans
 }
 
 /// C(q, q̇) q̇ by the recursive Newton-Euler algorithm at q̈ = 0 without gravity: velocities and velocity-product
-/// accelerations outward, forces inward.
-fn newton_euler(g: &mut Graph, tree: &Tree, subspace: &[Option<Sv>], inertia: &[Option<Inertia>]) -> Vec<NodeId> {
+/// accelerations outward, forces inward; with every link's spatial velocity and acceleration, for the frames' biases.
+fn newton_euler(
+    g: &mut Graph,
+    tree: &Tree,
+    subspace: &[Option<Sv>],
+    inertia: &[Option<Inertia>],
+) -> (Vec<NodeId>, Vec<Sv>, Vec<Sv>) {
     let zero = g.c(0.0);
     let z = ([zero; 3], [zero; 3]);
     let links = tree.links.len();
@@ -298,7 +315,7 @@ fn newton_euler(g: &mut Graph, tree: &Tree, subspace: &[Option<Sv>], inertia: &[
         let f = force[child];
         force[parent] = (g.vadd(force[parent].0, f.0), g.vadd(force[parent].1, f.1));
     }
-    tau
+    (tau, velocity, acceleration)
 }
 
 /// I·(ω, v) = (Ī ω + h × v, m v − h × ω).

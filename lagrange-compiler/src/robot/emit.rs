@@ -89,6 +89,7 @@ pub(crate) fn emit(
         dynamics.frames.iter().map(|f| f.rotation.iter().flatten().chain(&f.translation).copied().collect()).collect();
     let jacobians: Vec<Vec<NodeId>> =
         dynamics.frames.iter().map(|f| f.jacobian.iter().flatten().copied().collect()).collect();
+    let biases: Vec<Vec<NodeId>> = dynamics.frames.iter().map(|f| f.bias.to_vec()).collect();
     let program = &dynamics.graph.program;
 
     let coordinates: Vec<String> = tree.joints.iter().filter(|j| j.moves()).map(|j| local_name(&j.name)).collect();
@@ -102,6 +103,7 @@ pub(crate) fn emit(
         .map(|(_, u)| u.as_slice())
         .chain(frames.iter().map(Vec::as_slice))
         .chain(jacobians.iter().map(Vec::as_slice))
+        .chain(biases.iter().map(Vec::as_slice))
         .collect();
     let arguments = reserved();
     let shared = SharedEmission::new(program, &all, krate, &arguments, &name_of);
@@ -136,6 +138,13 @@ pub(crate) fn emit(
         let body = block(TokenStream::new(), statements, quote!(#private::Some(#j)));
         quote!(#k => #body,)
     });
+    let frame_biases = biases.iter().enumerate().map(|(k, outputs)| {
+        let (statements, values) = shared.function(outputs, &loads);
+        let b = vector(&private, &values);
+        let body = block(TokenStream::new(), statements, quote!(#private::Some(#b)));
+        quote!(#k => #body,)
+    });
+    let qd = arg("qd");
     let frame_names: Vec<&str> = dynamics.frames.iter().map(|f| f.name.as_str()).collect();
     let frame_count = frame_names.len();
     let joint_names: Vec<&str> = tree.joints.iter().filter(|j| j.moves()).map(|j| j.name.as_str()).collect();
@@ -220,6 +229,17 @@ pub(crate) fn emit(
             pub fn frame_jacobian(&self, #frame: usize, #q: &#vector_n) -> #private::Option<#private::SMatrix<T, 6, #n>> {
                 match #frame {
                     #(#frame_jacobians)*
+                    _ => #private::None,
+                }
+            }
+
+            /// The bias J̇(q, q̇) q̇ of a link frame, rows as in [`frame_jacobian`](Self::frame_jacobian): the
+            /// origin's linear and the link's angular acceleration when q̈ = 0, so that the frame's acceleration is
+            /// J q̈ + J̇ q̇; `None` for an index beyond the frames.
+            #[must_use]
+            pub fn frame_bias(&self, #frame: usize, #q: &#vector_n, #qd: &#vector_n) -> #private::Option<#private::SVector<T, 6>> {
+                match #frame {
+                    #(#frame_biases)*
                     _ => #private::None,
                 }
             }
