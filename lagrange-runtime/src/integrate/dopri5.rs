@@ -134,12 +134,7 @@ impl<T: Real> DormandPrince<T> {
         if let Err(error) = check_span(span).and_then(|()| check_samples(span, t_eval)) {
             return Err(IntegrationFailure { error, partial: Trajectory::default() });
         }
-        let mut sampler = Sampler {
-            t_eval,
-            next: 0,
-            dir: direction(span.0, span.1),
-            trajectory: Trajectory::with_capacity(t_eval.len()),
-        };
+        let mut sampler = Sampler::new(span, t_eval);
         let (stats, result) = self.run(system, span, x0, controller, &mut sampler);
         finish(sampler.trajectory, stats, result)
     }
@@ -384,7 +379,7 @@ impl<T: Real> DormandPrince<T> {
 }
 
 /// Rejects sample times outside the span or out of order.
-fn check_samples<T: Real>((t0, t1): (T, T), t_eval: &[T]) -> Result<(), IntegrationError> {
+pub(crate) fn check_samples<T: Real>((t0, t1): (T, T), t_eval: &[T]) -> Result<(), IntegrationError> {
     let (low, high) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
     let dir = direction(t0, t1);
     for (i, &t) in t_eval.iter().enumerate() {
@@ -479,12 +474,21 @@ impl<'a, T: Real, const NX: usize> Step<T, NX> for AcceptedStep<'a, T, NX> {
     }
 }
 
-/// Samples the solution at the validated times `t_eval` from the continuous extension of each step.
-struct Sampler<'a, T: Real, const NX: usize> {
+/// Samples the solution at the validated times `t_eval` from the continuous extension of each step; shared by the
+/// dense output of Dormand-Prince and of Radau IIA.
+pub(crate) struct Sampler<'a, T: Real, const NX: usize> {
     t_eval: &'a [T],
     next: usize,
     dir: T,
-    trajectory: Trajectory<T, NX>,
+    /// The samples taken so far.
+    pub(crate) trajectory: Trajectory<T, NX>,
+}
+
+impl<'a, T: Real, const NX: usize> Sampler<'a, T, NX> {
+    /// A sampler of the times `t_eval`, already checked by [`check_samples`] against `span`.
+    pub(crate) fn new(span: (T, T), t_eval: &'a [T]) -> Self {
+        Self { t_eval, next: 0, dir: direction(span.0, span.1), trajectory: Trajectory::with_capacity(t_eval.len()) }
+    }
 }
 
 impl<T: Real, const NX: usize, S: Step<T, NX>> Observer<T, NX, S> for Sampler<'_, T, NX> {

@@ -13,6 +13,8 @@
 //!   f(t₀, x₀) (the step's first stage) and f(t₁, x₁), which costs one extra evaluation of the dynamics, only for a
 //!   step in which some event changed sign. Its error is O(h⁴), below RK4's own global error, so the located time
 //!   keeps the method's order: O(h⁴) for RK4 and O(h) for Euler.
+//! - **Radau IIA**: x̃ is the collocation polynomial of the step (`RADAU5`'s `CONTR5`, see
+//!   [`Radau5::integrate_dense`]), of order 3 between the step's ends, which costs no evaluation.
 //!
 //! The located state is x̃(t*), so g(t*, x*) = 0 to rounding: "capture when the distance falls to r" stops with the
 //! distance r, not at the first step past it. A terminal event ends the trajectory at (t*, x*).
@@ -33,9 +35,10 @@ use crate::error::IntegrationError;
 use crate::integrate::IntegrationFailure;
 use crate::integrate::failure::finish;
 use crate::integrate::fixed_step;
+use crate::integrate::jacobian::{FiniteDifferences, JacobianSource};
 use crate::integrate::observer::{Ends, Observer, Step};
 use crate::integrate::tableau::{ButcherTableau, CLASSICAL_RK4, EXPLICIT_EULER};
-use crate::integrate::{DormandPrince, Euler, Integrator, Rk4, Stats, Trajectory, direction};
+use crate::integrate::{DormandPrince, Euler, Integrator, Radau5, Rk4, Stats, Trajectory, direction};
 use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant};
 
@@ -221,6 +224,53 @@ impl<T: Real> EventIntegrator<T> for DormandPrince<T> {
     {
         let mut observer = Events::new(events, span);
         let (stats, result) = self.run(system, span, x0, controller, &mut observer);
+        observer.into_solution(stats, result)
+    }
+}
+
+impl<T: Real> EventIntegrator<T> for Radau5<T> {
+    /// Locates the events on the collocation polynomial of each step (see
+    /// [`Radau5::integrate_dense`]), with the Jacobian by finite differences;
+    /// [`Radau5::integrate_with_events_using`] takes another source.
+    fn integrate_with_events<S, C, const NX: usize, const NU: usize>(
+        &self,
+        system: &S,
+        span: (T, T),
+        x0: SVector<T, NX>,
+        controller: C,
+        events: &[Event<'_, T, NX>],
+    ) -> Result<EventSolution<T, NX>, IntegrationFailure<T, NX>>
+    where
+        S: FirstOrderSystem<NX, NU, Scalar = T>,
+        C: Controller<T, NX, NU>,
+    {
+        self.integrate_with_events_using(system, span, x0, controller, FiniteDifferences, events)
+    }
+}
+
+impl<T: Real> Radau5<T> {
+    /// [`EventIntegrator::integrate_with_events`] with the Jacobian from `jacobian`, for example
+    /// [`Linearized`](super::Linearized): the events are located by Brent's method on the collocation polynomial
+    /// of each step.
+    ///
+    /// # Errors
+    /// As [`EventIntegrator::integrate_with_events`].
+    pub fn integrate_with_events_using<S, C, J, const NX: usize, const NU: usize>(
+        &self,
+        system: &S,
+        span: (T, T),
+        x0: SVector<T, NX>,
+        controller: C,
+        mut jacobian: J,
+        events: &[Event<'_, T, NX>],
+    ) -> Result<EventSolution<T, NX>, IntegrationFailure<T, NX>>
+    where
+        S: FirstOrderSystem<NX, NU, Scalar = T>,
+        C: Controller<T, NX, NU>,
+        J: JacobianSource<S, NX, NU>,
+    {
+        let mut observer = Events::new(events, span);
+        let (stats, result) = self.observe(system, span, x0, controller, &mut jacobian, &mut observer);
         observer.into_solution(stats, result)
     }
 }

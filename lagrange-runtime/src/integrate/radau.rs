@@ -37,6 +37,7 @@ use nalgebra::{Complex, SMatrix, SVector};
 
 use crate::controller::Controller;
 use crate::error::{DynamicsError, IntegrationError};
+use crate::integrate::dopri5::{Sampler, check_samples};
 use crate::integrate::explicit::{Evaluator, first_non_finite};
 use crate::integrate::failure::finish;
 use crate::integrate::jacobian::{FiniteDifferences, JacobianSource, infinity_norm};
@@ -178,11 +179,94 @@ impl<T: Real> Radau5<T> {
         J: JacobianSource<S, NX, NU>,
     {
         let mut recorder = Recorder::with_capacity(0);
+        let (stats, result) = self.observe(system, span, x0, controller, &mut jacobian, &mut recorder);
+        finish(recorder.trajectory, stats, result)
+    }
+
+    /// Integrates like [`Integrator::integrate`] but returns the solution at the times `t_eval` only, from the
+    /// collocation polynomial of each step (the continuous extension of `RADAU5`, its `CONTR5`), with the Jacobian
+    /// by finite differences; [`integrate_dense_with`](Self::integrate_dense_with) takes another source.
+    ///
+    /// The polynomial interpolates x₀ and the three stages; it is of order 3 between the step's ends (a local
+    /// error O(h⁴), where the step's end points are of order 5), so between the ends it is about as accurate as
+    /// the tolerance rtol′ = 0.1·rtol^(2/3) to which the local error is controlled (see the
+    /// [module documentation](self)), coarser than the ends: 4.6·10⁻⁷ for rtol = 10⁻⁸. On the slow manifold of a stiff problem the filtered error
+    /// estimate lets steps grow far beyond what the cubic between the ends resolves (on the Prothero-Robinson
+    /// problem, steps of 2.4 s with an interpolation error of 10⁻² at rtol = 10⁻⁶): bound
+    /// [`max_step`](Self::max_step) by the time scale of the slow motion when the values between the steps
+    /// matter. The steps are the same as without `t_eval` and cost no extra evaluations. The times must
+    /// lie within the span and be ordered in the direction of integration (repeats are allowed); a time equal to
+    /// the end of a step returns that step's solution exactly. The trajectory holds one state per time in
+    /// `t_eval` and the statistics of the steps, as for
+    /// [`DormandPrince::integrate_dense`](super::DormandPrince::integrate_dense).
+    ///
+    /// # Errors
+    /// As [`Integrator::integrate`], with the samples computed before the failure as the partial trajectory, and
+    /// [`InvalidArgument`](IntegrationError::InvalidArgument) when `t_eval` is out of the span or out of order.
+    pub fn integrate_dense<S, C, const NX: usize, const NU: usize>(
+        &self,
+        system: &S,
+        span: (T, T),
+        x0: SVector<T, NX>,
+        controller: C,
+        t_eval: &[T],
+    ) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>>
+    where
+        S: FirstOrderSystem<NX, NU, Scalar = T>,
+        C: Controller<T, NX, NU>,
+    {
+        self.integrate_dense_with(system, span, x0, controller, FiniteDifferences, t_eval)
+    }
+
+    /// [`integrate_dense`](Self::integrate_dense) with the Jacobian from `jacobian`, for example
+    /// [`Linearized`](super::Linearized).
+    ///
+    /// # Errors
+    /// As [`integrate_dense`](Self::integrate_dense).
+    pub fn integrate_dense_with<S, C, J, const NX: usize, const NU: usize>(
+        &self,
+        system: &S,
+        span: (T, T),
+        x0: SVector<T, NX>,
+        controller: C,
+        mut jacobian: J,
+        t_eval: &[T],
+    ) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>>
+    where
+        S: FirstOrderSystem<NX, NU, Scalar = T>,
+        C: Controller<T, NX, NU>,
+        J: JacobianSource<S, NX, NU>,
+    {
+        if let Err(error) = check_span(span).and_then(|()| check_samples(span, t_eval)) {
+            return Err(IntegrationFailure { error, partial: Trajectory::default() });
+        }
+        let mut sampler = Sampler::new(span, t_eval);
+        let (stats, result) = self.observe(system, span, x0, controller, &mut jacobian, &mut sampler);
+        finish(sampler.trajectory, stats, result)
+    }
+
+    /// Runs the step loop with a fresh evaluator, reporting every accepted step to `observer`, and returns the
+    /// statistics with the evaluations counted.
+    pub(crate) fn observe<S, C, J, O, const NX: usize, const NU: usize>(
+        &self,
+        system: &S,
+        span: (T, T),
+        x0: SVector<T, NX>,
+        controller: C,
+        jacobian: &mut J,
+        observer: &mut O,
+    ) -> (Stats, Result<(), IntegrationError>)
+    where
+        S: FirstOrderSystem<NX, NU, Scalar = T>,
+        C: Controller<T, NX, NU>,
+        J: JacobianSource<S, NX, NU>,
+        O: for<'s> Observer<T, NX, RadauStep<'s, T, NX>>,
+    {
         let mut rhs = Evaluator::new(system, controller);
         let mut stats = Stats::default();
-        let result = self.run(&mut rhs, span, x0, &mut jacobian, &mut recorder, &mut stats);
+        let result = self.run(&mut rhs, span, x0, jacobian, observer, &mut stats);
         stats.rhs_evaluations = rhs.evaluations;
-        finish(recorder.trajectory, stats, result)
+        (stats, result)
     }
 
     /// Checks the options.
