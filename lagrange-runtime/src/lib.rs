@@ -74,7 +74,7 @@ pub use hybrid::{
 pub use integrate::{
     AutoSwitch, CanonicalIntegrator, Crossing, Direction, DormandPrince, Euler, Event, EventIntegrator, EventSolution,
     FiniteDifferences, GeneralizedLeapfrog, IntegrationFailure, Integrator, JacobianSource, Linearized, NewtonOptions,
-    Radau5, Rk4, Stats, StormerVerlet, Trajectory, Variational, VariationalDerivatives,
+    Radau5, Rattle, Rk4, Stats, StormerVerlet, Trajectory, Variational, VariationalDerivatives,
 };
 pub use kinematic::{ControlAffine, ControlSystem, Controllability, LieBrackets, RankReport, integrate_piecewise};
 pub use linearize::{Equilibrium, Linearization, Linearize, Lqr, ResidualJacobians, Stability};

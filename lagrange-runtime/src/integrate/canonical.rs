@@ -221,10 +221,10 @@ pub trait CanonicalIntegrator<T: Real> {
 
 /// The contraction of the Newton corrections above which the Newton matrix is formed again at the current iterate:
 /// at 0.1 a stale matrix still gains a digit per iteration, about the cost of forming a new one.
-const REFRESH_CONTRACTION: f64 = 0.1;
+pub(crate) const REFRESH_CONTRACTION: f64 = 0.1;
 
 /// The contraction of the last correction of a step above which its Newton matrix is not kept for the next step.
-const KEEP_CONTRACTION: f64 = 0.02;
+pub(crate) const KEEP_CONTRACTION: f64 = 0.02;
 
 /// A pair (q, p) of coordinates and momenta.
 pub(crate) type Canonical<T, const N: usize> = (SVector<T, N>, SVector<T, N>);
