@@ -105,6 +105,18 @@ lagrangian! {
 }
 
 lagrangian! {
+    /// A bead of mass `m` on a straight wire through the origin turning at the rate `w`, free of gravity: the
+    /// constraint −x sin ωt + y cos ωt = 0 moves, so J q̇ + ∂φ/∂t = 0 is the hidden constraint.
+    pub struct BeadOnSpinningWire {
+        coordinates: [x, y],
+        parameters: [m = 1.0, w = 2.0],
+        kinetic: m / 2.0 * (dot(x).powi(2) + dot(y).powi(2)),
+        potential: 0.0 * x,
+        constraints: [-x * sin(w * t) + y * cos(w * t)],
+    }
+}
+
+lagrangian! {
     /// The Cartesian pendulum with its constraint at the velocity level only, which RATTLE does not handle.
     pub struct PfaffianPendulum {
         coordinates: [x, y],
@@ -429,6 +441,44 @@ fn free_dumbbell_conserves_momenta_and_spins_uniformly() {
 }
 
 #[test]
+fn bead_on_a_spinning_wire_follows_the_closed_form() {
+    // Along the wire the distance r obeys r̈ = ω² r, so from r₀ at rest relative to the wire
+    // r(t) = r₀ cosh ωt, and the bead is at r(t)·(cos ωt, sin ωt).
+    let bead = BeadOnSpinningWire::new();
+    let (w, r0) = (bead.w, 0.3);
+    let x0 = BeadOnSpinningWire::state(Vector2::new(r0, 0.0), Vector2::new(0.0, w * r0));
+    let exact = |t: f64| {
+        let r = r0 * (w * t).cosh();
+        let rate = r0 * w * (w * t).sinh();
+        let (s, c) = (w * t).sin_cos();
+        Vector4::new(r * c, r * s, rate * c - r * w * s, rate * s + r * w * c)
+    };
+    let span = (0.0, 1.5);
+    let mut errors = Vec::new();
+    for h in [4e-3, 2e-3, 1e-3] {
+        let run = Rattle::new(h).integrate_free(&bead, span, x0).unwrap();
+        let mut on_wire = 0.0_f64;
+        let mut hidden = 0.0_f64;
+        for (t, x) in run.iter() {
+            let (s, c) = (w * t).sin_cos();
+            on_wire = on_wire.max((-x[0] * s + x[1] * c).abs() / x[0].hypot(x[1]));
+            // d/dt(−x sin ωt + y cos ωt) = −ẋ sin ωt + ẏ cos ωt − ω (x cos ωt + y sin ωt).
+            hidden = hidden.max((-x[2] * s + x[3] * c - w * (x[0] * c + x[1] * s)).abs() / x.fixed_rows::<2>(2).norm());
+        }
+        let error = (run.final_state().unwrap() - exact(span.1)).amax() / exact(span.1).amax();
+        println!(
+            "h = {h}: relative error at 1.5 s {error:.3e}; on the wire to {on_wire:.1e}, J q̇ + ∂φ/∂t to {hidden:.1e}"
+        );
+        assert!(on_wire < 1e-14 && hidden < 1e-14, "{on_wire:e}, {hidden:e}");
+        errors.push(error);
+    }
+    for pair in errors.windows(2) {
+        let order = (pair[0] / pair[1]).log2();
+        assert!((1.9..2.1).contains(&order), "order {order:.3} from {errors:?}");
+    }
+}
+
+#[test]
 fn canonical_force_is_the_gradient_of_the_generated_lagrangian() {
     // ∂L/∂q − ∂R/∂q̇ by central differences of the generated energies, an oracle that never uses C or g.
     let linkage = FourBar { damping: 0.7, ..FourBar::new() };
@@ -515,6 +565,26 @@ fn newton_failures_and_bad_input_are_errors_with_data() {
         ref other => panic!("expected NewtonNotConverged, got {other:?}"),
     }
     assert_eq!(failure.partial.stats.accepted_steps + 1, failure.partial.len());
+
+    // A dumbbell spinning at ω turns by asin(ω h) in a step: for ω h > 1 no position satisfies the constraint, and
+    // Newton's method fails at the first step instead of returning a step off the rod.
+    let dumbbell = Dumbbell { m1: 1.0_f64, m2: 1.0, d: 1.0 };
+    let spinning = Dumbbell::state(Vector4::new(-0.5, 0.0, 0.5, 0.0), Vector4::new(0.0, -2.0, 0.0, 2.0));
+    // The masses are 0.5 from the centre at speed 2: ω = 4 rad/s, so h = 0.3 makes ω h = 1.2.
+    let failure = Rattle::new(0.3).integrate_free(&dumbbell, (0.0, 3.0), spinning).unwrap_err();
+    match failure.error {
+        IntegrationError::NewtonNotConverged { t, residual, .. } => {
+            assert!(t == 0.0 && residual > 0.0, "{t}, {residual}")
+        }
+        IntegrationError::SingularNewtonMatrix { t, .. } => assert_eq!(t, 0.0),
+        ref other => panic!("expected a Newton failure, got {other:?}"),
+    }
+    assert_eq!(failure.partial.len(), 1);
+    // Below ω h = 1 the same step is solved, and turns the rod by asin(ω h) = asin(0.8).
+    let run = Rattle::new(0.2).integrate_free(&dumbbell, (0.0, 0.2), spinning).unwrap();
+    let x = run.final_state().unwrap();
+    let turned = (x[3] - x[1]).atan2(x[2] - x[0]);
+    assert!((turned - 0.8_f64.asin()).abs() < 1e-13, "{turned}");
 
     // A state off the circle, velocities across the rod, a bad step and Pfaffian constraints are rejected before
     // any step.
