@@ -1,5 +1,6 @@
 //! The integrators side by side in one run: work-precision tables (the error at the end against the evaluations of
-//! the dynamics) of every method on the double pendulum and on the stiff elastic pendulum, with the peer crate
+//! the dynamics) of every method on the double pendulum (also in Cartesian coordinates with two rod constraints,
+//! by RATTLE) and on the stiff elastic pendulum, with the peer crate
 //! `ode_solvers` (its `Dopri5`) on the same problems, then criterion's cost of a fixed amount of integration.
 //!
 //! `cargo bench --bench integrators`; the tables print first. The figures are recorded in BENCHMARKS.md.
@@ -9,12 +10,48 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use lagrange::nalgebra::{SVector, Vector2};
 use lagrange::prelude::*;
-use lagrange::{FiniteDifferences, Stats};
+use lagrange::{FiniteDifferences, Rattle, Stats};
 
 #[path = "../tests/common/systems.rs"]
 mod systems;
 
 use systems::{DoublePendulum, ElasticPendulum};
+
+lagrange::lagrangian! {
+    /// The double pendulum of `systems::DoublePendulum` in the Cartesian coordinates of its two bobs, its rods held
+    /// by two holonomic constraints.
+    pub struct CartesianDoublePendulum {
+        coordinates: [x1, y1, x2, y2],
+        parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81],
+        kinetic: m1 / 2.0 * (dot(x1).powi(2) + dot(y1).powi(2)) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
+        potential: g * (m1 * y1 + m2 * y2),
+        constraints: [x1.powi(2) + y1.powi(2) - l1.powi(2), (x2 - x1).powi(2) + (y2 - y1).powi(2) - l2.powi(2)],
+    }
+}
+
+/// The Cartesian state of the double pendulum at the absolute angles and rates `x` = (θ₁, θ₂, θ̇₁, θ̇₂).
+fn to_cartesian(p: &CartesianDoublePendulum, x: &SVector<f64, 4>) -> SVector<f64, 8> {
+    let ((s1, c1), (s2, c2)) = (x[0].sin_cos(), x[1].sin_cos());
+    let (v1, v2) = (p.l1 * x[2], p.l2 * x[3]);
+    SVector::<f64, 8>::from_column_slice(&[
+        p.l1 * s1,
+        -p.l1 * c1,
+        p.l1 * s1 + p.l2 * s2,
+        -p.l1 * c1 - p.l2 * c2,
+        v1 * c1,
+        v1 * s1,
+        v1 * c1 + v2 * c2,
+        v1 * s1 + v2 * s2,
+    ])
+}
+
+/// The absolute angles and rates of a Cartesian state of the double pendulum (θ from the downward vertical).
+fn to_angles(x: &SVector<f64, 8>) -> SVector<f64, 4> {
+    let link = |dx: f64, dy: f64, dvx: f64, dvy: f64| (dx.atan2(-dy), (dx * dvy - dy * dvx) / (dx * dx + dy * dy));
+    let (th1, w1) = link(x[0], x[1], x[4], x[5]);
+    let (th2, w2) = link(x[2] - x[0], x[3] - x[1], x[6] - x[4], x[7] - x[5]);
+    SVector::<f64, 4>::new(th1, th2, w1, w2)
+}
 
 /// A system seen by `ode_solvers`, whose states are its own nalgebra's vectors.
 struct Peer<'a, S>(&'a S);
@@ -111,6 +148,18 @@ fn work_precision() {
     for h in [1e-2, 5e-3, 2.5e-3, 1e-3] {
         let (stats, x) = end(GeneralizedLeapfrog::new(h).integrate_free(&system, span, x0).unwrap());
         row("generalized leapfrog (finite differences)", &format!("h = {h:e}"), stats, &x, &exact);
+    }
+    let cartesian = CartesianDoublePendulum::new();
+    for h in [1e-2, 5e-3, 2.5e-3, 1e-3] {
+        let run = Rattle::new(h).integrate_free(&cartesian, span, to_cartesian(&cartesian, &x0)).unwrap();
+        let x = to_angles(run.final_state().unwrap());
+        row(
+            "RATTLE (Cartesian, 2 rod constraints; finite-difference Newton matrix)",
+            &format!("h = {h:e}"),
+            run.stats,
+            &x,
+            &exact,
+        );
     }
     for tol in [1e-4, 1e-6, 1e-8, 1e-10] {
         let (stats, x) = end(DormandPrince::with_tolerances(tol, tol).integrate_free(&system, span, x0).unwrap());

@@ -4,7 +4,7 @@
 //! [`FirstOrderSystem`] among them); the runtime integrates any [`FirstOrderSystem`] with explicit Euler,
 //! classical RK4, adaptive Dormand-Prince 5(4), the stiff Radau IIA of order 5 or an automatic switch between the
 //! last two, and a mechanical system in its canonical state with the symplectic [`Variational`],
-//! [`GeneralizedLeapfrog`] and [`StormerVerlet`], and a hybrid system through its guards, resets and impacts
+//! [`GeneralizedLeapfrog`] and [`StormerVerlet`] (with holonomic constraints, [`Rattle`]), and a hybrid system through its guards, resets and impacts
 //! ([`hybrid`]); it analyses a system ([`phase`], [`linearize`]) and, with the
 //! `plot` feature, draws it as SVG or PNG files (the module `plot`). It never depends on the compiler.
 //!

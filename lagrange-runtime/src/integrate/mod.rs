@@ -1,8 +1,9 @@
 //! Integrators for first-order systems: explicit Euler, classical RK4 and adaptive Dormand-Prince 5(4), with
-//! located events ([`events`]); the stiff [`Radau5`] and the automatic switch [`AutoSwitch`]; for mechanical
-//! systems in the canonical state z = (q, p) the symplectic [`Variational`], [`GeneralizedLeapfrog`] and
-//! [`StormerVerlet`] ([`CanonicalIntegrator`], [`canonical`]); the trajectories they return and the failures that
-//! keep a partial trajectory.
+//! located events ([`events`]); the stiff [`Radau5`] (with its dense output and events on the collocation
+//! polynomial) and the automatic switch [`AutoSwitch`]; for mechanical systems in the canonical state z = (q, p)
+//! the symplectic [`Variational`], [`GeneralizedLeapfrog`] and [`StormerVerlet`] ([`CanonicalIntegrator`],
+//! [`canonical`]), and for systems with holonomic constraints [`Rattle`], the constrained variational integrator;
+//! the trajectories they return and the failures that keep a partial trajectory.
 //!
 //! Every method implements [`Integrator`]. An integration returns the [`Trajectory`] from the initial point to the
 //! end of the span, whose last time is exactly the end of the span, or an [`IntegrationFailure`] holding the
