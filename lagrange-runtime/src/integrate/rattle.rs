@@ -20,7 +20,7 @@
 //! velocities q̇ₖ₊₁ = M⁻¹pₖ₊₁ are those of the solve. The map (qₖ, pₖ) ↦ (qₖ₊₁, pₖ₊₁) is symplectic on the
 //! constraint manifold and second order; without forcing its energy error stays bounded over long times, and the
 //! momentum of a symmetry that the constraints respect (a zero column of J and of F) is conserved exactly. The
-//! multipliers are impulses: (λ + μ)/h approximates the multiplier of the continuous equations.
+//! multipliers are impulses of the constraint forces over the step; they are not returned.
 //!
 //! The Newton equations are solved on the augmented system in (v, λ) by block elimination with the N × N matrix
 //! A = ∂/∂v [p(q̄, v) − h/2·F(q̄, v)] and the K × K Schur complement J(qₖ₊₁) A⁻¹ J(qₖ)ᵀ, so no (N + K)-sized
@@ -69,8 +69,9 @@ pub struct Rattle<T> {
     /// The largest number of steps before [`TooManySteps`](IntegrationError::TooManySteps); default 1 000 000.
     pub max_steps: usize,
     /// Newton's method for the position step. The momentum equations are solved to its relative tolerance as in
-    /// [`Variational`](super::Variational), and the constraints to |φᵢ(qₖ₊₁)| ≤ tolerance · Σⱼ |Jᵢⱼ||qⱼ|, the
-    /// rounding level of φ.
+    /// [`Variational`](super::Variational), and the constraints to |φᵢ(qₖ₊₁)| ≤ tolerance · Σⱼ |Jᵢⱼ||qⱼ| (the
+    /// terms of φ set its rounding level); a solution with some |φᵢ| still above 8ε · Σⱼ |Jᵢⱼ||qⱼ| gets one more
+    /// correction, if an iteration is left, which puts the constraints at round-off.
     pub newton: NewtonOptions<T>,
 }
 
