@@ -61,6 +61,34 @@ pub enum Node {
     Powi(NodeId, i32),
     /// `a^b`.
     Powf(NodeId, NodeId),
+    /// `|a|`.
+    Abs(NodeId),
+    /// The sign of `a`, as `f64::signum`.
+    Signum(NodeId),
+    /// `asin a`.
+    Asin(NodeId),
+    /// `acos a`.
+    Acos(NodeId),
+    /// `atan2(y, x)`.
+    Atan2(NodeId, NodeId),
+    /// The smaller of `a` and `b`.
+    Min(NodeId, NodeId),
+    /// The larger of `a` and `b`.
+    Max(NodeId, NodeId),
+    /// `x` clamped to `[lo, hi]`.
+    Clamp(NodeId, NodeId, NodeId),
+    /// `if d > 0 { a } else { b }`, or `d ≥ 0` when not strict. Both branches are computed before the choice, so
+    /// a branch that is not taken (a root of a negative number, say) is computed and discarded, never propagated.
+    Select {
+        /// Whether the comparison is `>` rather than `≥`.
+        strict: bool,
+        /// The compared value.
+        d: NodeId,
+        /// The value where the comparison holds.
+        then: NodeId,
+        /// The value where it does not.
+        otherwise: NodeId,
+    },
 }
 
 /// A straight-line program.
@@ -244,6 +272,28 @@ impl Program {
                 Node::Sqrt(a) => v(a).sqrt(),
                 Node::Powi(a, n) => v(a).powi(*n),
                 Node::Powf(a, b) => v(a).powf(v(b)),
+                Node::Abs(a) => v(a).abs(),
+                Node::Signum(a) => v(a).signum(),
+                Node::Asin(a) => v(a).asin(),
+                Node::Acos(a) => v(a).acos(),
+                Node::Atan2(y, x) => v(y).atan2(v(x)),
+                Node::Min(a, b) => v(a).min(v(b)),
+                Node::Max(a, b) => v(a).max(v(b)),
+                Node::Clamp(x, lo, hi) => {
+                    // As simba's `RealField::clamp`, which the emitted code calls.
+                    let (x, lo, hi) = (v(x), v(lo), v(hi));
+                    if x < lo {
+                        lo
+                    } else if x > hi {
+                        hi
+                    } else {
+                        x
+                    }
+                }
+                Node::Select { strict, d, then, otherwise } => {
+                    let holds = if *strict { v(d) > 0.0 } else { v(d) >= 0.0 };
+                    v(if holds { then } else { otherwise })
+                }
             };
             values.push(x);
         }
@@ -356,10 +406,73 @@ pub(crate) fn operands(node: Node) -> Vec<NodeId> {
         | Node::Exp(a)
         | Node::Ln(a)
         | Node::Sqrt(a)
-        | Node::Powi(a, _) => {
+        | Node::Powi(a, _)
+        | Node::Abs(a)
+        | Node::Signum(a)
+        | Node::Asin(a)
+        | Node::Acos(a) => {
             vec![a]
         }
+        Node::Atan2(a, b) | Node::Min(a, b) | Node::Max(a, b) => vec![a, b],
+        Node::Clamp(a, b, c) | Node::Select { d: a, then: b, otherwise: c, .. } => vec![a, b, c],
     }
+}
+
+/// The Rust expression of a node of the non-smooth or inverse trigonometric functions, calling the scalar trait
+/// through the runtime's `private` path, with the locals of its operands given by `operand`; `None` for the
+/// other nodes, which the emission writes itself.
+pub(crate) fn nonsmooth_expression(
+    node: Node,
+    private: &proc_macro2::TokenStream,
+    operand: &dyn Fn(NodeId) -> proc_macro2::Ident,
+) -> Option<proc_macro2::TokenStream> {
+    use quote::quote;
+    let o = operand;
+    Some(match node {
+        Node::Abs(a) => {
+            let a = o(a);
+            quote!(#private::ComplexField::abs(#a))
+        }
+        Node::Signum(a) => {
+            let a = o(a);
+            quote!(#private::ComplexField::signum(#a))
+        }
+        Node::Asin(a) => {
+            let a = o(a);
+            quote!(#private::ComplexField::asin(#a))
+        }
+        Node::Acos(a) => {
+            let a = o(a);
+            quote!(#private::ComplexField::acos(#a))
+        }
+        Node::Atan2(y, x) => {
+            let (y, x) = (o(y), o(x));
+            quote!(#private::RealField::atan2(#y, #x))
+        }
+        Node::Min(a, b) => {
+            let (a, b) = (o(a), o(b));
+            quote!(#private::RealField::min(#a, #b))
+        }
+        Node::Max(a, b) => {
+            let (a, b) = (o(a), o(b));
+            quote!(#private::RealField::max(#a, #b))
+        }
+        Node::Clamp(x, lo, hi) => {
+            let (x, lo, hi) = (o(x), o(lo), o(hi));
+            quote!(#private::RealField::clamp(#x, #lo, #hi))
+        }
+        Node::Select { strict, d, then, otherwise } => {
+            // The generated code is generic over the scalar `T`, which is `PartialOrd` as every `RealField` is.
+            let (d, a, b) = (o(d), o(then), o(otherwise));
+            let zero = quote!(#private::constant::<T>(0.0));
+            if strict {
+                quote!(if #d > #zero { #a } else { #b })
+            } else {
+                quote!(if #d >= #zero { #a } else { #b })
+            }
+        }
+        _ => return None,
+    })
 }
 
 /// A node and a sign: the value is `−node` when `neg` is set. Signs travel up so that `a − b` is one subtraction.
@@ -801,13 +914,29 @@ impl<'a> Builder<'a> {
             }
             Atom::Func { func, arg } => {
                 let a = self.interned(arg);
-                self.program.push(match func {
+                let node = match func {
                     Func::Sin => Node::Sin(a),
                     Func::Cos => Node::Cos(a),
                     Func::Tan => Node::Tan(a),
                     Func::Exp => Node::Exp(a),
                     Func::Ln => Node::Ln(a),
-                })
+                    Func::Abs => Node::Abs(a),
+                    Func::Signum => Node::Signum(a),
+                    Func::Asin => Node::Asin(a),
+                    Func::Acos => Node::Acos(a),
+                    Func::Atan2 { x } => Node::Atan2(a, self.interned(x)),
+                    Func::Min { other } => Node::Min(a, self.interned(other)),
+                    Func::Max { other } => Node::Max(a, self.interned(other)),
+                    Func::Clamp { lo, hi } => {
+                        let lo = self.interned(lo);
+                        Node::Clamp(a, lo, self.interned(hi))
+                    }
+                    Func::Select { strict, then, otherwise } => {
+                        let then = self.interned(then);
+                        Node::Select { strict, d: a, then, otherwise: self.interned(otherwise) }
+                    }
+                };
+                self.program.push(node)
             }
         }
     }

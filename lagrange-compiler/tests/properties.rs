@@ -842,6 +842,37 @@ impl<'p> Rounding<'p> {
                         let x = y.ln();
                         (x, ey / y.abs() + U * x.abs())
                     }
+                    Func::Abs => (y.abs(), ey),
+                    // Exact away from zero; the generated trees never hold the non-smooth functions.
+                    Func::Signum => (y.signum(), 0.0),
+                    Func::Asin | Func::Acos => {
+                        let x = if func == Func::Asin { y.asin() } else { y.acos() };
+                        (x, ey / (1.0 - y * y).sqrt() + U * x.abs())
+                    }
+                    Func::Atan2 { x } => {
+                        let (x, ex) = self.series(pool.series(x));
+                        let r2 = x * x + y * y;
+                        (y.atan2(x), (x.abs() * ey + y.abs() * ex) / r2 + 2.0 * U)
+                    }
+                    Func::Min { other } | Func::Max { other } => {
+                        let (b, eb) = self.series(pool.series(other));
+                        let v = if matches!(func, Func::Min { .. }) { y.min(b) } else { y.max(b) };
+                        (v, ey.max(eb))
+                    }
+                    Func::Clamp { lo, hi } => {
+                        let ((l, el), (h, eh)) = (self.series(pool.series(lo)), self.series(pool.series(hi)));
+                        if y < l {
+                            (l, el)
+                        } else if y > h {
+                            (h, eh)
+                        } else {
+                            (y, ey)
+                        }
+                    }
+                    Func::Select { strict, then, otherwise } => {
+                        let holds = if strict { y > 0.0 } else { y >= 0.0 };
+                        self.series(pool.series(if holds { then } else { otherwise }))
+                    }
                 }
             }
         };
@@ -1049,7 +1080,11 @@ impl Fragment {
                         }
                         self.visit(pool, pool.series(base), seen);
                     }
-                    Atom::Func { arg, .. } => self.visit(pool, pool.series(arg), seen),
+                    Atom::Func { func, arg } => {
+                        for id in std::iter::once(arg).chain(func.operands()) {
+                            self.visit(pool, pool.series(id), seen);
+                        }
+                    }
                 }
             }
         }

@@ -185,6 +185,18 @@ impl<'p> SharedEmission<'p> {
                             let (a, b) = (id(a, &idents), id(b, &idents));
                             quote!(#private::ComplexField::powf(#a, #b))
                         }
+                        Node::Abs(_)
+                        | Node::Signum(_)
+                        | Node::Asin(_)
+                        | Node::Acos(_)
+                        | Node::Atan2(..)
+                        | Node::Min(..)
+                        | Node::Max(..)
+                        | Node::Clamp(..)
+                        | Node::Select { .. } => {
+                            crate::program::nonsmooth_expression(node, &private, &|n| id(n, &idents))
+                                .unwrap_or_default()
+                        }
                         Node::Var(_) | Node::Const(_) => TokenStream::new(),
                     };
                     let ident = locals.fresh(&format!("x{temporaries}"));

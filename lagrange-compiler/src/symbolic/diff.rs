@@ -97,6 +97,9 @@ impl Pool {
             }
             Atom::Func { func, arg } => {
                 let e = self.series(arg).clone();
+                if !func.operands().is_empty() {
+                    return self.diff_operands(func, &e, v);
+                }
                 let de = self.diff(&e, v)?;
                 let outer = match func {
                     Func::Sin => self.cos(&e)?,
@@ -111,6 +114,17 @@ impl Pool {
                     }
                     Func::Exp => self.exp(&e)?,
                     Func::Ln => self.recip(&e)?,
+                    Func::Abs => self.signum(&e)?,
+                    // The sign is constant on each side of zero; at zero it has no derivative.
+                    Func::Signum => return Ok(Series::zero()),
+                    Func::Asin => self.arcsine_derivative(&e)?,
+                    Func::Acos => {
+                        let d = self.arcsine_derivative(&e)?;
+                        self.neg(&d)
+                    }
+                    Func::Atan2 { .. } | Func::Min { .. } | Func::Max { .. } | Func::Clamp { .. } | Func::Select { .. } => {
+                        return self.diff_operands(func, &e, v);
+                    }
                 };
                 self.mul(&outer, &de)
             }

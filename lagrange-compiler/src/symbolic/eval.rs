@@ -47,12 +47,25 @@ impl Pool {
                     Some(&x) => x,
                     None => {
                         let y = self.eval_series(self.series(arg), env, memo);
+                        let mut operand = |id| self.eval_series(self.series(id), env, memo);
                         let x = match func {
                             Func::Sin => y.sin(),
                             Func::Cos => y.cos(),
                             Func::Tan => y.tan(),
                             Func::Exp => y.exp(),
                             Func::Ln => y.ln(),
+                            Func::Abs => y.abs(),
+                            Func::Signum => y.signum(),
+                            Func::Asin => y.asin(),
+                            Func::Acos => y.acos(),
+                            Func::Atan2 { x } => y.atan2(operand(x)),
+                            Func::Min { other } => y.min(operand(other)),
+                            Func::Max { other } => y.max(operand(other)),
+                            Func::Clamp { lo, hi } => clamp(y, operand(lo), operand(hi)),
+                            Func::Select { strict, then, otherwise } => {
+                                let holds = if strict { y > 0.0 } else { y >= 0.0 };
+                                operand(if holds { then } else { otherwise })
+                            }
                         };
                         memo.insert(atom, x);
                         x
@@ -61,5 +74,16 @@ impl Pool {
                 x.powi(e)
             }
         }
+    }
+}
+
+/// Clamping as simba's `RealField::clamp` does it, which generated code calls: no panic when `lo > hi`.
+fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    if x < lo {
+        lo
+    } else if x > hi {
+        hi
+    } else {
+        x
     }
 }

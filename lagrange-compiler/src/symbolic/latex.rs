@@ -20,7 +20,7 @@
 use std::fmt::Write;
 
 use super::print::{Factor, Names};
-use super::{Atom, AtomId, Coeff, Func, MonoId, Pool, Series, Trig, TrigKind, Var};
+use super::{Atom, AtomId, Coeff, Func, MonoId, Pool, Series, SeriesId, Trig, TrigKind, Var};
 
 /// Names variables in LaTeX. The plain names of the supertrait order the factors, so LaTeX and text agree.
 pub trait LatexNames: Names {
@@ -218,13 +218,37 @@ impl Pool {
                 };
                 if e == 1 { root } else { format!("\\left({root}\\right)^{{{e}}}") }
             }
-            Atom::Func { func, arg } => {
-                let arg = self.to_latex(self.series(arg), names);
+            Atom::Func { func, arg: id } => {
+                let arg = self.to_latex(self.series(id), names);
+                // A function whose notation encloses its arguments: bars, a brace of cases, a list.
+                let enclosed = |body: String| if e == 1 { body } else { format!("\\left({body}\\right)^{{{e}}}") };
+                let list = |ids: &[SeriesId]| {
+                    let mut parts = vec![arg.clone()];
+                    parts.extend(ids.iter().map(|&i| self.to_latex(self.series(i), names)));
+                    parts.join(", ")
+                };
                 let f = match func {
                     Func::Sin => "\\sin",
                     Func::Cos => "\\cos",
                     Func::Tan => "\\tan",
                     Func::Ln => "\\ln",
+                    Func::Asin => "\\arcsin",
+                    Func::Acos => "\\arccos",
+                    Func::Signum => "\\operatorname{sgn}",
+                    Func::Abs => return enclosed(format!("\\left|{arg}\\right|")),
+                    Func::Atan2 { x } => return enclosed(format!("\\operatorname{{atan2}}\\left({}\\right)", list(&[x]))),
+                    Func::Min { other } => return enclosed(format!("\\min\\left({}\\right)", list(&[other]))),
+                    Func::Max { other } => return enclosed(format!("\\max\\left({}\\right)", list(&[other]))),
+                    Func::Clamp { lo, hi } => {
+                        return enclosed(format!("\\operatorname{{clamp}}\\left({}\\right)", list(&[lo, hi])));
+                    }
+                    Func::Select { strict, then, otherwise } => {
+                        let op = if strict { ">" } else { "\\geq" };
+                        let (a, b) = (self.to_latex(self.series(then), names), self.to_latex(self.series(otherwise), names));
+                        return enclosed(format!(
+                            "\\begin{{cases}} {a} & {arg} {op} 0 \\\\ {b} & \\text{{otherwise}} \\end{{cases}}"
+                        ));
+                    }
                     Func::Exp => {
                         let exp = format!("e^{{{arg}}}");
                         return if e == 1 { exp } else { format!("\\left({exp}\\right)^{{{e}}}") };

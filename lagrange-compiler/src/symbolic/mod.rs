@@ -25,6 +25,7 @@ mod coeff;
 mod diff;
 mod eval;
 pub(crate) mod latex;
+mod nonsmooth;
 mod print;
 mod trig;
 
@@ -81,6 +82,73 @@ pub enum Func {
     Exp,
     /// The natural logarithm.
     Ln,
+    /// The absolute value `|x|`, whose derivative is [`Func::Signum`] away from zero.
+    Abs,
+    /// The sign as Rust's `f64::signum` computes it: 1 for `+0.0` and positive numbers, −1 for `−0.0` and negative
+    /// ones; its derivative is zero away from zero.
+    Signum,
+    /// The arcsine, smooth on (−1, 1).
+    Asin,
+    /// The arccosine, smooth on (−1, 1).
+    Acos,
+    /// `atan2(y, x)` of the argument `y` and this `x`, the angle of the point (x, y), smooth away from the origin
+    /// except for its jump of 2π across the negative x-axis.
+    Atan2 {
+        /// The second argument, `x`.
+        x: SeriesId,
+    },
+    /// The smaller of the argument and `other`, as Rust's `f64::min` picks it.
+    Min {
+        /// The second argument.
+        other: SeriesId,
+    },
+    /// The larger of the argument and `other`, as Rust's `f64::max` picks it.
+    Max {
+        /// The second argument.
+        other: SeriesId,
+    },
+    /// The argument clamped to `[lo, hi]`: `lo` below it, `hi` above it (simba's `RealField::clamp`, which does
+    /// not panic when `lo > hi`, unlike `f64::clamp`).
+    Clamp {
+        /// The lower bound.
+        lo: SeriesId,
+        /// The upper bound.
+        hi: SeriesId,
+    },
+    /// A piecewise expression `if d > 0 { then } else { otherwise }` of the argument `d` (`d ≥ 0` when not
+    /// `strict`), from Rust's `if a > b { … } else { … }` with `d = a − b`.
+    Select {
+        /// Whether the comparison is `>` rather than `≥`.
+        strict: bool,
+        /// The value where the condition holds.
+        then: SeriesId,
+        /// The value where it does not.
+        otherwise: SeriesId,
+    },
+}
+
+impl Func {
+    /// The series a function reads besides its argument, in a fixed order.
+    #[must_use]
+    pub fn operands(self) -> Vec<SeriesId> {
+        match self {
+            Func::Atan2 { x } => vec![x],
+            Func::Min { other } | Func::Max { other } => vec![other],
+            Func::Clamp { lo, hi } => vec![lo, hi],
+            Func::Select { then, otherwise, .. } => vec![then, otherwise],
+            _ => Vec::new(),
+        }
+    }
+
+    /// Whether the function has a kink or a jump where its arguments are smooth: `abs`, `signum`, `min`, `max`,
+    /// `clamp` and the piecewise expression. `atan2`, `asin` and `acos` are smooth on their domains.
+    #[must_use]
+    pub fn is_nonsmooth(self) -> bool {
+        matches!(
+            self,
+            Func::Abs | Func::Signum | Func::Min { .. } | Func::Max { .. } | Func::Clamp { .. } | Func::Select { .. }
+        )
+    }
 }
 
 /// A factor of a monomial.
@@ -343,8 +411,16 @@ impl Pool {
         }
         let vars: Box<[Var]> = match &atom {
             Atom::Var(v) => Box::new([*v]),
-            Atom::Root { base: arg, .. } | Atom::Func { arg, .. } => {
-                self.vars(&self.series[arg.0 as usize].clone()).into()
+            Atom::Root { base: arg, .. } => self.vars(&self.series[arg.0 as usize].clone()).into(),
+            Atom::Func { func, arg } => {
+                // A function of several series (atan2, min, a piecewise expression) depends on all of them.
+                let mut vars = Vec::new();
+                for id in std::iter::once(*arg).chain(func.operands()) {
+                    vars.extend(self.vars(&self.series[id.0 as usize].clone()));
+                }
+                vars.sort_unstable();
+                vars.dedup();
+                vars.into()
             }
         };
         let id = AtomId(u32::try_from(self.atoms.len()).expect("fewer than 2^32 atoms"));

@@ -211,14 +211,32 @@ impl Pool {
                 }
             }
             Atom::Func { func, arg } => {
+                let text = |id| self.to_text(self.series(id), names);
                 let f = match func {
                     Func::Sin => "sin",
                     Func::Cos => "cos",
                     Func::Tan => "tan",
                     Func::Exp => "exp",
                     Func::Ln => "ln",
+                    Func::Abs => "abs",
+                    Func::Signum => "signum",
+                    Func::Asin => "asin",
+                    Func::Acos => "acos",
+                    Func::Atan2 { x } => return format!("atan2({}, {})", text(arg), text(x)),
+                    Func::Min { other } => return format!("min({}, {})", text(arg), text(other)),
+                    Func::Max { other } => return format!("max({}, {})", text(arg), text(other)),
+                    Func::Clamp { lo, hi } => return format!("clamp({}, {}, {})", text(arg), text(lo), text(hi)),
+                    Func::Select { strict, then, otherwise } => {
+                        let op = if strict { ">" } else { ">=" };
+                        return format!(
+                            "(if {} {op} 0 {{ {} }} else {{ {} }})",
+                            text(arg),
+                            text(then),
+                            text(otherwise)
+                        );
+                    }
                 };
-                format!("{f}({})", self.to_text(self.series(arg), names))
+                format!("{f}({})", text(arg))
             }
         }
     }
