@@ -79,6 +79,14 @@ pub(crate) fn depth(expr: &Expr) -> Option<usize> {
                 stack.push((&m.receiver, d + 1));
                 stack.extend(m.args.iter().map(|a| (a, d + 1)));
             }
+            Expr::If(i) => {
+                stack.push((&i.cond, d + 1));
+                stack.extend(block_exprs(&i.then_branch).map(|e| (e, d + 1)));
+                if let Some((_, e)) = &i.else_branch {
+                    stack.push((e, d + 1));
+                }
+            }
+            Expr::Block(b) => stack.extend(block_exprs(&b.block).map(|e| (e, d + 1))),
             Expr::Cast(c) => stack.push((&c.expr, d + 1)),
             Expr::Field(f) => stack.push((&f.base, d + 1)),
             Expr::Index(i) => {
@@ -90,6 +98,14 @@ pub(crate) fn depth(expr: &Expr) -> Option<usize> {
         }
     }
     Some(deepest)
+}
+
+/// The expressions of a block's statements (a branch of an `if`).
+fn block_exprs(block: &syn::Block) -> impl Iterator<Item = &Expr> {
+    block.stmts.iter().filter_map(|s| match s {
+        syn::Stmt::Expr(e, _) => Some(e),
+        _ => None,
+    })
 }
 
 /// The spans of the first and last tokens of an expression, found by walking its left and right spines in loops.
@@ -127,6 +143,7 @@ pub(crate) fn first(mut e: &Expr) -> Span {
             Expr::Group(g) => &g.expr,
             Expr::Paren(p) => return p.paren_token.span.join(),
             Expr::Unary(u) => return token_span(&u.op),
+            Expr::If(i) => return i.if_token.span,
             other => return token_span(other),
         };
     }
@@ -144,6 +161,11 @@ pub(crate) fn last(mut e: &Expr) -> Span {
             Expr::Call(c) => return c.paren_token.span.join(),
             Expr::MethodCall(m) => return m.paren_token.span.join(),
             Expr::Index(i) => return i.bracket_token.span.join(),
+            Expr::If(i) => match &i.else_branch {
+                Some((_, e)) => e,
+                None => return i.then_branch.brace_token.span.join(),
+            },
+            Expr::Block(b) => return b.block.brace_token.span.join(),
             other => return last_token_span(other),
         };
     }

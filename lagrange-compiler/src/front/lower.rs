@@ -17,7 +17,7 @@ use syn::{BinOp, Expr, ExprBinary, ExprCall, ExprLit, ExprMethodCall, ExprPath, 
 use super::depth;
 use super::lowered::Deps;
 pub(crate) use super::lowered::Lowered;
-use super::lowered::Witness;
+use super::lowered::{Kink, Witness};
 use super::namespace::number_literal;
 use super::scope::Scope;
 use super::symbol::{CONSTANTS, Function, function_list};
@@ -29,10 +29,10 @@ pub fn lower(pool: &mut Pool, scope: &Scope, expr: &Expr, cx: &Ctxt) -> Option<L
     Lowerer { pool, scope, cx }.expr(expr)
 }
 
-struct Lowerer<'p, 's, 'c> {
-    pool: &'p mut Pool,
-    scope: &'s Scope,
-    cx: &'c Ctxt,
+pub(super) struct Lowerer<'p, 's, 'c> {
+    pub(super) pool: &'p mut Pool,
+    pub(super) scope: &'s Scope,
+    pub(super) cx: &'c Ctxt,
 }
 
 fn plain(series: Series) -> Lowered {
@@ -40,7 +40,7 @@ fn plain(series: Series) -> Lowered {
 }
 
 impl Lowerer<'_, '_, '_> {
-    fn expr(&mut self, expr: &Expr) -> Option<Lowered> {
+    pub(super) fn expr(&mut self, expr: &Expr) -> Option<Lowered> {
         match expr {
             Expr::Lit(ExprLit { lit, .. }) => self.literal(lit),
             Expr::Path(path) => self.path(path),
@@ -58,6 +58,8 @@ impl Lowerer<'_, '_, '_> {
             Expr::Binary(b) => self.binary(b),
             Expr::Call(call) => self.call(call),
             Expr::MethodCall(call) => self.method_call(call),
+            // `if a > b { x } else { y }`: the piecewise expression of `super::nonsmooth`.
+            Expr::If(e) => self.piecewise(e),
             other => {
                 self.cx.error_spanned_by(
                     other,
@@ -126,6 +128,11 @@ impl Lowerer<'_, '_, '_> {
                 time: via(&value.time),
                 input: via(&value.input),
                 coordinate: via(&value.coordinate),
+                nonsmooth: value.nonsmooth.as_ref().map(|k| Kink {
+                    span: ident.span(),
+                    via: Some(name.clone()),
+                    function: k.function,
+                }),
             };
             return Some(deps.with(value.series.clone()));
         }
@@ -241,7 +248,7 @@ impl Lowerer<'_, '_, '_> {
         self.finish(series, deps, Node::Binary(b))
     }
 
-    fn finish(&mut self, series: Result<Series, SymError>, deps: Deps, node: Node<'_>) -> Option<Lowered> {
+    pub(super) fn finish(&mut self, series: Result<Series, SymError>, deps: Deps, node: Node<'_>) -> Option<Lowered> {
         match series {
             Ok(series) => Some(deps.with(series)),
             Err(e) => {
@@ -317,6 +324,9 @@ impl Lowerer<'_, '_, '_> {
             self.cx.error(ident.span(), format!("`{name}` takes {} {plural}, found {}", function.arity(), args.len()));
             return None;
         }
+        if function.is_nonsmooth_family() {
+            return self.nonsmooth_call(function, ident.span(), &args, Node::Call(call));
+        }
         self.apply(function, ident.span(), args[0], args.get(1).copied(), Node::Call(call))
     }
 
@@ -362,6 +372,10 @@ impl Lowerer<'_, '_, '_> {
             };
             self.cx.error(call.method.span(), format!("`{name}` takes {expected} as a method, found {}", args.len()));
             return None;
+        }
+        if function.is_nonsmooth_family() {
+            let operands: Vec<&Expr> = std::iter::once(&*call.receiver).chain(args).collect();
+            return self.nonsmooth_call(function, call.method.span(), &operands, Node::Method(call));
         }
         self.apply(function, call.method.span(), &call.receiver, args.first().copied(), Node::Method(call))
     }
@@ -439,7 +453,16 @@ impl Lowerer<'_, '_, '_> {
                 let result = self.pool.powf(&x.series, &y.series);
                 return self.finish(result, deps, node);
             }
-            Function::Powi | Function::Dot => unreachable_function(),
+            Function::Powi
+            | Function::Dot
+            | Function::Abs
+            | Function::Signum
+            | Function::Min
+            | Function::Max
+            | Function::Clamp
+            | Function::Atan2
+            | Function::Asin
+            | Function::Acos => unreachable_function(),
         };
         if let Err(SymError::Domain(what)) = &result {
             let value = number_literal(arg)
@@ -460,7 +483,7 @@ impl Lowerer<'_, '_, '_> {
 /// `powi` and `dot` are handled before the match; this keeps the match exhaustive without a panic.
 /// The syntax node an error of a lowered operation spans.
 #[derive(Clone, Copy)]
-enum Node<'e> {
+pub(super) enum Node<'e> {
     Binary(&'e ExprBinary),
     Call(&'e ExprCall),
     Method(&'e ExprMethodCall),
@@ -468,7 +491,7 @@ enum Node<'e> {
 
 impl Node<'_> {
     /// Two tokens spanning the node, found without printing it (see [`depth::spanning`]).
-    fn spanning(self) -> proc_macro2::TokenStream {
+    pub(super) fn spanning(self) -> proc_macro2::TokenStream {
         let (start, end) = match self {
             Node::Binary(b) => (depth::first(&b.left), depth::last(&b.right)),
             Node::Call(c) => (depth::first(&c.func), c.paren_token.span.join()),

@@ -14,6 +14,18 @@ pub struct Witness {
     pub via: Option<String>,
 }
 
+/// Where an expression first uses a function with a kink or a jump (`abs`, `signum`, `min`, `max`, `clamp`, an
+/// `if`), which the energies must not contain.
+#[derive(Clone, Debug)]
+pub struct Kink {
+    /// The function's token, or the name of the `let` binding that uses it.
+    pub span: Span,
+    /// The `let` binding through which the function comes, if any.
+    pub via: Option<String>,
+    /// The function, as written: `abs`, `if`.
+    pub function: &'static str,
+}
+
 /// A lowered expression.
 #[derive(Clone, Debug)]
 pub struct Lowered {
@@ -27,6 +39,8 @@ pub struct Lowered {
     pub input: Option<Witness>,
     /// Where it first depends on a coordinate, if it does.
     pub coordinate: Option<Witness>,
+    /// Where it first uses a function with a kink or a jump, if it does.
+    pub nonsmooth: Option<Kink>,
 }
 
 /// The witnesses of a lowered expression, without its value.
@@ -36,6 +50,7 @@ pub(super) struct Deps {
     pub(super) time: Option<Witness>,
     pub(super) input: Option<Witness>,
     pub(super) coordinate: Option<Witness>,
+    pub(super) nonsmooth: Option<Kink>,
 }
 
 impl Deps {
@@ -45,6 +60,7 @@ impl Deps {
             time: l.time.clone(),
             input: l.input.clone(),
             coordinate: l.coordinate.clone(),
+            nonsmooth: l.nonsmooth.clone(),
         }
     }
 
@@ -55,10 +71,18 @@ impl Deps {
             time: self.time.or(other.time),
             input: self.input.or(other.input),
             coordinate: self.coordinate.or(other.coordinate),
+            nonsmooth: self.nonsmooth.or(other.nonsmooth),
         }
     }
 
     pub(super) fn with(self, series: Series) -> Lowered {
-        Lowered { series, velocity: self.velocity, time: self.time, input: self.input, coordinate: self.coordinate }
+        Lowered {
+            series,
+            velocity: self.velocity,
+            time: self.time,
+            input: self.input,
+            coordinate: self.coordinate,
+            nonsmooth: self.nonsmooth,
+        }
     }
 }

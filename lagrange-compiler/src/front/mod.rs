@@ -14,6 +14,7 @@ pub(crate) mod depth;
 pub(crate) mod lower;
 pub(crate) mod lowered;
 pub(crate) mod namespace;
+mod nonsmooth;
 pub(crate) mod parse;
 pub(crate) mod scope;
 pub(crate) mod symbol;

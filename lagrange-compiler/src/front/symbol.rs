@@ -21,6 +21,22 @@ pub(crate) enum Function {
     Cosh,
     /// `tanh(x)`, sinh x / cosh x.
     Tanh,
+    /// `abs(x)`, the absolute value.
+    Abs,
+    /// `signum(x)`, the sign as Rust's `f64::signum` gives it.
+    Signum,
+    /// `min(x, y)` or `x.min(y)`.
+    Min,
+    /// `max(x, y)` or `x.max(y)`.
+    Max,
+    /// `clamp(x, lo, hi)` or `x.clamp(lo, hi)`.
+    Clamp,
+    /// `atan2(y, x)` or `y.atan2(x)`, the angle of the point (x, y).
+    Atan2,
+    /// `asin(x)`, the arcsine.
+    Asin,
+    /// `acos(x)`, the arccosine.
+    Acos,
     /// `powi(x, n)` or `x.powi(n)` with an integer literal `n`.
     Powi,
     /// `powf(x, y)` or `x.powf(y)`.
@@ -31,7 +47,7 @@ pub(crate) enum Function {
 
 impl Function {
     /// Every function.
-    pub(crate) const ALL: [Function; 12] = [
+    pub(crate) const ALL: [Function; 20] = [
         Function::Sin,
         Function::Cos,
         Function::Tan,
@@ -41,6 +57,14 @@ impl Function {
         Function::Sinh,
         Function::Cosh,
         Function::Tanh,
+        Function::Abs,
+        Function::Signum,
+        Function::Min,
+        Function::Max,
+        Function::Clamp,
+        Function::Atan2,
+        Function::Asin,
+        Function::Acos,
         Function::Powi,
         Function::Powf,
         Function::Dot,
@@ -59,6 +83,14 @@ impl Function {
             Function::Sinh => "sinh",
             Function::Cosh => "cosh",
             Function::Tanh => "tanh",
+            Function::Abs => "abs",
+            Function::Signum => "signum",
+            Function::Min => "min",
+            Function::Max => "max",
+            Function::Clamp => "clamp",
+            Function::Atan2 => "atan2",
+            Function::Asin => "asin",
+            Function::Acos => "acos",
             Function::Powi => "powi",
             Function::Powf => "powf",
             Function::Dot => "dot",
@@ -75,9 +107,27 @@ impl Function {
     #[must_use]
     pub(crate) fn arity(self) -> usize {
         match self {
-            Function::Powi | Function::Powf => 2,
+            Function::Powi | Function::Powf | Function::Min | Function::Max | Function::Atan2 => 2,
+            Function::Clamp => 3,
             _ => 1,
         }
+    }
+
+    /// Whether the function is lowered by [`super::nonsmooth`]: the functions with a kink or a jump and the
+    /// inverse trigonometric ones.
+    #[must_use]
+    pub(crate) fn is_nonsmooth_family(self) -> bool {
+        matches!(
+            self,
+            Function::Abs
+                | Function::Signum
+                | Function::Min
+                | Function::Max
+                | Function::Clamp
+                | Function::Atan2
+                | Function::Asin
+                | Function::Acos
+        )
     }
 }
 

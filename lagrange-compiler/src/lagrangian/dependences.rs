@@ -44,6 +44,22 @@ pub(super) fn check_dependences(section: Section, value: &Lowered, cx: &Ctxt) {
             ),
         );
     }
+    if matches!(section, Section::Kinetic | Section::Potential)
+        && let Some(k) = &value.nonsmooth
+    {
+        let (energy, symbol) = if section == Section::Kinetic { ("kinetic", "T") } else { ("potential", "V") };
+        let via = k.via.as_ref().map(|l| format!(" (through `{l}`)")).unwrap_or_default();
+        let what = if k.function == "if" { "a piecewise `if`".to_owned() } else { format!("`{}`", k.function) };
+        cx.error(
+            k.span,
+            format!(
+                "the {energy} energy must not use {what}{via}: it has a kink or a jump, and the Euler-Lagrange \
+                 equations need the second derivatives of T and V, which a kink does not have; write {symbol} with \
+                 smooth functions (a stiff penalty such as `k / 2.0 * x.powi(2)` for a one-sided wall, `contacts:` \
+                 for an impact) and put non-smooth forces in `forces` or `dissipation`"
+            ),
+        );
+    }
     match section {
         Section::Potential => {
             if let Some(w) = &value.velocity {
