@@ -5,7 +5,7 @@ lagrangian! {
         coordinates: [x],
         parameters: [m = 1.0, k = 1.0],
         kinetic: m / 2.0 * dot(x).powi(2),
-        potential: k * abs(x),
+        potential: k * floor(x),
     }
 }
 
