@@ -114,3 +114,45 @@ fn roots_and_powers() {
     check("x.powi(-2) * sqrt(x)", "1.0 / (x * sqrt(x))");
     check("dot(sqrt(x.powi(2) + y.powi(2)))", "(x * dot(x) + y * dot(y)) / sqrt(x.powi(2) + y.powi(2))");
 }
+
+#[test]
+fn nonsmooth_functions_fold_and_normalise() {
+    check("abs(-x)", "abs(x)");
+    check("abs(y - x)", "x.abs() - 0.0 + abs(x - y) - abs(x - y) + abs(y - x) - x.abs()");
+    check("abs(-2.5)", "2.5");
+    check("signum(-3.0) + signum(0.0)", "0");
+    check("min(x, y)", "y.min(x)");
+    check("max(x, y) - max(y, x)", "0");
+    check("min(2.0, 3.0) + max(2.0, 3.0)", "5");
+    check("min(x, x)", "x");
+    check("clamp(x, a, a)", "a");
+    check("clamp(3.0, -1.0, 1.0) + clamp(-3.0, -1.0, 1.0) + clamp(0.5, -1.0, 1.0)", "0.5");
+    check("asin(-x)", "-asin(x)");
+    check("asin(0.0) + acos(1.0) + atan2(0.0, 1.0)", "0");
+    check("if 1.0 > 0.0 { x } else { y }", "x");
+    check("if 0.0 > 0.0 { x } else { y }", "y");
+    check("if 0.0 >= 0.0 { x } else { y }", "x");
+    check("if x > y { a } else { a }", "a");
+    check("if x < y { a } else { b }", "if y - x > 0.0 { a } else { b }");
+    check("if x <= y { a } else { b }", "if y >= x { a } else { b }");
+    check("if x > 0.0 { a } else if x < -1.0 { b } else { c }", "if x > 0.0 { a } else { if -1.0 > x { b } else { c } }");
+}
+
+#[test]
+fn nonsmooth_derivatives_by_branch() {
+    check("dot(abs(x))", "signum(x) * dot(x)");
+    check("dot(signum(x))", "0");
+    check("dot(asin(x))", "dot(x) / sqrt(1.0 - x.powi(2))");
+    check("dot(acos(x))", "-dot(x) / sqrt(1.0 - x.powi(2))");
+    check("dot(atan2(y, x))", "(x * dot(y) - y * dot(x)) / (x.powi(2) + y.powi(2))");
+    check("dot(atan2(y, a))", "a * dot(y) / (a.powi(2) + y.powi(2))");
+    // dot(e) = Σ ∂e/∂qᵢ q̇ᵢ, each partial by branch.
+    check(
+        "dot(min(x, y))",
+        "(if y - x > 0.0 { 1.0 } else { 0.0 }) * dot(x) + (if y - x > 0.0 { 0.0 } else { 1.0 }) * dot(y)",
+    );
+    check("dot(max(x, a))", "(if x - a > 0.0 { 1.0 } else { 0.0 }) * dot(x)");
+    check("dot(clamp(x, a, b))", "(if a > x { 0.0 } else { if x > b { 0.0 } else { 1.0 } }) * dot(x)");
+    check("dot(if x > 0.0 { x.powi(2) } else { sin(x) })", "(if x > 0.0 { 2.0 * x } else { cos(x) }) * dot(x)");
+    check("dot(if x > 0.0 { a } else { b })", "0");
+}

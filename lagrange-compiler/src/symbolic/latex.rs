@@ -390,4 +390,20 @@ mod tests {
         check("ln(x).powi(2)", "ln(x)^2", "\\ln^{2}\\left(x\\right)");
         check("x.powf(1.0 / 3.0)", "(x)^(1/3)", "\\sqrt[3]{x}");
     }
+
+    #[test]
+    fn nonsmooth_functions() {
+        check("abs(x - l1)", "abs(x - l1)", "\\left|x - l_{1}\\right|");
+        check("abs(x).powi(2)", "abs(x)^2", "\\left(\\left|x\\right|\\right)^{2}");
+        check("g * signum(x)", "g*signum(x)", "g\\,\\operatorname{sgn}\\left(x\\right)");
+        check("asin(x) + acos(th1)", "asin(x) + acos(th1)", "\\arcsin\\left(x\\right) + \\arccos\\left(\\theta_{1}\\right)");
+        check("atan2(x, l1)", "atan2(x, l1)", "\\operatorname{atan2}\\left(x, l_{1}\\right)");
+        check("min(x, g)", "min(x, g)", "\\min\\left(x, g\\right)");
+        check("x.clamp(-g, g)", "clamp(x, -g, g)", "\\operatorname{clamp}\\left(x, -g, g\\right)");
+        check(
+            "if x > l1 { g } else { 0.0 }",
+            "(if x - l1 > 0 { g } else { 0 })",
+            "\\begin{cases} g & x - l_{1} > 0 \\\\ 0 & \\text{otherwise} \\end{cases}",
+        );
+    }
 }
