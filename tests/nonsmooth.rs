@@ -172,7 +172,10 @@ fn derivatives_match_central_differences_away_from_kinks() {
                 {
                     let error = (symbolic - numeric).abs();
                     worst = worst.max(error);
-                    assert!(error < 1e-7 * (1.0 + numeric.abs()), "∂Q[{i}]/∂{what}[{j}] at q = {q:?}, qd = {qd:?}: {symbolic} vs {numeric}");
+                    assert!(
+                        error < 1e-7 * (1.0 + numeric.abs()),
+                        "∂Q[{i}]/∂{what}[{j}] at q = {q:?}, qd = {qd:?}: {symbolic} vs {numeric}"
+                    );
                 }
             }
         }
@@ -280,7 +283,12 @@ fn stick_slip_limit_cycle_matches_the_closed_form() {
     let on_belt = move |_t: f64, x: &Vector2<f64>| Vector2::new(x[0], v);
     let hybrid = HybridSystem::new([slipping, sticking])
         .transition(Transition::new(0, 1, Event::new(move |_t, x: &Vector2<f64>| x[1] - (v - EARLY)).rising(), on_belt))
-        .transition(Transition::new(1, 0, Event::new(move |_t, x: &Vector2<f64>| k * x[0] - breakaway).rising(), Identity))
+        .transition(Transition::new(
+            1,
+            0,
+            Event::new(move |_t, x: &Vector2<f64>| k * x[0] - breakaway).rising(),
+            Identity,
+        ))
         .observe(Event::new(|_t, x: &Vector2<f64>| x[1]).falling().named("farthest"))
         .observe(Event::new(|_t, x: &Vector2<f64>| x[1]).rising().named("nearest"));
     // Start where the cycle's stick phase starts: at x_k − Δ, moving with the belt.

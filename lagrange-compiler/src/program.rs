@@ -465,11 +465,7 @@ pub(crate) fn nonsmooth_expression(
             // The generated code is generic over the scalar `T`, which is `PartialOrd` as every `RealField` is.
             let (d, a, b) = (o(d), o(then), o(otherwise));
             let zero = quote!(#private::constant::<T>(0.0));
-            if strict {
-                quote!(if #d > #zero { #a } else { #b })
-            } else {
-                quote!(if #d >= #zero { #a } else { #b })
-            }
+            if strict { quote!(if #d > #zero { #a } else { #b }) } else { quote!(if #d >= #zero { #a } else { #b }) }
         }
         _ => return None,
     })

@@ -135,7 +135,10 @@ fn nonsmooth_functions_fold_and_normalise() {
     check("if x > y { a } else { a }", "a");
     check("if x < y { a } else { b }", "if y - x > 0.0 { a } else { b }");
     check("if x <= y { a } else { b }", "if y >= x { a } else { b }");
-    check("if x > 0.0 { a } else if x < -1.0 { b } else { c }", "if x > 0.0 { a } else { if -1.0 > x { b } else { c } }");
+    check(
+        "if x > 0.0 { a } else if x < -1.0 { b } else { c }",
+        "if x > 0.0 { a } else { if -1.0 > x { b } else { c } }",
+    );
 }
 
 #[test]

@@ -53,7 +53,8 @@ impl Lowerer<'_, '_, '_> {
         if let Err(SymError::Domain(what)) = &result {
             // The constant that is outside the domain: the argument of asin or acos, the bounds of clamp.
             let at = if function == Function::Clamp { node.spanning() } else { super::depth::spanning(operands[0]) };
-            self.cx.error_spanned_by(at, format!("`{}` is given a constant outside its domain: {what}", function.name()));
+            self.cx
+                .error_spanned_by(at, format!("`{}` is given a constant outside its domain: {what}", function.name()));
             return None;
         }
         self.finish(result, deps, node)

@@ -122,7 +122,11 @@ impl Pool {
                         let d = self.arcsine_derivative(&e)?;
                         self.neg(&d)
                     }
-                    Func::Atan2 { .. } | Func::Min { .. } | Func::Max { .. } | Func::Clamp { .. } | Func::Select { .. } => {
+                    Func::Atan2 { .. }
+                    | Func::Min { .. }
+                    | Func::Max { .. }
+                    | Func::Clamp { .. }
+                    | Func::Select { .. } => {
                         return self.diff_operands(func, &e, v);
                     }
                 };

@@ -236,7 +236,9 @@ impl Pool {
                     Func::Acos => "\\arccos",
                     Func::Signum => "\\operatorname{sgn}",
                     Func::Abs => return enclosed(format!("\\left|{arg}\\right|")),
-                    Func::Atan2 { x } => return enclosed(format!("\\operatorname{{atan2}}\\left({}\\right)", list(&[x]))),
+                    Func::Atan2 { x } => {
+                        return enclosed(format!("\\operatorname{{atan2}}\\left({}\\right)", list(&[x])));
+                    }
                     Func::Min { other } => return enclosed(format!("\\min\\left({}\\right)", list(&[other]))),
                     Func::Max { other } => return enclosed(format!("\\max\\left({}\\right)", list(&[other]))),
                     Func::Clamp { lo, hi } => {
@@ -244,7 +246,8 @@ impl Pool {
                     }
                     Func::Select { strict, then, otherwise } => {
                         let op = if strict { ">" } else { "\\geq" };
-                        let (a, b) = (self.to_latex(self.series(then), names), self.to_latex(self.series(otherwise), names));
+                        let (a, b) =
+                            (self.to_latex(self.series(then), names), self.to_latex(self.series(otherwise), names));
                         return enclosed(format!(
                             "\\begin{{cases}} {a} & {arg} {op} 0 \\\\ {b} & \\text{{otherwise}} \\end{{cases}}"
                         ));
@@ -396,7 +399,11 @@ mod tests {
         check("abs(x - l1)", "abs(x - l1)", "\\left|x - l_{1}\\right|");
         check("abs(x).powi(2)", "abs(x)^2", "\\left(\\left|x\\right|\\right)^{2}");
         check("g * signum(x)", "g*signum(x)", "g\\,\\operatorname{sgn}\\left(x\\right)");
-        check("asin(x) + acos(th1)", "asin(x) + acos(th1)", "\\arcsin\\left(x\\right) + \\arccos\\left(\\theta_{1}\\right)");
+        check(
+            "asin(x) + acos(th1)",
+            "asin(x) + acos(th1)",
+            "\\arcsin\\left(x\\right) + \\arccos\\left(\\theta_{1}\\right)",
+        );
         check("atan2(x, l1)", "atan2(x, l1)", "\\operatorname{atan2}\\left(x, l_{1}\\right)");
         check("min(x, g)", "min(x, g)", "\\min\\left(x, g\\right)");
         check("x.clamp(-g, g)", "clamp(x, -g, g)", "\\operatorname{clamp}\\left(x, -g, g\\right)");

@@ -197,7 +197,15 @@ impl Pool {
                 let (da, db) = (self.diff(&a, v)?, self.diff(&b, v)?);
                 self.select(strict, e, &da, &db)
             }
-            Func::Sin | Func::Cos | Func::Tan | Func::Exp | Func::Ln | Func::Abs | Func::Signum | Func::Asin | Func::Acos => {
+            Func::Sin
+            | Func::Cos
+            | Func::Tan
+            | Func::Exp
+            | Func::Ln
+            | Func::Abs
+            | Func::Signum
+            | Func::Asin
+            | Func::Acos => {
                 Err(SymError::Domain("internal error: a function of one argument differentiated as one of several"))
             }
         }
