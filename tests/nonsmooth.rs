@@ -15,6 +15,10 @@
 //! so a guard exactly at v would never see a crossing. Firing EARLY = 10⁻¹⁰ m/s before it, where the flow is still
 //! smooth, and resetting ẋ to v moves the jump by EARLY/ẍ ≈ 5·10⁻¹¹ s, within the bounds checked.
 
+#[path = "support/dual.rs"]
+mod dual;
+
+use dual::Dual;
 use lagrange::hybrid::Identity;
 use lagrange::nalgebra::{SVector, Vector1, Vector2};
 use lagrange::prelude::*;
@@ -182,6 +186,61 @@ fn derivatives_match_central_differences_away_from_kinks() {
     }
     assert!(checked > 500, "only {checked} points away from the kinks");
     eprintln!("{checked} points, worst |symbolic − central difference| = {worst:e}");
+}
+
+#[test]
+fn symbolic_derivatives_match_forward_differentiation_of_the_generated_values() {
+    // A second oracle along another path: the generated force code run on dual numbers differentiates itself
+    // (forward mode, exact up to rounding), against the separately generated symbolic Jacobians.
+    let s = Kinks::<f64>::new();
+    let sd = Kinks::<Dual>::default();
+    let mut points = Points(0x6a09_e667_f3bc_c909);
+    let zero = SVector::<Dual, 6>::zeros();
+    let mut checked = 0;
+    for _ in 0..500 {
+        let (q, qd) = (points.vector(), points.vector());
+        if distance_to_kinks(&q, &qd) < 1e-9 {
+            continue;
+        }
+        checked += 1;
+        let jacobians = s.residual_jacobians(0.0, &q, &qd, &SVector::zeros(), &SVector::zeros());
+        for j in 0..6 {
+            let seed = |v: &SVector<f64, 6>, on: bool| {
+                SVector::<Dual, 6>::from_fn(|i, _| Dual::new(v[i], if on && i == j { 1.0 } else { 0.0 }))
+            };
+            let along_q = sd.generalized_force(Dual::new(0.0, 0.0), &seed(&q, true), &seed(&qd, false), &zero);
+            let along_qd = sd.generalized_force(Dual::new(0.0, 0.0), &seed(&q, false), &seed(&qd, true), &zero);
+            for i in 0..6 {
+                let (p, v) = (-jacobians.position[(i, j)], -jacobians.velocity[(i, j)]);
+                assert!(
+                    (along_q[i].eps - p).abs() <= 1e-12 * (1.0 + p.abs()),
+                    "∂Q[{i}]/∂q[{j}]: {} vs {p}",
+                    along_q[i].eps
+                );
+                assert!(
+                    (along_qd[i].eps - v).abs() <= 1e-12 * (1.0 + v.abs()),
+                    "∂Q[{i}]/∂qd[{j}]: {} vs {v}",
+                    along_qd[i].eps
+                );
+            }
+        }
+    }
+    assert!(checked > 400);
+}
+
+#[test]
+fn f32_agrees_with_f64() {
+    let (s64, s32) = (Kinks::<f64>::new(), Kinks::<f32>::default());
+    let mut points = Points(0xbb67_ae85_84ca_a73b);
+    for _ in 0..200 {
+        let (q, qd) = (points.vector(), points.vector());
+        if distance_to_kinks(&q, &qd) < 1e-3 {
+            continue;
+        }
+        let f64s = s64.generalized_force(0.0, &q, &qd, &SVector::zeros());
+        let f32s = s32.generalized_force(0.0, &q.cast(), &qd.cast(), &SVector::zeros());
+        assert!((f32s.cast::<f64>() - f64s).norm() < 1e-5 * (1.0 + f64s.norm()), "{f32s} vs {f64s}");
+    }
 }
 
 #[test]
