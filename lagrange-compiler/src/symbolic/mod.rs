@@ -139,16 +139,6 @@ impl Func {
             _ => Vec::new(),
         }
     }
-
-    /// Whether the function has a kink or a jump where its arguments are smooth: `abs`, `signum`, `min`, `max`,
-    /// `clamp` and the piecewise expression. `atan2`, `asin` and `acos` are smooth on their domains.
-    #[must_use]
-    pub fn is_nonsmooth(self) -> bool {
-        matches!(
-            self,
-            Func::Abs | Func::Signum | Func::Min { .. } | Func::Max { .. } | Func::Clamp { .. } | Func::Select { .. }
-        )
-    }
 }
 
 /// A factor of a monomial.
