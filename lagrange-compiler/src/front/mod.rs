@@ -11,6 +11,7 @@
 
 pub(crate) mod ast;
 pub(crate) mod depth;
+pub(crate) mod geometry;
 pub(crate) mod lower;
 pub(crate) mod lowered;
 pub(crate) mod namespace;
@@ -18,6 +19,7 @@ mod nonsmooth;
 pub(crate) mod parse;
 pub(crate) mod scope;
 pub(crate) mod symbol;
+pub(crate) mod tensor;
 pub(crate) mod variables;
 
 use std::fmt::Display;
@@ -57,6 +59,11 @@ pub(crate) trait Vocabulary: Copy + Eq + Hash + Display + 'static {
     fn value_kind(self) -> ValueKind;
     /// Whether a declaration must have this section.
     fn is_required(self) -> bool;
+    /// A section that supplies what this required one holds, so that either may be written: `bodies` for
+    /// `kinetic` and `potential`.
+    fn supplied_by(self) -> Option<Self> {
+        None
+    }
     /// What the section holds, for messages such as "missing section `kinetic` (the kinetic energy)".
     fn meaning(self) -> &'static str;
     /// Whether [`meaning`](Self::meaning) is plural, for "… are already declared".

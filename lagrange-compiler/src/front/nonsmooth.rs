@@ -16,7 +16,7 @@ use proc_macro2::Span;
 use syn::{BinOp, Block, Expr, ExprIf, Stmt};
 
 use super::lower::{Lowerer, Node};
-use super::lowered::{Deps, Kink, Lowered};
+use super::lowered::{Deps, Kink, Value};
 use super::symbol::Function;
 use crate::symbolic::{Series, SymError};
 
@@ -29,16 +29,21 @@ impl Lowerer<'_, '_, '_> {
         span: Span,
         operands: &[&Expr],
         node: Node<'_>,
-    ) -> Option<Lowered> {
+    ) -> Option<Value> {
         // Every operand is lowered, so that independent errors in them are all reported.
-        let lowered: Vec<Option<Lowered>> = operands.iter().map(|e| self.expr(e)).collect();
-        let values: Vec<Lowered> = lowered.into_iter().collect::<Option<_>>()?;
-        let mut deps = values.iter().fold(Deps::default(), |d, l| d.or(Deps::of(l)));
+        let lowered: Vec<Option<Value>> = operands.iter().map(|e| self.expr(e)).collect();
+        let what = format!("`{}`", function.name());
+        let mut scalars = Vec::with_capacity(operands.len());
+        for (value, operand) in lowered.into_iter().zip(operands) {
+            scalars.push(value.and_then(|v| self.scalar(v, &super::depth::spanning(operand), &what)));
+        }
+        let scalars: Vec<(Series, Deps)> = scalars.into_iter().collect::<Option<_>>()?;
+        let mut deps = scalars.iter().fold(Deps::default(), |d, (_, w)| d.or(w.clone()));
         if kinked(function) {
             let here = Kink { span, via: None, function: function.name() };
             deps.nonsmooth = Some(here).or(deps.nonsmooth);
         }
-        let s: Vec<&Series> = values.iter().map(|l| &l.series).collect();
+        let s: Vec<&Series> = scalars.iter().map(|(series, _)| series).collect();
         let result = match function {
             Function::Abs => self.pool.abs(s[0]),
             Function::Signum => self.pool.signum(s[0]),
@@ -61,13 +66,16 @@ impl Lowerer<'_, '_, '_> {
     }
 
     /// `if a > b { x } else if … { y } else { z }`.
-    pub(super) fn piecewise(&mut self, e: &ExprIf) -> Option<Lowered> {
+    pub(super) fn piecewise(&mut self, e: &ExprIf) -> Option<Value> {
         let condition = self.condition(&e.cond);
         let then = self.branch(&e.then_branch);
         let otherwise = match &e.else_branch {
             Some((_, other)) => match &**other {
                 Expr::Block(b) => self.branch(&b.block),
-                other => self.expr(other),
+                other => {
+                    let value = self.expr(other)?;
+                    self.scalar(value, &super::depth::spanning(other), "a branch of a piecewise `if`")
+                }
             },
             None => {
                 self.cx.error(
@@ -77,15 +85,12 @@ impl Lowerer<'_, '_, '_> {
                 None
             }
         };
-        let ((strict, d), then, otherwise) = (condition?, then?, otherwise?);
+        let ((strict, d, d_deps), (then, then_deps), (otherwise, otherwise_deps)) = (condition?, then?, otherwise?);
         let here = Kink { span: e.if_token.span, via: None, function: "if" };
-        let deps = Deps { nonsmooth: Some(here), ..Deps::default() }
-            .or(Deps::of(&d))
-            .or(Deps::of(&then))
-            .or(Deps::of(&otherwise));
-        let result = self.pool.select(strict, &d.series, &then.series, &otherwise.series);
+        let deps = Deps { nonsmooth: Some(here), ..Deps::default() }.or(d_deps).or(then_deps).or(otherwise_deps);
+        let result = self.pool.select(strict, &d, &then, &otherwise);
         match result {
-            Ok(series) => Some(deps.with(series)),
+            Ok(series) => Some(deps.holding(crate::front::tensor::Tensor::scalar(series))),
             Err(err) => {
                 self.cx.error(e.if_token.span, err.to_string());
                 None
@@ -94,7 +99,7 @@ impl Lowerer<'_, '_, '_> {
     }
 
     /// The condition of an `if` as `d > 0` (`strict`) or `d ≥ 0`, with `d` the difference of its two sides.
-    fn condition(&mut self, cond: &Expr) -> Option<(bool, Lowered)> {
+    fn condition(&mut self, cond: &Expr) -> Option<(bool, Series, Deps)> {
         let b = match cond {
             Expr::Paren(p) => return self.condition(&p.expr),
             Expr::Group(g) => return self.condition(&g.expr),
@@ -144,36 +149,42 @@ impl Lowerer<'_, '_, '_> {
         };
         let (left, right) = (self.scalar_side(&b.left), self.scalar_side(&b.right));
         let (left, right) = (left?, right?);
-        let (big, small) = if flipped { (&right, &left) } else { (&left, &right) };
-        let d = self.pool.sub(&big.series, &small.series);
-        Some((strict, Deps::of(big).or(Deps::of(small)).with(d)))
+        let ((big, big_deps), (small, small_deps)) = if flipped { (right, left) } else { (left, right) };
+        let d = self.pool.sub(&big, &small);
+        Some((strict, d, big_deps.or(small_deps)))
     }
 
-    /// One side of a comparison, which must be a scalar: a list or a tuple has no order.
-    fn scalar_side(&mut self, side: &Expr) -> Option<Lowered> {
-        let what = match side {
-            Expr::Array(_) => Some("a list `[...]`"),
-            Expr::Tuple(_) => Some("a tuple `(...)`"),
-            Expr::Repeat(_) => Some("a list `[x; n]`"),
-            _ => None,
-        };
-        if let Some(what) = what {
+    /// One side of a comparison, which must be a scalar: vectors and matrices have no order.
+    fn scalar_side(&mut self, side: &Expr) -> Option<(Series, Deps)> {
+        if let Expr::Tuple(_) = side {
             self.cx.error_spanned_by(
                 super::depth::spanning(side),
-                format!(
-                    "an `if` compares two scalar expressions, but this is {what}: vectors have no order; compare one \
-                     entry or a scalar function of them, such as `x1 > x2`"
-                ),
+                "an `if` compares two scalar expressions, but this is a tuple `(...)`: compare its entries one by one",
             );
             return None;
         }
-        self.expr(side)
+        let value = self.expr(side)?;
+        if let Some(s) = value.tensor.as_scalar() {
+            return Some((s.clone(), value.deps));
+        }
+        self.cx.error_spanned_by(
+            super::depth::spanning(side),
+            format!(
+                "an `if` compares two scalar expressions, but this is {}: vectors and matrices have no order; compare \
+                 a component (`v.x`, `v[0]`) or a scalar of them, such as `v.norm_squared()`",
+                value.tensor.shape
+            ),
+        );
+        None
     }
 
     /// The value of a branch: one expression without a semicolon.
-    fn branch(&mut self, block: &Block) -> Option<Lowered> {
+    fn branch(&mut self, block: &Block) -> Option<(Series, Deps)> {
         match block.stmts.as_slice() {
-            [Stmt::Expr(e, None)] => self.expr(e),
+            [Stmt::Expr(e, None)] => {
+                let value = self.expr(e)?;
+                self.scalar(value, &super::depth::spanning(e), "a branch of a piecewise `if`")
+            }
             [] => {
                 self.cx.error(
                     block.brace_token.span.join(),

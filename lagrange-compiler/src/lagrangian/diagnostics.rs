@@ -174,9 +174,9 @@ fn undotted_use<'e>(
             Expr::Path(p) => {
                 let Some(ident) = p.path.get_ident() else { continue };
                 let name = ident.to_string();
-                let through_let = scope
-                    .lookup_let(&name)
-                    .is_some_and(|l| l.velocity.is_none() && pool.depends_on_any(&l.series, |v| v == var));
+                let through_let = scope.lookup_let(&name).is_some_and(|l| {
+                    l.velocity().is_none() && l.entries().iter().any(|s| pool.depends_on_any(s, |v| v == var))
+                });
                 if name == coordinate || through_let {
                     return Some(ident);
                 }
@@ -198,4 +198,25 @@ fn undotted_use<'e>(
         }
     }
     None
+}
+
+/// Reports a physics error of a declaration whose kinetic energy comes from its `bodies` only.
+pub(super) fn report_body_physics(model: &Model<'_>, e: &PhysicsError, cx: &Ctxt) {
+    match e {
+        PhysicsError::NoKineticEnergy(i) => {
+            let c = &model.coordinates[*i].name;
+            cx.error(
+                c.span(),
+                format!(
+                    "coordinate `{c}` has no kinetic energy: no body's position or rotation depends on it, so the \
+                     mass matrix is singular for every q"
+                ),
+            );
+        }
+        PhysicsError::NoQuadraticPart => cx.error(
+            model.decl.name.span(),
+            "the bodies have no kinetic energy: their positions and rotations depend on no coordinate",
+        ),
+        other => cx.error(model.decl.name.span(), format!("the derivation of the bodies' energies failed: {other:?}")),
+    }
 }
