@@ -24,7 +24,7 @@ use syn::{
 use super::depth;
 use super::geometry::{self, Arity, Geometry, geometry_list};
 use super::lowered::Deps;
-use super::lowered::Witness;
+use super::lowered::{Kink, Witness};
 pub(crate) use super::lowered::{Lowered, Value};
 use super::namespace::number_literal;
 use super::scope::Scope;
@@ -57,10 +57,10 @@ pub(crate) fn lower_value(pool: &mut Pool, scope: &Scope, expr: &Expr, cx: &Ctxt
     Lowerer { pool, scope, cx }.expr(expr)
 }
 
-struct Lowerer<'p, 's, 'c> {
-    pool: &'p mut Pool,
-    scope: &'s Scope,
-    cx: &'c Ctxt,
+pub(super) struct Lowerer<'p, 's, 'c> {
+    pub(super) pool: &'p mut Pool,
+    pub(super) scope: &'s Scope,
+    pub(super) cx: &'c Ctxt,
 }
 
 fn plain(series: Series) -> Value {
@@ -68,7 +68,7 @@ fn plain(series: Series) -> Value {
 }
 
 impl Lowerer<'_, '_, '_> {
-    fn expr(&mut self, expr: &Expr) -> Option<Value> {
+    pub(super) fn expr(&mut self, expr: &Expr) -> Option<Value> {
         match expr {
             Expr::Lit(ExprLit { lit, .. }) => self.literal(lit),
             Expr::Path(path) => self.path(path),
@@ -89,6 +89,8 @@ impl Lowerer<'_, '_, '_> {
             Expr::Array(array) => self.array(array),
             Expr::Field(field) => self.field(field),
             Expr::Index(index) => self.index(index),
+            // `if a > b { x } else { y }`: the piecewise expression of `super::nonsmooth`.
+            Expr::If(e) => self.piecewise(e),
             other => {
                 self.cx.error_spanned_by(
                     other,
@@ -101,7 +103,7 @@ impl Lowerer<'_, '_, '_> {
     }
 
     /// The scalar of a value, or an error at `at` saying what `what` needs.
-    fn scalar(&self, value: Value, at: &dyn ToTokens, what: &str) -> Option<(Series, Deps)> {
+    pub(super) fn scalar(&self, value: Value, at: &dyn ToTokens, what: &str) -> Option<(Series, Deps)> {
         match value.tensor.as_scalar() {
             Some(s) => Some((s.clone(), value.deps)),
             None => {
@@ -169,6 +171,11 @@ impl Lowerer<'_, '_, '_> {
                 time: via(&value.deps.time),
                 input: via(&value.deps.input),
                 coordinate: via(&value.deps.coordinate),
+                nonsmooth: value.deps.nonsmooth.as_ref().map(|k| Kink {
+                    span: ident.span(),
+                    via: Some(name.clone()),
+                    function: k.function,
+                }),
             };
             return Some(deps.holding(value.tensor.clone()));
         }
@@ -402,7 +409,7 @@ impl Lowerer<'_, '_, '_> {
         self.finish_tensor(quotient.map_err(ShapeError::from), deps, Node::Binary(b))
     }
 
-    fn finish(&mut self, series: Result<Series, SymError>, deps: Deps, node: Node<'_>) -> Option<Value> {
+    pub(super) fn finish(&mut self, series: Result<Series, SymError>, deps: Deps, node: Node<'_>) -> Option<Value> {
         self.finish_tensor(series.map(Tensor::scalar).map_err(ShapeError::from), deps, node)
     }
 
@@ -486,6 +493,9 @@ impl Lowerer<'_, '_, '_> {
             let plural = if function.arity() == 1 { "argument" } else { "arguments" };
             self.cx.error(ident.span(), format!("`{name}` takes {} {plural}, found {}", function.arity(), args.len()));
             return None;
+        }
+        if function.is_nonsmooth_family() {
+            return self.nonsmooth_call(function, ident.span(), &args, Node::Call(call));
         }
         self.apply(function, ident.span(), args[0], args.get(1).copied(), Node::Call(call))
     }
@@ -627,6 +637,10 @@ impl Lowerer<'_, '_, '_> {
             self.cx.error(call.method.span(), format!("`{name}` takes {expected} as a method, found {}", args.len()));
             return None;
         }
+        if function.is_nonsmooth_family() {
+            let operands: Vec<&Expr> = std::iter::once(&*call.receiver).chain(args).collect();
+            return self.nonsmooth_call(function, call.method.span(), &operands, Node::Method(call));
+        }
         self.apply(function, call.method.span(), &call.receiver, args.first().copied(), Node::Method(call))
     }
 
@@ -749,7 +763,16 @@ impl Lowerer<'_, '_, '_> {
                 let result = self.pool.powf(&xs, &ys);
                 return self.finish(result, deps.or(ydeps), node);
             }
-            Function::Powi | Function::Dot => unreachable_function(),
+            Function::Powi
+            | Function::Dot
+            | Function::Abs
+            | Function::Signum
+            | Function::Min
+            | Function::Max
+            | Function::Clamp
+            | Function::Atan2
+            | Function::Asin
+            | Function::Acos => unreachable_function(),
         };
         if let Err(SymError::Domain(what)) = &result {
             let value = number_literal(arg)
@@ -773,7 +796,7 @@ const LINEAR_METHODS: [&str; 5] = ["transpose", "dot", "cross", "norm_squared", 
 /// `powi` and `dot` are handled before the match; this keeps the match exhaustive without a panic.
 /// The syntax node an error of a lowered operation spans.
 #[derive(Clone, Copy)]
-enum Node<'e> {
+pub(super) enum Node<'e> {
     Binary(&'e ExprBinary),
     Call(&'e ExprCall),
     Method(&'e ExprMethodCall),
@@ -781,7 +804,7 @@ enum Node<'e> {
 
 impl Node<'_> {
     /// Two tokens spanning the node, found without printing it (see [`depth::spanning`]).
-    fn spanning(self) -> proc_macro2::TokenStream {
+    pub(super) fn spanning(self) -> proc_macro2::TokenStream {
         let (start, end) = match self {
             Node::Binary(b) => (depth::first(&b.left), depth::last(&b.right)),
             Node::Call(c) => (depth::first(&c.func), c.paren_token.span.join()),

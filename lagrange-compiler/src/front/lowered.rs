@@ -15,6 +15,18 @@ pub struct Witness {
     pub via: Option<String>,
 }
 
+/// Where an expression first uses a function with a kink or a jump (`abs`, `signum`, `min`, `max`, `clamp`, an
+/// `if`), which the energies must not contain.
+#[derive(Clone, Debug)]
+pub struct Kink {
+    /// The function's token, or the name of the `let` binding that uses it.
+    pub span: Span,
+    /// The `let` binding through which the function comes, if any.
+    pub via: Option<String>,
+    /// The function, as written: `abs`, `if`.
+    pub function: &'static str,
+}
+
 /// A lowered expression.
 #[derive(Clone, Debug)]
 pub struct Lowered {
@@ -28,6 +40,8 @@ pub struct Lowered {
     pub input: Option<Witness>,
     /// Where it first depends on a coordinate, if it does.
     pub coordinate: Option<Witness>,
+    /// Where it first uses a function with a kink or a jump, if it does.
+    pub nonsmooth: Option<Kink>,
 }
 
 /// A lowered expression of any shape, a scalar, a vector or a matrix: the value of a `let` and of every
@@ -64,6 +78,7 @@ pub(crate) struct Deps {
     pub(crate) time: Option<Witness>,
     pub(crate) input: Option<Witness>,
     pub(crate) coordinate: Option<Witness>,
+    pub(crate) nonsmooth: Option<Kink>,
 }
 
 impl Deps {
@@ -74,11 +89,19 @@ impl Deps {
             time: self.time.or(other.time),
             input: self.input.or(other.input),
             coordinate: self.coordinate.or(other.coordinate),
+            nonsmooth: self.nonsmooth.or(other.nonsmooth),
         }
     }
 
     pub(super) fn with(self, series: Series) -> Lowered {
-        Lowered { series, velocity: self.velocity, time: self.time, input: self.input, coordinate: self.coordinate }
+        Lowered {
+            series,
+            velocity: self.velocity,
+            time: self.time,
+            input: self.input,
+            coordinate: self.coordinate,
+            nonsmooth: self.nonsmooth,
+        }
     }
 
     pub(super) fn holding(self, tensor: Tensor) -> Value {
