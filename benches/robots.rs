@@ -33,7 +33,7 @@ fn states<const N: usize>(robot: &str) -> States<N> {
 
 fn bench_robot<const N: usize, R: Lagrangian<N, Scalar = f64>>(c: &mut Criterion, name: &str, robot: &R) {
     let states = states::<N>(name);
-    let mut group = c.benchmark_group(format!("{name}"));
+    let mut group = c.benchmark_group(name);
     // Each iteration runs every recorded state once, so the figure is per call times the number of states.
     let per = states.len();
     group.bench_function(format!("forward dynamics (×{per})"), |b| {

@@ -20,14 +20,15 @@ pub enum Expander {
     Lagrangian(fn(TokenStream) -> syn::Result<TokenStream>),
     /// Any other macro, by its expansion function: the errors are its `compile_error!`s, the equations the first
     /// `text` block of the generated struct's docs (there is no LaTeX), the counts its `OPERATION_COUNTS`.
-    Expansion(fn(TokenStream) -> TokenStream),
+    Expansion(fn(TokenStream, &lagrange_compiler::Options) -> TokenStream),
 }
 
 /// Every function-like macro that lagrange-macro exports, and how each is expanded.
-pub const MACROS: [(&str, Expander); 3] = [
+pub const MACROS: [(&str, Expander); 4] = [
     ("lagrangian", Expander::Lagrangian(Ok)),
     ("planar_chain", Expander::Lagrangian(lagrange_compiler::chain_input)),
-    ("control_system", Expander::Expansion(lagrange_compiler::control_system)),
+    ("control_system", Expander::Expansion(lagrange_compiler::control_system_with)),
+    ("robot", Expander::Expansion(lagrange_compiler::robot_with)),
 ];
 
 /// The size of one generated function.
@@ -116,6 +117,15 @@ impl Invocation {
     /// Every compile error of the declaration, with its position (the invocation's, when an error has none of its
     /// own in the file).
     pub fn expand(&self) -> Result<Expanded, Vec<Diagnostic>> {
+        self.expand_in(None)
+    }
+
+    /// Runs the compiler on the declaration, with relative paths in it (a robot's description file) resolved
+    /// against `manifest_dir`, the directory of the crate's `Cargo.toml` (the current directory for `None`).
+    ///
+    /// # Errors
+    /// As [`expand`](Self::expand).
+    pub fn expand_in(&self, manifest_dir: Option<&std::path::Path>) -> Result<Expanded, Vec<Diagnostic>> {
         let expander = MACROS.iter().find(|(name, _)| *name == self.macro_name).map(|(_, e)| *e);
         let place = |span: Span| {
             let at = Position::of(span);
@@ -134,7 +144,11 @@ impl Invocation {
                 Ok(from_report(report.equations, report.tokens, &report.counts))
             }
             Expander::Expansion(expand) => {
-                let tokens = expand(self.tokens.clone());
+                let options = lagrange_compiler::Options {
+                    manifest_dir: Some(manifest_dir.map_or_else(|| ".".into(), std::path::Path::to_path_buf)),
+                    ..lagrange_compiler::Options::default()
+                };
+                let tokens = expand(self.tokens.clone(), &options);
                 let mut errors = Vec::new();
                 compile_errors(tokens.clone(), &mut errors);
                 if !errors.is_empty() {
@@ -309,6 +323,13 @@ pub struct Inspection {
     pub failed: usize,
 }
 
+/// The directory of the nearest `Cargo.toml` above the file `path`, which a build would resolve the declaration's
+/// relative paths against.
+fn manifest_dir(path: &str) -> Option<std::path::PathBuf> {
+    let path = std::path::Path::new(path).canonicalize().ok()?;
+    path.ancestors().skip(1).find(|dir| dir.join("Cargo.toml").is_file()).map(std::path::Path::to_path_buf)
+}
+
 /// Inspects the Rust source `source` of the file `path` (used in headers and error positions).
 ///
 /// # Errors
@@ -323,7 +344,7 @@ pub fn inspect(path: &str, source: &str, options: Options) -> Result<Inspection,
         let Position { line, column } = invocation.position;
         let name = invocation.struct_name().unwrap_or_else(|| "(unnamed)".to_owned());
         let _ = writeln!(out, "==== {name}: {}! at {path}:{line}:{column} ====\n", invocation.macro_name);
-        match invocation.expand() {
+        match invocation.expand_in(manifest_dir(path).as_deref()) {
             Ok(report) => write_report(out, &report, options),
             Err(diagnostics) => {
                 inspection.failed += 1;

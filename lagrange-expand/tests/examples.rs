@@ -39,12 +39,18 @@ fn every_example_expands() {
         let declarations = out.lines().filter(|l| l.starts_with("==== ")).count();
         let mentions = |m: &str| source.matches(m).count();
         let mechanical = mentions("lagrangian!") + mentions("planar_chain!");
-        let invocations = mechanical + mentions("control_system!");
+        let robots = mentions("robot!");
+        let invocations = mechanical + robots + mentions("control_system!");
         // A mention in a comment is not an invocation, so the text search only bounds the count.
         assert!(declarations <= invocations, "{path}: {declarations} declarations from {invocations} mentions");
         assert_eq!(declarations == 0, invocations == 0, "{path}: declarations are found\n{out}");
         for section in ["---- derived equations ----", "---- generated code ----", "---- operation counts ----"] {
             assert_eq!(out.matches(section).count(), declarations, "{path}: `{section}` once per declaration");
+        }
+        if robots > 0 {
+            for expected in ["fn mass_matrix(", "fn frame_jacobian(", "\nforward_dynamics "] {
+                assert!(out.contains(expected), "{path}: no `{expected}` in\n{out}");
+            }
         }
         if mechanical > 0 {
             for expected in ["\nM[0][0] = ", "fn mass_matrix(", "\nforward_dynamics "] {

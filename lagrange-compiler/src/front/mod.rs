@@ -89,11 +89,14 @@ pub(crate) trait Vocabulary: Copy + Eq + Hash + Display + 'static {
 pub struct Options {
     /// The path of the facade crate the generated code refers to, `::lagrange` by default.
     pub krate: proc_macro2::TokenStream,
+    /// The directory that relative paths in a declaration (a robot's description file) are resolved against;
+    /// `None` for the expanding crate's `CARGO_MANIFEST_DIR`, as in a build.
+    pub manifest_dir: Option<std::path::PathBuf>,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { krate: quote::quote!(::lagrange) }
+        Options { krate: quote::quote!(::lagrange), manifest_dir: None }
     }
 }
 

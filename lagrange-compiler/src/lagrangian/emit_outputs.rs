@@ -8,7 +8,7 @@
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
-use super::emit::{Names, mechanical_load};
+use super::load::{Names, mechanical_load};
 use super::outputs::{Level, Output};
 use super::table::{matrix, reserved, vector};
 use crate::emit::{Loads, SharedEmission, arg, block};

@@ -26,6 +26,7 @@ pub(crate) mod equations;
 mod fallback;
 mod forces;
 mod linearize;
+pub(crate) mod load;
 mod locate;
 mod lower;
 pub(crate) mod mechanics;

@@ -15,7 +15,8 @@ use super::tree::Tree;
 use crate::emit::shell::Shell;
 use crate::emit::{Loads, SharedEmission, arg, block};
 use crate::front::variables::Variables;
-use crate::lagrangian::emit::{MAX_UNROLLED_SOLVE, Names, forward_body, mechanical_load};
+use crate::lagrangian::emit::{MAX_UNROLLED_SOLVE, forward_body};
+use crate::lagrangian::load::{Names, mechanical_load};
 use crate::lagrangian::table::{Dims, Generated, matrix, reserved, signature, vector};
 use crate::program::{NodeId, OpCount};
 use crate::symbolic::Var;
@@ -187,6 +188,8 @@ pub(crate) fn emit(
 
         #rebuild
 
+        // The file's numbers are emitted as written, and some are near π/2 or other named constants.
+        #[allow(clippy::approx_constant, clippy::excessive_precision)]
         impl #name<f64> {
             /// The number of joints with a coordinate (degrees of freedom).
             pub const DOF: usize = #n;
@@ -210,6 +213,7 @@ pub(crate) fn emit(
             #operation_counts
         }
 
+        #[allow(clippy::approx_constant, clippy::excessive_precision)]
         impl<T: #private::Real> #name<T> {
             #state_functions
 
@@ -245,6 +249,7 @@ pub(crate) fn emit(
             }
         }
 
+        #[allow(clippy::approx_constant, clippy::excessive_precision)]
         impl<T: #private::Real> #private::Lagrangian<#n> for #name<T> {
             type Scalar = T;
             const COORDINATES: [&'static str; #n] = [#(#coordinate_names),*];

@@ -202,8 +202,10 @@ fn pipeline(input: TokenStream, options: &Options, cx: &Ctxt) -> Option<TokenStr
                 cx.error(*links, "`links` and `joints` write the tree that `urdf` would read: use one or the other");
                 return None;
             }
-            let base = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".to_owned());
-            let path = std::path::Path::new(&base).join(&written);
+            let base = options.manifest_dir.clone().unwrap_or_else(|| {
+                std::env::var_os("CARGO_MANIFEST_DIR").map_or_else(|| ".".into(), std::path::PathBuf::from)
+            });
+            let path = base.join(&written);
             let text = match std::fs::read_to_string(&path) {
                 Ok(text) => text,
                 Err(e) => {

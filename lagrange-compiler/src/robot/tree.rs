@@ -7,7 +7,14 @@
 
 use std::collections::HashMap;
 
-use super::urdf::{UrdfError, by_name};
+/// An error in a robot description file or tree, at a line.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct UrdfError {
+    /// The line in the file, from 1; 0 for the file as a whole.
+    pub(crate) line: u32,
+    /// What is wrong and how to fix it.
+    pub(crate) message: String,
+}
 
 /// A placement `xyz` then roll-pitch-yaw `rpy` (R = Rz(yaw) Ry(pitch) Rx(roll)), as URDF writes origins.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -236,4 +243,9 @@ fn depth_first(joints: &[Joint], index: &HashMap<&str, usize>, root: usize) -> V
         }
     }
     out
+}
+
+/// The links of a tree by name, for its checks.
+fn by_name(links: &[Link]) -> HashMap<&str, usize> {
+    links.iter().enumerate().map(|(k, l)| (l.name.as_str(), k)).collect()
 }

@@ -6,18 +6,7 @@
 //! loop, more than one root) is a [`UrdfError`] naming the element and its line, never a silent omission; numbers
 //! are read as f64 exactly as written.
 
-use std::collections::HashMap;
-
-use super::tree::{Inertial, Joint, JointKind, Limits, Link, Pose, Tree};
-
-/// An error in a robot description file, at a line.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) struct UrdfError {
-    /// The line in the file, from 1; 0 for the file as a whole.
-    pub(crate) line: u32,
-    /// What is wrong and how to fix it.
-    pub(crate) message: String,
-}
+use super::tree::{Inertial, Joint, JointKind, Limits, Link, Pose, Tree, UrdfError};
 
 fn error(doc: &roxmltree::Document<'_>, node: roxmltree::Node<'_, '_>, message: impl Into<String>) -> UrdfError {
     UrdfError { line: doc.text_pos_at(node.range().start).row, message: message.into() }
@@ -205,9 +194,4 @@ fn joint(doc: &roxmltree::Document<'_>, node: roxmltree::Node<'_, '_>) -> Result
         }
     }
     Ok(Joint { name, line, kind, parent, child: child_link, origin, axis, limits, damping, friction })
-}
-
-/// The links of a tree by name, for its checks.
-pub(super) fn by_name(links: &[Link]) -> HashMap<&str, usize> {
-    links.iter().enumerate().map(|(k, l)| (l.name.as_str(), k)).collect()
 }
