@@ -4,8 +4,8 @@
 #
 #   scripts/pinocchio-reference.sh            # venv in /work/venv-robots, or wherever PINOCCHIO_VENV says
 #
-# `cmeel-eigen` is not needed here; it is pinned with the rest because benches/pinocchio/run.sh uses the same venv
-# and needs Eigen's headers, which the `pin` wheel does not depend on at run time.
+# `cmeel-eigen` and `cmeel-urdfdom-headers` are not needed here; they are pinned with the rest because
+# benches/pinocchio/run.sh uses the same venv to build against Pinocchio's C++ headers, which include theirs.
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -13,7 +13,7 @@ VENV="${PINOCCHIO_VENV:-/work/venv-robots}"
 PYTHON="${PYTHON:-python3}"
 
 # The versions the committed data was recorded with; change them only together with a re-recording.
-PINS=(pin==4.1.0 example-robot-data==6.0.0 cmeel-eigen==3.4.1 numpy==2.4.6)
+PINS=(pin==4.1.0 example-robot-data==6.0.0 cmeel-eigen==3.4.1 cmeel-urdfdom-headers==3.0.0 numpy==2.4.6)
 
 if [[ ! -x "$VENV/bin/python" ]]; then
     "$PYTHON" -m venv "$VENV"
