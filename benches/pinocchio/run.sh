@@ -43,10 +43,16 @@ LIBS=(-L"$PREFIX/lib" -Wl,-rpath,"$PREFIX/lib" -lpinocchio_parsers -lpinocchio_d
     -lboost_filesystem -lboost_serialization)
 
 mkdir -p "$BUILD"
-echo "building in $BUILD ($("$CXX" --version | head -1))" >&2
-"$CXX" "${FLAGS[@]}" "${DEFINES[@]}" -DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION "$HERE/bench.cpp" -o "$BUILD/bench-lib" \
-    "${LIBS[@]}"
-"$CXX" "${FLAGS[@]}" "${DEFINES[@]}" "$HERE/bench.cpp" -o "$BUILD/bench-header" "${LIBS[@]}"
+# A build is redone only when bench.cpp or this script is newer than it: the header-only build takes minutes.
+if [[ ! "$BUILD/bench-lib" -nt "$HERE/bench.cpp" || ! "$BUILD/bench-lib" -nt "$HERE/run.sh" ]]; then
+    echo "building $BUILD/bench-lib ($("$CXX" --version | head -1))" >&2
+    "$CXX" "${FLAGS[@]}" "${DEFINES[@]}" -DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION "$HERE/bench.cpp" \
+        -o "$BUILD/bench-lib" "${LIBS[@]}"
+fi
+if [[ ! "$BUILD/bench-header" -nt "$HERE/bench.cpp" || ! "$BUILD/bench-header" -nt "$HERE/run.sh" ]]; then
+    echo "building $BUILD/bench-header" >&2
+    "$CXX" "${FLAGS[@]}" "${DEFINES[@]}" "$HERE/bench.cpp" -o "$BUILD/bench-header" "${LIBS[@]}"
+fi
 
 ROBOTS=(panda="$ROOT/robots/panda/panda.urdf" ur5="$ROOT/robots/ur5/ur5.urdf" kinova="$ROOT/robots/kinova/kinova.urdf")
 {
