@@ -62,8 +62,8 @@ def strip(text):
 def same_xml(original, stripped):
     """Whether the stripped text is the original's element tree less the STRIP elements, attribute for attribute.
 
-    This check reads the XML itself, so it also covers what Pinocchio ignores (limits of fixed joints, `safety_controller`,
-    the Panda's extra `dynamics` attributes).
+    This check reads the XML itself, so it also covers what Pinocchio ignores (limits of fixed joints,
+    `safety_controller`, the Panda's extra `dynamics` attributes).
     """
     def prune(element):
         for child in list(element):

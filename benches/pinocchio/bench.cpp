@@ -202,7 +202,8 @@ int main(int argc, char** argv) {
     const Timing aba = time_ns(states, [&](const State& s) {
       return pinocchio::aba(model, data, s.q, s.v, s.tau, pinocchio::Convention::LOCAL)[0];
     });
-    const Timing rnea = time_ns(states, [&](const State& s) { return pinocchio::rnea(model, data, s.q, s.v, s.tau)[0]; });
+    const Timing rnea =
+        time_ns(states, [&](const State& s) { return pinocchio::rnea(model, data, s.q, s.v, s.tau)[0]; });
     const std::string name = "chain" + std::to_string(n);
     std::printf("%-10s %3d %-11s %10.1f %10.1f\n", name.c_str(), n, "aba", aba.median, aba.min);
     std::printf("%-10s %3d %-11s %10.1f %10.1f\n", name.c_str(), n, "rnea", rnea.median, rnea.min);

@@ -56,8 +56,11 @@ fi
 
 ROBOTS=(panda="$ROOT/robots/panda/panda.urdf" ur5="$ROOT/robots/ur5/ur5.urdf" kinova="$ROOT/robots/kinova/kinova.urdf")
 {
-    echo "# Pinocchio $("$VENV/bin/python" -c 'import pinocchio; print(pinocchio.__version__)') C++ timings, ns per call (median and fastest of 31 repeats over 64 seeded states)"
-    echo "# $(date -u +%Y-%m-%dT%H:%MZ), load average $(cut -d" " -f1-3 /proc/loadavg), $(nproc) cores: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), $("$CXX" --version | head -1), -O3 -DNDEBUG"
+    VERSION="$("$VENV/bin/python" -c 'import pinocchio; print(pinocchio.__version__)')"
+    CPU="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
+    echo "# Pinocchio $VERSION C++ timings, ns per call (median and fastest of 31 repeats over 64 seeded states)"
+    echo "# $(date -u +%Y-%m-%dT%H:%MZ), load average $(cut -d" " -f1-3 /proc/loadavg), $(nproc) cores: $CPU," \
+        "$("$CXX" --version | head -1), -O3 -DNDEBUG"
     echo "# build lib: the wheel's compiled algorithms (libpinocchio_default.so)"
     "$BUILD/bench-lib" "${ROBOTS[@]}" --chain 10
     echo "# build header: the algorithms instantiated from the headers with our flags"
