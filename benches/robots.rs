@@ -74,7 +74,64 @@ fn bench_robot<const N: usize, R: Lagrangian<N, Scalar = f64>>(c: &mut Criterion
     group.finish();
 }
 
+/// Pinocchio's harness's measure (`benches/pinocchio/bench.cpp`): repeats of a loop over the states, each about
+/// 10 ms long, giving the median and the fastest repeat in ns per call, printed as one table beside criterion's.
+fn repeats(name: &str, function: &str, calls_per_pass: usize, mut pass: impl FnMut()) {
+    const REPEATS: usize = 31;
+    let start = std::time::Instant::now();
+    let mut passes = 0usize;
+    while start.elapsed().as_secs_f64() < 0.01 {
+        pass();
+        passes += 1;
+    }
+    let mut times: Vec<f64> = (0..REPEATS)
+        .map(|_| {
+            let t = std::time::Instant::now();
+            for _ in 0..passes {
+                pass();
+            }
+            t.elapsed().as_secs_f64() * 1e9 / (passes * calls_per_pass) as f64
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    println!("{name:<8} {function:<18} {:>10.1} {:>10.1}", times[REPEATS / 2], times[0]);
+}
+
+fn table<const N: usize, R: Lagrangian<N, Scalar = f64>>(name: &str, robot: &R) {
+    let states = states::<N>(name);
+    let k = states.len();
+    repeats(name, "forward dynamics", k, || {
+        for [q, v, _, tau] in &states {
+            black_box(robot.forward_dynamics(black_box(q), black_box(v), black_box(tau)).unwrap());
+        }
+    });
+    repeats(name, "inverse dynamics", k, || {
+        for [q, v, a, _] in &states {
+            black_box(robot.inverse_dynamics(black_box(q), black_box(v), black_box(a)));
+        }
+    });
+    repeats(name, "mass matrix", k, || {
+        for [q, ..] in &states {
+            black_box(robot.mass_matrix(black_box(q)));
+        }
+    });
+    repeats(name, "Coriolis matrix", k, || {
+        for [q, v, ..] in &states {
+            black_box(robot.coriolis_matrix(black_box(q), black_box(v)));
+        }
+    });
+    repeats(name, "gravity", k, || {
+        for [q, ..] in &states {
+            black_box(robot.gravity(black_box(q)));
+        }
+    });
+}
+
 fn bench(c: &mut Criterion) {
+    println!("robot!, ns per call (median and fastest of 31 repeats of about 10 ms, as benches/pinocchio/bench.cpp)");
+    println!("{:<8} {:<18} {:>10} {:>10}", "robot", "function", "median", "min");
+    table::<6, _>("ur5", &Ur5::new());
+    table::<7, _>("panda", &Panda::new());
     bench_robot::<6, _>(c, "ur5", &Ur5::new());
     bench_robot::<7, _>(c, "panda", &Panda::new());
 }
