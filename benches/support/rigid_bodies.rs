@@ -118,25 +118,39 @@ impl ArmModel {
         }
     }
 
-    /// The link rotations, joint origins and joint axes in the space frame.
-    fn kinematics(&self, q: &Vector3<f64>) -> ([Matrix3<f64>; 3], [Vector3<f64>; 3], [Vector3<f64>; 3]) {
-        let r1 = rot(Vector3::z_axis(), q[0]);
-        let r2 = r1 * rot(Vector3::y_axis(), q[1]);
-        let r3 = r2 * rot(Vector3::y_axis(), q[2]);
+    /// The pose of every link at q, computed once and shared by the Newton-Euler passes.
+    pub fn pose(&self, q: &Vector3<f64>) -> Pose {
+        let (s1, c1) = q[0].sin_cos();
+        let yaw = Matrix3::new(c1, -s1, 0.0, s1, c1, 0.0, 0.0, 0.0, 1.0);
+        let pitch = |a: f64| {
+            let (s, c) = a.sin_cos();
+            Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+        };
+        let r1 = yaw;
+        let r2 = r1 * pitch(q[1]);
+        let r3 = r2 * pitch(q[2]);
+        let rotation = [r1, r2, r3];
         let shoulder = Vector3::new(0.0, 0.0, self.d1);
-        let elbow = shoulder + r2 * Vector3::new(self.a2, 0.0, 0.0);
-        let axes = [Vector3::z(), r1 * Vector3::y(), r2 * Vector3::y()];
-        ([r1, r2, r3], [Vector3::zeros(), shoulder, elbow], axes)
+        let elbow = shoulder + r2.column(0) * self.a2;
+        let inertia = [0, 1, 2].map(|i| rotation[i] * self.inertia[i] * rotation[i].transpose());
+        let arm = [0, 1, 2].map(|i| rotation[i] * self.com[i]);
+        Pose {
+            rotation,
+            origin: [Vector3::zeros(), shoulder, elbow],
+            axis: [Vector3::z(), r1.column(1).into_owned(), r2.column(1).into_owned()],
+            inertia,
+            arm,
+        }
     }
 
-    /// The end effector's position.
+    /// The end effector's position, with nalgebra's rotations.
     pub fn tip(&self, q: &Vector3<f64>) -> Vector3<f64> {
-        let (r, o, _) = self.kinematics(q);
-        o[2] + r[2] * Vector3::new(self.a3, 0.0, 0.0)
+        let r2 = rot(Vector3::z_axis(), q[0]) * rot(Vector3::y_axis(), q[1]);
+        let r3 = r2 * rot(Vector3::y_axis(), q[2]);
+        Vector3::new(0.0, 0.0, self.d1) + r2 * Vector3::new(self.a2, 0.0, 0.0) + r3 * Vector3::new(self.a3, 0.0, 0.0)
     }
 
-    /// The joint torques τ for (q, q̇, q̈) by the recursive Newton-Euler algorithm in the space frame, with the
-    /// gravity scaled by `gravity` (1 for the arm, 0 for the columns of M).
+    /// The joint torques τ for (q, q̇, q̈) by the recursive Newton-Euler algorithm.
     pub fn inverse_dynamics(
         &self,
         q: &Vector3<f64>,
@@ -144,7 +158,13 @@ impl ArmModel {
         qdd: &Vector3<f64>,
         gravity: f64,
     ) -> Vector3<f64> {
-        let (r, o, k) = self.kinematics(q);
+        self.newton_euler(&self.pose(q), qd, qdd, gravity)
+    }
+
+    /// The recursive Newton-Euler algorithm in the space frame at a pose, with the gravity scaled by `gravity` (1 for
+    /// the arm, 0 for the columns of M).
+    pub fn newton_euler(&self, pose: &Pose, qd: &Vector3<f64>, qdd: &Vector3<f64>, gravity: f64) -> Vector3<f64> {
+        let (o, k) = (&pose.origin, &pose.axis);
         // Outward: angular velocity ω and acceleration α of each link, the acceleration of its joint origin and of
         // its centre of mass. The base accelerates upward at g, which puts gravity on every link.
         let (mut w, mut alpha) = (Vector3::zeros(), Vector3::zeros());
@@ -153,28 +173,27 @@ impl ArmModel {
         let mut a_com = [Vector3::zeros(); 3];
         let mut omegas = [Vector3::zeros(); 3];
         let mut alphas = [Vector3::zeros(); 3];
-        let mut arms = [Vector3::zeros(); 3];
         for i in 0..3 {
             let lever = o[i] - previous_origin;
             a_origin += alpha.cross(&lever) + w.cross(&w.cross(&lever));
             let spin = k[i] * qd[i];
             alpha += k[i] * qdd[i] + w.cross(&spin);
             w += spin;
-            let arm = r[i] * self.com[i];
+            let arm = pose.arm[i];
             a_com[i] = a_origin + alpha.cross(&arm) + w.cross(&w.cross(&arm));
-            (omegas[i], alphas[i], arms[i]) = (w, alpha, arm);
+            (omegas[i], alphas[i]) = (w, alpha);
             previous_origin = o[i];
         }
         // Inward: the force f and the moment n about its joint origin that link i − 1 exerts on link i.
         let (mut f, mut n) = (Vector3::zeros(), Vector3::zeros());
         let mut tau = Vector3::zeros();
         for i in (0..3).rev() {
-            let inertia = r[i] * self.inertia[i] * r[i].transpose();
+            let inertia = &pose.inertia[i];
             let next_lever = if i < 2 { o[i + 1] - o[i] } else { Vector3::zeros() };
             let force = a_com[i] * self.mass[i];
             n = inertia * alphas[i]
                 + omegas[i].cross(&(inertia * omegas[i]))
-                + arms[i].cross(&force)
+                + pose.arm[i].cross(&force)
                 + n
                 + next_lever.cross(&f);
             f += force;
@@ -183,23 +202,38 @@ impl ArmModel {
         tau
     }
 
-    /// The forward dynamics by Newton-Euler and Cholesky: the bias from one pass at q̈ = 0, M column by column from
-    /// three passes at q̇ = 0 without gravity, then M q̈ = τ − bias.
+    /// The forward dynamics by Newton-Euler and Cholesky at one pose: the bias from one pass at q̈ = 0, M column by
+    /// column from three passes at q̇ = 0 without gravity, then M q̈ = τ − bias.
     pub fn forward_dynamics(&self, q: &Vector3<f64>, qd: &Vector3<f64>, tau: &Vector3<f64>) -> Option<Vector3<f64>> {
-        let bias = self.inverse_dynamics(q, qd, &Vector3::zeros(), 1.0);
-        let mass = self.mass_matrix(q);
+        let pose = self.pose(q);
+        let bias = self.newton_euler(&pose, qd, &Vector3::zeros(), 1.0);
+        let mut mass = Matrix3::zeros();
+        for j in 0..3 {
+            mass.set_column(j, &self.newton_euler(&pose, &Vector3::zeros(), &Vector3::ith(j, 1.0), 0.0));
+        }
         mass.cholesky().map(|c| c.solve(&(tau - bias)))
     }
 
     /// The mass matrix, one Newton-Euler pass per column.
     pub fn mass_matrix(&self, q: &Vector3<f64>) -> Matrix3<f64> {
-        let mut mass = Matrix3::zeros();
-        for j in 0..3 {
-            let unit = Vector3::ith(j, 1.0);
-            mass.set_column(j, &self.inverse_dynamics(q, &Vector3::zeros(), &unit, 0.0));
-        }
-        mass
+        let pose = self.pose(q);
+        Matrix3::from_fn(|i, j| self.newton_euler(&pose, &Vector3::zeros(), &Vector3::ith(j, 1.0), 0.0)[i])
     }
+}
+
+/// The arm's links at one configuration, in the space frame.
+#[derive(Clone, Copy, Debug)]
+pub struct Pose {
+    /// The link rotations.
+    pub rotation: [Matrix3<f64>; 3],
+    /// The joint origins.
+    pub origin: [Vector3<f64>; 3],
+    /// The joint axes.
+    pub axis: [Vector3<f64>; 3],
+    /// The inertia tensors about the centres of mass, R I Rᵀ.
+    pub inertia: [Matrix3<f64>; 3],
+    /// From each joint origin to its link's centre of mass.
+    pub arm: [Vector3<f64>; 3],
 }
 
 /// The quadrotor's Newton-Euler equations by hand, in the coordinates (x, y, z, ψ, θ, φ) of the generated system:
