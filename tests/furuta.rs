@@ -51,11 +51,7 @@ lagrangian! {
 
 /// The hatted inertias Ĵ₀, Ĵ₂xx, Ĵ₂zz of Cazzolato and Prime.
 fn hats(p: &Furuta) -> (f64, f64, f64) {
-    (
-        p.j1zz + p.m1 * p.l1 * p.l1 + p.m2 * p.big_l1 * p.big_l1,
-        p.j2xx + p.m2 * p.l2 * p.l2,
-        p.j2zz + p.m2 * p.l2 * p.l2,
-    )
+    (p.j1zz + p.m1 * p.l1 * p.l1 + p.m2 * p.big_l1 * p.big_l1, p.j2xx + p.m2 * p.l2 * p.l2, p.j2zz + p.m2 * p.l2 * p.l2)
 }
 
 fn paper_mass(p: &Furuta, th2: f64) -> Matrix2<f64> {

@@ -246,3 +246,59 @@ fn lqr_step_in_both_forms_agrees() {
     assert!(position_gap < 1e-8 && attitude_gap < 1e-8, "the forms disagree: {position_gap:e} m, {attitude_gap:e}");
     assert!((norm - 1.0).abs() < 1e-9, "the quaternion left the unit sphere: |q| = {norm}");
 }
+
+/// The quaternion model's dynamics in the 12 reduced coordinates s = (p, φ, v, ω) about hover, φ the rotation
+/// vector of the attitude: (ṗ, φ̇, v̇, ω̇) with φ̇ = ω, exact to first order at φ = 0, ω = 0.
+fn reduced_rhs(quad: &QuadrotorQuaternion, s: &Euler12, u: &SVector<f64, 4>) -> Euler12 {
+    let attitude = nalgebra::UnitQuaternion::from_scaled_axis(Vector3::new(s[3], s[4], s[5]));
+    let q = Vector4::new(attitude.w, attitude.i, attitude.j, attitude.k);
+    let w = Vector3::new(s[9], s[10], s[11]);
+    let x = quaternion_state(s.fixed_rows::<3>(0).into_owned(), q, s.fixed_rows::<3>(6).into_owned(), w);
+    let (qq, qqd) = QuadrotorQuaternion::split_state(&x);
+    let qdd = quad.constrained_dynamics(0.0, &qq, &qqd, u).unwrap().qdd;
+    let w_dot = quad.omega_jacobian(&qq) * qdd + quad.omega_bias(&qq, &qqd);
+    let mut f = Euler12::zeros();
+    f.fixed_rows_mut::<3>(0).copy_from(&s.fixed_rows::<3>(6));
+    f.fixed_rows_mut::<3>(3).copy_from(&w);
+    f.fixed_rows_mut::<3>(6).copy_from(&qdd.fixed_rows::<3>(0));
+    f.fixed_rows_mut::<3>(9).copy_from(&w_dot);
+    f
+}
+
+#[test]
+fn quaternion_linearisation_and_lqr_at_hover_match_the_euler_form() {
+    let (euler, quaternion) = (QuadrotorEuler::new(), QuadrotorQuaternion::new());
+    let u0 = hover(&euler);
+    // A and B of the quaternion form by central differences of its constrained dynamics in reduced coordinates.
+    let h = 1e-6;
+    let (mut a, mut b) = (SMatrix::<f64, 12, 12>::zeros(), SMatrix::<f64, 12, 4>::zeros());
+    for j in 0..12 {
+        let e = Euler12::ith(j, h);
+        let column = (reduced_rhs(&quaternion, &e, &u0) - reduced_rhs(&quaternion, &(-e), &u0)) / (2.0 * h);
+        a.set_column(j, &column);
+    }
+    for j in 0..4 {
+        let e = SVector::<f64, 4>::ith(j, h);
+        let column = (reduced_rhs(&quaternion, &Euler12::zeros(), &(u0 + e))
+            - reduced_rhs(&quaternion, &Euler12::zeros(), &(u0 - e)))
+            / (2.0 * h);
+        b.set_column(j, &column);
+    }
+    // At hover the rotation vector (φx, φy, φz) is (roll, pitch, yaw) and ω is (φ̇, θ̇, ψ̇): the Euler state
+    // (p, ψ, θ, φ, ṗ, ψ̇, θ̇, φ̇) is a permutation of s.
+    let order = [0, 1, 2, 5, 4, 3, 6, 7, 8, 11, 10, 9];
+    let p = SMatrix::<f64, 12, 12>::from_fn(|i, j| if order[i] == j { 1.0 } else { 0.0 });
+    let eq = euler.find_equilibrium(0.0, &SVector::zeros(), &u0).unwrap();
+    assert_close("A", &(p * a * p.transpose()), &eq.linearization.a, 1e-8);
+    assert_close("B", &(p * b), &eq.linearization.b, 1e-8);
+    // The LQR gains agree through the same permutation.
+    let dt = 0.01;
+    let quaternion_lin = lagrange::linearize::Linearization { a: p * a * p.transpose(), b: p * b };
+    let (ad, bd) = discretize(&quaternion_lin, dt);
+    let weights = SMatrix::<f64, 12, 12>::from_diagonal(&SVector::<f64, 12>::from_column_slice(&[
+        10.0, 10.0, 10.0, 2.0, 5.0, 5.0, 1.0, 1.0, 1.0, 0.1, 0.1, 0.1,
+    ]));
+    let r = SMatrix::<f64, 4, 4>::from_diagonal(&Vector4::new(0.1, 10.0, 10.0, 10.0));
+    let k = discrete_lqr(&ad, &bd, &weights, &r, 1_000_000).unwrap().gain;
+    assert_close("K", &k, &gain(&euler, dt), 1e-6);
+}
