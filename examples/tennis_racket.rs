@@ -5,7 +5,6 @@
 //! Run with `cargo run --release --features plot --example tennis_racket` for the picture of ω(t) (written to
 //! `target/pictures/tennis_racket.png`); without the feature it prints the numbers only.
 
-use lagrange::phase::TimeSeries;
 use lagrange::prelude::*;
 use nalgebra::{Matrix3, SVector, Vector3};
 
@@ -83,16 +82,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     #[cfg(feature = "plot")]
     picture(&body, &trajectory)?;
     #[cfg(not(feature = "plot"))]
-    {
-        let _ = TimeSeries::default;
-        println!("\nno picture: run with `--features plot` to draw ω(t)");
-    }
+    println!("\nno picture: run with `--features plot` to draw ω(t)");
     Ok(())
 }
 
 /// ω(t) in body axes: ω_z swings between ±5 rad/s at every flip while ω_x and ω_y pulse.
 #[cfg(feature = "plot")]
 fn picture(body: &Racket, trajectory: &Trajectory<f64, 6>) -> Result<(), Box<dyn std::error::Error>> {
+    use lagrange::phase::TimeSeries;
     use lagrange::plot::Chart;
     let labels = ["ω_x (smallest axis)", "ω_y (largest axis)", "ω_z (intermediate axis)"];
     let series: Vec<TimeSeries> = (0..3)
