@@ -4,7 +4,7 @@
 //! [`FirstOrderSystem`] among them); the runtime integrates any [`FirstOrderSystem`] with explicit Euler,
 //! classical RK4, adaptive Dormand-Prince 5(4), the stiff Radau IIA of order 5 or an automatic switch between the
 //! last two, and a mechanical system in its canonical state with the symplectic [`Variational`],
-//! [`GeneralizedLeapfrog`] and [`StormerVerlet`], and a hybrid system through its guards, resets and impacts
+//! [`GeneralizedLeapfrog`] and [`StormerVerlet`] (with holonomic constraints, [`Rattle`]), and a hybrid system through its guards, resets and impacts
 //! ([`hybrid`]); it analyses a system ([`phase`], [`linearize`]) and, with the
 //! `plot` feature, draws it as SVG or PNG files (the module `plot`). It never depends on the compiler.
 //!
@@ -74,7 +74,7 @@ pub use hybrid::{
 pub use integrate::{
     AutoSwitch, CanonicalIntegrator, Crossing, Direction, DormandPrince, Euler, Event, EventIntegrator, EventSolution,
     FiniteDifferences, GeneralizedLeapfrog, IntegrationFailure, Integrator, JacobianSource, Linearized, NewtonOptions,
-    Radau5, Rk4, Stats, StormerVerlet, Trajectory, Variational, VariationalDerivatives,
+    Radau5, Rattle, Rk4, Stats, StormerVerlet, Trajectory, Variational, VariationalDerivatives,
 };
 pub use kinematic::{ControlAffine, ControlSystem, Controllability, LieBrackets, RankReport, integrate_piecewise};
 pub use linearize::{Equilibrium, Linearization, Linearize, Lqr, ResidualJacobians, Stability};
@@ -103,7 +103,7 @@ pub mod __private {
     pub use core::clone::Clone;
     pub use core::cmp::{Ordering, PartialOrd};
     pub use core::default::Default;
-    pub use core::option::Option::Some;
+    pub use core::option::Option::{self, None, Some};
     pub use core::result::Result::{self, Err, Ok};
     pub use nalgebra::{ArrayStorage, ComplexField, RealField, SMatrix, SVector};
 

@@ -103,8 +103,9 @@ fn subscript(n: usize, indices: &[usize]) -> String {
 pub(crate) fn equations(pool: &Pool, derived: &Derived, symbols: &Variables, max_terms: usize) -> Equations {
     let n = derived.n;
     let mut list = Vec::new();
+    let mut pool = pool.clone();
     let mut push = |name: String, symbol: String, s: &Series| {
-        list.push(equation(pool, name, symbol, s, symbols, max_terms));
+        list.push(equation(&mut pool, name, symbol, s, symbols, max_terms));
     };
     let dissipative = !derived.dissipation.is_zero();
     push("T".to_owned(), "T".to_owned(), &derived.kinetic);
@@ -142,15 +143,17 @@ pub(crate) fn equations(pool: &Pool, derived: &Derived, symbols: &Variables, max
     Equations { equations: list }
 }
 
-/// One equation, its value cut after `max_terms` terms.
+/// One equation in textbook form ([`Pool::textbook`]), its value cut after `max_terms` terms. The pool is a copy
+/// of the derivation's, so that the display atoms of the textbook form stay out of it.
 fn equation(
-    pool: &Pool,
+    pool: &mut Pool,
     name: String,
     symbol: String,
     s: &Series,
     names: &dyn LatexNames,
     max_terms: usize,
 ) -> Equation {
+    let s = &pool.textbook(s);
     if s.len() > max_terms {
         let shown: Vec<Series> = s.terms()[..max_terms].iter().map(|&(m, c)| Series::from_term(m, c)).collect();
         let shown = pool.sum(&shown);
@@ -172,8 +175,9 @@ fn equation(
 pub(crate) fn system_equations(pool: &Pool, system: &System, names: &Variables, max_terms: usize) -> Vec<Equation> {
     let n = system.derived.n;
     let mut list = Vec::new();
+    let mut pool = pool.clone();
     let mut push = |name: String, symbol: String, s: &Series| {
-        list.push(equation(pool, name, symbol, s, names, max_terms));
+        list.push(equation(&mut pool, name, symbol, s, names, max_terms));
     };
     if system.derived.time_varying {
         for i in 0..n {

@@ -26,13 +26,14 @@ pub(crate) mod equations;
 mod fallback;
 mod forces;
 mod linearize;
+pub(crate) mod load;
 mod locate;
 mod lower;
 pub(crate) mod mechanics;
 mod outputs;
 mod sections;
 mod system;
-mod table;
+pub(crate) mod table;
 
 use proc_macro2::TokenStream;
 
