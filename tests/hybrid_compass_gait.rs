@@ -8,168 +8,16 @@
 //! each impact loses exactly the kinetic energy of the jump in velocity (Carnot's theorem), and on the periodic gait
 //! that loss is the potential energy of one step down the slope.
 //!
-//! Conventions (the paper's): both angles are measured counterclockwise from the upward vertical to the leg's
-//! foot-to-hip direction, the walker walks towards +x, the slope falls towards +x, and `th_s` is the stance leg.
 
-use lagrange::DynamicsError;
-use lagrange::hybrid::impact_velocity;
-use lagrange::nalgebra::{Matrix2, Matrix3, SVector, Vector2, Vector3, Vector4};
+#[path = "support/compass_gait.rs"]
+mod compass_gait;
+
+use compass_gait::{
+    CompassGait, GAMMA, HeelStrike, PUBLISHED, free_walker, heel_strike_guard, on_guard, one_step, periodic_gait,
+    return_jacobian, return_map, tight,
+};
+use lagrange::nalgebra::{Matrix2, Vector2, Vector3, Vector4};
 use lagrange::prelude::*;
-
-lagrangian! {
-    /// The stance phase: stance leg `th_s` pinned at its foot, swing leg `th_ns` hanging from the hip.
-    pub struct CompassGait {
-        coordinates: [th_ns, th_s],
-        parameters: [m = 5.0, mh = 10.0, a = 0.5, b = 0.5, gamma = 0.05235987755982988, g = 9.81],
-        let l = a + b;
-        let hx = -l * sin(th_s);
-        let hy = l * cos(th_s);
-        let sx = -a * sin(th_s);
-        let sy = a * cos(th_s);
-        let wx = hx + b * sin(th_ns);
-        let wy = hy - b * cos(th_ns);
-        let fx = hx + l * sin(th_ns);
-        let fy = hy - l * cos(th_ns);
-        kinetic: m / 2.0 * (dot(sx).powi(2) + dot(sy).powi(2)) + mh / 2.0 * (dot(hx).powi(2) + dot(hy).powi(2))
-            + m / 2.0 * (dot(wx).powi(2) + dot(wy).powi(2)),
-        potential: g * (m * sy + mh * hy + m * wy),
-        // The swing foot's height above the slope y = −x tan γ, measured along its normal.
-        contacts: [fy * cos(gamma) + fx * sin(gamma)],
-    }
-}
-
-lagrangian! {
-    /// The walker in the air for the impact: the hip free at (`xh`, `yh`), legs `th1` (stance) and `th2` (swing).
-    pub struct FreeWalker {
-        coordinates: [xh, yh, th1, th2],
-        parameters: [m = 5.0, mh = 10.0, a = 0.5, b = 0.5, g = 9.81],
-        let l = a + b;
-        let x1 = xh + b * sin(th1);
-        let y1 = yh - b * cos(th1);
-        let x2 = xh + b * sin(th2);
-        let y2 = yh - b * cos(th2);
-        kinetic: mh / 2.0 * (dot(xh).powi(2) + dot(yh).powi(2))
-            + m / 2.0 * (dot(x1).powi(2) + dot(y1).powi(2) + dot(x2).powi(2) + dot(y2).powi(2)),
-        potential: g * (mh * yh + m * (y1 + y2)),
-        // The swing foot's position: a plastic impact without slip stops both its components.
-        contacts: [xh + l * sin(th2), yh - l * cos(th2)],
-    }
-}
-
-/// The paper's slope, 3°.
-const GAMMA: f64 = 3.0 * std::f64::consts::PI / 180.0;
-
-/// Heel strike: the plastic impact of the swing foot, derived on [`FreeWalker`], then the legs swap roles.
-struct HeelStrike {
-    free: FreeWalker,
-}
-
-impl HeelStrike {
-    /// The free walker's velocities just before and after the impact at the stance state `x`, and its coordinates.
-    fn impact(&self, x: &Vector4<f64>) -> Result<(Vector4<f64>, Vector4<f64>, Vector4<f64>), DynamicsError> {
-        let (th_ns, th_s, w_ns, w_s) = (x[0], x[1], x[2], x[3]);
-        let l = self.free.a + self.free.b;
-        // The stance foot at the origin: the hip at l (−sin θ_s, cos θ_s), moving with the stance leg.
-        let q = Vector4::new(-l * th_s.sin(), l * th_s.cos(), th_s, th_ns);
-        let before = Vector4::new(-l * th_s.cos() * w_s, -l * th_s.sin() * w_s, w_s, w_ns);
-        let after = impact_velocity(&self.free, &self.free, 0.0, &q, &before)?.qd;
-        Ok((q, before, after))
-    }
-}
-
-impl ResetMap<f64, 4> for HeelStrike {
-    fn reset(&self, _t: f64, x: &Vector4<f64>) -> Result<Vector4<f64>, DynamicsError> {
-        let (_, _, after) = self.impact(x)?;
-        // The old swing leg (th2) is the new stance leg; the old stance leg (th1) swings.
-        Ok(Vector4::new(x[1], x[0], after[2], after[3]))
-    }
-}
-
-/// The heel-strike guard: θ_ns + θ_s + 2γ falling through zero with the swing leg in front (θ_ns > θ_s), the
-/// inter-leg condition of the swing foot on the slope. Behind the stance leg the guard is held at 1: the other
-/// zeros of the foot's height there (its start on the ground, its scuffing before mid-stance) are ignored, and the
-/// legs pass each other with the sum above −2γ, so the switch of branches is no crossing.
-fn heel_strike_guard<'a>(gamma: f64) -> Event<'a, f64, 4> {
-    Event::new(move |_t, x: &SVector<f64, 4>| if x[0] > x[1] { x[0] + x[1] + 2.0 * gamma } else { 1.0 })
-        .falling()
-        .named("heel strike")
-}
-
-/// The modes of one step: walking, and halted after the first heel strike (so the return map is one jump).
-#[derive(Clone, Copy, Debug)]
-enum Phase {
-    Stance(CompassGait),
-    Halted,
-}
-
-impl FirstOrderSystem<4, 2> for Phase {
-    type Scalar = f64;
-    const STATES: [&'static str; 4] = <CompassGait as FirstOrderSystem<4, 2>>::STATES;
-    const INPUTS: [&'static str; 2] = <CompassGait as FirstOrderSystem<4, 2>>::INPUTS;
-
-    fn rhs(&self, t: f64, x: &Vector4<f64>, u: &Vector2<f64>) -> Result<Vector4<f64>, DynamicsError> {
-        match self {
-            Self::Stance(walker) => walker.rhs(t, x, u),
-            Self::Halted => Ok(Vector4::zeros()),
-        }
-    }
-}
-
-fn tight() -> DormandPrince<f64> {
-    DormandPrince::with_tolerances(1e-13, 1e-13)
-}
-
-/// The state just after heel strike from the reduced coordinates z = (θ_s, θ̇_ns, θ̇_s): θ_ns = −2γ − θ_s.
-fn on_guard(z: &Vector3<f64>) -> Vector4<f64> {
-    Vector4::new(-2.0 * GAMMA - z[0], z[0], z[1], z[2])
-}
-
-/// The Poincaré return map: from just after one heel strike to just after the next, with the step's duration.
-fn return_map(walker: &CompassGait, z: &Vector3<f64>) -> Result<(Vector3<f64>, f64), String> {
-    let step = HybridSystem::new([Phase::Stance(*walker), Phase::Halted]).transition(Transition::new(
-        0,
-        1,
-        heel_strike_guard(GAMMA),
-        HeelStrike { free: free_walker(walker) },
-    ));
-    let solution = step.integrate(&tight(), (0.0, 3.0), 0, on_guard(z), ZeroInput).map_err(|e| e.to_string())?;
-    let jump = solution.jumps.first().ok_or("no heel strike within 3 s: the walker fell")?;
-    Ok((Vector3::new(jump.after[1], jump.after[2], jump.after[3]), jump.t))
-}
-
-fn free_walker(w: &CompassGait) -> FreeWalker {
-    FreeWalker { m: w.m, mh: w.mh, a: w.a, b: w.b, g: w.g }
-}
-
-/// The Jacobian of the return map by central differences.
-fn return_jacobian(walker: &CompassGait, z: &Vector3<f64>) -> Matrix3<f64> {
-    let h = 1e-6;
-    let mut jac = Matrix3::zeros();
-    for k in 0..3 {
-        let mut dz = Vector3::zeros();
-        dz[k] = h;
-        let (plus, minus) = (return_map(walker, &(z + dz)).unwrap().0, return_map(walker, &(z - dz)).unwrap().0);
-        jac.set_column(k, &((plus - minus) / (2.0 * h)));
-    }
-    jac
-}
-
-/// Newton's method on P(z) − z = 0 from `z`, to a residual below 1e-11 rad or rad/s.
-fn periodic_gait(walker: &CompassGait, mut z: Vector3<f64>) -> (Vector3<f64>, f64) {
-    for _ in 0..20 {
-        let residual = return_map(walker, &z).unwrap().0 - z;
-        if residual.amax() < 1e-11 {
-            return (z, residual.amax());
-        }
-        let jac = return_jacobian(walker, &z) - Matrix3::identity();
-        z -= jac.lu().solve(&residual).unwrap();
-    }
-    panic!("Newton's method did not converge from {z}");
-}
-
-/// The fixed point just after heel strike reported by Goswami, Thuilot and Espiau (1998, Autonomous Robots 4, the
-/// same walker and slope): (θ_ns, θ_s, θ̇_ns, θ̇_s) = (−0.3234, 0.2187, −0.3772, −1.0918), 4 digits.
-const PUBLISHED: [f64; 4] = [-0.3234, 0.2187, -0.3772, -1.0918];
 
 #[test]
 fn the_stance_phase_is_the_papers() {
@@ -223,7 +71,7 @@ fn the_derived_impact_is_the_papers_angular_momentum_balance() {
 fn the_periodic_gait_is_a_stable_fixed_point_of_the_return_map() {
     let w = CompassGait::new();
     let guess = Vector3::new(PUBLISHED[1], PUBLISHED[2], PUBLISHED[3]);
-    let (z, residual) = periodic_gait(&w, guess);
+    let (z, residual) = periodic_gait(&w, guess).unwrap();
     let (image, period) = return_map(&w, &z).unwrap();
     let residual_again = (image - z).amax();
     println!(
@@ -240,7 +88,7 @@ fn the_periodic_gait_is_a_stable_fixed_point_of_the_return_map() {
     for (k, (&ours, &theirs)) in x.iter().zip(PUBLISHED.iter()).enumerate() {
         assert!((ours - theirs).abs() < 1e-3, "component {k}: {ours} vs {theirs}");
     }
-    let eigenvalues = return_jacobian(&w, &z).complex_eigenvalues();
+    let eigenvalues = return_jacobian(&w, &z).unwrap().complex_eigenvalues();
     println!("eigenvalues of the return map: {eigenvalues:?}");
     for e in &eigenvalues {
         assert!(e.norm() < 1.0, "unstable mode {e}");
@@ -265,7 +113,7 @@ fn energy_is_kept_in_stance_and_lost_at_impact_as_the_velocity_jump_says() {
     let free = free_walker(&w);
     let strike = HeelStrike { free };
     let walk = HybridSystem::new([w]).transition(Transition::new(0, 0, heel_strike_guard(GAMMA), HeelStrike { free }));
-    let (z, _) = periodic_gait(&w, Vector3::new(PUBLISHED[1], PUBLISHED[2], PUBLISHED[3]));
+    let (z, _) = periodic_gait(&w, Vector3::new(PUBLISHED[1], PUBLISHED[2], PUBLISHED[3])).unwrap();
     // Start off the cycle, so that the impacts differ from step to step.
     let x0 = on_guard(&(z + Vector3::new(0.005, 0.02, -0.03)));
     let solution = walk.integrate(&tight(), (0.0, 8.0), 0, x0, ZeroInput).unwrap();
@@ -303,7 +151,7 @@ fn energy_is_kept_in_stance_and_lost_at_impact_as_the_velocity_jump_says() {
     }
     // On the periodic gait the impact takes exactly the potential energy of one step down the slope.
     let x = on_guard(&z);
-    let before = return_map_before(&w, &x);
+    let before = one_step(&w, &x).unwrap().jumps[0].before;
     let (q, qd) = CompassGait::split_state(&before);
     let after = strike.reset(0.0, &before).unwrap();
     let (q_after, qd_after) = CompassGait::split_state(&after);
@@ -318,15 +166,4 @@ fn energy_is_kept_in_stance_and_lost_at_impact_as_the_velocity_jump_says() {
     let trailing_foot_vy = qd[1] + l * qf[2].sin() * qd[2];
     println!("the trailing foot leaves the ground at {trailing_foot_vy:.6} m/s");
     assert!(trailing_foot_vy > 0.0, "the trailing foot would be pushed into the ground: {trailing_foot_vy}");
-}
-
-/// The state just before the heel strike that ends the step starting at `x`.
-fn return_map_before(walker: &CompassGait, x: &Vector4<f64>) -> Vector4<f64> {
-    let step = HybridSystem::new([Phase::Stance(*walker), Phase::Halted]).transition(Transition::new(
-        0,
-        1,
-        heel_strike_guard(GAMMA),
-        HeelStrike { free: free_walker(walker) },
-    ));
-    step.integrate(&tight(), (0.0, 3.0), 0, *x, ZeroInput).unwrap().jumps[0].before
 }
