@@ -61,8 +61,8 @@ const FLOWN_OFF: usize = 2;
 /// The contact's multiplier λ on the circle at state `x`; the contact force is 2λ (x, y).
 fn multiplier(held: &Held, x: &SVector<f64, 4>) -> f64 {
     let (q, qd) = Held::split_state(x);
-    // The solve fails only off the circle's centre-free region (J = 0 at the origin) or for a non-finite state, never
-    // on a slide; NaN there stops the integration with a non-finite error rather than a false release.
+    // The solve fails only where the flow's own does (a non-finite state, or J = 0 at the centre), and there the
+    // integration stops with that error; the NaN only keeps this guard from counting a crossing meanwhile.
     held.constrained_dynamics(0.0, &q, &qd, &Vector2::zeros()).map_or(f64::NAN, |a| a.lambda[0])
 }
 
