@@ -50,8 +50,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("step: {period:.6} s, {length:.6} m, mean speed {:.6} m/s", length / period);
     println!("heel strike loses {lost:.6} J; one step down the slope releases {:.6} J", weight * length * GAMMA.sin());
     let strike = HeelStrike { free: free_walker(&walker) };
-    let (_, before, after) = strike.impact(&jump.before)?;
-    println!("  hip speed {:.6} → {:.6} m/s", before.fixed_rows::<2>(0).norm(), after.fixed_rows::<2>(0).norm());
+    let impact = strike.impact(&jump.before)?;
+    println!("  the hip at ({:.6}, {:.6}) m from the stance foot at heel strike", impact.q[0], impact.q[1]);
+    println!(
+        "  hip speed {:.6} → {:.6} m/s",
+        impact.before.fixed_rows::<2>(0).norm(),
+        impact.after.fixed_rows::<2>(0).norm()
+    );
 
     // On the periodic gait every step is the same arc with the legs' roles swapped, so one step holds the cycle.
     let samples = 400;
@@ -66,13 +71,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         x[1], jump.before[1], x[0], jump.before[0]
     );
 
+    let fastest = cycle.swing.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
+    let slowest = cycle.stance.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
+    println!("  the swing leg peaks at {fastest:.4} rad/s, the stance leg slows to {:.4} rad/s", -slowest);
+
     #[cfg(feature = "plot")]
     pictures::draw(&cycle)?;
     #[cfg(not(feature = "plot"))]
-    {
-        let _ = cycle;
-        println!("\nno picture: run with `--features plot` to draw the limit cycle");
-    }
+    println!("\nno picture: run with `--features plot` to draw the limit cycle");
     Ok(())
 }
 

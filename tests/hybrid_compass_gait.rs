@@ -13,8 +13,8 @@
 mod compass_gait;
 
 use compass_gait::{
-    CompassGait, GAMMA, HeelStrike, PUBLISHED, free_walker, heel_strike_guard, on_guard, one_step, periodic_gait,
-    return_jacobian, return_map, tight,
+    CompassGait, FreeImpact, GAMMA, HeelStrike, PUBLISHED, free_walker, heel_strike_guard, on_guard, one_step,
+    periodic_gait, return_jacobian, return_map, tight,
 };
 use lagrange::nalgebra::{Matrix2, Vector2, Vector3, Vector4};
 use lagrange::prelude::*;
@@ -138,7 +138,7 @@ fn energy_is_kept_in_stance_and_lost_at_impact_as_the_velocity_jump_says() {
         let (q_after, qd_after) = CompassGait::split_state(&jump.after);
         let lost = w.kinetic_energy(&q, &qd) - w.kinetic_energy(&q_after, &qd_after);
         // Carnot: a plastic impact loses ½ Δq̇ᵀ M Δq̇ of the free walker's velocity jump.
-        let (qf, before, after) = strike.impact(&jump.before).unwrap();
+        let FreeImpact { q: qf, before, after } = strike.impact(&jump.before).unwrap();
         let jump_velocity = after - before;
         let carnot = 0.5 * (jump_velocity.transpose() * free.mass_matrix(&qf) * jump_velocity)[0];
         assert!(lost > 0.0 && (lost - carnot).abs() < 1e-12 * carnot, "{lost} vs {carnot}");
@@ -161,7 +161,7 @@ fn energy_is_kept_in_stance_and_lost_at_impact_as_the_velocity_jump_says() {
     println!("impact loss {lost:.9} J, potential energy of one step down the slope {descent:.9} J (step {step:.6} m)");
     assert!((lost - descent).abs() < 1e-9 * descent, "{lost} vs {descent}");
     // The new stance foot stops and the old one lifts off: its velocity after the impact points up.
-    let (qf, _, qd) = strike.impact(&before).unwrap();
+    let FreeImpact { q: qf, after: qd, .. } = strike.impact(&before).unwrap();
     let l = w.a + w.b;
     let trailing_foot_vy = qd[1] + l * qf[2].sin() * qd[2];
     println!("the trailing foot leaves the ground at {trailing_foot_vy:.6} m/s");

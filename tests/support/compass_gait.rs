@@ -59,22 +59,33 @@ pub(crate) struct HeelStrike {
     pub(crate) free: FreeWalker,
 }
 
+/// The heel strike seen by the free-hip model: its coordinates and its velocities just before and after.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct FreeImpact {
+    /// The coordinates (x_h, y_h, θ₁, θ₂), the stance foot at the origin.
+    pub(crate) q: Vector4<f64>,
+    /// The velocities just before the impact.
+    pub(crate) before: Vector4<f64>,
+    /// The velocities just after it.
+    pub(crate) after: Vector4<f64>,
+}
+
 impl HeelStrike {
     /// The free walker's velocities just before and after the impact at the stance state `x`, and its coordinates.
-    pub(crate) fn impact(&self, x: &Vector4<f64>) -> Result<(Vector4<f64>, Vector4<f64>, Vector4<f64>), DynamicsError> {
+    pub(crate) fn impact(&self, x: &Vector4<f64>) -> Result<FreeImpact, DynamicsError> {
         let (th_ns, th_s, w_ns, w_s) = (x[0], x[1], x[2], x[3]);
         let l = self.free.a + self.free.b;
         // The stance foot at the origin: the hip at l (−sin θ_s, cos θ_s), moving with the stance leg.
         let q = Vector4::new(-l * th_s.sin(), l * th_s.cos(), th_s, th_ns);
         let before = Vector4::new(-l * th_s.cos() * w_s, -l * th_s.sin() * w_s, w_s, w_ns);
         let after = impact_velocity(&self.free, &self.free, 0.0, &q, &before)?.qd;
-        Ok((q, before, after))
+        Ok(FreeImpact { q, before, after })
     }
 }
 
 impl ResetMap<f64, 4> for HeelStrike {
     fn reset(&self, _t: f64, x: &Vector4<f64>) -> Result<Vector4<f64>, DynamicsError> {
-        let (_, _, after) = self.impact(x)?;
+        let after = self.impact(x)?.after;
         // The old swing leg (th2) is the new stance leg; the old stance leg (th1) swings.
         Ok(Vector4::new(x[1], x[0], after[2], after[3]))
     }
