@@ -4,7 +4,8 @@
 //! applies the plastic impact derived by `impact_velocity` on a model with the hip position free, checked against
 //! the paper's matrices Q⁻ q̇⁻ = Q⁺ q̇⁺ written out here. The periodic gait is the fixed point of the Poincaré
 //! return map, found by Newton's method with a finite-difference Jacobian, for m = 5 kg, m_H = 10 kg,
-//! a = b = 0.5 m, γ = 3°; its eigenvalues lie inside the unit circle. Energy is conserved within each stance phase,
+//! a = b = 0.5 m, γ = 3°, equal to the published one to its 4 digits (with g = 9.8 m/s²); its eigenvalues lie
+//! inside the unit circle. Energy is conserved within each stance phase,
 //! each impact loses exactly the kinetic energy of the jump in velocity (Carnot's theorem), and on the periodic gait
 //! that loss is the potential energy of one step down the slope.
 //!
@@ -83,10 +84,17 @@ fn the_periodic_gait_is_a_stable_fixed_point_of_the_return_map() {
     );
     println!("step period {period:.6} s; residual {residual:e}, again {residual_again:e}");
     assert!(residual < 1e-10 && residual_again < 1e-10, "{residual:e}, {residual_again:e}");
-    // The published fixed point, to its 4 digits.
+    // The published fixed point to 1e-3 with g = 9.81 m/s²; with g = 9.8 m/s², which scales the rates by
+    // √(9.8/9.81) and leaves the angles, to the rounding of its 4 digits.
     let x = on_guard(&z);
     for (k, (&ours, &theirs)) in x.iter().zip(PUBLISHED.iter()).enumerate() {
         assert!((ours - theirs).abs() < 1e-3, "component {k}: {ours} vs {theirs}");
+    }
+    let w98 = CompassGait { g: 9.8, ..w };
+    let x98 = on_guard(&periodic_gait(&w98, z).unwrap().0);
+    println!("with g = 9.8: ({:.6}, {:.6}, {:.6}, {:.6})", x98[0], x98[1], x98[2], x98[3]);
+    for (k, (&ours, &theirs)) in x98.iter().zip(PUBLISHED.iter()).enumerate() {
+        assert!((ours - theirs).abs() < 5.1e-5, "g = 9.8, component {k}: {ours} vs {theirs}");
     }
     let eigenvalues = return_jacobian(&w, &z).unwrap().complex_eigenvalues();
     println!("eigenvalues of the return map: {eigenvalues:?}");

@@ -196,6 +196,8 @@ pub(crate) fn periodic_gait(walker: &CompassGait, mut z: Vector3<f64>) -> Result
     Err(format!("Newton's method did not converge, the last iterate {z}"))
 }
 
-/// The fixed point just after heel strike reported by Goswami, Thuilot and Espiau (1998, Autonomous Robots 4, the
-/// same walker and slope): (θ_ns, θ_s, θ̇_ns, θ̇_s) = (−0.3234, 0.2187, −0.3772, −1.0918), 4 digits.
+/// The fixed point just after heel strike quoted for this walker and slope in the compass-gait literature
+/// (Goswami, Thuilot and Espiau, IJRR 17, 1998; Goswami, Espiau and Keramane, Autonomous Robots 4, 1997; cited
+/// from memory, not re-read here): (θ_ns, θ_s, θ̇_ns, θ̇_s) = (−0.3234, 0.2187, −0.3772, −1.0918), 4 digits. Our
+/// gait matches all four to their rounding with g = 9.8 m/s², which suggests the value of g used there.
 pub(crate) const PUBLISHED: [f64; 4] = [-0.3234, 0.2187, -0.3772, -1.0918];
