@@ -30,7 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         x[0], x[1], x[2], x[3]
     );
     println!(
-        "  published (Goswami et al.)                 = ({:.4}, {:.4}, {:.4}, {:.4})",
+        "  published (Goswami et al., g = 9.8 m/s²)   = ({:.4}, {:.4}, {:.4}, {:.4})",
         PUBLISHED[0], PUBLISHED[1], PUBLISHED[2], PUBLISHED[3]
     );
     println!("  residual of the return map {residual:.1e}");

@@ -175,3 +175,18 @@ fn energy_is_kept_in_stance_and_lost_at_impact_as_the_velocity_jump_says() {
     println!("the trailing foot leaves the ground at {trailing_foot_vy:.6} m/s");
     assert!(trailing_foot_vy > 0.0, "the trailing foot would be pushed into the ground: {trailing_foot_vy}");
 }
+
+#[test]
+fn a_walker_too_slow_to_vault_its_stance_leg_falls_back_and_the_map_says_so() {
+    let w = CompassGait::new();
+    // A fifth of the gait's stance rate cannot carry the hip over the stance foot: it falls back, never striking.
+    let (z, _) = periodic_gait(&w, Vector3::new(PUBLISHED[1], PUBLISHED[2], PUBLISHED[3])).unwrap();
+    let slow = Vector3::new(z[0], z[1], 0.2 * z[2]);
+    let error = return_map(&w, &slow).unwrap_err();
+    assert!(error.contains("the walker fell"), "{error}");
+    let fall = tight().integrate_free(&w, (0.0, 1.0), on_guard(&slow)).unwrap();
+    let lowest = fall.states.iter().map(|x| x[1]).fold(f64::INFINITY, f64::min);
+    assert!(lowest > 0.0 && fall.final_state().unwrap()[1] > z[0], "the hip never passes over the foot: {lowest}");
+    // Newton's method from there reports an error rather than a false gait.
+    assert!(periodic_gait(&w, slow).is_err());
+}
