@@ -99,6 +99,21 @@ impl OpCount {
     }
 }
 
+/// The counts of two pieces of code run one after the other, such as a function that calls another.
+impl std::ops::Add for OpCount {
+    type Output = OpCount;
+
+    fn add(self, other: OpCount) -> OpCount {
+        OpCount {
+            add: self.add + other.add,
+            mul: self.mul + other.mul,
+            div: self.div + other.div,
+            neg: self.neg + other.neg,
+            calls: self.calls + other.calls,
+        }
+    }
+}
+
 impl Program {
     /// The node of an id.
     #[must_use]

@@ -142,6 +142,9 @@ pub(crate) fn emit(
     let arguments = reserved();
     let shared = SharedEmission::new(&program, &all_uses, krate, &arguments, &name_of);
     let loads = Loads { krate, arguments: &[], load: &load };
+    // The composed functions of `emit_system` call these, so their counts add these.
+    let lagrangian_counts: Vec<(&'static str, OpCount)> =
+        uses.iter().map(|(f, outputs)| (f.name(), program.count(outputs))).collect();
     let extension = super::emit_system::emit_system(
         pool,
         model,
@@ -149,7 +152,13 @@ pub(crate) fn emit(
         variables,
         krate,
         &plan,
-        super::emit_system::Shared { program: &program, emission: &shared, loads: &loads, outputs: &planned },
+        super::emit_system::Shared {
+            program: &program,
+            emission: &shared,
+            loads: &loads,
+            outputs: &planned,
+            lagrangian_counts: &lagrangian_counts,
+        },
     );
     // A time-varying system takes the time first in every method; bodies that do not read it silence it.
     let t = arg("t");

@@ -16,7 +16,7 @@
 //! [`Constrained`]: https://docs.rs/lagrange-runtime
 
 use proc_macro2::{Group, Ident, TokenStream};
-use quote::quote;
+use quote::{ToTokens, quote};
 
 use super::check::Model;
 use super::system::System;
@@ -70,15 +70,17 @@ pub(super) fn plan(pool: &Pool, system: &System) -> Plan {
     match &system.constraints {
         None => {
             let analysis = system.analysis.as_ref().expect("a system without constraints has its analysis");
-            plan.add(G::Residual, analysis.residual.iter().cloned());
-            let jacobians = mass()
-                .chain(analysis.position.iter().flatten().cloned())
-                .chain(analysis.velocity.iter().flatten().cloned())
-                .chain(analysis.input.iter().flatten().cloned());
+            // The residual, the momenta and the Lagrangian are calls to other functions (see `Composed`); the
+            // residual's Jacobians and the momentum map take M from `mass_matrix`, so only the rest is planned.
+            let jacobians = analysis
+                .position
+                .iter()
+                .flatten()
+                .chain(analysis.velocity.iter().flatten())
+                .chain(analysis.input.iter().flatten())
+                .cloned();
             plan.add(G::ResidualJacobians, jacobians);
-            plan.add(G::Momenta, analysis.momenta.iter().cloned());
-            plan.add(G::MomentumMap, mass().chain(analysis.momentum_offset.iter().cloned()));
-            plan.add(G::Lagrangian, [analysis.lagrangian.clone()]);
+            plan.add(G::MomentumMap, analysis.momentum_offset.iter().cloned());
             plan.add(G::CanonicalForce, analysis.canonical_force.iter().cloned());
             plan.add(G::MomentumJacobian, analysis.momentum_jacobian.iter().flatten().cloned());
             let force_jacobians =
@@ -112,6 +114,8 @@ pub(super) struct Shared<'a> {
     pub loads: &'a Loads<'a>,
     /// The outputs of the planned functions, as [`Plan::build`] returned them.
     pub outputs: &'a [Vec<NodeId>],
+    /// The operation counts of the Lagrangian trait's functions, which the composed functions call.
+    pub lagrangian_counts: &'a [(&'static str, OpCount)],
 }
 
 /// What every function of one system shares.
@@ -205,12 +209,7 @@ pub(super) fn emit_system(
     shared: Shared<'_>,
 ) -> Emitted {
     let coordinates: Vec<&str> = variables.coordinates().collect();
-    let counts: Vec<(&'static str, OpCount)> = plan
-        .functions
-        .iter()
-        .zip(shared.outputs)
-        .map(|(f, ids)| (f.function.name(), shared.program.count(ids)))
-        .collect();
+    let counts = composed_counts(plan, &shared, system);
     let e = Emitter { krate, variables, plan, shared };
     let private = e.private();
     let name = &model.decl.name;
@@ -224,10 +223,18 @@ pub(super) fn emit_system(
     // Every planned function of a trait, its signature from the table and its body from the shared program.
     let functions = |list: &[Generated]| -> TokenStream {
         let items = list.iter().filter_map(|&f| {
+            if let Some(composed) = Composed::of(f) {
+                let signature = signature(f, &private, dims, false, true);
+                let block = composed.body(&private, dims, derived.time_varying);
+                return Some(quote!(#[inline] #signature #block));
+            }
             let body = e.body(f)?;
             let signature = signature(f, &private, dims, false, true);
             let block = match f {
                 Generated::ConstrainedDynamics => constrained_body(&private, dims, body, &coordinate_list),
+                Generated::MomentumMap | Generated::ResidualJacobians => {
+                    with_mass_matrix(f, &private, dims, derived.time_varying, body)
+                }
                 _ => {
                     let value = f.shape().construct(&private, dims, &body.values);
                     body.block(TokenStream::new(), value)
@@ -395,4 +402,167 @@ fn first_order_system(e: &Emitter<'_>, model: &Model<'_>, system: &System) -> To
         #private::Ok(#private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#qd[#indices],)* #(#qdd[#indices],)*]])))
     };
     crate::emit::first_order_system(&private, name, (nx, nu), (&state_names, &input_names), Some(body))
+}
+
+/// A function of the linearisation or the Hamiltonian picture written as calls to the `Lagrangian` and `Actuated`
+/// functions it equals, so that its body is a few lines instead of its own straight-line program: each of these
+/// repeats a program the core already emits, and a crate that never calls it would still type-check and
+/// borrow-check that program (generic functions are only code-generated where used, but always checked).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Composed {
+    /// r = M q̈ + b − Q, from `mass_matrix_and_bias` and `generalized_force`.
+    Residual,
+    /// p = M q̇ + a, from `momentum_map`.
+    Momenta,
+    /// L = T − V, from `kinetic_energy` and `potential_energy`.
+    Lagrangian,
+}
+
+impl Composed {
+    /// The composition of a function, if it is written as one.
+    fn of(f: Generated) -> Option<Composed> {
+        match f {
+            Generated::Residual => Some(Composed::Residual),
+            Generated::Momenta => Some(Composed::Momenta),
+            Generated::Lagrangian => Some(Composed::Lagrangian),
+            _ => None,
+        }
+    }
+
+    /// The body: the calls, and the few vector operations that join their results.
+    fn body(self, private: &TokenStream, dims: Dims, time_varying: bool) -> Group {
+        let Dims { n, nu, .. } = dims;
+        let nx = 2 * n;
+        let (t, q, qd, qdd, u) = (Arg::Time.ident(), Arg::Q.ident(), Arg::Qd.ident(), Arg::Qdd.ident(), Arg::U.ident());
+        let (mass, bias, offset) = (Local::Mass.ident(), Local::Bias.ident(), Local::Offset.ident());
+        let core = |function: &str, args: TokenStream| lagrangian_call(private, n, time_varying, function, args);
+        let body = match self {
+            Composed::Residual => {
+                let mass_and_bias = core("mass_matrix_and_bias", quote!(#q, #qd));
+                quote! {
+                    let (#mass, #bias) = #mass_and_bias;
+                    #mass * #qdd + #bias
+                        - <Self as #private::Actuated<#n, #nx, #nu>>::generalized_force(self, #t, #q, #qd, #u)
+                }
+            }
+            Composed::Momenta => quote! {
+                let (#mass, #offset) = <Self as #private::Hamiltonian<#n, #nx, #nu>>::momentum_map(self, #t, #q);
+                #mass * #qd + #offset
+            },
+            Composed::Lagrangian => {
+                let (kinetic, potential) = (core("kinetic_energy", quote!(#q, #qd)), core("potential_energy", quote!(#q)));
+                let silence = (!time_varying).then(|| quote!(let _ = #t;));
+                quote! {
+                    #silence
+                    #kinetic - #potential
+                }
+            }
+        };
+        Group::new(proc_macro2::Delimiter::Brace, body)
+    }
+
+    /// The operation count of the body: the functions it calls and the operations joining them.
+    fn count(self, n: usize, called: impl Fn(&str) -> OpCount) -> OpCount {
+        // M v for an N-vector v: N² products and N (N − 1) sums.
+        let product = OpCount { mul: n * n, add: n * (n - 1), ..OpCount::default() };
+        match self {
+            Composed::Residual => {
+                called("mass_matrix_and_bias")
+                    + called("generalized_force")
+                    + product
+                    + OpCount { add: 2 * n, ..OpCount::default() }
+            }
+            Composed::Momenta => called("momentum_map") + product + OpCount { add: n, ..OpCount::default() },
+            Composed::Lagrangian => {
+                called("kinetic_energy") + called("potential_energy") + OpCount { add: 1, ..OpCount::default() }
+            }
+        }
+    }
+}
+
+/// `<Self as Lagrangian<N>>::function(self, args)`, or the `TimeVaryingLagrangian` call with the time first.
+fn lagrangian_call(
+    private: &TokenStream,
+    n: usize,
+    time_varying: bool,
+    function: &str,
+    args: TokenStream,
+) -> TokenStream {
+    let function = proc_macro2::Ident::new(function, proc_macro2::Span::call_site());
+    if time_varying {
+        let t = Arg::Time.ident();
+        quote!(<Self as #private::TimeVaryingLagrangian<#n>>::#function(self, #t, #args))
+    } else {
+        quote!(<Self as #private::Lagrangian<#n>>::#function(self, #args))
+    }
+}
+
+/// The body of the momentum map or of the residual's Jacobians: the planned outputs from the program and M from
+/// a call to `mass_matrix`, which the core emits anyway.
+fn with_mass_matrix(f: Generated, private: &TokenStream, dims: Dims, time_varying: bool, body: Body) -> Group {
+    let n = dims.n;
+    let mass = lagrangian_call(private, n, time_varying, "mass_matrix", Arg::Q.ident().into_token_stream());
+    let tail = if f == Generated::MomentumMap {
+        let offset = vector(private, &body.values);
+        quote!((#mass, #offset))
+    } else {
+        let (position, rest) = body.values.split_at(n * n);
+        let (velocity, input) = rest.split_at(n * n);
+        let (position, velocity, input) =
+            (matrix(private, n, n, position), matrix(private, n, n, velocity), matrix(private, n, dims.nu, input));
+        quote!(#private::ResidualJacobians { mass: #mass, position: #position, velocity: #velocity, input: #input })
+    };
+    body.block(TokenStream::new(), tail)
+}
+
+/// The operation counts of the functions emitted here, in the order of their traits: the planned ones from the
+/// program (with the `mass_matrix` call of [`with_mass_matrix`]), the composed ones from what they call.
+fn composed_counts(plan: &Plan, shared: &Shared<'_>, system: &System) -> Vec<(&'static str, OpCount)> {
+    use Generated as G;
+    let n = system.derived.n;
+    let planned = |f: Generated| -> Option<OpCount> {
+        let k = plan.functions.iter().position(|p| p.function == f)?;
+        Some(shared.program.count(&shared.outputs[k]))
+    };
+    let core = |name: &str| -> OpCount {
+        shared.lagrangian_counts.iter().find(|(f, _)| *f == name).map(|(_, c)| *c).unwrap_or_default()
+    };
+    let mass = core("mass_matrix");
+    let called = |name: &str| -> OpCount {
+        match name {
+            "generalized_force" => planned(G::GeneralizedForce).unwrap_or_default(),
+            "momentum_map" => planned(G::MomentumMap).unwrap_or_default() + mass,
+            other => core(other),
+        }
+    };
+    let order = [
+        G::GeneralizedForce,
+        G::InputMatrix,
+        G::UnactuatedForce,
+        G::ExplicitMomentumRate,
+        G::ContactGap,
+        G::ContactJacobian,
+        G::Residual,
+        G::ResidualJacobians,
+        G::Momenta,
+        G::MomentumMap,
+        G::Lagrangian,
+        G::CanonicalForce,
+        G::MomentumJacobian,
+        G::CanonicalForceJacobians,
+    ];
+    let unconstrained = system.constraints.is_none();
+    order
+        .into_iter()
+        .chain(Generated::CONSTRAINED)
+        .filter_map(|f| {
+            let count = match (Composed::of(f), planned(f)) {
+                (Some(c), _) if unconstrained => c.count(n, called),
+                (None, Some(count)) if matches!(f, G::MomentumMap | G::ResidualJacobians) => count + mass,
+                (None, Some(count)) => count,
+                _ => return None,
+            };
+            Some((f.name(), count))
+        })
+        .collect()
 }

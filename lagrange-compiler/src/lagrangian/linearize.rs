@@ -12,22 +12,17 @@ use super::forces::Forces;
 use super::mechanics::Derived;
 use crate::symbolic::{Pool, Series, SymError, Var};
 
-/// The residual of the equations of motion, its partial derivatives and the Hamiltonian quantities.
+/// The partial derivatives of the residual of the equations of motion and the Hamiltonian quantities. The
+/// residual r itself, the momenta p and L are emitted as calls to M, b, T and V, so they are not kept.
 pub(crate) struct Analysis {
-    /// r = M q̈ + b − Q.
-    pub residual: Vec<Series>,
     /// ∂r/∂q, by rows.
     pub position: Vec<Vec<Series>>,
     /// ∂r/∂q̇, by rows.
     pub velocity: Vec<Vec<Series>>,
     /// ∂r/∂u = −B, by rows.
     pub input: Vec<Vec<Series>>,
-    /// p = ∂L/∂q̇.
-    pub momenta: Vec<Series>,
     /// a = ∂T₁/∂q̇, the momenta at rest.
     pub momentum_offset: Vec<Series>,
-    /// L = T − V.
-    pub lagrangian: Series,
     /// ṗ = ∂L/∂q − ∂R/∂q̇ + Q.
     pub canonical_force: Vec<Series>,
     /// ∂p/∂q at fixed q̇, by rows, for the Newton iteration of variational integrators.
@@ -82,13 +77,10 @@ pub(super) fn derive(pool: &mut Pool, derived: &Derived, forces: &Forces) -> Res
     let force_position = partials(pool, &canonical_force, Var::Coord)?;
     let force_velocity = partials(pool, &canonical_force, Var::Vel)?;
     Ok(Analysis {
-        residual,
         position,
         velocity,
         input,
-        momenta,
         momentum_offset,
-        lagrangian,
         canonical_force,
         momentum_jacobian,
         force_position,

@@ -141,12 +141,25 @@ pub(super) enum Local {
     Rhs,
     /// The multipliers of the saddle-point system.
     Lambda,
+    /// The bias b of a composed function's call to `mass_matrix_and_bias`.
+    Bias,
+    /// The momenta at rest a of a composed function's call to `momentum_map`.
+    Offset,
 }
 
 impl Local {
     /// Every fixed local.
-    pub(super) const ALL: [Local; 7] =
-        [Local::Resolution, Local::Solved, Local::Mass, Local::Jacobian, Local::Force, Local::Rhs, Local::Lambda];
+    pub(super) const ALL: [Local; 9] = [
+        Local::Resolution,
+        Local::Solved,
+        Local::Mass,
+        Local::Jacobian,
+        Local::Force,
+        Local::Rhs,
+        Local::Lambda,
+        Local::Bias,
+        Local::Offset,
+    ];
 
     /// The local's name before the prefix of every generated local.
     pub(super) fn name(self) -> &'static str {
@@ -158,6 +171,8 @@ impl Local {
             Local::Force => "force",
             Local::Rhs => "rhs",
             Local::Lambda => "lambda",
+            Local::Bias => "bias",
+            Local::Offset => "offset",
         }
     }
 
