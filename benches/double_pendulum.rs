@@ -24,8 +24,10 @@ fn bench(c: &mut Criterion) {
     group.bench_function("generated", |b| {
         b.iter(|| generated.forward_dynamics(black_box(&q), black_box(&qd), black_box(&tau)).unwrap())
     });
-    group.bench_function("hand-written, closed-form solve", |b| {
-        b.iter(|| handwritten::forward_dynamics(black_box(&p), black_box(&q), black_box(&qd), black_box(&tau)))
+    group.bench_function("hand-written, Cramer's rule with a determinant test", |b| {
+        b.iter(|| {
+            handwritten::forward_dynamics_checked(black_box(&p), black_box(&q), black_box(&qd), black_box(&tau)).unwrap()
+        })
     });
     group.bench_function("hand-written, nalgebra Cholesky", |b| {
         b.iter(|| handwritten::forward_dynamics_nalgebra(black_box(&p), black_box(&q), black_box(&qd), black_box(&tau)))

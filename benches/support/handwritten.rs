@@ -1,6 +1,6 @@
 //! The double pendulum with absolute angles written by hand, the way a careful person writes it: each sine and
 //! cosine computed once, cos(q1 − q2) and sin(q1 − q2) by the angle-difference formulas, and the 2x2 system solved
-//! in closed form. The benchmark's reference; `tests/handwritten_reference.rs` checks it against generated code.
+//! in closed form by Cramer's rule after a determinant test. The benchmark's reference; `tests/handwritten_reference.rs` checks it against generated code.
 
 #![allow(dead_code, unreachable_pub, missing_docs)]
 
@@ -47,9 +47,16 @@ pub fn gravity(p: &Params, q: &Vector2<f64>) -> Vector2<f64> {
     Vector2::new((p.m1 + p.m2) * p.g * p.l1 * q[0].sin(), p.m2 * p.g * p.l2 * q[1].sin())
 }
 
-/// Forward dynamics with the 2x2 solve in closed form (Cramer's rule).
+/// Forward dynamics as a careful engineer writes it: each sine and cosine once, the 2x2 system by Cramer's rule
+/// with one division, and a determinant test, so that a mass matrix singular to working precision (or a NaN, which
+/// fails the comparison) is `None` rather than a quotient of garbage. The benchmark's bar for generated code.
 #[inline]
-pub fn forward_dynamics(p: &Params, q: &Vector2<f64>, qd: &Vector2<f64>, tau: &Vector2<f64>) -> Vector2<f64> {
+pub fn forward_dynamics_checked(
+    p: &Params,
+    q: &Vector2<f64>,
+    qd: &Vector2<f64>,
+    tau: &Vector2<f64>,
+) -> Option<Vector2<f64>> {
     let (s1, c1) = q[0].sin_cos();
     let (s2, c2) = q[1].sin_cos();
     let c12 = c1 * c2 + s1 * s2;
@@ -61,7 +68,18 @@ pub fn forward_dynamics(p: &Params, q: &Vector2<f64>, qd: &Vector2<f64>, tau: &V
     let r1 = tau[0] - (a * s12 * qd[1] * qd[1] + (p.m1 + p.m2) * p.g * p.l1 * s1);
     let r2 = tau[1] - (-a * s12 * qd[0] * qd[0] + p.m2 * p.g * p.l2 * s2);
     let det = m11 * m22 - m12 * m12;
-    Vector2::new((r1 * m22 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det)
+    // The same relative resolution as the generated pivot tests, 4·N·ε of m11 m22.
+    if !(det > 8.0 * f64::EPSILON * m11 * m22) {
+        return None;
+    }
+    let inverse = 1.0 / det;
+    Some(Vector2::new((r1 * m22 - m12 * r2) * inverse, (m11 * r2 - m12 * r1) * inverse))
+}
+
+/// [`forward_dynamics_checked`] with a singular mass matrix as NaN, for comparisons that want a plain vector.
+#[inline]
+pub fn forward_dynamics(p: &Params, q: &Vector2<f64>, qd: &Vector2<f64>, tau: &Vector2<f64>) -> Vector2<f64> {
+    forward_dynamics_checked(p, q, qd, tau).unwrap_or_else(|| Vector2::repeat(f64::NAN))
 }
 
 /// Forward dynamics with M and the bias written by hand and the solve left to nalgebra's Cholesky.

@@ -283,8 +283,15 @@ pub(crate) fn inverse_dynamics(program: &mut Program, m: &[Vec<NodeId>], b: &[No
         .collect()
 }
 
-/// Forward dynamics in the program: the unrolled LDLᵀ solve of M q̈ = τ − b, reading the generalized forces as
-/// `Var::Force`. Its outputs are q̈, then the pivots, then M's diagonal, which the emitted pivot tests compare.
+/// Forward dynamics in the program: the solve of M q̈ = τ − b, reading the generalized forces as `Var::Force`, by
+/// Cramer's rule for two coordinates (one division, where the unrolled LDLᵀ needs two in sequence) and by an
+/// unrolled LDLᵀ beyond.
+///
+/// Its outputs are q̈, then for each coordinate k the two sides of its pivot test `left_k > 4·N·ε · right_k`, which
+/// holds for every k exactly when M is positive definite to working precision (NaN fails it): all left sides, then
+/// all right sides. For the LDLᵀ, `left_k` is the pivot d_k and `right_k` is m_kk. For Cramer's rule the first test
+/// is the same (d₀ = m₀₀) and the second is the first multiplied through by d₀ > 0: `det > 4·N·ε · m₀₀ m₁₁`, so the
+/// pivot d₁ = det / m₀₀ (see [`pivot_divisor`]) is only computed when a test fails.
 pub(crate) fn forward_dynamics(program: &mut Program, m: &[Vec<NodeId>], b: &[NodeId]) -> Vec<NodeId> {
     let n = b.len();
     let rhs: Vec<NodeId> = (0..n)
@@ -293,11 +300,41 @@ pub(crate) fn forward_dynamics(program: &mut Program, m: &[Vec<NodeId>], b: &[No
             program.push(Node::Sub(t, b[i]))
         })
         .collect();
+    if n == CRAMER_SIZE {
+        return cramer_solve(program, m, &rhs);
+    }
     let (solution, pivots) = ldl_solve(program, m, &rhs);
     let mut outputs = solution;
     outputs.extend(&pivots);
     outputs.extend((0..n).map(|k| m[k][k]));
     outputs
+}
+
+/// The number of coordinates whose forward dynamics is solved by Cramer's rule.
+pub(crate) const CRAMER_SIZE: usize = 2;
+
+/// The pivot a failed test `k` of [`forward_dynamics`] reports is its left side divided by the left side this
+/// returns, if any: d₁ = det / m₀₀ for Cramer's second test; the LDLᵀ's left sides are the pivots themselves.
+pub(crate) fn pivot_divisor(n: usize, k: usize) -> Option<usize> {
+    (n == CRAMER_SIZE && k == 1).then_some(0)
+}
+
+/// x = M⁻¹ r for a 2 × 2 symmetric `m` by Cramer's rule, with the two sides of the pivot tests of
+/// [`forward_dynamics`]. `m` is given by rows; only its lower triangle is read.
+fn cramer_solve(program: &mut Program, m: &[Vec<NodeId>], r: &[NodeId]) -> Vec<NodeId> {
+    let (m00, m10, m11) = (m[0][0], m[1][0], m[1][1]);
+    let diagonal = program.push(Node::Mul(m00, m11));
+    let square = program.push(Node::Mul(m10, m10));
+    let det = program.push(Node::Sub(diagonal, square));
+    let one = program.constant(1.0);
+    let inverse = program.push(Node::Div(one, det));
+    let (a, c) = (program.push(Node::Mul(m11, r[0])), program.push(Node::Mul(m10, r[1])));
+    let first = program.push(Node::Sub(a, c));
+    let (a, c) = (program.push(Node::Mul(m00, r[1])), program.push(Node::Mul(m10, r[0])));
+    let second = program.push(Node::Sub(a, c));
+    let x0 = program.push(Node::Mul(first, inverse));
+    let x1 = program.push(Node::Mul(second, inverse));
+    vec![x0, x1, m00, det, m00, diagonal]
 }
 
 /// A variable's index.

@@ -283,9 +283,11 @@ pub(crate) fn emit(
 /// The name under which `emit` reports the operation count of M, C and g together, sharing subexpressions.
 pub const JOINT_MASS_CORIOLIS_GRAVITY: &str = "M, C and g together";
 
-/// The body of the unrolled forward dynamics: the inputs checked first, so that a non-finite input is named rather
-/// than the pivot it spoils; each pivot tested inline against the resolution of `check_pivot`, only a failure
-/// calling out of line; the result checked for overflow.
+/// The body of the unrolled forward dynamics, with one branch on the fast path: every input finite, every pivot
+/// test passed and every result finite, joined with `&` (no short circuit, so the tests compile to a few
+/// comparisons and one jump). Only when that fails does the body find which error to report, in the order the
+/// errors take precedence: a non-finite input (named, rather than the pivot it spoils), the first failing pivot,
+/// an overflowing result.
 fn forward_body(
     private: &TokenStream,
     names: &Names<'_>,
@@ -294,38 +296,51 @@ fn forward_body(
     statements: TokenStream,
     values: &[Ident],
 ) -> Group {
-    // The outputs are q̈, then the pivots, then M's diagonal.
+    // The outputs are q̈, then the left sides of the pivot tests, then their right sides.
     let (x, rest) = values.split_at(n);
-    let (d, diagonal) = rest.split_at(n);
+    let (left, right) = rest.split_at(n);
     let (q, qd, tau) = (arg("q"), arg("qd"), arg("tau"));
     let value = crate::lagrangian::table::vector(private, x);
     let resolution = Local::Resolution.ident();
     let inputs = quote!([("q", #q), ("qd", #qd), ("tau", #tau)]);
-    let checks = d.iter().zip(diagonal).enumerate().map(|(k, (dk, mkk))| {
+    let finite = |v: TokenStream| quote!(#private::ComplexField::is_finite(&#v));
+    let indices: Vec<usize> = (0..n).collect();
+    let fast = indices
+        .iter()
+        .flat_map(|k| [finite(quote!(#q[#k])), finite(quote!(#qd[#k])), finite(quote!(#tau[#k]))])
+        .chain(left.iter().zip(right).map(|(l, r)| quote!(#private::PartialOrd::gt(&#l, &(#resolution * #r)))))
+        .chain(x.iter().map(|x| finite(quote!(#x))));
+    let pivots = left.iter().zip(right).enumerate().map(|(k, (l, r))| {
         let coordinate = names.variables.name(Var::Coord(index(k)));
+        let pivot = match crate::program::pivot_divisor(n, k) {
+            Some(j) => {
+                let divisor = &left[j];
+                quote!(#l / #divisor)
+            }
+            None => quote!(#l),
+        };
         // NaN fails the test, comparing as unordered; `abs` is not needed, since with the earlier pivots positive
         // d_k ≤ m_kk, so a negative m_kk fails too.
         quote! {
-            if #private::PartialOrd::partial_cmp(&#dk, &(#resolution * #mkk)) != #private::Some(#private::Ordering::Greater) {
-                return #private::Err(#private::pivot_error(#inputs, #k, #coordinate, #dk));
+            if !#private::PartialOrd::gt(&#l, &(#resolution * #r)) {
+                return #private::Err(#private::pivot_error(#inputs, #k, #coordinate, #pivot));
             }
         }
     });
     let solved = Local::Solved.ident();
-    let mut checks_first = prefix;
-    checks_first.extend(quote! {
-        #private::check_finite("q", #q)?;
-        #private::check_finite("qd", #qd)?;
-        #private::check_finite("tau", #tau)?;
-    });
     let tail = quote! {
         let #resolution: T = #private::pivot_resolution::<T>(#n);
-        #(#checks)*
         let #solved = #value;
-        #private::check_output(&#solved)?;
+        if !(#(#fast)&*) {
+            #private::check_finite("q", #q)?;
+            #private::check_finite("qd", #qd)?;
+            #private::check_finite("tau", #tau)?;
+            #(#pivots)*
+            #private::check_output(&#solved)?;
+        }
         #private::Ok(#solved)
     };
-    block(checks_first, statements, tail)
+    block(prefix, statements, tail)
 }
 
 fn index(k: usize) -> u16 {
