@@ -460,16 +460,75 @@ pub struct Builder<'a> {
     key_ids: FxHashMap<Key, KeyId>,
     /// Per key: whether it is a parameter (grouped apart), and its order for factoring ties.
     key_info: Vec<(bool, (u8, u32))>,
-    key_nodes: FxHashMap<KeyId, NodeId>,
-    series_nodes: FxHashMap<SeriesId, NodeId>,
-    trig_nodes: FxHashMap<Trig, NodeId>,
+    /// The nodes built so far under the current way of building Fourier factors.
+    memo: Memo,
+    /// The nodes built under the other way, kept while the current one is in use.
+    other: Memo,
+    /// Whether Fourier factors of several angles are built by one direct call (see [`TrigChoice`]).
+    direct: bool,
     counts: Vec<u32>,
     /// Per key, the number of terms of the current function's outputs that contain it.
     frequency: Vec<u32>,
     /// Whether `frequency` was set by [`Builder::prime`] for every function to come.
     primed: bool,
+}
+
+/// The memo tables of a [`Builder`], for one way of building Fourier factors. Nodes are hash-consed in the program,
+/// so what both ways build alike (everything without a Fourier factor of several angles) is one node in both.
+#[derive(Default)]
+struct Memo {
+    key_nodes: FxHashMap<KeyId, NodeId>,
+    series_nodes: FxHashMap<SeriesId, NodeId>,
+    trig_nodes: FxHashMap<Trig, NodeId>,
     /// The node of every series built so far, so that functions sharing outputs build them once.
     built: FxHashMap<Series, NodeId>,
+}
+
+/// How a function's Fourier factors `cos(k·q)`, `sin(k·q)` of several angles are built, chosen per function by
+/// [`TrigChoice::of`]: from one `sin_cos` per angle by angle addition (products), or each by one call of its
+/// argument `k·q`. Products pay when many factors share few angles, as the entries of a chain's M do; one call
+/// pays when a function needs one or two combinations, as the double pendulum's M needs only `cos(q1 − q2)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct TrigChoice {
+    /// The estimated cost by products, in operations.
+    pub products: usize,
+    /// The estimated cost by direct calls, in operations.
+    pub direct: usize,
+}
+
+/// What one call of `sin`, `cos` or `sin_cos` costs in the choice of [`TrigChoice`], in arithmetic operations: a
+/// libm sine takes some tens of cycles where an addition or a product takes a few.
+pub(crate) const CALL_COST: usize = 8;
+
+impl TrigChoice {
+    /// The costs of both ways for a function whose outputs contain the Fourier factors `factors`.
+    fn of<'t>(factors: impl IntoIterator<Item = &'t Trig>) -> TrigChoice {
+        let mut angles: Vec<Var> = Vec::new();
+        let mut arguments: Vec<&[(Var, i32)]> = Vec::new();
+        let (mut products, mut direct) = (0, 0);
+        for trig in factors {
+            for (v, _) in trig.freq.iter() {
+                if !angles.contains(v) {
+                    angles.push(*v);
+                }
+            }
+            let order: usize = trig.freq.iter().map(|(_, k)| k.unsigned_abs() as usize).sum();
+            // Angle addition: two products and a sum per step; the sine and cosine of one argument share a call.
+            products += 3 * order.saturating_sub(1);
+            if !arguments.contains(&&trig.freq[..]) {
+                arguments.push(&trig.freq[..]);
+                let multiples = trig.freq.iter().filter(|(_, k)| k.unsigned_abs() > 1).count();
+                direct += CALL_COST + (trig.freq.len() - 1) + multiples;
+            }
+        }
+        products += CALL_COST * angles.len();
+        TrigChoice { products, direct }
+    }
+
+    /// Whether the direct calls are cheaper.
+    pub(crate) fn direct(self) -> bool {
+        self.direct < self.products
+    }
 }
 
 impl<'a> Builder<'a> {
@@ -482,13 +541,12 @@ impl<'a> Builder<'a> {
             keys: Vec::new(),
             key_ids: FxHashMap::default(),
             key_info: Vec::new(),
-            key_nodes: FxHashMap::default(),
-            series_nodes: FxHashMap::default(),
-            trig_nodes: FxHashMap::default(),
+            memo: Memo::default(),
+            other: Memo::default(),
+            direct: false,
             counts: Vec::new(),
             frequency: Vec::new(),
             primed: false,
-            built: FxHashMap::default(),
         }
     }
 
@@ -514,18 +572,46 @@ impl<'a> Builder<'a> {
             self.prime(outputs);
             self.primed = false;
         }
-        outputs.iter().map(|s| self.series(s)).collect()
+        let choice = self.trig_choice(outputs);
+        self.set_direct(choice.direct());
+        let nodes = outputs.iter().map(|s| self.series(s)).collect();
+        self.set_direct(false);
+        nodes
+    }
+
+    /// The costs of the two ways of building the Fourier factors of several angles in `outputs` (see
+    /// [`TrigChoice`]); factors inside function arguments are left out, as they are few.
+    pub(crate) fn trig_choice(&self, outputs: &[&Series]) -> TrigChoice {
+        let mut factors: Vec<&Trig> = Vec::new();
+        for s in outputs {
+            for &(m, _) in s.terms() {
+                if let Some(trig) = &self.pool.mono(m).trig {
+                    if !factors.contains(&trig) {
+                        factors.push(trig);
+                    }
+                }
+            }
+        }
+        TrigChoice::of(factors)
+    }
+
+    /// Switches between the memo tables of the two ways of building Fourier factors.
+    fn set_direct(&mut self, direct: bool) {
+        if self.direct != direct {
+            std::mem::swap(&mut self.memo, &mut self.other);
+            self.direct = direct;
+        }
     }
 
     /// The node computing a series.
     pub fn series(&mut self, s: &Series) -> NodeId {
-        if let Some(&node) = self.built.get(s) {
+        if let Some(&node) = self.memo.built.get(s) {
             return node;
         }
         let terms = self.terms(s);
         let signed = self.grouped_sum(terms);
         let node = self.apply_sign(signed);
-        self.built.insert(s.clone(), node);
+        self.memo.built.insert(s.clone(), node);
         node
     }
 
@@ -817,23 +903,23 @@ impl<'a> Builder<'a> {
     }
 
     fn key(&mut self, key: KeyId) -> NodeId {
-        if let Some(&id) = self.key_nodes.get(&key) {
+        if let Some(&id) = self.memo.key_nodes.get(&key) {
             return id;
         }
         let id = match self.keys[key as usize].clone() {
             Key::Atom(atom) => self.atom(atom),
             Key::Trig(trig) => self.trig(trig.kind, &trig.freq),
         };
-        self.key_nodes.insert(key, id);
+        self.memo.key_nodes.insert(key, id);
         id
     }
 
     fn interned(&mut self, id: SeriesId) -> NodeId {
-        if let Some(&node) = self.series_nodes.get(&id) {
+        if let Some(&node) = self.memo.series_nodes.get(&id) {
             return node;
         }
         let node = self.series(&self.pool.series(id).clone());
-        self.series_nodes.insert(id, node);
+        self.memo.series_nodes.insert(id, node);
         node
     }
 
@@ -868,22 +954,25 @@ impl<'a> Builder<'a> {
     /// with `k·v = r + s·u`, `cos = cos r cos u − s sin r sin u` and `sin = sin r cos u + s cos r sin u`.
     fn trig(&mut self, kind: TrigKind, freq: &[(Var, i32)]) -> NodeId {
         let key = Trig { kind, freq: freq.into() };
-        if let Some(&id) = self.trig_nodes.get(&key) {
+        if let Some(&id) = self.memo.trig_nodes.get(&key) {
             return id;
         }
         let order: i64 = freq.iter().map(|(_, k)| i64::from(k.unsigned_abs())).sum();
         let id = if let [(v, 1)] = freq {
             let x = self.program.push(Node::Var(*v));
             self.program.push(if kind == TrigKind::Cos { Node::Cos(x) } else { Node::Sin(x) })
-        } else if order > MAX_ANGLE_ADDITIONS {
-            // A high multiple costs more by angle addition than by one call, and would recurse too deep.
+        } else if self.direct || order > MAX_ANGLE_ADDITIONS {
+            // One call of the argument: chosen for this function (see `TrigChoice`), or forced for a high multiple,
+            // which costs more by angle addition and would recurse too deep.
             let mut argument: Option<NodeId> = None;
             for &(v, k) in freq {
                 let x = self.program.push(Node::Var(v));
-                let c = self.program.constant(f64::from(k));
+                let c = self.program.constant(f64::from(k.unsigned_abs()));
                 let term = self.program.push(Node::Mul(c, x));
                 argument = Some(match argument {
+                    Some(a) if k < 0 => self.program.push(Node::Sub(a, term)),
                     Some(a) => self.program.push(Node::Add(a, term)),
+                    None if k < 0 => self.program.push(Node::Neg(term)),
                     None => term,
                 });
             }
@@ -905,7 +994,7 @@ impl<'a> Builder<'a> {
             let plus = (kind == TrigKind::Sin) == (s > 0);
             self.program.push(if plus { Node::Add(a, b) } else { Node::Sub(a, b) })
         };
-        self.trig_nodes.insert(key, id);
+        self.memo.trig_nodes.insert(key, id);
         id
     }
 }

@@ -202,13 +202,11 @@ impl<'p> SharedEmission<'p> {
     /// The statements one function needs for `outputs`, variables loaded as `loads` says, and the outputs' locals.
     #[must_use]
     pub(crate) fn function(&self, outputs: &[NodeId], loads: &Loads<'_>) -> (TokenStream, Vec<Ident>) {
-        let mut live = self.program.reachable(outputs);
-        // A `sin_cos` statement defines both locals; its partner is needed as soon as one of them is.
-        for i in 0..live.len() {
-            if let (true, Some(&j)) = (live[i], self.partner.get(&i)) {
-                live[j] = true;
-            }
-        }
+        let live = self.program.reachable(outputs);
+        let private = {
+            let krate = loads.krate;
+            quote!(#krate::__private)
+        };
         let mut body: Vec<Statement> = Vec::new();
         for (i, alive) in live.iter().enumerate() {
             if !alive {
@@ -219,6 +217,14 @@ impl<'p> SharedEmission<'p> {
                     let ident = self.idents[i].clone().expect("every live node is named");
                     let (_, load) = (loads.load)(v);
                     body.push(Statement { names: vec![ident], value: load, typed: false });
+                }
+                // A sine whose cosine other functions need but this one does not (or the reverse) is one call
+                // here: the `sin_cos` statement is for functions that need both.
+                node @ (Node::Sin(a) | Node::Cos(a)) if self.partner.get(&i).is_some_and(|&j| !live[j]) => {
+                    let ident = self.idents[i].clone().expect("every live node is named");
+                    let x = self.idents[a.index()].clone().expect("operands come first");
+                    let function = if matches!(node, Node::Sin(_)) { "sin" } else { "cos" };
+                    body.push(Statement { names: vec![ident], value: call(&private, function, x), typed: false });
                 }
                 _ => {
                     if let Some(s) = &self.statements[i] {

@@ -122,8 +122,13 @@ pub(crate) fn emit(
     builder.prime(&everything);
     let mut uses: Vec<(Generated, Vec<NodeId>)> =
         series_functions.iter().map(|(f, outputs)| (*f, builder.outputs(outputs))).collect();
-    let m: Vec<Vec<NodeId>> = derived.mass.iter().map(|row| builder.outputs(&row.iter().collect::<Vec<_>>())).collect();
-    let b: Vec<NodeId> = builder.outputs(&derived.bias.iter().collect::<Vec<_>>());
+    // The solves take M and b from `mass_matrix_and_bias`, whose outputs they are, so that one choice of how to
+    // build the Fourier factors (see `program::TrigChoice`) serves both.
+    let (m, b): (Vec<Vec<NodeId>>, Vec<NodeId>) = {
+        let (_, both) = uses.iter().find(|(f, _)| *f == Generated::MassMatrixAndBias).expect("M and b are emitted");
+        let (mass, bias) = both.split_at(n * n);
+        (mass.chunks(n).map(<[NodeId]>::to_vec).collect(), bias.to_vec())
+    };
     // The functions of the other traits join the same program, built after M, C and g so that their factoring
     // (primed by the functions above) is unchanged by them.
     let planned = plan.build(&mut builder);
