@@ -288,11 +288,13 @@ pub(crate) fn emit(
 /// The name under which `emit` reports the operation count of M, C and g together, sharing subexpressions.
 pub const JOINT_MASS_CORIOLIS_GRAVITY: &str = "M, C and g together";
 
-/// The body of the unrolled forward dynamics, with one branch on the fast path: every input finite, every pivot
-/// test passed and every result finite, joined with `&` (no short circuit, so the tests compile to a few
-/// comparisons and one jump). Only when that fails does the body find which error to report, in the order the
-/// errors take precedence: a non-finite input (named, rather than the pivot it spoils), the first failing pivot,
-/// an overflowing result.
+/// The body of the unrolled forward dynamics: the inputs checked first, so that a non-finite input is named rather
+/// than the pivot it spoils; each pivot tested inline against the resolution of `check_pivot`, only a failure
+/// calling out of line; the result checked for overflow.
+///
+/// Joining every test into one branch on the fast path (with `&`, the errors sorted out only on failure) was
+/// measured slower for the chain of four links (169 ns against 144 ns, two runs of `cargo bench --bench chain`),
+/// and no faster for the double pendulum, so the tests stay where they are.
 fn forward_body(
     private: &TokenStream,
     names: &Names<'_>,
@@ -308,15 +310,9 @@ fn forward_body(
     let value = crate::lagrangian::table::vector(private, x);
     let resolution = Local::Resolution.ident();
     let inputs = quote!([("q", #q), ("qd", #qd), ("tau", #tau)]);
-    let finite = |v: TokenStream| quote!(#private::ComplexField::is_finite(&#v));
-    let indices: Vec<usize> = (0..n).collect();
-    let fast = indices
-        .iter()
-        .flat_map(|k| [finite(quote!(#q[#k])), finite(quote!(#qd[#k])), finite(quote!(#tau[#k]))])
-        .chain(left.iter().zip(right).map(|(l, r)| quote!(#private::PartialOrd::gt(&#l, &(#resolution * #r)))))
-        .chain(x.iter().map(|x| finite(quote!(#x))));
-    let pivots = left.iter().zip(right).enumerate().map(|(k, (l, r))| {
+    let checks = left.iter().zip(right).enumerate().map(|(k, (l, r))| {
         let coordinate = names.variables.name(Var::Coord(index(k)));
+        // The pivot reported on failure; Cramer's rule computes it only then.
         let pivot = match crate::program::pivot_divisor(n, k) {
             Some(j) => {
                 let divisor = &left[j];
@@ -333,19 +329,20 @@ fn forward_body(
         }
     });
     let solved = Local::Solved.ident();
+    let mut checks_first = prefix;
+    checks_first.extend(quote! {
+        #private::check_finite("q", #q)?;
+        #private::check_finite("qd", #qd)?;
+        #private::check_finite("tau", #tau)?;
+    });
     let tail = quote! {
         let #resolution: T = #private::pivot_resolution::<T>(#n);
+        #(#checks)*
         let #solved = #value;
-        if !(#(#fast)&*) {
-            #private::check_finite("q", #q)?;
-            #private::check_finite("qd", #qd)?;
-            #private::check_finite("tau", #tau)?;
-            #(#pivots)*
-            #private::check_output(&#solved)?;
-        }
+        #private::check_output(&#solved)?;
         #private::Ok(#solved)
     };
-    block(prefix, statements, tail)
+    block(checks_first, statements, tail)
 }
 
 fn index(k: usize) -> u16 {
