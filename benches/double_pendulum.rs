@@ -26,7 +26,8 @@ fn bench(c: &mut Criterion) {
     });
     group.bench_function("hand-written, Cramer's rule with a determinant test", |b| {
         b.iter(|| {
-            handwritten::forward_dynamics_checked(black_box(&p), black_box(&q), black_box(&qd), black_box(&tau)).unwrap()
+            handwritten::forward_dynamics_checked(black_box(&p), black_box(&q), black_box(&qd), black_box(&tau))
+                .unwrap()
         })
     });
     group.bench_function("hand-written, nalgebra Cholesky", |b| {

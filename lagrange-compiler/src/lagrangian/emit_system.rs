@@ -450,7 +450,8 @@ impl Composed {
                 #mass * #qd + #offset
             },
             Composed::Lagrangian => {
-                let (kinetic, potential) = (core("kinetic_energy", quote!(#q, #qd)), core("potential_energy", quote!(#q)));
+                let (kinetic, potential) =
+                    (core("kinetic_energy", quote!(#q, #qd)), core("potential_energy", quote!(#q)));
                 let silence = (!time_varying).then(|| quote!(let _ = #t;));
                 quote! {
                     #silence
