@@ -68,8 +68,8 @@ pub fn forward_dynamics_checked(
     let r1 = tau[0] - (a * s12 * qd[1] * qd[1] + (p.m1 + p.m2) * p.g * p.l1 * s1);
     let r2 = tau[1] - (-a * s12 * qd[0] * qd[0] + p.m2 * p.g * p.l2 * s2);
     let det = m11 * m22 - m12 * m12;
-    // The same relative resolution as the generated pivot tests, 4·N·ε of m11 m22.
-    if !(det > 8.0 * f64::EPSILON * m11 * m22) {
+    // The same relative resolution as the generated pivot tests, 4·N·ε of m11 m22; a NaN determinant fails too.
+    if det.partial_cmp(&(8.0 * f64::EPSILON * m11 * m22)) != Some(std::cmp::Ordering::Greater) {
         return None;
     }
     let inverse = 1.0 / det;

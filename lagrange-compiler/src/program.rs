@@ -585,10 +585,10 @@ impl<'a> Builder<'a> {
         let mut factors: Vec<&Trig> = Vec::new();
         for s in outputs {
             for &(m, _) in s.terms() {
-                if let Some(trig) = &self.pool.mono(m).trig {
-                    if !factors.contains(&trig) {
-                        factors.push(trig);
-                    }
+                if let Some(trig) = &self.pool.mono(m).trig
+                    && !factors.contains(&trig)
+                {
+                    factors.push(trig);
                 }
             }
         }
