@@ -127,6 +127,21 @@ impl OpCount {
     }
 }
 
+/// The counts of two pieces of code run one after the other, such as a function that calls another.
+impl std::ops::Add for OpCount {
+    type Output = OpCount;
+
+    fn add(self, other: OpCount) -> OpCount {
+        OpCount {
+            add: self.add + other.add,
+            mul: self.mul + other.mul,
+            div: self.div + other.div,
+            neg: self.neg + other.neg,
+            calls: self.calls + other.calls,
+        }
+    }
+}
+
 impl Program {
     /// The node of an id.
     #[must_use]
@@ -318,8 +333,15 @@ pub(crate) fn inverse_dynamics(program: &mut Program, m: &[Vec<NodeId>], b: &[No
         .collect()
 }
 
-/// Forward dynamics in the program: the unrolled LDLᵀ solve of M q̈ = τ − b, reading the generalized forces as
-/// `Var::Force`. Its outputs are q̈, then the pivots, then M's diagonal, which the emitted pivot tests compare.
+/// Forward dynamics in the program: the solve of M q̈ = τ − b, reading the generalized forces as `Var::Force`, by
+/// Cramer's rule for two coordinates (one division, where the unrolled LDLᵀ needs two in sequence) and by an
+/// unrolled LDLᵀ beyond.
+///
+/// Its outputs are q̈, then for each coordinate k the two sides of its pivot test `left_k > 4·N·ε · right_k`, which
+/// holds for every k exactly when M is positive definite to working precision (NaN fails it): all left sides, then
+/// all right sides. For the LDLᵀ, `left_k` is the pivot d_k and `right_k` is m_kk. For Cramer's rule the first test
+/// is the same (d₀ = m₀₀) and the second is the first multiplied through by d₀ > 0: `det > 4·N·ε · m₀₀ m₁₁`, so the
+/// pivot d₁ = det / m₀₀ (see [`pivot_divisor`]) is only computed when a test fails.
 pub(crate) fn forward_dynamics(program: &mut Program, m: &[Vec<NodeId>], b: &[NodeId]) -> Vec<NodeId> {
     let n = b.len();
     let rhs: Vec<NodeId> = (0..n)
@@ -328,11 +350,41 @@ pub(crate) fn forward_dynamics(program: &mut Program, m: &[Vec<NodeId>], b: &[No
             program.push(Node::Sub(t, b[i]))
         })
         .collect();
+    if n == CRAMER_SIZE {
+        return cramer_solve(program, m, &rhs);
+    }
     let (solution, pivots) = ldl_solve(program, m, &rhs);
     let mut outputs = solution;
     outputs.extend(&pivots);
     outputs.extend((0..n).map(|k| m[k][k]));
     outputs
+}
+
+/// The number of coordinates whose forward dynamics is solved by Cramer's rule.
+pub(crate) const CRAMER_SIZE: usize = 2;
+
+/// The pivot a failed test `k` of [`forward_dynamics`] reports is its left side divided by the left side this
+/// returns, if any: d₁ = det / m₀₀ for Cramer's second test; the LDLᵀ's left sides are the pivots themselves.
+pub(crate) fn pivot_divisor(n: usize, k: usize) -> Option<usize> {
+    (n == CRAMER_SIZE && k == 1).then_some(0)
+}
+
+/// x = M⁻¹ r for a 2 × 2 symmetric `m` by Cramer's rule, with the two sides of the pivot tests of
+/// [`forward_dynamics`]. `m` is given by rows; only its lower triangle is read.
+fn cramer_solve(program: &mut Program, m: &[Vec<NodeId>], r: &[NodeId]) -> Vec<NodeId> {
+    let (m00, m10, m11) = (m[0][0], m[1][0], m[1][1]);
+    let diagonal = program.push(Node::Mul(m00, m11));
+    let square = program.push(Node::Mul(m10, m10));
+    let det = program.push(Node::Sub(diagonal, square));
+    let one = program.constant(1.0);
+    let inverse = program.push(Node::Div(one, det));
+    let (a, c) = (program.push(Node::Mul(m11, r[0])), program.push(Node::Mul(m10, r[1])));
+    let first = program.push(Node::Sub(a, c));
+    let (a, c) = (program.push(Node::Mul(m00, r[1])), program.push(Node::Mul(m10, r[0])));
+    let second = program.push(Node::Sub(a, c));
+    let x0 = program.push(Node::Mul(first, inverse));
+    let x1 = program.push(Node::Mul(second, inverse));
+    vec![x0, x1, m00, det, m00, diagonal]
 }
 
 /// A variable's index.
@@ -517,16 +569,75 @@ pub struct Builder<'a> {
     key_ids: FxHashMap<Key, KeyId>,
     /// Per key: whether it is a parameter (grouped apart), and its order for factoring ties.
     key_info: Vec<(bool, (u8, u32))>,
-    key_nodes: FxHashMap<KeyId, NodeId>,
-    series_nodes: FxHashMap<SeriesId, NodeId>,
-    trig_nodes: FxHashMap<Trig, NodeId>,
+    /// The nodes built so far under the current way of building Fourier factors.
+    memo: Memo,
+    /// The nodes built under the other way, kept while the current one is in use.
+    other: Memo,
+    /// Whether Fourier factors of several angles are built by one direct call (see [`TrigChoice`]).
+    direct: bool,
     counts: Vec<u32>,
     /// Per key, the number of terms of the current function's outputs that contain it.
     frequency: Vec<u32>,
     /// Whether `frequency` was set by [`Builder::prime`] for every function to come.
     primed: bool,
+}
+
+/// The memo tables of a [`Builder`], for one way of building Fourier factors. Nodes are hash-consed in the program,
+/// so what both ways build alike (everything without a Fourier factor of several angles) is one node in both.
+#[derive(Default)]
+struct Memo {
+    key_nodes: FxHashMap<KeyId, NodeId>,
+    series_nodes: FxHashMap<SeriesId, NodeId>,
+    trig_nodes: FxHashMap<Trig, NodeId>,
     /// The node of every series built so far, so that functions sharing outputs build them once.
     built: FxHashMap<Series, NodeId>,
+}
+
+/// How a function's Fourier factors `cos(k·q)`, `sin(k·q)` of several angles are built, chosen per function by
+/// [`TrigChoice::of`]: from one `sin_cos` per angle by angle addition (products), or each by one call of its
+/// argument `k·q`. Products pay when many factors share few angles, as the entries of a chain's M do; one call
+/// pays when a function needs one or two combinations, as the double pendulum's M needs only `cos(q1 − q2)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct TrigChoice {
+    /// The estimated cost by products, in operations.
+    pub products: usize,
+    /// The estimated cost by direct calls, in operations.
+    pub direct: usize,
+}
+
+/// What one call of `sin`, `cos` or `sin_cos` costs in the choice of [`TrigChoice`], in arithmetic operations: a
+/// libm sine takes some tens of cycles where an addition or a product takes a few.
+pub(crate) const CALL_COST: usize = 8;
+
+impl TrigChoice {
+    /// The costs of both ways for a function whose outputs contain the Fourier factors `factors`.
+    fn of<'t>(factors: impl IntoIterator<Item = &'t Trig>) -> TrigChoice {
+        let mut angles: Vec<Var> = Vec::new();
+        let mut arguments: Vec<&[(Var, i32)]> = Vec::new();
+        let (mut products, mut direct) = (0, 0);
+        for trig in factors {
+            for (v, _) in trig.freq.iter() {
+                if !angles.contains(v) {
+                    angles.push(*v);
+                }
+            }
+            let order: usize = trig.freq.iter().map(|(_, k)| k.unsigned_abs() as usize).sum();
+            // Angle addition: two products and a sum per step; the sine and cosine of one argument share a call.
+            products += 3 * order.saturating_sub(1);
+            if !arguments.contains(&&trig.freq[..]) {
+                arguments.push(&trig.freq[..]);
+                let multiples = trig.freq.iter().filter(|(_, k)| k.unsigned_abs() > 1).count();
+                direct += CALL_COST + (trig.freq.len() - 1) + multiples;
+            }
+        }
+        products += CALL_COST * angles.len();
+        TrigChoice { products, direct }
+    }
+
+    /// Whether the direct calls are cheaper.
+    pub(crate) fn direct(self) -> bool {
+        self.direct < self.products
+    }
 }
 
 impl<'a> Builder<'a> {
@@ -539,13 +650,12 @@ impl<'a> Builder<'a> {
             keys: Vec::new(),
             key_ids: FxHashMap::default(),
             key_info: Vec::new(),
-            key_nodes: FxHashMap::default(),
-            series_nodes: FxHashMap::default(),
-            trig_nodes: FxHashMap::default(),
+            memo: Memo::default(),
+            other: Memo::default(),
+            direct: false,
             counts: Vec::new(),
             frequency: Vec::new(),
             primed: false,
-            built: FxHashMap::default(),
         }
     }
 
@@ -571,18 +681,46 @@ impl<'a> Builder<'a> {
             self.prime(outputs);
             self.primed = false;
         }
-        outputs.iter().map(|s| self.series(s)).collect()
+        let choice = self.trig_choice(outputs);
+        self.set_direct(choice.direct());
+        let nodes = outputs.iter().map(|s| self.series(s)).collect();
+        self.set_direct(false);
+        nodes
+    }
+
+    /// The costs of the two ways of building the Fourier factors of several angles in `outputs` (see
+    /// [`TrigChoice`]); factors inside function arguments are left out, as they are few.
+    pub(crate) fn trig_choice(&self, outputs: &[&Series]) -> TrigChoice {
+        let mut factors: Vec<&Trig> = Vec::new();
+        for s in outputs {
+            for &(m, _) in s.terms() {
+                if let Some(trig) = &self.pool.mono(m).trig
+                    && !factors.contains(&trig)
+                {
+                    factors.push(trig);
+                }
+            }
+        }
+        TrigChoice::of(factors)
+    }
+
+    /// Switches between the memo tables of the two ways of building Fourier factors.
+    fn set_direct(&mut self, direct: bool) {
+        if self.direct != direct {
+            std::mem::swap(&mut self.memo, &mut self.other);
+            self.direct = direct;
+        }
     }
 
     /// The node computing a series.
     pub fn series(&mut self, s: &Series) -> NodeId {
-        if let Some(&node) = self.built.get(s) {
+        if let Some(&node) = self.memo.built.get(s) {
             return node;
         }
         let terms = self.terms(s);
         let signed = self.grouped_sum(terms);
         let node = self.apply_sign(signed);
-        self.built.insert(s.clone(), node);
+        self.memo.built.insert(s.clone(), node);
         node
     }
 
@@ -874,23 +1012,23 @@ impl<'a> Builder<'a> {
     }
 
     fn key(&mut self, key: KeyId) -> NodeId {
-        if let Some(&id) = self.key_nodes.get(&key) {
+        if let Some(&id) = self.memo.key_nodes.get(&key) {
             return id;
         }
         let id = match self.keys[key as usize].clone() {
             Key::Atom(atom) => self.atom(atom),
             Key::Trig(trig) => self.trig(trig.kind, &trig.freq),
         };
-        self.key_nodes.insert(key, id);
+        self.memo.key_nodes.insert(key, id);
         id
     }
 
     fn interned(&mut self, id: SeriesId) -> NodeId {
-        if let Some(&node) = self.series_nodes.get(&id) {
+        if let Some(&node) = self.memo.series_nodes.get(&id) {
             return node;
         }
         let node = self.series(&self.pool.series(id).clone());
-        self.series_nodes.insert(id, node);
+        self.memo.series_nodes.insert(id, node);
         node
     }
 
@@ -941,22 +1079,25 @@ impl<'a> Builder<'a> {
     /// with `k·v = r + s·u`, `cos = cos r cos u − s sin r sin u` and `sin = sin r cos u + s cos r sin u`.
     fn trig(&mut self, kind: TrigKind, freq: &[(Var, i32)]) -> NodeId {
         let key = Trig { kind, freq: freq.into() };
-        if let Some(&id) = self.trig_nodes.get(&key) {
+        if let Some(&id) = self.memo.trig_nodes.get(&key) {
             return id;
         }
         let order: i64 = freq.iter().map(|(_, k)| i64::from(k.unsigned_abs())).sum();
         let id = if let [(v, 1)] = freq {
             let x = self.program.push(Node::Var(*v));
             self.program.push(if kind == TrigKind::Cos { Node::Cos(x) } else { Node::Sin(x) })
-        } else if order > MAX_ANGLE_ADDITIONS {
-            // A high multiple costs more by angle addition than by one call, and would recurse too deep.
+        } else if self.direct || order > MAX_ANGLE_ADDITIONS {
+            // One call of the argument: chosen for this function (see `TrigChoice`), or forced for a high multiple,
+            // which costs more by angle addition and would recurse too deep.
             let mut argument: Option<NodeId> = None;
             for &(v, k) in freq {
                 let x = self.program.push(Node::Var(v));
-                let c = self.program.constant(f64::from(k));
+                let c = self.program.constant(f64::from(k.unsigned_abs()));
                 let term = self.program.push(Node::Mul(c, x));
                 argument = Some(match argument {
+                    Some(a) if k < 0 => self.program.push(Node::Sub(a, term)),
                     Some(a) => self.program.push(Node::Add(a, term)),
+                    None if k < 0 => self.program.push(Node::Neg(term)),
                     None => term,
                 });
             }
@@ -978,7 +1119,7 @@ impl<'a> Builder<'a> {
             let plus = (kind == TrigKind::Sin) == (s > 0);
             self.program.push(if plus { Node::Add(a, b) } else { Node::Sub(a, b) })
         };
-        self.trig_nodes.insert(key, id);
+        self.memo.trig_nodes.insert(key, id);
         id
     }
 }

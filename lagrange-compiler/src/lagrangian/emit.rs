@@ -85,8 +85,13 @@ pub(crate) fn emit(
     builder.prime(&everything);
     let mut uses: Vec<(Generated, Vec<NodeId>)> =
         series_functions.iter().map(|(f, outputs)| (*f, builder.outputs(outputs))).collect();
-    let m: Vec<Vec<NodeId>> = derived.mass.iter().map(|row| builder.outputs(&row.iter().collect::<Vec<_>>())).collect();
-    let b: Vec<NodeId> = builder.outputs(&derived.bias.iter().collect::<Vec<_>>());
+    // The solves take M and b from `mass_matrix_and_bias`, whose outputs they are, so that one choice of how to
+    // build the Fourier factors (see `program::TrigChoice`) serves both.
+    let (m, b): (Vec<Vec<NodeId>>, Vec<NodeId>) = {
+        let (_, both) = uses.iter().find(|(f, _)| *f == Generated::MassMatrixAndBias).expect("M and b are emitted");
+        let (mass, bias) = both.split_at(n * n);
+        (mass.chunks(n).map(<[NodeId]>::to_vec).collect(), bias.to_vec())
+    };
     // The functions of the other traits join the same program, built after M, C and g so that their factoring
     // (primed by the functions above) is unchanged by them.
     let planned = plan.build(&mut builder);
@@ -105,6 +110,9 @@ pub(crate) fn emit(
     let arguments = reserved();
     let shared = SharedEmission::new(&program, &all_uses, krate, &arguments, &name_of);
     let loads = Loads { krate, arguments: &[], load: &load };
+    // The composed functions of `emit_system` call these, so their counts add these.
+    let lagrangian_counts: Vec<(&'static str, OpCount)> =
+        uses.iter().map(|(f, outputs)| (f.name(), program.count(outputs))).collect();
     let extension = super::emit_system::emit_system(
         pool,
         model,
@@ -112,7 +120,13 @@ pub(crate) fn emit(
         variables,
         krate,
         &plan,
-        super::emit_system::Shared { program: &program, emission: &shared, loads: &loads, outputs: &planned },
+        super::emit_system::Shared {
+            program: &program,
+            emission: &shared,
+            loads: &loads,
+            outputs: &planned,
+            lagrangian_counts: &lagrangian_counts,
+        },
     );
     // A time-varying system takes the time first in every method; bodies that do not read it silence it.
     let t = arg("t");
@@ -219,6 +233,10 @@ pub const JOINT_MASS_CORIOLIS_GRAVITY: &str = "M, C and g together";
 /// The body of the unrolled forward dynamics: the inputs checked first, so that a non-finite input is named rather
 /// than the pivot it spoils; each pivot tested inline against the resolution of `check_pivot`, only a failure
 /// calling out of line; the result checked for overflow.
+///
+/// Joining every test into one branch on the fast path (with `&`, the errors sorted out only on failure) was
+/// measured slower for the chain of four links (169 ns against 144 ns, two runs of `cargo bench --bench chain`),
+/// and no faster for the double pendulum, so the tests stay where they are.
 pub(crate) fn forward_body(
     private: &TokenStream,
     names: &Names<'_>,
@@ -227,20 +245,28 @@ pub(crate) fn forward_body(
     statements: TokenStream,
     values: &[Ident],
 ) -> Group {
-    // The outputs are q̈, then the pivots, then M's diagonal.
+    // The outputs are q̈, then the left sides of the pivot tests, then their right sides.
     let (x, rest) = values.split_at(n);
-    let (d, diagonal) = rest.split_at(n);
+    let (left, right) = rest.split_at(n);
     let (q, qd, tau) = (arg("q"), arg("qd"), arg("tau"));
     let value = crate::lagrangian::table::vector(private, x);
     let resolution = Local::Resolution.ident();
     let inputs = quote!([("q", #q), ("qd", #qd), ("tau", #tau)]);
-    let checks = d.iter().zip(diagonal).enumerate().map(|(k, (dk, mkk))| {
+    let checks = left.iter().zip(right).enumerate().map(|(k, (l, r))| {
         let coordinate = names.variables.name(Var::Coord(index(k)));
+        // The pivot reported on failure; Cramer's rule computes it only then.
+        let pivot = match crate::program::pivot_divisor(n, k) {
+            Some(j) => {
+                let divisor = &left[j];
+                quote!(#l / #divisor)
+            }
+            None => quote!(#l),
+        };
         // NaN fails the test, comparing as unordered; `abs` is not needed, since with the earlier pivots positive
         // d_k ≤ m_kk, so a negative m_kk fails too.
         quote! {
-            if #private::PartialOrd::partial_cmp(&#dk, &(#resolution * #mkk)) != #private::Some(#private::Ordering::Greater) {
-                return #private::Err(#private::pivot_error(#inputs, #k, #coordinate, #dk));
+            if !#private::PartialOrd::gt(&#l, &(#resolution * #r)) {
+                return #private::Err(#private::pivot_error(#inputs, #k, #coordinate, #pivot));
             }
         }
     });
