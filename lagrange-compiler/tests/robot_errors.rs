@@ -86,3 +86,13 @@ fn a_tree_written_in_rust_reports_every_bad_field() {
     );
     assert!(out.contains("use one or the other"), "{out}");
 }
+
+#[test]
+fn the_pandas_mimic_finger_is_an_error_at_its_line() {
+    // example-robot-data's Panda keeps its fingers as two prismatic joints, one mimicking the other.
+    let out = expand(r#"urdf: "../robots/panda/panda_with_fingers.urdf""#);
+    let errors = errors(&out);
+    assert_eq!(errors.len(), 1, "{errors:#?}");
+    assert!(errors[0].contains("panda_with_fingers.urdf:"), "{}", errors[0]);
+    assert!(errors[0].contains("mimics another joint: mimic joints are not supported yet"), "{}", errors[0]);
+}
