@@ -1,6 +1,6 @@
 //! Planar n-link chains, n = 1..10: generated dynamics against the recursive Newton-Euler + Cholesky path.
 //!
-//! `cargo bench --bench chain`; the ratios and the crossover are recorded in BENCHMARKS.md.
+//! `cargo bench --features bench --bench chain`; the ratios and the crossover are recorded in BENCHMARKS.md.
 
 use std::hint::black_box;
 

@@ -1,7 +1,7 @@
 //! The compiler's derivation time for planar chains, n = 1..10: parse, derive, simplify and emit, measured through
 //! `lagrange-compiler` directly (the macro's work without rustc around it).
 //!
-//! `cargo bench --bench derivation`; BENCHMARKS.md records it with the time the macro takes inside `cargo build`.
+//! `cargo bench --features bench --bench derivation`; BENCHMARKS.md records it with the time the macro takes inside `cargo build`.
 
 use std::hint::black_box;
 

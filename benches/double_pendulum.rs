@@ -1,6 +1,6 @@
 //! Generated double pendulum against the hand-written one, side by side in one run.
 //!
-//! `cargo bench --bench double_pendulum`; the ratios are recorded in BENCHMARKS.md.
+//! `cargo bench --features bench --bench double_pendulum`; the ratios are recorded in BENCHMARKS.md.
 
 use std::hint::black_box;
 

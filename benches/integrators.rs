@@ -3,7 +3,7 @@
 //! by RATTLE) and on the stiff elastic pendulum, with the peer crate
 //! `ode_solvers` (its `Dopri5`) on the same problems, then criterion's cost of a fixed amount of integration.
 //!
-//! `cargo bench --bench integrators`; the tables print first. The figures are recorded in BENCHMARKS.md.
+//! `cargo bench --features bench --bench integrators`; the tables print first. The figures are recorded in BENCHMARKS.md.
 
 use std::hint::black_box;
 

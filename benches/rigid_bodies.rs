@@ -3,7 +3,7 @@
 //! Newton-Euler equations mapped to Euler-angle accelerations by hand; the arm's recursive Newton-Euler plus a
 //! Cholesky solve), all in one run so that their ratios share the machine's load.
 //!
-//! `cargo bench --bench rigid_bodies`; the ratios are recorded in BENCHMARKS.md.
+//! `cargo bench --features bench --bench rigid_bodies`; the ratios are recorded in BENCHMARKS.md.
 
 use std::hint::black_box;
 

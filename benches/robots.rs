@@ -1,7 +1,7 @@
 //! `robot!`'s generated dynamics of the UR5 and the Franka Panda, at the states Pinocchio's reference was recorded
 //! at (`tests/data/pinocchio/`), so that `benches/pinocchio/run.sh` times Pinocchio's C++ on the same inputs.
 //!
-//! `cargo bench --bench robots`; the figures beside Pinocchio's are in BENCHMARKS.md.
+//! `cargo bench --features bench --bench robots`; the figures beside Pinocchio's are in BENCHMARKS.md.
 
 use std::hint::black_box;
 
