@@ -226,6 +226,26 @@ pub(crate) const REFRESH_CONTRACTION: f64 = 0.1;
 /// The contraction of the last correction of a step above which its Newton matrix is not kept for the next step.
 pub(crate) const KEEP_CONTRACTION: f64 = 0.02;
 
+/// The convergence test of one simplified Newton iteration with a correction of size `size`: converged when the
+/// contraction θ = size / previous size predicts the remaining error below `bound` (or, at the first iteration,
+/// when `size` is below it). Returns whether to keep the factored Newton matrix: a slow contraction means it is
+/// stale, to be formed again at the next iterate, or (once converged) at the first iterate of the next step.
+pub(crate) fn contraction<T: Real>(previous: &mut Option<T>, converged: &mut bool, size: T, bound: T) -> bool {
+    let mut keep = true;
+    match *previous {
+        Some(last) if last > T::zero() => {
+            let theta = size / last;
+            if theta < T::one() && theta / (T::one() - theta) * size <= bound {
+                *converged = true;
+            }
+            keep = theta <= constant(if *converged { KEEP_CONTRACTION } else { REFRESH_CONTRACTION });
+        }
+        _ => *converged = size <= bound,
+    }
+    *previous = Some(size);
+    keep
+}
+
 /// A pair (q, p) of coordinates and momenta.
 pub(crate) type Canonical<T, const N: usize> = (SVector<T, N>, SVector<T, N>);
 
@@ -427,20 +447,7 @@ where
             }
             w -= delta;
             self.stats.newton_iterations += 1;
-            let mut keep = true;
-            match previous {
-                Some(last) if last > T::zero() => {
-                    let theta = size / last;
-                    if theta < T::one() && theta / (T::one() - theta) * size <= tolerance * w.amax() {
-                        converged = true;
-                    }
-                    // A slow contraction means the Newton matrix is stale: form it again at the next iterate, or
-                    // (once converged) at the first iterate of the next step.
-                    keep = theta <= constant(if converged { KEEP_CONTRACTION } else { REFRESH_CONTRACTION });
-                }
-                _ => converged = size <= tolerance * w.amax(),
-            }
-            previous = Some(size);
+            let keep = contraction(&mut previous, &mut converged, size, tolerance * w.amax());
             if keep {
                 lu = Some(factors);
             }

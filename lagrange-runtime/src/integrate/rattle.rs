@@ -40,7 +40,7 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::controller::{Controller, ZeroInput};
 use crate::error::IntegrationError;
-use crate::integrate::canonical::{KEEP_CONTRACTION, NewtonOptions, REFRESH_CONTRACTION};
+use crate::integrate::canonical::{NewtonOptions, contraction};
 use crate::integrate::differences::central_jacobian_infallible;
 use crate::integrate::failure::finish;
 use crate::integrate::fixed_step::{DEFAULT_MAX_STEPS, start};
@@ -431,18 +431,7 @@ where
             v += delta_v;
             lambda += delta_lambda;
             self.stats.newton_iterations += 1;
-            let mut keep = true;
-            match previous {
-                Some(last) if last > T::zero() => {
-                    let theta = size / last;
-                    if theta < T::one() && theta / (T::one() - theta) * size <= tolerance * v.amax() {
-                        converged = true;
-                    }
-                    keep = theta <= constant(if converged { KEEP_CONTRACTION } else { REFRESH_CONTRACTION });
-                }
-                _ => converged = size <= tolerance * v.amax(),
-            }
-            previous = Some(size);
+            let keep = contraction(&mut previous, &mut converged, size, tolerance * v.amax());
             if keep {
                 lu = Some(factors);
             } else {
