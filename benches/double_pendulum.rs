@@ -30,6 +30,12 @@ fn bench(c: &mut Criterion) {
                 .unwrap()
         })
     });
+    group.bench_function("hand-written, Cramer's rule with a determinant test, libm's sincos", |b| {
+        b.iter(|| {
+            handwritten::forward_dynamics_checked_libm(black_box(&p), black_box(&q), black_box(&qd), black_box(&tau))
+                .unwrap()
+        })
+    });
     group.bench_function("hand-written, nalgebra Cholesky", |b| {
         b.iter(|| handwritten::forward_dynamics_nalgebra(black_box(&p), black_box(&q), black_box(&qd), black_box(&tau)))
     });

@@ -57,8 +57,32 @@ pub fn forward_dynamics_checked(
     qd: &Vector2<f64>,
     tau: &Vector2<f64>,
 ) -> Option<Vector2<f64>> {
-    let (s1, c1) = q[0].sin_cos();
-    let (s2, c2) = q[1].sin_cos();
+    forward_dynamics_checked_with(p, q, qd, tau, f64::sin_cos)
+}
+
+/// [`forward_dynamics_checked`] with libm's `sincos`, the routine generated code calls for `f64`, instead of std's
+/// (glibc's): the same arithmetic with the same trigonometry, so that a comparison with generated code measures the
+/// emitted code alone.
+#[inline]
+pub fn forward_dynamics_checked_libm(
+    p: &Params,
+    q: &Vector2<f64>,
+    qd: &Vector2<f64>,
+    tau: &Vector2<f64>,
+) -> Option<Vector2<f64>> {
+    forward_dynamics_checked_with(p, q, qd, tau, libm::sincos)
+}
+
+#[inline(always)]
+fn forward_dynamics_checked_with(
+    p: &Params,
+    q: &Vector2<f64>,
+    qd: &Vector2<f64>,
+    tau: &Vector2<f64>,
+    sin_cos: impl Fn(f64) -> (f64, f64),
+) -> Option<Vector2<f64>> {
+    let (s1, c1) = sin_cos(q[0]);
+    let (s2, c2) = sin_cos(q[1]);
     let c12 = c1 * c2 + s1 * s2;
     let s12 = s1 * c2 - c1 * s2;
     let a = p.m2 * p.l1 * p.l2;

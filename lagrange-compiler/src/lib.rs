@@ -19,6 +19,7 @@ mod chain;
 mod control;
 mod ctxt;
 mod emit;
+mod finiteness;
 mod front;
 mod hash;
 mod lagrangian;

@@ -88,8 +88,11 @@ pub use time_varying::TimeVaryingLagrangian;
 #[doc(hidden)]
 pub mod __private {
     pub use crate::integrate::CanonicalForceJacobians;
-    pub use crate::linalg::{check_finite, check_output, check_pivot, cholesky_solve, pivot_error, pivot_resolution};
-    pub use crate::scalar::{Real, constant, to_f64};
+    pub use crate::linalg::{
+        ForwardFailure, all_finite, check_finite, check_output, check_pivot, cholesky_solve, forward_error,
+        pivot_resolution,
+    };
+    pub use crate::scalar::{Real, constant, cos, sin, sin_cos, to_f64};
     pub use crate::{
         Actuated, Constrained, ConstrainedAcceleration, Hamiltonian, Linearize, ResidualJacobians,
         TimeVaryingLagrangian, VariationalDerivatives, saddle_point_solve,

@@ -131,6 +131,17 @@ pub fn check_output<T: Real, const D: usize>(x: &SVector<T, D>) -> Result<(), Dy
     }
 }
 
+/// Whether every one of `values` is finite, tested with one branch: the tests are joined with `&`, not `&&`.
+///
+/// Generated forward dynamics tests its result with this, and with it the inputs that the compiler could not show
+/// would make the result non-finite (`lagrange-compiler`'s `finiteness::uncovered`); [`forward_error`] sorts out
+/// a failure.
+#[inline(always)]
+#[must_use]
+pub fn all_finite<T: Real, const K: usize>(values: [T; K]) -> bool {
+    values.iter().fold(true, |all, x| all & x.is_finite())
+}
+
 /// Checks pivot `pivot` of an LDLᵀ or Cholesky factorization: it must exceed 4·N·ε times its diagonal entry, the
 /// same criterion as [`cholesky_solve`], so that a matrix singular to working precision is reported.
 ///
@@ -154,26 +165,72 @@ pub fn check_pivot<T: Real>(
     }
 }
 
-/// The error of a forward-dynamics evaluation whose pivot `pivot` failed the test of [`check_pivot`]: a non-finite
-/// input spoils the pivots, so it is reported first (generated code checks the inputs before, so this is a second
-/// line of defence); otherwise the mass matrix is not positive definite.
+/// The inputs of forward dynamics checked in order, under the names of its arguments.
+fn check_forward_inputs<T: Real, const N: usize>(
+    q: &SVector<T, N>,
+    qd: &SVector<T, N>,
+    tau: &SVector<T, N>,
+) -> Result<(), DynamicsError> {
+    check_finite("q", q)?;
+    check_finite("qd", qd)?;
+    check_finite("tau", tau)
+}
+
+/// What generated forward dynamics hands to [`forward_error`] when one of its tests failed: its inputs, the two
+/// sides of every pivot test, and its result.
+#[derive(Clone, Copy, Debug)]
+pub struct ForwardFailure<'a, T: Real, const N: usize> {
+    /// The coordinates.
+    pub q: &'a SVector<T, N>,
+    /// The velocities.
+    pub qd: &'a SVector<T, N>,
+    /// The generalized forces.
+    pub tau: &'a SVector<T, N>,
+    /// The left side of each pivot test: the pivot itself, or for Cramer's rule a product the pivot divides.
+    pub pivots: [T; N],
+    /// The right side of each pivot test before the resolution's factor: the diagonal entry it is relative to.
+    pub diagonals: [T; N],
+    /// For each test whose left side is not the pivot itself, the test whose left side divides it into the pivot.
+    pub divisors: [Option<usize>; N],
+    /// The coordinates' names, for the error.
+    pub coordinates: &'a [&'static str; N],
+    /// The result, tested last.
+    pub result: &'a SVector<T, N>,
+}
+
+/// The error of a forward-dynamics evaluation one of whose tests failed, in order of cause: a non-finite input
+/// (it spoils everything after it), then the first pivot that is not positive to working precision, then a
+/// non-finite component of the result.
 ///
-/// Generated code tests each pivot inline and calls this, out of line, only on failure.
+/// Generated code joins every test into one branch and calls this, out of line, only on failure, so that the fast
+/// path is one branch and the call site a few instructions, which keeps small forward dynamics inlinable.
 #[cold]
 #[inline(never)]
 #[must_use]
-pub fn pivot_error<T: Real, const N: usize>(
-    inputs: [(&'static str, &SVector<T, N>); 3],
-    pivot: usize,
-    coordinate: &'static str,
-    value: T,
-) -> DynamicsError {
-    for (argument, x) in inputs {
-        if let Err(e) = check_finite(argument, x) {
-            return e;
+pub fn forward_error<T: Real, const N: usize>(failure: ForwardFailure<'_, T, N>) -> DynamicsError {
+    let ForwardFailure { q, qd, tau, pivots, diagonals, divisors, coordinates, result } = failure;
+    if let Err(e) = check_forward_inputs(q, qd, tau) {
+        return e;
+    }
+    let resolution = pivot_resolution::<T>(N);
+    for k in 0..N {
+        if pivots[k].partial_cmp(&(resolution * diagonals[k])) != Some(core::cmp::Ordering::Greater) {
+            let value = match divisors[k] {
+                Some(j) => pivots[k] / pivots[j],
+                None => pivots[k],
+            };
+            return DynamicsError::MassMatrixNotPositiveDefinite {
+                pivot: k,
+                coordinate: coordinates[k],
+                value: to_f64(value),
+            };
         }
     }
-    DynamicsError::MassMatrixNotPositiveDefinite { pivot, coordinate, value: to_f64(value) }
+    match check_output(result) {
+        Err(e) => e,
+        // Only a failed test calls this; a result that passes every test here too is reported as overflowing.
+        Ok(()) => DynamicsError::NonFiniteOutput { index: 0, value: to_f64(result[0]) },
+    }
 }
 
 /// The smallest admissible pivot of an `n` × `n` factorization relative to its diagonal entry, 4·n·ε.

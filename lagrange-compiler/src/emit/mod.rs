@@ -152,11 +152,8 @@ impl<'p> SharedEmission<'p> {
                     idents[ci] = Some(c_ident.clone());
                     partner.insert(si, ci);
                     partner.insert(ci, si);
-                    let s = Statement {
-                        names: vec![s_ident, c_ident],
-                        value: quote!(#private::ComplexField::sin_cos(#x)),
-                        typed: false,
-                    };
+                    let s =
+                        Statement { names: vec![s_ident, c_ident], value: quote!(#private::sin_cos(#x)), typed: false };
                     // The statement belongs to whichever of the two comes first; the other is its partner.
                     statements[si.min(ci)] = Some(s);
                     continue;
@@ -301,9 +298,14 @@ fn binary(op: TokenStream, a: Ident, b: Ident) -> TokenStream {
     quote!(#a #op #b)
 }
 
+/// A call of the scalar function `name`: the sine and cosine through the runtime's own (`lagrange_runtime::scalar`,
+/// libm's kernels for `f64`), every other function through nalgebra's `ComplexField`.
 fn call(private: &TokenStream, name: &str, a: Ident) -> TokenStream {
     let f = format_ident!("{}", name);
-    quote!(#private::ComplexField::#f(#a))
+    match name {
+        "sin" | "cos" => quote!(#private::#f(#a)),
+        _ => quote!(#private::ComplexField::#f(#a)),
+    }
 }
 
 /// An `f64` literal token that round-trips exactly.

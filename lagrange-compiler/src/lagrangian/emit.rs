@@ -140,7 +140,10 @@ pub(crate) fn emit(
         let (statements, values) = shared.function(outputs, &loads);
         let count = program.count(outputs);
         let body = match function {
-            Generated::ForwardDynamics => forward_body(&private, &names, n, silence_time.clone(), statements, &values),
+            Generated::ForwardDynamics => {
+                let unchecked = unchecked_inputs(&program, &outputs[..n], n);
+                forward_body(&private, &names, n, silence_time.clone(), statements, &values, &unchecked)
+            }
             f => {
                 let value = f.shape().construct(&private, dims, &values);
                 block(silence_time.clone(), statements, value)
@@ -230,13 +233,16 @@ pub(crate) fn emit(
 /// The name under which `emit` reports the operation count of M, C and g together, sharing subexpressions.
 pub const JOINT_MASS_CORIOLIS_GRAVITY: &str = "M, C and g together";
 
-/// The body of the unrolled forward dynamics: the inputs checked first, so that a non-finite input is named rather
-/// than the pivot it spoils; each pivot tested inline against the resolution of `check_pivot`, only a failure
-/// calling out of line; the result checked for overflow.
+/// The body of the unrolled forward dynamics: the program, then one branch on every test at once (each pivot
+/// against the resolution of `check_pivot`, and the result and the inputs in `unchecked` finite, joined with `&`);
+/// only a failure calls out of line, to `forward_error`, which sorts out the cause.
 ///
-/// Joining every test into one branch on the fast path (with `&`, the errors sorted out only on failure) was
-/// measured slower for the chain of four links (169 ns against 144 ns, two runs of `cargo bench --bench chain`),
-/// and no faster for the double pendulum, so the tests stay where they are.
+/// Every input not in `unchecked` makes the result non-finite, or a pivot test fail, whenever it is non-finite
+/// (`crate::finiteness::uncovered`), so testing the result tests it too. Measured on the double pendulum
+/// (interleaved runs of one binary, ns per call): testing every input first and the result last, each with its
+/// own branch and error call, took 18.3 against 14.4 for no tests at all; it also kept LLVM from inlining the
+/// function, which alone cost 2.3. One branch and one small call site take 15.7, against 15.5 for a hand-written
+/// version with the same trigonometry and only a determinant test.
 pub(crate) fn forward_body(
     private: &TokenStream,
     names: &Names<'_>,
@@ -244,6 +250,7 @@ pub(crate) fn forward_body(
     prefix: TokenStream,
     statements: TokenStream,
     values: &[Ident],
+    unchecked: &[Var],
 ) -> Group {
     // The outputs are q̈, then the left sides of the pivot tests, then their right sides.
     let (x, rest) = values.split_at(n);
@@ -251,40 +258,48 @@ pub(crate) fn forward_body(
     let (q, qd, tau) = (arg("q"), arg("qd"), arg("tau"));
     let value = crate::lagrangian::table::vector(private, x);
     let resolution = Local::Resolution.ident();
-    let inputs = quote!([("q", #q), ("qd", #qd), ("tau", #tau)]);
-    let checks = left.iter().zip(right).enumerate().map(|(k, (l, r))| {
-        let coordinate = names.variables.name(Var::Coord(index(k)));
-        // The pivot reported on failure; Cramer's rule computes it only then.
-        let pivot = match crate::program::pivot_divisor(n, k) {
-            Some(j) => {
-                let divisor = &left[j];
-                quote!(#l / #divisor)
-            }
-            None => quote!(#l),
-        };
-        // NaN fails the test, comparing as unordered; `abs` is not needed, since with the earlier pivots positive
-        // d_k ≤ m_kk, so a negative m_kk fails too.
-        quote! {
-            if !#private::PartialOrd::gt(&#l, &(#resolution * #r)) {
-                return #private::Err(#private::pivot_error(#inputs, #k, #coordinate, #pivot));
-            }
-        }
+    // NaN fails a pivot test, comparing as unordered; `abs` is not needed, since with the earlier pivots positive
+    // d_k ≤ m_kk, so a negative m_kk fails too.
+    let tests = left.iter().zip(right).map(|(l, r)| quote!(#private::PartialOrd::gt(&#l, &(#resolution * #r))));
+    let coordinates = (0..n).map(|k| names.variables.name(Var::Coord(index(k))));
+    let divisors = (0..n).map(|k| match crate::program::pivot_divisor(n, k) {
+        Some(j) => quote!(#private::Some(#j)),
+        None => quote!(#private::None),
     });
     let solved = Local::Solved.ident();
-    let mut checks_first = prefix;
-    checks_first.extend(quote! {
-        #private::check_finite("q", #q)?;
-        #private::check_finite("qd", #qd)?;
-        #private::check_finite("tau", #tau)?;
+    let unchecked = unchecked.iter().filter_map(|v| match *v {
+        Var::Coord(i) => Some((&q, usize::from(i))),
+        Var::Vel(i) => Some((&qd, usize::from(i))),
+        Var::Force(i) => Some((&tau, usize::from(i))),
+        _ => None,
     });
+    let unchecked = unchecked.map(|(v, i)| quote!(#v[#i]));
     let tail = quote! {
         let #resolution: T = #private::pivot_resolution::<T>(#n);
-        #(#checks)*
         let #solved = #value;
-        #private::check_output(&#solved)?;
+        if !(#(#tests &)* #private::all_finite([#(#x,)* #(#unchecked,)*])) {
+            return #private::Err(#private::forward_error(
+                #private::ForwardFailure {
+                    q: #q,
+                    qd: #qd,
+                    tau: #tau,
+                    pivots: [#(#left,)*],
+                    diagonals: [#(#right,)*],
+                    divisors: [#(#divisors,)*],
+                    coordinates: &[#(#coordinates,)*],
+                    result: &#solved,
+                },
+            ));
+        }
         #private::Ok(#solved)
     };
-    block(checks_first, statements, tail)
+    block(prefix, statements, tail)
+}
+
+/// The inputs of forward dynamics (q, q̇, τ) whose finiteness its result does not show, for [`forward_body`].
+pub(crate) fn unchecked_inputs(program: &crate::program::Program, solved: &[NodeId], n: usize) -> Vec<Var> {
+    let inputs: Vec<Var> = (0..index(n)).flat_map(|i| [Var::Coord(i), Var::Vel(i), Var::Force(i)]).collect();
+    crate::finiteness::uncovered(program, solved, &inputs)
 }
 
 fn index(k: usize) -> u16 {

@@ -15,7 +15,7 @@ use super::tree::Tree;
 use crate::emit::shell::Shell;
 use crate::emit::{Loads, SharedEmission, arg, block};
 use crate::front::variables::Variables;
-use crate::lagrangian::emit::{MAX_UNROLLED_SOLVE, forward_body};
+use crate::lagrangian::emit::{MAX_UNROLLED_SOLVE, forward_body, unchecked_inputs};
 use crate::lagrangian::load::{Names, mechanical_load};
 use crate::lagrangian::table::{Dims, Generated, matrix, reserved, signature, vector};
 use crate::program::{NodeId, OpCount};
@@ -115,7 +115,10 @@ pub(crate) fn emit(
         let (statements, values) = shared.function(outputs, &loads);
         counts.push((f.name(), program.count(outputs)));
         let body = match f {
-            Generated::ForwardDynamics => forward_body(&private, &names, n, TokenStream::new(), statements, &values),
+            Generated::ForwardDynamics => {
+                let unchecked = unchecked_inputs(program, &outputs[..n], n);
+                forward_body(&private, &names, n, TokenStream::new(), statements, &values, &unchecked)
+            }
             f => {
                 let value = f.shape().construct(&private, dims, &values);
                 block(TokenStream::new(), statements, value)
