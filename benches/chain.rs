@@ -1,4 +1,5 @@
-//! Planar n-link chains, n = 1..10: generated dynamics against the recursive Newton-Euler + Cholesky path.
+//! Planar n-link chains, n = 1..10: generated dynamics against the recursive Newton-Euler + Cholesky path, and M, C
+//! and g alone.
 //!
 //! `cargo bench --features bench --bench chain`; the ratios and the crossover are recorded in BENCHMARKS.md.
 
@@ -58,6 +59,20 @@ fn coriolis<S: Lagrangian<N, Scalar = f64>, const N: usize>(group: &mut Benchmar
     });
 }
 
+fn mass<S: Lagrangian<N, Scalar = f64>, const N: usize>(group: &mut BenchmarkGroup<'_, WallTime>, generated: &S) {
+    let recursive = PlanarChain::<f64, N>::new([1.0; N], [1.0; N], 9.81);
+    let (q, _, _) = state::<N>();
+    group.bench_function(format!("n={N:02} generated"), |b| b.iter(|| generated.mass_matrix(black_box(&q))));
+    group.bench_function(format!("n={N:02} composite rigid body"), |b| b.iter(|| recursive.mass_matrix(black_box(&q))));
+}
+
+fn gravity<S: Lagrangian<N, Scalar = f64>, const N: usize>(group: &mut BenchmarkGroup<'_, WallTime>, generated: &S) {
+    let recursive = PlanarChain::<f64, N>::new([1.0; N], [1.0; N], 9.81);
+    let (q, _, _) = state::<N>();
+    group.bench_function(format!("n={N:02} generated"), |b| b.iter(|| generated.gravity(black_box(&q))));
+    group.bench_function(format!("n={N:02} Newton-Euler"), |b| b.iter(|| recursive.gravity(black_box(&q))));
+}
+
 /// Runs one measurement for every chain length.
 macro_rules! every_chain {
     ($c:expr, $name:literal, $f:ident) => {{
@@ -80,6 +95,8 @@ fn bench(c: &mut Criterion) {
     every_chain!(c, "chain forward dynamics", forward);
     every_chain!(c, "chain M and C q̇ + g", fused);
     every_chain!(c, "chain Coriolis matrix", coriolis);
+    every_chain!(c, "chain mass matrix", mass);
+    every_chain!(c, "chain gravity", gravity);
 }
 
 criterion_group!(benches, bench);
