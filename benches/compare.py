@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
 """Runs the criterion benches of two commits side by side and prints each benchmark's ratio, new over old.
 
-    benches/compare.py BASE [--rounds R] [--bench NAME ...] [--filter REGEX] [--out FILE]
+    benches/compare.py BASE [--rounds R] [--bench NAME ...] [--filter REGEX] [--copy FILE ...] [--out FILE]
 
 BASE is a commit (say `main` or a hash); the other side is the working tree. Each side's bench binaries are built in
 a worktree of its own with a target directory of its own (under /tmp/lagrange-compare/), then the binaries run
 alternately, old then new, R rounds (default 2), with `--measurement-time 2 --warm-up-time 1`. The machine is shared
 and noisy, so a ratio is taken from the two sides' fastest round of the same benchmark, and every round's ratio is
-printed too. Benchmarks present on one side only are listed apart. This is how BENCHMARKS.md's "before and after"
+printed too. Benchmarks present on one side only are listed apart. `--copy benches/chain.rs` puts the working
+tree's version of a file into the old side's worktree before building, so that a benchmark added since BASE measures
+the old compiler too. This is how BENCHMARKS.md's "before and after"
 tables are made.
 """
 
@@ -63,6 +65,7 @@ def main():
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--bench", action="append")
     parser.add_argument("--filter")
+    parser.add_argument("--copy", action="append", default=[])
     parser.add_argument("--out")
     args = parser.parse_args()
     benches = args.bench or DEFAULT_BENCHES
@@ -73,6 +76,8 @@ def main():
         run(["git", "worktree", "remove", "--force", str(base_tree)], ROOT)
     run(["git", "worktree", "add", "--detach", str(base_tree), args.base], ROOT)
     base_commit = run(["git", "rev-parse", "--short", "HEAD"], base_tree).strip()
+    for path in args.copy:
+        (base_tree / path).write_bytes((ROOT / path).read_bytes())
     new_commit = run(["git", "rev-parse", "--short", "HEAD"], ROOT).strip()
     dirty = run(["git", "status", "--porcelain", "--untracked-files=no"], ROOT).strip()
     print(f"old: {args.base} ({base_commit}); new: the working tree at {new_commit}{' with changes' if dirty else ''}",
@@ -80,8 +85,9 @@ def main():
     old_bins = build(base_tree, WORK / "target-base", benches)
     new_bins = build(ROOT, WORK / "target-new", benches)
 
+    copied = f"; copied from the new side: {', '.join(args.copy)}" if args.copy else ""
     lines = [f"# {args.base} ({base_commit}) against {new_commit}{' + changes' if dirty else ''}, "
-             f"{args.rounds} alternated rounds; `uptime`: {run(['uptime'], ROOT).strip()}", ""]
+             f"{args.rounds} alternated rounds{copied}; `uptime`: {run(['uptime'], ROOT).strip()}", ""]
     lines.append("| bench | benchmark | old (ns) | new (ns) | new / old | per round |")
     lines.append("|---|---|---:|---:|---:|---|")
     for bench in benches:
