@@ -96,7 +96,8 @@ fn the_bracket_is_the_sideways_direction_and_the_rank_is_three_everywhere() {
         let x: Vector3<f64> = Vector3::new(rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0), rng.uniform(-PI, PI));
         let (s, c) = x[2].sin_cos();
         let b = system.brackets(&x);
-        assert_eq!(b.column(0).into_owned(), Vector3::new(c, s, 0.0));
+        // Generated code takes its sine and cosine from libm, which may round differently from std by an ulp.
+        assert!((b.column(0) - Vector3::new(c, s, 0.0)).amax() <= 2.0 * f64::EPSILON, "{b}");
         assert_eq!(b.column(1).into_owned(), Vector3::new(0.0, 0.0, 1.0));
         // [g1, g2] = (∂g2/∂x) g1 − (∂g1/∂x) g2 = −∂g1/∂θ = (sin θ, −cos θ, 0), the sideways direction.
         assert!((b.column(2) - Vector3::new(s, -c, 0.0)).amax() < 1e-15, "{b}");
