@@ -90,7 +90,7 @@ pub mod __private {
     pub use crate::integrate::CanonicalForceJacobians;
     pub use crate::linalg::{
         ForwardFailure, all_finite, check_finite, check_output, check_pivot, cholesky_solve, forward_error,
-        pivot_resolution,
+        non_finite_error, pivot_error, pivot_resolution,
     };
     pub use crate::scalar::{Real, constant, cos, sin, sin_cos, to_f64};
     pub use crate::{

@@ -165,6 +165,47 @@ pub fn check_pivot<T: Real>(
     }
 }
 
+/// The error of a forward-dynamics evaluation whose pivot `pivot` failed its test: a non-finite input spoils the
+/// pivots, so it is reported first; otherwise the mass matrix is not positive definite.
+///
+/// Generated code of more than two coordinates tests each pivot inline and calls this, out of line, only on
+/// failure; its arguments are the three inputs and the pivot's data, so that the call site is a few instructions.
+#[cold]
+#[inline(never)]
+#[must_use]
+pub fn pivot_error<T: Real, const N: usize>(
+    q: &SVector<T, N>,
+    qd: &SVector<T, N>,
+    tau: &SVector<T, N>,
+    pivot: usize,
+    coordinate: &'static str,
+    value: T,
+) -> DynamicsError {
+    match check_forward_inputs(q, qd, tau) {
+        Err(e) => e,
+        Ok(()) => DynamicsError::MassMatrixNotPositiveDefinite { pivot, coordinate, value: to_f64(value) },
+    }
+}
+
+/// The error of a forward-dynamics evaluation whose pivots passed but whose [`all_finite`] test failed: the first
+/// non-finite input as a [`DynamicsError::NonFiniteInput`] (it spoils the result, so it is the cause to name), else
+/// the first non-finite component of the result as a [`DynamicsError::NonFiniteOutput`].
+#[cold]
+#[inline(never)]
+#[must_use]
+pub fn non_finite_error<T: Real, const N: usize>(
+    q: &SVector<T, N>,
+    qd: &SVector<T, N>,
+    tau: &SVector<T, N>,
+    result: &SVector<T, N>,
+) -> DynamicsError {
+    match check_forward_inputs(q, qd, tau).and_then(|()| check_output(result)) {
+        Err(e) => e,
+        // Only a failed test calls this; a result that passes here too is reported by its first component.
+        Ok(()) => DynamicsError::NonFiniteOutput { index: 0, value: to_f64(result[0]) },
+    }
+}
+
 /// The inputs of forward dynamics checked in order, under the names of its arguments.
 fn check_forward_inputs<T: Real, const N: usize>(
     q: &SVector<T, N>,

@@ -73,10 +73,11 @@ pub fn cos<T: Real>(x: T) -> T {
     }
 }
 
-/// `x` itself when `T` is `f64`. `constant` is then the identity, so the round trip through `f64` is exact.
+/// `x` itself when `T` is `f64`. The test compares two `TypeId` constants, which the compiler folds, and both
+/// conversions are then the identity, so the round trip through `f64` is exact and free.
 #[inline(always)]
 fn as_f64<T: Real>(x: &T) -> Option<f64> {
-    (x as &dyn core::any::Any).downcast_ref::<f64>().copied()
+    (core::any::TypeId::of::<T>() == core::any::TypeId::of::<f64>()).then(|| x.to_subset_unchecked())
 }
 
 #[cfg(test)]

@@ -230,19 +230,25 @@ pub(crate) fn emit(
     (tokens, counts)
 }
 
+/// Up to this many coordinates forward dynamics joins all its tests into one branch; beyond, each pivot has its
+/// own (see [`forward_body`]).
+const JOINED_TESTS: usize = 2;
+
 /// The name under which `emit` reports the operation count of M, C and g together, sharing subexpressions.
 pub const JOINT_MASS_CORIOLIS_GRAVITY: &str = "M, C and g together";
 
-/// The body of the unrolled forward dynamics: the program, then one branch on every test at once (each pivot
-/// against the resolution of `check_pivot`, and the result and the inputs in `unchecked` finite, joined with `&`);
-/// only a failure calls out of line, to `forward_error`, which sorts out the cause.
+/// The body of the unrolled forward dynamics: the program, each pivot tested against the resolution of
+/// `check_pivot`, and the result tested finite together with the inputs in `unchecked`; only a failure calls out of
+/// line (`forward_error`, `pivot_error`, `non_finite_error`), where the cause is sorted out, a non-finite input
+/// named first since it spoils what follows.
 ///
 /// Every input not in `unchecked` makes the result non-finite, or a pivot test fail, whenever it is non-finite
-/// (`crate::finiteness::uncovered`), so testing the result tests it too. Measured on the double pendulum
-/// (interleaved runs of one binary, ns per call): testing every input first and the result last, each with its
-/// own branch and error call, took 18.3 against 14.4 for no tests at all; it also kept LLVM from inlining the
-/// function, which alone cost 2.3. One branch and one small call site take 15.7, against 15.5 for a hand-written
-/// version with the same trigonometry and only a determinant test.
+/// (`crate::finiteness::uncovered`), so testing the result tests it too; before, every input was tested on entry.
+/// Up to [`JOINED_TESTS`] coordinates all the tests are one branch with one small call site: the double pendulum's
+/// forward dynamics then inlines into its caller, and takes 15.7 ns against 17.4 ns with a branch per test and
+/// 15.5 ns for a hand-written version with the same trigonometry and only a determinant test (interleaved runs of
+/// one binary). For more coordinates one joined branch keeps every pivot live to the end and was slower (the
+/// four-link chain by 11 %, the UR5 by 8 %), so each pivot keeps its own branch there.
 pub(crate) fn forward_body(
     private: &TokenStream,
     names: &Names<'_>,
@@ -274,24 +280,52 @@ pub(crate) fn forward_body(
         _ => None,
     });
     let unchecked = unchecked.map(|(v, i)| quote!(#v[#i]));
-    let tail = quote! {
-        let #resolution: T = #private::pivot_resolution::<T>(#n);
-        let #solved = #value;
-        if !(#(#tests &)* #private::all_finite([#(#x,)* #(#unchecked,)*])) {
-            return #private::Err(#private::forward_error(
-                #private::ForwardFailure {
-                    q: #q,
-                    qd: #qd,
-                    tau: #tau,
-                    pivots: [#(#left,)*],
-                    diagonals: [#(#right,)*],
-                    divisors: [#(#divisors,)*],
-                    coordinates: &[#(#coordinates,)*],
-                    result: &#solved,
-                },
-            ));
+    let finite = quote!(#private::all_finite([#(#x,)* #(#unchecked,)*]));
+    let tail = if n <= JOINED_TESTS {
+        quote! {
+            let #resolution: T = #private::pivot_resolution::<T>(#n);
+            let #solved = #value;
+            if !(#(#tests &)* #finite) {
+                return #private::Err(#private::forward_error(
+                    #private::ForwardFailure {
+                        q: #q,
+                        qd: #qd,
+                        tau: #tau,
+                        pivots: [#(#left,)*],
+                        diagonals: [#(#right,)*],
+                        divisors: [#(#divisors,)*],
+                        coordinates: &[#(#coordinates,)*],
+                        result: &#solved,
+                    },
+                ));
+            }
+            #private::Ok(#solved)
         }
-        #private::Ok(#solved)
+    } else {
+        let checks = left.iter().zip(right).enumerate().map(|(k, (l, r))| {
+            let coordinate = names.variables.name(Var::Coord(index(k)));
+            let pivot = match crate::program::pivot_divisor(n, k) {
+                Some(j) => {
+                    let divisor = &left[j];
+                    quote!(#l / #divisor)
+                }
+                None => quote!(#l),
+            };
+            quote! {
+                if !#private::PartialOrd::gt(&#l, &(#resolution * #r)) {
+                    return #private::Err(#private::pivot_error(#q, #qd, #tau, #k, #coordinate, #pivot));
+                }
+            }
+        });
+        quote! {
+            let #resolution: T = #private::pivot_resolution::<T>(#n);
+            #(#checks)*
+            let #solved = #value;
+            if !#finite {
+                return #private::Err(#private::non_finite_error(#q, #qd, #tau, &#solved));
+            }
+            #private::Ok(#solved)
+        }
     };
     block(prefix, statements, tail)
 }
