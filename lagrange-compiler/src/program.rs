@@ -445,12 +445,30 @@ fn ldl_solve(program: &mut Program, m: &[Vec<NodeId>], r: &[NodeId]) -> (Vec<Nod
     (x, d)
 }
 
+/// The operands of a node, at most three, in a fixed array: [`Program::reachable`] walks every live node of
+/// every function, and a `Vec` per node was a heap allocation per step.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Operands {
+    ids: [NodeId; 3],
+    len: usize,
+}
+
+impl IntoIterator for Operands {
+    type Item = NodeId;
+    type IntoIter = std::iter::Take<std::array::IntoIter<NodeId, 3>>;
+
+    fn into_iter(self) -> Self::IntoIter {
+        self.ids.into_iter().take(self.len)
+    }
+}
+
 /// The operands of a node.
 #[must_use]
-pub(crate) fn operands(node: Node) -> Vec<NodeId> {
-    match node {
-        Node::Var(_) | Node::Const(_) => vec![],
-        Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Powf(a, b) => vec![a, b],
+pub(crate) fn operands(node: Node) -> Operands {
+    let none = NodeId(0);
+    let (ids, len) = match node {
+        Node::Var(_) | Node::Const(_) => ([none; 3], 0),
+        Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Powf(a, b) => ([a, b, none], 2),
         Node::Neg(a)
         | Node::Sin(a)
         | Node::Cos(a)
@@ -462,12 +480,11 @@ pub(crate) fn operands(node: Node) -> Vec<NodeId> {
         | Node::Abs(a)
         | Node::Signum(a)
         | Node::Asin(a)
-        | Node::Acos(a) => {
-            vec![a]
-        }
-        Node::Atan2(a, b) | Node::Min(a, b) | Node::Max(a, b) => vec![a, b],
-        Node::Clamp(a, b, c) | Node::Select { d: a, then: b, otherwise: c, .. } => vec![a, b, c],
-    }
+        | Node::Acos(a) => ([a, none, none], 1),
+        Node::Atan2(a, b) | Node::Min(a, b) | Node::Max(a, b) => ([a, b, none], 2),
+        Node::Clamp(a, b, c) | Node::Select { d: a, then: b, otherwise: c, .. } => ([a, b, c], 3),
+    };
+    Operands { ids, len }
 }
 
 /// The Rust expression of a node of the non-smooth or inverse trigonometric functions, calling the scalar trait

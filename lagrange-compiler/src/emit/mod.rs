@@ -6,7 +6,7 @@
 //! introduces has `Span::mixed_site()` hygiene and a name distinct from every other local; it allocates nothing on
 //! the heap.
 
-use proc_macro2::{Delimiter, Group, Ident, Span, TokenStream};
+use proc_macro2::{Delimiter, Group, Ident, Punct, Spacing, Span, TokenStream, TokenTree};
 use quote::{format_ident, quote};
 
 use crate::hash::{FxHashMap, FxHashSet};
@@ -77,6 +77,11 @@ pub(crate) fn block(prefix: TokenStream, statements: TokenStream, tail: TokenStr
 /// The emission of several functions from one program: every node gets one local name and one statement, computed
 /// once, and each function emits the statements of the nodes it needs. Variables are loaded per function, since
 /// one variable can come from different arguments in different functions.
+///
+/// Why it is fast: a statement's value is kept as a flat list of tokens, and a function's body is written token by
+/// token into one list that becomes its stream at the end. Going through `quote!` per statement built a stream for
+/// each `let` and copied every token of the value into it and then again into the body, an allocation per
+/// identifier each time; now each output token is cloned once.
 pub(crate) struct SharedEmission<'p> {
     program: &'p Program,
     idents: Vec<Option<Ident>>,
@@ -133,7 +138,7 @@ impl<'p> SharedEmission<'p> {
                     let literal = float_literal(f64::from_bits(bits));
                     let s = Statement {
                         names: vec![ident.clone()],
-                        value: quote!(#private::constant::<T>(#literal)),
+                        value: tokens(quote!(#private::constant::<T>(#literal))),
                         typed: true,
                     };
                     idents[i] = Some(ident);
@@ -152,35 +157,35 @@ impl<'p> SharedEmission<'p> {
                     idents[ci] = Some(c_ident.clone());
                     partner.insert(si, ci);
                     partner.insert(ci, si);
-                    let s =
-                        Statement { names: vec![s_ident, c_ident], value: quote!(#private::sin_cos(#x)), typed: false };
+                    let s = Statement {
+                        names: vec![s_ident, c_ident],
+                        value: tokens(quote!(#private::sin_cos(#x))),
+                        typed: false,
+                    };
                     // The statement belongs to whichever of the two comes first; the other is its partner.
                     statements[si.min(ci)] = Some(s);
                     continue;
                 }
                 _ => {
                     let expr = match node {
-                        Node::Add(a, b) => binary(quote!(+), id(a, &idents), id(b, &idents)),
-                        Node::Sub(a, b) => binary(quote!(-), id(a, &idents), id(b, &idents)),
-                        Node::Mul(a, b) => binary(quote!(*), id(a, &idents), id(b, &idents)),
-                        Node::Div(a, b) => binary(quote!(/), id(a, &idents), id(b, &idents)),
-                        Node::Neg(a) => {
-                            let a = id(a, &idents);
-                            quote!(-#a)
-                        }
-                        Node::Sin(a) => call(&private, "sin", id(a, &idents)),
-                        Node::Cos(a) => call(&private, "cos", id(a, &idents)),
-                        Node::Tan(a) => call(&private, "tan", id(a, &idents)),
-                        Node::Exp(a) => call(&private, "exp", id(a, &idents)),
-                        Node::Ln(a) => call(&private, "ln", id(a, &idents)),
-                        Node::Sqrt(a) => call(&private, "sqrt", id(a, &idents)),
+                        Node::Add(a, b) => binary('+', id(a, &idents), id(b, &idents)),
+                        Node::Sub(a, b) => binary('-', id(a, &idents), id(b, &idents)),
+                        Node::Mul(a, b) => binary('*', id(a, &idents), id(b, &idents)),
+                        Node::Div(a, b) => binary('/', id(a, &idents), id(b, &idents)),
+                        Node::Neg(a) => vec![punct('-'), TokenTree::Ident(id(a, &idents))],
+                        Node::Sin(a) => tokens(call(&private, "sin", id(a, &idents))),
+                        Node::Cos(a) => tokens(call(&private, "cos", id(a, &idents))),
+                        Node::Tan(a) => tokens(call(&private, "tan", id(a, &idents))),
+                        Node::Exp(a) => tokens(call(&private, "exp", id(a, &idents))),
+                        Node::Ln(a) => tokens(call(&private, "ln", id(a, &idents))),
+                        Node::Sqrt(a) => tokens(call(&private, "sqrt", id(a, &idents))),
                         Node::Powi(a, n) => {
                             let a = id(a, &idents);
-                            quote!(#private::ComplexField::powi(#a, #n))
+                            tokens(quote!(#private::ComplexField::powi(#a, #n)))
                         }
                         Node::Powf(a, b) => {
                             let (a, b) = (id(a, &idents), id(b, &idents));
-                            quote!(#private::ComplexField::powf(#a, #b))
+                            tokens(quote!(#private::ComplexField::powf(#a, #b)))
                         }
                         Node::Abs(_)
                         | Node::Signum(_)
@@ -190,11 +195,11 @@ impl<'p> SharedEmission<'p> {
                         | Node::Min(..)
                         | Node::Max(..)
                         | Node::Clamp(..)
-                        | Node::Select { .. } => {
+                        | Node::Select { .. } => tokens(
                             crate::program::nonsmooth_expression(node, &private, &|n| id(n, &idents))
-                                .unwrap_or_default()
-                        }
-                        Node::Var(_) | Node::Const(_) => TokenStream::new(),
+                                .unwrap_or_default(),
+                        ),
+                        Node::Var(_) | Node::Const(_) => Vec::new(),
                     };
                     let ident = locals.fresh(&format!("x{temporaries}"));
                     temporaries += 1;
@@ -216,7 +221,10 @@ impl<'p> SharedEmission<'p> {
             let krate = loads.krate;
             quote!(#krate::__private)
         };
-        let mut body: Vec<Statement> = Vec::new();
+        // The variables' loads and the single calls of a `sin_cos` pair are this function's own; every other
+        // statement is borrowed from the shared emission.
+        let mut own: Vec<Statement> = Vec::new();
+        let mut body: Vec<Line> = Vec::new();
         for (i, alive) in live.iter().enumerate() {
             if !alive {
                 continue;
@@ -225,7 +233,8 @@ impl<'p> SharedEmission<'p> {
                 Node::Var(v) => {
                     let ident = self.idents[i].clone().expect("every live node is named");
                     let (_, load) = (loads.load)(v);
-                    body.push(Statement { names: vec![ident], value: load, typed: false });
+                    own.push(Statement { names: vec![ident], value: tokens(load), typed: false });
+                    body.push(Line::Own(own.len() - 1));
                 }
                 // A sine whose cosine other functions need but this one does not (or the reverse) is one call
                 // here: the `sin_cos` statement is for functions that need both.
@@ -233,28 +242,60 @@ impl<'p> SharedEmission<'p> {
                     let ident = self.idents[i].clone().expect("every live node is named");
                     let x = self.idents[a.index()].clone().expect("operands come first");
                     let function = if matches!(node, Node::Sin(_)) { "sin" } else { "cos" };
-                    body.push(Statement { names: vec![ident], value: call(&private, function, x), typed: false });
+                    let value = tokens(call(&private, function, x));
+                    own.push(Statement { names: vec![ident], value, typed: false });
+                    body.push(Line::Own(own.len() - 1));
                 }
                 _ => {
-                    if let Some(s) = &self.statements[i] {
-                        body.push(s.clone());
+                    if self.statements[i].is_some() {
+                        body.push(Line::Shared(i));
                     }
                 }
             }
         }
-        let statements = write_statements(body);
+        let lines: Vec<&Statement> = body
+            .iter()
+            .map(|line| match *line {
+                Line::Own(k) => &own[k],
+                Line::Shared(i) => self.statements[i].as_ref().expect("a shared line has its statement"),
+            })
+            .collect();
+        let statements = write_statements(&lines);
         let outputs = outputs.iter().map(|o| self.idents[o.index()].clone().expect("outputs are live")).collect();
         (statements, outputs)
     }
+}
+
+/// Where a line of a function's body comes from: its own statements or the shared emission's, by index.
+#[derive(Clone, Copy)]
+enum Line {
+    Own(usize),
+    Shared(usize),
 }
 
 /// One statement of a function: the locals it defines (one, or a sine and a cosine) and their value.
 #[derive(Clone)]
 struct Statement {
     names: Vec<Ident>,
-    value: TokenStream,
+    /// The value's tokens, flat, ready to be cloned into each body that needs them.
+    value: Vec<TokenTree>,
     /// Whether the `let` states the type `T`, which a constant needs for inference.
     typed: bool,
+}
+
+/// The tokens of a stream, moved out of it.
+fn tokens(stream: TokenStream) -> Vec<TokenTree> {
+    stream.into_iter().collect()
+}
+
+/// A single-character punctuation token, spaced as `quote!` spaces it.
+fn punct(c: char) -> TokenTree {
+    TokenTree::Punct(Punct::new(c, Spacing::Alone))
+}
+
+/// A keyword or type name at the call site, as `quote!` writes it.
+fn word(name: &str) -> TokenTree {
+    TokenTree::Ident(Ident::new(name, Span::call_site()))
 }
 
 /// Beyond this many statements a body declares its locals in groups up front and assigns them after: every `let`
@@ -268,34 +309,70 @@ const LOCALS_PER_DECLARATION: usize = 64;
 
 /// The statements as Rust: `let x = v;` each, or, for a long body, the locals declared in groups of
 /// [`LOCALS_PER_DECLARATION`] (`let (a, b, …): (T, T, …);`) and then assigned (`a = v;`, `(s, c) = x.sin_cos();`).
-fn write_statements(body: Vec<Statement>) -> TokenStream {
-    let mut out = TokenStream::new();
-    if body.len() <= MAX_NESTED_LETS {
-        for Statement { names, value, typed } in body {
-            match (names.as_slice(), typed) {
-                ([one], true) => out.extend(quote!(let #one: T = #value;)),
-                ([one], false) => out.extend(quote!(let #one = #value;)),
-                (many, _) => out.extend(quote!(let (#(#many),*) = #value;)),
+///
+/// The tokens are exactly those `quote!(let #x = #v;)` and its variants write, pushed into one list: the keyword
+/// `let` and the type `T` are made once and cloned, and each value's tokens are cloned once, into the body.
+fn write_statements(body: &[&Statement]) -> TokenStream {
+    let (let_word, t_word) = (word("let"), word("T"));
+    let size: usize = body.iter().map(|s| s.value.len() + 6).sum();
+    let mut out: Vec<TokenTree> = Vec::with_capacity(size);
+    // `(a, b)`, the pattern of a `sin_cos` pair.
+    let tuple = |names: &[Ident]| {
+        let mut inner = TokenStream::new();
+        for (k, name) in names.iter().enumerate() {
+            if k > 0 {
+                inner.extend([punct(',')]);
             }
+            inner.extend([TokenTree::Ident(name.clone())]);
         }
-        return out;
+        TokenTree::Group(Group::new(Delimiter::Parenthesis, inner))
+    };
+    if body.len() <= MAX_NESTED_LETS {
+        for Statement { names, value, typed } in body.iter().copied() {
+            out.push(let_word.clone());
+            match (names.as_slice(), typed) {
+                ([one], true) => {
+                    out.push(TokenTree::Ident(one.clone()));
+                    out.push(punct(':'));
+                    out.push(t_word.clone());
+                }
+                ([one], false) => out.push(TokenTree::Ident(one.clone())),
+                (many, _) => out.push(tuple(many)),
+            }
+            out.push(punct('='));
+            out.extend(value.iter().cloned());
+            out.push(punct(';'));
+        }
+        return out.into_iter().collect();
     }
     let names: Vec<&Ident> = body.iter().flat_map(|s| &s.names).collect();
     for group in names.chunks(LOCALS_PER_DECLARATION) {
-        let types = group.iter().map(|_| quote!(T));
-        out.extend(quote!(let (#(#group,)*): (#(#types,)*);));
-    }
-    for Statement { names, value, .. } in body {
-        match names.as_slice() {
-            [one] => out.extend(quote!(#one = #value;)),
-            many => out.extend(quote!((#(#many),*) = #value;)),
+        let (mut pattern, mut types) = (TokenStream::new(), TokenStream::new());
+        for name in group {
+            pattern.extend([TokenTree::Ident((*name).clone()), punct(',')]);
+            types.extend([t_word.clone(), punct(',')]);
         }
+        out.push(let_word.clone());
+        out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, pattern)));
+        out.push(punct(':'));
+        out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, types)));
+        out.push(punct(';'));
     }
-    out
+    for Statement { names, value, .. } in body.iter().copied() {
+        match names.as_slice() {
+            [one] => out.push(TokenTree::Ident(one.clone())),
+            many => out.push(tuple(many)),
+        }
+        out.push(punct('='));
+        out.extend(value.iter().cloned());
+        out.push(punct(';'));
+    }
+    out.into_iter().collect()
 }
 
-fn binary(op: TokenStream, a: Ident, b: Ident) -> TokenStream {
-    quote!(#a #op #b)
+/// `a op b`, as `quote!(#a #op #b)` writes it.
+fn binary(op: char, a: Ident, b: Ident) -> Vec<TokenTree> {
+    vec![TokenTree::Ident(a), punct(op), TokenTree::Ident(b)]
 }
 
 /// A call of the scalar function `name`: the sine and cosine through the runtime's own (`lagrange_runtime::scalar`,

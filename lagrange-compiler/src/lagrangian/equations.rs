@@ -103,7 +103,7 @@ fn subscript(n: usize, indices: &[usize]) -> String {
 pub(crate) fn equations(pool: &Pool, derived: &Derived, symbols: &Variables, max_terms: usize) -> Equations {
     let n = derived.n;
     let mut list = Vec::new();
-    let mut pool = pool.clone();
+    let mut pool = pool.display_copy();
     let mut push = |name: String, symbol: String, s: &Series| {
         list.push(equation(&mut pool, name, symbol, s, symbols, max_terms));
     };
@@ -175,9 +175,11 @@ fn equation(
 pub(crate) fn system_equations(pool: &Pool, system: &System, names: &Variables, max_terms: usize) -> Vec<Equation> {
     let n = system.derived.n;
     let mut list = Vec::new();
-    let mut pool = pool.clone();
+    // The copy of the pool is made at the first equation: a system without these sections has none.
+    let mut copy: Option<Pool> = None;
     let mut push = |name: String, symbol: String, s: &Series| {
-        list.push(equation(&mut pool, name, symbol, s, names, max_terms));
+        let pool = copy.get_or_insert_with(|| pool.display_copy());
+        list.push(equation(pool, name, symbol, s, names, max_terms));
     };
     if system.derived.time_varying {
         for i in 0..n {

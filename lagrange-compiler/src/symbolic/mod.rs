@@ -392,6 +392,26 @@ impl Pool {
         (self.atoms.len(), self.monos.len(), self.series.len())
     }
 
+    /// A copy of the arena for printing, without the memo tables of products and derivatives: the textbook form
+    /// only interns, so the copy needs the atoms, monomials and series but not the caches, which at n = 8 hold
+    /// thousands of series and made the copy a tenth of the documentation's cost.
+    #[must_use]
+    pub(crate) fn display_copy(&self) -> Pool {
+        Pool {
+            atoms: self.atoms.clone(),
+            atom_ids: self.atom_ids.clone(),
+            atom_vars: self.atom_vars.clone(),
+            monos: self.monos.clone(),
+            mono_ids: self.mono_ids.clone(),
+            mono_vars: self.mono_vars.clone(),
+            series: self.series.clone(),
+            series_ids: self.series_ids.clone(),
+            mul_cache: FxHashMap::default(),
+            diff_cache: FxHashMap::default(),
+            work: self.work,
+        }
+    }
+
     /// The number of monomial products computed so far.
     #[must_use]
     pub fn work(&self) -> usize {
