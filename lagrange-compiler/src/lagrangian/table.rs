@@ -8,7 +8,7 @@
 //! runtime declares it. The fixed locals emission introduces besides the arguments are the [`Local`]s, so the
 //! names that generated locals avoid are derived from this table, not kept by hand.
 
-use proc_macro2::{Ident, TokenStream};
+use proc_macro2::{Delimiter, Group, Ident, TokenStream, TokenTree};
 use quote::{ToTokens, format_ident, quote};
 
 use crate::emit::arg;
@@ -420,6 +420,10 @@ impl Dims {
 
 /// `fn name(&self, …) -> Result` of a generated function. `time_varying` adds `t: T` first to the functions of the
 /// Lagrangian trait; with `named` false the arguments are `_`, as in the stubs, whose bodies read none of them.
+///
+/// Why it is fast: the signature is assembled by moving each part into one stream. Interpolating a stream into
+/// `quote!` copies every token of it, so the nested `quote!`s of the types copied the runtime's path once per
+/// level, an allocation per identifier each time, for each of the two dozen signatures of a system.
 pub(crate) fn signature(
     f: Generated,
     private: &TokenStream,
@@ -437,39 +441,48 @@ pub(crate) fn signature(
         quote!(#private::SMatrix<T, #r, #c>)
     };
     let name = format_ident!("{}", f.name());
-    let binding = |a: Arg| if named { a.ident().into_token_stream() } else { quote!(_) };
     let time = (time_varying && f.owner() == Trait::Lagrangian).then_some(Arg::Time);
-    let args = time.into_iter().chain(f.args().iter().copied()).map(|a| {
-        let b = binding(a);
-        let ty = match a {
+    // `&self, a: A, b: B`: the comma after `self` is always there, as `quote!(&self, #(#args),*)` writes it.
+    let mut params = quote!(&self,);
+    for (k, a) in time.into_iter().chain(f.args().iter().copied()).enumerate() {
+        if k > 0 {
+            params.extend(quote!(,));
+        }
+        if named {
+            params.extend([TokenTree::Ident(a.ident())]);
+        } else {
+            params.extend(quote!(_));
+        }
+        params.extend(quote!(:));
+        params.extend(match a {
             Arg::Time => quote!(T),
             Arg::U => {
-                let v = vector(Dim::Nu);
-                quote!(&#v)
+                let d = dims.of(Dim::Nu);
+                quote!(&#private::SVector<T, #d>)
             }
             Arg::X => {
                 let nx = 2 * n;
                 quote!(&#private::SVector<T, #nx>)
             }
-            Arg::Q | Arg::Qd | Arg::Qdd | Arg::Tau => {
-                let v = vector(Dim::N);
-                quote!(&#v)
-            }
-        };
-        quote!(#b: #ty)
-    });
+            Arg::Q | Arg::Qd | Arg::Qdd | Arg::Tau => quote!(&#private::SVector<T, #n>),
+        });
+    }
     let (nu, k) = (dims.nu, dims.k);
     let result = match f.shape() {
         Shape::Scalar => quote!(T),
         Shape::Vector(d) => vector(d),
         Shape::Matrix(r, c) => matrix(r, c),
         Shape::MatrixAndVector => {
-            let (m, v) = (matrix(Dim::N, Dim::N), vector(Dim::N));
-            quote!((#m, #v))
+            let mut pair = matrix(Dim::N, Dim::N);
+            pair.extend(quote!(,));
+            pair.extend(vector(Dim::N));
+            TokenTree::Group(Group::new(Delimiter::Parenthesis, pair)).into()
         }
         Shape::FallibleVector => {
-            let v = vector(Dim::N);
-            quote!(#private::Result<#v, #private::DynamicsError>)
+            let mut result = quote!(#private::Result<);
+            result.extend(vector(Dim::N));
+            result.extend(quote!(, #private::DynamicsError>));
+            result
         }
         Shape::ResidualJacobians => quote!(#private::ResidualJacobians<T, #n, #nu>),
         Shape::FallibleConstrained => {
@@ -477,7 +490,11 @@ pub(crate) fn signature(
         }
         Shape::CanonicalForceJacobians => quote!(#private::CanonicalForceJacobians<T, #n>),
     };
-    quote!(fn #name(&self, #(#args),*) -> #result)
+    let mut out = quote!(fn #name);
+    out.extend([TokenTree::Group(Group::new(Delimiter::Parenthesis, params))]);
+    out.extend(quote!(->));
+    out.extend(result);
+    out
 }
 
 impl Shape {
