@@ -597,6 +597,8 @@ pub struct Builder<'a> {
     frequency: Vec<u32>,
     /// Whether `frequency` was set by [`Builder::prime`] for every function to come.
     primed: bool,
+    /// The factors of each monomial as keys, sorted, by monomial index once found (see [`Builder::terms`]).
+    mono_keys: Vec<Option<Factors>>,
 }
 
 /// The memo tables of a [`Builder`], for one way of building Fourier factors. Nodes are hash-consed in the program,
@@ -673,6 +675,7 @@ impl<'a> Builder<'a> {
             counts: Vec::new(),
             frequency: Vec::new(),
             primed: false,
+            mono_keys: Vec::new(),
         }
     }
 
@@ -781,17 +784,31 @@ impl<'a> Builder<'a> {
         id
     }
 
+    /// The terms of a series with their factors as keys.
+    ///
+    /// Why it is fast: a monomial's keys are found once and kept by monomial id, since the same monomials recur in
+    /// every entry of M, C and their derivatives; looking them up again hashed each atom and copied each Fourier
+    /// factor to look it up. The first lookup of a monomial makes the same `key_id` calls in the same order, so
+    /// the keys are numbered as before.
     fn terms(&mut self, s: &Series) -> Vec<Term> {
         s.terms()
             .iter()
             .map(|&(m, coeff)| {
-                let mono = self.pool.mono(m);
-                let mut factors: Vec<(KeyId, i32)> =
-                    mono.factors.iter().map(|&(a, e)| (self.key_id(Key::Atom(a)), e)).collect();
-                if let Some(trig) = &mono.trig {
-                    factors.push((self.key_id(Key::Trig(trig.clone())), 1));
+                let index = m.index() as usize;
+                if self.mono_keys.len() <= index {
+                    self.mono_keys.resize(index + 1, None);
                 }
-                factors.sort_unstable_by_key(|(k, _)| *k);
+                if self.mono_keys[index].is_none() {
+                    let mono = self.pool.mono(m);
+                    let mut factors: Vec<(KeyId, i32)> =
+                        mono.factors.iter().map(|&(a, e)| (self.key_id(Key::Atom(a)), e)).collect();
+                    if let Some(trig) = &mono.trig {
+                        factors.push((self.key_id(Key::Trig(trig.clone())), 1));
+                    }
+                    factors.sort_unstable_by_key(|(k, _)| *k);
+                    self.mono_keys[index] = Some(factors);
+                }
+                let factors = self.mono_keys[index].clone().expect("the monomial's keys were just found");
                 Term { coeff, factors }
             })
             .collect()

@@ -11,7 +11,7 @@ use super::{Atom, Coeff, Func, MAX_ROOT_DEGREE, MAX_TERMS, Mono, MonoId, Pool, S
 /// Accumulates terms into a canonical series: pushes are appended, and `finish` sorts once and merges equal
 /// monomials, which is cheaper than hashing for the short sums of mechanics.
 #[derive(Default)]
-struct Acc {
+pub(super) struct Acc {
     terms: Vec<(MonoId, Coeff)>,
 }
 
@@ -20,11 +20,11 @@ impl Acc {
         Acc { terms: Vec::with_capacity(n) }
     }
 
-    fn push(&mut self, m: MonoId, c: Coeff) {
+    pub(super) fn push(&mut self, m: MonoId, c: Coeff) {
         self.terms.push((m, c));
     }
 
-    fn finish(mut self) -> Series {
+    pub(super) fn finish(mut self) -> Series {
         self.terms.sort_unstable_by_key(|(m, _)| *m);
         let mut out: Vec<(MonoId, Coeff)> = Vec::with_capacity(self.terms.len());
         for (m, c) in self.terms {

@@ -3,6 +3,8 @@
 //! Invariants: the derivative of a canonical series is canonical; derivatives of monomials are memoised per
 //! variable, so differentiating many expressions that share monomials does the work once.
 
+use std::ops::Mul as _;
+
 use super::{Atom, AtomId, Coeff, Func, Mono, MonoId, Pool, Series, SymError, TrigKind, Var};
 
 impl Pool {
@@ -10,16 +12,33 @@ impl Pool {
     ///
     /// # Errors
     /// [`SymError::TooLarge`] on expression swell.
+    ///
+    /// Why it is fast: each term's derivative is read from the memo table in place and its scaled terms pushed
+    /// straight into one accumulator, the same terms in the same order as summing the scaled copies, so the
+    /// result is the same without a copy of the memoised series and a scaled series per term.
     pub fn diff(&mut self, a: &Series, v: Var) -> Result<Series, SymError> {
-        let mut parts = Vec::new();
+        let mut acc = super::arith::Acc::default();
         for &(m, c) in a.terms() {
             if self.mono_vars(m).binary_search(&v).is_err() {
                 continue;
             }
-            let d = self.diff_mono(m, v)?;
-            parts.push(self.scale(&d, c));
+            if !self.diff_cache.contains_key(&(m, v)) {
+                let d = self.diff_mono(m, v)?;
+                debug_assert!(self.diff_cache.contains_key(&(m, v)), "{d:?} is memoised");
+            }
+            let d = &self.diff_cache[&(m, v)];
+            // As `scale`: a zero factor gives nothing, and products that vanish are dropped.
+            if c.is_zero() {
+                continue;
+            }
+            for &(mono, k) in d.terms() {
+                let product = k.mul(c);
+                if !product.is_zero() {
+                    acc.push(mono, product);
+                }
+            }
         }
-        Ok(self.sum(&parts))
+        Ok(acc.finish())
     }
 
     /// The total time derivative `Σᵢ ∂a/∂qᵢ · q̇ᵢ + ∂a/∂t` over the given coordinates.

@@ -247,6 +247,12 @@ impl AtomId {
 impl MonoId {
     /// The empty monomial, the constant one.
     pub const ONE: MonoId = MonoId(0);
+
+    /// The monomial's index in the pool, in interning order, for tables indexed by monomial.
+    #[must_use]
+    pub fn index(self) -> u32 {
+        self.0
+    }
 }
 
 /// Why an operation has no value: the expression is undefined for every value of its variables.
