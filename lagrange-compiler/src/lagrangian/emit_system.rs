@@ -15,7 +15,7 @@
 //! [`Hamiltonian`]: https://docs.rs/lagrange-runtime
 //! [`Constrained`]: https://docs.rs/lagrange-runtime
 
-use proc_macro2::{Group, Ident, TokenStream};
+use proc_macro2::{Delimiter, Group, Ident, TokenStream, TokenTree};
 use quote::{ToTokens, quote};
 
 use super::check::Model;
@@ -220,37 +220,43 @@ pub(super) fn emit_system(
     let dims = Dims { n, nu, k, c };
     let nx = 2 * n;
     let coordinate_list = quote!([#(#coordinates),*]);
-    // Every planned function of a trait, its signature from the table and its body from the shared program.
+    // Every planned function of a trait, its signature from the table and its body from the shared program. Each
+    // item is `#[inline] signature block`, with the signature moved in rather than interpolated (which copies it).
     let functions = |list: &[Generated]| -> TokenStream {
-        let items = list.iter().filter_map(|&f| {
-            if let Some(composed) = Composed::of(f) {
-                let signature = signature(f, &private, dims, false, true);
-                let block = composed.body(&private, dims, derived.time_varying);
-                return Some(quote!(#[inline] #signature #block));
-            }
-            let body = e.body(f)?;
-            let signature = signature(f, &private, dims, false, true);
-            let block = match f {
-                Generated::ConstrainedDynamics => constrained_body(&private, dims, body, &coordinate_list),
-                Generated::MomentumMap | Generated::ResidualJacobians => {
-                    with_mass_matrix(f, &private, dims, derived.time_varying, body)
-                }
-                _ => {
-                    let value = f.shape().construct(&private, dims, &body.values);
-                    body.block(TokenStream::new(), value)
+        let mut items = TokenStream::new();
+        for &f in list {
+            let block = if let Some(composed) = Composed::of(f) {
+                composed.body(&private, dims, derived.time_varying)
+            } else {
+                let Some(body) = e.body(f) else { continue };
+                match f {
+                    Generated::ConstrainedDynamics => constrained_body(&private, dims, body, &coordinate_list),
+                    Generated::MomentumMap | Generated::ResidualJacobians => {
+                        with_mass_matrix(f, &private, dims, derived.time_varying, body)
+                    }
+                    _ => {
+                        let value = f.shape().construct(&private, dims, &body.values);
+                        body.block(TokenStream::new(), value)
+                    }
                 }
             };
-            Some(quote!(#[inline] #signature #block))
-        });
-        quote!(#(#items)*)
+            items.extend(quote!(#[inline]));
+            items.extend(signature(f, &private, dims, false, true));
+            items.extend([TokenTree::Group(block)]);
+        }
+        items
+    };
+    // `impl<T: Real> header for Name<T> { items }`, the items moved into the braces.
+    let implementation = |header: TokenStream, items: TokenStream| -> TokenStream {
+        let mut out = quote!(impl<T: #private::Real>);
+        out.extend(header);
+        out.extend(quote!(for #name<T>));
+        out.extend([TokenTree::Group(Group::new(Delimiter::Brace, items))]);
+        out
     };
 
     let actuated = functions(&Generated::ACTUATED);
-    let mut tokens = quote! {
-        impl<T: #private::Real> #private::Actuated<#n, #nx, #nu> for #name<T> {
-            #actuated
-        }
-    };
+    let mut tokens = implementation(quote!(#private::Actuated<#n, #nx, #nu>), actuated);
     let explicit_momentum_rate = e.body(Generated::ExplicitMomentumRate).map(|body| {
         let value = Generated::ExplicitMomentumRate.shape().construct(&private, dims, &body.values);
         let mut statements = body.statements;
@@ -267,20 +273,11 @@ pub(super) fn emit_system(
                 .map(|c| (*c).to_owned())
                 .chain(coordinates.iter().map(|c| format!("p_{c}")))
                 .collect();
-            tokens.extend(quote! {
-                impl<T: #private::Real> #private::Linearize<#n, #nx, #nu> for #name<T> {
-                    #linearize
-                }
-
-                impl<T: #private::Real> #private::Hamiltonian<#n, #nx, #nu> for #name<T> {
-                    const CANONICAL_STATES: [&'static str; #nx] = [#(#canonical_states),*];
-                    #hamiltonian
-                }
-
-                impl<T: #private::Real> #private::VariationalDerivatives<#n, #nx, #nu> for #name<T> {
-                    #variational
-                }
-            });
+            tokens.extend(implementation(quote!(#private::Linearize<#n, #nx, #nu>), linearize));
+            let mut items = quote!(const CANONICAL_STATES: [&'static str; #nx] = [#(#canonical_states),*];);
+            items.extend(hamiltonian);
+            tokens.extend(implementation(quote!(#private::Hamiltonian<#n, #nx, #nu>), items));
+            tokens.extend(implementation(quote!(#private::VariationalDerivatives<#n, #nx, #nu>), variational));
         }
         Some(c) => {
             let holonomic = c.holonomic;
@@ -291,23 +288,18 @@ pub(super) fn emit_system(
                 })
                 .collect();
             let constrained = functions(&Generated::CONSTRAINED);
-            tokens.extend(quote! {
-                impl<T: #private::Real> #private::Constrained<#n, #nx, #nu, #k> for #name<T> {
-                    const CONSTRAINTS: [&'static str; #k] = [#(#texts),*];
-                    const HOLONOMIC: usize = #holonomic;
-                    #constrained
-                }
-            });
+            let mut items = quote! {
+                const CONSTRAINTS: [&'static str; #k] = [#(#texts),*];
+                const HOLONOMIC: usize = #holonomic;
+            };
+            items.extend(constrained);
+            tokens.extend(implementation(quote!(#private::Constrained<#n, #nx, #nu, #k>), items));
         }
     }
 
     if system.contacts.is_some() {
         let contact = functions(&Generated::CONTACT);
-        tokens.extend(quote! {
-            impl<T: #private::Real> #private::Contact<T, #n, #c> for #name<T> {
-                #contact
-            }
-        });
+        tokens.extend(implementation(quote!(#private::Contact<T, #n, #c>), contact));
     }
 
     let first_order = !system.is_classic();

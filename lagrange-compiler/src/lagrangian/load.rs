@@ -1,7 +1,7 @@
 //! How the generated functions of a mechanical system read their variables: `q`, `qd`, `self.<parameter>`, `qdd`,
 //! `tau`, `u` and `t`, with one local name per variable from the declaration's table of variables.
 
-use proc_macro2::{Ident, TokenStream};
+use proc_macro2::{Delimiter, Group, Ident, Literal, TokenStream, TokenTree};
 use quote::quote;
 
 use crate::emit::arg;
@@ -21,7 +21,12 @@ pub(crate) struct Names<'a> {
 
 /// How a mechanical system's functions read their variables: `q`, `qd`, `self.<parameter>`, `qdd` for
 /// accelerations, `tau` for generalized forces, `u` for inputs and `t` for time.
+///
+/// Why it is fast: the arguments' identifiers are made once, here, and each load is three tokens pushed into one
+/// stream; every function loads every variable it reads, so formatting and checking the argument's name and
+/// building the index through `quote!` at each load added up.
 pub(crate) fn mechanical_load<'n>(names: &'n Names<'n>) -> impl Fn(Var) -> (String, TokenStream) + 'n {
+    let [q, qd, qdd, tau, u, t] = ["q", "qd", "qdd", "tau", "u", "t"].map(arg);
     move |v| {
         let local = names.variables.local(v);
         let (argument, k) = match v {
@@ -29,17 +34,17 @@ pub(crate) fn mechanical_load<'n>(names: &'n Names<'n>) -> impl Fn(Var) -> (Stri
                 let p = names.parameters[k as usize];
                 return (local, quote!(self.#p));
             }
-            Var::Time => {
-                let t = arg("t");
-                return (local, quote!(#t));
-            }
-            Var::Coord(k) => ("q", k),
-            Var::Vel(k) => ("qd", k),
-            Var::Acc(k) => ("qdd", k),
-            Var::Force(k) => ("tau", k),
-            Var::Input(k) => ("u", k),
+            Var::Time => return (local, TokenTree::Ident(t.clone()).into()),
+            Var::Coord(k) => (&q, k),
+            Var::Vel(k) => (&qd, k),
+            Var::Acc(k) => (&qdd, k),
+            Var::Force(k) => (&tau, k),
+            Var::Input(k) => (&u, k),
         };
-        let (a, k) = (arg(argument), usize::from(k));
-        (local, quote!(#a[#k]))
+        // `a[k]`, as `quote!(#a[#k])` writes it: the index is a `usize` literal in brackets.
+        let index = TokenTree::Literal(Literal::usize_suffixed(usize::from(k)));
+        let bracket = Group::new(Delimiter::Bracket, index.into());
+        let load: TokenStream = [TokenTree::Ident(argument.clone()), TokenTree::Group(bracket)].into_iter().collect();
+        (local, load)
     }
 }
