@@ -445,15 +445,21 @@ pub(crate) fn operation_counts(
     private: &TokenStream,
     counts: &[(&'static str, crate::program::OpCount)],
 ) -> TokenStream {
-    let items = counts.iter().map(|(f, c)| {
+    // The entries are moved into the array's brackets, not interpolated, which would copy each of their tokens.
+    let mut items = TokenStream::new();
+    for (k, (f, c)) in counts.iter().enumerate() {
+        if k > 0 {
+            items.extend([punct(',')]);
+        }
         let crate::program::OpCount { add, mul, div, neg, calls } = *c;
-        quote!(#private::OperationCount { function: #f, additions: #add, multiplications: #mul, divisions: #div, negations: #neg, calls: #calls })
-    });
+        items.extend(quote!(#private::OperationCount { function: #f, additions: #add, multiplications: #mul, divisions: #div, negations: #neg, calls: #calls }));
+    }
+    let items = Group::new(Delimiter::Bracket, items);
     let len = counts.len();
     quote! {
         /// The size of every generated function: arithmetic operations and function calls, a `sin`/`cos` pair of
         /// one angle counted as one `sin_cos` call.
-        pub const OPERATION_COUNTS: [#private::OperationCount; #len] = [#(#items),*];
+        pub const OPERATION_COUNTS: [#private::OperationCount; #len] = #items;
     }
 }
 

@@ -5,7 +5,9 @@
 //! `Name::new()` elsewhere in the user's crate compiles against either; a system without parameters carries a
 //! hidden `PhantomData` field for its scalar type.
 
-use proc_macro2::{Ident, Span, TokenStream};
+extern crate proc_macro;
+
+use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 use syn::{Attribute, Visibility};
 
@@ -63,6 +65,7 @@ impl Shell<'_> {
             self.default_and_new(&private, quote!({ Self { #(#inits)* #phantom_init } }), None)
         });
         let default_impl = default_impl.unwrap_or_else(|| self.no_new(&private));
+        let doc = string_literal(doc);
         quote! {
             #(#attrs)*
             #[doc = #doc]
@@ -161,4 +164,54 @@ pub(crate) fn count_table(counts: &[(&'static str, OpCount)]) -> Vec<String> {
         doc.push(format!("| `{f}` | {} | {} | {} | {} | {} |", c.add, c.mul, c.div, c.neg, c.calls));
     }
     doc
+}
+
+/// The string literal of `text`, the same token as `Literal::string(text)`.
+///
+/// Why it is fast: outside a compiler (the benchmarks, `lagrange-expand`, the tests) proc-macro2 escapes a string
+/// one `char::escape_debug` at a time, and the struct's documentation holds every derived equation, tens of
+/// kilobytes for a long chain. Here printable ASCII is copied as it is and every other character escaped exactly as
+/// proc-macro2 escapes it, and the literal is read back by proc-macro2's lexer, a linear scan. Inside the compiler
+/// the compiler's own `Literal::string` is used.
+pub(crate) fn string_literal(text: &str) -> Literal {
+    if proc_macro::is_available() {
+        return Literal::string(text);
+    }
+    let mut repr = String::with_capacity(text.len() + 2);
+    repr.push('"');
+    let mut chars = text.chars();
+    while let Some(ch) = chars.next() {
+        match ch {
+            '"' | '\\' => repr.extend(ch.escape_debug()),
+            // Printable ASCII, the single quote included, which a string does not escape.
+            ' '..='~' => repr.push(ch),
+            // As proc-macro2: `\x00` where an octal digit follows, so that the escape cannot be misread.
+            '\0' if chars.as_str().starts_with(|next: char| next.is_digit(8)) => repr.push_str("\\x00"),
+            '\0' => repr.push_str("\\0"),
+            _ => repr.extend(ch.escape_debug()),
+        }
+    }
+    repr.push('"');
+    repr.parse().unwrap_or_else(|_| Literal::string(text))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::string_literal;
+
+    /// The oracle is proc-macro2's own `Literal::string`: the same token, character for character.
+    #[test]
+    fn string_literals_are_proc_macro2s() {
+        let texts = [
+            "",
+            "plain ASCII, with 'quotes', \"double quotes\" and a \\ backslash",
+            "tabs\tand\nnew lines\r\n",
+            "\0 then \x007 then \0a",
+            "θ̇₁ = dot(th1), … (301 terms, 200 shown), ≤ ², \u{7f} \u{200b} \u{feff}",
+            "\\begin{aligned}\nT &= \\tfrac{1}{2}\\,m\\,\\dot{x}^{2}\n\\end{aligned}",
+        ];
+        for text in texts {
+            assert_eq!(string_literal(text).to_string(), proc_macro2::Literal::string(text).to_string(), "{text:?}");
+        }
+    }
 }
