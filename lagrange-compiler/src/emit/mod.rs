@@ -28,14 +28,26 @@ impl Locals {
     }
 
     fn fresh(&mut self, base: &str) -> Ident {
+        self.fresh_with(format_args!("{base}"))
+    }
+
+    /// [`Locals::fresh`] of a base given as format arguments, such as `x{k}` for the k-th temporary.
+    ///
+    /// Why it is fast: the name is formatted once, straight after the prefix, and the string moves into the set
+    /// of taken names after the identifier is made from it, one allocation for the name instead of three.
+    fn fresh_with(&mut self, base: std::fmt::Arguments<'_>) -> Ident {
+        use std::fmt::Write as _;
         // Mixed-site hygiene keeps locals apart from the user's variables but not from the user's constants: a
         // `const g` in scope would turn `let g = …` into a pattern. No one names a constant with two underscores.
-        let mut name = format!("__{base}");
+        let mut name = String::with_capacity(16);
+        name.push_str("__");
+        name.write_fmt(base).expect("writing to a String cannot fail");
         while self.taken.contains(&name) {
             name.push('_');
         }
-        self.taken.insert(name.clone());
-        Ident::new(&name, Span::mixed_site())
+        let ident = Ident::new(&name, Span::mixed_site());
+        self.taken.insert(name);
+        ident
     }
 }
 
@@ -133,7 +145,7 @@ impl<'p> SharedEmission<'p> {
                     continue;
                 }
                 Node::Const(bits) => {
-                    let ident = locals.fresh(&format!("c{temporaries}"));
+                    let ident = locals.fresh_with(format_args!("c{temporaries}"));
                     temporaries += 1;
                     let literal = float_literal(f64::from_bits(bits));
                     let s = Statement {
@@ -150,7 +162,7 @@ impl<'p> SharedEmission<'p> {
                         _ => format!("x{temporaries}"),
                     };
                     let (s_ident, c_ident) =
-                        (locals.fresh(&format!("sin_{base}")), locals.fresh(&format!("cos_{base}")));
+                        (locals.fresh_with(format_args!("sin_{base}")), locals.fresh_with(format_args!("cos_{base}")));
                     let x = id(a, &idents);
                     let (si, ci) = (sin_of[&a], cos_of[&a]);
                     idents[si] = Some(s_ident.clone());
@@ -201,7 +213,7 @@ impl<'p> SharedEmission<'p> {
                         ),
                         Node::Var(_) | Node::Const(_) => Vec::new(),
                     };
-                    let ident = locals.fresh(&format!("x{temporaries}"));
+                    let ident = locals.fresh_with(format_args!("x{temporaries}"));
                     temporaries += 1;
                     let s = Statement { names: vec![ident.clone()], value: expr, typed: false };
                     idents[i] = Some(ident);

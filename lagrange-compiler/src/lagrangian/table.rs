@@ -8,7 +8,7 @@
 //! runtime declares it. The fixed locals emission introduces besides the arguments are the [`Local`]s, so the
 //! names that generated locals avoid are derived from this table, not kept by hand.
 
-use proc_macro2::{Delimiter, Group, Ident, TokenStream, TokenTree};
+use proc_macro2::{Delimiter, Group, Ident, Literal, Punct, Spacing, Span, TokenStream, TokenTree};
 use quote::{ToTokens, format_ident, quote};
 
 use crate::emit::arg;
@@ -421,9 +421,10 @@ impl Dims {
 /// `fn name(&self, …) -> Result` of a generated function. `time_varying` adds `t: T` first to the functions of the
 /// Lagrangian trait; with `named` false the arguments are `_`, as in the stubs, whose bodies read none of them.
 ///
-/// Why it is fast: the signature is assembled by moving each part into one stream. Interpolating a stream into
-/// `quote!` copies every token of it, so the nested `quote!`s of the types copied the runtime's path once per
-/// level, an allocation per identifier each time, for each of the two dozen signatures of a system.
+/// Why it is fast: the signature's tokens are pushed into one list, the runtime's path cloned from one copy of its
+/// tokens, and the list becomes a stream once. Interpolating streams into nested `quote!`s copied the path once
+/// per level and built a stream per part, for each of the two dozen signatures of a system. The tokens are the
+/// ones `quote!(fn #name(&self, #(#args),*) -> #result)` writes.
 pub(crate) fn signature(
     f: Generated,
     private: &TokenStream,
@@ -432,69 +433,127 @@ pub(crate) fn signature(
     named: bool,
 ) -> TokenStream {
     let n = dims.n;
-    let vector = |d: Dim| {
-        let d = dims.of(d);
-        quote!(#private::SVector<T, #d>)
-    };
-    let matrix = |r: Dim, c: Dim| {
-        let (r, c) = (dims.of(r), dims.of(c));
-        quote!(#private::SMatrix<T, #r, #c>)
-    };
-    let name = format_ident!("{}", f.name());
+    let path: Vec<TokenTree> = private.clone().into_iter().collect();
+    let mut w = Writer { out: Vec::with_capacity(64), path: &path };
+    w.word("fn");
+    w.out.push(TokenTree::Ident(format_ident!("{}", f.name())));
     let time = (time_varying && f.owner() == Trait::Lagrangian).then_some(Arg::Time);
     // `&self, a: A, b: B`: the comma after `self` is always there, as `quote!(&self, #(#args),*)` writes it.
-    let mut params = quote!(&self,);
+    let mut params = Writer { out: Vec::with_capacity(48), path: &path };
+    params.punct('&');
+    params.word("self");
+    params.punct(',');
     for (k, a) in time.into_iter().chain(f.args().iter().copied()).enumerate() {
         if k > 0 {
-            params.extend(quote!(,));
+            params.punct(',');
         }
         if named {
-            params.extend([TokenTree::Ident(a.ident())]);
+            params.out.push(TokenTree::Ident(a.ident()));
         } else {
-            params.extend(quote!(_));
+            params.word("_");
         }
-        params.extend(quote!(:));
-        params.extend(match a {
-            Arg::Time => quote!(T),
+        params.punct(':');
+        match a {
+            Arg::Time => params.word("T"),
             Arg::U => {
-                let d = dims.of(Dim::Nu);
-                quote!(&#private::SVector<T, #d>)
+                params.punct('&');
+                params.vector(dims.of(Dim::Nu));
             }
             Arg::X => {
-                let nx = 2 * n;
-                quote!(&#private::SVector<T, #nx>)
+                params.punct('&');
+                params.vector(2 * n);
             }
-            Arg::Q | Arg::Qd | Arg::Qdd | Arg::Tau => quote!(&#private::SVector<T, #n>),
-        });
+            Arg::Q | Arg::Qd | Arg::Qdd | Arg::Tau => {
+                params.punct('&');
+                params.vector(n);
+            }
+        }
     }
+    w.out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, params.finish())));
+    w.out.push(TokenTree::Punct(Punct::new('-', Spacing::Joint)));
+    w.punct('>');
     let (nu, k) = (dims.nu, dims.k);
-    let result = match f.shape() {
-        Shape::Scalar => quote!(T),
-        Shape::Vector(d) => vector(d),
-        Shape::Matrix(r, c) => matrix(r, c),
+    match f.shape() {
+        Shape::Scalar => w.word("T"),
+        Shape::Vector(d) => w.vector(dims.of(d)),
+        Shape::Matrix(r, c) => w.matrix(dims.of(r), dims.of(c)),
         Shape::MatrixAndVector => {
-            let mut pair = matrix(Dim::N, Dim::N);
-            pair.extend(quote!(,));
-            pair.extend(vector(Dim::N));
-            TokenTree::Group(Group::new(Delimiter::Parenthesis, pair)).into()
+            let mut pair = Writer { out: Vec::with_capacity(32), path: &path };
+            pair.matrix(n, n);
+            pair.punct(',');
+            pair.vector(n);
+            w.out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, pair.finish())));
         }
         Shape::FallibleVector => {
-            let mut result = quote!(#private::Result<);
-            result.extend(vector(Dim::N));
-            result.extend(quote!(, #private::DynamicsError>));
-            result
+            w.path_to("Result");
+            w.punct('<');
+            w.vector(n);
+            w.punct(',');
+            w.path_to("DynamicsError");
+            w.punct('>');
         }
-        Shape::ResidualJacobians => quote!(#private::ResidualJacobians<T, #n, #nu>),
+        Shape::ResidualJacobians => w.generic("ResidualJacobians", &[n, nu]),
         Shape::FallibleConstrained => {
-            quote!(#private::Result<#private::ConstrainedAcceleration<T, #n, #k>, #private::DynamicsError>)
+            w.path_to("Result");
+            w.punct('<');
+            w.generic("ConstrainedAcceleration", &[n, k]);
+            w.punct(',');
+            w.path_to("DynamicsError");
+            w.punct('>');
         }
-        Shape::CanonicalForceJacobians => quote!(#private::CanonicalForceJacobians<T, #n>),
-    };
-    let mut out = quote!(fn #name);
-    out.extend([TokenTree::Group(Group::new(Delimiter::Parenthesis, params))]);
-    out.extend(quote!(->));
-    out.extend(result);
-    out
+        Shape::CanonicalForceJacobians => w.generic("CanonicalForceJacobians", &[n]),
+    }
+    w.finish()
+}
+
+/// Pushes the tokens of a signature, each as `quote!` writes it: punctuation alone (a `::` joint then alone),
+/// words at the call site, sizes as `usize` literals.
+struct Writer<'p> {
+    out: Vec<TokenTree>,
+    /// The tokens of the runtime's path, `::lagrange::__private` by default.
+    path: &'p [TokenTree],
+}
+
+impl Writer<'_> {
+    fn punct(&mut self, c: char) {
+        self.out.push(TokenTree::Punct(Punct::new(c, Spacing::Alone)));
+    }
+
+    fn word(&mut self, name: &str) {
+        self.out.push(TokenTree::Ident(Ident::new(name, Span::call_site())));
+    }
+
+    /// `path::name`.
+    fn path_to(&mut self, name: &str) {
+        self.out.extend(self.path.iter().cloned());
+        self.out.push(TokenTree::Punct(Punct::new(':', Spacing::Joint)));
+        self.punct(':');
+        self.word(name);
+    }
+
+    /// `path::name<T, sizes…>`.
+    fn generic(&mut self, name: &str, sizes: &[usize]) {
+        self.path_to(name);
+        self.punct('<');
+        self.word("T");
+        for &size in sizes {
+            self.punct(',');
+            self.out.push(TokenTree::Literal(Literal::usize_suffixed(size)));
+        }
+        self.punct('>');
+    }
+
+    fn vector(&mut self, d: usize) {
+        self.generic("SVector", &[d]);
+    }
+
+    fn matrix(&mut self, r: usize, c: usize) {
+        self.generic("SMatrix", &[r, c]);
+    }
+
+    fn finish(self) -> TokenStream {
+        self.out.into_iter().collect()
+    }
 }
 
 impl Shape {
