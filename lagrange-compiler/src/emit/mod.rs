@@ -149,8 +149,8 @@ impl<'p> SharedEmission<'p> {
                     temporaries += 1;
                     let literal = float_literal(f64::from_bits(bits));
                     let s = Statement {
-                        names: vec![ident.clone()],
-                        value: tokens(quote!(#private::constant::<T>(#literal))),
+                        names: Defined::One(i),
+                        value: Value::Tokens(tokens(quote!(#private::constant::<T>(#literal)))),
                         typed: true,
                     };
                     idents[i] = Some(ident);
@@ -165,13 +165,13 @@ impl<'p> SharedEmission<'p> {
                         (locals.fresh_with(format_args!("sin_{base}")), locals.fresh_with(format_args!("cos_{base}")));
                     let x = id(a, &idents);
                     let (si, ci) = (sin_of[&a], cos_of[&a]);
-                    idents[si] = Some(s_ident.clone());
-                    idents[ci] = Some(c_ident.clone());
+                    idents[si] = Some(s_ident);
+                    idents[ci] = Some(c_ident);
                     partner.insert(si, ci);
                     partner.insert(ci, si);
                     let s = Statement {
-                        names: vec![s_ident, c_ident],
-                        value: tokens(quote!(#private::sin_cos(#x))),
+                        names: Defined::Pair(si, ci),
+                        value: Value::Tokens(tokens(quote!(#private::sin_cos(#x)))),
                         typed: false,
                     };
                     // The statement belongs to whichever of the two comes first; the other is its partner.
@@ -180,24 +180,24 @@ impl<'p> SharedEmission<'p> {
                 }
                 _ => {
                     let expr = match node {
-                        Node::Add(a, b) => binary('+', id(a, &idents), id(b, &idents)),
-                        Node::Sub(a, b) => binary('-', id(a, &idents), id(b, &idents)),
-                        Node::Mul(a, b) => binary('*', id(a, &idents), id(b, &idents)),
-                        Node::Div(a, b) => binary('/', id(a, &idents), id(b, &idents)),
-                        Node::Neg(a) => vec![punct('-'), TokenTree::Ident(id(a, &idents))],
-                        Node::Sin(a) => tokens(call(&private, "sin", id(a, &idents))),
-                        Node::Cos(a) => tokens(call(&private, "cos", id(a, &idents))),
-                        Node::Tan(a) => tokens(call(&private, "tan", id(a, &idents))),
-                        Node::Exp(a) => tokens(call(&private, "exp", id(a, &idents))),
-                        Node::Ln(a) => tokens(call(&private, "ln", id(a, &idents))),
-                        Node::Sqrt(a) => tokens(call(&private, "sqrt", id(a, &idents))),
+                        Node::Add(a, b) => Value::Binary('+', a.index(), b.index()),
+                        Node::Sub(a, b) => Value::Binary('-', a.index(), b.index()),
+                        Node::Mul(a, b) => Value::Binary('*', a.index(), b.index()),
+                        Node::Div(a, b) => Value::Binary('/', a.index(), b.index()),
+                        Node::Neg(a) => Value::Neg(a.index()),
+                        Node::Sin(a) => Value::Tokens(tokens(call(&private, "sin", id(a, &idents)))),
+                        Node::Cos(a) => Value::Tokens(tokens(call(&private, "cos", id(a, &idents)))),
+                        Node::Tan(a) => Value::Tokens(tokens(call(&private, "tan", id(a, &idents)))),
+                        Node::Exp(a) => Value::Tokens(tokens(call(&private, "exp", id(a, &idents)))),
+                        Node::Ln(a) => Value::Tokens(tokens(call(&private, "ln", id(a, &idents)))),
+                        Node::Sqrt(a) => Value::Tokens(tokens(call(&private, "sqrt", id(a, &idents)))),
                         Node::Powi(a, n) => {
                             let a = id(a, &idents);
-                            tokens(quote!(#private::ComplexField::powi(#a, #n)))
+                            Value::Tokens(tokens(quote!(#private::ComplexField::powi(#a, #n))))
                         }
                         Node::Powf(a, b) => {
                             let (a, b) = (id(a, &idents), id(b, &idents));
-                            tokens(quote!(#private::ComplexField::powf(#a, #b)))
+                            Value::Tokens(tokens(quote!(#private::ComplexField::powf(#a, #b))))
                         }
                         Node::Abs(_)
                         | Node::Signum(_)
@@ -207,15 +207,15 @@ impl<'p> SharedEmission<'p> {
                         | Node::Min(..)
                         | Node::Max(..)
                         | Node::Clamp(..)
-                        | Node::Select { .. } => tokens(
+                        | Node::Select { .. } => Value::Tokens(tokens(
                             crate::program::nonsmooth_expression(node, &private, &|n| id(n, &idents))
                                 .unwrap_or_default(),
-                        ),
-                        Node::Var(_) | Node::Const(_) => Vec::new(),
+                        )),
+                        Node::Var(_) | Node::Const(_) => Value::Tokens(Vec::new()),
                     };
                     let ident = locals.fresh_with(format_args!("x{temporaries}"));
                     temporaries += 1;
-                    let s = Statement { names: vec![ident.clone()], value: expr, typed: false };
+                    let s = Statement { names: Defined::One(i), value: expr, typed: false };
                     idents[i] = Some(ident);
                     s
                 }
@@ -243,19 +243,17 @@ impl<'p> SharedEmission<'p> {
             }
             match self.program.node(NodeId::from_index(i)) {
                 Node::Var(v) => {
-                    let ident = self.idents[i].clone().expect("every live node is named");
                     let (_, load) = (loads.load)(v);
-                    own.push(Statement { names: vec![ident], value: tokens(load), typed: false });
+                    own.push(Statement { names: Defined::One(i), value: Value::Tokens(tokens(load)), typed: false });
                     body.push(Line::Own(own.len() - 1));
                 }
                 // A sine whose cosine other functions need but this one does not (or the reverse) is one call
                 // here: the `sin_cos` statement is for functions that need both.
                 node @ (Node::Sin(a) | Node::Cos(a)) if self.partner.get(&i).is_some_and(|&j| !live[j]) => {
-                    let ident = self.idents[i].clone().expect("every live node is named");
                     let x = self.idents[a.index()].clone().expect("operands come first");
                     let function = if matches!(node, Node::Sin(_)) { "sin" } else { "cos" };
-                    let value = tokens(call(&private, function, x));
-                    own.push(Statement { names: vec![ident], value, typed: false });
+                    let value = Value::Tokens(tokens(call(&private, function, x)));
+                    own.push(Statement { names: Defined::One(i), value, typed: false });
                     body.push(Line::Own(own.len() - 1));
                 }
                 _ => {
@@ -272,7 +270,7 @@ impl<'p> SharedEmission<'p> {
                 Line::Shared(i) => self.statements[i].as_ref().expect("a shared line has its statement"),
             })
             .collect();
-        let statements = write_statements(&lines);
+        let statements = write_statements(&lines, &self.idents);
         let outputs = outputs.iter().map(|o| self.idents[o.index()].clone().expect("outputs are live")).collect();
         (statements, outputs)
     }
@@ -286,13 +284,35 @@ enum Line {
 }
 
 /// One statement of a function: the locals it defines (one, or a sine and a cosine) and their value.
+///
+/// Locals and operands are held by node index into the emission's identifiers and cloned only into the bodies:
+/// a copy of each statement's tokens kept beside them cost two identifiers and a list per node.
 #[derive(Clone)]
 struct Statement {
-    names: Vec<Ident>,
-    /// The value's tokens, flat, ready to be cloned into each body that needs them.
-    value: Vec<TokenTree>,
+    names: Defined,
+    value: Value,
     /// Whether the `let` states the type `T`, which a constant needs for inference.
     typed: bool,
+}
+
+/// The locals a statement defines, by node index.
+#[derive(Clone, Copy)]
+enum Defined {
+    /// One local.
+    One(usize),
+    /// The sine and the cosine of a `sin_cos` call.
+    Pair(usize, usize),
+}
+
+/// The value of a statement.
+#[derive(Clone)]
+enum Value {
+    /// `a op b` of the nodes' locals, most of every body.
+    Binary(char, usize, usize),
+    /// `-a`.
+    Neg(usize),
+    /// Any other value, as its tokens.
+    Tokens(Vec<TokenTree>),
 }
 
 /// The tokens of a stream, moved out of it.
@@ -324,44 +344,56 @@ const LOCALS_PER_DECLARATION: usize = 64;
 ///
 /// The tokens are exactly those `quote!(let #x = #v;)` and its variants write, pushed into one list: the keyword
 /// `let` and the type `T` are made once and cloned, and each value's tokens are cloned once, into the body.
-fn write_statements(body: &[&Statement]) -> TokenStream {
+fn write_statements(body: &[&Statement], idents: &[Option<Ident>]) -> TokenStream {
     let (let_word, t_word) = (word("let"), word("T"));
-    let size: usize = body.iter().map(|s| s.value.len() + 6).sum();
+    let local = |i: usize| TokenTree::Ident(idents[i].clone().expect("every live node is named"));
+    let size: usize = body.iter().map(|s| if let Value::Tokens(v) = &s.value { v.len() + 6 } else { 7 }).sum();
     let mut out: Vec<TokenTree> = Vec::with_capacity(size);
     // `(a, b)`, the pattern of a `sin_cos` pair.
-    let tuple = |names: &[Ident]| {
-        let mut inner = TokenStream::new();
-        for (k, name) in names.iter().enumerate() {
-            if k > 0 {
-                inner.extend([punct(',')]);
-            }
-            inner.extend([TokenTree::Ident(name.clone())]);
+    let pattern = |names: Defined| match names {
+        Defined::One(i) => local(i),
+        Defined::Pair(s, c) => {
+            let inner: TokenStream = [local(s), punct(','), local(c)].into_iter().collect();
+            TokenTree::Group(Group::new(Delimiter::Parenthesis, inner))
         }
-        TokenTree::Group(Group::new(Delimiter::Parenthesis, inner))
+    };
+    let value = |out: &mut Vec<TokenTree>, value: &Value| match value {
+        Value::Binary(op, a, b) => {
+            out.push(local(*a));
+            out.push(punct(*op));
+            out.push(local(*b));
+        }
+        Value::Neg(a) => {
+            out.push(punct('-'));
+            out.push(local(*a));
+        }
+        Value::Tokens(tokens) => out.extend(tokens.iter().cloned()),
     };
     if body.len() <= MAX_NESTED_LETS {
-        for Statement { names, value, typed } in body.iter().copied() {
+        for statement in body {
             out.push(let_word.clone());
-            match (names.as_slice(), typed) {
-                ([one], true) => {
-                    out.push(TokenTree::Ident(one.clone()));
-                    out.push(punct(':'));
-                    out.push(t_word.clone());
-                }
-                ([one], false) => out.push(TokenTree::Ident(one.clone())),
-                (many, _) => out.push(tuple(many)),
+            out.push(pattern(statement.names));
+            if statement.typed && matches!(statement.names, Defined::One(_)) {
+                out.push(punct(':'));
+                out.push(t_word.clone());
             }
             out.push(punct('='));
-            out.extend(value.iter().cloned());
+            value(&mut out, &statement.value);
             out.push(punct(';'));
         }
         return out.into_iter().collect();
     }
-    let names: Vec<&Ident> = body.iter().flat_map(|s| &s.names).collect();
+    let names: Vec<usize> = body
+        .iter()
+        .flat_map(|s| match s.names {
+            Defined::One(i) => vec![i],
+            Defined::Pair(a, b) => vec![a, b],
+        })
+        .collect();
     for group in names.chunks(LOCALS_PER_DECLARATION) {
         let (mut pattern, mut types) = (TokenStream::new(), TokenStream::new());
-        for name in group {
-            pattern.extend([TokenTree::Ident((*name).clone()), punct(',')]);
+        for &name in group {
+            pattern.extend([local(name), punct(',')]);
             types.extend([t_word.clone(), punct(',')]);
         }
         out.push(let_word.clone());
@@ -370,21 +402,13 @@ fn write_statements(body: &[&Statement]) -> TokenStream {
         out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, types)));
         out.push(punct(';'));
     }
-    for Statement { names, value, .. } in body.iter().copied() {
-        match names.as_slice() {
-            [one] => out.push(TokenTree::Ident(one.clone())),
-            many => out.push(tuple(many)),
-        }
+    for statement in body {
+        out.push(pattern(statement.names));
         out.push(punct('='));
-        out.extend(value.iter().cloned());
+        value(&mut out, &statement.value);
         out.push(punct(';'));
     }
     out.into_iter().collect()
-}
-
-/// `a op b`, as `quote!(#a #op #b)` writes it.
-fn binary(op: char, a: Ident, b: Ident) -> Vec<TokenTree> {
-    vec![TokenTree::Ident(a), punct(op), TokenTree::Ident(b)]
 }
 
 /// A call of the scalar function `name`: the sine and cosine through the runtime's own (`lagrange_runtime::scalar`,
