@@ -7,6 +7,8 @@
 //! every term); a variable the table does not know (an index past the declared names) gets a numbered fallback
 //! rather than a panic.
 
+use std::borrow::Cow;
+
 use crate::symbolic::latex::{dotted, identifier};
 use crate::symbolic::{LatexNames, Names, Var};
 
@@ -102,10 +104,18 @@ impl Names for Variables {
     fn name(&self, v: Var) -> String {
         self.entry(v).map_or_else(|| ().name(v), |e| e.text.clone())
     }
+
+    fn name_cow(&self, v: Var) -> Cow<'_, str> {
+        self.entry(v).map_or_else(|| Cow::Owned(().name(v)), |e| Cow::Borrowed(e.text.as_str()))
+    }
 }
 
 impl LatexNames for Variables {
     fn latex(&self, v: Var) -> String {
         self.entry(v).map_or_else(|| ().latex(v), |e| e.latex.clone())
+    }
+
+    fn latex_cow(&self, v: Var) -> Cow<'_, str> {
+        self.entry(v).map_or_else(|| Cow::Owned(().latex(v)), |e| Cow::Borrowed(e.latex.as_str()))
     }
 }

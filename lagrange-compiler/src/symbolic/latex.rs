@@ -26,6 +26,11 @@ use super::{Atom, AtomId, Coeff, Func, MonoId, Pool, Series, SeriesId, Trig, Tri
 pub trait LatexNames: Names {
     /// The LaTeX of a variable, for example `\theta_{1}`, `\dot{\theta}_{1}` or `m_{1}`.
     fn latex(&self, v: Var) -> String;
+
+    /// [`LatexNames::latex`], borrowed where the names are stored, so that writing a factor copies nothing.
+    fn latex_cow(&self, v: Var) -> std::borrow::Cow<'_, str> {
+        std::borrow::Cow::Owned(self.latex(v))
+    }
 }
 
 /// The default names: `q_{0}`, `\dot{q}_{0}`, `p_{0}`, `t`, `u_{0}`.
@@ -271,7 +276,7 @@ fn trig_latex(trig: &Trig, names: &dyn LatexNames) -> String {
         TrigKind::Sin => "\\sin",
     };
     if let [(v, 1)] = *trig.freq {
-        return format!("{f} {}", names.latex(v));
+        return format!("{f} {}", names.latex_cow(v));
     }
     let mut arg = String::new();
     for (i, &(v, k)) in trig.freq.iter().enumerate() {
@@ -284,7 +289,7 @@ fn trig_latex(trig: &Trig, names: &dyn LatexNames) -> String {
         if k.abs() != 1 {
             let _ = write!(arg, "{}", k.abs());
         }
-        arg.push_str(&names.latex(v));
+        arg.push_str(&names.latex_cow(v));
     }
     format!("{f}({arg})")
 }

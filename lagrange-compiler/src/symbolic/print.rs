@@ -6,6 +6,7 @@
 //! variables come first, ordered by name with digit runs compared as numbers (`l2` before `l10`), then compound
 //! factors (roots, functions) and finally the Fourier factor `cos(…)` or `sin(…)`.
 
+use std::borrow::Cow;
 use std::cmp::Ordering;
 use std::fmt::{self, Write};
 
@@ -15,6 +16,12 @@ use super::{Atom, AtomId, Coeff, Func, MonoId, Pool, Series, Trig, TrigKind, Var
 pub trait Names {
     /// The name of a variable, for example `th1`, `dot(th1)` or `m1`.
     fn name(&self, v: Var) -> String;
+
+    /// [`Names::name`], borrowed where the names are stored: the printers sort and write every factor by its
+    /// name, and a copy of the name per factor was most of their allocations.
+    fn name_cow(&self, v: Var) -> Cow<'_, str> {
+        Cow::Owned(self.name(v))
+    }
 }
 
 /// The default names: `q0`, `dot(q0)`, `p0`, `t`, `u0`.
@@ -114,21 +121,21 @@ impl Pool {
         // The sort key: group, kind (0 a variable, 1 a compound atom, 2 the Fourier factor), then the name of a
         // variable or the id of a compound atom, so the order is total and does not depend on interning order
         // except between compound atoms.
-        let mut keyed: Vec<((Group, u8, String, AtomId), Factor<'_>)> = mono
+        let mut keyed: Vec<((Group, u8, Cow<'_, str>, AtomId), Factor<'_>)> = mono
             .factors
             .iter()
             .map(|&(atom, e)| {
                 let group = group_of(self.atom_vars(atom).iter().copied());
                 let key = match *self.atom(atom) {
-                    Atom::Var(v) => (group, 0, names.name(v), atom),
-                    _ => (group, 1, String::new(), atom),
+                    Atom::Var(v) => (group, 0, names.name_cow(v), atom),
+                    _ => (group, 1, Cow::Borrowed(""), atom),
                 };
                 (key, Factor::Atom(atom, e))
             })
             .collect();
         if let Some(trig) = &mono.trig {
             let group = group_of(trig.freq.iter().map(|(v, _)| *v));
-            keyed.push(((group, 2, String::new(), AtomId(u32::MAX)), Factor::Trig(trig)));
+            keyed.push(((group, 2, Cow::Borrowed(""), AtomId(u32::MAX)), Factor::Trig(trig)));
         }
         keyed.sort_by(|(a, _), (b, _)| {
             (a.0, a.1).cmp(&(b.0, b.1)).then_with(|| natural_cmp(&a.2, &b.2)).then_with(|| a.3.cmp(&b.3))
@@ -182,7 +189,7 @@ impl Pool {
                         if k.abs() != 1 {
                             write!(arg, "{}*", k.abs())?;
                         }
-                        arg.push_str(&names.name(v));
+                        arg.push_str(&names.name_cow(v));
                     }
                     numerator.push(format!("{f}({arg})"));
                 }
