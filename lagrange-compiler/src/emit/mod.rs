@@ -421,6 +421,71 @@ fn call(private: &TokenStream, name: &str, a: Ident) -> TokenStream {
     }
 }
 
+/// Pushes tokens into one list, each as `quote!` writes it: punctuation alone (a `::` joint then alone), words at
+/// the call site, sizes as `usize` literals; the runtime's path is cloned from one copy of its tokens.
+///
+/// Why it exists: interpolating streams into nested `quote!`s copies every token at each level and builds a stream
+/// per part, and the fixed parts of the expansion (signatures, the table of operation counts) are built this way
+/// with one list each.
+pub(crate) struct Writer<'p> {
+    /// The tokens so far.
+    pub(crate) out: Vec<TokenTree>,
+    /// The tokens of the runtime's path, `::lagrange::__private` by default.
+    path: &'p [TokenTree],
+}
+
+impl<'p> Writer<'p> {
+    /// An empty writer with room for `capacity` tokens.
+    pub(crate) fn new(capacity: usize, path: &'p [TokenTree]) -> Writer<'p> {
+        Writer { out: Vec::with_capacity(capacity), path }
+    }
+
+    /// A punctuation character, alone.
+    pub(crate) fn punct(&mut self, c: char) {
+        self.out.push(punct(c));
+    }
+
+    /// A word at the call site.
+    pub(crate) fn word(&mut self, name: &str) {
+        self.out.push(word(name));
+    }
+
+    /// `path::name`.
+    pub(crate) fn path_to(&mut self, name: &str) {
+        self.out.extend(self.path.iter().cloned());
+        self.out.push(TokenTree::Punct(Punct::new(':', Spacing::Joint)));
+        self.punct(':');
+        self.word(name);
+    }
+
+    /// `path::name<T, sizes…>`.
+    pub(crate) fn generic(&mut self, name: &str, sizes: &[usize]) {
+        self.path_to(name);
+        self.punct('<');
+        self.word("T");
+        for &size in sizes {
+            self.punct(',');
+            self.out.push(TokenTree::Literal(proc_macro2::Literal::usize_suffixed(size)));
+        }
+        self.punct('>');
+    }
+
+    /// `path::SVector<T, d>`.
+    pub(crate) fn vector(&mut self, d: usize) {
+        self.generic("SVector", &[d]);
+    }
+
+    /// `path::SMatrix<T, r, c>`.
+    pub(crate) fn matrix(&mut self, r: usize, c: usize) {
+        self.generic("SMatrix", &[r, c]);
+    }
+
+    /// The tokens as a stream.
+    pub(crate) fn finish(self) -> TokenStream {
+        self.out.into_iter().collect()
+    }
+}
+
 /// An `f64` literal token that round-trips exactly.
 pub(crate) fn float_literal(value: f64) -> TokenStream {
     if value.is_finite() {
@@ -481,16 +546,31 @@ pub(crate) fn operation_counts(
     private: &TokenStream,
     counts: &[(&'static str, crate::program::OpCount)],
 ) -> TokenStream {
-    // The entries are moved into the array's brackets, not interpolated, which would copy each of their tokens.
-    let mut items = TokenStream::new();
+    // The entries are written into the array's brackets with one writer, the tokens of
+    // `path::OperationCount { function: "f", additions: 1usize, … }` each.
+    let path: Vec<TokenTree> = private.clone().into_iter().collect();
+    let mut items = Writer::new(32 * counts.len(), &path);
     for (k, (f, c)) in counts.iter().enumerate() {
         if k > 0 {
-            items.extend([punct(',')]);
+            items.punct(',');
         }
         let crate::program::OpCount { add, mul, div, neg, calls } = *c;
-        items.extend(quote!(#private::OperationCount { function: #f, additions: #add, multiplications: #mul, divisions: #div, negations: #neg, calls: #calls }));
+        items.path_to("OperationCount");
+        let mut fields = Writer::new(24, &path);
+        fields.word("function");
+        fields.punct(':');
+        fields.out.push(TokenTree::Literal(proc_macro2::Literal::string(f)));
+        for (field, value) in
+            [("additions", add), ("multiplications", mul), ("divisions", div), ("negations", neg), ("calls", calls)]
+        {
+            fields.punct(',');
+            fields.word(field);
+            fields.punct(':');
+            fields.out.push(TokenTree::Literal(proc_macro2::Literal::usize_suffixed(value)));
+        }
+        items.out.push(TokenTree::Group(Group::new(Delimiter::Brace, fields.finish())));
     }
-    let items = Group::new(Delimiter::Bracket, items);
+    let items = Group::new(Delimiter::Bracket, items.finish());
     let len = counts.len();
     quote! {
         /// The size of every generated function: arithmetic operations and function calls, a `sin`/`cos` pair of

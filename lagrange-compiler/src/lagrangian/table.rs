@@ -8,10 +8,10 @@
 //! runtime declares it. The fixed locals emission introduces besides the arguments are the [`Local`]s, so the
 //! names that generated locals avoid are derived from this table, not kept by hand.
 
-use proc_macro2::{Delimiter, Group, Ident, Literal, Punct, Spacing, Span, TokenStream, TokenTree};
+use proc_macro2::{Delimiter, Group, Ident, Punct, Spacing, TokenStream, TokenTree};
 use quote::{ToTokens, format_ident, quote};
 
-use crate::emit::arg;
+use crate::emit::{Writer, arg};
 
 /// A runtime trait `lagrangian!` implements.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -434,12 +434,12 @@ pub(crate) fn signature(
 ) -> TokenStream {
     let n = dims.n;
     let path: Vec<TokenTree> = private.clone().into_iter().collect();
-    let mut w = Writer { out: Vec::with_capacity(64), path: &path };
+    let mut w = Writer::new(64, &path);
     w.word("fn");
     w.out.push(TokenTree::Ident(format_ident!("{}", f.name())));
     let time = (time_varying && f.owner() == Trait::Lagrangian).then_some(Arg::Time);
     // `&self, a: A, b: B`: the comma after `self` is always there, as `quote!(&self, #(#args),*)` writes it.
-    let mut params = Writer { out: Vec::with_capacity(48), path: &path };
+    let mut params = Writer::new(48, &path);
     params.punct('&');
     params.word("self");
     params.punct(',');
@@ -478,7 +478,7 @@ pub(crate) fn signature(
         Shape::Vector(d) => w.vector(dims.of(d)),
         Shape::Matrix(r, c) => w.matrix(dims.of(r), dims.of(c)),
         Shape::MatrixAndVector => {
-            let mut pair = Writer { out: Vec::with_capacity(32), path: &path };
+            let mut pair = Writer::new(32, &path);
             pair.matrix(n, n);
             pair.punct(',');
             pair.vector(n);
@@ -504,56 +504,6 @@ pub(crate) fn signature(
         Shape::CanonicalForceJacobians => w.generic("CanonicalForceJacobians", &[n]),
     }
     w.finish()
-}
-
-/// Pushes the tokens of a signature, each as `quote!` writes it: punctuation alone (a `::` joint then alone),
-/// words at the call site, sizes as `usize` literals.
-struct Writer<'p> {
-    out: Vec<TokenTree>,
-    /// The tokens of the runtime's path, `::lagrange::__private` by default.
-    path: &'p [TokenTree],
-}
-
-impl Writer<'_> {
-    fn punct(&mut self, c: char) {
-        self.out.push(TokenTree::Punct(Punct::new(c, Spacing::Alone)));
-    }
-
-    fn word(&mut self, name: &str) {
-        self.out.push(TokenTree::Ident(Ident::new(name, Span::call_site())));
-    }
-
-    /// `path::name`.
-    fn path_to(&mut self, name: &str) {
-        self.out.extend(self.path.iter().cloned());
-        self.out.push(TokenTree::Punct(Punct::new(':', Spacing::Joint)));
-        self.punct(':');
-        self.word(name);
-    }
-
-    /// `path::name<T, sizes…>`.
-    fn generic(&mut self, name: &str, sizes: &[usize]) {
-        self.path_to(name);
-        self.punct('<');
-        self.word("T");
-        for &size in sizes {
-            self.punct(',');
-            self.out.push(TokenTree::Literal(Literal::usize_suffixed(size)));
-        }
-        self.punct('>');
-    }
-
-    fn vector(&mut self, d: usize) {
-        self.generic("SVector", &[d]);
-    }
-
-    fn matrix(&mut self, r: usize, c: usize) {
-        self.generic("SMatrix", &[r, c]);
-    }
-
-    fn finish(self) -> TokenStream {
-        self.out.into_iter().collect()
-    }
 }
 
 impl Shape {
