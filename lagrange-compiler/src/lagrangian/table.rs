@@ -544,17 +544,61 @@ impl Shape {
 }
 
 /// A `rows` × `cols` matrix of the locals `values`, given by rows.
+///
+/// Written token by token (see [`Writer`]): the tokens of
+/// `path::SMatrix::<T, rows, cols>::from_array_storage(path::ArrayStorage([[…], …]))`.
 pub(crate) fn matrix(private: &TokenStream, rows: usize, cols: usize, values: &[Ident]) -> TokenStream {
     // nalgebra stores matrices by column.
-    let columns = (0..cols).map(|j| {
+    let mut columns = Vec::with_capacity(2 * cols);
+    for j in 0..cols {
+        if j > 0 {
+            columns.push(TokenTree::Punct(Punct::new(',', Spacing::Alone)));
+        }
         let column = (0..rows).map(|i| &values[i * cols + j]);
-        quote!([#(#column),*])
-    });
-    quote!(#private::SMatrix::<T, #rows, #cols>::from_array_storage(#private::ArrayStorage([#(#columns),*])))
+        columns.push(TokenTree::Group(Group::new(Delimiter::Bracket, list(column))));
+    }
+    from_array_storage(private, "SMatrix", &[rows, cols], columns.into_iter().collect())
 }
 
-/// A vector of the locals `values`.
+/// A vector of the locals `values`: `path::SVector::<T, n>::from_array_storage(path::ArrayStorage([[…]]))`.
 pub(crate) fn vector(private: &TokenStream, values: &[Ident]) -> TokenStream {
-    let n = values.len();
-    quote!(#private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#values),*]])))
+    let column = TokenTree::Group(Group::new(Delimiter::Bracket, list(values.iter())));
+    from_array_storage(private, "SVector", &[values.len()], column.into())
+}
+
+/// `a, b, c` of identifiers.
+fn list<'a>(values: impl Iterator<Item = &'a Ident>) -> TokenStream {
+    let mut out = Vec::new();
+    for (k, v) in values.enumerate() {
+        if k > 0 {
+            out.push(TokenTree::Punct(Punct::new(',', Spacing::Alone)));
+        }
+        out.push(TokenTree::Ident(v.clone()));
+    }
+    out.into_iter().collect()
+}
+
+/// `path::ty::<T, sizes…>::from_array_storage(path::ArrayStorage([columns]))`.
+fn from_array_storage(private: &TokenStream, ty: &str, sizes: &[usize], columns: TokenStream) -> TokenStream {
+    let path: Vec<TokenTree> = private.clone().into_iter().collect();
+    let mut w = Writer::new(32, &path);
+    w.path_to(ty);
+    w.out.push(TokenTree::Punct(Punct::new(':', Spacing::Joint)));
+    w.punct(':');
+    w.punct('<');
+    w.word("T");
+    for &size in sizes {
+        w.punct(',');
+        w.out.push(TokenTree::Literal(proc_macro2::Literal::usize_suffixed(size)));
+    }
+    w.punct('>');
+    w.out.push(TokenTree::Punct(Punct::new(':', Spacing::Joint)));
+    w.punct(':');
+    w.word("from_array_storage");
+    let mut storage = Writer::new(12, &path);
+    storage.path_to("ArrayStorage");
+    let array = TokenTree::Group(Group::new(Delimiter::Bracket, columns));
+    storage.out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, array.into())));
+    w.out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, storage.finish())));
+    w.finish()
 }
