@@ -64,6 +64,9 @@ enum Group {
     Velocities,
 }
 
+/// The reading-order key of a factor: its group, its kind, the name of a variable, and its atom.
+type SortKey<'n> = (Group, u8, Cow<'n, str>, AtomId);
+
 fn group_of(vars: impl IntoIterator<Item = Var>) -> Group {
     let mut group = Group::Parameters;
     for v in vars {
@@ -121,7 +124,7 @@ impl Pool {
         // The sort key: group, kind (0 a variable, 1 a compound atom, 2 the Fourier factor), then the name of a
         // variable or the id of a compound atom, so the order is total and does not depend on interning order
         // except between compound atoms.
-        let mut keyed: Vec<((Group, u8, Cow<'_, str>, AtomId), Factor<'_>)> = mono
+        let mut keyed: Vec<(SortKey<'_>, Factor<'_>)> = mono
             .factors
             .iter()
             .map(|&(atom, e)| {
