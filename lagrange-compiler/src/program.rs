@@ -824,10 +824,15 @@ impl<'a> Builder<'a> {
         let mut rest_index: FxHashMap<Factors, usize> = FxHashMap::default();
         for t in terms {
             let (params, rest): (Factors, Factors) = t.factors.iter().partition(|(k, _)| self.key_info[*k as usize].0);
-            let slot = *rest_index.entry(rest.clone()).or_insert_with(|| {
-                by_rest.push((rest, Vec::new()));
-                by_rest.len() - 1
-            });
+            // The state part is copied into the index only the first time it is seen.
+            let slot = match rest_index.get(&rest) {
+                Some(&slot) => slot,
+                None => {
+                    rest_index.insert(rest.clone(), by_rest.len());
+                    by_rest.push((rest, Vec::new()));
+                    by_rest.len() - 1
+                }
+            };
             by_rest[slot].1.push(Term { coeff: t.coeff, factors: params });
         }
         if by_rest.len() == 1 {

@@ -23,8 +23,7 @@ impl Pool {
                 continue;
             }
             if !self.diff_cache.contains_key(&(m, v)) {
-                let d = self.diff_mono(m, v)?;
-                debug_assert!(self.diff_cache.contains_key(&(m, v)), "{d:?} is memoised");
+                self.diff_mono(m, v)?;
             }
             let d = &self.diff_cache[&(m, v)];
             // As `scale`: a zero factor gives nothing, and products that vanish are dropped.
@@ -58,9 +57,10 @@ impl Pool {
         Ok(self.sum(&parts))
     }
 
-    fn diff_mono(&mut self, m: MonoId, v: Var) -> Result<Series, SymError> {
-        if let Some(d) = self.diff_cache.get(&(m, v)) {
-            return Ok(d.clone());
+    /// Memoises `∂m/∂v` of a monomial in the derivative table, which [`Pool::diff`] reads in place.
+    fn diff_mono(&mut self, m: MonoId, v: Var) -> Result<(), SymError> {
+        if self.diff_cache.contains_key(&(m, v)) {
+            return Ok(());
         }
         let mono = self.mono(m).clone();
         let mut parts = Vec::new();
@@ -76,6 +76,11 @@ impl Pool {
                 factors[i].1 = e - 1;
             }
             let rest = self.normalize(factors, mono.trig.clone())?;
+            // ∂v/∂v = 1, and the product of `rest` with the constant one is `rest` itself.
+            if *self.atom(atom) == Atom::Var(v) {
+                parts.push(self.scale(&rest, Coeff::int(i64::from(e))));
+                continue;
+            }
             let d_atom = self.diff_atom(atom, v)?;
             let product = self.mul(&rest, &d_atom)?;
             parts.push(self.scale(&product, Coeff::int(i64::from(e))));
@@ -93,8 +98,8 @@ impl Pool {
             parts.push(self.scale(&s, Coeff::int(i64::from(sign) * i64::from(k))));
         }
         let d = self.sum(&parts);
-        self.diff_cache.insert((m, v), d.clone());
-        Ok(d)
+        self.diff_cache.insert((m, v), d);
+        Ok(())
     }
 
     fn diff_atom(&mut self, atom: AtomId, v: Var) -> Result<Series, SymError> {
