@@ -445,12 +445,30 @@ fn ldl_solve(program: &mut Program, m: &[Vec<NodeId>], r: &[NodeId]) -> (Vec<Nod
     (x, d)
 }
 
+/// The operands of a node, at most three, in a fixed array: [`Program::reachable`] walks every live node of
+/// every function, and a `Vec` per node was a heap allocation per step.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Operands {
+    ids: [NodeId; 3],
+    len: usize,
+}
+
+impl IntoIterator for Operands {
+    type Item = NodeId;
+    type IntoIter = std::iter::Take<std::array::IntoIter<NodeId, 3>>;
+
+    fn into_iter(self) -> Self::IntoIter {
+        self.ids.into_iter().take(self.len)
+    }
+}
+
 /// The operands of a node.
 #[must_use]
-pub(crate) fn operands(node: Node) -> Vec<NodeId> {
-    match node {
-        Node::Var(_) | Node::Const(_) => vec![],
-        Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Powf(a, b) => vec![a, b],
+pub(crate) fn operands(node: Node) -> Operands {
+    let none = NodeId(0);
+    let (ids, len) = match node {
+        Node::Var(_) | Node::Const(_) => ([none; 3], 0),
+        Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Powf(a, b) => ([a, b, none], 2),
         Node::Neg(a)
         | Node::Sin(a)
         | Node::Cos(a)
@@ -462,12 +480,11 @@ pub(crate) fn operands(node: Node) -> Vec<NodeId> {
         | Node::Abs(a)
         | Node::Signum(a)
         | Node::Asin(a)
-        | Node::Acos(a) => {
-            vec![a]
-        }
-        Node::Atan2(a, b) | Node::Min(a, b) | Node::Max(a, b) => vec![a, b],
-        Node::Clamp(a, b, c) | Node::Select { d: a, then: b, otherwise: c, .. } => vec![a, b, c],
-    }
+        | Node::Acos(a) => ([a, none, none], 1),
+        Node::Atan2(a, b) | Node::Min(a, b) | Node::Max(a, b) => ([a, b, none], 2),
+        Node::Clamp(a, b, c) | Node::Select { d: a, then: b, otherwise: c, .. } => ([a, b, c], 3),
+    };
+    Operands { ids, len }
 }
 
 /// The Rust expression of a node of the non-smooth or inverse trigonometric functions, calling the scalar trait
@@ -580,6 +597,8 @@ pub struct Builder<'a> {
     frequency: Vec<u32>,
     /// Whether `frequency` was set by [`Builder::prime`] for every function to come.
     primed: bool,
+    /// The factors of each monomial as keys, sorted, by monomial index once found (see [`Builder::terms`]).
+    mono_keys: Vec<Option<Factors>>,
 }
 
 /// The memo tables of a [`Builder`], for one way of building Fourier factors. Nodes are hash-consed in the program,
@@ -656,6 +675,7 @@ impl<'a> Builder<'a> {
             counts: Vec::new(),
             frequency: Vec::new(),
             primed: false,
+            mono_keys: Vec::new(),
         }
     }
 
@@ -764,17 +784,31 @@ impl<'a> Builder<'a> {
         id
     }
 
+    /// The terms of a series with their factors as keys.
+    ///
+    /// Why it is fast: a monomial's keys are found once and kept by monomial id, since the same monomials recur in
+    /// every entry of M, C and their derivatives; looking them up again hashed each atom and copied each Fourier
+    /// factor to look it up. The first lookup of a monomial makes the same `key_id` calls in the same order, so
+    /// the keys are numbered as before.
     fn terms(&mut self, s: &Series) -> Vec<Term> {
         s.terms()
             .iter()
             .map(|&(m, coeff)| {
-                let mono = self.pool.mono(m);
-                let mut factors: Vec<(KeyId, i32)> =
-                    mono.factors.iter().map(|&(a, e)| (self.key_id(Key::Atom(a)), e)).collect();
-                if let Some(trig) = &mono.trig {
-                    factors.push((self.key_id(Key::Trig(trig.clone())), 1));
+                let index = m.index() as usize;
+                if self.mono_keys.len() <= index {
+                    self.mono_keys.resize(index + 1, None);
                 }
-                factors.sort_unstable_by_key(|(k, _)| *k);
+                if self.mono_keys[index].is_none() {
+                    let mono = self.pool.mono(m);
+                    let mut factors: Vec<(KeyId, i32)> =
+                        mono.factors.iter().map(|&(a, e)| (self.key_id(Key::Atom(a)), e)).collect();
+                    if let Some(trig) = &mono.trig {
+                        factors.push((self.key_id(Key::Trig(trig.clone())), 1));
+                    }
+                    factors.sort_unstable_by_key(|(k, _)| *k);
+                    self.mono_keys[index] = Some(factors);
+                }
+                let factors = self.mono_keys[index].clone().expect("the monomial's keys were just found");
                 Term { coeff, factors }
             })
             .collect()
@@ -790,10 +824,15 @@ impl<'a> Builder<'a> {
         let mut rest_index: FxHashMap<Factors, usize> = FxHashMap::default();
         for t in terms {
             let (params, rest): (Factors, Factors) = t.factors.iter().partition(|(k, _)| self.key_info[*k as usize].0);
-            let slot = *rest_index.entry(rest.clone()).or_insert_with(|| {
-                by_rest.push((rest, Vec::new()));
-                by_rest.len() - 1
-            });
+            // The state part is copied into the index only the first time it is seen.
+            let slot = match rest_index.get(&rest) {
+                Some(&slot) => slot,
+                None => {
+                    rest_index.insert(rest.clone(), by_rest.len());
+                    by_rest.push((rest, Vec::new()));
+                    by_rest.len() - 1
+                }
+            };
             by_rest[slot].1.push(Term { coeff: t.coeff, factors: params });
         }
         if by_rest.len() == 1 {

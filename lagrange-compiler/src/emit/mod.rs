@@ -6,7 +6,7 @@
 //! introduces has `Span::mixed_site()` hygiene and a name distinct from every other local; it allocates nothing on
 //! the heap.
 
-use proc_macro2::{Delimiter, Group, Ident, Span, TokenStream};
+use proc_macro2::{Delimiter, Group, Ident, Punct, Spacing, Span, TokenStream, TokenTree};
 use quote::{format_ident, quote};
 
 use crate::hash::{FxHashMap, FxHashSet};
@@ -28,14 +28,26 @@ impl Locals {
     }
 
     fn fresh(&mut self, base: &str) -> Ident {
+        self.fresh_with(format_args!("{base}"))
+    }
+
+    /// [`Locals::fresh`] of a base given as format arguments, such as `x{k}` for the k-th temporary.
+    ///
+    /// Why it is fast: the name is formatted once, straight after the prefix, and the string moves into the set
+    /// of taken names after the identifier is made from it, one allocation for the name instead of three.
+    fn fresh_with(&mut self, base: std::fmt::Arguments<'_>) -> Ident {
+        use std::fmt::Write as _;
         // Mixed-site hygiene keeps locals apart from the user's variables but not from the user's constants: a
         // `const g` in scope would turn `let g = …` into a pattern. No one names a constant with two underscores.
-        let mut name = format!("__{base}");
+        let mut name = String::with_capacity(16);
+        name.push_str("__");
+        name.write_fmt(base).expect("writing to a String cannot fail");
         while self.taken.contains(&name) {
             name.push('_');
         }
-        self.taken.insert(name.clone());
-        Ident::new(&name, Span::mixed_site())
+        let ident = Ident::new(&name, Span::mixed_site());
+        self.taken.insert(name);
+        ident
     }
 }
 
@@ -77,6 +89,11 @@ pub(crate) fn block(prefix: TokenStream, statements: TokenStream, tail: TokenStr
 /// The emission of several functions from one program: every node gets one local name and one statement, computed
 /// once, and each function emits the statements of the nodes it needs. Variables are loaded per function, since
 /// one variable can come from different arguments in different functions.
+///
+/// Why it is fast: a statement's value is kept as a flat list of tokens, and a function's body is written token by
+/// token into one list that becomes its stream at the end. Going through `quote!` per statement built a stream for
+/// each `let` and copied every token of the value into it and then again into the body, an allocation per
+/// identifier each time; now each output token is cloned once.
 pub(crate) struct SharedEmission<'p> {
     program: &'p Program,
     idents: Vec<Option<Ident>>,
@@ -128,12 +145,12 @@ impl<'p> SharedEmission<'p> {
                     continue;
                 }
                 Node::Const(bits) => {
-                    let ident = locals.fresh(&format!("c{temporaries}"));
+                    let ident = locals.fresh_with(format_args!("c{temporaries}"));
                     temporaries += 1;
                     let literal = float_literal(f64::from_bits(bits));
                     let s = Statement {
-                        names: vec![ident.clone()],
-                        value: quote!(#private::constant::<T>(#literal)),
+                        names: Defined::One(i),
+                        value: Value::Tokens(tokens(quote!(#private::constant::<T>(#literal)))),
                         typed: true,
                     };
                     idents[i] = Some(ident);
@@ -145,42 +162,42 @@ impl<'p> SharedEmission<'p> {
                         _ => format!("x{temporaries}"),
                     };
                     let (s_ident, c_ident) =
-                        (locals.fresh(&format!("sin_{base}")), locals.fresh(&format!("cos_{base}")));
+                        (locals.fresh_with(format_args!("sin_{base}")), locals.fresh_with(format_args!("cos_{base}")));
                     let x = id(a, &idents);
                     let (si, ci) = (sin_of[&a], cos_of[&a]);
-                    idents[si] = Some(s_ident.clone());
-                    idents[ci] = Some(c_ident.clone());
+                    idents[si] = Some(s_ident);
+                    idents[ci] = Some(c_ident);
                     partner.insert(si, ci);
                     partner.insert(ci, si);
-                    let s =
-                        Statement { names: vec![s_ident, c_ident], value: quote!(#private::sin_cos(#x)), typed: false };
+                    let s = Statement {
+                        names: Defined::Pair(si, ci),
+                        value: Value::Tokens(tokens(quote!(#private::sin_cos(#x)))),
+                        typed: false,
+                    };
                     // The statement belongs to whichever of the two comes first; the other is its partner.
                     statements[si.min(ci)] = Some(s);
                     continue;
                 }
                 _ => {
                     let expr = match node {
-                        Node::Add(a, b) => binary(quote!(+), id(a, &idents), id(b, &idents)),
-                        Node::Sub(a, b) => binary(quote!(-), id(a, &idents), id(b, &idents)),
-                        Node::Mul(a, b) => binary(quote!(*), id(a, &idents), id(b, &idents)),
-                        Node::Div(a, b) => binary(quote!(/), id(a, &idents), id(b, &idents)),
-                        Node::Neg(a) => {
-                            let a = id(a, &idents);
-                            quote!(-#a)
-                        }
-                        Node::Sin(a) => call(&private, "sin", id(a, &idents)),
-                        Node::Cos(a) => call(&private, "cos", id(a, &idents)),
-                        Node::Tan(a) => call(&private, "tan", id(a, &idents)),
-                        Node::Exp(a) => call(&private, "exp", id(a, &idents)),
-                        Node::Ln(a) => call(&private, "ln", id(a, &idents)),
-                        Node::Sqrt(a) => call(&private, "sqrt", id(a, &idents)),
+                        Node::Add(a, b) => Value::Binary('+', a.index(), b.index()),
+                        Node::Sub(a, b) => Value::Binary('-', a.index(), b.index()),
+                        Node::Mul(a, b) => Value::Binary('*', a.index(), b.index()),
+                        Node::Div(a, b) => Value::Binary('/', a.index(), b.index()),
+                        Node::Neg(a) => Value::Neg(a.index()),
+                        Node::Sin(a) => Value::Tokens(tokens(call(&private, "sin", id(a, &idents)))),
+                        Node::Cos(a) => Value::Tokens(tokens(call(&private, "cos", id(a, &idents)))),
+                        Node::Tan(a) => Value::Tokens(tokens(call(&private, "tan", id(a, &idents)))),
+                        Node::Exp(a) => Value::Tokens(tokens(call(&private, "exp", id(a, &idents)))),
+                        Node::Ln(a) => Value::Tokens(tokens(call(&private, "ln", id(a, &idents)))),
+                        Node::Sqrt(a) => Value::Tokens(tokens(call(&private, "sqrt", id(a, &idents)))),
                         Node::Powi(a, n) => {
                             let a = id(a, &idents);
-                            quote!(#private::ComplexField::powi(#a, #n))
+                            Value::Tokens(tokens(quote!(#private::ComplexField::powi(#a, #n))))
                         }
                         Node::Powf(a, b) => {
                             let (a, b) = (id(a, &idents), id(b, &idents));
-                            quote!(#private::ComplexField::powf(#a, #b))
+                            Value::Tokens(tokens(quote!(#private::ComplexField::powf(#a, #b))))
                         }
                         Node::Abs(_)
                         | Node::Signum(_)
@@ -190,15 +207,15 @@ impl<'p> SharedEmission<'p> {
                         | Node::Min(..)
                         | Node::Max(..)
                         | Node::Clamp(..)
-                        | Node::Select { .. } => {
+                        | Node::Select { .. } => Value::Tokens(tokens(
                             crate::program::nonsmooth_expression(node, &private, &|n| id(n, &idents))
-                                .unwrap_or_default()
-                        }
-                        Node::Var(_) | Node::Const(_) => TokenStream::new(),
+                                .unwrap_or_default(),
+                        )),
+                        Node::Var(_) | Node::Const(_) => Value::Tokens(Vec::new()),
                     };
-                    let ident = locals.fresh(&format!("x{temporaries}"));
+                    let ident = locals.fresh_with(format_args!("x{temporaries}"));
                     temporaries += 1;
-                    let s = Statement { names: vec![ident.clone()], value: expr, typed: false };
+                    let s = Statement { names: Defined::One(i), value: expr, typed: false };
                     idents[i] = Some(ident);
                     s
                 }
@@ -216,45 +233,101 @@ impl<'p> SharedEmission<'p> {
             let krate = loads.krate;
             quote!(#krate::__private)
         };
-        let mut body: Vec<Statement> = Vec::new();
+        // The variables' loads and the single calls of a `sin_cos` pair are this function's own; every other
+        // statement is borrowed from the shared emission.
+        let mut own: Vec<Statement> = Vec::new();
+        let mut body: Vec<Line> = Vec::new();
         for (i, alive) in live.iter().enumerate() {
             if !alive {
                 continue;
             }
             match self.program.node(NodeId::from_index(i)) {
                 Node::Var(v) => {
-                    let ident = self.idents[i].clone().expect("every live node is named");
                     let (_, load) = (loads.load)(v);
-                    body.push(Statement { names: vec![ident], value: load, typed: false });
+                    own.push(Statement { names: Defined::One(i), value: Value::Tokens(tokens(load)), typed: false });
+                    body.push(Line::Own(own.len() - 1));
                 }
                 // A sine whose cosine other functions need but this one does not (or the reverse) is one call
                 // here: the `sin_cos` statement is for functions that need both.
                 node @ (Node::Sin(a) | Node::Cos(a)) if self.partner.get(&i).is_some_and(|&j| !live[j]) => {
-                    let ident = self.idents[i].clone().expect("every live node is named");
                     let x = self.idents[a.index()].clone().expect("operands come first");
                     let function = if matches!(node, Node::Sin(_)) { "sin" } else { "cos" };
-                    body.push(Statement { names: vec![ident], value: call(&private, function, x), typed: false });
+                    let value = Value::Tokens(tokens(call(&private, function, x)));
+                    own.push(Statement { names: Defined::One(i), value, typed: false });
+                    body.push(Line::Own(own.len() - 1));
                 }
                 _ => {
-                    if let Some(s) = &self.statements[i] {
-                        body.push(s.clone());
+                    if self.statements[i].is_some() {
+                        body.push(Line::Shared(i));
                     }
                 }
             }
         }
-        let statements = write_statements(body);
+        let lines: Vec<&Statement> = body
+            .iter()
+            .map(|line| match *line {
+                Line::Own(k) => &own[k],
+                Line::Shared(i) => self.statements[i].as_ref().expect("a shared line has its statement"),
+            })
+            .collect();
+        let statements = write_statements(&lines, &self.idents);
         let outputs = outputs.iter().map(|o| self.idents[o.index()].clone().expect("outputs are live")).collect();
         (statements, outputs)
     }
 }
 
+/// Where a line of a function's body comes from: its own statements or the shared emission's, by index.
+#[derive(Clone, Copy)]
+enum Line {
+    Own(usize),
+    Shared(usize),
+}
+
 /// One statement of a function: the locals it defines (one, or a sine and a cosine) and their value.
+///
+/// Locals and operands are held by node index into the emission's identifiers and cloned only into the bodies:
+/// a copy of each statement's tokens kept beside them cost two identifiers and a list per node.
 #[derive(Clone)]
 struct Statement {
-    names: Vec<Ident>,
-    value: TokenStream,
+    names: Defined,
+    value: Value,
     /// Whether the `let` states the type `T`, which a constant needs for inference.
     typed: bool,
+}
+
+/// The locals a statement defines, by node index.
+#[derive(Clone, Copy)]
+enum Defined {
+    /// One local.
+    One(usize),
+    /// The sine and the cosine of a `sin_cos` call.
+    Pair(usize, usize),
+}
+
+/// The value of a statement.
+#[derive(Clone)]
+enum Value {
+    /// `a op b` of the nodes' locals, most of every body.
+    Binary(char, usize, usize),
+    /// `-a`.
+    Neg(usize),
+    /// Any other value, as its tokens.
+    Tokens(Vec<TokenTree>),
+}
+
+/// The tokens of a stream, moved out of it.
+fn tokens(stream: TokenStream) -> Vec<TokenTree> {
+    stream.into_iter().collect()
+}
+
+/// A single-character punctuation token, spaced as `quote!` spaces it.
+fn punct(c: char) -> TokenTree {
+    TokenTree::Punct(Punct::new(c, Spacing::Alone))
+}
+
+/// A keyword or type name at the call site, as `quote!` writes it.
+fn word(name: &str) -> TokenTree {
+    TokenTree::Ident(Ident::new(name, Span::call_site()))
 }
 
 /// Beyond this many statements a body declares its locals in groups up front and assigns them after: every `let`
@@ -268,34 +341,74 @@ const LOCALS_PER_DECLARATION: usize = 64;
 
 /// The statements as Rust: `let x = v;` each, or, for a long body, the locals declared in groups of
 /// [`LOCALS_PER_DECLARATION`] (`let (a, b, …): (T, T, …);`) and then assigned (`a = v;`, `(s, c) = x.sin_cos();`).
-fn write_statements(body: Vec<Statement>) -> TokenStream {
-    let mut out = TokenStream::new();
+///
+/// The tokens are exactly those `quote!(let #x = #v;)` and its variants write, pushed into one list: the keyword
+/// `let` and the type `T` are made once and cloned, and each value's tokens are cloned once, into the body.
+fn write_statements(body: &[&Statement], idents: &[Option<Ident>]) -> TokenStream {
+    let (let_word, t_word) = (word("let"), word("T"));
+    let local = |i: usize| TokenTree::Ident(idents[i].clone().expect("every live node is named"));
+    let size: usize = body.iter().map(|s| if let Value::Tokens(v) = &s.value { v.len() + 6 } else { 7 }).sum();
+    let mut out: Vec<TokenTree> = Vec::with_capacity(size);
+    // `(a, b)`, the pattern of a `sin_cos` pair.
+    let pattern = |names: Defined| match names {
+        Defined::One(i) => local(i),
+        Defined::Pair(s, c) => {
+            let inner: TokenStream = [local(s), punct(','), local(c)].into_iter().collect();
+            TokenTree::Group(Group::new(Delimiter::Parenthesis, inner))
+        }
+    };
+    let value = |out: &mut Vec<TokenTree>, value: &Value| match value {
+        Value::Binary(op, a, b) => {
+            out.push(local(*a));
+            out.push(punct(*op));
+            out.push(local(*b));
+        }
+        Value::Neg(a) => {
+            out.push(punct('-'));
+            out.push(local(*a));
+        }
+        Value::Tokens(tokens) => out.extend(tokens.iter().cloned()),
+    };
     if body.len() <= MAX_NESTED_LETS {
-        for Statement { names, value, typed } in body {
-            match (names.as_slice(), typed) {
-                ([one], true) => out.extend(quote!(let #one: T = #value;)),
-                ([one], false) => out.extend(quote!(let #one = #value;)),
-                (many, _) => out.extend(quote!(let (#(#many),*) = #value;)),
+        for statement in body {
+            out.push(let_word.clone());
+            out.push(pattern(statement.names));
+            if statement.typed && matches!(statement.names, Defined::One(_)) {
+                out.push(punct(':'));
+                out.push(t_word.clone());
             }
+            out.push(punct('='));
+            value(&mut out, &statement.value);
+            out.push(punct(';'));
         }
-        return out;
+        return out.into_iter().collect();
     }
-    let names: Vec<&Ident> = body.iter().flat_map(|s| &s.names).collect();
+    let names: Vec<usize> = body
+        .iter()
+        .flat_map(|s| match s.names {
+            Defined::One(i) => vec![i],
+            Defined::Pair(a, b) => vec![a, b],
+        })
+        .collect();
     for group in names.chunks(LOCALS_PER_DECLARATION) {
-        let types = group.iter().map(|_| quote!(T));
-        out.extend(quote!(let (#(#group,)*): (#(#types,)*);));
-    }
-    for Statement { names, value, .. } in body {
-        match names.as_slice() {
-            [one] => out.extend(quote!(#one = #value;)),
-            many => out.extend(quote!((#(#many),*) = #value;)),
+        let (mut pattern, mut types) = (TokenStream::new(), TokenStream::new());
+        for &name in group {
+            pattern.extend([local(name), punct(',')]);
+            types.extend([t_word.clone(), punct(',')]);
         }
+        out.push(let_word.clone());
+        out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, pattern)));
+        out.push(punct(':'));
+        out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, types)));
+        out.push(punct(';'));
     }
-    out
-}
-
-fn binary(op: TokenStream, a: Ident, b: Ident) -> TokenStream {
-    quote!(#a #op #b)
+    for statement in body {
+        out.push(pattern(statement.names));
+        out.push(punct('='));
+        value(&mut out, &statement.value);
+        out.push(punct(';'));
+    }
+    out.into_iter().collect()
 }
 
 /// A call of the scalar function `name`: the sine and cosine through the runtime's own (`lagrange_runtime::scalar`,
@@ -305,6 +418,71 @@ fn call(private: &TokenStream, name: &str, a: Ident) -> TokenStream {
     match name {
         "sin" | "cos" => quote!(#private::#f(#a)),
         _ => quote!(#private::ComplexField::#f(#a)),
+    }
+}
+
+/// Pushes tokens into one list, each as `quote!` writes it: punctuation alone (a `::` joint then alone), words at
+/// the call site, sizes as `usize` literals; the runtime's path is cloned from one copy of its tokens.
+///
+/// Why it exists: interpolating streams into nested `quote!`s copies every token at each level and builds a stream
+/// per part, and the fixed parts of the expansion (signatures, the table of operation counts) are built this way
+/// with one list each.
+pub(crate) struct Writer<'p> {
+    /// The tokens so far.
+    pub(crate) out: Vec<TokenTree>,
+    /// The tokens of the runtime's path, `::lagrange::__private` by default.
+    path: &'p [TokenTree],
+}
+
+impl<'p> Writer<'p> {
+    /// An empty writer with room for `capacity` tokens.
+    pub(crate) fn new(capacity: usize, path: &'p [TokenTree]) -> Writer<'p> {
+        Writer { out: Vec::with_capacity(capacity), path }
+    }
+
+    /// A punctuation character, alone.
+    pub(crate) fn punct(&mut self, c: char) {
+        self.out.push(punct(c));
+    }
+
+    /// A word at the call site.
+    pub(crate) fn word(&mut self, name: &str) {
+        self.out.push(word(name));
+    }
+
+    /// `path::name`.
+    pub(crate) fn path_to(&mut self, name: &str) {
+        self.out.extend(self.path.iter().cloned());
+        self.out.push(TokenTree::Punct(Punct::new(':', Spacing::Joint)));
+        self.punct(':');
+        self.word(name);
+    }
+
+    /// `path::name<T, sizes…>`.
+    pub(crate) fn generic(&mut self, name: &str, sizes: &[usize]) {
+        self.path_to(name);
+        self.punct('<');
+        self.word("T");
+        for &size in sizes {
+            self.punct(',');
+            self.out.push(TokenTree::Literal(proc_macro2::Literal::usize_suffixed(size)));
+        }
+        self.punct('>');
+    }
+
+    /// `path::SVector<T, d>`.
+    pub(crate) fn vector(&mut self, d: usize) {
+        self.generic("SVector", &[d]);
+    }
+
+    /// `path::SMatrix<T, r, c>`.
+    pub(crate) fn matrix(&mut self, r: usize, c: usize) {
+        self.generic("SMatrix", &[r, c]);
+    }
+
+    /// The tokens as a stream.
+    pub(crate) fn finish(self) -> TokenStream {
+        self.out.into_iter().collect()
     }
 }
 
@@ -368,15 +546,36 @@ pub(crate) fn operation_counts(
     private: &TokenStream,
     counts: &[(&'static str, crate::program::OpCount)],
 ) -> TokenStream {
-    let items = counts.iter().map(|(f, c)| {
+    // The entries are written into the array's brackets with one writer, the tokens of
+    // `path::OperationCount { function: "f", additions: 1usize, … }` each.
+    let path: Vec<TokenTree> = private.clone().into_iter().collect();
+    let mut items = Writer::new(32 * counts.len(), &path);
+    for (k, (f, c)) in counts.iter().enumerate() {
+        if k > 0 {
+            items.punct(',');
+        }
         let crate::program::OpCount { add, mul, div, neg, calls } = *c;
-        quote!(#private::OperationCount { function: #f, additions: #add, multiplications: #mul, divisions: #div, negations: #neg, calls: #calls })
-    });
+        items.path_to("OperationCount");
+        let mut fields = Writer::new(24, &path);
+        fields.word("function");
+        fields.punct(':');
+        fields.out.push(TokenTree::Literal(proc_macro2::Literal::string(f)));
+        for (field, value) in
+            [("additions", add), ("multiplications", mul), ("divisions", div), ("negations", neg), ("calls", calls)]
+        {
+            fields.punct(',');
+            fields.word(field);
+            fields.punct(':');
+            fields.out.push(TokenTree::Literal(proc_macro2::Literal::usize_suffixed(value)));
+        }
+        items.out.push(TokenTree::Group(Group::new(Delimiter::Brace, fields.finish())));
+    }
+    let items = Group::new(Delimiter::Bracket, items.finish());
     let len = counts.len();
     quote! {
         /// The size of every generated function: arithmetic operations and function calls, a `sin`/`cos` pair of
         /// one angle counted as one `sin_cos` call.
-        pub const OPERATION_COUNTS: [#private::OperationCount; #len] = [#(#items),*];
+        pub const OPERATION_COUNTS: [#private::OperationCount; #len] = #items;
     }
 }
 

@@ -8,10 +8,10 @@
 //! runtime declares it. The fixed locals emission introduces besides the arguments are the [`Local`]s, so the
 //! names that generated locals avoid are derived from this table, not kept by hand.
 
-use proc_macro2::{Ident, TokenStream};
+use proc_macro2::{Delimiter, Group, Ident, Punct, Spacing, TokenStream, TokenTree};
 use quote::{ToTokens, format_ident, quote};
 
-use crate::emit::arg;
+use crate::emit::{Writer, arg};
 
 /// A runtime trait `lagrangian!` implements.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -420,6 +420,11 @@ impl Dims {
 
 /// `fn name(&self, …) -> Result` of a generated function. `time_varying` adds `t: T` first to the functions of the
 /// Lagrangian trait; with `named` false the arguments are `_`, as in the stubs, whose bodies read none of them.
+///
+/// Why it is fast: the signature's tokens are pushed into one list, the runtime's path cloned from one copy of its
+/// tokens, and the list becomes a stream once. Interpolating streams into nested `quote!`s copied the path once
+/// per level and built a stream per part, for each of the two dozen signatures of a system. The tokens are the
+/// ones `quote!(fn #name(&self, #(#args),*) -> #result)` writes.
 pub(crate) fn signature(
     f: Generated,
     private: &TokenStream,
@@ -428,56 +433,77 @@ pub(crate) fn signature(
     named: bool,
 ) -> TokenStream {
     let n = dims.n;
-    let vector = |d: Dim| {
-        let d = dims.of(d);
-        quote!(#private::SVector<T, #d>)
-    };
-    let matrix = |r: Dim, c: Dim| {
-        let (r, c) = (dims.of(r), dims.of(c));
-        quote!(#private::SMatrix<T, #r, #c>)
-    };
-    let name = format_ident!("{}", f.name());
-    let binding = |a: Arg| if named { a.ident().into_token_stream() } else { quote!(_) };
+    let path: Vec<TokenTree> = private.clone().into_iter().collect();
+    let mut w = Writer::new(64, &path);
+    w.word("fn");
+    w.out.push(TokenTree::Ident(format_ident!("{}", f.name())));
     let time = (time_varying && f.owner() == Trait::Lagrangian).then_some(Arg::Time);
-    let args = time.into_iter().chain(f.args().iter().copied()).map(|a| {
-        let b = binding(a);
-        let ty = match a {
-            Arg::Time => quote!(T),
+    // `&self, a: A, b: B`: the comma after `self` is always there, as `quote!(&self, #(#args),*)` writes it.
+    let mut params = Writer::new(48, &path);
+    params.punct('&');
+    params.word("self");
+    params.punct(',');
+    for (k, a) in time.into_iter().chain(f.args().iter().copied()).enumerate() {
+        if k > 0 {
+            params.punct(',');
+        }
+        if named {
+            params.out.push(TokenTree::Ident(a.ident()));
+        } else {
+            params.word("_");
+        }
+        params.punct(':');
+        match a {
+            Arg::Time => params.word("T"),
             Arg::U => {
-                let v = vector(Dim::Nu);
-                quote!(&#v)
+                params.punct('&');
+                params.vector(dims.of(Dim::Nu));
             }
             Arg::X => {
-                let nx = 2 * n;
-                quote!(&#private::SVector<T, #nx>)
+                params.punct('&');
+                params.vector(2 * n);
             }
             Arg::Q | Arg::Qd | Arg::Qdd | Arg::Tau => {
-                let v = vector(Dim::N);
-                quote!(&#v)
+                params.punct('&');
+                params.vector(n);
             }
-        };
-        quote!(#b: #ty)
-    });
+        }
+    }
+    w.out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, params.finish())));
+    w.out.push(TokenTree::Punct(Punct::new('-', Spacing::Joint)));
+    w.punct('>');
     let (nu, k) = (dims.nu, dims.k);
-    let result = match f.shape() {
-        Shape::Scalar => quote!(T),
-        Shape::Vector(d) => vector(d),
-        Shape::Matrix(r, c) => matrix(r, c),
+    match f.shape() {
+        Shape::Scalar => w.word("T"),
+        Shape::Vector(d) => w.vector(dims.of(d)),
+        Shape::Matrix(r, c) => w.matrix(dims.of(r), dims.of(c)),
         Shape::MatrixAndVector => {
-            let (m, v) = (matrix(Dim::N, Dim::N), vector(Dim::N));
-            quote!((#m, #v))
+            let mut pair = Writer::new(32, &path);
+            pair.matrix(n, n);
+            pair.punct(',');
+            pair.vector(n);
+            w.out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, pair.finish())));
         }
         Shape::FallibleVector => {
-            let v = vector(Dim::N);
-            quote!(#private::Result<#v, #private::DynamicsError>)
+            w.path_to("Result");
+            w.punct('<');
+            w.vector(n);
+            w.punct(',');
+            w.path_to("DynamicsError");
+            w.punct('>');
         }
-        Shape::ResidualJacobians => quote!(#private::ResidualJacobians<T, #n, #nu>),
+        Shape::ResidualJacobians => w.generic("ResidualJacobians", &[n, nu]),
         Shape::FallibleConstrained => {
-            quote!(#private::Result<#private::ConstrainedAcceleration<T, #n, #k>, #private::DynamicsError>)
+            w.path_to("Result");
+            w.punct('<');
+            w.generic("ConstrainedAcceleration", &[n, k]);
+            w.punct(',');
+            w.path_to("DynamicsError");
+            w.punct('>');
         }
-        Shape::CanonicalForceJacobians => quote!(#private::CanonicalForceJacobians<T, #n>),
-    };
-    quote!(fn #name(&self, #(#args),*) -> #result)
+        Shape::CanonicalForceJacobians => w.generic("CanonicalForceJacobians", &[n]),
+    }
+    w.finish()
 }
 
 impl Shape {
@@ -518,17 +544,61 @@ impl Shape {
 }
 
 /// A `rows` × `cols` matrix of the locals `values`, given by rows.
+///
+/// Written token by token (see [`Writer`]): the tokens of
+/// `path::SMatrix::<T, rows, cols>::from_array_storage(path::ArrayStorage([[…], …]))`.
 pub(crate) fn matrix(private: &TokenStream, rows: usize, cols: usize, values: &[Ident]) -> TokenStream {
     // nalgebra stores matrices by column.
-    let columns = (0..cols).map(|j| {
+    let mut columns = Vec::with_capacity(2 * cols);
+    for j in 0..cols {
+        if j > 0 {
+            columns.push(TokenTree::Punct(Punct::new(',', Spacing::Alone)));
+        }
         let column = (0..rows).map(|i| &values[i * cols + j]);
-        quote!([#(#column),*])
-    });
-    quote!(#private::SMatrix::<T, #rows, #cols>::from_array_storage(#private::ArrayStorage([#(#columns),*])))
+        columns.push(TokenTree::Group(Group::new(Delimiter::Bracket, list(column))));
+    }
+    from_array_storage(private, "SMatrix", &[rows, cols], columns.into_iter().collect())
 }
 
-/// A vector of the locals `values`.
+/// A vector of the locals `values`: `path::SVector::<T, n>::from_array_storage(path::ArrayStorage([[…]]))`.
 pub(crate) fn vector(private: &TokenStream, values: &[Ident]) -> TokenStream {
-    let n = values.len();
-    quote!(#private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#values),*]])))
+    let column = TokenTree::Group(Group::new(Delimiter::Bracket, list(values.iter())));
+    from_array_storage(private, "SVector", &[values.len()], column.into())
+}
+
+/// `a, b, c` of identifiers.
+fn list<'a>(values: impl Iterator<Item = &'a Ident>) -> TokenStream {
+    let mut out = Vec::new();
+    for (k, v) in values.enumerate() {
+        if k > 0 {
+            out.push(TokenTree::Punct(Punct::new(',', Spacing::Alone)));
+        }
+        out.push(TokenTree::Ident(v.clone()));
+    }
+    out.into_iter().collect()
+}
+
+/// `path::ty::<T, sizes…>::from_array_storage(path::ArrayStorage([columns]))`.
+fn from_array_storage(private: &TokenStream, ty: &str, sizes: &[usize], columns: TokenStream) -> TokenStream {
+    let path: Vec<TokenTree> = private.clone().into_iter().collect();
+    let mut w = Writer::new(32, &path);
+    w.path_to(ty);
+    w.out.push(TokenTree::Punct(Punct::new(':', Spacing::Joint)));
+    w.punct(':');
+    w.punct('<');
+    w.word("T");
+    for &size in sizes {
+        w.punct(',');
+        w.out.push(TokenTree::Literal(proc_macro2::Literal::usize_suffixed(size)));
+    }
+    w.punct('>');
+    w.out.push(TokenTree::Punct(Punct::new(':', Spacing::Joint)));
+    w.punct(':');
+    w.word("from_array_storage");
+    let mut storage = Writer::new(12, &path);
+    storage.path_to("ArrayStorage");
+    let array = TokenTree::Group(Group::new(Delimiter::Bracket, columns));
+    storage.out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, array.into())));
+    w.out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, storage.finish())));
+    w.finish()
 }

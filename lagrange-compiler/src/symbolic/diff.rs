@@ -3,6 +3,8 @@
 //! Invariants: the derivative of a canonical series is canonical; derivatives of monomials are memoised per
 //! variable, so differentiating many expressions that share monomials does the work once.
 
+use std::ops::Mul as _;
+
 use super::{Atom, AtomId, Coeff, Func, Mono, MonoId, Pool, Series, SymError, TrigKind, Var};
 
 impl Pool {
@@ -10,16 +12,32 @@ impl Pool {
     ///
     /// # Errors
     /// [`SymError::TooLarge`] on expression swell.
+    ///
+    /// Why it is fast: each term's derivative is read from the memo table in place and its scaled terms pushed
+    /// straight into one accumulator, the same terms in the same order as summing the scaled copies, so the
+    /// result is the same without a copy of the memoised series and a scaled series per term.
     pub fn diff(&mut self, a: &Series, v: Var) -> Result<Series, SymError> {
-        let mut parts = Vec::new();
+        let mut acc = super::arith::Acc::default();
         for &(m, c) in a.terms() {
             if self.mono_vars(m).binary_search(&v).is_err() {
                 continue;
             }
-            let d = self.diff_mono(m, v)?;
-            parts.push(self.scale(&d, c));
+            if !self.diff_cache.contains_key(&(m, v)) {
+                self.diff_mono(m, v)?;
+            }
+            let d = &self.diff_cache[&(m, v)];
+            // As `scale`: a zero factor gives nothing, and products that vanish are dropped.
+            if c.is_zero() {
+                continue;
+            }
+            for &(mono, k) in d.terms() {
+                let product = k.mul(c);
+                if !product.is_zero() {
+                    acc.push(mono, product);
+                }
+            }
         }
-        Ok(self.sum(&parts))
+        Ok(acc.finish())
     }
 
     /// The total time derivative `Σᵢ ∂a/∂qᵢ · q̇ᵢ + ∂a/∂t` over the given coordinates.
@@ -39,9 +57,10 @@ impl Pool {
         Ok(self.sum(&parts))
     }
 
-    fn diff_mono(&mut self, m: MonoId, v: Var) -> Result<Series, SymError> {
-        if let Some(d) = self.diff_cache.get(&(m, v)) {
-            return Ok(d.clone());
+    /// Memoises `∂m/∂v` of a monomial in the derivative table, which [`Pool::diff`] reads in place.
+    fn diff_mono(&mut self, m: MonoId, v: Var) -> Result<(), SymError> {
+        if self.diff_cache.contains_key(&(m, v)) {
+            return Ok(());
         }
         let mono = self.mono(m).clone();
         let mut parts = Vec::new();
@@ -57,6 +76,11 @@ impl Pool {
                 factors[i].1 = e - 1;
             }
             let rest = self.normalize(factors, mono.trig.clone())?;
+            // ∂v/∂v = 1, and the product of `rest` with the constant one is `rest` itself.
+            if *self.atom(atom) == Atom::Var(v) {
+                parts.push(self.scale(&rest, Coeff::int(i64::from(e))));
+                continue;
+            }
             let d_atom = self.diff_atom(atom, v)?;
             let product = self.mul(&rest, &d_atom)?;
             parts.push(self.scale(&product, Coeff::int(i64::from(e))));
@@ -74,8 +98,8 @@ impl Pool {
             parts.push(self.scale(&s, Coeff::int(i64::from(sign) * i64::from(k))));
         }
         let d = self.sum(&parts);
-        self.diff_cache.insert((m, v), d.clone());
-        Ok(d)
+        self.diff_cache.insert((m, v), d);
+        Ok(())
     }
 
     fn diff_atom(&mut self, atom: AtomId, v: Var) -> Result<Series, SymError> {

@@ -247,6 +247,12 @@ impl AtomId {
 impl MonoId {
     /// The empty monomial, the constant one.
     pub const ONE: MonoId = MonoId(0);
+
+    /// The monomial's index in the pool, in interning order, for tables indexed by monomial.
+    #[must_use]
+    pub fn index(self) -> u32 {
+        self.0
+    }
 }
 
 /// Why an operation has no value: the expression is undefined for every value of its variables.
@@ -390,6 +396,26 @@ impl Pool {
     #[must_use]
     pub fn size(&self) -> (usize, usize, usize) {
         (self.atoms.len(), self.monos.len(), self.series.len())
+    }
+
+    /// A copy of the arena for printing, without the memo tables of products and derivatives: the textbook form
+    /// only interns, so the copy needs the atoms, monomials and series but not the caches, which at n = 8 hold
+    /// thousands of series and made the copy a tenth of the documentation's cost.
+    #[must_use]
+    pub(crate) fn display_copy(&self) -> Pool {
+        Pool {
+            atoms: self.atoms.clone(),
+            atom_ids: self.atom_ids.clone(),
+            atom_vars: self.atom_vars.clone(),
+            monos: self.monos.clone(),
+            mono_ids: self.mono_ids.clone(),
+            mono_vars: self.mono_vars.clone(),
+            series: self.series.clone(),
+            series_ids: self.series_ids.clone(),
+            mul_cache: FxHashMap::default(),
+            diff_cache: FxHashMap::default(),
+            work: self.work,
+        }
     }
 
     /// The number of monomial products computed so far.
