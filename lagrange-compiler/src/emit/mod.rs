@@ -233,8 +233,9 @@ impl<'p> SharedEmission<'p> {
             let krate = loads.krate;
             quote!(#krate::__private)
         };
-        // The variables' loads and the single calls of a `sin_cos` pair are this function's own; every other
-        // statement is borrowed from the shared emission.
+        let trig = if live.iter().filter(|&&l| l).count() > LONG_FUNCTION { Trig::Intrinsic } else { Trig::Runtime };
+        // The variables' loads, the single calls of a `sin_cos` pair and, in a long function, every trigonometric
+        // call are this function's own; every other statement is borrowed from the shared emission.
         let mut own: Vec<Statement> = Vec::new();
         let mut body: Vec<Line> = Vec::new();
         for (i, alive) in live.iter().enumerate() {
@@ -252,9 +253,23 @@ impl<'p> SharedEmission<'p> {
                 node @ (Node::Sin(a) | Node::Cos(a)) if self.partner.get(&i).is_some_and(|&j| !live[j]) => {
                     let x = self.idents[a.index()].clone().expect("operands come first");
                     let function = if matches!(node, Node::Sin(_)) { "sin" } else { "cos" };
-                    let value = Value::Tokens(tokens(call(&private, function, x)));
+                    let value = Value::Tokens(tokens(trig.call(&private, function, x)));
                     own.push(Statement { names: Defined::One(i), value, typed: false });
                     body.push(Line::Own(own.len() - 1));
+                }
+                node @ (Node::Sin(a) | Node::Cos(a)) if trig == Trig::Intrinsic => {
+                    // The pair's statement sits at the first of the two; the other has none.
+                    if let Some(shared) = &self.statements[i] {
+                        let x = self.idents[a.index()].clone().expect("operands come first");
+                        let function = match (shared.names, node) {
+                            (Defined::Pair(..), _) => "sin_cos",
+                            (Defined::One(_), Node::Sin(_)) => "sin",
+                            (Defined::One(_), _) => "cos",
+                        };
+                        let value = Value::Tokens(tokens(trig.call(&private, function, x)));
+                        own.push(Statement { names: shared.names, value, typed: false });
+                        body.push(Line::Own(own.len() - 1));
+                    }
                 }
                 _ => {
                     if self.statements[i].is_some() {
@@ -411,12 +426,41 @@ fn write_statements(body: &[&Statement], idents: &[Option<Ident>]) -> TokenStrea
     out.into_iter().collect()
 }
 
+/// Beyond this many nodes a function calls std's sine and cosine (through nalgebra's `ComplexField`) instead of the
+/// runtime's. The runtime's (libm's kernels for `f64`) are faster per call, and win in every function up to the
+/// robots' forward and inverse dynamics (1,900 to 3,200 operations: 3 to 9 % faster); but a call into another
+/// crate is opaque to LLVM, while std's are intrinsics it knows to be pure, and in the robots' Coriolis matrices
+/// (6,600 and 14,100 operations, a few calls among them) libm's made the whole function 4 to 8 % slower
+/// (callgrind: 4 % more instructions for the UR5's).
+const LONG_FUNCTION: usize = 5000;
+
+/// Which sine and cosine a function calls (see [`LONG_FUNCTION`]).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Trig {
+    /// The runtime's, `__private::{sin, cos, sin_cos}`.
+    Runtime,
+    /// std's, through `ComplexField`.
+    Intrinsic,
+}
+
+impl Trig {
+    fn call(self, private: &TokenStream, name: &str, a: Ident) -> TokenStream {
+        match self {
+            Trig::Runtime => call(private, name, a),
+            Trig::Intrinsic => {
+                let f = format_ident!("{}", name);
+                quote!(#private::ComplexField::#f(#a))
+            }
+        }
+    }
+}
+
 /// A call of the scalar function `name`: the sine and cosine through the runtime's own (`lagrange_runtime::scalar`,
 /// libm's kernels for `f64`), every other function through nalgebra's `ComplexField`.
 fn call(private: &TokenStream, name: &str, a: Ident) -> TokenStream {
     let f = format_ident!("{}", name);
     match name {
-        "sin" | "cos" => quote!(#private::#f(#a)),
+        "sin" | "cos" | "sin_cos" => quote!(#private::#f(#a)),
         _ => quote!(#private::ComplexField::#f(#a)),
     }
 }
