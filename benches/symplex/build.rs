@@ -37,8 +37,8 @@ fn call(name: &str, n: usize, velocities: bool, parameters: Parameters) -> Strin
 
 /// One module `name` holding symplex's four functions and the `System` that adapts them to nalgebra.
 fn symplex_module(out: &mut String, name: &str, n: usize, coordinate: &str, parameters: Parameters) {
-    let generated = derive_chain(n, coordinate, parameters)
-        .unwrap_or_else(|e| panic!("symplex failed to derive {name}: {e}"));
+    let generated =
+        derive_chain(n, coordinate, parameters).unwrap_or_else(|e| panic!("symplex failed to derive {name}: {e}"));
     let system = match parameters {
         Parameters::Symbols => format!(
             "/// The system with its parameters `[m1…m{n}, l1…l{n}, g]` passed to every generated function.\n\

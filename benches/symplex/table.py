@@ -24,7 +24,9 @@ def load(root, baseline):
 
 
 def fmt(ns):
-    return "—" if ns is None else (f"{ns / 1e6:.2f} ms" if ns >= 1e6 else f"{ns:.1f}")
+    if ns is None:
+        return "—"
+    return f"{ns / 1e6:.2f} ms" if ns >= 1e5 else f"{ns:.1f}"
 
 
 def ratio(a, b):

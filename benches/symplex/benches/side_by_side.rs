@@ -142,7 +142,14 @@ fn chains(c: &mut Criterion) {
         ($n:literal, $name:literal, $symbols:ident, $numbers:ident, $ctor:ident, $lagrange_numbers:ident) => {{
             let p = folded_parameters();
             let symplex = sg::$symbols::System { p };
-            system::<_, _, _, _, $n>(c, $name, &ls::$ctor(&p), &symplex, &ls::$lagrange_numbers::new(), &sg::$numbers::System);
+            system::<_, _, _, _, $n>(
+                c,
+                $name,
+                &ls::$ctor(&p),
+                &symplex,
+                &ls::$lagrange_numbers::new(),
+                &sg::$numbers::System,
+            );
         }};
     }
     chain!(2, "chain02", chain02_symbols, chain02_numbers, chain02, Chain02Numbers);
@@ -163,7 +170,9 @@ fn derivation(c: &mut Criterion) {
     group.sample_size(10);
     for (n, name, coordinate) in [(2, "dp", "th"), (8, "chain08", "q")] {
         group.bench_function(format!("{name} symplex"), |b| {
-            b.iter(|| symplex_model::derive_chain_mcg(black_box(n), coordinate, symplex_model::Parameters::Symbols).unwrap())
+            b.iter(|| {
+                symplex_model::derive_chain_mcg(black_box(n), coordinate, symplex_model::Parameters::Symbols).unwrap()
+            })
         });
         let input = lagrange_compiler::chain_declaration(&quote::format_ident!("Chain{}", n), n);
         group.bench_function(format!("{name} lagrange"), |b| {

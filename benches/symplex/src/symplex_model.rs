@@ -2,6 +2,10 @@
 //! and V from the heights of the point masses, `manipulator_equation`, and `to_rust_fn` for M, C, g and the
 //! bias C q̇ + g. Shared by `build.rs`, which writes the code, and the derivation bench, which times the same steps.
 
+// The sums index q, q̇ and the lengths by the same link numbers, as the formulas do (the workspace allows this lint
+// for the same reason).
+#![allow(clippy::needless_range_loop)]
+
 use symplex::dynamics::manipulator_equation;
 use symplex::matrix::Matrix;
 use symplex::prelude::*;

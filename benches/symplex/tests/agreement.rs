@@ -6,7 +6,9 @@
 use lagrange::nalgebra::{SMatrix, SVector, Vector2};
 use lagrange::prelude::*;
 use lagrange_vs_symplex::lagrange_common::DoublePendulum;
-use lagrange_vs_symplex::{SymplexSystem, folded_parameters, handwritten, lagrange_systems as ls, symplex_generated as sg};
+use lagrange_vs_symplex::{
+    SymplexSystem, folded_parameters, handwritten, lagrange_systems as ls, symplex_generated as sg,
+};
 
 /// The bound on every difference, relative to the largest entry of the compared quantity.
 const RELATIVE: f64 = 1e-10;
@@ -75,7 +77,8 @@ where
     agree(&format!("{name} C q̇ + g"), &symplex.bias(&q, &qd), &bias, &state);
     // The solve multiplies the differences by the condition number of M, so symplex's q̈ is checked by its residual
     // in lagrange's equation, M q̈ + C q̇ + g − τ, relative to the size of its terms (a backward error).
-    let symplex_qdd = lagrange_vs_symplex::forward_dynamics_cholesky(symplex, &q, &qd, &tau).expect("M is positive definite");
+    let symplex_qdd =
+        lagrange_vs_symplex::forward_dynamics_cholesky(symplex, &q, &qd, &tau).expect("M is positive definite");
     let m = lagrange.mass_matrix(&q);
     let residual = (m * symplex_qdd + bias - tau).amax();
     let size = m.amax() * symplex_qdd.amax() + bias.amax() + tau.amax();
@@ -94,8 +97,18 @@ macro_rules! chain {
             let mut rng = Rng(0x5eed + $n);
             for _ in 0..CASES {
                 let p = rng.parameters();
-                compare::<_, _, $n>(concat!("chain ", $n, ", parameters"), &ls::$ctor(&p), &sg::$symbols::System { p }, &mut rng);
-                compare::<_, _, $n>(concat!("chain ", $n, ", numbers"), &ls::$lagrange_numbers::new(), &sg::$numbers::System, &mut rng);
+                compare::<_, _, $n>(
+                    concat!("chain ", $n, ", parameters"),
+                    &ls::$ctor(&p),
+                    &sg::$symbols::System { p },
+                    &mut rng,
+                );
+                compare::<_, _, $n>(
+                    concat!("chain ", $n, ", numbers"),
+                    &ls::$lagrange_numbers::new(),
+                    &sg::$numbers::System,
+                    &mut rng,
+                );
                 compare::<_, _, $n>(
                     concat!("chain ", $n, ", numbers against fields"),
                     &ls::$ctor(&folded_parameters()),
