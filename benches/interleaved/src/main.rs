@@ -16,7 +16,12 @@ mod systems;
 use rigid_bodies::*;
 
 lagrange::planar_chain! { pub struct Chain4 { links: 4 } }
+lagrange::planar_chain! { pub struct Chain5 { links: 5 } }
+lagrange::planar_chain! { pub struct Chain6 { links: 6 } }
+lagrange::planar_chain! { pub struct Chain7 { links: 7 } }
 lagrange::planar_chain! { pub struct Chain8 { links: 8 } }
+lagrange::planar_chain! { pub struct Chain9 { links: 9 } }
+lagrange::planar_chain! { pub struct Chain10 { links: 10 } }
 robot! { pub struct Panda { urdf: "robots/panda/panda.urdf" } }
 robot! { pub struct Ur5 { urdf: "robots/ur5/ur5.urdf" } }
 
@@ -26,6 +31,35 @@ fn st<const N: usize>() -> (SVector<f64, N>, SVector<f64, N>, SVector<f64, N>) {
         SVector::from_fn(|i, _| 0.5 - 0.11 * i as f64),
         SVector::from_fn(|i, _| 0.1 * (i as f64 - 2.0)),
     )
+}
+
+/// M, C and g of a chain, named `chain<N> …`, the sizes the chains' target is stated for.
+fn chain_functions<S: Lagrangian<N, Scalar = f64> + Clone + 'static, const N: usize>(
+    system: &S,
+) -> Vec<(&'static str, Box<dyn Fn()>)> {
+    let (q, qd, _) = st::<N>();
+    let name = |f: &str| -> &'static str { Box::leak(format!("chain{N} {f}").into_boxed_str()) };
+    let (m, c, g) = (system.clone(), system.clone(), system.clone());
+    vec![
+        (
+            name("mass matrix"),
+            Box::new(move || {
+                black_box(m.mass_matrix(black_box(&q)));
+            }),
+        ),
+        (
+            name("Coriolis matrix"),
+            Box::new(move || {
+                black_box(c.coriolis_matrix(black_box(&q), black_box(&qd)));
+            }),
+        ),
+        (
+            name("gravity"),
+            Box::new(move || {
+                black_box(g.gravity(black_box(&q)));
+            }),
+        ),
+    ]
 }
 
 fn main() {
@@ -202,6 +236,15 @@ fn main() {
             }),
         ),
     ];
+    for extra in [
+        chain_functions(&Chain5::new()),
+        chain_functions(&Chain6::new()),
+        chain_functions(&Chain7::new()),
+        chain_functions(&Chain9::new()),
+        chain_functions(&Chain10::new()),
+    ] {
+        cases.extend(extra);
+    }
     // `CASE="<name>"` runs one function 2,000 times and nothing else, for `valgrind --tool=callgrind`.
     if let Ok(case) = std::env::var("CASE") {
         let (_, f) = cases.iter().find(|(n, _)| *n == case).expect("a case");

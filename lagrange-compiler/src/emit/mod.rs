@@ -234,6 +234,13 @@ impl<'p> SharedEmission<'p> {
             quote!(#krate::__private)
         };
         let trig = if live.iter().filter(|&&l| l).count() > LONG_FUNCTION { Trig::Intrinsic } else { Trig::Runtime };
+        // A sine or cosine called alone: the partner of a pair this function does not need, or a node without one.
+        let alone = |i: usize| self.partner.get(&i).is_none_or(|&j| !live[j]);
+        let singles = (0..live.len())
+            .filter(|&i| live[i] && matches!(self.program.node(NodeId::from_index(i)), Node::Sin(_) | Node::Cos(_)))
+            .filter(|&i| alone(i))
+            .count();
+        let single = if singles > MANY_SINGLE_CALLS { Trig::Intrinsic } else { trig };
         // The variables' loads, the single calls of a `sin_cos` pair and, in a long function, every trigonometric
         // call are this function's own; every other statement is borrowed from the shared emission.
         let mut own: Vec<Statement> = Vec::new();
@@ -253,11 +260,11 @@ impl<'p> SharedEmission<'p> {
                 node @ (Node::Sin(a) | Node::Cos(a)) if self.partner.get(&i).is_some_and(|&j| !live[j]) => {
                     let x = self.idents[a.index()].clone().expect("operands come first");
                     let function = if matches!(node, Node::Sin(_)) { "sin" } else { "cos" };
-                    let value = Value::Tokens(tokens(trig.call(&private, function, x)));
+                    let value = Value::Tokens(tokens(single.call(&private, function, x)));
                     own.push(Statement { names: Defined::One(i), value, typed: false });
                     body.push(Line::Own(own.len() - 1));
                 }
-                node @ (Node::Sin(a) | Node::Cos(a)) if trig == Trig::Intrinsic => {
+                node @ (Node::Sin(a) | Node::Cos(a)) if (if alone(i) { single } else { trig }) == Trig::Intrinsic => {
                     // The pair's statement sits at the first of the two; the other has none.
                     if let Some(shared) = &self.statements[i] {
                         let x = self.idents[a.index()].clone().expect("operands come first");
@@ -266,7 +273,7 @@ impl<'p> SharedEmission<'p> {
                             (Defined::One(_), Node::Sin(_)) => "sin",
                             (Defined::One(_), _) => "cos",
                         };
-                        let value = Value::Tokens(tokens(trig.call(&private, function, x)));
+                        let value = Value::Tokens(tokens(Trig::Intrinsic.call(&private, function, x)));
                         own.push(Statement { names: shared.names, value, typed: false });
                         body.push(Line::Own(own.len() - 1));
                     }
@@ -434,7 +441,13 @@ fn write_statements(body: &[&Statement], idents: &[Option<Ident>]) -> TokenStrea
 /// (callgrind: 4 % more instructions for the UR5's).
 const LONG_FUNCTION: usize = 5000;
 
-/// Which sine and cosine a function calls (see [`LONG_FUNCTION`]).
+/// Beyond this many sines and cosines called alone (not as a `sin_cos` pair) a function calls std's for those.
+/// libm's single `sin` won where a function makes a few such calls (the double pendulum's gravity 0.79–0.83 of
+/// std's, the four-link chain's 0.78–0.84), but a chain's gravity, one `sin` per link back to back, measured
+/// 1.02, 1.07 and 1.05 of std's at 7, 9 and 10 links (`benches/interleaved.sh`), where `sin_cos` pairs stayed faster.
+const MANY_SINGLE_CALLS: usize = 6;
+
+/// Which sine and cosine a function calls (see [`LONG_FUNCTION`] and [`MANY_SINGLE_CALLS`]).
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Trig {
     /// The runtime's, `__private::{sin, cos, sin_cos}`.
