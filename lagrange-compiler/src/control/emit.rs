@@ -11,8 +11,8 @@ use quote::quote;
 
 use super::check::Model;
 use super::lie::{Affine, Bracket, Derived};
-use super::table::{ControlFn, Sizes, signature};
 use crate::emit::shell::Shell;
+use crate::emit::table::{Arg, Dims, Generated, Trait, signature};
 use crate::emit::{Loads, arg, emit_program};
 use crate::front::variables::Variables;
 use crate::program::{Builder, Node, NodeId, OpCount, Program};
@@ -20,7 +20,7 @@ use crate::symbolic::{Names as _, Pool, Series, Var};
 
 /// One emitted function: which, its body and size.
 struct Function {
-    function: ControlFn,
+    function: Generated,
     body: TokenStream,
     count: OpCount,
 }
@@ -38,9 +38,9 @@ struct Emitter<'a> {
 impl Emitter<'_> {
     /// The function computing `outputs`, a `rows × cols` matrix given by rows (a vector when `cols` is 1), from
     /// `x`, and from `u` when `with_input` is set.
-    fn function(&self, function: ControlFn, outputs: &[&Series], sizes: Sizes) -> Function {
-        let with_input = function.takes_input();
-        let (rows, cols) = function.size(sizes);
+    fn function(&self, function: Generated, outputs: &[&Series], sizes: Dims) -> Function {
+        let with_input = function.args().contains(&Arg::U);
+        let (rows, cols) = function.shape().size(sizes);
         let krate = self.krate;
         let private = quote!(#krate::__private);
         let (x, u) = (arg("x"), arg("u"));
@@ -130,26 +130,26 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
     let b = rows(&derived.input_jacobian);
     let f = refs(&derived.dynamics);
     let brackets: &[Bracket] = derived.affine.as_ref().and_then(|a| a.brackets.as_deref()).unwrap_or(&[]);
-    let sizes = Sizes { nx, nu, nb: brackets.len() };
+    let sizes = Dims::first_order(nx, nu, brackets.len());
     let mut functions = vec![
-        e.function(ControlFn::Dynamics, &f.iter().collect::<Vec<_>>(), sizes),
-        e.function(ControlFn::StateJacobian, &a.iter().collect::<Vec<_>>(), sizes),
-        e.function(ControlFn::InputJacobian, &b.iter().collect::<Vec<_>>(), sizes),
+        e.function(Generated::Dynamics, &f.iter().collect::<Vec<_>>(), sizes),
+        e.function(Generated::StateJacobian, &a.iter().collect::<Vec<_>>(), sizes),
+        e.function(Generated::InputJacobian, &b.iter().collect::<Vec<_>>(), sizes),
     ];
     if let Some(Affine { drift, fields, .. }) = &derived.affine {
         let g: Vec<&Series> = (0..nx).flat_map(|i| fields.iter().map(move |field| &field[i])).collect();
-        functions.push(e.function(ControlFn::Drift, &drift.iter().collect::<Vec<_>>(), sizes));
-        functions.push(e.function(ControlFn::InputFields, &g, sizes));
+        functions.push(e.function(Generated::Drift, &drift.iter().collect::<Vec<_>>(), sizes));
+        functions.push(e.function(Generated::InputFields, &g, sizes));
         if !brackets.is_empty() {
             let columns: Vec<&Series> = (0..nx).flat_map(|i| brackets.iter().map(move |br| &br.field[i])).collect();
-            functions.push(e.function(ControlFn::Brackets, &columns, sizes));
+            functions.push(e.function(Generated::Brackets, &columns, sizes));
         }
     }
     // Each function of a trait that was emitted, its signature from the table.
-    let implement = |list: &[ControlFn]| -> TokenStream {
-        let items = list.iter().filter_map(|&f| {
+    let implement = |owner: Trait| -> TokenStream {
+        let items = Generated::of(owner).filter_map(|f| {
             let emitted = functions.iter().find(|g| g.function == f)?;
-            let (signature, body) = (signature(f, &private, sizes, true), &emitted.body);
+            let (signature, body) = (signature(f, &private, sizes, false, true), &emitted.body);
             Some(quote!(#[inline] #signature { #body }))
         });
         quote!(#(#items)*)
@@ -162,7 +162,7 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
 
     let affine_impl = derived.affine.as_ref().map(|affine| {
         let driftless = affine.drift.iter().all(Series::is_zero);
-        let functions = implement(&ControlFn::CONTROL_AFFINE);
+        let functions = implement(Trait::ControlAffine);
         quote! {
             impl<T: #private::Real> #private::ControlAffine<#nx, #nu> for #name<T> {
                 const DRIFTLESS: bool = #driftless;
@@ -174,7 +174,7 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
         let nb = brackets.len();
         let names: Vec<&str> = brackets.iter().map(|b| b.name.as_str()).collect();
         let lengths: Vec<usize> = brackets.iter().map(|b| b.length).collect();
-        let functions = implement(&[ControlFn::Brackets]);
+        let functions = implement(Trait::LieBrackets);
         let inherent = quote! {
             /// The names of the Lie brackets, in the order of the columns of `brackets` (`f` is the drift).
             pub const BRACKETS: [&'static str; #nb] = [#(#names),*];
@@ -189,7 +189,7 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
         (inherent, implementation)
     });
     let (bracket_consts, bracket_impl) = bracket_items.unzip();
-    let control_system = implement(&ControlFn::CONTROL_SYSTEM);
+    let control_system = implement(Trait::ControlSystem);
     let first_order = crate::emit::first_order_system(
         &private,
         name,

@@ -22,20 +22,19 @@ mod locate;
 mod lower;
 mod players;
 mod sections;
-mod table;
 
 use proc_macro2::TokenStream;
 use quote::quote;
 
 use crate::ctxt::Ctxt;
 use crate::emit::shell::Shell;
+use crate::emit::table::{Dims, Generated, Trait, signature};
 use crate::front::Options;
 use crate::front::parse::parse_declaration;
 use crate::symbolic::Pool;
 use check::{BodyItem, Model};
 use lie::{Derived, LieError, hall_basis};
 use sections::MAX_BRACKETS;
-use table::{ControlFn, Sizes, signature};
 
 /// Expands `control_system! { ... }` with the default options.
 #[must_use]
@@ -165,13 +164,13 @@ fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
         }
     });
     let never = quote!(::core::unimplemented!("this system failed to compile"));
-    let sizes = Sizes { nx, nu, nb: bracket_count.unwrap_or(0) };
-    let stubs = |list: &[ControlFn]| -> TokenStream {
-        let signatures = list.iter().map(|&f| signature(f, &private, sizes, false));
+    let sizes = Dims::first_order(nx, nu, bracket_count.unwrap_or(0));
+    let stubs = |owner: Trait| -> TokenStream {
+        let signatures = Generated::of(owner).map(|f| signature(f, &private, sizes, false, false));
         quote!(#(#signatures { #never })*)
     };
     let first_order = crate::emit::first_order_system(&private, name, (nx, nu), (&states, &inputs), None);
-    let (control, affine) = (stubs(&ControlFn::CONTROL_SYSTEM), stubs(&ControlFn::CONTROL_AFFINE));
+    let (control, affine) = (stubs(Trait::ControlSystem), stubs(Trait::ControlAffine));
     out.extend(quote! {
         #first_order
         impl<T: #private::Real> #private::ControlSystem<#nx, #nu> for #name<T> {
@@ -186,7 +185,7 @@ fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
     if let Some(nb) = bracket_count {
         let names = vec![""; nb];
         let lengths = vec![1usize; nb];
-        let brackets = stubs(&[ControlFn::Brackets]);
+        let brackets = stubs(Trait::LieBrackets);
         out.extend(quote! {
             impl<T: #private::Real> #private::LieBrackets<#nx, #nu, #nb> for #name<T> {
                 const BRACKETS: [&'static str; #nb] = [#(#names),*];

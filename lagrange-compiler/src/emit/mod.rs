@@ -13,7 +13,10 @@ use crate::hash::{FxHashMap, FxHashSet};
 use crate::program::{Node, NodeId, Program};
 use crate::symbolic::Var;
 
+pub(crate) mod dynamics;
+pub(crate) mod load;
 pub(crate) mod shell;
+pub(crate) mod table;
 
 /// Hands out distinct hygienic identifiers.
 struct Locals {

@@ -8,9 +8,9 @@
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
-use super::load::{Names, mechanical_load};
 use super::outputs::{Level, Output};
-use super::table::{matrix, reserved, vector};
+use crate::emit::load::{Names, mechanical_load};
+use crate::emit::table::{matrix, reserved, vector};
 use crate::emit::{Loads, SharedEmission, arg, block};
 use crate::program::Builder;
 use crate::symbolic::{Pool, Series, Var};

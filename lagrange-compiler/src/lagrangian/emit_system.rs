@@ -20,7 +20,7 @@ use quote::{ToTokens, quote};
 
 use super::check::Model;
 use super::system::System;
-use super::table::{Arg, Dims, Generated, Local, matrix, signature, vector};
+use crate::emit::table::{Arg, Body as TableBody, Dims, Generated, Local, Trait, matrix, signature, vector};
 use crate::emit::{Loads, SharedEmission};
 use crate::front::variables::Variables;
 use crate::program::{Builder, Node, NodeId, OpCount, Program};
@@ -217,26 +217,25 @@ pub(super) fn emit_system(
     let (n, nu) = (derived.n, system.forces.inputs);
     let k = system.constraints.as_ref().map_or(0, |c| c.velocity.len());
     let c = system.contacts.as_ref().map_or(0, |c| c.gap.len());
-    let dims = Dims { n, nu, k, c };
+    let dims = Dims::mechanical(n, nu, k, c);
     let nx = 2 * n;
     let coordinate_list = quote!([#(#coordinates),*]);
     // Every planned function of a trait, its signature from the table and its body from the shared program. Each
     // item is `#[inline] signature block`, with the signature moved in rather than interpolated (which copies it).
-    let functions = |list: &[Generated]| -> TokenStream {
+    let functions = |list: &mut dyn Iterator<Item = Generated>| -> TokenStream {
         let mut items = TokenStream::new();
-        for &f in list {
-            let block = if let Some(composed) = Composed::of(f) {
-                composed.body(&private, dims, derived.time_varying)
-            } else {
-                let Some(body) = e.body(f) else { continue };
-                match f {
-                    Generated::ConstrainedDynamics => constrained_body(&private, dims, body, &coordinate_list),
-                    Generated::MomentumMap | Generated::ResidualJacobians => {
-                        with_mass_matrix(f, &private, dims, derived.time_varying, body)
-                    }
-                    _ => {
-                        let value = f.shape().construct(&private, dims, &body.values);
-                        body.block(TokenStream::new(), value)
+        for f in list {
+            let block = match (f.body(), Composed::of(f)) {
+                (TableBody::Composed, Some(composed)) => composed.body(&private, dims, derived.time_varying),
+                (source, _) => {
+                    let Some(body) = e.body(f) else { continue };
+                    match source {
+                        TableBody::SaddlePoint => constrained_body(&private, dims, body, &coordinate_list),
+                        TableBody::WithMassMatrix => with_mass_matrix(f, &private, dims, derived.time_varying, body),
+                        _ => {
+                            let value = f.shape().construct(&private, dims, &body.values);
+                            body.block(TokenStream::new(), value)
+                        }
                     }
                 }
             };
@@ -255,7 +254,7 @@ pub(super) fn emit_system(
         out
     };
 
-    let actuated = functions(&Generated::ACTUATED);
+    let actuated = functions(&mut Generated::of(Trait::Actuated));
     let mut tokens = implementation(quote!(#private::Actuated<#n, #nx, #nu>), actuated);
     let explicit_momentum_rate = e.body(Generated::ExplicitMomentumRate).map(|body| {
         let value = Generated::ExplicitMomentumRate.shape().construct(&private, dims, &body.values);
@@ -265,9 +264,9 @@ pub(super) fn emit_system(
     });
     match &system.constraints {
         None => {
-            let linearize = functions(&Generated::LINEARIZE);
-            let hamiltonian = functions(&Generated::HAMILTONIAN);
-            let variational = functions(&Generated::VARIATIONAL);
+            let linearize = functions(&mut Generated::of(Trait::Linearize));
+            let hamiltonian = functions(&mut Generated::of(Trait::Hamiltonian));
+            let variational = functions(&mut Generated::of(Trait::VariationalDerivatives));
             let canonical_states: Vec<String> = coordinates
                 .iter()
                 .map(|c| (*c).to_owned())
@@ -287,7 +286,7 @@ pub(super) fn emit_system(
                     format!("{} = 0", pool.to_text(s, variables))
                 })
                 .collect();
-            let constrained = functions(&Generated::CONSTRAINED);
+            let constrained = functions(&mut Generated::of(Trait::Constrained));
             let mut items = quote! {
                 const CONSTRAINTS: [&'static str; #k] = [#(#texts),*];
                 const HOLONOMIC: usize = #holonomic;
@@ -298,7 +297,7 @@ pub(super) fn emit_system(
     }
 
     if system.contacts.is_some() {
-        let contact = functions(&Generated::CONTACT);
+        let contact = functions(&mut Generated::of(Trait::Contact));
         tokens.extend(implementation(quote!(#private::Contact<T, #n, #c>), contact));
     }
 
@@ -547,7 +546,7 @@ fn composed_counts(plan: &Plan, shared: &Shared<'_>, system: &System) -> Vec<(&'
     let unconstrained = system.constraints.is_none();
     order
         .into_iter()
-        .chain(Generated::CONSTRAINED)
+        .chain(Generated::of(Trait::Constrained))
         .filter_map(|f| {
             let count = match (Composed::of(f), planned(f)) {
                 (Some(c), _) if unconstrained => c.count(n, called),

@@ -6,8 +6,8 @@ use quote::quote;
 
 use super::check::{BodyItem, Model};
 use super::sections::Section;
-use super::table::{Dims, Generated, signature};
 use crate::emit::shell::Shell;
+use crate::emit::table::{Dims, Generated, Trait, signature};
 use crate::front::variables::Variables;
 
 /// The struct and trait implementations with bodies that are never run, emitted next to the errors.
@@ -85,7 +85,7 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
         }
     }
     let never = quote!(::core::unimplemented!("this system failed to compile"));
-    let dims = Dims { n, nu, k: constraints, c: contacts };
+    let dims = Dims::mechanical(n, nu, constraints, contacts);
     // Every function of a trait from the one table, forward and inverse dynamics too (the trait's defaults
     // would do, but the stub need not know which have one).
     let stubs = |functions: &mut dyn Iterator<Item = Generated>| -> TokenStream {
@@ -104,7 +104,7 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
     let analysis = if constraints > 0 {
         let k = constraints;
         let texts = vec![String::new(); k];
-        let functions = stubs(&mut Generated::CONSTRAINED.into_iter());
+        let functions = stubs(&mut Generated::of(Trait::Constrained));
         quote! {
             impl<T: #private::Real> #private::Constrained<#n, #nx, #nu, #k> for #name<T> {
                 const CONSTRAINTS: [&'static str; #k] = [#(#texts),*];
@@ -114,9 +114,9 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
         }
     } else {
         let (linearize, hamiltonian, variational) = (
-            stubs(&mut Generated::LINEARIZE.into_iter()),
-            stubs(&mut Generated::HAMILTONIAN.into_iter()),
-            stubs(&mut Generated::VARIATIONAL.into_iter()),
+            stubs(&mut Generated::of(Trait::Linearize)),
+            stubs(&mut Generated::of(Trait::Hamiltonian)),
+            stubs(&mut Generated::of(Trait::VariationalDerivatives)),
         );
         quote! {
             impl<T: #private::Real> #private::Linearize<#n, #nx, #nu> for #name<T> {
@@ -131,9 +131,9 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
             }
         }
     };
-    let actuated = stubs(&mut Generated::ACTUATED.into_iter());
+    let actuated = stubs(&mut Generated::of(Trait::Actuated));
     let contact = (contacts > 0).then(|| {
-        let functions = stubs(&mut Generated::CONTACT.into_iter());
+        let functions = stubs(&mut Generated::of(Trait::Contact));
         quote!(impl<T: #private::Real> #private::Contact<T, #n, #contacts> for #name<T> { #functions })
     });
     let first_order = crate::emit::first_order_system(&private, name, (nx, nu), (&states, &inputs), None);

@@ -26,14 +26,12 @@ pub(crate) mod equations;
 mod fallback;
 mod forces;
 mod linearize;
-pub(crate) mod load;
 mod locate;
 mod lower;
 pub(crate) mod mechanics;
 mod outputs;
 mod sections;
 mod system;
-pub(crate) mod table;
 
 use proc_macro2::TokenStream;
 

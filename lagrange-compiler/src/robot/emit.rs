@@ -3,7 +3,7 @@
 //!
 //! Invariants: the same as `lagrangian!`'s emission (absolute `__private` paths, hygienic locals, no allocation, one
 //! straight-line body per function with each common subexpression once, generic over `T: Real`); the signatures
-//! come from the one table of generated functions ([`crate::lagrangian::table`]); the crate is rebuilt when the
+//! come from the one table of generated functions ([`crate::emit::table`]); the crate is rebuilt when the
 //! description file changes, through an `include_bytes!` of it.
 
 use proc_macro2::{Ident, TokenStream};
@@ -12,12 +12,12 @@ use quote::quote;
 use super::christoffel::coriolis_matrix;
 use super::dynamics::Dynamics;
 use super::tree::Tree;
+use crate::emit::dynamics::{MAX_UNROLLED_SOLVE, forward_body, unchecked_inputs};
+use crate::emit::load::{Names, mechanical_load};
 use crate::emit::shell::Shell;
+use crate::emit::table::{Dims, Generated, matrix, reserved, signature, vector};
 use crate::emit::{Loads, SharedEmission, arg, block};
 use crate::front::variables::Variables;
-use crate::lagrangian::emit::{MAX_UNROLLED_SOLVE, forward_body, unchecked_inputs};
-use crate::lagrangian::load::{Names, mechanical_load};
-use crate::lagrangian::table::{Dims, Generated, matrix, reserved, signature, vector};
 use crate::program::{NodeId, OpCount};
 use crate::symbolic::Var;
 
@@ -109,7 +109,7 @@ pub(crate) fn emit(
     let arguments = reserved();
     let shared = SharedEmission::new(program, &all, krate, &arguments, &name_of);
     let loads = Loads { krate, arguments: &[], load: &load };
-    let dims = Dims { n, nu: n, k: 0, c: 0 };
+    let dims = Dims::mechanical(n, n, 0, 0);
     let mut counts: Vec<(&'static str, OpCount)> = Vec::new();
     let functions = uses.iter().map(|(f, outputs)| {
         let (statements, values) = shared.function(outputs, &loads);

@@ -1,19 +1,22 @@
-//! The one table of the runtime traits' functions that `lagrangian!` implements: each function's trait, name,
-//! arguments and result shape. The real implementations ([`super::emit`], [`super::emit_system`]) and the stubs
-//! next to errors ([`super::fallback`]) write their signatures from it, and emission finds each function's body by
-//! its entry here, so no signature is typed twice and no body is looked up by a string.
+//! The one table of every generated trait function, as data rows: each function's trait, name, arguments, result
+//! shape over the system's sizes and the source of its body. Every macro's emission, the stubs next to errors
+//! ([`super::fallback`]) and the documentation of the generated code read it, so no signature is typed twice and no
+//! body is looked up by a string.
 //!
 //! The functions of `Lagrangian` take no time; a time-varying system implements `TimeVaryingLagrangian`, whose
 //! functions are the same with the time `t` first, which [`signature`] adds. The other traits take `t` wherever the
 //! runtime declares it. The fixed locals emission introduces besides the arguments are the [`Local`]s, so the
 //! names that generated locals avoid are derived from this table, not kept by hand.
+//!
+//! Invariants: `ROWS[f as usize].function == f` for every [`Generated`] (a unit test checks it), and the rows of one
+//! trait stand in the order the runtime's trait declares its functions.
 
 use proc_macro2::{Delimiter, Group, Ident, Punct, Spacing, TokenStream, TokenTree};
 use quote::{ToTokens, format_ident, quote};
 
 use crate::emit::{Writer, arg};
 
-/// A runtime trait `lagrangian!` implements.
+/// A runtime trait a macro implements.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Trait {
     /// `Lagrangian<N>` or, for a time-varying system, `TimeVaryingLagrangian<N>`.
@@ -30,9 +33,30 @@ pub(crate) enum Trait {
     VariationalDerivatives,
     /// `hybrid::Contact<T, N, C>`, of a declaration with `contacts`.
     Contact,
+    /// `ControlSystem<NX, NU>`, of `control_system!`.
+    ControlSystem,
+    /// `ControlAffine<NX, NU>`, of a `control_system!` affine in its inputs.
+    ControlAffine,
+    /// `LieBrackets<NX, NU, NB>`, of a `control_system!` with `brackets`.
+    LieBrackets,
 }
 
-/// A generated function of a runtime trait.
+/// Where a generated function's body comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Body {
+    /// The outputs of the shared straight-line program, built into the result's [`Shape`].
+    Program,
+    /// The program's unrolled LDLᵀ solve with its pivot and finiteness tests ([`super::dynamics::forward_body`]).
+    CheckedSolve,
+    /// Calls of other generated functions joined by a few vector operations (`lagrangian!`'s `emit_system`).
+    Composed,
+    /// The program's outputs around a call of another generated function (`lagrangian!`'s `emit_system`).
+    WithMassMatrix,
+    /// The saddle-point blocks from the program, solved in the body (`lagrangian!`'s `emit_system`).
+    SaddlePoint,
+}
+
+/// A generated function of a runtime trait; its row in [`ROWS`] says everything else about it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Generated {
     MassMatrix,
@@ -69,7 +93,96 @@ pub(crate) enum Generated {
     CanonicalForceJacobians,
     ContactGap,
     ContactJacobian,
+    Dynamics,
+    StateJacobian,
+    InputJacobian,
+    Drift,
+    InputFields,
+    Brackets,
 }
+
+/// One generated function: its trait, its name there (also its name in the operation counts), its arguments after
+/// `&self` (for the Lagrangian trait without the time a time-varying system adds first), the shape of its result
+/// and the source of its body.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Row {
+    /// The function this row describes.
+    pub(crate) function: Generated,
+    /// The trait it belongs to.
+    pub(crate) owner: Trait,
+    /// Its name.
+    pub(crate) name: &'static str,
+    /// Its arguments after `&self`.
+    pub(crate) args: &'static [Arg],
+    /// The shape of its result.
+    pub(crate) shape: Shape,
+    /// Where its body comes from.
+    pub(crate) body: Body,
+}
+
+/// A row, in the order of the columns.
+const fn row(
+    function: Generated,
+    owner: Trait,
+    name: &'static str,
+    args: &'static [Arg],
+    shape: Shape,
+    body: Body,
+) -> Row {
+    Row { function, owner, name, args, shape, body }
+}
+
+/// Every generated trait function, one row each, in the order of [`Generated`].
+#[rustfmt::skip]
+pub(crate) const ROWS: [Row; 39] = {
+    use Arg::{Q, Qd, Qdd, Tau, Time, U, X};
+    use Body::{CheckedSolve, Composed, Program, SaddlePoint, WithMassMatrix};
+    use Dim::{C, K, N, Nb, Nu, Nx};
+    use Generated as G;
+    use Shape::{Matrix, MatrixAndVector, Scalar, Vector};
+    use Trait as Tr;
+    [
+        row(G::MassMatrix, Tr::Lagrangian, "mass_matrix", &[Q], Matrix(N, N), Program),
+        row(G::CoriolisMatrix, Tr::Lagrangian, "coriolis_matrix", &[Q, Qd], Matrix(N, N), Program),
+        row(G::CoriolisVector, Tr::Lagrangian, "coriolis_vector", &[Q, Qd], Vector(N), Program),
+        row(G::ExplicitMomentumRate, Tr::Lagrangian, "explicit_momentum_rate", &[Q, Qd], Vector(N), Program),
+        row(G::Gravity, Tr::Lagrangian, "gravity", &[Q], Vector(N), Program),
+        row(G::Dissipation, Tr::Lagrangian, "dissipation_function", &[Q, Qd], Scalar, Program),
+        row(G::DissipationForce, Tr::Lagrangian, "dissipation_force", &[Q, Qd], Vector(N), Program),
+        row(G::KineticEnergy, Tr::Lagrangian, "kinetic_energy", &[Q, Qd], Scalar, Program),
+        row(G::PotentialEnergy, Tr::Lagrangian, "potential_energy", &[Q], Scalar, Program),
+        row(G::EnergyFunction, Tr::Lagrangian, "energy_function", &[Q, Qd], Scalar, Program),
+        row(G::MassMatrixAndBias, Tr::Lagrangian, "mass_matrix_and_bias", &[Q, Qd], MatrixAndVector, Program),
+        row(G::ForwardDynamics, Tr::Lagrangian, "forward_dynamics", &[Q, Qd, Tau], Shape::FallibleVector, CheckedSolve),
+        row(G::InverseDynamics, Tr::Lagrangian, "inverse_dynamics", &[Q, Qd, Qdd], Vector(N), Program),
+        row(G::GeneralizedForce, Tr::Actuated, "generalized_force", &[Time, Q, Qd, U], Vector(N), Program),
+        row(G::InputMatrix, Tr::Actuated, "input_matrix", &[Time, Q, Qd], Matrix(N, Nu), Program),
+        row(G::UnactuatedForce, Tr::Actuated, "unactuated_force", &[Time, Q, Qd], Vector(N), Program),
+        row(G::Residual, Tr::Linearize, "residual", &[Time, Q, Qd, Qdd, U], Vector(N), Composed),
+        row(G::ResidualJacobians, Tr::Linearize, "residual_jacobians", &[Time, Q, Qd, Qdd, U], Shape::ResidualJacobians, WithMassMatrix),
+        row(G::Momenta, Tr::Hamiltonian, "momenta", &[Time, Q, Qd], Vector(N), Composed),
+        row(G::MomentumMap, Tr::Hamiltonian, "momentum_map", &[Time, Q], MatrixAndVector, WithMassMatrix),
+        row(G::Lagrangian, Tr::Hamiltonian, "lagrangian", &[Time, Q, Qd], Scalar, Composed),
+        row(G::CanonicalForce, Tr::Hamiltonian, "canonical_force", &[Time, Q, Qd, U], Vector(N), Program),
+        row(G::Inertia, Tr::Constrained, "inertia", &[Time, Q], Matrix(N, N), Program),
+        row(G::ConstraintResidual, Tr::Constrained, "constraint_residual", &[Time, Q], Vector(K), Program),
+        row(G::ConstraintVelocity, Tr::Constrained, "constraint_velocity", &[Time, Q, Qd], Vector(K), Program),
+        row(G::ConstraintJacobian, Tr::Constrained, "constraint_jacobian", &[Time, Q], Matrix(K, N), Program),
+        row(G::ConstraintBias, Tr::Constrained, "constraint_bias", &[Time, Q, Qd], Vector(K), Program),
+        row(G::StabilizationRate, Tr::Constrained, "stabilization_rate", &[], Scalar, Program),
+        row(G::ConstrainedDynamics, Tr::Constrained, "constrained_dynamics", &[Time, Q, Qd, U], Shape::FallibleConstrained, SaddlePoint),
+        row(G::MomentumJacobian, Tr::VariationalDerivatives, "momentum_jacobian", &[Time, Q, Qd], Matrix(N, N), Program),
+        row(G::CanonicalForceJacobians, Tr::VariationalDerivatives, "canonical_force_jacobians", &[Time, Q, Qd, U], Shape::CanonicalForceJacobians, Program),
+        row(G::ContactGap, Tr::Contact, "gap", &[Q], Vector(C), Program),
+        row(G::ContactJacobian, Tr::Contact, "jacobian", &[Q], Matrix(C, N), Program),
+        row(G::Dynamics, Tr::ControlSystem, "dynamics", &[X, U], Vector(Nx), Program),
+        row(G::StateJacobian, Tr::ControlSystem, "state_jacobian", &[X, U], Matrix(Nx, Nx), Program),
+        row(G::InputJacobian, Tr::ControlSystem, "input_jacobian", &[X, U], Matrix(Nx, Nu), Program),
+        row(G::Drift, Tr::ControlAffine, "drift", &[X], Vector(Nx), Program),
+        row(G::InputFields, Tr::ControlAffine, "input_fields", &[X], Matrix(Nx, Nu), Program),
+        row(G::Brackets, Tr::LieBrackets, "brackets", &[X], Matrix(Nx, Nb), Program),
+    ]
+};
 
 /// An argument of a generated function, named as in the runtime's traits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -101,6 +214,10 @@ pub(crate) enum Dim {
     K,
     /// `C`, the number of contacts.
     C,
+    /// `NX`, the number of states of a first-order system.
+    Nx,
+    /// `NB`, the number of Lie brackets.
+    Nb,
 }
 
 /// The shape of a function's result.
@@ -188,186 +305,44 @@ pub(crate) fn reserved() -> Vec<&'static str> {
 }
 
 impl Generated {
-    /// Every function of `Lagrangian` (and `TimeVaryingLagrangian`, with [`Generated::ExplicitMomentumRate`]), in
-    /// the order of the trait.
-    pub(crate) const LAGRANGIAN: [Generated; 13] = [
-        Generated::MassMatrix,
-        Generated::CoriolisMatrix,
-        Generated::CoriolisVector,
-        Generated::ExplicitMomentumRate,
-        Generated::Gravity,
-        Generated::Dissipation,
-        Generated::DissipationForce,
-        Generated::KineticEnergy,
-        Generated::PotentialEnergy,
-        Generated::EnergyFunction,
-        Generated::MassMatrixAndBias,
-        Generated::ForwardDynamics,
-        Generated::InverseDynamics,
-    ];
-    /// The functions of `Actuated`.
-    pub(crate) const ACTUATED: [Generated; 3] =
-        [Generated::GeneralizedForce, Generated::InputMatrix, Generated::UnactuatedForce];
-    /// The functions of `Linearize`.
-    pub(crate) const LINEARIZE: [Generated; 2] = [Generated::Residual, Generated::ResidualJacobians];
-    /// The functions of `Hamiltonian`.
-    pub(crate) const HAMILTONIAN: [Generated; 4] =
-        [Generated::Momenta, Generated::MomentumMap, Generated::Lagrangian, Generated::CanonicalForce];
-    /// The functions of `Constrained`.
-    pub(crate) const CONSTRAINED: [Generated; 7] = [
-        Generated::Inertia,
-        Generated::ConstraintResidual,
-        Generated::ConstraintVelocity,
-        Generated::ConstraintJacobian,
-        Generated::ConstraintBias,
-        Generated::StabilizationRate,
-        Generated::ConstrainedDynamics,
-    ];
-
-    /// The functions of `VariationalDerivatives`.
-    pub(crate) const VARIATIONAL: [Generated; 2] = [Generated::MomentumJacobian, Generated::CanonicalForceJacobians];
-
-    /// The functions of `Contact`.
-    pub(crate) const CONTACT: [Generated; 2] = [Generated::ContactGap, Generated::ContactJacobian];
+    /// The functions of a trait, in the order of the trait.
+    pub(crate) fn of(owner: Trait) -> impl Iterator<Item = Generated> {
+        ROWS.iter().filter(move |r| r.owner == owner).map(|r| r.function)
+    }
 
     /// The functions of the Lagrangian trait a system implements, in the order of the trait.
     pub(crate) fn in_lagrangian(time_varying: bool) -> impl Iterator<Item = Generated> {
-        Generated::LAGRANGIAN.into_iter().filter(move |f| time_varying || *f != Generated::ExplicitMomentumRate)
+        Generated::of(Trait::Lagrangian).filter(move |f| time_varying || *f != Generated::ExplicitMomentumRate)
+    }
+
+    /// The function's row.
+    pub(crate) fn row(self) -> &'static Row {
+        &ROWS[self as usize]
     }
 
     /// The trait the function belongs to.
     pub(crate) fn owner(self) -> Trait {
-        if Generated::ACTUATED.contains(&self) {
-            Trait::Actuated
-        } else if Generated::LINEARIZE.contains(&self) {
-            Trait::Linearize
-        } else if Generated::HAMILTONIAN.contains(&self) {
-            Trait::Hamiltonian
-        } else if Generated::CONSTRAINED.contains(&self) {
-            Trait::Constrained
-        } else if Generated::VARIATIONAL.contains(&self) {
-            Trait::VariationalDerivatives
-        } else if Generated::CONTACT.contains(&self) {
-            Trait::Contact
-        } else {
-            Trait::Lagrangian
-        }
+        self.row().owner
     }
 
     /// The function's name in its trait, also its name in the operation counts.
     pub(crate) fn name(self) -> &'static str {
-        match self {
-            Generated::MassMatrix => "mass_matrix",
-            Generated::CoriolisMatrix => "coriolis_matrix",
-            Generated::CoriolisVector => "coriolis_vector",
-            Generated::ExplicitMomentumRate => "explicit_momentum_rate",
-            Generated::Gravity => "gravity",
-            Generated::Dissipation => "dissipation_function",
-            Generated::DissipationForce => "dissipation_force",
-            Generated::KineticEnergy => "kinetic_energy",
-            Generated::PotentialEnergy => "potential_energy",
-            Generated::EnergyFunction => "energy_function",
-            Generated::MassMatrixAndBias => "mass_matrix_and_bias",
-            Generated::ForwardDynamics => "forward_dynamics",
-            Generated::InverseDynamics => "inverse_dynamics",
-            Generated::GeneralizedForce => "generalized_force",
-            Generated::InputMatrix => "input_matrix",
-            Generated::UnactuatedForce => "unactuated_force",
-            Generated::Residual => "residual",
-            Generated::ResidualJacobians => "residual_jacobians",
-            Generated::Momenta => "momenta",
-            Generated::MomentumMap => "momentum_map",
-            Generated::Lagrangian => "lagrangian",
-            Generated::CanonicalForce => "canonical_force",
-            Generated::Inertia => "inertia",
-            Generated::ConstraintResidual => "constraint_residual",
-            Generated::ConstraintVelocity => "constraint_velocity",
-            Generated::ConstraintJacobian => "constraint_jacobian",
-            Generated::ConstraintBias => "constraint_bias",
-            Generated::StabilizationRate => "stabilization_rate",
-            Generated::ConstrainedDynamics => "constrained_dynamics",
-            Generated::MomentumJacobian => "momentum_jacobian",
-            Generated::CanonicalForceJacobians => "canonical_force_jacobians",
-            Generated::ContactGap => "gap",
-            Generated::ContactJacobian => "jacobian",
-        }
+        self.row().name
     }
 
     /// The arguments after `&self`; for the Lagrangian trait, without the time a time-varying system adds first.
     pub(crate) fn args(self) -> &'static [Arg] {
-        use Arg::{Q, Qd, Qdd, Tau, Time, U};
-        match self {
-            Generated::MassMatrix
-            | Generated::Gravity
-            | Generated::PotentialEnergy
-            | Generated::ContactGap
-            | Generated::ContactJacobian => &[Q],
-            Generated::InverseDynamics => &[Q, Qd, Qdd],
-            Generated::ForwardDynamics => &[Q, Qd, Tau],
-            Generated::CoriolisMatrix
-            | Generated::CoriolisVector
-            | Generated::ExplicitMomentumRate
-            | Generated::Dissipation
-            | Generated::DissipationForce
-            | Generated::KineticEnergy
-            | Generated::EnergyFunction
-            | Generated::MassMatrixAndBias => &[Q, Qd],
-            Generated::GeneralizedForce
-            | Generated::CanonicalForce
-            | Generated::ConstrainedDynamics
-            | Generated::CanonicalForceJacobians => &[Time, Q, Qd, U],
-            Generated::InputMatrix
-            | Generated::UnactuatedForce
-            | Generated::Momenta
-            | Generated::Lagrangian
-            | Generated::ConstraintVelocity
-            | Generated::ConstraintBias
-            | Generated::MomentumJacobian => &[Time, Q, Qd],
-            Generated::Residual | Generated::ResidualJacobians => &[Time, Q, Qd, Qdd, U],
-            Generated::MomentumMap
-            | Generated::Inertia
-            | Generated::ConstraintResidual
-            | Generated::ConstraintJacobian => &[Time, Q],
-            Generated::StabilizationRate => &[],
-        }
+        self.row().args
     }
 
     /// The shape of the result.
     pub(crate) fn shape(self) -> Shape {
-        use Dim::{K, N, Nu};
-        match self {
-            Generated::MassMatrix | Generated::CoriolisMatrix | Generated::Inertia | Generated::MomentumJacobian => {
-                Shape::Matrix(N, N)
-            }
-            Generated::CanonicalForceJacobians => Shape::CanonicalForceJacobians,
-            Generated::ContactGap => Shape::Vector(Dim::C),
-            Generated::ContactJacobian => Shape::Matrix(Dim::C, N),
-            Generated::Dissipation
-            | Generated::KineticEnergy
-            | Generated::PotentialEnergy
-            | Generated::EnergyFunction
-            | Generated::Lagrangian
-            | Generated::StabilizationRate => Shape::Scalar,
-            Generated::MassMatrixAndBias | Generated::MomentumMap => Shape::MatrixAndVector,
-            Generated::ForwardDynamics => Shape::FallibleVector,
-            Generated::InputMatrix => Shape::Matrix(N, Nu),
-            Generated::ResidualJacobians => Shape::ResidualJacobians,
-            Generated::ConstraintResidual | Generated::ConstraintVelocity | Generated::ConstraintBias => {
-                Shape::Vector(K)
-            }
-            Generated::ConstraintJacobian => Shape::Matrix(K, N),
-            Generated::ConstrainedDynamics => Shape::FallibleConstrained,
-            Generated::CoriolisVector
-            | Generated::ExplicitMomentumRate
-            | Generated::Gravity
-            | Generated::DissipationForce
-            | Generated::InverseDynamics
-            | Generated::GeneralizedForce
-            | Generated::UnactuatedForce
-            | Generated::Residual
-            | Generated::Momenta
-            | Generated::CanonicalForce => Shape::Vector(N),
-        }
+        self.row().shape
+    }
+
+    /// Where the body comes from.
+    pub(crate) fn body(self) -> Body {
+        self.row().body
     }
 }
 
@@ -405,15 +380,32 @@ pub(crate) struct Dims {
     pub(crate) k: usize,
     /// The number of contacts.
     pub(crate) c: usize,
+    /// The number of states: 2N for a mechanical system in phase space.
+    pub(crate) nx: usize,
+    /// The number of Lie brackets.
+    pub(crate) nb: usize,
 }
 
 impl Dims {
-    fn of(self, d: Dim) -> usize {
+    /// The sizes of a mechanical system of `n` coordinates, `nu` inputs, `k` constraints and `c` contacts.
+    pub(crate) fn mechanical(n: usize, nu: usize, k: usize, c: usize) -> Dims {
+        Dims { n, nu, k, c, nx: 2 * n, nb: 0 }
+    }
+
+    /// The sizes of a first-order system of `nx` states, `nu` inputs and `nb` Lie brackets.
+    pub(crate) fn first_order(nx: usize, nu: usize, nb: usize) -> Dims {
+        Dims { n: 0, nu, k: 0, c: 0, nx, nb }
+    }
+
+    /// The size a [`Dim`] stands for.
+    pub(crate) fn of(self, d: Dim) -> usize {
         match d {
             Dim::N => self.n,
             Dim::Nu => self.nu,
             Dim::K => self.k,
             Dim::C => self.c,
+            Dim::Nx => self.nx,
+            Dim::Nb => self.nb,
         }
     }
 }
@@ -461,7 +453,7 @@ pub(crate) fn signature(
             }
             Arg::X => {
                 params.punct('&');
-                params.vector(2 * n);
+                params.vector(dims.nx);
             }
             Arg::Q | Arg::Qd | Arg::Qdd | Arg::Tau => {
                 params.punct('&');
@@ -507,6 +499,15 @@ pub(crate) fn signature(
 }
 
 impl Shape {
+    /// The rows and columns of a vector or matrix result; a vector has one column.
+    pub(crate) fn size(self, dims: Dims) -> (usize, usize) {
+        match self {
+            Shape::Vector(d) => (dims.of(d), 1),
+            Shape::Matrix(r, c) => (dims.of(r), dims.of(c)),
+            _ => (1, 1),
+        }
+    }
+
     /// The result built from the locals of a function's outputs, in the order the program lists them (matrices
     /// by rows). The fallible shapes' functions check their results first and write them themselves.
     pub(crate) fn construct(self, private: &TokenStream, dims: Dims, values: &[Ident]) -> TokenStream {
@@ -601,4 +602,17 @@ fn from_array_storage(private: &TokenStream, ty: &str, sizes: &[usize], columns:
     storage.out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, array.into())));
     w.out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, storage.finish())));
     w.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Generated, ROWS};
+
+    #[test]
+    fn every_row_stands_at_its_function() {
+        for (k, row) in ROWS.iter().enumerate() {
+            assert_eq!(row.function as usize, k, "the row of {:?}", row.function);
+        }
+        assert_eq!(Generated::Brackets as usize + 1, ROWS.len());
+    }
 }
