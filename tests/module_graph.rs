@@ -56,8 +56,31 @@ fn the_runtime_is_read_whole() {
     }
     let compiler = graph("lagrange-compiler");
     let files: Vec<String> = compiler.files().iter().map(|f| display(f)).collect();
-    for room in ["front", "front::namespace", "lagrangian", "lagrangian::table", "control", "symbolic", "emit"] {
+    for room in ["front", "front::namespace", "lagrangian", "emit::table", "control", "robot", "symbolic", "emit"] {
         assert!(files.iter().any(|f| f == room), "no `{room}` in {files:?}");
     }
     assert!(runtime.edges.iter().any(|e| display(&e.from) == "integrate::dopri5" && display(&e.to) == "controller"));
+}
+
+/// The compiler's folders of one macro each. They share the front end, the symbolic engine, the program and the
+/// emission, and build on no other macro's folder, except `chain`, which is `lagrangian!` with generated energies.
+const MACRO_FOLDERS: [&str; 4] = ["lagrangian", "control", "robot", "chain"];
+
+#[test]
+fn no_macro_folder_imports_another() {
+    let compiler = graph("lagrange-compiler");
+    let folder = |path: &str| path.split("::").next().unwrap_or_default().to_owned();
+    let mut found = Vec::new();
+    for edge in &compiler.edges {
+        let (from, to) = (folder(&display(&edge.from)), folder(&display(&edge.to)));
+        let allowed = from == "chain" && to == "lagrangian";
+        if from != to && MACRO_FOLDERS.contains(&from.as_str()) && MACRO_FOLDERS.contains(&to.as_str()) && !allowed {
+            found.push(format!("{} -> {} at {} ({})", display(&edge.from), display(&edge.to), edge.at, edge.path));
+        }
+    }
+    assert!(found.is_empty(), "a macro's folder imports another's:\n{}", found.join("\n"));
+    // A guard against a reader that finds no edge at all: `chain` does build on `lagrangian`.
+    assert!(
+        compiler.edges.iter().any(|e| folder(&display(&e.from)) == "chain" && folder(&display(&e.to)) == "lagrangian")
+    );
 }

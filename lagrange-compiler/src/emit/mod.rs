@@ -15,6 +15,7 @@ use crate::symbolic::Var;
 
 pub(crate) mod dynamics;
 pub(crate) mod load;
+pub(crate) mod mechanical;
 pub(crate) mod shell;
 pub(crate) mod table;
 
@@ -518,26 +519,16 @@ impl<'p> Writer<'p> {
         self.word(name);
     }
 
-    /// `path::name<T, sizes…>`.
-    pub(crate) fn generic(&mut self, name: &str, sizes: &[usize]) {
+    /// `path::name<T, sizes…>` with each size given as its token, a number or a const generic's name.
+    pub(crate) fn sized(&mut self, name: &str, sizes: &[TokenTree]) {
         self.path_to(name);
         self.punct('<');
         self.word("T");
-        for &size in sizes {
+        for size in sizes {
             self.punct(',');
-            self.out.push(TokenTree::Literal(proc_macro2::Literal::usize_suffixed(size)));
+            self.out.push(size.clone());
         }
         self.punct('>');
-    }
-
-    /// `path::SVector<T, d>`.
-    pub(crate) fn vector(&mut self, d: usize) {
-        self.generic("SVector", &[d]);
-    }
-
-    /// `path::SMatrix<T, r, c>`.
-    pub(crate) fn matrix(&mut self, r: usize, c: usize) {
-        self.generic("SMatrix", &[r, c]);
     }
 
     /// The tokens as a stream.
@@ -563,7 +554,7 @@ pub(crate) fn float_literal(value: f64) -> TokenStream {
 /// `fn rhs(&self, t: T, x: &SVector<T, NX>, u: &SVector<T, NU>) -> Result<SVector<T, NX>, DynamicsError>`, the one
 /// function of the runtime's `FirstOrderSystem` that every macro implements; with `named` false the arguments are
 /// `_`, as in the stubs.
-fn rhs_signature(private: &TokenStream, nx: usize, nu: usize, named: bool) -> TokenStream {
+fn rhs_signature(private: &TokenStream, nx: &TokenTree, nu: &TokenTree, named: bool) -> TokenStream {
     let [t, x, u] = ["t", "x", "u"].map(|a| if named { quote::ToTokens::into_token_stream(arg(a)) } else { quote!(_) });
     quote! {
         fn rhs(&self, #t: T, #x: &#private::SVector<T, #nx>, #u: &#private::SVector<T, #nu>)
@@ -581,13 +572,14 @@ pub(crate) fn first_order_system(
     (states, inputs): (&[String], &[String]),
     body: Option<TokenStream>,
 ) -> TokenStream {
+    let (nx_size, nu_size) = (size(nx), size(nu));
     let rhs = match body {
         Some(body) => {
-            let signature = rhs_signature(private, nx, nu, true);
+            let signature = rhs_signature(private, &nx_size, &nu_size, true);
             quote!(#[inline] #signature { #body })
         }
         None => {
-            let signature = rhs_signature(private, nx, nu, false);
+            let signature = rhs_signature(private, &nx_size, &nu_size, false);
             quote!(#signature { ::core::unimplemented!("this system failed to compile") })
         }
     };
@@ -597,6 +589,25 @@ pub(crate) fn first_order_system(
             const STATES: [&'static str; #nx] = [#(#states),*];
             const INPUTS: [&'static str; #nu] = [#(#inputs),*];
             #rhs
+        }
+    }
+}
+
+/// A size as the `usize` literal a signature writes.
+fn size(n: usize) -> TokenTree {
+    TokenTree::Literal(proc_macro2::Literal::usize_suffixed(n))
+}
+
+/// `FirstOrderSystem<NX, NU>` for every size, its `rhs` never run: the stub of a system whose sizes are unknown.
+pub(crate) fn sizeless_first_order_system(private: &TokenStream, name: &Ident) -> TokenStream {
+    let (nx, nu) = (TokenTree::Ident(format_ident!("NX")), TokenTree::Ident(format_ident!("NU")));
+    let signature = rhs_signature(private, &nx, &nu, false);
+    quote! {
+        impl<T: #private::Real, const NX: usize, const NU: usize> #private::FirstOrderSystem<NX, NU> for #name<T> {
+            type Scalar = T;
+            const STATES: [&'static str; NX] = [""; NX];
+            const INPUTS: [&'static str; NU] = [""; NU];
+            #signature { ::core::unimplemented!("this system failed to compile") }
         }
     }
 }

@@ -384,17 +384,42 @@ pub(crate) struct Dims {
     pub(crate) nx: usize,
     /// The number of Lie brackets.
     pub(crate) nb: usize,
+    /// Whether signatures name the sizes by the const generics `N`, `NU`, `K`, `C`, `NX` and `NB` of a stub that
+    /// implements the traits for every size, rather than by the numbers above.
+    pub(crate) generic: bool,
 }
 
 impl Dims {
     /// The sizes of a mechanical system of `n` coordinates, `nu` inputs, `k` constraints and `c` contacts.
     pub(crate) fn mechanical(n: usize, nu: usize, k: usize, c: usize) -> Dims {
-        Dims { n, nu, k, c, nx: 2 * n, nb: 0 }
+        Dims { n, nu, k, c, nx: 2 * n, nb: 0, generic: false }
     }
 
     /// The sizes of a first-order system of `nx` states, `nu` inputs and `nb` Lie brackets.
     pub(crate) fn first_order(nx: usize, nu: usize, nb: usize) -> Dims {
-        Dims { n: 0, nu, k: 0, c: 0, nx, nb }
+        Dims { n: 0, nu, k: 0, c: 0, nx, nb, generic: false }
+    }
+
+    /// The sizes of a stub for every size: signatures name the const generics (see [`Dims::generic`]).
+    pub(crate) fn sizeless() -> Dims {
+        Dims { n: 0, nu: 0, k: 0, c: 0, nx: 0, nb: 0, generic: true }
+    }
+
+    /// The token of a size in a signature: its number, or the name of its const generic in a sizeless stub.
+    pub(crate) fn size(self, d: Dim) -> TokenTree {
+        if self.generic {
+            let name = match d {
+                Dim::N => "N",
+                Dim::Nu => "NU",
+                Dim::K => "K",
+                Dim::C => "C",
+                Dim::Nx => "NX",
+                Dim::Nb => "NB",
+            };
+            TokenTree::Ident(Ident::new(name, proc_macro2::Span::call_site()))
+        } else {
+            TokenTree::Literal(proc_macro2::Literal::usize_suffixed(self.of(d)))
+        }
     }
 
     /// The size a [`Dim`] stands for.
@@ -424,7 +449,6 @@ pub(crate) fn signature(
     time_varying: bool,
     named: bool,
 ) -> TokenStream {
-    let n = dims.n;
     let path: Vec<TokenTree> = private.clone().into_iter().collect();
     let mut w = Writer::new(64, &path);
     w.word("fn");
@@ -449,51 +473,50 @@ pub(crate) fn signature(
             Arg::Time => params.word("T"),
             Arg::U => {
                 params.punct('&');
-                params.vector(dims.of(Dim::Nu));
+                params.sized("SVector", &[dims.size(Dim::Nu)]);
             }
             Arg::X => {
                 params.punct('&');
-                params.vector(dims.nx);
+                params.sized("SVector", &[dims.size(Dim::Nx)]);
             }
             Arg::Q | Arg::Qd | Arg::Qdd | Arg::Tau => {
                 params.punct('&');
-                params.vector(n);
+                params.sized("SVector", &[dims.size(Dim::N)]);
             }
         }
     }
     w.out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, params.finish())));
     w.out.push(TokenTree::Punct(Punct::new('-', Spacing::Joint)));
     w.punct('>');
-    let (nu, k) = (dims.nu, dims.k);
     match f.shape() {
         Shape::Scalar => w.word("T"),
-        Shape::Vector(d) => w.vector(dims.of(d)),
-        Shape::Matrix(r, c) => w.matrix(dims.of(r), dims.of(c)),
+        Shape::Vector(d) => w.sized("SVector", &[dims.size(d)]),
+        Shape::Matrix(r, c) => w.sized("SMatrix", &[dims.size(r), dims.size(c)]),
         Shape::MatrixAndVector => {
             let mut pair = Writer::new(32, &path);
-            pair.matrix(n, n);
+            pair.sized("SMatrix", &[dims.size(Dim::N), dims.size(Dim::N)]);
             pair.punct(',');
-            pair.vector(n);
+            pair.sized("SVector", &[dims.size(Dim::N)]);
             w.out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, pair.finish())));
         }
         Shape::FallibleVector => {
             w.path_to("Result");
             w.punct('<');
-            w.vector(n);
+            w.sized("SVector", &[dims.size(Dim::N)]);
             w.punct(',');
             w.path_to("DynamicsError");
             w.punct('>');
         }
-        Shape::ResidualJacobians => w.generic("ResidualJacobians", &[n, nu]),
+        Shape::ResidualJacobians => w.sized("ResidualJacobians", &[dims.size(Dim::N), dims.size(Dim::Nu)]),
         Shape::FallibleConstrained => {
             w.path_to("Result");
             w.punct('<');
-            w.generic("ConstrainedAcceleration", &[n, k]);
+            w.sized("ConstrainedAcceleration", &[dims.size(Dim::N), dims.size(Dim::K)]);
             w.punct(',');
             w.path_to("DynamicsError");
             w.punct('>');
         }
-        Shape::CanonicalForceJacobians => w.generic("CanonicalForceJacobians", &[n]),
+        Shape::CanonicalForceJacobians => w.sized("CanonicalForceJacobians", &[dims.size(Dim::N)]),
     }
     w.finish()
 }

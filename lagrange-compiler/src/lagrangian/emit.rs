@@ -7,26 +7,20 @@
 //! it is generic over the scalar type `T: Real` and compiles without warnings under `#![deny(warnings)]` and
 //! `#![deny(missing_docs)]`.
 
-use proc_macro2::{Group, Ident, Span, TokenStream};
+use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
 use super::check::Model;
 use super::system::System;
-use crate::emit::dynamics::{MAX_UNROLLED_SOLVE, forward_body, unchecked_inputs};
+use crate::emit::dynamics::MAX_UNROLLED_SOLVE;
 use crate::emit::load::{Names, mechanical_load};
+use crate::emit::mechanical::{Function, Mechanical, bodies};
 use crate::emit::shell::Shell;
-use crate::emit::table::{Dims, Generated, Trait, reserved, signature};
+use crate::emit::table::{Dims, Generated, Trait, reserved};
 use crate::emit::{Loads, SharedEmission, arg, block};
 use crate::front::variables::Variables;
 use crate::program::{Builder, NodeId, OpCount};
 use crate::symbolic::{Pool, Series, Var};
-
-/// One emitted function of the `Lagrangian` family: which, its body and size.
-struct Emitted {
-    function: Generated,
-    body: Group,
-    count: OpCount,
-}
 
 /// Emits the struct, its inherent items and the runtime trait implementations, and returns the operation counts
 /// of every generated function.
@@ -126,36 +120,16 @@ pub(crate) fn emit(
     );
     // A time-varying system takes the time first in every method; bodies that do not read it silence it.
     let t = arg("t");
-    let (silence_time, lagrangian) = if derived.time_varying {
-        (quote!(let _ = #t;), quote!(#private::TimeVaryingLagrangian<#n>))
-    } else {
-        (TokenStream::new(), quote!(#private::Lagrangian<#n>))
-    };
-    let mut functions = Vec::new();
-    for (function, outputs) in &uses {
-        let (statements, values) = shared.function(outputs, &loads);
-        let count = program.count(outputs);
-        let body = match function {
-            Generated::ForwardDynamics => {
-                let unchecked = unchecked_inputs(&program, &outputs[..n], n);
-                forward_body(&private, &names, n, silence_time.clone(), statements, &values, &unchecked)
-            }
-            f => {
-                let value = f.shape().construct(&private, dims, &values);
-                block(silence_time.clone(), statements, value)
-            }
-        };
-        functions.push(Emitted { function: *function, body, count });
-    }
+    let silence_time = if derived.time_varying { quote!(let _ = #t;) } else { TokenStream::new() };
+    let mut functions = bodies(&program, &shared, &loads, &names, dims, &uses, &silence_time);
     if let Some(body) = extension.explicit_momentum_rate {
         let body = block(silence_time.clone(), body, TokenStream::new());
-        functions.push(Emitted { function: Generated::ExplicitMomentumRate, body, count: OpCount::default() });
+        functions.push(Function { function: Generated::ExplicitMomentumRate, body, count: OpCount::default() });
     }
 
-    let coordinate_names: Vec<&str> = variables.coordinates().collect();
+    let coordinate_names: Vec<String> = variables.coordinates().map(str::to_owned).collect();
     let state_names = variables.states();
     let input_names = variables.inputs();
-    let nx = 2 * n;
     let counts: Vec<(&'static str, OpCount)> = functions
         .iter()
         .filter(|f| f.function != Generated::ExplicitMomentumRate)
@@ -163,51 +137,33 @@ pub(crate) fn emit(
         .chain(extension.counts.iter().copied())
         .collect();
     let struct_def = emit_struct(model, &names, system, pool, &counts);
-    // The trait's functions in its order, each signature from the table; forward dynamics is absent beyond
-    // `MAX_UNROLLED_SOLVE` coordinates, where the trait's default solve is used.
-    let trait_functions = Generated::in_lagrangian(derived.time_varying).filter_map(|f| {
-        let emitted = functions.iter().find(|e| e.function == f)?;
-        let signature = signature(f, &private, dims, derived.time_varying, true);
-        let body = &emitted.body;
-        Some(quote!(#[inline] #signature #body))
-    });
+    let mechanical = Mechanical {
+        private: &private,
+        name,
+        coordinates: &coordinate_names,
+        states: &state_names,
+        inputs: &input_names,
+        dims,
+        time_varying: derived.time_varying,
+    };
     let operation_counts = crate::emit::operation_counts(&private, &counts);
+    let constants = mechanical.constants(operation_counts);
+    let inherent = mechanical.inherent(TokenStream::new());
+    // Forward dynamics is absent beyond `MAX_UNROLLED_SOLVE` coordinates, where the trait's default solve is used.
+    let lagrangian = mechanical.lagrangian(&functions);
     // The phase-space dynamics of a classic system, u = τ; every other system gets its own from `emit_system`.
-    let first_order = (!extension.first_order).then(|| {
-        let body = crate::emit::classic_first_order_body(&private, n);
-        crate::emit::first_order_system(&private, name, (nx, n), (&state_names, &input_names), Some(body))
-    });
+    let first_order = (!extension.first_order).then(|| mechanical.classic_first_order());
     let extension_tokens = &extension.tokens;
-    let state_functions = crate::emit::state_functions(&private, n);
     let outputs = super::emit_outputs::emit_outputs(pool, &system.outputs, n, &names, name);
 
     let tokens = quote! {
         #struct_def
 
-        // On `f64` only, so that `Name::STATES` needs no type annotation; generic code reads the traits' constants.
-        impl #name<f64> {
-            /// The number of generalized coordinates (degrees of freedom).
-            pub const DOF: usize = #n;
+        #constants
 
-            /// The names of the generalized coordinates, in declaration order.
-            pub const COORDINATES: [&'static str; #n] = [#(#coordinate_names),*];
+        #inherent
 
-            /// The names of the phase-space state's components: the coordinates, then their velocities.
-            pub const STATES: [&'static str; #nx] = [#(#state_names),*];
-
-            #operation_counts
-        }
-
-        impl<T: #private::Real> #name<T> {
-            #state_functions
-        }
-
-        impl<T: #private::Real> #lagrangian for #name<T> {
-            type Scalar = T;
-            const COORDINATES: [&'static str; #n] = [#(#coordinate_names),*];
-
-            #(#trait_functions)*
-        }
+        #lagrangian
 
         #first_order
 

@@ -6,39 +6,17 @@ use quote::quote;
 
 use super::check::{BodyItem, Model};
 use super::sections::Section;
+use crate::emit::mechanical::{Mechanical, never};
 use crate::emit::shell::Shell;
 use crate::emit::table::{Dims, Generated, Trait, signature};
 use crate::front::variables::Variables;
 
 /// The struct and trait implementations with bodies that are never run, emitted next to the errors.
 pub(super) fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
-    let private = quote!(#krate::__private);
     let decl = model.decl;
     let (vis, name) = (&decl.vis, &decl.name);
     let mut out = Shell { attrs: &decl.attrs, vis, name, parameters: &model.parameters }.stub(krate);
     let n = model.coordinates.len();
-    if n > 0 {
-        let nx = 2 * n;
-        let vector = quote!(#private::SVector<T, #n>);
-        let state = quote!(#private::SVector<T, #nx>);
-        let names: Vec<String> = model.coordinates.iter().map(|c| c.name.to_string()).collect();
-        let states = Variables::new(&names, &[], &[]).states();
-        let names = pad(names, n);
-        let states = pad(states, nx);
-        out.extend(quote! {
-            #[allow(dead_code, missing_docs)]
-            impl #name<f64> {
-                pub const DOF: usize = #n;
-                pub const COORDINATES: [&'static str; #n] = [#(#names),*];
-                pub const STATES: [&'static str; #nx] = [#(#states),*];
-            }
-            #[allow(dead_code)]
-            impl<T: #private::Real> #name<T> {
-                pub fn state(_: #vector, _: #vector) -> #state { ::core::unimplemented!("this system failed to compile") }
-                pub fn split_state(_: &#state) -> (#vector, #vector) { ::core::unimplemented!("this system failed to compile") }
-            }
-        });
-    }
     if n > 0 {
         out.extend(stub_traits(model, krate, n));
     }
@@ -84,7 +62,7 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
             BodyItem::Expr { .. } | BodyItem::List { .. } => {}
         }
     }
-    let never = quote!(::core::unimplemented!("this system failed to compile"));
+    let never = never();
     let dims = Dims::mechanical(n, nu, constraints, contacts);
     // Every function of a trait from the one table, forward and inverse dynamics too (the trait's defaults
     // would do, but the stub need not know which have one).
@@ -92,15 +70,19 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
         let signatures = functions.map(|f| signature(f, &private, dims, time_varying, false));
         quote!(#(#signatures { #never })*)
     };
-    let trait_name = if time_varying { quote!(TimeVaryingLagrangian) } else { quote!(Lagrangian) };
-    let lagrangian_functions = stubs(&mut Generated::in_lagrangian(time_varying));
-    let lagrangian = quote! {
-        impl<T: #private::Real> #private::#trait_name<#n> for #name<T> {
-            type Scalar = T;
-            const COORDINATES: [&'static str; #n] = [#(#names),*];
-            #lagrangian_functions
-        }
+    let (coordinates, states) = (pad(names, n), pad(states, nx));
+    let mechanical = Mechanical {
+        private: &private,
+        name,
+        coordinates: &coordinates,
+        states: &states,
+        inputs: &inputs,
+        dims,
+        time_varying,
     };
+    let constants = mechanical.constants(TokenStream::new());
+    let inherent = mechanical.inherent(TokenStream::new());
+    let lagrangian = mechanical.lagrangian_stub();
     let analysis = if constraints > 0 {
         let k = constraints;
         let texts = vec![String::new(); k];
@@ -136,9 +118,11 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
         let functions = stubs(&mut Generated::of(Trait::Contact));
         quote!(impl<T: #private::Real> #private::Contact<T, #n, #contacts> for #name<T> { #functions })
     });
-    let first_order = crate::emit::first_order_system(&private, name, (nx, nu), (&states, &inputs), None);
+    let first_order = mechanical.first_order(None);
     let outputs = stub_outputs(model, krate, n);
     quote! {
+        #constants
+        #inherent
         #outputs
         #lagrangian
         #first_order

@@ -9,61 +9,31 @@
 use proc_macro2::{Ident, TokenStream};
 use quote::quote;
 
-use super::christoffel::coriolis_matrix;
-use super::dynamics::Dynamics;
-use super::tree::Tree;
-use crate::emit::dynamics::{MAX_UNROLLED_SOLVE, forward_body, unchecked_inputs};
+use super::check::Checked;
+use super::derive::Derived;
+use super::sections::Section;
+use crate::emit::dynamics::MAX_UNROLLED_SOLVE;
 use crate::emit::load::{Names, mechanical_load};
+use crate::emit::mechanical::{Mechanical, bodies};
 use crate::emit::shell::Shell;
-use crate::emit::table::{Dims, Generated, matrix, reserved, signature, vector};
+use crate::emit::table::{Dims, Generated, matrix, reserved, vector};
 use crate::emit::{Loads, SharedEmission, arg, block};
+use crate::front::ast::Declaration;
 use crate::front::variables::Variables;
 use crate::program::{NodeId, OpCount};
 use crate::symbolic::Var;
 
-/// The declaration's parts the emission needs.
-pub(crate) struct Declared<'a> {
-    /// The attributes, doc comments included.
-    pub(crate) attrs: &'a [syn::Attribute],
-    /// The visibility.
-    pub(crate) vis: &'a syn::Visibility,
-    /// The struct's name.
-    pub(crate) name: &'a Ident,
-    /// The description file's absolute path, for `include_bytes!`; `None` for a tree written in the declaration.
-    pub(crate) path: Option<String>,
-    /// The path as written, for the documentation.
-    pub(crate) written: String,
-}
-
-/// Emits the robot; `None` when the program has an operation without a derivative (never for a URDF tree).
+/// Emits the robot `checked` declared by `decl` from its derivation.
 pub(crate) fn emit(
-    tree: &Tree,
-    mut dynamics: Dynamics,
-    declared: &Declared<'_>,
+    decl: &Declaration<Section>,
+    checked: &Checked,
+    derived: Derived,
     krate: &TokenStream,
-) -> Option<TokenStream> {
+) -> TokenStream {
+    let Derived { mut dynamics, coriolis, dissipation, dissipation_force, energy } = derived;
+    let tree = &checked.tree;
     let private = quote!(#krate::__private);
     let n = dynamics.n;
-    let coriolis = coriolis_matrix(&mut dynamics.graph, &dynamics.mass)?;
-    let g = &mut dynamics.graph;
-    let velocities: Vec<NodeId> = (0..n).map(|k| g.var(Var::Vel(index(k)))).collect();
-    let dissipation = {
-        let terms: Vec<NodeId> = (0..n)
-            .map(|k| {
-                let d = g.c(dynamics.damping[k] / 2.0);
-                let v2 = g.mul(velocities[k], velocities[k]);
-                g.mul(d, v2)
-            })
-            .collect();
-        g.sum(terms)
-    };
-    let dissipation_force: Vec<NodeId> = (0..n)
-        .map(|k| {
-            let d = g.c(-dynamics.damping[k]);
-            g.mul(d, velocities[k])
-        })
-        .collect();
-    let energy = g.add(dynamics.kinetic, dynamics.potential);
     let mass: Vec<NodeId> = dynamics.mass.iter().flatten().copied().collect();
     let coriolis_flat: Vec<NodeId> = coriolis.iter().flatten().copied().collect();
     let mut uses: Vec<(Generated, Vec<NodeId>)> = vec![
@@ -110,24 +80,8 @@ pub(crate) fn emit(
     let shared = SharedEmission::new(program, &all, krate, &arguments, &name_of);
     let loads = Loads { krate, arguments: &[], load: &load };
     let dims = Dims::mechanical(n, n, 0, 0);
-    let mut counts: Vec<(&'static str, OpCount)> = Vec::new();
-    let functions = uses.iter().map(|(f, outputs)| {
-        let (statements, values) = shared.function(outputs, &loads);
-        counts.push((f.name(), program.count(outputs)));
-        let body = match f {
-            Generated::ForwardDynamics => {
-                let unchecked = unchecked_inputs(program, &outputs[..n], n);
-                forward_body(&private, &names, n, TokenStream::new(), statements, &values, &unchecked)
-            }
-            f => {
-                let value = f.shape().construct(&private, dims, &values);
-                block(TokenStream::new(), statements, value)
-            }
-        };
-        let signature = signature(*f, &private, dims, false, true);
-        quote!(#[inline] #signature #body)
-    });
-    let functions: Vec<TokenStream> = functions.collect();
+    let functions = bodies(program, &shared, &loads, &names, dims, &uses, &TokenStream::new());
+    let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
     let q = arg("q");
     let frame = Ident::new("frame", proc_macro2::Span::mixed_site());
     let placements = frames.iter().enumerate().map(|(k, outputs)| {
@@ -163,63 +117,50 @@ pub(crate) fn emit(
     let (lower, upper, effort, speed) = (floats(&lower), floats(&upper), floats(&effort), floats(&speed));
     let damping = floats(&dynamics.damping);
     let operation_counts = crate::emit::operation_counts(&private, &counts);
-    let nx = 2 * n;
     let state_names = variables.states();
-    let first_order_body = crate::emit::classic_first_order_body(&private, n);
-    let name = declared.name;
-    let state_functions = crate::emit::state_functions(&private, n);
-    let first_order =
-        crate::emit::first_order_system(&private, name, (nx, n), (&state_names, &inputs), Some(first_order_body));
+    let name = &decl.name;
+    let coordinate_names: Vec<String> = joint_names.iter().map(|j| (*j).to_owned()).collect();
+    let mechanical = Mechanical {
+        private: &private,
+        name,
+        coordinates: &coordinate_names,
+        states: &state_names,
+        inputs: &inputs,
+        dims,
+        time_varying: false,
+    };
     let doc = format!(
         "\n\nGenerated by `robot!` from {}: {n} joints ({}), {} links.\n\n# Generated code\n\n{}",
-        if declared.path.is_some() { format!("`{}`", declared.written) } else { declared.written.clone() },
+        if checked.path.is_some() { format!("`{}`", checked.written) } else { checked.written.clone() },
         joint_names.iter().map(|j| format!("`{j}`")).collect::<Vec<_>>().join(", "),
         tree.links.len(),
         crate::emit::shell::count_table(&counts).join("\n")
     );
-    let shell = Shell { attrs: declared.attrs, vis: declared.vis, name, parameters: &[] }.emit(krate, &doc);
+    let shell = Shell { attrs: &decl.attrs, vis: &decl.vis, name, parameters: &[] }.emit(krate, &doc);
     // The description file is read at compile time; including it makes cargo rebuild the crate when it changes.
-    let rebuild = declared.path.as_ref().map(|path| {
+    let rebuild = checked.path.as_ref().map(|path| {
         quote!(
             const _: &[u8] = ::core::include_bytes!(#path);
         )
     });
     let vector_n = quote!(#private::SVector<T, #n>);
-    let coordinate_names = &joint_names;
-    Some(quote! {
-        #shell
+    let constants = mechanical.constants(quote! {
+        /// The links' names, the frames of [`frame_placement`](Self::frame_placement), in the file's order.
+        pub const FRAMES: [&'static str; #frame_count] = [#(#frame_names),*];
+        /// The joints' lower position limits (−∞ for continuous joints and where the file gives none).
+        pub const LOWER_LIMITS: [f64; #n] = [#(#lower),*];
+        /// The joints' upper position limits (+∞ for continuous joints and where the file gives none).
+        pub const UPPER_LIMITS: [f64; #n] = [#(#upper),*];
+        /// The joints' effort limits, torque or force (+∞ where the file gives none).
+        pub const EFFORT_LIMITS: [f64; #n] = [#(#effort),*];
+        /// The joints' velocity limits (+∞ where the file gives none).
+        pub const VELOCITY_LIMITS: [f64; #n] = [#(#speed),*];
+        /// The joints' viscous damping, the dissipation ½ Σ dᵢ q̇ᵢ².
+        pub const DAMPING: [f64; #n] = [#(#damping),*];
 
-        #rebuild
-
-        // The file's numbers are emitted as written, and some are near π/2 or other named constants.
-        #[allow(clippy::approx_constant, clippy::excessive_precision)]
-        impl #name<f64> {
-            /// The number of joints with a coordinate (degrees of freedom).
-            pub const DOF: usize = #n;
-            /// The moving joints' names, in coordinate order.
-            pub const COORDINATES: [&'static str; #n] = [#(#coordinate_names),*];
-            /// The names of the phase-space state's components: the coordinates, then their velocities.
-            pub const STATES: [&'static str; #nx] = [#(#state_names),*];
-            /// The links' names, the frames of [`frame_placement`](Self::frame_placement), in the file's order.
-            pub const FRAMES: [&'static str; #frame_count] = [#(#frame_names),*];
-            /// The joints' lower position limits (−∞ for continuous joints and where the file gives none).
-            pub const LOWER_LIMITS: [f64; #n] = [#(#lower),*];
-            /// The joints' upper position limits (+∞ for continuous joints and where the file gives none).
-            pub const UPPER_LIMITS: [f64; #n] = [#(#upper),*];
-            /// The joints' effort limits, torque or force (+∞ where the file gives none).
-            pub const EFFORT_LIMITS: [f64; #n] = [#(#effort),*];
-            /// The joints' velocity limits (+∞ where the file gives none).
-            pub const VELOCITY_LIMITS: [f64; #n] = [#(#speed),*];
-            /// The joints' viscous damping, the dissipation ½ Σ dᵢ q̇ᵢ².
-            pub const DAMPING: [f64; #n] = [#(#damping),*];
-
-            #operation_counts
-        }
-
-        #[allow(clippy::approx_constant, clippy::excessive_precision)]
-        impl<T: #private::Real> #name<T> {
-            #state_functions
-
+        #operation_counts
+    });
+    let inherent = mechanical.inherent(quote! {
             /// The placement of a link frame (an index into `FRAMES`) in the world: its rotation (link to world)
             /// and its origin; `None` for an index beyond the frames.
             #[must_use]
@@ -250,18 +191,73 @@ pub(crate) fn emit(
                     _ => #private::None,
                 }
             }
-        }
+    });
+    let lagrangian = mechanical.lagrangian(&functions);
+    let first_order = mechanical.classic_first_order();
+    quote! {
+        #shell
 
+        #rebuild
+
+        // The file's numbers are emitted as written, and some are near π/2 or other named constants.
         #[allow(clippy::approx_constant, clippy::excessive_precision)]
-        impl<T: #private::Real> #private::Lagrangian<#n> for #name<T> {
-            type Scalar = T;
-            const COORDINATES: [&'static str; #n] = [#(#coordinate_names),*];
+        const _: () = {
+            #constants
 
-            #(#functions)*
-        }
+            #inherent
 
-        #first_order
-    })
+            #lagrangian
+
+            #first_order
+        };
+    }
+}
+
+/// What `robot!` emits next to its errors: the struct, and its traits and inherent items as stubs that are never
+/// run, with the robot's sizes when its tree was read and for every size when it was not, so that uses of the robot
+/// elsewhere add no error of their own.
+pub(crate) fn stub(decl: &Declaration<Section>, checked: Option<&Checked>, krate: &TokenStream) -> TokenStream {
+    let private = quote!(#krate::__private);
+    let name = &decl.name;
+    let mut out = Shell { attrs: &decl.attrs, vis: &decl.vis, name, parameters: &[] }.stub(krate);
+    let Some(checked) = checked else {
+        out.extend(crate::emit::mechanical::sizeless_stub(&private, name));
+        return out;
+    };
+    let tree = &checked.tree;
+    let n = tree.dof();
+    let coordinates: Vec<String> = tree.joints.iter().filter(|j| j.moves()).map(|j| j.name.clone()).collect();
+    let locals: Vec<String> = coordinates.iter().map(|c| local_name(c)).collect();
+    let inputs: Vec<String> = locals.iter().map(|c| format!("tau_{c}")).collect();
+    let states = Variables::new(&locals, &[], &inputs).states();
+    let frames: Vec<&str> = tree.links.iter().map(|l| l.name.as_str()).collect();
+    let mechanical = Mechanical {
+        private: &private,
+        name,
+        coordinates: &coordinates,
+        states: &states,
+        inputs: &inputs,
+        dims: Dims::mechanical(n, n, 0, 0),
+        time_varying: false,
+    };
+    let never = crate::emit::mechanical::never();
+    let vector = quote!(&#private::SVector<T, #n>);
+    let frame_count = frames.len();
+    out.extend(mechanical.constants(quote! {
+        #[allow(missing_docs)]
+        pub const FRAMES: [&'static str; #frame_count] = [#(#frames),*];
+    }));
+    out.extend(mechanical.inherent(quote! {
+        #[allow(dead_code, missing_docs)]
+        pub fn frame_placement(&self, _: usize, _: #vector) -> #private::Option<(#private::SMatrix<T, 3, 3>, #private::SVector<T, 3>)> { #never }
+        #[allow(dead_code, missing_docs)]
+        pub fn frame_jacobian(&self, _: usize, _: #vector) -> #private::Option<#private::SMatrix<T, 6, #n>> { #never }
+        #[allow(dead_code, missing_docs)]
+        pub fn frame_bias(&self, _: usize, _: #vector, _: #vector) -> #private::Option<#private::SVector<T, 6>> { #never }
+    }));
+    out.extend(mechanical.lagrangian_stub());
+    out.extend(mechanical.first_order(None));
+    out
 }
 
 /// A joint's name as a local variable's name: letters, digits and underscores.
@@ -280,8 +276,4 @@ fn float(x: f64) -> TokenStream {
         let lit = proc_macro2::Literal::f64_suffixed(x);
         quote!(#lit)
     }
-}
-
-fn index(k: usize) -> u16 {
-    u16::try_from(k).unwrap_or(u16::MAX)
 }

@@ -58,9 +58,12 @@ fn link(expr: &Expr, cx: &Ctxt) -> Option<Link> {
     let s = fields(expr, "Link", cx)?;
     let (mut name, mut mass, mut center, mut axes, mut inertia) = (None, None, [0.0; 3], [0.0; 3], None);
     let mut ok = true;
+    // The fields written, valid or not: a field whose value was wrong has its own error, not a "missing" one.
+    let mut written: Vec<String> = Vec::new();
     for f in &s.fields {
         let Member::Named(key) = &f.member else { continue };
         let value = &f.expr;
+        written.push(key.to_string());
         ok &= match key.to_string().as_str() {
             "name" => ident(value, cx).map(|n| name = Some(n)).is_some(),
             "mass" => number(value, cx).map(|m| mass = Some(m)).is_some(),
@@ -99,9 +102,12 @@ fn joint(expr: &Expr, cx: &Ctxt) -> Option<Joint> {
     let (mut name, mut kind, mut parent, mut child) = (None, None, None, None);
     let (mut origin, mut axis, mut limits, mut damping) = (Pose::default(), [1.0, 0.0, 0.0], Limits::default(), 0.0);
     let mut ok = true;
+    // The fields written, valid or not: a field whose value was wrong has its own error, not a "missing" one.
+    let mut written: Vec<String> = Vec::new();
     for f in &s.fields {
         let Member::Named(key) = &f.member else { continue };
         let value = &f.expr;
+        written.push(key.to_string());
         ok &= match key.to_string().as_str() {
             "name" => ident(value, cx).map(|n| name = Some(n)).is_some(),
             "parent" => ident(value, cx).map(|n| parent = Some(n)).is_some(),
@@ -139,10 +145,7 @@ fn joint(expr: &Expr, cx: &Ctxt) -> Option<Joint> {
         };
     }
     let missing: Vec<&str> =
-        [("name", name.is_none()), ("kind", kind.is_none()), ("parent", parent.is_none()), ("child", child.is_none())]
-            .into_iter()
-            .filter_map(|(f, m)| m.then_some(f))
-            .collect();
+        ["name", "kind", "parent", "child"].into_iter().filter(|f| !written.iter().any(|w| w == f)).collect();
     if !missing.is_empty() {
         cx.error_spanned_by(&s.path, format!("this joint has no `{}`", missing.join("`, no `")));
         return None;

@@ -1,0 +1,203 @@
+//! The one assembly of the mechanical traits that `lagrangian!`, `planar_chain!` and `robot!` share: the bodies of
+//! `Lagrangian<N>` (or `TimeVaryingLagrangian<N>`) from one straight-line program, the trait's implementation, the
+//! inherent sizes and names, the phase-space state functions and the classic `FirstOrderSystem<2N, N>`; and the same
+//! items as stubs next to errors.
+//!
+//! Invariants: every signature comes from [`super::table`]; a stub has the real item's name, trait and sizes where
+//! they are known, and is generic over the sizes where they are not, so a use of a failed system type-checks and
+//! adds no error of its own.
+
+use proc_macro2::{Group, Ident, TokenStream};
+use quote::quote;
+
+use super::dynamics::{forward_body, unchecked_inputs};
+use super::load::Names;
+use super::table::{Body, Dims, Generated, signature};
+use super::{Loads, SharedEmission, block};
+use crate::program::{NodeId, OpCount, Program};
+
+/// One emitted function of the `Lagrangian` family: which, its body and its size.
+pub(crate) struct Function {
+    /// The function.
+    pub(crate) function: Generated,
+    /// Its body.
+    pub(crate) body: Group,
+    /// Its operation count.
+    pub(crate) count: OpCount,
+}
+
+/// The bodies of the functions `uses` lists (each with the program outputs it returns), in that order: the
+/// checked solve of forward dynamics, every other function its outputs built into its result's shape. `prefix`
+/// opens every body (a time-varying system silences an unread `t` there).
+pub(crate) fn bodies(
+    program: &Program,
+    shared: &SharedEmission<'_>,
+    loads: &Loads<'_>,
+    names: &Names<'_>,
+    dims: Dims,
+    uses: &[(Generated, Vec<NodeId>)],
+    prefix: &TokenStream,
+) -> Vec<Function> {
+    let krate = &names.krate;
+    let private = quote!(#krate::__private);
+    let n = dims.n;
+    uses.iter()
+        .map(|(function, outputs)| {
+            let (statements, values) = shared.function(outputs, loads);
+            let count = program.count(outputs);
+            let body = match function.body() {
+                Body::CheckedSolve => {
+                    let unchecked = unchecked_inputs(program, &outputs[..n], n);
+                    forward_body(&private, names, n, prefix.clone(), statements, &values, &unchecked)
+                }
+                _ => {
+                    let value = function.shape().construct(&private, dims, &values);
+                    block(prefix.clone(), statements, value)
+                }
+            };
+            Function { function: *function, body, count }
+        })
+        .collect()
+}
+
+/// What names a mechanical system: the struct, its coordinates and the names of its phase-space states and inputs.
+pub(crate) struct Mechanical<'a> {
+    /// The path `krate::__private`.
+    pub(crate) private: &'a TokenStream,
+    /// The struct's name.
+    pub(crate) name: &'a Ident,
+    /// The coordinates' names, in order.
+    pub(crate) coordinates: &'a [String],
+    /// The states' names: the coordinates, then their velocities.
+    pub(crate) states: &'a [String],
+    /// The inputs' names.
+    pub(crate) inputs: &'a [String],
+    /// The sizes.
+    pub(crate) dims: Dims,
+    /// Whether the system implements `TimeVaryingLagrangian`, every function taking `t` first.
+    pub(crate) time_varying: bool,
+}
+
+impl Mechanical<'_> {
+    /// `impl Name<f64> { DOF, COORDINATES, STATES, extra }`: on `f64` only, so that `Name::STATES` needs no type
+    /// annotation; generic code reads the traits' constants.
+    pub(crate) fn constants(&self, extra: TokenStream) -> TokenStream {
+        let Mechanical { name, coordinates, states, .. } = self;
+        let n = self.dims.n;
+        let nx = 2 * n;
+        quote! {
+            impl #name<f64> {
+                /// The number of generalized coordinates (degrees of freedom).
+                pub const DOF: usize = #n;
+
+                /// The names of the generalized coordinates, in the order of `q`.
+                pub const COORDINATES: [&'static str; #n] = [#(#coordinates),*];
+
+                /// The names of the phase-space state's components: the coordinates, then their velocities.
+                pub const STATES: [&'static str; #nx] = [#(#states),*];
+
+                #extra
+            }
+        }
+    }
+
+    /// `impl<T: Real> Name<T> { state, split_state, extra }`.
+    pub(crate) fn inherent(&self, extra: TokenStream) -> TokenStream {
+        let Mechanical { private, name, .. } = self;
+        let state_functions = super::state_functions(private, self.dims.n);
+        quote! {
+            impl<T: #private::Real> #name<T> {
+                #state_functions
+                #extra
+            }
+        }
+    }
+
+    /// The implementation of `Lagrangian<N>` (or `TimeVaryingLagrangian<N>`) with the functions in `functions`, in
+    /// the trait's order; a function that is absent (forward dynamics beyond the unrolled solve) keeps the trait's
+    /// default.
+    pub(crate) fn lagrangian(&self, functions: &[Function]) -> TokenStream {
+        let items = Generated::in_lagrangian(self.time_varying).filter_map(|f| {
+            let emitted = functions.iter().find(|e| e.function == f)?;
+            let signature = signature(f, self.private, self.dims, self.time_varying, true);
+            let body = &emitted.body;
+            Some(quote!(#[inline] #signature #body))
+        });
+        self.lagrangian_impl(quote!(#(#items)*))
+    }
+
+    /// The stub of [`Mechanical::lagrangian`]: every function of the trait, with a body that is never run.
+    pub(crate) fn lagrangian_stub(&self) -> TokenStream {
+        let never = never();
+        let items = Generated::in_lagrangian(self.time_varying).map(|f| {
+            let signature = signature(f, self.private, self.dims, self.time_varying, false);
+            quote!(#signature { #never })
+        });
+        self.lagrangian_impl(quote!(#(#items)*))
+    }
+
+    fn lagrangian_impl(&self, items: TokenStream) -> TokenStream {
+        let Mechanical { private, name, coordinates, .. } = self;
+        let n = self.dims.n;
+        let trait_name = if self.time_varying { quote!(TimeVaryingLagrangian) } else { quote!(Lagrangian) };
+        quote! {
+            impl<T: #private::Real> #private::#trait_name<#n> for #name<T> {
+                type Scalar = T;
+                const COORDINATES: [&'static str; #n] = [#(#coordinates),*];
+                #items
+            }
+        }
+    }
+
+    /// `FirstOrderSystem<2N, NU>` with `body` as the contents of `rhs`, or its stub without one.
+    pub(crate) fn first_order(&self, body: Option<TokenStream>) -> TokenStream {
+        let nx = 2 * self.dims.n;
+        super::first_order_system(self.private, self.name, (nx, self.dims.nu), (self.states, self.inputs), body)
+    }
+
+    /// The classic `FirstOrderSystem<2N, N>` of a system driven by generalized forces u = τ.
+    pub(crate) fn classic_first_order(&self) -> TokenStream {
+        self.first_order(Some(super::classic_first_order_body(self.private, self.dims.n)))
+    }
+}
+
+/// The body of every stub function.
+pub(crate) fn never() -> TokenStream {
+    quote!(::core::unimplemented!("this system failed to compile"))
+}
+
+/// The stub of a mechanical system whose sizes are unknown (a `robot!` whose file could not be read): the
+/// mechanical traits for every size, so that the compiler infers the sizes from each use, and the inherent items
+/// every mechanical system has, generic in their arguments and results.
+pub(crate) fn sizeless_stub(private: &TokenStream, name: &Ident) -> TokenStream {
+    let never = never();
+    let dims = Dims::sizeless();
+    let functions = Generated::in_lagrangian(false).map(|f| {
+        let signature = signature(f, private, dims, false, false);
+        quote!(#signature { #never })
+    });
+    let first_order = super::sizeless_first_order_system(private, name);
+    quote! {
+        #[allow(dead_code, missing_docs)]
+        impl #name<f64> {
+            pub const DOF: usize = 0;
+            pub const COORDINATES: [&'static str; 0] = [];
+            pub const STATES: [&'static str; 0] = [];
+            pub const FRAMES: [&'static str; 0] = [];
+        }
+        #[allow(dead_code, missing_docs)]
+        impl<T: #private::Real> #name<T> {
+            pub fn state<A, B, R>(_: A, _: B) -> R { #never }
+            pub fn split_state<A, R>(_: A) -> R { #never }
+            pub fn frame_placement<A, R>(&self, _: usize, _: A) -> R { #never }
+            pub fn frame_jacobian<A, R>(&self, _: usize, _: A) -> R { #never }
+            pub fn frame_bias<A, B, R>(&self, _: usize, _: A, _: B) -> R { #never }
+        }
+        impl<T: #private::Real, const N: usize> #private::Lagrangian<N> for #name<T> {
+            type Scalar = T;
+            const COORDINATES: [&'static str; N] = [""; N];
+            #(#functions)*
+        }
+        #first_order
+    }
+}

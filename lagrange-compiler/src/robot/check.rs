@@ -1,0 +1,161 @@
+//! The meaning of `robot!`'s sections: the description file read into a checked [`Tree`], or the tree written out,
+//! and the gravity vector.
+//!
+//! Invariants: [`check`] returns a tree only when every section was understood and the tree has a moving joint;
+//! every problem it finds is an error at the token it concerns (a file's errors at its path, with their lines).
+
+use proc_macro2::Span;
+use syn::{Expr, ExprLit, Lit};
+
+use super::diagnostics;
+use super::sections::Section;
+use super::tree::{self, Tree};
+use super::{rust_tree, urdf};
+use crate::ctxt::Ctxt;
+use crate::front::Options;
+use crate::front::ast::{Declaration, Item, Let, SectionItem, SectionValue};
+use crate::front::namespace::{Checker, Namespace, check_items};
+
+/// The robot a declaration describes, checked.
+pub(crate) struct Checked {
+    /// The kinematic tree.
+    pub(crate) tree: Tree,
+    /// Where it came from as the user wrote it: the file's path, or "the declaration".
+    pub(crate) written: String,
+    /// The file's absolute path, for `include_bytes!`; `None` for a tree written in the declaration.
+    pub(crate) path: Option<String>,
+    /// The span every error about the tree points at: the path, or the `joints` keyword.
+    pub(crate) span: Span,
+    /// The acceleration of gravity in the world frame.
+    pub(crate) gravity: [f64; 3],
+}
+
+/// The meaning of the sections: the file's path or the tree written out, and the gravity vector.
+#[derive(Default)]
+struct Model {
+    path: Option<(String, Span)>,
+    gravity: Option<[f64; 3]>,
+    links: Option<(Vec<tree::Link>, Span)>,
+    joints: Option<(Vec<tree::Joint>, Span)>,
+}
+
+impl<'a> Checker<'a, Section> for Model {
+    fn section(&mut self, ns: &mut Namespace<'a, '_, Section>, item: &'a SectionItem<Section>) {
+        if let SectionValue::Exprs(exprs, _) = &item.value {
+            let span = item.keyword.span();
+            match item.section {
+                Section::Links => self.links = Some((rust_tree::links(exprs, ns.cx()), span)),
+                _ => self.joints = Some((rust_tree::joints(exprs, ns.cx()), span)),
+            }
+            return;
+        }
+        let SectionValue::Expr(expr) = &item.value else { return };
+        match item.section {
+            Section::Urdf => match &**expr {
+                Expr::Lit(ExprLit { lit: Lit::Str(s), .. }) => self.path = Some((s.value(), s.span())),
+                other => ns.cx().error_spanned_by(
+                    other,
+                    "`urdf` is the path of the description file as a string, relative to the crate's manifest \
+                     directory: `urdf: \"robots/arm.urdf\"`",
+                ),
+            },
+            Section::Gravity => match constant_vector(expr) {
+                Some(g) => self.gravity = Some(g),
+                None => ns.cx().error_spanned_by(
+                    &**expr,
+                    "`gravity` is a vector of three numbers, the acceleration of gravity in the world frame: \
+                     `gravity: [0.0, 0.0, -9.81]`",
+                ),
+            },
+            Section::Links | Section::Joints => {}
+        }
+    }
+
+    fn binding(&mut self, binding: &'a Let) {
+        let _ = binding;
+    }
+}
+
+/// `[a, b, c]` of number literals, optionally negated.
+fn constant_vector(expr: &Expr) -> Option<[f64; 3]> {
+    let Expr::Array(a) = expr else { return None };
+    let values: Vec<f64> =
+        a.elems.iter().map(|e| crate::front::namespace::number_literal(e).map(|(v, _)| v)).collect::<Option<_>>()?;
+    values.try_into().ok()
+}
+
+/// The sections' meaning and the tree they describe, read from the file or from the declaration.
+pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -> Option<Checked> {
+    let mut model = Model::default();
+    check_items(decl, cx, &mut model);
+    if let Some(binding) = decl.items.iter().find_map(|item| match item {
+        Item::Let(l) => Some(l),
+        Item::Section(_) => None,
+    }) {
+        cx.error(
+            binding.name.span(),
+            "`robot!` takes `urdf: \"...\"` and `gravity: [...]` only: the file describes the robot",
+        );
+    }
+    let (tree, written, path, span) = match (model.path.clone(), model.joints.take()) {
+        (Some((written, span)), None) => {
+            if let Some((_, links)) = &model.links {
+                cx.error(*links, "`links` and `joints` write the tree that `urdf` would read: use one or the other");
+                return None;
+            }
+            let (tree, path) = read_file(&written, span, options, cx)?;
+            (tree, written, Some(path), span)
+        }
+        (None, Some((joints, span))) => {
+            let Some((links, _)) = model.links.take() else {
+                cx.error(span, "`joints` connect `links`: add `links: [Link { name: base }, ...]`");
+                return None;
+            };
+            if cx.has_errors() {
+                return None;
+            }
+            match Tree::new(links, joints) {
+                Ok(tree) => (tree, "the declaration".to_owned(), None, span),
+                Err(e) => {
+                    cx.error(span, e.message);
+                    return None;
+                }
+            }
+        }
+        (Some((_, span)), Some(_)) => {
+            cx.error(span, "`urdf` reads the tree that `links` and `joints` write: use one or the other");
+            return None;
+        }
+        (None, None) => return None,
+    };
+    if tree.dof() == 0 {
+        cx.error(span, format!("{written}: the robot has no moving joint"));
+        return None;
+    }
+    diagnostics::ignored_friction(&tree, &written, span, cx);
+    let gravity = model.gravity.unwrap_or([0.0, 0.0, -9.81]);
+    (!cx.has_errors()).then_some(Checked { tree, written, path, span, gravity })
+}
+
+/// The tree of the file at `written`, relative to the crate's manifest directory, and the file's absolute path.
+fn read_file(written: &str, span: Span, options: &Options, cx: &Ctxt) -> Option<(Tree, String)> {
+    let base = options
+        .manifest_dir
+        .clone()
+        .unwrap_or_else(|| std::env::var_os("CARGO_MANIFEST_DIR").map_or_else(|| ".".into(), std::path::PathBuf::from));
+    let path = base.join(written);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(e) => {
+            cx.error(span, diagnostics::unreadable(written, &e));
+            return None;
+        }
+    };
+    match urdf::read(&text) {
+        Ok(tree) => Some((tree, path.display().to_string())),
+        Err(errors) => {
+            diagnostics::file_errors(written, &errors, span, cx);
+            None
+        }
+    }
+}

@@ -1,0 +1,79 @@
+//! The sections of `robot!`: the description file, gravity, or a tree written out as links and joints.
+
+use std::fmt;
+
+use crate::front::{ValueKind, Vocabulary};
+
+/// A section of `robot!`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) enum Section {
+    /// `urdf: "path/to/robot.urdf"`, the description file.
+    Urdf,
+    /// `gravity: [0.0, 0.0, -9.81]`, the acceleration of gravity in the world frame.
+    Gravity,
+    /// `links: [Link { ... }, ...]`, the links of a tree written in the declaration.
+    Links,
+    /// `joints: [Joint { ... }, ...]`, the joints of a tree written in the declaration.
+    Joints,
+}
+
+impl Vocabulary for Section {
+    const MACRO: &'static str = "robot!";
+    const ALL: &'static [Section] = &[Section::Urdf, Section::Gravity, Section::Links, Section::Joints];
+    const BODY_EXAMPLE: &'static str = "urdf: \"robots/arm.urdf\"";
+    const ITEM_EXAMPLE: &'static str = "`urdf: \"robots/arm.urdf\"`";
+
+    fn keyword(self) -> &'static str {
+        match self {
+            Section::Urdf => "urdf",
+            Section::Gravity => "gravity",
+            Section::Links => "links",
+            Section::Joints => "joints",
+        }
+    }
+
+    fn value_kind(self) -> ValueKind {
+        match self {
+            Section::Urdf | Section::Gravity => ValueKind::Expr,
+            Section::Links | Section::Joints => ValueKind::Exprs,
+        }
+    }
+
+    fn is_required(self) -> bool {
+        self == Section::Urdf
+    }
+
+    fn supplied_by(self) -> Option<Section> {
+        (self == Section::Urdf).then_some(Section::Joints)
+    }
+
+    fn meaning(self) -> &'static str {
+        match self {
+            Section::Urdf => "the robot description file",
+            Section::Gravity => "the acceleration of gravity",
+            Section::Links => "the links",
+            Section::Joints => "the joints",
+        }
+    }
+
+    fn meaning_is_plural(self) -> bool {
+        matches!(self, Section::Links | Section::Joints)
+    }
+
+    fn example(self) -> &'static str {
+        match self {
+            Section::Urdf => "urdf: \"robots/arm.urdf\",",
+            Section::Gravity => "gravity: [0.0, 0.0, -9.81],",
+            Section::Links => "links: [Link { name: base }, Link { name: upper, mass: 1.0, center: [0.0, 0.0, 0.1] }],",
+            Section::Joints => {
+                "joints: [Joint { name: shoulder, kind: revolute, parent: base, child: upper, axis: [0.0, 0.0, 1.0] }],"
+            }
+        }
+    }
+}
+
+impl fmt::Display for Section {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.keyword())
+    }
+}
