@@ -12,7 +12,7 @@ use quote::quote;
 
 use super::dynamics::{forward_body, unchecked_inputs};
 use super::load::Names;
-use super::table::{Body, Dims, Generated, signature};
+use super::table::{Body, Dims, Generated, Trait, signature};
 use super::{Loads, SharedEmission, block};
 use crate::program::{NodeId, OpCount, Program};
 
@@ -126,6 +126,23 @@ impl Mechanical<'_> {
         self.lagrangian_impl(quote!(#(#items)*))
     }
 
+    /// `impl<T: Real> header for Name<T>` with the functions of `owner` that `functions` has, in the trait's order,
+    /// each signature from the table.
+    pub(crate) fn implementation(&self, header: TokenStream, owner: Trait, functions: &[Function]) -> TokenStream {
+        let Mechanical { private, name, .. } = self;
+        let items = Generated::of(owner).filter_map(|f| {
+            let emitted = functions.iter().find(|e| e.function == f)?;
+            let signature = signature(f, private, self.dims, false, true);
+            let body = &emitted.body;
+            Some(quote!(#[inline] #signature #body))
+        });
+        quote! {
+            impl<T: #private::Real> #header for #name<T> {
+                #(#items)*
+            }
+        }
+    }
+
     /// The stub of [`Mechanical::lagrangian`]: every function of the trait, with a body that is never run.
     pub(crate) fn lagrangian_stub(&self) -> TokenStream {
         let never = never();
@@ -159,6 +176,13 @@ impl Mechanical<'_> {
     pub(crate) fn classic_first_order(&self) -> TokenStream {
         self.first_order(Some(super::classic_first_order_body(self.private, self.dims.n)))
     }
+}
+
+/// `let _ = (a, b, …);` of a function's arguments: a body that reads only some of them (the identity input matrix
+/// reads none) silences the rest.
+pub(crate) fn silence_arguments(f: Generated) -> TokenStream {
+    let args = f.args().iter().map(|a| a.ident());
+    quote!(let _ = (#(#args,)*);)
 }
 
 /// The body of every stub function.

@@ -28,6 +28,8 @@ pub(crate) struct Checked {
     pub(crate) span: Span,
     /// The acceleration of gravity in the world frame.
     pub(crate) gravity: [f64; 3],
+    /// Whether the declaration asks for the partial derivatives of the dynamics.
+    pub(crate) derivatives: bool,
 }
 
 /// The meaning of the sections: the file's path or the tree written out, and the gravity vector.
@@ -35,6 +37,7 @@ pub(crate) struct Checked {
 struct Model {
     path: Option<(String, Span)>,
     gravity: Option<[f64; 3]>,
+    derivatives: bool,
     links: Option<(Vec<tree::Link>, Span)>,
     joints: Option<(Vec<tree::Joint>, Span)>,
 }
@@ -65,6 +68,14 @@ impl<'a> Checker<'a, Section> for Model {
                     &**expr,
                     "`gravity` is a vector of three numbers, the acceleration of gravity in the world frame: \
                      `gravity: [0.0, 0.0, -9.81]`",
+                ),
+            },
+            Section::Derivatives => match &**expr {
+                Expr::Lit(ExprLit { lit: Lit::Bool(b), .. }) => self.derivatives = b.value,
+                other => ns.cx().error_spanned_by(
+                    other,
+                    "`derivatives` is `true` or `false`: `derivatives: true` generates the partial derivatives of \
+                     the dynamics (`Linearize`)",
                 ),
             },
             Section::Links | Section::Joints => {}
@@ -134,7 +145,8 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
     }
     diagnostics::ignored_friction(&tree, &written, span, cx);
     let gravity = model.gravity.unwrap_or([0.0, 0.0, -9.81]);
-    (!cx.has_errors()).then_some(Checked { tree, written, path, span, gravity })
+    let derivatives = model.derivatives;
+    (!cx.has_errors()).then_some(Checked { tree, written, path, span, gravity, derivatives })
 }
 
 /// The tree of the file at `written`, relative to the crate's manifest directory, and the file's absolute path.

@@ -5,7 +5,7 @@
 //! common subexpression between functions; `None` only when the program has an operation without a derivative
 //! rule, which a URDF tree never produces.
 
-use super::christoffel::coriolis_matrix;
+use super::christoffel::{coriolis_matrix, derivatives};
 use super::dynamics::{Dynamics, dynamics};
 use super::tree::Tree;
 use crate::program::NodeId;
@@ -23,11 +23,28 @@ pub(crate) struct Derived {
     pub(crate) dissipation_force: Vec<NodeId>,
     /// The energy T + V.
     pub(crate) energy: NodeId,
+    /// The partial derivatives of the inverse dynamics, when the declaration asks for them.
+    pub(crate) jacobians: Option<InverseJacobians>,
 }
 
-/// Derives the robot `tree` under `gravity`.
-pub(crate) fn derive(tree: &Tree, gravity: [f64; 3]) -> Option<Derived> {
-    let mut dynamics = dynamics(tree, gravity);
+/// The inverse dynamics τ(q, q̇, q̈) of the recursive Newton-Euler algorithm and its partial derivatives, each
+/// matrix by rows: entry (i, k) is ∂τ_i/∂q_k or ∂τ_i/∂q̇_k.
+pub(crate) struct InverseJacobians {
+    /// τ(q, q̇, q̈), damping included.
+    pub(crate) tau: Vec<NodeId>,
+    /// ∂τ/∂q.
+    pub(crate) position: Vec<Vec<NodeId>>,
+    /// ∂τ/∂q̇.
+    pub(crate) velocity: Vec<Vec<NodeId>>,
+}
+
+/// Derives the robot `tree` under `gravity`, with the inverse dynamics' partial derivatives when `with_derivatives`.
+///
+/// The derivatives are forward-mode derivatives of the recursive Newton-Euler program, one pass per coordinate and
+/// per velocity over the same nodes, so they share every subexpression with τ and with each other; the expanded
+/// Euler-Lagrange equations never appear.
+pub(crate) fn derive(tree: &Tree, gravity: [f64; 3], with_derivatives: bool) -> Option<Derived> {
+    let mut dynamics = dynamics(tree, gravity, with_derivatives);
     let n = dynamics.n;
     let coriolis = coriolis_matrix(&mut dynamics.graph, &dynamics.mass)?;
     let g = &mut dynamics.graph;
@@ -47,7 +64,20 @@ pub(crate) fn derive(tree: &Tree, gravity: [f64; 3]) -> Option<Derived> {
         })
         .collect();
     let energy = g.add(dynamics.kinetic, dynamics.potential);
-    Some(Derived { dynamics, coriolis, dissipation, dissipation_force, energy })
+    let jacobians = match dynamics.inverse.clone() {
+        Some(tau) => {
+            let columns = |g: &mut super::spatial::Graph, of: fn(u16) -> Var| -> Option<Vec<Vec<NodeId>>> {
+                let columns: Vec<Vec<NodeId>> =
+                    (0..n).map(|k| derivatives(g, &tau, of(index(k)))).collect::<Option<_>>()?;
+                Some((0..n).map(|i| (0..n).map(|k| columns[k][i]).collect()).collect())
+            };
+            let position = columns(&mut dynamics.graph, Var::Coord)?;
+            let velocity = columns(&mut dynamics.graph, Var::Vel)?;
+            Some(InverseJacobians { tau, position, velocity })
+        }
+        None => None,
+    };
+    Some(Derived { dynamics, coriolis, dissipation, dissipation_force, energy, jacobians })
 }
 
 fn index(k: usize) -> u16 {

@@ -64,10 +64,14 @@ pub(crate) struct Dynamics {
     pub(crate) potential: NodeId,
     /// Every link's frame.
     pub(crate) frames: Vec<Frame>,
+    /// The inverse dynamics τ(q, q̇, q̈) by the recursive Newton-Euler algorithm with the accelerations and gravity,
+    /// damping included: the program the derivatives differentiate (see [`dynamics`]'s `with_inverse`).
+    pub(crate) inverse: Option<Vec<NodeId>>,
 }
 
-/// Evaluates the dynamics of `tree` under gravity `g` (the acceleration of gravity, such as (0, 0, −9.81)).
-pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3]) -> Dynamics {
+/// Evaluates the dynamics of `tree` under gravity `g` (the acceleration of gravity, such as (0, 0, −9.81)); with
+/// `with_inverse`, also the inverse dynamics by one recursive Newton-Euler pass over q, q̇ and q̈.
+pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dynamics {
     let mut g = Graph::default();
     let n = tree.dof();
     let links = tree.links.len();
@@ -253,7 +257,86 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3]) -> Dynamics {
             Frame { name: link.name.clone(), rotation: rotation[l], translation: translation[l], jacobian, bias }
         })
         .collect();
-    Dynamics { graph: g, n, mass, bias, coriolis_vector, gravity: gravity_torque, damping, kinetic, potential, frames }
+    let inverse = with_inverse.then(|| {
+        let tau = recursive_inverse_dynamics(&mut g, tree, &subspace, &inertia, gravity);
+        (0..n)
+            .map(|c| {
+                let qd = g.var(Var::Vel(index(c)));
+                let d = g.c(damping[c]);
+                let friction = g.mul(d, qd);
+                g.add(tau[c], friction)
+            })
+            .collect()
+    });
+    Dynamics {
+        graph: g,
+        n,
+        mass,
+        bias,
+        coriolis_vector,
+        gravity: gravity_torque,
+        damping,
+        kinetic,
+        potential,
+        frames,
+        inverse,
+    }
+}
+
+/// τ(q, q̇, q̈) without damping by the recursive Newton-Euler algorithm: velocities and accelerations outward from
+/// the base, which accelerates at −g⃗ so that gravity acts on every link, then forces inward, each joint's torque
+/// Sᵀ of the force its subtree needs. One pass, linear in the links: the program forward-mode derivatives are taken
+/// of, since M q̈ + b through the composite inertias is quadratic in the links.
+fn recursive_inverse_dynamics(
+    g: &mut Graph,
+    tree: &Tree,
+    subspace: &[Option<Sv>],
+    inertia: &[Option<Inertia>],
+    gravity: [f64; 3],
+) -> Vec<NodeId> {
+    let zero = g.c(0.0);
+    let links = tree.links.len();
+    let down = g.cv(gravity.map(|a| -a));
+    let mut velocity = vec![([zero; 3], [zero; 3]); links];
+    let mut acceleration = vec![([zero; 3], down); links];
+    for (k, joint) in tree.joints.iter().enumerate() {
+        let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
+        let (vp, ap) = (velocity[parent], acceleration[parent]);
+        match (subspace[k], tree.coordinate[k]) {
+            (Some(s), Some(c)) => {
+                let (qd, qdd) = (g.var(Var::Vel(index(c))), g.var(Var::Acc(index(c))));
+                let sq = (g.vscale(qd, s.0), g.vscale(qd, s.1));
+                velocity[child] = (g.vadd(vp.0, sq.0), g.vadd(vp.1, sq.1));
+                let product = cross_motion(g, vp, sq);
+                let sa = (g.vscale(qdd, s.0), g.vscale(qdd, s.1));
+                let a = (g.vadd(ap.0, product.0), g.vadd(ap.1, product.1));
+                acceleration[child] = (g.vadd(a.0, sa.0), g.vadd(a.1, sa.1));
+            }
+            _ => {
+                velocity[child] = vp;
+                acceleration[child] = ap;
+            }
+        }
+    }
+    let mut force: Vec<Sv> = vec![([zero; 3], [zero; 3]); links];
+    for l in 0..links {
+        if let Some(i) = &inertia[l] {
+            let ia = apply_inertia(g, i, acceleration[l]);
+            let iv = apply_inertia(g, i, velocity[l]);
+            let gyro = cross_force(g, velocity[l], iv);
+            force[l] = (g.vadd(ia.0, gyro.0), g.vadd(ia.1, gyro.1));
+        }
+    }
+    let mut tau = vec![zero; tree.dof()];
+    for (k, joint) in tree.joints.iter().enumerate().rev() {
+        let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
+        if let (Some(s), Some(c)) = (subspace[k], tree.coordinate[k]) {
+            tau[c] = pair(g, s, force[child]);
+        }
+        let f = force[child];
+        force[parent] = (g.vadd(force[parent].0, f.0), g.vadd(force[parent].1, f.1));
+    }
+    tau
 }
 
 /// The world point on a joint's axis: the joint frame's origin.

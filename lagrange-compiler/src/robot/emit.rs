@@ -14,9 +14,9 @@ use super::derive::Derived;
 use super::sections::Section;
 use crate::emit::dynamics::MAX_UNROLLED_SOLVE;
 use crate::emit::load::{Names, mechanical_load};
-use crate::emit::mechanical::{Mechanical, bodies};
+use crate::emit::mechanical::{Mechanical, bodies, silence_arguments};
 use crate::emit::shell::Shell;
-use crate::emit::table::{Dims, Generated, matrix, reserved, vector};
+use crate::emit::table::{Dims, Generated, Trait, matrix, reserved, vector};
 use crate::emit::{Loads, SharedEmission, arg, block};
 use crate::front::ast::Declaration;
 use crate::front::variables::Variables;
@@ -30,7 +30,8 @@ pub(crate) fn emit(
     derived: Derived,
     krate: &TokenStream,
 ) -> TokenStream {
-    let Derived { mut dynamics, coriolis, dissipation, dissipation_force, energy } = derived;
+    let Derived { mut dynamics, coriolis, dissipation, dissipation_force, energy, jacobians: inverse_jacobians } =
+        derived;
     let tree = &checked.tree;
     let private = quote!(#krate::__private);
     let n = dynamics.n;
@@ -56,6 +57,29 @@ pub(crate) fn emit(
             crate::program::forward_dynamics(program, &dynamics.mass, &dynamics.bias),
         ));
     }
+    // The generalized force is the input, u = τ (B = I, Q₀ = 0: damping is part of the bias); the residual and its
+    // Jacobians come from the recursive inverse dynamics and its forward-mode derivatives.
+    let g = &mut dynamics.graph;
+    let (zero, one, minus_one) = (g.c(0.0), g.c(1.0), g.c(-1.0));
+    let inputs_of: Vec<NodeId> = (0..n).map(|k| g.var(Var::Input(index(k)))).collect();
+    let identity = |k: usize, value: NodeId| if k / n == k % n { value } else { zero };
+    let mut analysis: Vec<(Generated, Vec<NodeId>)> = vec![
+        (Generated::GeneralizedForce, inputs_of.clone()),
+        (Generated::InputMatrix, (0..n * n).map(|k| identity(k, one)).collect()),
+        (Generated::UnactuatedForce, vec![zero; n]),
+    ];
+    if let Some(jacobians) = &inverse_jacobians {
+        let residual: Vec<NodeId> = (0..n).map(|i| g.sub(jacobians.tau[i], inputs_of[i])).collect();
+        let all: Vec<NodeId> = mass
+            .iter()
+            .copied()
+            .chain(jacobians.position.iter().flatten().copied())
+            .chain(jacobians.velocity.iter().flatten().copied())
+            .chain((0..n * n).map(|k| identity(k, minus_one)))
+            .collect();
+        analysis.push((Generated::Residual, residual));
+        analysis.push((Generated::ResidualJacobians, all));
+    }
     let frames: Vec<Vec<NodeId>> =
         dynamics.frames.iter().map(|f| f.rotation.iter().flatten().chain(&f.translation).copied().collect()).collect();
     let jacobians: Vec<Vec<NodeId>> =
@@ -71,6 +95,7 @@ pub(crate) fn emit(
     let name_of = |v: Var| load(v).0;
     let all: Vec<&[NodeId]> = uses
         .iter()
+        .chain(&analysis)
         .map(|(_, u)| u.as_slice())
         .chain(frames.iter().map(Vec::as_slice))
         .chain(jacobians.iter().map(Vec::as_slice))
@@ -80,8 +105,13 @@ pub(crate) fn emit(
     let shared = SharedEmission::new(program, &all, krate, &arguments, &name_of);
     let loads = Loads { krate, arguments: &[], load: &load };
     let dims = Dims::mechanical(n, n, 0, 0);
-    let functions = bodies(program, &shared, &loads, &names, dims, &uses, &TokenStream::new());
+    let mut functions = bodies(program, &shared, &loads, &names, dims, &uses, &TokenStream::new());
+    for (f, outputs) in &analysis {
+        let prefix = silence_arguments(*f);
+        functions.extend(bodies(program, &shared, &loads, &names, dims, &[(*f, outputs.clone())], &prefix));
+    }
     let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
+    let nx = 2 * n;
     let q = arg("q");
     let frame = Ident::new("frame", proc_macro2::Span::mixed_site());
     let placements = frames.iter().enumerate().map(|(k, outputs)| {
@@ -194,6 +224,10 @@ pub(crate) fn emit(
     });
     let lagrangian = mechanical.lagrangian(&functions);
     let first_order = mechanical.classic_first_order();
+    let actuated = mechanical.implementation(quote!(#private::Actuated<#n, #nx, #n>), Trait::Actuated, &functions);
+    let linearize = inverse_jacobians
+        .is_some()
+        .then(|| mechanical.implementation(quote!(#private::Linearize<#n, #nx, #n>), Trait::Linearize, &functions));
     quote! {
         #shell
 
@@ -209,6 +243,10 @@ pub(crate) fn emit(
             #lagrangian
 
             #first_order
+
+            #actuated
+
+            #linearize
         };
     }
 }
@@ -276,4 +314,8 @@ fn float(x: f64) -> TokenStream {
         let lit = proc_macro2::Literal::f64_suffixed(x);
         quote!(#lit)
     }
+}
+
+fn index(k: usize) -> u16 {
+    u16::try_from(k).unwrap_or(u16::MAX)
 }

@@ -61,7 +61,7 @@ pub fn robot_with(input: TokenStream, options: &Options) -> TokenStream {
 fn pipeline(input: TokenStream, options: &Options, cx: &Ctxt) -> TokenStream {
     let Some(decl) = parse_declaration::<Section>(input, cx) else { return TokenStream::new() };
     let checked = check::check(&decl, options, cx);
-    let derived = checked.as_ref().and_then(|c| derive::derive(&c.tree, c.gravity));
+    let derived = checked.as_ref().and_then(|c| derive::derive(&c.tree, c.gravity, c.derivatives));
     match (&checked, derived) {
         (Some(c), Some(derived)) if !cx.has_errors() => emit::emit(&decl, c, derived, &options.krate),
         (Some(c), None) => {

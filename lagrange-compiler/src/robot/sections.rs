@@ -15,11 +15,14 @@ pub(crate) enum Section {
     Links,
     /// `joints: [Joint { ... }, ...]`, the joints of a tree written in the declaration.
     Joints,
+    /// `derivatives: true`, the opt-in to the dynamics' partial derivatives (`Linearize`).
+    Derivatives,
 }
 
 impl Vocabulary for Section {
     const MACRO: &'static str = "robot!";
-    const ALL: &'static [Section] = &[Section::Urdf, Section::Gravity, Section::Links, Section::Joints];
+    const ALL: &'static [Section] =
+        &[Section::Urdf, Section::Gravity, Section::Links, Section::Joints, Section::Derivatives];
     const BODY_EXAMPLE: &'static str = "urdf: \"robots/arm.urdf\"";
     const ITEM_EXAMPLE: &'static str = "`urdf: \"robots/arm.urdf\"`";
 
@@ -29,12 +32,13 @@ impl Vocabulary for Section {
             Section::Gravity => "gravity",
             Section::Links => "links",
             Section::Joints => "joints",
+            Section::Derivatives => "derivatives",
         }
     }
 
     fn value_kind(self) -> ValueKind {
         match self {
-            Section::Urdf | Section::Gravity => ValueKind::Expr,
+            Section::Urdf | Section::Gravity | Section::Derivatives => ValueKind::Expr,
             Section::Links | Section::Joints => ValueKind::Exprs,
         }
     }
@@ -53,6 +57,7 @@ impl Vocabulary for Section {
             Section::Gravity => "the acceleration of gravity",
             Section::Links => "the links",
             Section::Joints => "the joints",
+            Section::Derivatives => "the partial derivatives of the dynamics",
         }
     }
 
@@ -65,6 +70,7 @@ impl Vocabulary for Section {
             Section::Urdf => "urdf: \"robots/arm.urdf\",",
             Section::Gravity => "gravity: [0.0, 0.0, -9.81],",
             Section::Links => "links: [Link { name: base }, Link { name: upper, mass: 1.0, center: [0.0, 0.0, 0.1] }],",
+            Section::Derivatives => "derivatives: true,",
             Section::Joints => {
                 "joints: [Joint { name: shoulder, kind: revolute, parent: base, child: upper, axis: [0.0, 0.0, 1.0] }],"
             }
