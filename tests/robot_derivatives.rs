@@ -168,3 +168,33 @@ fn the_opt_in_adds_functions_only() {
     assert_eq!(plain.gravity(&q), full.gravity(&q));
     assert!(Plain::OPERATION_COUNTS.len() < Panda::OPERATION_COUNTS.len());
 }
+
+#[path = "support/dual.rs"]
+mod dual;
+
+/// Dual numbers through the generic scalar differentiate the generated M q̈ + b (the composite-rigid-body mass
+/// matrix and the bias, a different program from the recursive pass the derivatives come from) exactly, one
+/// direction at a time: the ε-part of τ seeded along a coordinate or a velocity is that column of ∂τ/∂q or ∂τ/∂q̇.
+#[test]
+fn inverse_dynamics_derivatives_match_dual_numbers() {
+    use dual::Dual;
+    let (robot, dual_robot) = (Panda::new(), Panda::<Dual> { __scalar: core::marker::PhantomData });
+    let q = SVector::<f64, 7>::from_fn(|i, _| 0.3 - 0.2 * i as f64);
+    let v = SVector::<f64, 7>::from_fn(|i, _| 0.5 * (i as f64).sin());
+    let a = SVector::<f64, 7>::from_fn(|i, _| 1.0 - 0.25 * i as f64);
+    let j = robot.residual_jacobians(0.0, &q, &v, &a, &SVector::zeros());
+    let constant = |x: &SVector<f64, 7>| x.map(Dual::constant);
+    for c in 0..7 {
+        let seeded =
+            |x: &SVector<f64, 7>| SVector::<Dual, 7>::from_fn(|i, _| Dual::new(x[i], if i == c { 1.0 } else { 0.0 }));
+        let by_q = dual_robot.inverse_dynamics(&seeded(&q), &constant(&v), &constant(&a)).map(|d| d.eps);
+        let by_v = dual_robot.inverse_dynamics(&constant(&q), &seeded(&v), &constant(&a)).map(|d| d.eps);
+        let scale = j.position.amax().max(1.0);
+        assert!(
+            (by_q - j.position.column(c)).amax() <= 1e-12 * scale,
+            "∂τ/∂q column {c}: {by_q} against {}",
+            j.position.column(c)
+        );
+        assert!((by_v - j.velocity.column(c)).amax() <= 1e-12 * scale, "∂τ/∂q̇ column {c}");
+    }
+}

@@ -8,9 +8,11 @@
 // Then ABA and RNEA on planar n-link chains built in code (revolute joints about z, a point mass at each link's
 // end), the workload of benches/chain.rs.
 
+#include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/joint-configuration.hpp>
+#include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/parsers/urdf.hpp>
@@ -148,6 +150,15 @@ std::vector<Row> time_model(const Model& model, unsigned seed) {
                   })});
   rows.push_back({"gravity", time_ns(states, [&](const State& s) {
                     return pinocchio::computeGeneralizedGravity(model, data, s.q)[0];
+                  })});
+  // The analytic derivatives of issue 23, filling data.dtau_dq, dtau_dv, M and data.ddq_dq, ddq_dv, Minv.
+  rows.push_back({"d_rnea", time_ns(states, [&](const State& s) {
+                    pinocchio::computeRNEADerivatives(model, data, s.q, s.v, s.tau);
+                    return data.dtau_dq(0, 0);
+                  })});
+  rows.push_back({"d_aba", time_ns(states, [&](const State& s) {
+                    pinocchio::computeABADerivatives(model, data, s.q, s.v, s.tau);
+                    return data.ddq_dq(0, 0);
                   })});
   return rows;
 }

@@ -57,7 +57,9 @@ pub mod linearize {
     //! The first part is mechanics, the last analysis: this module gathers both under the one path.
 
     pub use crate::analysis::lqr::{Lqr, discrete_lqr, discretize};
-    pub use crate::mechanics::linearize::{Equilibrium, Linearization, Linearize, ResidualJacobians};
+    pub use crate::mechanics::linearize::{
+        Equilibrium, ForwardDerivatives, Linearization, Linearize, ResidualJacobians,
+    };
     pub use crate::mechanics::stability::{Stability, ZERO_REAL_PART, classify, eigenvalues};
 }
 

@@ -33,6 +33,20 @@ pub struct Linearization<T: Real, const NX: usize, const NU: usize> {
     pub b: SMatrix<T, NX, NU>,
 }
 
+/// The partial derivatives of the forward dynamics q̈ = FD(t, q, q̇, u) at one point, from
+/// [`Linearize::forward_dynamics_derivatives`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForwardDerivatives<T: Real, const N: usize, const NU: usize> {
+    /// The accelerations q̈ themselves.
+    pub qdd: SVector<T, N>,
+    /// ∂q̈/∂q = −M⁻¹ ∂r/∂q.
+    pub position: SMatrix<T, N, N>,
+    /// ∂q̈/∂q̇ = −M⁻¹ ∂r/∂q̇.
+    pub velocity: SMatrix<T, N, N>,
+    /// ∂q̈/∂u = M⁻¹ B; for a robot or a declaration without `inputs` (u = τ, B = I) this is M⁻¹.
+    pub input: SMatrix<T, N, NU>,
+}
+
 /// An equilibrium (q*, q̇ = 0) found by [`Linearize::find_equilibrium`], with its linearisation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Equilibrium<T: Real, const N: usize, const NX: usize, const NU: usize> {
@@ -92,8 +106,50 @@ pub trait Linearize<const N: usize, const NX: usize, const NU: usize>: Actuated<
         u: &SVector<Self::Scalar, NU>,
     ) -> ResidualJacobians<Self::Scalar, N, NU>;
 
-    /// A = ∂f/∂x and B = ∂f/∂u of the phase-space dynamics at (t, x, u), from the residual's Jacobians and one
-    /// Cholesky factorization of M (see the [trait documentation](Linearize)).
+    /// The forward dynamics q̈ and its partial derivatives ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂u at (t, q, q̇, u), from the
+    /// residual's Jacobians and one Cholesky factorization of M, with no symbolic inverse (see the
+    /// [trait documentation](Linearize)).
+    ///
+    /// # Errors
+    /// The error of the forward dynamics at (t, q, q̇, u): a non-finite argument, or a mass matrix that is not
+    /// positive definite, with the state.
+    fn forward_dynamics_derivatives(
+        &self,
+        t: Self::Scalar,
+        q: &SVector<Self::Scalar, N>,
+        qd: &SVector<Self::Scalar, N>,
+        u: &SVector<Self::Scalar, NU>,
+    ) -> Result<ForwardDerivatives<Self::Scalar, N, NU>, DynamicsError> {
+        const { assert!(NX == 2 * N, "the phase-space state is (q, q̇)") };
+        let mut x = SVector::<Self::Scalar, NX>::zeros();
+        x.fixed_rows_mut::<N>(0).copy_from(q);
+        x.fixed_rows_mut::<N>(N).copy_from(qd);
+        let xdot = self.rhs(t, &x, u)?;
+        let qdd = xdot.fixed_rows::<N>(N).into_owned();
+        let jacobians = self.residual_jacobians(t, q, qd, &qdd, u);
+        let l = cholesky_factor(&jacobians.mass).map_err(|e| e.into_error(&[]))?;
+        // −M⁻¹ times a column of a residual Jacobian.
+        let solve = |column: SVector<Self::Scalar, N>| {
+            let mut v = -column;
+            forward_substitute(&l, &mut v);
+            backward_substitute(&l, &mut v);
+            v
+        };
+        let mut position = SMatrix::<Self::Scalar, N, N>::zeros();
+        let mut velocity = SMatrix::<Self::Scalar, N, N>::zeros();
+        let mut input = SMatrix::<Self::Scalar, N, NU>::zeros();
+        for j in 0..N {
+            position.set_column(j, &solve(jacobians.position.column(j).into_owned()));
+            velocity.set_column(j, &solve(jacobians.velocity.column(j).into_owned()));
+        }
+        for k in 0..NU {
+            input.set_column(k, &solve(jacobians.input.column(k).into_owned()));
+        }
+        Ok(ForwardDerivatives { qdd, position, velocity, input })
+    }
+
+    /// A = ∂f/∂x and B = ∂f/∂u of the phase-space dynamics at (t, x, u), assembled from
+    /// [`forward_dynamics_derivatives`](Self::forward_dynamics_derivatives) (see the [trait documentation](Linearize)).
     ///
     /// # Errors
     /// The error of the forward dynamics at (t, x, u).
@@ -106,29 +162,15 @@ pub trait Linearize<const N: usize, const NX: usize, const NU: usize>: Actuated<
         const { assert!(NX == 2 * N, "the phase-space state is (q, q̇)") };
         let q = x.fixed_rows::<N>(0).into_owned();
         let qd = x.fixed_rows::<N>(N).into_owned();
-        let xdot = self.rhs(t, x, u)?;
-        let qdd = xdot.fixed_rows::<N>(N).into_owned();
-        let jacobians = self.residual_jacobians(t, &q, &qd, &qdd, u);
-        let l = cholesky_factor(&jacobians.mass).map_err(|e| e.into_error(&[]))?;
-        // −M⁻¹ times a column of a residual Jacobian.
-        let solve = |column: SVector<Self::Scalar, N>| {
-            let mut v = -column;
-            forward_substitute(&l, &mut v);
-            backward_substitute(&l, &mut v);
-            v
-        };
+        let d = self.forward_dynamics_derivatives(t, &q, &qd, u)?;
         let mut a = SMatrix::<Self::Scalar, NX, NX>::zeros();
         let mut b = SMatrix::<Self::Scalar, NX, NU>::zeros();
         for i in 0..N {
             a[(i, N + i)] = nalgebra::one::<Self::Scalar>();
         }
-        for j in 0..N {
-            a.fixed_view_mut::<N, 1>(N, j).copy_from(&solve(jacobians.position.column(j).into_owned()));
-            a.fixed_view_mut::<N, 1>(N, N + j).copy_from(&solve(jacobians.velocity.column(j).into_owned()));
-        }
-        for k in 0..NU {
-            b.fixed_view_mut::<N, 1>(N, k).copy_from(&solve(jacobians.input.column(k).into_owned()));
-        }
+        a.fixed_view_mut::<N, N>(N, 0).copy_from(&d.position);
+        a.fixed_view_mut::<N, N>(N, N).copy_from(&d.velocity);
+        b.fixed_view_mut::<N, NU>(N, 0).copy_from(&d.input);
         Ok(Linearization { a, b })
     }
 

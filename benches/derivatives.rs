@@ -1,0 +1,97 @@
+//! The partial derivatives `robot!` generates with `derivatives: true` (issue 23), timed the way Pinocchio's harness
+//! times `computeRNEADerivatives` and `computeABADerivatives` (`benches/pinocchio/bench.cpp`), at the same recorded
+//! states: ∂ID is `residual_jacobians` (∂τ/∂q, ∂τ/∂q̇ and M), ∂FD is `linearize` (q̈, ∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹ through
+//! one Cholesky factorization). Forward dynamics is timed beside them, the unit of the issue's target for small
+//! systems.
+//!
+//! `cargo bench --features bench --bench derivatives`; `benches/derivatives-vs-pinocchio.sh` runs Pinocchio's side
+//! in the same go. The figures are in BENCHMARKS.md.
+
+use std::hint::black_box;
+
+use lagrange::linearize::Linearize;
+use lagrange::nalgebra::SVector;
+use lagrange::prelude::*;
+
+#[path = "../tests/common/pinocchio.rs"]
+mod pinocchio;
+#[path = "support/repeats.rs"]
+mod repeats;
+use repeats::repeats;
+
+robot! {
+    /// The Franka Emika Panda.
+    pub struct Panda { urdf: "robots/panda/panda.urdf", derivatives: true }
+}
+
+robot! {
+    /// The UR5.
+    pub struct Ur5 { urdf: "robots/ur5/ur5.urdf", derivatives: true }
+}
+
+robot! {
+    /// The Kinova Jaco 2.
+    pub struct Kinova { urdf: "robots/kinova/kinova.urdf", derivatives: true }
+}
+
+lagrangian! {
+    /// The textbook's double pendulum.
+    pub struct DoublePendulum {
+        coordinates: [th1, th2],
+        parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81],
+        let x2 = l1 * sin(th1) + l2 * sin(th1 + th2);
+        let y2 = -l1 * cos(th1) - l2 * cos(th1 + th2);
+        kinetic: m1 / 2.0 * (l1 * dot(th1)).powi(2) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
+        potential: -m1 * g * l1 * cos(th1) + m2 * g * y2,
+    }
+}
+
+fn table<const N: usize, const NX: usize, R>(name: &str, robot: &R, states: &[[SVector<f64, N>; 4]])
+where
+    R: Lagrangian<N, Scalar = f64> + Linearize<N, NX, N, Scalar = f64>,
+{
+    let k = states.len();
+    let zero = SVector::<f64, N>::zeros();
+    repeats(name, "forward dynamics", k, || {
+        for [q, v, _, tau] in states {
+            black_box(robot.forward_dynamics(black_box(q), black_box(v), black_box(tau)).unwrap());
+        }
+    });
+    repeats(name, "d inverse dynamics", k, || {
+        for [q, v, a, _] in states {
+            black_box(robot.residual_jacobians(0.0, black_box(q), black_box(v), black_box(a), &zero));
+        }
+    });
+    let xs: Vec<(SVector<f64, NX>, SVector<f64, N>)> = states
+        .iter()
+        .map(|[q, v, _, tau]| (SVector::from_fn(|i, _| if i < N { q[i] } else { v[i - N] }), *tau))
+        .collect();
+    repeats(name, "d forward dynamics", k, || {
+        for (x, tau) in &xs {
+            black_box(robot.linearize(0.0, black_box(x), black_box(tau)).unwrap());
+        }
+    });
+}
+
+fn recorded<const N: usize>(robot: &str) -> Vec<[SVector<f64, N>; 4]> {
+    let reference = pinocchio::load(robot).unwrap_or_else(|e| panic!("{e}"));
+    let s = |v: &lagrange::nalgebra::DVector<f64>| SVector::<f64, N>::from_column_slice(v.as_slice());
+    reference.states.iter().map(|st| [s(&st.q), s(&st.v), s(&st.a), s(&st.tau)]).collect()
+}
+
+fn main() {
+    println!(
+        "derivatives, ns per call (median and fastest of 31 repeats of about 10 ms, as benches/pinocchio/bench.cpp)"
+    );
+    println!("{:<8} {:<18} {:>10} {:>10}", "robot", "function", "median", "min");
+    table::<7, 14, _>("panda", &Panda::new(), &recorded::<7>("panda"));
+    table::<6, 12, _>("ur5", &Ur5::new(), &recorded::<6>("ur5"));
+    table::<6, 12, _>("kinova", &Kinova::new(), &recorded::<6>("kinova"));
+    let pendulum: Vec<[SVector<f64, 2>; 4]> = (0..10)
+        .map(|k| {
+            let f = |j: usize| ((k * 4 + j) as f64 * 0.618_033_988_75).fract() * 2.0 - 1.0;
+            [0, 1, 2, 3].map(|j| SVector::<f64, 2>::new(3.0 * f(j), 2.0 * f(j + 40)))
+        })
+        .collect();
+    table::<2, 4, _>("pendulum", &DoublePendulum::new(), &pendulum);
+}
