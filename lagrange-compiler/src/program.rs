@@ -320,7 +320,7 @@ impl Program {
 /// accelerations as `Var::Acc`.
 pub(crate) fn inverse_dynamics(program: &mut Program, m: &[Vec<NodeId>], b: &[NodeId]) -> Vec<NodeId> {
     let n = b.len();
-    let acc: Vec<NodeId> = (0..n).map(|k| program.push(Node::Var(Var::Acc(index(k))))).collect();
+    let acc: Vec<NodeId> = (0..n).map(|k| program.push(Node::Var(Var::acc(k)))).collect();
     (0..n)
         .map(|i| {
             let mut sum = b[i];
@@ -346,7 +346,7 @@ pub(crate) fn forward_dynamics(program: &mut Program, m: &[Vec<NodeId>], b: &[No
     let n = b.len();
     let rhs: Vec<NodeId> = (0..n)
         .map(|i| {
-            let t = program.push(Node::Var(Var::Force(index(i))));
+            let t = program.push(Node::Var(Var::force(i)));
             program.push(Node::Sub(t, b[i]))
         })
         .collect();
@@ -388,9 +388,6 @@ fn cramer_solve(program: &mut Program, m: &[Vec<NodeId>], r: &[NodeId]) -> Vec<N
 }
 
 /// A variable's index.
-fn index(k: usize) -> u16 {
-    u16::try_from(k).unwrap_or(u16::MAX)
-}
 
 /// The solution of `m x = r` for a symmetric positive definite `m` by an unrolled LDLᵀ factorization, and the
 /// pivots `d`, which are all positive exactly when `m` is positive definite.

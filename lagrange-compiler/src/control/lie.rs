@@ -121,11 +121,11 @@ impl From<SymError> for LieError {
 }
 
 fn state(i: usize) -> Var {
-    Var::Coord(u16::try_from(i).unwrap_or(u16::MAX))
+    Var::coord(i)
 }
 
 fn input(k: usize) -> Var {
-    Var::Input(u16::try_from(k).unwrap_or(u16::MAX))
+    Var::input(k)
 }
 
 /// The inputs `k` for which ∂s/∂uₖ still depends on an input: those that enter `s` non-linearly.

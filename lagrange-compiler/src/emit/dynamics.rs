@@ -51,7 +51,7 @@ pub(crate) fn forward_body(
     // NaN fails a pivot test, comparing as unordered; `abs` is not needed, since with the earlier pivots positive
     // d_k ≤ m_kk, so a negative m_kk fails too.
     let tests = left.iter().zip(right).map(|(l, r)| quote!(#private::PartialOrd::gt(&#l, &(#resolution * #r))));
-    let coordinates = (0..n).map(|k| names.variables.name(Var::Coord(index(k))));
+    let coordinates = (0..n).map(|k| names.variables.name(Var::coord(k)));
     let divisors = (0..n).map(|k| match crate::program::pivot_divisor(n, k) {
         Some(j) => quote!(#private::Some(#j)),
         None => quote!(#private::None),
@@ -87,7 +87,7 @@ pub(crate) fn forward_body(
         }
     } else {
         let checks = left.iter().zip(right).enumerate().map(|(k, (l, r))| {
-            let coordinate = names.variables.name(Var::Coord(index(k)));
+            let coordinate = names.variables.name(Var::coord(k));
             let pivot = match crate::program::pivot_divisor(n, k) {
                 Some(j) => {
                     let divisor = &left[j];
@@ -116,10 +116,6 @@ pub(crate) fn forward_body(
 
 /// The inputs of forward dynamics (q, q̇, τ) whose finiteness its result does not show, for [`forward_body`].
 pub(crate) fn unchecked_inputs(program: &crate::program::Program, solved: &[NodeId], n: usize) -> Vec<Var> {
-    let inputs: Vec<Var> = (0..index(n)).flat_map(|i| [Var::Coord(i), Var::Vel(i), Var::Force(i)]).collect();
+    let inputs: Vec<Var> = (0..n).flat_map(|i| [Var::coord(i), Var::vel(i), Var::force(i)]).collect();
     crate::finiteness::uncovered(program, solved, &inputs)
-}
-
-fn index(k: usize) -> u16 {
-    u16::try_from(k).unwrap_or(u16::MAX)
 }

@@ -54,10 +54,6 @@ impl From<SymError> for ConstraintError {
     }
 }
 
-fn index(i: usize) -> u16 {
-    u16::try_from(i).unwrap_or(u16::MAX)
-}
-
 /// Derives the constraints of a system with `n` coordinates from the lowered `holonomic` φ and `pfaffian` ψ, with
 /// the Baumgarte `rate`.
 ///
@@ -70,7 +66,7 @@ pub(super) fn derive(
     pfaffian: &[Series],
     rate: Option<&Series>,
 ) -> Result<Constraints, Vec<ConstraintError>> {
-    let count = index(n);
+    let count = crate::symbolic::saturating_index(n);
     let mut errors = Vec::new();
     let k = holonomic.len() + pfaffian.len();
     if k >= n {
@@ -116,7 +112,7 @@ fn derive_checked(
     let mut jacobian = Vec::with_capacity(velocity.len());
     let mut bias = Vec::with_capacity(velocity.len());
     for psi in &velocity {
-        let row: Vec<Series> = (0..n).map(|i| pool.diff(psi, Var::Vel(index(i)))).collect::<Result<_, _>>()?;
+        let row: Vec<Series> = (0..n).map(|i| pool.diff(psi, Var::vel(i))).collect::<Result<_, _>>()?;
         jacobian.push(row);
         // With q̇ held fixed, the total time derivative of ψ is everything of dψ/dt but J q̈.
         bias.push(pool.time_derivative(psi, count)?);

@@ -238,8 +238,7 @@ fn contact_gaps(
             ok = false;
             continue;
         }
-        let row: Result<Vec<Series>, _> =
-            (0..n).map(|k| pool.diff(phi, Var::Coord(u16::try_from(k).unwrap_or(u16::MAX)))).collect();
+        let row: Result<Vec<Series>, _> = (0..n).map(|k| pool.diff(phi, Var::coord(k))).collect();
         match row {
             Ok(row) => jacobian.push(row),
             Err(e) => {

@@ -167,7 +167,7 @@ fn undotted_use<'e>(
     pool: &Pool,
     scope: &Scope,
 ) -> Option<&'e syn::Ident> {
-    let var = crate::symbolic::Var::Coord(u16::try_from(index).unwrap_or(u16::MAX));
+    let var = crate::symbolic::Var::coord(index);
     let mut stack = vec![expr];
     while let Some(e) = stack.pop() {
         match e {

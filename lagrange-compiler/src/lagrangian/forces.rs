@@ -72,10 +72,6 @@ impl From<SymError> for ForceError {
     }
 }
 
-fn index(i: usize) -> u16 {
-    u16::try_from(i).unwrap_or(u16::MAX)
-}
-
 /// The generalized forces of a system with `n` coordinates.
 ///
 /// # Errors
@@ -99,7 +95,7 @@ pub(super) fn derive(pool: &mut Pool, n: usize, sources: &Sources<'_>) -> Result
     let applied = sources.forces.is_some() || sources.power.is_some();
     let declared_inputs = sources.inputs.is_some();
     let inputs = sources.inputs.unwrap_or(n);
-    let input = |pool: &mut Pool, k: usize| pool.var(Var::Input(index(k)));
+    let input = |pool: &mut Pool, k: usize| pool.var(Var::input(k));
 
     // B = ∂Q/∂u from each source, so that a non-affine input is blamed on the entry that has it.
     let mut input_matrix = vec![vec![Series::zero(); inputs]; n];
@@ -112,7 +108,7 @@ pub(super) fn derive(pool: &mut Pool, n: usize, sources: &Sources<'_>) -> Result
             }
             total[i] = pool.add(&total[i], &q[i]);
             for k in 0..inputs {
-                let b = pool.diff(&q[i], Var::Input(index(k))).map_err(|e| vec![e.into()])?;
+                let b = pool.diff(&q[i], Var::input(k)).map_err(|e| vec![e.into()])?;
                 affine &= !pool.depends_on_any(&b, |v| matches!(v, Var::Input(_)));
                 input_matrix[i][k] = pool.add(&input_matrix[i][k], &b);
             }
@@ -161,5 +157,5 @@ fn power_forces(pool: &mut Pool, n: usize, power: &Series) -> Result<Vec<Series>
     if !constant.is_zero() {
         return Err(ForceError::PowerStatic);
     }
-    (0..n).map(|i| pool.diff(&linear, Var::Vel(index(i))).map_err(ForceError::from)).collect()
+    (0..n).map(|i| pool.diff(&linear, Var::vel(i)).map_err(ForceError::from)).collect()
 }

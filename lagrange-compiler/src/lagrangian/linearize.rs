@@ -33,10 +33,6 @@ pub(crate) struct Analysis {
     pub force_velocity: Vec<Vec<Series>>,
 }
 
-fn index(i: usize) -> u16 {
-    u16::try_from(i).unwrap_or(u16::MAX)
-}
-
 /// Derives the residual's Jacobians and the Hamiltonian quantities.
 ///
 /// # Errors
@@ -47,7 +43,7 @@ pub(super) fn derive(pool: &mut Pool, derived: &Derived, forces: &Forces) -> Res
     for i in 0..n {
         let mut terms = vec![derived.bias[i].clone(), pool.neg(&forces.total[i])];
         for j in 0..n {
-            let acceleration = pool.var(Var::Acc(index(j)));
+            let acceleration = pool.var(Var::acc(j));
             terms.push(pool.mul(&derived.mass[i][j], &acceleration)?);
         }
         residual.push(pool.sum(&terms));
@@ -56,26 +52,25 @@ pub(super) fn derive(pool: &mut Pool, derived: &Derived, forces: &Forces) -> Res
         |pool: &mut Pool, var: &dyn Fn(usize) -> Var, columns: usize| -> Result<Vec<Vec<Series>>, SymError> {
             residual.iter().map(|r| (0..columns).map(|k| pool.diff(r, var(k))).collect()).collect()
         };
-    let position = jacobian(pool, &|k| Var::Coord(index(k)), n)?;
-    let velocity = jacobian(pool, &|k| Var::Vel(index(k)), n)?;
-    let input = jacobian(pool, &|k| Var::Input(index(k)), forces.inputs)?;
+    let position = jacobian(pool, &Var::coord, n)?;
+    let velocity = jacobian(pool, &Var::vel, n)?;
+    let input = jacobian(pool, &Var::input, forces.inputs)?;
 
-    let momenta: Vec<Series> =
-        (0..n).map(|i| pool.diff(&derived.kinetic, Var::Vel(index(i)))).collect::<Result<_, _>>()?;
+    let momenta: Vec<Series> = (0..n).map(|i| pool.diff(&derived.kinetic, Var::vel(i))).collect::<Result<_, _>>()?;
     let momentum_offset: Vec<Series> =
-        (0..n).map(|i| pool.diff(&derived.kinetic_parts[1], Var::Vel(index(i)))).collect::<Result<_, _>>()?;
+        (0..n).map(|i| pool.diff(&derived.kinetic_parts[1], Var::vel(i))).collect::<Result<_, _>>()?;
     let lagrangian = pool.sub(&derived.kinetic, &derived.potential);
     let mut canonical_force = Vec::with_capacity(n);
     for i in 0..n {
-        let gradient = pool.diff(&lagrangian, Var::Coord(index(i)))?;
+        let gradient = pool.diff(&lagrangian, Var::coord(i))?;
         canonical_force.push(pool.sum([&gradient, &pool.neg(&derived.dissipation_gradient[i]), &forces.total[i]]));
     }
-    let partials = |pool: &mut Pool, rows: &[Series], var: fn(u16) -> Var| -> Result<Vec<Vec<Series>>, SymError> {
-        rows.iter().map(|r| (0..n).map(|k| pool.diff(r, var(index(k)))).collect()).collect()
+    let partials = |pool: &mut Pool, rows: &[Series], var: fn(usize) -> Var| -> Result<Vec<Vec<Series>>, SymError> {
+        rows.iter().map(|r| (0..n).map(|k| pool.diff(r, var(k))).collect()).collect()
     };
-    let momentum_jacobian = partials(pool, &momenta, Var::Coord)?;
-    let force_position = partials(pool, &canonical_force, Var::Coord)?;
-    let force_velocity = partials(pool, &canonical_force, Var::Vel)?;
+    let momentum_jacobian = partials(pool, &momenta, Var::coord)?;
+    let force_position = partials(pool, &canonical_force, Var::coord)?;
+    let force_velocity = partials(pool, &canonical_force, Var::vel)?;
     Ok(Analysis {
         position,
         velocity,

@@ -145,11 +145,11 @@ pub(super) fn derive(pool: &mut Pool, n: usize, energies: Energies) -> Result<De
 }
 
 fn coord(i: usize) -> Var {
-    Var::Coord(u16::try_from(i).unwrap_or(u16::MAX))
+    Var::coord(i)
 }
 
 fn vel(i: usize) -> Var {
-    Var::Vel(u16::try_from(i).unwrap_or(u16::MAX))
+    Var::vel(i)
 }
 
 fn derive_checked(pool: &mut Pool, n: usize, energies: Energies, parts: [Series; 3]) -> Result<Derived, PhysicsError> {

@@ -48,7 +48,7 @@ pub(crate) fn derive(tree: &Tree, gravity: [f64; 3], with_derivatives: bool) -> 
     let n = dynamics.n;
     let coriolis = coriolis_matrix(&mut dynamics.graph, &dynamics.mass)?;
     let g = &mut dynamics.graph;
-    let velocities: Vec<NodeId> = (0..n).map(|k| g.var(Var::Vel(index(k)))).collect();
+    let velocities: Vec<NodeId> = (0..n).map(|k| g.var(Var::vel(k))).collect();
     let terms: Vec<NodeId> = (0..n)
         .map(|k| {
             let d = g.c(dynamics.damping[k] / 2.0);
@@ -66,20 +66,15 @@ pub(crate) fn derive(tree: &Tree, gravity: [f64; 3], with_derivatives: bool) -> 
     let energy = g.add(dynamics.kinetic, dynamics.potential);
     let jacobians = match dynamics.inverse.clone() {
         Some(tau) => {
-            let columns = |g: &mut super::spatial::Graph, of: fn(u16) -> Var| -> Option<Vec<Vec<NodeId>>> {
-                let columns: Vec<Vec<NodeId>> =
-                    (0..n).map(|k| derivatives(g, &tau, of(index(k)))).collect::<Option<_>>()?;
+            let columns = |g: &mut super::spatial::Graph, of: fn(usize) -> Var| -> Option<Vec<Vec<NodeId>>> {
+                let columns: Vec<Vec<NodeId>> = (0..n).map(|k| derivatives(g, &tau, of(k))).collect::<Option<_>>()?;
                 Some((0..n).map(|i| (0..n).map(|k| columns[k][i]).collect()).collect())
             };
-            let position = columns(&mut dynamics.graph, Var::Coord)?;
-            let velocity = columns(&mut dynamics.graph, Var::Vel)?;
+            let position = columns(&mut dynamics.graph, Var::coord)?;
+            let velocity = columns(&mut dynamics.graph, Var::vel)?;
             Some(InverseJacobians { tau, position, velocity })
         }
         None => None,
     };
     Some(Derived { dynamics, coriolis, dissipation, dissipation_force, energy, jacobians })
-}
-
-fn index(k: usize) -> u16 {
-    u16::try_from(k).unwrap_or(u16::MAX)
 }

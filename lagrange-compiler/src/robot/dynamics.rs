@@ -93,14 +93,14 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
         let world_axis = g.mv(&r_joint, axis);
         match (joint.kind, tree.coordinate[k]) {
             (JointKind::Revolute | JointKind::Continuous, Some(c)) => {
-                let q = g.var(Var::Coord(index(c)));
+                let q = g.var(Var::coord(c));
                 let turn = g.axis_rotation(joint.axis, q);
                 rotation[child] = g.mm(&r_joint, &turn);
                 translation[child] = p_joint;
                 subspace[k] = Some((world_axis, g.cross(p_joint, world_axis)));
             }
             (JointKind::Prismatic, Some(c)) => {
-                let q = g.var(Var::Coord(index(c)));
+                let q = g.var(Var::coord(c));
                 let slide = g.vscale(q, world_axis);
                 rotation[child] = r_joint;
                 translation[child] = g.vadd(p_joint, slide);
@@ -198,7 +198,7 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
     let bias: Vec<NodeId> = (0..n)
         .map(|c| {
             let cg = g.add(coriolis_vector[c], gravity_torque[c]);
-            let qd = g.var(Var::Vel(index(c)));
+            let qd = g.var(Var::vel(c));
             let d = g.c(damping[c]);
             let friction = g.mul(d, qd);
             g.add(cg, friction)
@@ -207,10 +207,10 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
     let kinetic = {
         let mut terms = Vec::with_capacity(n * n);
         for a in 0..n {
-            let qa = g.var(Var::Vel(index(a)));
+            let qa = g.var(Var::vel(a));
             let row: Vec<NodeId> = (0..n)
                 .map(|b| {
-                    let qb = g.var(Var::Vel(index(b)));
+                    let qb = g.var(Var::vel(b));
                     g.mul(mass[a][b], qb)
                 })
                 .collect();
@@ -261,7 +261,7 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
         let tau = recursive_inverse_dynamics(&mut g, tree, &subspace, &inertia, gravity);
         (0..n)
             .map(|c| {
-                let qd = g.var(Var::Vel(index(c)));
+                let qd = g.var(Var::vel(c));
                 let d = g.c(damping[c]);
                 let friction = g.mul(d, qd);
                 g.add(tau[c], friction)
@@ -304,7 +304,7 @@ fn recursive_inverse_dynamics(
         let (vp, ap) = (velocity[parent], acceleration[parent]);
         match (subspace[k], tree.coordinate[k]) {
             (Some(s), Some(c)) => {
-                let (qd, qdd) = (g.var(Var::Vel(index(c))), g.var(Var::Acc(index(c))));
+                let (qd, qdd) = (g.var(Var::vel(c)), g.var(Var::acc(c)));
                 let sq = (g.vscale(qd, s.0), g.vscale(qd, s.1));
                 velocity[child] = (g.vadd(vp.0, sq.0), g.vadd(vp.1, sq.1));
                 let product = cross_motion(g, vp, sq);
@@ -365,7 +365,7 @@ fn newton_euler(
         let (vp, ap) = (velocity[parent], acceleration[parent]);
         match (subspace[k], tree.coordinate[k]) {
             (Some(s), Some(c)) => {
-                let qd = g.var(Var::Vel(index(c)));
+                let qd = g.var(Var::vel(c));
                 let sq = (g.vscale(qd, s.0), g.vscale(qd, s.1));
                 velocity[child] = (g.vadd(vp.0, sq.0), g.vadd(vp.1, sq.1));
                 // Ṡ q̇ = v_parent ×m (S q̇).
@@ -436,8 +436,4 @@ fn cross_force(g: &mut Graph, (w, v): Sv, (n, f): Sv) -> Sv {
     let b = g.cross(v, f);
     let c = g.cross(w, f);
     (g.vadd(a, b), c)
-}
-
-fn index(k: usize) -> u16 {
-    u16::try_from(k).unwrap_or(u16::MAX)
 }

@@ -61,7 +61,7 @@ pub(crate) fn emit(
     // Jacobians come from the recursive inverse dynamics and its forward-mode derivatives.
     let g = &mut dynamics.graph;
     let (zero, one, minus_one) = (g.c(0.0), g.c(1.0), g.c(-1.0));
-    let inputs_of: Vec<NodeId> = (0..n).map(|k| g.var(Var::Input(index(k)))).collect();
+    let inputs_of: Vec<NodeId> = (0..n).map(|k| g.var(Var::input(k))).collect();
     let identity = |k: usize, value: NodeId| if k / n == k % n { value } else { zero };
     let mut analysis: Vec<(Generated, Vec<NodeId>)> = vec![
         (Generated::GeneralizedForce, inputs_of.clone()),
@@ -314,8 +314,4 @@ fn float(x: f64) -> TokenStream {
         let lit = proc_macro2::Literal::f64_suffixed(x);
         quote!(#lit)
     }
-}
-
-fn index(k: usize) -> u16 {
-    u16::try_from(k).unwrap_or(u16::MAX)
 }

@@ -60,6 +60,55 @@ pub enum Var {
     Force(u16),
 }
 
+impl Var {
+    /// The coordinate of index `k`. Indices saturate at `u16::MAX`, which no declaration reaches: the front end
+    /// refuses systems of that size before any variable is made.
+    #[must_use]
+    pub fn coord(k: usize) -> Var {
+        Var::Coord(saturating_index(k))
+    }
+
+    /// The velocity of index `k`.
+    #[must_use]
+    pub fn vel(k: usize) -> Var {
+        Var::Vel(saturating_index(k))
+    }
+
+    /// The input of index `k`.
+    #[must_use]
+    pub fn input(k: usize) -> Var {
+        Var::Input(saturating_index(k))
+    }
+
+    /// The acceleration of index `k`.
+    #[must_use]
+    pub fn acc(k: usize) -> Var {
+        Var::Acc(saturating_index(k))
+    }
+
+    /// The generalized force of index `k`.
+    #[must_use]
+    pub fn force(k: usize) -> Var {
+        Var::Force(saturating_index(k))
+    }
+
+    /// The index of an indexed variable, `None` for time.
+    #[must_use]
+    pub fn index(self) -> Option<usize> {
+        match self {
+            Var::Coord(k) | Var::Vel(k) | Var::Param(k) | Var::Input(k) | Var::Acc(k) | Var::Force(k) => {
+                Some(usize::from(k))
+            }
+            Var::Time => None,
+        }
+    }
+}
+
+/// `k` as a variable's index, saturating (see [`Var::coord`]).
+pub(crate) fn saturating_index(k: usize) -> u16 {
+    u16::try_from(k).unwrap_or(u16::MAX)
+}
+
 /// The id of an interned [`Atom`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct AtomId(u32);
