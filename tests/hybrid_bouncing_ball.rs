@@ -197,7 +197,8 @@ fn bad_arguments_and_failing_resets_are_errors() {
     let impact = with_restitution(&ball, 0.5);
     let system = bouncing(&ball, &impact);
     let failure = system.integrate(&tight(), (0.0, 1.0), 3, Vector2::new(H0, 0.0), ZeroInput).unwrap_err();
-    assert!(matches!(failure.error, IntegrationError::InvalidArgument { .. }) && failure.partial.segments.is_empty());
+    let missing = IntegrationError::MissingMode { mode: 3, modes: 1, transition: None };
+    assert!(failure.error == missing && failure.partial.segments.is_empty(), "{}", failure.error);
     let nan = |_t: f64, x: &Vector2<f64>| Vector2::new(x[0], f64::NAN);
     let system = HybridSystem::new([ball]).transition(Transition::new(0, 0, impact.guard(0), nan));
     let failure = system.integrate(&tight(), (0.0, 2.0), 0, Vector2::new(H0, 0.0), ZeroInput).unwrap_err();

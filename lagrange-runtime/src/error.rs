@@ -74,7 +74,7 @@ pub enum SolveError {
         iteration: usize,
     },
     /// An evaluation of the dynamics failed.
-    #[error("the dynamics failed during the solve")]
+    #[error("the dynamics failed during the solve: {0}")]
     Dynamics(#[from] DynamicsError),
 }
 
@@ -87,7 +87,7 @@ pub enum SolveError {
 #[non_exhaustive]
 pub enum IntegrationError {
     /// An evaluation of the dynamics failed, or returned a non-finite derivative at an accepted point.
-    #[error("the dynamics failed at t = {t}")]
+    #[error("the dynamics failed at t = {t}: {source}")]
     Dynamics {
         /// The time of the failed evaluation (a stage time, which may lie inside the step).
         t: f64,
@@ -157,11 +157,10 @@ pub enum IntegrationError {
         change: f64,
     },
     /// The resets of a hybrid integration accumulate in finite time (Zeno behaviour): the intervals between the
-    /// latest jumps shrink geometrically, and the accumulation point they converge to lies within the span, so
-    /// integrating on would take unboundedly many jumps (a bouncing ball with restitution below 1).
-    #[error(
-        "Zeno behaviour in mode {mode}: {jumps} jumps by t = {t}, accumulating at t ≈ {accumulation} (jump intervals shrink geometrically)"
-    )]
+    /// latest jumps shrink geometrically towards an accumulation point within the span, or the latest jumps are
+    /// denser than [`ZenoDetection`](crate::ZenoDetection) allows, so integrating on would take unboundedly many
+    /// jumps (a bouncing ball with restitution below 1, a ball settling on a moving paddle).
+    #[error("Zeno behaviour in mode {mode}: {jumps} jumps by t = {t}, accumulating at t ≈ {accumulation}")]
     Zeno {
         /// The time of the latest jump.
         t: f64,
@@ -183,7 +182,7 @@ pub enum IntegrationError {
         jumps: usize,
     },
     /// The reset map of a hybrid transition failed, or returned a state that is not finite.
-    #[error("the reset map of transition {transition} failed at t = {t} in mode {mode}")]
+    #[error("the reset map of transition {transition} failed at t = {t} in mode {mode}: {source}")]
     Reset {
         /// The time of the jump.
         t: f64,
@@ -212,6 +211,60 @@ pub enum IntegrationError {
         /// The largest |xᵢ| of the initial state.
         scale: f64,
     },
+    /// A unilateral event function (a contact gap, see [`Event::unilateral`](crate::Event::unilateral)) was below
+    /// its tolerance at a checked point of an accepted step, or at the start: the state is inside the obstacle,
+    /// because a crossing was missed or the arc started there.
+    #[error(
+        "the gap of event {event} is {gap:e} at t = {t}{}, below its tolerance of −{tolerance:e}: the state is inside the obstacle",
+        in_mode(*.mode)
+    )]
+    GapViolated {
+        /// The time of the checked point.
+        t: f64,
+        /// The index of the event: in the slice passed to the integration, or for a hybrid integration the index of
+        /// the transition whose guard it is.
+        event: usize,
+        /// The value of the gap there.
+        gap: f64,
+        /// The event's tolerance.
+        tolerance: f64,
+        /// The mode of a hybrid integration, `None` outside one.
+        mode: Option<usize>,
+    },
+    /// An event with a rate bound ([`Event::rate_bound`](crate::Event::rate_bound)) could not be shown to keep its
+    /// sign, nor be found to change it, within the evaluation limit of one step: its function stays within reach
+    /// of zero by the bound for a long part of the step (a guard grazing its surface, or a bound far too large).
+    #[error(
+        "event {event} is unresolved in the step from t = {t}: after {evaluations} evaluations its function may \
+         still vanish within its rate bound"
+    )]
+    EventUnresolved {
+        /// The time at the start of the step.
+        t: f64,
+        /// The index of the event in the slice passed to the integration.
+        event: usize,
+        /// The evaluations spent on that step.
+        evaluations: usize,
+    },
+    /// An event was rejected before the integration started, for example the guard of a contact row that the
+    /// contact does not have.
+    #[error("invalid event {event}: {reason}")]
+    InvalidEvent {
+        /// The index of the event in the slice passed to the integration.
+        event: usize,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A hybrid integration was asked to start in, or a transition leads to or from, a mode that does not exist.
+    #[error("mode {mode} does not exist: the automaton has {modes} modes ({})", mode_user(*.transition))]
+    MissingMode {
+        /// The mode that does not exist.
+        mode: usize,
+        /// The number of modes.
+        modes: usize,
+        /// The transition that names it, `None` for the initial mode.
+        transition: Option<usize>,
+    },
     /// An argument or option was rejected before the integration started.
     #[error("invalid argument: {reason}")]
     InvalidArgument {
@@ -220,10 +273,24 @@ pub enum IntegrationError {
     },
 }
 
+/// " in mode m" for a hybrid integration's mode, nothing outside one.
+fn in_mode(mode: Option<usize>) -> String {
+    mode.map(|m| format!(" in mode {m}")).unwrap_or_default()
+}
+
+/// Who names a missing mode: the initial mode or a transition.
+fn mode_user(transition: Option<usize>) -> String {
+    match transition {
+        Some(k) => format!("named by transition {k}"),
+        None => "the initial mode".to_owned(),
+    }
+}
+
 impl IntegrationError {
     /// The time at which the integration failed, or `None` for an argument rejected before it started
     /// ([`InvalidArgument`](IntegrationError::InvalidArgument),
-    /// [`ToleranceBelowPrecision`](IntegrationError::ToleranceBelowPrecision)).
+    /// [`ToleranceBelowPrecision`](IntegrationError::ToleranceBelowPrecision),
+    /// [`InvalidEvent`](IntegrationError::InvalidEvent), [`MissingMode`](IntegrationError::MissingMode)).
     #[must_use]
     pub fn time(&self) -> Option<f64> {
         match *self {
@@ -236,8 +303,13 @@ impl IntegrationError {
             | Self::MassMatrixNotConstant { t, .. }
             | Self::Zeno { t, .. }
             | Self::TooManyJumps { t, .. }
-            | Self::Reset { t, .. } => Some(t),
-            Self::InvalidArgument { .. } | Self::ToleranceBelowPrecision { .. } => None,
+            | Self::Reset { t, .. }
+            | Self::GapViolated { t, .. }
+            | Self::EventUnresolved { t, .. } => Some(t),
+            Self::InvalidArgument { .. }
+            | Self::ToleranceBelowPrecision { .. }
+            | Self::InvalidEvent { .. }
+            | Self::MissingMode { .. } => None,
         }
     }
 }

@@ -630,7 +630,10 @@ fn a_non_finite_initial_state_is_reported_at_t0() {
 #[test]
 fn failures_are_std_errors_with_the_reason_as_source() {
     let failure = Rk4::new(0.3).integrate_free(&Cliff, (0.0, 2.0), Vector1::new(0.0)).unwrap_err();
-    assert_eq!(failure.to_string(), "integration failed after 3 accepted steps");
+    // The failure says why, down to the cause of the cause, and keeps the chain for reporters.
+    let shown = failure.to_string();
+    assert!(shown.starts_with("integration failed after 3 accepted steps: the dynamics failed at t = 1.0"), "{shown}");
+    assert!(shown.contains(": mass matrix is not positive definite"), "{shown}");
     let source = std::error::Error::source(&failure).unwrap();
     assert_eq!(source.to_string(), failure.error.to_string());
     // The failing stage is the second of the step from 0.9, at 0.9 + 0.3/2.

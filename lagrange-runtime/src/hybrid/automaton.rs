@@ -16,6 +16,19 @@ use crate::scalar::{Real, to_f64};
 /// The default limit on the jumps of one hybrid integration.
 pub const DEFAULT_MAX_JUMPS: usize = 10_000;
 
+/// The fewest points of each step at which a hybrid integration checks the sign of a guard (see
+/// [`Event::sampled`]), unless [`HybridSystem::guard_samples`] says otherwise: a guard crossed twice within one
+/// step, the ball up and back through a moving paddle, is found when it stays on the other side for an eighth of
+/// the step.
+pub const DEFAULT_GUARD_SAMPLES: usize = 8;
+
+/// What to do when the jumps out of a mode accumulate: enter another mode, through a reset, at the latest jump.
+struct Completion<'a, T: Real, const NX: usize> {
+    from: usize,
+    to: usize,
+    reset: Box<dyn ResetMap<T, NX> + 'a>,
+}
+
 /// A transition of a hybrid automaton: in mode `from`, when the guard crosses zero in its direction, the state
 /// jumps to x⁺ = Δ(t, x⁻) and the flow continues in mode `to`.
 pub struct Transition<'a, T: Real, const NX: usize> {
@@ -68,8 +81,10 @@ pub struct HybridSystem<'a, S, T: Real, const NX: usize> {
     modes: Vec<S>,
     transitions: Vec<Transition<'a, T, NX>>,
     observed: Vec<Event<'a, T, NX>>,
+    completions: Vec<Completion<'a, T, NX>>,
     zeno: ZenoDetection<T>,
     max_jumps: usize,
+    guard_samples: usize,
 }
 
 impl<S, T: Real, const NX: usize> core::fmt::Debug for HybridSystem<'_, S, T, NX> {
@@ -78,8 +93,10 @@ impl<S, T: Real, const NX: usize> core::fmt::Debug for HybridSystem<'_, S, T, NX
             .field("modes", &self.modes.len())
             .field("transitions", &self.transitions)
             .field("observed", &self.observed)
+            .field("completions", &self.completions.iter().map(|c| (c.from, c.to)).collect::<Vec<_>>())
             .field("zeno", &self.zeno)
             .field("max_jumps", &self.max_jumps)
+            .field("guard_samples", &self.guard_samples)
             .finish()
     }
 }
@@ -91,8 +108,10 @@ impl<'a, S, T: Real, const NX: usize> HybridSystem<'a, S, T, NX> {
             modes: modes.into_iter().collect(),
             transitions: Vec::new(),
             observed: Vec::new(),
+            completions: Vec::new(),
             zeno: ZenoDetection::default(),
             max_jumps: DEFAULT_MAX_JUMPS,
+            guard_samples: DEFAULT_GUARD_SAMPLES,
         }
     }
 
@@ -124,6 +143,30 @@ impl<'a, S, T: Real, const NX: usize> HybridSystem<'a, S, T, NX> {
         Self { max_jumps, ..self }
     }
 
+    /// The automaton checking every guard at no fewer than `samples` points of every step (default
+    /// [`DEFAULT_GUARD_SAMPLES`]; a guard's own [`Event::sampled`] may ask for more). 1 checks the steps' ends
+    /// alone, which misses a guard crossed twice within one step.
+    #[must_use]
+    pub fn guard_samples(self, samples: usize) -> Self {
+        Self { guard_samples: samples, ..self }
+    }
+
+    /// The automaton completed past Zeno accumulations in mode `from`: when the jumps accumulate there (as
+    /// [`ZenoDetection`] decides), the state just after the latest jump is mapped by `reset` and the integration
+    /// continues in mode `to`, instead of failing with [`IntegrationError::Zeno`].
+    ///
+    /// This is the completion of a Zeno hybrid system (Ames, Zheng, Gregg and Sastry, "Is there life after
+    /// Zeno?", CDC 2006): a ball whose bounces accumulate has come to rest on its support, so the limit of its
+    /// motion is a mode that holds the contact (`to`, with a reset that puts the state on it, such as the
+    /// support's position and velocity), left again by a transition when the contact force would pull. The
+    /// completion's jump is recorded like any other, with the transition index `transitions().len() + k` for the
+    /// `k`-th completion; the Zeno history starts afresh after it.
+    #[must_use]
+    pub fn complete_zeno(mut self, from: usize, to: usize, reset: impl ResetMap<T, NX> + 'a) -> Self {
+        self.completions.push(Completion { from, to, reset: Box::new(reset) });
+        self
+    }
+
     /// The flows, by mode.
     #[must_use]
     pub fn modes(&self) -> &[S] {
@@ -146,6 +189,11 @@ impl<'a, S, T: Real, const NX: usize> HybridSystem<'a, S, T, NX> {
     /// there, so a state left on the guard by its reset does not fire again at once; a guard that fires in either
     /// direction may still fire again as the state leaves it, which is why guards usually have a direction.
     ///
+    /// Every guard is checked at [`guard_samples`](Self::guard_samples) points of every step at least, with its own
+    /// rate bound and unilateral tolerance (see [`events`](crate::integrate::events)): a unilateral guard found
+    /// below its tolerance is [`IntegrationError::GapViolated`] with the time, the gap, the transition and the mode,
+    /// so a missed crossing never passes silently through an obstacle.
+    ///
     /// A reset that leaves the state on its guard with the flow pushing into it (a plastic impact of a ball at
     /// rest on the ground) is a contact that persists, not a jump: give it a transition to a mode that holds the
     /// contact as a constraint. Without one, the next arc starts with the guard at rounding level and fails, chatters
@@ -153,10 +201,13 @@ impl<'a, S, T: Real, const NX: usize> HybridSystem<'a, S, T, NX> {
     ///
     /// # Errors
     /// A [`HybridFailure`] with the hybrid trajectory up to the failure: [`IntegrationError::Zeno`] when the jumps
-    /// accumulate within the span, [`IntegrationError::TooManyJumps`] beyond the jump limit,
-    /// [`IntegrationError::Reset`] when a reset fails or returns a non-finite state, any error of the method in an
-    /// arc, and [`IntegrationError::InvalidArgument`] for a mode or a transition naming a mode that does not exist,
-    /// or invalid Zeno options.
+    /// accumulate within the span in a mode without a [completion](Self::complete_zeno),
+    /// [`IntegrationError::TooManyJumps`] beyond the jump limit, [`IntegrationError::Reset`] when a reset fails or
+    /// returns a non-finite state, [`IntegrationError::GapViolated`] for a unilateral guard below its tolerance,
+    /// any error of the method in an arc (its event indices those of the transitions, observed events numbered
+    /// after them), [`IntegrationError::MissingMode`] for an initial mode, a transition or a completion naming a
+    /// mode that does not exist, [`IntegrationError::InvalidEvent`] for a guard that cannot be used, and
+    /// [`IntegrationError::InvalidArgument`] for invalid Zeno options.
     pub fn integrate<I, C, const NU: usize>(
         &self,
         method: &I,
@@ -171,30 +222,31 @@ impl<'a, S, T: Real, const NX: usize> HybridSystem<'a, S, T, NX> {
         C: Controller<T, NX, NU>,
     {
         let mut trajectory = HybridTrajectory::default();
-        if let Err(reason) = self.check(mode) {
-            return Err(HybridFailure {
-                error: IntegrationError::InvalidArgument { reason },
-                mode,
-                partial: trajectory,
-            });
+        if let Err(error) = self.check(mode) {
+            return Err(HybridFailure { error, mode, partial: trajectory });
         }
-        let dir = if span.1 < span.0 { -T::one() } else { T::one() };
         let (mut t, mut x, mut mode) = (span.0, x0, mode);
         let mut jump_times = Vec::new();
+        // The transition whose located crossing the arc starts on, when the reset left the state on its guard.
+        let mut surface = None;
         loop {
             let leaving: Vec<usize> =
                 (0..self.transitions.len()).filter(|&i| self.transitions[i].from == mode).collect();
             let events: Vec<Event<'_, T, NX>> = leaving
                 .iter()
-                .map(|&i| proxy(&self.transitions[i].guard, true))
-                .chain(self.observed.iter().map(|e| proxy(e, false)))
+                .map(|&i| {
+                    let guard = proxy(&self.transitions[i].guard, true, self.guard_samples);
+                    if surface == Some(i) { guard.on_surface() } else { guard }
+                })
+                .chain(self.observed.iter().map(|e| proxy(e, false, 1)))
                 .collect();
             let input = |t: T, x: &SVector<T, NX>| controller.input(t, x);
             let solution = match method.integrate_with_events(&self.modes[mode], (t, span.1), x, input, &events) {
                 Ok(solution) => solution,
                 Err(failure) => {
                     trajectory.segments.push(Segment { mode, trajectory: failure.partial });
-                    return Err(HybridFailure { error: failure.error, mode, partial: trajectory });
+                    let error = self.renumber(failure.error, &leaving, mode);
+                    return Err(HybridFailure { error, mode, partial: trajectory });
                 }
             };
             let observations = solution.crossings.iter().filter(|c| c.event >= leaving.len()).map(|c| Observation {
@@ -221,6 +273,11 @@ impl<'a, S, T: Real, const NX: usize> HybridSystem<'a, S, T, NX> {
                 before: crossing.x,
                 after,
             });
+            // A reset that keeps the guard's value (a velocity reset on a guard of the configuration) leaves the
+            // state on the surface just crossed, where the rounding of the guard's value has either sign.
+            let (on, off) =
+                (transition.guard.value(crossing.t, &crossing.x), transition.guard.value(crossing.t, &after));
+            surface = (off.abs() <= on.abs()).then_some(index);
             (t, x, mode) = (crossing.t, after, transition.to);
             jump_times.push(t);
             let jumps = jump_times.len();
@@ -228,33 +285,95 @@ impl<'a, S, T: Real, const NX: usize> HybridSystem<'a, S, T, NX> {
                 let error = IntegrationError::TooManyJumps { t: to_f64(t), mode, jumps: self.max_jumps };
                 return Err(HybridFailure { error, mode, partial: trajectory });
             }
-            if let Some(accumulation) = self.zeno.accumulation(&jump_times, dir, span.1) {
+            let Some(accumulation) = self.zeno.accumulation(&jump_times, span) else { continue };
+            let Some(k) = self.completions.iter().position(|c| c.from == mode) else {
                 let error = IntegrationError::Zeno { t: to_f64(t), mode, jumps, accumulation: to_f64(accumulation) };
+                return Err(HybridFailure { error, mode, partial: trajectory });
+            };
+            // The accumulation is completed: the state after the latest jump enters the completion's mode.
+            let completion = &self.completions[k];
+            let index = self.transitions.len() + k;
+            let after = match completion.reset.reset(t, &x).and_then(|after| check_output(&after).map(|()| after)) {
+                Ok(after) => after,
+                Err(source) => {
+                    let error = IntegrationError::Reset { t: to_f64(t), mode, transition: index, source };
+                    return Err(HybridFailure { error, mode, partial: trajectory });
+                }
+            };
+            // An empty arc keeps segments and jumps alternating.
+            let mut at_jump = crate::integrate::Trajectory::default();
+            at_jump.push(t, x);
+            trajectory.segments.push(Segment { mode, trajectory: at_jump });
+            trajectory.jumps.push(Jump { t, transition: index, from: mode, to: completion.to, before: x, after });
+            (x, mode) = (after, completion.to);
+            jump_times.clear();
+            surface = None;
+            if trajectory.jumps.len() > self.max_jumps {
+                let error = IntegrationError::TooManyJumps { t: to_f64(t), mode, jumps: self.max_jumps };
                 return Err(HybridFailure { error, mode, partial: trajectory });
             }
         }
     }
 
-    /// Rejects an initial mode or a transition that names a mode that does not exist, and bad Zeno options.
-    fn check(&self, mode: usize) -> Result<(), &'static str> {
+    /// The error of an arc in `mode` whose events were the guards of the transitions `leaving` followed by the
+    /// observed events, with its event indices turned into transition indices (observed events after them) and
+    /// a gap violation given its mode.
+    fn renumber(&self, error: IntegrationError, leaving: &[usize], mode: usize) -> IntegrationError {
+        let global = |k: usize| leaving.get(k).copied().unwrap_or(self.transitions.len() + k - leaving.len());
+        match error {
+            IntegrationError::GapViolated { t, event, gap, tolerance, .. } => {
+                IntegrationError::GapViolated { t, event: global(event), gap, tolerance, mode: Some(mode) }
+            }
+            IntegrationError::EventUnresolved { t, event, evaluations } => {
+                IntegrationError::EventUnresolved { t, event: global(event), evaluations }
+            }
+            IntegrationError::InvalidEvent { event, reason } => {
+                IntegrationError::InvalidEvent { event: global(event), reason }
+            }
+            other => other,
+        }
+    }
+
+    /// Rejects an initial mode, a transition or a completion that names a mode that does not exist, and bad Zeno
+    /// options.
+    fn check(&self, mode: usize) -> Result<(), IntegrationError> {
         let modes = self.modes.len();
         if mode >= modes {
-            return Err("the initial mode does not exist");
+            return Err(IntegrationError::MissingMode { mode, modes, transition: None });
         }
-        if self.transitions.iter().any(|t| t.from >= modes || t.to >= modes) {
-            return Err("a transition names a mode that does not exist");
+        let named =
+            self.transitions.iter().map(|t| (t.from, t.to)).chain(self.completions.iter().map(|c| (c.from, c.to)));
+        for (k, (from, to)) in named.enumerate() {
+            if let Some(mode) = [from, to].into_iter().find(|&m| m >= modes) {
+                return Err(IntegrationError::MissingMode { mode, modes, transition: Some(k) });
+            }
         }
         if !self.zeno.is_valid() {
-            return Err("Zeno detection needs a window of at least 1, a ratio in (0, 1) and a positive agreement");
+            return Err(IntegrationError::InvalidArgument {
+                reason: "Zeno detection needs a window of at least 1, a ratio in (0, 1), a positive agreement, a \
+                         burst of at least 2 and a non-negative burst window",
+            });
         }
         Ok(())
     }
 }
 
-/// An event that evaluates `event`, in its direction, terminal or not as asked.
-fn proxy<'e, T: Real, const NX: usize>(event: &'e Event<'_, T, NX>, terminal: bool) -> Event<'e, T, NX> {
+/// An event that evaluates `event`, in its direction, terminal or not as asked, with its options and at least
+/// `samples` checked points per step.
+fn proxy<'e, T: Real, const NX: usize>(
+    event: &'e Event<'_, T, NX>,
+    terminal: bool,
+    samples: usize,
+) -> Event<'e, T, NX> {
     let mut proxy = Event::new(move |t, x: &SVector<T, NX>| event.value(t, x));
     proxy.direction = event.direction;
     proxy.terminal = terminal;
-    proxy
+    proxy.name.clone_from(&event.name);
+    proxy.samples = event.samples.max(samples);
+    proxy.rate_bound = event.rate_bound;
+    proxy.unilateral = event.unilateral;
+    match event.defect() {
+        Some(defect) => proxy.invalid(defect),
+        None => proxy,
+    }
 }

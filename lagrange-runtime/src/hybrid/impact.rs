@@ -27,7 +27,7 @@ use crate::hybrid::reset::ResetMap;
 use crate::integrate::Event;
 use crate::mechanics::constrained::saddle_point_solve;
 use crate::mechanics::system::Lagrangian;
-use crate::scalar::Real;
+use crate::scalar::{Real, constant};
 
 /// A unilateral contact φ(q) ≥ 0 of `K` rows on `N` coordinates, with its Jacobian J = ∂φ/∂q (`K` × `N`).
 ///
@@ -205,13 +205,25 @@ where
 
     /// The guard of contact row `row` on the phase-space state: φ_row(q) falling through zero.
     ///
-    /// # Panics
-    /// When `row` is not below `K`, at the first evaluation.
+    /// Chain [`Event::unilateral`] to have every integration check that the gap stays admissible, and
+    /// [`Event::rate_bound`] with a bound on |J_row q̇| to rule out missed grazing crossings.
+    ///
+    /// A `row` that is not below `K` gives a guard that every integration rejects before its first step, with
+    /// [`IntegrationError::InvalidEvent`] naming the row.
     pub fn guard<const NX: usize>(&self, row: usize) -> Event<'_, T, NX> {
         const { assert!(NX == 2 * N, "the phase-space state is (q, q̇)") };
-        Event::new(move |_t, x: &SVector<T, NX>| self.contact.gap(&x.fixed_rows::<N>(0).into_owned())[row])
-            .falling()
-            .named("contact")
+        // An integration refuses an unusable row before evaluating it; evaluated by hand, it is NaN.
+        let guard = Event::new(move |_t, x: &SVector<T, NX>| {
+            let gap = self.contact.gap(&x.fixed_rows::<N>(0).into_owned());
+            gap.get(row).copied().unwrap_or_else(|| constant(f64::NAN))
+        })
+        .falling()
+        .named("contact");
+        if row < K {
+            guard
+        } else {
+            guard.invalid(format!("contact row {row} does not exist: the contact has {K} rows"))
+        }
     }
 }
 

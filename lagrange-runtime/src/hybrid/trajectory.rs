@@ -99,8 +99,10 @@ impl<T: Real, const NX: usize> HybridTrajectory<T, NX> {
 ///
 /// For [`IntegrationError::Zeno`] and [`IntegrationError::TooManyJumps`] the partial trajectory holds every jump
 /// made, the last one included; for a failure inside an arc its last segment is that arc's partial trajectory.
+/// Its [`Display`](std::fmt::Display) ends with the reason and its cause; the reason is also the
+/// [`source`](std::error::Error::source).
 #[derive(Clone, Debug, PartialEq, Error)]
-#[error("hybrid integration failed in mode {mode} after {} jumps", .partial.jumps.len())]
+#[error("hybrid integration failed in mode {mode} after {} jumps: {error}", .partial.jumps.len())]
 pub struct HybridFailure<T: Real, const NX: usize> {
     /// Why the integration failed.
     #[source]

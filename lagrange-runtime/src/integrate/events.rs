@@ -19,12 +19,37 @@
 //! The located state is x̃(t*), so g(t*, x*) = 0 to rounding: "capture when the distance falls to r" stops with the
 //! distance r, not at the first step past it. A terminal event ends the trajectory at (t*, x*).
 //!
-//! Crossings are detected from the signs at the steps' ends only: a function that changes sign twice within one
-//! step (a grazing crossing) is not seen, as in every step-based event locator; limit the step (`max_step`, a
-//! smaller fixed step) when that matters. A sign is taken in the order the integration visits the points, so
-//! [`Direction::Rising`] means from negative to positive along the integration, also backwards in time. A function
-//! that is already zero at the start counts no crossing there; one that becomes exactly zero at a step's end
-//! counts one crossing there, in the direction it was heading. NaN values count no crossing.
+//! Crossings are detected from the signs of g at the points of each step that the event checks, in order: by
+//! default the step's end alone, so a function that changes sign twice within one step (a grazing crossing, a ball
+//! that bounces up and back down within one step) is not seen. Two options close that gap:
+//!
+//! - [`Event::sampled`]`(n)` checks the sign also at the n − 1 evenly spaced interior points t₀ + k h/n of the
+//!   step's continuous extension. **Guarantee**: a crossing is found whenever g has left its sign at one of these
+//!   points; so every excursion to the other side that lasts at least h/n of the extension is found (limit the
+//!   step, `max_step`, to turn this into a bound in time).
+//! - [`Event::rate_bound`]`(L)` declares |d/dt g(t, x̃(t))| ≤ L along every step. Between two checked points a and b
+//!   of the same sign, g cannot vanish when |g(a)| + |g(b)| > L |b − a|; otherwise the interval is bisected, until
+//!   every part is excluded, or a sign change is found and located. **Guarantee**, when the bound holds: every
+//!   excursion of the extension to the other side deeper than L δ / 2 is found, where δ = 64 ε max(|t|, 1) is the
+//!   resolution of the time (an excursion of depth d lasts at least 2d/L). Consecutive checked points whose
+//!   values change faster than L are an [`IntegrationError::InvalidEvent`] (the bound is false; a bound that is
+//!   false only between checked points cannot be seen, and voids the guarantee); a step that needs
+//!   more than [`MAX_CERTIFY_EVALUATIONS`] evaluations of one function to decide is an
+//!   [`IntegrationError::EventUnresolved`]. Neither is ever passed over silently.
+//!
+//! Both check the continuous extension, whose error is the method's: they find every crossing of the computed
+//! solution, not of the exact one. For RK4 and Euler an event with interior points builds the extension in every
+//! step, which costs one evaluation of the dynamics per step.
+//!
+//! A [`unilateral`](Event::unilateral) event is a gap that must stay admissible: g ≥ −tolerance at the start and
+//! at every checked point of every accepted step (up to the point where a terminal event stops the integration),
+//! or the integration fails with [`IntegrationError::GapViolated`], the time and the gap. A crossing that every
+//! check missed still shows as a violation at the next checked point beyond the tolerance.
+//!
+//! A sign is taken in the order the integration visits the points, so [`Direction::Rising`] means from negative
+//! to positive along the integration, also backwards in time. A function that is already zero at the start counts
+//! no crossing there; one that becomes exactly zero at a checked point counts one crossing there, in the direction
+//! it was heading. NaN values count no crossing.
 
 use core::ops::ControlFlow;
 
@@ -40,10 +65,15 @@ use crate::integrate::observer::{Ends, Observer, Step};
 use crate::integrate::tableau::{ButcherTableau, CLASSICAL_RK4, EXPLICIT_EULER};
 use crate::integrate::{DormandPrince, Euler, Integrator, Radau5, Rk4, Stats, Trajectory, direction};
 use crate::mechanics::system::FirstOrderSystem;
-use crate::scalar::{Real, constant};
+use crate::scalar::{Real, constant, to_f64};
 
 /// The most iterations of Brent's method for one crossing; bisection alone needs about 60 for `f64`.
 const MAX_ROOT_ITERATIONS: usize = 200;
+
+/// The most evaluations of one event function that deciding one step with a rate bound may spend (each an
+/// interpolation and one evaluation of g, no evaluation of the dynamics). A function whose minimum over the step
+/// is d above zero, with curvature c, needs about L/√(c d) of them: 10⁴ for a dip of depth 10⁻⁸ at L = 6, c = 10.
+pub const MAX_CERTIFY_EVALUATIONS: usize = 1 << 16;
 
 /// Which sign changes of an event function count, in the order the integration visits the points.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -94,12 +124,35 @@ pub struct Event<'a, T: Real, const NX: usize> {
     pub terminal: bool,
     /// A name for reports; empty unless set.
     pub name: String,
+    /// The points of each step at which the sign is checked: the step's end and `samples − 1` evenly spaced
+    /// interior points of its continuous extension; at least 1, default 1 (see the [module documentation](self)).
+    pub samples: usize,
+    /// A bound L on |d/dt g(t, x̃(t))| along every step, with which no crossing deeper than L δ / 2 is missed;
+    /// `None` by default.
+    pub rate_bound: Option<T>,
+    /// For a unilateral gap, the tolerance τ of g ≥ −τ, checked at every checked point; `None` by default.
+    pub unilateral: Option<T>,
+    /// Why the event cannot be used, reported by the integration before it starts.
+    defect: Option<String>,
+    /// Whether the initial state lies on the event's surface, put there by a located crossing (a hybrid arc
+    /// entered through this guard): see [`Event::on_surface`].
+    surface: bool,
 }
 
 impl<'a, T: Real, const NX: usize> Event<'a, T, NX> {
     /// A recording event on g = `function`, counting crossings in either direction.
     pub fn new(function: impl Fn(T, &SVector<T, NX>) -> T + 'a) -> Self {
-        Self { function: Box::new(function), direction: Direction::Either, terminal: false, name: String::new() }
+        Self {
+            function: Box::new(function),
+            direction: Direction::Either,
+            terminal: false,
+            name: String::new(),
+            samples: 1,
+            rate_bound: None,
+            unilateral: None,
+            defect: None,
+            surface: false,
+        }
     }
 
     /// The event, stopping the integration at its first crossing.
@@ -126,9 +179,75 @@ impl<'a, T: Real, const NX: usize> Event<'a, T, NX> {
         Self { name: name.into(), ..self }
     }
 
+    /// The event, its sign checked at `samples` evenly spaced points of every step (the end included) instead of
+    /// the end alone: every excursion to the other side lasting h/`samples` of a step h is found.
+    #[must_use]
+    pub fn sampled(self, samples: usize) -> Self {
+        Self { samples, ..self }
+    }
+
+    /// The event with the bound `bound` on |d/dt g(t, x̃(t))| along the solution: every step is bisected where the
+    /// bound cannot exclude a zero, so that no crossing deeper than `bound` · δ / 2 is missed (δ the resolution of
+    /// the time; see the [module documentation](self)).
+    #[must_use]
+    pub fn rate_bound(self, bound: T) -> Self {
+        Self { rate_bound: Some(bound), ..self }
+    }
+
+    /// The event as a unilateral gap: g ≥ −`tolerance` at the start and at every checked point of every accepted
+    /// step, or the integration fails with [`IntegrationError::GapViolated`]. Usually falling as well.
+    #[must_use]
+    pub fn unilateral(self, tolerance: T) -> Self {
+        Self { unilateral: Some(tolerance), ..self }
+    }
+
+    /// The event, marked as unusable for `reason`: an integration with it fails with
+    /// [`IntegrationError::InvalidEvent`] before it starts.
+    #[must_use]
+    pub(crate) fn invalid(self, reason: String) -> Self {
+        Self { defect: Some(reason), ..self }
+    }
+
+    /// The event, its initial state known to lie on its surface g = 0, where a located crossing put it, whatever
+    /// the sign of the rounding in g there: the start counts as the side it was crossed from (positive for a
+    /// falling event, negative for a rising one). A flow that comes back through the surface before any checked
+    /// point is then still a crossing: the start of the first step is bisected towards t₀ for a point on that side,
+    /// after which the crossing is located; when none is found down to the resolution of the time (the flow pushes
+    /// straight through), the crossing is at t₀ itself. Without a direction the flag does nothing.
+    #[must_use]
+    pub(crate) fn on_surface(self) -> Self {
+        Self { surface: true, ..self }
+    }
+
     /// The value g(t, x).
     pub fn value(&self, t: T, x: &SVector<T, NX>) -> T {
         (self.function)(t, x)
+    }
+
+    /// Why the event cannot be used, or `None`: a defect it was built with, fewer than one sample, a rate bound
+    /// that is not positive and finite, or a negative or non-finite tolerance.
+    #[must_use]
+    pub fn defect(&self) -> Option<String> {
+        if let Some(defect) = &self.defect {
+            return Some(defect.clone());
+        }
+        if self.samples == 0 {
+            return Some("an event checks at least one point per step (`samples` is 0)".to_owned());
+        }
+        if let Some(bound) = self.rate_bound
+            && !(bound > T::zero() && bound.is_finite())
+        {
+            return Some(format!("the rate bound must be positive and finite, not {}", to_f64(bound)));
+        }
+        if let Some(tolerance) = self.unilateral
+            && !(tolerance >= T::zero() && tolerance.is_finite())
+        {
+            return Some(format!(
+                "the tolerance of a unilateral event must be finite and non-negative, not {}",
+                to_f64(tolerance)
+            ));
+        }
+        None
     }
 }
 
@@ -138,6 +257,10 @@ impl<T: Real, const NX: usize> core::fmt::Debug for Event<'_, T, NX> {
             .field("name", &self.name)
             .field("direction", &self.direction)
             .field("terminal", &self.terminal)
+            .field("samples", &self.samples)
+            .field("rate_bound", &self.rate_bound)
+            .field("unilateral", &self.unilateral)
+            .field("defect", &self.defect)
             .finish_non_exhaustive()
     }
 }
@@ -222,7 +345,7 @@ impl<T: Real> EventIntegrator<T> for DormandPrince<T> {
         S: FirstOrderSystem<NX, NU, Scalar = T>,
         C: Controller<T, NX, NU>,
     {
-        let mut observer = Events::new(events, span);
+        let mut observer = Events::new(events, span)?;
         let (stats, result) = self.run(system, span, x0, controller, &mut observer);
         observer.into_solution(stats, result)
     }
@@ -269,7 +392,7 @@ impl<T: Real> Radau5<T> {
         C: Controller<T, NX, NU>,
         J: JacobianSource<S, NX, NU>,
     {
-        let mut observer = Events::new(events, span);
+        let mut observer = Events::new(events, span)?;
         let (stats, result) = self.observe(system, span, x0, controller, &mut jacobian, &mut observer);
         observer.into_solution(stats, result)
     }
@@ -317,7 +440,7 @@ where
     S: FirstOrderSystem<NX, NU, Scalar = T>,
     C: Controller<T, NX, NU>,
 {
-    let mut observer = Events::new(events, span);
+    let mut observer = Events::new(events, span)?;
     let (stats, result) = fixed_step::run(tableau, step, max_steps, system, span, x0, controller, &mut observer);
     observer.into_solution(stats, result)
 }
@@ -329,8 +452,13 @@ struct Events<'e, 'a, T: Real, const NX: usize> {
 }
 
 impl<'e, 'a, T: Real, const NX: usize> Events<'e, 'a, T, NX> {
-    fn new(events: &'e [Event<'a, T, NX>], span: (T, T)) -> Self {
-        Self { locator: Locator::new(events, direction(span.0, span.1)), trajectory: Trajectory::default() }
+    /// The observer of `events` over `span`, or the failure naming the first event that cannot be used.
+    fn new(events: &'e [Event<'a, T, NX>], span: (T, T)) -> Result<Self, IntegrationFailure<T, NX>> {
+        if let Some((event, reason)) = events.iter().enumerate().find_map(|(i, e)| e.defect().map(|d| (i, d))) {
+            let error = IntegrationError::InvalidEvent { event, reason };
+            return Err(IntegrationFailure { error, partial: Trajectory::default() });
+        }
+        Ok(Self { locator: Locator::new(events, direction(span.0, span.1)), trajectory: Trajectory::default() })
     }
 
     /// The solution of a finished integration, or its failure with the trajectory up to it.
@@ -339,6 +467,8 @@ impl<'e, 'a, T: Real, const NX: usize> Events<'e, 'a, T, NX> {
         stats: Stats,
         result: Result<(), IntegrationError>,
     ) -> Result<EventSolution<T, NX>, IntegrationFailure<T, NX>> {
+        // A gap violated at the initial point fails an integration that took no step, too.
+        let result = result.and_then(|()| self.locator.pending.map_or(Ok(()), Err));
         let trajectory = finish(self.trajectory, stats, result)?;
         Ok(EventSolution { trajectory, crossings: self.locator.crossings, stopped_by: self.locator.stopped_by })
     }
@@ -390,70 +520,98 @@ struct Locator<'e, 'a, T: Real, const NX: usize> {
     values: Vec<T>,
     crossings: Vec<Crossing<T, NX>>,
     stopped_by: Option<usize>,
+    /// A unilateral gap violated at the initial point, reported by the first step.
+    pending: Option<IntegrationError>,
+    /// Whether the first step is still to come, for the events that start on their surface.
+    first: bool,
 }
+
+/// A checked point of an event function in a step: its time and value.
+type Point<T> = (T, T);
 
 impl<'e, 'a, T: Real, const NX: usize> Locator<'e, 'a, T, NX> {
     fn new(events: &'e [Event<'a, T, NX>], dir: T) -> Self {
-        Self { events, dir, values: Vec::with_capacity(events.len()), crossings: Vec::new(), stopped_by: None }
+        let values = Vec::with_capacity(events.len());
+        Self { events, dir, values, crossings: Vec::new(), stopped_by: None, pending: None, first: true }
     }
 
-    /// Evaluates every function at the initial point.
+    /// Evaluates every function at the initial point, and checks the unilateral gaps there.
     fn start(&mut self, t: T, x: &SVector<T, NX>) {
         self.values = self.events.iter().map(|e| e.value(t, x)).collect();
+        self.pending = self
+            .events
+            .iter()
+            .zip(&self.values)
+            .enumerate()
+            .find_map(|(i, (e, &g))| violation(e, g).then(|| gap_violated(e, i, t, g)));
     }
 
-    /// Looks for crossings in `step`, building its continuous extension only when some function changed sign.
-    /// Returns the crossing of a terminal event, where the integration stops.
+    /// Looks for crossings in `step` at every point each event checks, building the step's continuous extension
+    /// only when some event checks interior points or some function changed sign. Returns the crossing of a
+    /// terminal event, where the integration stops.
     fn step(&mut self, step: &mut impl Step<T, NX>) -> Result<Option<(T, SVector<T, NX>)>, IntegrationError> {
+        if let Some(error) = self.pending.take() {
+            return Err(error);
+        }
         // The end state is copied, so that the step is free to build its extension below.
         let Ends { t0, t1, x1 } = step.ends();
         let x1 = &{ *x1 };
         let next: Vec<T> = self.events.iter().map(|e| e.value(t1, x1)).collect();
-        // An event crosses when its function was non-zero and is now zero or of the other sign.
-        let candidates: Vec<(usize, bool)> = (0..self.events.len())
-            .filter_map(|i| {
-                let (before, after) = (sign(self.values[i]), sign(next[i]));
-                let crossed = before != 0 && after != before && !is_nan(next[i]);
-                let rising = before < 0;
-                (crossed && self.events[i].direction.admits(rising)).then_some((i, rising))
-            })
-            .collect();
-        let mut stop = None;
-        if !candidates.is_empty() {
-            let x_of = step.extension()?;
-            let tolerance = T::default_epsilon() * (t1 - t0).abs();
-            let mut found: Vec<Crossing<T, NX>> = candidates
-                .into_iter()
-                .map(|(i, rising)| {
-                    let event = &self.events[i];
-                    let (t, x) = if next[i] == T::zero() {
-                        (t1, *x1)
-                    } else {
-                        let g = |t: T| event.value(t, &x_of(t));
-                        let t = brent(g, (t0, self.values[i]), (t1, next[i]), tolerance);
-                        (t, if t == t1 { *x1 } else { x_of(t) })
-                    };
-                    Crossing { event: i, t, x, rising }
-                })
-                .collect();
-            // Crossings in the order the integration reaches them; ties in the order of the events.
-            let dir = self.dir;
-            found.sort_by(|a, b| {
-                ((a.t - t0) * dir).partial_cmp(&((b.t - t0) * dir)).unwrap_or(core::cmp::Ordering::Equal)
-            });
-            for crossing in found {
-                if let Some((t_stop, _)) = stop
-                    && crossing.t != t_stop
-                {
-                    break;
-                }
-                if stop.is_none() && self.events[crossing.event].terminal {
-                    self.stopped_by = Some(crossing.event);
-                    stop = Some((crossing.t, crossing.x));
-                }
-                self.crossings.push(crossing);
+        let interior = self.events.iter().any(|e| e.samples > 1 || e.rate_bound.is_some());
+        let changed = (0..self.events.len()).any(|i| {
+            let (before, after) = (sign(self.values[i]), sign(next[i]));
+            before != 0 && after != before && !is_nan(next[i]) && self.events[i].direction.admits(before < 0)
+        });
+        let extension = if interior || changed { Some(step.extension()?) } else { None };
+        let x_of = |t: T| if t == t1 { *x1 } else { extension.as_ref().map_or(*x1, |x_of| x_of(t)) };
+        let tolerance = T::default_epsilon() * (t1 - t0).abs();
+        let mut found = Vec::new();
+        let mut checked = Vec::with_capacity(self.events.len());
+        for (i, event) in self.events.iter().enumerate() {
+            let g = |t: T| event.value(t, &x_of(t));
+            let mut points = self.points(i, (t0, self.values[i]), (t1, next[i]), &g)?;
+            if self.first && event.surface {
+                from_surface(event, &mut points, &g);
             }
+            found.extend(crossings(event, &points, tolerance, &g).into_iter().map(|(t, rising)| Crossing {
+                event: i,
+                t,
+                x: x_of(t),
+                rising,
+            }));
+            checked.push(points);
         }
+        // Crossings in the order the integration reaches them; ties in the order of the events.
+        let dir = self.dir;
+        let along = |t: T| (t - t0) * dir;
+        found.sort_by(|a, b| along(a.t).partial_cmp(&along(b.t)).unwrap_or(core::cmp::Ordering::Equal));
+        let mut stop = None;
+        let mut recorded = Vec::with_capacity(found.len());
+        for crossing in found {
+            if let Some((t_stop, _)) = stop
+                && crossing.t != t_stop
+            {
+                break;
+            }
+            if stop.is_none() && self.events[crossing.event].terminal {
+                stop = Some((crossing.t, crossing.x));
+                self.stopped_by = Some(crossing.event);
+            }
+            recorded.push(crossing);
+        }
+        // Every unilateral gap must be admissible at every checked point of the accepted part of the step.
+        let end = stop.map_or(t1, |(t, _)| t);
+        let worst = checked
+            .iter()
+            .enumerate()
+            .flat_map(|(i, points)| points.iter().skip(1).map(move |&(t, g)| (i, t, g)))
+            .filter(|&(i, t, g)| along(t) <= along(end) && violation(&self.events[i], g))
+            .min_by(|a, b| along(a.1).partial_cmp(&along(b.1)).unwrap_or(core::cmp::Ordering::Equal));
+        if let Some((i, t, g)) = worst {
+            return Err(gap_violated(&self.events[i], i, t, g));
+        }
+        self.crossings.extend(recorded);
+        self.first = false;
         for (value, v) in self.values.iter_mut().zip(next) {
             if !is_nan(v) {
                 *value = v;
@@ -461,6 +619,139 @@ impl<'e, 'a, T: Real, const NX: usize> Locator<'e, 'a, T, NX> {
         }
         Ok(stop)
     }
+
+    /// The points event `i` checks in the step from `start` to `end`, in order, `start` first: the ends, the
+    /// interior samples, and with a rate bound every bisection point needed to decide the sign between them.
+    fn points(
+        &self,
+        i: usize,
+        start: Point<T>,
+        end: Point<T>,
+        g: &impl Fn(T) -> T,
+    ) -> Result<Vec<Point<T>>, IntegrationError> {
+        let event = &self.events[i];
+        let (t0, t1) = (start.0, end.0);
+        let samples = event.samples.max(1);
+        let mut points = Vec::with_capacity(samples + 1);
+        points.push(start);
+        let n = constant::<T>(samples as f64);
+        points.extend((1..samples).map(|k| {
+            let t = t0 + (t1 - t0) * constant::<T>(k as f64) / n;
+            (t, g(t))
+        }));
+        points.push(end);
+        let Some(bound) = event.rate_bound else { return Ok(points) };
+        // The points are decided from left to right; an interval the bound cannot decide is split in two.
+        let resolution = constant::<T>(64.0) * T::default_epsilon() * t0.abs().max(t1.abs()).max(T::one());
+        let mut decided = Vec::with_capacity(points.len());
+        let mut pending: Vec<Point<T>> = points.drain(1..).rev().collect();
+        let mut left = points[0];
+        decided.push(left);
+        let mut evaluations = samples;
+        while let Some(right) = pending.pop() {
+            let (width, change) = ((right.0 - left.0).abs(), (right.1 - left.1).abs());
+            // Rounding of the two values is allowed for, so that a function that meets its bound exactly passes.
+            let slack = constant::<T>(4.0) * T::default_epsilon() * (left.1.abs() + right.1.abs());
+            if change > bound * width * constant::<T>(1.0 + 1e-9) + slack {
+                let reason = format!(
+                    "its rate bound {} is exceeded between t = {} and t = {}: g changes by {}",
+                    to_f64(bound),
+                    to_f64(left.0),
+                    to_f64(right.0),
+                    to_f64(change)
+                );
+                return Err(IntegrationError::InvalidEvent { event: i, reason });
+            }
+            let same = sign(left.1) != 0 && sign(left.1) == sign(right.1);
+            if same && left.1.abs() + right.1.abs() <= bound * width && width > resolution {
+                evaluations += 1;
+                if evaluations > MAX_CERTIFY_EVALUATIONS {
+                    return Err(IntegrationError::EventUnresolved { t: to_f64(t0), event: i, evaluations });
+                }
+                let t = (left.0 + right.0) * constant::<T>(0.5);
+                pending.push(right);
+                pending.push((t, g(t)));
+            } else {
+                decided.push(right);
+                left = right;
+            }
+        }
+        Ok(decided)
+    }
+}
+
+/// Takes the start of `points` as the side of the surface the event was crossed from, and when the first point
+/// that is not NaN lies on the other side, or on the surface, inserts a point of the departure between them,
+/// found by bisection towards the start, or moves the start there when there is none (the flow pushes through).
+fn from_surface<T: Real, const NX: usize>(event: &Event<'_, T, NX>, points: &mut Vec<Point<T>>, g: &impl Fn(T) -> T) {
+    let side = match event.direction {
+        Direction::Falling => T::one(),
+        Direction::Rising => -T::one(),
+        Direction::Either => return,
+    };
+    let (t0, g0) = points[0];
+    if g0 * side > T::zero() {
+        return;
+    }
+    points[0].1 = side;
+    let Some(&(t_first, g_first)) = points[1..].iter().find(|p| !is_nan(p.1)) else { return };
+    if g_first * side > T::zero() {
+        return;
+    }
+    let resolution = constant::<T>(64.0) * T::default_epsilon() * t0.abs().max(t_first.abs()).max(T::one());
+    let mut t = t_first;
+    loop {
+        t = t0 + (t - t0) * constant::<T>(0.5);
+        if (t - t0).abs() <= resolution {
+            // No departure: the crossing is at the start, where the value is on (or through) the surface.
+            points.insert(1, (t0, T::zero()));
+            return;
+        }
+        let value = g(t);
+        if value * side > T::zero() {
+            points.insert(1, (t, value));
+            return;
+        }
+    }
+}
+
+/// The crossings of `event` among its checked `points`, located by Brent's method on `g` between the
+/// two points where the sign changed: their times and whether they rose. A terminal event's first one alone.
+fn crossings<T: Real, const NX: usize>(
+    event: &Event<'_, T, NX>,
+    points: &[Point<T>],
+    tolerance: T,
+    g: &impl Fn(T) -> T,
+) -> Vec<(T, bool)> {
+    let mut found = Vec::new();
+    let mut previous = points[0];
+    for &point in &points[1..] {
+        // NaN values count no crossing and are skipped.
+        if is_nan(point.1) {
+            continue;
+        }
+        let (before, after) = (sign(previous.1), sign(point.1));
+        if before != 0 && after != before && event.direction.admits(before < 0) {
+            let t = if point.1 == T::zero() { point.0 } else { brent(g, previous, point, tolerance) };
+            found.push((t, before < 0));
+            if event.terminal {
+                break;
+            }
+        }
+        previous = point;
+    }
+    found
+}
+
+/// Whether the value `g` of a unilateral event is below its tolerance (never for another event, nor for NaN).
+fn violation<T: Real, const NX: usize>(event: &Event<'_, T, NX>, g: T) -> bool {
+    event.unilateral.is_some_and(|tolerance| g < -tolerance)
+}
+
+/// The violation of unilateral event `event` (index `i`) with the gap `g` at `t`.
+fn gap_violated<T: Real, const NX: usize>(event: &Event<'_, T, NX>, i: usize, t: T, g: T) -> IntegrationError {
+    let tolerance = event.unilateral.map_or(0.0, to_f64);
+    IntegrationError::GapViolated { t: to_f64(t), event: i, gap: to_f64(g), tolerance, mode: None }
 }
 
 /// A zero of `f` between the ends a = (a, f(a)) and b = (b, f(b)) of opposite signs, by Brent's method

@@ -10,10 +10,11 @@ use crate::scalar::Real;
 ///
 /// `partial` holds every point accepted before the failure, starting with the initial point, and the statistics of
 /// the work done. It is empty when the arguments were rejected or the initial state was not finite. Its
-/// [`Display`](std::fmt::Display) names the progress made; the reason is [`error`](Self::error), which is also the
-/// [`source`](std::error::Error::source), so error reporters print both.
+/// [`Display`](std::fmt::Display) names the progress made and the reason, [`error`](Self::error) with its own
+/// cause, so that printing the failure alone says why; the reason is also the
+/// [`source`](std::error::Error::source), for reporters that walk the chain.
 #[derive(Clone, Debug, PartialEq, Error)]
-#[error("integration failed after {} accepted steps", .partial.stats.accepted_steps)]
+#[error("integration failed after {} accepted steps: {error}", .partial.stats.accepted_steps)]
 pub struct IntegrationFailure<T: Real, const NX: usize> {
     /// Why the integration failed.
     #[source]
