@@ -901,8 +901,11 @@ impl<'a> Builder<'a> {
         }
         // A coefficient common to every term is multiplied once: ½(a + b) rather than ½a + ½b.
         let k = terms[0].coeff.abs();
-        if !k.is_one() && terms.iter().all(|t| t.coeff.abs() == k) {
-            let inv = k.recip().unwrap_or(Coeff::ONE);
+        // Only a reciprocal that turns k into exactly one is taken, so that the inner sum has no common factor
+        // left: a subnormal k, whose reciprocal overflows, or a float whose product with its reciprocal rounds off
+        // one, is multiplied term by term instead of recursing on the same terms forever.
+        let inv = k.recip().filter(|&inv| inv.is_finite() && (k * inv).is_one());
+        if let Some(inv) = inv.filter(|_| !k.is_one() && terms.iter().all(|t| t.coeff.abs() == k)) {
             for t in &mut terms {
                 t.coeff = t.coeff * inv;
             }

@@ -281,3 +281,72 @@ fn nonsmooth_derivatives_by_branch() {
     check("dot(if x > 0.0 { x.powi(2) } else { sin(x) })", "(if x > 0.0 { 2.0 * x } else { cos(x) }) * dot(x)");
     check("dot(if x > 0.0 { a } else { b })", "0");
 }
+
+/// The expansion of `lagrangian!` on `input`: the generated code, or the text of its errors.
+fn expand(input: &str) -> Result<String, String> {
+    let tokens: proc_macro2::TokenStream = input.parse().expect("the declaration tokenizes");
+    let output = crate::lagrangian(tokens).to_string();
+    if output.contains("compile_error") { Err(output) } else { Ok(output) }
+}
+
+/// A rigid body whose inertia is scaled by `factor`, a literal.
+fn scaled_body(factor: &str) -> String {
+    format!(
+        "pub struct Spinner {{
+            coordinates: [a, b],
+            parameters: [ixx = 1.0, iyy = 2.0, izz = 3.0],
+            bodies: [Body {{
+                mass: 1.0,
+                position: [0.0, 0.0, 0.0],
+                rotation: rot_z(a) * rot_x(b),
+                inertia: diag(ixx, iyy, izz) * {factor},
+            }}],
+        }}"
+    )
+}
+
+#[test]
+fn subnormal_constants_are_errors_not_a_stack_overflow() {
+    // 1e-320 is subnormal: its reciprocal overflows, which sent the emission's common-factor rule into unbounded
+    // recursion on the same terms (a stack overflow of rustc). The product that folds to it is an error now.
+    let error = expand(&scaled_body("1e-320")).unwrap_err();
+    assert!(error.contains("a constant folds to a value outside the range of `f64`"), "{error}");
+    // (The body's "rotation but no `inertia`" that follows is a follow-up error of the bodies' checks, issue 27.)
+    // A normal factor factors out as before.
+    assert!(expand(&scaled_body("1e-300")).is_ok());
+}
+
+#[test]
+fn constants_that_fold_out_of_the_range_of_f64_are_errors_at_their_token() {
+    let mut pool = Pool::new();
+    for (input, operation) in [
+        ("x * 1e-200 * 1e-200", "product"),
+        ("x * 1e200 * 1e200", "product"),
+        ("x / 1e-200 / 1e-200", "product"),
+        ("1e200.powi(2) * x", "product"),
+        ("exp(1000.0) * x", "exponential"),
+    ] {
+        let error = parse(&mut pool, input).unwrap_err();
+        assert!(error.contains("outside the range of `f64`"), "{input} ({operation}): {error}");
+    }
+    // Within the range, and the same values reached exactly, are fine.
+    check("x * 1e-200 * 1e200", "x");
+    check("x * 2.0.powi(-1000) * 2.0.powi(1000)", "x");
+}
+
+#[test]
+fn exponents_beyond_what_can_be_derived_are_errors() {
+    let mut pool = Pool::new();
+    for input in [
+        "dot(x).powi(2147483647).powi(2)",
+        "x.powi(2147483647)",
+        "x.powi(1073741823) * x.powi(1073741823)",
+        "(x.powi(536870912) * y).powi(4)",
+        "x.powi(300000000) * x.powi(300000000)",
+    ] {
+        let error = parse(&mut pool, input).unwrap_err();
+        assert!(error.contains("the power of one factor must stay within"), "{input}: {error}");
+    }
+    // The largest derivable power, reached by a product and cancelled by a quotient.
+    check("x.powi(268435456) * x.powi(268435456) / x.powi(536870912)", "1");
+}

@@ -8,6 +8,45 @@ use std::ops::{Add as _, Mul as _};
 use super::trig::{self, TrigValue};
 use super::{Atom, Coeff, Func, MAX_ROOT_DEGREE, MAX_TERMS, Mono, MonoId, Pool, Series, SymError, Trig, TrigKind, Var};
 
+/// The largest magnitude of the power of one factor that derivation handles, 2²⁹: the sum of two such powers (a
+/// product), a negation (a reciprocal) and a power one lower (a derivative) all stay within `i32`.
+pub(crate) const MAX_EXPONENT: i32 = 1 << 29;
+
+/// The error of a power of one factor beyond [`MAX_EXPONENT`].
+const EXPONENT_TOO_LARGE: SymError =
+    SymError::Domain("the exponent is too large to derive: the power of one factor must stay within ±2²⁹ = ±536870912");
+
+/// The error of a constant that folds out of the normal range of `f64`.
+const OUT_OF_RANGE: SymError = SymError::Domain(
+    "a constant folds to a value outside the range of `f64` (an overflow to infinity, or an underflow below \
+     2.2e-308 that loses its digits): rescale the quantities, for example to other units",
+);
+
+/// `c`, computed from the finite `inputs`, or [`OUT_OF_RANGE`] when it is infinite, NaN or subnormal, or zero
+/// while `product` says it is a product of non-zero inputs.
+fn in_range(c: Coeff, inputs: &[Coeff], product: bool) -> Result<Coeff, SymError> {
+    let escaped = match c {
+        Coeff::Rational { num: 0, .. } => product && inputs.iter().all(|i| !i.is_zero()),
+        Coeff::Rational { .. } => false,
+        Coeff::Float(x) => !x.is_normal(),
+    };
+    if escaped && inputs.iter().all(|i| i.is_finite()) { Err(OUT_OF_RANGE) } else { Ok(c) }
+}
+
+/// The product `a · b` of two coefficients, checked by [`in_range`].
+fn product(a: Coeff, b: Coeff) -> Result<Coeff, SymError> {
+    in_range(a.mul(b), &[a, b], true)
+}
+
+/// Checks that every power of `factors` is within [`MAX_EXPONENT`].
+fn check_exponents(factors: &[(super::AtomId, i32)]) -> Result<(), SymError> {
+    if factors.iter().all(|&(_, e)| e.checked_abs().is_some_and(|e| e <= MAX_EXPONENT)) {
+        Ok(())
+    } else {
+        Err(EXPONENT_TOO_LARGE)
+    }
+}
+
 /// Accumulates terms into a canonical series: pushes are appended, and `finish` sorts once and merges equal
 /// monomials, which is cheaper than hashing for the short sums of mechanics.
 #[derive(Default)]
@@ -100,6 +139,16 @@ impl Pool {
         Series::from_sorted(a.terms.iter().map(|&(m, c)| (m, c.mul(k))).filter(|(_, c)| !c.is_zero()).collect())
     }
 
+    /// `k · a`, every product checked by [`in_range`].
+    fn checked_scale(&self, a: &Series, k: Coeff) -> Result<Series, SymError> {
+        if k.is_zero() {
+            return Ok(Series::zero());
+        }
+        let terms: Result<Vec<(MonoId, Coeff)>, SymError> =
+            a.terms.iter().map(|&(m, c)| product(c, k).map(|c| (m, c))).collect();
+        Ok(Series::from_sorted(terms?))
+    }
+
     /// The negation `−a`.
     #[must_use]
     pub fn neg(&self, a: &Series) -> Series {
@@ -127,10 +176,10 @@ impl Pool {
             return Err(SymError::TooLarge);
         }
         if let Some(k) = a.as_constant() {
-            return Ok(self.scale(b, k));
+            return self.checked_scale(b, k);
         }
         if let Some(k) = b.as_constant() {
-            return Ok(self.scale(a, k));
+            return self.checked_scale(a, k);
         }
         self.work = self.work.saturating_add(a.len() * b.len());
         if self.work > super::MAX_WORK {
@@ -139,7 +188,7 @@ impl Pool {
         let mut acc = Acc::with_capacity(a.len() * b.len());
         for &(ma, ca) in &a.terms {
             for &(mb, cb) in &b.terms {
-                let c = ca.mul(cb);
+                let c = product(ca, cb)?;
                 self.mul_mono_into(ma, mb, c, &mut acc)?;
             }
         }
@@ -164,9 +213,13 @@ impl Pool {
     /// # Errors
     /// [`SymError::DivisionByZero`] for a negative power of zero; [`SymError::TooLarge`] on expression swell.
     pub fn powi(&mut self, a: &Series, n: i32) -> Result<Series, SymError> {
+        // A power of a constant is a number, checked as it folds; any other must stay derivable.
+        if a.as_constant().is_none() && n.checked_abs().is_none_or(|n| n > MAX_EXPONENT) {
+            return Err(EXPONENT_TOO_LARGE);
+        }
         if n < 0 {
             let r = self.recip(a)?;
-            return self.powi(&r, n.checked_neg().ok_or(SymError::TooLarge)?);
+            return self.powi(&r, n.checked_neg().ok_or(EXPONENT_TOO_LARGE)?);
         }
         let (mut acc, mut base, mut n) = (Self::constant(Coeff::ONE), a.clone(), n);
         while n > 0 {
@@ -193,14 +246,14 @@ impl Pool {
             let Some(&(_, lead)) = a.terms.first() else {
                 return Err(SymError::DivisionByZero);
             };
-            let inv = lead.recip().ok_or(SymError::DivisionByZero)?;
-            let normalized = self.scale(a, inv);
+            let inv = in_range(lead.recip().ok_or(SymError::DivisionByZero)?, &[lead], false)?;
+            let normalized = self.checked_scale(a, inv)?;
             let base = self.intern_series(&normalized);
             let atom = self.intern_atom(Atom::Root { base, den: 1 });
             let mono = self.atom_mono(atom, -1);
             return Ok(self.scale(&Self::mono_series(mono), inv));
         };
-        let inv = c.recip().ok_or(SymError::DivisionByZero)?;
+        let inv = in_range(c.recip().ok_or(SymError::DivisionByZero)?, &[c], false)?;
         let mono = self.mono(m).clone();
         if mono.trig.is_some() {
             let base = self.intern_series(&Self::mono_series(m));
@@ -228,8 +281,8 @@ impl Pool {
         let (scale, normalized) = if lead.is_negative() || lead.is_one() {
             (Coeff::ONE, a.clone())
         } else {
-            let inv = lead.recip().ok_or(SymError::DivisionByZero)?;
-            (root_of_constant(lead, n)?, self.scale(a, inv))
+            let inv = in_range(lead.recip().ok_or(SymError::DivisionByZero)?, &[lead], false)?;
+            (root_of_constant(lead, n)?, self.checked_scale(a, inv)?)
         };
         let base = self.intern_series(&normalized);
         let atom = self.intern_atom(Atom::Root { base, den: n });
@@ -264,7 +317,7 @@ impl Pool {
                 if value.is_nan() {
                     return Err(SymError::Domain("a negative number has no real power with a non-integer exponent"));
                 }
-                return Ok(Self::constant(Coeff::float(value)));
+                return Ok(Self::constant(in_range(Coeff::float(value), &[base, exponent], !base.is_zero())?));
             }
         }
         let ln = self.ln(a)?;
@@ -323,10 +376,11 @@ impl Pool {
     /// The exponential.
     ///
     /// # Errors
-    /// Never in practice; the signature matches the other functions.
+    /// [`SymError::Domain`] for the exponential of a constant beyond the range of `f64`.
     pub fn exp(&mut self, a: &Series) -> Result<Series, SymError> {
         if let Some(c) = a.as_constant() {
-            return Ok(Self::constant(Coeff::float(c.to_f64().exp())));
+            // exp never is zero: an underflow to zero is out of range, as an overflow is.
+            return Ok(Self::constant(in_range(Coeff::float(c.to_f64().exp()), &[Coeff::ONE], true)?));
         }
         Ok(self.func_atom(Func::Exp, a))
     }
@@ -419,7 +473,7 @@ impl Pool {
             return Ok(s.clone());
         }
         let (x, y) = (self.mono(a).clone(), self.mono(b).clone());
-        let factors = merge_factors(&x.factors, &y.factors);
+        let factors = merge_factors(&x.factors, &y.factors)?;
         let out = match (&x.trig, &y.trig) {
             (None, None) => self.normalize(factors, None)?,
             (Some(t), None) | (None, Some(t)) => self.normalize(factors, Some(t.clone()))?,
@@ -446,6 +500,7 @@ impl Pool {
         factors: Vec<(super::AtomId, i32)>,
         trig: Option<Trig>,
     ) -> Result<Series, SymError> {
+        check_exponents(&factors)?;
         let mut kept = Vec::with_capacity(factors.len());
         let mut extra = Vec::new();
         let mut pythagorean = Vec::new();
@@ -537,7 +592,13 @@ impl Pool {
 }
 
 /// Merges two sorted factor lists, adding exponents and dropping those that cancel.
-fn merge_factors(a: &[(super::AtomId, i32)], b: &[(super::AtomId, i32)]) -> Vec<(super::AtomId, i32)> {
+///
+/// # Errors
+/// [`SymError::Domain`] for a sum of exponents beyond [`MAX_EXPONENT`].
+fn merge_factors(
+    a: &[(super::AtomId, i32)],
+    b: &[(super::AtomId, i32)],
+) -> Result<Vec<(super::AtomId, i32)>, SymError> {
     let mut out = Vec::with_capacity(a.len() + b.len());
     let (mut i, mut j) = (0, 0);
     while i < a.len() || j < b.len() {
@@ -548,7 +609,8 @@ fn merge_factors(a: &[(super::AtomId, i32)], b: &[(super::AtomId, i32)]) -> Vec<
             out.push(b[j]);
             j += 1;
         } else {
-            let e = a[i].1 + b[j].1;
+            let e = a[i].1.checked_add(b[j].1).filter(|e| e.unsigned_abs() <= MAX_EXPONENT.unsigned_abs());
+            let e = e.ok_or(EXPONENT_TOO_LARGE)?;
             if e != 0 {
                 out.push((a[i].0, e));
             }
@@ -556,7 +618,7 @@ fn merge_factors(a: &[(super::AtomId, i32)], b: &[(super::AtomId, i32)]) -> Vec<
             j += 1;
         }
     }
-    out
+    Ok(out)
 }
 
 /// `c^(1/n)` for a constant, exact when numerator and denominator are perfect powers.
