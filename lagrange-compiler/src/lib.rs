@@ -19,7 +19,6 @@ mod chain;
 mod control;
 mod ctxt;
 mod emit;
-mod finiteness;
 mod front;
 mod hash;
 mod lagrangian;

@@ -692,6 +692,8 @@ fn is_undefined_everywhere(message: &str) -> bool {
         "identically zero",
         "negative power of zero",
         "division by the literal",
+        // A constant that folds to infinity (0 to a negative power through `powf`) or below the normal range.
+        "outside the range of `f64`",
     ]
     .iter()
     .any(|m| message.contains(m))

@@ -27,7 +27,7 @@ const JOINED_TESTS: usize = 2;
 /// named first since it spoils what follows.
 ///
 /// Every input not in `unchecked` makes the result non-finite, or a pivot test fail, whenever it is non-finite
-/// (`crate::finiteness::uncovered`), so testing the result tests it too; before, every input was tested on entry.
+/// (`crate::program::finiteness::uncovered`), so testing the result tests it too; before, every input was tested on entry.
 /// Up to [`JOINED_TESTS`] coordinates all the tests are one branch with one small call site: the double pendulum's
 /// forward dynamics then inlines into its caller, and takes 15.7 ns against 17.4 ns with a branch per test and
 /// 15.5 ns for a hand-written version with the same trigonometry and only a determinant test (interleaved runs of
@@ -117,5 +117,5 @@ pub(crate) fn forward_body(
 /// The inputs of forward dynamics (q, q̇, τ) whose finiteness its result does not show, for [`forward_body`].
 pub(crate) fn unchecked_inputs(program: &crate::program::Program, solved: &[NodeId], n: usize) -> Vec<Var> {
     let inputs: Vec<Var> = (0..n).flat_map(|i| [Var::coord(i), Var::vel(i), Var::force(i)]).collect();
-    crate::finiteness::uncovered(program, solved, &inputs)
+    crate::program::finiteness::uncovered(program, solved, &inputs)
 }

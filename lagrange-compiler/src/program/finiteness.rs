@@ -1,7 +1,7 @@
 //! Which variables of a straight-line program make its outputs non-finite whenever they are non-finite: the static
 //! half of the finiteness test of generated forward dynamics.
 
-use crate::program::{Node, NodeId, Program};
+use super::{Node, NodeId, Program};
 use crate::symbolic::Var;
 
 /// Whether every variable in `vars` is one whose NaN or infinity makes at least one of `outputs` NaN or infinite,
