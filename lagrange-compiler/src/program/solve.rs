@@ -78,8 +78,6 @@ fn cramer_solve(program: &mut Program, m: &[Vec<NodeId>], r: &[NodeId]) -> Vec<N
     vec![x0, x1, m00, det, m00, diagonal]
 }
 
-/// A variable's index.
-
 /// The solution of `m x = r` for a symmetric positive definite `m` by an unrolled LDLᵀ factorization, and the
 /// pivots `d`, which are all positive exactly when `m` is positive definite.
 ///
