@@ -131,6 +131,11 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
     let f = refs(&derived.dynamics);
     let brackets: &[Bracket] = derived.affine.as_ref().and_then(|a| a.brackets.as_deref()).unwrap_or(&[]);
     let sizes = Dims::first_order(nx, nu, brackets.len());
+    let (system_header, affine_header, brackets_header) = (
+        Trait::ControlSystem.header(&private, sizes, false),
+        Trait::ControlAffine.header(&private, sizes, false),
+        Trait::LieBrackets.header(&private, sizes, false),
+    );
     let mut functions = vec![
         e.function(Generated::Dynamics, &f.iter().collect::<Vec<_>>(), sizes),
         e.function(Generated::StateJacobian, &a.iter().collect::<Vec<_>>(), sizes),
@@ -164,7 +169,7 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
         let driftless = affine.drift.iter().all(Series::is_zero);
         let functions = implement(Trait::ControlAffine);
         quote! {
-            impl<T: #private::Real> #private::ControlAffine<#nx, #nu> for #name<T> {
+            impl<T: #private::Real> #affine_header for #name<T> {
                 const DRIFTLESS: bool = #driftless;
                 #functions
             }
@@ -180,7 +185,7 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
             pub const BRACKETS: [&'static str; #nb] = [#(#names),*];
         };
         let implementation = quote! {
-            impl<T: #private::Real> #private::LieBrackets<#nx, #nu, #nb> for #name<T> {
+            impl<T: #private::Real> #brackets_header for #name<T> {
                 const BRACKETS: [&'static str; #nb] = [#(#names),*];
                 const LENGTHS: [usize; #nb] = [#(#lengths),*];
                 #functions
@@ -224,7 +229,7 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
 
         #first_order
 
-        impl<T: #private::Real> #private::ControlSystem<#nx, #nu> for #name<T> {
+        impl<T: #private::Real> #system_header for #name<T> {
             #control_system
         }
 

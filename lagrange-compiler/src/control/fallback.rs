@@ -45,6 +45,11 @@ pub(super) fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
     });
     let never = quote!(::core::unimplemented!("this system failed to compile"));
     let sizes = Dims::first_order(nx, nu, bracket_count.unwrap_or(0));
+    let (system_header, affine_header, brackets_header) = (
+        Trait::ControlSystem.header(&private, sizes, false),
+        Trait::ControlAffine.header(&private, sizes, false),
+        Trait::LieBrackets.header(&private, sizes, false),
+    );
     let stubs = |owner: Trait| -> TokenStream {
         let signatures = Generated::of(owner).map(|f| signature(f, &private, sizes, false, false));
         quote!(#(#signatures { #never })*)
@@ -53,10 +58,10 @@ pub(super) fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
     let (control, affine) = (stubs(Trait::ControlSystem), stubs(Trait::ControlAffine));
     out.extend(quote! {
         #first_order
-        impl<T: #private::Real> #private::ControlSystem<#nx, #nu> for #name<T> {
+        impl<T: #private::Real> #system_header for #name<T> {
             #control
         }
-        impl<T: #private::Real> #private::ControlAffine<#nx, #nu> for #name<T> {
+        impl<T: #private::Real> #affine_header for #name<T> {
             const DRIFTLESS: bool = true;
             #affine
         }
@@ -67,7 +72,7 @@ pub(super) fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
         let lengths = vec![1usize; nb];
         let brackets = stubs(Trait::LieBrackets);
         out.extend(quote! {
-            impl<T: #private::Real> #private::LieBrackets<#nx, #nu, #nb> for #name<T> {
+            impl<T: #private::Real> #brackets_header for #name<T> {
                 const BRACKETS: [&'static str; #nb] = [#(#names),*];
                 const LENGTHS: [usize; #nb] = [#(#lengths),*];
                 #brackets

@@ -128,8 +128,9 @@ impl Mechanical<'_> {
 
     /// `impl<T: Real> header for Name<T>` with the functions of `owner` that `functions` has, in the trait's order,
     /// each signature from the table.
-    pub(crate) fn implementation(&self, header: TokenStream, owner: Trait, functions: &[Function]) -> TokenStream {
+    pub(crate) fn implementation(&self, owner: Trait, functions: &[Function]) -> TokenStream {
         let Mechanical { private, name, .. } = self;
+        let header = owner.header(private, self.dims, false);
         let items = Generated::of(owner).filter_map(|f| {
             let emitted = functions.iter().find(|e| e.function == f)?;
             let signature = signature(f, private, self.dims, false, true);
@@ -156,9 +157,9 @@ impl Mechanical<'_> {
     fn lagrangian_impl(&self, items: TokenStream) -> TokenStream {
         let Mechanical { private, name, coordinates, .. } = self;
         let n = self.dims.n;
-        let trait_name = if self.time_varying { quote!(TimeVaryingLagrangian) } else { quote!(Lagrangian) };
+        let header = Trait::Lagrangian.header(private, self.dims, self.time_varying);
         quote! {
-            impl<T: #private::Real> #private::#trait_name<#n> for #name<T> {
+            impl<T: #private::Real> #header for #name<T> {
                 type Scalar = T;
                 const COORDINATES: [&'static str; #n] = [#(#coordinates),*];
                 #items

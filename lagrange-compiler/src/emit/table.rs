@@ -41,6 +41,37 @@ pub(crate) enum Trait {
     LieBrackets,
 }
 
+impl Trait {
+    /// The trait's path with its sizes, `path::Actuated<N, NX, NU>` and so on, as every implementation and every
+    /// call through `<Self as …>` names it; `time_varying` picks `TimeVaryingLagrangian` for the Lagrangian trait.
+    pub(crate) fn header(self, private: &TokenStream, dims: Dims, time_varying: bool) -> TokenStream {
+        let size = |d: Dim| dims.size(d);
+        let (n, nx, nu) = (size(Dim::N), size(Dim::Nx), size(Dim::Nu));
+        match self {
+            Trait::Lagrangian if time_varying => quote!(#private::TimeVaryingLagrangian<#n>),
+            Trait::Lagrangian => quote!(#private::Lagrangian<#n>),
+            Trait::Actuated => quote!(#private::Actuated<#n, #nx, #nu>),
+            Trait::Linearize => quote!(#private::Linearize<#n, #nx, #nu>),
+            Trait::Hamiltonian => quote!(#private::Hamiltonian<#n, #nx, #nu>),
+            Trait::VariationalDerivatives => quote!(#private::VariationalDerivatives<#n, #nx, #nu>),
+            Trait::Constrained => {
+                let k = size(Dim::K);
+                quote!(#private::Constrained<#n, #nx, #nu, #k>)
+            }
+            Trait::Contact => {
+                let c = size(Dim::C);
+                quote!(#private::Contact<T, #n, #c>)
+            }
+            Trait::ControlSystem => quote!(#private::ControlSystem<#nx, #nu>),
+            Trait::ControlAffine => quote!(#private::ControlAffine<#nx, #nu>),
+            Trait::LieBrackets => {
+                let nb = size(Dim::Nb);
+                quote!(#private::LieBrackets<#nx, #nu, #nb>)
+            }
+        }
+    }
+}
+
 /// Where a generated function's body comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Body {

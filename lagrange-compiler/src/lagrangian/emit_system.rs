@@ -255,7 +255,7 @@ pub(super) fn emit_system(
     };
 
     let actuated = functions(&mut Generated::of(Trait::Actuated));
-    let mut tokens = implementation(quote!(#private::Actuated<#n, #nx, #nu>), actuated);
+    let mut tokens = implementation(Trait::Actuated.header(&private, dims, false), actuated);
     let explicit_momentum_rate = e.body(Generated::ExplicitMomentumRate).map(|body| {
         let value = Generated::ExplicitMomentumRate.shape().construct(&private, dims, &body.values);
         let mut statements = body.statements;
@@ -272,11 +272,11 @@ pub(super) fn emit_system(
                 .map(|c| (*c).to_owned())
                 .chain(coordinates.iter().map(|c| format!("p_{c}")))
                 .collect();
-            tokens.extend(implementation(quote!(#private::Linearize<#n, #nx, #nu>), linearize));
+            tokens.extend(implementation(Trait::Linearize.header(&private, dims, false), linearize));
             let mut items = quote!(const CANONICAL_STATES: [&'static str; #nx] = [#(#canonical_states),*];);
             items.extend(hamiltonian);
-            tokens.extend(implementation(quote!(#private::Hamiltonian<#n, #nx, #nu>), items));
-            tokens.extend(implementation(quote!(#private::VariationalDerivatives<#n, #nx, #nu>), variational));
+            tokens.extend(implementation(Trait::Hamiltonian.header(&private, dims, false), items));
+            tokens.extend(implementation(Trait::VariationalDerivatives.header(&private, dims, false), variational));
         }
         Some(c) => {
             let holonomic = c.holonomic;
@@ -292,13 +292,13 @@ pub(super) fn emit_system(
                 const HOLONOMIC: usize = #holonomic;
             };
             items.extend(constrained);
-            tokens.extend(implementation(quote!(#private::Constrained<#n, #nx, #nu, #k>), items));
+            tokens.extend(implementation(Trait::Constrained.header(&private, dims, false), items));
         }
     }
 
     if system.contacts.is_some() {
         let contact = functions(&mut Generated::of(Trait::Contact));
-        tokens.extend(implementation(quote!(#private::Contact<T, #n, #c>), contact));
+        tokens.extend(implementation(Trait::Contact.header(&private, dims, false), contact));
     }
 
     let first_order = !system.is_classic();

@@ -83,12 +83,20 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
     let constants = mechanical.constants(TokenStream::new());
     let inherent = mechanical.inherent(TokenStream::new());
     let lagrangian = mechanical.lagrangian_stub();
+    let header = |owner: Trait| owner.header(&private, dims, false);
+    let (constrained_header, linearize_header, hamiltonian_header, variational_header, actuated_header) = (
+        header(Trait::Constrained),
+        header(Trait::Linearize),
+        header(Trait::Hamiltonian),
+        header(Trait::VariationalDerivatives),
+        header(Trait::Actuated),
+    );
     let analysis = if constraints > 0 {
         let k = constraints;
         let texts = vec![String::new(); k];
         let functions = stubs(&mut Generated::of(Trait::Constrained));
         quote! {
-            impl<T: #private::Real> #private::Constrained<#n, #nx, #nu, #k> for #name<T> {
+            impl<T: #private::Real> #constrained_header for #name<T> {
                 const CONSTRAINTS: [&'static str; #k] = [#(#texts),*];
                 const HOLONOMIC: usize = 0;
                 #functions
@@ -101,14 +109,14 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
             stubs(&mut Generated::of(Trait::VariationalDerivatives)),
         );
         quote! {
-            impl<T: #private::Real> #private::Linearize<#n, #nx, #nu> for #name<T> {
+            impl<T: #private::Real> #linearize_header for #name<T> {
                 #linearize
             }
-            impl<T: #private::Real> #private::Hamiltonian<#n, #nx, #nu> for #name<T> {
+            impl<T: #private::Real> #hamiltonian_header for #name<T> {
                 const CANONICAL_STATES: [&'static str; #nx] = [#(#states),*];
                 #hamiltonian
             }
-            impl<T: #private::Real> #private::VariationalDerivatives<#n, #nx, #nu> for #name<T> {
+            impl<T: #private::Real> #variational_header for #name<T> {
                 #variational
             }
         }
@@ -116,7 +124,8 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
     let actuated = stubs(&mut Generated::of(Trait::Actuated));
     let contact = (contacts > 0).then(|| {
         let functions = stubs(&mut Generated::of(Trait::Contact));
-        quote!(impl<T: #private::Real> #private::Contact<T, #n, #contacts> for #name<T> { #functions })
+        let header = Trait::Contact.header(&private, dims, false);
+        quote!(impl<T: #private::Real> #header for #name<T> { #functions })
     });
     let first_order = mechanical.first_order(None);
     let outputs = stub_outputs(model, krate, n);
@@ -126,7 +135,7 @@ fn stub_traits(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream 
         #outputs
         #lagrangian
         #first_order
-        impl<T: #private::Real> #private::Actuated<#n, #nx, #nu> for #name<T> {
+        impl<T: #private::Real> #actuated_header for #name<T> {
             #actuated
         }
         #analysis

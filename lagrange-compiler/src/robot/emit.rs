@@ -111,7 +111,6 @@ pub(crate) fn emit(
         functions.extend(bodies(program, &shared, &loads, &names, dims, &[(*f, outputs.clone())], &prefix));
     }
     let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
-    let nx = 2 * n;
     let q = arg("q");
     let frame = Ident::new("frame", proc_macro2::Span::mixed_site());
     let placements = frames.iter().enumerate().map(|(k, outputs)| {
@@ -224,10 +223,8 @@ pub(crate) fn emit(
     });
     let lagrangian = mechanical.lagrangian(&functions);
     let first_order = mechanical.classic_first_order();
-    let actuated = mechanical.implementation(quote!(#private::Actuated<#n, #nx, #n>), Trait::Actuated, &functions);
-    let linearize = inverse_jacobians
-        .is_some()
-        .then(|| mechanical.implementation(quote!(#private::Linearize<#n, #nx, #n>), Trait::Linearize, &functions));
+    let actuated = mechanical.implementation(Trait::Actuated, &functions);
+    let linearize = inverse_jacobians.is_some().then(|| mechanical.implementation(Trait::Linearize, &functions));
     quote! {
         #shell
 
