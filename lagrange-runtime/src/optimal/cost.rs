@@ -306,23 +306,23 @@ pub struct FramePlacement<F, const N: usize> {
 #[must_use]
 pub fn log3(r: &Matrix3<f64>) -> Vector3<f64> {
     let cos = ((r.trace() - 1.0) * 0.5).clamp(-1.0, 1.0);
-    let theta = cos.acos();
     let axis = Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]);
+    // The angle from both its sine and cosine: acos alone loses half the digits near 0 and π.
+    let theta = (axis.norm() * 0.5).atan2(cos);
     if theta < 1e-6 {
         // sin θ / θ → 1: e ≈ ½ vee(R − Rᵀ).
         return axis * 0.5;
     }
-    if theta > std::f64::consts::PI - 1e-4 {
-        // Near π the antisymmetric part vanishes; the axis is the dominant column of R + I.
-        let s = r + Matrix3::identity();
-        let (mut best, mut norm) = (0, 0.0);
-        for j in 0..3 {
-            let c = s.column(j).norm();
-            if c > norm {
-                (best, norm) = (j, c);
-            }
-        }
-        let mut n: Vector3<f64> = s.column(best) / norm;
+    if theta > std::f64::consts::PI - 1e-3 {
+        // Near π the antisymmetric part vanishes; the axis comes from the symmetric part,
+        // (R + Rᵀ)/2 − cos θ I = (1 − cos θ) n nᵀ, through its largest diagonal entry, with the sign of the
+        // antisymmetric part.
+        let b = (r + r.transpose()) * 0.5 - Matrix3::identity() * cos;
+        let scale = 1.0 - cos;
+        let i = (0..3).fold(0, |best, j| if b[(j, j)] > b[(best, best)] { j } else { best });
+        let ni = (b[(i, i)] / scale).max(0.0).sqrt();
+        let mut n = Vector3::new(b[(0, i)], b[(1, i)], b[(2, i)]) / (scale * ni);
+        n[i] = ni;
         if n.dot(&axis) < 0.0 {
             n = -n;
         }
