@@ -10,8 +10,7 @@
 use lagrange::lagrangian;
 use lagrange::nalgebra::{Vector1, Vector4};
 use lagrange::optimal::{
-    ControlResidual, CostSum, Mechanical, Mpc, Options, Problem, ResidualCost, SemiImplicitEuler, Solver,
-    StateResidual,
+    ControlResidual, CostSum, Mechanical, Mpc, Options, Problem, ResidualCost, SemiImplicitEuler, Solver, StateResidual,
 };
 
 lagrangian! {
@@ -55,7 +54,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for (k, (x, solve)) in record.states.iter().zip(&record.solves).enumerate().step_by(10) {
         println!(
             "  {:6.2}  {:8.4}  {:10.5}  {:7.3}  {:6}  {:10.3}",
-            record.times[k], x[0], x[1], solve.u[0], solve.iterations, solve.time.as_secs_f64() * 1e3
+            record.times[k],
+            x[0],
+            x[1],
+            solve.u[0],
+            solve.iterations,
+            solve.time.as_secs_f64() * 1e3
         );
     }
     let mut times: Vec<f64> = record.solves.iter().map(|s| s.time.as_secs_f64() * 1e3).collect();
@@ -82,12 +86,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         std::fs::create_dir_all(dir)?;
         let mut state = Chart::new("Cart-pole under MPC, pushed at t = 1 s", "t (s)", "x (m), theta (rad)")
             .with_legend(LegendPosition::UpperRight);
-        state.line("cart x", record.times.iter().zip(&record.states).map(|(t, x)| [*t, x[0]]).collect(), LineStyle::solid(palette(0), 2.0));
-        state.line("pole theta", record.times.iter().zip(&record.states).map(|(t, x)| [*t, x[1]]).collect(), LineStyle::solid(palette(1), 2.0));
+        state.line(
+            "cart x",
+            record.times.iter().zip(&record.states).map(|(t, x)| [*t, x[0]]).collect(),
+            LineStyle::solid(palette(0), 2.0),
+        );
+        state.line(
+            "pole theta",
+            record.times.iter().zip(&record.states).map(|(t, x)| [*t, x[1]]).collect(),
+            LineStyle::solid(palette(1), 2.0),
+        );
         let mut input = Chart::new("Force (bounded to ±5 N) and solve time", "t (s)", "f (N), solve time (ms)")
             .with_legend(LegendPosition::UpperRight);
-        input.line("f", record.times.iter().zip(&record.inputs).map(|(t, u)| [*t, u[0]]).collect(), LineStyle::solid(palette(2), 2.0));
-        input.line("solve time", record.times.iter().zip(&record.solves).map(|(t, s)| [*t, s.time.as_secs_f64() * 1e3]).collect(), LineStyle::dashed(palette(3), 1.5));
+        input.line(
+            "f",
+            record.times.iter().zip(&record.inputs).map(|(t, u)| [*t, u[0]]).collect(),
+            LineStyle::solid(palette(2), 2.0),
+        );
+        input.line(
+            "solve time",
+            record.times.iter().zip(&record.solves).map(|(t, s)| [*t, s.time.as_secs_f64() * 1e3]).collect(),
+            LineStyle::dashed(palette(3), 1.5),
+        );
         let path = dir.join("ocp_cart_pole_mpc.png");
         save_panels(&[state, input], &path, (1600, 650))?;
         println!("\n  {}", path.display());

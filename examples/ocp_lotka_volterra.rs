@@ -42,12 +42,16 @@ impl HamiltonianDerivatives<2, 1> for Fishing {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let x0 = Vector2::new(0.5, 0.7);
-    let shooting = Pontryagin { intervals: 60, substeps: 40, max_iterations: 40, tolerance: 1e-9, ..Pontryagin::default() };
+    let shooting =
+        Pontryagin { intervals: 60, substeps: 40, max_iterations: 40, tolerance: 1e-9, ..Pontryagin::default() };
     let mut nodes = vec![(x0, Vector2::zeros()); shooting.intervals];
     let mut last = None;
     for epsilon in [1e-1, 3e-2, 1e-2, 3e-3, 1e-3] {
         let solution = shooting.solve(&Fishing { epsilon }, &x0, 12.0, &nodes)?;
-        println!("ε = {epsilon:.0e}: objective {:.6} ({} Newton iterations, residual {:.1e})", solution.cost, solution.iterations, solution.residual);
+        println!(
+            "ε = {epsilon:.0e}: objective {:.6} ({} Newton iterations, residual {:.1e})",
+            solution.cost, solution.iterations, solution.residual
+        );
         nodes.clone_from(&solution.nodes);
         last = Some(solution);
     }
@@ -56,7 +60,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // Where the harvesting switches between its regimes.
     let mut regime = "";
     for (t, w) in solution.times.iter().zip(&solution.inputs) {
-        let now = if w[0] <= 1e-9 { "w = 0" } else if w[0] >= 1.0 - 1e-9 { "w = 1" } else { "singular" };
+        let now = if w[0] <= 1e-9 {
+            "w = 0"
+        } else if w[0] >= 1.0 - 1e-9 {
+            "w = 1"
+        } else {
+            "singular"
+        };
         if now != regime {
             println!("  t = {t:6.3}: {now}");
             regime = now;
@@ -70,10 +80,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         std::fs::create_dir_all(dir)?;
         let mut populations = Chart::new("Lotka-Volterra fishing: populations", "t", "population")
             .with_legend(LegendPosition::UpperRight);
-        populations.line("prey x0", solution.times.iter().zip(&solution.states).map(|(t, x)| [*t, x[0]]).collect(), LineStyle::solid(palette(0), 2.0));
-        populations.line("predators x1", solution.times.iter().zip(&solution.states).map(|(t, x)| [*t, x[1]]).collect(), LineStyle::solid(palette(1), 2.0));
-        let mut control = Chart::new("Harvesting w and switching function", "t", "w, σ").with_legend(LegendPosition::UpperRight);
-        control.line("w", solution.times.iter().zip(&solution.inputs).map(|(t, w)| [*t, w[0]]).collect(), LineStyle::solid(palette(2), 2.0));
+        populations.line(
+            "prey x0",
+            solution.times.iter().zip(&solution.states).map(|(t, x)| [*t, x[0]]).collect(),
+            LineStyle::solid(palette(0), 2.0),
+        );
+        populations.line(
+            "predators x1",
+            solution.times.iter().zip(&solution.states).map(|(t, x)| [*t, x[1]]).collect(),
+            LineStyle::solid(palette(1), 2.0),
+        );
+        let mut control =
+            Chart::new("Harvesting w and switching function", "t", "w, σ").with_legend(LegendPosition::UpperRight);
+        control.line(
+            "w",
+            solution.times.iter().zip(&solution.inputs).map(|(t, w)| [*t, w[0]]).collect(),
+            LineStyle::solid(palette(2), 2.0),
+        );
         let sigma: Vec<[f64; 2]> = solution
             .times
             .iter()

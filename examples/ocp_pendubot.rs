@@ -59,6 +59,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .with("xGoal", 1e-5, PendulumGoal);
     let terminal = CostSum::new().with("xGoal", 100.0, PendulumGoal);
     let model = SemiImplicitEuler::new(Mechanical::new(Pendubot::new()), dt);
+    // Crocoddyl's example starts at 3.14, not at π.
+    #[allow(clippy::approx_constant)]
     let problem = Problem::new(model, running, terminal, Vector4::new(3.14, 0.0, 0.0, 0.0), horizon);
     let solution = Solver::fddp().solve(&problem, &Guess::zero(horizon))?;
 
@@ -77,8 +79,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         solution.time.as_secs_f64() * 1e3,
         solution.time.as_secs_f64() * 1e3 / solution.iterations as f64
     );
-    println!("final state q = ({:.4}, {:.4}), v = ({:.4}, {:.4}); |u| ≤ {:.3} N m", end[0], end[1], end[2], end[3],
-        solution.us.iter().map(|u| u[0].abs()).fold(0.0, f64::max));
+    println!(
+        "final state q = ({:.4}, {:.4}), v = ({:.4}, {:.4}); |u| ≤ {:.3} N m",
+        end[0],
+        end[1],
+        end[2],
+        end[3],
+        solution.us.iter().map(|u| u[0].abs()).fold(0.0, f64::max)
+    );
 
     #[cfg(feature = "plot")]
     {
@@ -88,12 +96,34 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let time = |k: usize| k as f64 * dt;
         let mut motion = Chart::new("Pendubot swing-up (FDDP)", "t (s)", "angle (rad), torque (N m)")
             .with_legend(LegendPosition::UpperRight);
-        motion.line("q1 (shoulder)", solution.xs.iter().enumerate().map(|(k, x)| [time(k), x[0]]).collect(), LineStyle::solid(palette(0), 2.0));
-        motion.line("q2 (elbow)", solution.xs.iter().enumerate().map(|(k, x)| [time(k), x[1]]).collect(), LineStyle::solid(palette(1), 2.0));
-        motion.line("u (shoulder torque)", solution.us.iter().enumerate().map(|(k, u)| [time(k), u[0]]).collect(), LineStyle::solid(palette(2), 2.0));
-        let mut convergence = Chart::new("Convergence", "iteration", "cost, stopping value").with_log_y().with_legend(LegendPosition::UpperRight);
-        convergence.line("cost", solution.log.iter().map(|r| [r.iteration as f64, r.cost]).collect(), LineStyle::solid(palette(0), 2.0));
-        convergence.line("|d1 + d2/2|", solution.log.iter().map(|r| [r.iteration as f64, r.stop.max(1e-16)]).collect(), LineStyle::solid(palette(3), 2.0));
+        motion.line(
+            "q1 (shoulder)",
+            solution.xs.iter().enumerate().map(|(k, x)| [time(k), x[0]]).collect(),
+            LineStyle::solid(palette(0), 2.0),
+        );
+        motion.line(
+            "q2 (elbow)",
+            solution.xs.iter().enumerate().map(|(k, x)| [time(k), x[1]]).collect(),
+            LineStyle::solid(palette(1), 2.0),
+        );
+        motion.line(
+            "u (shoulder torque)",
+            solution.us.iter().enumerate().map(|(k, u)| [time(k), u[0]]).collect(),
+            LineStyle::solid(palette(2), 2.0),
+        );
+        let mut convergence = Chart::new("Convergence", "iteration", "cost, stopping value")
+            .with_log_y()
+            .with_legend(LegendPosition::UpperRight);
+        convergence.line(
+            "cost",
+            solution.log.iter().map(|r| [r.iteration as f64, r.cost]).collect(),
+            LineStyle::solid(palette(0), 2.0),
+        );
+        convergence.line(
+            "|d1 + d2/2|",
+            solution.log.iter().map(|r| [r.iteration as f64, r.stop.max(1e-16)]).collect(),
+            LineStyle::solid(palette(3), 2.0),
+        );
         let path = dir.join("ocp_pendubot.png");
         save_panels(&[motion, convergence], &path, (1600, 650))?;
         println!("\n  {}", path.display());

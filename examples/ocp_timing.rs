@@ -128,6 +128,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .with("xGoal", dt * (1e-5 / dt), PendulumGoal);
         let terminal = CostSum::new().with("xGoal", 100.0, PendulumGoal);
         let model = SemiImplicitEuler::new(Mechanical::new(Pendubot::new()), dt);
+        // Crocoddyl's example starts at 3.14, not at π.
+        #[allow(clippy::approx_constant)]
         let problem = Problem::new(model, running, terminal, Vector4::new(3.14, 0.0, 0.0, 0.0), horizon);
         time("pendubot", &Solver::fddp(), &problem, &Guess::zero(horizon), repeats)?;
     }
@@ -155,7 +157,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let frame = Panda::<f64>::FRAMES.iter().position(|f| *f == "panda_hand_tcp").ok_or("no hand frame")?;
         let arm = Panda::new();
         let reach = move || {
-            let arm = arm.clone();
             ResidualCost::unit(FrameTranslation {
                 frame: move |q: &SVector<f64, 7>| {
                     let p = arm.frame_placement(frame, q).map_or(Vector3::zeros(), |(_, p)| p);

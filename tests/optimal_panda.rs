@@ -69,11 +69,11 @@ fn panda_reach_matches_crocoddyl() {
     let weight = |name: &str| weights[name].as_f64().expect("a weight");
     let arm = Panda::new();
     let reach = move || {
-        let arm = arm.clone();
         ResidualCost::unit(FrameTranslation {
             frame: move |q: &SVector<f64, 7>| {
                 let p = arm.frame_placement(frame, q).map_or(Vector3::zeros(), |(_, p)| p);
-                let j = arm.frame_jacobian(frame, q).map_or_else(Default::default, |j| j.fixed_rows::<3>(0).into_owned());
+                let j =
+                    arm.frame_jacobian(frame, q).map_or_else(Default::default, |j| j.fixed_rows::<3>(0).into_owned());
                 (p, j)
             },
             target,
@@ -83,10 +83,16 @@ fn panda_reach_matches_crocoddyl() {
     let running = CostSum::new()
         .with("translation", dt * weight("translation"), reach())
         .with("xReg", dt * weight("xReg"), regularise())
-        .with("uReg", dt * weight("uReg"), ResidualCost::unit(ControlResidual { reference: SVector::<f64, 7>::zeros() }));
-    let terminal = CostSum::new()
-        .with("translation", weight("terminal_translation"), reach())
-        .with("xReg", weight("terminal_xReg"), regularise());
+        .with(
+            "uReg",
+            dt * weight("uReg"),
+            ResidualCost::unit(ControlResidual { reference: SVector::<f64, 7>::zeros() }),
+        );
+    let terminal = CostSum::new().with("translation", weight("terminal_translation"), reach()).with(
+        "xReg",
+        weight("terminal_xReg"),
+        regularise(),
+    );
     let model = SemiImplicitEuler::new(PhaseSpace { model: FiniteDifferences::new(plant) }, dt);
     let problem = Problem::new(model, running, terminal, x0, horizon);
     let u_guess = SVector::<f64, 7>::from_column_slice(&floats(&definition["u_guess"]));

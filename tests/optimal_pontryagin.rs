@@ -178,7 +178,7 @@ impl Cost<2, 1> for FishingCost {
         d.lx = Vector2::new(2.0 * (x[0] - 1.0), 2.0 * (x[1] - 1.0)) * self.dt;
         d.lxx = lagrange::nalgebra::Matrix2::identity() * (2.0 * self.dt);
         // A tiny curvature in w keeps Quu positive definite where the dynamics' B vanishes.
-        d.luu = SVector::<f64, 1>::new(1e-8 * self.dt).into();
+        d.luu = SVector::<f64, 1>::new(1e-8 * self.dt);
         d
     }
 }

@@ -4,7 +4,7 @@
 //! differences; and the errors with their knots and values.
 
 use lagrange::DynamicsError;
-use lagrange::nalgebra::{Matrix2, Matrix3, SMatrix, SVector, Vector1, Vector2, Vector3, Vector4};
+use lagrange::nalgebra::{Matrix2, Matrix3, SMatrix, Vector1, Vector2, Vector3, Vector4};
 use lagrange::optimal::{
     Activation, BoxQpOptions, ControlResidual, Cost, CostDerivatives, CostSum, DiscreteModel, FramePlacement,
     FrameTranslation, Guess, OcpError, Problem, Residual, ResidualCost, Solver, StateResidual, StepJacobians, box_qp,
@@ -345,7 +345,7 @@ fn bad_input_is_an_error_with_its_knot_and_values() {
     let failing = Problem::new(Failing, Poisoned, Poisoned, Vector2::new(1.0, 0.0), 4);
     let short = Solver::fddp().solve(&failing, &Guess::zero(4));
     assert!(short.is_ok(), "knot 5 is beyond a horizon of 4: {short:?}");
-    let failing = Problem { horizon: horizon, ..failing };
+    let failing = Problem { horizon, ..failing };
     let error = Solver::fddp().solve(&failing, &Guess::zero(horizon)).unwrap_err();
     assert!(matches!(error, OcpError::Dynamics { knot: 5, .. }), "{error:?}");
     let error = failing.rollout(&vec![Vector1::zeros(); horizon]).unwrap_err();

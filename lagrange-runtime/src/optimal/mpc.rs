@@ -40,8 +40,11 @@ pub struct Mpc<M, C, CT, const NX: usize, const NU: usize> {
     pub problem: Problem<M, C, CT, NX, NU>,
     /// The solver and its per-sample budget.
     pub solver: Solver,
-    previous: Option<(Vec<SVector<f64, NX>>, Vec<SVector<f64, NU>>)>,
+    previous: Option<Trajectory<NX, NU>>,
 }
+
+/// States and controls of one horizon.
+type Trajectory<const NX: usize, const NU: usize> = (Vec<SVector<f64, NX>>, Vec<SVector<f64, NU>>);
 
 /// The record of a closed loop: the states at the samples, the controls applied, and each solve.
 #[derive(Clone, Debug, PartialEq)]

@@ -127,7 +127,7 @@ where
     type Scalar = T;
 
     fn step(&self, k: usize, x: &SVector<T, NX>, u: &SVector<T, NU>) -> Result<SVector<T, NX>, DynamicsError> {
-        const { assert!(NX % 2 == 0, "a mechanical state is (q, v)") };
+        const { assert!(NX.is_multiple_of(2), "a mechanical state is (q, v)") };
         let n = NX / 2;
         let f = self.model.derivative(knot_time(self.start, self.dt, k), x, u)?;
         let mut next = *x;
@@ -144,7 +144,7 @@ where
         x: &SVector<T, NX>,
         u: &SVector<T, NU>,
     ) -> Result<StepJacobians<T, NX, NU>, DynamicsError> {
-        const { assert!(NX % 2 == 0, "a mechanical state is (q, v)") };
+        const { assert!(NX.is_multiple_of(2), "a mechanical state is (q, v)") };
         let n = NX / 2;
         let h = self.dt;
         let d = self.model.derivatives(knot_time(self.start, h, k), x, u)?;
