@@ -290,8 +290,12 @@ pub type FramePose<const N: usize> = (Matrix3<f64>, Vector3<f64>, SMatrix<f64, 6
 /// r = (p − p*, log(R*ᵀ R)) ∈ ℝ⁶: a frame's placement towards a target pose (R*, p*), for x = (q, v).
 ///
 /// The rotation error is the rotation vector e of R*ᵀ R. Its Jacobian: a world angular velocity ω moves R by
-/// Ṙ = [ω]× R, that is, in the frame, by Rᵀω, so ė = J_r⁻¹(e) Rᵀ ω with the inverse right Jacobian of SO(3)
-/// J_r⁻¹(e) = I + ½[e]× + (1/θ² − (1 + cos θ)/(2θ sin θ)) [e]×², θ = |e|.
+/// Ṙ = ω^ R (ω^ the cross-product matrix), that is, in the frame, by Rᵀω, so ė = J_r⁻¹(e) Rᵀ ω with the inverse
+/// right Jacobian of SO(3)
+///
+/// ```text
+/// J_r⁻¹(e) = I + ½ e^ + (1/θ² − (1 + cos θ)/(2θ sin θ)) (e^)²,   θ = |e|.
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FramePlacement<F, const N: usize> {
     /// q ↦ (R(q), p(q), world-aligned Jacobian).

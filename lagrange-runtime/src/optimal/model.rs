@@ -19,7 +19,8 @@ pub struct Derivatives<T: Real, const NX: usize, const NU: usize> {
     pub b: SMatrix<T, NX, NU>,
 }
 
-/// A continuous-time model ẋ = f(t, x, u) with its Jacobians: what the discretisations of [`super::step`] consume.
+/// A continuous-time model ẋ = f(t, x, u) with its Jacobians: what the discretisations consume
+/// ([`ExplicitEuler`](super::ExplicitEuler), [`SemiImplicitEuler`](super::SemiImplicitEuler), [`Rk4`](super::Rk4)).
 ///
 /// The adapters [`Mechanical`] (a `lagrangian!` system, or any [`Linearize`]), [`Kinematic`] (a
 /// `control_system!`, any [`ControlSystem`]) and [`FiniteDifferences`] (any [`FirstOrderSystem`]) implement it.
@@ -52,7 +53,7 @@ pub trait ContinuousModel<const NX: usize, const NU: usize> {
 
 /// A [`ContinuousModel`] in mechanical phase-space form: x = (q, v) with `NX` = 2N, and f = (v, a(t, q, v, u)).
 ///
-/// The semi-implicit Euler step ([`SemiImplicitEuler`](super::step::SemiImplicitEuler)) needs this structure:
+/// The semi-implicit Euler step ([`SemiImplicitEuler`](super::SemiImplicitEuler)) needs this structure:
 /// it uses the lower half of f as the acceleration and the upper half of x as the velocity. Implementing this
 /// marker states that the upper half of f is the velocity, which [`Mechanical`] guarantees and [`PhaseSpace`]
 /// asserts for any other model.
