@@ -3,17 +3,17 @@
 //! problem is the one of tests/optimal_crocoddyl.rs and tests/optimal_panda.rs; the figure is the median over 20
 //! solves of (solve time / iterations), as the script measures Crocoddyl's.
 //!
-//! The Panda's dynamics Jacobians are central differences of `robot!`'s forward dynamics (29 evaluations per knot)
-//! until `robot!` implements `Linearize`; its Crocoddyl side uses Pinocchio's analytic ABA derivatives.
+//! The Panda's dynamics Jacobians are the ones `robot!` generates with `derivatives: true`; its Crocoddyl side uses
+//! Pinocchio's analytic ABA derivatives. Both leave out the joints' damping (`damping: false` here).
 
 use std::time::Instant;
 
 use lagrange::nalgebra::{SMatrix, SVector, Vector1, Vector3, Vector4};
 use lagrange::optimal::{
-    ControlResidual, Cost, CostDerivatives, CostSum, DiscreteModel, FiniteDifferences, FrameTranslation, Guess,
-    Mechanical, Options, PhaseSpace, Problem, ResidualCost, SemiImplicitEuler, Solver, StateResidual,
+    ControlResidual, Cost, CostDerivatives, CostSum, DiscreteModel, FrameTranslation, Guess, Mechanical, Options,
+    Problem, ResidualCost, SemiImplicitEuler, Solver, StateResidual,
 };
-use lagrange::{DynamicsError, FirstOrderSystem, Lagrangian, lagrangian, robot};
+use lagrange::{Lagrangian, lagrangian, robot};
 
 lagrangian! {
     /// example-robot-data's double pendulum (URDF values), the shoulder actuated.
@@ -51,8 +51,8 @@ lagrangian! {
 }
 
 robot! {
-    /// The Franka Emika Panda.
-    pub struct Panda { urdf: "robots/panda/panda.urdf" }
+    /// The Franka Emika Panda without the joints' damping, as Pinocchio's ABA, with the derivatives of its dynamics.
+    pub struct Panda { urdf: "robots/panda/panda.urdf", derivatives: true, damping: false }
 }
 
 /// Crocoddyl's `CostModelDoublePendulum` with its exact Hessian.
@@ -72,18 +72,6 @@ impl Cost<4, 1> for PendulumGoal {
 }
 
 /// The Panda as Pinocchio's ABA sees it, without the URDF's joint damping.
-struct Undamped(Panda<f64>);
-
-impl FirstOrderSystem<14, 7> for Undamped {
-    type Scalar = f64;
-    const STATES: [&'static str; 14] = Panda::<f64>::STATES;
-    const INPUTS: [&'static str; 7] = Panda::<f64>::COORDINATES;
-    fn rhs(&self, t: f64, x: &SVector<f64, 14>, u: &SVector<f64, 7>) -> Result<SVector<f64, 14>, DynamicsError> {
-        let damping = SVector::<f64, 7>::from(Panda::<f64>::DAMPING);
-        self.0.rhs(t, x, &(u + damping.component_mul(&x.fixed_rows::<7>(7).into_owned())))
-    }
-}
-
 /// The median over `repeats` solves of (solve time / iterations), the cost and the iterations.
 fn time<M, C, CT, const NX: usize, const NU: usize>(
     name: &str,
@@ -175,7 +163,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ResidualCost::unit(ControlResidual { reference: SVector::<f64, 7>::zeros() }),
         );
         let terminal = CostSum::new().with("translation", 1e3, reach()).with("xReg", 1e-2, regularise());
-        let model = SemiImplicitEuler::new(PhaseSpace { model: FiniteDifferences::new(Undamped(Panda::new())) }, dt);
+        let model = SemiImplicitEuler::new(Mechanical::new(Panda::new()), dt);
         let problem = Problem::new(model, running, terminal, x0, horizon);
         let guess = Guess::trajectory(vec![x0; horizon + 1], vec![Panda::new().gravity(&q0); horizon]);
         time("panda", &Solver::fddp(), &problem, &guess, repeats)?;

@@ -32,12 +32,24 @@ pub(crate) struct Checked {
     pub(crate) derivatives: bool,
 }
 
+/// `true` or `false`, or the error that says what the section means.
+fn flag(expr: &Expr, cx: &Ctxt, what: &str) -> Option<bool> {
+    match expr {
+        Expr::Lit(ExprLit { lit: Lit::Bool(b), .. }) => Some(b.value),
+        other => {
+            cx.error_spanned_by(other, what);
+            None
+        }
+    }
+}
+
 /// The meaning of the sections: the file's path or the tree written out, and the gravity vector.
 #[derive(Default)]
 struct Model {
     path: Option<(String, Span)>,
     gravity: Option<[f64; 3]>,
     derivatives: bool,
+    undamped: bool,
     links: Option<(Vec<tree::Link>, Span)>,
     joints: Option<(Vec<tree::Joint>, Span)>,
 }
@@ -70,14 +82,16 @@ impl<'a> Checker<'a, Section> for Model {
                      `gravity: [0.0, 0.0, -9.81]`",
                 ),
             },
-            Section::Derivatives => match &**expr {
-                Expr::Lit(ExprLit { lit: Lit::Bool(b), .. }) => self.derivatives = b.value,
-                other => ns.cx().error_spanned_by(
-                    other,
-                    "`derivatives` is `true` or `false`: `derivatives: true` generates the partial derivatives of \
-                     the dynamics (`Linearize`)",
-                ),
-            },
+            Section::Derivatives => {
+                let what = "`derivatives` is `true` or `false`: `derivatives: true` generates the partial derivatives \
+                            of the dynamics (`Linearize`)";
+                self.derivatives = flag(expr, ns.cx(), what).unwrap_or(false);
+            }
+            Section::Damping => {
+                let what = "`damping` is `true` or `false`: `damping: false` leaves out the file's joint damping, as \
+                            Pinocchio's algorithms do";
+                self.undamped = !flag(expr, ns.cx(), what).unwrap_or(true);
+            }
             Section::Links | Section::Joints => {}
         }
     }
@@ -142,6 +156,12 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
     if tree.dof() == 0 {
         cx.error(span, format!("{written}: the robot has no moving joint"));
         return None;
+    }
+    let mut tree = tree;
+    if model.undamped {
+        for joint in &mut tree.joints {
+            joint.damping = 0.0;
+        }
     }
     diagnostics::ignored_friction(&tree, &written, span, cx);
     let gravity = model.gravity.unwrap_or([0.0, 0.0, -9.81]);

@@ -17,12 +17,14 @@ pub(crate) enum Section {
     Joints,
     /// `derivatives: true`, the opt-in to the dynamics' partial derivatives (`Linearize`).
     Derivatives,
+    /// `damping: false`, the file's joint damping left out (as Pinocchio's algorithms leave it out).
+    Damping,
 }
 
 impl Vocabulary for Section {
     const MACRO: &'static str = "robot!";
     const ALL: &'static [Section] =
-        &[Section::Urdf, Section::Gravity, Section::Links, Section::Joints, Section::Derivatives];
+        &[Section::Urdf, Section::Gravity, Section::Links, Section::Joints, Section::Derivatives, Section::Damping];
     const BODY_EXAMPLE: &'static str = "urdf: \"robots/arm.urdf\"";
     const ITEM_EXAMPLE: &'static str = "`urdf: \"robots/arm.urdf\"`";
 
@@ -33,12 +35,13 @@ impl Vocabulary for Section {
             Section::Links => "links",
             Section::Joints => "joints",
             Section::Derivatives => "derivatives",
+            Section::Damping => "damping",
         }
     }
 
     fn value_kind(self) -> ValueKind {
         match self {
-            Section::Urdf | Section::Gravity | Section::Derivatives => ValueKind::Expr,
+            Section::Urdf | Section::Gravity | Section::Derivatives | Section::Damping => ValueKind::Expr,
             Section::Links | Section::Joints => ValueKind::Exprs,
         }
     }
@@ -58,6 +61,7 @@ impl Vocabulary for Section {
             Section::Links => "the links",
             Section::Joints => "the joints",
             Section::Derivatives => "the partial derivatives of the dynamics",
+            Section::Damping => "whether the joints' damping is kept",
         }
     }
 
@@ -71,6 +75,7 @@ impl Vocabulary for Section {
             Section::Gravity => "gravity: [0.0, 0.0, -9.81],",
             Section::Links => "links: [Link { name: base }, Link { name: upper, mass: 1.0, center: [0.0, 0.0, 0.1] }],",
             Section::Derivatives => "derivatives: true,",
+            Section::Damping => "damping: false,",
             Section::Joints => {
                 "joints: [Joint { name: shoulder, kind: revolute, parent: base, child: upper, axis: [0.0, 0.0, 1.0] }],"
             }
