@@ -22,6 +22,7 @@
 //! | `hybrid/` | hybrid automata: modes, guards, reset maps, impacts from the mass matrix, Zeno detection | [`hybrid`] |
 //! | `analysis/` | phase portraits, time series and divergence (`phase/`, one file a topic), discretisation and LQR (`lqr.rs`) | [`phase`], [`linearize`] |
 //! | `plot/` | pictures of the analysis (feature `plot`) | `plot` |
+//! | `view/` | animations of trajectories as an HTML viewer and PNG frames (feature `view`) | `view` |
 //! | `control/` | kinematic control systems and differential games, which `control_system!` implements | [`kinematic`], [`game`] |
 //!
 //! Every file starts with a line saying what it holds, and each room's `mod.rs` states the invariants of its
@@ -43,6 +44,8 @@ pub mod linalg;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod scalar;
+#[cfg(feature = "view")]
+pub mod view;
 
 pub use analysis::phase;
 pub use control::{game, kinematic};

@@ -1,0 +1,301 @@
+//! The software rasteriser: a scene's frame drawn into an RGB image without a browser, written as PNG, and a span of
+//! frames as an animated PNG (APNG), both with the `png` crate.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::Path;
+
+use super::ViewError;
+use super::camera::Camera;
+use super::draw::{BACKGROUND, Paint, draw_list};
+use super::scene::{Rgb, Scene};
+
+/// The largest side of a picture, in pixels.
+pub const MAX_SIDE: u32 = 8192;
+
+/// How a still or an animation is drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderOptions {
+    /// The picture's width in pixels.
+    pub width: u32,
+    /// The picture's height in pixels.
+    pub height: u32,
+    /// The camera; `None` fits one to the scene ([`Camera::fit`]).
+    pub camera: Option<Camera>,
+    /// Samples per pixel along each side (1 for none, 2 draws at twice the size and averages 2 × 2 blocks), which
+    /// smooths the edges.
+    pub supersampling: u32,
+}
+
+impl Default for RenderOptions {
+    /// 800 × 600 pixels, a fitted camera, 2 × 2 samples per pixel.
+    fn default() -> Self {
+        RenderOptions { width: 800, height: 600, camera: None, supersampling: 2 }
+    }
+}
+
+/// An RGB picture, 8 bits per channel, row by row from the top.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Three bytes per pixel, rows from the top, pixels from the left.
+    pub rgb: Vec<u8>,
+}
+
+impl Image {
+    fn new(width: u32, height: u32, fill: Rgb) -> Image {
+        let rgb = [fill.0, fill.1, fill.2].repeat(width as usize * height as usize);
+        Image { width, height, rgb }
+    }
+
+    /// The colour of the pixel in column `x` and row `y`; `None` outside the picture.
+    #[must_use]
+    pub fn pixel(&self, x: u32, y: u32) -> Option<Rgb> {
+        if x >= self.width || y >= self.height {
+            return None;
+        }
+        let i = 3 * (y as usize * self.width as usize + x as usize);
+        Some(Rgb(self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]))
+    }
+
+    fn set(&mut self, x: usize, y: usize, c: Rgb) {
+        let i = 3 * (y * self.width as usize + x);
+        self.rgb[i..i + 3].copy_from_slice(&[c.0, c.1, c.2]);
+    }
+
+    /// Writes the picture as a PNG file.
+    ///
+    /// # Errors
+    /// [`ViewError::Io`] when the file cannot be created, [`ViewError::Encoding`] when the encoder fails.
+    pub fn write_png(&self, path: impl AsRef<Path>) -> Result<(), ViewError> {
+        let path = path.as_ref();
+        let mut writer = encoder(path, self.width, self.height, None)?;
+        let encoding = encoding_error(path);
+        writer.write_image_data(&self.rgb).map_err(encoding)?;
+        writer.finish().map_err(encoding_error(path))
+    }
+
+    /// The average of `factor` × `factor` blocks.
+    fn downsample(&self, factor: u32) -> Image {
+        let (w, h, f) = (self.width / factor, self.height / factor, factor as usize);
+        let mut out = Image::new(w, h, BACKGROUND);
+        for y in 0..h as usize {
+            for x in 0..w as usize {
+                let mut sum = [0u32; 3];
+                for dy in 0..f {
+                    for dx in 0..f {
+                        let i = 3 * ((y * f + dy) * self.width as usize + x * f + dx);
+                        for c in 0..3 {
+                            sum[c] += u32::from(self.rgb[i + c]);
+                        }
+                    }
+                }
+                let n = (f * f) as u32;
+                let avg = |s: u32| ((s + n / 2) / n) as u8;
+                out.set(x, y, Rgb(avg(sum[0]), avg(sum[1]), avg(sum[2])));
+            }
+        }
+        out
+    }
+}
+
+fn encoding_error(path: &Path) -> impl Fn(png::EncodingError) -> ViewError + '_ {
+    move |error| ViewError::Encoding { path: path.to_owned(), message: error.to_string() }
+}
+
+/// A PNG writer for an RGB picture, animated when `frames` is given (frame count, delay numerator and denominator).
+fn encoder(
+    path: &Path,
+    width: u32,
+    height: u32,
+    frames: Option<(u32, u16, u16)>,
+) -> Result<png::Writer<BufWriter<File>>, ViewError> {
+    let file = File::create(path).map_err(|source| ViewError::Io { path: path.to_owned(), source })?;
+    let mut encoder = png::Encoder::new(BufWriter::new(file), width, height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    let encoding = encoding_error(path);
+    if let Some((count, numerator, denominator)) = frames {
+        encoder.set_animated(count, 0).map_err(&encoding)?;
+        encoder.set_frame_delay(numerator, denominator).map_err(&encoding)?;
+    }
+    encoder.write_header().map_err(encoding)
+}
+
+fn check_options(options: &RenderOptions) -> Result<(), ViewError> {
+    let side = |s: u32| (1..=MAX_SIDE).contains(&s);
+    let ss = options.supersampling;
+    if !side(options.width)
+        || !side(options.height)
+        || !(1..=4).contains(&ss)
+        || !side(options.width * ss)
+        || !side(options.height * ss)
+    {
+        return Err(ViewError::ImageSize { width: options.width, height: options.height, supersampling: ss });
+    }
+    Ok(())
+}
+
+/// Draws the frame shown at time `t` (the last at or before it).
+///
+/// # Errors
+/// Whatever [`Scene::validate`] finds, and [`ViewError::ImageSize`] for a side of 0 or above [`MAX_SIDE`] or a
+/// supersampling outside 1 to 4.
+pub fn render(scene: &Scene, t: f64, options: &RenderOptions) -> Result<Image, ViewError> {
+    scene.validate()?;
+    check_options(options)?;
+    Ok(render_frame(scene, scene.frame_at(t), options))
+}
+
+/// Draws frame `frame` of a validated scene.
+fn render_frame(scene: &Scene, frame: usize, options: &RenderOptions) -> Image {
+    let (w, h) = (f64::from(options.width), f64::from(options.height));
+    let camera = options.camera.unwrap_or_else(|| Camera::fit(scene, w, h));
+    let ss = options.supersampling;
+    let mut image = Image::new(options.width * ss, options.height * ss, BACKGROUND);
+    let f = f64::from(ss);
+    // Drawing at ss times the size: every pixel coordinate and width scales with it.
+    let scale = |p: &[f64; 2]| [p[0] * f, p[1] * f];
+    for primitive in draw_list(scene, frame, &camera, w, h) {
+        match primitive.paint {
+            Paint::Polygon { points, fill, outline } => {
+                let points: Vec<_> = points.iter().map(scale).collect();
+                fill_polygon(&mut image, &points, fill);
+                if let Some(c) = outline {
+                    let mut closed = points.clone();
+                    closed.push(points[0]);
+                    stroke(&mut image, &closed, f, c);
+                }
+            }
+            Paint::Stroke { points, width, colour } => {
+                let points: Vec<_> = points.iter().map(scale).collect();
+                stroke(&mut image, &points, width * f, colour);
+            }
+            Paint::Disc { centre, radius, fill, outline } => {
+                let c = scale(&centre);
+                match outline {
+                    Some(o) => {
+                        fill_disc(&mut image, c, radius * f, o);
+                        fill_disc(&mut image, c, (radius - 1.0) * f, fill);
+                    }
+                    None => fill_disc(&mut image, c, radius * f, fill),
+                }
+            }
+        }
+    }
+    if ss > 1 { image.downsample(ss) } else { image }
+}
+
+/// Writes the frame shown at time `t` as a PNG file.
+///
+/// # Errors
+/// As [`render`], then [`ViewError::Io`] or [`ViewError::Encoding`]; nothing is written when the scene is invalid.
+pub fn write_png(scene: &Scene, t: f64, path: impl AsRef<Path>, options: &RenderOptions) -> Result<(), ViewError> {
+    render(scene, t, options)?.write_png(path)
+}
+
+/// Writes the whole scene as an animated PNG at `fps` frames per second of scene time, played once in real time
+/// (each picture shows the frame at or before its time, as the page does).
+///
+/// # Errors
+/// As [`render`]; [`ViewError::InvalidFrameRate`] for a rate that is not finite, positive and at most 1000, or
+/// one that would make more than 100 000 pictures; then [`ViewError::Io`] or [`ViewError::Encoding`].
+pub fn write_apng(scene: &Scene, path: impl AsRef<Path>, fps: f64, options: &RenderOptions) -> Result<(), ViewError> {
+    scene.validate()?;
+    check_options(options)?;
+    let (start, end) = (scene.times[0], scene.times[scene.times.len() - 1]);
+    let count = ((end - start) * fps).floor() + 1.0;
+    if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0 && count <= 1e5) {
+        return Err(ViewError::InvalidFrameRate { fps });
+    }
+    let count = count as u32;
+    let path = path.as_ref();
+    // The delay as a fraction of a second: 1000 / (1000 fps) rounded to whole milliseconds.
+    let delay_ms = (1000.0 / fps).round().clamp(1.0, f64::from(u16::MAX)) as u16;
+    let mut writer = encoder(path, options.width, options.height, Some((count, delay_ms, 1000)))?;
+    for k in 0..count {
+        let t = start + f64::from(k) / fps;
+        let image = render_frame(scene, scene.frame_at(t), options);
+        writer.write_image_data(&image.rgb).map_err(encoding_error(path))?;
+    }
+    writer.finish().map_err(encoding_error(path))
+}
+
+/// Fills a polygon by the even-odd rule, sampling at pixel centres.
+fn fill_polygon(image: &mut Image, points: &[[f64; 2]], colour: Rgb) {
+    let (w, h) = (image.width as usize, image.height as usize);
+    let ymin = points.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min).max(0.0);
+    let ymax = points.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max).min(h as f64);
+    if ymin.partial_cmp(&ymax) != Some(std::cmp::Ordering::Less) {
+        return;
+    }
+    let mut crossings = Vec::new();
+    for y in (ymin.floor() as usize)..(ymax.ceil() as usize).min(h) {
+        let yc = y as f64 + 0.5;
+        crossings.clear();
+        for k in 0..points.len() {
+            let (a, b) = (points[k], points[(k + 1) % points.len()]);
+            // Half-open in y, so a vertex on the scanline counts once.
+            if (a[1] <= yc) != (b[1] <= yc) {
+                crossings.push(a[0] + (yc - a[1]) * (b[0] - a[0]) / (b[1] - a[1]));
+            }
+        }
+        crossings.sort_by(f64::total_cmp);
+        for pair in crossings.chunks_exact(2) {
+            // Pixels whose centre x + 0.5 lies in [x₀, x₁).
+            let x0 = (pair[0] - 0.5).ceil().max(0.0);
+            let x1 = (pair[1] - 0.5).ceil().min(w as f64);
+            let mut x = x0;
+            while x < x1 {
+                image.set(x as usize, y, colour);
+                x += 1.0;
+            }
+        }
+    }
+}
+
+/// Fills the pixels whose centres lie within `radius` of `centre`.
+fn fill_disc(image: &mut Image, centre: [f64; 2], radius: f64, colour: Rgb) {
+    if radius.is_nan() || radius <= 0.0 {
+        return;
+    }
+    let (w, h) = (image.width as f64, image.height as f64);
+    let y0 = (centre[1] - radius - 0.5).ceil().max(0.0);
+    let y1 = (centre[1] + radius - 0.5).floor().min(h - 1.0);
+    let mut y = y0;
+    while y <= y1 {
+        let dy = y + 0.5 - centre[1];
+        let half = (radius * radius - dy * dy).max(0.0).sqrt();
+        let mut x = (centre[0] - half - 0.5).ceil().max(0.0);
+        let x1 = (centre[0] + half - 0.5).floor().min(w - 1.0);
+        while x <= x1 {
+            image.set(x as usize, y as usize, colour);
+            x += 1.0;
+        }
+        y += 1.0;
+    }
+}
+
+/// Strokes a polyline `width` pixels wide with round caps and joins: a rectangle per segment, a disc per vertex.
+fn stroke(image: &mut Image, points: &[[f64; 2]], width: f64, colour: Rgb) {
+    let r = width / 2.0;
+    for pair in points.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let length = dx.hypot(dy);
+        if length > 0.0 {
+            let (nx, ny) = (-dy / length * r, dx / length * r);
+            fill_polygon(
+                image,
+                &[[a[0] + nx, a[1] + ny], [b[0] + nx, b[1] + ny], [b[0] - nx, b[1] - ny], [a[0] - nx, a[1] - ny]],
+                colour,
+            );
+        }
+    }
+    for &p in points {
+        fill_disc(image, p, r, colour);
+    }
+}
