@@ -76,13 +76,14 @@ pub(crate) fn draw_list(scene: &Scene, frame: usize, camera: &Camera, width: f64
     };
     let eye = camera.basis().map(|b| b.eye);
     let project = |p: [f64; 3]| camera.project(p, width, height);
-    // In a plane the depth is the drawing order: shapes, then traces, then lines, each in the scene's order.
+    // In a plane the depth is the drawing order: fixed shapes, traces, lines, then moving shapes, each in the
+    // scene's order, so that the ground lies under the paths and the bodies on the links.
     let mut order = 0.0;
     let mut next = |depth: f64| -> f64 {
         order -= 1.0;
         if scene.dimension == Dimension::Two { order } else { depth }
     };
-    for shape in &scene.shapes {
+    for shape in scene.shapes.iter().filter(|s| s.poses.len() == 1) {
         let pose = if shape.poses.len() == 1 { &shape.poses[0] } else { &shape.poses[frame] };
         solid(&shape.geometry, pose, shape.colour, scene.dimension, camera, light, eye, width, height, &mut |p| {
             let depth = next(p.depth);
@@ -122,6 +123,13 @@ pub(crate) fn draw_list(scene: &Scene, frame: usize, camera: &Camera, width: f64
                 list.push(Primitive { depth, paint });
             }
         }
+    }
+    for shape in scene.shapes.iter().filter(|s| s.poses.len() != 1) {
+        let pose = if shape.poses.len() == 1 { &shape.poses[0] } else { &shape.poses[frame] };
+        solid(&shape.geometry, pose, shape.colour, scene.dimension, camera, light, eye, width, height, &mut |p| {
+            let depth = next(p.depth);
+            list.push(Primitive { depth, paint: p.paint });
+        });
     }
     // Stable: equal depths keep the scene's order.
     list[grid_len..].sort_by(|a, b| b.depth.total_cmp(&a.depth));

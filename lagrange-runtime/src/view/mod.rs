@@ -175,6 +175,14 @@ pub enum ViewError {
         #[source]
         source: std::io::Error,
     },
+    /// A PNG file could not be opened or decoded.
+    #[error("could not read `{}`: {message}", .path.display())]
+    Read {
+        /// The file's path.
+        path: PathBuf,
+        /// The decoder's or the system's message.
+        message: String,
+    },
     /// The PNG encoder failed.
     #[error("could not encode `{}`: {message}", .path.display())]
     Encoding {

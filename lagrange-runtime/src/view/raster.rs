@@ -78,6 +78,61 @@ impl Image {
         writer.finish().map_err(encoding_error(path))
     }
 
+    /// Reads a PNG file (8 or 16 bits, grey, RGB or with alpha, paletted), keeping the colour and dropping any
+    /// alpha; for an animated PNG, its first frame.
+    ///
+    /// # Errors
+    /// [`ViewError::Read`] when the file cannot be opened or decoded.
+    pub fn read_png(path: impl AsRef<Path>) -> Result<Image, ViewError> {
+        let path = path.as_ref();
+        let read = |message: String| ViewError::Read { path: path.to_owned(), message };
+        let file = File::open(path).map_err(|e| read(e.to_string()))?;
+        let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
+        decoder.set_transformations(png::Transformations::normalize_to_color8());
+        let mut reader = decoder.read_info().map_err(|e| read(e.to_string()))?;
+        let size = reader.output_buffer_size().ok_or_else(|| read("the picture is too large".to_owned()))?;
+        let mut buffer = vec![0; size];
+        let info = reader.next_frame(&mut buffer).map_err(|e| read(e.to_string()))?;
+        let channels = info.color_type.samples();
+        let (width, height) = (info.width, info.height);
+        let mut rgb = Vec::with_capacity(3 * width as usize * height as usize);
+        for y in 0..height as usize {
+            let row = &buffer[y * info.line_size..];
+            for x in 0..width as usize {
+                let p = &row[x * channels..(x + 1) * channels];
+                match channels {
+                    1 | 2 => rgb.extend_from_slice(&[p[0], p[0], p[0]]),
+                    _ => rgb.extend_from_slice(&p[..3]),
+                }
+            }
+        }
+        Ok(Image { width, height, rgb })
+    }
+
+    /// The rectangle of `width` × `height` pixels from column `x` and row `y`, clipped to the picture.
+    #[must_use]
+    pub fn crop(&self, x: u32, y: u32, width: u32, height: u32) -> Image {
+        let (x1, y1) = ((x.saturating_add(width)).min(self.width), (y.saturating_add(height)).min(self.height));
+        let (x0, y0) = (x.min(x1), y.min(y1));
+        let mut rgb = Vec::with_capacity(3 * (x1 - x0) as usize * (y1 - y0) as usize);
+        for row in y0..y1 {
+            let start = 3 * (row as usize * self.width as usize + x0 as usize);
+            rgb.extend_from_slice(&self.rgb[start..start + 3 * (x1 - x0) as usize]);
+        }
+        Image { width: x1 - x0, height: y1 - y0, rgb }
+    }
+
+    /// The mean absolute difference of the channels of two pictures of the same size, from 0 (equal) to 255;
+    /// `None` when the sizes differ.
+    #[must_use]
+    pub fn mean_absolute_difference(&self, other: &Image) -> Option<f64> {
+        if (self.width, self.height) != (other.width, other.height) {
+            return None;
+        }
+        let sum: u64 = self.rgb.iter().zip(&other.rgb).map(|(&a, &b)| u64::from(a.abs_diff(b))).sum();
+        Some(sum as f64 / self.rgb.len().max(1) as f64)
+    }
+
     /// The average of `factor` × `factor` blocks.
     fn downsample(&self, factor: u32) -> Image {
         let (w, h, f) = (self.width / factor, self.height / factor, factor as usize);

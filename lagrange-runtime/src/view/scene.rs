@@ -373,17 +373,29 @@ impl Scene {
             }
         };
         for shape in &self.shapes {
-            let reach = match &shape.geometry {
-                Geometry::Cuboid { size } => 0.5 * (size[0].powi(2) + size[1].powi(2) + size[2].powi(2)).sqrt(),
-                Geometry::Sphere { radius } => *radius,
-                Geometry::Cylinder { radius, length } => (radius.powi(2) + (length / 2.0).powi(2)).sqrt(),
-                Geometry::Polygon { points } => points.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max),
-                Geometry::Polyline { points, .. } => {
-                    points.iter().map(|p| (p[0].powi(2) + p[1].powi(2) + p[2].powi(2)).sqrt()).fold(0.0, f64::max)
+            // The points that bound the shape in its own frame, and a radius around each.
+            let (points, reach): (Vec<[f64; 3]>, f64) = match &shape.geometry {
+                Geometry::Cuboid { size } => {
+                    let h = [size[0] / 2.0, size[1] / 2.0, size[2] / 2.0];
+                    let corners = (0..8)
+                        .map(|k| {
+                            let sign = |bit: usize| if k & bit == 0 { -1.0 } else { 1.0 };
+                            [sign(1) * h[0], sign(2) * h[1], sign(4) * h[2]]
+                        })
+                        .collect();
+                    (corners, 0.0)
                 }
+                Geometry::Sphere { radius } => (vec![[0.0; 3]], *radius),
+                Geometry::Cylinder { radius, length } => {
+                    (vec![[0.0, 0.0, -length / 2.0], [0.0, 0.0, length / 2.0]], *radius)
+                }
+                Geometry::Polygon { points } => (points.iter().map(|p| [p[0], p[1], 0.0]).collect(), 0.0),
+                Geometry::Polyline { points, .. } => (points.clone(), 0.0),
             };
             for pose in &shape.poses {
-                add(pose.translation, reach);
+                for p in &points {
+                    add(pose.apply(*p), reach);
+                }
             }
         }
         for line in &self.lines {

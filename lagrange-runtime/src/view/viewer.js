@@ -99,7 +99,7 @@
     const push = (p) => { order -= 1; if (S.dim === 2) p.depth = order; list.push(p); };
     const light = S.dim === 3 ? norm([0, 1, 2].map((i) => -B.f[i] + 0.6 * B.u[i] - 0.3 * B.r[i])) : [0, 0, 1];
     const shade = (nv) => 0.4 + 0.6 * Math.abs(dot(norm(nv), light));
-    for (const sh of S.shapes) {
+    const solids = (moving) => { for (const sh of S.shapes.filter((x) => (x.poses.length !== 12) === moving)) {
       const P = sh.poses.length === 12 ? sh.poses : sh.poses.slice(12 * frame, 12 * frame + 12);
       const colour = hex(sh.colour), g = sh.geometry;
       const face = (corners, normal, closed) => {
@@ -152,7 +152,9 @@
         const c = sh.colour;
         for (let k = 0; k + 1 < vs.length; k++) seg(vs[k], vs[k + 1], g.width, c, { push });
       }
-    }
+    } };
+    // Fixed shapes, traces, lines, then moving shapes, as in draw.rs.
+    solids(false);
     for (const tr of S.traces) {
       for (let k = 0; k < frame; k++) {
         const a = tr.points.slice(3 * k, 3 * k + 3), b = tr.points.slice(3 * k + 3, 3 * k + 6);
@@ -168,6 +170,7 @@
         if (p) push({ depth: p[2] - 1e-6, kind: "disc", centre: p, radius: ln.markers, fill: "#ffffff", outline: ln.colour });
       }
     }
+    solids(true);
     // Stable, as in draw.rs: equal depths keep the scene's order.
     list.sort((a, b) => b.depth - a.depth);
     return grid.concat(list);
@@ -202,12 +205,14 @@
     document.body.dataset.frame = String(frame);
   }
 
+  // Until the mouse moves the camera, a new window size fits it again (headless browsers lay the page out at
+  // one size and resize it before the screenshot).
+  let moved = false;
   function resize() {
     const dpr = window.devicePixelRatio || 1, box = canvas.getBoundingClientRect();
-    const fresh = cam === null;
     W = Math.max(box.width, 1); H = Math.max(box.height, 1);
     canvas.width = Math.round(W * dpr); canvas.height = Math.round(H * dpr);
-    if (fresh) cam = fit();
+    if (!moved) { cam = fit(); applyView(); }
     render();
   }
 
@@ -234,16 +239,18 @@
   }
   document.getElementById("title").textContent = S.title;
   document.title = S.title + " — lagrange viewer";
-  resize();
+  // The camera options of the address, applied to a fitted camera.
+  function applyView() {
+    if (S.dim === 3) {
+      if (params.has("az")) cam.azimuth = parseFloat(params.get("az")) * Math.PI / 180;
+      if (params.has("el")) cam.elevation = parseFloat(params.get("el")) * Math.PI / 180;
+      if (params.has("zoom")) cam.distance /= parseFloat(params.get("zoom")) || 1;
+    } else if (params.has("zoom")) cam.scale *= parseFloat(params.get("zoom")) || 1;
+  }
   if (params.has("t")) t = Math.min(Math.max(parseFloat(params.get("t")) || t0, t0), t1);
   if (params.has("speed")) speed = parseFloat(params.get("speed")) || 1;
   speedBox.value = String(speed);
-  if (S.dim === 3) {
-    if (params.has("az")) cam.azimuth = parseFloat(params.get("az")) * Math.PI / 180;
-    if (params.has("el")) cam.elevation = parseFloat(params.get("el")) * Math.PI / 180;
-    if (params.has("zoom")) cam.distance /= parseFloat(params.get("zoom")) || 1;
-  } else if (params.has("zoom")) cam.scale *= parseFloat(params.get("zoom")) || 1;
-  render();
+  resize();
   setPlaying(!params.has("paused"));
 
   play.addEventListener("click", () => setPlaying(!playing));
@@ -265,7 +272,7 @@
   canvas.addEventListener("pointermove", (e) => {
     if (!drag) return;
     const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
-    drag.x = e.clientX; drag.y = e.clientY;
+    drag.x = e.clientX; drag.y = e.clientY; moved = true;
     if (S.dim === 2) { cam.centre[0] -= dx / cam.scale; cam.centre[1] += dy / cam.scale; }
     else if (drag.pan) {
       const b = basis(), k = cam.distance / focal();
@@ -277,7 +284,7 @@
     render();
   });
   canvas.addEventListener("wheel", (e) => {
-    e.preventDefault();
+    e.preventDefault(); moved = true;
     const k = Math.exp(e.deltaY * 0.001);
     if (S.dim === 3) cam.distance *= k;
     else {
@@ -288,5 +295,5 @@
     }
     render();
   }, { passive: false });
-  canvas.addEventListener("dblclick", () => { cam = fit(); render(); });
+  canvas.addEventListener("dblclick", () => { moved = false; cam = fit(); applyView(); render(); });
 })();
