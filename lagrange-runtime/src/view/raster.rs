@@ -354,3 +354,187 @@ fn stroke(image: &mut Image, points: &[[f64; 2]], width: f64, colour: Rgb) {
         fill_disc(image, p, r, colour);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! Pixels against projections worked out by hand.
+
+    use super::*;
+    use crate::view::scene::{Dimension, Geometry, Pose, Shape};
+
+    const WHITE: Rgb = Rgb(255, 255, 255);
+
+    fn one_shape(geometry: Geometry, colour: Rgb, at: [f64; 3]) -> Shape {
+        Shape { name: "shape".into(), geometry, colour, poses: vec![Pose::at(at)] }
+    }
+
+    fn options(width: u32, height: u32, camera: Camera) -> RenderOptions {
+        RenderOptions { width, height, camera: Some(camera), supersampling: 1 }
+    }
+
+    /// The eye at (5, 0, 0) looking at the origin: right is +y, up is +z.
+    const SIDE_VIEW: Camera = Camera::Orbit { target: [0.0; 3], azimuth: 0.0, elevation: 0.0, distance: 5.0 };
+
+    #[test]
+    fn the_orbit_camera_projects_by_the_pinhole_formula() {
+        // v = (0, 1, 0.5) − (5, 0, 0) = (−5, 1, 0.5): depth 5, right 1, up 0.5; F = 50 / tan 20°.
+        let focal = 50.0 / 20f64.to_radians().tan();
+        let p = SIDE_VIEW.project([0.0, 1.0, 0.5], 200.0, 100.0).unwrap();
+        assert!((p.x - (100.0 + focal / 5.0)).abs() < 1e-12, "{p:?}");
+        assert!((p.y - (50.0 - focal * 0.5 / 5.0)).abs() < 1e-12, "{p:?}");
+        assert!((p.depth - 5.0).abs() < 1e-12);
+        // Behind the eye nothing is drawn.
+        assert_eq!(SIDE_VIEW.project([6.0, 0.0, 0.0], 200.0, 100.0), None);
+        // At azimuth 0 the eye is on the +x side, so the world's +y is to the right at every elevation.
+        let above = Camera::Orbit { target: [0.0; 3], azimuth: 0.0, elevation: 1.5, distance: 5.0 };
+        let q = above.project([0.0, 1.0, 0.0], 200.0, 100.0).unwrap();
+        assert!(q.x > 100.0 && (q.y - 50.0).abs() < 1e-9, "{q:?}");
+    }
+
+    #[test]
+    fn a_sphere_is_a_shaded_disc_at_its_projected_centre() {
+        let mut scene = Scene::new("sphere", Dimension::Three, vec![0.0]);
+        scene.shapes.push(one_shape(Geometry::Sphere { radius: 0.2 }, Rgb(200, 0, 0), [0.0, 1.0, 0.5]));
+        let image = render(&scene, 0.0, &options(200, 100, SIDE_VIEW)).unwrap();
+        let focal = 50.0 / 20f64.to_radians().tan();
+        let (cx, cy) = (100.0 + focal / 5.0, 50.0 - focal * 0.5 / 5.0);
+        // The disc's radius is F r / depth = 5.5 pixels: filled (85 % of the colour) at the centre, outlined at
+        // the rim (60 % of that), background beyond.
+        let radius = focal * 0.2 / 5.0;
+        assert!((radius - 5.49).abs() < 0.01);
+        assert_eq!(image.pixel(cx as u32, cy as u32), Some(Rgb(170, 0, 0)));
+        let rim = (cx + radius - 0.3) as u32;
+        assert_eq!(image.pixel(rim, cy as u32), Some(Rgb(102, 0, 0)), "the outline at x = {rim}");
+        assert_eq!(image.pixel((cx + radius + 1.5) as u32, cy as u32), Some(WHITE));
+        assert_eq!(image.pixel(cx as u32, (cy - radius - 1.5) as u32), Some(WHITE));
+    }
+
+    #[test]
+    fn only_the_face_towards_the_eye_of_a_box_is_drawn_with_its_shade() {
+        let mut scene = Scene::new("box", Dimension::Three, vec![0.0]);
+        let cube = Geometry::Cuboid { size: [1.0, 1.0, 1.0] };
+        scene.shapes.push(one_shape(cube, Rgb(0, 100, 200), [0.0; 3]));
+        let image = render(&scene, 0.0, &options(200, 100, SIDE_VIEW)).unwrap();
+        // The +x face, normal (1, 0, 0); the light (−f + 0.6 u − 0.3 r) = (1, −0.3, 0.6) normalised.
+        let shade = 0.4 + 0.6 * (1.0 / (1.0f64 + 0.09 + 0.36).sqrt());
+        let expected = Rgb(0, (100.0 * shade).round() as u8, (200.0 * shade).round() as u8);
+        assert_eq!(expected, Rgb(0, 90, 180));
+        assert_eq!(image.pixel(100, 50), Some(expected));
+        // The face spans y ∈ ±0.5 at depth 4.5: F · 0.5 / 4.5 = 15.3 pixels either side of the centre.
+        let half = 50.0 / 20f64.to_radians().tan() * 0.5 / 4.5;
+        assert_eq!(image.pixel((100.0 + half - 3.0) as u32, 50), Some(expected));
+        assert_eq!(image.pixel((100.0 + half + 2.0) as u32, 30), Some(WHITE));
+    }
+
+    #[test]
+    fn the_nearer_of_two_shapes_covers_the_farther_whatever_their_order() {
+        for near_first in [true, false] {
+            let mut scene = Scene::new("two", Dimension::Three, vec![0.0]);
+            let near = one_shape(Geometry::Sphere { radius: 0.2 }, Rgb(0, 200, 0), [1.0, 0.0, 0.0]);
+            let far = one_shape(Geometry::Sphere { radius: 0.4 }, Rgb(200, 0, 0), [-1.0, 0.0, 0.0]);
+            scene.shapes = if near_first { vec![near, far] } else { vec![far, near] };
+            let image = render(&scene, 0.0, &options(200, 100, SIDE_VIEW)).unwrap();
+            assert_eq!(image.pixel(100, 50), Some(Rgb(0, 170, 0)), "near first: {near_first}");
+        }
+    }
+
+    #[test]
+    fn a_planar_rectangle_fills_the_pixels_whose_centres_it_covers() {
+        // 10 pixels per unit around the origin on 100 × 100: x ↦ 50 + 10 x, y ↦ 50 − 10 y.
+        let plane = Camera::Plane { centre: [0.0, 0.0], scale: 10.0 };
+        let mut scene = Scene::new("plane", Dimension::Two, vec![0.0]);
+        scene.shapes.push(one_shape(Geometry::rectangle(2.0, 1.0), Rgb(10, 20, 30), [1.3, 2.1, 0.0]));
+        let image = render(&scene, 0.0, &options(100, 100, plane)).unwrap();
+        // x ∈ [0.3, 2.3] covers the centres of columns 53 to 71 and y ∈ [1.6, 2.6] those of rows 24 to 32; the
+        // one-pixel outline (60 % of the fill) centred on the edges takes columns 52 and 72, rows 23 and 33.
+        let (inside, edge) = (Rgb(10, 20, 30), Rgb(6, 12, 18));
+        assert_eq!(image.pixel(60, 28), Some(inside));
+        for (x, colour) in [(51, WHITE), (52, edge), (53, inside), (71, inside), (72, edge), (73, WHITE)] {
+            assert_eq!(image.pixel(x, 28), Some(colour), "column {x}");
+        }
+        for (y, colour) in [(22, WHITE), (23, edge), (24, inside), (32, inside), (33, edge), (34, WHITE)] {
+            assert_eq!(image.pixel(64, y), Some(colour), "row {y}");
+        }
+        // The grid: every 2 units (the step for a 10-unit view); the one-pixel line at x = −2, 30 pixels, covers
+        // [29.5, 30.5), which holds the centre of column 29.
+        assert_eq!(image.pixel(29, 90), Some(crate::view::draw::GRID));
+        assert_eq!(image.pixel(30, 90), Some(WHITE));
+    }
+
+    #[test]
+    fn a_line_draws_its_segments_and_joint_markers_in_pixels() {
+        let plane = Camera::Plane { centre: [0.0, 0.0], scale: 10.0 };
+        let mut scene = Scene::new("line", Dimension::Two, vec![0.0, 1.0]);
+        let frames = vec![vec![[-1.1, -1.1, 0.0], [1.1, -1.1, 0.0]], vec![[-1.1, 1.1, 0.0], [1.1, 1.1, 0.0]]];
+        scene.lines.push(crate::view::Line {
+            name: "rod".into(),
+            colour: Rgb(0, 0, 0),
+            width: 3.0,
+            markers: 4.0,
+            frames,
+        });
+        // At t = 0.5 the first frame is shown: y = −1.1 is row 61 (centre 61.5 is within 1.5 of 61).
+        let image = render(&scene, 0.5, &options(100, 100, plane)).unwrap();
+        assert_eq!(image.pixel(50, 61), Some(Rgb(0, 0, 0)));
+        assert_eq!(image.pixel(50, 39), Some(WHITE));
+        // The markers: white discs of radius 3 inside a one-pixel ring, centred at x = 50 ± 11.
+        assert_eq!(image.pixel(39, 61), Some(WHITE));
+        assert_eq!(image.pixel(39 + 3, 61), Some(Rgb(0, 0, 0)));
+        let later = render(&scene, 1.0, &options(100, 100, plane)).unwrap();
+        assert_eq!(later.pixel(50, 39), Some(Rgb(0, 0, 0)));
+        assert_eq!(later.pixel(50, 61), Some(WHITE));
+    }
+
+    #[test]
+    fn supersampling_averages_the_edges() {
+        let plane = Camera::Plane { centre: [0.0, 0.0], scale: 10.0 };
+        let mut scene = Scene::new("plane", Dimension::Two, vec![0.0]);
+        // The left edge at x = 0.325 is at 53.25 pixels, 106.5 half-pixels: of columns 52 and 53, the half-pixel
+        // columns 104 (background), 105 and 106 (the outline, 60 % of the fill) and 107 (the fill).
+        let fill = Rgb(100, 100, 100);
+        scene.shapes.push(one_shape(Geometry::rectangle(2.0, 1.0), fill, [1.325, 2.1, 0.0]));
+        let image = render(&scene, 0.0, &RenderOptions { supersampling: 2, ..options(100, 100, plane) }).unwrap();
+        assert_eq!(image.pixel(52, 28), Some(Rgb(158, 158, 158)), "(2·255 + 2·60 + 2) / 4");
+        assert_eq!(image.pixel(53, 28), Some(Rgb(80, 80, 80)), "(2·60 + 2·100 + 2) / 4");
+        assert_eq!(image.pixel(54, 28), Some(fill));
+    }
+
+    #[test]
+    fn an_animated_png_has_one_picture_per_frame_time() {
+        let dir = std::env::temp_dir().join(format!("lagrange-view-apng-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("moving.png");
+        let mut scene = Scene::new("moving", Dimension::Two, vec![0.0, 0.5, 1.0]);
+        let poses = vec![Pose::at([-1.0, 0.0, 0.0]), Pose::at([0.0, 0.0, 0.0]), Pose::at([1.0, 0.0, 0.0])];
+        scene.shapes.push(Shape {
+            name: "dot".into(),
+            geometry: Geometry::Sphere { radius: 0.2 },
+            colour: Rgb(0, 0, 0),
+            poses,
+        });
+        // 1 s at 4 frames per second: the times 0, 0.25, …, 1, five pictures of 250 ms.
+        write_apng(&scene, &path, 4.0, &RenderOptions { width: 40, height: 20, ..RenderOptions::default() }).unwrap();
+        let decoder = png::Decoder::new(std::io::BufReader::new(File::open(&path).unwrap()));
+        let reader = decoder.read_info().unwrap();
+        let control = reader.info().animation_control.unwrap();
+        assert_eq!(control.num_frames, 5);
+        let first = Image::read_png(&path).unwrap();
+        assert_eq!((first.width, first.height), (40, 20));
+        assert_eq!(
+            first,
+            render(&scene, 0.0, &RenderOptions { width: 40, height: 20, ..RenderOptions::default() }).unwrap()
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn bad_sizes_are_errors() {
+        let scene = Scene::new("empty", Dimension::Two, vec![0.0]);
+        for (width, height, supersampling) in
+            [(0, 10, 1), (10, MAX_SIDE + 1, 1), (10, 10, 0), (10, 10, 5), (MAX_SIDE, 10, 2)]
+        {
+            let options = RenderOptions { width, height, camera: None, supersampling };
+            assert!(matches!(render(&scene, 0.0, &options), Err(ViewError::ImageSize { .. })), "{options:?}");
+        }
+    }
+}
