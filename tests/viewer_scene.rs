@@ -200,6 +200,9 @@ fn the_page_holds_the_scene_and_needs_no_network() {
     assert!((written - x).abs() <= 5e-7, "{written} against {x}");
 }
 
+/// Whether an error is the one a case expects.
+type Expected = fn(&ViewError) -> bool;
+
 #[test]
 fn bad_input_is_an_error_before_any_file_is_written() {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("viewer-bad-input");
@@ -237,7 +240,7 @@ fn bad_input_is_an_error_before_any_file_is_written() {
     backwards.times = vec![1.0, 0.5];
     let mut no_frames = base.clone();
     no_frames.times.clear();
-    let cases: [(Scene, fn(&ViewError) -> bool); 5] = [
+    let cases: [(Scene, Expected); 5] = [
         (short, |e| matches!(e, ViewError::FrameCountMismatch { expected: 2, found: 1, .. })),
         (nan_pose, |e| matches!(e, ViewError::NonFinite { frame: 1, .. })),
         (outside, |e| matches!(e, ViewError::JumpOutsideSpan { time: 2.0, .. })),
