@@ -82,6 +82,33 @@ fn screenshot(browser: &Path, page: &Path, fragment: &str, out: &Path) -> Result
     Ok(Image::read_png(out)?)
 }
 
+/// The frame the page shows after loading `page` at `#fragment` and running for `budget_ms` of virtual time: the
+/// `data-frame` attribute the page's script sets on `<body>`, read from the DOM Chromium dumps.
+fn shown_frame(
+    browser: &Path,
+    page: &Path,
+    fragment: &str,
+    budget_ms: u32,
+    profile: &Path,
+) -> Result<usize, Box<dyn Error>> {
+    let _ = std::fs::remove_dir_all(profile);
+    let url = format!("file://{}#{fragment}", page.canonicalize()?.display());
+    let output = Command::new(browser)
+        .args(["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run"])
+        .args(["--disable-background-networking", "--disable-component-update", "--disable-sync"])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(format!("--window-size={WIDTH},{HEIGHT}"))
+        .arg(format!("--virtual-time-budget={budget_ms}"))
+        .arg("--dump-dom")
+        .arg(&url)
+        .output()?;
+    let _ = std::fs::remove_dir_all(profile);
+    let dom = String::from_utf8_lossy(&output.stdout);
+    let start = dom.find("data-frame=\"").ok_or_else(|| format!("no data-frame in the DOM of {url}"))? + 12;
+    let end = start + dom[start..].find('"').ok_or("unterminated data-frame")?;
+    Ok(dom[start..end].parse()?)
+}
+
 /// The share of the canvas below the title that is drawn darker than the grid (whose lines are 225 grey): 0 when
 /// the page drew nothing of the scene.
 fn drawn(image: &Image) -> f64 {
@@ -125,6 +152,14 @@ fn example_pages_play_to_the_given_time_in_chromium() -> Result<(), Box<dyn Erro
             "{}: the page is closer to the first frame ({other:.3}) than to t ({same:.3})",
             case.name
         );
+
+        // The frame the page reports: the one at t when paused; later ones when it plays on from t.
+        let profile = dir.join(format!("{}.dom-profile", case.name));
+        let paused = shown_frame(&browser, &page, &format!("t={}&paused", case.time), 500, &profile)?;
+        assert_eq!(paused, scene.frame_at(case.time), "{}: the paused page's frame", case.name);
+        let playing = shown_frame(&browser, &page, &format!("t={}", case.time), 1500, &profile)?;
+        println!("  paused at frame {paused}; playing from it for 1.5 s of virtual time reached frame {playing}");
+        assert!(playing > paused, "{}: the page did not play on from frame {paused}", case.name);
 
         let reference = references.join(format!("{}.png", case.name));
         if bless {

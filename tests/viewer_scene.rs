@@ -256,3 +256,42 @@ fn bad_input_is_an_error_before_any_file_is_written() {
         assert!(!page.exists() && !still.exists(), "case {k}: a file was written");
     }
 }
+
+#[test]
+fn a_car_and_its_obstacles_are_drawn_where_the_plane_camera_puts_them() {
+    // A car driving along a circle of radius 2 about the origin, heading tangent to it, among a disc and a box.
+    let times: Vec<f64> = (0..=8).map(f64::from).collect();
+    let states = times.iter().map(|&t| Vector2::new(t * std::f64::consts::FRAC_PI_4, 0.0)).collect();
+    let trajectory = Trajectory { times, states, ..Default::default() };
+    let samples = Samples::from_trajectory(&trajectory).unwrap();
+    let pose = |a: f64| Pose::planar(2.0 * a.cos(), 2.0 * a.sin(), a + std::f64::consts::FRAC_PI_2);
+    let car = Geometry::Polygon { points: vec![[-0.3, -0.15], [0.3, -0.15], [0.4, 0.0], [0.3, 0.15], [-0.3, 0.15]] };
+    let (red, green, blue) = (Rgb(200, 0, 0), Rgb(0, 160, 0), Rgb(0, 0, 200));
+    let scene = SceneBuilder::new("car", Dimension::Two, &samples)
+        .fixed("rock", Geometry::Sphere { radius: 0.5 }, green, Pose::at(xy(-0.5, 0.5)))
+        .fixed("wall", Geometry::Cuboid { size: [0.4, 1.2, 1.0] }, blue, Pose::planar(3.5, 0.0, 0.3))
+        .body("car", car, red, |s| pose(s.x[0]))
+        .trace("path", Rgb::GREY, 1.0, |s| pose(s.x[0]).translation)
+        .build()
+        .unwrap();
+    // 20 pixels per unit about the origin on 200 × 200: (x, y) ↦ (100 + 20 x, 100 − 20 y).
+    let camera = lagrange::view::Camera::Plane { centre: [0.0, 0.0], scale: 20.0 };
+    let options = RenderOptions { width: 200, height: 200, camera: Some(camera), supersampling: 1 };
+    let pixel = |x: f64, y: f64| ((100.0 + 20.0 * x) as u32, (100.0 - 20.0 * y) as u32);
+    for (t, angle) in [(0.0, 0.0), (2.0, std::f64::consts::FRAC_PI_2), (3.0, 3.0 * std::f64::consts::FRAC_PI_4)] {
+        let image = render(&scene, t, &options).unwrap();
+        let (cx, cy) = (2.0 * f64::cos(angle), 2.0 * f64::sin(angle));
+        let (px, py) = pixel(cx, cy);
+        assert_eq!(image.pixel(px, py), Some(red), "the car at t = {t}");
+        // Its nose, 0.35 ahead along the heading (the tangent), is the car's; 0.6 ahead is beyond it.
+        let (hx, hy) = (-angle.sin(), angle.cos());
+        let (nx, ny) = pixel(cx + 0.35 * hx, cy + 0.35 * hy);
+        assert_eq!(image.pixel(nx, ny), Some(red), "the nose at t = {t}");
+        let (fx, fy) = pixel(cx + 0.6 * hx, cy + 0.6 * hy);
+        assert_ne!(image.pixel(fx, fy), Some(red), "ahead of the car at t = {t}");
+        let (rx, ry) = pixel(-0.5, 0.5);
+        assert_eq!(image.pixel(rx, ry), Some(green));
+        let (wx, wy) = pixel(3.5, 0.0);
+        assert_eq!(image.pixel(wx, wy), Some(blue));
+    }
+}
