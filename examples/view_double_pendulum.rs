@@ -2,11 +2,13 @@
 //! the links with their joints, the bobs, and the path of the tip.
 //!
 //! `cargo run --features view --example view_double_pendulum [page.html]` writes the viewer page (by default
-//! `target/viewer/double_pendulum.html`) and a still at t = 2.5 s next to it.
+//! `target/viewer/double_pendulum.html`), a still at t = 2.5 s and an animated PNG of the whole motion next to it.
 
 use lagrange::nalgebra::{Vector2, Vector4};
 use lagrange::prelude::*;
-use lagrange::view::{Dimension, Geometry, Pose, RenderOptions, Rgb, Samples, Scene, SceneBuilder, write_png, xy};
+use lagrange::view::{
+    Dimension, Geometry, Pose, RenderOptions, Rgb, Samples, Scene, SceneBuilder, write_apng, write_png, xy,
+};
 
 lagrangian! {
     /// The planar double pendulum with point masses, both angles from the downward vertical.
@@ -61,6 +63,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     scene.write_html(&page)?;
     let still = page.with_extension("png");
     write_png(&scene, 2.5, &still, &RenderOptions::default())?;
-    println!("{} frames over {SPAN} s\n  {}\n  {}", scene.frame_count(), page.display(), still.display());
+    // The whole motion as an animated PNG, 15 pictures a second at 400 × 300, which browsers play as an image.
+    let animation = page.with_extension("apng.png");
+    write_apng(&scene, &animation, 15.0, &RenderOptions { width: 400, height: 300, ..RenderOptions::default() })?;
+    println!("{} frames over {SPAN} s", scene.frame_count());
+    println!("  {}\n  {}\n  {}", page.display(), still.display(), animation.display());
     Ok(())
 }
