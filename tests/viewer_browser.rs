@@ -23,7 +23,7 @@ use std::error::Error;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use lagrange::view::{Image, RenderOptions, Scene, render};
+use lagrange::view::{Camera, Image, RenderOptions, Scene, render};
 
 /// The browser's window; the page's canvas is the window less the 48-pixel control bar.
 const WIDTH: u32 = 800;
@@ -177,6 +177,43 @@ fn example_pages_play_to_the_given_time_in_chromium() -> Result<(), Box<dyn Erro
             shot_path.display(),
             reference.display()
         );
+    }
+    Ok(())
+}
+
+#[test]
+fn camera_options_of_the_address_match_the_software_camera() -> Result<(), Box<dyn Error>> {
+    let Some(browser) = chromium() else {
+        println!("SKIPPED: no Chromium found (apt-get install chromium, or set LAGRANGE_CHROMIUM); pages not checked");
+        return Ok(());
+    };
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("viewer-camera");
+    std::fs::create_dir_all(&dir)?;
+    let options = RenderOptions { width: WIDTH, height: CANVAS_HEIGHT, ..RenderOptions::default() };
+    let (w, h) = (f64::from(WIDTH), f64::from(CANVAS_HEIGHT));
+    // The Panda seen from another side and above, closer; the double pendulum zoomed in twice.
+    let panda = view_panda::scene()?;
+    let Camera::Orbit { target, distance, .. } = Camera::fit(&panda, w, h) else { return Err("not an orbit".into()) };
+    let turned =
+        Camera::Orbit { target, azimuth: 30f64.to_radians(), elevation: 60f64.to_radians(), distance: distance / 1.5 };
+    let pendulum = view_double_pendulum::scene()?;
+    let Camera::Plane { centre, scale } = Camera::fit(&pendulum, w, h) else { return Err("not a plane".into()) };
+    let zoomed = Camera::Plane { centre, scale: 2.0 * scale };
+    for (name, scene, fragment, camera, time) in [
+        ("panda", &panda, "t=1.25&paused&az=30&el=60&zoom=1.5", turned, 1.25),
+        ("double_pendulum", &pendulum, "t=2.5&paused&zoom=2", zoomed, 2.5),
+    ] {
+        let page = dir.join(format!("{name}.html"));
+        scene.write_html(&page)?;
+        let shot = screenshot(&browser, &page, fragment, &dir.join(format!("{name}.png")))?;
+        let canvas = shot.crop(0, 0, WIDTH, CANVAS_HEIGHT);
+        let moved = render(scene, time, &RenderOptions { camera: Some(camera), ..options })?;
+        let fitted = render(scene, time, &options)?;
+        moved.write_png(dir.join(format!("{name}.software.png")))?;
+        let same = canvas.mean_absolute_difference(&moved).ok_or("sizes")?;
+        let other = canvas.mean_absolute_difference(&fitted).ok_or("sizes")?;
+        println!("{name} at #{fragment}: {same:.3} from the software camera, {other:.3} from the fitted one");
+        assert!(same < RENDERER_TOLERANCE && same < other, "{name}: {same:.3} (fitted camera {other:.3})");
     }
     Ok(())
 }
