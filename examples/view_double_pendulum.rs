@@ -7,7 +7,8 @@
 use lagrange::nalgebra::{Vector2, Vector4};
 use lagrange::prelude::*;
 use lagrange::view::{
-    Dimension, Geometry, Pose, RenderOptions, Rgb, Samples, Scene, SceneBuilder, write_apng, write_png, xy,
+    Dimension, Geometry, Pose, RenderOptions, Rgb, Samples, Scene, SceneBuilder, chain_joints, write_apng, write_png,
+    xy,
 };
 
 lagrangian! {
@@ -29,9 +30,8 @@ pub(crate) const SPAN: f64 = 10.0;
 const FPS: f64 = 60.0;
 
 /// The pivot, the elbow and the tip of the state `x`.
-fn joints(p: &DoublePendulum, x: &Vector4<f64>) -> [[f64; 3]; 3] {
-    let elbow = xy(p.l1 * x[0].sin(), -p.l1 * x[0].cos());
-    [xy(0.0, 0.0), elbow, xy(elbow[0] + p.l2 * x[1].sin(), elbow[1] - p.l2 * x[1].cos())]
+fn joints(p: &DoublePendulum, x: &Vector4<f64>) -> Vec<[f64; 3]> {
+    chain_joints([0.0, 0.0], &[p.l1, p.l2], &[x[0], x[1]])
 }
 
 /// The scene: 10 s of the motion, integrated with Dormand-Prince's dense output at the frame times.
@@ -46,7 +46,7 @@ pub(crate) fn scene() -> Result<Scene, Box<dyn std::error::Error>> {
     let scene = SceneBuilder::new("Double pendulum from (3.0, 0.5) rad", Dimension::Two, &samples)
         .fixed("pivot", Geometry::rectangle(0.3, 0.06), Rgb::LIGHT_GREY, Pose::at(xy(0.0, 0.03)))
         .trace("path of the tip", Rgb::VERMILION, 1.5, |s| joints(p, &s.x)[2])
-        .line("links", Rgb::GREY, 4.0, 4.0, |s| joints(p, &s.x).to_vec())
+        .line("links", Rgb::GREY, 4.0, 4.0, |s| joints(p, &s.x))
         .point_body("bob 1", Geometry::Sphere { radius: 0.08 }, Rgb::BLUE, |s| joints(p, &s.x)[1])
         .point_body("bob 2", Geometry::Sphere { radius: 0.08 }, Rgb::BLUE, |s| joints(p, &s.x)[2])
         .build()?;

@@ -295,3 +295,22 @@ fn a_car_and_its_obstacles_are_drawn_where_the_plane_camera_puts_them() {
         assert_eq!(image.pixel(wx, wy), Some(blue));
     }
 }
+
+lagrange::planar_chain! { pub struct Chain3 { links: 3 } }
+
+#[test]
+fn chain_joints_are_where_the_chains_potential_puts_its_masses() {
+    // With unit masses V = g Σ yᵢ over the joints after the pivot: the derived potential is the oracle.
+    let chain = Chain3 { l1: 0.5, l2: 1.0, l3: 0.75, ..Chain3::new() };
+    for q in [[0.1, -0.7, 2.0], [3.0, 0.4, -1.2], [0.0, 0.0, 0.0]] {
+        let joints = lagrange::view::chain_joints([0.0, 0.0], &[chain.l1, chain.l2, chain.l3], &q);
+        let v: f64 = joints[1..].iter().map(|p| chain.g * p[1]).sum();
+        let derived = chain.potential_energy(&lagrange::nalgebra::Vector3::from(q));
+        assert!((v - derived).abs() < 1e-12, "{q:?}: {v} against {derived}");
+        // Each link keeps its length.
+        for (k, l) in [chain.l1, chain.l2, chain.l3].iter().enumerate() {
+            let (a, b) = (joints[k], joints[k + 1]);
+            assert!(((b[0] - a[0]).hypot(b[1] - a[1]) - l).abs() < 1e-12);
+        }
+    }
+}

@@ -199,6 +199,22 @@ pub fn xy(x: f64, y: f64) -> [f64; 3] {
     [x, y, 0.0]
 }
 
+/// The joints of a planar chain hanging from `pivot`: link k of length `lengths[k]` at the absolute angle
+/// `angles[k]` from the downward vertical (the convention of `planar_chain!` and the textbook's double pendulum),
+/// so joint k + 1 is joint k plus lₖ (sin θₖ, −cos θₖ). The pivot comes first; the extra angles or lengths of the
+/// longer slice are ignored.
+#[must_use]
+pub fn chain_joints(pivot: [f64; 2], lengths: &[f64], angles: &[f64]) -> Vec<[f64; 3]> {
+    let mut joints = vec![xy(pivot[0], pivot[1])];
+    let (mut x, mut y) = (pivot[0], pivot[1]);
+    for (l, a) in lengths.iter().zip(angles) {
+        x += l * a.sin();
+        y -= l * a.cos();
+        joints.push(xy(x, y));
+    }
+    joints
+}
+
 impl<'s, const NX: usize> SceneBuilder<'s, NX> {
     /// A scene titled `title` with one frame per sample.
     #[must_use]

@@ -49,7 +49,7 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
-pub use build::{Sample, Samples, SceneBuilder, xy};
+pub use build::{Sample, Samples, SceneBuilder, chain_joints, xy};
 pub use camera::{Camera, DEFAULT_AZIMUTH, DEFAULT_ELEVATION, FIELD_OF_VIEW, FILL, NEAR, Projected};
 pub use raster::{Image, MAX_SIDE, RenderOptions, render, write_apng, write_png};
 pub use scene::{Dimension, Geometry, Line, PALETTE, Pose, Rgb, Scene, Shape, Trace};
