@@ -52,8 +52,8 @@ pub(crate) fn scene() -> Result<Scene, Box<dyn std::error::Error>> {
         &times,
     )?;
     let samples = Samples::from_trajectory(&run)?;
-    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/robots/panda/panda.urdf");
-    let model = RobotModel::parse(&std::fs::read_to_string(urdf)?)?;
+    // The same file `robot!` read, for the link tree (it has no visuals: a line and joint markers per link).
+    let model = RobotModel::parse(include_str!("../robots/panda/panda.urdf"))?;
     let hand = Panda::FRAMES.iter().position(|f| *f == "panda_hand_tcp").ok_or("no frame `panda_hand_tcp`")?;
     let scene = SceneBuilder::new("Panda: computed-torque tracking", Dimension::Three, &samples)
         .robot(&Panda::FRAMES, Some(&model), Some(hand), |k, s| {

@@ -60,26 +60,35 @@ fn malformed(line: usize, message: impl Into<String>) -> ViewError {
 fn tags(text: &str) -> Result<Vec<Tag>, ViewError> {
     let mut out = Vec::new();
     let mut rest = text;
-    let line_of = |rest: &str| 1 + text[..text.len() - rest.len()].matches('\n').count();
+    // The line of `rest`'s start, counted as the reader moves on (never from the start again).
+    let mut line = 1;
+    let advance = |rest: &mut &str, by: usize, line: &mut usize| {
+        *line += rest[..by].matches('\n').count();
+        *rest = &rest[by..];
+    };
     while let Some(start) = rest.find('<') {
-        rest = &rest[start..];
-        let line = line_of(rest);
+        advance(&mut rest, start, &mut line);
+        let here = line;
         let skip = |rest: &str, close: &str| -> Result<usize, ViewError> {
             rest.find(close)
                 .map(|i| i + close.len())
-                .ok_or_else(|| malformed(line, format!("unterminated, no `{close}`")))
+                .ok_or_else(|| malformed(here, format!("unterminated, no `{close}`")))
         };
         if rest.starts_with("<!--") {
-            rest = &rest[skip(rest, "-->")?..];
+            let end = skip(rest, "-->")?;
+            advance(&mut rest, end, &mut line);
             continue;
         }
         if rest.starts_with("<?") || rest.starts_with("<!") {
-            rest = &rest[skip(rest, ">")?..];
+            let end = skip(rest, ">")?;
+            advance(&mut rest, end, &mut line);
             continue;
         }
         let end = skip(rest, ">")?;
-        let body = &rest[1..end - 1];
-        rest = &rest[end..];
+        let tag = &rest[..end];
+        advance(&mut rest, end, &mut line);
+        let body = &tag[1..end - 1];
+        let line = here;
         let (closes_only, body) = match body.strip_prefix('/') {
             Some(b) => (true, b),
             None => (false, body),
