@@ -84,3 +84,33 @@ fn failures_say_why_down_to_the_cause() {
     let source = std::error::Error::source(&failure.error).unwrap();
     assert_eq!(source.to_string(), "non-finite result: component 1 is NaN");
 }
+
+#[test]
+fn a_plastic_impact_that_leaves_the_ball_resting_is_an_error_never_a_pass_through_the_ground() {
+    // After the first bounce with e = 0 the ball rests on the ground with gravity pushing it in. With RK4 the
+    // guard fires again at the same instant, which is Zeno there; Dormand-Prince's first step from a state at
+    // rounding level underflows first. Neither passes through the ground.
+    let ball = Ball::new();
+    let impact = Impact::new(&ball, floor(), 0.0).unwrap();
+    let system = HybridSystem::new([ball]).transition(Transition::new(0, 0, impact.guard(0), &impact));
+    let landing = (2.0f64 / 9.81).sqrt();
+    let start = Vector2::new(1.0, 0.0);
+    let failure = system.integrate(&Rk4::new(0.01), (0.0, 2.0), 0, start, ZeroInput).unwrap_err();
+    let IntegrationError::Zeno { t, accumulation, jumps, .. } = failure.error else { panic!("{failure}") };
+    // The jumps after the first are within rounding of it: two when the located state is below the ground by its
+    // rounding, a few when above.
+    assert!((t - landing).abs() < 1e-6 && accumulation == t && (2..=6).contains(&jumps), "{failure}");
+    assert!(failure.partial.jumps.iter().all(|j| (j.t - landing).abs() < 1e-6));
+    for method in [DormandPrince::default(), DormandPrince::with_tolerances(1e-12, 1e-12)] {
+        let failure = system.integrate(&method, (0.0, 2.0), 0, start, ZeroInput).unwrap_err();
+        assert!(
+            matches!(failure.error, IntegrationError::Zeno { .. } | IntegrationError::StepSizeUnderflow { .. }),
+            "{failure}"
+        );
+        let t = failure.error.time().unwrap();
+        assert!((t - landing).abs() < 1e-6, "{failure}");
+        let states = failure.partial.segments.iter().flat_map(|s| &s.trajectory.states);
+        let lowest = states.map(|x| x[0]).fold(f64::INFINITY, f64::min);
+        assert!(lowest > -1e-12, "{lowest}");
+    }
+}

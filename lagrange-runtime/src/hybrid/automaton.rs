@@ -185,9 +185,12 @@ impl<'a, S, T: Real, const NX: usize> HybridSystem<'a, S, T, NX> {
     /// Each arc is one [`EventIntegrator::integrate_with_events`] call on the current mode's flow, with the guards
     /// of the transitions leaving that mode (terminal, in their directions) and the observed events. At the first
     /// guard crossing, located on the method's continuous extension, the reset is applied to the located state and
-    /// the next arc starts there, at the same time. A guard that is zero at the start of an arc counts no crossing
-    /// there, so a state left on the guard by its reset does not fire again at once; a guard that fires in either
-    /// direction may still fire again as the state leaves it, which is why guards usually have a direction.
+    /// the next arc starts there, at the same time. When the reset keeps the value of the guard that fired (a
+    /// velocity reset on a guard of the configuration), the next arc starts on that guard's surface: it counts as
+    /// the side it was crossed from, whatever the sign of the rounding there, so the state leaving the surface does
+    /// not fire it again, and coming back through it, even before the first checked point of the arc's first step,
+    /// does. A guard that fires in either direction may still fire again as the state leaves it, which is why
+    /// guards usually have a direction.
     ///
     /// Every guard is checked at [`guard_samples`](Self::guard_samples) points of every step at least, with its own
     /// rate bound and unilateral tolerance (see [`events`](crate::integrate::events)): a unilateral guard found
@@ -195,9 +198,10 @@ impl<'a, S, T: Real, const NX: usize> HybridSystem<'a, S, T, NX> {
     /// so a missed crossing never passes silently through an obstacle.
     ///
     /// A reset that leaves the state on its guard with the flow pushing into it (a plastic impact of a ball at
-    /// rest on the ground) is a contact that persists, not a jump: give it a transition to a mode that holds the
-    /// contact as a constraint. Without one, the next arc starts with the guard at rounding level and fails, chatters
-    /// into the jump limit, or passes through the guard, depending on the sign of that rounding.
+    /// rest on the ground) is a contact that persists, not a jump: the guard fires again at the same instant, and
+    /// the repeated jumps are Zeno at once (or an adaptive method's first step from the state at rounding level
+    /// underflows first); never a pass through the guard. Give it a transition to a mode that holds the contact as
+    /// a constraint, or a [completion](Self::complete_zeno) into such a mode.
     ///
     /// # Errors
     /// A [`HybridFailure`] with the hybrid trajectory up to the failure: [`IntegrationError::Zeno`] when the jumps
