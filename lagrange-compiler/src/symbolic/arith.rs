@@ -317,7 +317,13 @@ impl Pool {
                 if value.is_nan() {
                     return Err(SymError::Domain("a negative number has no real power with a non-integer exponent"));
                 }
-                return Ok(Self::constant(in_range(Coeff::float(value), &[base, exponent], !base.is_zero())?));
+                // A power of zero is 0, 1 or a pole, as before; any other base must stay in range.
+                let value = Coeff::float(value);
+                return Ok(Self::constant(if base.is_zero() {
+                    value
+                } else {
+                    in_range(value, &[base, exponent], true)?
+                }));
             }
         }
         let ln = self.ln(a)?;
