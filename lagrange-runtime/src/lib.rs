@@ -23,6 +23,7 @@
 //! | `analysis/` | phase portraits, time series and divergence (`phase/`, one file a topic), discretisation and LQR (`lqr.rs`) | [`phase`], [`linearize`] |
 //! | `plot/` | pictures of the analysis (feature `plot`) | `plot` |
 //! | `control/` | kinematic control systems and differential games, which `control_system!` implements | [`kinematic`], [`game`] |
+//! | `plan/` | kinodynamic planning, RRT, EST and SST over any system with inputs (feature `plan`) | `plan` |
 //!
 //! Every file starts with a line saying what it holds, and each room's `mod.rs` states the invariants of its
 //! traits. The rooms `mechanics`, `control` and `analysis` are private: the public modules keep their paths of the
@@ -40,6 +41,8 @@ pub mod error;
 pub mod hybrid;
 pub mod integrate;
 pub mod linalg;
+#[cfg(feature = "plan")]
+pub mod plan;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod scalar;
