@@ -18,9 +18,16 @@ use crate::plan::space::StateSpace;
 /// A point of the index and the id of its node.
 type Entry<const NX: usize> = GeomWithData<[f64; NX], u32>;
 
+/// Where the points are kept: an R*-tree, which needs at least two dimensions, or for a state of one component a
+/// list scanned whole.
+enum Points<const NX: usize> {
+    Tree(RTree<Entry<NX>>),
+    List(Vec<Entry<NX>>),
+}
+
 /// The nearest-neighbour index of a set of states.
 pub(crate) struct NearestIndex<const NX: usize> {
-    tree: RTree<Entry<NX>>,
+    points: Points<NX>,
     weights: [f64; NX],
     /// The components that are angles.
     angles: Vec<usize>,
@@ -30,7 +37,8 @@ impl<const NX: usize> NearestIndex<NX> {
     /// An empty index for states of `space`.
     pub(crate) fn new(space: &StateSpace<NX>) -> Self {
         let angles = (0..NX).filter(|&i| space.angles[i]).collect();
-        Self { tree: RTree::new(), weights: space.weights, angles }
+        let points = if NX >= 2 { Points::Tree(RTree::new()) } else { Points::List(Vec::new()) };
+        Self { points, weights: space.weights, angles }
     }
 
     /// The scaled point of `x`.
@@ -41,17 +49,52 @@ impl<const NX: usize> NearestIndex<NX> {
     /// The number of points.
     #[cfg(test)]
     pub(crate) fn len(&self) -> usize {
-        self.tree.size()
+        match &self.points {
+            Points::Tree(tree) => tree.size(),
+            Points::List(list) => list.len(),
+        }
     }
 
     /// Adds the state `x` of node `id`.
     pub(crate) fn insert(&mut self, id: u32, x: &SVector<f64, NX>) {
-        self.tree.insert(GeomWithData::new(self.point(x), id));
+        let entry = GeomWithData::new(self.point(x), id);
+        match &mut self.points {
+            Points::Tree(tree) => tree.insert(entry),
+            Points::List(list) => list.push(entry),
+        }
     }
 
     /// Removes the state `x` of node `id`; whether it was there.
     pub(crate) fn remove(&mut self, id: u32, x: &SVector<f64, NX>) -> bool {
-        self.tree.remove(&GeomWithData::new(self.point(x), id)).is_some()
+        let entry = GeomWithData::new(self.point(x), id);
+        match &mut self.points {
+            Points::Tree(tree) => tree.remove(&entry).is_some(),
+            Points::List(list) => {
+                let found = list.iter().position(|e| *e == entry);
+                found.map(|k| list.remove(k)).is_some()
+            }
+        }
+    }
+
+    /// The entry nearest the scaled point `q` and its squared distance, ignoring the wrap.
+    fn nearest_plain(&self, q: &[f64; NX]) -> Option<(u32, f64)> {
+        match &self.points {
+            Points::Tree(tree) => tree.nearest_neighbor_iter_with_distance_2(q).next().map(|(e, d2)| (e.data, d2)),
+            Points::List(list) => list
+                .iter()
+                .map(|e| (e.data, squared_distance(e.geom(), q)))
+                .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0))),
+        }
+    }
+
+    /// The entries within `radius` of the scaled point `q` and their distances, ignoring the wrap.
+    fn within_plain(&self, q: &[f64; NX], radius: f64, found: &mut Vec<(u32, f64)>) {
+        let r2 = radius * radius;
+        let entries: Box<dyn Iterator<Item = &Entry<NX>>> = match &self.points {
+            Points::Tree(tree) => Box::new(tree.locate_within_distance(*q, r2)),
+            Points::List(list) => Box::new(list.iter().filter(|e| squared_distance(e.geom(), q) <= r2)),
+        };
+        found.extend(entries.map(|e| (e.data, squared_distance(e.geom(), q).sqrt())));
     }
 
     /// The images of the scaled query `q` worth searching when `radius` bounds the distance of interest: `q` itself
@@ -66,7 +109,7 @@ impl<const NX: usize> NearestIndex<NX> {
                 let (image, bound) = images[k];
                 for (shift, gap) in [(period, q[i] + half), (-period, half - q[i])] {
                     let b = bound + gap.max(0.0).powi(2);
-                    if w > 0.0 && b < radius * radius {
+                    if w > 0.0 && b <= radius * radius {
                         let mut shifted = image;
                         shifted[i] += shift;
                         images.push((shifted, b));
@@ -80,12 +123,11 @@ impl<const NX: usize> NearestIndex<NX> {
     /// The node nearest `x` and its distance; `None` when the index is empty.
     pub(crate) fn nearest(&self, x: &SVector<f64, NX>) -> Option<(u32, f64)> {
         let q = self.point(x);
-        let first = self.tree.nearest_neighbor_iter_with_distance_2(&q).next()?;
-        let mut best = (first.0.data, first.1);
+        let mut best = self.nearest_plain(&q)?;
         for image in self.images(q, best.1.sqrt()).into_iter().skip(1) {
-            if let Some((e, d2)) = self.tree.nearest_neighbor_iter_with_distance_2(&image).next() {
-                if d2 < best.1 || (d2 == best.1 && e.data < best.0) {
-                    best = (e.data, d2);
+            if let Some((id, d2)) = self.nearest_plain(&image) {
+                if d2 < best.1 || (d2 == best.1 && id < best.0) {
+                    best = (id, d2);
                 }
             }
         }
@@ -97,10 +139,7 @@ impl<const NX: usize> NearestIndex<NX> {
         let q = self.point(x);
         let mut found: Vec<(u32, f64)> = Vec::new();
         for image in self.images(q, radius) {
-            for e in self.tree.locate_within_distance(image, radius * radius) {
-                let d2: f64 = e.geom().iter().zip(&image).map(|(a, b)| (a - b).powi(2)).sum();
-                found.push((e.data, d2.sqrt()));
-            }
+            self.within_plain(&image, radius, &mut found);
         }
         // A point seen through two images keeps its smaller distance.
         found.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
@@ -109,11 +148,16 @@ impl<const NX: usize> NearestIndex<NX> {
     }
 }
 
+/// The squared Euclidean distance of two points.
+fn squared_distance<const NX: usize>(a: &[f64; NX], b: &[f64; NX]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::plan::rng::Xoshiro256;
-    use nalgebra::Vector3;
+    use nalgebra::{SVector, Vector3};
 
     /// The index against a scan of every point with the space's own distance, across the seam of the angle.
     #[test]
@@ -145,5 +189,20 @@ mod tests {
             let got: Vec<u32> = index.within(&q, r).iter().map(|e| e.0).collect();
             assert_eq!(got, expected);
         }
+    }
+
+    #[test]
+    fn one_component_states_are_scanned() {
+        let space = StateSpace::new([-core::f64::consts::PI], [core::f64::consts::PI]).with_angle(0);
+        let mut index = NearestIndex::new(&space);
+        for (id, a) in [-3.0, -1.0, 0.5, 3.0].into_iter().enumerate() {
+            index.insert(id as u32, &SVector::from([a]));
+        }
+        // Across the seam, −3.1 is 0.1 from −3 and 2π − 6.1 ≈ 0.18 from 3.
+        let (id, d) = index.nearest(&SVector::from([-3.1])).unwrap();
+        assert!(id == 0 && (d - 0.1).abs() < 1e-12);
+        let near: Vec<u32> = index.within(&SVector::from([3.1]), 0.5).iter().map(|e| e.0).collect();
+        assert_eq!(near, [0, 3]);
+        assert!(index.remove(3, &SVector::from([3.0])) && index.len() == 3);
     }
 }

@@ -1,5 +1,7 @@
 //! Pictures of a search (features `plan` and `plot`): the tree, the obstacles, the goal and the path.
 
+use core::f64::consts::TAU;
+
 use nalgebra::SVector;
 
 use crate::mechanics::system::FirstOrderSystem;
@@ -8,7 +10,7 @@ use crate::plan::error::PlanError;
 use crate::plan::goal::Goal;
 use crate::plan::problem::Problem;
 use crate::plan::tree::Plan;
-use crate::plot::{Chart, LineStyle, Marker, MarkerStyle, Rgb};
+use crate::plot::{Chart, LegendPosition, LineStyle, Marker, MarkerStyle, Rgb};
 
 /// Every propagation step's state along `plan`, the start first, integrated again as the planner did (angles
 /// wrapped): what to draw, or to follow with a controller.
@@ -59,7 +61,7 @@ fn project<const NX: usize>(
 
 /// The chart of `plan`'s search in the plane of the state components `components` = (horizontal, vertical): the
 /// tree's edges integrated again at the propagation step in light grey, the obstacles in black (when they lie in
-/// that plane), the goal region in vermilion, the path in blue, the start as a green dot.
+/// that plane), the goal region in vermilion (its centre alone for a predicate), the legend in the lower right, the path in blue, the start as a green dot.
 ///
 /// # Errors
 /// [`PlanError::InvalidComponent`] for a component past the state, and the dynamics' failure.
@@ -79,7 +81,8 @@ where
     let space = &problem.space;
     let mut chart = Chart::new(title, S::STATES[a], S::STATES[b])
         .with_x_range((space.lower[a], space.upper[a]))
-        .with_y_range((space.lower[b], space.upper[b]));
+        .with_y_range((space.lower[b], space.upper[b]))
+        .with_legend(LegendPosition::LowerRight);
 
     let mut edges = Vec::new();
     for (_, node) in plan.tree.nodes() {
@@ -99,13 +102,22 @@ where
     if let Goal::Region { radius, .. } = problem.goal {
         let (wa, wb) = (space.weights[a], space.weights[b]);
         if wa > 0.0 && wb > 0.0 {
-            let ellipse = (0..64)
-                .map(|k| {
-                    let t = f64::from(k) * core::f64::consts::TAU / 64.0;
-                    [centre[a] + radius / wa * t.cos(), centre[b] + radius / wb * t.sin()]
-                })
-                .collect();
-            chart.lines("goal", [Polyline { points: ellipse, closed: true }], LineStyle::solid(Rgb::VERMILION, 1.8));
+            // Across the seam of a wrapped angle the region shows on both sides: draw its images at ±2π too, which
+            // the plotting area clips.
+            let shifts = |i: usize| if space.angles[i] { vec![0.0, TAU, -TAU] } else { vec![0.0] };
+            let mut ellipses = Vec::new();
+            for sa in shifts(a) {
+                for sb in shifts(b) {
+                    let points = (0..64)
+                        .map(|k| {
+                            let t = f64::from(k) * TAU / 64.0;
+                            [centre[a] + sa + radius / wa * t.cos(), centre[b] + sb + radius / wb * t.sin()]
+                        })
+                        .collect();
+                    ellipses.push(Polyline { points, closed: true });
+                }
+            }
+            chart.lines("goal", ellipses, LineStyle::solid(Rgb::VERMILION, 1.8));
         }
     }
     chart.points("", vec![[centre[a], centre[b]]], MarkerStyle::new(Marker::Cross, Rgb::VERMILION, 5.0));
