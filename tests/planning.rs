@@ -22,13 +22,11 @@ fn wrap(a: f64) -> f64 {
     if w >= PI { w - 2.0 * PI } else { w }
 }
 
+/// Dynamics ẋ = f(x, u) on arrays.
+type Dynamics<const N: usize, const M: usize> = dyn Fn(&[f64; N], &[f64; M]) -> [f64; N];
+
 /// One classical RK4 step, written here again.
-fn rk4<const N: usize, const M: usize>(
-    f: &dyn Fn(&[f64; N], &[f64; M]) -> [f64; N],
-    x: &[f64; N],
-    u: &[f64; M],
-    h: f64,
-) -> [f64; N] {
+fn rk4<const N: usize, const M: usize>(f: &Dynamics<N, M>, x: &[f64; N], u: &[f64; M], h: f64) -> [f64; N] {
     let add = |a: &[f64; N], k: &[f64; N], s: f64| -> [f64; N] { core::array::from_fn(|i| a[i] + s * k[i]) };
     let k1 = f(x, u);
     let k2 = f(&add(x, &k1, h / 2.0), u);
@@ -83,7 +81,7 @@ fn hits(o: &Obstacle, p: [f64; 2]) -> bool {
 fn reintegrate<const N: usize, const M: usize, S>(
     problem: &Problem<'_, S, N, M>,
     plan: &Plan<N, M>,
-    f: &dyn Fn(&[f64; N], &[f64; M]) -> [f64; N],
+    f: &Dynamics<N, M>,
     obstacles: &[Obstacle],
 ) -> Vec<[f64; N]> {
     let mut x: [f64; N] = core::array::from_fn(|i| plan.start[i]);
@@ -113,11 +111,6 @@ fn reintegrate<const N: usize, const M: usize, S>(
         }
     }
     states
-}
-
-/// `x` as a vector.
-fn vector<const N: usize>(x: &[f64; N]) -> SVector<f64, N> {
-    SVector::from(*x)
 }
 
 #[test]

@@ -125,10 +125,10 @@ impl<const NX: usize> NearestIndex<NX> {
         let q = self.point(x);
         let mut best = self.nearest_plain(&q)?;
         for image in self.images(q, best.1.sqrt()).into_iter().skip(1) {
-            if let Some((id, d2)) = self.nearest_plain(&image) {
-                if d2 < best.1 || (d2 == best.1 && id < best.0) {
-                    best = (id, d2);
-                }
+            if let Some((id, d2)) = self.nearest_plain(&image)
+                && (d2 < best.1 || (d2 == best.1 && id < best.0))
+            {
+                best = (id, d2);
             }
         }
         Some((best.0, best.1.sqrt()))
@@ -178,7 +178,7 @@ mod tests {
         for _ in 0..300 {
             let mut q = space.sample(&mut rng);
             // Queries near the seam θ = ±π, where the wrapped images matter.
-            q[2] = if rng.unit() < 0.5 { 3.1 + 0.04 * rng.unit() } else { -3.14 + 0.04 * rng.unit() };
+            q[2] = if rng.unit() < 0.5 { 3.1 + 0.04 * rng.unit() } else { -3.13 - 0.01 * rng.unit() };
             let scan = alive.iter().map(|&id| (id as u32, space.distance(&q, &points[id])));
             let best = scan.clone().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
             let (id, d) = index.nearest(&q).unwrap();

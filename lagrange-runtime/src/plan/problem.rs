@@ -145,14 +145,14 @@ where
                 reason: "must be at least 1 and at most `max_steps`",
             });
         }
-        if let Goal::Region { radius, .. } = self.goal {
-            if !(radius.is_finite() && radius > 0.0) {
-                return Err(PlanError::InvalidOption {
-                    name: "goal.radius",
-                    value: radius,
-                    reason: "must be positive and finite",
-                });
-            }
+        if let Goal::Region { radius, .. } = self.goal
+            && !(radius.is_finite() && radius > 0.0)
+        {
+            return Err(PlanError::InvalidOption {
+                name: "goal.radius",
+                value: radius,
+                reason: "must be positive and finite",
+            });
         }
         for (which, x) in [(Which::Start, &self.start), (Which::Goal, self.goal.centre())] {
             self.space.check_inside(which, x, &S::STATES)?;

@@ -49,7 +49,12 @@ where
             Err(failure) => Err(match failure.error {
                 IntegrationError::NonFiniteState { index, value, .. }
                 | IntegrationError::Dynamics { source: DynamicsError::NonFiniteOutput { index, value }, .. } => {
-                    PlanError::NonFiniteDynamics { state, control, component: S::STATES[index], value }
+                    PlanError::NonFiniteDynamics {
+                        state,
+                        control,
+                        component: S::STATES.get(index).copied().unwrap_or("?"),
+                        value,
+                    }
                 }
                 source => PlanError::Integration { state, control, source },
             }),

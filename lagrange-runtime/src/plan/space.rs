@@ -61,7 +61,8 @@ impl<const NX: usize> StateSpace<NX> {
     pub(crate) fn check(&self, names: &[&'static str; NX]) -> Result<(), PlanError> {
         for i in 0..NX {
             let (lower, upper) = (self.lower[i], self.upper[i]);
-            if !self.angles[i] && !(lower.is_finite() && upper.is_finite() && lower <= upper) {
+            let valid = lower.is_finite() && upper.is_finite() && lower <= upper;
+            if !self.angles[i] && !valid {
                 return Err(PlanError::InvalidStateBounds { component: names[i], lower, upper });
             }
             let weight = self.weights[i];
