@@ -43,7 +43,7 @@
 //! # Example
 //!
 //! ```
-//! use lagrange_runtime::nalgebra::{SVector, Vector1, Vector2};
+//! use lagrange_runtime::nalgebra::{SVector, Vector2};
 //! use lagrange_runtime::plan::{Budget, ControlSpace, Goal, Planner, Problem, Rrt, StateSpace};
 //! use lagrange_runtime::{DynamicsError, FirstOrderSystem};
 //!
@@ -63,7 +63,6 @@
 //!                            Goal::region(Vector2::new(0.5, 0.0), 0.1));
 //! let plan = problem.solve(&Planner::Rrt(Rrt::default()), Budget::iterations(20_000), 1)?;
 //! assert!(plan.duration() > 0.0 && problem.goal.contains(&problem.space, &plan.end()));
-//! let _ = Vector1::new(0.0);
 //! # Ok::<(), lagrange_runtime::plan::PlanError>(())
 //! ```
 
