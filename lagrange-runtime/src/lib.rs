@@ -25,6 +25,7 @@
 //! | `view/` | animations of trajectories as an HTML viewer and PNG frames (feature `view`) | `view` |
 //! | `control/` | kinematic control systems and differential games, which `control_system!` implements | [`kinematic`], [`game`] |
 //! | `optimal/` | trajectory optimisation: step derivatives, DDP and FDDP with box constraints, costs, MPC, Pontryagin shooting | [`optimal`] |
+//! | `plan/` | kinodynamic planning, RRT, EST and SST over any system with inputs (feature `plan`) | `plan` |
 //!
 //! Every file starts with a line saying what it holds, and each room's `mod.rs` states the invariants of its
 //! traits. The rooms `mechanics`, `control` and `analysis` are private: the public modules keep their paths of the
@@ -43,6 +44,8 @@ pub mod hybrid;
 pub mod integrate;
 pub mod linalg;
 pub mod optimal;
+#[cfg(feature = "plan")]
+pub mod plan;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod scalar;
