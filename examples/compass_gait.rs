@@ -4,7 +4,7 @@
 //!
 //! Run with `cargo run --release --features plot --example compass_gait` for the picture (written to
 //! `target/pictures/`); without the feature it prints the numbers only. The model is `tests/support/compass_gait.rs`,
-//! which `tests/hybrid_compass_gait.rs` checks against the paper.
+//! which `tests/hybrid/hybrid_compass_gait.rs` checks against the paper.
 
 #[path = "../tests/support/compass_gait.rs"]
 mod compass_gait;

@@ -4,7 +4,7 @@
 //! and, with the `plot` feature, draws the body's height against time.
 //!
 //! Run with `cargo run --release --example hopper` (add `--features plot` for the picture in `target/pictures/`).
-//! The model is `tests/support/hopper.rs`, which `tests/hybrid_hopper.rs` checks against the closed forms.
+//! The model is `tests/support/hopper.rs`, which `tests/hybrid/hybrid_hopper.rs` checks against the closed forms.
 
 #[path = "../tests/support/hopper.rs"]
 mod hopper;

@@ -3,7 +3,7 @@
 //!
 //! Run with `cargo run --release --features plot --example long_run_energy` for the picture of the energy error
 //! against time (`target/pictures/long_run_energy.{png,svg}`); without the feature it prints the figures only.
-//! The test `tests/variational.rs` checks the same behaviour over 10⁵ steps.
+//! The test `tests/integrators/variational.rs` checks the same behaviour over 10⁵ steps.
 
 use std::time::Instant;
 

@@ -1,6 +1,6 @@
 //! Time per iteration of our FDDP on the three Crocoddyl reference problems, to run in one go with Crocoddyl's
 //! own timing: `scripts/crocoddyl-reference.sh --timing` (or `cargo run --release --example ocp_timing`). Each
-//! problem is the one of tests/optimal_crocoddyl.rs and tests/optimal_panda.rs; the figure is the median over 20
+//! problem is the one of tests/optimal/optimal_crocoddyl.rs and tests/optimal/optimal_panda.rs; the figure is the median over 20
 //! solves of (solve time / iterations), as the script measures Crocoddyl's.
 //!
 //! The Panda's dynamics Jacobians are the ones `robot!` generates with `derivatives: true`; its Crocoddyl side uses

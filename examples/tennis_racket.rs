@@ -77,7 +77,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let interval = pair[1] - pair[0];
         println!("  {:>4}  {:>10.5}  {interval:>12.7}   {:+.2e}", n + 1, pair[1], (interval - flip) / flip);
     }
-    println!("  (interpolated between adaptive steps; tests/tennis_racket.rs refines the crossings to 1e-9)");
+    println!("  (interpolated between adaptive steps; tests/bodies/tennis_racket.rs refines the crossings to 1e-9)");
 
     #[cfg(feature = "plot")]
     picture(&body, &trajectory)?;

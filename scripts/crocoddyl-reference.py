@@ -3,7 +3,7 @@
 
 Run it through scripts/crocoddyl-reference.sh, which makes the venv with the pinned crocoddyl 3.2.1 and pin 4.0.0
 (with pinocchio 4.1.0, crocoddyl 3.2.1 silently loses gravity). The problems, defined identically on our side in
-tests/optimal_crocoddyl.rs and examples/ocp_*.rs:
+tests/optimal/optimal_crocoddyl.rs and examples/ocp_*.rs:
 
 - `pendubot`: Crocoddyl 3.2.1's examples/double_pendulum_fwddyn.py verbatim: example-robot-data's double pendulum
   URDF, the first joint actuated (crocoddyl.utils.pendulum), its running cost 1e-4/dt * uReg + 1e-5/dt * xGoal and

@@ -1,6 +1,6 @@
 //! The double pendulum with absolute angles written by hand, the way a careful person writes it: each sine and
 //! cosine computed once, cos(q1 − q2) and sin(q1 − q2) by the angle-difference formulas, and the 2x2 system solved
-//! in closed form by Cramer's rule after a determinant test. The benchmark's reference; `tests/handwritten_reference.rs` checks it against generated code.
+//! in closed form by Cramer's rule after a determinant test. The benchmark's reference; `tests/mechanics/handwritten_reference.rs` checks it against generated code.
 
 #![allow(dead_code, unreachable_pub, missing_docs)]
 

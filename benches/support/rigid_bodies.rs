@@ -1,8 +1,8 @@
 //! The spatial three-joint arm and the quadrotor in z-y-x angles, declared with `bodies:`, and their hand-written
 //! references: a recursive Newton-Euler of the arm with 3D vectors (outward velocities and accelerations, inward
 //! forces and torques with ω × I ω) plus a Cholesky solve, and the quadrotor's Newton-Euler equations mapped to
-//! Euler-angle accelerations by hand. `benches/rigid_bodies.rs` times them; `tests/spatial_arm.rs` and
-//! `tests/quadrotor.rs` check the generated code against them.
+//! Euler-angle accelerations by hand. `benches/rigid_bodies.rs` times them; `tests/bodies/spatial_arm.rs` and
+//! `tests/bodies/quadrotor.rs` check the generated code against them.
 
 #![allow(dead_code, unreachable_pub, missing_docs)]
 

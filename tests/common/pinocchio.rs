@@ -1,7 +1,7 @@
 //! The Pinocchio reference data of `tests/data/pinocchio/<robot>.json`, read into nalgebra matrices.
 //!
 //! Include it with `#[path = "common/pinocchio.rs"] mod pinocchio;` and call [`load`]. The data is written by
-//! `scripts/pinocchio-reference.py`; its JSON says what each field is, and `tests/pinocchio_reference.rs` checks
+//! `scripts/pinocchio-reference.py`; its JSON says what each field is, and `tests/robots/pinocchio_reference.rs` checks
 //! that it is self-consistent. A malformed file is an `Err` naming the robot and the field, not a panic.
 
 #![allow(dead_code, unreachable_pub)]

@@ -1,4 +1,4 @@
-//! The compass-gait walker of Goswami, Thuilot and Espiau (1996), shared by `tests/hybrid_compass_gait.rs` and
+//! The compass-gait walker of Goswami, Thuilot and Espiau (1996), shared by `tests/hybrid/hybrid_compass_gait.rs` and
 //! `examples/compass_gait.rs`: the stance phase, the heel strike derived from the free-hip model, the return map
 //! and Newton's method on it.
 //!

@@ -1,4 +1,4 @@
-//! The one-legged hopper shared by `tests/hybrid_hopper.rs` and `examples/hopper.rs`: a point-mass body on a
+//! The one-legged hopper shared by `tests/hybrid/hybrid_hopper.rs` and `examples/hopper.rs`: a point-mass body on a
 //! massless spring leg, flight, compression and decompression as the modes of a hybrid automaton, and the thrust
 //! controller that holds the apex height.
 

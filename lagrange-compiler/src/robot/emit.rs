@@ -224,7 +224,10 @@ pub(crate) fn emit(
     let lagrangian = mechanical.lagrangian(&functions);
     let first_order = mechanical.classic_first_order();
     let actuated = mechanical.implementation(Trait::Actuated, &functions);
-    let linearize = inverse_jacobians.is_some().then(|| mechanical.implementation(Trait::Linearize, &functions));
+    let linearize = inverse_jacobians.is_some().then(|| {
+        let implementation = mechanical.implementation(Trait::Linearize, &functions);
+        quote!(#[allow(clippy::approx_constant, clippy::excessive_precision)] #implementation)
+    });
     quote! {
         #shell
 
@@ -232,19 +235,19 @@ pub(crate) fn emit(
 
         // The file's numbers are emitted as written, and some are near π/2 or other named constants.
         #[allow(clippy::approx_constant, clippy::excessive_precision)]
-        const _: () = {
-            #constants
+        #constants
 
-            #inherent
+        #[allow(clippy::approx_constant, clippy::excessive_precision)]
+        #inherent
 
-            #lagrangian
+        #[allow(clippy::approx_constant, clippy::excessive_precision)]
+        #lagrangian
 
-            #first_order
+        #first_order
 
-            #actuated
+        #actuated
 
-            #linearize
-        };
+        #linearize
     }
 }
 

@@ -1,0 +1,10 @@
+//! Trajectory optimisation: step derivatives, DDP and FDDP, Crocoddyl's problems, Pontryagin.
+//!
+//! One test binary for the area, each former test crate a module of it: a handful of binaries link far faster
+//! than one per file.
+
+mod optimal_crocoddyl;
+mod optimal_panda;
+mod optimal_pontryagin;
+mod optimal_solver;
+mod optimal_steps;

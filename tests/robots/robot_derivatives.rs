@@ -1,0 +1,199 @@
+//! The partial derivatives `robot!` generates with `derivatives: true`, against oracles that share no code with them:
+//! Pinocchio 4.1's `computeRNEADerivatives` and `computeABADerivatives` at the recorded states of
+//! `tests/data/pinocchio/<robot>_derivatives.json` (written by `scripts/pinocchio-derivatives.py`; no Python here),
+//! and central differences of the generated inverse and forward dynamics themselves.
+//!
+//! Pinocchio's RNEA and ABA leave out the joints' viscous damping d ∘ q̇, which `robot!` includes (it is in the file):
+//! ∂τ/∂q̇ gains diag(d), and the forward dynamics is compared at τ + d ∘ q̇, where both give the same q̈.
+
+use lagrange::linearize::Linearize;
+use lagrange::prelude::*;
+use nalgebra::{DMatrix, SMatrix, SVector};
+use serde_json::Value;
+
+robot! {
+    /// The Franka Emika Panda, seven joints, with the derivatives of its dynamics.
+    pub struct Panda { urdf: "robots/panda/panda.urdf", derivatives: true }
+}
+
+robot! {
+    /// The Universal Robots UR5, six joints, with the derivatives of its dynamics.
+    pub struct Ur5 { urdf: "robots/ur5/ur5.urdf", derivatives: true }
+}
+
+robot! {
+    /// The Kinova Jaco 2, six joints, three of them continuous, with the derivatives of its dynamics.
+    pub struct Kinova { urdf: "robots/kinova/kinova.urdf", derivatives: true }
+}
+
+/// The bound of the issue: 1e-10 relative to the largest entry of the two.
+const TOL: f64 = 1e-10;
+
+fn matrix(value: &Value, n: usize) -> DMatrix<f64> {
+    let rows = value.as_array().expect("a matrix is a list of rows");
+    DMatrix::from_fn(n, n, |i, j| rows[i][j].as_f64().expect("a number"))
+}
+
+fn vector<const N: usize>(value: &Value) -> SVector<f64, N> {
+    let entries = value.as_array().expect("a vector is a list");
+    SVector::from_fn(|i, _| entries[i].as_f64().expect("a number"))
+}
+
+fn dm<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> DMatrix<f64> {
+    DMatrix::from_column_slice(R, C, m.as_slice())
+}
+
+/// `|a − b|∞ / max(|a|∞, |b|∞, 1)`: relative to the entries' scale, absolute below one.
+fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
+    (a - b).amax() / a.amax().max(b.amax()).max(1.0)
+}
+
+fn check<const N: usize, const NX: usize, R>(robot: &R, name: &str, damping: [f64; N])
+where
+    R: Lagrangian<N, Scalar = f64> + Linearize<N, NX, N, Scalar = f64> + PhaseState<N, NX>,
+{
+    let path = format!("{}/tests/data/pinocchio/{name}_derivatives.json", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let data: Value = serde_json::from_str(&text).expect("the recorded JSON parses");
+    let states = data["states"].as_array().expect("states");
+    assert!(states.len() >= 5, "{name}: too few recorded states");
+    let d = SVector::<f64, N>::from(damping);
+    for (k, state) in states.iter().enumerate() {
+        let (q, v, a, tau) =
+            (vector::<N>(&state["q"]), vector::<N>(&state["v"]), vector::<N>(&state["a"]), vector::<N>(&state["tau"]));
+        let zero = SVector::<f64, N>::zeros();
+        // Inverse dynamics: ∂τ/∂q, ∂τ/∂q̇ (+ diag(d)) and M.
+        let j = robot.residual_jacobians(0.0, &q, &v, &a, &zero);
+        let dtau_dv =
+            matrix(&state["dtau_dv"], N) + DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(&damping));
+        for (what, ours, theirs) in [
+            ("dtau/dq", dm(&j.position), matrix(&state["dtau_dq"], N)),
+            ("dtau/dv", dm(&j.velocity), dtau_dv),
+            ("M", dm(&j.mass), matrix(&state["M"], N)),
+        ] {
+            let e = rel(&ours, &theirs);
+            assert!(e <= TOL, "{name}, state {k}: {what} differs from Pinocchio's by {e:e}");
+        }
+        assert_eq!(dm(&j.input), -DMatrix::<f64>::identity(N, N), "{name}: ∂r/∂u = −B = −I");
+        // The residual's recursive Newton-Euler pass agrees with M q̈ + b, built from the composite inertias.
+        let id = robot.inverse_dynamics(&q, &v, &a);
+        let r = robot.residual(0.0, &q, &v, &a, &id);
+        assert!(r.amax() <= TOL * id.amax().max(1.0), "{name}, state {k}: residual {r}");
+        // Forward dynamics: ∂q̈/∂q, ∂q̈/∂q̇ (− M⁻¹ diag(d)) and M⁻¹, at τ + d ∘ q̇.
+        let x = R::phase_state(q, v);
+        let lin = robot.linearize(0.0, &x, &(tau + d.component_mul(&v))).expect("the recorded states are regular");
+        let block = |m: &SMatrix<f64, NX, NX>, col: usize| DMatrix::from_fn(N, N, |i, j| m[(N + i, col + j)]);
+        let minv = matrix(&state["Minv"], N);
+        let dqdd_dv = matrix(&state["dqdd_dv"], N)
+            - &minv * DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(&damping));
+        let input = DMatrix::from_fn(N, N, |i, j| lin.b[(N + i, j)]);
+        for (what, ours, theirs) in [
+            ("dqdd/dq", block(&lin.a, 0), matrix(&state["dqdd_dq"], N)),
+            ("dqdd/dv", block(&lin.a, N), dqdd_dv),
+            ("Minv", input, minv),
+        ] {
+            let e = rel(&ours, &theirs);
+            assert!(e <= TOL, "{name}, state {k}: {what} differs from Pinocchio's by {e:e}");
+        }
+    }
+}
+
+/// The phase-space state of a robot, for the generic check.
+trait PhaseState<const N: usize, const NX: usize> {
+    fn phase_state(q: SVector<f64, N>, v: SVector<f64, N>) -> SVector<f64, NX>;
+}
+
+macro_rules! phase_state {
+    ($robot:ident, $n:literal) => {
+        impl PhaseState<$n, { 2 * $n }> for $robot {
+            fn phase_state(q: SVector<f64, $n>, v: SVector<f64, $n>) -> SVector<f64, { 2 * $n }> {
+                $robot::state(q, v)
+            }
+        }
+    };
+}
+phase_state!(Panda, 7);
+phase_state!(Ur5, 6);
+phase_state!(Kinova, 6);
+
+#[test]
+fn panda_matches_pinocchio() {
+    check::<7, 14, _>(&Panda::new(), "panda", Panda::DAMPING);
+}
+
+#[test]
+fn ur5_matches_pinocchio() {
+    check::<6, 12, _>(&Ur5::new(), "ur5", Ur5::DAMPING);
+}
+
+#[test]
+fn kinova_matches_pinocchio() {
+    check::<6, 12, _>(&Kinova::new(), "kinova", Kinova::DAMPING);
+}
+
+/// Central differences of the generated inverse dynamics (with step h, error O(h²) ≈ 1e-8 relative) bound the
+/// generated ∂τ/∂q and ∂τ/∂q̇ at states away from Pinocchio's, with damping and arbitrary accelerations.
+#[test]
+fn inverse_dynamics_derivatives_match_central_differences() {
+    let robot = Panda::new();
+    let h = 1e-6;
+    for seed in 0..5u32 {
+        let f = |k: u32| ((seed * 7 + k) as f64 * 0.618_033_988_75).fract() * 2.0 - 1.0;
+        let q = SVector::<f64, 7>::from_fn(|i, _| f(i as u32));
+        let v = SVector::<f64, 7>::from_fn(|i, _| 2.0 * f(10 + i as u32));
+        let a = SVector::<f64, 7>::from_fn(|i, _| 3.0 * f(20 + i as u32));
+        let j = robot.residual_jacobians(0.0, &q, &v, &a, &SVector::zeros());
+        for c in 0..7 {
+            let e = SVector::<f64, 7>::from_fn(|i, _| if i == c { h } else { 0.0 });
+            let dq = (robot.inverse_dynamics(&(q + e), &v, &a) - robot.inverse_dynamics(&(q - e), &v, &a)) / (2.0 * h);
+            let dv = (robot.inverse_dynamics(&q, &(v + e), &a) - robot.inverse_dynamics(&q, &(v - e), &a)) / (2.0 * h);
+            let scale = j.position.amax().max(j.velocity.amax()).max(1.0);
+            assert!((dq - j.position.column(c)).amax() <= 1e-7 * scale, "∂τ/∂q column {c}, seed {seed}");
+            assert!((dv - j.velocity.column(c)).amax() <= 1e-7 * scale, "∂τ/∂q̇ column {c}, seed {seed}");
+        }
+    }
+}
+
+/// A robot declared without `derivatives` does not implement `Linearize`; one with it agrees with it on everything
+/// else, since the opt-in only adds functions.
+#[test]
+fn the_opt_in_adds_functions_only() {
+    robot! {
+        /// The Panda without the derivatives.
+        pub struct Plain { urdf: "robots/panda/panda.urdf" }
+    }
+    let (plain, full) = (Plain::new(), Panda::new());
+    let q = SVector::<f64, 7>::from_fn(|i, _| 0.1 * i as f64);
+    assert_eq!(plain.mass_matrix(&q), full.mass_matrix(&q));
+    assert_eq!(plain.gravity(&q), full.gravity(&q));
+    assert!(Plain::OPERATION_COUNTS.len() < Panda::OPERATION_COUNTS.len());
+}
+
+use crate::dual;
+
+/// Dual numbers through the generic scalar differentiate the generated M q̈ + b (the composite-rigid-body mass
+/// matrix and the bias, a different program from the recursive pass the derivatives come from) exactly, one
+/// direction at a time: the ε-part of τ seeded along a coordinate or a velocity is that column of ∂τ/∂q or ∂τ/∂q̇.
+#[test]
+fn inverse_dynamics_derivatives_match_dual_numbers() {
+    use dual::Dual;
+    let (robot, dual_robot) = (Panda::new(), Panda::<Dual> { __scalar: core::marker::PhantomData });
+    let q = SVector::<f64, 7>::from_fn(|i, _| 0.3 - 0.2 * i as f64);
+    let v = SVector::<f64, 7>::from_fn(|i, _| 0.5 * (i as f64).sin());
+    let a = SVector::<f64, 7>::from_fn(|i, _| 1.0 - 0.25 * i as f64);
+    let j = robot.residual_jacobians(0.0, &q, &v, &a, &SVector::zeros());
+    let constant = |x: &SVector<f64, 7>| x.map(Dual::constant);
+    for c in 0..7 {
+        let seeded =
+            |x: &SVector<f64, 7>| SVector::<Dual, 7>::from_fn(|i, _| Dual::new(x[i], if i == c { 1.0 } else { 0.0 }));
+        let by_q = dual_robot.inverse_dynamics(&seeded(&q), &constant(&v), &constant(&a)).map(|d| d.eps);
+        let by_v = dual_robot.inverse_dynamics(&constant(&q), &seeded(&v), &constant(&a)).map(|d| d.eps);
+        let scale = j.position.amax().max(1.0);
+        assert!(
+            (by_q - j.position.column(c)).amax() <= 1e-12 * scale,
+            "∂τ/∂q column {c}: {by_q} against {}",
+            j.position.column(c)
+        );
+        assert!((by_v - j.velocity.column(c)).amax() <= 1e-12 * scale, "∂τ/∂q̇ column {c}");
+    }
+}
