@@ -22,6 +22,7 @@
 //! | `hybrid/` | hybrid automata: modes, guards, reset maps, impacts from the mass matrix, Zeno detection | [`hybrid`] |
 //! | `analysis/` | phase portraits, time series and divergence (`phase/`, one file a topic), discretisation and LQR (`lqr.rs`) | [`phase`], [`linearize`] |
 //! | `plot/` | pictures of the analysis (feature `plot`) | `plot` |
+//! | `batch/` | many initial states or parameter sets integrated over every core into one buffer, and the bare rollout (feature `batch`) | `batch` |
 //! | `control/` | kinematic control systems and differential games, which `control_system!` implements | [`kinematic`], [`game`] |
 //!
 //! Every file starts with a line saying what it holds, and each room's `mod.rs` states the invariants of its
@@ -35,6 +36,8 @@ mod analysis;
 mod control;
 mod mechanics;
 
+#[cfg(feature = "batch")]
+pub mod batch;
 pub mod controller;
 pub mod error;
 pub mod hybrid;

@@ -1,0 +1,345 @@
+//! The bare fixed-step rollout: semi-implicit Euler or RK4 on a mechanical system's forward dynamics, written
+//! straight into the batch's buffer, for throughput (MuJoCo's `rollout`).
+
+use nalgebra::SVector;
+
+use crate::batch::ensemble::Ensemble;
+use crate::batch::error::BatchError;
+use crate::batch::schedule::{self, Block, Progress, Schedule};
+use crate::error::IntegrationError;
+use crate::integrate::Stats;
+use crate::mechanics::system::Lagrangian;
+use crate::scalar::{Real, constant, to_f64};
+
+/// The fixed-step method of a [`Rollout`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Semi-implicit (symplectic) Euler, MuJoCo's default `Euler`: q̈ = M(q)⁻¹(τ − b(q, q̇)), then
+    /// q̇ ← q̇ + h q̈ and q ← q + h q̇ with the new velocity. One evaluation of the forward dynamics per step,
+    /// first order, and for a system without dissipation its energy error stays bounded over long runs.
+    SemiImplicitEuler,
+    /// The classical fourth-order Runge-Kutta method on x = (q, q̇), MuJoCo's `RK4`: four evaluations of the
+    /// forward dynamics per step, the input held over the step.
+    Rk4,
+}
+
+/// Many episodes of a mechanical system with a fixed step, each from its own initial state, over every core.
+///
+/// This is the fast path of a batch: no [`Trajectory`](crate::Trajectory) and no controller, only the forward
+/// dynamics of [`Lagrangian`] in a loop of `steps` steps of size `step`, under zero input or an open-loop input
+/// sequence held over each step (zero-order hold), every `record_every`-th state stored into the [`Ensemble`]. The
+/// state layout is the phase space x = (q, q̇) of the generated systems, so `NX = 2N`.
+///
+/// A member stops at the first step whose forward dynamics fail
+/// ([`IntegrationError::Dynamics`], at the time of the failed stage) or whose new state is not finite
+/// ([`IntegrationError::NonFiniteState`]); the others go on.
+///
+/// ```
+/// use lagrange_runtime::batch::Rollout;
+/// # use lagrange_runtime::{Lagrangian, linalg};
+/// # use nalgebra::{SMatrix, SVector, Vector1, Vector2};
+/// # /// A unit mass on a unit spring: M = 1, b = q.
+/// # struct Spring;
+/// # impl Lagrangian<1> for Spring {
+/// #     type Scalar = f64;
+/// #     const COORDINATES: [&'static str; 1] = ["q"];
+/// #     fn mass_matrix(&self, _q: &Vector1<f64>) -> SMatrix<f64, 1, 1> { SMatrix::identity() }
+/// #     fn coriolis_matrix(&self, _q: &Vector1<f64>, _qd: &Vector1<f64>) -> SMatrix<f64, 1, 1> { SMatrix::zeros() }
+/// #     fn coriolis_vector(&self, _q: &Vector1<f64>, _qd: &Vector1<f64>) -> Vector1<f64> { Vector1::zeros() }
+/// #     fn gravity(&self, q: &Vector1<f64>) -> Vector1<f64> { *q }
+/// #     fn dissipation_function(&self, _q: &Vector1<f64>, _qd: &Vector1<f64>) -> f64 { 0.0 }
+/// #     fn dissipation_force(&self, _q: &Vector1<f64>, _qd: &Vector1<f64>) -> Vector1<f64> { Vector1::zeros() }
+/// #     fn kinetic_energy(&self, _q: &Vector1<f64>, qd: &Vector1<f64>) -> f64 { 0.5 * qd[0] * qd[0] }
+/// #     fn potential_energy(&self, q: &Vector1<f64>) -> f64 { 0.5 * q[0] * q[0] }
+/// #     fn energy_function(&self, q: &Vector1<f64>, qd: &Vector1<f64>) -> f64 { self.total_energy(q, qd) }
+/// #     fn mass_matrix_and_bias(&self, q: &Vector1<f64>, _qd: &Vector1<f64>) -> (SMatrix<f64, 1, 1>, Vector1<f64>) {
+/// #         (SMatrix::identity(), *q)
+/// #     }
+/// # }
+///
+/// // 1000 steps of 2 ms from 64 initial states, every state kept.
+/// let initial: Vec<SVector<f64, 2>> = (0..64).map(|i| Vector2::new(f64::from(i) / 64.0, 0.0)).collect();
+/// let ensemble = Rollout::rk4(2e-3, 1000).run(&Spring, &initial, None)?;
+/// assert_eq!((ensemble.members(), ensemble.samples()), (64, 1001));
+/// assert!((ensemble.final_state(32).unwrap()[0] - 0.5 * 2.0_f64.cos()).abs() < 1e-10);
+/// # Ok::<(), lagrange_runtime::batch::BatchError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rollout<T> {
+    method: Method,
+    step: T,
+    steps: usize,
+    t0: T,
+    record_every: usize,
+    schedule: Schedule,
+}
+
+impl<T: Real> Rollout<T> {
+    /// `steps` steps of size `step` by `method` from t = 0, every state kept, in the current rayon pool, with a
+    /// progress bar when stderr is a terminal.
+    pub fn new(method: Method, step: T, steps: usize) -> Self {
+        Self { method, step, steps, t0: T::zero(), record_every: 1, schedule: Schedule::default() }
+    }
+
+    /// `steps` semi-implicit Euler steps of size `step` ([`Method::SemiImplicitEuler`]).
+    pub fn semi_implicit_euler(step: T, steps: usize) -> Self {
+        Self::new(Method::SemiImplicitEuler, step, steps)
+    }
+
+    /// `steps` RK4 steps of size `step` ([`Method::Rk4`]).
+    pub fn rk4(step: T, steps: usize) -> Self {
+        Self::new(Method::Rk4, step, steps)
+    }
+
+    /// The same rollout starting at time `t0` (which only labels the samples: the systems are time-invariant).
+    #[must_use]
+    pub fn starting_at(self, t0: T) -> Self {
+        Self { t0, ..self }
+    }
+
+    /// The same rollout keeping the initial state, every `every`-th state and the last one; zero is rejected when
+    /// it runs.
+    #[must_use]
+    pub fn recording_every(self, every: usize) -> Self {
+        Self { record_every: every, ..self }
+    }
+
+    /// The same rollout in a pool of its own of `threads` threads, built for each run; zero is rejected when it
+    /// runs.
+    #[must_use]
+    pub fn with_threads(self, threads: usize) -> Self {
+        Self { schedule: Schedule { threads: Some(threads), ..self.schedule }, ..self }
+    }
+
+    /// The same rollout with the progress bar shown or hidden.
+    #[must_use]
+    pub fn with_progress(self, progress: Progress) -> Self {
+        Self { schedule: Schedule { progress, ..self.schedule }, ..self }
+    }
+
+    /// The number of samples per member: the initial state, every `record_every`-th state and the last one.
+    #[must_use]
+    pub fn samples(&self) -> usize {
+        let every = self.record_every.max(1);
+        self.steps / every + 1 + usize::from(!self.steps.is_multiple_of(every))
+    }
+
+    /// Rolls `system` out from each of the `initial` states.
+    ///
+    /// `controls`, when given, holds the generalized forces τ of every member at every step, member-major:
+    /// `controls[(m · steps + k) · N + i]` is τᵢ of member `m` over step `k` (MuJoCo's layout), so
+    /// `initial.len() · steps · N` values; `None` is τ = 0.
+    ///
+    /// # Errors
+    /// A [`BatchError`] when the step is not positive and finite, `t0` is not finite, `record_every` or the thread
+    /// count is zero, `controls` has the wrong length, or the buffer would be too large; a member's own failure is in
+    /// the ensemble's [`failures`](Ensemble::failures).
+    pub fn run<S, const N: usize, const NX: usize>(
+        &self,
+        system: &S,
+        initial: &[SVector<T, NX>],
+        controls: Option<&[T]>,
+    ) -> Result<Ensemble<T, NX>, BatchError>
+    where
+        S: Lagrangian<N, Scalar = T> + Sync,
+    {
+        self.roll(initial.len(), |_| system, initial, controls)
+    }
+
+    /// Rolls out one system per member, `systems[m]` (its own parameters) from `initial[m]`; `controls` as in
+    /// [`run`](Self::run).
+    ///
+    /// # Errors
+    /// As [`run`](Self::run), and [`BatchError::LengthMismatch`] when `systems` and `initial` differ in length.
+    pub fn run_each<S, const N: usize, const NX: usize>(
+        &self,
+        systems: &[S],
+        initial: &[SVector<T, NX>],
+        controls: Option<&[T]>,
+    ) -> Result<Ensemble<T, NX>, BatchError>
+    where
+        S: Lagrangian<N, Scalar = T> + Sync,
+    {
+        if systems.len() != initial.len() {
+            return Err(BatchError::LengthMismatch {
+                argument: "systems",
+                expected: initial.len(),
+                found: systems.len(),
+            });
+        }
+        self.roll(initial.len(), |m| &systems[m], initial, controls)
+    }
+
+    /// The checks, then every member's episode.
+    fn roll<'s, S, const N: usize, const NX: usize>(
+        &self,
+        members: usize,
+        system_of: impl Fn(usize) -> &'s S + Sync,
+        initial: &[SVector<T, NX>],
+        controls: Option<&[T]>,
+    ) -> Result<Ensemble<T, NX>, BatchError>
+    where
+        S: Lagrangian<N, Scalar = T> + Sync + 's,
+    {
+        const { assert!(NX == 2 * N, "a rollout's state is x = (q, q̇): NX must be twice the coordinates N") };
+        if !(self.step > T::zero() && self.step.is_finite()) {
+            return Err(BatchError::InvalidArgument { reason: "the step must be positive and finite" });
+        }
+        if !self.t0.is_finite() {
+            return Err(BatchError::InvalidArgument { reason: "the initial time must be finite" });
+        }
+        if self.record_every == 0 {
+            return Err(BatchError::InvalidArgument { reason: "`record_every` must be at least 1" });
+        }
+        let per_member =
+            self.steps.checked_mul(N).ok_or(BatchError::TooLarge { members, samples: self.steps, width: N })?;
+        if let Some(controls) = controls {
+            let expected = per_member.checked_mul(members).ok_or(BatchError::TooLarge {
+                members,
+                samples: self.steps,
+                width: N,
+            })?;
+            if controls.len() != expected {
+                return Err(BatchError::LengthMismatch { argument: "controls", expected, found: controls.len() });
+            }
+        }
+        let samples = self.samples();
+        let times = (0..samples).map(|j| self.t0 + self.step * constant::<T>(self.sample_step(j) as f64)).collect();
+        schedule::run(self.schedule, times, members, |m, block: &mut Block<'_, T, NX>| {
+            let inputs = controls.map(|c| &c[m * per_member..(m + 1) * per_member]);
+            let episode = Episode { rollout: self, system: system_of(m), inputs };
+            episode.run::<N, NX>(&initial[m], block)
+        })
+    }
+
+    /// The step index of sample `j`.
+    fn sample_step(&self, j: usize) -> usize {
+        (j * self.record_every).min(self.steps)
+    }
+}
+
+/// One member's episode: the rollout's options, its system and its inputs.
+struct Episode<'a, T, S> {
+    rollout: &'a Rollout<T>,
+    system: &'a S,
+    /// τ over each step, `steps · N` values; `None` for τ = 0.
+    inputs: Option<&'a [T]>,
+}
+
+impl<T: Real, S> Episode<'_, T, S> {
+    /// Runs the episode from `x0`, writing every recorded state into `block`.
+    fn run<const N: usize, const NX: usize>(
+        &self,
+        x0: &SVector<T, NX>,
+        block: &mut Block<'_, T, NX>,
+    ) -> Result<(), IntegrationError>
+    where
+        S: Lagrangian<N, Scalar = T>,
+    {
+        let Rollout { method, step: h, steps, t0, record_every, .. } = *self.rollout;
+        if let Some((index, value)) = x0.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(IntegrationError::NonFiniteState { t: to_f64(t0), index, value: to_f64(*value) });
+        }
+        let mut q: SVector<T, N> = x0.fixed_rows::<N>(0).into_owned();
+        let mut qd: SVector<T, N> = x0.fixed_rows::<N>(N).into_owned();
+        block.push(&[q.as_slice(), qd.as_slice()]);
+        let evaluations = match method {
+            Method::SemiImplicitEuler => 1,
+            Method::Rk4 => 4,
+        };
+        let mut stats = Stats::default();
+        let outcome = (|| {
+            for k in 0..steps {
+                let t = t0 + h * constant::<T>(k as f64);
+                let tau = match self.inputs {
+                    Some(inputs) => SVector::<T, N>::from_column_slice(&inputs[k * N..(k + 1) * N]),
+                    None => SVector::zeros(),
+                };
+                (q, qd) = match method {
+                    Method::SemiImplicitEuler => self.euler_step(t, h, &q, &qd, &tau)?,
+                    Method::Rk4 => self.rk4_step(t, h, &q, &qd, &tau)?,
+                };
+                stats.rhs_evaluations += evaluations;
+                stats.accepted_steps += 1;
+                let t_next = t0 + h * constant::<T>((k + 1) as f64);
+                check_state(t_next, &q, &qd)?;
+                if (k + 1) % record_every == 0 || k + 1 == steps {
+                    block.push(&[q.as_slice(), qd.as_slice()]);
+                }
+            }
+            Ok(())
+        })();
+        block.count(stats);
+        outcome
+    }
+
+    /// q̈ at (q, q̇) under τ, a failure reported at the stage time `t`.
+    #[inline(always)]
+    fn acceleration<const N: usize>(
+        &self,
+        t: T,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+        tau: &SVector<T, N>,
+    ) -> Result<SVector<T, N>, IntegrationError>
+    where
+        S: Lagrangian<N, Scalar = T>,
+    {
+        self.system.forward_dynamics(q, qd, tau).map_err(|source| IntegrationError::Dynamics { t: to_f64(t), source })
+    }
+
+    /// One semi-implicit Euler step: the velocity first, then the coordinates with the new velocity.
+    #[inline(always)]
+    fn euler_step<const N: usize>(
+        &self,
+        t: T,
+        h: T,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+        tau: &SVector<T, N>,
+    ) -> Result<(SVector<T, N>, SVector<T, N>), IntegrationError>
+    where
+        S: Lagrangian<N, Scalar = T>,
+    {
+        let qdd = self.acceleration(t, q, qd, tau)?;
+        let qd_next = qd + qdd * h;
+        Ok((q + qd_next * h, qd_next))
+    }
+
+    /// One classical RK4 step on x = (q, q̇), whose derivative is (q̇, q̈): the stages' coordinate slopes are their
+    /// velocities, so only the accelerations are evaluated.
+    #[inline(always)]
+    fn rk4_step<const N: usize>(
+        &self,
+        t: T,
+        h: T,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+        tau: &SVector<T, N>,
+    ) -> Result<(SVector<T, N>, SVector<T, N>), IntegrationError>
+    where
+        S: Lagrangian<N, Scalar = T>,
+    {
+        let half = h * constant::<T>(0.5);
+        let sixth = h / constant::<T>(6.0);
+        let two = constant::<T>(2.0);
+        let a1 = self.acceleration(t, q, qd, tau)?;
+        let (q2, v2) = (q + qd * half, qd + a1 * half);
+        let a2 = self.acceleration(t + half, &q2, &v2, tau)?;
+        let (q3, v3) = (q + v2 * half, qd + a2 * half);
+        let a3 = self.acceleration(t + half, &q3, &v3, tau)?;
+        let (q4, v4) = (q + v3 * h, qd + a3 * h);
+        let a4 = self.acceleration(t + h, &q4, &v4, tau)?;
+        let q_next = q + (qd + (v2 + v3) * two + v4) * sixth;
+        let qd_next = qd + (a1 + (a2 + a3) * two + a4) * sixth;
+        Ok((q_next, qd_next))
+    }
+}
+
+/// Rejects a state with NaN or an infinite component, numbered as in x = (q, q̇).
+fn check_state<T: Real, const N: usize>(t: T, q: &SVector<T, N>, qd: &SVector<T, N>) -> Result<(), IntegrationError> {
+    match q.iter().chain(qd.iter()).enumerate().find(|(_, v)| !v.is_finite()) {
+        Some((index, value)) => Err(IntegrationError::NonFiniteState { t: to_f64(t), index, value: to_f64(*value) }),
+        None => Ok(()),
+    }
+}
