@@ -7,20 +7,22 @@
 //! the last recording: run the script first for a side-by-side figure).
 //!
 //! - `single`: a bare loop over the generated forward dynamics from one state (no batch, no checks of the
-//!   state), then [`Rollout`] on one thread over the 64 states, then [`Batch`] with the runtime's `Rk4` (one
+//!   state), then [`Rollout`] on one thread over the recorded states, then [`Batch`] with the runtime's `Rk4` (one
 //!   trajectory per member), against MuJoCo's `rollout` on the calling thread;
 //! - `parallel`: [`Rollout`] on one thread and on every core in the same process, the scaling between them, against
 //!   MuJoCo's `rollout` with nthread = the cores.
 //!
-//! Every figure is the fastest of [`REPEATS`] runs over the 64 episodes (the bare loop: 64 episodes from one state).
+//! Every figure is the fastest of [`REPEATS`] runs of [`CHUNK`] episodes (the bare loop: from one state), in rayon
+//! pools of one thread and of every core built before the timings.
 
 use std::hint::black_box;
 use std::path::Path;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use lagrange::batch::{Batch, OutputGrid, Progress, Rollout};
 use lagrange::nalgebra::SVector;
 use lagrange::prelude::*;
+use rayon::{ThreadPool, ThreadPoolBuilder};
 use serde_json::Value;
 
 robot! {
@@ -42,7 +44,11 @@ lagrangian! {
 
 const STEPS: usize = 1000;
 const STEP: f64 = 0.002;
-const REPEATS: usize = 7;
+/// Each timed run covers `CHUNK` episodes, the chunks of the 64 states in turn, and a figure is the fastest of
+/// `REPEATS` runs: short runs and many of them find the quiet moments of a shared machine, as
+/// scripts/mujoco-throughput.py does with the same numbers.
+const CHUNK: usize = 16;
+const REPEATS: usize = 28;
 
 /// MuJoCo's recording of one model: its initial states and figures.
 struct Recording {
@@ -77,21 +83,19 @@ impl Recording {
     }
 }
 
-/// The fastest of [`REPEATS`] runs of `run`, after one warm-up run.
-fn fastest(mut run: impl FnMut()) -> Duration {
-    run();
-    (0..REPEATS)
-        .map(|_| {
+/// µs per state-step of `run(chunk)`, which steps the [`CHUNK`] episodes of `chunk`: the fastest of [`REPEATS`]
+/// runs over the chunks in turn, after one warm-up run.
+fn fastest<X>(chunks: &[X], mut run: impl FnMut(&X)) -> f64 {
+    run(&chunks[0]);
+    let best = (0..REPEATS)
+        .map(|r| {
             let start = Instant::now();
-            run();
+            run(&chunks[r % chunks.len()]);
             start.elapsed()
         })
         .min()
-        .unwrap_or_default()
-}
-
-fn per_state_step(elapsed: Duration, episodes: usize) -> f64 {
-    elapsed.as_secs_f64() * 1e6 / (episodes * STEPS) as f64
+        .unwrap_or_default();
+    best.as_secs_f64() * 1e6 / (CHUNK * STEPS) as f64
 }
 
 /// One line of the table: our figure, MuJoCo's and the ratio.
@@ -139,27 +143,24 @@ fn bare_rk4<S: Lagrangian<N, Scalar = f64>, const N: usize>(
     q
 }
 
-fn single<S, const N: usize, const NX: usize>(model: &str, system: &S, recording: &Recording)
+fn single<S, const N: usize, const NX: usize>(model: &str, system: &S, recording: &Recording, pool: &ThreadPool)
 where
     S: Lagrangian<N, Scalar = f64> + FirstOrderSystem<NX, N, Scalar = f64> + Sync,
 {
     let initial = recording.initial::<N, NX>();
-    let episodes = initial.len();
+    let chunks: Vec<&[SVector<f64, NX>]> = initial.chunks(CHUNK).collect();
     let q0: SVector<f64, N> = initial[0].fixed_rows::<N>(0).into_owned();
     let v0: SVector<f64, N> = initial[0].fixed_rows::<N>(N).into_owned();
     let bare = |f: fn(&S, SVector<f64, N>, SVector<f64, N>) -> SVector<f64, N>| {
-        per_state_step(
-            fastest(|| {
-                for _ in 0..episodes {
-                    black_box(f(black_box(system), black_box(q0), black_box(v0)));
-                }
-            }),
-            episodes,
-        )
+        fastest(&chunks, |_| {
+            for _ in 0..CHUNK {
+                black_box(f(black_box(system), black_box(q0), black_box(v0)));
+            }
+        })
     };
     let rollout = |r: Rollout<f64>| {
-        let r = r.with_threads(1).with_progress(Progress::Hidden);
-        per_state_step(fastest(|| drop(black_box(r.run(system, black_box(&initial), None).unwrap()))), episodes)
+        let r = r.with_progress(Progress::Hidden);
+        fastest(&chunks, |chunk| pool.install(|| drop(black_box(r.run(system, black_box(chunk), None).unwrap()))))
     };
     for (method, key) in [("semi-implicit Euler", "euler"), ("RK4", "rk4")] {
         let same_state = recording.mujoco(key, "rollout_one_thread_same_state_us");
@@ -171,30 +172,33 @@ where
             row(model, method, "bare loop, one state", bare(bare_rk4), same_state);
             row(model, method, "Rollout, 1 thread", rollout(Rollout::rk4(STEP, STEPS)), one_thread);
             let batch = Batch::new(Rk4::new(STEP), OutputGrid::endpoints(0.0, STEP * STEPS as f64).unwrap())
-                .with_threads(1)
                 .with_progress(Progress::Hidden);
-            let us =
-                per_state_step(fastest(|| drop(black_box(batch.initial_states(system, &initial).unwrap()))), episodes);
+            let us = fastest(&chunks, |chunk| {
+                pool.install(|| drop(black_box(batch.initial_states(system, black_box(chunk)).unwrap())))
+            });
             row(model, method, "Batch of Rk4, 1 thread, final states", us, one_thread);
         }
     }
 }
 
-fn parallel<S, const N: usize, const NX: usize>(model: &str, system: &S, recording: &Recording, cores: usize)
+fn parallel<S, const N: usize, const NX: usize>(model: &str, system: &S, recording: &Recording, pools: &[ThreadPool; 2])
 where
     S: Lagrangian<N, Scalar = f64> + Sync,
 {
     let initial = recording.initial::<N, NX>();
-    let episodes = initial.len();
+    let chunks: Vec<&[SVector<f64, NX>]> = initial.chunks(CHUNK).collect();
+    let cores = pools[1].current_num_threads();
     for (method, key, rollout) in [
         ("semi-implicit Euler", "euler", Rollout::semi_implicit_euler(STEP, STEPS)),
         ("RK4", "rk4", Rollout::rk4(STEP, STEPS)),
     ] {
-        let time = |threads: usize| {
-            let r = rollout.with_threads(threads).with_progress(Progress::Hidden);
-            per_state_step(fastest(|| drop(black_box(r.run(system, black_box(&initial), None).unwrap()))), episodes)
+        let rollout = rollout.with_progress(Progress::Hidden);
+        let time = |pool: &ThreadPool| {
+            fastest(&chunks, |chunk| {
+                pool.install(|| drop(black_box(rollout.run(system, black_box(chunk), None).unwrap())))
+            })
         };
-        let (one, all) = (time(1), time(cores));
+        let (one, all) = (time(&pools[0]), time(&pools[1]));
         row(model, method, "Rollout, 1 thread (same process)", one, recording.mujoco(key, "rollout_one_thread_us"));
         row(model, method, &format!("Rollout, {cores} threads"), all, recording.mujoco(key, "rollout_all_cores_us"));
         println!(
@@ -209,6 +213,9 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
     let part = |name: &str| args.is_empty() || args.iter().any(|a| a == name);
     let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    // The pools are built once, outside the timings, as MuJoCo's `Rollout` object keeps its pool.
+    let pool = |threads| ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let pools = [pool(1), pool(cores)];
     let panda = Recording::load("panda");
     let pendulum = Recording::load("double_pendulum");
     println!(
@@ -218,11 +225,11 @@ fn main() {
     println!("| model | method | way | lagrange | MuJoCo | ratio |");
     println!("|---|---|---|---:|---:|---:|");
     if part("single") {
-        single::<_, 7, 14>("Panda", &Panda::new(), &panda);
-        single::<_, 2, 4>("double pendulum", &DoublePendulum::new(), &pendulum);
+        single::<_, 7, 14>("Panda", &Panda::new(), &panda, &pools[0]);
+        single::<_, 2, 4>("double pendulum", &DoublePendulum::new(), &pendulum, &pools[0]);
     }
     if part("parallel") {
-        parallel::<_, 7, 14>("Panda", &Panda::new(), &panda, cores);
-        parallel::<_, 2, 4>("double pendulum", &DoublePendulum::new(), &pendulum, cores);
+        parallel::<_, 7, 14>("Panda", &Panda::new(), &panda, &pools);
+        parallel::<_, 2, 4>("double pendulum", &DoublePendulum::new(), &pendulum, &pools);
     }
 }

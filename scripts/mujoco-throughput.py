@@ -16,7 +16,7 @@ Run it through scripts/mujoco-throughput.sh, which makes the venv. For each mode
    `rollout` on the calling thread (MuJoCo's own C++ loop over mj_step, no Python per step), both with the process
    pinned to one core (os.sched_setaffinity), with the semi-implicit Euler integrator (MuJoCo's default) and with
    RK4; then `rollout` with nthread = the cores over EPISODES seeded initial states, which are recorded so that
-   benches/batch.rs rolls out the very same ones. Every figure is the fastest of REPEATS runs.
+   benches/batch.rs rolls out the very same ones. Every figure is the fastest of REPEATS runs of CHUNK episodes.
 
 Floats are written with Python's `repr`, the shortest decimal that reads back as the same f64.
 """
@@ -39,7 +39,11 @@ CHECK_STATES = 5
 EPISODES = 64
 STEPS = 1000
 TIMESTEP = 0.002
-REPEATS = 7
+# Each timed run covers CHUNK episodes (16 000 steps, 10 to 50 ms), the chunks of the EPISODES states in turn, and a
+# figure is the fastest of REPEATS runs: short runs and many of them find the quiet moments of a shared machine,
+# as benches/batch.rs does with the same numbers.
+CHUNK = 16
+REPEATS = 28
 
 # The Panda's "ready" pose, the centre of its drawn states.
 PANDA_READY = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
@@ -117,14 +121,16 @@ def full_states(model, q, v):
 
 
 def fastest(run):
-    """The fastest of REPEATS calls of `run`, in seconds, after one warm-up call."""
-    run()
+    """µs per state-step of `run(chunk)`, which steps CHUNK episodes of the states' chunk `chunk`: the fastest of
+    REPEATS calls over the chunks in turn, after one warm-up call."""
+    run(0)
     best = float("inf")
-    for _ in range(REPEATS):
+    for repeat in range(REPEATS):
+        chunk = repeat % (EPISODES // CHUNK)
         start = time.perf_counter()
-        run()
+        run(chunk)
         best = min(best, time.perf_counter() - start)
-    return best
+    return best * 1e6 / (CHUNK * STEPS)
 
 
 def throughput(model, q, v):
@@ -137,30 +143,34 @@ def throughput(model, q, v):
         model.opt.integrator = int(integrator)
         data = mujoco.MjData(model)
 
-        def python_loop():
-            mujoco.mj_resetData(model, data)
-            data.qpos[:], data.qvel[:] = q[0], v[0]
-            for _ in range(STEPS):
-                mujoco.mj_step(model, data)
+        def python_loop(_chunk):
+            for _ in range(CHUNK):
+                mujoco.mj_resetData(model, data)
+                data.qpos[:], data.qvel[:] = q[0], v[0]
+                for _ in range(STEPS):
+                    mujoco.mj_step(model, data)
+
+        def chunk_of(chunk):
+            return states[chunk * CHUNK : (chunk + 1) * CHUNK]
 
         # One thread: the process pinned to the first core it may use.
         os.sched_setaffinity(0, {min(everything)})
         try:
-            loop = fastest(python_loop) / STEPS
-            same = np.repeat(states[:1], EPISODES, axis=0)
+            loop = fastest(python_loop)
+            same = np.repeat(states[:1], CHUNK, axis=0)
             with rollout.Rollout(nthread=0) as r:
-                one = fastest(lambda: r.rollout(model, data, same, nstep=STEPS)) / (EPISODES * STEPS)
-                one_states = fastest(lambda: r.rollout(model, data, states, nstep=STEPS)) / (EPISODES * STEPS)
+                one = fastest(lambda _chunk: r.rollout(model, data, same, nstep=STEPS))
+                one_states = fastest(lambda chunk: r.rollout(model, data, chunk_of(chunk), nstep=STEPS))
         finally:
             os.sched_setaffinity(0, everything)
         datas = [mujoco.MjData(model) for _ in range(cores)]
         with rollout.Rollout(nthread=cores) as r:
-            threaded = fastest(lambda: r.rollout(model, datas, states, nstep=STEPS)) / (EPISODES * STEPS)
+            threaded = fastest(lambda chunk: r.rollout(model, datas, chunk_of(chunk), nstep=STEPS))
         figures[name] = {
-            "mj_step_python_loop_us": loop * 1e6,
-            "rollout_one_thread_same_state_us": one * 1e6,
-            "rollout_one_thread_us": one_states * 1e6,
-            "rollout_all_cores_us": threaded * 1e6,
+            "mj_step_python_loop_us": loop,
+            "rollout_one_thread_same_state_us": one,
+            "rollout_one_thread_us": one_states,
+            "rollout_all_cores_us": threaded,
         }
     model.opt.integrator = int(mujoco.mjtIntegrator.mjINT_EULER)
     return figures
@@ -192,7 +202,7 @@ def record(name, model, centre, rng, source):
         "mj_forward's joint acceleration under zero applied force",
         "states": checks,
         "throughput": {
-            "unit": "microseconds per state-step, the fastest of %d runs" % REPEATS,
+            "unit": "microseconds per state-step, the fastest of %d runs of %d episodes" % (REPEATS, CHUNK),
             "steps": STEPS,
             "timestep": TIMESTEP,
             "episodes": EPISODES,

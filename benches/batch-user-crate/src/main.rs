@@ -1,0 +1,74 @@
+//! The Panda's generated forward dynamics and its semi-implicit Euler and RK4 steps in a bare loop, timed in a
+//! user's crate: ns per call, the fastest of 31 repeats of a loop of about 10 ms over 16 states.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use lagrange::nalgebra::SVector;
+use lagrange::prelude::*;
+
+robot! {
+    /// The Franka Emika Panda, fingers fixed.
+    pub struct Panda { urdf: "../../robots/panda/panda.urdf" }
+}
+
+type V7 = SVector<f64, 7>;
+
+/// 16 states around the ready pose, from a fixed linear congruential sequence.
+fn states() -> Vec<(V7, V7, V7)> {
+    let mut seed = 28u64;
+    let mut next = move || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let ready = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    (0..16)
+        .map(|_| {
+            let q = V7::from_fn(|i, _| ready[i] + 0.3 * next());
+            let v = V7::from_fn(|_, _| 0.5 * next());
+            let tau = V7::from_fn(|_, _| 5.0 * next());
+            (q, v, tau)
+        })
+        .collect()
+}
+
+/// ns per call of `f` over `states`: the fastest of 31 repeats of `rounds` passes.
+fn time(states: &[(V7, V7, V7)], rounds: usize, mut f: impl FnMut(&V7, &V7, &V7) -> V7) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..32 {
+        let start = Instant::now();
+        for _ in 0..rounds {
+            for (q, v, tau) in states {
+                black_box(f(black_box(q), black_box(v), black_box(tau)));
+            }
+        }
+        best = best.min(start.elapsed().as_secs_f64() * 1e9 / (rounds * states.len()) as f64);
+    }
+    best
+}
+
+fn main() {
+    let panda = Panda::new();
+    let states = states();
+    let h = 0.002;
+    let fd = time(&states, 1000, |q, v, tau| panda.forward_dynamics(q, v, tau).unwrap());
+    let id = time(&states, 1000, |q, v, a| panda.inverse_dynamics(q, v, a));
+    // One state-step: 1 (Euler) or 4 (RK4) evaluations and the update, as benches/batch.rs's bare loops.
+    let euler = time(&states, 1000, |q, v, tau| {
+        let a = panda.forward_dynamics(q, v, tau).unwrap();
+        let v = v + a * h;
+        q + v * h
+    });
+    let rk4 = time(&states, 250, |q, v, tau| {
+        let f = |q: &V7, v: &V7| panda.forward_dynamics(q, v, tau).unwrap();
+        let a1 = f(q, v);
+        let (q2, v2) = (q + v * (h / 2.0), v + a1 * (h / 2.0));
+        let a2 = f(&q2, &v2);
+        let (q3, v3) = (q + v2 * (h / 2.0), v + a2 * (h / 2.0));
+        let a3 = f(&q3, &v3);
+        let (q4, v4) = (q + v3 * h, v + a3 * h);
+        let a4 = f(&q4, &v4);
+        q + (v + (v2 + v3) * 2.0 + v4) * (h / 6.0) + (a1 + (a2 + a3) * 2.0 + a4) * (h / 6.0)
+    });
+    println!("forward dynamics {fd:.0} ns, inverse dynamics {id:.0} ns, Euler step {euler:.0} ns, RK4 step {rk4:.0} ns");
+}
