@@ -13,11 +13,13 @@
 //!   MuJoCo's `rollout` with nthread = the cores.
 //!
 //! Every figure is the fastest of [`REPEATS`] runs of [`CHUNK`] episodes (the bare loop: from one state), in rayon
-//! pools of one thread and of every core built before the timings.
+//! pools of one thread and of every core built before the timings; on one thread both by the thread's CPU time
+//! and by the wall clock, on every core by the wall clock, as the MuJoCo script measures.
 
 use std::hint::black_box;
 use std::path::Path;
-use std::time::Instant;
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
 
 use lagrange::batch::{Batch, OutputGrid, Progress, Rollout};
 use lagrange::nalgebra::SVector;
@@ -84,18 +86,35 @@ impl Recording {
 }
 
 /// µs per state-step of `run(chunk)`, which steps the [`CHUNK`] episodes of `chunk`: the fastest of [`REPEATS`]
-/// runs over the chunks in turn, after one warm-up run.
-fn fastest<X>(chunks: &[X], mut run: impl FnMut(&X)) -> f64 {
+/// runs over the chunks in turn by `clock`, after one warm-up run.
+fn fastest<X>(chunks: &[X], clock: fn() -> Duration, mut run: impl FnMut(&X)) -> f64 {
     run(&chunks[0]);
     let best = (0..REPEATS)
         .map(|r| {
-            let start = Instant::now();
+            let start = clock();
             run(&chunks[r % chunks.len()]);
-            start.elapsed()
+            clock() - start
         })
         .min()
         .unwrap_or_default();
     best.as_secs_f64() * 1e6 / (CHUNK * STEPS) as f64
+}
+
+/// The calling thread's CPU time, which on a shared machine leaves out the time it waits for a core (Python's
+/// `time.thread_time`, as the MuJoCo script measures its single thread).
+#[allow(unsafe_code)]
+fn thread_cpu() -> Duration {
+    let mut now = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: clock_gettime writes one timespec through the pointer, which points at this live local.
+    let status = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut now) };
+    assert_eq!(status, 0, "CLOCK_THREAD_CPUTIME_ID");
+    Duration::new(now.tv_sec as u64, now.tv_nsec as u32)
+}
+
+/// The wall clock, from the first call.
+fn wall() -> Duration {
+    static START: OnceLock<Instant> = OnceLock::new();
+    START.get_or_init(Instant::now).elapsed()
 }
 
 /// One line of the table: our figure, MuJoCo's and the ratio.
@@ -151,34 +170,37 @@ where
     let chunks: Vec<&[SVector<f64, NX>]> = initial.chunks(CHUNK).collect();
     let q0: SVector<f64, N> = initial[0].fixed_rows::<N>(0).into_owned();
     let v0: SVector<f64, N> = initial[0].fixed_rows::<N>(N).into_owned();
+    // Each way of stepping by both clocks: the thread's CPU time, and the wall clock.
     let bare = |f: fn(&S, SVector<f64, N>, SVector<f64, N>) -> SVector<f64, N>| {
-        fastest(&chunks, |_| {
+        let run = |_: &&[SVector<f64, NX>]| {
             for _ in 0..CHUNK {
                 black_box(f(black_box(system), black_box(q0), black_box(v0)));
             }
-        })
+        };
+        [fastest(&chunks, thread_cpu, run), fastest(&chunks, wall, run)]
+    };
+    // The rollouts run on the pool's one thread, whose clock is read there.
+    let on_pool = |run: &(dyn Fn(&[SVector<f64, NX>]) + Sync)| {
+        pool.install(|| [fastest(&chunks, thread_cpu, |c| run(c)), fastest(&chunks, wall, |c| run(c))])
     };
     let rollout = |r: Rollout<f64>| {
         let r = r.with_progress(Progress::Hidden);
-        fastest(&chunks, |chunk| pool.install(|| drop(black_box(r.run(system, black_box(chunk), None).unwrap()))))
+        on_pool(&|chunk| drop(black_box(r.run(system, black_box(chunk), None).unwrap())))
     };
-    for (method, key) in [("semi-implicit Euler", "euler"), ("RK4", "rk4")] {
-        let same_state = recording.mujoco(key, "rollout_one_thread_same_state_us");
-        let one_thread = recording.mujoco(key, "rollout_one_thread_us");
-        if key == "euler" {
-            row(model, method, "bare loop, one state", bare(bare_euler), same_state);
-            row(model, method, "Rollout, 1 thread", rollout(Rollout::semi_implicit_euler(STEP, STEPS)), one_thread);
-        } else {
-            row(model, method, "bare loop, one state", bare(bare_rk4), same_state);
-            row(model, method, "Rollout, 1 thread", rollout(Rollout::rk4(STEP, STEPS)), one_thread);
-            let batch = Batch::new(Rk4::new(STEP), OutputGrid::endpoints(0.0, STEP * STEPS as f64).unwrap())
-                .with_progress(Progress::Hidden);
-            let us = fastest(&chunks, |chunk| {
-                pool.install(|| drop(black_box(batch.initial_states(system, black_box(chunk)).unwrap())))
-            });
-            row(model, method, "Batch of Rk4, 1 thread, final states", us, one_thread);
-        }
-    }
+    let rows = |method: &str, key: &str, way: &str, mujoco: &str, [cpu, wall]: [f64; 2]| {
+        row(model, method, &format!("{way} (CPU)"), cpu, recording.mujoco(key, &format!("{mujoco}_us")));
+        row(model, method, &format!("{way} (wall)"), wall, recording.mujoco(key, &format!("{mujoco}_wall_us")));
+    };
+    let (same, states) = ("rollout_one_thread_same_state", "rollout_one_thread");
+    let euler = "semi-implicit Euler";
+    rows(euler, "euler", "bare loop, one state", same, bare(bare_euler));
+    rows(euler, "euler", "Rollout, 1 thread", states, rollout(Rollout::semi_implicit_euler(STEP, STEPS)));
+    rows("RK4", "rk4", "bare loop, one state", same, bare(bare_rk4));
+    rows("RK4", "rk4", "Rollout, 1 thread", states, rollout(Rollout::rk4(STEP, STEPS)));
+    let batch = Batch::new(Rk4::new(STEP), OutputGrid::endpoints(0.0, STEP * STEPS as f64).unwrap())
+        .with_progress(Progress::Hidden);
+    let figures = on_pool(&|chunk| drop(black_box(batch.initial_states(system, black_box(chunk)).unwrap())));
+    rows("RK4", "rk4", "Batch of Rk4, 1 thread, final states", states, figures);
 }
 
 fn parallel<S, const N: usize, const NX: usize>(model: &str, system: &S, recording: &Recording, pools: &[ThreadPool; 2])
@@ -194,7 +216,7 @@ where
     ] {
         let rollout = rollout.with_progress(Progress::Hidden);
         let time = |pool: &ThreadPool| {
-            fastest(&chunks, |chunk| {
+            fastest(&chunks, wall, |chunk| {
                 pool.install(|| drop(black_box(rollout.run(system, black_box(chunk), None).unwrap())))
             })
         };

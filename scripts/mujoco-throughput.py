@@ -16,7 +16,9 @@ Run it through scripts/mujoco-throughput.sh, which makes the venv. For each mode
    `rollout` on the calling thread (MuJoCo's own C++ loop over mj_step, no Python per step), both with the process
    pinned to one core (os.sched_setaffinity), with the semi-implicit Euler integrator (MuJoCo's default) and with
    RK4; then `rollout` with nthread = the cores over EPISODES seeded initial states, which are recorded so that
-   benches/batch.rs rolls out the very same ones. Every figure is the fastest of REPEATS runs of CHUNK episodes.
+   benches/batch.rs rolls out the very same ones. Every figure is the fastest of REPEATS runs of CHUNK episodes; on
+   one thread by the thread's CPU time (and by the wall clock, the *_wall_us figures), on every core by the wall
+   clock.
 
 Floats are written with Python's `repr`, the shortest decimal that reads back as the same f64.
 """
@@ -120,17 +122,23 @@ def full_states(model, q, v):
     return out
 
 
-def fastest(run):
+def fastest(run, clock=time.perf_counter):
     """µs per state-step of `run(chunk)`, which steps CHUNK episodes of the states' chunk `chunk`: the fastest of
-    REPEATS calls over the chunks in turn, after one warm-up call."""
+    REPEATS calls over the chunks in turn, after one warm-up call, by `clock`."""
     run(0)
     best = float("inf")
     for repeat in range(REPEATS):
         chunk = repeat % (EPISODES // CHUNK)
-        start = time.perf_counter()
+        start = clock()
         run(chunk)
-        best = min(best, time.perf_counter() - start)
+        best = min(best, clock() - start)
     return best * 1e6 / (CHUNK * STEPS)
+
+
+def single_thread(run):
+    """`fastest` of `run` by the calling thread's CPU time and by the wall clock. On a shared machine the CPU time
+    leaves out the time the thread waits for a core; the wall clock is what a user waits."""
+    return fastest(run, time.thread_time), fastest(run, time.perf_counter)
 
 
 def throughput(model, q, v):
@@ -153,23 +161,27 @@ def throughput(model, q, v):
         def chunk_of(chunk):
             return states[chunk * CHUNK : (chunk + 1) * CHUNK]
 
-        # One thread: the process pinned to the first core it may use.
+        # One thread: the process pinned to the first core it may use. `rollout` with nthread = 0 runs on the
+        # calling thread, so its CPU time is that thread's.
         os.sched_setaffinity(0, {min(everything)})
         try:
-            loop = fastest(python_loop)
+            loop = single_thread(python_loop)
             same = np.repeat(states[:1], CHUNK, axis=0)
             with rollout.Rollout(nthread=0) as r:
-                one = fastest(lambda _chunk: r.rollout(model, data, same, nstep=STEPS))
-                one_states = fastest(lambda chunk: r.rollout(model, data, chunk_of(chunk), nstep=STEPS))
+                one = single_thread(lambda _chunk: r.rollout(model, data, same, nstep=STEPS))
+                one_states = single_thread(lambda chunk: r.rollout(model, data, chunk_of(chunk), nstep=STEPS))
         finally:
             os.sched_setaffinity(0, everything)
         datas = [mujoco.MjData(model) for _ in range(cores)]
         with rollout.Rollout(nthread=cores) as r:
             threaded = fastest(lambda chunk: r.rollout(model, datas, chunk_of(chunk), nstep=STEPS))
         figures[name] = {
-            "mj_step_python_loop_us": loop,
-            "rollout_one_thread_same_state_us": one,
-            "rollout_one_thread_us": one_states,
+            "mj_step_python_loop_us": loop[0],
+            "rollout_one_thread_same_state_us": one[0],
+            "rollout_one_thread_us": one_states[0],
+            "mj_step_python_loop_wall_us": loop[1],
+            "rollout_one_thread_same_state_wall_us": one[1],
+            "rollout_one_thread_wall_us": one_states[1],
             "rollout_all_cores_us": threaded,
         }
     model.opt.integrator = int(mujoco.mjtIntegrator.mjINT_EULER)
@@ -202,7 +214,8 @@ def record(name, model, centre, rng, source):
         "mj_forward's joint acceleration under zero applied force",
         "states": checks,
         "throughput": {
-            "unit": "microseconds per state-step, the fastest of %d runs of %d episodes" % (REPEATS, CHUNK),
+            "unit": "microseconds per state-step, the fastest of %d runs of %d episodes; one thread: the thread's CPU "
+            "time, and the wall clock in the *_wall_us figures; all cores: the wall clock" % (REPEATS, CHUNK),
             "steps": STEPS,
             "timestep": TIMESTEP,
             "episodes": EPISODES,

@@ -117,7 +117,7 @@ fn the_throughput_figures_are_recorded_with_their_conditions() {
         assert!(document["mujoco_version"].as_str().is_some_and(|v| !v.is_empty()));
         for integrator in ["euler", "rk4"] {
             let figures = throughput["figures"][integrator].as_object().expect("figures");
-            assert_eq!(figures.len(), 4, "{model} {integrator}");
+            assert_eq!(figures.len(), 7, "{model} {integrator}");
             assert!(figures.values().all(|f| f.as_f64().is_some_and(|us| us > 0.0 && us < 1e3)));
         }
     }
