@@ -14,7 +14,9 @@
 //!
 //! Every figure is the fastest of [`REPEATS`] runs of [`CHUNK`] episodes (the bare loop: from one state), in rayon
 //! pools of one thread and of every core built before the timings; on one thread both by the thread's CPU time
-//! and by the wall clock, on every core by the wall clock, as the MuJoCo script measures.
+//! and by the wall clock, on every core by the wall clock, as the MuJoCo script measures, and by the CPU time of the
+//! whole process, whose ratio between one thread and every core is the batch's work efficiency: the scaling it
+//! would reach with the cores to itself, which a shared machine does not give it.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -108,6 +110,16 @@ fn thread_cpu() -> Duration {
     // SAFETY: clock_gettime writes one timespec through the pointer, which points at this live local.
     let status = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut now) };
     assert_eq!(status, 0, "CLOCK_THREAD_CPUTIME_ID");
+    Duration::new(now.tv_sec as u64, now.tv_nsec as u32)
+}
+
+/// The CPU time of every thread of the process together: the work a batch costs, whatever the cores it got.
+#[allow(unsafe_code)]
+fn process_cpu() -> Duration {
+    let mut now = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: as in `thread_cpu`.
+    let status = unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut now) };
+    assert_eq!(status, 0, "CLOCK_PROCESS_CPUTIME_ID");
     Duration::new(now.tv_sec as u64, now.tv_nsec as u32)
 }
 
@@ -215,18 +227,29 @@ where
         ("RK4", "rk4", Rollout::rk4(STEP, STEPS)),
     ] {
         let rollout = rollout.with_progress(Progress::Hidden);
-        let time = |pool: &ThreadPool| {
-            fastest(&chunks, wall, |chunk| {
+        let time = |pool: &ThreadPool, clock: fn() -> Duration| {
+            fastest(&chunks, clock, |chunk| {
                 pool.install(|| drop(black_box(rollout.run(system, black_box(chunk), None).unwrap())))
             })
         };
-        let (one, all) = (time(&pools[0]), time(&pools[1]));
-        row(model, method, "Rollout, 1 thread (same process)", one, recording.mujoco(key, "rollout_one_thread_us"));
-        row(model, method, &format!("Rollout, {cores} threads"), all, recording.mujoco(key, "rollout_all_cores_us"));
+        let (one, all) = (time(&pools[0], wall), time(&pools[1], wall));
+        let (work_one, work_all) = (time(&pools[0], process_cpu), time(&pools[1], process_cpu));
+        let one_mujoco = recording.mujoco(key, "rollout_one_thread_wall_us");
+        row(model, method, "Rollout, 1 thread (wall, same process)", one, one_mujoco);
+        row(
+            model,
+            method,
+            &format!("Rollout, {cores} threads (wall)"),
+            all,
+            recording.mujoco(key, "rollout_all_cores_us"),
+        );
+        row(model, method, "Rollout, 1 thread (CPU of the process)", work_one, None);
+        row(model, method, &format!("Rollout, {cores} threads (CPU of the process)"), work_all, None);
         println!(
-            "| {model} | {method} | scaling, t(1) / ({cores} · t({cores})) | {:.2} | | |",
+            "| {model} | {method} | scaling, t(1) / ({cores} · t({cores})), wall | {:.2} | | |",
             one / (cores as f64 * all)
         );
+        println!("| {model} | {method} | work efficiency, CPU(1) / CPU({cores}) | {:.2} | | |", work_one / work_all);
     }
 }
 

@@ -1,8 +1,8 @@
 //! The Panda's generated forward dynamics and its semi-implicit Euler and RK4 steps in a bare loop, timed in a
-//! user's crate: ns per call, the fastest of 31 repeats of a loop of about 10 ms over 16 states.
+//! user's crate: ns per call of the thread's CPU time, the fastest of 32 repeats of a loop over 16 states.
 
 use std::hint::black_box;
-use std::time::Instant;
+use std::time::Duration;
 
 use lagrange::nalgebra::SVector;
 use lagrange::prelude::*;
@@ -32,17 +32,27 @@ fn states() -> Vec<(V7, V7, V7)> {
         .collect()
 }
 
-/// ns per call of `f` over `states`: the fastest of 31 repeats of `rounds` passes.
+/// The calling thread's CPU time.
+#[allow(unsafe_code)]
+fn thread_cpu() -> Duration {
+    let mut now = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: clock_gettime writes one timespec through the pointer, which points at this live local.
+    let status = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut now) };
+    assert_eq!(status, 0);
+    Duration::new(now.tv_sec as u64, now.tv_nsec as u32)
+}
+
+/// ns per call of `f` over `states`, by the thread's CPU time: the fastest of 32 repeats of `rounds` passes.
 fn time(states: &[(V7, V7, V7)], rounds: usize, mut f: impl FnMut(&V7, &V7, &V7) -> V7) -> f64 {
     let mut best = f64::INFINITY;
     for _ in 0..32 {
-        let start = Instant::now();
+        let start = thread_cpu();
         for _ in 0..rounds {
             for (q, v, tau) in states {
                 black_box(f(black_box(q), black_box(v), black_box(tau)));
             }
         }
-        best = best.min(start.elapsed().as_secs_f64() * 1e9 / (rounds * states.len()) as f64);
+        best = best.min((thread_cpu() - start).as_secs_f64() * 1e9 / (rounds * states.len()) as f64);
     }
     best
 }
@@ -51,15 +61,15 @@ fn main() {
     let panda = Panda::new();
     let states = states();
     let h = 0.002;
-    let fd = time(&states, 1000, |q, v, tau| panda.forward_dynamics(q, v, tau).unwrap());
-    let id = time(&states, 1000, |q, v, a| panda.inverse_dynamics(q, v, a));
+    let fd = time(&states, 200, |q, v, tau| panda.forward_dynamics(q, v, tau).unwrap());
+    let id = time(&states, 200, |q, v, a| panda.inverse_dynamics(q, v, a));
     // One state-step: 1 (Euler) or 4 (RK4) evaluations and the update, as benches/batch.rs's bare loops.
-    let euler = time(&states, 1000, |q, v, tau| {
+    let euler = time(&states, 200, |q, v, tau| {
         let a = panda.forward_dynamics(q, v, tau).unwrap();
         let v = v + a * h;
         q + v * h
     });
-    let rk4 = time(&states, 250, |q, v, tau| {
+    let rk4 = time(&states, 50, |q, v, tau| {
         let f = |q: &V7, v: &V7| panda.forward_dynamics(q, v, tau).unwrap();
         let a1 = f(q, v);
         let (q2, v2) = (q + v * (h / 2.0), v + a1 * (h / 2.0));
