@@ -78,7 +78,10 @@ fn main() {
         let a3 = f(&q3, &v3);
         let (q4, v4) = (q + v3 * h, v + a3 * h);
         let a4 = f(&q4, &v4);
+        // The new q plus the velocity's increment: one vector that depends on every stage, for `black_box`.
         q + (v + (v2 + v3) * 2.0 + v4) * (h / 6.0) + (a1 + (a2 + a3) * 2.0 + a4) * (h / 6.0)
     });
-    println!("forward dynamics {fd:.0} ns, inverse dynamics {id:.0} ns, Euler step {euler:.0} ns, RK4 step {rk4:.0} ns");
+    println!(
+        "forward dynamics {fd:.0} ns, inverse dynamics {id:.0} ns, Euler step {euler:.0} ns, RK4 step {rk4:.0} ns"
+    );
 }
