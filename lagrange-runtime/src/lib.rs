@@ -23,6 +23,7 @@
 //! | `analysis/` | phase portraits, time series and divergence (`phase/`, one file a topic), discretisation and LQR (`lqr.rs`) | [`phase`], [`linearize`] |
 //! | `plot/` | pictures of the analysis (feature `plot`) | `plot` |
 //! | `view/` | animations of trajectories as an HTML viewer and PNG frames (feature `view`) | `view` |
+//! | `batch/` | many initial states or parameter sets integrated over every core into one buffer, and the bare rollout (feature `batch`) | `batch` |
 //! | `control/` | kinematic control systems and differential games, which `control_system!` implements | [`kinematic`], [`game`] |
 //! | `optimal/` | trajectory optimisation: step derivatives, DDP and FDDP with box constraints, costs, MPC, Pontryagin shooting | [`optimal`] |
 //! | `plan/` | kinodynamic planning, RRT, EST and SST over any system with inputs (feature `plan`) | `plan` |
@@ -38,6 +39,8 @@ mod analysis;
 mod control;
 mod mechanics;
 
+#[cfg(feature = "batch")]
+pub mod batch;
 pub mod controller;
 pub mod error;
 pub mod hybrid;

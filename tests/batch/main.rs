@@ -1,0 +1,7 @@
+//! Batch simulation (feature `batch`): many members of one system over every core, the bare rollout, and the
+//! Panda and the double pendulum against MuJoCo's recorded mass matrices and accelerations.
+//!
+//! One test binary for the area, each former test crate a module of it.
+
+mod members;
+mod mujoco;
