@@ -25,6 +25,7 @@
 //! ```
 
 mod chart;
+mod game;
 mod render;
 mod style;
 

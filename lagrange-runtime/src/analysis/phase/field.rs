@@ -84,7 +84,7 @@ pub enum EquilibriumKind {
 
 /// A rest point (q*, 0) of a one-degree-of-freedom system: q̈(q*, 0) = 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Equilibrium {
+pub struct RestPoint {
     /// The coordinate q* of the rest point; its velocity is zero.
     pub q: f64,
     /// The linear stiffness ∂q̈/∂q at the rest point, by central differences.
@@ -108,7 +108,7 @@ pub fn equilibria<S, C, const NU: usize>(
     system: &S,
     grid: &PhaseGrid,
     mut controller: C,
-) -> Result<Vec<Equilibrium>, PhaseError>
+) -> Result<Vec<RestPoint>, PhaseError>
 where
     S: FirstOrderSystem<2, NU, Scalar = f64>,
     C: Controller<f64, 2, NU>,
@@ -181,7 +181,7 @@ where
         } else {
             EquilibriumKind::Unstable
         };
-        found.push(Equilibrium { q, stiffness, damping, kind });
+        found.push(RestPoint { q, stiffness, damping, kind });
     }
     Ok(found)
 }

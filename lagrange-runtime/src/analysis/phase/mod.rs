@@ -37,7 +37,7 @@ mod time_series;
 mod trajectories;
 
 pub use contours::{LevelSet, Polyline, level_sets, level_through, phase_energy};
-pub use field::{Arrow, Equilibrium, EquilibriumKind, VectorField, equilibria, vector_field};
+pub use field::{Arrow, EquilibriumKind, RestPoint, VectorField, equilibria, vector_field};
 pub use grid::{PhaseError, PhaseGrid};
 pub use portrait::{OrbitFamily, PhasePortrait};
 pub use sensitivity::{Divergence, divergence};

@@ -2,7 +2,7 @@
 //! separatrices, ready for `plot` to draw.
 
 use crate::analysis::phase::contours::LevelSet;
-use crate::analysis::phase::field::{Equilibrium, VectorField, equilibria, vector_field};
+use crate::analysis::phase::field::{RestPoint, VectorField, equilibria, vector_field};
 use crate::analysis::phase::grid::{PhaseError, PhaseGrid};
 use crate::analysis::phase::trajectories::{Orbit, TrajectoryOptions, orbits};
 use crate::controller::Controller;
@@ -25,7 +25,7 @@ pub struct PhasePortrait {
     /// The vector field on the grid.
     pub field: VectorField,
     /// The rest points on the axis q̇ = 0.
-    pub equilibria: Vec<Equilibrium>,
+    pub equilibria: Vec<RestPoint>,
     /// Trajectories, grouped into families drawn in one colour each.
     pub families: Vec<OrbitFamily>,
     /// Level sets of the energy, drawn thin.
