@@ -350,3 +350,52 @@ fn exponents_beyond_what_can_be_derived_are_errors() {
     // The largest derivable power, reached by a product and cancelled by a quotient.
     check("x.powi(268435456) * x.powi(268435456) / x.powi(536870912)", "1");
 }
+
+#[test]
+fn the_names_an_output_must_not_take_are_every_item_the_struct_has() {
+    // A declaration with inputs, constraints, contacts and an output implements every mechanical trait and has
+    // every inherent item; each of its associated items, but the output's own methods, is a taken name.
+    let code = expand(
+        "pub struct Arm {
+            coordinates: [a, b],
+            inputs: [u],
+            parameters: [m = 1.0, l = 1.0, g = 9.81],
+            let tip = [l * cos(a), l * sin(a), b];
+            kinetic: m / 2.0 * dot(tip).norm_squared(),
+            potential: m * g * tip.y,
+            forces: [u, 0.0],
+            constraints: [b - a],
+            contacts: [tip.y + 2.0],
+            outputs: [hand = tip],
+        }",
+    )
+    .unwrap();
+    let file: syn::File = syn::parse_str(&code).expect("the expansion parses");
+    let taken: HashSet<&str> = crate::emit::table::taken_names().collect();
+    let own = ["hand", "hand_jacobian", "hand_bias"];
+    let (mut seen, mut missing) = (0, Vec::new());
+    for item in &file.items {
+        let syn::Item::Impl(block) = item else { continue };
+        for item in &block.items {
+            let name = match item {
+                syn::ImplItem::Fn(f) => f.sig.ident.to_string(),
+                syn::ImplItem::Const(c) => c.ident.to_string(),
+                _ => continue,
+            };
+            seen += 1;
+            if !own.contains(&name.as_str()) && !taken.contains(name.as_str()) {
+                missing.push(name);
+            }
+        }
+    }
+    assert!(missing.is_empty(), "generated items not among the taken names: {missing:?}");
+    assert!(seen > 40, "only {seen} associated items in the expansion");
+    // Every output method that would shadow one of them is refused at the output's name.
+    for name in ["mass_matrix", "total_energy", "clone", "constraint", "split_state", "linearize", "DOF"] {
+        let error = expand(&format!(
+            "pub struct P {{ coordinates: [a], kinetic: dot(a).powi(2), potential: 0, outputs: [{name} = a] }}"
+        ))
+        .unwrap_err();
+        assert!(error.contains(&format!("the output name `{name}` is taken")), "{name}: {error}");
+    }
+}

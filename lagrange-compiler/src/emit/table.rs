@@ -72,6 +72,46 @@ impl Trait {
     }
 }
 
+/// The items of the runtime's traits that a generated system implements and the table has no row for: provided
+/// functions, which an inherent method of the same name would shadow, and associated constants. The first entry
+/// names the trait; a unit test parses the runtime's trait declarations and checks that every item is listed here
+/// or has a row.
+pub(crate) const PROVIDED: [(&str, &[&str]); 12] = [
+    ("FirstOrderSystem", &["rhs", "STATES", "INPUTS"]),
+    ("Lagrangian", &["COORDINATES", "total_energy"]),
+    ("TimeVaryingLagrangian", &["COORDINATES", "total_energy"]),
+    ("Actuated", &[]),
+    ("Linearize", &["forward_dynamics_derivatives", "linearize", "find_equilibrium"]),
+    ("Hamiltonian", &["CANONICAL_STATES", "velocities", "hamiltonian", "hamilton_equations"]),
+    ("Constrained", &["CONSTRAINTS", "HOLONOMIC", "constraint_force", "project_velocity", "project_position"]),
+    ("VariationalDerivatives", &[]),
+    ("Contact", &[]),
+    ("ControlSystem", &[]),
+    ("ControlAffine", &["DRIFTLESS", "input_field"]),
+    ("LieBrackets", &["BRACKETS", "LENGTHS", "lie_algebra_rank", "lie_algebra_rank_with"]),
+];
+
+/// The methods of the standard traits every generated struct derives or implements (`Clone`, `Copy`, `Debug`,
+/// `PartialEq`, `Default`).
+pub(crate) const STANDARD: [&str; 6] = ["clone", "clone_from", "fmt", "eq", "ne", "default"];
+
+/// The inherent items of every generated mechanical struct besides its outputs: the constructor, the state
+/// functions, the equations and the constants. A unit test expands a declaration and checks that its inherent
+/// items are these.
+pub(crate) const INHERENT: [&str; 8] =
+    ["new", "state", "split_state", "equations", "DOF", "COORDINATES", "STATES", "OPERATION_COUNTS"];
+
+/// Every associated name a generated struct has already, which an inherent item the user names (an output's
+/// methods) must not take: it would shadow the trait's function (`s.mass_matrix(&q)` would call the output) or
+/// clash with the inherent item.
+pub(crate) fn taken_names() -> impl Iterator<Item = &'static str> {
+    ROWS.iter()
+        .map(|r| r.name)
+        .chain(PROVIDED.iter().flat_map(|(_, items)| items.iter().copied()))
+        .chain(STANDARD)
+        .chain(INHERENT)
+}
+
 /// Where a generated function's body comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Body {
@@ -660,7 +700,10 @@ fn from_array_storage(private: &TokenStream, ty: &str, sizes: &[usize], columns:
 
 #[cfg(test)]
 mod tests {
-    use super::{Generated, ROWS};
+    use std::collections::HashSet;
+    use std::path::Path;
+
+    use super::{Generated, PROVIDED, ROWS, taken_names};
 
     #[test]
     fn every_row_stands_at_its_function() {
@@ -668,5 +711,62 @@ mod tests {
             assert_eq!(row.function as usize, k, "the row of {:?}", row.function);
         }
         assert_eq!(Generated::Brackets as usize + 1, ROWS.len());
+    }
+
+    /// The list of names an output must not take cannot fall behind the runtime: every function and constant of
+    /// every trait a generated system implements has a row or is listed in [`PROVIDED`].
+    #[test]
+    fn every_item_of_the_implemented_traits_is_taken() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../lagrange-runtime/src");
+        let mut traits = Vec::new();
+        runtime_traits(&dir, &mut traits);
+        let taken: HashSet<&str> = taken_names().collect();
+        for (name, _) in PROVIDED {
+            let (_, items) = traits
+                .iter()
+                .find(|(t, _)| t == name)
+                .unwrap_or_else(|| panic!("the runtime declares no trait `{name}`"));
+            let missing: Vec<&String> = items.iter().filter(|i| !taken.contains(i.as_str())).collect();
+            assert!(missing.is_empty(), "items of `{name}` not among the taken names: {missing:?}");
+        }
+    }
+
+    /// Every trait declared in a file of the runtime's sources, by name, with the names of its functions and constants.
+    fn runtime_traits(dir: &Path, out: &mut Vec<(String, Vec<String>)>) {
+        for entry in std::fs::read_dir(dir).expect("the runtime's sources are beside the compiler") {
+            let path = entry.expect("a readable directory").path();
+            if path.is_dir() {
+                runtime_traits(&path, out);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                let text = std::fs::read_to_string(&path).expect("a readable source file");
+                let file = syn::parse_file(&text).expect("the runtime parses");
+                collect_traits(&file.items, out);
+            }
+        }
+    }
+
+    fn collect_traits(items: &[syn::Item], out: &mut Vec<(String, Vec<String>)>) {
+        for item in items {
+            match item {
+                syn::Item::Trait(t) => {
+                    let names = t
+                        .items
+                        .iter()
+                        .filter_map(|i| match i {
+                            syn::TraitItem::Fn(f) => Some(f.sig.ident.to_string()),
+                            syn::TraitItem::Const(c) => Some(c.ident.to_string()),
+                            _ => None,
+                        })
+                        .collect();
+                    out.push((t.ident.to_string(), names));
+                }
+                syn::Item::Mod(m) => {
+                    if let Some((_, items)) = &m.content {
+                        collect_traits(items, out);
+                    }
+                }
+                _ => {}
+            }
+        }
     }
 }

@@ -142,7 +142,8 @@ impl Scope {
         self.dot_rejection
     }
 
-    pub(super) fn resolve(&self, name: &str) -> Option<Var> {
+    /// The variable a declared name stands for: a coordinate, a parameter, an input or the time.
+    pub(crate) fn resolve(&self, name: &str) -> Option<Var> {
         if let Some(i) = self.coordinates.iter().position(|c| c == name) {
             return Some(Var::Coord(u16::try_from(i).ok()?));
         }

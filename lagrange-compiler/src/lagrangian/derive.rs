@@ -62,8 +62,10 @@ pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System
     }
     let bodies: Vec<LoweredBody<'_>> = bodies.into_iter().collect::<Option<_>>()?;
     let body_energies = body_energies(&mut pool, &bodies, gravity, cx);
-    let outputs: Vec<_> = outputs.into_iter().collect::<Option<_>>()?;
-    let outputs = derive_outputs(&mut pool, model.coordinates.len(), &outputs, cx);
+    // The outputs that lowered are derived even when another did not, so that each error shows at once.
+    let all_lowered = outputs.iter().all(Option::is_some);
+    let outputs: Vec<_> = outputs.into_iter().flatten().collect();
+    let outputs = derive_outputs(&mut pool, model.coordinates.len(), &outputs, cx).filter(|_| all_lowered);
     if cx.has_errors() || model.coordinates.is_empty() {
         return None;
     }

@@ -161,15 +161,17 @@ fn stub_outputs(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream
         BodyItem::List { section: Section::Outputs, exprs, .. } => exprs.iter().collect::<Vec<_>>(),
         _ => Vec::new(),
     });
-    // The real emission reports a taken or repeated name; the stub defines each free name once.
+    // The real emission reports a taken or repeated name; the stub defines each free method once.
     let mut seen = std::collections::HashSet::new();
     let methods = entries.filter_map(|e| {
         let syn::Expr::Assign(a) = e else { return None };
         let syn::Expr::Path(p) = &*a.left else { return None };
         let method = p.path.get_ident()?;
-        if super::outputs::TAKEN.contains(&method.to_string().as_str()) || !seen.insert(method.to_string()) {
+        let own = super::outputs::methods(&method.to_string());
+        if super::outputs::shadowed(&method.to_string()).is_some() || own.iter().any(|m| seen.contains(m)) {
             return None;
         }
+        seen.extend(own);
         let tokens = quote::ToTokens::to_token_stream(&a.right);
         let time = mentions_time(tokens.clone()).then(|| quote!(_: T,));
         let velocity = mentions(tokens, &["dot", "body_angular_velocity", "spatial_angular_velocity"]);

@@ -86,7 +86,8 @@ pub(super) fn lower_model<'a>(model: &Model<'a>, cx: &Ctxt) -> Lowering<'a> {
                 bodies.extend(exprs.iter().map(|e| lower_body(&mut pool, &scope, e, cx)));
             }
             BodyItem::List { section: Section::Outputs, exprs, .. } => {
-                outputs.extend(exprs.iter().map(|e| lower_output(&mut pool, &scope, e, cx)));
+                let mut claimed = std::collections::HashSet::new();
+                outputs.extend(exprs.iter().map(|e| lower_output(&mut pool, &scope, e, &mut claimed, cx)));
             }
             BodyItem::Expr { keyword, section, expr } => {
                 if let Some(value) = lower(&mut pool, &scope, expr, cx) {

@@ -12,6 +12,7 @@ use std::collections::HashSet;
 use syn::{Expr, Ident};
 
 use crate::ctxt::Ctxt;
+use crate::emit::table::{INHERENT, taken_names};
 use crate::front::depth::spanning;
 use crate::front::geometry::{self, Geometry};
 use crate::front::lower::{Value, lower_value};
@@ -19,9 +20,16 @@ use crate::front::scope::Scope;
 use crate::front::tensor::{Shape, Tensor};
 use crate::symbolic::{Pool, Series, SymError, Var};
 
-/// The names of the items every generated struct has already, which an output's methods must not take.
-pub(super) const TAKEN: [&str; 8] =
-    ["new", "state", "split_state", "equations", "DOF", "COORDINATES", "STATES", "OPERATIONS"];
+/// The names of an output's three methods: `y`, `y_jacobian` and `y_bias`.
+pub(super) fn methods(name: &str) -> [String; 3] {
+    [name.to_owned(), format!("{name}_jacobian"), format!("{name}_bias")]
+}
+
+/// The first of an output's methods that takes a name the generated struct has already (see
+/// [`taken_names`]): such a method would shadow a trait's function, so that `s.mass_matrix(&q)` called the output.
+pub(super) fn shadowed(name: &str) -> Option<String> {
+    methods(name).into_iter().find(|m| taken_names().any(|t| t == m))
+}
 
 /// A lowered entry of `outputs: [...]`.
 pub(super) struct LoweredOutput<'a> {
@@ -68,8 +76,15 @@ impl Output {
     }
 }
 
-/// Lowers one entry `name = expression` of `outputs: [...]`; `None` after an error, recorded in `cx`.
-pub(super) fn lower_output<'a>(pool: &mut Pool, scope: &Scope, expr: &'a Expr, cx: &Ctxt) -> Option<LoweredOutput<'a>> {
+/// Lowers one entry `name = expression` of `outputs: [...]`; `None` after an error, recorded in `cx`. `claimed`
+/// holds the methods of the earlier outputs, and gets this one's.
+pub(super) fn lower_output<'a>(
+    pool: &mut Pool,
+    scope: &Scope,
+    expr: &'a Expr,
+    claimed: &mut HashSet<String>,
+    cx: &Ctxt,
+) -> Option<LoweredOutput<'a>> {
     let Expr::Assign(assign) = expr else {
         cx.error_spanned_by(spanning(expr), "an output is written `name = expression`, as in `tip = [x, y, 0.0]`");
         return None;
@@ -82,13 +97,62 @@ pub(super) fn lower_output<'a>(pool: &mut Pool, scope: &Scope, expr: &'a Expr, c
         cx.error_spanned_by(spanning(&assign.left), "an output's name is one identifier, as in `tip = ...`");
         return None;
     };
+    let named = check_name(name, scope, claimed, cx);
     let value = lower_value(pool, scope, &assign.right, cx)?;
     if let Some(w) = &value.deps.input {
         let via = w.via.as_ref().map(|l| format!(", but `{l}` does")).unwrap_or_default();
         cx.error(w.span, format!("an output must not depend on an input{via}: it is a function of the state"));
         return None;
     }
-    Some(LoweredOutput { name, value, expr: &assign.right })
+    named.then_some(LoweredOutput { name, value, expr: &assign.right })
+}
+
+/// Whether an output's name is free: not a symbol of the declaration, none of its methods a name the generated
+/// struct has already or an earlier output's method. Errors are recorded in `cx`, at the name.
+fn check_name(name: &Ident, scope: &Scope, claimed: &mut HashSet<String>, cx: &Ctxt) -> bool {
+    let text = name.to_string();
+    if let Some(var) = scope.resolve(&text) {
+        let what = match var {
+            Var::Coord(_) => "a coordinate",
+            Var::Param(_) => "a parameter",
+            Var::Input(_) => "an input",
+            _ => "the time",
+        };
+        cx.error(
+            name.span(),
+            format!(
+                "`{name}` is {what} of the declaration: an output named like it would read as {what}; name what \
+                 the output measures"
+            ),
+        );
+        return false;
+    }
+    if let Some(method) = shadowed(&text) {
+        let which = if method == text { format!("a method `{text}`") } else { format!("its method `{method}`") };
+        let why = if INHERENT.contains(&method.as_str()) {
+            format!("would clash with the system's own `{method}`")
+        } else {
+            format!(
+                "would shadow the system's own `{method}` (an inherent method wins over a trait's, so `{method}(…)` \
+                 would call the output)"
+            )
+        };
+        cx.error(name.span(), format!("the output name `{name}` is taken: {which} {why}; choose another name"));
+        return false;
+    }
+    let own = methods(&text);
+    if let Some(m) = own.iter().find(|m| claimed.contains(*m)) {
+        cx.error(
+            name.span(),
+            format!(
+                "the output name `{name}` is taken: an earlier output already has a method `{m}`, and each output \
+                 needs its own name (`{name}_jacobian` and `{name}_bias` are generated with it)"
+            ),
+        );
+        return false;
+    }
+    claimed.extend(own);
+    true
 }
 
 /// Derives every output; errors are recorded in `cx` at the output they concern.
@@ -98,21 +162,9 @@ pub(super) fn derive_outputs(
     lowered: &[LoweredOutput<'_>],
     cx: &Ctxt,
 ) -> Option<Vec<Output>> {
-    let mut seen = HashSet::new();
     let mut outputs = Vec::with_capacity(lowered.len());
     let mut ok = true;
     for output in lowered {
-        let name = output.name.to_string();
-        let taken = TAKEN.contains(&name.as_str())
-            || seen.iter().any(|s: &String| name == format!("{s}_jacobian") || name == format!("{s}_bias"));
-        if !seen.insert(name.clone()) || taken {
-            cx.error(
-                output.name.span(),
-                format!("the output name `{name}` is taken: each output needs its own name, and `{name}_jacobian` and `{name}_bias` are generated with it"),
-            );
-            ok = false;
-            continue;
-        }
         match derive_output(pool, n, output) {
             Ok(o) => outputs.push(o),
             Err(message) => {
