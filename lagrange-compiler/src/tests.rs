@@ -311,7 +311,8 @@ fn subnormal_constants_are_errors_not_a_stack_overflow() {
     // recursion on the same terms (a stack overflow of rustc). The product that folds to it is an error now.
     let error = expand(&scaled_body("1e-320")).unwrap_err();
     assert!(error.contains("a constant folds to a value outside the range of `f64`"), "{error}");
-    // (The body's "rotation but no `inertia`" that follows is a follow-up error of the bodies' checks, issue 27.)
+    // The failed `inertia` is not reported missing as well.
+    assert!(!error.contains("no `inertia`"), "{error}");
     // A normal factor factors out as before.
     assert!(expand(&scaled_body("1e-300")).is_ok());
 }

@@ -16,6 +16,8 @@ use crate::front::scope::Scope;
 use crate::front::tensor::{Shape, Tensor};
 use crate::symbolic::{Coeff, Pool, Series, SymError};
 
+use super::validity::{self, Defaults};
+
 /// The fields of a body, for messages.
 const FIELDS: &str = "`mass`, `position`, `rotation` and `inertia`";
 
@@ -32,7 +34,13 @@ pub(super) struct LoweredBody<'a> {
 }
 
 /// Lowers one entry of `bodies: [...]`; `None` after an error, recorded in `cx`.
-pub(super) fn lower_body<'a>(pool: &mut Pool, scope: &Scope, expr: &'a Expr, cx: &Ctxt) -> Option<LoweredBody<'a>> {
+pub(super) fn lower_body<'a>(
+    pool: &mut Pool,
+    scope: &Scope,
+    defaults: Defaults<'_>,
+    expr: &'a Expr,
+    cx: &Ctxt,
+) -> Option<LoweredBody<'a>> {
     let Expr::Struct(body) = expr else {
         cx.error_spanned_by(
             spanning(expr),
@@ -50,21 +58,29 @@ pub(super) fn lower_body<'a>(pool: &mut Pool, scope: &Scope, expr: &'a Expr, cx:
         return None;
     }
     let fields = Fields::lower(pool, scope, body, cx)?;
+    if !fields.valid(pool, defaults, cx) {
+        return None;
+    }
     let n = scope.coordinate_count();
     let kinetic = body_kinetic(pool, n, &fields).map_err(|e| cx.error_spanned_by(spanning(expr), e)).ok()?;
-    Some(LoweredBody { expr, mass: fields.mass, position: fields.position, kinetic })
+    Some(LoweredBody { expr, mass: fields.mass.0, position: fields.position, kinetic })
 }
 
-/// The lowered fields of a body.
-struct Fields {
-    mass: Series,
+/// A lowered field with its expression, for messages.
+type Field<'a> = (Tensor, &'a Expr);
+
+/// The lowered fields of a body, each with its expression for messages.
+struct Fields<'a> {
+    mass: (Series, &'a Expr),
     position: Tensor,
-    rotation: Option<(Tensor, Tensor)>,
+    rotation: Option<(Field<'a>, Field<'a>)>,
 }
 
-impl Fields {
-    fn lower(pool: &mut Pool, scope: &Scope, body: &ExprStruct, cx: &Ctxt) -> Option<Fields> {
+impl<'a> Fields<'a> {
+    fn lower(pool: &mut Pool, scope: &Scope, body: &'a ExprStruct, cx: &Ctxt) -> Option<Fields<'a>> {
         let (mut mass, mut position, mut rotation, mut inertia) = (None, None, None, None);
+        // The fields written, lowered or not, so that a field that failed is not reported missing too.
+        let mut written = Vec::new();
         let mut ok = true;
         for field in &body.fields {
             let Member::Named(name) = &field.member else {
@@ -86,6 +102,7 @@ impl Fields {
                     continue;
                 }
             };
+            written.push(name.to_string());
             let Some(value) = lower_value(pool, scope, &field.expr, cx) else {
                 ok = false;
                 continue;
@@ -110,7 +127,7 @@ impl Fields {
                 ok = false;
                 continue;
             }
-            *slot = Some(value.tensor);
+            *slot = Some((value.tensor, &field.expr));
         }
         let missing: Vec<&str> = [("mass", mass.is_none()), ("position", position.is_none())]
             .into_iter()
@@ -123,9 +140,12 @@ impl Fields {
             );
             return None;
         }
+        let has = |f: &str| written.iter().any(|w| w == f);
         let rotation = match (rotation, inertia) {
             (Some(r), Some(i)) => Some((r, i)),
             (None, None) => None,
+            // The other field was written and failed, with its own error.
+            _ if has("rotation") && has("inertia") => return None,
             (r, _) => {
                 let (has, lacks) = if r.is_some() { ("a rotation", "inertia") } else { ("an inertia", "rotation") };
                 cx.error_spanned_by(
@@ -138,8 +158,20 @@ impl Fields {
         if !ok {
             return None;
         }
-        let mass = mass?.entries.pop()?;
-        Some(Fields { mass, position: position?, rotation })
+        let (mut mass, mass_expr) = mass?;
+        let mass = (mass.entries.pop()?, mass_expr);
+        Some(Fields { mass, position: position?.0, rotation })
+    }
+
+    /// Whether the constant mass, inertia and rotation are physically valid ([`super::validity`]); every field is
+    /// judged, and each error is recorded at its field.
+    fn valid(&self, pool: &mut Pool, defaults: Defaults<'_>, cx: &Ctxt) -> bool {
+        let mut ok = validity::check_mass(pool, &self.mass.0, self.mass.1, defaults, cx);
+        if let Some(((rotation, r_expr), (inertia, i_expr))) = &self.rotation {
+            ok &= validity::check_rotation(pool, rotation, r_expr, defaults, cx);
+            ok &= validity::check_inertia(pool, inertia, i_expr, defaults, cx);
+        }
+        ok
     }
 }
 
@@ -176,9 +208,9 @@ fn body_kinetic(pool: &mut Pool, n: u16, fields: &Fields) -> Result<Series, Stri
     let half = Coeff::ratio(1, 2).unwrap_or_else(|| Coeff::float(0.5));
     let velocity = fields.position.try_map(|e| pool.time_derivative(e, n)).map_err(|e| e.to_string())?;
     let speed2 = velocity.norm_squared(pool).map_err(|e| e.to_string())?;
-    let translation = pool.mul(&fields.mass, &speed2).map_err(|e| e.to_string())?;
+    let translation = pool.mul(&fields.mass.0, &speed2).map_err(|e| e.to_string())?;
     let mut kinetic = pool.scale(&translation, half);
-    if let Some((r, inertia)) = &fields.rotation {
+    if let Some(((r, _), (inertia, _))) = &fields.rotation {
         let rate = r.try_map(|e| pool.time_derivative(e, n)).map_err(|e| e.to_string())?;
         let omega = geometry::apply(pool, Geometry::BodyAngularVelocity, std::slice::from_ref(r), Some(&rate))
             .map_err(|e| e.to_string())?;

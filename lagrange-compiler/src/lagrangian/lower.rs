@@ -62,6 +62,7 @@ pub(super) fn lower_model<'a>(model: &Model<'a>, cx: &Ctxt) -> Lowering<'a> {
             BodyItem::Expr { .. } | BodyItem::List { .. } => None,
         })
         .collect();
+    let defaults: Vec<Option<f64>> = model.parameters.iter().map(|p| p.default.as_ref().map(|d| d.0)).collect();
     let mut pool = Pool::new();
     let mut scope = Scope::new(coordinates, parameters, lets).with_inputs(inputs).with_time();
     for name in &model.rejected {
@@ -83,7 +84,7 @@ pub(super) fn lower_model<'a>(model: &Model<'a>, cx: &Ctxt) -> Lowering<'a> {
                 gravity = Some((*keyword, *expr, lower_value(&mut pool, &scope, expr, cx)));
             }
             BodyItem::List { section: Section::Bodies, exprs, .. } => {
-                bodies.extend(exprs.iter().map(|e| lower_body(&mut pool, &scope, e, cx)));
+                bodies.extend(exprs.iter().map(|e| lower_body(&mut pool, &scope, &defaults, e, cx)));
             }
             BodyItem::List { section: Section::Outputs, exprs, .. } => {
                 let mut claimed = std::collections::HashSet::new();

@@ -4,7 +4,8 @@
 //!
 //! 1. the shared front end ([`crate::front`]) parses the declaration with this macro's [`sections`];
 //! 2. [`check`]: the meaning of the sections, on top of the shared item loop, into a [`check::Model`];
-//! 3. [`lower`]: every `let` and section to the symbolic normal form;
+//! 3. [`lower`]: every `let` and section to the symbolic normal form, each rigid body ([`bodies`]) with its
+//!    constants judged physically valid ([`validity`]);
 //! 4. [`derive`]: the [`dependences`] rules, then [`mechanics`] (M, C, g), [`forces`], [`constraints`] and
 //!    [`linearize`] into one [`system::System`], with every failure rendered by [`diagnostics`];
 //! 5. [`emit`] and [`emit_system`]: the system as one straight-line program ([`crate::program`]) written as the
@@ -32,6 +33,7 @@ pub(crate) mod mechanics;
 mod outputs;
 mod sections;
 mod system;
+mod validity;
 
 use proc_macro2::TokenStream;
 
