@@ -660,9 +660,12 @@ impl Lowerer<'_, '_, '_> {
         }
         let receiver = self.expr(&call.receiver);
         let other = call.args.first().map(|a| self.expr(a));
-        let receiver = receiver?;
+        // An operand that failed has its error already: the method is known, so this is the end of it (a `?` here
+        // would return "not a linear method" and report the method unsupported and the operand again).
+        let Some(receiver) = receiver else { return Some(None) };
         let other = match other {
-            Some(o) => Some(o?),
+            Some(Some(o)) => Some(o),
+            Some(None) => return Some(None),
             None => None,
         };
         let mut deps = receiver.deps.clone();

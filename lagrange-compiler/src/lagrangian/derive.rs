@@ -285,6 +285,24 @@ fn body_energies(
         );
         return None;
     }
+    // A length that no body shares is the gravity's mistake, reported once at it; otherwise each body whose
+    // length differs from the rest is reported at the body, by `gravity_potential`.
+    let length = gravity.tensor.shape.vector_len();
+    if bodies.iter().all(|b| b.position.shape.vector_len() != length) {
+        let shapes: std::collections::BTreeSet<String> = bodies.iter().map(|b| b.position.shape.to_string()).collect();
+        let shapes: Vec<String> = shapes.into_iter().collect();
+        let which = if bodies.len() == 1 { "the body's position is" } else { "the positions are" };
+        cx.error_spanned_by(
+            crate::front::depth::spanning(expr),
+            format!(
+                "`gravity` is {}, and no body's position has its length ({which} {}): give `gravity` the length of \
+                 the positions",
+                gravity.tensor.shape,
+                shapes.join(" or ")
+            ),
+        );
+        return None;
+    }
     match gravity_potential(pool, bodies, &gravity.tensor) {
         Ok(potential) => Some((kinetic, potential)),
         Err((body, message)) => {
