@@ -13,31 +13,76 @@ use quote::ToTokens;
 #[derive(Default)]
 pub struct Ctxt {
     errors: RefCell<Option<Vec<syn::Error>>>,
-    warnings: RefCell<Vec<(Span, String)>>,
+    warnings: RefCell<Vec<(Span, Warning, String)>>,
+    /// The kinds of warning the declaration silences with `#[allow(lagrange::kind)]`.
+    allowed: RefCell<Vec<Warning>>,
+}
+
+/// A kind of warning, which a declaration silences on its own with `#[allow(lagrange::name)]` on its struct.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Warning {
+    /// A parameter no expression reads.
+    UnusedParameter,
+    /// A `let` no later expression reads.
+    UnusedLet,
+    /// A robot joint's Coulomb friction, which the smooth dynamics ignores.
+    IgnoredFriction,
+}
+
+impl Warning {
+    /// Every kind.
+    pub const ALL: [Warning; 3] = [Warning::UnusedParameter, Warning::UnusedLet, Warning::IgnoredFriction];
+
+    /// The kind's name, as `#[allow(lagrange::name)]` writes it.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Warning::UnusedParameter => "unused_parameter",
+            Warning::UnusedLet => "unused_let",
+            Warning::IgnoredFriction => "ignored_friction",
+        }
+    }
 }
 
 impl Ctxt {
     /// A context with no errors.
     #[must_use]
     pub fn new() -> Ctxt {
-        Ctxt { errors: RefCell::new(Some(Vec::new())), warnings: RefCell::new(Vec::new()) }
+        Ctxt {
+            errors: RefCell::new(Some(Vec::new())),
+            warnings: RefCell::new(Vec::new()),
+            allowed: RefCell::new(Vec::new()),
+        }
     }
 
-    /// Records a warning at a span; it is emitted with the expansion when there is no error (see
-    /// [`Ctxt::warnings`]).
-    pub fn warn(&self, span: Span, message: impl Display) {
-        self.warnings.borrow_mut().push((span, message.to_string()));
+    /// Records a warning of a kind at a span; it is emitted with the expansion when there is no error and the
+    /// declaration does not silence its kind (see [`Ctxt::warnings`]).
+    pub fn warn(&self, span: Span, kind: Warning, message: impl Display) {
+        self.warnings.borrow_mut().push((span, kind, message.to_string()));
     }
 
-    /// The recorded warnings as items that make rustc warn at their spans on stable Rust: each is a use of a
-    /// `#[deprecated]` constant whose note is the message, spanned at the offending token.
+    /// Silences a kind of warning for the rest of the expansion.
+    pub fn allow(&self, kind: Warning) {
+        self.allowed.borrow_mut().push(kind);
+    }
+
+    /// The recorded warnings as items that make rustc warn at their spans on stable Rust, which has no other way
+    /// for a macro to warn with its own text: each is a use of a `#[deprecated]` constant named after the kind,
+    /// whose note is the message and how to silence its kind, spanned at the offending token. rustc shows it as
+    /// "use of deprecated constant `_::lagrange_unused_parameter`: parameter `k` is never used: …".
     pub fn warnings(&self) -> proc_macro2::TokenStream {
         let warnings = std::mem::take(&mut *self.warnings.borrow_mut());
-        let items = warnings.into_iter().map(|(span, message)| {
-            let name = proc_macro2::Ident::new("__lagrange_warning", span);
+        let allowed = self.allowed.borrow();
+        let items = warnings.into_iter().filter(|(_, kind, _)| !allowed.contains(kind)).map(|(span, kind, message)| {
+            let name = proc_macro2::Ident::new(&format!("lagrange_{}", kind.name()), span);
+            let note = format!(
+                "{message} (a lagrange warning, not a deprecation: silence this kind with \
+                 `#[allow(lagrange::{})]` on the struct)",
+                kind.name()
+            );
             quote::quote_spanned! {span=>
                 const _: () = {
-                    #[deprecated(note = #message)]
+                    #[deprecated(note = #note)]
                     #[allow(non_upper_case_globals)]
                     const #name: () = ();
                     #name

@@ -9,7 +9,8 @@
 //!   derivation and its emission, with a short driver that reads like its pipeline;
 //! - `symbolic`: the symbolic engine, a hash-consed normal form with differentiation;
 //! - `program`: the straight-line program, with common subexpressions once, factoring, and the solves it emits;
-//! - `emit`: the shared emission of programs and of the struct shell every macro generates.
+//! - `emit`: the shared emission of programs and of the struct shell every macro generates;
+//! - `stack`: the stack every expansion runs on, grown to fit the nesting of its input.
 //!
 //! The macro crate `lagrange-macro` is a shim over [`lagrangian`], [`control_system`] and [`planar_chain`];
 //! everything works on `proc_macro2::TokenStream` so it can be tested and benchmarked as an ordinary library.
@@ -24,6 +25,7 @@ mod hash;
 mod lagrangian;
 mod program;
 mod robot;
+mod stack;
 mod symbolic;
 
 // The expansions of the declaration macros, and what they report.

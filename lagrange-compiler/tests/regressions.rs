@@ -51,12 +51,13 @@ fn a_potential_of_ten_thousand_terms_lowers_without_deep_recursion() {
 }
 
 #[test]
-fn two_thousand_nested_parentheses_are_an_error_not_a_crash() {
+fn two_thousand_nested_parentheses_derive_on_a_grown_stack() {
+    // Once refused by a fixed depth limit of 128; the expansion now runs on a stack grown to fit the input.
     let text = format!(
         "pub struct S {{ coordinates: [x], kinetic: dot(x).powi(2), potential: {}x{}, }}",
         "(".repeat(2000),
         ")".repeat(2000)
     );
     let out = on_rustc_stack(move || expand(&text));
-    assert!(out.contains("nested more than"), "{}", &out[..out.len().min(2000)]);
+    assert!(!out.contains("compile_error"), "{}", &out[..out.len().min(2000)]);
 }

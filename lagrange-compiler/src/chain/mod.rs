@@ -132,7 +132,7 @@ pub fn planar_chain(input: TokenStream) -> TokenStream {
 #[must_use]
 pub fn planar_chain_with(input: TokenStream, options: &Options) -> TokenStream {
     let mut declaration = None;
-    let errors = crate::front::expand(|cx| {
+    let errors = crate::front::expand(input, |input, cx| {
         declaration = declaration_of(input, cx);
         TokenStream::new()
     });
@@ -172,7 +172,11 @@ fn declaration_of(input: TokenStream, cx: &Ctxt) -> Option<TokenStream> {
 /// When the input is not `struct Name { links: n }` with `n` from 1 to [`MAX_LINKS`].
 pub fn chain_input(input: TokenStream) -> syn::Result<TokenStream> {
     let cx = Ctxt::new();
-    let declaration = declaration_of(input, &cx);
+    let declaration = crate::stack::with_stack_for(input, |input| declaration_of(input, &cx));
+    let declaration = declaration.unwrap_or_else(|e| {
+        cx.push(e);
+        None
+    });
     cx.check()?;
     declaration.ok_or_else(|| syn::Error::new(proc_macro2::Span::call_site(), "the declaration could not be read"))
 }

@@ -42,7 +42,7 @@ pub fn control_system(input: TokenStream) -> TokenStream {
 /// Expands `control_system! { ... }`.
 #[must_use]
 pub fn control_system_with(input: TokenStream, options: &Options) -> TokenStream {
-    crate::front::expand(|cx| {
+    crate::front::expand(input, |input, cx| {
         let Some(decl) = parse_declaration(input, cx) else { return TokenStream::new() };
         let model = check::check(&decl, cx);
         match derive::derive_model(&model, cx) {

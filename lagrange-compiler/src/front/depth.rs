@@ -1,112 +1,11 @@
-//! Guards against inputs nested so deeply that a recursive pass would overflow the compiler's stack: a check of
-//! the raw tokens before syn parses them (groups in groups, runs of prefix operators), and a check of each parsed
-//! expression before any pass walks it. Both are loops with explicit stacks, never recursion.
+//! The spans of an expression's first and last tokens, found by loops down its left and right spines: errors span
+//! an expression without printing it, since printing recurses once per level of a tree that may be as deep as
+//! memory allows ([`crate::stack`]).
 //!
-//! Invariants: after both checks, every expression a pass recurses into is at most [`MAX_DEPTH`] levels deep,
-//! where a link of a `+`/`-` chain does not count (the lowering sums such chains in a loop, so a potential of
-//! ten thousand terms is fine); the first and last tokens of any expression are found without printing it
-//! ([`bounds`]), since printing recurses too.
+//! Invariants: no function here recurses; [`spanning`] gives the span syn would give the whole expression.
 
 use proc_macro2::{Punct, Spacing, Span, TokenStream, TokenTree};
-use syn::{BinOp, Expr};
-
-/// The deepest nesting of groups, prefix operators or subexpressions a declaration may have: far beyond what a
-/// written or generated mechanical expression needs, far below what overflows the stack of a debug build.
-pub(crate) const MAX_DEPTH: usize = 128;
-
-/// The message of an input nested deeper than [`MAX_DEPTH`].
-pub(crate) fn too_deep() -> String {
-    format!(
-        "this expression is nested more than {MAX_DEPTH} levels deep, more than lagrange can derive without risking \
-         a stack overflow: name inner parts with `let` bindings"
-    )
-}
-
-/// The first place in `tokens` nested deeper than [`MAX_DEPTH`]: a group, or a run of prefix operators.
-pub(crate) fn too_deep_tokens(tokens: TokenStream) -> Option<Span> {
-    // Each entry is a group's tokens still to visit, at its depth.
-    let mut stack: Vec<(proc_macro2::token_stream::IntoIter, usize)> = vec![(tokens.into_iter(), 0)];
-    let mut prefix_run = 0usize;
-    while let Some((iter, depth)) = stack.last_mut() {
-        let depth = *depth;
-        let Some(tree) = iter.next() else {
-            stack.pop();
-            continue;
-        };
-        match tree {
-            TokenTree::Group(g) => {
-                prefix_run = 0;
-                if depth + 1 > MAX_DEPTH {
-                    return Some(g.span_open());
-                }
-                stack.push((g.stream().into_iter(), depth + 1));
-            }
-            TokenTree::Punct(p) if matches!(p.as_char(), '-' | '!' | '*' | '&') => {
-                prefix_run += 1;
-                if prefix_run > MAX_DEPTH {
-                    return Some(p.span());
-                }
-            }
-            _ => prefix_run = 0,
-        }
-    }
-    None
-}
-
-/// The depth of an expression, not counting the links of `+`/`-` chains, or `None` once it exceeds [`MAX_DEPTH`].
-pub(crate) fn depth(expr: &Expr) -> Option<usize> {
-    let mut deepest = 0;
-    let mut stack = vec![(expr, 0usize)];
-    while let Some((e, d)) = stack.pop() {
-        if d > MAX_DEPTH {
-            return None;
-        }
-        deepest = deepest.max(d);
-        match e {
-            Expr::Binary(b) => {
-                let link = usize::from(!matches!(b.op, BinOp::Add(_) | BinOp::Sub(_)));
-                stack.push((&b.left, d + link));
-                stack.push((&b.right, d + 1));
-            }
-            Expr::Unary(u) => stack.push((&u.expr, d + 1)),
-            Expr::Paren(p) => stack.push((&p.expr, d + 1)),
-            Expr::Group(g) => stack.push((&g.expr, d + 1)),
-            Expr::Call(c) => {
-                stack.push((&c.func, d + 1));
-                stack.extend(c.args.iter().map(|a| (a, d + 1)));
-            }
-            Expr::MethodCall(m) => {
-                stack.push((&m.receiver, d + 1));
-                stack.extend(m.args.iter().map(|a| (a, d + 1)));
-            }
-            Expr::If(i) => {
-                stack.push((&i.cond, d + 1));
-                stack.extend(block_exprs(&i.then_branch).map(|e| (e, d + 1)));
-                if let Some((_, e)) = &i.else_branch {
-                    stack.push((e, d + 1));
-                }
-            }
-            Expr::Block(b) => stack.extend(block_exprs(&b.block).map(|e| (e, d + 1))),
-            Expr::Cast(c) => stack.push((&c.expr, d + 1)),
-            Expr::Field(f) => stack.push((&f.base, d + 1)),
-            Expr::Index(i) => {
-                stack.push((&i.expr, d + 1));
-                stack.push((&i.index, d + 1));
-            }
-            // Other syntax is rejected by the lowering at its first token, without walking into it.
-            _ => {}
-        }
-    }
-    Some(deepest)
-}
-
-/// The expressions of a block's statements (a branch of an `if`).
-fn block_exprs(block: &syn::Block) -> impl Iterator<Item = &Expr> {
-    block.stmts.iter().filter_map(|s| match s {
-        syn::Stmt::Expr(e, _) => Some(e),
-        _ => None,
-    })
-}
+use syn::Expr;
 
 /// The spans of the first and last tokens of an expression, found by walking its left and right spines in loops.
 pub(crate) fn bounds(expr: &Expr) -> (Span, Span) {

@@ -100,13 +100,20 @@ impl Default for Options {
     }
 }
 
-/// Runs a macro's pipeline under one error context: its output, preceded by every recorded error as a
-/// `compile_error!`.
+/// Runs a macro's pipeline on `input` under one error context, on a stack that fits the input's nesting
+/// ([`crate::stack`]): its output, preceded by every recorded error as a `compile_error!`.
 pub(crate) fn expand(
-    pipeline: impl FnOnce(&crate::ctxt::Ctxt) -> proc_macro2::TokenStream,
+    input: proc_macro2::TokenStream,
+    pipeline: impl FnOnce(proc_macro2::TokenStream, &crate::ctxt::Ctxt) -> proc_macro2::TokenStream,
 ) -> proc_macro2::TokenStream {
     let cx = crate::ctxt::Ctxt::new();
-    let mut output = pipeline(&cx);
+    let mut output = match crate::stack::with_stack_for(input, |input| pipeline(input, &cx)) {
+        Ok(output) => output,
+        Err(e) => {
+            cx.push(e);
+            proc_macro2::TokenStream::new()
+        }
+    };
     // Warnings only where there is no error: after an error they would add noise to a declaration being fixed.
     let warnings = cx.warnings();
     match cx.check() {

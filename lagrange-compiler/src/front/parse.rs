@@ -17,11 +17,6 @@ use crate::ctxt::{Ctxt, closest, name_list};
 
 /// Parses the input of a declaration macro. Returns `None` only when not even the struct header could be read.
 pub(crate) fn parse_declaration<S: Vocabulary>(input: TokenStream, cx: &Ctxt) -> Option<Declaration<S>> {
-    // syn's parser recurses into groups and prefix operators: stop before it could overflow the stack.
-    if let Some(span) = depth::too_deep_tokens(input.clone()) {
-        cx.error(span, depth::too_deep());
-        return None;
-    }
     let parser = |input: ParseStream<'_>| Ok(parse_inner(input, cx));
     match parser.parse2(input) {
         Ok(decl) => decl,
@@ -59,6 +54,7 @@ fn parse_inner<S: Vocabulary>(input: ParseStream<'_>, cx: &Ctxt) -> Option<Decla
             return None;
         }
     };
+    let attrs = take_allowed_warnings(attrs, cx);
     let mut decl = Declaration { attrs, vis, name, items: Vec::new(), unknown_sections: Vec::new() };
     let body = match parse_body(input) {
         Ok(body) => body,
@@ -81,6 +77,56 @@ fn parse_inner<S: Vocabulary>(input: ParseStream<'_>, cx: &Ctxt) -> Option<Decla
         );
     }
     Some(decl)
+}
+
+/// The struct's attributes without the kinds of lagrange warning it silences, `#[allow(lagrange::unused_let)]`,
+/// which are recorded in `cx` instead: rustc knows no tool `lagrange`, so they must not reach the generated struct.
+/// An unknown kind is an error at its name.
+fn take_allowed_warnings(attrs: Vec<Attribute>, cx: &Ctxt) -> Vec<Attribute> {
+    use crate::ctxt::Warning;
+    let mut kept = Vec::with_capacity(attrs.len());
+    for attr in attrs {
+        let lints = attr
+            .path()
+            .is_ident("allow")
+            .then(|| attr.parse_args_with(Punctuated::<syn::Path, Token![,]>::parse_terminated).ok())
+            .flatten();
+        let Some(lints) = lints else {
+            kept.push(attr);
+            continue;
+        };
+        let ours = |p: &syn::Path| p.segments.len() == 2 && p.segments[0].ident == "lagrange";
+        if !lints.iter().any(ours) {
+            kept.push(attr);
+            continue;
+        }
+        let mut others = Vec::new();
+        for lint in lints {
+            if !ours(&lint) {
+                others.push(lint);
+                continue;
+            }
+            let name = &lint.segments[1].ident;
+            match Warning::ALL.iter().find(|w| name == w.name()) {
+                Some(kind) => cx.allow(*kind),
+                None => {
+                    let names: Vec<&str> = Warning::ALL.iter().map(|w| w.name()).collect();
+                    let hint = closest(&name.to_string(), names.iter().copied())
+                        .map(|b| format!("; did you mean `lagrange::{b}`?"))
+                        .unwrap_or_default();
+                    cx.error(
+                        name.span(),
+                        format!("unknown lagrange warning `{name}`{hint} (the warnings are {})", name_list(&names)),
+                    );
+                }
+            }
+        }
+        if !others.is_empty() {
+            let span = attr.pound_token.span;
+            kept.push(syn::parse_quote_spanned!(span=> #[allow(#(#others),*)]));
+        }
+    }
+    kept
 }
 
 /// The contents of the braces after the header.
@@ -123,44 +169,6 @@ fn recover(input: ParseStream<'_>) {
 /// The span of the last token of an expression, where a missing `,` or `;` belongs.
 fn end_span(expr: &Expr) -> Span {
     depth::last(expr)
-}
-
-/// The expression, or after reporting it the literal `0` in its place when it is nested too deeply for the
-/// passes after parsing; the declaration then has an error, so the placeholder is never derived.
-fn guarded(expr: Expr, cx: &Ctxt) -> Expr {
-    if depth::depth(&expr).is_some() {
-        return expr;
-    }
-    cx.error_spanned_by(depth::spanning(&expr), depth::too_deep());
-    let zero = syn::LitInt::new("0", depth::first(&expr));
-    dismantle(expr);
-    Expr::Lit(syn::ExprLit { attrs: Vec::new(), lit: syn::Lit::Int(zero) })
-}
-
-/// Drops an expression without recursing once per level, as syn's own drop would.
-fn dismantle(expr: Expr) {
-    let mut stack = vec![expr];
-    while let Some(mut e) = stack.pop() {
-        let placeholder = || Box::new(Expr::Verbatim(TokenStream::new()));
-        match &mut e {
-            Expr::Binary(b) => {
-                stack.push(*std::mem::replace(&mut b.left, placeholder()));
-                stack.push(*std::mem::replace(&mut b.right, placeholder()));
-            }
-            Expr::Unary(u) => stack.push(*std::mem::replace(&mut u.expr, placeholder())),
-            Expr::Paren(p) => stack.push(*std::mem::replace(&mut p.expr, placeholder())),
-            Expr::Group(g) => stack.push(*std::mem::replace(&mut g.expr, placeholder())),
-            Expr::MethodCall(m) => {
-                stack.push(*std::mem::replace(&mut m.receiver, placeholder()));
-                stack.extend(std::mem::take(&mut m.args));
-            }
-            Expr::Call(c) => {
-                stack.push(*std::mem::replace(&mut c.func, placeholder()));
-                stack.extend(std::mem::take(&mut c.args));
-            }
-            _ => {}
-        }
-    }
 }
 
 /// The one item loop: sections and `let` bindings until the end of the body.
@@ -225,7 +233,7 @@ fn parse_let(input: ParseStream<'_>, cx: &Ctxt) -> syn::Result<Let> {
         ));
     }
     input.parse::<Token![=]>().map_err(|e| syn::Error::new(e.span(), format!("expected `=` after `let {name}`")))?;
-    let expr = guarded(input.parse()?, cx);
+    let expr = input.parse()?;
     if input.parse::<Token![;]>().is_err() {
         // Report at the end of the expression and go on: the next item is most likely intact.
         cx.error(end_span(&expr), format!("expected `;` after `let {name} = ...`"));
@@ -283,8 +291,8 @@ fn parse_section<S: Vocabulary>(
         }
         ValueKind::Params => parse_list(input, &word, parse_param).map(|(params, _)| SectionValue::Params(params)),
         ValueKind::Exprs => parse_list(input, &word, |i| i.parse::<Expr>())
-            .map(|(exprs, span)| SectionValue::Exprs(exprs.into_iter().map(|e| guarded(e, cx)).collect(), span)),
-        ValueKind::Expr => input.parse().map(|e| SectionValue::Expr(Box::new(guarded(e, cx)))),
+            .map(|(exprs, span)| SectionValue::Exprs(exprs.into_iter().collect(), span)),
+        ValueKind::Expr => input.parse().map(|e| SectionValue::Expr(Box::new(e))),
         ValueKind::Length => parse_length(input, section),
     };
     let value = value.unwrap_or_else(|e| {

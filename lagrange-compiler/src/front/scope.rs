@@ -243,6 +243,7 @@ pub(crate) fn warn_unused<'a>(
         if !allowed(&decl.attrs) && !scope.is_used(&p.to_string()) {
             cx.warn(
                 p.span(),
+                crate::ctxt::Warning::UnusedParameter,
                 format!(
                     "parameter `{p}` is never used: no expression of the declaration reads it; use it or remove it"
                 ),
@@ -251,7 +252,11 @@ pub(crate) fn warn_unused<'a>(
     }
     for l in lets {
         if !scope.is_used(&l.to_string()) {
-            cx.warn(l.span(), format!("`let {l}` is never used: no later expression reads it; use it or remove it"));
+            cx.warn(
+                l.span(),
+                crate::ctxt::Warning::UnusedLet,
+                format!("`let {l}` is never used: no later expression reads it; use it or remove it"),
+            );
         }
     }
 }

@@ -57,7 +57,7 @@ pub fn lagrangian(input: TokenStream) -> TokenStream {
 /// Expands `lagrangian! { ... }`.
 #[must_use]
 pub fn lagrangian_with(input: TokenStream, options: &Options) -> TokenStream {
-    crate::front::expand(|cx| {
+    crate::front::expand(input, |input, cx| {
         let Some(decl) = parse_declaration(input, cx) else { return TokenStream::new() };
         let model = check(&decl, cx);
         match derive_model(&model, cx) {
@@ -113,19 +113,25 @@ pub fn report(input: TokenStream) -> Result<Report, syn::Error> {
 /// The combined compile errors of the declaration.
 pub fn report_with(input: TokenStream, options: &Options) -> Result<Report, syn::Error> {
     let cx = crate::ctxt::Ctxt::new();
-    let mut result = None;
-    if let Some(decl) = parse_declaration(input, &cx) {
-        let model = check(&decl, &cx);
-        if let Some((pool, system)) = derive_model(&model, &cx)
-            && !cx.has_errors()
-        {
-            let (tokens, counts) = generate(&pool, &model, &system, &options.krate);
-            let symbols = variables(&model, &system);
-            let mut equations = equations::equations(&pool, &system.derived, &symbols, usize::MAX);
-            equations.equations.extend(equations::system_equations(&pool, &system, &symbols, usize::MAX));
-            result = Some(Report { name: decl.name.to_string(), tokens, counts, equations });
+    let result = match crate::stack::with_stack_for(input, |input| report_on(input, options, &cx)) {
+        Ok(result) => result,
+        Err(e) => {
+            cx.push(e);
+            None
         }
-    }
+    };
     cx.check()?;
     result.ok_or_else(|| syn::Error::new(proc_macro2::Span::call_site(), "the declaration could not be read"))
+}
+
+/// The pipeline of [`report_with`], on a stack that fits the input.
+fn report_on(input: TokenStream, options: &Options, cx: &crate::ctxt::Ctxt) -> Option<Report> {
+    let decl = parse_declaration(input, cx)?;
+    let model = check(&decl, cx);
+    let (pool, system) = derive_model(&model, cx).filter(|_| !cx.has_errors())?;
+    let (tokens, counts) = generate(&pool, &model, &system, &options.krate);
+    let symbols = variables(&model, &system);
+    let mut equations = equations::equations(&pool, &system.derived, &symbols, usize::MAX);
+    equations.equations.extend(equations::system_equations(&pool, &system, &symbols, usize::MAX));
+    Some(Report { name: decl.name.to_string(), tokens, counts, equations })
 }

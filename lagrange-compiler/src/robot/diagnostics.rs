@@ -24,6 +24,7 @@ pub(crate) fn ignored_friction(tree: &Tree, written: &str, span: Span, cx: &Ctxt
     for joint in tree.joints.iter().filter(|j| j.friction != 0.0) {
         cx.warn(
             span,
+            crate::ctxt::Warning::IgnoredFriction,
             format!(
                 "{written}:{}: joint `{}` has Coulomb friction {}, which the smooth dynamics ignores; model it as an \
                  input force",

@@ -55,7 +55,7 @@ pub fn robot(input: TokenStream) -> TokenStream {
 /// Expands `robot!` with options.
 #[must_use]
 pub fn robot_with(input: TokenStream, options: &Options) -> TokenStream {
-    crate::front::expand(|cx| pipeline(input, options, cx))
+    crate::front::expand(input, |input, cx| pipeline(input, options, cx))
 }
 
 fn pipeline(input: TokenStream, options: &Options, cx: &Ctxt) -> TokenStream {

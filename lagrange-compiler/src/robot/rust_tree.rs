@@ -88,6 +88,8 @@ fn link(expr: &Expr, cx: &Ctxt) -> Option<Link> {
             }
             Some(Inertial { mass, origin: Pose { xyz: center, rpy: axes }, inertia: inertia.unwrap_or([0.0; 6]) })
         }
+        // A `mass` written with a wrong value has its own error.
+        (None, Some(_)) if written.iter().any(|w| w == "mass") => return None,
         (None, Some(_)) => {
             cx.error_spanned_by(&s.path, format!("link `{name}` has an inertia but no `mass`"));
             return None;
