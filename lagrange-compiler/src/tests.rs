@@ -146,6 +146,19 @@ fn vectors_and_matrices() {
 }
 
 #[test]
+fn identity_and_unit_axes() {
+    check("(identity() * [x, y, z]).y", "y");
+    check("x_axis().dot([x, y, z]) + y_axis().dot([x, y, z])", "x + y");
+    // z × x = y, and each axis has norm 1.
+    check("z_axis().cross(x_axis()).y", "1");
+    check("z_axis().cross(x_axis()).x + z_axis().cross(x_axis()).z", "0");
+    check("x_axis().norm() + y_axis().norm_squared() + z_axis().norm()", "3");
+    // A rotation of an axis is the rotation's column.
+    check("(rot_z(x) * x_axis()).y", "sin(x)");
+    check("(identity() - rot_x(x).transpose() * rot_x(x))[(1, 1)]", "0");
+}
+
+#[test]
 fn rotations() {
     // Orthogonality and determinant one, entry by entry.
     for r in ["rot_x(x)", "rot_y(x)", "rot_z(x)", "rot_z(x) * rot_x(y) * rot_z(z)", "rot_z(a * x) * rot_y(x * y)"] {

@@ -1,5 +1,5 @@
 //! The functions of the expression language that build or take vectors and matrices: diagonal matrices, inertia
-//! tensors, rotations and angular velocities.
+//! tensors, rotations, angular velocities, the identity and the unit axis vectors.
 //!
 //! Invariants: every rotation built here is orthogonal with determinant 1 for every value of its arguments (a unit
 //! axis or a unit quaternion where the function says so); an angular velocity is the vector of the skew-symmetric
@@ -32,6 +32,14 @@ pub(crate) enum Geometry {
     BodyAngularVelocity,
     /// `spatial_angular_velocity(R)`: ω with [ω]× = Ṙ Rᵀ, in the space frame.
     SpatialAngularVelocity,
+    /// `identity()`: the 3×3 identity matrix.
+    Identity,
+    /// `x_axis()`: the unit vector [1, 0, 0].
+    XAxis,
+    /// `y_axis()`: the unit vector [0, 1, 0].
+    YAxis,
+    /// `z_axis()`: the unit vector [0, 0, 1].
+    ZAxis,
 }
 
 /// How many arguments a function takes.
@@ -45,7 +53,7 @@ pub(crate) enum Arity {
 
 impl Geometry {
     /// Every function.
-    pub(crate) const ALL: [Geometry; 10] = [
+    pub(crate) const ALL: [Geometry; 14] = [
         Geometry::Diag,
         Geometry::Inertia,
         Geometry::RotX,
@@ -56,6 +64,10 @@ impl Geometry {
         Geometry::Skew,
         Geometry::BodyAngularVelocity,
         Geometry::SpatialAngularVelocity,
+        Geometry::Identity,
+        Geometry::XAxis,
+        Geometry::YAxis,
+        Geometry::ZAxis,
     ];
 
     /// The function's name.
@@ -71,6 +83,10 @@ impl Geometry {
             Geometry::Skew => "skew",
             Geometry::BodyAngularVelocity => "body_angular_velocity",
             Geometry::SpatialAngularVelocity => "spatial_angular_velocity",
+            Geometry::Identity => "identity",
+            Geometry::XAxis => "x_axis",
+            Geometry::YAxis => "y_axis",
+            Geometry::ZAxis => "z_axis",
         }
     }
 
@@ -86,6 +102,7 @@ impl Geometry {
             Geometry::Inertia => Arity::Exactly(6),
             Geometry::AxisAngle => Arity::Exactly(2),
             Geometry::Quaternion => Arity::Exactly(4),
+            Geometry::Identity | Geometry::XAxis | Geometry::YAxis | Geometry::ZAxis => Arity::Exactly(0),
             _ => Arity::Exactly(1),
         }
     }
@@ -144,6 +161,13 @@ pub(crate) fn apply(
         Geometry::AxisAngle => axis_angle(pool, &args[0], &scalar(1))?,
         Geometry::Quaternion => quaternion(pool, [0, 1, 2, 3].map(scalar))?,
         Geometry::Skew => args[0].skew(pool),
+        Geometry::Identity => Tensor::identity(3),
+        Geometry::XAxis | Geometry::YAxis | Geometry::ZAxis => {
+            let axis = [Geometry::XAxis, Geometry::YAxis, Geometry::ZAxis].iter().position(|g| *g == function);
+            Tensor::vector(
+                (0..3).map(|k| if Some(k) == axis { Pool::constant(Coeff::ONE) } else { Series::zero() }).collect(),
+            )
+        }
         Geometry::BodyAngularVelocity | Geometry::SpatialAngularVelocity => {
             let r = &args[0];
             let r_dot = rate.ok_or(ShapeError::Symbolic(SymError::Domain("internal error: no rate given")))?;

@@ -506,8 +506,12 @@ impl Lowerer<'_, '_, '_> {
         let count = call.args.len();
         match function.arity() {
             Arity::Exactly(n) if n != count => {
-                let plural = if n == 1 { "argument" } else { "arguments" };
-                self.cx.error(ident.span(), format!("`{name}` takes {n} {plural}, found {count}"));
+                let takes = match n {
+                    0 => "no arguments".to_owned(),
+                    1 => "1 argument".to_owned(),
+                    n => format!("{n} arguments"),
+                };
+                self.cx.error(ident.span(), format!("`{name}` takes {takes}, found {count}"));
                 return None;
             }
             Arity::AtLeastOne if count == 0 => {
@@ -597,6 +601,14 @@ impl Lowerer<'_, '_, '_> {
         }
         if let Some(value) = self.linear_method(call, &name) {
             return value;
+        }
+        if matches!(name.as_str(), "x" | "y" | "z") && call.args.is_empty() {
+            self.cx.error_spanned_by(
+                depth::span_tokens(call.method.span(), call.paren_token.span.join()),
+                format!("the components of a vector are fields, not methods: write `.{name}` without `()`"),
+            );
+            let _ = self.expr(&call.receiver);
+            return None;
         }
         let function = match Function::from_name(&name) {
             Some(Function::Dot) => {
