@@ -41,7 +41,7 @@ pub use robot::{robot, robot_with};
 /// The symbolic engine and the lowering of expressions, for property tests, fuzzing and benchmarks of the
 /// derivation itself.
 pub mod engine {
-    pub use crate::ctxt::Ctxt;
+    pub use crate::ctxt::{Ctxt, Warning};
     pub use crate::front::lower::lower;
     pub use crate::front::lowered::{Lowered, Witness};
     pub use crate::front::scope::Scope;
