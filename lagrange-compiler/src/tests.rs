@@ -146,6 +146,19 @@ fn vectors_and_matrices() {
 }
 
 #[test]
+fn identity_and_unit_axes() {
+    check("(identity() * [x, y, z]).y", "y");
+    check("x_axis().dot([x, y, z]) + y_axis().dot([x, y, z])", "x + y");
+    // z × x = y, and each axis has norm 1.
+    check("z_axis().cross(x_axis()).y", "1");
+    check("z_axis().cross(x_axis()).x + z_axis().cross(x_axis()).z", "0");
+    check("x_axis().norm() + y_axis().norm_squared() + z_axis().norm()", "3");
+    // A rotation of an axis is the rotation's column.
+    check("(rot_z(x) * x_axis()).y", "sin(x)");
+    check("(identity() - rot_x(x).transpose() * rot_x(x))[(1, 1)]", "0");
+}
+
+#[test]
 fn rotations() {
     // Orthogonality and determinant one, entry by entry.
     for r in ["rot_x(x)", "rot_y(x)", "rot_z(x)", "rot_z(x) * rot_x(y) * rot_z(z)", "rot_z(a * x) * rot_y(x * y)"] {
@@ -311,7 +324,8 @@ fn subnormal_constants_are_errors_not_a_stack_overflow() {
     // recursion on the same terms (a stack overflow of rustc). The product that folds to it is an error now.
     let error = expand(&scaled_body("1e-320")).unwrap_err();
     assert!(error.contains("a constant folds to a value outside the range of `f64`"), "{error}");
-    // (The body's "rotation but no `inertia`" that follows is a follow-up error of the bodies' checks, issue 27.)
+    // The failed `inertia` is not reported missing as well.
+    assert!(!error.contains("no `inertia`"), "{error}");
     // A normal factor factors out as before.
     assert!(expand(&scaled_body("1e-300")).is_ok());
 }
@@ -349,4 +363,53 @@ fn exponents_beyond_what_can_be_derived_are_errors() {
     }
     // The largest derivable power, reached by a product and cancelled by a quotient.
     check("x.powi(268435456) * x.powi(268435456) / x.powi(536870912)", "1");
+}
+
+#[test]
+fn the_names_an_output_must_not_take_are_every_item_the_struct_has() {
+    // A declaration with inputs, constraints, contacts and an output implements every mechanical trait and has
+    // every inherent item; each of its associated items, but the output's own methods, is a taken name.
+    let code = expand(
+        "pub struct Arm {
+            coordinates: [a, b],
+            inputs: [u],
+            parameters: [m = 1.0, l = 1.0, g = 9.81],
+            let tip = [l * cos(a), l * sin(a), b];
+            kinetic: m / 2.0 * dot(tip).norm_squared(),
+            potential: m * g * tip.y,
+            forces: [u, 0.0],
+            constraints: [b - a],
+            contacts: [tip.y + 2.0],
+            outputs: [hand = tip],
+        }",
+    )
+    .unwrap();
+    let file: syn::File = syn::parse_str(&code).expect("the expansion parses");
+    let taken: HashSet<&str> = crate::emit::table::taken_names().collect();
+    let own = ["hand", "hand_jacobian", "hand_bias"];
+    let (mut seen, mut missing) = (0, Vec::new());
+    for item in &file.items {
+        let syn::Item::Impl(block) = item else { continue };
+        for item in &block.items {
+            let name = match item {
+                syn::ImplItem::Fn(f) => f.sig.ident.to_string(),
+                syn::ImplItem::Const(c) => c.ident.to_string(),
+                _ => continue,
+            };
+            seen += 1;
+            if !own.contains(&name.as_str()) && !taken.contains(name.as_str()) {
+                missing.push(name);
+            }
+        }
+    }
+    assert!(missing.is_empty(), "generated items not among the taken names: {missing:?}");
+    assert!(seen > 40, "only {seen} associated items in the expansion");
+    // Every output method that would shadow one of them is refused at the output's name.
+    for name in ["mass_matrix", "total_energy", "clone", "constraint", "split_state", "linearize", "DOF"] {
+        let error = expand(&format!(
+            "pub struct P {{ coordinates: [a], kinetic: dot(a).powi(2), potential: 0, outputs: [{name} = a] }}"
+        ))
+        .unwrap_err();
+        assert!(error.contains(&format!("the output name `{name}` is taken")), "{name}: {error}");
+    }
 }

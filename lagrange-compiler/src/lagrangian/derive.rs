@@ -62,8 +62,10 @@ pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System
     }
     let bodies: Vec<LoweredBody<'_>> = bodies.into_iter().collect::<Option<_>>()?;
     let body_energies = body_energies(&mut pool, &bodies, gravity, cx);
-    let outputs: Vec<_> = outputs.into_iter().collect::<Option<_>>()?;
-    let outputs = derive_outputs(&mut pool, model.coordinates.len(), &outputs, cx);
+    // The outputs that lowered are derived even when another did not, so that each error shows at once.
+    let all_lowered = outputs.iter().all(Option::is_some);
+    let outputs: Vec<_> = outputs.into_iter().flatten().collect();
+    let outputs = derive_outputs(&mut pool, model.coordinates.len(), &outputs, cx).filter(|_| all_lowered);
     if cx.has_errors() || model.coordinates.is_empty() {
         return None;
     }
@@ -280,6 +282,24 @@ fn body_energies(
         cx.error(
             keyword.span(),
             "`gravity` acts on `bodies`, and there are none: add `bodies: [...]` or write the weight into `potential`",
+        );
+        return None;
+    }
+    // A length that no body shares is the gravity's mistake, reported once at it; otherwise each body whose
+    // length differs from the rest is reported at the body, by `gravity_potential`.
+    let length = gravity.tensor.shape.vector_len();
+    if bodies.iter().all(|b| b.position.shape.vector_len() != length) {
+        let shapes: std::collections::BTreeSet<String> = bodies.iter().map(|b| b.position.shape.to_string()).collect();
+        let shapes: Vec<String> = shapes.into_iter().collect();
+        let which = if bodies.len() == 1 { "the body's position is" } else { "the positions are" };
+        cx.error_spanned_by(
+            crate::front::depth::spanning(expr),
+            format!(
+                "`gravity` is {}, and no body's position has its length ({which} {}): give `gravity` the length of \
+                 the positions",
+                gravity.tensor.shape,
+                shapes.join(" or ")
+            ),
         );
         return None;
     }

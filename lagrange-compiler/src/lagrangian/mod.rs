@@ -4,7 +4,8 @@
 //!
 //! 1. the shared front end ([`crate::front`]) parses the declaration with this macro's [`sections`];
 //! 2. [`check`]: the meaning of the sections, on top of the shared item loop, into a [`check::Model`];
-//! 3. [`lower`]: every `let` and section to the symbolic normal form;
+//! 3. [`lower`]: every `let` and section to the symbolic normal form, each rigid body ([`bodies`]) with its
+//!    constants judged physically valid ([`validity`]);
 //! 4. [`derive`]: the [`dependences`] rules, then [`mechanics`] (M, C, g), [`forces`], [`constraints`] and
 //!    [`linearize`] into one [`system::System`], with every failure rendered by [`diagnostics`];
 //! 5. [`emit`] and [`emit_system`]: the system as one straight-line program ([`crate::program`]) written as the
@@ -32,6 +33,7 @@ pub(crate) mod mechanics;
 mod outputs;
 mod sections;
 mod system;
+mod validity;
 
 use proc_macro2::TokenStream;
 
@@ -55,7 +57,7 @@ pub fn lagrangian(input: TokenStream) -> TokenStream {
 /// Expands `lagrangian! { ... }`.
 #[must_use]
 pub fn lagrangian_with(input: TokenStream, options: &Options) -> TokenStream {
-    crate::front::expand(|cx| {
+    crate::front::expand(input, |input, cx| {
         let Some(decl) = parse_declaration(input, cx) else { return TokenStream::new() };
         let model = check(&decl, cx);
         match derive_model(&model, cx) {
@@ -111,19 +113,25 @@ pub fn report(input: TokenStream) -> Result<Report, syn::Error> {
 /// The combined compile errors of the declaration.
 pub fn report_with(input: TokenStream, options: &Options) -> Result<Report, syn::Error> {
     let cx = crate::ctxt::Ctxt::new();
-    let mut result = None;
-    if let Some(decl) = parse_declaration(input, &cx) {
-        let model = check(&decl, &cx);
-        if let Some((pool, system)) = derive_model(&model, &cx)
-            && !cx.has_errors()
-        {
-            let (tokens, counts) = generate(&pool, &model, &system, &options.krate);
-            let symbols = variables(&model, &system);
-            let mut equations = equations::equations(&pool, &system.derived, &symbols, usize::MAX);
-            equations.equations.extend(equations::system_equations(&pool, &system, &symbols, usize::MAX));
-            result = Some(Report { name: decl.name.to_string(), tokens, counts, equations });
+    let result = match crate::stack::with_stack_for(input, |input| report_on(input, options, &cx)) {
+        Ok(result) => result,
+        Err(e) => {
+            cx.push(e);
+            None
         }
-    }
+    };
     cx.check()?;
     result.ok_or_else(|| syn::Error::new(proc_macro2::Span::call_site(), "the declaration could not be read"))
+}
+
+/// The pipeline of [`report_with`], on a stack that fits the input.
+fn report_on(input: TokenStream, options: &Options, cx: &crate::ctxt::Ctxt) -> Option<Report> {
+    let decl = parse_declaration(input, cx)?;
+    let model = check(&decl, cx);
+    let (pool, system) = derive_model(&model, cx).filter(|_| !cx.has_errors())?;
+    let (tokens, counts) = generate(&pool, &model, &system, &options.krate);
+    let symbols = variables(&model, &system);
+    let mut equations = equations::equations(&pool, &system.derived, &symbols, usize::MAX);
+    equations.equations.extend(equations::system_equations(&pool, &system, &symbols, usize::MAX));
+    Some(Report { name: decl.name.to_string(), tokens, counts, equations })
 }
