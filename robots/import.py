@@ -38,6 +38,10 @@ SOURCES = [
     ("panda", "panda_description", "urdf/panda.urdf"),
     ("ur5", "ur_description", "urdf/ur5_robot.urdf"),
     ("kinova", "kinova_description", "robots/kinova.urdf"),
+    # The legged robots of the floating-base issue: their bases float (`base: floating` in `robot!`, Pinocchio's
+    # JointModelFreeFlyer), which the URDF itself does not say.
+    ("solo12", "solo_description", "robots/solo12.urdf"),
+    ("anymal", "anymal_b_simple_description", "robots/anymal.urdf"),
 ]
 
 # Elements cut out whole, with everything inside them. None holds kinematics or inertia: `visual` and `collision`
