@@ -18,7 +18,7 @@ fn unsupported_elements_are_named_with_their_lines_all_at_once() {
     let out = expand(r#"urdf: "tests/robots/unsupported.urdf""#);
     let errors = errors(&out);
     assert_eq!(errors.len(), 3, "{errors:#?}");
-    assert!(errors[0].contains("unsupported.urdf:4: joint `float` is `floating`"), "{}", errors[0]);
+    assert!(errors[0].contains("unsupported.urdf:4: joint `slide` is `planar`"), "{}", errors[0]);
     assert!(errors[1].contains("unsupported.urdf:12: joint `follow` mimics another joint"), "{}", errors[1]);
     assert!(errors[2].contains("unsupported.urdf:14: `<sensor>` is not supported"), "{}", errors[2]);
 }

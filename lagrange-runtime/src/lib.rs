@@ -57,7 +57,7 @@ pub mod view;
 
 pub use analysis::phase;
 pub use control::{game, kinematic};
-pub use mechanics::{actuated, constrained, equations, hamilton, system, time_varying};
+pub use mechanics::{actuated, constrained, equations, hamilton, multibody, system, time_varying};
 
 pub mod linearize {
     //! Linearisation of the phase-space dynamics, equilibria and their stability, and the discrete LQR gain.
@@ -115,6 +115,8 @@ pub mod __private {
     pub use crate::{ControlAffine, ControlSystem, Controller, Game, LieBrackets, Player, Strategy};
     // What `lagrangian!` implements for a declaration with `contacts`.
     pub use crate::hybrid::Contact;
+    // What `robot!` with a floating base implements.
+    pub use crate::multibody::{ConfigurationSpace, JointSpace, Multibody};
     pub use crate::{DynamicsError, Equation, Equations, FirstOrderSystem, Lagrangian, OperationCount};
     pub use core::clone::Clone;
     pub use core::cmp::{Ordering, PartialOrd};

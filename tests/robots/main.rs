@@ -10,6 +10,7 @@ mod dual;
 #[path = "../common/pinocchio.rs"]
 mod pinocchio;
 
+mod floating;
 mod pinocchio_reference;
 mod robot_derivatives;
 mod robot_urdf;

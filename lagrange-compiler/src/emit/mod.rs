@@ -653,25 +653,43 @@ pub(crate) fn operation_counts(
 /// `Name::state(q, qd)` and `Name::split_state(&x)`, the inherent functions between coordinates and velocities and
 /// the phase-space state of every mechanical system.
 pub(crate) fn state_functions(private: &TokenStream, n: usize) -> TokenStream {
+    sized_state_functions(private, n, n)
+}
+
+/// `Name::state(q, v)` and `Name::split_state(&x)` of a system of `nq` configuration coordinates and `nv`
+/// velocities, x = (q, v) of `nq + nv` components.
+pub(crate) fn sized_state_functions(private: &TokenStream, nq: usize, nv: usize) -> TokenStream {
     let (q, qd, x) = (arg("q"), arg("qd"), arg("x"));
-    let nx = 2 * n;
-    let vector = quote::quote!(#private::SVector<T, #n>);
+    let nx = nq + nv;
+    let configuration = quote::quote!(#private::SVector<T, #nq>);
+    let vector = quote::quote!(#private::SVector<T, #nv>);
     let state = quote::quote!(#private::SVector<T, #nx>);
-    let indices: Vec<usize> = (0..n).collect();
-    let shifted: Vec<usize> = (n..nx).collect();
+    let (first, second): (Vec<usize>, Vec<usize>) = ((0..nq).collect(), (0..nv).collect());
+    let shifted: Vec<usize> = (nq..nx).collect();
+    let (join, split) = if nq == nv {
+        (
+            " Joins coordinates and velocities into the phase-space state x = (q, q̇).",
+            " Splits a phase-space state x = (q, q̇) into coordinates and velocities.",
+        )
+    } else {
+        (
+            " Joins the configuration and the velocities into the state x = (q, v).",
+            " Splits a state x = (q, v) into the configuration and the velocities.",
+        )
+    };
     quote::quote! {
-        /// Joins coordinates and velocities into the phase-space state x = (q, q̇).
+        #[doc = #join]
         #[must_use]
-        pub fn state(#q: #vector, #qd: #vector) -> #state {
-            #private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#q[#indices],)* #(#qd[#indices],)*]]))
+        pub fn state(#q: #configuration, #qd: #vector) -> #state {
+            #private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#q[#first],)* #(#qd[#second],)*]]))
         }
 
-        /// Splits a phase-space state x = (q, q̇) into coordinates and velocities.
+        #[doc = #split]
         #[must_use]
-        pub fn split_state(#x: &#state) -> (#vector, #vector) {
+        pub fn split_state(#x: &#state) -> (#configuration, #vector) {
             (
-                #private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#x[#indices],)*]])),
-                #private::SVector::<T, #n>::from_array_storage(#private::ArrayStorage([[#(#x[#shifted],)*]])),
+                #private::SVector::<T, #nq>::from_array_storage(#private::ArrayStorage([[#(#x[#first],)*]])),
+                #private::SVector::<T, #nv>::from_array_storage(#private::ArrayStorage([[#(#x[#shifted],)*]])),
             )
         }
     }

@@ -39,6 +39,9 @@ pub(crate) enum Trait {
     ControlAffine,
     /// `LieBrackets<NX, NU, NB>`, of a `control_system!` with `brackets`.
     LieBrackets,
+    /// `Multibody<NQ, N>`, of a `robot!` whose configuration and velocity differ in size (a floating base); its
+    /// functions take q of `NQ` coordinates and v of `N` velocities.
+    Multibody,
 }
 
 impl Trait {
@@ -68,6 +71,10 @@ impl Trait {
                 let nb = size(Dim::Nb);
                 quote!(#private::LieBrackets<#nx, #nu, #nb>)
             }
+            Trait::Multibody => {
+                let nq = size(Dim::Nq);
+                quote!(#private::Multibody<#nq, #n>)
+            }
         }
     }
 }
@@ -76,7 +83,7 @@ impl Trait {
 /// functions, which an inherent method of the same name would shadow, and associated constants. The first entry
 /// names the trait; a unit test parses the runtime's trait declarations and checks that every item is listed here
 /// or has a row.
-pub(crate) const PROVIDED: [(&str, &[&str]); 12] = [
+pub(crate) const PROVIDED: [(&str, &[&str]); 14] = [
     ("FirstOrderSystem", &["rhs", "STATES", "INPUTS"]),
     ("Lagrangian", &["COORDINATES", "total_energy"]),
     ("TimeVaryingLagrangian", &["COORDINATES", "total_energy"]),
@@ -89,6 +96,20 @@ pub(crate) const PROVIDED: [(&str, &[&str]); 12] = [
     ("ControlSystem", &[]),
     ("ControlAffine", &["DRIFTLESS", "input_field"]),
     ("LieBrackets", &["BRACKETS", "LENGTHS", "lie_algebra_rank", "lie_algebra_rank_with"]),
+    ("Multibody", &["CONFIGURATION", "VELOCITIES", "total_energy"]),
+    (
+        "ConfigurationSpace",
+        &[
+            "JOINT_SPACES",
+            "check_layout",
+            "integrate",
+            "difference",
+            "configuration_rate",
+            "normalize",
+            "neutral",
+            "check_configuration",
+        ],
+    ),
 ];
 
 /// The methods of the standard traits every generated struct derives or implements (`Clone`, `Copy`, `Debug`,
@@ -170,6 +191,15 @@ pub(crate) enum Generated {
     Drift,
     InputFields,
     Brackets,
+    /// The functions of `Multibody<NQ, N>`, as the `Lagrangian` ones of the same names but over (q, v).
+    MultibodyMassMatrix,
+    MultibodyCoriolisVector,
+    MultibodyGravity,
+    MultibodyKineticEnergy,
+    MultibodyPotentialEnergy,
+    MultibodyMassMatrixAndBias,
+    MultibodyForwardDynamics,
+    MultibodyInverseDynamics,
 }
 
 /// One generated function: its trait, its name there (also its name in the operation counts), its arguments after
@@ -205,10 +235,11 @@ const fn row(
 
 /// Every generated trait function, one row each, in the order of [`Generated`].
 #[rustfmt::skip]
-pub(crate) const ROWS: [Row; 39] = {
+pub(crate) const ROWS: [Row; 47] = {
     use Arg::{Q, Qd, Qdd, Tau, Time, U, X};
     use Body::{CheckedSolve, Composed, Program, SaddlePoint, WithMassMatrix};
     use Dim::{C, K, N, Nb, Nu, Nx};
+    use Trait::Multibody as Mb;
     use Generated as G;
     use Shape::{Matrix, MatrixAndVector, Scalar, Vector};
     use Trait as Tr;
@@ -252,6 +283,14 @@ pub(crate) const ROWS: [Row; 39] = {
         row(G::Drift, Tr::ControlAffine, "drift", &[X], Vector(Nx), Program),
         row(G::InputFields, Tr::ControlAffine, "input_fields", &[X], Matrix(Nx, Nu), Program),
         row(G::Brackets, Tr::LieBrackets, "brackets", &[X], Matrix(Nx, Nb), Program),
+        row(G::MultibodyMassMatrix, Mb, "mass_matrix", &[Q], Matrix(N, N), Program),
+        row(G::MultibodyCoriolisVector, Mb, "coriolis_vector", &[Q, Qd], Vector(N), Program),
+        row(G::MultibodyGravity, Mb, "gravity", &[Q], Vector(N), Program),
+        row(G::MultibodyKineticEnergy, Mb, "kinetic_energy", &[Q, Qd], Scalar, Program),
+        row(G::MultibodyPotentialEnergy, Mb, "potential_energy", &[Q], Scalar, Program),
+        row(G::MultibodyMassMatrixAndBias, Mb, "mass_matrix_and_bias", &[Q, Qd], MatrixAndVector, Program),
+        row(G::MultibodyForwardDynamics, Mb, "forward_dynamics", &[Q, Qd, Tau], Shape::FallibleVector, CheckedSolve),
+        row(G::MultibodyInverseDynamics, Mb, "inverse_dynamics", &[Q, Qd, Qdd], Vector(N), Program),
     ]
 };
 
@@ -289,6 +328,8 @@ pub(crate) enum Dim {
     Nx,
     /// `NB`, the number of Lie brackets.
     Nb,
+    /// `NQ`, the number of configuration coordinates of a `Multibody` (`N` is then its number of velocities).
+    Nq,
 }
 
 /// The shape of a function's result.
@@ -455,6 +496,8 @@ pub(crate) struct Dims {
     pub(crate) nx: usize,
     /// The number of Lie brackets.
     pub(crate) nb: usize,
+    /// The number of configuration coordinates: `n` but for a `Multibody`, whose `n` counts its velocities.
+    pub(crate) nq: usize,
     /// Whether signatures name the sizes by the const generics `N`, `NU`, `K`, `C`, `NX` and `NB` of a stub that
     /// implements the traits for every size, rather than by the numbers above.
     pub(crate) generic: bool,
@@ -463,17 +506,22 @@ pub(crate) struct Dims {
 impl Dims {
     /// The sizes of a mechanical system of `n` coordinates, `nu` inputs, `k` constraints and `c` contacts.
     pub(crate) fn mechanical(n: usize, nu: usize, k: usize, c: usize) -> Dims {
-        Dims { n, nu, k, c, nx: 2 * n, nb: 0, generic: false }
+        Dims { n, nu, k, c, nx: 2 * n, nb: 0, nq: n, generic: false }
+    }
+
+    /// The sizes of a multibody system of `nq` configuration coordinates, `nv` velocities and `nu` inputs.
+    pub(crate) fn multibody(nq: usize, nv: usize, nu: usize) -> Dims {
+        Dims { n: nv, nu, k: 0, c: 0, nx: nq + nv, nb: 0, nq, generic: false }
     }
 
     /// The sizes of a first-order system of `nx` states, `nu` inputs and `nb` Lie brackets.
     pub(crate) fn first_order(nx: usize, nu: usize, nb: usize) -> Dims {
-        Dims { n: 0, nu, k: 0, c: 0, nx, nb, generic: false }
+        Dims { n: 0, nu, k: 0, c: 0, nx, nb, nq: 0, generic: false }
     }
 
     /// The sizes of a stub for every size: signatures name the const generics (see [`Dims::generic`]).
     pub(crate) fn sizeless() -> Dims {
-        Dims { n: 0, nu: 0, k: 0, c: 0, nx: 0, nb: 0, generic: true }
+        Dims { n: 0, nu: 0, k: 0, c: 0, nx: 0, nb: 0, nq: 0, generic: true }
     }
 
     /// The token of a size in a signature: its number, or the name of its const generic in a sizeless stub.
@@ -486,6 +534,7 @@ impl Dims {
                 Dim::C => "C",
                 Dim::Nx => "NX",
                 Dim::Nb => "NB",
+                Dim::Nq => "NQ",
             };
             TokenTree::Ident(Ident::new(name, proc_macro2::Span::call_site()))
         } else {
@@ -502,6 +551,7 @@ impl Dims {
             Dim::C => self.c,
             Dim::Nx => self.nx,
             Dim::Nb => self.nb,
+            Dim::Nq => self.nq,
         }
     }
 }
@@ -549,6 +599,11 @@ pub(crate) fn signature(
             Arg::X => {
                 params.punct('&');
                 params.sized("SVector", &[dims.size(Dim::Nx)]);
+            }
+            // A multibody's configuration has its own size.
+            Arg::Q if f.owner() == Trait::Multibody => {
+                params.punct('&');
+                params.sized("SVector", &[dims.size(Dim::Nq)]);
             }
             Arg::Q | Arg::Qd | Arg::Qdd | Arg::Tau => {
                 params.punct('&');
@@ -721,7 +776,7 @@ mod tests {
         for (k, row) in ROWS.iter().enumerate() {
             assert_eq!(row.function as usize, k, "the row of {:?}", row.function);
         }
-        assert_eq!(Generated::Brackets as usize + 1, ROWS.len());
+        assert_eq!(Generated::MultibodyInverseDynamics as usize + 1, ROWS.len());
     }
 
     /// The list of names an output must not take cannot fall behind the runtime: every function and constant of

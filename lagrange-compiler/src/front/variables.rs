@@ -62,6 +62,21 @@ impl Variables {
         }
     }
 
+    /// The table of a system whose velocities are not the coordinates' derivatives (a floating base's twist): its
+    /// configuration coordinates, its velocities and its inputs, each named as given; accelerations and forces are
+    /// named after the velocities.
+    pub(crate) fn with_velocities(coordinates: &[String], velocities: &[String], inputs: &[String]) -> Variables {
+        let plain = |name: &String| Entry { text: name.clone(), latex: identifier(name), local: name.clone() };
+        let mut table = Variables::new(velocities, &[], inputs);
+        table.coordinates = coordinates.iter().map(plain).collect();
+        // A scalar joint's coordinate and velocity share its name; their locals must not.
+        table.velocities = velocities
+            .iter()
+            .map(|v| Entry { text: v.clone(), latex: identifier(v), local: format!("v_{v}") })
+            .collect();
+        table
+    }
+
     fn entry(&self, v: Var) -> Option<&Entry> {
         let (list, i) = match v {
             Var::Coord(i) => (&self.coordinates, i),

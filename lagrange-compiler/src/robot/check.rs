@@ -32,6 +32,14 @@ pub(crate) struct Checked {
     pub(crate) derivatives: bool,
 }
 
+impl Checked {
+    /// Whether the robot's configuration and velocity differ in size (a floating base), so that it implements
+    /// `Multibody<NQ, NV>` rather than `Lagrangian<N>`.
+    pub(crate) fn floats(&self) -> bool {
+        self.tree.floats()
+    }
+}
+
 /// `true` or `false`, or the error that says what the section means.
 fn flag(expr: &Expr, cx: &Ctxt, what: &str) -> Option<bool> {
     match expr {
@@ -49,7 +57,9 @@ struct Model {
     path: Option<(String, Span)>,
     gravity: Option<[f64; 3]>,
     derivatives: bool,
+    derivatives_span: Option<Span>,
     undamped: bool,
+    floating: Option<Span>,
     links: Option<(Vec<tree::Link>, Span)>,
     joints: Option<(Vec<tree::Joint>, Span)>,
 }
@@ -86,7 +96,18 @@ impl<'a> Checker<'a, Section> for Model {
                 let what = "`derivatives` is `true` or `false`: `derivatives: true` generates the partial derivatives \
                             of the dynamics (`Linearize`)";
                 self.derivatives = flag(expr, ns.cx(), what).unwrap_or(false);
+                self.derivatives_span = Some(item.keyword.span());
             }
+            Section::Base => match &**expr {
+                Expr::Path(p) if p.path.is_ident("floating") => self.floating = Some(item.keyword.span()),
+                Expr::Path(p) if p.path.is_ident("fixed") => {}
+                other => ns.cx().error_spanned_by(
+                    other,
+                    "`base` is `floating` or `fixed`: `base: floating` lets the file's root link fly free (a \
+                     position and a unit quaternion, Pinocchio's free flyer), `base: fixed` (the default) bolts it \
+                     to the world",
+                ),
+            },
             Section::Damping => {
                 let what = "`damping` is `true` or `false`: `damping: false` leaves out the file's joint damping, as \
                             Pinocchio's algorithms do";
@@ -158,6 +179,24 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
         return None;
     }
     let mut tree = tree;
+    if let Some(base) = model.floating {
+        tree = match tree.with_floating_base() {
+            Ok(tree) => tree,
+            Err(e) => {
+                cx.error(if e.line == 0 { base } else { span }, format!("{written}: {}", e.message));
+                return None;
+            }
+        };
+        if let (true, Some(at)) = (model.derivatives, model.derivatives_span) {
+            cx.error(
+                at,
+                "`derivatives: true` is not available with `base: floating` yet: the derivatives are taken in the \
+                 coordinates, and a floating base's quaternion needs them in its tangent space; leave out \
+                 `derivatives`, or differentiate `forward_dynamics` numerically with `integrate` and `difference`",
+            );
+            return None;
+        }
+    }
     if model.undamped {
         for joint in &mut tree.joints {
             joint.damping = 0.0;

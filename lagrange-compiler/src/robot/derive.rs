@@ -44,9 +44,12 @@ pub(crate) struct InverseJacobians {
 /// per velocity over the same nodes, so they share every subexpression with τ and with each other; the expanded
 /// Euler-Lagrange equations never appear.
 pub(crate) fn derive(tree: &Tree, gravity: [f64; 3], with_derivatives: bool) -> Option<Derived> {
-    let mut dynamics = dynamics(tree, gravity, with_derivatives);
+    // A floating robot's inverse dynamics is the recursive program itself, linear in the links.
+    let mut dynamics = dynamics(tree, gravity, with_derivatives || tree.floats());
     let n = dynamics.n;
-    let coriolis = coriolis_matrix(&mut dynamics.graph, &dynamics.mass)?;
+    // The Christoffel form differentiates M by the coordinates, which are the velocities' integrals only for a
+    // tree of scalar joints; a floating base's Coriolis matrix is left out (`Multibody` has C v, not C).
+    let coriolis = if tree.floats() { Vec::new() } else { coriolis_matrix(&mut dynamics.graph, &dynamics.mass)? };
     let g = &mut dynamics.graph;
     let velocities: Vec<NodeId> = (0..n).map(|k| g.var(Var::vel(k))).collect();
     let terms: Vec<NodeId> = (0..n)
@@ -64,7 +67,7 @@ pub(crate) fn derive(tree: &Tree, gravity: [f64; 3], with_derivatives: bool) -> 
         })
         .collect();
     let energy = g.add(dynamics.kinetic, dynamics.potential);
-    let jacobians = match dynamics.inverse.clone() {
+    let jacobians = match dynamics.inverse.clone().filter(|_| with_derivatives) {
         Some(tau) => {
             let columns = |g: &mut super::spatial::Graph, of: fn(usize) -> Var| -> Option<Vec<Vec<NodeId>>> {
                 let columns: Vec<Vec<NodeId>> = (0..n).map(|k| derivatives(g, &tau, of(k))).collect::<Option<_>>()?;

@@ -4,7 +4,9 @@
 //!
 //! Conventions (Featherstone's, in the world frame): a spatial motion is (ω, v₀), v₀ the velocity of the body
 //! point at the world origin; a spatial force is (n₀, f), n₀ the moment about the origin. A joint's motion subspace
-//! is S = (a, o × a) for a rotation about the unit axis a through o, and (0, a) for a translation. A body of mass
+//! is S = (a, o × a) for a rotation about the unit axis a through o, and (0, a) for a translation; a floating
+//! joint's six columns are (0, R eᵢ) for its linear velocity and (R eᵢ, p × R eᵢ) for its angular velocity, both in
+//! the child's frame (R, p), so that a free flyer's v is Pinocchio's. A body of mass
 //! m, centre c and inertia I_c has the spatial inertia (m, h = m c, Ī = I_c + m(|c|² 1 − c cᵀ)), acting as
 //! I·(ω, v) = (Ī ω + h × v, m v − h × ω).
 //!
@@ -13,12 +15,15 @@
 //! −g⃗; gravity alone is Sᵀ of the composite weight wrench; frame Jacobians are world-aligned, linear rows first.
 
 use super::spatial::{Graph, M3, V3, rpy_matrix};
-use super::tree::{JointKind, Tree};
+use super::tree::{JointKind, Tree, WORLD};
 use crate::program::NodeId;
 use crate::symbolic::Var;
 
 /// A spatial vector (angular or moment part, linear or force part).
 type Sv = (V3, V3);
+
+/// A joint's motion subspace: each column with the index of its velocity in v.
+type Columns = Vec<(usize, Sv)>;
 
 /// The spatial inertia (m, h, Ī) of a body or a composite about the world origin.
 #[derive(Clone, Copy)]
@@ -81,7 +86,7 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
     // Forward kinematics in depth-first order: each joint's parent pose is known when it is reached.
     let mut rotation = vec![identity; links];
     let mut translation = vec![origin; links];
-    let mut subspace: Vec<Option<Sv>> = vec![None; tree.joints.len()];
+    let mut subspace: Vec<Columns> = vec![Vec::new(); tree.joints.len()];
     for (k, joint) in tree.joints.iter().enumerate() {
         let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
         let fixed = g.cm(rpy_matrix(joint.origin.rpy));
@@ -93,18 +98,33 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
         let world_axis = g.mv(&r_joint, axis);
         match (joint.kind, tree.coordinate[k]) {
             (JointKind::Revolute | JointKind::Continuous, Some(c)) => {
-                let q = g.var(Var::coord(c));
+                let q = g.var(Var::coord(tree.configuration[k].unwrap_or(c)));
                 let turn = g.axis_rotation(joint.axis, q);
                 rotation[child] = g.mm(&r_joint, &turn);
                 translation[child] = p_joint;
-                subspace[k] = Some((world_axis, g.cross(p_joint, world_axis)));
+                subspace[k] = vec![(c, (world_axis, g.cross(p_joint, world_axis)))];
             }
             (JointKind::Prismatic, Some(c)) => {
-                let q = g.var(Var::coord(c));
+                let q = g.var(Var::coord(tree.configuration[k].unwrap_or(c)));
                 let slide = g.vscale(q, world_axis);
                 rotation[child] = r_joint;
                 translation[child] = g.vadd(p_joint, slide);
-                subspace[k] = Some(([zero; 3], world_axis));
+                subspace[k] = vec![(c, ([zero; 3], world_axis))];
+            }
+            (JointKind::Floating, Some(c)) => {
+                let at = tree.configuration[k].unwrap_or(0);
+                let position = [0, 1, 2].map(|i| g.var(Var::coord(at + i)));
+                let quaternion = [3, 4, 5, 6].map(|i| g.var(Var::coord(at + i)));
+                let turn = quaternion_rotation(&mut g, quaternion);
+                let r = g.mm(&r_joint, &turn);
+                let moved = g.mv(&r_joint, position);
+                let p = g.vadd(p_joint, moved);
+                let axes = super::spatial::transpose(&r);
+                let linear = (0..3).map(|i| (c + i, ([zero; 3], axes[i])));
+                let angular: Vec<(usize, Sv)> = (0..3).map(|i| (c + 3 + i, (axes[i], g.cross(p, axes[i])))).collect();
+                subspace[k] = linear.chain(angular).collect();
+                rotation[child] = r;
+                translation[child] = p;
             }
             _ => {
                 rotation[child] = r_joint;
@@ -168,33 +188,35 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
     // M_ij = S_iᵀ I^c_j S_j for i an ancestor of (or equal to) j.
     let mut mass = vec![vec![zero; n]; n];
     for &j in &moving {
-        let cj = tree.coordinate[j].unwrap_or(0);
-        let Some(sj) = subspace[j] else { continue };
-        let force = match composite[child_of(j)] {
-            Some(ic) => apply_inertia(&mut g, &ic, sj),
-            None => ([zero; 3], [zero; 3]),
-        };
-        for &i in &tree.path(child_of(j)) {
-            let ci = tree.coordinate[i].unwrap_or(0);
-            let Some(si) = subspace[i] else { continue };
-            let e = pair(&mut g, si, force);
-            mass[ci][cj] = e;
-            mass[cj][ci] = e;
+        for &(cj, sj) in &subspace[j] {
+            let force = match composite[child_of(j)] {
+                Some(ic) => apply_inertia(&mut g, &ic, sj),
+                None => ([zero; 3], [zero; 3]),
+            };
+            for &i in &tree.path(child_of(j)) {
+                for &(ci, si) in &subspace[i] {
+                    let e = pair(&mut g, si, force);
+                    mass[ci][cj] = e;
+                    mass[cj][ci] = e;
+                }
+            }
         }
     }
     // Gravity: τ_k = S_kᵀ (−h_c × g⃗, −m_c g⃗) of the composite below joint k.
     let grav = g.cv(gravity);
     let mut gravity_torque = vec![zero; n];
     for &k in &moving {
-        let (Some(s), Some(ic)) = (subspace[k], composite[child_of(k)]) else { continue };
+        let Some(ic) = composite[child_of(k)] else { continue };
         let moment = g.cross(ic.h, grav);
         let moment = [0, 1, 2].map(|a| g.neg(moment[a]));
         let force = g.vscale(ic.m, grav);
         let force = [0, 1, 2].map(|a| g.neg(force[a]));
-        gravity_torque[tree.coordinate[k].unwrap_or(0)] = pair(&mut g, s, (moment, force));
+        for &(c, s) in &subspace[k] {
+            gravity_torque[c] = pair(&mut g, s, (moment, force));
+        }
     }
     let (coriolis_vector, velocity, acceleration) = newton_euler(&mut g, tree, &subspace, &inertia);
-    let damping: Vec<f64> = moving.iter().map(|&k| tree.joints[k].damping).collect();
+    let damping: Vec<f64> = tree.joints.iter().flat_map(|j| std::iter::repeat_n(j.damping, j.nv())).collect();
     let bias: Vec<NodeId> = (0..n)
         .map(|c| {
             let cg = g.add(coriolis_vector[c], gravity_torque[c]);
@@ -225,10 +247,24 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
         .links
         .iter()
         .enumerate()
+        // The world a floating base floats in is no frame of the robot.
+        .filter(|&(l, link)| !(l == tree.root && tree.floats() && link.name == WORLD))
         .map(|(l, link)| {
             let mut jacobian = vec![vec![zero; n]; 6];
             for k in tree.path(l) {
-                let (Some(c), Some((w, v))) = (tree.coordinate[k], subspace[k]) else { continue };
+                if tree.joints[k].kind == JointKind::Floating {
+                    // A column (ω, v₀) moves the origin p at v₀ + ω × p.
+                    for &(c, (w, v0)) in &subspace[k] {
+                        let turn = g.cross(w, translation[l]);
+                        let linear = g.vadd(v0, turn);
+                        for r in 0..3 {
+                            jacobian[r][c] = linear[r];
+                            jacobian[3 + r][c] = w[r];
+                        }
+                    }
+                    continue;
+                }
+                let Some(&(c, (w, v))) = subspace[k].first() else { continue };
                 // A translation's subspace is (0, a), a rotation's (a, o × a).
                 let a = if tree.joints[k].kind == JointKind::Prismatic { v } else { w };
                 let linear = if tree.joints[k].kind == JointKind::Prismatic {
@@ -290,7 +326,7 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
 fn recursive_inverse_dynamics(
     g: &mut Graph,
     tree: &Tree,
-    subspace: &[Option<Sv>],
+    subspace: &[Columns],
     inertia: &[Option<Inertia>],
     gravity: [f64; 3],
 ) -> Vec<NodeId> {
@@ -302,21 +338,17 @@ fn recursive_inverse_dynamics(
     for (k, joint) in tree.joints.iter().enumerate() {
         let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
         let (vp, ap) = (velocity[parent], acceleration[parent]);
-        match (subspace[k], tree.coordinate[k]) {
-            (Some(s), Some(c)) => {
-                let (qd, qdd) = (g.var(Var::vel(c)), g.var(Var::acc(c)));
-                let sq = (g.vscale(qd, s.0), g.vscale(qd, s.1));
-                velocity[child] = (g.vadd(vp.0, sq.0), g.vadd(vp.1, sq.1));
-                let product = cross_motion(g, vp, sq);
-                let sa = (g.vscale(qdd, s.0), g.vscale(qdd, s.1));
-                let a = (g.vadd(ap.0, product.0), g.vadd(ap.1, product.1));
-                acceleration[child] = (g.vadd(a.0, sa.0), g.vadd(a.1, sa.1));
-            }
-            _ => {
-                velocity[child] = vp;
-                acceleration[child] = ap;
-            }
+        if subspace[k].is_empty() {
+            velocity[child] = vp;
+            acceleration[child] = ap;
+            continue;
         }
+        let sq = combination(g, &subspace[k], Var::vel);
+        velocity[child] = (g.vadd(vp.0, sq.0), g.vadd(vp.1, sq.1));
+        let product = cross_motion(g, vp, sq);
+        let sa = combination(g, &subspace[k], Var::acc);
+        let a = (g.vadd(ap.0, product.0), g.vadd(ap.1, product.1));
+        acceleration[child] = (g.vadd(a.0, sa.0), g.vadd(a.1, sa.1));
     }
     let mut force: Vec<Sv> = vec![([zero; 3], [zero; 3]); links];
     for l in 0..links {
@@ -330,7 +362,7 @@ fn recursive_inverse_dynamics(
     let mut tau = vec![zero; tree.dof()];
     for (k, joint) in tree.joints.iter().enumerate().rev() {
         let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
-        if let (Some(s), Some(c)) = (subspace[k], tree.coordinate[k]) {
+        for &(c, s) in &subspace[k] {
             tau[c] = pair(g, s, force[child]);
         }
         let f = force[child];
@@ -352,7 +384,7 @@ fn tree_joint_point(g: &mut Graph, tree: &Tree, k: usize, rotation: &[M3], trans
 fn newton_euler(
     g: &mut Graph,
     tree: &Tree,
-    subspace: &[Option<Sv>],
+    subspace: &[Columns],
     inertia: &[Option<Inertia>],
 ) -> (Vec<NodeId>, Vec<Sv>, Vec<Sv>) {
     let zero = g.c(0.0);
@@ -363,20 +395,16 @@ fn newton_euler(
     for (k, joint) in tree.joints.iter().enumerate() {
         let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
         let (vp, ap) = (velocity[parent], acceleration[parent]);
-        match (subspace[k], tree.coordinate[k]) {
-            (Some(s), Some(c)) => {
-                let qd = g.var(Var::vel(c));
-                let sq = (g.vscale(qd, s.0), g.vscale(qd, s.1));
-                velocity[child] = (g.vadd(vp.0, sq.0), g.vadd(vp.1, sq.1));
-                // Ṡ q̇ = v_parent ×m (S q̇).
-                let product = cross_motion(g, vp, sq);
-                acceleration[child] = (g.vadd(ap.0, product.0), g.vadd(ap.1, product.1));
-            }
-            _ => {
-                velocity[child] = vp;
-                acceleration[child] = ap;
-            }
+        if subspace[k].is_empty() {
+            velocity[child] = vp;
+            acceleration[child] = ap;
+            continue;
         }
+        let sq = combination(g, &subspace[k], Var::vel);
+        velocity[child] = (g.vadd(vp.0, sq.0), g.vadd(vp.1, sq.1));
+        // Ṡ q̇ = v_parent ×m (S q̇), S being fixed in the child (and, for one column, in the parent too).
+        let product = cross_motion(g, vp, sq);
+        acceleration[child] = (g.vadd(ap.0, product.0), g.vadd(ap.1, product.1));
     }
     // f = I a + v ×f I v, summed inward.
     let mut force: Vec<Sv> = vec![z; links];
@@ -392,13 +420,53 @@ fn newton_euler(
     let mut tau = vec![zero; n];
     for (k, joint) in tree.joints.iter().enumerate().rev() {
         let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
-        if let (Some(s), Some(c)) = (subspace[k], tree.coordinate[k]) {
+        for &(c, s) in &subspace[k] {
             tau[c] = pair(g, s, force[child]);
         }
         let f = force[child];
         force[parent] = (g.vadd(force[parent].0, f.0), g.vadd(force[parent].1, f.1));
     }
     (tau, velocity, acceleration)
+}
+
+/// Σ S_c x_c over a joint's columns, x_c the variable `of(c)` (its velocity or acceleration).
+fn combination(g: &mut Graph, columns: &[(usize, Sv)], of: fn(usize) -> Var) -> Sv {
+    let zero = g.c(0.0);
+    let mut out = ([zero; 3], [zero; 3]);
+    for &(c, (w, v)) in columns {
+        let x = g.var(of(c));
+        let (sw, sv) = (g.vscale(x, w), g.vscale(x, v));
+        out = (g.vadd(out.0, sw), g.vadd(out.1, sv));
+    }
+    out
+}
+
+/// The rotation of the quaternion (x, y, z, w), scalar last, divided by its squared norm so that any nonzero
+/// quaternion gives the rotation of q/|q|: R = (1/|q|²) [[w²+x²−y²−z², 2(xy−wz), 2(xz+wy)], …].
+fn quaternion_rotation(g: &mut Graph, [x, y, z, w]: [crate::program::NodeId; 4]) -> M3 {
+    let (xx, yy, zz, ww) = (g.mul(x, x), g.mul(y, y), g.mul(z, z), g.mul(w, w));
+    let (xy, xz, yz) = (g.mul(x, y), g.mul(x, z), g.mul(y, z));
+    let (wx, wy, wz) = (g.mul(w, x), g.mul(w, y), g.mul(w, z));
+    let norm = g.sum([xx, yy, zz, ww]);
+    let one = g.c(1.0);
+    let inverse = g.div(one, norm);
+    let two = g.c(2.0);
+    let scale = g.mul(two, inverse);
+    let diagonal = |g: &mut Graph, plus: [NodeId; 2], minus: [NodeId; 2]| {
+        let p = g.add(plus[0], plus[1]);
+        let m = g.add(minus[0], minus[1]);
+        let d = g.sub(p, m);
+        g.mul(d, inverse)
+    };
+    let off = |g: &mut Graph, a: NodeId, b: NodeId, sign: f64| {
+        let e = if sign > 0.0 { g.add(a, b) } else { g.sub(a, b) };
+        g.mul(e, scale)
+    };
+    [
+        [diagonal(g, [ww, xx], [yy, zz]), off(g, xy, wz, -1.0), off(g, xz, wy, 1.0)],
+        [off(g, xy, wz, 1.0), diagonal(g, [ww, yy], [xx, zz]), off(g, yz, wx, -1.0)],
+        [off(g, xz, wy, -1.0), off(g, yz, wx, 1.0), diagonal(g, [ww, zz], [xx, yy])],
+    ]
 }
 
 /// I·(ω, v) = (Ī ω + h × v, m v − h × ω).

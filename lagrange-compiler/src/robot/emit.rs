@@ -12,6 +12,7 @@ use quote::quote;
 use super::check::Checked;
 use super::derive::Derived;
 use super::sections::Section;
+use super::tree::JointKind;
 use crate::emit::dynamics::MAX_UNROLLED_SOLVE;
 use crate::emit::load::{Names, mechanical_load};
 use crate::emit::mechanical::{Mechanical, bodies, silence_arguments};
@@ -30,6 +31,9 @@ pub(crate) fn emit(
     derived: Derived,
     krate: &TokenStream,
 ) -> TokenStream {
+    if checked.floats() {
+        return emit_multibody(decl, checked, derived, krate);
+    }
     let Derived { mut dynamics, coriolis, dissipation, dissipation_force, energy, jacobians: inverse_jacobians } =
         derived;
     let tree = &checked.tree;
@@ -248,6 +252,315 @@ pub(crate) fn emit(
         #actuated
 
         #linearize
+    }
+}
+
+/// Emits a robot whose configuration and velocity differ in size (a floating base): the struct, `Multibody<NQ, NV>`
+/// and `ConfigurationSpace<NQ, NV>` from the robot's program, `FirstOrderSystem<NQ + NV, NU>` driven by the scalar
+/// joints' torques (the base unactuated), the constants and every link frame's placement, Jacobian and bias.
+fn emit_multibody(
+    decl: &Declaration<Section>,
+    checked: &Checked,
+    derived: Derived,
+    krate: &TokenStream,
+) -> TokenStream {
+    let Derived { dynamics, energy, .. } = derived;
+    let tree = &checked.tree;
+    let private = quote!(#krate::__private);
+    let (nq, nv) = (tree.nq(), dynamics.n);
+    let mass: Vec<NodeId> = dynamics.mass.iter().flatten().copied().collect();
+    let inverse = dynamics.inverse.clone().unwrap_or_default();
+    let _ = energy;
+    let uses: Vec<(Generated, Vec<NodeId>)> = vec![
+        (Generated::MultibodyMassMatrix, mass.clone()),
+        (Generated::MultibodyCoriolisVector, dynamics.coriolis_vector.clone()),
+        (Generated::MultibodyGravity, dynamics.gravity.clone()),
+        (Generated::MultibodyKineticEnergy, vec![dynamics.kinetic]),
+        (Generated::MultibodyPotentialEnergy, vec![dynamics.potential]),
+        (Generated::MultibodyMassMatrixAndBias, mass.iter().copied().chain(dynamics.bias.iter().copied()).collect()),
+        (Generated::MultibodyInverseDynamics, inverse),
+    ];
+    let frames = FrameOutputs::of(&dynamics);
+    let program = &dynamics.graph.program;
+    let (configuration, velocities) = multibody_names(tree);
+    let actuated: Vec<&super::tree::Joint> =
+        tree.joints.iter().filter(|j| j.moves() && j.kind != JointKind::Floating).collect();
+    let inputs: Vec<String> = actuated.iter().map(|j| format!("tau_{}", local_name(&j.name))).collect();
+    let locals = |names: &[String]| -> Vec<String> { names.iter().map(|c| local_name(c)).collect() };
+    let variables = Variables::with_velocities(&locals(&configuration), &locals(&velocities), &inputs);
+    let names = Names { krate: krate.clone(), parameters: Vec::new(), variables: &variables };
+    let load = mechanical_load(&names);
+    let name_of = |v: Var| load(v).0;
+    let all: Vec<&[NodeId]> = uses.iter().map(|(_, u)| u.as_slice()).chain(frames.outputs()).collect();
+    let arguments = reserved();
+    let shared = SharedEmission::new(program, &all, krate, &arguments, &name_of);
+    let loads = Loads { krate, arguments: &[], load: &load };
+    let dims = Dims::multibody(nq, nv, inputs.len());
+    let functions = bodies(program, &shared, &loads, &names, dims, &uses, &TokenStream::new());
+    let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
+    let frame_functions = frames.functions(&private, &shared, &loads, (nq, nv));
+    let items = Generated::of(Trait::Multibody).filter_map(|f| {
+        let emitted = functions.iter().find(|e| e.function == f)?;
+        let signature = crate::emit::table::signature(f, &private, dims, false, true);
+        let body = &emitted.body;
+        Some(quote!(#[inline] #signature #body))
+    });
+    let header = Trait::Multibody.header(&private, dims, false);
+    let name = &decl.name;
+    let spaces = tree.joints.iter().filter(|j| j.moves()).map(|j| match j.kind {
+        JointKind::Floating => quote!(#private::JointSpace::FreeFlyer),
+        _ => quote!(#private::JointSpace::Scalar),
+    });
+    let nx = nq + nv;
+    let nu = inputs.len();
+    let state_names: Vec<String> = configuration.iter().chain(&velocities).cloned().collect();
+    // τ: zero on the floating joints' velocities, the inputs on the scalar joints'.
+    let u = arg("u");
+    let mut next_input: usize = 0;
+    let tau_entries: Vec<TokenStream> = tree
+        .joints
+        .iter()
+        .filter(|j| j.moves())
+        .flat_map(|j| {
+            if j.kind == JointKind::Floating {
+                vec![quote!(#private::constant::<T>(0.0)); 6]
+            } else {
+                next_input += 1;
+                let k = next_input - 1;
+                vec![quote!(#u[#k])]
+            }
+        })
+        .collect();
+    let (t, x, q, qd, qdd, tau, rate) = (arg("t"), arg("x"), arg("q"), arg("qd"), arg("qdd"), arg("tau"), arg("rate"));
+    let first: Vec<usize> = (0..nq).collect();
+    let second: Vec<usize> = (0..nv).collect();
+    let rhs = quote! {
+        let _ = #t;
+        #private::check_finite("x", #x)?;
+        #private::check_finite("u", #u)?;
+        let (#q, #qd) = Self::split_state(#x);
+        let #tau = #private::SVector::<T, #nv>::from_array_storage(#private::ArrayStorage([[#(#tau_entries,)*]]));
+        let #qdd = <Self as #header>::forward_dynamics(self, &#q, &#qd, &#tau)?;
+        let #rate = <Self as #private::ConfigurationSpace<#nq, #nv>>::configuration_rate(self, &#q, &#qd);
+        #private::Ok(#private::SVector::<T, #nx>::from_array_storage(#private::ArrayStorage([[#(#rate[#first],)* #(#qdd[#second],)*]])))
+    };
+    let first_order = crate::emit::first_order_system(&private, name, (nx, nu), (&state_names, &inputs), Some(rhs));
+    let state_functions = crate::emit::sized_state_functions(&private, nq, nv);
+    let operation_counts = crate::emit::operation_counts(&private, &counts);
+    let limits = Limits::of(&actuated);
+    let frame_names: Vec<&str> = dynamics.frames.iter().map(|f| f.name.as_str()).collect();
+    let frame_count = frame_names.len();
+    let joint_names: Vec<&str> = actuated.iter().map(|j| j.name.as_str()).collect();
+    let doc = format!(
+        "\n\nGenerated by `robot!` from {} on a floating base: the free flyer `root_joint` (q: position, unit \
+         quaternion x, y, z, w; v: linear and angular velocity in the base frame, as Pinocchio's) and {nu} joints \
+         ({}), {} links; {nq} configuration coordinates, {nv} velocities.\n\n# Generated code\n\n{}",
+        if checked.path.is_some() { format!("`{}`", checked.written) } else { checked.written.clone() },
+        joint_names.iter().map(|j| format!("`{j}`")).collect::<Vec<_>>().join(", "),
+        frame_count,
+        crate::emit::shell::count_table(&counts).join("\n")
+    );
+    let shell = Shell { attrs: &decl.attrs, vis: &decl.vis, name, parameters: &[] }.emit(krate, &doc);
+    let rebuild = checked.path.as_ref().map(|path| {
+        quote!(
+            const _: &[u8] = ::core::include_bytes!(#path);
+        )
+    });
+    let limit_constants = limits.constants(nu);
+    quote! {
+        #shell
+
+        #rebuild
+
+        #[allow(clippy::approx_constant, clippy::excessive_precision)]
+        impl #name<f64> {
+            /// The number of degrees of freedom, the velocities.
+            pub const DOF: usize = #nv;
+            /// The number of configuration coordinates.
+            pub const NQ: usize = #nq;
+            /// The number of velocities.
+            pub const NV: usize = #nv;
+            /// The names of the configuration's components, in the order of `q`.
+            pub const CONFIGURATION: [&'static str; #nq] = [#(#configuration),*];
+            /// The names of the velocities, in the order of `v`.
+            pub const VELOCITIES: [&'static str; #nv] = [#(#velocities),*];
+            /// The names of the state's components: the configuration, then the velocities.
+            pub const STATES: [&'static str; #nx] = [#(#state_names),*];
+            /// The actuated joints' names, the inputs' order.
+            pub const JOINTS: [&'static str; #nu] = [#(#joint_names),*];
+            /// The links' names, the frames of [`frame_placement`](Self::frame_placement), in the file's order.
+            pub const FRAMES: [&'static str; #frame_count] = [#(#frame_names),*];
+            #limit_constants
+            #operation_counts
+        }
+
+        #[allow(clippy::approx_constant, clippy::excessive_precision)]
+        impl<T: #private::Real> #name<T> {
+            #state_functions
+            #frame_functions
+        }
+
+        #[allow(clippy::approx_constant, clippy::excessive_precision)]
+        impl<T: #private::Real> #header for #name<T> {
+            type Scalar = T;
+            const CONFIGURATION: [&'static str; #nq] = [#(#configuration),*];
+            const VELOCITIES: [&'static str; #nv] = [#(#velocities),*];
+            #(#items)*
+        }
+
+        impl<T: #private::Real> #private::ConfigurationSpace<#nq, #nv> for #name<T> {
+            const JOINT_SPACES: &'static [#private::JointSpace] = &[#(#spaces),*];
+        }
+
+        #first_order
+    }
+}
+
+/// The names of a floating robot's configuration and velocities: `root_x` … `root_qw` and `root_vx` … `root_wz`
+/// for a floating joint `root`, the joint's name for a scalar joint.
+fn multibody_names(tree: &super::tree::Tree) -> (Vec<String>, Vec<String>) {
+    let (mut configuration, mut velocities) = (Vec::new(), Vec::new());
+    for joint in tree.joints.iter().filter(|j| j.moves()) {
+        if joint.kind == JointKind::Floating {
+            let base = joint.name.strip_suffix("_joint").unwrap_or(&joint.name);
+            configuration.extend(["x", "y", "z", "qx", "qy", "qz", "qw"].map(|c| format!("{base}_{c}")));
+            velocities.extend(["vx", "vy", "vz", "wx", "wy", "wz"].map(|c| format!("{base}_{c}")));
+        } else {
+            configuration.push(joint.name.clone());
+            velocities.push(joint.name.clone());
+        }
+    }
+    (configuration, velocities)
+}
+
+/// The program outputs of every link frame: placement (R by rows, then p), Jacobian (by rows) and bias.
+struct FrameOutputs {
+    placements: Vec<Vec<NodeId>>,
+    jacobians: Vec<Vec<NodeId>>,
+    biases: Vec<Vec<NodeId>>,
+}
+
+impl FrameOutputs {
+    fn of(dynamics: &super::dynamics::Dynamics) -> FrameOutputs {
+        let frames = &dynamics.frames;
+        FrameOutputs {
+            placements: frames
+                .iter()
+                .map(|f| f.rotation.iter().flatten().chain(&f.translation).copied().collect())
+                .collect(),
+            jacobians: frames.iter().map(|f| f.jacobian.iter().flatten().copied().collect()).collect(),
+            biases: frames.iter().map(|f| f.bias.to_vec()).collect(),
+        }
+    }
+
+    fn outputs(&self) -> impl Iterator<Item = &[NodeId]> {
+        self.placements.iter().chain(&self.jacobians).chain(&self.biases).map(Vec::as_slice)
+    }
+
+    /// `frame_placement`, `frame_jacobian` and `frame_bias` over q of `nq` coordinates and v of `nv` velocities.
+    fn functions(
+        &self,
+        private: &TokenStream,
+        shared: &SharedEmission<'_>,
+        loads: &Loads<'_>,
+        (nq, nv): (usize, usize),
+    ) -> TokenStream {
+        let (q, qd) = (arg("q"), arg("qd"));
+        let frame = Ident::new("frame", proc_macro2::Span::mixed_site());
+        let arms = |outputs: &[Vec<NodeId>], build: &dyn Fn(&[Ident]) -> TokenStream| -> Vec<TokenStream> {
+            outputs
+                .iter()
+                .enumerate()
+                .map(|(k, outputs)| {
+                    let (statements, values) = shared.function(outputs, loads);
+                    let value = build(&values);
+                    let body = block(TokenStream::new(), statements, quote!(#private::Some(#value)));
+                    quote!(#k => #body,)
+                })
+                .collect()
+        };
+        let placements = arms(&self.placements, &|v| {
+            let (r, p) = (matrix(private, 3, 3, &v[..9]), vector(private, &v[9..]));
+            quote!((#r, #p))
+        });
+        let jacobians = arms(&self.jacobians, &|v| matrix(private, 6, nv, v));
+        let biases = arms(&self.biases, &|v| vector(private, v));
+        let configuration = quote!(#private::SVector<T, #nq>);
+        let velocity = quote!(#private::SVector<T, #nv>);
+        quote! {
+            /// The placement of a link frame (an index into `FRAMES`) in the world: its rotation (link to world)
+            /// and its origin; `None` for an index beyond the frames.
+            #[must_use]
+            pub fn frame_placement(&self, #frame: usize, #q: &#configuration) -> #private::Option<(#private::SMatrix<T, 3, 3>, #private::SVector<T, 3>)> {
+                match #frame {
+                    #(#placements)*
+                    _ => #private::None,
+                }
+            }
+
+            /// The world-aligned Jacobian of a link frame's origin: rows 0–2 map the velocities to the origin's
+            /// linear velocity, rows 3–5 to the link's angular velocity, both in world axes (Pinocchio's
+            /// `LOCAL_WORLD_ALIGNED`); `None` for an index beyond the frames.
+            #[must_use]
+            pub fn frame_jacobian(&self, #frame: usize, #q: &#configuration) -> #private::Option<#private::SMatrix<T, 6, #nv>> {
+                match #frame {
+                    #(#jacobians)*
+                    _ => #private::None,
+                }
+            }
+
+            /// The bias J̇ v of a link frame, rows as in [`frame_jacobian`](Self::frame_jacobian): the origin's
+            /// linear and the link's angular acceleration when the accelerations are zero, so that the frame's
+            /// acceleration is J v̇ + J̇ v; `None` for an index beyond the frames.
+            #[must_use]
+            pub fn frame_bias(&self, #frame: usize, #q: &#configuration, #qd: &#velocity) -> #private::Option<#private::SVector<T, 6>> {
+                match #frame {
+                    #(#biases)*
+                    _ => #private::None,
+                }
+            }
+        }
+    }
+}
+
+/// The limits of the actuated joints, as the file gives them.
+struct Limits {
+    lower: Vec<TokenStream>,
+    upper: Vec<TokenStream>,
+    effort: Vec<TokenStream>,
+    speed: Vec<TokenStream>,
+    damping: Vec<TokenStream>,
+}
+
+impl Limits {
+    fn of(joints: &[&super::tree::Joint]) -> Limits {
+        let list = |f: &dyn Fn(&super::tree::Joint) -> f64| -> Vec<TokenStream> {
+            joints.iter().map(|j| float(f(j))).collect()
+        };
+        let continuous = |j: &super::tree::Joint| j.kind == JointKind::Continuous;
+        Limits {
+            lower: list(&|j| j.limits.lower.filter(|_| !continuous(j)).unwrap_or(f64::NEG_INFINITY)),
+            upper: list(&|j| j.limits.upper.filter(|_| !continuous(j)).unwrap_or(f64::INFINITY)),
+            effort: list(&|j| j.limits.effort.unwrap_or(f64::INFINITY)),
+            speed: list(&|j| j.limits.velocity.unwrap_or(f64::INFINITY)),
+            damping: list(&|j| j.damping),
+        }
+    }
+
+    fn constants(&self, n: usize) -> TokenStream {
+        let Limits { lower, upper, effort, speed, damping } = self;
+        quote! {
+            /// The joints' lower position limits (−∞ for continuous joints and where the file gives none).
+            pub const LOWER_LIMITS: [f64; #n] = [#(#lower),*];
+            /// The joints' upper position limits (+∞ for continuous joints and where the file gives none).
+            pub const UPPER_LIMITS: [f64; #n] = [#(#upper),*];
+            /// The joints' effort limits, torque or force (+∞ where the file gives none).
+            pub const EFFORT_LIMITS: [f64; #n] = [#(#effort),*];
+            /// The joints' velocity limits (+∞ where the file gives none).
+            pub const VELOCITY_LIMITS: [f64; #n] = [#(#speed),*];
+            /// The joints' viscous damping, the dissipation ½ Σ dᵢ q̇ᵢ².
+            pub const DAMPING: [f64; #n] = [#(#damping),*];
+        }
     }
 }
 

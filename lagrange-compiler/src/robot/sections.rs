@@ -19,12 +19,21 @@ pub(crate) enum Section {
     Derivatives,
     /// `damping: false`, the file's joint damping left out (as Pinocchio's algorithms leave it out).
     Damping,
+    /// `base: floating`, a free-flying root (a legged robot, a drone), or `base: fixed`, the default.
+    Base,
 }
 
 impl Vocabulary for Section {
     const MACRO: &'static str = "robot!";
-    const ALL: &'static [Section] =
-        &[Section::Urdf, Section::Gravity, Section::Links, Section::Joints, Section::Derivatives, Section::Damping];
+    const ALL: &'static [Section] = &[
+        Section::Urdf,
+        Section::Gravity,
+        Section::Links,
+        Section::Joints,
+        Section::Derivatives,
+        Section::Damping,
+        Section::Base,
+    ];
     const BODY_EXAMPLE: &'static str = "urdf: \"robots/arm.urdf\"";
     const ITEM_EXAMPLE: &'static str = "`urdf: \"robots/arm.urdf\"`";
 
@@ -36,12 +45,15 @@ impl Vocabulary for Section {
             Section::Joints => "joints",
             Section::Derivatives => "derivatives",
             Section::Damping => "damping",
+            Section::Base => "base",
         }
     }
 
     fn value_kind(self) -> ValueKind {
         match self {
-            Section::Urdf | Section::Gravity | Section::Derivatives | Section::Damping => ValueKind::Expr,
+            Section::Urdf | Section::Gravity | Section::Derivatives | Section::Damping | Section::Base => {
+                ValueKind::Expr
+            }
             Section::Links | Section::Joints => ValueKind::Exprs,
         }
     }
@@ -62,6 +74,7 @@ impl Vocabulary for Section {
             Section::Joints => "the joints",
             Section::Derivatives => "the partial derivatives of the dynamics",
             Section::Damping => "whether the joints' damping is kept",
+            Section::Base => "whether the base floats",
         }
     }
 
@@ -76,6 +89,7 @@ impl Vocabulary for Section {
             Section::Links => "links: [Link { name: base }, Link { name: upper, mass: 1.0, center: [0.0, 0.0, 0.1] }],",
             Section::Derivatives => "derivatives: true,",
             Section::Damping => "damping: false,",
+            Section::Base => "base: floating,",
             Section::Joints => {
                 "joints: [Joint { name: shoulder, kind: revolute, parent: base, child: upper, axis: [0.0, 0.0, 1.0] }],"
             }

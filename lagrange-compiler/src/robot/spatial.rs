@@ -69,6 +69,11 @@ impl Graph {
         }
     }
 
+    /// `a / b`.
+    pub(crate) fn div(&mut self, a: NodeId, b: NodeId) -> NodeId {
+        self.fold2(a, b, |x, y| x / y, Node::Div(a, b))
+    }
+
     /// `−a`.
     pub(crate) fn neg(&mut self, a: NodeId) -> NodeId {
         match self.value(a) {

@@ -58,6 +58,9 @@ pub(crate) enum JointKind {
     Prismatic,
     /// No motion.
     Fixed,
+    /// Free motion of the child in space: a position and a unit quaternion, moved by a twist in the child's frame
+    /// (Pinocchio's free flyer). `base: floating` puts one between the world and the file's root link.
+    Floating,
 }
 
 /// Joint limits as the file gives them.
@@ -103,6 +106,20 @@ impl Joint {
     pub(crate) fn moves(&self) -> bool {
         self.kind != JointKind::Fixed
     }
+
+    /// The number of its velocities: 6 for a floating joint, 1 for a scalar one, 0 for a fixed one.
+    pub(crate) fn nv(&self) -> usize {
+        match self.kind {
+            JointKind::Fixed => 0,
+            JointKind::Floating => 6,
+            _ => 1,
+        }
+    }
+
+    /// The number of its configuration coordinates: 7 for a floating joint, else as [`Joint::nv`].
+    pub(crate) fn nq(&self) -> usize {
+        if self.kind == JointKind::Floating { 7 } else { self.nv() }
+    }
 }
 
 /// A checked kinematic tree.
@@ -116,8 +133,11 @@ pub(crate) struct Tree {
     pub(crate) root: usize,
     /// For each link, the index of its parent joint (`None` for the root).
     pub(crate) parent_joint: Vec<Option<usize>>,
-    /// For each joint, its coordinate's index if it moves.
+    /// For each joint that moves, the index of its first velocity in v (for a scalar joint, its coordinate's index
+    /// among the velocities).
     pub(crate) coordinate: Vec<Option<usize>>,
+    /// For each joint that moves, the index of its first configuration coordinate in q.
+    pub(crate) configuration: Vec<Option<usize>>,
 }
 
 impl Tree {
@@ -189,22 +209,76 @@ impl Tree {
         for (k, j) in joints.iter().enumerate() {
             parent_joint[index[j.child.as_str()]] = Some(k);
         }
-        let mut next = 0;
-        let coordinate = joints
-            .iter()
-            .map(|j| {
-                j.moves().then(|| {
-                    next += 1;
-                    next - 1
+        let number = |size: fn(&Joint) -> usize| -> Vec<Option<usize>> {
+            let mut next = 0;
+            joints
+                .iter()
+                .map(|j| {
+                    j.moves().then(|| {
+                        next += size(j);
+                        next - size(j)
+                    })
                 })
-            })
-            .collect();
-        Ok(Tree { links, joints, root, parent_joint, coordinate })
+                .collect()
+        };
+        let (coordinate, configuration) = (number(Joint::nv), number(Joint::nq));
+        Ok(Tree { links, joints, root, parent_joint, coordinate, configuration })
     }
 
-    /// The number of coordinates.
+    /// The number of velocities (degrees of freedom), nv.
     pub(crate) fn dof(&self) -> usize {
-        self.coordinate.iter().flatten().count()
+        self.joints.iter().map(Joint::nv).sum()
+    }
+
+    /// The number of configuration coordinates, nq: the degrees of freedom, and one more per quaternion.
+    pub(crate) fn nq(&self) -> usize {
+        self.joints.iter().map(Joint::nq).sum()
+    }
+
+    /// Whether some joint's configuration and velocity differ in size.
+    pub(crate) fn floats(&self) -> bool {
+        self.joints.iter().any(|j| j.kind == JointKind::Floating)
+    }
+
+    /// The tree on a floating base: a massless `world` link, and a floating joint `root_joint` (Pinocchio's name
+    /// for its free flyer) from it to the root link, first in every order.
+    ///
+    /// # Errors
+    /// A file that already has a link named `world` or a joint named `root_joint`.
+    pub(crate) fn with_floating_base(self) -> Result<Tree, UrdfError> {
+        let Tree { mut links, joints, root, .. } = self;
+        if let Some(l) = links.iter().find(|l| l.name == WORLD) {
+            return Err(UrdfError {
+                line: l.line,
+                message: format!(
+                    "the file has a link named `{WORLD}`: `base: floating` adds that link, the world the base \
+                     floats in; rename the file's link, or leave out `base: floating` if it is meant as the world"
+                ),
+            });
+        }
+        if let Some(j) = joints.iter().find(|j| j.name == ROOT_JOINT) {
+            return Err(UrdfError {
+                line: j.line,
+                message: format!("the file has a joint named `{ROOT_JOINT}`, the floating joint `base: floating` adds"),
+            });
+        }
+        let base = links[root].name.clone();
+        links.push(Link { name: WORLD.to_owned(), line: 0, inertial: None });
+        let mut all = Vec::with_capacity(joints.len() + 1);
+        all.push(Joint {
+            name: ROOT_JOINT.to_owned(),
+            line: 0,
+            kind: JointKind::Floating,
+            parent: WORLD.to_owned(),
+            child: base,
+            origin: Pose::default(),
+            axis: [1.0, 0.0, 0.0],
+            limits: Limits::default(),
+            damping: 0.0,
+            friction: 0.0,
+        });
+        all.extend(joints);
+        Tree::new(links, all)
     }
 
     /// The index of a link by name.
@@ -226,6 +300,12 @@ impl Tree {
         path
     }
 }
+
+/// The name of the world link `base: floating` adds.
+pub(crate) const WORLD: &str = "world";
+
+/// The name of the floating joint `base: floating` adds, Pinocchio's for its free flyer.
+pub(crate) const ROOT_JOINT: &str = "root_joint";
 
 /// The joints in depth-first order from `root`, each link's children in the order of the file.
 fn depth_first(joints: &[Joint], index: &HashMap<&str, usize>, root: usize) -> Vec<Joint> {

@@ -2,7 +2,7 @@
 //! limits and damping.
 //!
 //! Invariants: every element the tree holds was read from the file with its line number; anything the file holds
-//! that the dynamics does not support yet (floating or planar joints, mimic joints, a link with two parents, a
+//! that the dynamics does not support yet (planar joints, mimic joints, a link with two parents, a
 //! loop, more than one root) is a [`UrdfError`] naming the element and its line, never a silent omission; numbers
 //! are read as f64 exactly as written.
 
@@ -140,14 +140,14 @@ fn joint(doc: &roxmltree::Document<'_>, node: roxmltree::Node<'_, '_>) -> Result
         Some("continuous") => JointKind::Continuous,
         Some("prismatic") => JointKind::Prismatic,
         Some("fixed") => JointKind::Fixed,
-        Some(other @ ("floating" | "planar")) => {
+        Some("floating") => JointKind::Floating,
+        Some("planar") => {
             return Err(error(
                 doc,
                 node,
                 format!(
-                    "joint `{name}` is `{other}`: a floating or planar base is not supported yet; declare the robot \
-                     with a fixed base (remove the joint and make its child the root), or write the base's \
-                     coordinates with `lagrangian!` and `bodies:`"
+                    "joint `{name}` is `planar`: planar joints are not supported yet; write the joint as two \
+                     prismatic joints and a revolute one through massless links, or use `planar_chain!`"
                 ),
             ));
         }

@@ -1,7 +1,7 @@
 <robot name="unsupported">
   <link name="world"/>
   <link name="base"/>
-  <joint name="float" type="floating">
+  <joint name="slide" type="planar">
     <parent link="world"/>
     <child link="base"/>
   </joint>

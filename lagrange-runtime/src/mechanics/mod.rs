@@ -8,6 +8,8 @@
 //! - [`linearize`]: the Jacobians of the dynamics from the symbolic Jacobians of the residual, and the equilibria;
 //!   [`stability`]: the eigenvalues that classify them.
 //! - [`equations`]: the derived equations of a generated system, as text and LaTeX.
+//! - [`multibody`]: systems whose configuration and velocity differ in size (a floating base, ball joints), with
+//!   their configuration space's exponential map (`configuration.rs`).
 //!
 //! Invariants of every trait here:
 //!
@@ -26,10 +28,12 @@
 //! method they share is written once, in [`system`].
 
 pub mod actuated;
+pub(crate) mod configuration;
 pub mod constrained;
 pub mod equations;
 pub mod hamilton;
 pub(crate) mod linearize;
+pub mod multibody;
 pub(crate) mod stability;
 pub mod system;
 pub mod time_varying;

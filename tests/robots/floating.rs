@@ -1,0 +1,214 @@
+//! `robot!` with `base: floating` against Pinocchio 4.1's free flyer: Solo-12 and ANYmal B at the five states of
+//! each that `scripts/pinocchio-floating.py` recorded into `tests/data/pinocchio/{solo12,anymal}.json`.
+//!
+//! M (CRBA), the bias C v + g (`nonLinearEffects`), g, forward dynamics (ABA), inverse dynamics (RNEA), both energies,
+//! `integrate` and `difference`, and every link frame's placement, world-aligned Jacobian and classical acceleration
+//! bias agree to 1e-12 relative. Pinocchio orders the joints by the names of their child links, lagrange by the file
+//! (depth first); the data records Pinocchio's order and the comparison maps the two by the joints' names.
+
+use lagrange::multibody::{ConfigurationSpace, Multibody};
+use lagrange::prelude::*;
+use nalgebra::{DMatrix, SMatrix, SVector};
+use serde_json::Value;
+
+robot! {
+    /// Solo-12, the Open Dynamic Robot Initiative's quadruped, on a floating base.
+    pub struct Solo12 { urdf: "robots/solo12/solo12.urdf", base: floating }
+}
+
+robot! {
+    /// ANYmal B, on a floating base, without the file's joint damping (Pinocchio's algorithms leave it out).
+    pub struct Anymal { urdf: "robots/anymal/anymal.urdf", base: floating, damping: false }
+}
+
+/// One robot's recorded data.
+struct Data {
+    root: Value,
+    /// For each of lagrange's velocities, Pinocchio's index of it.
+    velocity: Vec<usize>,
+    /// For each of lagrange's configuration coordinates, Pinocchio's index of it.
+    configuration: Vec<usize>,
+}
+
+impl Data {
+    fn load(robot: &str, joints: &[&str]) -> Data {
+        let file = format!("{}/tests/data/pinocchio/{robot}.json", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let root: Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let theirs: Vec<&str> =
+            root["joints"].as_array().expect("joints").iter().map(|j| j.as_str().expect("a name")).collect();
+        let mut velocity: Vec<usize> = (0..6).collect();
+        let mut configuration: Vec<usize> = (0..7).collect();
+        for joint in joints {
+            let k = theirs
+                .iter()
+                .position(|t| t == joint)
+                .unwrap_or_else(|| panic!("{robot}: Pinocchio has no joint `{joint}`"));
+            velocity.push(6 + k);
+            configuration.push(7 + k);
+        }
+        assert_eq!(velocity.len(), theirs.len() + 6, "{robot}: the same joints on both sides");
+        Data { root, velocity, configuration }
+    }
+
+    fn states(&self) -> &[Value] {
+        self.root["states"].as_array().expect("states")
+    }
+}
+
+fn numbers(v: &Value) -> Vec<f64> {
+    match v {
+        Value::Array(items) => items.iter().flat_map(numbers).collect(),
+        other => vec![other.as_f64().expect("a number")],
+    }
+}
+
+/// A vector recorded in Pinocchio's order, in lagrange's.
+fn vector<const D: usize>(v: &Value, order: &[usize]) -> SVector<f64, D> {
+    let x = numbers(v);
+    SVector::from_fn(|i, _| x[order[i]])
+}
+
+/// A matrix recorded by rows in Pinocchio's order of rows and columns, in lagrange's.
+fn matrix(v: &Value, rows: Option<&[usize]>, columns: &[usize]) -> DMatrix<f64> {
+    let all: Vec<Vec<f64>> = v.as_array().expect("rows").iter().map(numbers).collect();
+    let r = rows.map_or(all.len(), <[usize]>::len);
+    DMatrix::from_fn(r, columns.len(), |i, j| all[rows.map_or(i, |o| o[i])][columns[j]])
+}
+
+fn dm<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> DMatrix<f64> {
+    DMatrix::from_column_slice(R, C, m.as_slice())
+}
+
+/// `|a − b|∞ / max(|a|∞, |b|∞, 1)`: relative to the quantity's size, absolute below 1.
+fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
+    assert_eq!(a.shape(), b.shape());
+    (a - b).amax() / a.amax().max(b.amax()).max(1.0)
+}
+
+fn check<R, const NQ: usize, const NV: usize>(robot: &R, name: &str, joints: &[&str], frames: &[&str])
+where
+    R: Multibody<NQ, NV, Scalar = f64> + FramePlacement<NQ, NV>,
+{
+    let data = Data::load(name, joints);
+    let tol = 1e-12;
+    let mut worst: Vec<(&str, f64)> = Vec::new();
+    let mut record = |what: &'static str, e: f64| {
+        assert!(e <= tol, "{name}: {what} differs from Pinocchio's by {e:e} (relative)");
+        match worst.iter_mut().find(|(w, _)| *w == what) {
+            Some((_, x)) => *x = x.max(e),
+            None => worst.push((what, e)),
+        }
+    };
+    let (cq, cv) = (&data.configuration, &data.velocity);
+    for state in data.states() {
+        let q: SVector<f64, NQ> = vector(&state["q"], cq);
+        let v: SVector<f64, NV> = vector(&state["v"], cv);
+        let a: SVector<f64, NV> = vector(&state["a"], cv);
+        let tau: SVector<f64, NV> = vector(&state["tau"], cv);
+        let v1: SVector<f64, NV> = vector(&state["v1"], cv);
+        let column = |x: SVector<f64, NV>| DMatrix::from_column_slice(NV, 1, x.as_slice());
+        let recorded = |key: &str| {
+            matrix(
+                &Value::Array(numbers(&state[key]).into_iter().map(|x| Value::from(vec![x])).collect()),
+                Some(cv),
+                &[0],
+            )
+        };
+        let (m, bias) = robot.mass_matrix_and_bias(&q, &v);
+        record("M", rel(&dm(&m), &matrix(&state["M"], Some(cv), cv)));
+        record("M of mass_matrix", rel(&dm(&robot.mass_matrix(&q)), &dm(&m)));
+        record("nle", rel(&column(bias), &recorded("nle")));
+        record("g", rel(&column(robot.gravity(&q)), &recorded("g")));
+        record("C v + g", rel(&column(robot.coriolis_vector(&q, &v) + robot.gravity(&q)), &recorded("nle")));
+        let qdd = robot.forward_dynamics(&q, &v, &tau).expect("forward dynamics");
+        record("aba", rel(&column(qdd), &recorded("qdd")));
+        record("rnea", rel(&column(robot.inverse_dynamics(&q, &v, &a)), &recorded("rnea")));
+        let energy = |x: f64, y: f64| (x - y).abs() / x.abs().max(1.0);
+        record("kinetic", energy(robot.kinetic_energy(&q, &v), state["kinetic"].as_f64().expect("T")));
+        record("potential", energy(robot.potential_energy(&q), state["potential"].as_f64().expect("V")));
+        let moved: SVector<f64, NQ> = vector(&state["integrate"], cq);
+        let next = robot.integrate(&q, &v1);
+        // Pinocchio normalises its quaternion to first order, lagrange exactly: both are unit to rounding.
+        record("integrate", (next - moved).amax() / moved.amax().max(1.0));
+        record("difference", (robot.difference(&q, &moved) - v1).amax() / v1.amax().max(1.0));
+        for (k, frame) in frames.iter().enumerate() {
+            let f = &state["frames"][frame];
+            let (r, p) = robot.placement(k, &q);
+            record("frame rotation", rel(&dm(&r), &matrix(&f["rotation"], None, &[0, 1, 2])));
+            record("frame translation", rel(&dm(&p), &DMatrix::from_column_slice(3, 1, &numbers(&f["translation"]))));
+            record("frame jacobian", rel(&dm(&robot.jacobian(k, &q)), &matrix(&f["jacobian"], None, cv)));
+            let bias = DMatrix::from_column_slice(6, 1, &numbers(&f["bias"]));
+            record("frame bias", rel(&dm(&robot.bias(k, &q, &v)), &bias));
+        }
+    }
+    eprintln!("{name}: worst relative differences {worst:?}");
+}
+
+/// The frame functions of a generated floating robot, for the generic check.
+trait FramePlacement<const NQ: usize, const NV: usize> {
+    fn placement(&self, frame: usize, q: &SVector<f64, NQ>) -> (SMatrix<f64, 3, 3>, SVector<f64, 3>);
+    fn jacobian(&self, frame: usize, q: &SVector<f64, NQ>) -> SMatrix<f64, 6, NV>;
+    fn bias(&self, frame: usize, q: &SVector<f64, NQ>, v: &SVector<f64, NV>) -> SVector<f64, 6>;
+}
+
+macro_rules! frames {
+    ($robot:ty, $nq:literal, $nv:literal) => {
+        impl FramePlacement<$nq, $nv> for $robot {
+            fn placement(&self, frame: usize, q: &SVector<f64, $nq>) -> (SMatrix<f64, 3, 3>, SVector<f64, 3>) {
+                self.frame_placement(frame, q).expect("a frame")
+            }
+            fn jacobian(&self, frame: usize, q: &SVector<f64, $nq>) -> SMatrix<f64, 6, $nv> {
+                self.frame_jacobian(frame, q).expect("a frame")
+            }
+            fn bias(&self, frame: usize, q: &SVector<f64, $nq>, v: &SVector<f64, $nv>) -> SVector<f64, 6> {
+                self.frame_bias(frame, q, v).expect("a frame")
+            }
+        }
+    };
+}
+
+frames!(Solo12<f64>, 19, 18);
+frames!(Anymal<f64>, 19, 18);
+
+#[test]
+fn solo12_matches_pinocchio() {
+    assert_eq!((Solo12::NQ, Solo12::NV), (19, 18));
+    check(&Solo12::new(), "solo12", &Solo12::JOINTS, &Solo12::FRAMES);
+}
+
+#[test]
+fn anymal_matches_pinocchio() {
+    check(&Anymal::new(), "anymal", &Anymal::JOINTS, &Anymal::FRAMES);
+}
+
+/// The configuration space is Pinocchio's: q = (x, y, z, qx, qy, qz, qw, joints), v = (v, ω, joints), the base's
+/// names first.
+#[test]
+fn the_layout_is_pinocchios() {
+    let robot = Solo12::<f64>::new();
+    assert!(robot.check_layout());
+    assert_eq!(
+        &Solo12::CONFIGURATION[..8],
+        &["root_x", "root_y", "root_z", "root_qx", "root_qy", "root_qz", "root_qw", "FL_HAA"]
+    );
+    assert_eq!(&Solo12::VELOCITIES[..7], &["root_vx", "root_vy", "root_vz", "root_wx", "root_wy", "root_wz", "FL_HAA"]);
+    assert_eq!(<Solo12<f64> as FirstOrderSystem<37, 12>>::INPUTS.len(), 12);
+    let neutral: SVector<f64, 19> = robot.neutral();
+    assert_eq!(neutral[6], 1.0);
+}
+
+/// A quaternion off the unit sphere is read as the rotation of q/|q|: the mass matrix at 3q's quaternion is the one
+/// at q's.
+#[test]
+fn a_quaternion_is_read_normalised() {
+    let robot = Solo12::<f64>::new();
+    let mut q: SVector<f64, 19> = robot.neutral();
+    q.as_mut_slice()[3..7].copy_from_slice(&[0.3, -0.5, 0.1, 0.8]);
+    let unit = robot.normalize(&q);
+    let mut scaled = unit;
+    for k in 3..7 {
+        scaled[k] *= 3.0;
+    }
+    assert!((robot.mass_matrix(&scaled) - robot.mass_matrix(&unit)).amax() < 1e-12);
+}
