@@ -2,8 +2,8 @@
 //! each that `scripts/pinocchio-floating.py` recorded into `tests/data/pinocchio/{solo12,anymal}.json`.
 //!
 //! M (CRBA), the bias C v + g (`nonLinearEffects`), g, forward dynamics (ABA), inverse dynamics (RNEA), both energies,
-//! `integrate` and `difference`, and every link frame's placement, world-aligned Jacobian and classical acceleration
-//! bias agree to 1e-12 relative. Pinocchio orders the joints by the names of their child links, lagrange by the file
+//! `integrate` and `difference`, the centre of mass, its Jacobian and the centroidal momentum matrix, and every link
+//! frame's placement, world-aligned Jacobian and classical acceleration bias agree to 1e-12 relative. Pinocchio orders the joints by the names of their child links, lagrange by the file
 //! (depth first); the data records Pinocchio's order and the comparison maps the two by the joints' names.
 
 use lagrange::multibody::{ConfigurationSpace, Multibody};
@@ -132,6 +132,12 @@ where
         // Pinocchio normalises its quaternion to first order, lagrange exactly: both are unit to rounding.
         record("integrate", (next - moved).amax() / moved.amax().max(1.0));
         record("difference", (robot.difference(&q, &moved) - v1).amax() / v1.amax().max(1.0));
+        let (com, jcom, ag) = robot.centroidal(&q);
+        record("com", rel(&dm(&com), &DMatrix::from_column_slice(3, 1, &numbers(&state["com"]))));
+        record("Jcom", rel(&dm(&jcom), &matrix(&state["Jcom"], None, cv)));
+        record("Ag", rel(&dm(&ag), &matrix(&state["Ag"], None, cv)));
+        let hg = DMatrix::from_column_slice(6, 1, &numbers(&state["hg"]));
+        record("hg = Ag v", rel(&dm(&(ag * v)), &hg));
         for (k, frame) in frames.iter().enumerate() {
             let f = &state["frames"][frame];
             let (r, p) = robot.placement(k, &q);
@@ -150,6 +156,8 @@ trait FramePlacement<const NQ: usize, const NV: usize> {
     fn placement(&self, frame: usize, q: &SVector<f64, NQ>) -> (SMatrix<f64, 3, 3>, SVector<f64, 3>);
     fn jacobian(&self, frame: usize, q: &SVector<f64, NQ>) -> SMatrix<f64, 6, NV>;
     fn bias(&self, frame: usize, q: &SVector<f64, NQ>, v: &SVector<f64, NV>) -> SVector<f64, 6>;
+    #[allow(clippy::type_complexity)]
+    fn centroidal(&self, q: &SVector<f64, NQ>) -> (SVector<f64, 3>, SMatrix<f64, 3, NV>, SMatrix<f64, 6, NV>);
 }
 
 macro_rules! frames {
@@ -163,6 +171,12 @@ macro_rules! frames {
             }
             fn bias(&self, frame: usize, q: &SVector<f64, $nq>, v: &SVector<f64, $nv>) -> SVector<f64, 6> {
                 self.frame_bias(frame, q, v).expect("a frame")
+            }
+            fn centroidal(
+                &self,
+                q: &SVector<f64, $nq>,
+            ) -> (SVector<f64, 3>, SMatrix<f64, 3, $nv>, SMatrix<f64, 6, $nv>) {
+                (self.center_of_mass(q), self.center_of_mass_jacobian(q), self.centroidal_momentum_matrix(q))
             }
         }
     };

@@ -47,6 +47,17 @@ pub(crate) struct Frame {
     pub(crate) bias: [NodeId; 6],
 }
 
+/// The centre of mass c, its Jacobian and the centroidal momentum matrix A_G (h_G = A_G v, linear rows first, the
+/// angular momentum about c in world axes), Pinocchio's `centerOfMass`, `jacobianCenterOfMass` and `ccrba`.
+pub(crate) struct Centroidal {
+    /// c in the world.
+    pub(crate) center: V3,
+    /// ∂ċ/∂v, by rows.
+    pub(crate) jacobian: Vec<Vec<NodeId>>,
+    /// A_G, by rows.
+    pub(crate) momentum: Vec<Vec<NodeId>>,
+}
+
 /// The program of every function of a robot.
 pub(crate) struct Dynamics {
     /// The program.
@@ -69,6 +80,8 @@ pub(crate) struct Dynamics {
     pub(crate) potential: NodeId,
     /// Every link's frame.
     pub(crate) frames: Vec<Frame>,
+    /// The centre of mass and the centroidal momentum matrix.
+    pub(crate) centroidal: Centroidal,
     /// The inverse dynamics τ(q, q̇, q̈) by the recursive Newton-Euler algorithm with the accelerations and gravity,
     /// damping included: the program the derivatives differentiate (see [`dynamics`]'s `with_inverse`).
     pub(crate) inverse: Option<Vec<NodeId>>,
@@ -185,6 +198,18 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
     }
     let moving: Vec<usize> = (0..tree.joints.len()).filter(|&k| tree.coordinate[k].is_some()).collect();
     let child_of = |k: usize| tree.link(&tree.joints[k].child);
+    // The whole robot's composite inertia gives its centre of mass; column j of A_G is the momentum I^c_j S_j of
+    // the subtree that velocity j moves, its moment taken about the centre of mass.
+    let (total_mass, center) = match composite[tree.root] {
+        Some(all) => {
+            let one = g.c(1.0);
+            let inverse = g.div(one, all.m);
+            (all.m, g.vscale(inverse, all.h))
+        }
+        None => (g.c(0.0), origin),
+    };
+    let mut momentum = vec![vec![zero; n]; 6];
+    let mut com_jacobian = vec![vec![zero; n]; 3];
     // M_ij = S_iᵀ I^c_j S_j for i an ancestor of (or equal to) j.
     let mut mass = vec![vec![zero; n]; n];
     for &j in &moving {
@@ -193,6 +218,13 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
                 Some(ic) => apply_inertia(&mut g, &ic, sj),
                 None => ([zero; 3], [zero; 3]),
             };
+            let arm = g.cross(center, force.1);
+            let moment = g.vsub(force.0, arm);
+            for r in 0..3 {
+                momentum[r][cj] = force.1[r];
+                momentum[3 + r][cj] = moment[r];
+                com_jacobian[r][cj] = g.div(force.1[r], total_mass);
+            }
             for &i in &tree.path(child_of(j)) {
                 for &(ci, si) in &subspace[i] {
                     let e = pair(&mut g, si, force);
@@ -315,6 +347,7 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
         kinetic,
         potential,
         frames,
+        centroidal: Centroidal { center, jacobian: com_jacobian, momentum },
         inverse,
     }
 }

@@ -281,6 +281,10 @@ fn emit_multibody(
         (Generated::MultibodyInverseDynamics, inverse),
     ];
     let frames = FrameOutputs::of(&dynamics);
+    let centroidal = &dynamics.centroidal;
+    let center = centroidal.center.to_vec();
+    let com_jacobian: Vec<NodeId> = centroidal.jacobian.iter().flatten().copied().collect();
+    let momentum: Vec<NodeId> = centroidal.momentum.iter().flatten().copied().collect();
     let program = &dynamics.graph.program;
     let (configuration, velocities) = multibody_names(tree);
     let actuated: Vec<&super::tree::Joint> =
@@ -291,7 +295,12 @@ fn emit_multibody(
     let names = Names { krate: krate.clone(), parameters: Vec::new(), variables: &variables };
     let load = mechanical_load(&names);
     let name_of = |v: Var| load(v).0;
-    let all: Vec<&[NodeId]> = uses.iter().map(|(_, u)| u.as_slice()).chain(frames.outputs()).collect();
+    let all: Vec<&[NodeId]> = uses
+        .iter()
+        .map(|(_, u)| u.as_slice())
+        .chain(frames.outputs())
+        .chain([center.as_slice(), com_jacobian.as_slice(), momentum.as_slice()])
+        .collect();
     let arguments = reserved();
     let shared = SharedEmission::new(program, &all, krate, &arguments, &name_of);
     let loads = Loads { krate, arguments: &[], load: &load };
@@ -299,6 +308,31 @@ fn emit_multibody(
     let functions = bodies(program, &shared, &loads, &names, dims, &uses, &TokenStream::new());
     let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
     let frame_functions = frames.functions(&private, &shared, &loads, (nq, nv));
+    let centroidal_functions = {
+        let function = |outputs: &[NodeId], build: &dyn Fn(&[Ident]) -> TokenStream| {
+            let (statements, values) = shared.function(outputs, &loads);
+            block(TokenStream::new(), statements, build(&values))
+        };
+        let c = function(&center, &|v| vector(&private, v));
+        let jc = function(&com_jacobian, &|v| matrix(&private, 3, nv, v));
+        let ag = function(&momentum, &|v| matrix(&private, 6, nv, v));
+        let q = arg("q");
+        let configuration = quote!(#private::SVector<T, #nq>);
+        quote! {
+            /// The centre of mass in the world, Pinocchio's `centerOfMass`.
+            #[must_use]
+            pub fn center_of_mass(&self, #q: &#configuration) -> #private::SVector<T, 3> #c
+
+            /// The Jacobian of the centre of mass, ċ = J_c v, Pinocchio's `jacobianCenterOfMass`.
+            #[must_use]
+            pub fn center_of_mass_jacobian(&self, #q: &#configuration) -> #private::SMatrix<T, 3, #nv> #jc
+
+            /// The centroidal momentum matrix A_G: h_G = A_G v is the linear momentum, then the angular momentum
+            /// about the centre of mass, in world axes (Pinocchio's `ccrba`).
+            #[must_use]
+            pub fn centroidal_momentum_matrix(&self, #q: &#configuration) -> #private::SMatrix<T, 6, #nv> #ag
+        }
+    };
     let items = Generated::of(Trait::Multibody).filter_map(|f| {
         let emitted = functions.iter().find(|e| e.function == f)?;
         let signature = crate::emit::table::signature(f, &private, dims, false, true);
@@ -398,6 +432,7 @@ fn emit_multibody(
         impl<T: #private::Real> #name<T> {
             #state_functions
             #frame_functions
+            #centroidal_functions
         }
 
         #[allow(clippy::approx_constant, clippy::excessive_precision)]
