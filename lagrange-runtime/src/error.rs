@@ -55,6 +55,30 @@ pub enum DynamicsError {
     },
 }
 
+/// Why a configuration was rejected.
+#[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ConfigurationError {
+    /// A component of q is NaN or infinite.
+    #[error("non-finite configuration: `q[{index}]` is {value}")]
+    NonFinite {
+        /// The component.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// A quaternion's norm is off 1 by more than the tolerance.
+    #[error("the quaternion at `q[{index}..{}]` has norm {norm}, not 1 (tolerance {tolerance:e})", index + 4)]
+    NotUnitQuaternion {
+        /// The index of its first component (qx) in q.
+        index: usize,
+        /// Its norm.
+        norm: f64,
+        /// The tolerance on |norm − 1|.
+        tolerance: f64,
+    },
+}
+
 /// Why an iterative solve (an equilibrium search, a projection onto the constraints) gave no answer.
 #[derive(Clone, Debug, PartialEq, Error)]
 #[non_exhaustive]
@@ -265,6 +289,15 @@ pub enum IntegrationError {
         /// The transition that names it, `None` for the initial mode.
         transition: Option<usize>,
     },
+    /// An accepted step left a configuration that is not one (a quaternion off the unit sphere): the integrator
+    /// checks every accepted step of a system with quaternions.
+    #[error("invalid configuration at t = {t}: {source}")]
+    Configuration {
+        /// The time of the step's end.
+        t: f64,
+        /// What is wrong with the configuration.
+        source: ConfigurationError,
+    },
     /// An argument or option was rejected before the integration started.
     #[error("invalid argument: {reason}")]
     InvalidArgument {
@@ -305,7 +338,8 @@ impl IntegrationError {
             | Self::TooManyJumps { t, .. }
             | Self::Reset { t, .. }
             | Self::GapViolated { t, .. }
-            | Self::EventUnresolved { t, .. } => Some(t),
+            | Self::EventUnresolved { t, .. }
+            | Self::Configuration { t, .. } => Some(t),
             Self::InvalidArgument { .. }
             | Self::ToleranceBelowPrecision { .. }
             | Self::InvalidEvent { .. }

@@ -6,6 +6,7 @@
 //! frame's placement, world-aligned Jacobian and classical acceleration bias agree to 1e-12 relative. Pinocchio orders the joints by the names of their child links, lagrange by the file
 //! (depth first); the data records Pinocchio's order and the comparison maps the two by the joints' names.
 
+use lagrange::integrate::LieGroupRk4;
 use lagrange::multibody::{ConfigurationSpace, Multibody};
 use lagrange::prelude::*;
 use nalgebra::{DMatrix, SMatrix, SVector};
@@ -225,4 +226,38 @@ fn a_quaternion_is_read_normalised() {
         scaled[k] *= 3.0;
     }
     assert!((robot.mass_matrix(&scaled) - robot.mass_matrix(&unit)).amax() < 1e-12);
+}
+
+/// Solo-12 thrown with its legs flailing (no torques, no contacts) and integrated by RK4 on the group: its centre
+/// of mass falls on the parabola c₀ + ċ₀ t + ½ g⃗ t², its angular momentum about the centre of mass is constant
+/// (gravity exerts no moment about it), and so is its energy; laws of mechanics that share no code with the
+/// recursive algorithms. The quaternion stays unit.
+#[test]
+fn a_thrown_quadruped_falls_by_the_laws_of_mechanics() {
+    let robot = Solo12::<f64>::new();
+    let mut q: SVector<f64, 19> = robot.neutral();
+    q.as_mut_slice()[..7].copy_from_slice(&[0.1, -0.2, 1.0, 0.2, -0.1, 0.3, 0.9]);
+    let q = robot.normalize(&q);
+    let v = SVector::<f64, 18>::from_fn(|i, _| 0.8 * ((i as f64) * 1.7).sin());
+    let x0 = Solo12::state(q, v);
+    let t = 0.5;
+    let trajectory = LieGroupRk4::new(1e-3).integrate(&robot, (0.0, t), x0, ZeroInput).expect("integrates");
+    let (c0, dc0) = (robot.center_of_mass(&q), robot.center_of_mass_jacobian(&q) * v);
+    let h0 = robot.centroidal_momentum_matrix(&q) * v;
+    let e0 = robot.total_energy(&q, &v);
+    let g = SVector::<f64, 3>::new(0.0, 0.0, -9.81);
+    let mut worst = [0.0f64; 3];
+    for (time, x) in &trajectory {
+        let (q, v) = Solo12::split_state(x);
+        let parabola = c0 + dc0 * time + g * (0.5 * time * time);
+        worst[0] = worst[0].max((robot.center_of_mass(&q) - parabola).amax());
+        let h = robot.centroidal_momentum_matrix(&q) * v;
+        worst[1] = worst[1].max((h.fixed_rows::<3>(3) - h0.fixed_rows::<3>(3)).amax() / h0.amax());
+        worst[2] = worst[2].max((robot.total_energy(&q, &v) - e0).abs() / e0.abs());
+    }
+    assert!(worst[0] < 1e-9, "the centre of mass leaves the parabola by {:e} m", worst[0]);
+    assert!(worst[1] < 1e-9, "the angular momentum about the centre of mass drifts by {:e}", worst[1]);
+    assert!(worst[2] < 1e-8, "the energy drifts by {:e}", worst[2]);
+    let (q, _) = Solo12::split_state(trajectory.final_state().expect("a state"));
+    assert!(robot.check_configuration(&q, 1e-14).is_ok());
 }

@@ -34,7 +34,8 @@ pub(crate) struct Grid<T> {
 }
 
 impl<T: Real> Grid<T> {
-    fn new(t0: T, t1: T, step: T) -> Self {
+    /// The grid of steps of size `step` from `t0` to `t1`.
+    pub(crate) fn new(t0: T, t1: T, step: T) -> Self {
         let dir = direction(t0, t1);
         let length = (t1 - t0).abs();
         let quotient = to_f64(length / step);

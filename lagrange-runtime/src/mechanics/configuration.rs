@@ -16,6 +16,7 @@
 
 use nalgebra::{SVector, Vector3};
 
+pub use crate::error::ConfigurationError;
 use crate::scalar::{Real, constant, to_f64};
 
 /// The space of one joint's configuration, as a slice of q and of v.
@@ -58,30 +59,6 @@ impl JointSpace {
             JointSpace::Spherical => Some(0),
         }
     }
-}
-
-/// Why a configuration was rejected.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum ConfigurationError {
-    /// A component of q is NaN or infinite.
-    #[error("non-finite configuration: `q[{index}]` is {value}")]
-    NonFinite {
-        /// The component.
-        index: usize,
-        /// Its value.
-        value: f64,
-    },
-    /// A quaternion's norm is off 1 by more than the tolerance.
-    #[error("the quaternion at `q[{index}..{}]` has norm {norm}, not 1 (tolerance {tolerance:e})", index + 4)]
-    NotUnitQuaternion {
-        /// The index of its first component (qx) in q.
-        index: usize,
-        /// Its norm.
-        norm: f64,
-        /// The tolerance on |norm − 1|.
-        tolerance: f64,
-    },
 }
 
 /// A configuration space of `NQ` coordinates whose velocities have `NV` components, a product of joint spaces.
@@ -241,6 +218,64 @@ pub trait ConfigurationSpace<const NQ: usize, const NV: usize> {
         });
         result
     }
+}
+
+/// The chart of `q0` that [`LieGroupRk4`](crate::integrate::LieGroupRk4) steps in: δ ↦ q₀ ⊞ δ, with
+/// q₀ ⊞ δ = (p₀ + δ_p, quat₀ ⊗ exp(δ_θ)) for a free flyer (δ_p in world axes), quat₀ ⊗ exp(δ) for a ball joint and
+/// q₀ + δ for a scalar joint. Its quaternions are unit to rounding.
+pub(crate) fn chart<T: Real, const NQ: usize, const NV: usize>(
+    spaces: &[JointSpace],
+    q0: &SVector<T, NQ>,
+    delta: &SVector<T, NV>,
+) -> SVector<T, NQ> {
+    let mut out = *q0;
+    for_each_joint(spaces, |space, iq, iv| match space {
+        JointSpace::Scalar if iq < NQ && iv < NV => out[iq] = q0[iq] + delta[iv],
+        JointSpace::FreeFlyer if iq + 7 <= NQ && iv + 6 <= NV => {
+            for k in 0..3 {
+                out[iq + k] = q0[iq + k] + delta[iv + k];
+            }
+            let turn = multiply(&unit(read4(q0, iq + 3)), &exp_quaternion(&read3(delta, iv + 3)));
+            write4(&mut out, iq + 3, &unit(turn));
+        }
+        JointSpace::Spherical if iq + 4 <= NQ && iv + 3 <= NV => {
+            let turn = multiply(&unit(read4(q0, iq)), &exp_quaternion(&read3(delta, iv)));
+            write4(&mut out, iq, &unit(turn));
+        }
+        _ => {}
+    });
+    out
+}
+
+/// δ̇ in the chart of [`chart`] at δ, where the configuration is `q` = q₀ ⊞ δ, moving at velocity `v`: R(q) v_lin
+/// and J_r(δ_θ)⁻¹ ω for a free flyer, J_r(δ)⁻¹ ω for a ball joint, v for a scalar joint; J_r is SO(3)'s right
+/// Jacobian, since R₀ exp(δ) moving at the body rate ω has d/dt δ = J_r(δ)⁻¹ ω.
+pub(crate) fn chart_rate<T: Real, const NQ: usize, const NV: usize>(
+    spaces: &[JointSpace],
+    q: &SVector<T, NQ>,
+    delta: &SVector<T, NV>,
+    v: &SVector<T, NV>,
+) -> SVector<T, NV> {
+    let mut out = *v;
+    for_each_joint(spaces, |space, iq, iv| match space {
+        JointSpace::FreeFlyer if iq + 7 <= NQ && iv + 6 <= NV => {
+            let linear = rotate(&unit(read4(q, iq + 3)), &read3(v, iv));
+            // J_r(δ)⁻¹ ω = J_l(−δ)⁻¹ ω.
+            let angular = left_jacobian_inverse_times(&-read3(delta, iv + 3), &read3(v, iv + 3));
+            for k in 0..3 {
+                out[iv + k] = linear[k];
+                out[iv + 3 + k] = angular[k];
+            }
+        }
+        JointSpace::Spherical if iq + 4 <= NQ && iv + 3 <= NV => {
+            let angular = left_jacobian_inverse_times(&-read3(delta, iv), &read3(v, iv));
+            for k in 0..3 {
+                out[iv + k] = angular[k];
+            }
+        }
+        _ => {}
+    });
+    out
 }
 
 /// Calls `f(space, first index in q, first index in v)` for every joint, in order.
