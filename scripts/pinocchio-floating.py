@@ -26,6 +26,8 @@ import pinocchio as pin
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 ROBOTS = {"solo12": "robots/solo12/solo12.urdf", "anymal": "robots/anymal/anymal.urdf"}
+# The point contacts of the contact dynamics: each robot's four feet.
+FEET = {"solo12": ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"], "anymal": ["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"]}
 SEED = 24
 STATES = 5
 
@@ -77,6 +79,16 @@ def record(name, path):
             bias = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
             frames[frame.name] = {"rotation": floats(placement.rotation), "translation": floats(placement.translation),
                                   "jacobian": floats(jacobian), "bias": floats(bias.vector)}
+        # Contact dynamics with the four feet as point contacts: J stacks the feet's linear LOCAL_WORLD_ALIGNED
+        # Jacobian rows, gamma their classical accelerations at a = 0; forwardDynamics solves
+        # [M J^T; J 0] [a; -lambda] = [tau - b; -gamma], impulseDynamics [M J^T; J 0] [v+; -impulse] = [M v; 0].
+        feet = [model.getFrameId(f) for f in FEET[name]]
+        contact_j = np.vstack([frames[model.frames[f].name]["jacobian"][:3] for f in feet])
+        gamma = np.concatenate([frames[model.frames[f].name]["bias"][:3] for f in feet])
+        contact_qdd = pin.forwardDynamics(model, data, q, v, tau, contact_j, gamma, 0.0).copy()
+        contact_lambda = data.lambda_c.copy()
+        impulse_v = pin.impulseDynamics(model, data, q, v, contact_j, 0.0, 0.0).copy()
+        impulse = data.impulse_c.copy()
         states.append({
             "q": floats(q), "v": floats(v), "a": floats(a), "tau": floats(tau), "v1": floats(v1),
             "M": floats(mass), "nle": floats(nle), "g": floats(gravity), "qdd": floats(qdd), "rnea": floats(rnea),
@@ -85,6 +97,8 @@ def record(name, path):
             "integrate": floats(pin.integrate(model, q, v1)),
             "difference": floats(pin.difference(model, q, pin.integrate(model, q, v1))),
             "frames": frames,
+            "contact_qdd": floats(contact_qdd), "contact_lambda": floats(contact_lambda),
+            "impulse_v": floats(impulse_v), "impulse": floats(impulse),
         })
     return {
         "robot": name,
@@ -107,7 +121,12 @@ def record(name, path):
             "integrate": "integrate(q, v1)", "difference": "difference(q, integrate(q, v1)), equal to v1",
             "frames": "BODY frames: oMf rotation and translation, LOCAL_WORLD_ALIGNED Jacobian and classical "
                       "acceleration at a = 0 (linear first)",
+            "contact_qdd, contact_lambda": "forwardDynamics(q, v, tau, J, gamma, 0) and lambda_c, the feet as point "
+                                           "contacts (J: their linear LOCAL_WORLD_ALIGNED rows, gamma: their "
+                                           "classical accelerations at a = 0)",
+            "impulse_v, impulse": "impulseDynamics(q, v, J, 0, 0) and impulse_c: a plastic impact of the four feet",
         },
+        "feet": FEET[name],
         "states": states,
     }
 

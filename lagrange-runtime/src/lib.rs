@@ -116,7 +116,7 @@ pub mod __private {
     // What `lagrangian!` implements for a declaration with `contacts`.
     pub use crate::hybrid::Contact;
     // What `robot!` with a floating base implements.
-    pub use crate::multibody::{ConfigurationSpace, JointSpace, Multibody};
+    pub use crate::multibody::{ConfigurationSpace, JointSpace, Multibody, PointContacts};
     pub use crate::{DynamicsError, Equation, Equations, FirstOrderSystem, Lagrangian, OperationCount};
     pub use core::clone::Clone;
     pub use core::cmp::{Ordering, PartialOrd};

@@ -7,19 +7,28 @@
 //! (depth first); the data records Pinocchio's order and the comparison maps the two by the joints' names.
 
 use lagrange::integrate::LieGroupRk4;
-use lagrange::multibody::{ConfigurationSpace, Multibody};
+use lagrange::multibody::{ConfigurationSpace, ContactSet, Multibody, PointContacts};
 use lagrange::prelude::*;
 use nalgebra::{DMatrix, SMatrix, SVector};
 use serde_json::Value;
 
 robot! {
-    /// Solo-12, the Open Dynamic Robot Initiative's quadruped, on a floating base.
-    pub struct Solo12 { urdf: "robots/solo12/solo12.urdf", base: floating }
+    /// Solo-12, the Open Dynamic Robot Initiative's quadruped, on a floating base, standing on its four feet.
+    pub struct Solo12 {
+        urdf: "robots/solo12/solo12.urdf",
+        base: floating,
+        contacts: [FL_FOOT, FR_FOOT, HL_FOOT, HR_FOOT],
+    }
 }
 
 robot! {
     /// ANYmal B, on a floating base, without the file's joint damping (Pinocchio's algorithms leave it out).
-    pub struct Anymal { urdf: "robots/anymal/anymal.urdf", base: floating, damping: false }
+    pub struct Anymal {
+        urdf: "robots/anymal/anymal.urdf",
+        base: floating,
+        damping: false,
+        contacts: [LF_FOOT, RF_FOOT, LH_FOOT, RH_FOOT],
+    }
 }
 
 /// One robot's recorded data.
@@ -89,7 +98,7 @@ fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
 
 fn check<R, const NQ: usize, const NV: usize>(robot: &R, name: &str, joints: &[&str], frames: &[&str])
 where
-    R: Multibody<NQ, NV, Scalar = f64> + FramePlacement<NQ, NV>,
+    R: PointContacts<NQ, NV, 12, Scalar = f64> + FramePlacement<NQ, NV>,
 {
     let data = Data::load(name, joints);
     let tol = 1e-12;
@@ -139,6 +148,26 @@ where
         record("Ag", rel(&dm(&ag), &matrix(&state["Ag"], None, cv)));
         let hg = DMatrix::from_column_slice(6, 1, &numbers(&state["hg"]));
         record("hg = Ag v", rel(&dm(&(ag * v)), &hg));
+        // The four feet as point contacts: Pinocchio's forwardDynamics and impulseDynamics.
+        let feet = ContactSet::all(4);
+        let contact = robot.contact_dynamics(&q, &v, &tau, feet).expect("contact dynamics");
+        record("contact v̇", rel(&column(contact.acceleration), &recorded("contact_qdd")));
+        let lambda = DMatrix::from_column_slice(12, 1, &numbers(&state["contact_lambda"]));
+        record("contact forces", rel(&DMatrix::from_column_slice(12, 1, contact.forces.as_slice()), &lambda));
+        let impact = robot.contact_impulse(&q, &v, feet).expect("impulse");
+        record("impulse v⁺", rel(&column(impact.velocity), &recorded("impulse_v")));
+        let impulses = DMatrix::from_column_slice(12, 1, &numbers(&state["impulse"]));
+        record("impulses", rel(&DMatrix::from_column_slice(12, 1, impact.impulses.as_slice()), &impulses));
+        // The contact rows are the feet's frames' linear rows.
+        let j = robot.contact_jacobian(&q);
+        let p = robot.contact_positions(&q);
+        for (c, foot) in R::CONTACTS.iter().enumerate() {
+            let f = &state["frames"][foot];
+            let rows = matrix(&f["jacobian"], None, cv).rows(0, 3).into_owned();
+            record("contact jacobian", rel(&dm(&j).rows(3 * c, 3).into_owned(), &rows));
+            let at = DMatrix::from_column_slice(3, 1, &numbers(&f["translation"]));
+            record("contact position", rel(&dm(&p).rows(3 * c, 3).into_owned(), &at));
+        }
         for (k, frame) in frames.iter().enumerate() {
             let f = &state["frames"][frame];
             let (r, p) = robot.placement(k, &q);

@@ -42,6 +42,8 @@ pub(crate) enum Trait {
     /// `Multibody<NQ, N>`, of a `robot!` whose configuration and velocity differ in size (a floating base); its
     /// functions take q of `NQ` coordinates and v of `N` velocities.
     Multibody,
+    /// `PointContacts<NQ, N, K>`, of a floating `robot!` with `contacts`, K = 3 × the contacts.
+    PointContacts,
 }
 
 impl Trait {
@@ -75,6 +77,10 @@ impl Trait {
                 let nq = size(Dim::Nq);
                 quote!(#private::Multibody<#nq, #n>)
             }
+            Trait::PointContacts => {
+                let (nq, k) = (size(Dim::Nq), size(Dim::K));
+                quote!(#private::PointContacts<#nq, #n, #k>)
+            }
         }
     }
 }
@@ -83,7 +89,7 @@ impl Trait {
 /// functions, which an inherent method of the same name would shadow, and associated constants. The first entry
 /// names the trait; a unit test parses the runtime's trait declarations and checks that every item is listed here
 /// or has a row.
-pub(crate) const PROVIDED: [(&str, &[&str]); 14] = [
+pub(crate) const PROVIDED: [(&str, &[&str]); 15] = [
     ("FirstOrderSystem", &["rhs", "STATES", "INPUTS"]),
     ("Lagrangian", &["COORDINATES", "total_energy"]),
     ("TimeVaryingLagrangian", &["COORDINATES", "total_energy"]),
@@ -97,6 +103,7 @@ pub(crate) const PROVIDED: [(&str, &[&str]); 14] = [
     ("ControlAffine", &["DRIFTLESS", "input_field"]),
     ("LieBrackets", &["BRACKETS", "LENGTHS", "lie_algebra_rank", "lie_algebra_rank_with"]),
     ("Multibody", &["CONFIGURATION", "VELOCITIES", "total_energy"]),
+    ("PointContacts", &["CONTACTS", "contact_dynamics", "contact_impulse", "check_contact_forces"]),
     (
         "ConfigurationSpace",
         &[
@@ -200,6 +207,10 @@ pub(crate) enum Generated {
     MultibodyMassMatrixAndBias,
     MultibodyForwardDynamics,
     MultibodyInverseDynamics,
+    /// The functions of `PointContacts<NQ, N, K>`.
+    ContactPositions,
+    ContactRows,
+    ContactBias,
 }
 
 /// One generated function: its trait, its name there (also its name in the operation counts), its arguments after
@@ -235,7 +246,7 @@ const fn row(
 
 /// Every generated trait function, one row each, in the order of [`Generated`].
 #[rustfmt::skip]
-pub(crate) const ROWS: [Row; 47] = {
+pub(crate) const ROWS: [Row; 50] = {
     use Arg::{Q, Qd, Qdd, Tau, Time, U, X};
     use Body::{CheckedSolve, Composed, Program, SaddlePoint, WithMassMatrix};
     use Dim::{C, K, N, Nb, Nu, Nx};
@@ -291,6 +302,9 @@ pub(crate) const ROWS: [Row; 47] = {
         row(G::MultibodyMassMatrixAndBias, Mb, "mass_matrix_and_bias", &[Q, Qd], MatrixAndVector, Program),
         row(G::MultibodyForwardDynamics, Mb, "forward_dynamics", &[Q, Qd, Tau], Shape::FallibleVector, CheckedSolve),
         row(G::MultibodyInverseDynamics, Mb, "inverse_dynamics", &[Q, Qd, Qdd], Vector(N), Program),
+        row(G::ContactPositions, Tr::PointContacts, "contact_positions", &[Q], Vector(K), Program),
+        row(G::ContactRows, Tr::PointContacts, "contact_jacobian", &[Q], Matrix(K, N), Program),
+        row(G::ContactBias, Tr::PointContacts, "contact_bias", &[Q, Qd], Vector(K), Program),
     ]
 };
 
@@ -509,9 +523,10 @@ impl Dims {
         Dims { n, nu, k, c, nx: 2 * n, nb: 0, nq: n, generic: false }
     }
 
-    /// The sizes of a multibody system of `nq` configuration coordinates, `nv` velocities and `nu` inputs.
-    pub(crate) fn multibody(nq: usize, nv: usize, nu: usize) -> Dims {
-        Dims { n: nv, nu, k: 0, c: 0, nx: nq + nv, nb: 0, nq, generic: false }
+    /// The sizes of a multibody system of `nq` configuration coordinates, `nv` velocities, `nu` inputs and `k`
+    /// contact rows (three per point contact).
+    pub(crate) fn multibody(nq: usize, nv: usize, nu: usize, k: usize) -> Dims {
+        Dims { n: nv, nu, k, c: 0, nx: nq + nv, nb: 0, nq, generic: false }
     }
 
     /// The sizes of a first-order system of `nx` states, `nu` inputs and `nb` Lie brackets.
@@ -601,7 +616,7 @@ pub(crate) fn signature(
                 params.sized("SVector", &[dims.size(Dim::Nx)]);
             }
             // A multibody's configuration has its own size.
-            Arg::Q if f.owner() == Trait::Multibody => {
+            Arg::Q if matches!(f.owner(), Trait::Multibody | Trait::PointContacts) => {
                 params.punct('&');
                 params.sized("SVector", &[dims.size(Dim::Nq)]);
             }
@@ -776,7 +791,7 @@ mod tests {
         for (k, row) in ROWS.iter().enumerate() {
             assert_eq!(row.function as usize, k, "the row of {:?}", row.function);
         }
-        assert_eq!(Generated::MultibodyInverseDynamics as usize + 1, ROWS.len());
+        assert_eq!(Generated::ContactBias as usize + 1, ROWS.len());
     }
 
     /// The list of names an output must not take cannot fall behind the runtime: every function and constant of

@@ -30,6 +30,8 @@ pub(crate) struct Checked {
     pub(crate) gravity: [f64; 3],
     /// Whether the declaration asks for the partial derivatives of the dynamics.
     pub(crate) derivatives: bool,
+    /// The links whose origins are point contacts, in the declaration's order.
+    pub(crate) contacts: Vec<String>,
 }
 
 impl Checked {
@@ -60,6 +62,7 @@ struct Model {
     derivatives_span: Option<Span>,
     undamped: bool,
     floating: Option<Span>,
+    contacts: Option<(Vec<(String, Span)>, Span)>,
     links: Option<(Vec<tree::Link>, Span)>,
     joints: Option<(Vec<tree::Joint>, Span)>,
 }
@@ -68,6 +71,10 @@ impl<'a> Checker<'a, Section> for Model {
     fn section(&mut self, ns: &mut Namespace<'a, '_, Section>, item: &'a SectionItem<Section>) {
         if let SectionValue::Exprs(exprs, _) = &item.value {
             let span = item.keyword.span();
+            if item.section == Section::Contacts {
+                self.contacts = Some((contact_names(exprs, ns.cx()), span));
+                return;
+            }
             match item.section {
                 Section::Links => self.links = Some((rust_tree::links(exprs, ns.cx()), span)),
                 _ => self.joints = Some((rust_tree::joints(exprs, ns.cx()), span)),
@@ -113,13 +120,32 @@ impl<'a> Checker<'a, Section> for Model {
                             Pinocchio's algorithms do";
                 self.undamped = !flag(expr, ns.cx(), what).unwrap_or(true);
             }
-            Section::Links | Section::Joints => {}
+            Section::Links | Section::Joints | Section::Contacts => {}
         }
     }
 
     fn binding(&mut self, binding: &'a Let) {
         let _ = binding;
     }
+}
+
+/// The links a `contacts` section names, each an identifier or a string (for names that are not identifiers).
+fn contact_names(exprs: &[Expr], cx: &Ctxt) -> Vec<(String, Span)> {
+    exprs
+        .iter()
+        .filter_map(|e| match e {
+            Expr::Path(p) if p.path.get_ident().is_some() => p.path.get_ident().map(|i| (i.to_string(), i.span())),
+            Expr::Lit(ExprLit { lit: Lit::Str(s), .. }) => Some((s.value(), s.span())),
+            other => {
+                cx.error_spanned_by(
+                    other,
+                    "a contact is the name of a link, whose origin touches the ground: `contacts: [FL_FOOT, FR_FOOT]`, \
+                     or a string for a name that is not an identifier",
+                );
+                None
+            }
+        })
+        .collect()
 }
 
 /// `[a, b, c]` of number literals, optionally negated.
@@ -197,6 +223,34 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
             return None;
         }
     }
+    let mut contacts = Vec::new();
+    if let Some((named, keyword)) = model.contacts.take() {
+        if model.floating.is_none() {
+            cx.error(
+                keyword,
+                "`contacts` needs `base: floating`: the contact dynamics of a robot bolted to the world are its \
+                 constrained dynamics; add `base: floating` for a legged robot",
+            );
+            return None;
+        }
+        for (name, at) in named {
+            if name == tree::WORLD || !tree.links.iter().any(|l| l.name == name) {
+                let links: Vec<String> =
+                    tree.links.iter().filter(|l| l.name != tree::WORLD).map(|l| format!("`{}`", l.name)).collect();
+                cx.error(
+                    at,
+                    format!(
+                        "`{name}` is no link of {written}: a contact is a link (the links are {})",
+                        links.join(", ")
+                    ),
+                );
+            } else if contacts.contains(&name) {
+                cx.error(at, format!("`{name}` is a contact twice"));
+            } else {
+                contacts.push(name);
+            }
+        }
+    }
     if model.undamped {
         for joint in &mut tree.joints {
             joint.damping = 0.0;
@@ -205,7 +259,7 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
     diagnostics::ignored_friction(&tree, &written, span, cx);
     let gravity = model.gravity.unwrap_or([0.0, 0.0, -9.81]);
     let derivatives = model.derivatives;
-    (!cx.has_errors()).then_some(Checked { tree, written, path, span, gravity, derivatives })
+    (!cx.has_errors()).then_some(Checked { tree, written, path, span, gravity, derivatives, contacts })
 }
 
 /// The tree of the file at `written`, relative to the crate's manifest directory, and the file's absolute path.

@@ -271,7 +271,11 @@ fn emit_multibody(
     let mass: Vec<NodeId> = dynamics.mass.iter().flatten().copied().collect();
     let inverse = dynamics.inverse.clone().unwrap_or_default();
     let _ = energy;
-    let uses: Vec<(Generated, Vec<NodeId>)> = vec![
+    // The contacts' rows are the linear rows of their links' frames.
+    let contact_frames: Vec<&super::dynamics::Frame> =
+        checked.contacts.iter().filter_map(|c| dynamics.frames.iter().find(|f| &f.name == c)).collect();
+    let contact_rows = 3 * contact_frames.len();
+    let mut uses: Vec<(Generated, Vec<NodeId>)> = vec![
         (Generated::MultibodyMassMatrix, mass.clone()),
         (Generated::MultibodyCoriolisVector, dynamics.coriolis_vector.clone()),
         (Generated::MultibodyGravity, dynamics.gravity.clone()),
@@ -280,6 +284,12 @@ fn emit_multibody(
         (Generated::MultibodyMassMatrixAndBias, mass.iter().copied().chain(dynamics.bias.iter().copied()).collect()),
         (Generated::MultibodyInverseDynamics, inverse),
     ];
+    if !contact_frames.is_empty() {
+        uses.push((Generated::ContactPositions, contact_frames.iter().flat_map(|f| f.translation).collect()));
+        let jacobian = contact_frames.iter().flat_map(|f| f.jacobian[..3].iter().flatten().copied()).collect();
+        uses.push((Generated::ContactRows, jacobian));
+        uses.push((Generated::ContactBias, contact_frames.iter().flat_map(|f| f.bias[..3].to_vec()).collect()));
+    }
     let frames = FrameOutputs::of(&dynamics);
     let centroidal = &dynamics.centroidal;
     let center = centroidal.center.to_vec();
@@ -304,7 +314,7 @@ fn emit_multibody(
     let arguments = reserved();
     let shared = SharedEmission::new(program, &all, krate, &arguments, &name_of);
     let loads = Loads { krate, arguments: &[], load: &load };
-    let dims = Dims::multibody(nq, nv, inputs.len());
+    let dims = Dims::multibody(nq, nv, inputs.len(), contact_rows);
     let functions = bodies(program, &shared, &loads, &names, dims, &uses, &TokenStream::new());
     let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
     let frame_functions = frames.functions(&private, &shared, &loads, (nq, nv));
@@ -333,14 +343,31 @@ fn emit_multibody(
             pub fn centroidal_momentum_matrix(&self, #q: &#configuration) -> #private::SMatrix<T, 6, #nv> #ag
         }
     };
-    let items = Generated::of(Trait::Multibody).filter_map(|f| {
-        let emitted = functions.iter().find(|e| e.function == f)?;
-        let signature = crate::emit::table::signature(f, &private, dims, false, true);
-        let body = &emitted.body;
-        Some(quote!(#[inline] #signature #body))
-    });
+    let items = |owner: Trait| -> Vec<TokenStream> {
+        Generated::of(owner)
+            .filter_map(|f| {
+                let emitted = functions.iter().find(|e| e.function == f)?;
+                let signature = crate::emit::table::signature(f, &private, dims, false, true);
+                let body = &emitted.body;
+                Some(quote!(#[inline] #signature #body))
+            })
+            .collect()
+    };
     let header = Trait::Multibody.header(&private, dims, false);
     let name = &decl.name;
+    let contacts = (!contact_frames.is_empty()).then(|| {
+        let header = Trait::PointContacts.header(&private, dims, false);
+        let items = items(Trait::PointContacts);
+        let names = &checked.contacts;
+        quote! {
+            #[allow(clippy::approx_constant, clippy::excessive_precision)]
+            impl<T: #private::Real> #header for #name<T> {
+                const CONTACTS: &'static [&'static str] = &[#(#names),*];
+                #(#items)*
+            }
+        }
+    });
+    let items = items(Trait::Multibody);
     let spaces = tree.joints.iter().filter(|j| j.moves()).map(|j| match j.kind {
         JointKind::Floating => quote!(#private::JointSpace::FreeFlyer),
         _ => quote!(#private::JointSpace::Scalar),
@@ -446,6 +473,8 @@ fn emit_multibody(
         impl<T: #private::Real> #private::ConfigurationSpace<#nq, #nv> for #name<T> {
             const JOINT_SPACES: &'static [#private::JointSpace] = &[#(#spaces),*];
         }
+
+        #contacts
 
         #first_order
     }

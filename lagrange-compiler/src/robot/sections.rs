@@ -21,6 +21,8 @@ pub(crate) enum Section {
     Damping,
     /// `base: floating`, a free-flying root (a legged robot, a drone), or `base: fixed`, the default.
     Base,
+    /// `contacts: [left_foot, right_foot]`, the links whose origins touch the ground as point contacts.
+    Contacts,
 }
 
 impl Vocabulary for Section {
@@ -33,6 +35,7 @@ impl Vocabulary for Section {
         Section::Derivatives,
         Section::Damping,
         Section::Base,
+        Section::Contacts,
     ];
     const BODY_EXAMPLE: &'static str = "urdf: \"robots/arm.urdf\"";
     const ITEM_EXAMPLE: &'static str = "`urdf: \"robots/arm.urdf\"`";
@@ -46,6 +49,7 @@ impl Vocabulary for Section {
             Section::Derivatives => "derivatives",
             Section::Damping => "damping",
             Section::Base => "base",
+            Section::Contacts => "contacts",
         }
     }
 
@@ -54,7 +58,7 @@ impl Vocabulary for Section {
             Section::Urdf | Section::Gravity | Section::Derivatives | Section::Damping | Section::Base => {
                 ValueKind::Expr
             }
-            Section::Links | Section::Joints => ValueKind::Exprs,
+            Section::Links | Section::Joints | Section::Contacts => ValueKind::Exprs,
         }
     }
 
@@ -75,11 +79,12 @@ impl Vocabulary for Section {
             Section::Derivatives => "the partial derivatives of the dynamics",
             Section::Damping => "whether the joints' damping is kept",
             Section::Base => "whether the base floats",
+            Section::Contacts => "the point contacts",
         }
     }
 
     fn meaning_is_plural(self) -> bool {
-        matches!(self, Section::Links | Section::Joints)
+        matches!(self, Section::Links | Section::Joints | Section::Contacts)
     }
 
     fn example(self) -> &'static str {
@@ -90,6 +95,7 @@ impl Vocabulary for Section {
             Section::Derivatives => "derivatives: true,",
             Section::Damping => "damping: false,",
             Section::Base => "base: floating,",
+            Section::Contacts => "contacts: [FL_FOOT, FR_FOOT, HL_FOOT, HR_FOOT],",
             Section::Joints => {
                 "joints: [Joint { name: shoulder, kind: revolute, parent: base, child: upper, axis: [0.0, 0.0, 1.0] }],"
             }

@@ -30,6 +30,7 @@
 pub mod actuated;
 pub(crate) mod configuration;
 pub mod constrained;
+pub(crate) mod contacts;
 pub mod equations;
 pub mod hamilton;
 pub(crate) mod linearize;

@@ -9,6 +9,7 @@
 use nalgebra::{SMatrix, SVector};
 
 pub use super::configuration::{ConfigurationError, ConfigurationSpace, JointSpace};
+pub use super::contacts::{ContactAcceleration, ContactImpulse, ContactSet, ContactViolation, PointContacts};
 use crate::error::DynamicsError;
 use crate::linalg;
 use crate::scalar::Real;
