@@ -79,6 +79,34 @@ pub enum ConfigurationError {
     },
 }
 
+/// A contact force outside the friction cone.
+#[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ContactViolation {
+    /// The ground pulls the contact: its normal force is negative.
+    #[error("contact {contact} (`{name}`) pulls on the ground: its normal force is {normal}")]
+    Pulling {
+        /// The contact's index.
+        contact: usize,
+        /// Its name.
+        name: &'static str,
+        /// Its normal force, negative.
+        normal: f64,
+    },
+    /// The contact slips: its tangential force exceeds μ times the normal force.
+    #[error("contact {contact} (`{name}`) slips: its tangential force is {ratio} times its normal force (μ = {mu})")]
+    Slipping {
+        /// The contact's index.
+        contact: usize,
+        /// Its name.
+        name: &'static str,
+        /// |f_t| / f_n.
+        ratio: f64,
+        /// The friction coefficient.
+        mu: f64,
+    },
+}
+
 /// Why an iterative solve (an equilibrium search, a projection onto the constraints) gave no answer.
 #[derive(Clone, Debug, PartialEq, Error)]
 #[non_exhaustive]
@@ -298,6 +326,15 @@ pub enum IntegrationError {
         /// What is wrong with the configuration.
         source: ConfigurationError,
     },
+    /// A contact force left the friction cone in a simulation that has no sliding mode: the contact slips (or
+    /// pulls where it cannot lift off).
+    #[error("contact failure at t = {t}: {violation}")]
+    Contact {
+        /// The time.
+        t: f64,
+        /// The contact and its forces.
+        violation: ContactViolation,
+    },
     /// An argument or option was rejected before the integration started.
     #[error("invalid argument: {reason}")]
     InvalidArgument {
@@ -339,7 +376,8 @@ impl IntegrationError {
             | Self::Reset { t, .. }
             | Self::GapViolated { t, .. }
             | Self::EventUnresolved { t, .. }
-            | Self::Configuration { t, .. } => Some(t),
+            | Self::Configuration { t, .. }
+            | Self::Contact { t, .. } => Some(t),
             Self::InvalidArgument { .. }
             | Self::ToleranceBelowPrecision { .. }
             | Self::InvalidEvent { .. }

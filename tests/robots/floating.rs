@@ -290,3 +290,50 @@ fn a_thrown_quadruped_falls_by_the_laws_of_mechanics() {
     let (q, _) = Solo12::split_state(trajectory.final_state().expect("a state"));
     assert!(robot.check_configuration(&q, 1e-14).is_ok());
 }
+
+#[allow(dead_code)]
+#[path = "../../examples/quadruped_drop.rs"]
+mod quadruped_drop;
+
+/// The example's drop, checked by laws that share no code with the simulation: the first foot lands after the free
+/// fall of its height, √(2h/g), to within the gap tolerance and the legs' motion in flight (1 %); the robot comes to
+/// rest on its four feet; and at rest the ground carries exactly its weight (Newton: Σ f_z = m g).
+#[test]
+fn a_dropped_quadruped_lands_and_stands() {
+    let result = quadruped_drop::drop(0.1, 0.1, 2.0, 1e-3).expect("the simulation runs");
+    let first = result.touchdowns.iter().map(|(_, t)| *t).fold(f64::INFINITY, f64::min);
+    let fall = (2.0 * 0.1 / 9.81f64).sqrt();
+    assert!((first - fall).abs() < 0.01 * fall, "first touchdown at {first}, free fall {fall}");
+    let feet: std::collections::BTreeSet<usize> = result.touchdowns.iter().map(|(c, _)| *c).collect();
+    assert_eq!(feet.len(), 4, "every foot lands: {:?}", result.touchdowns);
+    assert_eq!(result.stance, ContactSet::all(4));
+    assert!(result.final_speed < 1e-5, "still moving at {:e}", result.final_speed);
+    assert!((result.load_ratio - 1.0).abs() < 1e-6, "the ground carries {} of the weight", result.load_ratio);
+    assert!(result.final_height > 0.15, "the base sank to {}", result.final_height);
+}
+
+/// On frictionless ground the rolled landing needs tangential forces the ground cannot give: the simulation says so
+/// (a slipping contact, with its index and force ratio) instead of letting the feet slide without a sliding model.
+#[test]
+fn a_landing_on_ice_is_an_error_not_a_slide() {
+    use lagrange::hybrid::GroundContact;
+    let robot = Solo12::<f64>::new();
+    let mut q: SVector<f64, 19> = robot.neutral();
+    q.as_mut_slice()[3..7].copy_from_slice(&[0.05f64.sin(), 0.0, 0.0, 0.05f64.cos()]);
+    q.as_mut_slice()[7..].copy_from_slice(&[0.0, 0.8, -1.6, 0.0, 0.8, -1.6, 0.0, -0.8, 1.6, 0.0, -0.8, 1.6]);
+    let p = robot.contact_positions(&q);
+    q[2] = 0.05 - (0..4).map(|c| p[3 * c + 2]).fold(f64::INFINITY, f64::min);
+    let x0 = Solo12::state(q, SVector::zeros());
+    let zero = |_: f64, _: &SVector<f64, 19>, _: &SVector<f64, 18>| SVector::<f64, 18>::zeros();
+    let failure = GroundContact::new(1e-3, 0.0)
+        .simulate(&robot, (0.0, 1.0), x0, ContactSet::NONE, zero)
+        .expect_err("frictionless ground cannot hold a rolled landing");
+    match &failure.error {
+        lagrange::IntegrationError::Contact { t, violation } => {
+            assert!(*t > 0.09, "the failure comes after the fall, at {t}");
+            assert!(matches!(violation, lagrange::multibody::ContactViolation::Slipping { mu, .. } if *mu == 0.0));
+        }
+        other => panic!("{other}"),
+    }
+    assert!(!failure.partial.events.is_empty(), "the partial simulation keeps the touchdowns");
+}

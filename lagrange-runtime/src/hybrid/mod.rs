@@ -8,6 +8,8 @@
 //! - [`reset`]: the [`ResetMap`] trait, implemented by closures, by [`Identity`] and by [`Impact`].
 //! - [`impact`]: a [`Contact`] φ(q) ≥ 0 with its Jacobian, and the [`Impact`] map M (q̇⁺ − q̇⁻) = JᵀΛ,
 //!   J q̇⁺ = −e J q̇⁻ of any [`Lagrangian`](crate::Lagrangian) system.
+//! - [`legged`]: [`GroundContact`], legged robots on flat ground: stance and flight of each foot as modes, touchdown
+//!   as a located plastic impact, liftoff when a foot would pull, steps on the Lie group.
 //! - [`zeno`]: [`ZenoDetection`], which turns jumps accumulating in finite time into
 //!   [`IntegrationError::Zeno`](crate::IntegrationError::Zeno) with the estimated accumulation time.
 //! - [`trajectory`]: the [`HybridTrajectory`] (arcs, jumps, observed crossings) and the [`HybridFailure`].
@@ -18,12 +20,14 @@
 
 pub mod automaton;
 pub mod impact;
+pub mod legged;
 pub mod reset;
 pub mod trajectory;
 pub mod zeno;
 
 pub use automaton::{DEFAULT_MAX_JUMPS, HybridSystem, Transition};
 pub use impact::{Contact, ContactFn, Impact, ImpactVelocity, contact, impact_velocity};
+pub use legged::{ContactEvent, ContactEventKind, GroundContact, LeggedFailure, LeggedTrajectory};
 pub use reset::{Identity, ResetMap};
 pub use trajectory::{HybridFailure, HybridTrajectory, Jump, Observation, Segment};
 pub use zeno::ZenoDetection;
