@@ -9,6 +9,11 @@ fn expand(body: &str) -> String {
 }
 
 /// The messages of the `compile_error!`s in an expansion.
+fn errors_of(out: &str) -> Vec<String> {
+    errors(out)
+}
+
+/// The messages of the `compile_error!`s in an expansion.
 fn errors(out: &str) -> Vec<String> {
     out.split("compile_error !").skip(1).map(|e| e.split(')').next().unwrap_or_default().to_owned()).collect()
 }
@@ -94,5 +99,12 @@ fn the_pandas_mimic_finger_is_an_error_at_its_line() {
     let errors = errors(&out);
     assert_eq!(errors.len(), 1, "{errors:#?}");
     assert!(errors[0].contains("panda_with_fingers.urdf:"), "{}", errors[0]);
-    assert!(errors[0].contains("mimics another joint: mimic joints are not supported yet"), "{}", errors[0]);
+    assert!(out.contains("mimics another joint (`panda_finger_joint1`): mimic joints are not supported yet"), "{out}");
+    assert!(out.contains("`locked: [panda_finger_joint2, panda_finger_joint1]`"), "{out}");
+    let out = expand(
+        r#"urdf: "../robots/panda/panda_with_fingers.urdf", locked: [panda_finger_joint1, panda_finger_joint2]"#,
+    );
+    assert!(errors_of(&out).is_empty(), "locking the fingers accepts the file: {out}");
+    let out = expand(r#"urdf: "../robots/panda/panda_with_fingers.urdf", locked: [panda_finger_joint2, panda_thumb]"#);
+    assert!(out.contains("`panda_thumb` is no joint of ../robots/panda/panda_with_fingers.urdf"), "{out}");
 }

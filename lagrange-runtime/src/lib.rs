@@ -125,6 +125,26 @@ pub mod __private {
     pub use core::result::Result::{self, Err, Ok};
     pub use nalgebra::{ArrayStorage, ComplexField, RealField, SMatrix, SVector};
 
+    /// The position of `name` in `list`, in constant contexts: a generated robot's `frame_index`.
+    #[must_use]
+    pub const fn position_of(list: &[&str], name: &str) -> Option<usize> {
+        let mut i = 0;
+        while i < list.len() {
+            let (a, b) = (list[i].as_bytes(), name.as_bytes());
+            if a.len() == b.len() {
+                let mut k = 0;
+                while k < a.len() && a[k] == b[k] {
+                    k += 1;
+                }
+                if k == a.len() {
+                    return Some(i);
+                }
+            }
+            i += 1;
+        }
+        None
+    }
+
     /// Implemented by no type: the bound of the `new()` that a system with a parameter without default has, so
     /// that calling it is an error in lagrange's words rather than rustc's "no function `new` found".
     #[diagnostic::on_unimplemented(

@@ -156,3 +156,36 @@ fn robot_reads_names_and_limits() {
     assert_eq!(TestArm::DAMPING, [0.1, 0.05, 0.0]);
     assert!(TestArm::new().frame_placement(5, &Vector3::zeros()).is_none());
 }
+
+robot! {
+    /// The Panda of example-robot-data as it is, its mimic fingers locked by name.
+    pub struct PandaLocked {
+        urdf: "robots/panda/panda_with_fingers.urdf",
+        locked: [panda_finger_joint1, panda_finger_joint2],
+    }
+}
+
+robot! {
+    /// The Panda whose file has its fingers turned into fixed joints by `robots/import.py`.
+    pub struct PandaFixedFingers { urdf: "robots/panda/panda.urdf" }
+}
+
+/// Locking the mimic fingers by name gives the arm whose file fixes them (checked by the import script against
+/// Pinocchio's reduced model): the same seven coordinates, mass matrix and gravity; frames are found by name in
+/// constant contexts.
+#[test]
+fn locked_fingers_are_the_fixed_fingers() {
+    const HAND: usize = match PandaLocked::frame_index("panda_hand") {
+        Some(k) => k,
+        None => panic!("the Panda has a hand"),
+    };
+    assert_eq!(PandaLocked::FRAMES[HAND], "panda_hand");
+    assert_eq!(PandaLocked::frame_index("panda_thumb"), None);
+    assert_eq!(PandaLocked::COORDINATES, PandaFixedFingers::COORDINATES);
+    let (a, b) = (PandaLocked::new(), PandaFixedFingers::new());
+    for k in 0..5 {
+        let q = nalgebra::SVector::<f64, 7>::from_fn(|i, _| ((k * 7 + i) as f64 * 0.91).sin());
+        assert!((a.mass_matrix(&q) - b.mass_matrix(&q)).amax() < 1e-14);
+        assert!((a.gravity(&q) - b.gravity(&q)).amax() < 1e-12);
+    }
+}

@@ -209,6 +209,7 @@ pub(crate) fn sizeless_stub(private: &TokenStream, name: &Ident) -> TokenStream 
             pub const COORDINATES: [&'static str; 0] = [];
             pub const STATES: [&'static str; 0] = [];
             pub const FRAMES: [&'static str; 0] = [];
+            pub const fn frame_index(_: &str) -> ::core::option::Option<usize> { ::core::option::Option::None }
         }
         #[allow(dead_code, missing_docs)]
         impl<T: #private::Real> #name<T> {

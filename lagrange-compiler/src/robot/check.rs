@@ -63,6 +63,7 @@ struct Model {
     undamped: bool,
     floating: Option<Span>,
     contacts: Option<(Vec<(String, Span)>, Span)>,
+    locked: Vec<(String, Span)>,
     links: Option<(Vec<tree::Link>, Span)>,
     joints: Option<(Vec<tree::Joint>, Span)>,
 }
@@ -73,6 +74,14 @@ impl<'a> Checker<'a, Section> for Model {
             let span = item.keyword.span();
             if item.section == Section::Contacts {
                 self.contacts = Some((contact_names(exprs, ns.cx()), span));
+                return;
+            }
+            if item.section == Section::Locked {
+                self.locked = names(
+                    exprs,
+                    ns.cx(),
+                    "a locked joint is the name of a joint of the file: `locked: [finger_joint1]`",
+                );
                 return;
             }
             match item.section {
@@ -120,7 +129,7 @@ impl<'a> Checker<'a, Section> for Model {
                             Pinocchio's algorithms do";
                 self.undamped = !flag(expr, ns.cx(), what).unwrap_or(true);
             }
-            Section::Links | Section::Joints | Section::Contacts => {}
+            Section::Links | Section::Joints | Section::Contacts | Section::Locked => {}
         }
     }
 
@@ -131,17 +140,23 @@ impl<'a> Checker<'a, Section> for Model {
 
 /// The links a `contacts` section names, each an identifier or a string (for names that are not identifiers).
 fn contact_names(exprs: &[Expr], cx: &Ctxt) -> Vec<(String, Span)> {
+    names(
+        exprs,
+        cx,
+        "a contact is the name of a link, whose origin touches the ground: `contacts: [FL_FOOT, FR_FOOT]`, or a \
+         string for a name that is not an identifier",
+    )
+}
+
+/// The names a list section writes, each an identifier or a string; anything else is an error saying `what`.
+fn names(exprs: &[Expr], cx: &Ctxt, what: &str) -> Vec<(String, Span)> {
     exprs
         .iter()
         .filter_map(|e| match e {
             Expr::Path(p) if p.path.get_ident().is_some() => p.path.get_ident().map(|i| (i.to_string(), i.span())),
             Expr::Lit(ExprLit { lit: Lit::Str(s), .. }) => Some((s.value(), s.span())),
             other => {
-                cx.error_spanned_by(
-                    other,
-                    "a contact is the name of a link, whose origin touches the ground: `contacts: [FL_FOOT, FR_FOOT]`, \
-                     or a string for a name that is not an identifier",
-                );
+                cx.error_spanned_by(other, what);
                 None
             }
         })
@@ -175,7 +190,8 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
                 cx.error(*links, "`links` and `joints` write the tree that `urdf` would read: use one or the other");
                 return None;
             }
-            let (tree, path) = read_file(&written, span, options, cx)?;
+            let locked: Vec<&str> = model.locked.iter().map(|(n, _)| n.as_str()).collect();
+            let (tree, path) = read_file(&written, span, &locked, options, cx)?;
             (tree, written, Some(path), span)
         }
         (None, Some((joints, span))) => {
@@ -200,11 +216,27 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
         }
         (None, None) => return None,
     };
+    let mut tree = tree;
+    if !model.locked.is_empty() {
+        let mut joints = tree.joints.clone();
+        for (name, at) in &model.locked {
+            match joints.iter_mut().find(|j| &j.name == name) {
+                Some(j) => j.kind = tree::JointKind::Fixed,
+                None => cx.error(*at, format!("`{name}` is no joint of {written}: only a joint can be locked")),
+            }
+        }
+        tree = match Tree::new(tree.links.clone(), joints) {
+            Ok(tree) => tree,
+            Err(e) => {
+                cx.error(span, e.message);
+                return None;
+            }
+        };
+    }
     if tree.dof() == 0 {
         cx.error(span, format!("{written}: the robot has no moving joint"));
         return None;
     }
-    let mut tree = tree;
     if let Some(base) = model.floating {
         tree = match tree.with_floating_base() {
             Ok(tree) => tree,
@@ -263,7 +295,7 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
 }
 
 /// The tree of the file at `written`, relative to the crate's manifest directory, and the file's absolute path.
-fn read_file(written: &str, span: Span, options: &Options, cx: &Ctxt) -> Option<(Tree, String)> {
+fn read_file(written: &str, span: Span, locked: &[&str], options: &Options, cx: &Ctxt) -> Option<(Tree, String)> {
     let base = options
         .manifest_dir
         .clone()
@@ -276,7 +308,7 @@ fn read_file(written: &str, span: Span, options: &Options, cx: &Ctxt) -> Option<
             return None;
         }
     };
-    match urdf::read(&text) {
+    match urdf::read(&text, locked) {
         Ok(tree) => Some((tree, path.display().to_string())),
         Err(errors) => {
             diagnostics::file_errors(written, &errors, span, cx);

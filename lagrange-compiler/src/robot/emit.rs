@@ -180,6 +180,12 @@ pub(crate) fn emit(
     let constants = mechanical.constants(quote! {
         /// The links' names, the frames of [`frame_placement`](Self::frame_placement), in the file's order.
         pub const FRAMES: [&'static str; #frame_count] = [#(#frame_names),*];
+        /// The index in `FRAMES` of the link `name`, `None` for a name that is no link; usable in constants:
+        /// `const HAND: usize = match Robot::frame_index("hand") { Some(k) => k, None => panic!() };`.
+        #[must_use]
+        pub const fn frame_index(name: &str) -> ::core::option::Option<usize> {
+            #private::position_of(&Self::FRAMES, name)
+        }
         /// The joints' lower position limits (−∞ for continuous joints and where the file gives none).
         pub const LOWER_LIMITS: [f64; #n] = [#(#lower),*];
         /// The joints' upper position limits (+∞ for continuous joints and where the file gives none).
@@ -451,6 +457,12 @@ fn emit_multibody(
             pub const JOINTS: [&'static str; #nu] = [#(#joint_names),*];
             /// The links' names, the frames of [`frame_placement`](Self::frame_placement), in the file's order.
             pub const FRAMES: [&'static str; #frame_count] = [#(#frame_names),*];
+            /// The index in `FRAMES` of the link `name`, `None` for a name that is no link; usable in constants:
+            /// `const HAND: usize = match Robot::frame_index("hand") { Some(k) => k, None => panic!() };`.
+            #[must_use]
+            pub const fn frame_index(name: &str) -> ::core::option::Option<usize> {
+                #private::position_of(&Self::FRAMES, name)
+            }
             #limit_constants
             #operation_counts
         }
@@ -661,6 +673,8 @@ pub(crate) fn stub(decl: &Declaration<Section>, checked: Option<&Checked>, krate
     out.extend(mechanical.constants(quote! {
         #[allow(missing_docs)]
         pub const FRAMES: [&'static str; #frame_count] = [#(#frames),*];
+        #[allow(missing_docs)]
+        pub const fn frame_index(_: &str) -> ::core::option::Option<usize> { ::core::option::Option::None }
     }));
     out.extend(mechanical.inherent(quote! {
         #[allow(dead_code, missing_docs)]

@@ -23,6 +23,9 @@ pub(crate) enum Section {
     Base,
     /// `contacts: [left_foot, right_foot]`, the links whose origins touch the ground as point contacts.
     Contacts,
+    /// `locked: [finger_joint1, finger_joint2]`, joints held at their zero position (fixed), such as a gripper's
+    /// mimic fingers.
+    Locked,
 }
 
 impl Vocabulary for Section {
@@ -36,6 +39,7 @@ impl Vocabulary for Section {
         Section::Damping,
         Section::Base,
         Section::Contacts,
+        Section::Locked,
     ];
     const BODY_EXAMPLE: &'static str = "urdf: \"robots/arm.urdf\"";
     const ITEM_EXAMPLE: &'static str = "`urdf: \"robots/arm.urdf\"`";
@@ -50,6 +54,7 @@ impl Vocabulary for Section {
             Section::Damping => "damping",
             Section::Base => "base",
             Section::Contacts => "contacts",
+            Section::Locked => "locked",
         }
     }
 
@@ -58,7 +63,7 @@ impl Vocabulary for Section {
             Section::Urdf | Section::Gravity | Section::Derivatives | Section::Damping | Section::Base => {
                 ValueKind::Expr
             }
-            Section::Links | Section::Joints | Section::Contacts => ValueKind::Exprs,
+            Section::Links | Section::Joints | Section::Contacts | Section::Locked => ValueKind::Exprs,
         }
     }
 
@@ -80,11 +85,12 @@ impl Vocabulary for Section {
             Section::Damping => "whether the joints' damping is kept",
             Section::Base => "whether the base floats",
             Section::Contacts => "the point contacts",
+            Section::Locked => "the locked joints",
         }
     }
 
     fn meaning_is_plural(self) -> bool {
-        matches!(self, Section::Links | Section::Joints | Section::Contacts)
+        matches!(self, Section::Links | Section::Joints | Section::Contacts | Section::Locked)
     }
 
     fn example(self) -> &'static str {
@@ -96,6 +102,7 @@ impl Vocabulary for Section {
             Section::Damping => "damping: false,",
             Section::Base => "base: floating,",
             Section::Contacts => "contacts: [FL_FOOT, FR_FOOT, HL_FOOT, HR_FOOT],",
+            Section::Locked => "locked: [panda_finger_joint1, panda_finger_joint2],",
             Section::Joints => {
                 "joints: [Joint { name: shoulder, kind: revolute, parent: base, child: upper, axis: [0.0, 0.0, 1.0] }],"
             }

@@ -12,11 +12,12 @@ fn error(doc: &roxmltree::Document<'_>, node: roxmltree::Node<'_, '_>, message: 
     UrdfError { line: doc.text_pos_at(node.range().start).row, message: message.into() }
 }
 
-/// Reads a URDF document; every independent error is returned.
+/// Reads a URDF document; every independent error is returned. A mimic joint is an error unless it is among
+/// `locked` (the declaration's `locked` section, which holds it fixed).
 ///
 /// # Errors
 /// The XML's own error, or every unsupported or malformed element with its line.
-pub(crate) fn read(text: &str) -> Result<Tree, Vec<UrdfError>> {
+pub(crate) fn read(text: &str, locked: &[&str]) -> Result<Tree, Vec<UrdfError>> {
     let doc = roxmltree::Document::parse(text)
         .map_err(|e| vec![UrdfError { line: e.pos().row, message: format!("the file is not valid XML: {e}") }])?;
     let root = doc.root_element();
@@ -36,17 +37,18 @@ pub(crate) fn read(text: &str) -> Result<Tree, Vec<UrdfError>> {
                 Ok(l) => links.push(l),
                 Err(e) => errors.push(e),
             },
-            "joint" => match joint(&doc, node) {
+            "joint" => match joint(&doc, node, locked) {
                 Ok(j) => joints.push(j),
                 Err(e) => errors.push(e),
             },
-            "transmission" | "gazebo" | "material" => {}
+            // Controller, simulator and colour settings, which the dynamics does not read.
+            "transmission" | "gazebo" | "material" | "ros2_control" => {}
             other => errors.push(error(
                 &doc,
                 node,
                 format!(
                     "`<{other}>` is not supported in a robot description yet (lagrange reads `<link>` and `<joint>`, \
-                     and ignores `<transmission>`, `<gazebo>` and `<material>`)"
+                     and ignores `<transmission>`, `<gazebo>`, `<material>` and `<ros2_control>`)"
                 ),
             )),
         }
@@ -132,7 +134,7 @@ fn link(doc: &roxmltree::Document<'_>, node: roxmltree::Node<'_, '_>) -> Result<
     Ok(Link { name, line, inertial: Some(Inertial { mass, origin, inertia: entries }) })
 }
 
-fn joint(doc: &roxmltree::Document<'_>, node: roxmltree::Node<'_, '_>) -> Result<Joint, UrdfError> {
+fn joint(doc: &roxmltree::Document<'_>, node: roxmltree::Node<'_, '_>, locked: &[&str]) -> Result<Joint, UrdfError> {
     let name = name(doc, node)?;
     let line = doc.text_pos_at(node.range().start).row;
     let kind = match node.attribute("type") {
@@ -154,11 +156,15 @@ fn joint(doc: &roxmltree::Document<'_>, node: roxmltree::Node<'_, '_>) -> Result
         Some(other) => return Err(error(doc, node, format!("joint `{name}` has the unknown type `{other}`"))),
         None => return Err(error(doc, node, format!("joint `{name}` has no `type`"))),
     };
-    if let Some(mimic) = child(node, "mimic") {
+    if let Some(mimic) = child(node, "mimic").filter(|_| !locked.contains(&name.as_str())) {
+        let of = mimic.attribute("joint").unwrap_or("another joint");
         return Err(error(
             doc,
             mimic,
-            format!("joint `{name}` mimics another joint: mimic joints are not supported yet; make it a fixed joint"),
+            format!(
+                "joint `{name}` mimics another joint (`{of}`): mimic joints are not supported yet; hold both at zero \
+                 with `locked: [{name}, {of}]`"
+            ),
         ));
     }
     let link_of = |tag: &str| -> Result<String, UrdfError> {
