@@ -10,7 +10,9 @@ if [[ ! -x "$BUILD/bench-lib" ]]; then
 fi
 echo "# $(date -u +%Y-%m-%dT%H:%MZ), load average $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "# Pinocchio (the wheel's compiled library)"
-"$BUILD/bench-lib" panda="$ROOT/robots/panda/panda.urdf" ur5="$ROOT/robots/ur5/ur5.urdf"
+"$BUILD/bench-lib" panda="$ROOT/robots/panda/panda.urdf" ur5="$ROOT/robots/ur5/ur5.urdf" \
+    solo12+ff="$ROOT/robots/solo12/solo12.urdf:FL_FOOT,FR_FOOT,HL_FOOT,HR_FOOT" \
+    anymal+ff="$ROOT/robots/anymal/anymal.urdf:LF_FOOT,RF_FOOT,LH_FOOT,RH_FOOT"
 echo "# robot!"
-cd "$ROOT" && cargo bench -q --features bench --bench robots -- --warm-up-time 1 --measurement-time 2 2>/dev/null | sed -n '/^robot!/,/^$/p' | head -14
+cd "$ROOT" && cargo bench -q --features bench --bench robots -- --warm-up-time 1 --measurement-time 2 2>/dev/null | sed -n '/^robot!/,/^$/p' | head -22
 echo "# load average after: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -1,4 +1,4 @@
-//! `robot!`'s generated dynamics of the UR5 and the Franka Panda, at the states Pinocchio's reference was recorded
+//! `robot!`'s generated dynamics of the UR5, the Franka Panda and, on floating bases, Solo-12 and ANYmal, at the states Pinocchio's reference was recorded
 //! at (`tests/data/pinocchio/`), so that `benches/pinocchio/run.sh` times Pinocchio's C++ on the same inputs.
 //!
 //! `cargo bench --features bench --bench robots`; the figures beside Pinocchio's are in BENCHMARKS.md.
@@ -23,6 +23,74 @@ robot! {
 robot! {
     /// The UR5.
     pub struct Ur5 { urdf: "robots/ur5/ur5.urdf" }
+}
+
+robot! {
+    /// Solo-12 on a floating base, its feet as point contacts.
+    pub struct Solo12 {
+        urdf: "robots/solo12/solo12.urdf",
+        base: floating,
+        contacts: [FL_FOOT, FR_FOOT, HL_FOOT, HR_FOOT],
+    }
+}
+
+robot! {
+    /// ANYmal B on a floating base, its feet as point contacts, without damping as Pinocchio.
+    pub struct Anymal {
+        urdf: "robots/anymal/anymal.urdf",
+        base: floating,
+        damping: false,
+        contacts: [LF_FOOT, RF_FOOT, LH_FOOT, RH_FOOT],
+    }
+}
+
+/// The floating robots' recorded states (`tests/data/pinocchio/<robot>.json` of scripts/pinocchio-floating.py): q,
+/// v, a, τ as recorded (Pinocchio's joint order, which for timing is as good a state as any).
+fn floating_states(robot: &str) -> Vec<(SVector<f64, 19>, [SVector<f64, 18>; 3])> {
+    let file = format!("{}/tests/data/pinocchio/{robot}.json", env!("CARGO_MANIFEST_DIR"));
+    let root: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).expect("the data")).expect("JSON");
+    let numbers = |v: &serde_json::Value| -> Vec<f64> {
+        v.as_array().expect("numbers").iter().map(|x| x.as_f64().expect("a number")).collect()
+    };
+    root["states"]
+        .as_array()
+        .expect("states")
+        .iter()
+        .map(|s| {
+            let v = |k: &str| SVector::<f64, 18>::from_column_slice(&numbers(&s[k]));
+            (SVector::<f64, 19>::from_column_slice(&numbers(&s["q"])), [v("v"), v("a"), v("tau")])
+        })
+        .collect()
+}
+
+fn floating_table<R>(name: &str, robot: &R)
+where
+    R: lagrange::multibody::PointContacts<19, 18, 12, Scalar = f64>,
+{
+    use lagrange::multibody::ContactSet;
+    let states = floating_states(name);
+    let k = states.len();
+    repeats(name, "forward dynamics", k, || {
+        for (q, [v, _, tau]) in &states {
+            black_box(robot.forward_dynamics(black_box(q), black_box(v), black_box(tau)).unwrap());
+        }
+    });
+    repeats(name, "inverse dynamics", k, || {
+        for (q, [v, a, _]) in &states {
+            black_box(robot.inverse_dynamics(black_box(q), black_box(v), black_box(a)));
+        }
+    });
+    repeats(name, "mass matrix", k, || {
+        for (q, _) in &states {
+            black_box(robot.mass_matrix(black_box(q)));
+        }
+    });
+    repeats(name, "contact dynamics", k, || {
+        for (q, [v, _, tau]) in &states {
+            black_box(robot.contact_dynamics(black_box(q), black_box(v), black_box(tau), ContactSet::all(4)).unwrap());
+        }
+    });
 }
 
 /// The recorded states: q, v, a, τ.
@@ -112,6 +180,8 @@ fn bench(c: &mut Criterion) {
     println!("{:<8} {:<18} {:>10} {:>10}", "robot", "function", "median", "min");
     table::<6, _>("ur5", &Ur5::new());
     table::<7, _>("panda", &Panda::new());
+    floating_table("solo12", &Solo12::new());
+    floating_table("anymal", &Anymal::new());
     bench_robot::<6, _>(c, "ur5", &Ur5::new());
     bench_robot::<7, _>(c, "panda", &Panda::new());
 }

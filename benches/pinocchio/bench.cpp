@@ -10,6 +10,7 @@
 
 #include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/algorithm/constrained-dynamics.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/joint-configuration.hpp>
 #include <pinocchio/algorithm/rnea-derivatives.hpp>
@@ -52,7 +53,14 @@ std::vector<State> draw_states(const Model& model, unsigned seed) {
     State state{Vector::Zero(model.nq), Vector::Zero(model.nv), Vector::Zero(model.nv)};
     for (pinocchio::JointIndex j = 1; j < static_cast<pinocchio::JointIndex>(model.njoints); ++j) {
       const int iq = model.joints[j].idx_q();
-      if (model.joints[j].nq() == 2) {
+      if (model.joints[j].nq() == 7) {
+        // A free flyer: a position in [-1, 1]^3 and a uniform unit quaternion.
+        std::normal_distribution<double> normal;
+        Eigen::Vector4d quat(normal(rng), normal(rng), normal(rng), normal(rng));
+        quat.normalize();
+        for (int k = 0; k < 3; ++k) state.q[iq + k] = -1.0 + 2.0 * unit(rng);
+        for (int k = 0; k < 4; ++k) state.q[iq + 3 + k] = quat[k];
+      } else if (model.joints[j].nq() == 2) {
         const double angle = -M_PI + 2.0 * M_PI * unit(rng);
         state.q[iq] = std::cos(angle);
         state.q[iq + 1] = std::sin(angle);
@@ -112,8 +120,9 @@ struct Row {
   Timing ns;
 };
 
-// Every timed function of one model, in the table's order.
-std::vector<Row> time_model(const Model& model, unsigned seed) {
+// Every timed function of one model, in the table's order; with `feet`, also the contact dynamics of those frames
+// as 3D point contacts (constraintDynamics, LOCAL_WORLD_ALIGNED, proximal settings that solve the KKT system once).
+std::vector<Row> time_model(const Model& model, unsigned seed, const std::vector<std::string>& feet) {
   Data data(model);
   const std::vector<State> states = draw_states(model, seed);
   using pinocchio::Convention;
@@ -151,6 +160,22 @@ std::vector<Row> time_model(const Model& model, unsigned seed) {
   rows.push_back({"gravity", time_ns(states, [&](const State& s) {
                     return pinocchio::computeGeneralizedGravity(model, data, s.q)[0];
                   })});
+  if (!feet.empty()) {
+    pinocchio::RigidConstraintModelVector contacts;
+    pinocchio::RigidConstraintDataVector contact_data;
+    for (const std::string& foot : feet) {
+      const pinocchio::Frame& frame = model.frames[model.getFrameId(foot)];
+      contacts.push_back(pinocchio::RigidConstraintModel(pinocchio::CONTACT_3D, model, frame.parentJoint,
+                                                         frame.placement, pinocchio::LOCAL_WORLD_ALIGNED));
+      contact_data.push_back(pinocchio::RigidConstraintData(contacts.back()));
+    }
+    pinocchio::initConstraintDynamics(model, data, contacts, contact_data);
+    pinocchio::ProximalSettings settings(1e-12, 0.0, 1);
+    rows.push_back({"contact", time_ns(states, [&](const State& s) {
+                      return pinocchio::constraintDynamics(model, data, s.q, s.v, s.tau, contacts, contact_data,
+                                                           settings)[0];
+                    })});
+  }
   // The analytic derivatives of issue 23, filling data.dtau_dq, dtau_dv, M and data.ddq_dq, ddq_dv, Minv.
   rows.push_back({"d_rnea", time_ns(states, [&](const State& s) {
                     pinocchio::computeRNEADerivatives(model, data, s.q, s.v, s.tau);
@@ -200,11 +225,30 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "expected NAME=FILE.urdf, got `%s`\n", arg.c_str());
       return 2;
     }
+    // NAME+ff=FILE:FOOT,FOOT,... loads the robot on a free flyer and times its contact dynamics at the feet.
+    std::string name = arg.substr(0, eq), file = arg.substr(eq + 1);
+    std::vector<std::string> feet;
+    const auto colon = file.find(':');
+    if (colon != std::string::npos) {
+      std::string list = file.substr(colon + 1);
+      file = file.substr(0, colon);
+      for (std::size_t at = 0; at <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', at), list.size());
+        feet.push_back(list.substr(at, comma - at));
+        at = comma + 1;
+      }
+    }
     Model model;
-    pinocchio::urdf::buildModel(arg.substr(eq + 1), model);
-    for (const Row& row : time_model(model, 14u + i))
-      std::printf("%-10s %3d %-11s %10.1f %10.1f\n", arg.substr(0, eq).c_str(), model.nv, row.what.c_str(),
-                  row.ns.median, row.ns.min);
+    const bool floating = name.size() > 3 && name.substr(name.size() - 3) == "+ff";
+    if (floating) {
+      name = name.substr(0, name.size() - 3);
+      pinocchio::urdf::buildModel(file, pinocchio::JointModelFreeFlyer(), model);
+    } else {
+      pinocchio::urdf::buildModel(file, model);
+    }
+    for (const Row& row : time_model(model, 14u + i, feet))
+      std::printf("%-10s %3d %-11s %10.1f %10.1f\n", name.c_str(), model.nv, row.what.c_str(), row.ns.median,
+                  row.ns.min);
   }
   for (int n = 1; n <= chain_max; ++n) {
     const Model model = planar_chain(n);
