@@ -42,6 +42,9 @@ SOURCES = [
     # JointModelFreeFlyer), which the URDF itself does not say.
     ("solo12", "solo_description", "robots/solo12.urdf"),
     ("anymal", "anymal_b_simple_description", "robots/anymal.urdf"),
+    # The humanoid of the floating-base issue, 43 joints with its hands. TALOS is not shipped: its URDF's header
+    # puts it under CC BY-NC-ND 3.0, whose "no derivatives" forbids the stripped copy made here.
+    ("g1", "g1_description", "urdf/g1_29dof_with_hand_rev_1_0.urdf"),
 ]
 
 # Elements cut out whole, with everything inside them. None holds kinematics or inertia: `visual` and `collision`

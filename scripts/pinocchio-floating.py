@@ -1,6 +1,6 @@
 """Records Pinocchio 4.1's dynamics of the floating-base robots (issue 24) into tests/data/pinocchio/<name>.json.
 
-The robots are the legged ones of robots/ (Solo-12, ANYmal B) with Pinocchio's free-flyer root,
+The robots are the legged ones of robots/ (Solo-12, ANYmal B, the humanoid Unitree G1 with its hands, 43 joints) with Pinocchio's free-flyer root,
 `buildModelFromUrdf(path, JointModelFreeFlyer())`. Conventions, which lagrange's `base: floating` shares:
 
 - q = (x, y, z, qx, qy, qz, qw, joints...): the base's position in the world, then its orientation as a unit
@@ -25,9 +25,13 @@ import numpy as np
 import pinocchio as pin
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-ROBOTS = {"solo12": "robots/solo12/solo12.urdf", "anymal": "robots/anymal/anymal.urdf"}
+ROBOTS = {"solo12": "robots/solo12/solo12.urdf", "anymal": "robots/anymal/anymal.urdf", "g1": "robots/g1/g1.urdf"}
 # The point contacts of the contact dynamics: each robot's four feet.
-FEET = {"solo12": ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"], "anymal": ["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"]}
+FEET = {
+    "solo12": ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"],
+    "anymal": ["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"],
+    "g1": ["left_ankle_roll_link", "right_ankle_roll_link"],
+}
 SEED = 24
 STATES = 5
 

@@ -96,9 +96,9 @@ fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
     (a - b).amax() / a.amax().max(b.amax()).max(1.0)
 }
 
-fn check<R, const NQ: usize, const NV: usize>(robot: &R, name: &str, joints: &[&str], frames: &[&str])
+fn check<R, const NQ: usize, const NV: usize, const K: usize>(robot: &R, name: &str, joints: &[&str], frames: &[&str])
 where
-    R: PointContacts<NQ, NV, 12, Scalar = f64> + FramePlacement<NQ, NV>,
+    R: PointContacts<NQ, NV, K, Scalar = f64> + FramePlacement<NQ, NV>,
 {
     let data = Data::load(name, joints);
     let tol = 1e-12;
@@ -149,15 +149,15 @@ where
         let hg = DMatrix::from_column_slice(6, 1, &numbers(&state["hg"]));
         record("hg = Ag v", rel(&dm(&(ag * v)), &hg));
         // The four feet as point contacts: Pinocchio's forwardDynamics and impulseDynamics.
-        let feet = ContactSet::all(4);
+        let feet = ContactSet::all(K / 3);
         let contact = robot.contact_dynamics(&q, &v, &tau, feet).expect("contact dynamics");
         record("contact v̇", rel(&column(contact.acceleration), &recorded("contact_qdd")));
-        let lambda = DMatrix::from_column_slice(12, 1, &numbers(&state["contact_lambda"]));
-        record("contact forces", rel(&DMatrix::from_column_slice(12, 1, contact.forces.as_slice()), &lambda));
+        let lambda = DMatrix::from_column_slice(K, 1, &numbers(&state["contact_lambda"]));
+        record("contact forces", rel(&DMatrix::from_column_slice(K, 1, contact.forces.as_slice()), &lambda));
         let impact = robot.contact_impulse(&q, &v, feet).expect("impulse");
         record("impulse v⁺", rel(&column(impact.velocity), &recorded("impulse_v")));
-        let impulses = DMatrix::from_column_slice(12, 1, &numbers(&state["impulse"]));
-        record("impulses", rel(&DMatrix::from_column_slice(12, 1, impact.impulses.as_slice()), &impulses));
+        let impulses = DMatrix::from_column_slice(K, 1, &numbers(&state["impulse"]));
+        record("impulses", rel(&DMatrix::from_column_slice(K, 1, impact.impulses.as_slice()), &impulses));
         // The contact rows are the feet's frames' linear rows.
         let j = robot.contact_jacobian(&q);
         let p = robot.contact_positions(&q);
@@ -214,6 +214,22 @@ macro_rules! frames {
 
 frames!(Solo12<f64>, 19, 18);
 frames!(Anymal<f64>, 19, 18);
+frames!(G1<f64>, 50, 49);
+
+robot! {
+    /// The Unitree G1 humanoid with its hands, 43 joints, on a floating base, its ankles as point contacts.
+    pub struct G1 {
+        urdf: "robots/g1/g1.urdf",
+        base: floating,
+        contacts: [left_ankle_roll_link, right_ankle_roll_link],
+    }
+}
+
+#[test]
+fn the_g1_humanoid_matches_pinocchio() {
+    assert_eq!((G1::NQ, G1::NV, G1::JOINTS.len()), (50, 49, 43));
+    check(&G1::new(), "g1", &G1::JOINTS, &G1::FRAMES);
+}
 
 #[test]
 fn solo12_matches_pinocchio() {
