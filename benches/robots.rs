@@ -44,9 +44,18 @@ robot! {
     }
 }
 
+robot! {
+    /// The Unitree G1 humanoid with its hands on a floating base, its ankles as point contacts.
+    pub struct G1 {
+        urdf: "robots/g1/g1.urdf",
+        base: floating,
+        contacts: [left_ankle_roll_link, right_ankle_roll_link],
+    }
+}
+
 /// The floating robots' recorded states (`tests/data/pinocchio/<robot>.json` of scripts/pinocchio-floating.py): q,
 /// v, a, τ as recorded (Pinocchio's joint order, which for timing is as good a state as any).
-fn floating_states(robot: &str) -> Vec<(SVector<f64, 19>, [SVector<f64, 18>; 3])> {
+fn floating_states<const NQ: usize, const NV: usize>(robot: &str) -> Vec<(SVector<f64, NQ>, [SVector<f64, NV>; 3])> {
     let file = format!("{}/tests/data/pinocchio/{robot}.json", env!("CARGO_MANIFEST_DIR"));
     let root: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&file).expect("the data")).expect("JSON");
@@ -58,18 +67,18 @@ fn floating_states(robot: &str) -> Vec<(SVector<f64, 19>, [SVector<f64, 18>; 3])
         .expect("states")
         .iter()
         .map(|s| {
-            let v = |k: &str| SVector::<f64, 18>::from_column_slice(&numbers(&s[k]));
-            (SVector::<f64, 19>::from_column_slice(&numbers(&s["q"])), [v("v"), v("a"), v("tau")])
+            let v = |k: &str| SVector::<f64, NV>::from_column_slice(&numbers(&s[k]));
+            (SVector::<f64, NQ>::from_column_slice(&numbers(&s["q"])), [v("v"), v("a"), v("tau")])
         })
         .collect()
 }
 
-fn floating_table<R>(name: &str, robot: &R)
+fn floating_table<R, const NQ: usize, const NV: usize, const K: usize>(name: &str, robot: &R)
 where
-    R: lagrange::multibody::PointContacts<19, 18, 12, Scalar = f64>,
+    R: lagrange::multibody::PointContacts<NQ, NV, K, Scalar = f64>,
 {
     use lagrange::multibody::ContactSet;
-    let states = floating_states(name);
+    let states = floating_states::<NQ, NV>(name);
     let k = states.len();
     repeats(name, "forward dynamics", k, || {
         for (q, [v, _, tau]) in &states {
@@ -88,7 +97,9 @@ where
     });
     repeats(name, "contact dynamics", k, || {
         for (q, [v, _, tau]) in &states {
-            black_box(robot.contact_dynamics(black_box(q), black_box(v), black_box(tau), ContactSet::all(4)).unwrap());
+            black_box(
+                robot.contact_dynamics(black_box(q), black_box(v), black_box(tau), ContactSet::all(K / 3)).unwrap(),
+            );
         }
     });
 }
@@ -182,6 +193,7 @@ fn bench(c: &mut Criterion) {
     table::<7, _>("panda", &Panda::new());
     floating_table("solo12", &Solo12::new());
     floating_table("anymal", &Anymal::new());
+    floating_table("g1", &G1::new());
     bench_robot::<6, _>(c, "ur5", &Ur5::new());
     bench_robot::<7, _>(c, "panda", &Panda::new());
 }

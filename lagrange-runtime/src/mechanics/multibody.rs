@@ -92,3 +92,73 @@ pub trait Multibody<const NQ: usize, const NV: usize>: ConfigurationSpace<NQ, NV
         m * a + bias
     }
 }
+
+/// The linearisation of a multibody system's dynamics in the tangent space at (q, v, τ): with the configuration
+/// written q ⊞ δ in the chart of q (δ ∈ ℝ^NV, see `LieGroupRk4`), the state (δ, v) moves by
+/// d/dt δ = ρ(δ, v) and d/dt v = v̇(q ⊞ δ, v, τ), and these are the blocks of its Jacobian at δ = 0. About a rest
+/// point (v = 0) ∂ρ/∂δ = 0 and ∂ρ/∂v = I, so the linearisation is the familiar [[0, I], [∂v̇/∂δ, ∂v̇/∂v]].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TangentJacobians<const NV: usize> {
+    /// ∂ρ/∂δ.
+    pub rate_position: SMatrix<f64, NV, NV>,
+    /// ∂ρ/∂v.
+    pub rate_velocity: SMatrix<f64, NV, NV>,
+    /// ∂v̇/∂δ.
+    pub acceleration_position: SMatrix<f64, NV, NV>,
+    /// ∂v̇/∂v.
+    pub acceleration_velocity: SMatrix<f64, NV, NV>,
+    /// ∂v̇/∂τ = M⁻¹.
+    pub acceleration_force: SMatrix<f64, NV, NV>,
+}
+
+/// The [`TangentJacobians`] of `system` at (q, v, τ) by central differences of the generated forward dynamics, the
+/// step of each component 1e-6 times its scale (at least 1): accurate to about 1e-9 relative.
+///
+/// # Errors
+/// The forward dynamics' error at a perturbed point.
+pub fn tangent_jacobians<S, const NQ: usize, const NV: usize>(
+    system: &S,
+    q: &SVector<f64, NQ>,
+    v: &SVector<f64, NV>,
+    tau: &SVector<f64, NV>,
+) -> Result<TangentJacobians<NV>, DynamicsError>
+where
+    S: Multibody<NQ, NV, Scalar = f64>,
+{
+    use super::configuration::{chart, chart_rate};
+    let spaces = S::JOINT_SPACES;
+    type Pair<const NV: usize> = (SVector<f64, NV>, SVector<f64, NV>);
+    let evaluate =
+        |delta: &SVector<f64, NV>, v: &SVector<f64, NV>, tau: &SVector<f64, NV>| -> Result<Pair<NV>, DynamicsError> {
+            let at: SVector<f64, NQ> = chart(spaces, q, delta);
+            Ok((chart_rate(spaces, &at, delta, v), system.forward_dynamics(&at, v, tau)?))
+        };
+    let zero = SVector::<f64, NV>::zeros();
+    let mut out: TangentJacobians<NV> = TangentJacobians {
+        rate_position: SMatrix::zeros(),
+        rate_velocity: SMatrix::zeros(),
+        acceleration_position: SMatrix::zeros(),
+        acceleration_velocity: SMatrix::zeros(),
+        acceleration_force: SMatrix::zeros(),
+    };
+    for k in 0..NV {
+        let unit = |scale: f64| SVector::<f64, NV>::from_fn(|i, _| if i == k { 1e-6 * scale.max(1.0) } else { 0.0 });
+        let h = unit(1.0);
+        let (plus, minus) = (evaluate(&h, v, tau)?, evaluate(&-h, v, tau)?);
+        let column: SVector<f64, NV> = (plus.0 - minus.0) / (2.0 * h[k]);
+        out.rate_position.set_column(k, &column);
+        let column: SVector<f64, NV> = (plus.1 - minus.1) / (2.0 * h[k]);
+        out.acceleration_position.set_column(k, &column);
+        let h = unit(v[k].abs());
+        let (plus, minus) = (evaluate(&zero, &(v + h), tau)?, evaluate(&zero, &(v - h), tau)?);
+        let column: SVector<f64, NV> = (plus.0 - minus.0) / (2.0 * h[k]);
+        out.rate_velocity.set_column(k, &column);
+        let column: SVector<f64, NV> = (plus.1 - minus.1) / (2.0 * h[k]);
+        out.acceleration_velocity.set_column(k, &column);
+        let h = unit(tau[k].abs());
+        let (plus, minus) = (evaluate(&zero, v, &(tau + h))?, evaluate(&zero, v, &(tau - h))?);
+        let column: SVector<f64, NV> = (plus.1 - minus.1) / (2.0 * h[k]);
+        out.acceleration_force.set_column(k, &column);
+    }
+    Ok(out)
+}
