@@ -8,9 +8,11 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use lagrange::controller::ZeroInput;
+use lagrange::integrate::{FiniteDifferences, Rattle, Stats};
+use lagrange::integrate::{GeneralizedLeapfrog, Linearized, Tolerances, Trajectory};
 use lagrange::nalgebra::{SVector, Vector2};
 use lagrange::prelude::*;
-use lagrange::{FiniteDifferences, Rattle, Stats};
 
 #[path = "../tests/common/systems.rs"]
 mod systems;
@@ -127,7 +129,7 @@ fn work_precision() {
     let system = DoublePendulum::new();
     let x0 = DoublePendulum::state(Vector2::new(1.0, 0.5), Vector2::zeros());
     let span = (0.0, 10.0);
-    let tight = DormandPrince { max_steps: 10_000_000, ..DormandPrince::with_tolerances(1e-13, 1e-13) };
+    let tight = DormandPrince::from(Tolerances::new(1e-13, 1e-13).with_max_steps(10_000_000));
     let exact = *tight.integrate_free(&system, span, x0).unwrap().final_state().unwrap();
     header(
         "Double pendulum from (1.0, 0.5) at rest over 10 s, largest state error at t = 10 against Dormand-Prince at 1e-13",

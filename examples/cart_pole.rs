@@ -1,6 +1,7 @@
 //! The unforced cart-pole: M(q), C and g at a state, the pole falling from a small offset (timed against a
 //! quadrature of the energy integral), and the conservation of T + V.
 
+use lagrange::controller::ZeroInput;
 use lagrange::prelude::*;
 use nalgebra::{Vector2, Vector4};
 

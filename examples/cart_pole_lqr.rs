@@ -2,6 +2,8 @@
 //! eigenvalues, a discrete Riccati iteration for the gain, and the nonlinear cart-pole brought back upright from a
 //! 0.3 rad offset by the sampled feedback u = −K x.
 
+use lagrange::controller::ConstantInput;
+use lagrange::linearize::Linearize;
 use lagrange::linearize::{discrete_lqr, discretize, eigenvalues};
 use lagrange::prelude::*;
 use nalgebra::{Matrix1, SMatrix, Vector1, Vector2, Vector4};

@@ -2,6 +2,8 @@
 //! the rod tension, which matches the textbook m(l θ̇² + g cos θ); the motion matches the angle formulation; and
 //! Baumgarte stabilisation keeps the constraint drift of a coarse fixed-step integration bounded over 100 s.
 
+use lagrange::constrained::Constrained;
+use lagrange::controller::ZeroInput;
 use lagrange::prelude::*;
 use nalgebra::{SVector, Vector1, Vector2};
 

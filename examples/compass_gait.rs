@@ -11,6 +11,7 @@ mod compass_gait;
 
 use compass_gait::{CompassGait, GAMMA, HeelStrike, PUBLISHED, free_walker, on_guard, one_step, periodic_gait};
 use compass_gait::{return_jacobian, tight};
+use lagrange::controller::ZeroInput;
 use lagrange::nalgebra::Vector3;
 use lagrange::prelude::*;
 

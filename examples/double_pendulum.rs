@@ -3,6 +3,7 @@
 //!
 //! Run with `cargo run --release --example double_pendulum`.
 
+use lagrange::integrate::Trajectory;
 use lagrange::prelude::*;
 use nalgebra::{SVector, Vector2, Vector4};
 

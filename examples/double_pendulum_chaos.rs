@@ -5,6 +5,7 @@
 //! Run with `cargo run --release --features plot --example double_pendulum_chaos` for the pictures; the CSV files
 //! and the numbers come without the feature too. Everything is written to `target/pictures/`.
 
+use lagrange::controller::ZeroInput;
 use lagrange::phase::{TimeSeries, TrajectoryOptions, divergence};
 use lagrange::prelude::*;
 use nalgebra::{SVector, Vector2, Vector4};

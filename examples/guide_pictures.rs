@@ -5,6 +5,8 @@
 //!
 //! Run with `cargo run --release --features plot --example guide_pictures`.
 
+use lagrange::controller::{ConstantInput, ZeroInput};
+use lagrange::linearize::Linearize;
 use lagrange::linearize::{discrete_lqr, discretize};
 use lagrange::prelude::*;
 use nalgebra::{Matrix1, SMatrix, Vector1, Vector2, Vector4};

@@ -7,8 +7,11 @@
 //! ratios and initial positions. With `--features plot` it also draws the region from which capture happens within
 //! the time limit into `target/pictures/homicidal_chauffeur.{png,svg}`.
 
+use lagrange::integrate::EventIntegrator;
 use std::f64::consts::FRAC_PI_2;
 
+use lagrange::game::strategy;
+use lagrange::integrate::{Event, Tolerances};
 use lagrange::nalgebra::{Vector1, Vector2};
 use lagrange::prelude::*;
 
@@ -121,6 +124,9 @@ mod pictures {
 
     use super::{CAPTURE_RADIUS, HomicidalChauffeur, TIME_LIMIT, chase, evasion, pursuit, swerve_distance};
     use lagrange::game::CaptureRegion;
+    use lagrange::game::strategy;
+    use lagrange::integrate::EventIntegrator;
+    use lagrange::integrate::{Event, Tolerances};
     use lagrange::nalgebra::Vector2;
     use lagrange::phase::Polyline;
     use lagrange::plot::{Chart, LegendPosition, LineStyle, Marker, MarkerStyle, Rgb, palette, save_panels};
@@ -158,7 +164,7 @@ mod pictures {
             Event::new(|_t, x: &Vector2<f64>| x.norm() - CAPTURE_RADIUS).falling().terminal(),
             Event::new(move |_t, x: &Vector2<f64>| x.norm() - swerve).falling(),
         ];
-        let dp = DormandPrince { max_step: Some(0.05), ..DormandPrince::with_tolerances(1e-9, 1e-9) };
+        let dp = DormandPrince::from(Tolerances::new(1e-9, 1e-9).with_max_step(0.05));
         let law = game.play(strategy(pursuit), evasion(swerve));
         let solution = dp.integrate_with_events(&game, (0.0, 20.0), start, law, &events)?;
         let points = solution.trajectory.states.iter().map(|s| [s[0], s[1]]).collect();

@@ -10,6 +10,8 @@
 mod hopper;
 
 use hopper::{COMPRESSION, FLIGHT, machine, tight};
+use lagrange::controller::ZeroInput;
+use lagrange::integrate::Tolerances;
 use lagrange::nalgebra::SVector;
 use lagrange::prelude::*;
 
@@ -17,7 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let hopper = machine(0.0);
     let x0 = SVector::<f64, 6>::from([0.0, 1.2, 0.0, 0.0, 0.0, hopper.rest]);
     // Steps of at most 5 ms, so that the arcs are drawn smoothly (a parabola is integrated exactly in one step).
-    let method = DormandPrince { max_step: Some(0.005), ..tight() };
+    let method = DormandPrince { tolerances: Tolerances { max_step: Some(0.005), ..tight().tolerances }, ..tight() };
     let solution = hopper.automaton().integrate(&method, (0.0, 6.0), FLIGHT, x0, ZeroInput)?;
     let names = ["flight", "compression", "decompression"];
     let sequence: Vec<&str> = solution.mode_sequence().iter().take(7).map(|&m| names[m]).collect();

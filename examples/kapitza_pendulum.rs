@@ -2,6 +2,7 @@
 //! Released near upright, it stays up exactly when a²ω² > 2gl, and then oscillates slowly about upright at the
 //! frequency Ω = √(a²ω²/(2l²) − g/l) of the averaged effective potential.
 
+use lagrange::controller::ZeroInput;
 use lagrange::prelude::*;
 use nalgebra::Vector1;
 

@@ -9,6 +9,7 @@
 //! Run with `cargo run --release --example kinematic_car_parking`; with `--features plot` it also draws the path of
 //! the rear axle while parking into `target/pictures/car_parking.{png,svg}`.
 
+use lagrange::kinematic::LieBrackets;
 use lagrange::kinematic::integrate_piecewise;
 use lagrange::nalgebra::{Vector2, Vector4};
 use lagrange::prelude::*;
@@ -130,7 +131,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 mod pictures {
     //! The figure, drawn only with the `plot` feature.
 
-    use lagrange::Trajectory;
+    use lagrange::integrate::Trajectory;
     use lagrange::plot::{Chart, LineStyle, Marker, MarkerStyle, Rgb};
 
     /// The rear axle's path while parking, with the start and the end.

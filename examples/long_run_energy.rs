@@ -7,6 +7,7 @@
 
 use std::time::Instant;
 
+use lagrange::integrate::{GeneralizedLeapfrog, IntegrationFailure, Tolerances, Trajectory};
 use lagrange::phase::TimeSeries;
 use lagrange::prelude::*;
 use nalgebra::{SVector, Vector2};
@@ -89,7 +90,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     report("RK4", run, time);
     let (run, time) = timed(&mut || Euler::new(STEP).integrate_free(&system, span, x0));
     report("explicit Euler", run, time);
-    let dp = DormandPrince { max_steps: 10 * STEPS, ..DormandPrince::with_tolerances(1e-6, 1e-9) };
+    let dp = DormandPrince::from(Tolerances::new(1e-6, 1e-9).with_max_steps(10 * STEPS));
     let (run, time) = timed(&mut || dp.integrate_free(&system, span, x0));
     report("Dormand-Prince, rtol 1e-6 (adaptive)", run, time);
 

@@ -43,7 +43,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let solver = Solver { options: Options::box_fddp().with_max_iterations(10) };
     let mut mpc = Mpc::new(problem, solver);
     let plant = CartPole::new();
-    let rk4 = lagrange::Rk4::new(dt / 10.0);
+    let rk4 = lagrange::integrate::Rk4::new(dt / 10.0);
     let record = mpc.closed_loop(&plant, &rk4, x0, dt, 200, |sample, x| {
         if sample == push_at {
             x[3] += push;

@@ -5,6 +5,8 @@
 //! `cargo run --release --example panda`; with `--features plot` it also draws the joint trajectories into
 //! `target/pictures/panda_tracking.png`.
 
+use lagrange::controller::{ConstantInput, feedback};
+use lagrange::integrate::Tolerances;
 use lagrange::nalgebra::SVector;
 use lagrange::prelude::*;
 
@@ -65,7 +67,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let start = Panda::state(q0 + V7::repeat(0.1), desired(0.0).1);
     let duration = 5.0;
     // Steps of at most 1 ms, so that the trapezoid rule of the energy balance below is accurate to about 1e-5 J.
-    let integrator = DormandPrince { max_step: Some(1e-3), ..DormandPrince::with_tolerances(1e-10, 1e-10) };
+    let integrator = DormandPrince::from(Tolerances::new(1e-10, 1e-10).with_max_step(1e-3));
     let tracked = integrator.integrate(&panda, (0.0, duration), start, feedback(control))?;
     let error = |t: f64, x: &SVector<f64, 14>| (Panda::split_state(x).0 - desired(t).0).amax();
     let late = tracked.iter().filter(|(t, _)| *t > 1.0).map(|(t, x)| error(t, x)).fold(0.0, f64::max);

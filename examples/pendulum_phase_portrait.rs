@@ -7,6 +7,7 @@
 
 use std::f64::consts::PI;
 
+use lagrange::controller::{ConstantInput, ZeroInput};
 use lagrange::phase::{
     EquilibriumKind, LevelSet, PhaseGrid, PhasePortrait, TrajectoryOptions, level_sets, level_through, phase_energy,
 };

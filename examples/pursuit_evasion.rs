@@ -6,10 +6,14 @@
 //!
 //! Run with `cargo run --release --example pursuit_evasion`.
 
+use lagrange::integrate::EventIntegrator;
+use lagrange::kinematic::ControlSystem;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use lagrange::game::Strategy;
+use lagrange::game::strategy;
 use lagrange::integrate::EventSolution;
+use lagrange::integrate::{Event, IntegrationFailure};
 use lagrange::nalgebra::{Vector1, Vector2, Vector4};
 use lagrange::prelude::*;
 

@@ -11,6 +11,9 @@
 //!
 //! Run with `cargo run --release --example quadrotor`.
 
+use lagrange::constrained::Constrained;
+use lagrange::controller::ConstantInput;
+use lagrange::linearize::Linearize;
 use lagrange::linearize::{discrete_lqr, discretize, eigenvalues};
 use lagrange::prelude::*;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3, Vector4};

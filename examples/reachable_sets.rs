@@ -8,6 +8,7 @@
 //! Run with `cargo run --release --example reachable_sets`; with `--features plot` it also draws both sets side by
 //! side into `target/pictures/reachable_sets.{png,svg}`.
 
+use lagrange::kinematic::LieBrackets;
 use std::f64::consts::TAU;
 
 use lagrange::kinematic::integrate_piecewise;

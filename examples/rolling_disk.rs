@@ -2,6 +2,8 @@
 //! ẏ = r φ̇ sin θ. Unforced it rolls on a circle of radius r φ̇/θ̇ with its energy conserved, since the constraint
 //! forces do no work; under a drive torque it accelerates at τ/(J + m r²).
 
+use lagrange::constrained::Constrained;
+use lagrange::controller::ZeroInput;
 use lagrange::prelude::*;
 use nalgebra::{Vector2, Vector4};
 

@@ -10,6 +10,7 @@
 //! so the task-space error obeys ë + K_d ė + K_p e = 0 and decays as (e₀ + (ė₀ + ω e₀) t) e^(−ω t) for
 //! K_p = ω², K_d = 2ω. Run with `cargo run --release --example spatial_arm`.
 
+use lagrange::controller::feedback;
 use lagrange::prelude::*;
 use nalgebra::{SVector, Vector3};
 

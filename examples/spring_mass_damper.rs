@@ -1,6 +1,7 @@
 //! The underdamped spring-mass-damper against its closed-form solution: the error of Euler, RK4 and Dormand-Prince,
 //! and the orders of Euler and RK4 measured by halving the step.
 
+use lagrange::integrate::Trajectory;
 use lagrange::prelude::*;
 use nalgebra::Vector1;
 

@@ -4,6 +4,7 @@
 //! Run with `cargo run --release --features plot --example spring_mass_phase_portrait` for the pictures (written
 //! to `target/pictures/`); without the feature it prints the numbers only.
 
+use lagrange::controller::ZeroInput;
 use lagrange::phase::{
     ExponentialFit, Orbit, PhaseGrid, PhasePortrait, TrajectoryOptions, level_sets, orbit, peak_decay_rate,
     phase_energy,

@@ -4,8 +4,11 @@
 //! Run with `cargo run --release --example unicycle`; with `--features plot` it also draws the trajectory over the
 //! unicycle's vector field into `target/pictures/unicycle_trajectory.{png,svg}`.
 
+use lagrange::kinematic::ControlSystem;
+use lagrange::kinematic::LieBrackets;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
+use lagrange::controller::ConstantInput;
 use lagrange::nalgebra::{Vector2, Vector3};
 use lagrange::prelude::*;
 
@@ -89,7 +92,8 @@ mod pictures {
     //! The figure, drawn only with the `plot` feature.
 
     use super::{INPUT, Unicycle};
-    use lagrange::Trajectory;
+    use lagrange::integrate::Trajectory;
+    use lagrange::kinematic::ControlSystem;
     use lagrange::nalgebra::{Vector2, Vector3};
     use lagrange::phase::{Arrow, PhaseGrid, VectorField};
     use lagrange::plot::{Chart, LineStyle, Marker, MarkerStyle, Rgb};

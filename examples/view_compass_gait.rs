@@ -10,6 +10,8 @@
 mod compass_gait;
 
 use compass_gait::{CompassGait, GAMMA, HeelStrike, PUBLISHED, free_walker, heel_strike_guard, tight};
+use lagrange::controller::ZeroInput;
+use lagrange::hybrid::{HybridSystem, Transition};
 use lagrange::nalgebra::{SVector, Vector4};
 use lagrange::prelude::*;
 use lagrange::view::{Dimension, Geometry, Pose, RenderOptions, Rgb, Samples, Scene, SceneBuilder, write_png, xy};

@@ -4,6 +4,7 @@
 //! `cargo run --features view --example view_double_pendulum [page.html]` writes the viewer page (by default
 //! `target/viewer/double_pendulum.html`), a still at t = 2.5 s and an animated PNG of the whole motion next to it.
 
+use lagrange::controller::ZeroInput;
 use lagrange::nalgebra::{Vector2, Vector4};
 use lagrange::prelude::*;
 use lagrange::view::{

@@ -5,6 +5,7 @@
 //! `cargo run --features view --example view_panda [page.html]` writes the viewer page (by default
 //! `target/viewer/panda.html`) and a still at t = 1.25 s next to it.
 
+use lagrange::controller::feedback;
 use lagrange::nalgebra::SVector;
 use lagrange::prelude::*;
 use lagrange::view::{Dimension, Pose, RenderOptions, RobotModel, Samples, Scene, SceneBuilder, write_png};

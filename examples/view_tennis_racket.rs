@@ -5,6 +5,7 @@
 //! `cargo run --features view --example view_tennis_racket [page.html]` writes the viewer page (by default
 //! `target/viewer/tennis_racket.html`) and a still at t = 6 s next to it.
 
+use lagrange::controller::ZeroInput;
 use lagrange::nalgebra::Vector3;
 use lagrange::prelude::*;
 use lagrange::view::{Dimension, Geometry, Pose, RenderOptions, Rgb, Samples, Scene, SceneBuilder, write_png};

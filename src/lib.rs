@@ -9,29 +9,20 @@ pub use lagrange_macro::{control_system, lagrangian, planar_chain, robot};
 pub mod guide;
 pub use lagrange_runtime::*;
 
-/// The macro, the traits and the integrators, for `use lagrange::prelude::*`.
+/// What a first program needs, for `use lagrange::prelude::*`: the macros, the core traits [`Lagrangian`] and
+/// [`FirstOrderSystem`], the common integrators with the traits that call them, and `nalgebra`.
 ///
-/// The `Strategy` trait of games is not in it, so that it does not clash with
-/// proptest's `Strategy` in a test that imports both preludes; `strategy` and closures need no import.
+/// Everything else is one `use` away at its one path, `lagrange::<topic>::<Item>` (for example
+/// `lagrange::hamilton::Hamiltonian` or `lagrange::linearize::Linearize`); the crate documentation of
+/// `lagrange_runtime` lists the topics under "Layout". The prelude is the only second path to an item.
 pub mod prelude {
-    pub use lagrange_macro::{control_system, lagrangian, robot};
+    pub use lagrange_macro::{control_system, lagrangian, planar_chain, robot};
+    pub use lagrange_runtime::integrate::{
+        AutoSwitch, CanonicalIntegrator, DormandPrince, Euler, Integrator, Radau5, Rattle, Rk4, StormerVerlet,
+        Variational,
+    };
     pub use lagrange_runtime::nalgebra;
-    // Inputs, time, constraints, linearisation and the Hamiltonian.
-    pub use lagrange_runtime::{
-        Actuated, Constrained, Hamiltonian, HamiltonianFlow, Linearize, SolveError, Stability, TimeVaryingLagrangian,
-    };
-    // Hybrid systems: modes, guards, resets and impacts.
-    pub use lagrange_runtime::{Contact, HybridSystem, Impact, ResetMap, Transition, ZenoDetection, contact};
-    // Long runs and stiff systems: the symplectic methods and their derivatives.
-    pub use lagrange_runtime::{
-        AutoSwitch, CanonicalIntegrator, GeneralizedLeapfrog, Linearized, Radau5, StormerVerlet, Variational,
-        VariationalDerivatives,
-    };
-    pub use lagrange_runtime::{
-        ConstantInput, ControlAffine, ControlSystem, Controller, DormandPrince, DynamicsError, Euler, Event,
-        EventIntegrator, FirstOrderSystem, Game, IntegrationError, IntegrationFailure, Integrator, Lagrangian,
-        LieBrackets, Real, Rk4, Trajectory, ZeroInput, feedback, strategy,
-    };
+    pub use lagrange_runtime::{FirstOrderSystem, Lagrangian};
 }
 
 /// Items generated code refers to by absolute path. Not public API: it may change in any release.

@@ -4,9 +4,14 @@
 #![deny(missing_docs, warnings)]
 #![forbid(unsafe_code)]
 
+use lagrange::controller::ConstantInput;
+use lagrange::controller::Controller;
+use lagrange::game::{Game, strategy};
 use lagrange::game::{Player, Strategy};
+use lagrange::kinematic::ControlSystem;
 use lagrange::nalgebra::{SVector, Vector1, Vector2, Vector3};
 use lagrange::prelude::*;
+use lagrange::scalar::Real;
 
 // A lowercase constant named like a player and a type named like a type parameter of `play`: neither may be
 // captured.

@@ -60,8 +60,8 @@ control_system! {
 
 #[test]
 fn generated_code_uses_the_runtime_only() {
+    use lagrange::kinematic::{ControlSystem, LieBrackets};
     use lagrange::nalgebra::{Vector2, Vector4};
-    use lagrange::prelude::*;
     let system = Confusing::new();
     let (state, input) = (Vector2::new(0.3, 1.2), Vector2::new(-0.5, 2.0));
     let f = system.dynamics(&state, &input);

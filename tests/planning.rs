@@ -8,6 +8,7 @@ mod plan_problems;
 
 use std::f64::consts::PI;
 
+use lagrange::controller::ConstantInput;
 use lagrange::nalgebra::{SVector, Vector1, Vector2, Vector3};
 use lagrange::plan::{
     Budget, ControlSpace, Est, Goal, Obstacle, Plan, PlanError, Planner, Problem, Propagation, Rrt, Sst, StateSpace,

@@ -58,7 +58,7 @@ fn equations_name_every_quantity() {
     assert_eq!(hoop.get("h").map(|e| e.symbol), Some("h"));
     assert!(hoop.get("R").is_none());
     // `equations()` is a `const fn`.
-    const SPRING: lagrange::Equations = Spring::equations();
+    const SPRING: lagrange::equations::Equations = Spring::equations();
     assert_eq!(SPRING.system(), "Spring");
 }
 

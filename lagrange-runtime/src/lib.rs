@@ -3,8 +3,10 @@
 //! The macros of the `lagrange` crate emit plain Rust that implements the traits of this crate ([`Lagrangian`] and
 //! [`FirstOrderSystem`] among them); the runtime integrates any [`FirstOrderSystem`] with explicit Euler,
 //! classical RK4, adaptive Dormand-Prince 5(4), the stiff Radau IIA of order 5 or an automatic switch between the
-//! last two, and a mechanical system in its canonical state with the symplectic [`Variational`],
-//! [`GeneralizedLeapfrog`] and [`StormerVerlet`] (with holonomic constraints, [`Rattle`]), and a hybrid system through its guards, resets and impacts
+//! last two, and a mechanical system in its canonical state with the symplectic
+//! [`Variational`](integrate::Variational), [`GeneralizedLeapfrog`](integrate::GeneralizedLeapfrog) and
+//! [`StormerVerlet`](integrate::StormerVerlet) (with holonomic constraints, [`Rattle`](integrate::Rattle)), and a
+//! hybrid system through its guards, resets and impacts
 //! ([`hybrid`]); it analyses a system ([`phase`], [`linearize`]) and, with the
 //! `plot` feature, draws it as SVG or PNG files (the module `plot`). It never depends on the compiler.
 //!
@@ -16,9 +18,9 @@
 //! | room | what it holds | public modules |
 //! | --- | --- | --- |
 //! | `scalar.rs`, `error.rs`, `linalg.rs` | the scalar type, every error, fixed-size checks and Cholesky solves | [`scalar`], [`error`], [`linalg`] |
-//! | `controller.rs` | the inputs the integrators evaluate at every stage: [`Controller`], [`feedback`] | [`controller`] |
-//! | `mechanics/` | [`FirstOrderSystem`], the Lagrangian traits, inputs, constraints, Hamiltonian, linearisation and stability, the derived equations | [`system`], [`time_varying`], [`actuated`], [`constrained`], [`hamilton`], [`linearize`], [`equations`] |
-//! | `integrate/` | the explicit, stiff and symplectic integrators, events, trajectories and [`IntegrationFailure`] | [`integrate`] |
+//! | `controller.rs` | the inputs the integrators evaluate at every stage: [`Controller`](controller::Controller), [`feedback`](controller::feedback) | [`controller`] |
+//! | `mechanics/` | [`FirstOrderSystem`], the Lagrangian traits, inputs, constraints, Hamiltonian, linearisation and stability, the derived equations | the root ([`Lagrangian`], [`FirstOrderSystem`]), [`time_varying`], [`actuated`], [`constrained`], [`hamilton`], [`linearize`], [`equations`] |
+//! | `integrate/` | the explicit, stiff and symplectic integrators, their [`Tolerances`](integrate::Tolerances), events, trajectories and [`IntegrationFailure`](integrate::IntegrationFailure) | [`integrate`] |
 //! | `hybrid/` | hybrid automata: modes, guards, reset maps, impacts from the mass matrix, Zeno detection | [`hybrid`] |
 //! | `analysis/` | phase portraits, time series and divergence (`phase/`, one file a topic), discretisation and LQR (`lqr.rs`) | [`phase`], [`linearize`] |
 //! | `plot/` | pictures of the analysis (feature `plot`) | `plot` |
@@ -29,11 +31,20 @@
 //! | `plan/` | kinodynamic planning, RRT, EST and SST over any system with inputs (feature `plan`) | `plan` |
 //!
 //! Every file starts with a line saying what it holds, and each room's `mod.rs` states the invariants of its
-//! traits. The rooms `mechanics`, `control` and `analysis` are private: the public modules keep their paths of the
-//! flat layout, `lagrange_runtime::system`, `lagrange_runtime::kinematic`, `lagrange_runtime::phase` and so on, and
-//! [`linearize`] gathers the linearisation of `mechanics` with the control design of `analysis`. The hidden module
-//! `__private` re-exports every item generated code names, so that generated code need not know which room an item
-//! lives in, and moving a file breaks no user's build.
+//! traits.
+//!
+//! **One path per item.** Every public item has exactly one public path, `lagrange_runtime::<topic>::<Item>`, where
+//! the topic is one of the public modules in the last column (`integrate::Radau5`, `hamilton::Hamiltonian`,
+//! `linearize::Equilibrium`, `error::DynamicsError`). A topic's own files are private and the topic re-exports
+//! their items flat: there is no `integrate::radau::Radau5` beside `integrate::Radau5`. The root re-exports no
+//! topic's item except the core of every program, the items of `mechanics/system.rs` ([`Lagrangian`],
+//! [`FirstOrderSystem`] and [`OperationCount`], which live at the root alone), and the crate [`nalgebra`]. The
+//! facade's `lagrange::prelude` is the one second path, to what a first program needs: the macros, the core
+//! traits and the common integrators with the traits that call them. The rooms `mechanics`, `control` and
+//! `analysis` are private: the public modules `actuated`, `kinematic`, `phase` and so on are re-exported from
+//! them, and [`linearize`] gathers the linearisation of `mechanics` with the control design of `analysis`. The
+//! hidden module `__private` re-exports every item generated code names, so that generated code need not know
+//! which topic an item lives in, and moving a file breaks no user's build.
 
 mod analysis;
 mod control;
@@ -57,7 +68,7 @@ pub mod view;
 
 pub use analysis::phase;
 pub use control::{game, kinematic};
-pub use mechanics::{actuated, constrained, equations, hamilton, system, time_varying};
+pub use mechanics::{actuated, constrained, equations, hamilton, time_varying};
 
 pub mod linearize {
     //! Linearisation of the phase-space dynamics, equilibria and their stability, and the discrete LQR gain.
@@ -74,48 +85,34 @@ pub mod linearize {
     pub use crate::mechanics::stability::{Stability, ZERO_REAL_PART, classify, eigenvalues};
 }
 
-pub use actuated::Actuated;
-pub use constrained::{Constrained, ConstrainedAcceleration, saddle_point_solve};
-pub use controller::{ConstantInput, Controller, ZeroInput, feedback};
-pub use equations::{Equation, Equations};
-pub use error::{DynamicsError, IntegrationError, SolveError};
-pub use game::{Game, Player, Strategy, strategy};
-pub use hamilton::{Hamiltonian, HamiltonianFlow};
-pub use hybrid::{
-    Contact, HybridFailure, HybridSystem, HybridTrajectory, Impact, ResetMap, Transition, ZenoDetection, contact,
-};
-pub use integrate::{
-    AutoSwitch, CanonicalIntegrator, Crossing, Direction, DormandPrince, Euler, Event, EventIntegrator, EventSolution,
-    FiniteDifferences, GeneralizedLeapfrog, IntegrationFailure, Integrator, JacobianSource, Linearized, NewtonOptions,
-    Radau5, Rattle, Rk4, Stats, StormerVerlet, Trajectory, Variational, VariationalDerivatives,
-};
-pub use kinematic::{ControlAffine, ControlSystem, Controllability, LieBrackets, RankReport, integrate_piecewise};
-pub use linearize::{Equilibrium, Linearization, Linearize, Lqr, ResidualJacobians, Stability};
+pub use mechanics::system::{FirstOrderSystem, Lagrangian, OperationCount};
 /// The linear algebra crate of every signature here, re-exported so that users need not match its version.
 pub use nalgebra;
-pub use scalar::Real;
-pub use system::{FirstOrderSystem, Lagrangian, OperationCount};
-pub use time_varying::TimeVaryingLagrangian;
 
 /// Items generated code refers to by absolute path. Not public API: it may change in any release.
 #[doc(hidden)]
 pub mod __private {
-    pub use crate::integrate::CanonicalForceJacobians;
+    pub use crate::actuated::Actuated;
+    pub use crate::constrained::{Constrained, ConstrainedAcceleration, saddle_point_solve};
+    pub use crate::hamilton::Hamiltonian;
+    pub use crate::integrate::{CanonicalForceJacobians, VariationalDerivatives};
     pub use crate::linalg::{
         ForwardFailure, all_finite, check_finite, check_output, check_pivot, cholesky_solve, forward_error,
         non_finite_error, pivot_error, pivot_resolution,
     };
+    pub use crate::linearize::{Linearize, ResidualJacobians};
     pub use crate::scalar::{Real, constant, cos, sin, sin_cos, to_f64};
-    pub use crate::{
-        Actuated, Constrained, ConstrainedAcceleration, Hamiltonian, Linearize, ResidualJacobians,
-        TimeVaryingLagrangian, VariationalDerivatives, saddle_point_solve,
-    };
+    pub use crate::time_varying::TimeVaryingLagrangian;
     // What `control_system!` implements and calls: the kinematic traits, the game's players and strategies, and the
     // controller its `play` returns.
-    pub use crate::{ControlAffine, ControlSystem, Controller, Game, LieBrackets, Player, Strategy};
+    pub use crate::controller::Controller;
+    pub use crate::game::{Game, Player, Strategy};
+    pub use crate::kinematic::{ControlAffine, ControlSystem, LieBrackets};
     // What `lagrangian!` implements for a declaration with `contacts`.
+    pub use crate::equations::{Equation, Equations};
+    pub use crate::error::DynamicsError;
     pub use crate::hybrid::Contact;
-    pub use crate::{DynamicsError, Equation, Equations, FirstOrderSystem, Lagrangian, OperationCount};
+    pub use crate::{FirstOrderSystem, Lagrangian, OperationCount};
     pub use core::clone::Clone;
     pub use core::cmp::{Ordering, PartialOrd};
     pub use core::default::Default;

@@ -1,7 +1,8 @@
 //! The Newton-Euler planar chain integrated: energy conservation of the free chain and power balance under forcing.
 
+use lagrange_runtime::FirstOrderSystem;
+use lagrange_runtime::error::DynamicsError;
 use lagrange_runtime::integrate::{DormandPrince, Integrator, Rk4};
-use lagrange_runtime::{DynamicsError, FirstOrderSystem};
 use lagrange_test_support::PlanarChain;
 use nalgebra::{SVector, Vector3};
 

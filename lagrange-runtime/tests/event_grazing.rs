@@ -5,9 +5,12 @@
 //! h/n; a rate bound finds it whatever its length; a false bound, a gap below its tolerance, an undecidable
 //! function and an unusable event are errors with their data.
 
-use lagrange_runtime::integrate::events::{Event, EventIntegrator, EventSolution, MAX_CERTIFY_EVALUATIONS};
+use lagrange_runtime::FirstOrderSystem;
+use lagrange_runtime::controller::ZeroInput;
+use lagrange_runtime::error::{DynamicsError, IntegrationError};
+use lagrange_runtime::integrate::IntegrationFailure;
 use lagrange_runtime::integrate::{DormandPrince, Rk4};
-use lagrange_runtime::{DynamicsError, FirstOrderSystem, IntegrationError, IntegrationFailure, ZeroInput};
+use lagrange_runtime::integrate::{Event, EventIntegrator, EventSolution, MAX_CERTIFY_EVALUATIONS};
 use nalgebra::{SVector, Vector2};
 
 /// ẏ = v, v̇ = 10.

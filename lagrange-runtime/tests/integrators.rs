@@ -2,9 +2,12 @@
 
 use std::cell::Cell;
 
-use lagrange_runtime::integrate::step_control::PiControl;
+use lagrange_runtime::FirstOrderSystem;
+use lagrange_runtime::error::{DynamicsError, IntegrationError};
+use lagrange_runtime::integrate::IntegrationFailure;
+use lagrange_runtime::integrate::PiControl;
+use lagrange_runtime::integrate::Tolerances;
 use lagrange_runtime::integrate::{DormandPrince, Euler, Integrator, Rk4, Stats, Trajectory};
-use lagrange_runtime::{DynamicsError, FirstOrderSystem, IntegrationError, IntegrationFailure};
 use nalgebra::{SVector, Vector1, Vector2};
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -312,7 +315,7 @@ fn dopri5_error_follows_the_tolerance() {
 #[test]
 fn dopri5_counts_rejections_exactly() {
     // A first step of 1 s on an oscillator of period π is far too large, so the first attempts are rejected.
-    let method = DormandPrince { initial_step: Some(1.0), ..DormandPrince::with_tolerances(1e-8, 1e-8) };
+    let method = DormandPrince::from(Tolerances::new(1e-8, 1e-8).with_initial_step(1.0));
     let trajectory = solve(&method, &Oscillator).unwrap();
     assert!(trajectory.stats.rejected_steps >= 1, "{:?}", trajectory.stats);
     check_trajectory(
@@ -326,7 +329,7 @@ fn dopri5_counts_rejections_exactly() {
 
 #[test]
 fn dopri5_respects_max_step() {
-    let method = DormandPrince { max_step: Some(0.05), ..DormandPrince::default() };
+    let method = DormandPrince::from(Tolerances::new(1e-3, 1e-6).with_max_step(0.05));
     let trajectory = solve(&method, &Decay).unwrap();
     assert!(trajectory.times.windows(2).all(|w| w[1] - w[0] <= 0.05 + 1e-15));
     assert!(trajectory.len() > 40);
@@ -560,7 +563,7 @@ fn max_steps_exceeded_is_too_many_steps() {
     assert_eq!(failure.error, IntegrationError::TooManySteps { t: 0.0, steps: 0 });
     assert_eq!(failure.partial.len(), 1);
 
-    let method = DormandPrince { max_steps: 5, ..DormandPrince::with_tolerances(1e-10, 1e-10) };
+    let method = DormandPrince::from(Tolerances::new(1e-10, 1e-10).with_max_steps(5));
     let failure = method.integrate_free(&Oscillator, Oscillator.span(), Oscillator.x0()).unwrap_err();
     let IntegrationError::TooManySteps { t, steps: 5 } = failure.error else {
         panic!("unexpected error {}", failure.error);
@@ -592,18 +595,18 @@ fn invalid_arguments_are_errors_not_panics() {
     }
     let default = DormandPrince::<f64>::default();
     for method in [
-        DormandPrince { rtol: -1e-3, ..default },
-        DormandPrince { rtol: f64::NAN, ..default },
-        DormandPrince { rtol: f64::INFINITY, ..default },
-        DormandPrince { atol: 0.0, ..default },
-        DormandPrince { atol: -1e-6, ..default },
-        DormandPrince { atol: f64::NAN, ..default },
-        DormandPrince { initial_step: Some(0.0), ..default },
-        DormandPrince { initial_step: Some(f64::NAN), ..default },
-        DormandPrince { initial_step: Some(-1.0), ..default },
-        DormandPrince { initial_step: Some(f64::INFINITY), ..default },
-        DormandPrince { max_step: Some(0.0), ..default },
-        DormandPrince { max_step: Some(f64::NAN), ..default },
+        DormandPrince { tolerances: Tolerances { rtol: -1e-3, ..default.tolerances }, ..default },
+        DormandPrince { tolerances: Tolerances { rtol: f64::NAN, ..default.tolerances }, ..default },
+        DormandPrince { tolerances: Tolerances { rtol: f64::INFINITY, ..default.tolerances }, ..default },
+        DormandPrince { tolerances: Tolerances { atol: 0.0, ..default.tolerances }, ..default },
+        DormandPrince { tolerances: Tolerances { atol: -1e-6, ..default.tolerances }, ..default },
+        DormandPrince { tolerances: Tolerances { atol: f64::NAN, ..default.tolerances }, ..default },
+        DormandPrince { tolerances: Tolerances { initial_step: Some(0.0), ..default.tolerances }, ..default },
+        DormandPrince { tolerances: Tolerances { initial_step: Some(f64::NAN), ..default.tolerances }, ..default },
+        DormandPrince { tolerances: Tolerances { initial_step: Some(-1.0), ..default.tolerances }, ..default },
+        DormandPrince { tolerances: Tolerances { initial_step: Some(f64::INFINITY), ..default.tolerances }, ..default },
+        DormandPrince { tolerances: Tolerances { max_step: Some(0.0), ..default.tolerances }, ..default },
+        DormandPrince { tolerances: Tolerances { max_step: Some(f64::NAN), ..default.tolerances }, ..default },
         DormandPrince { step_control: PiControl { safety: 2.0, ..PiControl::default() }, ..default },
     ] {
         check("dopri5 options", method.integrate_free(&Decay, (0.0, 1.0), x0));

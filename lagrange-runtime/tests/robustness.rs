@@ -7,13 +7,14 @@
 
 use std::cell::Cell;
 
-use lagrange_runtime::integrate::step_control::{PiControl, StepDecision, StepSizeController};
+use lagrange_runtime::FirstOrderSystem;
+use lagrange_runtime::controller::{ConstantInput, Controller, ZeroInput, feedback};
+use lagrange_runtime::error::{DynamicsError, IntegrationError};
+use lagrange_runtime::integrate::IntegrationFailure;
+use lagrange_runtime::integrate::Tolerances;
 use lagrange_runtime::integrate::{DormandPrince, Euler, Integrator, Rk4, Stats, Trajectory};
+use lagrange_runtime::integrate::{PiControl, StepDecision, StepSizeController};
 use lagrange_runtime::linalg::{check_finite, check_output, cholesky_solve};
-use lagrange_runtime::{
-    ConstantInput, Controller, DynamicsError, FirstOrderSystem, IntegrationError, IntegrationFailure, ZeroInput,
-    feedback,
-};
 use nalgebra::{Matrix2, Matrix3, SVector, Vector1, Vector2, Vector3};
 use proptest::prelude::*;
 use proptest::test_runner::{RngSeed, TestCaseError};
@@ -362,11 +363,7 @@ fn dormand_prince() -> impl Strategy<Value = DormandPrince<f64>> {
     let option = || prop::option::weighted(0.3, step());
     (tolerance(), tolerance(), option(), option(), 0..40usize, pi_control()).prop_map(
         |(rtol, atol, initial_step, max_step, max_steps, step_control)| DormandPrince {
-            rtol,
-            atol,
-            initial_step,
-            max_step,
-            max_steps,
+            tolerances: Tolerances { rtol, atol, initial_step, max_step, max_steps },
             step_control,
         },
     )
@@ -402,7 +399,8 @@ fn sample_times((t0, t1): (f64, f64), fractions: &[f64], reverse: bool) -> Vec<f
 /// [`IntegrationError::ToleranceBelowPrecision`] defines it: atol + rtol·s ≥ ε·s for s = ‖x₀‖∞.
 fn resolvable<const NX: usize>(dp: &DormandPrince<f64>, x0: &SVector<f64, NX>) -> bool {
     let scale = x0.amax();
-    (dp.atol + dp.rtol * scale).partial_cmp(&(f64::EPSILON * scale)) != Some(std::cmp::Ordering::Less)
+    (dp.tolerances.atol + dp.tolerances.rtol * scale).partial_cmp(&(f64::EPSILON * scale))
+        != Some(std::cmp::Ordering::Less)
 }
 
 /// What an integration was asked to do, to judge its outcome by.
@@ -433,12 +431,12 @@ fn dormand_prince_valid((t0, t1): (f64, f64), dp: &DormandPrince<f64>) -> bool {
     let c = &dp.step_control;
     t0.is_finite()
         && t1.is_finite()
-        && dp.rtol >= 0.0
-        && dp.rtol.is_finite()
-        && dp.atol > 0.0
-        && dp.atol.is_finite()
-        && dp.initial_step.is_none_or(|h| h > 0.0 && h.is_finite())
-        && dp.max_step.is_none_or(|h| h > 0.0)
+        && dp.tolerances.rtol >= 0.0
+        && dp.tolerances.rtol.is_finite()
+        && dp.tolerances.atol > 0.0
+        && dp.tolerances.atol.is_finite()
+        && dp.tolerances.initial_step.is_none_or(|h| h > 0.0 && h.is_finite())
+        && dp.tolerances.max_step.is_none_or(|h| h > 0.0)
         && c.safety > 0.0
         && c.safety <= 1.0
         && c.min_factor > 0.0
@@ -592,7 +590,7 @@ where
         }
         Method::DormandPrince(dp) => {
             (request.valid, request.max_steps, request.per_step, request.extra) =
-                (dormand_prince_valid(span, dp), dp.max_steps, 6, 2);
+                (dormand_prince_valid(span, dp), dp.tolerances.max_steps, 6, 2);
             request.resolvable = resolvable(dp, &x0);
             dp.integrate(system, span, x0, controller)
         }
@@ -600,7 +598,7 @@ where
             samples = sample_times(span, fractions, *reverse);
             request.valid = dormand_prince_valid(span, dp) && samples_valid(span, &samples);
             (request.max_steps, request.per_step, request.extra, request.samples) =
-                (dp.max_steps, 6, 2, Some(&samples[..]));
+                (dp.tolerances.max_steps, 6, 2, Some(&samples[..]));
             request.resolvable = resolvable(dp, &x0);
             dp.integrate_dense(system, span, x0, controller, &samples)
         }
@@ -643,7 +641,7 @@ proptest! {
         atol in (-12.0..-6.0f64).prop_map(|e| 10f64.powf(e)),
     ) {
         let system = blow_up();
-        let method = DormandPrince { max_steps: 10_000, ..DormandPrince::with_tolerances(rtol, atol) };
+        let method = DormandPrince::from(Tolerances::new(rtol, atol).with_max_steps(10_000));
         let failure = method
             .integrate(&system, (0.0, 4.0), Vector2::new(x0, 0.0), ZeroInput)
             .err()

@@ -2,8 +2,9 @@
 //! Prothero-Robinson equation, whose solution is a smooth function however stiff it is, and a linear system with
 //! eigenvalues −1 and −10⁴, solved exactly by its eigenvectors.
 
+use lagrange_runtime::FirstOrderSystem;
+use lagrange_runtime::error::DynamicsError;
 use lagrange_runtime::integrate::{AutoSwitch, DormandPrince, Integrator, Radau5};
-use lagrange_runtime::{DynamicsError, FirstOrderSystem};
 use nalgebra::{SVector, Vector1, Vector2};
 
 /// ẋ = λ(x − sin t) + cos t with x(0) = 0: x = sin t for every λ; stiff for λ ≪ −1.
@@ -124,7 +125,7 @@ fn the_automatic_switch_goes_stiff_and_back() {
     let span = (0.0, 10.0);
     let auto = AutoSwitch::with_tolerances(1e-8, 1e-10).integrate_free(&Pulse, span, Vector1::zeros()).unwrap();
     let dp = DormandPrince::with_tolerances(1e-8, 1e-10).integrate_free(&Pulse, span, Vector1::zeros()).unwrap();
-    let error = |run: &lagrange_runtime::Trajectory<f64, 1>| {
+    let error = |run: &lagrange_runtime::integrate::Trajectory<f64, 1>| {
         run.iter().map(|(t, x)| (x[0] - t.sin()).abs()).fold(0.0, f64::max)
     };
     let (stats, dp_stats) = (auto.stats, dp.stats);

@@ -6,6 +6,7 @@ use std::collections::HashSet;
 use std::sync::Mutex;
 
 use lagrange::batch::{Batch, BatchError, Ensemble, Member, MemberError, OutputGrid, Progress, Rollout};
+use lagrange::error::{DynamicsError, IntegrationError};
 use lagrange::prelude::*;
 use nalgebra::{Matrix2, SVector, Vector1, Vector2, Vector4};
 

@@ -10,10 +10,14 @@
 //! is unchanged, and it makes M positive definite.
 
 use crate::common;
+use lagrange::constrained::Constrained;
+use lagrange::linearize::Linearize;
 
 use crate::rigid_body_models as rigid_bodies;
 
 use common::{Rng, assert_close};
+use lagrange::controller::ConstantInput;
+use lagrange::error::DynamicsError;
 use lagrange::linearize::{discrete_lqr, discretize, eigenvalues};
 use lagrange::prelude::*;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3, Vector4};

@@ -9,6 +9,7 @@ use crate::common;
 use crate::rigid_body_models as rigid_bodies;
 
 use common::{Rng, assert_close};
+use lagrange::controller::feedback;
 use lagrange::prelude::*;
 use nalgebra::{Matrix3, SVector, Vector3};
 use rigid_bodies::{ArmModel, SpatialArm};

@@ -3,9 +3,12 @@
 //! standing pedestrian inside the turning circle never reached, the same chases simulated in the world frame
 //! (car position and heading, pedestrian position), and the mirror symmetry of the strategies.
 
+use lagrange::integrate::EventIntegrator;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-use lagrange::integrate::events::EventSolution;
+use lagrange::error::DynamicsError;
+use lagrange::integrate::Event;
+use lagrange::integrate::EventSolution;
 use lagrange::nalgebra::{SVector, Vector1, Vector2};
 use lagrange::prelude::*;
 

@@ -3,10 +3,13 @@
 //! it), of an evader running perpendicular to the line of sight (distance falling at vP) and of one fleeing
 //! directly away (at vP − vE; with vP ≤ vE never caught, the distance never decreasing).
 
+use lagrange::integrate::EventIntegrator;
 use std::f64::consts::FRAC_PI_2;
 
 use lagrange::game::Strategy;
-use lagrange::integrate::events::EventSolution;
+use lagrange::game::strategy;
+use lagrange::integrate::Event;
+use lagrange::integrate::EventSolution;
 use lagrange::nalgebra::{Vector1, Vector4};
 use lagrange::prelude::*;
 

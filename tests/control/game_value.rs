@@ -6,10 +6,14 @@
 //! deviating player.
 
 use crate::common;
+use lagrange::integrate::EventIntegrator;
+use lagrange::kinematic::ControlSystem;
 
 use std::f64::consts::{PI, TAU};
 
 use common::Rng;
+use lagrange::game::Game;
+use lagrange::integrate::Event;
 use lagrange::nalgebra::{Vector1, Vector2};
 use lagrange::prelude::*;
 

@@ -9,6 +9,7 @@ use crate::common;
 
 use common::Rng;
 use lagrange::kinematic::Controllability;
+use lagrange::kinematic::{ControlAffine, ControlSystem, LieBrackets};
 use lagrange::nalgebra::{SMatrix, SVector, Vector2, Vector3, Vector4};
 use lagrange::prelude::*;
 

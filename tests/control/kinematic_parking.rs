@@ -5,6 +5,7 @@
 //! [g₁, [g₁, g₂]], reached by the commutator of g₁ with the four-move maneuver: nine moves, displacement ε³.
 
 use crate::common;
+use lagrange::kinematic::LieBrackets;
 
 use std::f64::consts::PI;
 

@@ -3,10 +3,14 @@
 //! finite differences of computed trajectories).
 
 use crate::common;
+use lagrange::kinematic::ControlSystem;
+use lagrange::kinematic::LieBrackets;
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use common::Rng;
+use lagrange::controller::ConstantInput;
+use lagrange::kinematic::ControlAffine;
 use lagrange::kinematic::{Controllability, integrate_piecewise};
 use lagrange::nalgebra::{Vector2, Vector3};
 use lagrange::prelude::*;

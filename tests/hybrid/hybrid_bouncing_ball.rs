@@ -6,7 +6,11 @@
 //! Between bounces the motion is a parabola, which Dormand-Prince integrates exactly up to rounding (its order is
 //! above 2), so the bounce times are located on the dense output to a few ulps.
 
+use lagrange::controller::ZeroInput;
+use lagrange::error::IntegrationError;
+use lagrange::hybrid::{Contact, HybridSystem, Impact, Transition, contact};
 use lagrange::hybrid::{HybridFailure, Identity};
+use lagrange::integrate::Event;
 use lagrange::nalgebra::{Matrix1, Vector1, Vector2};
 use lagrange::prelude::*;
 

@@ -11,11 +11,15 @@
 //!
 
 use crate::compass_gait;
+use lagrange::hybrid::Contact;
+use lagrange::hybrid::ResetMap;
 
 use compass_gait::{
     CompassGait, FreeImpact, GAMMA, HeelStrike, PUBLISHED, free_walker, heel_strike_guard, on_guard, one_step,
     periodic_gait, return_jacobian, return_map, tight,
 };
+use lagrange::controller::ZeroInput;
+use lagrange::hybrid::{HybridSystem, Transition};
 use lagrange::nalgebra::{Matrix2, Vector2, Vector3, Vector4};
 use lagrange::prelude::*;
 

@@ -1,6 +1,9 @@
 //! Errors of hybrid integrations that used to panic or say too little: the guard of a contact row the contact
 //! does not have, a transition to a mode that does not exist, and failures whose message drops their cause.
 
+use lagrange::controller::ZeroInput;
+use lagrange::error::IntegrationError;
+use lagrange::hybrid::{Contact, HybridSystem, Impact, Transition, contact};
 use lagrange::nalgebra::{Matrix1, Vector1, Vector2};
 use lagrange::prelude::*;
 

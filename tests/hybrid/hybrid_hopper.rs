@@ -14,6 +14,7 @@
 use crate::hopper;
 
 use hopper::{COMPRESSION, FLIGHT, Machine, leg_length, machine, tight};
+use lagrange::controller::ZeroInput;
 use lagrange::nalgebra::SVector;
 use lagrange::prelude::*;
 

@@ -7,7 +7,10 @@ use crate::common;
 
 use common::Rng;
 use common::systems::DoublePendulum;
+use lagrange::controller::ZeroInput;
+use lagrange::error::DynamicsError;
 use lagrange::hybrid::impact_velocity;
+use lagrange::hybrid::{Contact, HybridSystem, Impact, Transition, contact};
 use lagrange::nalgebra::{Matrix1x2, Matrix2, Vector1, Vector2, Vector4};
 use lagrange::prelude::*;
 

@@ -7,8 +7,13 @@
 //! the normal force N = m g cos θ − m v²/R along the slide, the lift-off angle cos θ* = (2 cos θ₀ + v₀²/(g R))/3 of
 //! the textbook, and the lift-off time from the quadrature t = ∫ R dθ / v(θ) of the energy equation.
 
-use lagrange::DynamicsError;
+use lagrange::constrained::Constrained;
+use lagrange::controller::ZeroInput;
+use lagrange::error::DynamicsError;
 use lagrange::hybrid::Identity;
+use lagrange::hybrid::{HybridSystem, Impact, Transition};
+use lagrange::integrate::Event;
+use lagrange::integrate::Tolerances;
 use lagrange::nalgebra::{SVector, Vector2, Vector4};
 use lagrange::prelude::*;
 
@@ -95,7 +100,7 @@ fn a_mass_lands_on_a_cylinder_slides_and_flies_off_at_the_closed_form_angle() {
     // A free fall is a parabola, which the method integrates exactly in one long step; the gap of the circle is
     // not monotone along it (it would fall through and come out below), so the steps are limited to 10 ms to see
     // the sign change of the guard.
-    let dp = DormandPrince { max_step: Some(0.01), ..DormandPrince::with_tolerances(1e-12, 1e-12) };
+    let dp = DormandPrince::from(Tolerances::new(1e-12, 1e-12).with_max_step(0.01));
     let solution = system.integrate(&dp, (0.0, 1.2), FLYING, x0, ZeroInput).unwrap();
     assert_eq!(solution.mode_sequence(), [FLYING, SLIDING, FLOWN_OFF]);
 

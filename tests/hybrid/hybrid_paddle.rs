@@ -12,7 +12,11 @@
 //! so each bounce time is the first root of y(t) − p(t) after it, found here by scanning the closed forms on a
 //! fine grid and bisecting.
 
-use lagrange::DynamicsError;
+use lagrange::controller::ZeroInput;
+use lagrange::error::DynamicsError;
+use lagrange::error::IntegrationError;
+use lagrange::hybrid::{HybridSystem, Transition, ZenoDetection};
+use lagrange::integrate::Event;
 use lagrange::nalgebra::{SVector, Vector2};
 use lagrange::prelude::*;
 

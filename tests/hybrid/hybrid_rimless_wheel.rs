@@ -8,8 +8,11 @@
 
 use std::f64::consts::FRAC_PI_8;
 
-use lagrange::DynamicsError;
+use lagrange::controller::ZeroInput;
+use lagrange::error::DynamicsError;
 use lagrange::hybrid::impact_velocity;
+use lagrange::hybrid::{HybridSystem, ResetMap, Transition, contact};
+use lagrange::integrate::Event;
 use lagrange::nalgebra::{Matrix1x2, SVector, Vector1, Vector2};
 use lagrange::prelude::*;
 

@@ -5,7 +5,10 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use lagrange::integrate::events::{Direction, EventSolution};
+use lagrange::controller::ZeroInput;
+use lagrange::error::DynamicsError;
+use lagrange::integrate::{Direction, EventSolution};
+use lagrange::integrate::{Event, EventIntegrator};
 use lagrange::nalgebra::{SVector, Vector2};
 use lagrange::prelude::*;
 

@@ -2,6 +2,11 @@
 //! stiff linear system x' = A x between the steps, the order of the interpolant in the step size on an oscillator,
 //! and events located by Radau IIA on the stiff system and on the Prothero-Robinson problem.
 
+use lagrange::controller::ZeroInput;
+use lagrange::error::{DynamicsError, IntegrationError};
+use lagrange::integrate::Event;
+use lagrange::integrate::EventIntegrator;
+use lagrange::integrate::Tolerances;
 use lagrange::prelude::*;
 use nalgebra::{SVector, Vector1, Vector2};
 
@@ -97,7 +102,7 @@ fn interpolant_error_shrinks_as_the_fourth_power_of_the_step() {
     let errors: Vec<f64> = [0.2, 0.1, 0.05]
         .iter()
         .map(|&h| {
-            let radau = Radau5 { max_step: Some(h), initial_step: Some(h), ..Radau5::with_tolerances(1e-2, 1e-2) };
+            let radau = Radau5::from(Tolerances::new(1e-2, 1e-2).with_max_step(h).with_initial_step(h));
             let run = radau.integrate_dense(&Oscillator, span, Vector2::new(1.0, 0.0), ZeroInput, &times).unwrap();
             assert!(run.stats.accepted_steps >= (4.0 / h) as usize, "h = {h}: {:?}", run.stats);
             run.iter().map(|(t, x)| (x - Vector2::new(t.cos(), -t.sin())).amax()).fold(0.0, f64::max)
@@ -135,7 +140,7 @@ fn events_are_located_on_the_collocation_polynomial() {
     // times at the accuracy of the solution.
     for tol in [1e-6, 1e-9] {
         let zero = Event::new(|_t, x: &Vector1<f64>| x[0]);
-        let radau = Radau5 { max_step: Some(0.1), ..Radau5::with_tolerances(tol, tol) };
+        let radau = Radau5::from(Tolerances::new(tol, tol).with_max_step(0.1));
         let run = radau.integrate_with_events(&ProtheroRobinson, (0.0, 6.0), Vector1::new(2.0), ZeroInput, &[zero]);
         let run = run.unwrap();
         let times: Vec<f64> = run.crossings.iter().map(|c| c.t).collect();

@@ -7,10 +7,13 @@
 //! momentum, angular momentum and uniform rotation, the canonical force against finite differences of the
 //! generated energies, and errors that carry the time and the residual.
 
+use lagrange::constrained::Constrained;
+use lagrange::controller::ZeroInput;
+use lagrange::error::IntegrationError;
 use lagrange::integrate::NewtonOptions;
-use lagrange::integrate::rattle::canonical_force;
+use lagrange::integrate::canonical_force;
+use lagrange::integrate::{Rattle, Stats};
 use lagrange::prelude::*;
-use lagrange::{Rattle, Stats};
 use nalgebra::{SVector, Vector1, Vector2, Vector3, Vector4};
 
 lagrangian! {

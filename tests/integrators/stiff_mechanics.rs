@@ -6,8 +6,11 @@
 use crate::common;
 
 use common::systems::ElasticPendulum;
+use lagrange::controller::ZeroInput;
+use lagrange::integrate::{FiniteDifferences, JacobianSource, Stats};
+use lagrange::integrate::{Linearized, Trajectory};
+use lagrange::linearize::Linearize;
 use lagrange::prelude::*;
-use lagrange::{FiniteDifferences, JacobianSource, Stats};
 use nalgebra::{SVector, Vector2};
 
 lagrangian! {

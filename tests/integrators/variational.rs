@@ -5,9 +5,15 @@
 //! fixed ends) and errors that carry the time and the residual.
 
 use crate::common;
+use lagrange::hamilton::Hamiltonian;
+use lagrange::integrate::VariationalDerivatives;
 
 use common::systems::DoublePendulum;
+use lagrange::controller::{ConstantInput, ZeroInput};
+use lagrange::error::IntegrationError;
+use lagrange::hamilton::HamiltonianFlow;
 use lagrange::integrate::NewtonOptions;
+use lagrange::integrate::{GeneralizedLeapfrog, Trajectory};
 use lagrange::prelude::*;
 use nalgebra::{SVector, Vector1, Vector2, Vector4};
 

@@ -4,8 +4,10 @@
 //! the criterion a²ω² > 2gl that the averaged theory predicts.
 
 use crate::common;
+use lagrange::time_varying::TimeVaryingLagrangian;
 
 use common::Rng;
+use lagrange::controller::ZeroInput;
 use lagrange::prelude::*;
 use nalgebra::Vector1;
 

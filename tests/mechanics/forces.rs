@@ -4,8 +4,10 @@
 //! forms of the motions they produce.
 
 use crate::common;
+use lagrange::actuated::Actuated;
 
 use common::{Rng, assert_close};
+use lagrange::controller::ConstantInput;
 use lagrange::prelude::*;
 use nalgebra::{Matrix2, SVector, Vector1, Vector2, Vector3};
 

@@ -14,8 +14,10 @@
 //! ```
 
 use crate::common;
+use lagrange::linearize::Linearize;
 
 use common::{Rng, assert_close};
+use lagrange::controller::ConstantInput;
 use lagrange::linearize::{discrete_lqr, discretize, eigenvalues};
 use lagrange::prelude::*;
 use nalgebra::{Matrix2, Matrix4, SMatrix, Vector1, Vector2, Vector4};

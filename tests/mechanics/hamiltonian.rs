@@ -7,6 +7,8 @@ use crate::common;
 
 use common::Rng;
 use common::systems::DoublePendulum;
+use lagrange::controller::ZeroInput;
+use lagrange::hamilton::{Hamiltonian, HamiltonianFlow};
 use lagrange::prelude::*;
 use nalgebra::{SVector, Vector2};
 

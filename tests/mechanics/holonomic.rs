@@ -4,6 +4,8 @@
 //! identically; a four-bar linkage keeps the positions of Freudenstein's closed-form position analysis and its
 //! energy.
 
+use lagrange::constrained::Constrained;
+use lagrange::controller::ZeroInput;
 use lagrange::prelude::*;
 use nalgebra::{Matrix2, SVector, Vector1, Vector2, Vector3};
 

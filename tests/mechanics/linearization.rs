@@ -4,8 +4,12 @@
 //! upright cart-pole.
 
 use crate::common;
+use lagrange::actuated::Actuated;
+use lagrange::linearize::Linearize;
 
 use common::{Rng, assert_close};
+use lagrange::controller::ConstantInput;
+use lagrange::linearize::Stability;
 use lagrange::linearize::{discrete_lqr, discretize};
 use lagrange::prelude::*;
 use nalgebra::{SMatrix, SVector, Vector1, Vector2, Vector4};

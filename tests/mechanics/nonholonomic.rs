@@ -3,6 +3,8 @@
 //! work); the kinematic car, as a Lagrangian system driven by a force and a steering torque, gains exactly the work
 //! of its inputs and turns with the curvature tan φ / L of the bicycle model.
 
+use lagrange::actuated::Actuated;
+use lagrange::constrained::Constrained;
 use lagrange::prelude::*;
 use nalgebra::{SVector, Vector2, Vector3, Vector4};
 

@@ -16,9 +16,15 @@
 //! smooth, and resetting ẋ to v moves the jump by EARLY/ẍ ≈ 5·10⁻¹¹ s, within the bounds checked.
 
 use crate::dual;
+use lagrange::actuated::Actuated;
+use lagrange::linearize::Linearize;
 
 use dual::Dual;
+use lagrange::controller::ZeroInput;
+use lagrange::error::IntegrationError;
 use lagrange::hybrid::Identity;
+use lagrange::hybrid::{HybridSystem, Transition};
+use lagrange::integrate::Event;
 use lagrange::nalgebra::{SVector, Vector1, Vector2};
 use lagrange::prelude::*;
 

@@ -11,6 +11,9 @@ use crate::common;
 use std::fmt::Debug;
 
 use common::systems::{CartPole, DoublePendulumRelative};
+use lagrange::controller::{ConstantInput, Controller};
+use lagrange::error::{DynamicsError, IntegrationError};
+use lagrange::integrate::{IntegrationFailure, Tolerances, Trajectory};
 use lagrange::prelude::*;
 use nalgebra::{SMatrix, SVector, Vector1, Vector2};
 use proptest::prelude::*;
@@ -559,7 +562,7 @@ fn method() -> impl Strategy<Value = Method> {
         (step(), 0..30usize).prop_map(|(h, n)| Method::Euler(Euler::new(h).with_max_steps(n))),
         (step(), 0..30usize).prop_map(|(h, n)| Method::Rk4(Rk4::new(h).with_max_steps(n))),
         (tolerance(), tolerance(), 0..30usize).prop_map(|(rtol, atol, max_steps)| Method::DormandPrince(
-            DormandPrince { max_steps, ..DormandPrince::with_tolerances(rtol, atol) }
+            DormandPrince::from(Tolerances::new(rtol, atol).with_max_steps(max_steps))
         )),
     ]
 }
@@ -579,7 +582,9 @@ impl Method {
             && match *self {
                 Method::Euler(euler) => positive(euler.step),
                 Method::Rk4(rk4) => positive(rk4.step),
-                Method::DormandPrince(dp) => dp.rtol >= 0.0 && dp.rtol.is_finite() && positive(dp.atol),
+                Method::DormandPrince(dp) => {
+                    dp.tolerances.rtol >= 0.0 && dp.tolerances.rtol.is_finite() && positive(dp.tolerances.atol)
+                }
             }
     }
 
@@ -590,7 +595,8 @@ impl Method {
             Method::Euler(_) | Method::Rk4(_) => true,
             Method::DormandPrince(dp) => {
                 let scale = x0.amax();
-                (dp.atol + dp.rtol * scale).partial_cmp(&(f64::EPSILON * scale)) != Some(std::cmp::Ordering::Less)
+                (dp.tolerances.atol + dp.tolerances.rtol * scale).partial_cmp(&(f64::EPSILON * scale))
+                    != Some(std::cmp::Ordering::Less)
             }
         }
     }
@@ -600,7 +606,7 @@ impl Method {
         match *self {
             Method::Euler(euler) => (euler.max_steps, euler.max_steps),
             Method::Rk4(rk4) => (rk4.max_steps, 4 * rk4.max_steps),
-            Method::DormandPrince(dp) => (dp.max_steps, 6 * dp.max_steps + 2),
+            Method::DormandPrince(dp) => (dp.tolerances.max_steps, 6 * dp.tolerances.max_steps + 2),
         }
     }
 
@@ -731,7 +737,7 @@ proptest! {
     ) {
         let system = Repeller { m: 1.0, k };
         integration(&system, &method, (0.0, 1.0), &x0, &Vector1::zeros())?;
-        let dp = DormandPrince { max_steps: 300, ..DormandPrince::with_tolerances(tolerances.0, tolerances.1) };
+        let dp = DormandPrince::from(Tolerances::new(tolerances.0, tolerances.1).with_max_steps(300));
         let failure = dp.integrate_free(&system, (0.0, 1.0), x0).err().ok_or_else(|| {
             TestCaseError::fail("e^(1414 t) reached t = 1 without overflowing")
         })?;

@@ -12,7 +12,9 @@ use crate::dual;
 
 use common::systems::DoublePendulumRelative;
 use dual::Dual;
+use lagrange::error::IntegrationError;
 use lagrange::prelude::*;
+use lagrange::scalar::Real;
 use nalgebra::{SMatrix, SVector};
 
 lagrangian! {

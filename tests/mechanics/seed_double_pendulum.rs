@@ -10,6 +10,7 @@
 //!    the integrator's tolerance.
 //! 3. With the two signs corrected, it agrees with the generated absolute-angle system to 1e-12.
 
+use lagrange::error::DynamicsError;
 use lagrange::prelude::*;
 use nalgebra::{Matrix2, SVector, Vector2, Vector4};
 

@@ -4,6 +4,7 @@
 use crate::common;
 
 use common::{Rng, assert_close};
+use lagrange::error::DynamicsError;
 use lagrange::prelude::*;
 use nalgebra::{SMatrix, SVector};
 

@@ -3,7 +3,7 @@
 //! its total cost, brute force over the active sets of a box QP; the residual costs' Jacobians against central
 //! differences; and the errors with their knots and values.
 
-use lagrange::DynamicsError;
+use lagrange::error::DynamicsError;
 use lagrange::nalgebra::{Matrix2, Matrix3, SMatrix, Vector1, Vector2, Vector3, Vector4};
 use lagrange::optimal::{
     Activation, BoxQpOptions, ControlResidual, Cost, CostDerivatives, CostSum, DiscreteModel, FramePlacement,

@@ -5,6 +5,7 @@
 //! symbolic A and B), a `control_system!` car (through [`Kinematic`]), and the same cart-pole through
 //! [`FiniteDifferences`] of its right-hand side.
 
+use lagrange::controller::ConstantInput;
 use lagrange::nalgebra::{SMatrix, SVector, Vector2, Vector4};
 use lagrange::optimal::{
     ContinuousModel, DiscreteModel, ExplicitEuler, FiniteDifferences, Kinematic, Mechanical, PhaseSpace, Rk4,
@@ -153,8 +154,12 @@ fn explicit_euler_and_rk4_steps_are_the_runtime_integrators_steps() {
         let theirs = *runtime.final_state().expect("a state");
         assert!(relative(&ours, &theirs) < 1e-15, "Euler: {ours:?} vs {theirs:?}");
         let ours = Rk4::new(Kinematic::new(Car::new()), dt).step(k, &car_point().0, &car_point().1).expect("a step");
-        let runtime =
-            lagrange::Rk4::new(dt).integrate(&Car::new(), (t, t + dt), car_point().0, ConstantInput(car_point().1));
+        let runtime = lagrange::integrate::Rk4::new(dt).integrate(
+            &Car::new(),
+            (t, t + dt),
+            car_point().0,
+            ConstantInput(car_point().1),
+        );
         let theirs = *runtime.expect("integrates").final_state().expect("a state");
         assert!(relative(&ours, &theirs) < 1e-14, "RK4: {ours:?} vs {theirs:?}");
     }

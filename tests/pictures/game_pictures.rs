@@ -3,9 +3,12 @@
 //! symmetric, the tail chase dead ahead taking (y − β)/(w₁ − w₂) before any swerve, nothing beyond the limit).
 #![cfg(feature = "plot")]
 
+use lagrange::integrate::EventIntegrator;
 use std::f64::consts::FRAC_PI_2;
 
 use lagrange::game::CaptureRegion;
+use lagrange::game::strategy;
+use lagrange::integrate::{Event, IntegrationFailure};
 use lagrange::nalgebra::{Vector1, Vector2};
 use lagrange::plot::{Chart, save_panels};
 use lagrange::prelude::*;

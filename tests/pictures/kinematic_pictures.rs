@@ -8,6 +8,7 @@ use crate::common;
 use std::f64::consts::TAU;
 
 use common::Rng;
+use lagrange::controller::ConstantInput;
 use lagrange::kinematic::integrate_piecewise;
 use lagrange::nalgebra::{SVector, Vector2, Vector3};
 use lagrange::phase::Polyline;

@@ -7,6 +7,8 @@ use crate::common;
 use std::f64::consts::PI;
 
 use common::systems::DoublePendulum;
+use lagrange::controller::{ConstantInput, ZeroInput};
+use lagrange::error::DynamicsError;
 use lagrange::phase::{
     EquilibriumKind, PhaseGrid, PhasePortrait, TimeSeries, TrajectoryOptions, divergence, equilibria, level_sets,
     level_through, orbit, orbits, peak_decay_rate, phase_energy, vector_field,

@@ -5,8 +5,11 @@
 //! Conventions (the paper's): both angles are measured counterclockwise from the upward vertical to the leg's
 //! foot-to-hip direction, the walker walks towards +x, the slope falls towards +x, and `th_s` is the stance leg.
 
-use lagrange::DynamicsError;
+use lagrange::controller::ZeroInput;
+use lagrange::error::DynamicsError;
+use lagrange::hybrid::{HybridSystem, ResetMap, Transition};
 use lagrange::hybrid::{HybridTrajectory, impact_velocity};
+use lagrange::integrate::Event;
 use lagrange::nalgebra::{Matrix3, SVector, Vector2, Vector3, Vector4};
 use lagrange::prelude::*;
 

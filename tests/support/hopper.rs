@@ -2,7 +2,9 @@
 //! massless spring leg, flight, compression and decompression as the modes of a hybrid automaton, and the thrust
 //! controller that holds the apex height.
 
-use lagrange::DynamicsError;
+use lagrange::error::DynamicsError;
+use lagrange::hybrid::{HybridSystem, Transition};
+use lagrange::integrate::Event;
 use lagrange::nalgebra::{SVector, Vector2};
 use lagrange::prelude::*;
 

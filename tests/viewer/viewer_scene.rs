@@ -3,6 +3,9 @@
 //! rejected before any file is written.
 #![cfg(feature = "view")]
 
+use lagrange::controller::ZeroInput;
+use lagrange::hybrid::{HybridSystem, Impact, Transition};
+use lagrange::integrate::Trajectory;
 use lagrange::nalgebra::{SVector, Vector2};
 use lagrange::prelude::*;
 use lagrange::view::{

@@ -30,7 +30,7 @@ use crate::integrate::observer::{Ends, Observer, Step};
 use crate::integrate::radau::RadauStep;
 use crate::integrate::tableau::DORMAND_PRINCE_54;
 use crate::integrate::{
-    DormandPrince, IntegrationFailure, Integrator, Radau5, Stats, Trajectory, check_initial_state, check_precision,
+    DormandPrince, IntegrationFailure, Integrator, Radau5, Stats, Tolerances, Trajectory, check_initial_state,
     check_span,
 };
 use crate::mechanics::system::FirstOrderSystem;
@@ -50,7 +50,7 @@ const STABILITY_LIMIT: f64 = 3.25;
 /// use lagrange_runtime::integrate::AutoSwitch;
 ///
 /// let auto = AutoSwitch::<f64>::with_tolerances(1e-6, 1e-9);
-/// assert_eq!(auto.stiff.rtol, 1e-6);
+/// assert_eq!(auto.stiff.tolerances.rtol, 1e-6);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AutoSwitch<T> {
@@ -66,7 +66,19 @@ pub struct AutoSwitch<T> {
 
 impl<T: Real> Default for AutoSwitch<T> {
     fn default() -> Self {
-        Self::with_tolerances(constant(1e-6), constant(1e-6))
+        Self::from(Tolerances::default())
+    }
+}
+
+impl<T: Real> From<Tolerances<T>> for AutoSwitch<T> {
+    /// Both methods with `tolerances` and their other defaults.
+    fn from(tolerances: Tolerances<T>) -> Self {
+        Self {
+            explicit: DormandPrince::from(tolerances),
+            stiff: Radau5::from(tolerances),
+            stiff_verdicts: 15,
+            nonstiff_verdicts: 15,
+        }
     }
 }
 
@@ -74,12 +86,7 @@ impl<T: Real> AutoSwitch<T> {
     /// Both methods with the tolerances `rtol` and `atol` and their other defaults.
     #[must_use]
     pub fn with_tolerances(rtol: T, atol: T) -> Self {
-        Self {
-            explicit: DormandPrince::with_tolerances(rtol, atol),
-            stiff: Radau5::with_tolerances(rtol, atol),
-            stiff_verdicts: 15,
-            nonstiff_verdicts: 15,
-        }
+        Self::from(Tolerances::new(rtol, atol))
     }
 
     /// Integrates like [`Integrator::integrate`], with the Jacobian of the stiff phases from `jacobian`.
@@ -153,8 +160,8 @@ impl<T: Real> AutoSwitch<T> {
         self.stiff.validate()?;
         check_span(span)?;
         check_initial_state(span.0, x0)?;
-        check_precision(self.explicit.rtol, self.explicit.atol, x0)?;
-        check_precision(self.stiff.rtol, self.stiff.atol, x0)
+        self.explicit.tolerances.check_precision(x0)?;
+        self.stiff.tolerances.check_precision(x0)
     }
 }
 

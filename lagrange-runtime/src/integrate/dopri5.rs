@@ -14,10 +14,10 @@ use crate::error::{DynamicsError, IntegrationError};
 use crate::integrate::IntegrationFailure;
 use crate::integrate::explicit::{Coefficients, Evaluator, StageFailure, first_non_finite, stages};
 use crate::integrate::failure::finish;
-use crate::integrate::observer::{Ends, Observer, Recorder, Step};
+use crate::integrate::observer::{Ends, Observer, Step, StepLoop};
 use crate::integrate::step_control::{PiControl, StepDecision, StepSizeController};
 use crate::integrate::tableau::{DORMAND_PRINCE_54, DORMAND_PRINCE_54_DENSE};
-use crate::integrate::{Integrator, Stats, Trajectory, check_initial_state, check_precision, check_span, direction};
+use crate::integrate::{Stats, Tolerances, Trajectory, check_initial_state, check_span, direction};
 use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant, to_f64};
 
@@ -40,26 +40,18 @@ const STAGES: usize = 7;
 /// at an accepted point (where no smaller step can help) is returned at once.
 ///
 /// ```
-/// use lagrange_runtime::integrate::DormandPrince;
+/// use lagrange_runtime::integrate::{DormandPrince, Tolerances};
 ///
 /// let tight = DormandPrince::<f64>::with_tolerances(1e-10, 1e-10);
-/// let capped = DormandPrince { max_step: Some(0.01), ..DormandPrince::<f64>::default() };
+/// let capped = DormandPrince::from(Tolerances::new(1e-10, 1e-10).with_max_step(0.01));
+/// assert_eq!(capped.tolerances.max_step, Some(0.01));
 /// # let _ = (tight, capped);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DormandPrince<T> {
-    /// The relative tolerance, finite and non-negative; default 1e-3, as SciPy's `solve_ivp` `RK45`.
-    pub rtol: T,
-    /// The absolute tolerance, finite and positive; default 1e-6, as SciPy's `solve_ivp` `RK45`.
-    pub atol: T,
-    /// The size of the first attempted step, positive; `None` (the default) selects it automatically by Hairer's
-    /// algorithm (Hairer, Nørsett & Wanner, Sec. II.4, "Starting step size"), at the cost of one evaluation.
-    pub initial_step: Option<T>,
-    /// The largest step size, positive; `None` (the default) bounds it by the length of the span only.
-    pub max_step: Option<T>,
-    /// The largest number of attempted (accepted or rejected) steps before the integration fails with
-    /// [`TooManySteps`](IntegrationError::TooManySteps); default 100 000.
-    pub max_steps: usize,
+    /// The tolerances and step bounds; default rtol = 10⁻³ and atol = 10⁻⁶, as SciPy's `solve_ivp` `RK45`, with
+    /// the automatic first step and at most 100 000 attempted steps.
+    pub tolerances: Tolerances<T>,
     /// The parameters of the step-size controller; default Hairer's.
     pub step_control: PiControl,
 }
@@ -67,31 +59,39 @@ pub struct DormandPrince<T> {
 impl<T: Real> Default for DormandPrince<T> {
     fn default() -> Self {
         Self {
-            rtol: constant(1e-3),
-            atol: constant(1e-6),
-            initial_step: None,
-            max_step: None,
-            max_steps: 100_000,
+            tolerances: Tolerances { rtol: constant(1e-3), ..Tolerances::default() },
             step_control: PiControl::default(),
         }
     }
 }
 
-impl<T: Real> Integrator<T> for DormandPrince<T> {
-    fn integrate<S, C, const NX: usize, const NU: usize>(
+impl<T: Real> From<Tolerances<T>> for DormandPrince<T> {
+    /// The method with `tolerances` and the default step-size controller.
+    fn from(tolerances: Tolerances<T>) -> Self {
+        Self { tolerances, ..Self::default() }
+    }
+}
+
+impl<T: Real> StepLoop<T> for DormandPrince<T> {
+    type Accepted<'s, const NX: usize>
+        = AcceptedStep<'s, T, NX>
+    where
+        T: 's;
+
+    fn observe_steps<S, C, O, const NX: usize, const NU: usize>(
         &self,
         system: &S,
         span: (T, T),
         x0: SVector<T, NX>,
         controller: C,
-    ) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>>
+        observer: &mut O,
+    ) -> (Stats, Result<(), IntegrationError>)
     where
         S: FirstOrderSystem<NX, NU, Scalar = T>,
         C: Controller<T, NX, NU>,
+        O: for<'s> Observer<T, NX, AcceptedStep<'s, T, NX>>,
     {
-        let mut recorder = Recorder::with_capacity(0);
-        let (stats, result) = self.run(system, span, x0, controller, &mut recorder);
-        finish(recorder.trajectory, stats, result)
+        self.run(system, span, x0, controller, observer)
     }
 }
 
@@ -105,10 +105,10 @@ impl<T: Real> DormandPrince<T> {
     /// The default options with the tolerances `rtol` and `atol`.
     #[must_use]
     pub fn with_tolerances(rtol: T, atol: T) -> Self {
-        Self { rtol, atol, ..Self::default() }
+        Self::from(Tolerances::new(rtol, atol))
     }
 
-    /// Integrates like [`Integrator::integrate`] but returns the solution at the times `t_eval` only, from the
+    /// Integrates like [`Integrator::integrate`](super::Integrator::integrate) but returns the solution at the times `t_eval` only, from the
     /// fourth-order dense output of each step.
     ///
     /// The steps are the same as without `t_eval` and cost no extra evaluations. The times must lie within the span
@@ -117,7 +117,7 @@ impl<T: Real> DormandPrince<T> {
     /// `t_eval` and the statistics of the steps.
     ///
     /// # Errors
-    /// As [`Integrator::integrate`], with the samples computed before the failure as the partial trajectory, and
+    /// As [`Integrator::integrate`](super::Integrator::integrate), with the samples computed before the failure as the partial trajectory, and
     /// [`InvalidArgument`](IntegrationError::InvalidArgument) when `t_eval` is out of the span or out of order.
     pub fn integrate_dense<S, C, const NX: usize, const NU: usize>(
         &self,
@@ -141,24 +141,7 @@ impl<T: Real> DormandPrince<T> {
 
     /// Checks the options.
     pub(crate) fn validate(&self) -> Result<(), IntegrationError> {
-        let invalid = |reason| Err(IntegrationError::InvalidArgument { reason });
-        if !(self.rtol >= T::zero() && self.rtol.is_finite()) {
-            return invalid("the relative tolerance must be finite and non-negative");
-        }
-        if !(self.atol > T::zero() && self.atol.is_finite()) {
-            return invalid("the absolute tolerance must be finite and positive");
-        }
-        if let Some(h) = self.initial_step
-            && !(h > T::zero() && h.is_finite())
-        {
-            return invalid("the initial step must be positive and finite");
-        }
-        // An infinite maximum step is no bound at all, which is allowed; NaN is not positive.
-        if let Some(h) = self.max_step
-            && h.partial_cmp(&T::zero()) != Some(core::cmp::Ordering::Greater)
-        {
-            return invalid("the maximum step must be positive");
-        }
+        self.tolerances.validate()?;
         self.step_control.validate()
     }
 
@@ -201,7 +184,7 @@ impl<T: Real> DormandPrince<T> {
         self.validate()?;
         check_span((t0, t1))?;
         check_initial_state(t0, &x0)?;
-        check_precision(self.rtol, self.atol, &x0)?;
+        self.tolerances.check_precision(&x0)?;
         observer.start(t0, &x0);
         if t0 == t1 {
             return Ok(());
@@ -214,7 +197,7 @@ impl<T: Real> DormandPrince<T> {
         let mut control = StepSizeController::new(&self.step_control, pair.embedded_order)?;
         let dir = direction(t0, t1);
         let length = (t1 - t0).abs();
-        let max_step = self.max_step.map_or(length, |h| h.min(length));
+        let max_step = self.tolerances.max_step.map_or(length, |h| h.min(length));
         // Hairer's code stretches a step by up to 1% rather than leave a sliver before the end of the span.
         let stretch = constant::<T>(1.01);
         let resolution = constant::<T>(10.0) * T::default_epsilon();
@@ -229,7 +212,7 @@ impl<T: Real> DormandPrince<T> {
                 source: DynamicsError::NonFiniteOutput { index, value },
             });
         }
-        let mut h = match self.initial_step {
+        let mut h = match self.tolerances.initial_step {
             Some(h) => h.min(max_step),
             None => self.initial_step_size(rhs, t0, &x0, &k[0], dir, max_step),
         };
@@ -239,8 +222,8 @@ impl<T: Real> DormandPrince<T> {
         // The last failed evaluation inside a step since the last accepted step, reported if the step underflows.
         let mut stage_failure = None;
         while t != t1 {
-            if attempts >= self.max_steps {
-                return Err(IntegrationError::TooManySteps { t: to_f64(t), steps: self.max_steps });
+            if attempts >= self.tolerances.max_steps {
+                return Err(IntegrationError::TooManySteps { t: to_f64(t), steps: self.tolerances.max_steps });
             }
             let remaining = (t1 - t).abs();
             let last = h * stretch >= remaining;
@@ -318,7 +301,7 @@ impl<T: Real> DormandPrince<T> {
                     estimate += *ej * kj[i];
                 }
             }
-            let ratio = h * estimate / (self.atol + self.rtol * x[i].abs().max(x_new[i].abs()));
+            let ratio = h * estimate / (self.tolerances.atol + self.tolerances.rtol * x[i].abs().max(x_new[i].abs()));
             sum += ratio * ratio;
         }
         (sum / constant(NX as f64)).sqrt()
@@ -345,7 +328,7 @@ impl<T: Real> DormandPrince<T> {
             }
             let mut sum = T::zero();
             for i in 0..NX {
-                let ratio = v[i] / (self.atol + self.rtol * x0[i].abs());
+                let ratio = v[i] / (self.tolerances.atol + self.tolerances.rtol * x0[i].abs());
                 sum += ratio * ratio;
             }
             (sum / constant(NX as f64)).sqrt()

@@ -1,15 +1,9 @@
 //! Explicit Euler, the first-order fixed-step method x ← x + h·f(t, x, u).
 
-use nalgebra::SVector;
-
-use crate::controller::Controller;
-use crate::integrate::IntegrationFailure;
-use crate::integrate::tableau::EXPLICIT_EULER;
-use crate::integrate::{Integrator, Trajectory, fixed_step};
-use crate::mechanics::system::FirstOrderSystem;
+use crate::integrate::fixed_step;
 use crate::scalar::Real;
 
-/// Explicit Euler with a fixed step (see [`EXPLICIT_EULER`]): one evaluation per step, global error O(h).
+/// Explicit Euler with a fixed step (see [`EXPLICIT_EULER`](super::EXPLICIT_EULER)): one evaluation per step, global error O(h).
 ///
 /// Steps have size `step`; the last one is shortened to end exactly at the end of the span, or stretched by less
 /// than 1% of a step when the span is a whole number of steps up to rounding. Mostly useful as a reference.
@@ -33,21 +27,5 @@ impl<T: Real> Euler<T> {
     #[must_use]
     pub fn with_max_steps(self, max_steps: usize) -> Self {
         Self { max_steps, ..self }
-    }
-}
-
-impl<T: Real> Integrator<T> for Euler<T> {
-    fn integrate<S, C, const NX: usize, const NU: usize>(
-        &self,
-        system: &S,
-        span: (T, T),
-        x0: SVector<T, NX>,
-        controller: C,
-    ) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>>
-    where
-        S: FirstOrderSystem<NX, NU, Scalar = T>,
-        C: Controller<T, NX, NU>,
-    {
-        fixed_step::integrate(&EXPLICIT_EULER, self.step, self.max_steps, system, span, x0, controller)
     }
 }

@@ -59,11 +59,9 @@ use crate::controller::Controller;
 use crate::error::IntegrationError;
 use crate::integrate::IntegrationFailure;
 use crate::integrate::failure::finish;
-use crate::integrate::fixed_step;
-use crate::integrate::jacobian::{FiniteDifferences, JacobianSource};
-use crate::integrate::observer::{Ends, Observer, Step};
-use crate::integrate::tableau::{ButcherTableau, CLASSICAL_RK4, EXPLICIT_EULER};
-use crate::integrate::{DormandPrince, Euler, Integrator, Radau5, Rk4, Stats, Trajectory, direction};
+use crate::integrate::jacobian::JacobianSource;
+use crate::integrate::observer::{Ends, Observer, Step, StepLoop};
+use crate::integrate::{Integrator, Radau5, Stats, Trajectory, direction};
 use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant, to_f64};
 
@@ -109,7 +107,7 @@ type EventFunction<'a, T, const NX: usize> = dyn Fn(T, &SVector<T, NX>) -> T + '
 /// per crossing, on interpolated states. Build it with [`Event::new`] and the builder methods.
 ///
 /// ```
-/// use lagrange_runtime::integrate::events::Event;
+/// use lagrange_runtime::integrate::Event;
 /// use nalgebra::Vector2;
 ///
 /// // Stop when the distance to the origin falls to 0.1.
@@ -332,49 +330,11 @@ pub trait EventIntegrator<T: Real>: Integrator<T> {
         C: Controller<T, NX, NU>;
 }
 
-impl<T: Real> EventIntegrator<T> for DormandPrince<T> {
-    fn integrate_with_events<S, C, const NX: usize, const NU: usize>(
-        &self,
-        system: &S,
-        span: (T, T),
-        x0: SVector<T, NX>,
-        controller: C,
-        events: &[Event<'_, T, NX>],
-    ) -> Result<EventSolution<T, NX>, IntegrationFailure<T, NX>>
-    where
-        S: FirstOrderSystem<NX, NU, Scalar = T>,
-        C: Controller<T, NX, NU>,
-    {
-        let mut observer = Events::new(events, span)?;
-        let (stats, result) = self.run(system, span, x0, controller, &mut observer);
-        observer.into_solution(stats, result)
-    }
-}
-
-impl<T: Real> EventIntegrator<T> for Radau5<T> {
-    /// Locates the events on the collocation polynomial of each step (see
-    /// [`Radau5::integrate_dense`]), with the Jacobian by finite differences;
-    /// [`Radau5::integrate_with_events_using`] takes another source.
-    fn integrate_with_events<S, C, const NX: usize, const NU: usize>(
-        &self,
-        system: &S,
-        span: (T, T),
-        x0: SVector<T, NX>,
-        controller: C,
-        events: &[Event<'_, T, NX>],
-    ) -> Result<EventSolution<T, NX>, IntegrationFailure<T, NX>>
-    where
-        S: FirstOrderSystem<NX, NU, Scalar = T>,
-        C: Controller<T, NX, NU>,
-    {
-        self.integrate_with_events_using(system, span, x0, controller, FiniteDifferences, events)
-    }
-}
-
 impl<T: Real> Radau5<T> {
     /// [`EventIntegrator::integrate_with_events`] with the Jacobian from `jacobian`, for example
     /// [`Linearized`](super::Linearized): the events are located by Brent's method on the collocation polynomial
-    /// of each step.
+    /// of each step (see [`Radau5::integrate_dense`]). `integrate_with_events` itself takes the Jacobian by
+    /// [`FiniteDifferences`](super::FiniteDifferences).
     ///
     /// # Errors
     /// As [`EventIntegrator::integrate_with_events`].
@@ -398,37 +358,9 @@ impl<T: Real> Radau5<T> {
     }
 }
 
-/// Implements [`EventIntegrator`] for a fixed-step method with the given tableau.
-macro_rules! fixed_step_event_integrator {
-    ($method:ident, $tableau:expr) => {
-        impl<T: Real> EventIntegrator<T> for $method<T> {
-            fn integrate_with_events<S, C, const NX: usize, const NU: usize>(
-                &self,
-                system: &S,
-                span: (T, T),
-                x0: SVector<T, NX>,
-                controller: C,
-                events: &[Event<'_, T, NX>],
-            ) -> Result<EventSolution<T, NX>, IntegrationFailure<T, NX>>
-            where
-                S: FirstOrderSystem<NX, NU, Scalar = T>,
-                C: Controller<T, NX, NU>,
-            {
-                fixed_step_events(&$tableau, self.step, self.max_steps, system, span, x0, controller, events)
-            }
-        }
-    };
-}
-
-fixed_step_event_integrator!(Rk4, CLASSICAL_RK4);
-fixed_step_event_integrator!(Euler, EXPLICIT_EULER);
-
-/// Integrates with a fixed-step method, locating events on the cubic Hermite interpolant of each step.
-#[allow(clippy::too_many_arguments)]
-fn fixed_step_events<T, S, C, const NX: usize, const NU: usize, const ST: usize>(
-    tableau: &ButcherTableau<ST>,
-    step: T,
-    max_steps: usize,
+/// The one body of [`EventIntegrator::integrate_with_events`] for every method with a [`StepLoop`].
+pub(crate) fn integrate_with_events<M, S, C, T, const NX: usize, const NU: usize>(
+    method: &M,
     system: &S,
     span: (T, T),
     x0: SVector<T, NX>,
@@ -436,12 +368,13 @@ fn fixed_step_events<T, S, C, const NX: usize, const NU: usize, const ST: usize>
     events: &[Event<'_, T, NX>],
 ) -> Result<EventSolution<T, NX>, IntegrationFailure<T, NX>>
 where
+    M: StepLoop<T>,
     T: Real,
     S: FirstOrderSystem<NX, NU, Scalar = T>,
     C: Controller<T, NX, NU>,
 {
     let mut observer = Events::new(events, span)?;
-    let (stats, result) = fixed_step::run(tableau, step, max_steps, system, span, x0, controller, &mut observer);
+    let (stats, result) = method.observe_steps(system, span, x0, controller, &mut observer);
     observer.into_solution(stats, result)
 }
 

@@ -5,10 +5,9 @@ use nalgebra::SVector;
 use crate::controller::Controller;
 use crate::error::IntegrationError;
 use crate::integrate::explicit::{Coefficients, Evaluator, StageFailure, combine, first_non_finite, stages};
-use crate::integrate::failure::finish;
-use crate::integrate::observer::{Ends, Observer, Recorder, Step};
-use crate::integrate::tableau::ButcherTableau;
-use crate::integrate::{IntegrationFailure, Stats, Trajectory, check_initial_state, check_span, direction};
+use crate::integrate::observer::{Ends, Observer, Step, StepLoop};
+use crate::integrate::tableau::{ButcherTableau, CLASSICAL_RK4, EXPLICIT_EULER};
+use crate::integrate::{Stats, check_initial_state, check_span, direction};
 use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant, to_f64};
 
@@ -134,28 +133,6 @@ pub(crate) fn start<T: Real, const NX: usize>(
     Ok(Grid::new(span.0, span.1, step))
 }
 
-/// Integrates with the explicit Runge-Kutta method `tableau` at fixed step `step`.
-pub(crate) fn integrate<T, S, C, const NX: usize, const NU: usize, const ST: usize>(
-    tableau: &ButcherTableau<ST>,
-    step: T,
-    max_steps: usize,
-    system: &S,
-    span: (T, T),
-    x0: SVector<T, NX>,
-    controller: C,
-) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>>
-where
-    T: Real,
-    S: FirstOrderSystem<NX, NU, Scalar = T>,
-    C: Controller<T, NX, NU>,
-{
-    // Zero for arguments the integration rejects.
-    let points = start(span, step, &x0).map_or(0, |grid| grid.reserved_points(max_steps));
-    let mut recorder = Recorder::with_capacity(points);
-    let (stats, result) = run(tableau, step, max_steps, system, span, x0, controller, &mut recorder);
-    finish(recorder.trajectory, stats, result)
-}
-
 /// Runs the fixed-step integration with the explicit Runge-Kutta method `tableau`, reporting the initial point and
 /// every step to `observer`, until the end of the span or until the observer asks to stop.
 #[allow(clippy::too_many_arguments)]
@@ -246,6 +223,41 @@ where
     }
     Ok(())
 }
+
+/// Implements [`StepLoop`] for a fixed-step method with the given tableau, over [`run`].
+macro_rules! fixed_step_loop {
+    ($($method:ident: $tableau:expr),*) => {$(
+        impl<T: Real> StepLoop<T> for super::$method<T> {
+            type Accepted<'s, const NX: usize>
+                = GridStep<'s, T, NX>
+            where
+                T: 's;
+
+            fn reserved_points<const NX: usize>(&self, span: (T, T), x0: &SVector<T, NX>) -> usize {
+                // Zero for arguments the integration rejects.
+                start(span, self.step, x0).map_or(0, |grid| grid.reserved_points(self.max_steps))
+            }
+
+            fn observe_steps<S, C, O, const NX: usize, const NU: usize>(
+                &self,
+                system: &S,
+                span: (T, T),
+                x0: SVector<T, NX>,
+                controller: C,
+                observer: &mut O,
+            ) -> (Stats, Result<(), IntegrationError>)
+            where
+                S: FirstOrderSystem<NX, NU, Scalar = T>,
+                C: Controller<T, NX, NU>,
+                O: for<'s> Observer<T, NX, GridStep<'s, T, NX>>,
+            {
+                run(&$tableau, self.step, self.max_steps, system, span, x0, controller, observer)
+            }
+        }
+    )*};
+}
+
+fixed_step_loop!(Euler: EXPLICIT_EULER, Rk4: CLASSICAL_RK4);
 
 #[cfg(test)]
 mod tests {

@@ -13,40 +13,48 @@
 //! The controller is evaluated at every stage of every step, at the stage's time and state, so u = k(t, x) is true
 //! state feedback and the methods keep their order of accuracy under it.
 
-pub mod auto;
-pub mod canonical;
-pub mod differences;
+mod auto;
+mod canonical;
+mod differences;
 mod dopri5;
 mod euler;
-pub mod events;
+mod events;
 mod explicit;
 mod failure;
 mod fixed_step;
-pub mod jacobian;
-pub mod leapfrog;
+mod jacobian;
+mod leapfrog;
 mod lu;
 mod observer;
-pub mod radau;
-pub mod radau_tableau;
-pub mod rattle;
+mod radau;
+mod radau_tableau;
+mod rattle;
 mod rk4;
-pub mod step_control;
-pub mod tableau;
+mod step_control;
+mod tableau;
+mod tolerances;
 mod trajectory;
-pub mod variational;
-pub mod verlet;
+mod variational;
+mod verlet;
 
 pub use auto::AutoSwitch;
 pub use canonical::{CanonicalForceJacobians, CanonicalIntegrator, NewtonOptions, VariationalDerivatives};
+pub use differences::{central_jacobian, central_jacobian_infallible, central_step};
 pub use dopri5::{Dopri5Interpolant, DormandPrince};
 pub use euler::Euler;
-pub use events::{Crossing, Direction, Event, EventIntegrator, EventSolution};
+pub use events::{Crossing, Direction, Event, EventIntegrator, EventSolution, MAX_CERTIFY_EVALUATIONS};
 pub use failure::IntegrationFailure;
-pub use jacobian::{FiniteDifferences, JacobianSource, Linearized};
+pub use jacobian::{ClosedLoop, FiniteDifferences, JacobianSource, Linearized};
 pub use leapfrog::GeneralizedLeapfrog;
 pub use radau::Radau5;
-pub use rattle::Rattle;
+pub use radau_tableau::{RADAU_IIA_5, RadauTableau};
+pub use rattle::{Rattle, canonical_force};
 pub use rk4::Rk4;
+pub use step_control::{PiControl, StepDecision, StepSizeController};
+pub use tableau::{
+    ButcherTableau, CLASSICAL_RK4, DORMAND_PRINCE_54, DORMAND_PRINCE_54_DENSE, EXPLICIT_EULER, EmbeddedTableau,
+};
+pub use tolerances::Tolerances;
 pub use trajectory::{Iter, Stats, Trajectory};
 pub use variational::Variational;
 pub use verlet::StormerVerlet;
@@ -55,6 +63,8 @@ use nalgebra::SVector;
 
 use crate::controller::{Controller, ZeroInput};
 use crate::error::IntegrationError;
+use crate::integrate::failure::finish;
+use crate::integrate::observer::{Recorder, StepLoop};
 use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::Real;
 
@@ -97,6 +107,49 @@ pub trait Integrator<T: Real> {
         self.integrate(system, span, x0, ZeroInput)
     }
 }
+
+/// Implements [`Integrator`] and [`EventIntegrator`] for methods with a [`StepLoop`]: the integration records
+/// every accepted step, the one with events locates them on each step's continuous extension.
+macro_rules! observed_integrators {
+    ($($method:ident),*) => {$(
+        impl<T: Real> Integrator<T> for $method<T> {
+            fn integrate<S, C, const NX: usize, const NU: usize>(
+                &self,
+                system: &S,
+                span: (T, T),
+                x0: SVector<T, NX>,
+                controller: C,
+            ) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>>
+            where
+                S: FirstOrderSystem<NX, NU, Scalar = T>,
+                C: Controller<T, NX, NU>,
+            {
+                let mut recorder = Recorder::with_capacity(self.reserved_points(span, &x0));
+                let (stats, result) = self.observe_steps(system, span, x0, controller, &mut recorder);
+                finish(recorder.trajectory, stats, result)
+            }
+        }
+
+        impl<T: Real> EventIntegrator<T> for $method<T> {
+            fn integrate_with_events<S, C, const NX: usize, const NU: usize>(
+                &self,
+                system: &S,
+                span: (T, T),
+                x0: SVector<T, NX>,
+                controller: C,
+                events: &[Event<'_, T, NX>],
+            ) -> Result<EventSolution<T, NX>, IntegrationFailure<T, NX>>
+            where
+                S: FirstOrderSystem<NX, NU, Scalar = T>,
+                C: Controller<T, NX, NU>,
+            {
+                events::integrate_with_events(self, system, span, x0, controller, events)
+            }
+        }
+    )*};
+}
+
+observed_integrators!(Euler, Rk4, DormandPrince, Radau5);
 
 /// Rejects a span with NaN or an infinite end.
 fn check_span<T: Real>((t0, t1): (T, T)) -> Result<(), IntegrationError> {

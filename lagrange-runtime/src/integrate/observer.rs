@@ -7,13 +7,19 @@
 //! its continuous extension is written once for every method, over the [`Step`] trait; one that needs a method's
 //! own quantities (the stages of Dormand-Prince, the stiffness estimate of Radau IIA) observes that method's step
 //! type alone.
+//!
+//! The methods whose loops are observers' ([`StepLoop`]: Euler, RK4, Dormand-Prince, Radau IIA) share one body of
+//! [`Integrator`](super::Integrator) (a [`Recorder`]) and one of [`EventIntegrator`](super::EventIntegrator) (the
+//! event locator), written once in `integrate/mod.rs`.
 
 use core::ops::ControlFlow;
 
 use nalgebra::SVector;
 
+use crate::controller::Controller;
 use crate::error::IntegrationError;
-use crate::integrate::Trajectory;
+use crate::integrate::{Stats, Trajectory};
+use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::Real;
 
 /// The ends of an accepted step, all that most observers need.
@@ -76,4 +82,34 @@ impl<T: Real, const NX: usize, S: Step<T, NX>> Observer<T, NX, S> for Recorder<T
         self.trajectory.push(t1, *x1);
         Ok(ControlFlow::Continue(()))
     }
+}
+
+/// A method whose step loop reports to an [`Observer`], over which [`Integrator`](super::Integrator) and
+/// [`EventIntegrator`](super::EventIntegrator) are implemented once.
+pub(crate) trait StepLoop<T: Real> {
+    /// What the loop shows its observer of an accepted step.
+    type Accepted<'s, const NX: usize>: Step<T, NX>
+    where
+        T: 's;
+
+    /// The number of points to reserve for the trajectory of an integration over `span` from `x0`: the grid of a
+    /// fixed-step method; none for an adaptive one.
+    fn reserved_points<const NX: usize>(&self, _span: (T, T), _x0: &SVector<T, NX>) -> usize {
+        0
+    }
+
+    /// Runs the integration, reporting the validated initial point and every accepted step to `observer`, until
+    /// the end of the span or until the observer stops it; returns the work done and how the loop ended.
+    fn observe_steps<S, C, O, const NX: usize, const NU: usize>(
+        &self,
+        system: &S,
+        span: (T, T),
+        x0: SVector<T, NX>,
+        controller: C,
+        observer: &mut O,
+    ) -> (Stats, Result<(), IntegrationError>)
+    where
+        S: FirstOrderSystem<NX, NU, Scalar = T>,
+        C: Controller<T, NX, NU>,
+        O: for<'s> Observer<T, NX, Self::Accepted<'s, NX>>;
 }

@@ -27,7 +27,7 @@
 //!   matrices are kept when the step size would change by a factor in [1, 1.2].
 //!
 //! The Jacobian comes from a [`JacobianSource`]: [`FiniteDifferences`] of the closed-loop dynamics for
-//! [`Integrator::integrate`], or the symbolic linearisation of a mechanical system ([`Linearized`](super::Linearized))
+//! [`Integrator::integrate`](super::Integrator::integrate), or the symbolic linearisation of a mechanical system ([`Linearized`](super::Linearized))
 //! through [`Radau5::integrate_with`]. The statistics count the evaluations of the dynamics (those of a
 //! finite-difference Jacobian included), the Jacobians, the pairs of factorizations and the Newton iterations.
 
@@ -42,51 +42,41 @@ use crate::integrate::explicit::{Evaluator, first_non_finite};
 use crate::integrate::failure::finish;
 use crate::integrate::jacobian::{FiniteDifferences, JacobianSource, infinity_norm};
 use crate::integrate::lu::Lu;
-use crate::integrate::observer::{Ends, Observer, Recorder, Step};
+use crate::integrate::observer::{Ends, Observer, Recorder, Step, StepLoop};
 use crate::integrate::radau_tableau::RADAU_IIA_5;
-use crate::integrate::{
-    IntegrationFailure, Integrator, Stats, Trajectory, check_initial_state, check_precision, check_span, direction,
-};
+use crate::integrate::{IntegrationFailure, Stats, Tolerances, Trajectory, check_initial_state, check_span, direction};
 use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant, to_f64};
 
 /// The Radau IIA method of order 5 with adaptive steps (see the [module documentation](self)) and its options.
 ///
 /// ```
-/// use lagrange_runtime::integrate::Radau5;
+/// use lagrange_runtime::integrate::{Radau5, Tolerances};
 ///
 /// let tight = Radau5::<f64>::with_tolerances(1e-8, 1e-10);
-/// let capped = Radau5 { max_step: Some(0.1), ..Radau5::<f64>::default() };
+/// let capped = Radau5::from(Tolerances::default().with_max_step(0.1));
+/// assert_eq!(capped.tolerances.rtol, 1e-6);
 /// # let _ = (tight, capped);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Radau5<T> {
-    /// The relative tolerance, positive and finite; default 1e-6.
-    pub rtol: T,
-    /// The absolute tolerance, positive and finite; default 1e-6.
-    pub atol: T,
-    /// The size of the first attempted step, positive; default `None`, which starts with 10⁻⁶ as `RADAU5` does
-    /// (the controller grows it by up to a factor 8 per step).
-    pub initial_step: Option<T>,
-    /// The largest step size, positive; `None` (the default) bounds it by the length of the span only.
-    pub max_step: Option<T>,
-    /// The largest number of attempted steps before [`TooManySteps`](IntegrationError::TooManySteps); default
-    /// 100 000.
-    pub max_steps: usize,
+    /// The tolerances and step bounds; default rtol = atol = 10⁻⁶, first step 10⁻⁶, at most 100 000 attempted
+    /// steps. The relative tolerance must be positive.
+    pub tolerances: Tolerances<T>,
     /// The most Newton iterations per step attempt, at least 1; default 7, as `RADAU5`.
     pub max_newton_iterations: usize,
 }
 
 impl<T: Real> Default for Radau5<T> {
     fn default() -> Self {
-        Self {
-            rtol: constant(1e-6),
-            atol: constant(1e-6),
-            initial_step: None,
-            max_step: None,
-            max_steps: 100_000,
-            max_newton_iterations: 7,
-        }
+        Self::from(Tolerances::default())
+    }
+}
+
+impl<T: Real> From<Tolerances<T>> for Radau5<T> {
+    /// The method with `tolerances` and 7 Newton iterations.
+    fn from(tolerances: Tolerances<T>) -> Self {
+        Self { tolerances, max_newton_iterations: 7 }
     }
 }
 
@@ -122,19 +112,26 @@ impl<'a, T: Real, const NX: usize> Step<T, NX> for RadauStep<'a, T, NX> {
     }
 }
 
-impl<T: Real> Integrator<T> for Radau5<T> {
-    fn integrate<S, C, const NX: usize, const NU: usize>(
+impl<T: Real> StepLoop<T> for Radau5<T> {
+    type Accepted<'s, const NX: usize>
+        = RadauStep<'s, T, NX>
+    where
+        T: 's;
+
+    fn observe_steps<S, C, O, const NX: usize, const NU: usize>(
         &self,
         system: &S,
         span: (T, T),
         x0: SVector<T, NX>,
         controller: C,
-    ) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>>
+        observer: &mut O,
+    ) -> (Stats, Result<(), IntegrationError>)
     where
         S: FirstOrderSystem<NX, NU, Scalar = T>,
         C: Controller<T, NX, NU>,
+        O: for<'s> Observer<T, NX, RadauStep<'s, T, NX>>,
     {
-        self.integrate_with(system, span, x0, controller, FiniteDifferences)
+        self.observe(system, span, x0, controller, &mut FiniteDifferences, observer)
     }
 }
 
@@ -154,14 +151,14 @@ impl<T: Real> Radau5<T> {
     /// The default options with the tolerances `rtol` and `atol`.
     #[must_use]
     pub fn with_tolerances(rtol: T, atol: T) -> Self {
-        Self { rtol, atol, ..Self::default() }
+        Self::from(Tolerances::new(rtol, atol))
     }
 
-    /// Integrates like [`Integrator::integrate`] with the Jacobian from `jacobian`, for example
+    /// Integrates like [`Integrator::integrate`](super::Integrator::integrate) with the Jacobian from `jacobian`, for example
     /// [`Linearized`](super::Linearized) for a system declared with `lagrangian!`.
     ///
     /// # Errors
-    /// As [`Integrator::integrate`]. A step whose Newton iteration fails is retried smaller; when the step size
+    /// As [`Integrator::integrate`](super::Integrator::integrate). A step whose Newton iteration fails is retried smaller; when the step size
     /// then underflows, the error is the last [`NewtonNotConverged`](IntegrationError::NewtonNotConverged) (or
     /// [`SingularNewtonMatrix`](IntegrationError::SingularNewtonMatrix), or failed evaluation) rather than a bare
     /// [`StepSizeUnderflow`](IntegrationError::StepSizeUnderflow).
@@ -183,7 +180,7 @@ impl<T: Real> Radau5<T> {
         finish(recorder.trajectory, stats, result)
     }
 
-    /// Integrates like [`Integrator::integrate`] but returns the solution at the times `t_eval` only, from the
+    /// Integrates like [`Integrator::integrate`](super::Integrator::integrate) but returns the solution at the times `t_eval` only, from the
     /// collocation polynomial of each step (the continuous extension of `RADAU5`, its `CONTR5`), with the Jacobian
     /// by finite differences; [`integrate_dense_with`](Self::integrate_dense_with) takes another source.
     ///
@@ -193,7 +190,7 @@ impl<T: Real> Radau5<T> {
     /// [module documentation](self)), coarser than the ends: 4.6·10⁻⁷ for rtol = 10⁻⁸. On the slow manifold of a stiff problem the filtered error
     /// estimate lets steps grow far beyond what the cubic between the ends resolves (on the Prothero-Robinson
     /// problem, steps of 2.4 s with an interpolation error of 10⁻² at rtol = 10⁻⁶): bound
-    /// [`max_step`](Self::max_step) by the time scale of the slow motion when the values between the steps
+    /// [`max_step`](Tolerances::max_step) by the time scale of the slow motion when the values between the steps
     /// matter. The steps are the same as without `t_eval` and cost no extra evaluations. The times must
     /// lie within the span and be ordered in the direction of integration (repeats are allowed); a time equal to
     /// the end of a step returns that step's solution exactly. The trajectory holds one state per time in
@@ -201,7 +198,7 @@ impl<T: Real> Radau5<T> {
     /// [`DormandPrince::integrate_dense`](super::DormandPrince::integrate_dense).
     ///
     /// # Errors
-    /// As [`Integrator::integrate`], with the samples computed before the failure as the partial trajectory, and
+    /// As [`Integrator::integrate`](super::Integrator::integrate), with the samples computed before the failure as the partial trajectory, and
     /// [`InvalidArgument`](IntegrationError::InvalidArgument) when `t_eval` is out of the span or out of order.
     pub fn integrate_dense<S, C, const NX: usize, const NU: usize>(
         &self,
@@ -272,22 +269,10 @@ impl<T: Real> Radau5<T> {
     /// Checks the options.
     pub(crate) fn validate(&self) -> Result<(), IntegrationError> {
         let invalid = |reason| Err(IntegrationError::InvalidArgument { reason });
-        if !(self.rtol > T::zero() && self.rtol.is_finite()) {
+        if !(self.tolerances.rtol > T::zero() && self.tolerances.rtol.is_finite()) {
             return invalid("the relative tolerance of Radau IIA must be finite and positive");
         }
-        if !(self.atol > T::zero() && self.atol.is_finite()) {
-            return invalid("the absolute tolerance must be finite and positive");
-        }
-        if let Some(h) = self.initial_step
-            && !(h > T::zero() && h.is_finite())
-        {
-            return invalid("the initial step must be positive and finite");
-        }
-        if let Some(h) = self.max_step
-            && h.partial_cmp(&T::zero()) != Some(core::cmp::Ordering::Greater)
-        {
-            return invalid("the maximum step must be positive");
-        }
+        self.tolerances.validate()?;
         if self.max_newton_iterations == 0 {
             return invalid("Newton's method needs at least one iteration");
         }
@@ -315,7 +300,7 @@ impl<T: Real> Radau5<T> {
         self.validate()?;
         check_span((t0, t1))?;
         check_initial_state(t0, &x0)?;
-        check_precision(self.rtol, self.atol, &x0)?;
+        self.tolerances.check_precision(&x0)?;
         observer.start(t0, &x0);
         if t0 == t1 {
             return Ok(());
@@ -332,8 +317,8 @@ impl<T: Real> Radau5<T> {
         let ti = tableau.inverse_transform.map(|row| row.map(k));
 
         let uround = T::default_epsilon();
-        let rtol = k(0.1) * self.rtol.powf(k(2.0 / 3.0));
-        let atol = rtol * (self.atol / self.rtol);
+        let rtol = k(0.1) * self.tolerances.rtol.powf(k(2.0 / 3.0));
+        let atol = rtol * (self.tolerances.atol / self.tolerances.rtol);
         let fnewt = (k(10.0) * uround / rtol).max(k(0.03).min(rtol.sqrt()));
         let nit = self.max_newton_iterations;
         let (safe, fac_max, fac_min, thet) = (k(0.9), k(5.0), k(0.125), k(0.001));
@@ -341,7 +326,7 @@ impl<T: Real> Radau5<T> {
 
         let dir = direction(t0, t1);
         let length = (t1 - t0).abs();
-        let max_step = self.max_step.map_or(length, |h| h.min(length));
+        let max_step = self.tolerances.max_step.map_or(length, |h| h.min(length));
         let resolution = k(10.0) * uround;
         let scale_of = |x: &SVector<T, NX>| x.map(|v| atol + rtol * v.abs());
         let rms = |v: &SVector<T, NX>, scale: &SVector<T, NX>| {
@@ -356,7 +341,7 @@ impl<T: Real> Radau5<T> {
                 source: DynamicsError::NonFiniteOutput { index, value },
             });
         }
-        let mut h = self.initial_step.unwrap_or(k(1e-6)).min(max_step);
+        let mut h = self.tolerances.initial_step.unwrap_or(k(1e-6)).min(max_step);
         let mut jac = SMatrix::<T, NX, NX>::zeros();
         let mut jac_norm = T::zero();
         let (mut need_jacobian, mut current_jacobian) = (true, false);
@@ -387,8 +372,8 @@ impl<T: Real> Radau5<T> {
                 (need_jacobian, current_jacobian) = (false, true);
                 factors = None;
             }
-            if attempts >= self.max_steps {
-                return Err(IntegrationError::TooManySteps { t: to_f64(t), steps: self.max_steps });
+            if attempts >= self.tolerances.max_steps {
+                return Err(IntegrationError::TooManySteps { t: to_f64(t), steps: self.tolerances.max_steps });
             }
             let remaining = (t1 - t).abs();
             let last = h * k(1.0001) >= remaining;
@@ -675,7 +660,7 @@ mod tests {
             let mut rhs = Evaluator::new(&Cubic, ZeroInput);
             let mut stats = Stats::default();
             let x0 = Vector1::new(span.0.powi(3));
-            let radau = Radau5 { max_step: Some(0.3), ..Radau5::default() };
+            let radau = Radau5::from(Tolerances::default().with_max_step(0.3));
             radau.run(&mut rhs, span, x0, &mut FiniteDifferences, &mut check, &mut stats).unwrap();
             assert!(check.steps >= 5, "{span:?}: {} steps", check.steps);
             assert!(check.worst < 1e-12, "{span:?}: {:e}", check.worst);

@@ -1,15 +1,9 @@
 //! The classical fourth-order Runge-Kutta method with a fixed step.
 
-use nalgebra::SVector;
-
-use crate::controller::Controller;
-use crate::integrate::IntegrationFailure;
-use crate::integrate::tableau::CLASSICAL_RK4;
-use crate::integrate::{Integrator, Trajectory, fixed_step};
-use crate::mechanics::system::FirstOrderSystem;
+use crate::integrate::fixed_step;
 use crate::scalar::Real;
 
-/// Classical RK4 with a fixed step (see [`CLASSICAL_RK4`]): four evaluations per step, global error O(h⁴).
+/// Classical RK4 with a fixed step (see [`CLASSICAL_RK4`](super::CLASSICAL_RK4)): four evaluations per step, global error O(h⁴).
 ///
 /// Steps have size `step`; the last one is shortened to end exactly at the end of the span, or stretched by less
 /// than 1% of a step when the span is a whole number of steps up to rounding.
@@ -33,21 +27,5 @@ impl<T: Real> Rk4<T> {
     #[must_use]
     pub fn with_max_steps(self, max_steps: usize) -> Self {
         Self { max_steps, ..self }
-    }
-}
-
-impl<T: Real> Integrator<T> for Rk4<T> {
-    fn integrate<S, C, const NX: usize, const NU: usize>(
-        &self,
-        system: &S,
-        span: (T, T),
-        x0: SVector<T, NX>,
-        controller: C,
-    ) -> Result<Trajectory<T, NX>, IntegrationFailure<T, NX>>
-    where
-        S: FirstOrderSystem<NX, NU, Scalar = T>,
-        C: Controller<T, NX, NU>,
-    {
-        fixed_step::integrate(&CLASSICAL_RK4, self.step, self.max_steps, system, span, x0, controller)
     }
 }

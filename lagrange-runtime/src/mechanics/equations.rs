@@ -45,7 +45,7 @@ impl fmt::Display for Equation {
 /// The derived equations of one system, from `Name::equations()`.
 ///
 /// ```
-/// use lagrange_runtime::{Equation, Equations};
+/// use lagrange_runtime::equations::{Equation, Equations};
 ///
 /// const PENDULUM: &[Equation] = &[
 ///     Equation::new("T", "T", "1/2*l^2*m*dot(theta)^2", r"\tfrac{1}{2}\,l^{2}\,m\,\dot{\theta}^{2}"),

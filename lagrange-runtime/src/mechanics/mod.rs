@@ -31,5 +31,5 @@ pub mod equations;
 pub mod hamilton;
 pub(crate) mod linearize;
 pub(crate) mod stability;
-pub mod system;
+pub(crate) mod system;
 pub mod time_varying;

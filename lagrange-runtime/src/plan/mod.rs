@@ -45,7 +45,8 @@
 //! ```
 //! use lagrange_runtime::nalgebra::{SVector, Vector2};
 //! use lagrange_runtime::plan::{Budget, ControlSpace, Goal, Planner, Problem, Rrt, StateSpace};
-//! use lagrange_runtime::{DynamicsError, FirstOrderSystem};
+//! use lagrange_runtime::error::DynamicsError;
+//! use lagrange_runtime::FirstOrderSystem;
 //!
 //! /// A double integrator, ẍ = u.
 //! struct Cart;

@@ -174,7 +174,7 @@ impl<const NX: usize> Samples<NX> {
 /// ```
 /// use lagrange_runtime::nalgebra::Vector2;
 /// use lagrange_runtime::view::{Dimension, Geometry, Rgb, Samples, SceneBuilder, xy};
-/// use lagrange_runtime::Trajectory;
+/// use lagrange_runtime::integrate::Trajectory;
 ///
 /// // A pendulum's angle at three times, drawn as a rod from the pivot and a bob.
 /// let trajectory = Trajectory { times: vec![0.0, 0.5, 1.0], states: vec![Vector2::new(0.3, 0.0); 3], ..Default::default() };

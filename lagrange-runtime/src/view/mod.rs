@@ -19,7 +19,7 @@
 //! ```no_run
 //! use lagrange_runtime::nalgebra::Vector4;
 //! use lagrange_runtime::view::{Dimension, RenderOptions, Rgb, Samples, SceneBuilder, write_png, xy};
-//! # fn trajectory() -> lagrange_runtime::Trajectory<f64, 4> { unimplemented!() }
+//! # fn trajectory() -> lagrange_runtime::integrate::Trajectory<f64, 4> { unimplemented!() }
 //!
 //! // A double pendulum's trajectory in absolute angles (th1, th2, ...), unit lengths.
 //! let trajectory = trajectory();
