@@ -11,7 +11,6 @@ use lagrange::integrate::EventIntegrator;
 use std::f64::consts::FRAC_PI_2;
 
 use lagrange::game::strategy;
-use lagrange::integrate::{Event, Tolerances};
 use lagrange::nalgebra::{Vector1, Vector2};
 use lagrange::prelude::*;
 
@@ -125,8 +124,9 @@ mod pictures {
     use super::{CAPTURE_RADIUS, HomicidalChauffeur, TIME_LIMIT, chase, evasion, pursuit, swerve_distance};
     use lagrange::game::CaptureRegion;
     use lagrange::game::strategy;
+    use lagrange::integrate::Event;
     use lagrange::integrate::EventIntegrator;
-    use lagrange::integrate::{Event, Tolerances};
+    use lagrange::integrate::Tolerances;
     use lagrange::nalgebra::Vector2;
     use lagrange::phase::Polyline;
     use lagrange::plot::{Chart, LegendPosition, LineStyle, Marker, MarkerStyle, Rgb, palette, save_panels};

@@ -97,7 +97,6 @@ mod pictures {
     use lagrange::nalgebra::{Vector2, Vector3};
     use lagrange::phase::{Arrow, PhaseGrid, VectorField};
     use lagrange::plot::{Chart, LineStyle, Marker, MarkerStyle, Rgb};
-    use lagrange::prelude::*;
 
     /// The trajectory in the (x, y) plane over the unicycle's vector field on the surface where the heading is
     /// tangent to the circles about the worked example's centre (0, 4/π): the field is evaluated by the generated

@@ -13,7 +13,6 @@ use compass_gait::{CompassGait, GAMMA, HeelStrike, PUBLISHED, free_walker, heel_
 use lagrange::controller::ZeroInput;
 use lagrange::hybrid::{HybridSystem, Transition};
 use lagrange::nalgebra::{SVector, Vector4};
-use lagrange::prelude::*;
 use lagrange::view::{Dimension, Geometry, Pose, RenderOptions, Rgb, Samples, Scene, SceneBuilder, write_png, xy};
 
 /// The span shown, in seconds, and the frames per second.

@@ -182,6 +182,8 @@
 //! use lagrange::linearize::{discrete_lqr, discretize, eigenvalues};
 //! use lagrange::nalgebra::{Matrix1, Matrix4, Vector1, Vector2, Vector4};
 //! use lagrange::prelude::*;
+//! use lagrange::controller::ConstantInput;
+//! use lagrange::linearize::{Linearize, Stability};
 //!
 //! lagrangian! {
 //!     /// A cart of mass `mc` pushed by `f`, with a point mass `mp` on a rod of length `l`; `theta` from upright.

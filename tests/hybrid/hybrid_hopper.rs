@@ -16,7 +16,6 @@ use crate::hopper;
 use hopper::{COMPRESSION, FLIGHT, Machine, leg_length, machine, tight};
 use lagrange::controller::ZeroInput;
 use lagrange::nalgebra::SVector;
-use lagrange::prelude::*;
 
 /// The closed form of one vertical hop from the apex `h`: the touchdown time after the apex, the compression
 /// time, the bottom height, and, for a thrust δ, the decompression time and the next apex.
