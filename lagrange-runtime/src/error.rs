@@ -2,7 +2,7 @@
 //!
 //! Every error carries its values as `f64`, so that no error type depends on the scalar type, and this module
 //! depends on nothing else of the crate: every room reports through it. The failure of an integration that keeps
-//! the partial trajectory, [`IntegrationFailure`](crate::IntegrationFailure), lives next to the trajectory in
+//! the partial trajectory, [`IntegrationFailure`](crate::integrate::IntegrationFailure), lives next to the trajectory in
 //! `integrate`.
 
 use thiserror::Error;
@@ -81,7 +81,7 @@ pub enum SolveError {
 /// Why an integration stopped before it reached the end of its time span.
 ///
 /// Every variant that happens during the integration carries the time `t` (as `f64`) at which it happened. The
-/// integrators return it inside an [`IntegrationFailure`](crate::IntegrationFailure) together with the trajectory
+/// integrators return it inside an [`IntegrationFailure`](crate::integrate::IntegrationFailure) together with the trajectory
 /// computed up to that time.
 #[derive(Clone, Debug, PartialEq, Error)]
 #[non_exhaustive]
@@ -158,7 +158,7 @@ pub enum IntegrationError {
     },
     /// The resets of a hybrid integration accumulate in finite time (Zeno behaviour): the intervals between the
     /// latest jumps shrink geometrically towards an accumulation point within the span, or the latest jumps are
-    /// denser than [`ZenoDetection`](crate::ZenoDetection) allows, so integrating on would take unboundedly many
+    /// denser than [`ZenoDetection`](crate::hybrid::ZenoDetection) allows, so integrating on would take unboundedly many
     /// jumps (a bouncing ball with restitution below 1, a ball settling on a moving paddle).
     #[error("Zeno behaviour in mode {mode}: {jumps} jumps by t = {t}, accumulating at t ≈ {accumulation}")]
     Zeno {
@@ -211,7 +211,7 @@ pub enum IntegrationError {
         /// The largest |xᵢ| of the initial state.
         scale: f64,
     },
-    /// A unilateral event function (a contact gap, see [`Event::unilateral`](crate::Event::unilateral)) was below
+    /// A unilateral event function (a contact gap, see [`Event::unilateral`](crate::integrate::Event::unilateral)) was below
     /// its tolerance at a checked point of an accepted step, or at the start: the state is inside the obstacle,
     /// because a crossing was missed or the arc started there.
     #[error(
@@ -231,7 +231,7 @@ pub enum IntegrationError {
         /// The mode of a hybrid integration, `None` outside one.
         mode: Option<usize>,
     },
-    /// An event with a rate bound ([`Event::rate_bound`](crate::Event::rate_bound)) could not be shown to keep its
+    /// An event with a rate bound ([`Event::rate_bound`](crate::integrate::Event::rate_bound)) could not be shown to keep its
     /// sign, nor be found to change it, within the evaluation limit of one step: its function stays within reach
     /// of zero by the bound for a long part of the step (a guard grazing its surface, or a bound far too large).
     #[error(

@@ -2,8 +2,8 @@
 //! linear-quadratic regulator.
 //!
 //! Everything here is `f64` and allocates freely (a matrix exponential, a Riccati iteration): this is design work,
-//! done once, not a hot path. The linearisation comes from [`Linearize::linearize`](crate::Linearize::linearize)
-//! or [`Equilibrium::linearization`](crate::Equilibrium::linearization).
+//! done once, not a hot path. The linearisation comes from [`Linearize::linearize`](crate::linearize::Linearize::linearize)
+//! or [`Equilibrium::linearization`](crate::linearize::Equilibrium::linearization).
 
 use nalgebra::{DMatrix, SMatrix};
 

@@ -8,7 +8,7 @@
 //! - Analysis builds on everything but the pictures and the control systems: it takes any
 //!   [`FirstOrderSystem`](crate::FirstOrderSystem), integrates with `integrate` and reads the linearisations of
 //!   `mechanics`. Nothing below it depends on it: the stability of an equilibrium, which
-//!   [`Linearize::find_equilibrium`](crate::Linearize::find_equilibrium) computes, is in `mechanics::stability`.
+//!   [`Linearize::find_equilibrium`](crate::linearize::Linearize::find_equilibrium) computes, is in `mechanics::stability`.
 
 pub(crate) mod lqr;
 pub mod phase;

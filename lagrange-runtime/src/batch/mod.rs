@@ -3,7 +3,7 @@
 //!
 //! Two ways in:
 //!
-//! - [`Batch`] integrates members with any [`Integrator`](crate::Integrator), fixed-step or adaptive, each with
+//! - [`Batch`] integrates members with any [`Integrator`](crate::integrate::Integrator), fixed-step or adaptive, each with
 //!   its own system, initial state and controller ([`Member`]), sampled on a common [`OutputGrid`];
 //! - [`Rollout`] is the bare fixed-step fast path for throughput, semi-implicit Euler or RK4 on a mechanical
 //!   system's forward dynamics with zero or open-loop inputs, as MuJoCo's `rollout`: no trajectory and no

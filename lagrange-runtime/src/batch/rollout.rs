@@ -25,7 +25,7 @@ pub enum Method {
 
 /// Many episodes of a mechanical system with a fixed step, each from its own initial state, over every core.
 ///
-/// This is the fast path of a batch: no [`Trajectory`](crate::Trajectory) and no controller, only the forward
+/// This is the fast path of a batch: no [`Trajectory`](crate::integrate::Trajectory) and no controller, only the forward
 /// dynamics of [`Lagrangian`] in a loop of `steps` steps of size `step`, under zero input or an open-loop input
 /// sequence held over each step (zero-order hold), every `record_every`-th state stored into the [`Ensemble`]. The
 /// state layout is the phase space x = (q, q̇) of the generated systems, so `NX = 2N`.

@@ -42,7 +42,8 @@ impl<S, T: Real, const NX: usize> Member<S, ZeroInput, T, NX> {
 /// ```
 /// use lagrange_runtime::batch::{Batch, OutputGrid};
 /// use lagrange_runtime::integrate::Rk4;
-/// # use lagrange_runtime::{DynamicsError, FirstOrderSystem};
+/// # use lagrange_runtime::FirstOrderSystem;
+/// # use lagrange_runtime::error::DynamicsError;
 /// # use nalgebra::{SVector, Vector1, Vector2};
 /// # /// ẍ = −x.
 /// # struct Oscillator;

@@ -21,7 +21,7 @@
 //! as before; in addition the system implements [`Game`], whose [`PLAYERS`](Game::PLAYERS) name each player and
 //! the range of inputs it sets, and has a method `play` taking one [`Strategy`] per player, named and ordered as
 //! the players, which returns the joint feedback u = (k₁(t, x), …, k_N(t, x)) as a
-//! [`Controller`](crate::Controller) for any integrator, [`EventIntegrator`](crate::integrate::EventIntegrator)
+//! [`Controller`](crate::controller::Controller) for any integrator, [`EventIntegrator`](crate::integrate::EventIntegrator)
 //! included:
 //!
 //! ```text

@@ -8,7 +8,7 @@
 //!   is analysed like any other; the required methods are generated code, the default methods are the runtime's.
 //! - This room sits above the integrators and the pictures: [`integrate_piecewise`](kinematic::integrate_piecewise)
 //!   drives an integrator and [`CaptureRegion::chart`](game::CaptureRegion) draws with `plot`. The inputs the
-//!   integrators evaluate, [`Controller`](crate::Controller) and its kin, are therefore not here but in
+//!   integrators evaluate, [`Controller`](crate::controller::Controller) and its kin, are therefore not here but in
 //!   `controller`, below the integrators: a controller inside this room would close the circle
 //!   integrate → control → integrate.
 

@@ -193,7 +193,7 @@ impl<'a, S, T: Real, const NX: usize> HybridSystem<'a, S, T, NX> {
     /// guards usually have a direction.
     ///
     /// Every guard is checked at [`guard_samples`](Self::guard_samples) points of every step at least, with its own
-    /// rate bound and unilateral tolerance (see [`events`](crate::integrate::events)): a unilateral guard found
+    /// rate bound and unilateral tolerance (see [`Event`](crate::integrate::Event)): a unilateral guard found
     /// below its tolerance is [`IntegrationError::GapViolated`] with the time, the gap, the transition and the mode,
     /// so a missed crossing never passes silently through an obstacle.
     ///

@@ -91,7 +91,7 @@ pub struct ImpactVelocity<T: Real, const N: usize, const K: usize> {
 }
 
 /// The impact of `system` on `contact` at `q` with the velocities `qd` before it and restitution `restitution`
-/// (see the [module documentation](self) for the equations).
+/// (see the module documentation of `hybrid/impact.rs` for the equations).
 ///
 /// # Errors
 /// [`DynamicsError::NonFiniteInput`] for a non-finite argument, [`DynamicsError::MassMatrixNotPositiveDefinite`]

@@ -40,8 +40,7 @@ use crate::scalar::{Real, constant};
 /// −3.3 on the negative real axis; `DOPRI5` tests against 3.25.
 const STABILITY_LIMIT: f64 = 3.25;
 
-/// Dormand-Prince with an automatic switch to Radau IIA on stiffness and back (see the [module
-/// documentation](self)).
+/// Dormand-Prince with an automatic switch to Radau IIA on stiffness and back (see the module documentation of `integrate/auto.rs`).
 ///
 /// The trajectory holds the accepted steps of both methods; [`Stats::stiff_steps`] counts those of Radau IIA and
 /// [`Stats::method_switches`] the switches, and the other counters add up the work of both.

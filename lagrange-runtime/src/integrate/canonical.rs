@@ -46,7 +46,7 @@ pub struct CanonicalForceJacobians<T: Real, const N: usize> {
 
 /// The derivatives the implicit symplectic methods need beyond [`Hamiltonian`]: ∂p/∂q of the momenta and the two
 /// Jacobians of the canonical force. With ∂p/∂q̇ = M from [`Hamiltonian::momentum_map`] they make the Newton matrix
-/// of every implicit step (see the [module documentation](self)).
+/// of every implicit step (see the module documentation of `integrate/canonical.rs`).
 ///
 /// `lagrangian!` implements it for every system without constraints with the exact symbolic derivatives. Both
 /// methods also have defaults by central finite differences of [`Hamiltonian::momenta`] and
@@ -86,7 +86,7 @@ pub trait VariationalDerivatives<const N: usize, const NX: usize, const NU: usiz
 
 /// The options of Newton's method in the implicit symplectic methods.
 ///
-/// An equation G(w) = 0 (see the [module documentation](self)) counts as solved when either
+/// An equation G(w) = 0 (see the module documentation of `integrate/canonical.rs`) counts as solved when either
 ///
 /// - the residual is small next to the terms it sums: ‖G‖∞ ≤ `tolerance`·(‖p‖∞ + ‖c_F·F‖∞ + ‖p*‖∞), or
 /// - the error of the iterate, estimated from the contraction θ of the last two corrections as θ/(1 − θ)·‖Δw‖∞,

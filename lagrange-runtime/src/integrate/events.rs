@@ -123,7 +123,7 @@ pub struct Event<'a, T: Real, const NX: usize> {
     /// A name for reports; empty unless set.
     pub name: String,
     /// The points of each step at which the sign is checked: the step's end and `samples − 1` evenly spaced
-    /// interior points of its continuous extension; at least 1, default 1 (see the [module documentation](self)).
+    /// interior points of its continuous extension; at least 1, default 1 (see the module documentation of `integrate/events.rs`).
     pub samples: usize,
     /// A bound L on |d/dt g(t, x̃(t))| along every step, with which no crossing deeper than L δ / 2 is missed;
     /// `None` by default.
@@ -186,7 +186,7 @@ impl<'a, T: Real, const NX: usize> Event<'a, T, NX> {
 
     /// The event with the bound `bound` on |d/dt g(t, x̃(t))| along the solution: every step is bisected where the
     /// bound cannot exclude a zero, so that no crossing deeper than `bound` · δ / 2 is missed (δ the resolution of
-    /// the time; see the [module documentation](self)).
+    /// the time; see the module documentation of `integrate/events.rs`).
     #[must_use]
     pub fn rate_bound(self, bound: T) -> Self {
         Self { rate_bound: Some(bound), ..self }
@@ -308,7 +308,7 @@ impl<T: Real, const NX: usize> EventSolution<T, NX> {
     }
 }
 
-/// An integrator that locates events (see the [module documentation](self) for how, per method).
+/// An integrator that locates events (see the module documentation of `integrate/events.rs` for how, per method).
 pub trait EventIntegrator<T: Real>: Integrator<T> {
     /// Integrates like [`Integrator::integrate`], locating the crossings of `events` and stopping at the first
     /// crossing of a terminal one.

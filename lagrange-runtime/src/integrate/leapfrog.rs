@@ -26,7 +26,7 @@ use crate::integrate::canonical::{
 use crate::integrate::fixed_step::DEFAULT_MAX_STEPS;
 use crate::scalar::{Real, constant};
 
-/// The generalized leapfrog with a fixed step (see the [module documentation](self)): symplectic, second order,
+/// The generalized leapfrog with a fixed step (see the module documentation of `integrate/leapfrog.rs`): symplectic, second order,
 /// for mass matrices that depend on q.
 ///
 /// A step solves two equations of N unknowns; with exact derivatives each takes a few Newton iterations.

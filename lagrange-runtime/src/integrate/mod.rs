@@ -1,8 +1,7 @@
 //! Integrators for first-order systems: explicit Euler, classical RK4 and adaptive Dormand-Prince 5(4), with
-//! located events ([`events`]); the stiff [`Radau5`] (with its dense output and events on the collocation
+//! located events ([`Event`], [`EventIntegrator`]); the stiff [`Radau5`] (with its dense output and events on the collocation
 //! polynomial) and the automatic switch [`AutoSwitch`]; for mechanical systems in the canonical state z = (q, p)
-//! the symplectic [`Variational`], [`GeneralizedLeapfrog`] and [`StormerVerlet`] ([`CanonicalIntegrator`],
-//! [`canonical`]), and for systems with holonomic constraints [`Rattle`], the constrained variational integrator;
+//! the symplectic [`Variational`], [`GeneralizedLeapfrog`] and [`StormerVerlet`] ([`CanonicalIntegrator`]), and for systems with holonomic constraints [`Rattle`], the constrained variational integrator;
 //! the trajectories they return and the failures that keep a partial trajectory.
 //!
 //! Every method implements [`Integrator`]. An integration returns the [`Trajectory`] from the initial point to the

@@ -48,7 +48,7 @@ use crate::integrate::{IntegrationFailure, Stats, Tolerances, Trajectory, check_
 use crate::mechanics::system::FirstOrderSystem;
 use crate::scalar::{Real, constant, to_f64};
 
-/// The Radau IIA method of order 5 with adaptive steps (see the [module documentation](self)) and its options.
+/// The Radau IIA method of order 5 with adaptive steps (see the module documentation of `integrate/radau.rs`) and its options.
 ///
 /// ```
 /// use lagrange_runtime::integrate::{Radau5, Tolerances};
@@ -187,7 +187,7 @@ impl<T: Real> Radau5<T> {
     /// The polynomial interpolates x₀ and the three stages; it is of order 3 between the step's ends (a local
     /// error O(h⁴), where the step's end points are of order 5), so between the ends it is about as accurate as
     /// the tolerance rtol′ = 0.1·rtol^(2/3) to which the local error is controlled (see the
-    /// [module documentation](self)), coarser than the ends: 4.6·10⁻⁷ for rtol = 10⁻⁸. On the slow manifold of a stiff problem the filtered error
+    /// module documentation of `integrate/radau.rs`), coarser than the ends: 4.6·10⁻⁷ for rtol = 10⁻⁸. On the slow manifold of a stiff problem the filtered error
     /// estimate lets steps grow far beyond what the cubic between the ends resolves (on the Prothero-Robinson
     /// problem, steps of 2.4 s with an interpolation error of 10⁻² at rtol = 10⁻⁶): bound
     /// [`max_step`](Tolerances::max_step) by the time scale of the slow motion when the values between the steps

@@ -37,7 +37,7 @@ pub struct RadauTableau {
     pub inverse_transform: [[f64; 3]; 3],
 }
 
-/// Radau IIA of order 5 (see the [module documentation](self)); √6 = 2.449489742783178…
+/// Radau IIA of order 5 (see the module documentation of `integrate/radau_tableau.rs`); √6 = 2.449489742783178…
 pub const RADAU_IIA_5: RadauTableau = RadauTableau {
     name: "Radau IIA 5",
     order: 5,

@@ -29,7 +29,7 @@
 //!
 //! **What is generated and what is not.** `lagrangian!` gives a constrained system φ, J, ∂φ/∂t (through
 //! [`Constrained`]), M, C, g, −∂R/∂q̇ and Q, but not its momenta and canonical force (it implements
-//! [`Hamiltonian`](crate::Hamiltonian) only without constraints) nor their derivatives. The momenta are p = M q̇
+//! [`Hamiltonian`](crate::hamilton::Hamiltonian) only without constraints) nor their derivatives. The momenta are p = M q̇
 //! (a kinetic energy with a part linear in q̇ is rejected, see [`Rattle::integrate`]), and the canonical force is
 //! assembled exactly from the generated terms ([`canonical_force`]): with the Coriolis matrix of the Christoffel
 //! symbols, ∂T/∂q = Cᵀq̇. Only the Newton matrix A is a documented fallback, by central finite differences of the
@@ -52,7 +52,7 @@ use crate::mechanics::system::Lagrangian;
 use crate::scalar::{Real, constant, epsilon, to_f64};
 
 /// The constrained midpoint variational integrator with RATTLE's momentum projection, with a fixed step (see the
-/// [module documentation](self)): symplectic on the constraint manifold, second order, one Newton solve in the
+/// module documentation of `integrate/rattle.rs`): symplectic on the constraint manifold, second order, one Newton solve in the
 /// N velocities and K multipliers per step and one saddle-point solve.
 ///
 /// ```
@@ -212,7 +212,7 @@ impl<T: Real> Rattle<T> {
 ///
 /// because the Christoffel form of the Coriolis matrix, Cᵢⱼ = Σₖ ½(∂Mᵢⱼ/∂qₖ + ∂Mᵢₖ/∂qⱼ − ∂Mⱼₖ/∂qᵢ) q̇ₖ, has
 /// (Cᵀq̇)ᵢ = ½ Σⱼₖ ∂Mⱼₖ/∂qᵢ q̇ⱼq̇ₖ = ∂T/∂qᵢ (the first and third terms cancel in the symmetric sum), and
-/// g = ∂(V − T₀)/∂q. It is what [`Hamiltonian::canonical_force`](crate::Hamiltonian::canonical_force) is for a
+/// g = ∂(V − T₀)/∂q. It is what [`Hamiltonian::canonical_force`](crate::hamilton::Hamiltonian::canonical_force) is for a
 /// system without constraints; for one with a part of T linear in q̇ it misses the term (∂a/∂q)ᵀq̇.
 pub fn canonical_force<S, T, const N: usize, const NX: usize, const NU: usize>(
     system: &S,
@@ -326,7 +326,7 @@ where
         self.controller.input(t, &phase(q, qd))
     }
 
-    /// One step from (t, qₖ, q̇ₖ, pₖ) of size h (see the [module documentation](self)).
+    /// One step from (t, qₖ, q̇ₖ, pₖ) of size h (see the module documentation of `integrate/rattle.rs`).
     fn step<const NX: usize, const NU: usize>(
         &mut self,
         t: T,

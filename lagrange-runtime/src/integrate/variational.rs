@@ -20,7 +20,7 @@
 //! where the discrete forces of the Lagrange-d'Alembert principle δΣL_d + Σ(f_d⁻·δqₖ + f_d⁺·δqₖ₊₁) = 0 are the
 //! midpoint quadrature of the virtual work of the non-conservative forces, f_d± = h/2 · (Q − ∂R/∂q̇)(q̄, v) (the
 //! virtual displacement of the midpoint is δq̄ = (δqₖ + δqₖ₊₁)/2). With p(q̄, v) = ∂L/∂q̇ and the canonical force
-//! F = ∂L/∂q − ∂R/∂q̇ + Q of [`Hamiltonian`](crate::Hamiltonian), both are one expression each:
+//! F = ∂L/∂q − ∂R/∂q̇ + Q of [`Hamiltonian`](crate::hamilton::Hamiltonian), both are one expression each:
 //!
 //! ```text
 //! pₖ   = p(q̄, v) − h/2 · F(q̄, v),       pₖ₊₁ = p(q̄, v) + h/2 · F(q̄, v),
@@ -45,7 +45,7 @@ use crate::integrate::canonical::{
 use crate::integrate::fixed_step::DEFAULT_MAX_STEPS;
 use crate::scalar::{Real, constant};
 
-/// The midpoint variational integrator with a fixed step (see the [module documentation](self)): symplectic,
+/// The midpoint variational integrator with a fixed step (see the module documentation of `integrate/variational.rs`): symplectic,
 /// second order, one nonlinear solve per step.
 ///
 /// A step costs one evaluation of the momenta and of the canonical force per Newton iteration (usually 2 to 4

@@ -16,7 +16,7 @@
 //!
 //! **Precondition**: M and a do not depend on q or t (a cart, a particle in Cartesian coordinates, a chain of
 //! springs; not a pendulum in angles). It is checked at the start of every step, at the cost of one evaluation of
-//! [`momentum_map`](crate::Hamiltonian::momentum_map): an entry of M or a that differs from its initial value by
+//! [`momentum_map`](crate::hamilton::Hamiltonian::momentum_map): an entry of M or a that differs from its initial value by
 //! more than 64ε relative fails the integration with
 //! [`MassMatrixNotConstant`](IntegrationError::MassMatrixNotConstant). For M(q) use
 //! [`GeneralizedLeapfrog`](super::GeneralizedLeapfrog), the same method made implicit.
@@ -30,7 +30,7 @@ use crate::integrate::fixed_step::DEFAULT_MAX_STEPS;
 use crate::linalg::cholesky_solve;
 use crate::scalar::{Real, constant, epsilon, to_f64};
 
-/// Störmer-Verlet with a fixed step, for a constant mass matrix (see the [module documentation](self)).
+/// Störmer-Verlet with a fixed step, for a constant mass matrix (see the module documentation of `integrate/verlet.rs`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StormerVerlet<T> {
     /// The step size, positive and finite; a reversed span steps backwards with the same size.

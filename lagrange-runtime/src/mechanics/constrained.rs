@@ -38,7 +38,7 @@ pub struct ConstrainedAcceleration<T: Real, const N: usize, const K: usize> {
 /// (velocity) constraints. The [`FirstOrderSystem`](crate::FirstOrderSystem) implementation integrates
 /// [`constrained_dynamics`](Self::constrained_dynamics); the initial state must satisfy the constraints
 /// ([`project_position`](Self::project_position) and [`project_velocity`](Self::project_velocity) make it so).
-/// The [`Lagrangian`](crate::Lagrangian) (or [`TimeVaryingLagrangian`](crate::TimeVaryingLagrangian)) of the same
+/// The [`Lagrangian`](crate::Lagrangian) (or [`TimeVaryingLagrangian`](crate::time_varying::TimeVaryingLagrangian)) of the same
 /// system describes it without its constraints.
 pub trait Constrained<const N: usize, const NX: usize, const NU: usize, const K: usize>: Actuated<N, NX, NU> {
     /// The constraints as derived, holonomic ones as φ and Pfaffian ones as ψ, in declaration order.

@@ -1,7 +1,7 @@
 //! The linear stability of an equilibrium from the eigenvalues of its Jacobian A: the eigenvalues in `f64` and the
 //! classification by their real parts.
 //!
-//! These are the numerical parts of [`Linearize::find_equilibrium`](crate::Linearize::find_equilibrium), which
+//! These are the numerical parts of [`Linearize::find_equilibrium`](crate::linearize::Linearize::find_equilibrium), which
 //! classifies every rest point it finds; they take plain matrices and know nothing of the system.
 
 use nalgebra::{Complex, DMatrix, SMatrix, SVector};

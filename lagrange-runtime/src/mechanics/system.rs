@@ -135,7 +135,7 @@ pub trait Lagrangian<const N: usize> {
 
 /// Forward dynamics from the fused mass matrix and bias force, the default method of both
 /// [`Lagrangian::forward_dynamics`] and
-/// [`TimeVaryingLagrangian::forward_dynamics`](crate::TimeVaryingLagrangian::forward_dynamics): the arguments are
+/// [`TimeVaryingLagrangian::forward_dynamics`](crate::time_varying::TimeVaryingLagrangian::forward_dynamics): the arguments are
 /// checked before `mass_matrix_and_bias` is evaluated, M q̈ = τ − b is solved by a Cholesky factorization that names
 /// the failing pivot's coordinate, and the result is checked.
 #[inline]

@@ -12,7 +12,7 @@
 //! the [`ControlSpace`] (bounds on u), the [`Validity`] of states ([`Obstacle`]s in the plane of two state
 //! components and/or a closure), the start, the [`Goal`] (a ball about a state, or a predicate) and the
 //! [`Propagation`]: each edge holds a control drawn uniformly from the bounds for a number of steps drawn from
-//! `min_steps..=max_steps`, integrated by the runtime's [`Rk4`](crate::Rk4) (or [`Euler`](crate::Euler)) at the
+//! `min_steps..=max_steps`, integrated by the runtime's [`Rk4`](crate::integrate::Rk4) (or [`Euler`](crate::integrate::Euler)) at the
 //! propagation step. Every step's state is wrapped, checked against the bounds and the validity, and tested for the
 //! goal: an edge ends before its first invalid state (edges shorter than `min_steps` are dropped) or at its first
 //! state in the goal. OMPL checks the goal at the ends of edges only, so the same edges reach the goal a little

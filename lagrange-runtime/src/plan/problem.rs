@@ -13,10 +13,10 @@ use crate::plan::space::{ControlSpace, StateSpace};
 /// The fixed-step integrator that generates the edges.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Method {
-    /// Classical RK4, [`Rk4`](crate::Rk4): four evaluations a step.
+    /// Classical RK4, [`Rk4`](crate::integrate::Rk4): four evaluations a step.
     #[default]
     Rk4,
-    /// Explicit Euler, [`Euler`](crate::Euler): one evaluation a step, first order.
+    /// Explicit Euler, [`Euler`](crate::integrate::Euler): one evaluation a step, first order.
     Euler,
 }
 
