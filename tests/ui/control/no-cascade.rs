@@ -1,5 +1,5 @@
 use lagrange::nalgebra::{Vector2, Vector3};
-use lagrange::prelude::*;
+use lagrange::{kinematic::{ControlAffine, ControlSystem, LieBrackets}, prelude::*};
 
 control_system! {
     /// One bad function; every use of the system below compiles against the stub.

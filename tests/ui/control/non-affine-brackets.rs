@@ -1,5 +1,5 @@
 use lagrange::nalgebra::Vector3;
-use lagrange::prelude::*;
+use lagrange::{kinematic::LieBrackets, prelude::*};
 
 control_system! {
     /// The kinematic car steered by its angle: `tan(phi)` is not linear in the input `phi`.

@@ -1,4 +1,4 @@
-use lagrange::prelude::*;
+use lagrange::{actuated::Actuated, constrained::Constrained, prelude::*};
 
 lagrangian! {
     pub struct CartPole {

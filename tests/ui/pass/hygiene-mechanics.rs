@@ -4,6 +4,9 @@
 #![forbid(unsafe_code)]
 #![allow(dead_code)]
 
+use lagrange::constrained::Constrained;
+use lagrange::hamilton::Hamiltonian;
+use lagrange::linearize::Linearize;
 use lagrange::prelude::*;
 
 /// Lowercase constants named like the generated arguments and locals: none may turn into a pattern.
