@@ -7,7 +7,7 @@
 //! ratios and initial positions. With `--features plot` it also draws the region from which capture happens within
 //! the time limit into `target/pictures/homicidal_chauffeur.{png,svg}`.
 
-use lagrange::integrate::EventIntegrator;
+use lagrange::integrate::{Event, EventIntegrator};
 use std::f64::consts::FRAC_PI_2;
 
 use lagrange::game::strategy;

@@ -5,6 +5,7 @@
 //! Run with `cargo run --release --features plot --example tennis_racket` for the picture of ω(t) (written to
 //! `target/pictures/tennis_racket.png`); without the feature it prints the numbers only.
 
+#[cfg(feature = "plot")]
 use lagrange::integrate::Trajectory;
 use lagrange::prelude::*;
 use nalgebra::{Matrix3, SVector, Vector3};
