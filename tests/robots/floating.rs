@@ -6,6 +6,7 @@
 //! frame's placement, world-aligned Jacobian and classical acceleration bias agree to 1e-12 relative. Pinocchio orders the joints by the names of their child links, lagrange by the file
 //! (depth first); the data records Pinocchio's order and the comparison maps the two by the joints' names.
 
+use lagrange::controller::ZeroInput;
 use lagrange::integrate::LieGroupRk4;
 use lagrange::multibody::{ConfigurationSpace, ContactSet, Multibody, PointContacts};
 use lagrange::prelude::*;
@@ -345,7 +346,7 @@ fn a_landing_on_ice_is_an_error_not_a_slide() {
         .simulate(&robot, (0.0, 1.0), x0, ContactSet::NONE, zero)
         .expect_err("frictionless ground cannot hold a rolled landing");
     match &failure.error {
-        lagrange::IntegrationError::Contact { t, violation } => {
+        lagrange::error::IntegrationError::Contact { t, violation } => {
             assert!(*t > 0.09, "the failure comes after the fall, at {t}");
             assert!(matches!(violation, lagrange::multibody::ContactViolation::Slipping { mu, .. } if *mu == 0.0));
         }

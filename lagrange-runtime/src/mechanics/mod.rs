@@ -36,5 +36,5 @@ pub mod hamilton;
 pub(crate) mod linearize;
 pub mod multibody;
 pub(crate) mod stability;
-pub mod system;
+pub(crate) mod system;
 pub mod time_varying;

@@ -4,8 +4,8 @@
 //! # Pieces
 //!
 //! - [`ContinuousModel`]: ẋ = f(t, x, u) with A = ∂f/∂x, B = ∂f/∂u, adapted from a `lagrangian!` system
-//!   ([`Mechanical`], any [`Linearize`](crate::Linearize)), a `control_system!` ([`Kinematic`], any
-//!   [`ControlSystem`](crate::ControlSystem)) or any [`FirstOrderSystem`](crate::FirstOrderSystem) by central
+//!   ([`Mechanical`], any [`Linearize`](crate::linearize::Linearize)), a `control_system!` ([`Kinematic`], any
+//!   [`ControlSystem`](crate::kinematic::ControlSystem)) or any [`FirstOrderSystem`](crate::FirstOrderSystem) by central
 //!   differences ([`FiniteDifferences`]).
 //! - [`DiscreteModel`]: xₖ₊₁ = F(k, xₖ, uₖ) with the step derivatives Fx, Fu: [`ExplicitEuler`],
 //!   [`SemiImplicitEuler`] (x = (q, v): v' = v + h q̈, q' = q + h v') and [`Rk4`], each with the exact Jacobian of
