@@ -45,6 +45,9 @@ SOURCES = [
     # The humanoid of the floating-base issue, 43 joints with its hands. TALOS is not shipped: its URDF's header
     # puts it under CC BY-NC-ND 3.0, whose "no derivatives" forbids the stripped copy made here.
     ("g1", "g1_description", "urdf/g1_29dof_with_hand_rev_1_0.urdf"),
+    # A quadrotor, Iris from the RotorS simulator: a body and four rotors on revolute joints, which the hover
+    # example locks (their spin is not modelled; the thrust enters as a wrench on the body).
+    ("iris", "iris_description", "robots/iris.urdf"),
 ]
 
 # Elements cut out whole, with everything inside them. None holds kinematics or inertia: `visual` and `collision`

@@ -1,7 +1,8 @@
 //! The meaning of `robot!`'s sections: the description file read into a checked [`Tree`], or the tree written out,
 //! and the gravity vector.
 //!
-//! Invariants: [`check`] returns a tree only when every section was understood and the tree has a moving joint;
+//! Invariants: [`check`] returns a tree whenever one was read and has a moving joint (with errors beside it when a
+//! section was wrong, so that the stub has the robot's sizes);
 //! every problem it finds is an error at the token it concerns (a file's errors at its path, with their lines).
 
 use proc_macro2::Span;
@@ -233,7 +234,7 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
             }
         };
     }
-    if tree.dof() == 0 {
+    if tree.dof() == 0 && model.floating.is_none() {
         cx.error(span, format!("{written}: the robot has no moving joint"));
         return None;
     }
@@ -278,9 +279,9 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
                 );
             } else if contacts.contains(&name) {
                 cx.error(at, format!("`{name}` is a contact twice"));
-            } else {
-                contacts.push(name);
             }
+            // Kept even when wrong, so that the stub next to the error has the declared number of contacts.
+            contacts.push(name);
         }
     }
     if model.undamped {
@@ -291,7 +292,8 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
     diagnostics::ignored_friction(&tree, &written, span, cx);
     let gravity = model.gravity.unwrap_or([0.0, 0.0, -9.81]);
     let derivatives = model.derivatives;
-    (!cx.has_errors()).then_some(Checked { tree, written, path, span, gravity, derivatives, contacts })
+    // The tree is returned even when a section was wrong, so that the stub next to the errors has its sizes.
+    Some(Checked { tree, written, path, span, gravity, derivatives, contacts })
 }
 
 /// The tree of the file at `written`, relative to the crate's manifest directory, and the file's absolute path.

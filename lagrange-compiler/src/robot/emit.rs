@@ -7,7 +7,7 @@
 //! description file changes, through an `include_bytes!` of it.
 
 use proc_macro2::{Ident, TokenStream};
-use quote::quote;
+use quote::{ToTokens, quote};
 
 use super::check::Checked;
 use super::derive::Derived;
@@ -647,6 +647,10 @@ pub(crate) fn stub(decl: &Declaration<Section>, checked: Option<&Checked>, krate
     let private = quote!(#krate::__private);
     let name = &decl.name;
     let mut out = Shell { attrs: &decl.attrs, vis: &decl.vis, name, parameters: &[] }.stub(krate);
+    if checked.map_or_else(|| declares_floating(decl), Checked::floats) {
+        out.extend(multibody_stub(&private, name, checked));
+        return out;
+    }
     let Some(checked) = checked else {
         out.extend(crate::emit::mechanical::sizeless_stub(&private, name));
         return out;
@@ -687,6 +691,88 @@ pub(crate) fn stub(decl: &Declaration<Section>, checked: Option<&Checked>, krate
     out.extend(mechanical.lagrangian_stub());
     out.extend(mechanical.first_order(None));
     out
+}
+
+/// Whether the declaration writes `base: floating`, read from its syntax when its meaning could not be checked.
+fn declares_floating(decl: &Declaration<Section>) -> bool {
+    decl.items.iter().any(|item| match item {
+        crate::front::ast::Item::Section(s) if s.section == Section::Base => {
+            matches!(&s.value, crate::front::ast::SectionValue::Expr(e) if matches!(&**e, syn::Expr::Path(p) if p.path.is_ident("floating")))
+        }
+        _ => false,
+    })
+}
+
+/// The stub of a floating robot: its traits and inherent items with the robot's sizes when its tree was read, for
+/// every size when it was not, every body never run.
+fn multibody_stub(private: &TokenStream, name: &Ident, checked: Option<&Checked>) -> TokenStream {
+    let never = crate::emit::mechanical::never();
+    let sized = checked.map(|c| (c.tree.nq(), c.tree.dof(), 3 * c.contacts.len()));
+    let dims = match sized {
+        Some((nq, nv, k)) => Dims::multibody(nq, nv, nv.saturating_sub(6), k),
+        None => Dims::sizeless(),
+    };
+    let functions = |owner: Trait| -> Vec<TokenStream> {
+        Generated::of(owner)
+            .map(|f| {
+                let signature = crate::emit::table::signature(f, private, dims, false, false);
+                quote!(#signature { #never })
+            })
+            .collect()
+    };
+    let (multibody, contacts) = (functions(Trait::Multibody), functions(Trait::PointContacts));
+    let (generics, nq, nv, k) = match sized {
+        Some((nq, nv, k)) => {
+            let lit = |n: usize| proc_macro2::Literal::usize_suffixed(n);
+            (quote!(), lit(nq).into_token_stream(), lit(nv).into_token_stream(), lit(k).into_token_stream())
+        }
+        None => (quote!(, const NQ: usize, const N: usize), quote!(NQ), quote!(N), quote!(K)),
+    };
+    let contact_generics = if sized.is_some() { quote!() } else { quote!(, const K: usize) };
+    let first_order = match sized {
+        Some((nq, nv, _)) => {
+            let states = vec![String::new(); nq + nv];
+            let inputs = vec![String::new(); nv.saturating_sub(6)];
+            crate::emit::first_order_system(private, name, (nq + nv, nv.saturating_sub(6)), (&states, &inputs), None)
+        }
+        None => crate::emit::sizeless_first_order_system(private, name),
+    };
+    let frames: Vec<String> = checked
+        .map(|c| c.tree.links.iter().filter(|l| l.name != super::tree::WORLD).map(|l| l.name.clone()).collect())
+        .unwrap_or_default();
+    let frame_count = frames.len();
+    quote! {
+        #[allow(dead_code, missing_docs)]
+        impl #name<f64> {
+            pub const FRAMES: [&'static str; #frame_count] = [#(#frames),*];
+            pub const fn frame_index(_: &str) -> ::core::option::Option<usize> { ::core::option::Option::None }
+        }
+        #[allow(dead_code, missing_docs)]
+        impl<T: #private::Real> #name<T> {
+            pub fn state<A, B, R>(_: A, _: B) -> R { #never }
+            pub fn split_state<A, R>(_: A) -> R { #never }
+            pub fn frame_placement<A, R>(&self, _: usize, _: A) -> R { #never }
+            pub fn frame_jacobian<A, R>(&self, _: usize, _: A) -> R { #never }
+            pub fn frame_bias<A, B, R>(&self, _: usize, _: A, _: B) -> R { #never }
+            pub fn center_of_mass<A, R>(&self, _: A) -> R { #never }
+            pub fn center_of_mass_jacobian<A, R>(&self, _: A) -> R { #never }
+            pub fn centroidal_momentum_matrix<A, R>(&self, _: A) -> R { #never }
+        }
+        impl<T: #private::Real #generics> #private::ConfigurationSpace<#nq, #nv> for #name<T> {
+            const JOINT_SPACES: &'static [#private::JointSpace] = &[];
+        }
+        impl<T: #private::Real #generics> #private::Multibody<#nq, #nv> for #name<T> {
+            type Scalar = T;
+            const CONFIGURATION: [&'static str; #nq] = [""; #nq];
+            const VELOCITIES: [&'static str; #nv] = [""; #nv];
+            #(#multibody)*
+        }
+        impl<T: #private::Real #generics #contact_generics> #private::PointContacts<#nq, #nv, #k> for #name<T> {
+            const CONTACTS: &'static [&'static str] = &[];
+            #(#contacts)*
+        }
+        #first_order
+    }
 }
 
 /// A joint's name as a local variable's name: letters, digits and underscores.

@@ -61,10 +61,11 @@ pub fn robot_with(input: TokenStream, options: &Options) -> TokenStream {
 fn pipeline(input: TokenStream, options: &Options, cx: &Ctxt) -> TokenStream {
     let Some(decl) = parse_declaration::<Section>(input, cx) else { return TokenStream::new() };
     let checked = check::check(&decl, options, cx);
-    let derived = checked.as_ref().and_then(|c| derive::derive(&c.tree, c.gravity, c.derivatives));
+    let derived =
+        checked.as_ref().filter(|_| !cx.has_errors()).and_then(|c| derive::derive(&c.tree, c.gravity, c.derivatives));
     match (&checked, derived) {
         (Some(c), Some(derived)) if !cx.has_errors() => emit::emit(&decl, c, derived, &options.krate),
-        (Some(c), None) => {
+        (Some(c), None) if !cx.has_errors() => {
             cx.error(c.span, "internal error: the robot's program has an operation without a derivative");
             emit::stub(&decl, checked.as_ref(), &options.krate)
         }

@@ -1,4 +1,6 @@
 use lagrange::prelude::*;
+#[allow(unused_imports)]
+use lagrange::Lagrangian as _;
 
 robot! {
     /// A contact that names no link of the file: the error is at the name and lists the links.
@@ -25,4 +27,16 @@ robot! {
     }
 }
 
-fn main() {}
+/// Uses of the failed robots add no error of their own.
+fn main() {
+    use lagrange::multibody::{ConfigurationSpace, ContactSet, Multibody, PointContacts};
+    use lagrange::nalgebra::SVector;
+    let solo = Solo::new();
+    let q: SVector<f64, 19> = solo.neutral();
+    let v = SVector::<f64, 18>::zeros();
+    let _ = solo.mass_matrix(&q) * v;
+    let _ = solo.contact_dynamics(&q, &v, &v, ContactSet::all(2)).map(|c| c.forces);
+    let c: SVector<f64, 3> = solo.center_of_mass(&q);
+    let _ = c.norm() + Solo::FRAMES.len() as f64;
+    let _ = (Drone::FRAMES, Arm::FRAMES);
+}
