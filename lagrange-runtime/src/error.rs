@@ -1,4 +1,5 @@
-//! Errors of the runtime: failures of one dynamics evaluation, of an iterative solve and of an integration.
+//! Errors of the runtime: failures of one dynamics evaluation (or of a system's physical validity), of an iterative
+//! solve and of an integration.
 //!
 //! Every error carries its values as `f64`, so that no error type depends on the scalar type, and this module
 //! depends on nothing else of the crate: every room reports through it. The failure of an integration that keeps
@@ -53,6 +54,45 @@ pub enum DynamicsError {
         /// The value of that pivot.
         value: f64,
     },
+    /// A rigid body's parameters are not physically valid, as the `validate()` that `lagrangian!` generates for
+    /// bodies whose mass, inertia or rotation depend on parameters reports it.
+    #[error("body {body} of `bodies` is not physically valid: {check} (the value is {value})")]
+    InvalidBody {
+        /// The index of the body in `bodies: [...]`, from 0.
+        body: usize,
+        /// The check it failed.
+        check: BodyCheck,
+        /// The offending value, as the check's documentation describes it.
+        value: f64,
+    },
+}
+
+/// Which physical check a rigid body's parameters failed: the checks `lagrangian!` makes of a body's constants at
+/// compile time, made by the generated `validate()` for the quantities that depend on parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Error)]
+#[non_exhaustive]
+pub enum BodyCheck {
+    /// The mass is negative or not a number; the value is the mass.
+    #[error("its mass is negative")]
+    NegativeMass,
+    /// The inertia tensor has a negative principal moment, or one that is not a number; the value is the smallest
+    /// principal moment.
+    #[error("its inertia is not positive definite")]
+    InertiaNotPositiveDefinite,
+    /// The inertia tensor has a principal moment within rounding of zero, so the mass matrix is singular; the value
+    /// is that moment.
+    #[error("its inertia has a zero principal moment")]
+    ZeroPrincipalMoment,
+    /// The largest principal moment exceeds the sum of the other two, which no mass distribution has; the value is
+    /// the excess, the largest moment minus the sum of the others.
+    #[error("its principal moments violate the triangle inequality")]
+    TriangleInequality,
+    /// The rotation R is not orthogonal; the value is the largest entry of |RᵀR − I|.
+    #[error("its rotation is not orthogonal")]
+    RotationNotOrthogonal,
+    /// The rotation is orthogonal with determinant −1, a reflection; the value is the determinant.
+    #[error("its rotation is a reflection")]
+    Reflection,
 }
 
 /// Why an iterative solve (an equilibrium search, a projection onto the constraints) gave no answer.

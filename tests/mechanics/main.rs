@@ -8,6 +8,7 @@ mod common;
 #[path = "../support/dual.rs"]
 mod dual;
 
+mod body_validation;
 mod chain_oracle;
 mod closed_forms;
 mod euler_lagrange_residual;

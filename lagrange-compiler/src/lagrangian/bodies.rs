@@ -16,7 +16,7 @@ use crate::front::scope::Scope;
 use crate::front::tensor::{Shape, Tensor};
 use crate::symbolic::{Coeff, Pool, Series, SymError};
 
-use super::validity::{self, Defaults};
+use super::validity::{self, Defaults, RuntimeChecks};
 
 /// The fields of a body, for messages.
 const FIELDS: &str = "`mass`, `position`, `rotation` and `inertia`";
@@ -31,6 +31,8 @@ pub(super) struct LoweredBody<'a> {
     pub(super) position: Tensor,
     /// Its kinetic energy.
     pub(super) kinetic: Series,
+    /// What its validity leaves for run time.
+    pub(super) checks: RuntimeChecks,
 }
 
 /// Lowers one entry of `bodies: [...]`; `None` after an error, recorded in `cx`.
@@ -63,7 +65,9 @@ pub(super) fn lower_body<'a>(
     }
     let n = scope.coordinate_count();
     let kinetic = body_kinetic(pool, n, &fields).map_err(|e| cx.error_spanned_by(spanning(expr), e)).ok()?;
-    Some(LoweredBody { expr, mass: fields.mass.0, position: fields.position, kinetic })
+    let rotation = fields.rotation.as_ref().map(|((r, _), (i, _))| (r, i));
+    let checks = RuntimeChecks::of(pool, &fields.mass.0, rotation);
+    Some(LoweredBody { expr, mass: fields.mass.0, position: fields.position, kinetic, checks })
 }
 
 /// A lowered field with its expression, for messages.

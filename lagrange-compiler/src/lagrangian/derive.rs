@@ -62,6 +62,8 @@ pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System
     }
     let bodies: Vec<LoweredBody<'_>> = bodies.into_iter().collect::<Option<_>>()?;
     let body_energies = body_energies(&mut pool, &bodies, gravity, cx);
+    let body_checks: Vec<_> =
+        bodies.iter().enumerate().filter(|(_, b)| !b.checks.is_empty()).map(|(k, b)| (k, b.checks.clone())).collect();
     // The outputs that lowered are derived even when another did not, so that each error shows at once.
     let all_lowered = outputs.iter().all(Option::is_some);
     let outputs: Vec<_> = outputs.into_iter().flatten().collect();
@@ -167,7 +169,7 @@ pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System
     } else {
         model.coordinates.iter().map(|c| format!("tau_{}", c.name)).collect()
     };
-    Some((pool, System { derived, forces, constraints, analysis, inputs, contacts, outputs }))
+    Some((pool, System { derived, forces, constraints, analysis, inputs, contacts, outputs, body_checks }))
 }
 
 /// Rejects a mass matrix that is constant (no coordinate, no time) and not positive definite at the parameters'

@@ -155,6 +155,7 @@ pub(crate) fn emit(
     let first_order = (!extension.first_order).then(|| mechanical.classic_first_order());
     let extension_tokens = &extension.tokens;
     let outputs = super::emit_outputs::emit_outputs(pool, &system.outputs, n, &names, name);
+    let validate = super::emit_validate::emit_validate(pool, &system.body_checks, &names, name);
 
     let tokens = quote! {
         #struct_def
@@ -170,6 +171,8 @@ pub(crate) fn emit(
         #extension_tokens
 
         #outputs
+
+        #validate
     };
     // M, C and g as one program, sharing their subexpressions: the size a user comparing with other tools (which
     // count the three together after common-subexpression elimination) would measure. Reported, not emitted.

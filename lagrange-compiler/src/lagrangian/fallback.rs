@@ -183,10 +183,14 @@ fn stub_outputs(model: &Model<'_>, krate: &TokenStream, n: usize) -> TokenStream
             pub fn #bias<R>(&self, #time _: #vector, _: #vector) -> R { #never }
         })
     });
+    // The real system has `validate()` when a body depends on a parameter; the stub has it when it might.
+    let validate = (model.sections.contains(&Section::Bodies) && !model.parameters.is_empty())
+        .then(|| quote!(pub fn validate(&self) -> #private::Result<(), #private::DynamicsError> { #never }));
     quote! {
         #[allow(dead_code, missing_docs)]
         impl<T: #private::Real> #name<T> {
             #(#methods)*
+            #validate
         }
     }
 }

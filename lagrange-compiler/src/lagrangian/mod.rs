@@ -9,7 +9,8 @@
 //! 4. [`derive`]: the [`dependences`] rules, then [`mechanics`] (M, C, g), [`forces`], [`constraints`] and
 //!    [`linearize`] into one [`system::System`], with every failure rendered by [`diagnostics`];
 //! 5. [`emit`] and [`emit_system`]: the system as one straight-line program ([`crate::program`]) written as the
-//!    runtime traits' functions, with the derived [`equations`] in the docs;
+//!    runtime traits' functions, with the derived [`equations`] in the docs, and [`emit_validate`] the run-time
+//!    half of the bodies' validity;
 //! 6. on any error, [`fallback`]: a stub of the struct and its traits next to the errors, so no cascade follows.
 //!
 //! Invariants of the expansion: it never panics on any input; on errors it emits every error at once.
@@ -23,6 +24,7 @@ mod diagnostics;
 pub(crate) mod emit;
 mod emit_outputs;
 mod emit_system;
+mod emit_validate;
 pub(crate) mod equations;
 mod fallback;
 mod forces;

@@ -28,8 +28,12 @@ pub(super) fn methods(name: &str) -> [String; 3] {
 /// The first of an output's methods that takes a name the generated struct has already (see
 /// [`taken_names`]): such a method would shadow a trait's function, so that `s.mass_matrix(&q)` called the output.
 pub(super) fn shadowed(name: &str) -> Option<String> {
-    methods(name).into_iter().find(|m| taken_names().any(|t| t == m))
+    methods(name).into_iter().find(|m| taken_names().chain(OWN_INHERENT).any(|t| t == m))
 }
+
+/// The inherent methods only `lagrangian!` generates, which the shared table does not list: `validate()` of bodies
+/// that depend on parameters.
+const OWN_INHERENT: [&str; 1] = [super::emit_validate::VALIDATE];
 
 /// A lowered entry of `outputs: [...]`.
 pub(super) struct LoweredOutput<'a> {
@@ -129,7 +133,7 @@ fn check_name(name: &Ident, scope: &Scope, claimed: &mut HashSet<String>, cx: &C
     }
     if let Some(method) = shadowed(&text) {
         let which = if method == text { format!("a method `{text}`") } else { format!("its method `{method}`") };
-        let why = if INHERENT.contains(&method.as_str()) {
+        let why = if INHERENT.contains(&method.as_str()) || OWN_INHERENT.contains(&method.as_str()) {
             format!("would clash with the system's own `{method}`")
         } else {
             format!(

@@ -22,6 +22,9 @@ pub(crate) struct System {
     pub contacts: Option<Contacts>,
     /// The named outputs with their Jacobians, in declaration order.
     pub outputs: Vec<super::outputs::Output>,
+    /// What the rigid bodies' validity leaves for run time, by the body's index in `bodies`; only the bodies that
+    /// leave something, so that it is empty when no body depends on a parameter.
+    pub body_checks: Vec<(usize, super::validity::RuntimeChecks)>,
 }
 
 /// The gaps of a declaration's contacts and their Jacobian, for impacts.

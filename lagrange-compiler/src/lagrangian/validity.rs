@@ -5,7 +5,9 @@
 //! Invariants: symmetry is judged symbolically, for any inertia; the numeric tests judge a quantity that depends on
 //! constants and parameters only, at the parameters' defaults (a parameter without a default leaves it unjudged);
 //! a rotation whose RᵀR depends on the coordinates is judged only when RᵀR is a multiple of the identity (a
-//! quaternion rotation, orthogonal on its constraint, passes); each error points at the field it concerns.
+//! quaternion rotation, orthogonal on its constraint, passes); each error points at the field it concerns. What
+//! depends on parameters is also left for run time ([`RuntimeChecks`]), where the generated `validate()` judges it
+//! with the parameters' values.
 
 use syn::Expr;
 
@@ -218,6 +220,57 @@ fn determinant(pool: &mut Pool, r: &Tensor) -> Option<Series> {
         terms.push(pool.mul(r.at(0, j), &minor).ok()?);
     }
     Some(pool.sum(&terms))
+}
+
+/// What a body's validity leaves for run time: each quantity that depends on parameters and on nothing else, for
+/// the generated `validate()` to judge with the parameters' values (the compile-time checks judge it only at the
+/// defaults, and not at all for a parameter without one). `None` for a constant, which the compile-time check
+/// judged whole, and for a quantity of the coordinates, which no check judges.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct RuntimeChecks {
+    /// The mass.
+    pub(crate) mass: Option<Series>,
+    /// RᵀR of the rotation, row-major, when it is not the identity already.
+    pub(crate) gram: Option<Vec<Series>>,
+    /// The determinant of the rotation.
+    pub(crate) determinant: Option<Series>,
+    /// The inertia tensor, row-major.
+    pub(crate) inertia: Option<Vec<Series>>,
+}
+
+impl RuntimeChecks {
+    /// The quantities a body's mass, rotation and inertia leave for run time.
+    pub(crate) fn of(pool: &mut Pool, mass: &Series, rotation: Option<(&Tensor, &Tensor)>) -> RuntimeChecks {
+        let mut checks = RuntimeChecks {
+            mass: parametric(pool, std::slice::from_ref(mass)).then(|| mass.clone()),
+            ..RuntimeChecks::default()
+        };
+        let Some((rotation, inertia)) = rotation else { return checks };
+        if let Ok(gram) = rotation.transpose().mul(pool, rotation) {
+            let identity = (0..3).all(|i| {
+                (0..3).all(|j| {
+                    let e = gram.at(i, j);
+                    if i == j { e.as_constant().is_some_and(|c| c.to_f64() == 1.0) } else { e.is_zero() }
+                })
+            });
+            checks.gram = (!identity && parametric(pool, &gram.entries)).then(|| gram.entries.clone());
+        }
+        checks.determinant = determinant(pool, rotation).filter(|d| parametric(pool, std::slice::from_ref(d)));
+        checks.inertia = parametric(pool, &inertia.entries).then(|| inertia.entries.clone());
+        checks
+    }
+
+    /// Whether nothing is left for run time.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.mass.is_none() && self.gram.is_none() && self.determinant.is_none() && self.inertia.is_none()
+    }
+}
+
+/// Whether these series depend on parameters and on nothing else: constants and parameters only, one parameter at
+/// least.
+fn parametric(pool: &Pool, entries: &[Series]) -> bool {
+    entries.iter().all(|s| !pool.depends_on_any(s, |v| !matches!(v, Var::Param(_))))
+        && entries.iter().any(|s| pool.depends_on_any(s, |v| matches!(v, Var::Param(_))))
 }
 
 /// A value for a message: rounded to nine significant digits, so that the folding's rounding does not show.

@@ -8,6 +8,8 @@
 //! - [`linearize`]: the Jacobians of the dynamics from the symbolic Jacobians of the residual, and the equilibria;
 //!   [`stability`]: the eigenvalues that classify them.
 //! - [`equations`]: the derived equations of a generated system, as text and LaTeX.
+//! - `validity`: the run-time checks of rigid bodies whose mass, inertia or rotation depend on parameters, behind
+//!   the generated `validate()`.
 //!
 //! Invariants of every trait here:
 //!
@@ -33,3 +35,4 @@ pub(crate) mod linearize;
 pub(crate) mod stability;
 pub mod system;
 pub mod time_varying;
+mod validity;
