@@ -36,7 +36,7 @@ impl DynamicsError {
         let tolerance = MIN_TOLERANCE.max(EPSILONS * to_f64(epsilon::<T>()));
         let fail = |check, value| Err(DynamicsError::InvalidBody { body, check, value });
         if let Some(mass) = mass.map(to_f64)
-            && !(mass >= 0.0)
+            && (mass < 0.0 || mass.is_nan())
         {
             return fail(BodyCheck::NegativeMass, mass);
         }
@@ -47,12 +47,12 @@ impl DynamicsError {
                 // NaN is the worst deviation.
                 if d > worst || d.is_nan() { d } else { worst }
             });
-            if !(deviation <= tolerance) {
+            if deviation > tolerance || deviation.is_nan() {
                 return fail(BodyCheck::RotationNotOrthogonal, deviation);
             }
         }
         if let Some(determinant) = determinant.map(to_f64)
-            && !(determinant > 0.0)
+            && (determinant <= 0.0 || determinant.is_nan())
         {
             return fail(BodyCheck::Reflection, determinant);
         }
