@@ -3,42 +3,99 @@
 
 use super::bodies::{LoweredBody, gravity_potential};
 use super::check::Model;
+use super::constraints::Constraints;
 use super::dependences::check_dependences;
 use super::diagnostics::{report_body_physics, report_constraints, report_forces, report_physics};
-use super::lower::{Lowering, lower_model};
-use super::mechanics::{Energies, derive};
+use super::forces::Forces;
+use super::linearize::Analysis;
+use super::lower::{LoweredList, LoweredSection, Lowering, lower_model};
+use super::mechanics::{Derived, Energies, derive};
 use super::outputs::derive_outputs;
 use super::sections::Section;
 use super::system::System;
+use super::validity::RuntimeChecks;
 use crate::ctxt::Ctxt;
 use crate::symbolic::{Pool, Series, Var};
 
+/// Derives the system of a checked declaration, or `None` after an error, recorded in `cx`.
+///
+/// The stages, each its own function below: [`lower_model`]; [`check_lowered`], the checks that need no
+/// derivation; [`gather`], the series every later stage reads; [`derive_mechanics`], M, C and g from the
+/// energies; [`derive_forces_and_constraints`]; [`derive_analysis`], the linearisation of a system without
+/// constraints; then the one [`System`].
 pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System)> {
-    let Lowering { mut pool, scope, sections, lists, bodies, gravity, outputs } = lower_model(model, cx);
+    let lowering = lower_model(model, cx);
+    check_lowered(model, &lowering, cx);
+    let Lowering { mut pool, scope, sections, lists, bodies, gravity, outputs } = lowering;
+    let lowered = Lowered { sections: &sections, lists: &lists };
+    let (energies, gathered) = gather(model, &mut pool, &lowered, bodies, gravity, outputs, cx)?;
+    let derived = derive_mechanics(model, &mut pool, &scope, &lowered, energies, cx)?;
+    let (forces, constraints) = derive_forces_and_constraints(model, &mut pool, &lowered, &gathered, cx)?;
+    let analysis = derive_analysis(model, &mut pool, &derived, &forces, constraints.is_some(), cx)?;
+    let inputs = if forces.declared_inputs {
+        model.inputs.iter().map(|u| u.name.to_string()).collect()
+    } else {
+        model.coordinates.iter().map(|c| format!("tau_{}", c.name)).collect()
+    };
+    let Gathered { contacts, outputs, body_checks, .. } = gathered;
+    Some((pool, System { derived, forces, constraints, analysis, inputs, contacts, outputs, body_checks }))
+}
+
+/// The lowered expression and list sections, found by their section.
+struct Lowered<'l, 'a> {
+    sections: &'l [LoweredSection<'a>],
+    lists: &'l [LoweredList<'a>],
+}
+
+impl<'l, 'a> Lowered<'l, 'a> {
+    /// The expression section `section`, if declared and lowered.
+    fn find(&self, section: Section) -> Option<&'l LoweredSection<'a>> {
+        self.sections.iter().find(|s| s.1 == section)
+    }
+
+    /// The list section `section`, if declared.
+    fn list(&self, section: Section) -> Option<&'l LoweredList<'a>> {
+        self.lists.iter().find(|l| l.section == section)
+    }
+
+    /// The series of a declared expression section: `Some(None)` when absent, `None` when declared and failed.
+    fn optional(&self, model: &Model<'_>, section: Section) -> Option<Option<Series>> {
+        match (model.sections.contains(&section), self.find(section)) {
+            (true, None) => None,
+            (_, found) => Some(found.map(|s| s.3.series.clone())),
+        }
+    }
+}
+
+/// The checks of the lowered sections that need no derivation: unused parameters and `let`s (warnings), every
+/// section against its dependence rules, a dissipation that depends on no velocity and a `forces` list of the
+/// wrong length.
+///
+/// Invariant: it only records diagnostics; whether the derivation goes on is decided by the stages after it.
+fn check_lowered(model: &Model<'_>, lowering: &Lowering<'_>, cx: &Ctxt) {
     let lets = model.body.iter().filter_map(|item| match item {
         super::check::BodyItem::Let(l) => Some(&l.name),
         _ => None,
     });
-    crate::front::scope::warn_unused(&scope, model.parameters.iter().map(|p| p.decl), lets, cx);
-    let find = |section: Section| sections.iter().find(|s| s.1 == section);
-    let list = |section: Section| lists.iter().find(|l| l.section == section);
-    for (_, section, _, value) in &sections {
+    crate::front::scope::warn_unused(&lowering.scope, model.parameters.iter().map(|p| p.decl), lets, cx);
+    let lowered = Lowered { sections: &lowering.sections, lists: &lowering.lists };
+    for (_, section, _, value) in lowered.sections {
         check_dependences(*section, value, cx);
     }
-    for l in &lists {
+    for l in lowered.lists {
         for (_, value) in &l.entries {
             if let Some(value) = value {
                 check_dependences(l.section, value, cx);
             }
         }
     }
-    if let Some((keyword, _, _, value)) = find(Section::Dissipation)
-        && !pool.depends_on_any(&value.series, |v| matches!(v, Var::Vel(_)))
+    if let Some((keyword, _, _, value)) = lowered.find(Section::Dissipation)
+        && !lowering.pool.depends_on_any(&value.series, |v| matches!(v, Var::Vel(_)))
     {
         cx.error(keyword.span(), "the dissipation function does not depend on any velocity, so it dissipates nothing: write R(q, q̇) such as `b / 2.0 * dot(x).powi(2)`");
     }
     let n = model.coordinates.len();
-    if let Some(forces) = list(Section::Forces)
+    if let Some(forces) = lowered.list(Section::Forces)
         && forces.entries.len() != n
         && n > 0
     {
@@ -55,61 +112,101 @@ pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System
             ),
         );
     }
-    let (kinetic, potential) = (find(Section::Kinetic), find(Section::Potential));
-    let has_bodies = model.sections.contains(&Section::Bodies);
-    if (kinetic.is_none() || potential.is_none()) && !has_bodies {
+}
+
+/// The series the derivation reads besides the energies, every section lowered and the outputs derived.
+struct Gathered {
+    /// The `forces` list.
+    forces: Option<Vec<Series>>,
+    /// The holonomic constraints φ(q) = 0.
+    holonomic: Vec<Series>,
+    /// The velocity constraints A(q) q̇ = 0.
+    pfaffian: Vec<Series>,
+    /// The contacts and their Jacobian.
+    contacts: Option<super::system::Contacts>,
+    /// The `power` expression.
+    power: Option<Series>,
+    /// The Baumgarte rate.
+    rate: Option<Series>,
+    /// The derived outputs.
+    outputs: Vec<super::outputs::Output>,
+    /// What the bodies leave for run time.
+    body_checks: Vec<(usize, RuntimeChecks)>,
+}
+
+/// Gathers the energies (T, V and R, the bodies' energies added to the written ones) and the series of every
+/// other section, with the outputs derived.
+///
+/// Invariants: `None` when an energy is missing without bodies, a section or body failed, or an error was recorded
+/// (each reported where it happened, so that `None` adds no error); the bodies' energies and the outputs that
+/// lowered are derived even when another part failed, so that each of their errors shows at once.
+fn gather<'a>(
+    model: &Model<'_>,
+    pool: &mut Pool,
+    lowered: &Lowered<'_, 'a>,
+    bodies: Vec<Option<LoweredBody<'a>>>,
+    gravity: Option<(&'a syn::Ident, &'a syn::Expr, Option<crate::front::lowered::Value>)>,
+    outputs: Vec<Option<super::outputs::LoweredOutput<'a>>>,
+    cx: &Ctxt,
+) -> Option<(Energies, Gathered)> {
+    let (kinetic, potential) = (lowered.find(Section::Kinetic), lowered.find(Section::Potential));
+    if (kinetic.is_none() || potential.is_none()) && !model.sections.contains(&Section::Bodies) {
         return None;
     }
     let bodies: Vec<LoweredBody<'_>> = bodies.into_iter().collect::<Option<_>>()?;
-    let body_energies = body_energies(&mut pool, &bodies, gravity, cx);
+    let body_energies = body_energies(pool, &bodies, gravity, cx);
     let body_checks: Vec<_> =
         bodies.iter().enumerate().filter(|(_, b)| !b.checks.is_empty()).map(|(k, b)| (k, b.checks.clone())).collect();
-    // The outputs that lowered are derived even when another did not, so that each error shows at once.
     let all_lowered = outputs.iter().all(Option::is_some);
     let outputs: Vec<_> = outputs.into_iter().flatten().collect();
-    let outputs = derive_outputs(&mut pool, model.coordinates.len(), &outputs, cx).filter(|_| all_lowered);
+    let outputs = derive_outputs(pool, model.coordinates.len(), &outputs, cx).filter(|_| all_lowered);
     if cx.has_errors() || model.coordinates.is_empty() {
         return None;
     }
     let ((body_kinetic, body_potential), outputs) = (body_energies?, outputs?);
-    let forces_series = match list(Section::Forces) {
+    let n = model.coordinates.len();
+    let forces = match lowered.list(Section::Forces) {
         Some(l) => Some(l.series()?),
         None => None,
     };
-    let holonomic = match list(Section::Constraints) {
-        Some(l) => l.series()?,
-        None => Vec::new(),
-    };
-    let pfaffian = match list(Section::VelocityConstraints) {
-        Some(l) => l.series()?,
-        None => Vec::new(),
-    };
-    let contacts = match list(Section::Contacts) {
-        Some(l) => Some(contact_gaps(&mut pool, n, l, cx)?),
+    let listed = |section| lowered.list(section).map_or(Some(Vec::new()), super::lower::LoweredList::series);
+    let (holonomic, pfaffian) = (listed(Section::Constraints)?, listed(Section::VelocityConstraints)?);
+    let contacts = match lowered.list(Section::Contacts) {
+        Some(l) => Some(contact_gaps(pool, n, l, cx)?),
         None => None,
     };
-    let power = match (model.sections.contains(&Section::Power), find(Section::Power)) {
-        (true, None) => return None,
-        (_, found) => found.map(|s| s.3.series.clone()),
-    };
-    let rate = match (model.sections.contains(&Section::Baumgarte), find(Section::Baumgarte)) {
-        (true, None) => return None,
-        (_, found) => found.map(|s| s.3.series.clone()),
-    };
+    let power = lowered.optional(model, Section::Power)?;
+    let rate = lowered.optional(model, Section::Baumgarte)?;
     if model.has_inputs && model.inputs.is_empty() {
         return None;
     }
     let energies = Energies {
         kinetic: pool.add(&kinetic.map_or_else(Series::zero, |k| k.3.series.clone()), &body_kinetic),
         potential: pool.add(&potential.map_or_else(Series::zero, |v| v.3.series.clone()), &body_potential),
-        dissipation: find(Section::Dissipation).map_or_else(Series::zero, |s| s.3.series.clone()),
+        dissipation: lowered.find(Section::Dissipation).map_or_else(Series::zero, |s| s.3.series.clone()),
     };
-    let derived = match derive(&mut pool, n, energies) {
+    Some((energies, Gathered { forces, holonomic, pfaffian, contacts, power, rate, outputs, body_checks }))
+}
+
+/// M, C, g and the rest from the energies, then the test of a constant mass matrix.
+///
+/// Invariant: `None` only after every physics error of the derivation was reported, at `kinetic` when it was
+/// written and at the coordinates otherwise.
+fn derive_mechanics(
+    model: &Model<'_>,
+    pool: &mut Pool,
+    scope: &crate::front::scope::Scope,
+    lowered: &Lowered<'_, '_>,
+    energies: Energies,
+    cx: &Ctxt,
+) -> Option<Derived> {
+    let kinetic = lowered.find(Section::Kinetic);
+    let derived = match derive(pool, model.coordinates.len(), energies) {
         Ok(derived) => derived,
         Err(errors) => {
             for e in errors {
                 match kinetic {
-                    Some(kinetic) => report_physics(model, &pool, &scope, kinetic, &e, cx),
+                    Some(kinetic) => report_physics(model, pool, scope, kinetic, &e, cx),
                     None => report_body_physics(model, &e, cx),
                 }
             }
@@ -118,23 +215,38 @@ pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System
     };
     let keyword = kinetic.map(|k| k.0).or_else(|| section_keyword(model, Section::Bodies));
     if let Some(keyword) = keyword {
-        check_constant_mass(model, &pool, &derived, keyword, cx);
+        check_constant_mass(model, pool, &derived, keyword, cx);
     }
+    Some(derived)
+}
+
+/// The generalized forces and, when declared, the constraints.
+///
+/// Invariant: both are derived before either's failure stops the derivation, so that the errors of both show.
+fn derive_forces_and_constraints(
+    model: &Model<'_>,
+    pool: &mut Pool,
+    lowered: &Lowered<'_, '_>,
+    gathered: &Gathered,
+    cx: &Ctxt,
+) -> Option<(Forces, Option<Constraints>)> {
+    let n = model.coordinates.len();
     let sources = super::forces::Sources {
-        forces: forces_series.as_deref(),
-        power: power.as_ref(),
+        forces: gathered.forces.as_deref(),
+        power: gathered.power.as_ref(),
         inputs: model.has_inputs.then_some(model.inputs.len()),
     };
-    let forces = super::forces::derive(&mut pool, n, &sources);
+    let forces = super::forces::derive(pool, n, &sources);
+    let (holonomic, pfaffian) = (&gathered.holonomic, &gathered.pfaffian);
     let constraints = (!holonomic.is_empty() || !pfaffian.is_empty())
-        .then(|| super::constraints::derive(&mut pool, n, &holonomic, &pfaffian, rate.as_ref()));
+        .then(|| super::constraints::derive(pool, n, holonomic, pfaffian, gathered.rate.as_ref()));
     let mut failed = false;
     let forces = match forces {
         Ok(f) => Some(f),
         Err(errors) => {
             failed = true;
             for e in errors {
-                report_forces(model, &e, list(Section::Forces), find(Section::Power), cx);
+                report_forces(model, &e, lowered.list(Section::Forces), lowered.find(Section::Power), cx);
             }
             None
         }
@@ -144,7 +256,9 @@ pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System
         Some(Err(errors)) => {
             failed = true;
             for e in errors {
-                report_constraints(model, &e, list(Section::Constraints), list(Section::VelocityConstraints), cx);
+                let (holonomic, pfaffian) =
+                    (lowered.list(Section::Constraints), lowered.list(Section::VelocityConstraints));
+                report_constraints(model, &e, holonomic, pfaffian, cx);
             }
             None
         }
@@ -154,22 +268,29 @@ pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System
     if failed {
         return None;
     }
-    let analysis = match constraints {
-        Some(_) => None,
-        None => match super::linearize::derive(&mut pool, &derived, &forces) {
-            Ok(a) => Some(a),
-            Err(e) => {
-                cx.error(model.decl.name.span(), format!("the derivation stopped: {e}"));
-                return None;
-            }
-        },
-    };
-    let inputs = if forces.declared_inputs {
-        model.inputs.iter().map(|u| u.name.to_string()).collect()
-    } else {
-        model.coordinates.iter().map(|c| format!("tau_{}", c.name)).collect()
-    };
-    Some((pool, System { derived, forces, constraints, analysis, inputs, contacts, outputs, body_checks }))
+    Some((forces, constraints))
+}
+
+/// The residual's Jacobians, momenta and ∂L/∂q of a system without constraints: `Some(None)` for a constrained
+/// one, `None` after an error, reported at the declaration's name.
+fn derive_analysis(
+    model: &Model<'_>,
+    pool: &mut Pool,
+    derived: &Derived,
+    forces: &Forces,
+    constrained: bool,
+    cx: &Ctxt,
+) -> Option<Option<Analysis>> {
+    if constrained {
+        return Some(None);
+    }
+    match super::linearize::derive(pool, derived, forces) {
+        Ok(a) => Some(Some(a)),
+        Err(e) => {
+            cx.error(model.decl.name.span(), format!("the derivation stopped: {e}"));
+            None
+        }
+    }
 }
 
 /// Rejects a mass matrix that is constant (no coordinate, no time) and not positive definite at the parameters'

@@ -6,8 +6,9 @@
 //! 2. [`check`]: the meaning of the sections, on top of the shared item loop, into a [`check::Model`];
 //! 3. [`lower`]: every `let` and section to the symbolic normal form, each rigid body ([`bodies`]) with its
 //!    constants judged physically valid ([`validity`]);
-//! 4. [`derive`]: the [`dependences`] rules, then [`mechanics`] (M, C, g), [`forces`], [`constraints`] and
-//!    [`linearize`] into one [`system::System`], with every failure rendered by [`diagnostics`];
+//! 4. [`derive`]: the checks that need no derivation (the [`dependences`] rules among them), the gathering of
+//!    every section's series, then [`mechanics`] (M, C, g), [`forces`], [`constraints`] and [`linearize`] into one
+//!    [`system::System`], each a stage function with its invariants, every failure rendered by [`diagnostics`];
 //! 5. [`emit`] and [`emit_system`]: the system as one straight-line program ([`crate::program`]) written as the
 //!    runtime traits' functions, with the derived [`equations`] in the docs, and [`emit_validate`] the run-time
 //!    half of the bodies' validity;
