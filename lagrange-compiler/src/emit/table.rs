@@ -644,42 +644,31 @@ impl Shape {
 /// `path::SMatrix::<T, rows, cols>::from_array_storage(path::ArrayStorage([[…], …]))`.
 pub(crate) fn matrix(private: &TokenStream, rows: usize, cols: usize, values: &[Ident]) -> TokenStream {
     // nalgebra stores matrices by column.
-    let zero = signless_zero(private);
     let mut columns = Vec::with_capacity(2 * cols);
     for j in 0..cols {
         if j > 0 {
             columns.push(TokenTree::Punct(Punct::new(',', Spacing::Alone)));
         }
         let column = (0..rows).map(|i| &values[i * cols + j]);
-        columns.push(TokenTree::Group(Group::new(Delimiter::Bracket, list(column, &zero))));
+        columns.push(TokenTree::Group(Group::new(Delimiter::Bracket, list(column))));
     }
     from_array_storage(private, "SMatrix", &[rows, cols], columns.into_iter().collect())
 }
 
 /// A vector of the locals `values`: `path::SVector::<T, n>::from_array_storage(path::ArrayStorage([[…]]))`.
 pub(crate) fn vector(private: &TokenStream, values: &[Ident]) -> TokenStream {
-    let zero = signless_zero(private);
-    let column = TokenTree::Group(Group::new(Delimiter::Bracket, list(values.iter(), &zero)));
+    let column = TokenTree::Group(Group::new(Delimiter::Bracket, list(values.iter())));
     from_array_storage(private, "SVector", &[values.len()], column.into())
 }
 
-/// The tokens `+ path::constant::<T>(0.0)` that follow each entry of a result.
-///
-/// A product of a negative factor and a zero (`-m l sin(θ) θ̇` at rest) is −0 in IEEE arithmetic, which nalgebra
-/// prints as `-0`; adding +0 turns −0 into +0 and leaves every other value as it is, at one addition per entry.
-fn signless_zero(private: &TokenStream) -> Vec<TokenTree> {
-    quote!(+ #private::constant::<T>(0.0)).into_iter().collect()
-}
-
-/// `a + 0, b + 0, c + 0` of identifiers, each followed by `zero`.
-fn list<'a>(values: impl Iterator<Item = &'a Ident>, zero: &[TokenTree]) -> TokenStream {
+/// `a, b, c` of identifiers.
+fn list<'a>(values: impl Iterator<Item = &'a Ident>) -> TokenStream {
     let mut out = Vec::new();
     for (k, v) in values.enumerate() {
         if k > 0 {
             out.push(TokenTree::Punct(Punct::new(',', Spacing::Alone)));
         }
         out.push(TokenTree::Ident(v.clone()));
-        out.extend(zero.iter().cloned());
     }
     out.into_iter().collect()
 }
