@@ -28,3 +28,4 @@ mod scalar_types;
 mod seed_double_pendulum;
 mod stress;
 mod structure;
+mod symplectic_order;
