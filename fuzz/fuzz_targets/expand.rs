@@ -8,6 +8,8 @@ use proc_macro2::TokenStream;
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };
-    let Ok(tokens) = text.parse::<TokenStream>() else { return };
-    lagrange_fuzz::check_expansion(tokens);
+    lagrange_fuzz::on_rustc_stack(|| {
+        let Ok(tokens) = text.parse::<TokenStream>() else { return };
+        lagrange_fuzz::check_expansion(tokens);
+    });
 });

@@ -7,6 +7,8 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };
-    let Some(tokens) = lagrange_fuzz::declaration(text) else { return };
-    lagrange_fuzz::check_expansion(tokens);
+    lagrange_fuzz::on_rustc_stack(|| {
+        let Some(tokens) = lagrange_fuzz::declaration(text) else { return };
+        lagrange_fuzz::check_expansion(tokens);
+    });
 });
