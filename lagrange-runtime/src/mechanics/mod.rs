@@ -10,6 +10,8 @@
 //! - [`equations`]: the derived equations of a generated system, as text and LaTeX.
 //! - [`multibody`]: systems whose configuration and velocity differ in size (a floating base, ball joints), with
 //!   their configuration space's exponential map (`configuration.rs`).
+//! - `validity`: the run-time checks of rigid bodies whose mass, inertia or rotation depend on parameters, behind
+//!   the generated `validate()`.
 //!
 //! Invariants of every trait here:
 //!
@@ -38,3 +40,4 @@ pub mod multibody;
 pub(crate) mod stability;
 pub(crate) mod system;
 pub mod time_varying;
+mod validity;
