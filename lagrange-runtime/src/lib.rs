@@ -113,6 +113,8 @@ pub mod __private {
     // What `control_system!` implements and calls: the kinematic traits, the game's players and strategies, and the
     // controller its `play` returns.
     pub use crate::{ControlAffine, ControlSystem, Controller, Game, LieBrackets, Player, Strategy};
+    // What `control_system!` implements for a declaration with a running or terminal cost.
+    pub use crate::optimal::HamiltonianDerivatives;
     // What `lagrangian!` implements for a declaration with `contacts`.
     pub use crate::hybrid::Contact;
     pub use crate::{DynamicsError, Equation, Equations, FirstOrderSystem, Lagrangian, OperationCount};

@@ -6,7 +6,9 @@
 //! `brackets`, when present and valid, is from 1 to [`MAX_BRACKET_LENGTH`]; when the inputs are grouped by player,
 //! [`Model::players`] has one entry per group, with consecutive input ranges covering the declared inputs, and
 //! every player name other than a reported duplicate is distinct; [`Model::complete`] holds only when
-//! there is at least one state and one input and the dynamics have one expression per state. Errors are recorded
+//! there is at least one state and one input and the dynamics have one expression per state; [`Model::bounds`] has
+//! one range per input, each `lo..=hi`, `lo..`, `..=hi` or `..`, and only next to a running or terminal cost.
+//! Errors are recorded
 //! in the context; a model is still returned so later passes can report independent errors too.
 
 use std::collections::HashSet;
@@ -38,6 +40,11 @@ pub(crate) struct Model<'a> {
     pub(crate) body: Vec<BodyItem<'a>>,
     /// The `brackets` section: its keyword and the longest length, when present and valid.
     pub(crate) brackets: Option<(&'a Ident, usize)>,
+    /// The `bounds` section: one range per input, when present and valid.
+    pub(crate) bounds: Option<Vec<&'a syn::ExprRange>>,
+    /// Whether the declaration has a running or a terminal cost: an optimal-control problem, whose Hamiltonian is
+    /// derived.
+    pub(crate) optimal: bool,
     /// Names whose declaration was rejected; their uses report nothing more.
     pub(crate) rejected: HashSet<String>,
     /// The number of states as declared, rejected names included.
@@ -68,6 +75,10 @@ pub(crate) enum BodyItem<'a> {
         /// One expression per state.
         exprs: &'a [Expr],
     },
+    /// `running_cost: ...`.
+    RunningCost(&'a Expr),
+    /// `terminal_cost: ...`.
+    TerminalCost(&'a Expr),
 }
 
 /// Validates a declaration.
@@ -81,6 +92,8 @@ pub(crate) fn check<'a>(decl: &'a Decl, cx: &Ctxt) -> Model<'a> {
             parameters: Vec::new(),
             body: Vec::new(),
             brackets: None,
+            bounds: None,
+            optimal: false,
             rejected: HashSet::new(),
             nx: 0,
             nu: 0,
@@ -90,10 +103,11 @@ pub(crate) fn check<'a>(decl: &'a Decl, cx: &Ctxt) -> Model<'a> {
         states_ok: false,
         inputs_ok: false,
         dynamics: None,
+        bounds: None,
         declared_states: &[],
     };
     let checked = check_items(decl, cx, &mut checker);
-    let ControlChecker { mut model, states_ok, inputs_ok, dynamics, declared_states } = checker;
+    let ControlChecker { mut model, states_ok, inputs_ok, dynamics, bounds, declared_states } = checker;
     let matches = match dynamics {
         Some((exprs, span)) if states_ok => dynamics_match(declared_states, exprs, span, cx),
         _ => false,
@@ -101,7 +115,59 @@ pub(crate) fn check<'a>(decl: &'a Decl, cx: &Ctxt) -> Model<'a> {
     model.names_valid = states_ok && inputs_ok;
     model.complete = model.names_valid && matches && model.states.len() == model.nx && model.inputs.len() == model.nu;
     model.rejected = checked.rejected;
+    if let Some((keyword, exprs, span)) = bounds {
+        model.bounds = check_bounds(keyword, exprs, span, &model, cx);
+    }
     model
+}
+
+/// The ranges of `bounds: [...]`: one per input, closed, and only in an optimal-control problem.
+fn check_bounds<'a>(
+    keyword: &Ident,
+    exprs: &'a [Expr],
+    span: Span,
+    model: &Model<'a>,
+    cx: &Ctxt,
+) -> Option<Vec<&'a syn::ExprRange>> {
+    if !model.optimal {
+        cx.error(
+            keyword.span(),
+            "`bounds` limits the inputs of an optimal-control problem: declare its `running_cost: ...` (or its \
+             `terminal_cost: ...`) too",
+        );
+        return None;
+    }
+    let mut ranges = Vec::new();
+    for expr in exprs {
+        match expr {
+            Expr::Range(range) if matches!(range.limits, syn::RangeLimits::HalfOpen(_)) && range.end.is_some() => {
+                cx.error_spanned_by(
+                    range,
+                    "a bound is closed, lower ≤ u ≤ upper: write it `lo..=hi`, not the half-open `lo..hi`",
+                );
+            }
+            Expr::Range(range) => ranges.push(range),
+            other => cx.error_spanned_by(
+                other,
+                "a bound is a range, `lo..=hi` (or `lo..`, `..=hi` for one side, `..` for none), one per input",
+            ),
+        }
+    }
+    let nu = model.nu;
+    if model.names_valid && exprs.len() != nu {
+        let names: Vec<String> = model.inputs.iter().map(|n| n.name.to_string()).collect();
+        cx.error(
+            span,
+            format!(
+                "expected {nu} range{} in `bounds`, one per input ({}), found {}",
+                if nu == 1 { "" } else { "s" },
+                name_list(&names),
+                exprs.len()
+            ),
+        );
+        return None;
+    }
+    (ranges.len() == exprs.len()).then_some(ranges)
 }
 
 /// The model under construction and what the checks after the item loop need.
@@ -110,6 +176,7 @@ struct ControlChecker<'a> {
     states_ok: bool,
     inputs_ok: bool,
     dynamics: Option<(&'a [Expr], Span)>,
+    bounds: Option<(&'a Ident, &'a [Expr], Span)>,
     declared_states: &'a [NameDecl],
 }
 
@@ -171,10 +238,24 @@ impl<'a> Checker<'a, Section> for ControlChecker<'a> {
                 let parameters = ns.parameters(list);
                 model.parameters.extend(parameters);
             }
+            (SectionValue::Exprs(exprs, span), Section::Bounds) => {
+                self.bounds = Some((&s.keyword, exprs, *span));
+            }
             (SectionValue::Exprs(exprs, span), _) => {
                 self.dynamics = Some((exprs, *span));
                 model.body.push(BodyItem::Dynamics { exprs });
             }
+            (SectionValue::Expr(expr), Section::RunningCost) => {
+                model.optimal = true;
+                model.body.push(BodyItem::RunningCost(expr));
+            }
+            (SectionValue::Expr(expr), _) => {
+                model.optimal = true;
+                model.body.push(BodyItem::TerminalCost(expr));
+            }
+            // A cost that did not parse still makes the declaration an optimal-control problem, so that `bounds`
+            // adds no second error and the stub has the Hamiltonian's trait.
+            (SectionValue::Invalid, Section::RunningCost | Section::TerminalCost) => model.optimal = true,
             (SectionValue::Length(lit), _) => {
                 model.brackets = bracket_length(lit, ns.cx()).map(|l| (&s.keyword, l));
             }

@@ -12,7 +12,8 @@ use quote::quote;
 use super::check::Model;
 use super::lie::{Affine, Bracket, Derived};
 use crate::emit::shell::Shell;
-use crate::emit::table::{Arg, Dims, Generated, Trait, signature};
+use super::hamiltonian::Optimal;
+use crate::emit::table::{Arg, Dims, Generated, Shape, Trait, signature};
 use crate::emit::{Loads, arg, emit_program};
 use crate::front::variables::Variables;
 use crate::program::{Builder, Node, NodeId, OpCount, Program};
@@ -36,14 +37,15 @@ struct Emitter<'a> {
 }
 
 impl Emitter<'_> {
-    /// The function computing `outputs`, a `rows × cols` matrix given by rows (a vector when `cols` is 1), from
-    /// `x`, and from `u` when `with_input` is set.
+    /// The function computing `outputs`, its result's shape given by rows (a vector when it has one column, the
+    /// value itself for a scalar), from the function's arguments: the states `x`, the inputs `u`, the costates
+    /// `costate`; the time `t` of the Hamiltonian's functions is not read, the system being time-invariant.
     fn function(&self, function: Generated, outputs: &[&Series], sizes: Dims) -> Function {
-        let with_input = function.args().contains(&Arg::U);
+        let args = function.args();
         let (rows, cols) = function.shape().size(sizes);
         let krate = self.krate;
         let private = quote!(#krate::__private);
-        let (x, u) = (arg("x"), arg("u"));
+        let (x, u, costate) = (arg("x"), arg("u"), arg("costate"));
         let mut builder = Builder::new(self.pool);
         let ids = builder.outputs(outputs);
         let program = builder.program;
@@ -62,25 +64,78 @@ impl Emitter<'_> {
                     let p = self.parameters[j as usize];
                     (self.variables.local(v), quote!(self.#p))
                 }
+                // The costate λᵢ (see `hamiltonian::costate`).
+                Var::Vel(i) => {
+                    let name = format!("costate_{}", self.variables.local(Var::Coord(i)));
+                    let i = i as usize;
+                    (name, quote!(#costate[#i]))
+                }
                 // Lowering rejects `dot` and `t`, and control systems have no accelerations or generalized forces,
                 // so these never occur.
-                Var::Vel(_) | Var::Time | Var::Acc(_) | Var::Force(_) => {
-                    ("zero".to_owned(), quote!(#private::constant::<T>(0.0)))
-                }
+                Var::Time | Var::Acc(_) | Var::Force(_) => ("zero".to_owned(), quote!(#private::constant::<T>(0.0))),
             }
         };
-        let arguments: &[&str] = if with_input { &["x", "u"] } else { &["x"] };
-        let (statements, values) = emit_program(&program, &ids, &Loads { krate, arguments, load: &load });
-        let (uses_x, uses_u) = used(&program, &ids);
-        let silence_x = (!uses_x).then(|| quote!(let _ = #x;));
-        let silence_u = (with_input && !uses_u).then(|| quote!(let _ = #u;));
-        let columns = (0..cols).map(|j| {
-            let column = (0..rows).map(|i| &values[i * cols + j]);
-            quote!([#(#column),*])
+        let arguments: Vec<&str> = args.iter().map(|a| a.name()).collect();
+        let (statements, values) = emit_program(&program, &ids, &Loads { krate, arguments: &arguments, load: &load });
+        let (uses_x, uses_u, uses_costate) = used(&program, &ids);
+        let silence = args.iter().filter_map(|a| {
+            let unused = match a {
+                Arg::X => !uses_x,
+                Arg::U => !uses_u,
+                Arg::Costate => !uses_costate,
+                _ => true,
+            };
+            let name = a.ident();
+            unused.then(|| quote!(let _ = #name;))
         });
-        let value =
-            quote!(#private::SMatrix::<T, #rows, #cols>::from_array_storage(#private::ArrayStorage([#(#columns),*])));
-        Function { function, body: quote!(#silence_x #silence_u #statements #value), count }
+        let value = if function.shape() == Shape::Scalar {
+            let v = &values[0];
+            quote!(#v)
+        } else {
+            let columns = (0..cols).map(|j| {
+                let column = (0..rows).map(|i| &values[i * cols + j]);
+                quote!([#(#column),*])
+            });
+            quote!(#private::SMatrix::<T, #rows, #cols>::from_array_storage(#private::ArrayStorage([#(#columns),*])))
+        };
+        Function { function, body: quote!(#(#silence)* #statements #value), count }
+    }
+
+    /// The function of the lower or upper bounds of the inputs: each bounded side from one program, ±∞ elsewhere.
+    fn bounds(&self, function: Generated, ends: &[Option<&Series>], sizes: Dims) -> Function {
+        let finite: Vec<&Series> = ends.iter().flatten().copied().collect();
+        let krate = self.krate;
+        let private = quote!(#krate::__private);
+        let infinity = if function == Generated::InputLowerBounds { quote!(-f64::INFINITY) } else { quote!(f64::INFINITY) };
+        let mut builder = Builder::new(self.pool);
+        let ids = builder.outputs(&finite);
+        let program = builder.program;
+        let count = program.count(&ids);
+        let load = |v: Var| -> (String, TokenStream) {
+            match v {
+                Var::Param(j) => {
+                    let p = self.parameters[j as usize];
+                    (self.variables.local(v), quote!(self.#p))
+                }
+                // Lowering reports a bound that depends on anything but the parameters.
+                _ => ("zero".to_owned(), quote!(#private::constant::<T>(0.0))),
+            }
+        };
+        let (statements, values) = emit_program(&program, &ids, &Loads { krate, arguments: &[], load: &load });
+        let mut next = values.iter();
+        let entries: Vec<TokenStream> = ends
+            .iter()
+            .map(|end| match end.and_then(|_| next.next()) {
+                Some(v) => quote!(#v),
+                None => quote!(#private::constant::<T>(#infinity)),
+            })
+            .collect();
+        let nu = sizes.nu;
+        let body = quote! {
+            #statements
+            #private::SMatrix::<T, #nu, 1>::from_array_storage(#private::ArrayStorage([[#(#entries),*]]))
+        };
+        Function { function, body, count }
     }
 
     fn text(&self, s: &Series) -> String {
@@ -93,14 +148,20 @@ impl Emitter<'_> {
     }
 }
 
-/// Whether the part of a program that `outputs` need reads any state, and any input.
-fn used(program: &Program, outputs: &[NodeId]) -> (bool, bool) {
+/// References to the entries of a list of series.
+fn refs_of(list: &[Series]) -> Vec<&Series> {
+    list.iter().collect()
+}
+
+/// Whether the part of a program that `outputs` need reads any state, any input, and any costate.
+fn used(program: &Program, outputs: &[NodeId]) -> (bool, bool, bool) {
     let live = program.reachable(outputs);
-    let mut used = (false, false);
+    let mut used = (false, false, false);
     for (i, alive) in live.iter().enumerate() {
         match (alive, program.node(NodeId::from_index(i))) {
             (true, Node::Var(Var::Coord(_))) => used.0 = true,
             (true, Node::Var(Var::Input(_))) => used.1 = true,
+            (true, Node::Var(Var::Vel(_))) => used.2 = true,
             _ => {}
         }
     }
@@ -108,7 +169,13 @@ fn used(program: &Program, outputs: &[NodeId]) -> (bool, bool) {
 }
 
 /// Emits the struct, its inherent items and the runtime's control traits.
-pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &TokenStream) -> TokenStream {
+pub(super) fn emit(
+    pool: &Pool,
+    model: &Model<'_>,
+    derived: &Derived,
+    optimal: Option<&Optimal>,
+    krate: &TokenStream,
+) -> TokenStream {
     let names =
         |list: &[&crate::front::ast::NameDecl]| -> Vec<String> { list.iter().map(|n| n.name.to_string()).collect() };
     let (states, inputs) = (names(&model.states), names(&model.inputs));
@@ -150,6 +217,21 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
             functions.push(e.function(Generated::Brackets, &columns, sizes));
         }
     }
+    if let Some(o) = optimal {
+        functions.extend([
+            e.function(Generated::StateRate, &refs_of(&derived.dynamics), sizes),
+            e.function(Generated::RunningCost, &[&o.running], sizes),
+            e.function(Generated::HamiltonianStateGradient, &refs_of(&o.state_gradient), sizes),
+            e.function(Generated::HamiltonianInputGradient, &refs_of(&o.input_gradient), sizes),
+            e.function(Generated::HamiltonianInputHessian, &o.input_hessian.iter().flatten().collect::<Vec<_>>(), sizes),
+            e.function(Generated::TerminalCost, &[&o.terminal], sizes),
+            e.function(Generated::TerminalGradient, &refs_of(&o.terminal_gradient), sizes),
+        ]);
+        let lower: Vec<Option<&Series>> = o.bounds.iter().map(|(lo, _)| lo.as_ref()).collect();
+        let upper: Vec<Option<&Series>> = o.bounds.iter().map(|(_, hi)| hi.as_ref()).collect();
+        functions.push(e.bounds(Generated::InputLowerBounds, &lower, sizes));
+        functions.push(e.bounds(Generated::InputUpperBounds, &upper, sizes));
+    }
     // Each function of a trait that was emitted, its signature from the table.
     let implement = |owner: Trait| -> TokenStream {
         let items = Generated::of(owner).filter_map(|f| {
@@ -161,7 +243,7 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
     };
     let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
     let (state_names, input_names) = (states, inputs);
-    let struct_def = emit_struct(model, &e, derived, &counts);
+    let struct_def = emit_struct(model, &e, derived, optimal, &counts);
 
     let operation_counts = crate::emit::operation_counts(&private, &counts);
 
@@ -195,6 +277,16 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
     });
     let (bracket_consts, bracket_impl) = bracket_items.unzip();
     let control_system = implement(Trait::ControlSystem);
+    let hamiltonian_impl = optimal.map(|_| {
+        let header = Trait::HamiltonianDerivatives.header(&private, sizes, false);
+        let functions = implement(Trait::HamiltonianDerivatives);
+        quote! {
+            impl<T: #private::Real> #header for #name<T> {
+                type Scalar = T;
+                #functions
+            }
+        }
+    });
     let first_order = crate::emit::first_order_system(
         &private,
         name,
@@ -235,6 +327,7 @@ pub(super) fn emit(pool: &Pool, model: &Model<'_>, derived: &Derived, krate: &To
 
         #affine_impl
         #bracket_impl
+        #hamiltonian_impl
         #game_items
     }
 }
@@ -243,6 +336,7 @@ fn emit_struct(
     model: &Model<'_>,
     e: &Emitter<'_>,
     derived: &Derived,
+    optimal: Option<&Optimal>,
     counts: &[(&'static str, OpCount)],
 ) -> TokenStream {
     let krate = e.krate;
@@ -277,8 +371,48 @@ fn emit_struct(
         doc.push(String::new());
         doc.extend(super::players::doc_lines(&model.players, &inputs));
     }
+    if let Some(o) = optimal {
+        doc.extend(optimal_doc(e, o, &model.inputs));
+    }
     doc.push("```".to_owned());
     doc.extend([String::new(), "# Generated code".to_owned(), String::new()]);
     doc.extend(crate::emit::shell::count_table(counts));
     Shell { attrs, vis, name, parameters: &model.parameters }.emit(krate, &doc.join("\n"))
+}
+
+/// The names of a declaration's variables with the costates λᵢ (the engine's velocities) written `lambda_<state>`.
+struct CostateNames<'a>(&'a Variables);
+
+impl crate::symbolic::Names for CostateNames<'_> {
+    fn name(&self, v: Var) -> String {
+        match v {
+            Var::Vel(i) => format!("lambda_{}", self.0.name(Var::Coord(i))),
+            _ => self.0.name(v),
+        }
+    }
+}
+
+/// The lines of the documentation about the optimal-control problem: L, φ, H, its derivatives and the bounds.
+fn optimal_doc(e: &Emitter<'_>, o: &Optimal, inputs: &[&crate::front::ast::NameDecl]) -> Vec<String> {
+    let names = CostateNames(&e.variables);
+    let text = |s: &Series| e.pool.to_text(s, &names);
+    let vector = |v: &[Series]| format!("({})", v.iter().map(text).collect::<Vec<_>>().join(", "));
+    let mut doc = vec![
+        String::new(),
+        "optimal control: minimise ∫ L dt + φ(x(T)), H = L + λᵀ f".to_owned(),
+        format!("L = {}", text(&o.running)),
+        format!("φ = {}", text(&o.terminal)),
+        format!("H = {}", text(&o.hamiltonian)),
+        format!("∂H/∂x = {}", vector(&o.state_gradient)),
+        format!("∂H/∂u = {}", vector(&o.input_gradient)),
+    ];
+    let hessian: Vec<String> = o.input_hessian.iter().map(|row| vector(row)).collect();
+    doc.push(format!("∂²H/∂u² = ({})", hessian.join(", ")));
+    for ((lo, hi), input) in o.bounds.iter().zip(inputs) {
+        if lo.is_some() || hi.is_some() {
+            let side = |b: &Option<Series>, none: &str| b.as_ref().map_or_else(|| none.to_owned(), text);
+            doc.push(format!("{} ≤ {} ≤ {}", side(lo, "-inf"), input.name, side(hi, "inf")));
+        }
+    }
+    doc
 }

@@ -66,6 +66,16 @@ pub(super) fn stub(model: &Model<'_>, krate: &TokenStream) -> TokenStream {
             #affine
         }
     });
+    if model.optimal {
+        let header = Trait::HamiltonianDerivatives.header(&private, sizes, false);
+        let functions = stubs(Trait::HamiltonianDerivatives);
+        out.extend(quote! {
+            impl<T: #private::Real> #header for #name<T> {
+                type Scalar = T;
+                #functions
+            }
+        });
+    }
     out.extend(players::emit(name, &model.players, nx, nu, krate, true));
     if let Some(nb) = bracket_count {
         let names = vec![""; nb];

@@ -7,10 +7,12 @@
 //! 2. [`check`]: the dynamics' length, the players and the bracket length, on top of the shared item loop, into a
 //!    [`check::Model`];
 //! 3. [`lower`]: the dynamics to the [`symbolic`](crate::symbolic) normal form with the shared lowering;
-//! 4. [`derive`]: [`lie`] derives the Jacobians, the affine split and the Lie brackets, and [`diagnostics`] renders
+//! 4. [`derive`]: [`lie`] derives the Jacobians, the affine split and the Lie brackets, [`hamiltonian`] the
+//!    Hamiltonian of a declaration with a running or terminal cost and its derivatives, and [`diagnostics`] renders
 //!    its failures ([`locate`] finds where an input enters non-linearly when brackets are requested of a system
 //!    that is not control-affine);
-//! 5. [`emit`]: straight-line programs ([`crate::program`]) written as Rust ([`crate::emit::emit_program`]), and
+//! 5. [`emit`]: straight-line programs ([`crate::program`]) written as Rust ([`crate::emit::emit_program`]), the
+//!    runtime's `optimal::HamiltonianDerivatives` for an optimal-control problem, and
 //!    for a game (inputs grouped by player) [`players`]: the `Game` implementation and the `play` method;
 //! 6. on any error, [`fallback`]: a stub of the struct and its traits.
 //!
@@ -22,6 +24,7 @@ mod derive;
 mod diagnostics;
 mod emit;
 mod fallback;
+mod hamiltonian;
 mod lie;
 mod locate;
 mod lower;
@@ -46,7 +49,9 @@ pub fn control_system_with(input: TokenStream, options: &Options) -> TokenStream
         let Some(decl) = parse_declaration(input, cx) else { return TokenStream::new() };
         let model = check::check(&decl, cx);
         match derive::derive_model(&model, cx) {
-            Some((pool, derived)) if !cx.has_errors() => emit::emit(&pool, &model, &derived, &options.krate),
+            Some((pool, derived, optimal)) if !cx.has_errors() => {
+                emit::emit(&pool, &model, &derived, optimal.as_ref(), &options.krate)
+            }
             _ => fallback::stub(&model, &options.krate),
         }
     })
@@ -105,6 +110,36 @@ mod tests {
             pub struct Plain { states: [x], inputs: [u], dynamics: [u] }
         });
         assert!(!plain.contains("Game<") && !plain.contains("fn play"), "{plain}");
+    }
+
+    #[test]
+    fn costs_give_the_hamiltonian() {
+        let code = expand(quote! {
+            pub struct Fishing {
+                states: [prey, predator],
+                inputs: [w],
+                parameters: [c0 = 0.4, c1 = 0.2, w_max = 1.0],
+                dynamics: [prey - prey * predator - c0 * prey * w, -predator + prey * predator - c1 * predator * w],
+                running_cost: (prey - 1.0).powi(2) + (predator - 1.0).powi(2),
+                terminal_cost: prey * predator,
+                bounds: [0.0..=w_max],
+            }
+        });
+        if std::env::var_os("SHOW_EXPANSION").is_some() {
+            println!("{code}");
+        }
+        assert!(code.contains("HamiltonianDerivatives<2usize, 1usize> for Fishing<T>"), "{code}");
+        assert!(code.contains("type Scalar = T"), "{code}");
+        for f in ["state_rate", "running_cost", "state_gradient", "input_gradient", "input_hessian", "terminal_cost"] {
+            assert!(code.contains(&format!("fn {f}(")), "no `{f}` in {code}");
+        }
+        assert!(code.contains("0 ≤ w ≤ w_max"), "{code}");
+        assert!(!code.contains("compile_error"), "{code}");
+        // Without costs, nothing of the kind.
+        let plain = expand(quote! {
+            pub struct Plain { states: [x], inputs: [u], dynamics: [u] }
+        });
+        assert!(!plain.contains("HamiltonianDerivatives"), "{plain}");
     }
 
     #[test]

@@ -24,12 +24,26 @@ pub(crate) enum Section {
     Dynamics,
     /// `brackets: 2`, the longest iterated Lie bracket to derive.
     Brackets,
+    /// `running_cost: x * x + u * u`, the running cost L(x, u) of an optimal-control problem.
+    RunningCost,
+    /// `terminal_cost: 10.0 * x * x`, the terminal cost φ(x(T)) of an optimal-control problem.
+    TerminalCost,
+    /// `bounds: [0.0..=1.0]`, one closed range per input, for the optimal-control problem.
+    Bounds,
 }
 
 impl Vocabulary for Section {
     const MACRO: &'static str = "control_system!";
-    const ALL: &'static [Section] =
-        &[Section::States, Section::Inputs, Section::Parameters, Section::Dynamics, Section::Brackets];
+    const ALL: &'static [Section] = &[
+        Section::States,
+        Section::Inputs,
+        Section::Parameters,
+        Section::Dynamics,
+        Section::Brackets,
+        Section::RunningCost,
+        Section::TerminalCost,
+        Section::Bounds,
+    ];
     const BODY_EXAMPLE: &'static str = "states: [...], ...";
     const ITEM_EXAMPLE: &'static str = "`dynamics: [...]`";
 
@@ -40,6 +54,9 @@ impl Vocabulary for Section {
             Section::Parameters => "parameters",
             Section::Dynamics => "dynamics",
             Section::Brackets => "brackets",
+            Section::RunningCost => "running_cost",
+            Section::TerminalCost => "terminal_cost",
+            Section::Bounds => "bounds",
         }
     }
 
@@ -50,6 +67,8 @@ impl Vocabulary for Section {
             Section::Parameters => ValueKind::Params,
             Section::Dynamics => ValueKind::Exprs,
             Section::Brackets => ValueKind::Length,
+            Section::RunningCost | Section::TerminalCost => ValueKind::Expr,
+            Section::Bounds => ValueKind::Exprs,
         }
     }
 
@@ -64,11 +83,14 @@ impl Vocabulary for Section {
             Section::Parameters => "the parameters",
             Section::Dynamics => "the state derivatives",
             Section::Brackets => "the longest bracket length",
+            Section::RunningCost => "the running cost",
+            Section::TerminalCost => "the terminal cost",
+            Section::Bounds => "the bounds of the inputs",
         }
     }
 
     fn meaning_is_plural(self) -> bool {
-        !matches!(self, Section::Brackets)
+        matches!(self, Section::States | Section::Inputs | Section::Parameters | Section::Dynamics | Section::Bounds)
     }
 
     fn example(self) -> &'static str {
@@ -78,6 +100,9 @@ impl Vocabulary for Section {
             Section::Parameters => "parameters: [l = 1.0],",
             Section::Dynamics => "dynamics: [v * cos(theta), v * sin(theta), omega],",
             Section::Brackets => "brackets: 2,",
+            Section::RunningCost => "running_cost: x * x + u * u,",
+            Section::TerminalCost => "terminal_cost: 10.0 * x * x,",
+            Section::Bounds => "bounds: [-1.0..=1.0],",
         }
     }
 

@@ -39,6 +39,8 @@ pub(crate) enum Trait {
     ControlAffine,
     /// `LieBrackets<NX, NU, NB>`, of a `control_system!` with `brackets`.
     LieBrackets,
+    /// `optimal::HamiltonianDerivatives<NX, NU>`, of a `control_system!` with a running or terminal cost.
+    HamiltonianDerivatives,
 }
 
 impl Trait {
@@ -68,6 +70,7 @@ impl Trait {
                 let nb = size(Dim::Nb);
                 quote!(#private::LieBrackets<#nx, #nu, #nb>)
             }
+            Trait::HamiltonianDerivatives => quote!(#private::HamiltonianDerivatives<#nx, #nu>),
         }
     }
 }
@@ -76,7 +79,7 @@ impl Trait {
 /// functions, which an inherent method of the same name would shadow, and associated constants. The first entry
 /// names the trait; a unit test parses the runtime's trait declarations and checks that every item is listed here
 /// or has a row.
-pub(crate) const PROVIDED: [(&str, &[&str]); 12] = [
+pub(crate) const PROVIDED: [(&str, &[&str]); 13] = [
     ("FirstOrderSystem", &["rhs", "STATES", "INPUTS"]),
     ("Lagrangian", &["COORDINATES", "total_energy"]),
     ("TimeVaryingLagrangian", &["COORDINATES", "total_energy"]),
@@ -89,6 +92,7 @@ pub(crate) const PROVIDED: [(&str, &[&str]); 12] = [
     ("ControlSystem", &[]),
     ("ControlAffine", &["DRIFTLESS", "input_field"]),
     ("LieBrackets", &["BRACKETS", "LENGTHS", "lie_algebra_rank", "lie_algebra_rank_with"]),
+    ("HamiltonianDerivatives", &["hamiltonian"]),
 ];
 
 /// The methods of the standard traits every generated struct derives or implements (`Clone`, `Copy`, `Debug`,
@@ -170,6 +174,20 @@ pub(crate) enum Generated {
     Drift,
     InputFields,
     Brackets,
+    /// ∂H/∂λ = f of `HamiltonianDerivatives`.
+    StateRate,
+    RunningCost,
+    /// ∂H/∂x.
+    HamiltonianStateGradient,
+    /// ∂H/∂u.
+    HamiltonianInputGradient,
+    /// ∂²H/∂u².
+    HamiltonianInputHessian,
+    TerminalCost,
+    /// ∂φ/∂x.
+    TerminalGradient,
+    InputLowerBounds,
+    InputUpperBounds,
 }
 
 /// One generated function: its trait, its name there (also its name in the operation counts), its arguments after
@@ -205,8 +223,8 @@ const fn row(
 
 /// Every generated trait function, one row each, in the order of [`Generated`].
 #[rustfmt::skip]
-pub(crate) const ROWS: [Row; 39] = {
-    use Arg::{Q, Qd, Qdd, Tau, Time, U, X};
+pub(crate) const ROWS: [Row; 48] = {
+    use Arg::{Costate, Q, Qd, Qdd, Tau, Time, U, X};
     use Body::{CheckedSolve, Composed, Program, SaddlePoint, WithMassMatrix};
     use Dim::{C, K, N, Nb, Nu, Nx};
     use Generated as G;
@@ -252,6 +270,15 @@ pub(crate) const ROWS: [Row; 39] = {
         row(G::Drift, Tr::ControlAffine, "drift", &[X], Vector(Nx), Program),
         row(G::InputFields, Tr::ControlAffine, "input_fields", &[X], Matrix(Nx, Nu), Program),
         row(G::Brackets, Tr::LieBrackets, "brackets", &[X], Matrix(Nx, Nb), Program),
+        row(G::StateRate, Tr::HamiltonianDerivatives, "state_rate", &[Time, X, U], Vector(Nx), Program),
+        row(G::RunningCost, Tr::HamiltonianDerivatives, "running_cost", &[Time, X, U], Scalar, Program),
+        row(G::HamiltonianStateGradient, Tr::HamiltonianDerivatives, "state_gradient", &[Time, X, Costate, U], Vector(Nx), Program),
+        row(G::HamiltonianInputGradient, Tr::HamiltonianDerivatives, "input_gradient", &[Time, X, Costate, U], Vector(Nu), Program),
+        row(G::HamiltonianInputHessian, Tr::HamiltonianDerivatives, "input_hessian", &[Time, X, Costate, U], Matrix(Nu, Nu), Program),
+        row(G::TerminalCost, Tr::HamiltonianDerivatives, "terminal_cost", &[X], Scalar, Program),
+        row(G::TerminalGradient, Tr::HamiltonianDerivatives, "terminal_gradient", &[X], Vector(Nx), Program),
+        row(G::InputLowerBounds, Tr::HamiltonianDerivatives, "input_lower_bounds", &[], Vector(Nu), Program),
+        row(G::InputUpperBounds, Tr::HamiltonianDerivatives, "input_upper_bounds", &[], Vector(Nu), Program),
     ]
 };
 
@@ -272,6 +299,8 @@ pub(crate) enum Arg {
     U,
     /// The phase-space state `x`, of `FirstOrderSystem::rhs`.
     X,
+    /// The costate `costate`, λ, of `HamiltonianDerivatives`.
+    Costate,
 }
 
 /// A size of a generated value: the coordinates, the inputs or the constraints.
@@ -419,7 +448,7 @@ impl Generated {
 
 impl Arg {
     /// Every argument.
-    pub(crate) const ALL: [Arg; 7] = [Arg::Time, Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau, Arg::U, Arg::X];
+    pub(crate) const ALL: [Arg; 8] = [Arg::Time, Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau, Arg::U, Arg::X, Arg::Costate];
 
     /// The argument's name in the runtime's traits.
     pub(crate) fn name(self) -> &'static str {
@@ -431,6 +460,7 @@ impl Arg {
             Arg::Tau => "tau",
             Arg::U => "u",
             Arg::X => "x",
+            Arg::Costate => "costate",
         }
     }
 
@@ -546,7 +576,7 @@ pub(crate) fn signature(
                 params.punct('&');
                 params.sized("SVector", &[dims.size(Dim::Nu)]);
             }
-            Arg::X => {
+            Arg::X | Arg::Costate => {
                 params.punct('&');
                 params.sized("SVector", &[dims.size(Dim::Nx)]);
             }
@@ -721,7 +751,7 @@ mod tests {
         for (k, row) in ROWS.iter().enumerate() {
             assert_eq!(row.function as usize, k, "the row of {:?}", row.function);
         }
-        assert_eq!(Generated::Brackets as usize + 1, ROWS.len());
+        assert_eq!(Generated::InputUpperBounds as usize + 1, ROWS.len());
     }
 
     /// The list of names an output must not take cannot fall behind the runtime: every function and constant of

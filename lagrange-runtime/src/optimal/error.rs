@@ -106,4 +106,21 @@ pub enum OcpError {
         /// The time reached.
         t: f64,
     },
+    /// ∂²H/∂u² (plus the regularisation) is not positive definite on the free inputs, so H has no unique
+    /// minimiser in u there.
+    #[error("the Hamiltonian is not convex in the inputs at t = {t}: ∂²H/∂u² has smallest entry {value:e}")]
+    HamiltonianNotConvex {
+        /// The time.
+        t: f64,
+        /// The smallest entry of ∂²H/∂u² + 2εI.
+        value: f64,
+    },
+    /// The Newton steps of the minimiser of H in u did not settle.
+    #[error("the minimiser of the Hamiltonian in the inputs did not converge at t = {t}: last step {step:e}")]
+    MinimizerNotConverged {
+        /// The time.
+        t: f64,
+        /// The last step's infinity norm.
+        step: f64,
+    },
 }

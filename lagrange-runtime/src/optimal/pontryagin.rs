@@ -1,61 +1,113 @@
 //! Pontryagin's maximum principle by multiple shooting: the two-point boundary-value problem of the state and
 //! costate, with the control minimising the Hamiltonian.
 
-use nalgebra::{DMatrix, DVector, SVector};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
+use crate::optimal::boxqp::{BoxQpOptions, box_qp};
 use crate::optimal::error::OcpError;
+use crate::scalar::{Real, constant};
 
 /// The Hamiltonian H(t, x, λ, u) = L(t, x, u) + λᵀ f(t, x, u) of an optimal-control problem
-/// min ∫₀^T L dt + φ(x(T)) subject to ẋ = f(t, x, u), x(0) = x₀, u(t) ∈ U, through the derivatives the maximum
-/// principle needs.
+/// min ∫₀^T L dt + φ(x(T)) subject to ẋ = f(t, x, u), x(0) = x₀, lower ≤ u(t) ≤ upper, through the derivatives the
+/// maximum principle needs.
 ///
-/// `control_system!` is to generate it from a declaration with a running and terminal cost; by hand, it is the
-/// model, the cost and their first derivatives. The necessary conditions are
+/// `control_system!` generates it, derived symbolically, for a declaration with `running_cost:` (and optionally
+/// `terminal_cost:` and `bounds:`); by hand, it is the model, the cost and their first derivatives and ∂²H/∂u². The
+/// necessary conditions are
 ///
 /// ```text
-/// ẋ = ∂H/∂λ = f,   λ̇ = −∂H/∂x = −∂L/∂x − (∂f/∂x)ᵀ λ,   u = argmin_{u ∈ U} H(t, x, λ, u),
+/// ẋ = ∂H/∂λ = f,   λ̇ = −∂H/∂x = −∂L/∂x − (∂f/∂x)ᵀ λ,   u = argmin_{lower ≤ u ≤ upper} H(t, x, λ, u),
 /// x(0) = x₀,       λ(T) = ∂φ/∂x(x(T)),
 /// ```
 ///
-/// so that ∂H/∂u = 0 where the minimiser is interior, and u sits on a bound where ∂H/∂u pushes outwards.
+/// so that ∂H/∂u = 0 where the minimiser is interior, and u sits on a bound where ∂H/∂u pushes outwards. The solver
+/// finds the minimiser by Newton's method on the box from ∂H/∂u and ∂²H/∂u² ([`Pontryagin::minimizing_input`]),
+/// which needs ∂²H/∂u² positive definite there (or made so by [`Pontryagin::input_regularization`]).
+///
+/// Generated code is generic over the scalar; [`Pontryagin`] solves with `Scalar = f64`.
 pub trait HamiltonianDerivatives<const NX: usize, const NU: usize> {
-    /// f(t, x, u).
-    fn dynamics(&self, t: f64, x: &SVector<f64, NX>, u: &SVector<f64, NU>) -> SVector<f64, NX>;
+    /// The scalar type of the states, costates and inputs.
+    type Scalar: Real;
 
-    /// L(t, x, u).
-    fn running_cost(&self, t: f64, x: &SVector<f64, NX>, u: &SVector<f64, NU>) -> f64;
+    /// ∂H/∂λ = f(t, x, u), the state's rate.
+    fn state_rate(
+        &self,
+        t: Self::Scalar,
+        x: &SVector<Self::Scalar, NX>,
+        u: &SVector<Self::Scalar, NU>,
+    ) -> SVector<Self::Scalar, NX>;
 
-    /// ∂H/∂x = ∂L/∂x + (∂f/∂x)ᵀ λ.
+    /// The running cost L(t, x, u).
+    fn running_cost(&self, t: Self::Scalar, x: &SVector<Self::Scalar, NX>, u: &SVector<Self::Scalar, NU>)
+    -> Self::Scalar;
+
+    /// ∂H/∂x = ∂L/∂x + (∂f/∂x)ᵀ λ, so that λ̇ = −∂H/∂x.
     fn state_gradient(
         &self,
-        t: f64,
-        x: &SVector<f64, NX>,
-        lambda: &SVector<f64, NX>,
-        u: &SVector<f64, NU>,
-    ) -> SVector<f64, NX>;
+        t: Self::Scalar,
+        x: &SVector<Self::Scalar, NX>,
+        costate: &SVector<Self::Scalar, NX>,
+        u: &SVector<Self::Scalar, NU>,
+    ) -> SVector<Self::Scalar, NX>;
 
     /// ∂H/∂u = ∂L/∂u + (∂f/∂u)ᵀ λ, zero at an interior minimiser.
     fn input_gradient(
         &self,
-        t: f64,
-        x: &SVector<f64, NX>,
-        lambda: &SVector<f64, NX>,
-        u: &SVector<f64, NU>,
-    ) -> SVector<f64, NU>;
+        t: Self::Scalar,
+        x: &SVector<Self::Scalar, NX>,
+        costate: &SVector<Self::Scalar, NX>,
+        u: &SVector<Self::Scalar, NU>,
+    ) -> SVector<Self::Scalar, NU>;
 
-    /// The u ∈ U minimising H(t, x, λ, ·).
-    fn minimizing_input(&self, t: f64, x: &SVector<f64, NX>, lambda: &SVector<f64, NX>) -> SVector<f64, NU>;
+    /// ∂²H/∂u² = ∂²L/∂u² + Σᵢ λᵢ ∂²fᵢ/∂u², for the Newton steps of the minimiser; entry (j, k) is ∂²H/∂uⱼ∂uₖ.
+    fn input_hessian(
+        &self,
+        t: Self::Scalar,
+        x: &SVector<Self::Scalar, NX>,
+        costate: &SVector<Self::Scalar, NX>,
+        u: &SVector<Self::Scalar, NU>,
+    ) -> SMatrix<Self::Scalar, NU, NU>;
 
-    /// φ(x(T)); zero by default.
-    fn terminal_cost(&self, _x: &SVector<f64, NX>) -> f64 {
-        0.0
+    /// The terminal cost φ(x(T)); zero by default.
+    fn terminal_cost(&self, x: &SVector<Self::Scalar, NX>) -> Self::Scalar {
+        let _ = x;
+        constant(0.0)
     }
 
     /// ∂φ/∂x(x(T)); zero by default.
-    fn terminal_gradient(&self, _x: &SVector<f64, NX>) -> SVector<f64, NX> {
-        SVector::zeros()
+    fn terminal_gradient(&self, x: &SVector<Self::Scalar, NX>) -> SVector<Self::Scalar, NX> {
+        let _ = x;
+        SVector::repeat(constant(0.0))
+    }
+
+    /// The lower bounds of the inputs, −∞ where unbounded (the default).
+    fn input_lower_bounds(&self) -> SVector<Self::Scalar, NU> {
+        SVector::repeat(constant(f64::NEG_INFINITY))
+    }
+
+    /// The upper bounds of the inputs, +∞ where unbounded (the default).
+    fn input_upper_bounds(&self) -> SVector<Self::Scalar, NU> {
+        SVector::repeat(constant(f64::INFINITY))
+    }
+
+    /// H(t, x, λ, u) = L(t, x, u) + λᵀ f(t, x, u), from [`running_cost`](Self::running_cost) and
+    /// [`state_rate`](Self::state_rate).
+    fn hamiltonian(
+        &self,
+        t: Self::Scalar,
+        x: &SVector<Self::Scalar, NX>,
+        costate: &SVector<Self::Scalar, NX>,
+        u: &SVector<Self::Scalar, NU>,
+    ) -> Self::Scalar {
+        self.running_cost(t, x, u) + costate.dot(&self.state_rate(t, x, u))
     }
 }
+
+/// The most Newton steps of the minimiser of H in u; a Hamiltonian quadratic in u takes one and its check.
+const MINIMIZER_ITERATIONS: usize = 50;
+
+/// The minimiser's Newton step below which it has converged, relative to 1 + |u|∞.
+const MINIMIZER_TOLERANCE: f64 = 1e-13;
 
 /// The multiple-shooting solver of the boundary-value problem of [`HamiltonianDerivatives`].
 ///
@@ -83,11 +135,24 @@ pub struct Pontryagin {
     pub tolerance: f64,
     /// The relative perturbation of the difference quotients.
     pub difference_step: f64,
+    /// ε ≥ 0: the minimiser of H is that of H + ε‖u‖². A Hamiltonian affine in u (a control-affine system whose
+    /// running cost is free of u) has a bang-bang or singular minimiser, on which Newton's method on the shooting
+    /// equations stalls; ε > 0 makes it a smooth saturation, and solving for a decreasing sequence of ε, each from
+    /// the last ([`PontryaginSolution::nodes`]), approaches the problem itself. The penalty shapes the control only:
+    /// the reported [`PontryaginSolution::cost`] is ∫L dt + φ without it. Zero by default.
+    pub input_regularization: f64,
 }
 
 impl Default for Pontryagin {
     fn default() -> Self {
-        Self { intervals: 20, substeps: 20, max_iterations: 50, tolerance: 1e-10, difference_step: 1e-7 }
+        Self {
+            intervals: 20,
+            substeps: 20,
+            max_iterations: 50,
+            tolerance: 1e-10,
+            difference_step: 1e-7,
+            input_regularization: 0.0,
+        }
     }
 }
 
@@ -104,7 +169,8 @@ pub struct PontryaginSolution<const NX: usize, const NU: usize> {
     pub inputs: Vec<SVector<f64, NU>>,
     /// The state and costate at each node, the unknowns of the shooting equations: a guess for a related solve.
     pub nodes: Vec<(SVector<f64, NX>, SVector<f64, NX>)>,
-    /// ∫₀^T L dt + φ(x(T)), with the running cost integrated by the same RK4 steps.
+    /// ∫₀^T L dt + φ(x(T)), with the running cost integrated by the same RK4 steps (without the penalty of
+    /// [`Pontryagin::input_regularization`]).
     pub cost: f64,
     /// The Newton iterations.
     pub iterations: usize,
@@ -126,7 +192,7 @@ impl Pontryagin {
     ///
     /// # Errors
     /// [`OcpError::GuessLength`] when `nodes` does not have `intervals` entries, [`OcpError::InvalidArgument`] for a
-    /// bad option, [`OcpError::ShootingNonFinite`] when a flow leaves the finite numbers at the guess,
+    /// bad option, [`OcpError::InvalidBounds`] for input bounds with lower above upper, [`OcpError::ShootingNonFinite`] when a flow leaves the finite numbers at the guess,
     /// [`OcpError::ShootingSingular`] for a singular Newton system and [`OcpError::ShootingNotConverged`] after
     /// `max_iterations`.
     pub fn solve<H, const NX: usize, const NU: usize>(
@@ -137,7 +203,7 @@ impl Pontryagin {
         nodes: &[(SVector<f64, NX>, SVector<f64, NX>)],
     ) -> Result<PontryaginSolution<NX, NU>, OcpError>
     where
-        H: HamiltonianDerivatives<NX, NU>,
+        H: HamiltonianDerivatives<NX, NU, Scalar = f64>,
     {
         let m = self.intervals;
         if m == 0 || self.substeps == 0 {
@@ -145,6 +211,17 @@ impl Pontryagin {
         }
         if !(t_final.is_finite() && t_final > 0.0) {
             return Err(OcpError::InvalidArgument { name: "t_final", value: t_final });
+        }
+        let eps = self.input_regularization;
+        if !(eps.is_finite() && eps >= 0.0) {
+            return Err(OcpError::InvalidArgument { name: "input_regularization", value: eps });
+        }
+        let (lower, upper) = (system.input_lower_bounds(), system.input_upper_bounds());
+        for k in 0..NU {
+            // Written so that NaN fails too.
+            if !(lower[k] <= upper[k]) || lower[k] == f64::INFINITY || upper[k] == f64::NEG_INFINITY {
+                return Err(OcpError::InvalidBounds { index: k, lower: lower[k], upper: upper[k] });
+            }
         }
         if nodes.len() != m {
             return Err(OcpError::GuessLength { what: "shooting nodes", expected: m, found: nodes.len() });
@@ -200,18 +277,62 @@ impl Pontryagin {
         (z.fixed_rows::<NX>(base).into_owned(), z.fixed_rows::<NX>(base + NX).into_owned())
     }
 
-    /// The right-hand side (ẋ, λ̇, L) at one point.
-    fn rate<H, const NX: usize, const NU: usize>(
+    /// The u within the bounds of `system` minimising H(t, x, λ, ·) + ε‖u‖² (ε the
+    /// [`input_regularization`](Self::input_regularization)), by Newton's method on the box: from the point of
+    /// the box nearest 0, each step minimises the quadratic model of H + ε‖u‖² in u over the box (projected
+    /// Newton, [`box_qp`]), until the step is below 10⁻¹³ (1 + |u|∞). A Hamiltonian quadratic in u takes one step
+    /// and a check.
+    ///
+    /// # Errors
+    /// [`OcpError::HamiltonianNotConvex`] when ∂²H/∂u² + 2εI is not positive definite on the free inputs, and
+    /// [`OcpError::MinimizerNotConverged`] when the steps do not settle (or leave the finite numbers).
+    pub fn minimizing_input<H, const NX: usize, const NU: usize>(
+        &self,
         system: &H,
         t: f64,
         x: &SVector<f64, NX>,
         lambda: &SVector<f64, NX>,
-    ) -> (SVector<f64, NX>, SVector<f64, NX>, f64, SVector<f64, NU>)
+    ) -> Result<SVector<f64, NU>, OcpError>
     where
-        H: HamiltonianDerivatives<NX, NU>,
+        H: HamiltonianDerivatives<NX, NU, Scalar = f64>,
     {
-        let u = system.minimizing_input(t, x, lambda);
-        (system.dynamics(t, x, &u), -system.state_gradient(t, x, lambda, &u), system.running_cost(t, x, &u), u)
+        let eps = self.input_regularization;
+        let (lower, upper) = (system.input_lower_bounds(), system.input_upper_bounds());
+        let mut u = SVector::<f64, NU>::zeros().sup(&lower).inf(&upper);
+        let mut step = f64::NAN;
+        for _ in 0..MINIMIZER_ITERATIONS {
+            let gradient = system.input_gradient(t, x, lambda, &u) + u * (2.0 * eps);
+            let hessian = system.input_hessian(t, x, lambda, &u) + SMatrix::<f64, NU, NU>::identity() * (2.0 * eps);
+            let tolerance = MINIMIZER_TOLERANCE * (1.0 + gradient.amax());
+            let options = BoxQpOptions { gradient_tolerance: tolerance, max_iterations: 50, ..BoxQpOptions::default() };
+            let qp = box_qp(&hessian, &gradient, &(lower - u), &(upper - u), &SVector::zeros(), &options)
+                .ok_or(OcpError::HamiltonianNotConvex { t, value: hessian.min() })?;
+            u = (u + qp.x).sup(&lower).inf(&upper);
+            step = qp.x.amax();
+            if !step.is_finite() {
+                break;
+            }
+            if step <= MINIMIZER_TOLERANCE * (1.0 + u.amax()) {
+                return Ok(u);
+            }
+        }
+        Err(OcpError::MinimizerNotConverged { t, step })
+    }
+
+    /// The right-hand side (ẋ, λ̇, L) at one point, and the minimising input.
+    #[allow(clippy::type_complexity)]
+    fn rate<H, const NX: usize, const NU: usize>(
+        &self,
+        system: &H,
+        t: f64,
+        x: &SVector<f64, NX>,
+        lambda: &SVector<f64, NX>,
+    ) -> Result<(SVector<f64, NX>, SVector<f64, NX>, f64, SVector<f64, NU>), OcpError>
+    where
+        H: HamiltonianDerivatives<NX, NU, Scalar = f64>,
+    {
+        let u = self.minimizing_input(system, t, x, lambda)?;
+        Ok((system.state_rate(t, x, &u), -system.state_gradient(t, x, lambda, &u), system.running_cost(t, x, &u), u))
     }
 
     /// RK4 over interval `i` from (x, λ), calling `visit` at every grid point with (t, x, λ, u).
@@ -225,7 +346,7 @@ impl Pontryagin {
         mut visit: impl FnMut(f64, &SVector<f64, NX>, &SVector<f64, NX>, &SVector<f64, NU>),
     ) -> Result<Flow<NX>, OcpError>
     where
-        H: HamiltonianDerivatives<NX, NU>,
+        H: HamiltonianDerivatives<NX, NU, Scalar = f64>,
     {
         let width = self.interval(t_final);
         let h = width / self.substeps as f64;
@@ -233,13 +354,13 @@ impl Pontryagin {
         let mut cost = 0.0;
         for s in 0..self.substeps {
             let t = t0 + h * s as f64;
-            let (dx1, dl1, c1, u) = Self::rate::<H, NX, NU>(system, t, &x, &lambda);
+            let (dx1, dl1, c1, u) = self.rate::<H, NX, NU>(system, t, &x, &lambda)?;
             visit(t, &x, &lambda, &u);
             let (dx2, dl2, c2, _) =
-                Self::rate::<H, NX, NU>(system, t + h / 2.0, &(x + dx1 * (h / 2.0)), &(lambda + dl1 * (h / 2.0)));
+                self.rate::<H, NX, NU>(system, t + h / 2.0, &(x + dx1 * (h / 2.0)), &(lambda + dl1 * (h / 2.0)))?;
             let (dx3, dl3, c3, _) =
-                Self::rate::<H, NX, NU>(system, t + h / 2.0, &(x + dx2 * (h / 2.0)), &(lambda + dl2 * (h / 2.0)));
-            let (dx4, dl4, c4, _) = Self::rate::<H, NX, NU>(system, t + h, &(x + dx3 * h), &(lambda + dl3 * h));
+                self.rate::<H, NX, NU>(system, t + h / 2.0, &(x + dx2 * (h / 2.0)), &(lambda + dl2 * (h / 2.0)))?;
+            let (dx4, dl4, c4, _) = self.rate::<H, NX, NU>(system, t + h, &(x + dx3 * h), &(lambda + dl3 * h))?;
             x += (dx1 + (dx2 + dx3) * 2.0 + dx4) * (h / 6.0);
             lambda += (dl1 + (dl2 + dl3) * 2.0 + dl4) * (h / 6.0);
             cost += (c1 + 2.0 * (c2 + c3) + c4) * (h / 6.0);
@@ -259,7 +380,7 @@ impl Pontryagin {
         z: &DVector<f64>,
     ) -> Result<DVector<f64>, OcpError>
     where
-        H: HamiltonianDerivatives<NX, NU>,
+        H: HamiltonianDerivatives<NX, NU, Scalar = f64>,
     {
         let m = self.intervals;
         let width = 2 * NX;
@@ -290,7 +411,7 @@ impl Pontryagin {
         iteration: usize,
     ) -> Result<DMatrix<f64>, OcpError>
     where
-        H: HamiltonianDerivatives<NX, NU>,
+        H: HamiltonianDerivatives<NX, NU, Scalar = f64>,
     {
         let _ = (x0, iteration);
         let m = self.intervals;
@@ -347,7 +468,7 @@ impl Pontryagin {
         residual: f64,
     ) -> PontryaginSolution<NX, NU>
     where
-        H: HamiltonianDerivatives<NX, NU>,
+        H: HamiltonianDerivatives<NX, NU, Scalar = f64>,
     {
         let mut solution = PontryaginSolution {
             times: Vec::new(),
@@ -379,7 +500,10 @@ impl Pontryagin {
             solution.times.push(t_final);
             solution.states.push(flow.x);
             solution.costates.push(flow.lambda);
-            solution.inputs.push(system.minimizing_input(t_final, &flow.x, &flow.lambda));
+            // The minimiser succeeded all along the last interval; at its end it fails only in a contrived case, in
+            // which the last control is repeated.
+            let last = solution.inputs.last().copied().unwrap_or_else(SVector::zeros);
+            solution.inputs.push(self.minimizing_input(system, t_final, &flow.x, &flow.lambda).unwrap_or(last));
         }
         solution
     }
