@@ -1,53 +1,40 @@
 //! The Lotka-Volterra fishing problem (mintOC, Sager 2006) by Pontryagin's principle: minimise
 //! ∫₀¹² (x₀ − 1)² + (x₁ − 1)² dt for prey x₀ and predators x₁ with ẋ₀ = x₀ − x₀x₁ − 0.4 x₀w,
-//! ẋ₁ = −x₁ + x₀x₁ − 0.2 x₁w, x(0) = (0.5, 0.7), harvesting w ∈ [0, 1]. H is affine in w, so the optimal w is
-//! bang-bang with a singular arc; multiple shooting solves the regularised problems (H + ε w², w = clamp(σ/2ε))
-//! with ε from 0.1 to 0.001, each from the last. The published optimum of the relaxed problem is 1.34408.
+//! ẋ₁ = −x₁ + x₀x₁ − 0.2 x₁w, x(0) = (0.5, 0.7), harvesting w ∈ [0, 1]. The problem is declared with
+//! `control_system!`, which derives H = L + λᵀf, ∂H/∂x, ∂H/∂u and ∂²H/∂u² at compile time. H is affine in w, so the
+//! optimal w is bang-bang with a singular arc; multiple shooting solves the regularised problems (H + ε w², whose
+//! minimiser is w = clamp(σ/2ε, 0, 1)) with ε from 0.1 to 0.001, each from the last. The published optimum of the
+//! relaxed problem is 1.34408.
 //!
 //! `cargo run --release --example ocp_lotka_volterra`; with `--features plot` it draws the populations, the
 //! harvesting and the switching function into `target/pictures/ocp_lotka_volterra.png`.
 
-use lagrange::nalgebra::{Vector1, Vector2};
-use lagrange::optimal::{HamiltonianDerivatives, Pontryagin};
+use lagrange::control_system;
+use lagrange::nalgebra::Vector2;
+use lagrange::optimal::Pontryagin;
 
-/// The fishing problem's Hamiltonian H = L + λᵀf + ε w² through its derivatives.
-struct Fishing {
-    epsilon: f64,
-}
-
-const C0: f64 = 0.4;
-const C1: f64 = 0.2;
-
-impl HamiltonianDerivatives<2, 1> for Fishing {
-    fn dynamics(&self, _t: f64, x: &Vector2<f64>, w: &Vector1<f64>) -> Vector2<f64> {
-        Vector2::new(x[0] - x[0] * x[1] - C0 * x[0] * w[0], -x[1] + x[0] * x[1] - C1 * x[1] * w[0])
-    }
-    fn running_cost(&self, _t: f64, x: &Vector2<f64>, _w: &Vector1<f64>) -> f64 {
-        // The objective proper: the penalty ε w² shapes the minimiser only.
-        (x[0] - 1.0).powi(2) + (x[1] - 1.0).powi(2)
-    }
-    fn state_gradient(&self, _t: f64, x: &Vector2<f64>, l: &Vector2<f64>, w: &Vector1<f64>) -> Vector2<f64> {
-        Vector2::new(
-            2.0 * (x[0] - 1.0) + l[0] * (1.0 - x[1] - C0 * w[0]) + l[1] * x[1],
-            2.0 * (x[1] - 1.0) - l[0] * x[0] + l[1] * (-1.0 + x[0] - C1 * w[0]),
-        )
-    }
-    fn input_gradient(&self, _t: f64, x: &Vector2<f64>, l: &Vector2<f64>, w: &Vector1<f64>) -> Vector1<f64> {
-        Vector1::new(2.0 * self.epsilon * w[0] - C0 * x[0] * l[0] - C1 * x[1] * l[1])
-    }
-    fn minimizing_input(&self, _t: f64, x: &Vector2<f64>, l: &Vector2<f64>) -> Vector1<f64> {
-        Vector1::new(((C0 * x[0] * l[0] + C1 * x[1] * l[1]) / (2.0 * self.epsilon)).clamp(0.0, 1.0))
+control_system! {
+    /// The predator-prey system harvested at the rate `w`, steered towards the equilibrium (1, 1).
+    pub struct Fishing {
+        states: [prey, predator],
+        inputs: [w],
+        parameters: [c0 = 0.4, c1 = 0.2],
+        dynamics: [prey - prey * predator - c0 * prey * w, -predator + prey * predator - c1 * predator * w],
+        running_cost: (prey - 1.0).powi(2) + (predator - 1.0).powi(2),
+        bounds: [0.0..=1.0],
     }
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let x0 = Vector2::new(0.5, 0.7);
-    let shooting =
+    let system = Fishing::new();
+    let mut shooting =
         Pontryagin { intervals: 60, substeps: 40, max_iterations: 40, tolerance: 1e-9, ..Pontryagin::default() };
     let mut nodes = vec![(x0, Vector2::zeros()); shooting.intervals];
     let mut last = None;
     for epsilon in [1e-1, 3e-2, 1e-2, 3e-3, 1e-3] {
-        let solution = shooting.solve(&Fishing { epsilon }, &x0, 12.0, &nodes)?;
+        shooting.input_regularization = epsilon;
+        let solution = shooting.solve(&system, &x0, 12.0, &nodes)?;
         println!(
             "ε = {epsilon:.0e}: objective {:.6} ({} Newton iterations, residual {:.1e})",
             solution.cost, solution.iterations, solution.residual
@@ -101,7 +88,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .times
             .iter()
             .zip(solution.states.iter().zip(&solution.costates))
-            .map(|(t, (x, l))| [*t, C0 * x[0] * l[0] + C1 * x[1] * l[1]])
+            .map(|(t, (x, l))| [*t, system.c0 * x[0] * l[0] + system.c1 * x[1] * l[1]])
             .collect();
         control.line("σ = c0 x0 λ0 + c1 x1 λ1", sigma, LineStyle::dashed(palette(3), 1.5));
         let path = dir.join("ocp_lotka_volterra.png");

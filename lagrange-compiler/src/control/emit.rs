@@ -10,9 +10,9 @@ use proc_macro2::{Ident, TokenStream};
 use quote::quote;
 
 use super::check::Model;
+use super::hamiltonian::Optimal;
 use super::lie::{Affine, Bracket, Derived};
 use crate::emit::shell::Shell;
-use super::hamiltonian::Optimal;
 use crate::emit::table::{Arg, Dims, Generated, Shape, Trait, signature};
 use crate::emit::{Loads, arg, emit_program};
 use crate::front::variables::Variables;
@@ -106,7 +106,8 @@ impl Emitter<'_> {
         let finite: Vec<&Series> = ends.iter().flatten().copied().collect();
         let krate = self.krate;
         let private = quote!(#krate::__private);
-        let infinity = if function == Generated::InputLowerBounds { quote!(-f64::INFINITY) } else { quote!(f64::INFINITY) };
+        let infinity =
+            if function == Generated::InputLowerBounds { quote!(-f64::INFINITY) } else { quote!(f64::INFINITY) };
         let mut builder = Builder::new(self.pool);
         let ids = builder.outputs(&finite);
         let program = builder.program;
@@ -223,7 +224,11 @@ pub(super) fn emit(
             e.function(Generated::RunningCost, &[&o.running], sizes),
             e.function(Generated::HamiltonianStateGradient, &refs_of(&o.state_gradient), sizes),
             e.function(Generated::HamiltonianInputGradient, &refs_of(&o.input_gradient), sizes),
-            e.function(Generated::HamiltonianInputHessian, &o.input_hessian.iter().flatten().collect::<Vec<_>>(), sizes),
+            e.function(
+                Generated::HamiltonianInputHessian,
+                &o.input_hessian.iter().flatten().collect::<Vec<_>>(),
+                sizes,
+            ),
             e.function(Generated::TerminalCost, &[&o.terminal], sizes),
             e.function(Generated::TerminalGradient, &refs_of(&o.terminal_gradient), sizes),
         ]);

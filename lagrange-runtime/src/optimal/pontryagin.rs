@@ -38,8 +38,12 @@ pub trait HamiltonianDerivatives<const NX: usize, const NU: usize> {
     ) -> SVector<Self::Scalar, NX>;
 
     /// The running cost L(t, x, u).
-    fn running_cost(&self, t: Self::Scalar, x: &SVector<Self::Scalar, NX>, u: &SVector<Self::Scalar, NU>)
-    -> Self::Scalar;
+    fn running_cost(
+        &self,
+        t: Self::Scalar,
+        x: &SVector<Self::Scalar, NX>,
+        u: &SVector<Self::Scalar, NU>,
+    ) -> Self::Scalar;
 
     /// ∂H/∂x = ∂L/∂x + (∂f/∂x)ᵀ λ, so that λ̇ = −∂H/∂x.
     fn state_gradient(
@@ -106,8 +110,9 @@ pub trait HamiltonianDerivatives<const NX: usize, const NU: usize> {
 /// The most Newton steps of the minimiser of H in u; a Hamiltonian quadratic in u takes one and its check.
 const MINIMIZER_ITERATIONS: usize = 50;
 
-/// The minimiser's Newton step below which it has converged, relative to 1 + |u|∞.
-const MINIMIZER_TOLERANCE: f64 = 1e-13;
+/// The gradient of H in the free inputs below which the minimiser has converged, relative to 1 + |∂H/∂u|∞ at its
+/// start.
+const MINIMIZER_TOLERANCE: f64 = 1e-12;
 
 /// The multiple-shooting solver of the boundary-value problem of [`HamiltonianDerivatives`].
 ///
@@ -280,8 +285,8 @@ impl Pontryagin {
     /// The u within the bounds of `system` minimising H(t, x, λ, ·) + ε‖u‖² (ε the
     /// [`input_regularization`](Self::input_regularization)), by Newton's method on the box: from the point of
     /// the box nearest 0, each step minimises the quadratic model of H + ε‖u‖² in u over the box (projected
-    /// Newton, [`box_qp`]), until the step is below 10⁻¹³ (1 + |u|∞). A Hamiltonian quadratic in u takes one step
-    /// and a check.
+    /// Newton, [`box_qp`]), until the first-order conditions hold to 10⁻¹² of the first gradient: ∂H/∂uₖ = 0 on
+    /// a free input, pointing out of the box on one at a bound. A Hamiltonian quadratic in u takes one step.
     ///
     /// # Errors
     /// [`OcpError::HamiltonianNotConvex`] when ∂²H/∂u² + 2εI is not positive definite on the free inputs, and
@@ -299,20 +304,36 @@ impl Pontryagin {
         let eps = self.input_regularization;
         let (lower, upper) = (system.input_lower_bounds(), system.input_upper_bounds());
         let mut u = SVector::<f64, NU>::zeros().sup(&lower).inf(&upper);
+        let mut gradient = system.input_gradient(t, x, lambda, &u) + u * (2.0 * eps);
+        let tolerance = MINIMIZER_TOLERANCE * (1.0 + gradient.amax());
         let mut step = f64::NAN;
         for _ in 0..MINIMIZER_ITERATIONS {
-            let gradient = system.input_gradient(t, x, lambda, &u) + u * (2.0 * eps);
             let hessian = system.input_hessian(t, x, lambda, &u) + SMatrix::<f64, NU, NU>::identity() * (2.0 * eps);
-            let tolerance = MINIMIZER_TOLERANCE * (1.0 + gradient.amax());
-            let options = BoxQpOptions { gradient_tolerance: tolerance, max_iterations: 50, ..BoxQpOptions::default() };
-            let qp = box_qp(&hessian, &gradient, &(lower - u), &(upper - u), &SVector::zeros(), &options)
-                .ok_or(OcpError::HamiltonianNotConvex { t, value: hessian.min() })?;
-            u = (u + qp.x).sup(&lower).inf(&upper);
-            step = qp.x.amax();
+            let not_convex = OcpError::HamiltonianNotConvex { t, value: hessian.min() };
+            let delta = if NU == 1 {
+                // One input: the box QP's minimiser is the clamped Newton point.
+                if !(hessian[0] > 0.0) {
+                    return Err(not_convex);
+                }
+                (u - gradient / hessian[0]).sup(&lower).inf(&upper) - u
+            } else {
+                let options =
+                    BoxQpOptions { gradient_tolerance: tolerance, max_iterations: 50, ..BoxQpOptions::default() };
+                box_qp(&hessian, &gradient, &(lower - u), &(upper - u), &SVector::zeros(), &options)
+                    .ok_or(not_convex)?
+                    .x
+            };
+            u = (u + delta).sup(&lower).inf(&upper);
+            step = delta.amax();
             if !step.is_finite() {
                 break;
             }
-            if step <= MINIMIZER_TOLERANCE * (1.0 + u.amax()) {
+            gradient = system.input_gradient(t, x, lambda, &u) + u * (2.0 * eps);
+            let optimal = (0..NU).all(|k| {
+                let g = gradient[k];
+                g.abs() <= tolerance || (u[k] == lower[k] && g > 0.0) || (u[k] == upper[k] && g < 0.0)
+            });
+            if optimal {
                 return Ok(u);
             }
         }
