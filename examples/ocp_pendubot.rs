@@ -1,68 +1,23 @@
 //! The pendubot swing-up of Crocoddyl's `double_pendulum_fwddyn.py`, solved by our FDDP: example-robot-data's
-//! double pendulum (declared with `lagrangian!` from the URDF's masses and inertias), the shoulder actuated, 100
+//! double pendulum (declared with `lagrangian!` from the URDF's masses and inertias in `ocp_problems.rs`), the
+//! shoulder actuated, 100
 //! semi-implicit Euler steps of 10 ms, from hanging down with every state and control of the guess zero.
 //! Crocoddyl 3.2.1 reaches J = 0.0205875 in 53 iterations (54 log lines); so does this, to 1e-15.
 //!
 //! `cargo run --release --example ocp_pendubot`; with `--features plot` it draws the swing-up and the convergence
 //! into `target/pictures/ocp_pendubot.png`.
 
-use lagrange::lagrangian;
-use lagrange::nalgebra::{SMatrix, SVector, Vector1, Vector4};
-use lagrange::optimal::{
-    ControlResidual, Cost, CostDerivatives, CostSum, Guess, Mechanical, Problem, ResidualCost, SemiImplicitEuler,
-    Solver,
-};
+#[path = "ocp_problems.rs"]
+mod ocp_problems;
 
-lagrangian! {
-    /// example-robot-data's double pendulum: two links turning about x, upright at q = 0 (URDF values).
-    pub struct Pendubot {
-        coordinates: [q1, q2],
-        inputs: [u],
-        parameters: [
-            m1 = 0.26703, c1y = 2.1727e-06, c1z = 0.036012, i1 = 0.00040827,
-            m2 = 0.33238, c2y = 1.9371e-10, c2z = 0.10088, i2 = 0.0011753,
-            l1 = 0.1, g = 9.81
-        ],
-        let y1 = c1y * cos(q1) - c1z * sin(q1);
-        let z1 = c1y * sin(q1) + c1z * cos(q1);
-        let y2 = -l1 * sin(q1) + c2y * cos(q1 + q2) - c2z * sin(q1 + q2);
-        let z2 = l1 * cos(q1) + c2y * sin(q1 + q2) + c2z * cos(q1 + q2);
-        kinetic: m1 / 2.0 * (dot(y1).powi(2) + dot(z1).powi(2)) + i1 / 2.0 * dot(q1).powi(2)
-            + m2 / 2.0 * (dot(y2).powi(2) + dot(z2).powi(2)) + i2 / 2.0 * (dot(q1) + dot(q2)).powi(2),
-        potential: g * (m1 * z1 + m2 * z2),
-        forces: [u, 0.0],
-    }
-}
-
-/// Crocoddyl's `CostModelDoublePendulum`: ½|W^½ (sin q₁, sin q₂, 1 − cos q₁, 1 − cos q₂, v₁, v₂)|² with
-/// W = diag(1, 1, 1, 1, 0.1, 0.1), that is (1 − cos q₁) + (1 − cos q₂) + 0.05 |v|², with its exact Hessian.
-struct PendulumGoal;
-
-impl Cost<4, 1> for PendulumGoal {
-    fn value(&self, _k: usize, x: &SVector<f64, 4>, _u: &SVector<f64, 1>) -> f64 {
-        (1.0 - x[0].cos()) + (1.0 - x[1].cos()) + 0.05 * (x[2] * x[2] + x[3] * x[3])
-    }
-
-    fn derivatives(&self, k: usize, x: &SVector<f64, 4>, u: &SVector<f64, 1>) -> CostDerivatives<4, 1> {
-        let mut d = CostDerivatives::zeros();
-        d.value = self.value(k, x, u);
-        d.lx = Vector4::new(x[0].sin(), x[1].sin(), 0.1 * x[2], 0.1 * x[3]);
-        d.lxx = SMatrix::from_diagonal(&Vector4::new(x[0].cos(), x[1].cos(), 0.1, 0.1));
-        d
-    }
-}
+use lagrange::optimal::Solver;
+use ocp_problems::{PENDUBOT_DT, pendubot_guess, pendubot_problem};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let (dt, horizon) = (1e-2, 100);
-    let running = CostSum::new()
-        .with("uReg", 1e-4, ResidualCost::unit(ControlResidual { reference: Vector1::zeros() }))
-        .with("xGoal", 1e-5, PendulumGoal);
-    let terminal = CostSum::new().with("xGoal", 100.0, PendulumGoal);
-    let model = SemiImplicitEuler::new(Mechanical::new(Pendubot::new()), dt);
-    // Crocoddyl's example starts at 3.14, not at π.
-    #[allow(clippy::approx_constant)]
-    let problem = Problem::new(model, running, terminal, Vector4::new(3.14, 0.0, 0.0, 0.0), horizon);
-    let solution = Solver::fddp().solve(&problem, &Guess::zero(horizon))?;
+    // The problem and guess of `ocp_problems.rs`, shared with the timing and the tests.
+    let (dt, problem) = (PENDUBOT_DT, pendubot_problem());
+    let horizon = problem.horizon;
+    let solution = Solver::fddp().solve(&problem, &pendubot_guess())?;
 
     println!("iter     cost          stop        gaps       step     reg");
     for r in &solution.log {

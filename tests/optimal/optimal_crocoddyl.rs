@@ -7,52 +7,15 @@
 //! iterations and the same controls.
 
 use lagrange::FirstOrderSystem;
-use lagrange::lagrangian;
-use lagrange::nalgebra::{SMatrix, SVector, Vector1, Vector2, Vector4};
-use lagrange::optimal::{
-    ControlResidual, Cost, CostDerivatives, CostSum, Guess, Mechanical, Problem, ResidualCost, SemiImplicitEuler,
-    Solver, StateResidual,
-};
+use lagrange::nalgebra::{SVector, Vector1, Vector2, Vector4};
+use lagrange::optimal::Solver;
 use serde_json::Value;
 
-lagrangian! {
-    /// example-robot-data's double pendulum (`double_pendulum.urdf`): two links turning about the x axis, upright
-    /// at q = 0, with the URDF's masses, centres of mass (their y offsets included), inertias Ixx about the centres
-    /// of mass, and the second joint 0.023 m along x (irrelevant) and 0.1 m along z of the first link. No damping:
-    /// Pinocchio's ABA ignores the URDF's.
-    pub struct Pendubot {
-        coordinates: [q1, q2],
-        inputs: [u],
-        parameters: [
-            m1 = 0.26703, c1y = 2.1727e-06, c1z = 0.036012, i1 = 0.00040827,
-            m2 = 0.33238, c2y = 1.9371e-10, c2z = 0.10088, i2 = 0.0011753,
-            l1 = 0.1, g = 9.81
-        ],
-        let y1 = c1y * cos(q1) - c1z * sin(q1);
-        let z1 = c1y * sin(q1) + c1z * cos(q1);
-        let y2 = -l1 * sin(q1) + c2y * cos(q1 + q2) - c2z * sin(q1 + q2);
-        let z2 = l1 * cos(q1) + c2y * sin(q1 + q2) + c2z * cos(q1 + q2);
-        kinetic: m1 / 2.0 * (dot(y1).powi(2) + dot(z1).powi(2)) + i1 / 2.0 * dot(q1).powi(2)
-            + m2 / 2.0 * (dot(y2).powi(2) + dot(z2).powi(2)) + i2 / 2.0 * (dot(q1) + dot(q2)).powi(2),
-        potential: g * (m1 * z1 + m2 * z2),
-        forces: [u, 0.0],
-    }
-}
-
-lagrangian! {
-    /// The cart-pole of the reference: a 1 kg cart on x, a 0.1 kg point mass 0.5 m up a pole, upright at
-    /// theta = 0, the force on the cart.
-    pub struct CartPole {
-        coordinates: [x, theta],
-        inputs: [f],
-        parameters: [mc = 1.0, mp = 0.1, l = 0.5, g = 9.81],
-        let px = x + l * sin(theta);
-        let pz = l * cos(theta);
-        kinetic: mc / 2.0 * dot(x).powi(2) + mp / 2.0 * (dot(px).powi(2) + dot(pz).powi(2)),
-        potential: mp * g * pz,
-        forces: [f, 0.0],
-    }
-}
+use crate::ocp_problems::{
+    CART_POLE_DT, CART_POLE_FORCE, CART_POLE_HORIZON, CART_POLE_WEIGHTS, CartPole, PENDUBOT_DT, PENDUBOT_HORIZON,
+    PENDUBOT_X0, Pendubot, cart_pole_guess, cart_pole_problem, cart_pole_solver, cart_pole_x0, pendubot_guess,
+    pendubot_problem,
+};
 
 fn load(name: &str) -> Value {
     let path = format!("{}/tests/data/crocoddyl/{name}.json", env!("CARGO_MANIFEST_DIR"));
@@ -84,28 +47,6 @@ where
     }
 }
 
-/// Crocoddyl's `CostModelDoublePendulum` with its weighted activation: r = (sin q₁, sin q₂, 1 − cos q₁, 1 − cos q₂,
-/// v₁, v₂), a = ½ Σ wᵢ rᵢ² with w = (1, 1, 1, 1, 0.1, 0.1), and its Hessian in x, diag(cos q₁, cos q₂, 0.1, 0.1),
-/// which is the exact one (½ sin² q + ½ (1 − cos q)² = 1 − cos q) rather than Gauss-Newton's.
-struct PendulumGoal;
-
-impl Cost<4, 1> for PendulumGoal {
-    fn value(&self, _k: usize, x: &SVector<f64, 4>, _u: &SVector<f64, 1>) -> f64 {
-        let (s1, c1, s2, c2) = (x[0].sin(), x[0].cos(), x[1].sin(), x[1].cos());
-        0.5 * (s1 * s1 + s2 * s2 + (1.0 - c1).powi(2) + (1.0 - c2).powi(2)) + 0.05 * (x[2] * x[2] + x[3] * x[3])
-    }
-
-    fn derivatives(&self, k: usize, x: &SVector<f64, 4>, u: &SVector<f64, 1>) -> CostDerivatives<4, 1> {
-        let (s1, c1, s2, c2) = (x[0].sin(), x[0].cos(), x[1].sin(), x[1].cos());
-        let mut d = CostDerivatives::zeros();
-        d.value = self.value(k, x, u);
-        // Rxᵀ W r, term by term as Crocoddyl forms it.
-        d.lx = Vector4::new(c1 * s1 + s1 * (1.0 - c1), c2 * s2 + s2 * (1.0 - c2), 0.1 * x[2], 0.1 * x[3]);
-        d.lxx = SMatrix::from_diagonal(&Vector4::new(c1, c2, 0.1, 0.1));
-        d
-    }
-}
-
 #[test]
 fn pendubot_model_matches_pinocchio() {
     check_dynamics(&Pendubot::new(), &load("pendubot"), 1e-10);
@@ -120,17 +61,13 @@ fn cart_pole_model_matches_pinocchio() {
 fn pendubot_fddp_matches_crocoddyl() {
     let data = load("pendubot");
     let result = &data["result"];
+    // The recorded definition is the shared one.
     let dt = data["definition"]["dt"].as_f64().expect("dt");
     let horizon = data["definition"]["T"].as_u64().expect("T") as usize;
     let x0 = SVector::<f64, 4>::from_column_slice(&floats(&data["definition"]["x0"]));
-    // Crocoddyl multiplies a running cost by dt, hence the weights 1e-4/dt and 1e-5/dt times dt.
-    let running = CostSum::new()
-        .with("uReg", dt * (1e-4 / dt), ResidualCost::unit(ControlResidual { reference: Vector1::zeros() }))
-        .with("xGoal", dt * (1e-5 / dt), PendulumGoal);
-    let terminal = CostSum::new().with("xGoal", 100.0, PendulumGoal);
-    let model = SemiImplicitEuler::new(Mechanical::new(Pendubot::new()), dt);
-    let problem = Problem::new(model, running, terminal, x0, horizon);
-    let solution = Solver::fddp().solve(&problem, &Guess::zero(horizon)).expect("converges");
+    assert_eq!((dt, horizon, x0), (PENDUBOT_DT, PENDUBOT_HORIZON, Vector4::from(PENDUBOT_X0)));
+    let problem = pendubot_problem();
+    let solution = Solver::fddp().solve(&problem, &pendubot_guess()).expect("converges");
 
     let theirs = result["cost"].as_f64().expect("cost");
     let error = (solution.cost - theirs).abs() / theirs;
@@ -151,22 +88,16 @@ fn cart_pole_box_fddp_matches_crocoddyl() {
     let data = load("cart_pole");
     let result = &data["result"];
     let definition = &data["definition"];
+    // The recorded definition is the shared one.
     let dt = definition["dt"].as_f64().expect("dt");
     let horizon = definition["T"].as_u64().expect("T") as usize;
     let force = definition["force"].as_f64().expect("force");
     let x0 = SVector::<f64, 4>::from_column_slice(&floats(&definition["x0"]));
     let weights = SVector::<f64, 4>::from_column_slice(&floats(&definition["x_weights"]));
-    let goal = || ResidualCost::quadratic(StateResidual { reference: Vector4::zeros() }, weights);
-    let running = CostSum::new()
-        .with("uReg", dt * 1e-2, ResidualCost::unit(ControlResidual { reference: Vector1::zeros() }))
-        .with("xGoal", dt * 1e-1, goal());
-    let terminal = CostSum::new().with("xGoal", 1e3, goal());
-    let model = SemiImplicitEuler::new(Mechanical::new(CartPole::new()), dt);
-    let problem =
-        Problem::new(model, running, terminal, x0, horizon).with_bounds(Vector1::new(-force), Vector1::new(force));
-    let guess = Guess::trajectory(vec![x0; horizon + 1], vec![Vector1::zeros(); horizon]);
-    let solver = Solver { options: lagrange::optimal::Options::box_fddp().with_max_iterations(200) };
-    let solution = solver.solve(&problem, &guess).expect("converges");
+    assert_eq!((dt, horizon, force, x0), (CART_POLE_DT, CART_POLE_HORIZON, CART_POLE_FORCE, cart_pole_x0()));
+    assert_eq!(weights, Vector4::from(CART_POLE_WEIGHTS));
+    let problem = cart_pole_problem();
+    let solution = cart_pole_solver().solve(&problem, &cart_pole_guess()).expect("converges");
 
     let theirs = result["cost"].as_f64().expect("cost");
     let error = (solution.cost - theirs).abs() / theirs;

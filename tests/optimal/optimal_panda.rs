@@ -7,18 +7,14 @@
 //! central-difference Jacobians of the forward dynamics (`FiniteDifferences`) reaches the same optimum too.
 
 use lagrange::nalgebra::{SVector, Vector3};
-use lagrange::optimal::{
-    ControlResidual, CostSum, FiniteDifferences, FrameTranslation, Guess, Mechanical, PhaseSpace, Problem,
-    ResidualCost, SemiImplicitEuler, Solver, StateResidual,
-};
-use lagrange::{FirstOrderSystem, Lagrangian, robot};
+use lagrange::optimal::{FiniteDifferences, PhaseSpace, Problem, SemiImplicitEuler, Solver};
+use lagrange::{FirstOrderSystem, Lagrangian};
 use serde_json::Value;
 
-robot! {
-    /// The Franka Emika Panda, fingers fixed in the file, without the joints' damping as Pinocchio's ABA, with the
-    /// derivatives of its dynamics.
-    pub struct Panda { urdf: "robots/panda/panda.urdf", derivatives: true, damping: false }
-}
+use crate::ocp_panda::{
+    PANDA_DT, PANDA_FRAME, PANDA_HORIZON, PANDA_TARGET, PANDA_WEIGHTS, Panda, panda_costs, panda_frame, panda_guess,
+    panda_problem, panda_x0,
+};
 
 fn floats(value: &Value) -> Vec<f64> {
     value.as_array().expect("an array").iter().map(|v| v.as_f64().expect("a number")).collect()
@@ -29,7 +25,8 @@ fn panda_reach_matches_crocoddyl() {
     let path = format!("{}/tests/data/crocoddyl/panda.json", env!("CARGO_MANIFEST_DIR"));
     let data: Value = serde_json::from_str(&std::fs::read_to_string(&path).expect("the data")).expect("JSON");
     let definition = &data["definition"];
-    let frame = Panda::<f64>::FRAMES.iter().position(|f| *f == "panda_hand_tcp").expect("the frame");
+    let frame = panda_frame().expect("the frame");
+    assert_eq!(definition["frame"].as_str(), Some(PANDA_FRAME));
     let plant = Panda::new();
 
     // The model first: forward dynamics and the frame's position at the recorded samples.
@@ -46,51 +43,25 @@ fn panda_reach_matches_crocoddyl() {
         assert!((ours - p).amax() < 1e-12, "frame at {ours:?}, Pinocchio's {p:?}");
     }
 
-    let dt = definition["dt"].as_f64().expect("dt");
-    let horizon = definition["T"].as_u64().expect("T") as usize;
-    let x0 = SVector::<f64, 14>::from_column_slice(&floats(&definition["x0"]));
-    let target = Vector3::from_column_slice(&floats(&definition["target"]));
-    let weights = &definition["weights"];
-    let weight = |name: &str| weights[name].as_f64().expect("a weight");
-    let arm = Panda::new();
-    let reach = move || {
-        ResidualCost::unit(FrameTranslation {
-            frame: move |q: &SVector<f64, 7>| {
-                let p = arm.frame_placement(frame, q).map_or(Vector3::zeros(), |(_, p)| p);
-                let j =
-                    arm.frame_jacobian(frame, q).map_or_else(Default::default, |j| j.fixed_rows::<3>(0).into_owned());
-                (p, j)
-            },
-            target,
-        })
-    };
-    let costs = || {
-        let regularise = || ResidualCost::unit(StateResidual { reference: x0 });
-        let running = CostSum::new()
-            .with("translation", dt * weight("translation"), reach())
-            .with("xReg", dt * weight("xReg"), regularise())
-            .with(
-                "uReg",
-                dt * weight("uReg"),
-                ResidualCost::unit(ControlResidual { reference: SVector::<f64, 7>::zeros() }),
-            );
-        let terminal = CostSum::new().with("translation", weight("terminal_translation"), reach()).with(
-            "xReg",
-            weight("terminal_xReg"),
-            regularise(),
-        );
-        (running, terminal)
-    };
-    let model = SemiImplicitEuler::new(Mechanical::new(plant), dt);
-    let differenced = SemiImplicitEuler::new(PhaseSpace { model: FiniteDifferences::new(Panda::new()) }, dt);
-    let (running, terminal) = costs();
-    let problem = Problem::new(model, running, terminal, x0, horizon);
-    let (running, terminal) = costs();
-    let problem_differenced = Problem::new(differenced, running, terminal, x0, horizon);
+    // The recorded definition is the shared one of examples/ocp_panda.rs.
+    assert_eq!(definition["dt"].as_f64(), Some(PANDA_DT));
+    assert_eq!(definition["T"].as_u64(), Some(PANDA_HORIZON as u64));
+    assert_eq!(SVector::<f64, 14>::from_column_slice(&floats(&definition["x0"])), panda_x0());
+    assert_eq!(Vector3::from_column_slice(&floats(&definition["target"])), Vector3::from(PANDA_TARGET));
+    for (name, weight) in PANDA_WEIGHTS {
+        assert_eq!(definition["weights"][name].as_f64(), Some(weight), "the weight {name}");
+    }
+    let horizon = PANDA_HORIZON;
+    let target = Vector3::from(PANDA_TARGET);
+    let problem = panda_problem().expect("the problem");
+    let differenced = SemiImplicitEuler::new(PhaseSpace { model: FiniteDifferences::new(Panda::new()) }, PANDA_DT);
+    let (running, terminal) = panda_costs().expect("the costs");
+    let problem_differenced = Problem::new(differenced, running, terminal, panda_x0(), horizon);
     let u_guess = SVector::<f64, 7>::from_column_slice(&floats(&definition["u_guess"]));
     // The guess is Crocoddyl's: x0 everywhere, u = g(q0) everywhere (our g, checked against Pinocchio's).
-    assert!((Panda::new().gravity(&x0.fixed_rows::<7>(0).into_owned()) - u_guess).amax() < 1e-9);
-    let guess = Guess::trajectory(vec![x0; horizon + 1], vec![u_guess; horizon]);
+    let guess = panda_guess();
+    assert!((guess.us[0] - u_guess).amax() < 1e-9);
+    assert!((Panda::new().gravity(&panda_x0().fixed_rows::<7>(0).into_owned()) - u_guess).amax() < 1e-9);
     let solution = Solver::fddp().solve(&problem, &guess).expect("converges");
 
     let result = &data["result"];
