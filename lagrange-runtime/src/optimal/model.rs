@@ -60,8 +60,9 @@ pub trait ContinuousModel<const NX: usize, const NU: usize> {
 pub trait MechanicalModel<const NX: usize, const NU: usize>: ContinuousModel<NX, NU> {}
 
 /// A mechanical system with `N` coordinates as a [`ContinuousModel`]: f is its phase-space dynamics
-/// ([`FirstOrderSystem::rhs`]) and A, B come from [`Linearize::linearize`] (the symbolic residual Jacobians and one
-/// Cholesky factorisation of M).
+/// ([`FirstOrderSystem::rhs`]) and A, B come from [`Linearize::forward_dynamics_derivatives`] (the symbolic residual
+/// Jacobians and one Cholesky factorisation of M), which also gives f, so a knot's derivatives cost one forward
+/// dynamics.
 ///
 /// Every `lagrangian!` declaration without constraints is one, with u its inputs; so is any other system that
 /// implements [`Linearize`].
@@ -100,9 +101,24 @@ where
         x: &SVector<S::Scalar, NX>,
         u: &SVector<S::Scalar, NU>,
     ) -> Result<Derivatives<S::Scalar, NX, NU>, DynamicsError> {
-        let value = self.system.rhs(t, x, u)?;
-        let linearization = self.system.linearize(t, x, u)?;
-        Ok(Derivatives { value, a: linearization.a, b: linearization.b })
+        // One forward dynamics per knot: `forward_dynamics_derivatives` computes q̈ on its way to its Jacobians, so
+        // ẋ = (q̇, q̈) is assembled from it rather than from a second `rhs`.
+        const { assert!(NX == 2 * N, "the phase-space state is (q, q̇)") };
+        let q = x.fixed_rows::<N>(0).into_owned();
+        let qd = x.fixed_rows::<N>(N).into_owned();
+        let d = self.system.forward_dynamics_derivatives(t, &q, &qd, u)?;
+        let mut value = SVector::<S::Scalar, NX>::zeros();
+        value.fixed_rows_mut::<N>(0).copy_from(&qd);
+        value.fixed_rows_mut::<N>(N).copy_from(&d.qdd);
+        let mut a = SMatrix::<S::Scalar, NX, NX>::zeros();
+        let mut b = SMatrix::<S::Scalar, NX, NU>::zeros();
+        for i in 0..N {
+            a[(i, N + i)] = constant(1.0);
+        }
+        a.fixed_view_mut::<N, N>(N, 0).copy_from(&d.position);
+        a.fixed_view_mut::<N, N>(N, N).copy_from(&d.velocity);
+        b.fixed_view_mut::<N, NU>(N, 0).copy_from(&d.input);
+        Ok(Derivatives { value, a, b })
     }
 }
 
