@@ -1,8 +1,8 @@
 //! Time per iteration of our FDDP on the three Crocoddyl reference problems, to run in one go with Crocoddyl's
 //! own timing: `scripts/crocoddyl-reference.sh --timing` (or `cargo run --release --example ocp_timing`). Each
 //! problem is defined once, in examples/ocp_problems.rs (pendubot, cart-pole) and examples/ocp_panda.rs, for the
-//! examples, this timing and the tests; the figure is the median over 20 solves of (solve time / iterations), as
-//! the script measures Crocoddyl's.
+//! examples, this timing and the tests; the figures are the medians over 20 solves of (wall time / iterations) and
+//! (CPU time / iterations), as the script measures Crocoddyl's with one thread and with its default two.
 //!
 //! The Panda's dynamics Jacobians are the ones `robot!` generates with `derivatives: true`; its Crocoddyl side uses
 //! Pinocchio's analytic ABA derivatives. Both leave out the joints' damping (`damping: false` here).
@@ -16,7 +16,18 @@ mod ocp_problems;
 
 use lagrange::optimal::{Cost, DiscreteModel, Guess, Problem, Solver};
 
-/// The median over `repeats` solves of (solve time / iterations), the cost and the iterations.
+/// The CPU time this thread has run, in seconds, from Linux's `/proc/thread-self/schedstat` (nanoseconds on the CPU,
+/// then waiting, then time slices); NaN where it cannot be read. The solver runs on this one thread, so this is its
+/// CPU time, which the other work on a shared machine disturbs far less than the wall clock.
+fn thread_cpu_seconds() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(f64::NAN, |ns| ns * 1e-9)
+}
+
+/// The medians over `repeats` solves of (wall time / iterations) and (CPU time / iterations), with the cost and the
+/// iterations.
 fn time<M, C, CT, const NX: usize, const NU: usize>(
     name: &str,
     solver: &Solver,
@@ -29,21 +40,27 @@ where
     C: Cost<NX, NU>,
     CT: Cost<NX, NU>,
 {
-    let mut per_iteration = Vec::with_capacity(repeats);
+    let mut wall = Vec::with_capacity(repeats);
+    let mut cpu = Vec::with_capacity(repeats);
     let mut last = None;
     for _ in 0..repeats {
-        let start = Instant::now();
+        let (start, cpu_start) = (Instant::now(), thread_cpu_seconds());
         let solution = solver.solve(problem, guess)?;
-        per_iteration.push(start.elapsed().as_secs_f64() / solution.iterations as f64);
+        let iterations = solution.iterations as f64;
+        wall.push(start.elapsed().as_secs_f64() / iterations);
+        cpu.push((thread_cpu_seconds() - cpu_start) / iterations);
         last = Some(solution);
     }
-    per_iteration.sort_by(f64::total_cmp);
+    wall.sort_by(f64::total_cmp);
+    cpu.sort_by(f64::total_cmp);
     let solution = last.ok_or("no solve")?;
     println!(
-        "{name}: lagrange FDDP cost {}, {} iterations, {:.4} ms per iteration (median of {repeats})",
+        "{name}: lagrange FDDP cost {}, {} iterations, {:.4} ms per iteration, CPU {:.4} ms (medians of {repeats}, \
+         one thread)",
         solution.cost,
         solution.iterations,
-        per_iteration[repeats / 2] * 1e3
+        wall[repeats / 2] * 1e3,
+        cpu[repeats / 2] * 1e3
     );
     Ok(())
 }

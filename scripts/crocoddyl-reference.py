@@ -22,7 +22,7 @@ tests/optimal/optimal_crocoddyl.rs and examples/ocp_*.rs:
 For each it records the solver's cost, iterations (`solver.iter`, the index of the last iteration, and the number
 of verbose log lines), the per-iteration costs and step lengths of CallbackLogger, the optimal xs and us, samples of
 the forward dynamics (our model is checked against them first), and the time per iteration: the median over REPEATS
-solves of (solve time / iterations), with `--timing-only` printing just that.
+solves of (solve time / iterations), with `--timing-only` printing just that and the median CPU time per iteration.
 
 Floats are written with Python's `repr`, the shortest decimal that reads back as the same f64.
 """
@@ -244,6 +244,19 @@ def panda():
 PROBLEMS = {"pendubot": pendubot, "cart_pole": cart_pole, "panda": panda}
 
 
+def timing(problem, solver_type, solve):
+    """The medians over REPEATS solves of (wall time / iterations) and (CPU time / iterations), iterations counted
+    as the log lines (`iter` + 1)."""
+    wall, cpu = [], []
+    for _ in range(REPEATS):
+        timed = solver_type(problem)
+        start, cpu_start = time.perf_counter(), time.process_time()
+        solve(timed)
+        wall.append((time.perf_counter() - start) / (timed.iter + 1))
+        cpu.append((time.process_time() - cpu_start) / (timed.iter + 1))
+    return float(np.median(wall)), float(np.median(cpu))
+
+
 def run(name, timing_only):
     problem, solver_type, solve, samples, definition = PROBLEMS[name]()
     solver = solver_type(problem)
@@ -259,16 +272,11 @@ def run(name, timing_only):
         "log_steps": list(logger.steps),
         "stop": solver.stop,
     }
-    per_iteration = []
-    for _ in range(REPEATS):
-        timed = solver_type(problem)
-        start = time.perf_counter()
-        solve(timed)
-        elapsed = time.perf_counter() - start
-        per_iteration.append(elapsed / (timed.iter + 1))
-    seconds = float(np.median(per_iteration))
+    seconds, cpu = timing(problem, solver_type, solve)
+    # The CPU time beside the wall clock: the other work on a shared machine disturbs it far less. The pip wheels
+    # of crocoddyl 3.2.1 are built without multithreading, so the solver runs on one thread, as ours does.
     print(f"{name}: crocoddyl {solver_type.__name__} cost {solver.cost!r}, iter {solver.iter}, "
-          f"{seconds * 1e3:.4f} ms per iteration (median of {REPEATS})")
+          f"{seconds * 1e3:.4f} ms per iteration, CPU {cpu * 1e3:.4f} ms (medians of {REPEATS}, one thread)")
     if timing_only:
         return
     rng = np.random.default_rng(SEED)

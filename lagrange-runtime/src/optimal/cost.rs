@@ -38,11 +38,13 @@ impl<const NX: usize, const NU: usize> CostDerivatives<NX, NU> {
     /// Adds `weight` times `other`.
     pub fn add_scaled(&mut self, weight: f64, other: &Self) {
         self.value += weight * other.value;
-        self.lx += other.lx * weight;
-        self.lu += other.lu * weight;
-        self.lxx += other.lxx * weight;
-        self.lxu += other.lxu * weight;
-        self.luu += other.luu * weight;
+        // In place, without the temporaries of `+= other * weight`.
+        let add = |a: &mut f64, b: f64| *a += weight * b;
+        self.lx.zip_apply(&other.lx, add);
+        self.lu.zip_apply(&other.lu, add);
+        self.lxx.zip_apply(&other.lxx, add);
+        self.lxu.zip_apply(&other.lxu, add);
+        self.luu.zip_apply(&other.luu, add);
     }
 }
 
@@ -186,14 +188,23 @@ where
             wrx.row_mut(i).scale_mut(arr[i]);
             wru.row_mut(i).scale_mut(arr[i]);
         }
-        CostDerivatives {
-            value,
-            lx: rx.tr_mul(&ar),
-            lu: ru.tr_mul(&ar),
-            lxx: rx.tr_mul(&wrx),
-            lxu: rx.tr_mul(&wru),
-            luu: ru.tr_mul(&wru),
+        // A residual of the state alone (a frame, a state target) has Rᵤ = 0 and one of the control alone Rₓ = 0:
+        // their products are skipped, exactly, rather than multiplied out (a third of a state cost's work).
+        let (x_free, u_free) = (rx.iter().all(|v| *v == 0.0), ru.iter().all(|v| *v == 0.0));
+        let mut d = CostDerivatives::zeros();
+        d.value = value;
+        if !x_free {
+            d.lx = rx.tr_mul(&ar);
+            d.lxx = rx.tr_mul(&wrx);
         }
+        if !u_free {
+            d.lu = ru.tr_mul(&ar);
+            d.luu = ru.tr_mul(&wru);
+            if !x_free {
+                d.lxu = rx.tr_mul(&wru);
+            }
+        }
+        d
     }
 }
 
