@@ -165,12 +165,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             Chart::new("Panda reach (FDDP): the hand", "t (s)", "position (m)").with_legend(LegendPosition::LowerRight);
         for (axis, name) in ["x", "y", "z"].iter().enumerate() {
             path.line(
-                &format!("hand {name}"),
+                format!("hand {name}"),
                 hand.iter().enumerate().map(|(k, p)| [time(k), p[axis]]).collect(),
                 LineStyle::solid(palette(axis), 2.0),
             );
             path.line(
-                &format!("target {name}"),
+                format!("target {name}"),
                 vec![[0.0, target[axis]], [time(PANDA_HORIZON), target[axis]]],
                 LineStyle::dashed(palette(axis), 1.0),
             );

@@ -223,8 +223,10 @@ impl Pontryagin {
         }
         let (lower, upper) = (system.input_lower_bounds(), system.input_upper_bounds());
         for k in 0..NU {
-            // Written so that NaN fails too.
-            if !(lower[k] <= upper[k]) || lower[k] == f64::INFINITY || upper[k] == f64::NEG_INFINITY {
+            let ordered =
+                matches!(lower[k].partial_cmp(&upper[k]), Some(core::cmp::Ordering::Less | core::cmp::Ordering::Equal));
+            // NaN is unordered, so it fails too.
+            if !ordered || lower[k] == f64::INFINITY || upper[k] == f64::NEG_INFINITY {
                 return Err(OcpError::InvalidBounds { index: k, lower: lower[k], upper: upper[k] });
             }
         }
@@ -312,7 +314,8 @@ impl Pontryagin {
             let not_convex = OcpError::HamiltonianNotConvex { t, value: hessian.min() };
             let delta = if NU == 1 {
                 // One input: the box QP's minimiser is the clamped Newton point.
-                if !(hessian[0] > 0.0) {
+                // NaN fails too.
+                if hessian[0].partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {
                     return Err(not_convex);
                 }
                 (u - gradient / hessian[0]).sup(&lower).inf(&upper) - u
