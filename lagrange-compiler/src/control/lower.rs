@@ -114,7 +114,20 @@ pub(crate) fn lower_model(model: &Model<'_>, cx: &Ctxt) -> Lowering {
             let lo = range.start.as_deref().map(|e| lower_bound(&mut pool, &scope, e, cx)).transpose();
             let hi = range.end.as_deref().map(|e| lower_bound(&mut pool, &scope, e, cx)).transpose();
             match (lo, hi) {
-                (Ok(lo), Ok(hi)) => out.push((lo, hi)),
+                (Ok(lo), Ok(hi)) => {
+                    // Two numbers are compared now; bounds of parameters are checked by the solver at run time.
+                    let number = |b: &Option<Series>| b.as_ref().and_then(Series::as_constant).map(|c| c.to_f64());
+                    if let (Some(l), Some(h)) = (number(&lo), number(&hi))
+                        && l > h
+                    {
+                        cx.error_spanned_by(
+                            range,
+                            format!("an empty bound: the lower end {l} is above the upper end {h}"),
+                        );
+                        valid = false;
+                    }
+                    out.push((lo, hi));
+                }
                 _ => valid = false,
             }
         }

@@ -25,6 +25,17 @@ control_system! {
 }
 
 control_system! {
+    /// An empty range.
+    pub struct Empty {
+        states: [x],
+        inputs: [u],
+        dynamics: [u],
+        running_cost: u * u,
+        bounds: [1.0..=-1.0],
+    }
+}
+
+control_system! {
     /// Two ranges for one input.
     pub struct Counted {
         states: [x],
