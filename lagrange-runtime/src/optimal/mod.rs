@@ -20,7 +20,9 @@
 //! - [`Mpc`]: the receding-horizon loop, warm-started by shifting the previous solution, with its time per solve,
 //!   and [`Mpc::closed_loop`] on a simulated system.
 //! - [`Pontryagin`]: multiple shooting for the two-point boundary-value problem of the maximum principle,
-//!   ẋ = ∂H/∂λ, λ̇ = −∂H/∂x, u = argmin H, given the Hamiltonian's derivatives ([`HamiltonianDerivatives`]).
+//!   ẋ = ∂H/∂λ, λ̇ = −∂H/∂x, u = argmin H over the input bounds, given the Hamiltonian's derivatives
+//!   ([`HamiltonianDerivatives`]), which `control_system!` derives at compile time from a declaration with
+//!   `running_cost:`, `terminal_cost:` and `bounds:`.
 //!
 //! # The optimal-control problem
 //!
@@ -34,8 +36,8 @@
 //!
 //! Invariants: this room sits above `mechanics`, `control` and `integrate` and uses their traits only through the
 //! adapters of `model.rs`; its files form the chain error → model → step → cost → boxqp → solver → mpc, with
-//! `pontryagin` beside them on error alone. Everything is `f64` except the discretisations, which are generic over
-//! the scalar.
+//! `pontryagin` beside them on error and boxqp (the minimiser of H in u) alone. Everything is `f64` except the
+//! discretisations and [`HamiltonianDerivatives`], which are generic over the scalar.
 
 mod boxqp;
 mod cost;
