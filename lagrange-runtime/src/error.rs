@@ -55,6 +55,58 @@ pub enum DynamicsError {
     },
 }
 
+/// Why a configuration was rejected.
+#[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ConfigurationError {
+    /// A component of q is NaN or infinite.
+    #[error("non-finite configuration: `q[{index}]` is {value}")]
+    NonFinite {
+        /// The component.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// A quaternion's norm is off 1 by more than the tolerance.
+    #[error("the quaternion at `q[{index}..{}]` has norm {norm}, not 1 (tolerance {tolerance:e})", index + 4)]
+    NotUnitQuaternion {
+        /// The index of its first component (qx) in q.
+        index: usize,
+        /// Its norm.
+        norm: f64,
+        /// The tolerance on |norm − 1|.
+        tolerance: f64,
+    },
+}
+
+/// A contact force outside the friction cone.
+#[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ContactViolation {
+    /// The ground pulls the contact: its normal force is negative.
+    #[error("contact {contact} (`{name}`) pulls on the ground: its normal force is {normal}")]
+    Pulling {
+        /// The contact's index.
+        contact: usize,
+        /// Its name.
+        name: &'static str,
+        /// Its normal force, negative.
+        normal: f64,
+    },
+    /// The contact slips: its tangential force exceeds μ times the normal force.
+    #[error("contact {contact} (`{name}`) slips: its tangential force is {ratio} times its normal force (μ = {mu})")]
+    Slipping {
+        /// The contact's index.
+        contact: usize,
+        /// Its name.
+        name: &'static str,
+        /// |f_t| / f_n.
+        ratio: f64,
+        /// The friction coefficient.
+        mu: f64,
+    },
+}
+
 /// Why an iterative solve (an equilibrium search, a projection onto the constraints) gave no answer.
 #[derive(Clone, Debug, PartialEq, Error)]
 #[non_exhaustive]
@@ -265,6 +317,24 @@ pub enum IntegrationError {
         /// The transition that names it, `None` for the initial mode.
         transition: Option<usize>,
     },
+    /// An accepted step left a configuration that is not one (a quaternion off the unit sphere): the integrator
+    /// checks every accepted step of a system with quaternions.
+    #[error("invalid configuration at t = {t}: {source}")]
+    Configuration {
+        /// The time of the step's end.
+        t: f64,
+        /// What is wrong with the configuration.
+        source: ConfigurationError,
+    },
+    /// A contact force left the friction cone in a simulation that has no sliding mode: the contact slips (or
+    /// pulls where it cannot lift off).
+    #[error("contact failure at t = {t}: {violation}")]
+    Contact {
+        /// The time.
+        t: f64,
+        /// The contact and its forces.
+        violation: ContactViolation,
+    },
     /// An argument or option was rejected before the integration started.
     #[error("invalid argument: {reason}")]
     InvalidArgument {
@@ -305,7 +375,9 @@ impl IntegrationError {
             | Self::TooManyJumps { t, .. }
             | Self::Reset { t, .. }
             | Self::GapViolated { t, .. }
-            | Self::EventUnresolved { t, .. } => Some(t),
+            | Self::EventUnresolved { t, .. }
+            | Self::Configuration { t, .. }
+            | Self::Contact { t, .. } => Some(t),
             Self::InvalidArgument { .. }
             | Self::ToleranceBelowPrecision { .. }
             | Self::InvalidEvent { .. }

@@ -57,7 +57,7 @@ pub mod view;
 
 pub use analysis::phase;
 pub use control::{game, kinematic};
-pub use mechanics::{actuated, constrained, equations, hamilton, system, time_varying};
+pub use mechanics::{actuated, constrained, equations, hamilton, multibody, system, time_varying};
 
 pub mod linearize {
     //! Linearisation of the phase-space dynamics, equilibria and their stability, and the discrete LQR gain.
@@ -117,6 +117,8 @@ pub mod __private {
     pub use crate::optimal::HamiltonianDerivatives;
     // What `lagrangian!` implements for a declaration with `contacts`.
     pub use crate::hybrid::Contact;
+    // What `robot!` with a floating base implements.
+    pub use crate::multibody::{ConfigurationSpace, JointSpace, Multibody, PointContacts};
     pub use crate::{DynamicsError, Equation, Equations, FirstOrderSystem, Lagrangian, OperationCount};
     pub use core::clone::Clone;
     pub use core::cmp::{Ordering, PartialOrd};
@@ -124,6 +126,26 @@ pub mod __private {
     pub use core::option::Option::{self, None, Some};
     pub use core::result::Result::{self, Err, Ok};
     pub use nalgebra::{ArrayStorage, ComplexField, RealField, SMatrix, SVector};
+
+    /// The position of `name` in `list`, in constant contexts: a generated robot's `frame_index`.
+    #[must_use]
+    pub const fn position_of(list: &[&str], name: &str) -> Option<usize> {
+        let mut i = 0;
+        while i < list.len() {
+            let (a, b) = (list[i].as_bytes(), name.as_bytes());
+            if a.len() == b.len() {
+                let mut k = 0;
+                while k < a.len() && a[k] == b[k] {
+                    k += 1;
+                }
+                if k == a.len() {
+                    return Some(i);
+                }
+            }
+            i += 1;
+        }
+        None
+    }
 
     /// Implemented by no type: the bound of the `new()` that a system with a parameter without default has, so
     /// that calling it is an error in lagrange's words rather than rustc's "no function `new` found".

@@ -41,6 +41,11 @@ pub(crate) enum Trait {
     LieBrackets,
     /// `optimal::HamiltonianDerivatives<NX, NU>`, of a `control_system!` with a running or terminal cost.
     HamiltonianDerivatives,
+    /// `Multibody<NQ, N>`, of a `robot!` whose configuration and velocity differ in size (a floating base); its
+    /// functions take q of `NQ` coordinates and v of `N` velocities.
+    Multibody,
+    /// `PointContacts<NQ, N, K>`, of a floating `robot!` with `contacts`, K = 3 × the contacts.
+    PointContacts,
 }
 
 impl Trait {
@@ -71,6 +76,14 @@ impl Trait {
                 quote!(#private::LieBrackets<#nx, #nu, #nb>)
             }
             Trait::HamiltonianDerivatives => quote!(#private::HamiltonianDerivatives<#nx, #nu>),
+            Trait::Multibody => {
+                let nq = size(Dim::Nq);
+                quote!(#private::Multibody<#nq, #n>)
+            }
+            Trait::PointContacts => {
+                let (nq, k) = (size(Dim::Nq), size(Dim::K));
+                quote!(#private::PointContacts<#nq, #n, #k>)
+            }
         }
     }
 }
@@ -79,7 +92,7 @@ impl Trait {
 /// functions, which an inherent method of the same name would shadow, and associated constants. The first entry
 /// names the trait; a unit test parses the runtime's trait declarations and checks that every item is listed here
 /// or has a row.
-pub(crate) const PROVIDED: [(&str, &[&str]); 13] = [
+pub(crate) const PROVIDED: [(&str, &[&str]); 16] = [
     ("FirstOrderSystem", &["rhs", "STATES", "INPUTS"]),
     ("Lagrangian", &["COORDINATES", "total_energy"]),
     ("TimeVaryingLagrangian", &["COORDINATES", "total_energy"]),
@@ -93,6 +106,21 @@ pub(crate) const PROVIDED: [(&str, &[&str]); 13] = [
     ("ControlAffine", &["DRIFTLESS", "input_field"]),
     ("LieBrackets", &["BRACKETS", "LENGTHS", "lie_algebra_rank", "lie_algebra_rank_with"]),
     ("HamiltonianDerivatives", &["hamiltonian"]),
+    ("Multibody", &["CONFIGURATION", "VELOCITIES", "total_energy"]),
+    ("PointContacts", &["CONTACTS", "contact_dynamics", "contact_impulse", "check_contact_forces"]),
+    (
+        "ConfigurationSpace",
+        &[
+            "JOINT_SPACES",
+            "check_layout",
+            "integrate",
+            "difference",
+            "configuration_rate",
+            "normalize",
+            "neutral",
+            "check_configuration",
+        ],
+    ),
 ];
 
 /// The methods of the standard traits every generated struct derives or implements (`Clone`, `Copy`, `Debug`,
@@ -188,6 +216,19 @@ pub(crate) enum Generated {
     TerminalGradient,
     InputLowerBounds,
     InputUpperBounds,
+    /// The functions of `Multibody<NQ, N>`, as the `Lagrangian` ones of the same names but over (q, v).
+    MultibodyMassMatrix,
+    MultibodyCoriolisVector,
+    MultibodyGravity,
+    MultibodyKineticEnergy,
+    MultibodyPotentialEnergy,
+    MultibodyMassMatrixAndBias,
+    MultibodyForwardDynamics,
+    MultibodyInverseDynamics,
+    /// The functions of `PointContacts<NQ, N, K>`.
+    ContactPositions,
+    ContactRows,
+    ContactBias,
 }
 
 /// One generated function: its trait, its name there (also its name in the operation counts), its arguments after
@@ -223,10 +264,11 @@ const fn row(
 
 /// Every generated trait function, one row each, in the order of [`Generated`].
 #[rustfmt::skip]
-pub(crate) const ROWS: [Row; 48] = {
+pub(crate) const ROWS: [Row; 59] = {
     use Arg::{Costate, Q, Qd, Qdd, Tau, Time, U, X};
     use Body::{CheckedSolve, Composed, Program, SaddlePoint, WithMassMatrix};
     use Dim::{C, K, N, Nb, Nu, Nx};
+    use Trait::Multibody as Mb;
     use Generated as G;
     use Shape::{Matrix, MatrixAndVector, Scalar, Vector};
     use Trait as Tr;
@@ -279,6 +321,17 @@ pub(crate) const ROWS: [Row; 48] = {
         row(G::TerminalGradient, Tr::HamiltonianDerivatives, "terminal_gradient", &[X], Vector(Nx), Program),
         row(G::InputLowerBounds, Tr::HamiltonianDerivatives, "input_lower_bounds", &[], Vector(Nu), Program),
         row(G::InputUpperBounds, Tr::HamiltonianDerivatives, "input_upper_bounds", &[], Vector(Nu), Program),
+        row(G::MultibodyMassMatrix, Mb, "mass_matrix", &[Q], Matrix(N, N), Program),
+        row(G::MultibodyCoriolisVector, Mb, "coriolis_vector", &[Q, Qd], Vector(N), Program),
+        row(G::MultibodyGravity, Mb, "gravity", &[Q], Vector(N), Program),
+        row(G::MultibodyKineticEnergy, Mb, "kinetic_energy", &[Q, Qd], Scalar, Program),
+        row(G::MultibodyPotentialEnergy, Mb, "potential_energy", &[Q], Scalar, Program),
+        row(G::MultibodyMassMatrixAndBias, Mb, "mass_matrix_and_bias", &[Q, Qd], MatrixAndVector, Program),
+        row(G::MultibodyForwardDynamics, Mb, "forward_dynamics", &[Q, Qd, Tau], Shape::FallibleVector, CheckedSolve),
+        row(G::MultibodyInverseDynamics, Mb, "inverse_dynamics", &[Q, Qd, Qdd], Vector(N), Program),
+        row(G::ContactPositions, Tr::PointContacts, "contact_positions", &[Q], Vector(K), Program),
+        row(G::ContactRows, Tr::PointContacts, "contact_jacobian", &[Q], Matrix(K, N), Program),
+        row(G::ContactBias, Tr::PointContacts, "contact_bias", &[Q, Qd], Vector(K), Program),
     ]
 };
 
@@ -318,6 +371,8 @@ pub(crate) enum Dim {
     Nx,
     /// `NB`, the number of Lie brackets.
     Nb,
+    /// `NQ`, the number of configuration coordinates of a `Multibody` (`N` is then its number of velocities).
+    Nq,
 }
 
 /// The shape of a function's result.
@@ -485,6 +540,8 @@ pub(crate) struct Dims {
     pub(crate) nx: usize,
     /// The number of Lie brackets.
     pub(crate) nb: usize,
+    /// The number of configuration coordinates: `n` but for a `Multibody`, whose `n` counts its velocities.
+    pub(crate) nq: usize,
     /// Whether signatures name the sizes by the const generics `N`, `NU`, `K`, `C`, `NX` and `NB` of a stub that
     /// implements the traits for every size, rather than by the numbers above.
     pub(crate) generic: bool,
@@ -493,17 +550,23 @@ pub(crate) struct Dims {
 impl Dims {
     /// The sizes of a mechanical system of `n` coordinates, `nu` inputs, `k` constraints and `c` contacts.
     pub(crate) fn mechanical(n: usize, nu: usize, k: usize, c: usize) -> Dims {
-        Dims { n, nu, k, c, nx: 2 * n, nb: 0, generic: false }
+        Dims { n, nu, k, c, nx: 2 * n, nb: 0, nq: n, generic: false }
+    }
+
+    /// The sizes of a multibody system of `nq` configuration coordinates, `nv` velocities, `nu` inputs and `k`
+    /// contact rows (three per point contact).
+    pub(crate) fn multibody(nq: usize, nv: usize, nu: usize, k: usize) -> Dims {
+        Dims { n: nv, nu, k, c: 0, nx: nq + nv, nb: 0, nq, generic: false }
     }
 
     /// The sizes of a first-order system of `nx` states, `nu` inputs and `nb` Lie brackets.
     pub(crate) fn first_order(nx: usize, nu: usize, nb: usize) -> Dims {
-        Dims { n: 0, nu, k: 0, c: 0, nx, nb, generic: false }
+        Dims { n: 0, nu, k: 0, c: 0, nx, nb, nq: 0, generic: false }
     }
 
     /// The sizes of a stub for every size: signatures name the const generics (see [`Dims::generic`]).
     pub(crate) fn sizeless() -> Dims {
-        Dims { n: 0, nu: 0, k: 0, c: 0, nx: 0, nb: 0, generic: true }
+        Dims { n: 0, nu: 0, k: 0, c: 0, nx: 0, nb: 0, nq: 0, generic: true }
     }
 
     /// The token of a size in a signature: its number, or the name of its const generic in a sizeless stub.
@@ -516,6 +579,7 @@ impl Dims {
                 Dim::C => "C",
                 Dim::Nx => "NX",
                 Dim::Nb => "NB",
+                Dim::Nq => "NQ",
             };
             TokenTree::Ident(Ident::new(name, proc_macro2::Span::call_site()))
         } else {
@@ -532,6 +596,7 @@ impl Dims {
             Dim::C => self.c,
             Dim::Nx => self.nx,
             Dim::Nb => self.nb,
+            Dim::Nq => self.nq,
         }
     }
 }
@@ -579,6 +644,11 @@ pub(crate) fn signature(
             Arg::X | Arg::Costate => {
                 params.punct('&');
                 params.sized("SVector", &[dims.size(Dim::Nx)]);
+            }
+            // A multibody's configuration has its own size.
+            Arg::Q if matches!(f.owner(), Trait::Multibody | Trait::PointContacts) => {
+                params.punct('&');
+                params.sized("SVector", &[dims.size(Dim::Nq)]);
             }
             Arg::Q | Arg::Qd | Arg::Qdd | Arg::Tau => {
                 params.punct('&');
@@ -751,7 +821,7 @@ mod tests {
         for (k, row) in ROWS.iter().enumerate() {
             assert_eq!(row.function as usize, k, "the row of {:?}", row.function);
         }
-        assert_eq!(Generated::InputUpperBounds as usize + 1, ROWS.len());
+        assert_eq!(Generated::ContactBias as usize + 1, ROWS.len());
     }
 
     /// The list of names an output must not take cannot fall behind the runtime: every function and constant of

@@ -30,6 +30,16 @@ pub(crate) struct Checked {
     pub(crate) gravity: [f64; 3],
     /// Whether the declaration asks for the partial derivatives of the dynamics.
     pub(crate) derivatives: bool,
+    /// The links whose origins are point contacts, in the declaration's order.
+    pub(crate) contacts: Vec<String>,
+}
+
+impl Checked {
+    /// Whether the robot's configuration and velocity differ in size (a floating base), so that it implements
+    /// `Multibody<NQ, NV>` rather than `Lagrangian<N>`.
+    pub(crate) fn floats(&self) -> bool {
+        self.tree.floats()
+    }
 }
 
 /// `true` or `false`, or the error that says what the section means.
@@ -49,7 +59,11 @@ struct Model {
     path: Option<(String, Span)>,
     gravity: Option<[f64; 3]>,
     derivatives: bool,
+    derivatives_span: Option<Span>,
     undamped: bool,
+    floating: Option<Span>,
+    contacts: Option<(Vec<(String, Span)>, Span)>,
+    locked: Vec<(String, Span)>,
     links: Option<(Vec<tree::Link>, Span)>,
     joints: Option<(Vec<tree::Joint>, Span)>,
 }
@@ -58,6 +72,18 @@ impl<'a> Checker<'a, Section> for Model {
     fn section(&mut self, ns: &mut Namespace<'a, '_, Section>, item: &'a SectionItem<Section>) {
         if let SectionValue::Exprs(exprs, _) = &item.value {
             let span = item.keyword.span();
+            if item.section == Section::Contacts {
+                self.contacts = Some((contact_names(exprs, ns.cx()), span));
+                return;
+            }
+            if item.section == Section::Locked {
+                self.locked = names(
+                    exprs,
+                    ns.cx(),
+                    "a locked joint is the name of a joint of the file: `locked: [finger_joint1]`",
+                );
+                return;
+            }
             match item.section {
                 Section::Links => self.links = Some((rust_tree::links(exprs, ns.cx()), span)),
                 _ => self.joints = Some((rust_tree::joints(exprs, ns.cx()), span)),
@@ -86,19 +112,55 @@ impl<'a> Checker<'a, Section> for Model {
                 let what = "`derivatives` is `true` or `false`: `derivatives: true` generates the partial derivatives \
                             of the dynamics (`Linearize`)";
                 self.derivatives = flag(expr, ns.cx(), what).unwrap_or(false);
+                self.derivatives_span = Some(item.keyword.span());
             }
+            Section::Base => match &**expr {
+                Expr::Path(p) if p.path.is_ident("floating") => self.floating = Some(item.keyword.span()),
+                Expr::Path(p) if p.path.is_ident("fixed") => {}
+                other => ns.cx().error_spanned_by(
+                    other,
+                    "`base` is `floating` or `fixed`: `base: floating` lets the file's root link fly free (a \
+                     position and a unit quaternion, Pinocchio's free flyer), `base: fixed` (the default) bolts it \
+                     to the world",
+                ),
+            },
             Section::Damping => {
                 let what = "`damping` is `true` or `false`: `damping: false` leaves out the file's joint damping, as \
                             Pinocchio's algorithms do";
                 self.undamped = !flag(expr, ns.cx(), what).unwrap_or(true);
             }
-            Section::Links | Section::Joints => {}
+            Section::Links | Section::Joints | Section::Contacts | Section::Locked => {}
         }
     }
 
     fn binding(&mut self, binding: &'a Let) {
         let _ = binding;
     }
+}
+
+/// The links a `contacts` section names, each an identifier or a string (for names that are not identifiers).
+fn contact_names(exprs: &[Expr], cx: &Ctxt) -> Vec<(String, Span)> {
+    names(
+        exprs,
+        cx,
+        "a contact is the name of a link, whose origin touches the ground: `contacts: [FL_FOOT, FR_FOOT]`, or a \
+         string for a name that is not an identifier",
+    )
+}
+
+/// The names a list section writes, each an identifier or a string; anything else is an error saying `what`.
+fn names(exprs: &[Expr], cx: &Ctxt, what: &str) -> Vec<(String, Span)> {
+    exprs
+        .iter()
+        .filter_map(|e| match e {
+            Expr::Path(p) if p.path.get_ident().is_some() => p.path.get_ident().map(|i| (i.to_string(), i.span())),
+            Expr::Lit(ExprLit { lit: Lit::Str(s), .. }) => Some((s.value(), s.span())),
+            other => {
+                cx.error_spanned_by(other, what);
+                None
+            }
+        })
+        .collect()
 }
 
 /// `[a, b, c]` of number literals, optionally negated.
@@ -128,7 +190,8 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
                 cx.error(*links, "`links` and `joints` write the tree that `urdf` would read: use one or the other");
                 return None;
             }
-            let (tree, path) = read_file(&written, span, options, cx)?;
+            let locked: Vec<&str> = model.locked.iter().map(|(n, _)| n.as_str()).collect();
+            let (tree, path) = read_file(&written, span, &locked, options, cx)?;
             (tree, written, Some(path), span)
         }
         (None, Some((joints, span))) => {
@@ -153,11 +216,73 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
         }
         (None, None) => return None,
     };
+    let mut tree = tree;
+    if !model.locked.is_empty() {
+        let mut joints = tree.joints.clone();
+        for (name, at) in &model.locked {
+            match joints.iter_mut().find(|j| &j.name == name) {
+                Some(j) => j.kind = tree::JointKind::Fixed,
+                None => cx.error(*at, format!("`{name}` is no joint of {written}: only a joint can be locked")),
+            }
+        }
+        tree = match Tree::new(tree.links.clone(), joints) {
+            Ok(tree) => tree,
+            Err(e) => {
+                cx.error(span, e.message);
+                return None;
+            }
+        };
+    }
     if tree.dof() == 0 {
         cx.error(span, format!("{written}: the robot has no moving joint"));
         return None;
     }
-    let mut tree = tree;
+    if let Some(base) = model.floating {
+        tree = match tree.with_floating_base() {
+            Ok(tree) => tree,
+            Err(e) => {
+                cx.error(if e.line == 0 { base } else { span }, format!("{written}: {}", e.message));
+                return None;
+            }
+        };
+        if let (true, Some(at)) = (model.derivatives, model.derivatives_span) {
+            cx.error(
+                at,
+                "`derivatives: true` is not available with `base: floating` yet: the derivatives are taken in the \
+                 coordinates, and a floating base's quaternion needs them in its tangent space; leave out \
+                 `derivatives`, or differentiate `forward_dynamics` numerically with `integrate` and `difference`",
+            );
+            return None;
+        }
+    }
+    let mut contacts = Vec::new();
+    if let Some((named, keyword)) = model.contacts.take() {
+        if model.floating.is_none() {
+            cx.error(
+                keyword,
+                "`contacts` needs `base: floating`: the contact dynamics of a robot bolted to the world are its \
+                 constrained dynamics; add `base: floating` for a legged robot",
+            );
+            return None;
+        }
+        for (name, at) in named {
+            if name == tree::WORLD || !tree.links.iter().any(|l| l.name == name) {
+                let links: Vec<String> =
+                    tree.links.iter().filter(|l| l.name != tree::WORLD).map(|l| format!("`{}`", l.name)).collect();
+                cx.error(
+                    at,
+                    format!(
+                        "`{name}` is no link of {written}: a contact is a link (the links are {})",
+                        links.join(", ")
+                    ),
+                );
+            } else if contacts.contains(&name) {
+                cx.error(at, format!("`{name}` is a contact twice"));
+            } else {
+                contacts.push(name);
+            }
+        }
+    }
     if model.undamped {
         for joint in &mut tree.joints {
             joint.damping = 0.0;
@@ -166,11 +291,11 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
     diagnostics::ignored_friction(&tree, &written, span, cx);
     let gravity = model.gravity.unwrap_or([0.0, 0.0, -9.81]);
     let derivatives = model.derivatives;
-    (!cx.has_errors()).then_some(Checked { tree, written, path, span, gravity, derivatives })
+    (!cx.has_errors()).then_some(Checked { tree, written, path, span, gravity, derivatives, contacts })
 }
 
 /// The tree of the file at `written`, relative to the crate's manifest directory, and the file's absolute path.
-fn read_file(written: &str, span: Span, options: &Options, cx: &Ctxt) -> Option<(Tree, String)> {
+fn read_file(written: &str, span: Span, locked: &[&str], options: &Options, cx: &Ctxt) -> Option<(Tree, String)> {
     let base = options
         .manifest_dir
         .clone()
@@ -183,7 +308,7 @@ fn read_file(written: &str, span: Span, options: &Options, cx: &Ctxt) -> Option<
             return None;
         }
     };
-    match urdf::read(&text) {
+    match urdf::read(&text, locked) {
         Ok(tree) => Some((tree, path.display().to_string())),
         Err(errors) => {
             diagnostics::file_errors(written, &errors, span, cx);

@@ -19,12 +19,28 @@ pub(crate) enum Section {
     Derivatives,
     /// `damping: false`, the file's joint damping left out (as Pinocchio's algorithms leave it out).
     Damping,
+    /// `base: floating`, a free-flying root (a legged robot, a drone), or `base: fixed`, the default.
+    Base,
+    /// `contacts: [left_foot, right_foot]`, the links whose origins touch the ground as point contacts.
+    Contacts,
+    /// `locked: [finger_joint1, finger_joint2]`, joints held at their zero position (fixed), such as a gripper's
+    /// mimic fingers.
+    Locked,
 }
 
 impl Vocabulary for Section {
     const MACRO: &'static str = "robot!";
-    const ALL: &'static [Section] =
-        &[Section::Urdf, Section::Gravity, Section::Links, Section::Joints, Section::Derivatives, Section::Damping];
+    const ALL: &'static [Section] = &[
+        Section::Urdf,
+        Section::Gravity,
+        Section::Links,
+        Section::Joints,
+        Section::Derivatives,
+        Section::Damping,
+        Section::Base,
+        Section::Contacts,
+        Section::Locked,
+    ];
     const BODY_EXAMPLE: &'static str = "urdf: \"robots/arm.urdf\"";
     const ITEM_EXAMPLE: &'static str = "`urdf: \"robots/arm.urdf\"`";
 
@@ -36,13 +52,18 @@ impl Vocabulary for Section {
             Section::Joints => "joints",
             Section::Derivatives => "derivatives",
             Section::Damping => "damping",
+            Section::Base => "base",
+            Section::Contacts => "contacts",
+            Section::Locked => "locked",
         }
     }
 
     fn value_kind(self) -> ValueKind {
         match self {
-            Section::Urdf | Section::Gravity | Section::Derivatives | Section::Damping => ValueKind::Expr,
-            Section::Links | Section::Joints => ValueKind::Exprs,
+            Section::Urdf | Section::Gravity | Section::Derivatives | Section::Damping | Section::Base => {
+                ValueKind::Expr
+            }
+            Section::Links | Section::Joints | Section::Contacts | Section::Locked => ValueKind::Exprs,
         }
     }
 
@@ -62,11 +83,14 @@ impl Vocabulary for Section {
             Section::Joints => "the joints",
             Section::Derivatives => "the partial derivatives of the dynamics",
             Section::Damping => "whether the joints' damping is kept",
+            Section::Base => "whether the base floats",
+            Section::Contacts => "the point contacts",
+            Section::Locked => "the locked joints",
         }
     }
 
     fn meaning_is_plural(self) -> bool {
-        matches!(self, Section::Links | Section::Joints)
+        matches!(self, Section::Links | Section::Joints | Section::Contacts | Section::Locked)
     }
 
     fn example(self) -> &'static str {
@@ -76,6 +100,9 @@ impl Vocabulary for Section {
             Section::Links => "links: [Link { name: base }, Link { name: upper, mass: 1.0, center: [0.0, 0.0, 0.1] }],",
             Section::Derivatives => "derivatives: true,",
             Section::Damping => "damping: false,",
+            Section::Base => "base: floating,",
+            Section::Contacts => "contacts: [FL_FOOT, FR_FOOT, HL_FOOT, HR_FOOT],",
+            Section::Locked => "locked: [panda_finger_joint1, panda_finger_joint2],",
             Section::Joints => {
                 "joints: [Joint { name: shoulder, kind: revolute, parent: base, child: upper, axis: [0.0, 0.0, 1.0] }],"
             }
