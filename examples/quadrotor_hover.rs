@@ -38,7 +38,7 @@ const ROTORS: [([f64; 3], f64); 4] = [
 const DRAG: f64 = 0.016;
 
 /// The body wrench of the four thrusts: the map from inputs to the free flyer's generalized force.
-pub fn mixer() -> SMatrix<f64, 6, 4> {
+pub(crate) fn mixer() -> SMatrix<f64, 6, 4> {
     let mut m = SMatrix::<f64, 6, 4>::zeros();
     for (k, (r, spin)) in ROTORS.iter().enumerate() {
         let thrust = Vector3::z();
@@ -50,7 +50,7 @@ pub fn mixer() -> SMatrix<f64, 6, 4> {
 }
 
 /// Iris driven by its four thrusts: ẋ = (q̇, v̇) with v̇ the forward dynamics under the mixer's wrench.
-pub struct Thrusted(pub Iris<f64>);
+pub(crate) struct Thrusted(pub(crate) Iris<f64>);
 
 impl ConfigurationSpace<7, 6> for Thrusted {
     const JOINT_SPACES: &'static [JointSpace] = <Iris<f64> as ConfigurationSpace<7, 6>>::JOINT_SPACES;
@@ -74,15 +74,15 @@ impl FirstOrderSystem<13, 4> for Thrusted {
 }
 
 /// The outcome of one flight.
-pub struct Flight {
+pub(crate) struct Flight {
     /// The position error at the end, m.
-    pub position_error: f64,
+    pub(crate) position_error: f64,
     /// The attitude error at the end, rad.
-    pub attitude_error: f64,
+    pub(crate) attitude_error: f64,
     /// The spectral radius of the closed loop's discrete linearisation.
-    pub closed_loop_radius: f64,
+    pub(crate) closed_loop_radius: f64,
     /// The hover thrust of each rotor, N.
-    pub hover_thrust: f64,
+    pub(crate) hover_thrust: f64,
 }
 
 /// Flies Iris for `duration` seconds from a start rolled by `roll` and displaced by `offset`, back to hovering at
@@ -90,7 +90,7 @@ pub struct Flight {
 ///
 /// # Errors
 /// A failed linearisation, Riccati iteration or integration.
-pub fn fly(roll: f64, offset: [f64; 3], duration: f64) -> Result<Flight, Box<dyn std::error::Error>> {
+pub(crate) fn fly(roll: f64, offset: [f64; 3], duration: f64) -> Result<Flight, Box<dyn std::error::Error>> {
     let iris = Iris::<f64>::new();
     let hover: SVector<f64, 7> = iris.neutral();
     let mass = iris.centroidal_momentum_matrix(&hover).column(0).norm();

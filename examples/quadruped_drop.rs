@@ -42,17 +42,17 @@ fn standing(robot: &Solo12<f64>, height: f64, roll: f64) -> SVector<f64, 19> {
 }
 
 /// The summary of one drop, for the example's output and the tests.
-pub struct Drop {
+pub(crate) struct Drop {
     /// Touchdown times, by foot.
-    pub touchdowns: Vec<(usize, f64)>,
+    pub(crate) touchdowns: Vec<(usize, f64)>,
     /// The stance feet at the end.
-    pub stance: ContactSet,
+    pub(crate) stance: ContactSet,
     /// The largest speed at the end, |v|∞.
-    pub final_speed: f64,
+    pub(crate) final_speed: f64,
     /// The total vertical contact force at the end, divided by the weight m g.
-    pub load_ratio: f64,
+    pub(crate) load_ratio: f64,
     /// The base's height at the end.
-    pub final_height: f64,
+    pub(crate) final_height: f64,
 }
 
 /// Drops Solo-12 rolled by `roll` from `height` (its lowest foot's height) and simulates `duration` seconds with
@@ -60,7 +60,7 @@ pub struct Drop {
 ///
 /// # Errors
 /// The simulation's failure.
-pub fn drop(height: f64, roll: f64, duration: f64, step: f64) -> Result<Drop, Box<dyn std::error::Error>> {
+pub(crate) fn drop(height: f64, roll: f64, duration: f64, step: f64) -> Result<Drop, Box<dyn std::error::Error>> {
     let robot = Solo12::<f64>::new();
     let q0 = standing(&robot, height, roll);
     let x0 = Solo12::state(q0, SVector::zeros());

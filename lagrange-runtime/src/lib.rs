@@ -108,6 +108,8 @@ pub mod __private {
     pub use crate::controller::Controller;
     pub use crate::game::{Game, Player, Strategy};
     pub use crate::kinematic::{ControlAffine, ControlSystem, LieBrackets};
+    // What `control_system!` implements for a declaration with a running or terminal cost.
+    pub use crate::optimal::HamiltonianDerivatives;
     // What `lagrangian!` implements for a declaration with `contacts`.
     pub use crate::equations::{Equation, Equations};
     pub use crate::error::DynamicsError;

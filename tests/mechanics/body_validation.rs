@@ -3,7 +3,8 @@
 //! [[a, b], [b, a]], RᵀR = c² I of a rotation scaled by c, the determinant of diag(1, 1, k).
 
 use lagrange::error::BodyCheck;
-use lagrange::{DynamicsError, lagrangian};
+use lagrange::error::DynamicsError;
+use lagrange::lagrangian;
 
 lagrangian! {
     /// A point mass, then a spinning body whose mass, inertia and rotation depend on parameters.

@@ -2,8 +2,10 @@
 //! are second order. The oracle is the closed form of the harmonic oscillator, x(t) = x₀ cos t + v₀ sin t, in
 //! Cartesian coordinates (a constant M, for Störmer-Verlet) and in polar ones (M = diag(1, r²) depends on q).
 
+use lagrange::controller::ZeroInput;
+use lagrange::hamilton::HamiltonianFlow;
+use lagrange::integrate::{CanonicalIntegrator, GeneralizedLeapfrog, StormerVerlet, Variational};
 use lagrange::nalgebra::{Vector1, Vector2};
-use lagrange::{CanonicalIntegrator, GeneralizedLeapfrog, HamiltonianFlow, StormerVerlet, Variational, ZeroInput};
 
 use lagrange::lagrangian;
 

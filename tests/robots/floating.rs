@@ -354,3 +354,43 @@ fn a_landing_on_ice_is_an_error_not_a_slide() {
     }
     assert!(!failure.partial.events.is_empty(), "the partial simulation keeps the touchdowns");
 }
+
+#[allow(dead_code)]
+#[path = "../../examples/quadrotor_hover.rs"]
+mod quadrotor_hover;
+
+/// The quadrotor example: its hover thrust is m g / 4 for the file's masses (1.5 kg body, 15 g IMU, four 5 g
+/// rotors), its LQR closed loop is stable, and it flies back to the hover from a tilted, displaced start.
+#[test]
+fn a_quadrotor_hovers_under_lqr() {
+    let flight = quadrotor_hover::fly(0.3, [0.5, -0.3, -0.2], 8.0).expect("the flight");
+    assert!((flight.hover_thrust - (1.5 + 0.015 + 4.0 * 0.005) * 9.81 / 4.0).abs() < 1e-12);
+    assert!(flight.closed_loop_radius < 1.0, "unstable closed loop: {}", flight.closed_loop_radius);
+    assert!(
+        flight.position_error < 1e-4 && flight.attitude_error < 1e-4,
+        "{} m, {} rad",
+        flight.position_error,
+        flight.attitude_error
+    );
+}
+
+/// The tangent-space linearisation of Solo-12 at rest: ∂ρ/∂δ = 0 and ∂ρ/∂v = I (the chart's rate at v = 0), and
+/// ∂v̇/∂τ is the inverse of the generated mass matrix, inverted here by nalgebra.
+#[test]
+fn the_tangent_linearisation_at_rest_has_its_closed_form_blocks() {
+    use lagrange::multibody::tangent_jacobians;
+    let robot = Solo12::<f64>::new();
+    let mut q: SVector<f64, 19> = robot.neutral();
+    q.as_mut_slice()[3..7].copy_from_slice(&[0.1, -0.2, 0.3, 0.9]);
+    let q = robot.normalize(&q);
+    let tau = SVector::<f64, 18>::from_fn(|i, _| (i as f64 * 0.7).cos());
+    let j = tangent_jacobians(&robot, &q, &SVector::zeros(), &tau).expect("the linearisation");
+    assert!(j.rate_position.amax() < 1e-9);
+    assert!((j.rate_velocity - SMatrix::<f64, 18, 18>::identity()).amax() < 1e-9);
+    let inverse = robot.mass_matrix(&q).try_inverse().expect("M is invertible");
+    assert!(
+        (j.acceleration_force - inverse).amax() < 1e-6 * inverse.amax(),
+        "{:e}",
+        (j.acceleration_force - inverse).amax()
+    );
+}

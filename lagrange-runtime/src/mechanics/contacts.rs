@@ -21,7 +21,7 @@
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
-use super::multibody::Multibody;
+use super::floating::Multibody;
 pub use crate::error::ContactViolation;
 use crate::error::DynamicsError;
 use crate::linalg::{self, backward_substitute, cholesky_factor, cholesky_factor_with, forward_substitute};
