@@ -82,11 +82,7 @@ pub trait ConfigurationSpace<const NQ: usize, const NV: usize> {
     fn integrate<T: Real>(&self, q: &SVector<T, NQ>, v: &SVector<T, NV>) -> SVector<T, NQ> {
         let mut out = *q;
         for_each_joint(Self::JOINT_SPACES, |space, iq, iv| match space {
-            JointSpace::Scalar => {
-                if iq < NQ && iv < NV {
-                    out[iq] = q[iq] + v[iv];
-                }
-            }
+            JointSpace::Scalar if iq < NQ && iv < NV => out[iq] = q[iq] + v[iv],
             JointSpace::FreeFlyer if iq + 7 <= NQ && iv + 6 <= NV => {
                 let quat = unit(read4(q, iq + 3));
                 let (u, w) = (read3(v, iv), read3(v, iv + 3));
@@ -112,11 +108,7 @@ pub trait ConfigurationSpace<const NQ: usize, const NV: usize> {
     fn difference<T: Real>(&self, q0: &SVector<T, NQ>, q1: &SVector<T, NQ>) -> SVector<T, NV> {
         let mut out = SVector::<T, NV>::zeros();
         for_each_joint(Self::JOINT_SPACES, |space, iq, iv| match space {
-            JointSpace::Scalar => {
-                if iq < NQ && iv < NV {
-                    out[iv] = q1[iq] - q0[iq];
-                }
-            }
+            JointSpace::Scalar if iq < NQ && iv < NV => out[iv] = q1[iq] - q0[iq],
             JointSpace::FreeFlyer if iq + 7 <= NQ && iv + 6 <= NV => {
                 let (a, b) = (unit(read4(q0, iq + 3)), unit(read4(q1, iq + 3)));
                 let w = log_quaternion(&multiply(&conjugate(&a), &b));
@@ -145,11 +137,7 @@ pub trait ConfigurationSpace<const NQ: usize, const NV: usize> {
         let mut out = SVector::<T, NQ>::zeros();
         let half = constant::<T>(0.5);
         for_each_joint(Self::JOINT_SPACES, |space, iq, iv| match space {
-            JointSpace::Scalar => {
-                if iq < NQ && iv < NV {
-                    out[iq] = v[iv];
-                }
-            }
+            JointSpace::Scalar if iq < NQ && iv < NV => out[iq] = v[iv],
             JointSpace::FreeFlyer if iq + 7 <= NQ && iv + 6 <= NV => {
                 let quat = read4(q, iq + 3);
                 let linear = rotate(&unit(quat), &read3(v, iv));
@@ -174,10 +162,10 @@ pub trait ConfigurationSpace<const NQ: usize, const NV: usize> {
     fn normalize<T: Real>(&self, q: &SVector<T, NQ>) -> SVector<T, NQ> {
         let mut out = *q;
         for_each_joint(Self::JOINT_SPACES, |space, iq, _| {
-            if let Some(offset) = space.quaternion() {
-                if iq + offset + 4 <= NQ {
-                    write4(&mut out, iq + offset, &unit(read4(q, iq + offset)));
-                }
+            if let Some(offset) = space.quaternion()
+                && iq + offset + 4 <= NQ
+            {
+                write4(&mut out, iq + offset, &unit(read4(q, iq + offset)));
             }
         });
         out
@@ -187,10 +175,10 @@ pub trait ConfigurationSpace<const NQ: usize, const NV: usize> {
     fn neutral<T: Real>(&self) -> SVector<T, NQ> {
         let mut out = SVector::<T, NQ>::zeros();
         for_each_joint(Self::JOINT_SPACES, |space, iq, _| {
-            if let Some(offset) = space.quaternion() {
-                if iq + offset + 3 < NQ {
-                    out[iq + offset + 3] = T::one();
-                }
+            if let Some(offset) = space.quaternion()
+                && iq + offset + 3 < NQ
+            {
+                out[iq + offset + 3] = T::one();
             }
         });
         out
