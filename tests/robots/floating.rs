@@ -13,14 +13,9 @@ use lagrange::prelude::*;
 use nalgebra::{DMatrix, SMatrix, SVector};
 use serde_json::Value;
 
-robot! {
-    /// Solo-12, the Open Dynamic Robot Initiative's quadruped, on a floating base, standing on its four feet.
-    pub struct Solo12 {
-        urdf: "robots/solo12/solo12.urdf",
-        base: floating,
-        contacts: [FL_FOOT, FR_FOOT, HL_FOOT, HR_FOOT],
-    }
-}
+// Solo-12 and the G1 are the examples' own declarations, so that the test binary expands each robot once.
+use humanoid::G1;
+use quadruped_drop::Solo12;
 
 robot! {
     /// ANYmal B, on a floating base, without the file's joint damping (Pinocchio's algorithms leave it out).
@@ -217,14 +212,9 @@ frames!(Solo12<f64>, 19, 18);
 frames!(Anymal<f64>, 19, 18);
 frames!(G1<f64>, 50, 49);
 
-robot! {
-    /// The Unitree G1 humanoid with its hands, 43 joints, on a floating base, its ankles as point contacts.
-    pub struct G1 {
-        urdf: "robots/g1/g1.urdf",
-        base: floating,
-        contacts: [left_ankle_roll_link, right_ankle_roll_link],
-    }
-}
+#[allow(dead_code)]
+#[path = "../../examples/humanoid.rs"]
+mod humanoid;
 
 #[test]
 fn the_g1_humanoid_matches_pinocchio() {
@@ -374,7 +364,7 @@ fn a_quadrotor_hovers_under_lqr() {
     );
 }
 
-/// The tangent-space linearisation of Solo-12 at rest: ∂ρ/∂δ = 0 and ∂ρ/∂v = I (the chart's rate at v = 0), and
+/// The tangent-space linearisation of Solo-12 at rest: ∂ρ/∂δ = 0 and ∂ρ/∂v = diag(R, I) (the chart's rate at v = 0), and
 /// ∂v̇/∂τ is the inverse of the generated mass matrix, inverted here by nalgebra.
 #[test]
 fn the_tangent_linearisation_at_rest_has_its_closed_form_blocks() {
@@ -386,7 +376,10 @@ fn the_tangent_linearisation_at_rest_has_its_closed_form_blocks() {
     let tau = SVector::<f64, 18>::from_fn(|i, _| (i as f64 * 0.7).cos());
     let j = tangent_jacobians(&robot, &q, &SVector::zeros(), &tau).expect("the linearisation");
     assert!(j.rate_position.amax() < 1e-9);
-    assert!((j.rate_velocity - SMatrix::<f64, 18, 18>::identity()).amax() < 1e-9);
+    // The chart's δp is in world axes and the free flyer's linear velocity in the base's: that block is R.
+    let mut expected = SMatrix::<f64, 18, 18>::identity();
+    expected.fixed_view_mut::<3, 3>(0, 0).copy_from(&robot.frame_placement(0, &q).expect("the base").0);
+    assert!((j.rate_velocity - expected).amax() < 1e-9);
     let inverse = robot.mass_matrix(&q).try_inverse().expect("M is invertible");
     assert!(
         (j.acceleration_force - inverse).amax() < 1e-6 * inverse.amax(),

@@ -191,6 +191,19 @@ pub(crate) fn never() -> TokenStream {
     quote!(::core::unimplemented!("this system failed to compile"))
 }
 
+/// The inherent functions every robot has, generic in their arguments and results and never run: the state
+/// functions and the frames, for the stubs of a robot whose sizes are unknown.
+pub(crate) fn generic_inherent_stubs() -> TokenStream {
+    let never = never();
+    quote! {
+        pub fn state<A, B, R>(_: A, _: B) -> R { #never }
+        pub fn split_state<A, R>(_: A) -> R { #never }
+        pub fn frame_placement<A, R>(&self, _: usize, _: A) -> R { #never }
+        pub fn frame_jacobian<A, R>(&self, _: usize, _: A) -> R { #never }
+        pub fn frame_bias<A, B, R>(&self, _: usize, _: A, _: B) -> R { #never }
+    }
+}
+
 /// The stub of a mechanical system whose sizes are unknown (a `robot!` whose file could not be read): the
 /// mechanical traits for every size, so that the compiler infers the sizes from each use, and the inherent items
 /// every mechanical system has, generic in their arguments and results.
@@ -202,6 +215,7 @@ pub(crate) fn sizeless_stub(private: &TokenStream, name: &Ident) -> TokenStream 
         quote!(#signature { #never })
     });
     let first_order = super::sizeless_first_order_system(private, name);
+    let inherent = generic_inherent_stubs();
     quote! {
         #[allow(dead_code, missing_docs)]
         impl #name<f64> {
@@ -213,11 +227,7 @@ pub(crate) fn sizeless_stub(private: &TokenStream, name: &Ident) -> TokenStream 
         }
         #[allow(dead_code, missing_docs)]
         impl<T: #private::Real> #name<T> {
-            pub fn state<A, B, R>(_: A, _: B) -> R { #never }
-            pub fn split_state<A, R>(_: A) -> R { #never }
-            pub fn frame_placement<A, R>(&self, _: usize, _: A) -> R { #never }
-            pub fn frame_jacobian<A, R>(&self, _: usize, _: A) -> R { #never }
-            pub fn frame_bias<A, B, R>(&self, _: usize, _: A, _: B) -> R { #never }
+            #inherent
         }
         impl<T: #private::Real, const N: usize> #private::Lagrangian<N> for #name<T> {
             type Scalar = T;

@@ -247,7 +247,7 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
             gravity_torque[c] = pair(&mut g, s, (moment, force));
         }
     }
-    let (coriolis_vector, velocity, acceleration) = newton_euler(&mut g, tree, &subspace, &inertia);
+    let (coriolis_vector, velocity, acceleration) = newton_euler(&mut g, tree, &subspace, &inertia, false, None);
     let damping: Vec<f64> = tree.joints.iter().flat_map(|j| std::iter::repeat_n(j.damping, j.nv())).collect();
     let bias: Vec<NodeId> = (0..n)
         .map(|c| {
@@ -326,7 +326,7 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
         })
         .collect();
     let inverse = with_inverse.then(|| {
-        let tau = recursive_inverse_dynamics(&mut g, tree, &subspace, &inertia, gravity);
+        let (tau, _, _) = newton_euler(&mut g, tree, &subspace, &inertia, true, Some(gravity));
         (0..n)
             .map(|c| {
                 let qd = g.var(Var::vel(c));
@@ -352,58 +352,6 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
     }
 }
 
-/// τ(q, q̇, q̈) without damping by the recursive Newton-Euler algorithm: velocities and accelerations outward from
-/// the base, which accelerates at −g⃗ so that gravity acts on every link, then forces inward, each joint's torque
-/// Sᵀ of the force its subtree needs. One pass, linear in the links: the program forward-mode derivatives are taken
-/// of, since M q̈ + b through the composite inertias is quadratic in the links.
-fn recursive_inverse_dynamics(
-    g: &mut Graph,
-    tree: &Tree,
-    subspace: &[Columns],
-    inertia: &[Option<Inertia>],
-    gravity: [f64; 3],
-) -> Vec<NodeId> {
-    let zero = g.c(0.0);
-    let links = tree.links.len();
-    let down = g.cv(gravity.map(|a| -a));
-    let mut velocity = vec![([zero; 3], [zero; 3]); links];
-    let mut acceleration = vec![([zero; 3], down); links];
-    for (k, joint) in tree.joints.iter().enumerate() {
-        let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
-        let (vp, ap) = (velocity[parent], acceleration[parent]);
-        if subspace[k].is_empty() {
-            velocity[child] = vp;
-            acceleration[child] = ap;
-            continue;
-        }
-        let sq = combination(g, &subspace[k], Var::vel);
-        velocity[child] = (g.vadd(vp.0, sq.0), g.vadd(vp.1, sq.1));
-        let product = cross_motion(g, vp, sq);
-        let sa = combination(g, &subspace[k], Var::acc);
-        let a = (g.vadd(ap.0, product.0), g.vadd(ap.1, product.1));
-        acceleration[child] = (g.vadd(a.0, sa.0), g.vadd(a.1, sa.1));
-    }
-    let mut force: Vec<Sv> = vec![([zero; 3], [zero; 3]); links];
-    for l in 0..links {
-        if let Some(i) = &inertia[l] {
-            let ia = apply_inertia(g, i, acceleration[l]);
-            let iv = apply_inertia(g, i, velocity[l]);
-            let gyro = cross_force(g, velocity[l], iv);
-            force[l] = (g.vadd(ia.0, gyro.0), g.vadd(ia.1, gyro.1));
-        }
-    }
-    let mut tau = vec![zero; tree.dof()];
-    for (k, joint) in tree.joints.iter().enumerate().rev() {
-        let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
-        for &(c, s) in &subspace[k] {
-            tau[c] = pair(g, s, force[child]);
-        }
-        let f = force[child];
-        force[parent] = (g.vadd(force[parent].0, f.0), g.vadd(force[parent].1, f.1));
-    }
-    tau
-}
-
 /// The world point on a joint's axis: the joint frame's origin.
 fn tree_joint_point(g: &mut Graph, tree: &Tree, k: usize, rotation: &[M3], translation: &[V3]) -> V3 {
     let parent = tree.link(&tree.joints[k].parent);
@@ -412,19 +360,29 @@ fn tree_joint_point(g: &mut Graph, tree: &Tree, k: usize, rotation: &[M3], trans
     g.vadd(translation[parent], moved)
 }
 
-/// C(q, q̇) q̇ by the recursive Newton-Euler algorithm at q̈ = 0 without gravity: velocities and velocity-product
-/// accelerations outward, forces inward; with every link's spatial velocity and acceleration, for the frames' biases.
+/// The recursive Newton-Euler algorithm: velocities and accelerations outward from the base, forces f = I a + v ×f I v
+/// inward, each joint's torque Sᵀ of the force its subtree needs; with every link's spatial velocity and
+/// acceleration, for the frames' biases. With `accelerations` the joints accelerate by q̈ (else q̈ = 0), and with
+/// `gravity` the base accelerates at −g⃗ so that gravity acts on every link: at q̈ = 0 without gravity the torques
+/// are C(q, q̇) q̇, with both they are τ(q, q̇, q̈) without damping, the program forward-mode derivatives are taken
+/// of (one pass, linear in the links, where M q̈ + b through the composite inertias is quadratic).
 fn newton_euler(
     g: &mut Graph,
     tree: &Tree,
     subspace: &[Columns],
     inertia: &[Option<Inertia>],
+    accelerations: bool,
+    gravity: Option<[f64; 3]>,
 ) -> (Vec<NodeId>, Vec<Sv>, Vec<Sv>) {
     let zero = g.c(0.0);
     let z = ([zero; 3], [zero; 3]);
     let links = tree.links.len();
+    let down = match gravity {
+        Some(gravity) => g.cv(gravity.map(|a| -a)),
+        None => [zero; 3],
+    };
     let mut velocity = vec![z; links];
-    let mut acceleration = vec![z; links];
+    let mut acceleration = vec![([zero; 3], down); links];
     for (k, joint) in tree.joints.iter().enumerate() {
         let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
         let (vp, ap) = (velocity[parent], acceleration[parent]);
@@ -437,9 +395,13 @@ fn newton_euler(
         velocity[child] = (g.vadd(vp.0, sq.0), g.vadd(vp.1, sq.1));
         // Ṡ q̇ = v_parent ×m (S q̇), S being fixed in the child (and, for one column, in the parent too).
         let product = cross_motion(g, vp, sq);
-        acceleration[child] = (g.vadd(ap.0, product.0), g.vadd(ap.1, product.1));
+        let sa = accelerations.then(|| combination(g, &subspace[k], Var::acc));
+        let a = (g.vadd(ap.0, product.0), g.vadd(ap.1, product.1));
+        acceleration[child] = match sa {
+            Some(sa) => (g.vadd(a.0, sa.0), g.vadd(a.1, sa.1)),
+            None => a,
+        };
     }
-    // f = I a + v ×f I v, summed inward.
     let mut force: Vec<Sv> = vec![z; links];
     for l in 0..links {
         if let Some(i) = &inertia[l] {
@@ -449,8 +411,7 @@ fn newton_euler(
             force[l] = (g.vadd(ia.0, gyro.0), g.vadd(ia.1, gyro.1));
         }
     }
-    let n = tree.dof();
-    let mut tau = vec![zero; n];
+    let mut tau = vec![zero; tree.dof()];
     for (k, joint) in tree.joints.iter().enumerate().rev() {
         let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
         for &(c, s) in &subspace[k] {

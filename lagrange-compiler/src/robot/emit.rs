@@ -741,6 +741,7 @@ fn multibody_stub(private: &TokenStream, name: &Ident, checked: Option<&Checked>
         .map(|c| c.tree.links.iter().filter(|l| l.name != super::tree::WORLD).map(|l| l.name.clone()).collect())
         .unwrap_or_default();
     let frame_count = frames.len();
+    let inherent = crate::emit::mechanical::generic_inherent_stubs();
     quote! {
         #[allow(dead_code, missing_docs)]
         impl #name<f64> {
@@ -749,11 +750,7 @@ fn multibody_stub(private: &TokenStream, name: &Ident, checked: Option<&Checked>
         }
         #[allow(dead_code, missing_docs)]
         impl<T: #private::Real> #name<T> {
-            pub fn state<A, B, R>(_: A, _: B) -> R { #never }
-            pub fn split_state<A, R>(_: A) -> R { #never }
-            pub fn frame_placement<A, R>(&self, _: usize, _: A) -> R { #never }
-            pub fn frame_jacobian<A, R>(&self, _: usize, _: A) -> R { #never }
-            pub fn frame_bias<A, B, R>(&self, _: usize, _: A, _: B) -> R { #never }
+            #inherent
             pub fn center_of_mass<A, R>(&self, _: A) -> R { #never }
             pub fn center_of_mass_jacobian<A, R>(&self, _: A) -> R { #never }
             pub fn centroidal_momentum_matrix<A, R>(&self, _: A) -> R { #never }

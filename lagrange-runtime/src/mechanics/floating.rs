@@ -95,7 +95,8 @@ pub trait Multibody<const NQ: usize, const NV: usize>: ConfigurationSpace<NQ, NV
 /// The linearisation of a multibody system's dynamics in the tangent space at (q, v, τ): with the configuration
 /// written q ⊞ δ in the chart of q (δ ∈ ℝ^NV, see `LieGroupRk4`), the state (δ, v) moves by
 /// d/dt δ = ρ(δ, v) and d/dt v = v̇(q ⊞ δ, v, τ), and these are the blocks of its Jacobian at δ = 0. About a rest
-/// point (v = 0) ∂ρ/∂δ = 0 and ∂ρ/∂v = I, so the linearisation is the familiar [[0, I], [∂v̇/∂δ, ∂v̇/∂v]].
+/// point (v = 0) ∂ρ/∂δ = 0 and ∂ρ/∂v = diag(R, I) (a free flyer's δp is in world axes, its linear velocity in its
+/// own frame R), so the linearisation is the familiar [[0, diag(R, I)], [∂v̇/∂δ, ∂v̇/∂v]].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TangentJacobians<const NV: usize> {
     /// ∂ρ/∂δ.
