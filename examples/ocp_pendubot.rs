@@ -11,7 +11,7 @@
 mod ocp_problems;
 
 use lagrange::optimal::Solver;
-use ocp_problems::{PENDUBOT_DT, pendubot_guess, pendubot_problem};
+use ocp_problems::{pendubot_guess, pendubot_problem};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     // The problem and guess of `ocp_problems.rs`, shared with the timing and the tests.
@@ -48,7 +48,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         use lagrange::plot::{Chart, LegendPosition, LineStyle, palette, save_panels};
         let dir = std::path::Path::new("target/pictures");
         std::fs::create_dir_all(dir)?;
-        let time = |k: usize| k as f64 * PENDUBOT_DT;
+        let time = |k: usize| k as f64 * ocp_problems::PENDUBOT_DT;
         let mut motion = Chart::new("Pendubot swing-up (FDDP)", "t (s)", "angle (rad), torque (N m)")
             .with_legend(LegendPosition::UpperRight);
         motion.line(
