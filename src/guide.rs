@@ -242,6 +242,51 @@
     ")"
 )]
 //!
+//! # 4. A quadruped from its URDF, dropped onto the ground
+//!
+//! A legged robot's base is not bolted to the world: `base: floating` gives the file's root link a free flyer,
+//! whose configuration is a position and a unit quaternion (x, y, z, qx, qy, qz, qw) and whose velocity is its
+//! twist in its own frame, so that q has one coordinate more than v (19 and 18 for Solo-12). The robot then
+//! implements [`Multibody`](crate::multibody::Multibody) over (q, v), and `contacts` names the links that touch the
+//! ground. [`GroundContact`](crate::hybrid::GroundContact) simulates it on flat ground: each foot is in flight or in
+//! stance, a touchdown is located in time and is a plastic impact, the steps stay on the unit sphere. Dropped
+//! level from 5 cm with its legs limp, the feet meet the ground after the free fall of that height, √(2h/g):
+//!
+//! ```
+//! use lagrange::hybrid::{ContactEventKind, GroundContact};
+//! use lagrange::multibody::{ConfigurationSpace, ContactSet, PointContacts};
+//! use lagrange::nalgebra::SVector;
+//! use lagrange::prelude::*;
+//!
+//! robot! {
+//!     /// Solo-12 on a floating base, its feet as point contacts.
+//!     pub struct Solo12 {
+//!         urdf: "robots/solo12/solo12.urdf",
+//!         base: floating,
+//!         contacts: [FL_FOOT, FR_FOOT, HL_FOOT, HR_FOOT],
+//!     }
+//! }
+//!
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     let robot = Solo12::new();
+//!     let mut q: SVector<f64, 19> = robot.neutral();
+//!     let feet = robot.contact_positions(&q);
+//!     q[2] = 0.05 - (0..4).map(|c| feet[3 * c + 2]).fold(f64::INFINITY, f64::min);
+//!     let limp = |_: f64, _: &SVector<f64, 19>, _: &SVector<f64, 18>| SVector::<f64, 18>::zeros();
+//!     let run = GroundContact::new(1e-3, 1.0).simulate(
+//!         &robot, (0.0, 0.15), Solo12::state(q, SVector::zeros()), ContactSet::NONE, limp,
+//!     )?;
+//!     let landing = run.events.iter().find(|e| e.kind == ContactEventKind::Touchdown).expect("a touchdown");
+//!     let fall = (2.0 * 0.05 / 9.81_f64).sqrt();
+//!     assert!((landing.t - fall).abs() < 0.01 * fall, "{} against {fall}", landing.t);
+//!     Ok(())
+//! }
+//! ```
+//!
+//! `cargo run --release --example quadruped_drop` lands it under a joint controller and lets it settle standing,
+//! the ground carrying its weight; `examples/quadrotor_hover.rs` flies a quadrotor from its URDF under LQR on the
+//! same floating base.
+//!
 //! # Where next
 //!
 //! Damping is a Rayleigh function `dissipation: R`; time-dependent energies and forces use `t`; constraints,

@@ -19,7 +19,7 @@
 //! | --- | --- | --- |
 //! | `scalar.rs`, `error.rs`, `linalg.rs` | the scalar type, every error, fixed-size checks and Cholesky solves | [`scalar`], [`error`], [`linalg`] |
 //! | `controller.rs` | the inputs the integrators evaluate at every stage: [`Controller`](controller::Controller), [`feedback`](controller::feedback) | [`controller`] |
-//! | `mechanics/` | [`FirstOrderSystem`], the Lagrangian traits, inputs, constraints, Hamiltonian, linearisation and stability, the derived equations | the root ([`Lagrangian`], [`FirstOrderSystem`]), [`time_varying`], [`actuated`], [`constrained`], [`hamilton`], [`linearize`], [`equations`] |
+//! | `mechanics/` | [`FirstOrderSystem`], the Lagrangian traits, inputs, constraints, Hamiltonian, linearisation and stability, the derived equations, multibody systems with a floating base and point contacts | the root ([`Lagrangian`], [`FirstOrderSystem`]), [`time_varying`], [`actuated`], [`constrained`], [`hamilton`], [`linearize`], [`equations`], [`multibody`] |
 //! | `integrate/` | the explicit, stiff and symplectic integrators, their [`Tolerances`](integrate::Tolerances), events, trajectories and [`IntegrationFailure`](integrate::IntegrationFailure) | [`integrate`] |
 //! | `hybrid/` | hybrid automata: modes, guards, reset maps, impacts from the mass matrix, Zeno detection | [`hybrid`] |
 //! | `analysis/` | phase portraits, time series and divergence (`phase/`, one file a topic), discretisation and LQR (`lqr.rs`) | [`phase`], [`linearize`] |
