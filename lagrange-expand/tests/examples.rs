@@ -48,7 +48,8 @@ fn every_example_expands() {
             assert_eq!(out.matches(section).count(), declarations, "{path}: `{section}` once per declaration");
         }
         if robots > 0 {
-            for expected in ["fn mass_matrix(", "fn frame_jacobian(", "\nforward_dynamics "] {
+            // Every robot generates its inverse dynamics; a floating one's forward dynamics is the trait's solve.
+            for expected in ["fn mass_matrix(", "fn frame_jacobian(", "\ninverse_dynamics "] {
                 assert!(out.contains(expected), "{path}: no `{expected}` in\n{out}");
             }
         }
