@@ -37,11 +37,12 @@ fn every_example_expands() {
         assert_eq!(status, Some(0), "{path}: {err}\n{out}");
         assert!(!out.contains(": error: "), "{path}: errors\n{out}");
         let declarations = out.lines().filter(|l| l.starts_with("==== ")).count();
-        let mentions = |m: &str| source.matches(m).count();
+        // An invocation starts its line; a mention in a comment or a doc does not.
+        let mentions = |m: &str| source.lines().filter(|l| l.trim_start().starts_with(m)).count();
         let mechanical = mentions("lagrangian!") + mentions("planar_chain!");
         let robots = mentions("robot!");
         let invocations = mechanical + robots + mentions("control_system!");
-        // A mention in a comment is not an invocation, so the text search only bounds the count.
+        // A macro invoked through another macro is not found by the text search, so it only bounds the count.
         assert!(declarations <= invocations, "{path}: {declarations} declarations from {invocations} mentions");
         assert_eq!(declarations == 0, invocations == 0, "{path}: declarations are found\n{out}");
         for section in ["---- derived equations ----", "---- generated code ----", "---- operation counts ----"] {
