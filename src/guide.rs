@@ -174,7 +174,7 @@
 //! [`linearize::discretize`], the zero-order hold of period Δt, and [`linearize::discrete_lqr`], the gain K of
 //! uₖ = −K xₖ that minimises Σₖ (xₖᵀQxₖ + uₖᵀRuₖ) over the samples.
 //!
-//! [`Linearize::find_equilibrium`]: crate::Linearize::find_equilibrium
+//! [`Linearize::find_equilibrium`]: crate::linearize::Linearize::find_equilibrium
 //! [`linearize::discretize`]: crate::linearize::discretize
 //! [`linearize::discrete_lqr`]: crate::linearize::discrete_lqr
 //!

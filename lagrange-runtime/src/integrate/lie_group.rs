@@ -30,7 +30,7 @@ use crate::scalar::{Real, constant, to_f64};
 /// (1e-16) and far below any error a user would accept.
 pub const QUATERNION_TOLERANCE: f64 = 1e-9;
 
-/// RK4 on the Lie group, Runge-Kutta-Munthe-Kaas style (see the [module documentation](self)): four evaluations
+/// RK4 on the Lie group, Runge-Kutta-Munthe-Kaas style (see `integrate/lie_group.rs`): four evaluations
 /// per step, global error O(h⁴) on the manifold.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LieGroupRk4<T> {
