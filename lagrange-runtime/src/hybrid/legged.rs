@@ -11,7 +11,8 @@
 //! 3. v⁺ = v + h v̇, projected so that the stance contacts stay at rest (the plastic impulse of A, which removes the
 //!    drift of the velocity constraint), and q⁺ = q ⊕ h v⁺;
 //! 4. a flight contact that would end below the ground shortens the step to its touchdown, located by bisection to
-//!    within the gap tolerance; at touchdown the contact joins A through the plastic impact of A with it.
+//!    within the gap tolerance; at touchdown the contact joins A through the plastic impact of A with it, and a
+//!    contact whose impulse would pull leaves A instead (an impulse only pushes).
 //!
 //! Invariants checked along every accepted step: each stance contact is within the gap tolerance of the ground and
 //! each flight contact above it less the tolerance ([`IntegrationError::GapViolated`] with the contact, the gap and
@@ -226,10 +227,24 @@ impl GroundContact {
                     mode = mode.with(contact);
                     out.events.push(ContactEvent { t, contact, kind: ContactEventKind::Touchdown });
                 }
-                if !reached.is_empty() {
-                    match system.contact_impulse(&q, &v, mode) {
-                        Ok(impact) => v = impact.velocity,
+                // The impact of the new mode; a contact whose impulse would pull leaves the ground instead (an
+                // impulse only pushes), and the impact is solved again without it.
+                while !reached.is_empty() {
+                    // Each pass removes a contact from the mode or ends: the loop ends.
+                    let impact = match system.contact_impulse(&q, &v, mode) {
+                        Ok(impact) => impact,
                         Err(source) => return fail(IntegrationError::Dynamics { t, source }, out),
+                    };
+                    let scale = impact.impulses.amax().max(f64::MIN_POSITIVE);
+                    match system.check_contact_forces(&impact.impulses, mode, up, f64::INFINITY, 1e-12 * scale) {
+                        Err(ContactViolation::Pulling { contact, .. }) => {
+                            mode = mode.without(contact);
+                            out.events.push(ContactEvent { t, contact, kind: ContactEventKind::Liftoff });
+                        }
+                        _ => {
+                            v = impact.velocity;
+                            break;
+                        }
                     }
                 }
             }
