@@ -1,15 +1,17 @@
 //! The pictures of the newcomer's guide (`lagrange::guide`, `src/guide.rs`): the pendulum against its
-//! small-angle law, the double pendulum's slow normal mode and a chaotic release, and the cart-pole balanced by
-//! LQR. With `--features plot` it writes `docs/guide/*.png` and, next to each, the base64 text the guide embeds as
+//! small-angle law, the double pendulum's slow normal mode and a chaotic release, the cart-pole balanced by LQR,
+//! the heavy top's precession and nutation, the Panda held by gravity compensation and dropped, and the bouncing
+//! ball. With `--features plot` it writes `docs/guide/*.png` and, next to each, the base64 text the guide embeds as
 //! a data URI; without the feature it says so.
 //!
 //! Run with `cargo run --release --features plot --example guide_pictures`.
 
-use lagrange::controller::{ConstantInput, ZeroInput};
+use lagrange::controller::{ConstantInput, ZeroInput, feedback};
+use lagrange::hybrid::{HybridSystem, Impact, Transition, contact};
 use lagrange::linearize::Linearize;
 use lagrange::linearize::{discrete_lqr, discretize};
 use lagrange::prelude::*;
-use nalgebra::{Matrix1, SMatrix, Vector1, Vector2, Vector4};
+use nalgebra::{Matrix1, SMatrix, SVector, Vector1, Vector2, Vector3, Vector4};
 
 lagrangian! {
     /// The guide's pendulum: a point mass `m` on a massless rod of length `l`, `theta` from the downward vertical.
@@ -48,6 +50,33 @@ lagrangian! {
         kinetic: mc / 2.0 * dot(x).powi(2) + mp / 2.0 * (dot(px).powi(2) + dot(py).powi(2)),
         potential: mp * g * py,
         forces: [f, 0.0],
+    }
+}
+
+lagrangian! {
+    /// The guide's heavy top on its tip, in z-x-z Euler angles.
+    pub struct Top {
+        coordinates: [phi, theta, psi],
+        parameters: [m = 0.5, l = 0.1, g = 9.81, i1 = 0.002, i3 = 0.003],
+        let r = rot_z(phi) * rot_x(theta) * rot_z(psi);
+        bodies: [Body { mass: m, position: r * [0.0, 0.0, l], rotation: r, inertia: diag(i1, i1, i3) }],
+        gravity: [0.0, 0.0, -g],
+        outputs: [figure_axis = r * [0.0, 0.0, 1.0]],
+    }
+}
+
+robot! {
+    /// The guide's Panda, from example-robot-data's URDF.
+    pub struct Panda { urdf: "robots/panda/panda.urdf" }
+}
+
+lagrangian! {
+    /// The guide's ball at height `y`.
+    pub struct Ball {
+        coordinates: [y],
+        parameters: [m = 0.5, g = 9.81],
+        kinetic: m / 2.0 * dot(y).powi(2),
+        potential: m * g * y,
     }
 }
 
@@ -95,9 +124,73 @@ fn balance() -> Result<Vec<[f64; 4]>, Box<dyn std::error::Error>> {
     Ok(samples)
 }
 
+/// The top spun at 150 rad/s at θ₀ = 0.6, started with the slow steady precession rate (`steady`) or with none:
+/// (t, θ, φ, the figure axis's x and y) every 2 ms for 1.5 s.
+fn top_run(steady: bool) -> Result<Vec<[f64; 5]>, Box<dyn std::error::Error>> {
+    let top = Top::new();
+    let (i1, i3) = (top.i1 + top.m * top.l * top.l, top.i3);
+    let (theta0, spin) = (0.6_f64, 150.0);
+    let (a, b, k) = (i1 * theta0.cos(), -i3 * spin, top.m * top.g * top.l);
+    let rate = if steady { (-b - (b * b - 4.0 * a * k).sqrt()) / (2.0 * a) } else { 0.0 };
+    let x0 = Top::state(Vector3::new(0.0, theta0, 0.0), Vector3::new(rate, 0.0, spin - rate * theta0.cos()));
+    let times: Vec<f64> = (0..=750).map(|k| f64::from(k) * 0.002).collect();
+    let dp = DormandPrince::with_tolerances(1e-11, 1e-11);
+    let run = dp.integrate_dense(&top, (0.0, 1.5), x0, ZeroInput, &times)?;
+    Ok(run
+        .times
+        .iter()
+        .zip(&run.states)
+        .map(|(t, x)| {
+            let (q, _) = Top::split_state(x);
+            let axis = top.figure_axis(&q);
+            [*t, q[1], q[0], axis.x, axis.y]
+        })
+        .collect())
+}
+
+/// A time, the hand's height and the joints.
+type ArmSample = (f64, f64, SVector<f64, 7>);
+
+/// The Panda from the ready pose for 0.5 s, held by τ = g(q) (`held`) or with no torque: (t, the hand's height,
+/// the seven joints) every 1 ms.
+fn panda_run(held: bool) -> Result<Vec<ArmSample>, Box<dyn std::error::Error>> {
+    let panda = Panda::new();
+    let hand = Panda::frame_index("panda_hand").ok_or("no hand")?;
+    let q0 = SVector::<f64, 7>::from([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
+    let x0 = Panda::state(q0, SVector::zeros());
+    let torque = feedback(
+        |_t: f64, x: &SVector<f64, 14>| if held { panda.gravity(&Panda::split_state(x).0) } else { SVector::zeros() },
+    );
+    let run = Rk4::new(1e-3).integrate(&panda, (0.0, 0.5), x0, torque)?;
+    run.iter()
+        .map(|(t, x)| {
+            let (q, _) = Panda::split_state(x);
+            let (_, origin) = panda.frame_placement(hand, &q).ok_or("no hand")?;
+            Ok((t, origin.z, q))
+        })
+        .collect()
+}
+
+/// The ball dropped from 1 m with restitution 0.8 until 3.5 s: its (t, y) at every step and the bounce times.
+fn bounces() -> Result<(Curve, Vec<f64>), Box<dyn std::error::Error>> {
+    let ball = Ball::new();
+    let ground = contact(|q: &Vector1<f64>| *q, |_q: &Vector1<f64>| Matrix1::new(1.0));
+    let impact = Impact::new(&ball, ground, 0.8)?;
+    let bouncing = HybridSystem::new([ball]).transition(Transition::new(0, 0, impact.guard(0), &impact));
+    // Fixed steps of 5 ms draw each parabola; the bounces are still located in time between them.
+    let run = bouncing.integrate(&Rk4::new(0.005), (0.0, 3.5), 0, Vector2::new(1.0, 0.0), ZeroInput)?;
+    let mut height = Curve::new();
+    for segment in &run.segments {
+        for (t, x) in segment.trajectory.iter() {
+            height.push([t, x[0]]);
+        }
+    }
+    Ok((height, run.jump_times()))
+}
+
 #[cfg(feature = "plot")]
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    use lagrange::plot::{Chart, LegendPosition, LineStyle, Rgb, palette, save_panels};
+    use lagrange::plot::{Chart, LegendPosition, LineStyle, Marker, MarkerStyle, Rgb, palette, save_panels};
 
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs").join("guide");
     std::fs::create_dir_all(&dir)?;
@@ -163,6 +256,55 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut force = Chart::new("The force on the cart", "t (s)", "f (N)").with_legend(LegendPosition::Hidden);
     force.line("f", run.iter().map(|s| [s[0], s[3]]).collect(), LineStyle::solid(palette(2), 2.0));
     write("cart_pole_lqr", &[states, force], (1120, 420))?;
+
+    // Step 5: the heavy top, precessing steadily and nutating.
+    let (steady, nutating) = (top_run(true)?, top_run(false)?);
+    let mut angle = Chart::new("Heavy top: nutation θ(t)", "t (s)", "θ (rad)").with_legend(LegendPosition::LowerLeft);
+    angle
+        .line("steady precession", steady.iter().map(|s| [s[0], s[1]]).collect(), LineStyle::solid(palette(0), 2.0))
+        .line(
+            "released without precession",
+            nutating.iter().map(|s| [s[0], s[1]]).collect(),
+            LineStyle::solid(palette(1), 1.5),
+        );
+    let mut trace =
+        Chart::new("The figure axis seen from above", "x", "y").with_equal_aspect().with_legend(LegendPosition::Hidden);
+    trace.line("steady", steady.iter().map(|s| [s[3], s[4]]).collect(), LineStyle::solid(palette(0), 2.0)).line(
+        "nutating",
+        nutating.iter().map(|s| [s[3], s[4]]).collect(),
+        LineStyle::solid(palette(1), 1.0),
+    );
+    write("top", &[angle, trace], (1120, 460))?;
+
+    // Step 6: the Panda held and dropped.
+    let (held, dropped) = (panda_run(true)?, panda_run(false)?);
+    let mut height = Chart::new("Panda: the hand's height", "t (s)", "z (m)").with_legend(LegendPosition::LowerLeft);
+    height.line("τ = g(q)", held.iter().map(|(t, z, _)| [*t, *z]).collect(), LineStyle::solid(palette(0), 2.0)).line(
+        "τ = 0",
+        dropped.iter().map(|(t, z, _)| [*t, *z]).collect(),
+        LineStyle::solid(palette(1), 2.0),
+    );
+    let mut joints = Chart::new("The dropped arm's joints", "t (s)", "q (rad)").with_legend(LegendPosition::LowerLeft);
+    for k in 0..7 {
+        joints.line(
+            format!("q{}", k + 1),
+            dropped.iter().map(|(t, _, q)| [*t, q[k]]).collect(),
+            LineStyle::solid(palette(k), 1.5),
+        );
+    }
+    write("panda_gravity", &[height, joints], (1120, 420))?;
+
+    // Step 7: the bouncing ball, with its apexes e²ᵏ h₀ at the middle of each flight.
+    let (ball, times) = bounces()?;
+    let apexes: Curve =
+        times.windows(2).enumerate().map(|(k, w)| [(w[0] + w[1]) / 2.0, 0.8f64.powi(2 * (k as i32 + 1))]).collect();
+    let mut flight = Chart::new("Bouncing ball, e = 0.8", "t (s)", "y (m)").with_legend(LegendPosition::UpperRight);
+    flight.line("y(t)", ball, LineStyle::solid(palette(0), 2.0)).points(
+        "e²ᵏ h₀",
+        apexes,
+        MarkerStyle::new(Marker::Ring, palette(1), 4.0),
+    );
+    write("bouncing_ball", &[flight], (720, 400))?;
     Ok(())
 }
 
@@ -183,11 +325,15 @@ fn encode(bytes: &[u8]) -> String {
 #[cfg(not(feature = "plot"))]
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (swing, mode, run) = (pendulum_swing(2.0, 4.0)?, double_swing(Vector2::new(3.0, 0.5), 10.0)?, balance()?);
+    let (top, panda, (ball, _)) = (top_run(false)?, panda_run(false)?, bounces()?);
     println!(
-        "{} + {} + {} samples computed; run with `--features plot` to draw them",
+        "{} + {} + {} + {} + {} + {} samples computed; run with `--features plot` to draw them",
         swing.len(),
         mode.len(),
-        run.len()
+        run.len(),
+        top.len(),
+        panda.len(),
+        ball.len()
     );
     Ok(())
 }

@@ -1,5 +1,6 @@
 //! A guide for newcomers: from the energies of a mechanism to its equations of motion, its simulation and its
-//! control, in three systems: the pendulum, the double pendulum and the cart-pole balanced by LQR.
+//! control: the pendulum, the double pendulum and the cart-pole balanced by LQR, then a quadruped from its URDF, a
+//! spinning top, a robot arm from its URDF and a ball that bounces.
 //!
 //! Every code block below is a doctest: it compiles and its assertions, which compare what `lagrangian!` derived
 //! with the closed forms of the textbook, run with `cargo test --doc`. The pictures are drawn by
@@ -286,6 +287,195 @@
 //! `cargo run --release --example quadruped_drop` lands it under a joint controller and lets it settle standing,
 //! the ground carrying its weight; `examples/quadrotor_hover.rs` flies a quadrotor from its URDF under LQR on the
 //! same floating base.
+//!
+//! # 5. A heavy top: a rigid body in 3D
+//!
+//! A body in 3D is declared by what it is, not by its energy: `bodies:` takes each body's mass, the position of
+//! its centre of mass, its rotation and its inertia tensor about the centre of mass in its own frame, and the
+//! macro writes T = ½ m |ṗ|² + ½ ωᵀ I ω (ω the body-frame angular velocity of the rotation, derived) and the
+//! weight's V from `gravity`. The heavy symmetric top on a fixed tip, in z-x-z Euler angles (precession φ,
+//! nutation θ, spin ψ), has Goldstein's closed form (§5.7): with I₁′ = I₁ + m l² about the tip,
+//! M = [[I₁′ sin²θ + I₃ cos²θ, 0, I₃ cos θ], [0, I₁′, 0], [I₃ cos θ, 0, I₃]] and V = m g l cos θ. At a nutation θ₀
+//! and a spin ω₃, it precesses steadily at the rates Ω that solve I₁′ Ω² cos θ₀ − I₃ ω₃ Ω + m g l = 0; the slow
+//! root is the one a fast top shows:
+//!
+//! ```
+//! use lagrange::nalgebra::{Matrix3, Vector3};
+//! use lagrange::prelude::*;
+//!
+//! lagrangian! {
+//!     /// A symmetric top on its tip: centre of mass at `l` along the figure axis, moments `i1`, `i1`, `i3`.
+//!     pub struct Top {
+//!         coordinates: [phi, theta, psi],
+//!         parameters: [m = 0.5, l = 0.1, g = 9.81, i1 = 0.002, i3 = 0.003],
+//!         let r = rot_z(phi) * rot_x(theta) * rot_z(psi);
+//!         bodies: [Body { mass: m, position: r * [0.0, 0.0, l], rotation: r, inertia: diag(i1, i1, i3) }],
+//!         gravity: [0.0, 0.0, -g],
+//!         outputs: [figure_axis = r * [0.0, 0.0, 1.0]],
+//!     }
+//! }
+//!
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     let top = Top::new();
+//!     let (i1, i3) = (top.i1 + top.m * top.l * top.l, top.i3);
+//!     let q = Vector3::new(0.3, 0.6_f64, -1.1);
+//!     let (s, c) = q[1].sin_cos();
+//!     let goldstein = Matrix3::new(i1 * s * s + i3 * c * c, 0.0, i3 * c, 0.0, i1, 0.0, i3 * c, 0.0, i3);
+//!     assert!((top.mass_matrix(&q) - goldstein).norm() < 1e-12);
+//!
+//!     // Spun at ω₃ = 150 rad/s at θ₀ = 0.6 with the slow precession rate, the figure axis keeps its angle with
+//!     // the vertical and turns about it at Ω; φ and ψ do not appear in L, so p_φ and p_ψ are conserved.
+//!     let (theta0, spin) = (0.6_f64, 150.0);
+//!     let (a, b, k) = (i1 * theta0.cos(), -i3 * spin, top.m * top.g * top.l);
+//!     let slow = (-b - (b * b - 4.0 * a * k).sqrt()) / (2.0 * a);
+//!     let (q0, qd0) = (Vector3::new(0.0, theta0, 0.0), Vector3::new(slow, 0.0, spin - slow * theta0.cos()));
+//!     let run = DormandPrince::with_tolerances(1e-12, 1e-12).integrate_free(&top, (0.0, 1.0), Top::state(q0, qd0))?;
+//!     let (q1, qd1) = Top::split_state(run.final_state().unwrap());
+//!     assert!((top.figure_axis(&q1).z - theta0.cos()).abs() < 1e-8);
+//!     assert!((q1[0] - slow).abs() < 1e-6, "precessed {} rad in 1 s against Ω = {slow}", q1[0]);
+//!     let (p0, p1) = (top.mass_matrix(&q0) * qd0, top.mass_matrix(&q1) * qd1);
+//!     assert!((p1[0] - p0[0]).abs() < 1e-9 && (p1[2] - p0[2]).abs() < 1e-9);
+//!     Ok(())
+//! }
+//! ```
+//!
+//! Started at the same spin with no precession at all, the top nutates: θ grows by 0.02 rad and comes back while φ
+//! advances in cusps, the textbook's figure (right: the tip of the figure axis seen from above, for 1.5 s):
+//!
+#![doc = concat!(
+    "![The heavy top: steady precession and nutation](data:image/png;base64,",
+    include_str!("../docs/guide/top.png.b64"),
+    ")"
+)]
+//!
+//! `outputs:` names any expression of q, here the figure axis; each output gets its value, its Jacobian
+//! (`figure_axis_jacobian`) and its bias J̇ q̇ (`figure_axis_bias`).
+//!
+//! # 6. A robot arm from its URDF: gravity compensation and the hand's Jacobian
+//!
+//! `robot!` reads a URDF file while the crate compiles and evaluates the recursive rigid-body algorithms
+//! symbolically, so the Panda's seven joints get the same functions as a declared system. Its `gravity(q)` is
+//! the torque that holds a pose: applied as the joints' input, the arm does not move, while with no torque it falls.
+//! Every link is a frame: `frame_placement(k, q)` is its rotation and origin in the world, and
+//! `frame_jacobian(k, q)` the 6 × 7 matrix whose rows 0 to 2 give the origin's velocity J q̇ (its angular rows
+//! 3 to 5 the angular velocity), which central differences of the placement confirm:
+//!
+//! ```
+//! use lagrange::controller::{ConstantInput, feedback};
+//! use lagrange::nalgebra::SVector;
+//! use lagrange::prelude::*;
+//!
+//! robot! {
+//!     /// The Franka Emika Panda, seven revolute joints, from example-robot-data's URDF.
+//!     pub struct Panda { urdf: "robots/panda/panda.urdf" }
+//! }
+//!
+//! const HAND: usize = match Panda::frame_index("panda_hand") { Some(k) => k, None => panic!("no hand") };
+//!
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     let panda = Panda::new();
+//!     let q = SVector::<f64, 7>::from([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
+//!     let hold = feedback(|_t: f64, x: &SVector<f64, 14>| panda.gravity(&Panda::split_state(x).0));
+//!     let held = Rk4::new(1e-3).integrate(&panda, (0.0, 0.5), Panda::state(q, SVector::zeros()), hold)?;
+//!     let fell = Rk4::new(1e-3).integrate(&panda, (0.0, 0.5), Panda::state(q, SVector::zeros()),
+//!         ConstantInput(SVector::zeros()))?;
+//!     let moved = |x: &SVector<f64, 14>| (Panda::split_state(x).0 - q).amax();
+//!     assert!(moved(held.final_state().unwrap()) < 1e-9);
+//!     assert!(moved(fell.final_state().unwrap()) > 0.05);
+//!
+//!     // The hand's linear rows against central differences of its origin, joint by joint.
+//!     let j = panda.frame_jacobian(HAND, &q).unwrap();
+//!     for k in 0..7 {
+//!         let mut dq = SVector::<f64, 7>::zeros();
+//!         dq[k] = 1e-6;
+//!         let (_, ahead) = panda.frame_placement(HAND, &(q + dq)).unwrap();
+//!         let (_, behind) = panda.frame_placement(HAND, &(q - dq)).unwrap();
+//!         let column = (ahead - behind) / 2e-6;
+//!         assert!((j.fixed_view::<3, 1>(0, k) - column).norm() < 1e-8, "joint {k}");
+//!     }
+//!     Ok(())
+//! }
+//! ```
+//!
+//! Held and dropped from the ready pose, the hand's height over half a second (left) and the joints of the
+//! dropped arm (right):
+//!
+#![doc = concat!(
+    "![The Panda held by gravity compensation and dropped](data:image/png;base64,",
+    include_str!("../docs/guide/panda_gravity.png.b64"),
+    ")"
+)]
+//!
+//! `tests/robots/` checks every one of these functions against Pinocchio's on the Panda, the UR5 and the Kinova
+//! (recorded by `scripts/pinocchio-reference.sh`), and `cargo run --release --example panda` tracks a trajectory
+//! under computed torque.
+//!
+//! # 7. A ball that bounces: a hybrid system
+//!
+//! Contact makes a system hybrid: it flows by its equations of motion until a guard is crossed, then jumps by a
+//! reset map. [`HybridSystem`](crate::hybrid::HybridSystem) holds the modes and transitions, and
+//! [`Impact`](crate::hybrid::Impact) is the reset of an impact with restitution e, computed from the mass matrix M
+//! and the contact's Jacobian J: the impulse λ with q̇⁺ = q̇⁻ + M⁻¹ Jᵀ λ and J q̇⁺ = −e J q̇⁻. A ball dropped from
+//! h₀ bounces first at t₁ = √(2h₀/g), then after each flight of 2 eᵏ v₁/g, and each apex is e² times the one
+//! before; the bounces accumulate at t∞ = t₁ + 2 e v₁/(g (1 − e)), which the integration reports as an error with
+//! its time instead of running forever:
+//!
+//! ```
+//! use lagrange::controller::ZeroInput;
+//! use lagrange::error::IntegrationError;
+//! use lagrange::hybrid::{HybridSystem, Impact, Transition, contact};
+//! use lagrange::nalgebra::{Matrix1, Vector1, Vector2};
+//! use lagrange::prelude::*;
+//!
+//! lagrangian! {
+//!     /// A ball of mass `m` at height `y`.
+//!     pub struct Ball {
+//!         coordinates: [y],
+//!         parameters: [m = 0.5, g = 9.81],
+//!         kinetic: m / 2.0 * dot(y).powi(2),
+//!         potential: m * g * y,
+//!     }
+//! }
+//!
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     let (ball, e, h0, g) = (Ball::new(), 0.8, 1.0, 9.81);
+//!     // The ground y = 0: its gap φ(q) = y and its Jacobian J = 1.
+//!     let ground = contact(|q: &Vector1<f64>| *q, |_q: &Vector1<f64>| Matrix1::new(1.0));
+//!     let impact = Impact::new(&ball, ground, e)?;
+//!     let bouncing = HybridSystem::new([ball]).transition(Transition::new(0, 0, impact.guard(0), &impact));
+//!     let dp = DormandPrince::with_tolerances(1e-12, 1e-12);
+//!     let run = bouncing.integrate(&dp, (0.0, 3.5), 0, Vector2::new(h0, 0.0), ZeroInput)?;
+//!     assert_eq!(run.jump_times().len(), 9);
+//!
+//!     let (t1, v1) = ((2.0 * h0 / g).sqrt(), (2.0 * g * h0).sqrt());
+//!     let mut bounce = t1;
+//!     for (k, t) in run.jump_times().iter().enumerate() {
+//!         assert!((t - bounce).abs() < 1e-10, "bounce {k} at {t} against {bounce}");
+//!         bounce += 2.0 * e.powi(k as i32 + 1) * v1 / g;
+//!     }
+//!     // Each impact keeps the fraction e² of the kinetic energy and leaves the position where it was.
+//!     for jump in &run.jumps {
+//!         assert_eq!(jump.before[0], jump.after[0]);
+//!         assert!((jump.after[1].powi(2) / jump.before[1].powi(2) - e * e).abs() < 1e-12);
+//!     }
+//!     // Run past the accumulation time, the integration stops there with an error that says when.
+//!     let zeno = t1 + 2.0 * e * v1 / (g * (1.0 - e));
+//!     let failure = bouncing.integrate(&dp, (0.0, 20.0), 0, Vector2::new(h0, 0.0), ZeroInput).unwrap_err();
+//!     let IntegrationError::Zeno { accumulation, .. } = failure.error else { panic!("{}", failure.error) };
+//!     assert!((accumulation - zeno).abs() < 1e-6 * zeno, "{accumulation} against {zeno}");
+//!     Ok(())
+//! }
+//! ```
+//!
+#![doc = concat!(
+    "![The bouncing ball and its apexes e²ᵏ h₀](data:image/png;base64,",
+    include_str!("../docs/guide/bouncing_ball.png.b64"),
+    ")"
+)]
+//!
+//! A declaration can name its contacts instead: `contacts: [y2 + h]` derives the gap φ(q) of the double
+//! pendulum's tip above a floor and its Jacobian J = ∂φ/∂q, so the struct itself is the `Contact` of its `Impact`;
+//! `tests/hybrid/` has it, with the compass-gait walker and the hopper of `examples/`.
 //!
 //! # Where next
 //!
