@@ -3,6 +3,7 @@
 //! The rest of this page is the README: how to declare a system with [`lagrangian!`], what is generated, and how
 //! to integrate it. Its examples run as doctests.
 #![doc = include_str!("../README.md")]
+#![cfg_attr(not(feature = "std"), no_std)]
 
 pub use lagrange_macro::{control_system, lagrangian, planar_chain, robot};
 
@@ -17,6 +18,7 @@ pub use lagrange_runtime::*;
 /// `lagrange_runtime` lists the topics under "Layout". The prelude is the only second path to an item.
 pub mod prelude {
     pub use lagrange_macro::{control_system, lagrangian, planar_chain, robot};
+    #[cfg(feature = "std")]
     pub use lagrange_runtime::integrate::{
         AutoSwitch, CanonicalIntegrator, DormandPrince, Euler, Integrator, Radau5, Rattle, Rk4, StormerVerlet,
         Variational,

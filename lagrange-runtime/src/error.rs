@@ -5,6 +5,9 @@
 //! depends on nothing else of the crate: every room reports through it. The failure of an integration that keeps
 //! the partial trajectory, [`IntegrationFailure`](crate::integrate::IntegrationFailure), lives next to the trajectory in
 //! `integrate`.
+//!
+//! Without the `std` feature every error here but [`IntegrationError`] (there is no integrator then) is available,
+//! none allocates, and each implements `core::error::Error`.
 
 use thiserror::Error;
 
@@ -175,6 +178,7 @@ pub enum SolveError {
 /// Every variant that happens during the integration carries the time `t` (as `f64`) at which it happened. The
 /// integrators return it inside an [`IntegrationFailure`](crate::integrate::IntegrationFailure) together with the trajectory
 /// computed up to that time.
+#[cfg(feature = "std")]
 #[derive(Clone, Debug, PartialEq, Error)]
 #[non_exhaustive]
 pub enum IntegrationError {
@@ -384,11 +388,13 @@ pub enum IntegrationError {
 }
 
 /// " in mode m" for a hybrid integration's mode, nothing outside one.
+#[cfg(feature = "std")]
 fn in_mode(mode: Option<usize>) -> String {
     mode.map(|m| format!(" in mode {m}")).unwrap_or_default()
 }
 
 /// Who names a missing mode: the initial mode or a transition.
+#[cfg(feature = "std")]
 fn mode_user(transition: Option<usize>) -> String {
     match transition {
         Some(k) => format!("named by transition {k}"),
@@ -396,6 +402,7 @@ fn mode_user(transition: Option<usize>) -> String {
     }
 }
 
+#[cfg(feature = "std")]
 impl IntegrationError {
     /// The time at which the integration failed, or `None` for an argument rejected before it started
     /// ([`InvalidArgument`](IntegrationError::InvalidArgument),

@@ -46,7 +46,11 @@
 //! hidden module `__private` re-exports every item generated code names, so that generated code need not know
 //! which topic an item lives in, and moving a file breaks no user's build.
 
+#![cfg_attr(not(feature = "std"), no_std)]
+
+#[cfg(feature = "std")]
 mod analysis;
+#[cfg(feature = "std")]
 mod control;
 mod mechanics;
 
@@ -54,9 +58,11 @@ mod mechanics;
 pub mod batch;
 pub mod controller;
 pub mod error;
+#[cfg(feature = "std")]
 pub mod hybrid;
 pub mod integrate;
 pub mod linalg;
+#[cfg(feature = "std")]
 pub mod optimal;
 #[cfg(feature = "plan")]
 pub mod plan;
@@ -66,7 +72,9 @@ pub mod scalar;
 #[cfg(feature = "view")]
 pub mod view;
 
+#[cfg(feature = "std")]
 pub use analysis::phase;
+#[cfg(feature = "std")]
 pub use control::{game, kinematic};
 pub use mechanics::{actuated, constrained, equations, hamilton, multibody, time_varying};
 
@@ -78,10 +86,12 @@ pub mod linearize {
     //! their [`Stability`]; [`discretize`] and [`discrete_lqr`] design a sampled state feedback on a linearisation.
     //! The first part is mechanics, the last analysis: this module gathers both under the one path.
 
+    #[cfg(feature = "std")]
     pub use crate::analysis::lqr::{Lqr, discrete_lqr, discretize};
-    pub use crate::mechanics::linearize::{
-        Equilibrium, ForwardDerivatives, Linearization, Linearize, ResidualJacobians,
-    };
+    #[cfg(feature = "std")]
+    pub use crate::mechanics::linearize::Equilibrium;
+    pub use crate::mechanics::linearize::{ForwardDerivatives, Linearization, Linearize, ResidualJacobians};
+    #[cfg(feature = "std")]
     pub use crate::mechanics::stability::{Stability, ZERO_REAL_PART, classify, eigenvalues};
 }
 
@@ -106,13 +116,17 @@ pub mod __private {
     // What `control_system!` implements and calls: the kinematic traits, the game's players and strategies, and the
     // controller its `play` returns.
     pub use crate::controller::Controller;
+    #[cfg(feature = "std")]
     pub use crate::game::{Game, Player, Strategy};
+    #[cfg(feature = "std")]
     pub use crate::kinematic::{ControlAffine, ControlSystem, LieBrackets};
     // What `control_system!` implements for a declaration with a running or terminal cost.
+    #[cfg(feature = "std")]
     pub use crate::optimal::HamiltonianDerivatives;
     // What `lagrangian!` implements for a declaration with `contacts`.
     pub use crate::equations::{Equation, Equations};
     pub use crate::error::DynamicsError;
+    #[cfg(feature = "std")]
     pub use crate::hybrid::Contact;
     // What `robot!` with a floating base implements.
     pub use crate::multibody::{ConfigurationSpace, JointSpace, Multibody, PointContacts};

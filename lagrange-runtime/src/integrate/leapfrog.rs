@@ -20,9 +20,8 @@
 
 use crate::controller::Controller;
 use crate::error::IntegrationError;
-use crate::integrate::canonical::{
-    Canonical, CanonicalStep, Context, MomentumEquation, NewtonOptions, VariationalDerivatives,
-};
+use crate::integrate::VariationalDerivatives;
+use crate::integrate::canonical::{Canonical, CanonicalStep, Context, MomentumEquation, NewtonOptions};
 use crate::integrate::fixed_step::DEFAULT_MAX_STEPS;
 use crate::scalar::{Real, constant};
 

@@ -12,64 +12,116 @@
 //! The controller is evaluated at every stage of every step, at the stage's time and state, so u = k(t, x) is true
 //! state feedback and the methods keep their order of accuracy under it.
 
+#[cfg(feature = "std")]
 mod auto;
+#[cfg(feature = "std")]
 mod canonical;
+mod derivatives;
 mod differences;
+#[cfg(feature = "std")]
 mod dopri5;
+#[cfg(feature = "std")]
 mod euler;
+#[cfg(feature = "std")]
 mod events;
+#[cfg(feature = "std")]
 mod explicit;
+#[cfg(feature = "std")]
 mod failure;
+#[cfg(feature = "std")]
 mod fixed_step;
+#[cfg(feature = "std")]
 mod jacobian;
+#[cfg(feature = "std")]
 mod leapfrog;
+#[cfg(feature = "std")]
 mod lie_group;
+#[cfg(feature = "std")]
 mod lu;
+#[cfg(feature = "std")]
 mod observer;
+#[cfg(feature = "std")]
 mod radau;
+#[cfg(feature = "std")]
 mod radau_tableau;
+#[cfg(feature = "std")]
 mod rattle;
+#[cfg(feature = "std")]
 mod rk4;
+#[cfg(feature = "std")]
 mod step_control;
+#[cfg(feature = "std")]
 mod tableau;
+#[cfg(feature = "std")]
 mod tolerances;
+#[cfg(feature = "std")]
 mod trajectory;
+#[cfg(feature = "std")]
 mod variational;
+#[cfg(feature = "std")]
 mod verlet;
 
+#[cfg(feature = "std")]
 pub use auto::AutoSwitch;
-pub use canonical::{CanonicalForceJacobians, CanonicalIntegrator, NewtonOptions, VariationalDerivatives};
+#[cfg(feature = "std")]
+pub use canonical::{CanonicalIntegrator, NewtonOptions};
+pub use derivatives::{CanonicalForceJacobians, VariationalDerivatives};
 pub use differences::{central_jacobian, central_jacobian_infallible, central_step};
+#[cfg(feature = "std")]
 pub use dopri5::{Dopri5Interpolant, DormandPrince};
+#[cfg(feature = "std")]
 pub use euler::Euler;
+#[cfg(feature = "std")]
 pub use events::{Crossing, Direction, Event, EventIntegrator, EventSolution, MAX_CERTIFY_EVALUATIONS};
+#[cfg(feature = "std")]
 pub use failure::IntegrationFailure;
+#[cfg(feature = "std")]
 pub use jacobian::{ClosedLoop, FiniteDifferences, JacobianSource, Linearized};
+#[cfg(feature = "std")]
 pub use leapfrog::GeneralizedLeapfrog;
+#[cfg(feature = "std")]
 pub use lie_group::{LieGroupEuler, LieGroupRk4, QUATERNION_TOLERANCE};
+#[cfg(feature = "std")]
 pub use radau::Radau5;
+#[cfg(feature = "std")]
 pub use radau_tableau::{RADAU_IIA_5, RadauTableau};
+#[cfg(feature = "std")]
 pub use rattle::{Rattle, canonical_force};
+#[cfg(feature = "std")]
 pub use rk4::Rk4;
+#[cfg(feature = "std")]
 pub use step_control::{PiControl, StepDecision, StepSizeController};
+#[cfg(feature = "std")]
 pub use tableau::{
     ButcherTableau, CLASSICAL_RK4, DORMAND_PRINCE_54, DORMAND_PRINCE_54_DENSE, EXPLICIT_EULER, EmbeddedTableau,
 };
+#[cfg(feature = "std")]
 pub use tolerances::Tolerances;
+#[cfg(feature = "std")]
 pub use trajectory::{Iter, Stats, Trajectory};
+#[cfg(feature = "std")]
 pub use variational::Variational;
+#[cfg(feature = "std")]
 pub use verlet::StormerVerlet;
 
+#[cfg(feature = "std")]
 use nalgebra::SVector;
 
+#[cfg(feature = "std")]
 use crate::controller::{Controller, ZeroInput};
+#[cfg(feature = "std")]
 use crate::error::IntegrationError;
+#[cfg(feature = "std")]
 use crate::integrate::failure::finish;
+#[cfg(feature = "std")]
 use crate::integrate::observer::{Recorder, StepLoop};
+#[cfg(feature = "std")]
 use crate::mechanics::system::FirstOrderSystem;
+#[cfg(feature = "std")]
 use crate::scalar::Real;
 
 /// A method that integrates a [`FirstOrderSystem`] over a time span.
+#[cfg(feature = "std")]
 pub trait Integrator<T: Real> {
     /// Integrates ẋ = f(t, x, u) with u = `controller`(t, x) from `x0` at `span.0` to `span.1`.
     ///
@@ -111,6 +163,7 @@ pub trait Integrator<T: Real> {
 
 /// Implements [`Integrator`] and [`EventIntegrator`] for methods with a [`StepLoop`]: the integration records
 /// every accepted step, the one with events locates them on each step's continuous extension.
+#[cfg(feature = "std")]
 macro_rules! observed_integrators {
     ($($method:ident),*) => {$(
         impl<T: Real> Integrator<T> for $method<T> {
@@ -150,9 +203,11 @@ macro_rules! observed_integrators {
     )*};
 }
 
+#[cfg(feature = "std")]
 observed_integrators!(Euler, Rk4, DormandPrince, Radau5);
 
 /// Rejects a span with NaN or an infinite end.
+#[cfg(feature = "std")]
 fn check_span<T: Real>((t0, t1): (T, T)) -> Result<(), IntegrationError> {
     if t0.is_finite() && t1.is_finite() {
         Ok(())
@@ -162,6 +217,7 @@ fn check_span<T: Real>((t0, t1): (T, T)) -> Result<(), IntegrationError> {
 }
 
 /// Rejects an initial state with NaN or an infinite component, reporting it at the initial time.
+#[cfg(feature = "std")]
 fn check_initial_state<T: Real, const NX: usize>(t0: T, x0: &SVector<T, NX>) -> Result<(), IntegrationError> {
     match explicit::first_non_finite(x0) {
         Some((index, value)) => Err(IntegrationError::NonFiniteState { t: crate::scalar::to_f64(t0), index, value }),
@@ -173,6 +229,7 @@ fn check_initial_state<T: Real, const NX: usize>(t0: T, x0: &SVector<T, NX>) -> 
 /// the largest component, atol + rtol·s, must be at least ε·s (which always holds for rtol ≥ ε).
 ///
 /// A NaN tolerance or state is left to the other checks, which reject it first.
+#[cfg(feature = "std")]
 fn check_precision<T: Real, const NX: usize>(rtol: T, atol: T, x0: &SVector<T, NX>) -> Result<(), IntegrationError> {
     let epsilon = crate::scalar::epsilon::<T>();
     let scale = x0.amax();
@@ -190,6 +247,7 @@ fn check_precision<T: Real, const NX: usize>(rtol: T, atol: T, x0: &SVector<T, N
 }
 
 /// The direction of integration: 1 forwards, −1 backwards.
+#[cfg(feature = "std")]
 fn direction<T: Real>(t0: T, t1: T) -> T {
     if t1 < t0 { -T::one() } else { T::one() }
 }

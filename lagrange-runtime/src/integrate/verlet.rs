@@ -25,7 +25,8 @@ use nalgebra::SVector;
 
 use crate::controller::Controller;
 use crate::error::IntegrationError;
-use crate::integrate::canonical::{Canonical, CanonicalStep, Context, NewtonOptions, VariationalDerivatives};
+use crate::integrate::VariationalDerivatives;
+use crate::integrate::canonical::{Canonical, CanonicalStep, Context, NewtonOptions};
 use crate::integrate::fixed_step::DEFAULT_MAX_STEPS;
 use crate::linalg::cholesky_solve;
 use crate::scalar::{Real, constant, epsilon, to_f64};

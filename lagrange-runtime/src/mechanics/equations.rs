@@ -30,6 +30,7 @@ impl Equation {
 
     /// The equation in LaTeX, `symbol = value`.
     #[must_use]
+    #[cfg(feature = "std")]
     pub fn to_latex(&self) -> String {
         format!("{} = {}", self.symbol, self.latex)
     }
@@ -94,6 +95,7 @@ impl Equations {
 
     /// The equations as a LaTeX `align*` environment, one a line, aligned at `=`, ready for a LaTeX document.
     #[must_use]
+    #[cfg(feature = "std")]
     pub fn to_latex(&self) -> String {
         let lines: Vec<String> = self.equations.iter().map(|e| format!("{} &= {}", e.symbol, e.latex)).collect();
         format!("\\begin{{align*}}\n{}\n\\end{{align*}}", lines.join(" \\\\\n"))

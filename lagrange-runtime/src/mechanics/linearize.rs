@@ -3,13 +3,20 @@
 //!
 //! The derivation is in the documentation of [`Linearize`], which rustdoc shows under the public `linearize`.
 
-use nalgebra::{Complex, SMatrix, SVector};
+#[cfg(feature = "std")]
+use nalgebra::Complex;
+use nalgebra::{SMatrix, SVector};
 
-use crate::error::{DynamicsError, SolveError};
+use crate::error::DynamicsError;
+#[cfg(feature = "std")]
+use crate::error::SolveError;
 use crate::linalg::{backward_substitute, cholesky_factor, forward_substitute};
 use crate::mechanics::actuated::Actuated;
+#[cfg(feature = "std")]
 use crate::mechanics::stability::{Stability, classify, eigenvalues};
-use crate::scalar::{Real, constant, epsilon, to_f64};
+use crate::scalar::Real;
+#[cfg(feature = "std")]
+use crate::scalar::{constant, epsilon, to_f64};
 
 /// The partial derivatives of the residual r = M q̈ + b − Q at one point (q, q̇, q̈, t, u).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -48,6 +55,7 @@ pub struct ForwardDerivatives<T: Real, const N: usize, const NU: usize> {
 }
 
 /// An equilibrium (q*, q̇ = 0) found by [`Linearize::find_equilibrium`], with its linearisation.
+#[cfg(feature = "std")]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Equilibrium<T: Real, const N: usize, const NX: usize, const NU: usize> {
     /// The coordinates of the rest point.
@@ -184,6 +192,7 @@ pub trait Linearize<const N: usize, const NX: usize, const NU: usize>: Actuated<
     /// # Errors
     /// [`SolveError::NotConverged`] after 100 iterations, [`SolveError::Singular`] for a non-finite step and
     /// [`SolveError::Dynamics`] when the dynamics fail at the rest point.
+    #[cfg(feature = "std")]
     fn find_equilibrium(
         &self,
         t: Self::Scalar,

@@ -38,6 +38,7 @@ pub(crate) mod floating;
 pub mod hamilton;
 pub(crate) mod linearize;
 pub mod multibody;
+#[cfg(feature = "std")]
 pub(crate) mod stability;
 pub(crate) mod system;
 pub mod time_varying;

@@ -72,8 +72,9 @@ fn check_inertia(inertia: [f64; 9], tolerance: f64) -> Result<(), (BodyCheck, f6
     // The compiler has checked the symmetry symbolically; the mean of the two triangles is the same matrix.
     let m = Matrix3::from_row_slice(&inertia);
     let m = (m + m.transpose()) * 0.5;
-    let mut moments: Vec<f64> = m.symmetric_eigenvalues().iter().copied().collect();
-    moments.sort_by(f64::total_cmp);
+    let eigenvalues = m.symmetric_eigenvalues();
+    let mut moments = [eigenvalues[0], eigenvalues[1], eigenvalues[2]];
+    moments.sort_unstable_by(f64::total_cmp);
     let scale = moments.iter().fold(0.0_f64, |a, l| a.max(l.abs())).max(f64::MIN_POSITIVE);
     if moments[0] < -tolerance * scale {
         return Err((BodyCheck::InertiaNotPositiveDefinite, moments[0]));
