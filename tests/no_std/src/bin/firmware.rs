@@ -19,9 +19,10 @@ pub extern "C" fn _start() -> ! {
     let m2 = lagrange_no_std::pendulum_mass_matrix(&SVector::<f32, 2>::new(0.3, -0.2));
     let x = lagrange_no_std::pendulum_euler_step(&SVector::<f64, 4>::new(0.3, -0.2, 0.0, 0.0), 1e-3);
     let a = lagrange_no_std::pendulum_accelerations(&SVector::zeros(), &SVector::zeros(), &SVector::zeros());
-    let constrained = lagrange_no_std::cartesian_pendulum_accelerations(&SVector::new(0.6, -0.8), &SVector::zeros());
+    let constrained =
+        lagrange_no_std::cartesian_pendulum_accelerations(&SVector::<f64, 2>::new(0.6, -0.8), &SVector::zeros());
     let valid = lagrange_no_std::racket_validate(1.0, 3.0, 2.0);
-    let chain = lagrange_no_std::chain_gravity(&SVector::new(0.4, -0.9, 2.1));
+    let chain = lagrange_no_std::chain_gravity(&SVector::<f64, 3>::new(0.4, -0.9, 2.1));
     core::hint::black_box((qdd, m, m2, x, a, constrained, valid, chain));
     loop {}
 }
