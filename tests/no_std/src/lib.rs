@@ -1,6 +1,6 @@
 //! A controller's dynamics without std: a double pendulum declared by its energies, the Franka Emika Panda from its
-//! URDF, a pendulum held by a constraint, a rigid body with parametric inertia and a planar chain, evaluated by
-//! functions a firmware would call every control period.
+//! URDF, Solo-12 on a floating base with point contacts, a pendulum held by a constraint, a rigid body with
+//! parametric inertia and a planar chain, evaluated by functions a firmware would call every control period.
 //!
 //! Built for a target without std (`cargo build --target thumbv7em-none-eabihf` in this directory), so that the
 //! build fails if the generated code or the runtime reaches for std or an allocator; `src/bin/firmware.rs` links
@@ -50,6 +50,15 @@ lagrangian! {
         parameters: [ixx = 1.0, iyy = 3.0, izz = 2.0],
         let r = rot_z(yaw) * rot_y(pitch) * rot_x(roll);
         bodies: [Body { mass: 1.0, position: [0.0, 0.0, 0.0], rotation: r, inertia: diag(ixx, iyy, izz) }],
+    }
+}
+
+robot! {
+    /// Solo-12 on a floating base with its feet as point contacts.
+    pub struct Solo12 {
+        urdf: "../../robots/solo12/solo12.urdf",
+        base: floating,
+        contacts: [FL_FOOT, FR_FOOT, HL_FOOT, HR_FOOT],
     }
 }
 
@@ -123,6 +132,12 @@ pub fn cartesian_pendulum_accelerations(
 /// [`DynamicsError::InvalidBody`] when a moment is negative or the moments violate the triangle inequality.
 pub fn racket_validate(ixx: f64, iyy: f64, izz: f64) -> Result<(), DynamicsError> {
     Racket { ixx, iyy, izz }.validate()
+}
+
+/// Solo-12's mass matrix at the configuration `q` (base position, base quaternion, joint angles).
+#[must_use]
+pub fn solo_mass_matrix(q: &SVector<f64, 19>) -> SMatrix<f64, 18, 18> {
+    lagrange::multibody::Multibody::mass_matrix(&Solo12::new(), q)
 }
 
 /// The gravity torques of the three-link chain at `q`.
@@ -208,6 +223,31 @@ mod tests {
             let qdd = panda_forward_dynamics(&q, &SVector::zeros(), &g).expect("regular dynamics");
             assert!(qdd.amax() < 1e-9, "the gravity torques accelerate the arm by {qdd}");
         }
+    }
+
+    #[test]
+    fn the_floating_base_carries_the_whole_mass() {
+        // With the base's twist in its own frame, the block of M over the base's linear velocity is the total mass
+        // times the identity at every configuration; the total is summed from the URDF's text here.
+        let urdf = include_str!("../../../robots/solo12/solo12.urdf");
+        let total: f64 = urdf
+            .split("<mass value=\"")
+            .skip(1)
+            .map(|rest| rest.split('"').next().expect("a quoted mass").parse::<f64>().expect("a number"))
+            .sum();
+        assert!(total > 1.0, "the URDF's masses sum to {total}");
+        let (x, y, z, w) = (0.2_f64, -0.5, 0.3, 0.9);
+        let norm = (x * x + y * y + z * z + w * w).sqrt();
+        let mut q = SVector::<f64, 19>::zeros();
+        q.fixed_rows_mut::<7>(0).copy_from_slice(&[0.1, -0.2, 0.3, x / norm, y / norm, z / norm, w / norm]);
+        for k in 0..12 {
+            q[7 + k] = 0.3 * (k as f64) - 1.5;
+        }
+        let m = solo_mass_matrix(&q);
+        let linear = m.fixed_view::<3, 3>(0, 0).into_owned();
+        let expected = SMatrix::<f64, 3, 3>::identity() * total;
+        assert!(rel(&linear, &expected) < 1e-12, "linear block {linear} against {total} I");
+        assert!(rel(&m, &m.transpose()) < 1e-12, "M is symmetric");
     }
 
     #[test]

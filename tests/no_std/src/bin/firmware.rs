@@ -23,7 +23,10 @@ pub extern "C" fn _start() -> ! {
         lagrange_no_std::cartesian_pendulum_accelerations(&SVector::<f64, 2>::new(0.6, -0.8), &SVector::zeros());
     let valid = lagrange_no_std::racket_validate(1.0, 3.0, 2.0);
     let chain = lagrange_no_std::chain_gravity(&SVector::<f64, 3>::new(0.4, -0.9, 2.1));
-    core::hint::black_box((qdd, m, m2, x, a, constrained.ok(), valid.is_ok(), chain));
+    let mut base = SVector::<f64, 19>::zeros();
+    base[6] = 1.0;
+    let solo = lagrange_no_std::solo_mass_matrix(&base);
+    core::hint::black_box((qdd, m, m2, x, a, constrained.ok(), valid.is_ok(), chain, solo));
     loop {}
 }
 
