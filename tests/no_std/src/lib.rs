@@ -12,6 +12,7 @@
 
 use lagrange::constrained::Constrained;
 use lagrange::error::DynamicsError;
+use lagrange::linearize::{Linearization, Linearize};
 use lagrange::nalgebra::{SMatrix, SVector};
 use lagrange::{FirstOrderSystem, Lagrangian, lagrangian, planar_chain, robot};
 
@@ -50,6 +51,22 @@ lagrangian! {
         parameters: [ixx = 1.0, iyy = 3.0, izz = 2.0],
         let r = rot_z(yaw) * rot_y(pitch) * rot_x(roll);
         bodies: [Body { mass: 1.0, position: [0.0, 0.0, 0.0], rotation: r, inertia: diag(ixx, iyy, izz) }],
+        outputs: [omega = body_angular_velocity(r)],
+    }
+}
+
+lagrangian! {
+    /// A cart pushed by the force `f` on a rail with viscous friction `b`, with a pole `theta` from upright.
+    pub struct CartPole {
+        coordinates: [x, theta],
+        inputs: [f],
+        parameters: [mc = 1.0, mp = 0.1, l = 0.5, g = 9.81, b = 0.2],
+        let px = x + l * sin(theta);
+        let py = l * cos(theta);
+        kinetic: mc / 2.0 * dot(x).powi(2) + mp / 2.0 * (dot(px).powi(2) + dot(py).powi(2)),
+        potential: mp * g * py,
+        dissipation: b / 2.0 * dot(x).powi(2),
+        forces: [f, 0.0],
     }
 }
 
@@ -138,6 +155,15 @@ pub fn racket_validate(ixx: f64, iyy: f64, izz: f64) -> Result<(), DynamicsError
 #[must_use]
 pub fn solo_mass_matrix(q: &SVector<f64, 19>) -> SMatrix<f64, 18, 18> {
     lagrange::multibody::Multibody::mass_matrix(&Solo12::new(), q)
+}
+
+/// The cart-pole's linearisation (A = ∂f/∂x, B = ∂f/∂u) at the state `x` under the force `f`, from the symbolic
+/// Jacobians, as an on-board LQR or MPC would take it.
+///
+/// # Errors
+/// When the dynamics fail at `x`.
+pub fn cart_pole_linearization(x: &SVector<f64, 4>, f: f64) -> Result<Linearization<f64, 4, 1>, DynamicsError> {
+    CartPole::new().linearize(0.0, x, &SVector::from([f]))
 }
 
 /// The gravity torques of the three-link chain at `q`.
@@ -248,6 +274,24 @@ mod tests {
         let expected = SMatrix::<f64, 3, 3>::identity() * total;
         assert!(rel(&linear, &expected) < 1e-12, "linear block {linear} against {total} I");
         assert!(rel(&m, &m.transpose()) < 1e-12, "M is symmetric");
+    }
+
+    #[test]
+    fn the_cart_poles_linearization_is_the_textbooks_at_the_upright() {
+        // Upright at rest: with total mass M = mc + mp and the pole's point mass at l, the textbook's
+        // ẍ = (f − b ẋ − mp g θ)/mc and θ̈ = ((M g θ − f + b ẋ)/(mc l)) to first order.
+        let (mc, mp, l, g, b) = (1.0, 0.1, 0.5, 9.81, 0.2);
+        let lin = cart_pole_linearization(&SVector::zeros(), 0.0).expect("regular dynamics");
+        let mut a = SMatrix::<f64, 4, 4>::zeros();
+        a[(0, 2)] = 1.0;
+        a[(1, 3)] = 1.0;
+        a[(2, 1)] = -mp * g / mc;
+        a[(2, 2)] = -b / mc;
+        a[(3, 1)] = (mc + mp) * g / (mc * l);
+        a[(3, 2)] = b / (mc * l);
+        let bu = SMatrix::<f64, 4, 1>::new(0.0, 0.0, 1.0 / mc, -1.0 / (mc * l));
+        assert!(rel(&lin.a, &a) < 1e-12, "A = {} against {a}", lin.a);
+        assert!(rel(&lin.b, &bu) < 1e-12, "B = {} against {bu}", lin.b);
     }
 
     #[test]

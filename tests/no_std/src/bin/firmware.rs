@@ -26,7 +26,8 @@ pub extern "C" fn _start() -> ! {
     let mut base = SVector::<f64, 19>::zeros();
     base[6] = 1.0;
     let solo = lagrange_no_std::solo_mass_matrix(&base);
-    core::hint::black_box((qdd, m, m2, x, a, constrained.ok(), valid.is_ok(), chain, solo));
+    let lin = lagrange_no_std::cart_pole_linearization(&SVector::zeros(), 0.5);
+    core::hint::black_box((qdd, m, m2, x, a, constrained.ok(), valid.is_ok(), chain, solo, lin.ok()));
     loop {}
 }
 
