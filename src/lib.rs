@@ -2,6 +2,11 @@
 //!
 //! The rest of this page is the README: how to declare a system with [`lagrangian!`], what is generated, and how
 //! to integrate it. Its examples run as doctests.
+//!
+//! Features: `std` (default) is the standard library; without it (`default-features = false`) the crate is
+//! `#![no_std]` and needs no allocator, and keeps the macros, the traits generated code implements and the scalar
+//! functions through libm (the README's "No std", and the runtime's crate documentation for the exact list). `plot`,
+//! `view`, `plan`, `plan-parallel` and `batch` add the optional rooms, each with `std`.
 #![doc = include_str!("../README.md")]
 #![cfg_attr(not(feature = "std"), no_std)]
 

@@ -45,6 +45,20 @@
 //! them, and [`linearize`] gathers the linearisation of `mechanics` with the control design of `analysis`. The
 //! hidden module `__private` re-exports every item generated code names, so that generated code need not know
 //! which topic an item lives in, and moving a file breaks no user's build.
+//!
+//! # No std
+//!
+//! The default feature `std` can be turned off (`default-features = false`); the crate is then `#![no_std]` and
+//! needs no allocator either, for the controller of an embedded board. It keeps everything generated code names
+//! for `lagrangian!` (without `contacts`), `robot!` and `planar_chain!`: [`scalar`] (the sines and cosines from
+//! libm), [`error`] (every error but `IntegrationError`, each a `core::error::Error`), [`linalg`], [`controller`],
+//! the traits of `mechanics` ([`Lagrangian`], [`FirstOrderSystem`], [`actuated`], [`constrained`], [`hamilton`],
+//! [`multibody`], [`time_varying`], [`equations`] without `to_latex`, and [`linearize`]'s Jacobians without
+//! `find_equilibrium`), and of [`integrate`] only the derivative traits of the implicit methods
+//! ([`VariationalDerivatives`](integrate::VariationalDerivatives)) and the finite differences. nalgebra is then
+//! built with `libm`. The integrators and trajectories, [`hybrid`], [`phase`], [`kinematic`], [`game`],
+//! [`optimal`] and the stability of equilibria need `std`, and each optional feature (`plot`, `view`, `plan`,
+//! `batch`) turns it on. The workspace's `tests/no_std` builds a crate that uses them for `thumbv7em-none-eabihf`.
 
 #![cfg_attr(not(feature = "std"), no_std)]
 
