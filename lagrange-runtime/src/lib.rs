@@ -45,8 +45,26 @@
 //! them, and [`linearize`] gathers the linearisation of `mechanics` with the control design of `analysis`. The
 //! hidden module `__private` re-exports every item generated code names, so that generated code need not know
 //! which topic an item lives in, and moving a file breaks no user's build.
+//!
+//! # No std
+//!
+//! The default feature `std` can be turned off (`default-features = false`); the crate is then `#![no_std]` and
+//! needs no allocator either, for the controller of an embedded board. It keeps everything generated code names
+//! for `lagrangian!` (without `contacts`), `robot!` and `planar_chain!`: [`scalar`] (the sines and cosines from
+//! libm), [`error`] (every error but `IntegrationError`, each a `core::error::Error`), [`linalg`], [`controller`],
+//! the traits of `mechanics` ([`Lagrangian`], [`FirstOrderSystem`], [`actuated`], [`constrained`], [`hamilton`],
+//! [`multibody`], [`time_varying`], [`equations`] without `to_latex`, and [`linearize`]'s Jacobians without
+//! `find_equilibrium`), and of [`integrate`] only the derivative traits of the implicit methods
+//! ([`VariationalDerivatives`](integrate::VariationalDerivatives)) and the finite differences. nalgebra is then
+//! built with `libm`. The integrators and trajectories, [`hybrid`], [`phase`], [`kinematic`], [`game`],
+//! [`optimal`] and the stability of equilibria need `std`, and each optional feature (`plot`, `view`, `plan`,
+//! `batch`) turns it on. The workspace's `tests/no_std` builds a crate that uses them for `thumbv7em-none-eabihf`.
 
+#![cfg_attr(not(feature = "std"), no_std)]
+
+#[cfg(feature = "std")]
 mod analysis;
+#[cfg(feature = "std")]
 mod control;
 mod mechanics;
 
@@ -54,9 +72,11 @@ mod mechanics;
 pub mod batch;
 pub mod controller;
 pub mod error;
+#[cfg(feature = "std")]
 pub mod hybrid;
 pub mod integrate;
 pub mod linalg;
+#[cfg(feature = "std")]
 pub mod optimal;
 #[cfg(feature = "plan")]
 pub mod plan;
@@ -66,7 +86,9 @@ pub mod scalar;
 #[cfg(feature = "view")]
 pub mod view;
 
+#[cfg(feature = "std")]
 pub use analysis::phase;
+#[cfg(feature = "std")]
 pub use control::{game, kinematic};
 pub use mechanics::{actuated, constrained, equations, hamilton, multibody, time_varying};
 
@@ -78,10 +100,12 @@ pub mod linearize {
     //! their [`Stability`]; [`discretize`] and [`discrete_lqr`] design a sampled state feedback on a linearisation.
     //! The first part is mechanics, the last analysis: this module gathers both under the one path.
 
+    #[cfg(feature = "std")]
     pub use crate::analysis::lqr::{Lqr, discrete_lqr, discretize};
-    pub use crate::mechanics::linearize::{
-        Equilibrium, ForwardDerivatives, Linearization, Linearize, ResidualJacobians,
-    };
+    #[cfg(feature = "std")]
+    pub use crate::mechanics::linearize::Equilibrium;
+    pub use crate::mechanics::linearize::{ForwardDerivatives, Linearization, Linearize, ResidualJacobians};
+    #[cfg(feature = "std")]
     pub use crate::mechanics::stability::{Stability, ZERO_REAL_PART, classify, eigenvalues};
 }
 
@@ -106,13 +130,17 @@ pub mod __private {
     // What `control_system!` implements and calls: the kinematic traits, the game's players and strategies, and the
     // controller its `play` returns.
     pub use crate::controller::Controller;
+    #[cfg(feature = "std")]
     pub use crate::game::{Game, Player, Strategy};
+    #[cfg(feature = "std")]
     pub use crate::kinematic::{ControlAffine, ControlSystem, LieBrackets};
     // What `control_system!` implements for a declaration with a running or terminal cost.
+    #[cfg(feature = "std")]
     pub use crate::optimal::HamiltonianDerivatives;
     // What `lagrangian!` implements for a declaration with `contacts`.
     pub use crate::equations::{Equation, Equations};
     pub use crate::error::DynamicsError;
+    #[cfg(feature = "std")]
     pub use crate::hybrid::Contact;
     // What `robot!` with a floating base implements.
     pub use crate::multibody::{ConfigurationSpace, JointSpace, Multibody, PointContacts};
