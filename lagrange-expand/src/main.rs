@@ -10,8 +10,9 @@ use lagrange_expand::{Options, Position, inspect};
 
 const USAGE: &str = "usage: lagrange-expand [--latex] [--no-code] FILE...
 
-For every lagrangian! (and planar_chain!) declaration in each Rust file, prints the derived equations, the
-generated Rust formatted with prettyplease and the operation counts of every generated function.
+For every lagrangian!, planar_chain!, control_system! and robot! declaration in each Rust file, prints the derived
+equations (a robot! has none: its functions are the recursive algorithms, evaluated symbolically), the generated
+Rust formatted with prettyplease and the operation counts of every generated function.
 
   --latex     print the equations as a LaTeX align* environment instead of text
   --no-code   leave out the generated code";
