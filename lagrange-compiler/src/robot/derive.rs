@@ -5,8 +5,9 @@
 //! common subexpression between functions; `None` only when the program has an operation without a derivative
 //! rule, which a URDF tree never produces.
 
-use super::christoffel::{coriolis_matrix, derivatives};
-use super::dynamics::{Dynamics, dynamics};
+use super::christoffel::coriolis_matrix;
+use super::derivatives::inverse_derivatives;
+use super::dynamics::{Dynamics, acceleration_of, dynamics};
 use super::tree::Tree;
 use crate::program::NodeId;
 use crate::symbolic::Var;
@@ -40,9 +41,8 @@ pub(crate) struct InverseJacobians {
 
 /// Derives the robot `tree` under `gravity`, with the inverse dynamics' partial derivatives when `with_derivatives`.
 ///
-/// The derivatives are forward-mode derivatives of the recursive Newton-Euler program, one pass per coordinate and
-/// per velocity over the same nodes, so they share every subexpression with τ and with each other; the expanded
-/// Euler-Lagrange equations never appear.
+/// The derivatives are the analytic recursion of [`super::derivatives`] over the same nodes, so they share every
+/// subexpression with τ, M and each other; the expanded Euler-Lagrange equations never appear.
 pub(crate) fn derive(tree: &Tree, gravity: [f64; 3], with_derivatives: bool) -> Option<Derived> {
     // A floating robot's inverse dynamics is the recursive program itself, linear in the links.
     let mut dynamics = dynamics(tree, gravity, with_derivatives || tree.floats());
@@ -67,17 +67,7 @@ pub(crate) fn derive(tree: &Tree, gravity: [f64; 3], with_derivatives: bool) -> 
         })
         .collect();
     let energy = g.add(dynamics.kinetic, dynamics.potential);
-    let jacobians = match dynamics.inverse.clone().filter(|_| with_derivatives) {
-        Some(tau) => {
-            let columns = |g: &mut super::spatial::Graph, of: fn(usize) -> Var| -> Option<Vec<Vec<NodeId>>> {
-                let columns: Vec<Vec<NodeId>> = (0..n).map(|k| derivatives(g, &tau, of(k))).collect::<Option<_>>()?;
-                Some((0..n).map(|i| (0..n).map(|k| columns[k][i]).collect()).collect())
-            };
-            let position = columns(&mut dynamics.graph, Var::coord)?;
-            let velocity = columns(&mut dynamics.graph, Var::vel)?;
-            Some(InverseJacobians { tau, position, velocity })
-        }
-        None => None,
-    };
+    let jacobians = (with_derivatives && !tree.floats())
+        .then(|| inverse_derivatives(&mut dynamics.graph, tree, &dynamics.rigid, &dynamics.damping, &acceleration_of));
     Some(Derived { dynamics, coriolis, dissipation, dissipation_force, energy, jacobians })
 }

@@ -20,17 +20,33 @@ use crate::program::NodeId;
 use crate::symbolic::Var;
 
 /// A spatial vector (angular or moment part, linear or force part).
-type Sv = (V3, V3);
+pub(crate) type Sv = (V3, V3);
 
 /// A joint's motion subspace: each column with the index of its velocity in v.
-type Columns = Vec<(usize, Sv)>;
+pub(crate) type Columns = Vec<(usize, Sv)>;
 
 /// The spatial inertia (m, h, Ī) of a body or a composite about the world origin.
 #[derive(Clone, Copy)]
-struct Inertia {
-    m: NodeId,
-    h: V3,
-    i: M3,
+pub(crate) struct Inertia {
+    /// The mass.
+    pub(crate) m: NodeId,
+    /// The first moment m c.
+    pub(crate) h: V3,
+    /// The rotational inertia about the origin.
+    pub(crate) i: M3,
+}
+
+/// The quantities of the tree the recursive algorithms start from, by joint and by link, for passes that run
+/// after [`dynamics`] over the same program ([`super::derivatives`]).
+pub(crate) struct Rigid {
+    /// Each joint's motion subspace in the world, empty for a fixed joint.
+    pub(crate) subspace: Vec<Columns>,
+    /// Each link's spatial inertia about the world origin.
+    pub(crate) inertia: Vec<Option<Inertia>>,
+    /// Each link's composite inertia: its own and its subtree's.
+    pub(crate) composite: Vec<Option<Inertia>>,
+    /// The acceleration of gravity.
+    pub(crate) gravity: [f64; 3],
 }
 
 /// One link frame's placement and Jacobian.
@@ -83,8 +99,10 @@ pub(crate) struct Dynamics {
     /// The centre of mass and the centroidal momentum matrix.
     pub(crate) centroidal: Centroidal,
     /// The inverse dynamics τ(q, q̇, q̈) by the recursive Newton-Euler algorithm with the accelerations and gravity,
-    /// damping included: the program the derivatives differentiate (see [`dynamics`]'s `with_inverse`).
+    /// damping included (see [`dynamics`]'s `with_inverse`).
     pub(crate) inverse: Option<Vec<NodeId>>,
+    /// The subspaces and inertias the recursive algorithms start from.
+    pub(crate) rigid: Rigid,
 }
 
 /// Evaluates the dynamics of `tree` under gravity `g` (the acceleration of gravity, such as (0, 0, −9.81)); with
@@ -247,7 +265,8 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
             gravity_torque[c] = pair(&mut g, s, (moment, force));
         }
     }
-    let (coriolis_vector, velocity, acceleration) = newton_euler(&mut g, tree, &subspace, &inertia, false, None);
+    let NewtonEuler { tau: coriolis_vector, velocity, acceleration, .. } =
+        newton_euler(&mut g, tree, &subspace, &inertia, None, None);
     let damping: Vec<f64> = tree.joints.iter().flat_map(|j| std::iter::repeat_n(j.damping, j.nv())).collect();
     let bias: Vec<NodeId> = (0..n)
         .map(|c| {
@@ -326,7 +345,7 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
         })
         .collect();
     let inverse = with_inverse.then(|| {
-        let (tau, _, _) = newton_euler(&mut g, tree, &subspace, &inertia, true, Some(gravity));
+        let tau = newton_euler(&mut g, tree, &subspace, &inertia, Some(&acceleration_of), Some(gravity)).tau;
         (0..n)
             .map(|c| {
                 let qd = g.var(Var::vel(c));
@@ -349,6 +368,7 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
         frames,
         centroidal: Centroidal { center, jacobian: com_jacobian, momentum },
         inverse,
+        rigid: Rigid { subspace, inertia, composite, gravity },
     }
 }
 
@@ -360,20 +380,32 @@ fn tree_joint_point(g: &mut Graph, tree: &Tree, k: usize, rotation: &[M3], trans
     g.vadd(translation[parent], moved)
 }
 
+/// What [`newton_euler`] computes, by coordinate and by link.
+pub(crate) struct NewtonEuler {
+    /// The joints' torques, by coordinate.
+    pub(crate) tau: Vec<NodeId>,
+    /// Each link's spatial velocity.
+    pub(crate) velocity: Vec<Sv>,
+    /// Each link's spatial acceleration, gravity's −g⃗ included when given.
+    pub(crate) acceleration: Vec<Sv>,
+    /// The force each link's subtree needs: its own f = I a + v ×f I v and its descendants'.
+    pub(crate) force: Vec<Sv>,
+}
+
 /// The recursive Newton-Euler algorithm: velocities and accelerations outward from the base, forces f = I a + v ×f I v
 /// inward, each joint's torque Sᵀ of the force its subtree needs; with every link's spatial velocity and
-/// acceleration, for the frames' biases. With `accelerations` the joints accelerate by q̈ (else q̈ = 0), and with
-/// `gravity` the base accelerates at −g⃗ so that gravity acts on every link: at q̈ = 0 without gravity the torques
-/// are C(q, q̇) q̇, with both they are τ(q, q̇, q̈) without damping, the program forward-mode derivatives are taken
-/// of (one pass, linear in the links, where M q̈ + b through the composite inertias is quadratic).
-fn newton_euler(
+/// acceleration, for the frames' biases. With `accelerations` (a node by coordinate) the joints accelerate by them
+/// (else q̈ = 0), and with `gravity` the base accelerates at −g⃗ so that gravity acts on every link: at q̈ = 0
+/// without gravity the torques are C(q, q̇) q̇, with both they are τ(q, q̇, q̈) without damping (one pass, linear in
+/// the links, where M q̈ + b through the composite inertias is quadratic).
+pub(crate) fn newton_euler(
     g: &mut Graph,
     tree: &Tree,
     subspace: &[Columns],
     inertia: &[Option<Inertia>],
-    accelerations: bool,
+    accelerations: Option<&dyn Fn(&mut Graph, usize) -> NodeId>,
     gravity: Option<[f64; 3]>,
-) -> (Vec<NodeId>, Vec<Sv>, Vec<Sv>) {
+) -> NewtonEuler {
     let zero = g.c(0.0);
     let z = ([zero; 3], [zero; 3]);
     let links = tree.links.len();
@@ -391,11 +423,11 @@ fn newton_euler(
             acceleration[child] = ap;
             continue;
         }
-        let sq = combination(g, &subspace[k], Var::vel);
+        let sq = combination(g, &subspace[k], &velocity_of);
         velocity[child] = (g.vadd(vp.0, sq.0), g.vadd(vp.1, sq.1));
         // Ṡ q̇ = v_parent ×m (S q̇), S being fixed in the child (and, for one column, in the parent too).
         let product = cross_motion(g, vp, sq);
-        let sa = accelerations.then(|| combination(g, &subspace[k], Var::acc));
+        let sa = accelerations.map(|qdd| combination(g, &subspace[k], qdd));
         let a = (g.vadd(ap.0, product.0), g.vadd(ap.1, product.1));
         acceleration[child] = match sa {
             Some(sa) => (g.vadd(a.0, sa.0), g.vadd(a.1, sa.1)),
@@ -420,15 +452,25 @@ fn newton_euler(
         let f = force[child];
         force[parent] = (g.vadd(force[parent].0, f.0), g.vadd(force[parent].1, f.1));
     }
-    (tau, velocity, acceleration)
+    NewtonEuler { tau, velocity, acceleration, force }
 }
 
-/// Σ S_c x_c over a joint's columns, x_c the variable `of(c)` (its velocity or acceleration).
-fn combination(g: &mut Graph, columns: &[(usize, Sv)], of: fn(usize) -> Var) -> Sv {
+/// The velocity q̇_c as a node.
+fn velocity_of(g: &mut Graph, c: usize) -> NodeId {
+    g.var(Var::vel(c))
+}
+
+/// The acceleration q̈_c as a node.
+pub(crate) fn acceleration_of(g: &mut Graph, c: usize) -> NodeId {
+    g.var(Var::acc(c))
+}
+
+/// Σ S_c x_c over a joint's columns, x_c the node `of(c)` (its velocity or acceleration).
+fn combination(g: &mut Graph, columns: &[(usize, Sv)], of: &dyn Fn(&mut Graph, usize) -> NodeId) -> Sv {
     let zero = g.c(0.0);
     let mut out = ([zero; 3], [zero; 3]);
     for &(c, (w, v)) in columns {
-        let x = g.var(of(c));
+        let x = of(g, c);
         let (sw, sv) = (g.vscale(x, w), g.vscale(x, v));
         out = (g.vadd(out.0, sw), g.vadd(out.1, sv));
     }
@@ -464,7 +506,7 @@ fn quaternion_rotation(g: &mut Graph, [x, y, z, w]: [crate::program::NodeId; 4])
 }
 
 /// I·(ω, v) = (Ī ω + h × v, m v − h × ω).
-fn apply_inertia(g: &mut Graph, i: &Inertia, (w, v): Sv) -> Sv {
+pub(crate) fn apply_inertia(g: &mut Graph, i: &Inertia, (w, v): Sv) -> Sv {
     let iw = g.mv(&i.i, w);
     let hv = g.cross(i.h, v);
     let mv = g.vscale(i.m, v);
@@ -473,19 +515,19 @@ fn apply_inertia(g: &mut Graph, i: &Inertia, (w, v): Sv) -> Sv {
 }
 
 /// The sum of two spatial inertias.
-fn add_inertia(g: &mut Graph, a: &Inertia, b: &Inertia) -> Inertia {
+pub(crate) fn add_inertia(g: &mut Graph, a: &Inertia, b: &Inertia) -> Inertia {
     Inertia { m: g.add(a.m, b.m), h: g.vadd(a.h, b.h), i: g.madd(&a.i, &b.i) }
 }
 
 /// The power of a motion on a force: ω · n₀ + v₀ · f.
-fn pair(g: &mut Graph, (w, v): Sv, (n, f): Sv) -> NodeId {
+pub(crate) fn pair(g: &mut Graph, (w, v): Sv, (n, f): Sv) -> NodeId {
     let a = g.dot(w, n);
     let b = g.dot(v, f);
     g.add(a, b)
 }
 
 /// (ω, v) ×m (ω₂, v₂) = (ω × ω₂, ω × v₂ + v × ω₂).
-fn cross_motion(g: &mut Graph, (w, v): Sv, (w2, v2): Sv) -> Sv {
+pub(crate) fn cross_motion(g: &mut Graph, (w, v): Sv, (w2, v2): Sv) -> Sv {
     let a = g.cross(w, w2);
     let b = g.cross(w, v2);
     let c = g.cross(v, w2);
@@ -493,7 +535,7 @@ fn cross_motion(g: &mut Graph, (w, v): Sv, (w2, v2): Sv) -> Sv {
 }
 
 /// (ω, v) ×f (n, f) = (ω × n + v × f, ω × f).
-fn cross_force(g: &mut Graph, (w, v): Sv, (n, f): Sv) -> Sv {
+pub(crate) fn cross_force(g: &mut Graph, (w, v): Sv, (n, f): Sv) -> Sv {
     let a = g.cross(w, n);
     let b = g.cross(v, f);
     let c = g.cross(w, f);

@@ -29,6 +29,7 @@
 
 mod check;
 mod christoffel;
+mod derivatives;
 mod derive;
 mod diagnostics;
 mod dynamics;

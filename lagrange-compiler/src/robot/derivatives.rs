@@ -1,0 +1,205 @@
+//! The partial derivatives of the inverse dynamics, ∂τ/∂q and ∂τ/∂q̇, by the analytic recursion of Carpentier and
+//! Mansard ("Analytical derivatives of rigid body dynamics algorithms", RSS 2018) evaluated symbolically in the
+//! world frame, the geometry folded into constants as for M and C q̇.
+//!
+//! In the world frame every quantity X of the subtree below joint k moves rigidly with it, ∂X/∂q_k = S_k × X, and
+//! such a rigid motion leaves every pairing S_j · F_j unchanged. Only what does not move with the subtree is left:
+//! its bodies' velocities change by δv = dV_k = v_λ ×m S_k (λ the parent link) and their accelerations by
+//! δa_i = A_k + δv ×m v_i, with A_k = a_λ ×m S_k + v_λ ×m dV_k for a coordinate and A_k = 2 dV_k, δv = S_k for a
+//! velocity. A body's force f = I a + v ×f I v then changes by I A_k + B δv with B x = İ x + x ×f h, İ = v ×* I − I v ×
+//! the inertia's rate (an inertia with no mass: ḣ = m v₀ + ω × h, Ī̇ = [ω]Ī − Ī[ω] − h v₀ᵀ − v₀ hᵀ + 2 (v₀·h) 1) and
+//! h = I v the momentum. All three are linear in the body, so the subtree's composites I^c, İ^c and h^c carry the
+//! sums, and for a joint j
+//!
+//! ```text
+//! j below k (j ≻ k):   ∂τ_j/∂x_k = (I^c_j S_j) · A_k + (İ^c_j S_j − S_j ×f h^c_j) · δv_k
+//! j above k (j ⪯ k):   ∂τ_j/∂x_k = S_j · (I^c_k A_k + B^c_k δv_k + [x = q] S_k ×f F_k)
+//! ```
+//!
+//! F_k being the subtree's force from the Newton-Euler pass. I^c_j S_j is the mass matrix's column, so the same
+//! nodes serve M and the derivatives.
+//!
+//! Invariants: every output is a node of the one program, shared with τ and M; the accelerations are nodes given
+//! by the caller (the variables q̈ for the residual's Jacobians, the forward dynamics' q̈ for its derivatives);
+//! only trees of scalar joints (a floating base is refused by the check); damping adds d to ∂τ/∂q̇'s diagonal.
+
+use super::derive::InverseJacobians;
+use super::dynamics::{
+    Inertia, NewtonEuler, Rigid, Sv, add_inertia, apply_inertia, cross_force, cross_motion, newton_euler, pair,
+};
+use super::spatial::{Graph, M3};
+use super::tree::Tree;
+use crate::program::NodeId;
+use crate::symbolic::Var;
+
+/// τ(q, q̇, q̈) with `accelerations` as q̈ (a node by coordinate), damping included, and its partial derivatives.
+pub(crate) fn inverse_derivatives(
+    g: &mut Graph,
+    tree: &Tree,
+    rigid: &Rigid,
+    damping: &[f64],
+    accelerations: &dyn Fn(&mut Graph, usize) -> NodeId,
+) -> InverseJacobians {
+    let n = tree.dof();
+    let zero = g.c(0.0);
+    let z: Sv = ([zero; 3], [zero; 3]);
+    let NewtonEuler { tau, velocity, acceleration, force } =
+        newton_euler(g, tree, &rigid.subspace, &rigid.inertia, Some(accelerations), Some(rigid.gravity));
+    let links = tree.links.len();
+    // Each body's inertia rate İ (massless) and momentum h = I v, summed over the subtrees.
+    let mut rate: Vec<Option<Inertia>> = vec![None; links];
+    let mut momentum: Vec<Sv> = vec![z; links];
+    for l in 0..links {
+        if let Some(i) = &rigid.inertia[l] {
+            rate[l] = Some(inertia_rate(g, i, velocity[l]));
+            momentum[l] = apply_inertia(g, i, velocity[l]);
+        }
+    }
+    for joint in tree.joints.iter().rev() {
+        let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
+        if let Some(c) = rate[child] {
+            rate[parent] = Some(match rate[parent] {
+                Some(p) => add_inertia(g, &p, &c),
+                None => c,
+            });
+        }
+        let h = momentum[child];
+        momentum[parent] = (g.vadd(momentum[parent].0, h.0), g.vadd(momentum[parent].1, h.1));
+    }
+    // Per moving joint: its column, the subtree's terms of both formulas.
+    struct Column {
+        c: usize,
+        s: Sv,
+        /// I^c S, the mass matrix's column.
+        y: Sv,
+        /// İ^c S − S ×f h^c.
+        b: Sv,
+        /// dV = v_λ ×m S.
+        dv: Sv,
+        /// A for the coordinate.
+        dq: Sv,
+        /// ∂F/∂q_k: I^c A + B^c dV + S ×f F.
+        fq: Sv,
+        /// ∂F/∂q̇_k: I^c 2 dV + B^c S.
+        fv: Sv,
+    }
+    let mut columns: Vec<Option<Column>> = (0..tree.joints.len()).map(|_| None).collect();
+    for (k, joint) in tree.joints.iter().enumerate() {
+        let Some(&(c, s)) = rigid.subspace[k].first() else { continue };
+        let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
+        let (vp, ap) = (velocity[parent], acceleration[parent]);
+        let dv = cross_motion(g, vp, s);
+        let (a1, a2) = (cross_motion(g, ap, s), cross_motion(g, vp, dv));
+        let dq = vadd(g, a1, a2);
+        let dv2 = vadd(g, dv, dv);
+        let (y, b, fq, fv) = match rigid.composite[child] {
+            Some(ic) => {
+                let y = apply_inertia(g, &ic, s);
+                let h = momentum[child];
+                let rate = rate[child];
+                // B^c x = İ^c x + x ×f h^c.
+                let b_of = |g: &mut Graph, x: Sv| {
+                    let turn = cross_force(g, x, h);
+                    match &rate {
+                        Some(r) => {
+                            let ix = apply_inertia(g, r, x);
+                            vadd(g, ix, turn)
+                        }
+                        None => turn,
+                    }
+                };
+                let is = match &rate {
+                    Some(r) => apply_inertia(g, r, s),
+                    None => z,
+                };
+                let sh = cross_force(g, s, h);
+                let b = vsub(g, is, sh);
+                let bs = vadd(g, is, sh);
+                let ia = apply_inertia(g, &ic, dq);
+                let bdv = b_of(g, dv);
+                let sf = cross_force(g, s, force[child]);
+                let fq = vadd(g, ia, bdv);
+                let fq = vadd(g, fq, sf);
+                let idv = apply_inertia(g, &ic, dv2);
+                let fv = vadd(g, idv, bs);
+                (y, b, fq, fv)
+            }
+            None => (z, z, cross_force(g, s, force[child]), z),
+        };
+        columns[k] = Some(Column { c, s, y, b, dv, dq, fq, fv });
+    }
+    let mut position = vec![vec![zero; n]; n];
+    let mut velocity_jacobian = vec![vec![zero; n]; n];
+    for (k, column) in columns.iter().enumerate() {
+        let Some(ck) = column else { continue };
+        let child = tree.link(&tree.joints[k].child);
+        // j ⪯ k: the joints on the path to k's child, k included.
+        for &j in &tree.path(child) {
+            let Some(cj) = &columns[j] else { continue };
+            position[cj.c][ck.c] = pair(g, cj.s, ck.fq);
+            velocity_jacobian[cj.c][ck.c] = pair(g, cj.s, ck.fv);
+            if j != k {
+                // k ≻ j: k is below j.
+                let (a, b) = (pair(g, cj.dq, ck.y), pair(g, cj.dv, ck.b));
+                position[ck.c][cj.c] = g.add(a, b);
+                let (a, b) = (pair(g, cj.dv, ck.y), pair(g, cj.s, ck.b));
+                let a = g.add(a, a);
+                velocity_jacobian[ck.c][cj.c] = g.add(a, b);
+            }
+        }
+    }
+    let tau: Vec<NodeId> = (0..n)
+        .map(|c| {
+            let qd = g.var(Var::vel(c));
+            let d = g.c(damping[c]);
+            let friction = g.mul(d, qd);
+            g.add(tau[c], friction)
+        })
+        .collect();
+    for (c, row) in velocity_jacobian.iter_mut().enumerate() {
+        let d = g.c(damping[c]);
+        row[c] = g.add(row[c], d);
+    }
+    InverseJacobians { tau, position, velocity: velocity_jacobian }
+}
+
+/// İ = v ×* I − I v× of a body's world inertia `i` moving at `(ω, v₀)`, an inertia with no mass:
+/// ḣ = m v₀ + ω × h and Ī̇ = [ω]Ī − Ī[ω] − h v₀ᵀ − v₀ hᵀ + 2 (v₀·h) 1, symmetric.
+fn inertia_rate(g: &mut Graph, i: &Inertia, (w, v): Sv) -> Inertia {
+    let mv = g.vscale(i.m, v);
+    let wh = g.cross(w, i.h);
+    let h_dot = g.vadd(mv, wh);
+    // W = [ω]Ī by columns; Ī[ω] = −Wᵀ since Ī is symmetric.
+    let columns = [0, 1, 2].map(|b| {
+        let column = [i.i[0][b], i.i[1][b], i.i[2][b]];
+        g.cross(w, column)
+    });
+    let vh = g.dot(v, i.h);
+    let two_vh = g.add(vh, vh);
+    let zero = g.c(0.0);
+    let mut rate: M3 = [[zero; 3]; 3];
+    for a in 0..3 {
+        for b in a..3 {
+            let turn = g.add(columns[b][a], columns[a][b]);
+            let (x, y) = (g.mul(i.h[a], v[b]), g.mul(v[a], i.h[b]));
+            let outer = g.add(x, y);
+            let mut e = g.sub(turn, outer);
+            if a == b {
+                e = g.add(e, two_vh);
+            }
+            rate[a][b] = e;
+            rate[b][a] = e;
+        }
+    }
+    Inertia { m: zero, h: h_dot, i: rate }
+}
+
+/// The sum of two spatial vectors.
+fn vadd(g: &mut Graph, a: Sv, b: Sv) -> Sv {
+    (g.vadd(a.0, b.0), g.vadd(a.1, b.1))
+}
+
+/// The difference of two spatial vectors.
+fn vsub(g: &mut Graph, a: Sv, b: Sv) -> Sv {
+    (g.vsub(a.0, b.0), g.vsub(a.1, b.1))
+}
