@@ -100,7 +100,7 @@ pub mod __private {
         ForwardFailure, all_finite, check_finite, check_output, check_pivot, cholesky_solve, forward_error,
         non_finite_error, pivot_error, pivot_resolution,
     };
-    pub use crate::linearize::{Linearize, ResidualJacobians};
+    pub use crate::linearize::{ForwardDerivatives, Linearize, ResidualJacobians};
     pub use crate::scalar::{Real, constant, cos, sin, sin_cos, to_f64};
     pub use crate::time_varying::TimeVaryingLagrangian;
     // What `control_system!` implements and calls: the kinematic traits, the game's players and strategies, and the

@@ -18,7 +18,7 @@ mod solve;
 
 pub use builder::Builder;
 pub(crate) use nonsmooth::nonsmooth_expression;
-pub(crate) use solve::{forward_dynamics, inverse_dynamics, pivot_divisor};
+pub(crate) use solve::{forward_dynamics, inverse_dynamics, ldl_solve, pivot_divisor};
 
 use crate::hash::FxHashMap;
 use crate::symbolic::Var;

@@ -84,7 +84,7 @@ fn cramer_solve(program: &mut Program, m: &[Vec<NodeId>], r: &[NodeId]) -> Vec<N
 /// `m` is given by rows; only its lower triangle is read. With `w_ij = L_ij d_j` kept from the elimination,
 /// `d_j = m_jj − Σ_k L_jk w_jk` and `L_ij = (m_ij − Σ_k L_ik w_jk) / d_j`, then `L y = r`, `z = y / d`, `Lᵀ x = z`:
 /// one division per pivot and no square root.
-fn ldl_solve(program: &mut Program, m: &[Vec<NodeId>], r: &[NodeId]) -> (Vec<NodeId>, Vec<NodeId>) {
+pub(crate) fn ldl_solve(program: &mut Program, m: &[Vec<NodeId>], r: &[NodeId]) -> (Vec<NodeId>, Vec<NodeId>) {
     let n = r.len();
     let one = program.constant(1.0);
     let mut l = vec![vec![one; n]; n];

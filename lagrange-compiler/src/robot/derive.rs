@@ -8,7 +8,9 @@
 use super::christoffel::coriolis_matrix;
 use super::derivatives::inverse_derivatives;
 use super::dynamics::{Dynamics, acceleration_of, dynamics};
+use super::forward_derivatives::{ForwardJacobians, forward_derivatives};
 use super::tree::Tree;
+use crate::emit::dynamics::MAX_UNROLLED_SOLVE;
 use crate::program::NodeId;
 use crate::symbolic::Var;
 
@@ -26,6 +28,9 @@ pub(crate) struct Derived {
     pub(crate) energy: NodeId,
     /// The partial derivatives of the inverse dynamics, when the declaration asks for them.
     pub(crate) jacobians: Option<InverseJacobians>,
+    /// The forward dynamics and its partial derivatives, with the inverse dynamics' when the forward dynamics is
+    /// unrolled.
+    pub(crate) forward: Option<ForwardJacobians>,
 }
 
 /// The inverse dynamics τ(q, q̇, q̈) of the recursive Newton-Euler algorithm and its partial derivatives, each
@@ -69,5 +74,9 @@ pub(crate) fn derive(tree: &Tree, gravity: [f64; 3], with_derivatives: bool) -> 
     let energy = g.add(dynamics.kinetic, dynamics.potential);
     let jacobians = (with_derivatives && !tree.floats())
         .then(|| inverse_derivatives(&mut dynamics.graph, tree, &dynamics.rigid, &dynamics.damping, &acceleration_of));
-    Some(Derived { dynamics, coriolis, dissipation, dissipation_force, energy, jacobians })
+    let forward = jacobians.as_ref().filter(|_| n <= MAX_UNROLLED_SOLVE).map(|_| {
+        let d = &mut dynamics;
+        forward_derivatives(&mut d.graph, tree, &d.rigid, &d.damping, &d.mass, &d.bias)
+    });
+    Some(Derived { dynamics, coriolis, dissipation, dissipation_force, energy, jacobians, forward })
 }

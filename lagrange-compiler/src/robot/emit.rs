@@ -34,8 +34,15 @@ pub(crate) fn emit(
     if checked.floats() {
         return emit_multibody(decl, checked, derived, krate);
     }
-    let Derived { mut dynamics, coriolis, dissipation, dissipation_force, energy, jacobians: inverse_jacobians } =
-        derived;
+    let Derived {
+        mut dynamics,
+        coriolis,
+        dissipation,
+        dissipation_force,
+        energy,
+        jacobians: inverse_jacobians,
+        forward,
+    } = derived;
     let tree = &checked.tree;
     let private = quote!(#krate::__private);
     let n = dynamics.n;
@@ -90,6 +97,11 @@ pub(crate) fn emit(
         dynamics.frames.iter().map(|f| f.jacobian.iter().flatten().copied().collect()).collect();
     let biases: Vec<Vec<NodeId>> = dynamics.frames.iter().map(|f| f.bias.to_vec()).collect();
     let program = &dynamics.graph.program;
+    // q̈, its pivot tests and the three derivative matrices by rows, one program for `forward_dynamics_derivatives`.
+    let forward_outputs: Option<Vec<NodeId>> = forward.as_ref().map(|f| {
+        let rows = f.position.iter().chain(&f.velocity).chain(&f.input).flatten();
+        f.solve.iter().chain(rows).copied().collect()
+    });
 
     let coordinates: Vec<String> = tree.joints.iter().filter(|j| j.moves()).map(|j| local_name(&j.name)).collect();
     let inputs: Vec<String> = coordinates.iter().map(|c| format!("tau_{c}")).collect();
@@ -104,6 +116,7 @@ pub(crate) fn emit(
         .chain(frames.iter().map(Vec::as_slice))
         .chain(jacobians.iter().map(Vec::as_slice))
         .chain(biases.iter().map(Vec::as_slice))
+        .chain(forward_outputs.as_deref())
         .collect();
     let arguments = reserved();
     let shared = SharedEmission::new(program, &all, krate, &arguments, &name_of);
@@ -114,7 +127,10 @@ pub(crate) fn emit(
         let prefix = silence_arguments(*f);
         functions.extend(bodies(program, &shared, &loads, &names, dims, &[(*f, outputs.clone())], &prefix));
     }
-    let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
+    let mut counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
+    if let Some(outputs) = &forward_outputs {
+        counts.push(("forward_dynamics_derivatives", program.count(outputs)));
+    }
     let q = arg("q");
     let frame = Ident::new("frame", proc_macro2::Span::mixed_site());
     let placements = frames.iter().enumerate().map(|(k, outputs)| {
@@ -236,6 +252,13 @@ pub(crate) fn emit(
     let actuated = mechanical.implementation(Trait::Actuated, &functions);
     let linearize = inverse_jacobians.is_some().then(|| {
         let implementation = mechanical.implementation(Trait::Linearize, &functions);
+        let implementation = match &forward_outputs {
+            Some(outputs) => {
+                let derivatives = forward_derivatives_function(&private, &names, n, program, &shared, &loads, outputs);
+                with_item(implementation, derivatives)
+            }
+            None => implementation,
+        };
         quote!(#[allow(clippy::approx_constant, clippy::excessive_precision)] #implementation)
     });
     quote! {
@@ -259,6 +282,70 @@ pub(crate) fn emit(
 
         #linearize
     }
+}
+
+/// `forward_dynamics_derivatives` as one straight-line body: q̈ by the forward dynamics' solve and its pivot tests
+/// (the same errors as `forward_dynamics`), then the derivatives from the same M and factors ([`super::forward_derivatives`]).
+/// `outputs` are q̈, the pivot tests' two sides, then ∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹ by rows.
+fn forward_derivatives_function(
+    private: &TokenStream,
+    names: &Names<'_>,
+    n: usize,
+    program: &crate::program::Program,
+    shared: &SharedEmission<'_>,
+    loads: &Loads<'_>,
+    outputs: &[NodeId],
+) -> TokenStream {
+    let (statements, values) = shared.function(outputs, loads);
+    let (solve, rest) = values.split_at(3 * n);
+    let (position, rest) = rest.split_at(n * n);
+    let (velocity, input) = rest.split_at(n * n);
+    let unchecked = crate::emit::dynamics::unchecked_inputs(program, &outputs[..n], n);
+    let check = crate::emit::dynamics::forward_body(
+        private,
+        names,
+        n,
+        TokenStream::new(),
+        TokenStream::new(),
+        solve,
+        &unchecked,
+    );
+    let (t, q, qd, tau) = (arg("t"), arg("q"), arg("qd"), arg("tau"));
+    let checked = Ident::new("__checked", proc_macro2::Span::mixed_site());
+    let (position, velocity, input) =
+        (matrix(private, n, n, position), matrix(private, n, n, velocity), matrix(private, n, n, input));
+    let vector = quote!(#private::SVector<T, #n>);
+    quote! {
+        #[inline]
+        fn forward_dynamics_derivatives(&self, #t: T, #q: &#vector, #qd: &#vector, #tau: &#vector)
+            -> #private::Result<#private::ForwardDerivatives<T, #n, #n>, #private::DynamicsError> {
+            let _ = #t;
+            #statements
+            // The forward dynamics' tests return its error; on success the block is q̈.
+            let #checked: #private::Result<#vector, #private::DynamicsError> = #check;
+            #private::Ok(#private::ForwardDerivatives {
+                qdd: #checked?,
+                position: #position,
+                velocity: #velocity,
+                input: #input,
+            })
+        }
+    }
+}
+
+/// The impl block `implementation` with `item` added at its end.
+fn with_item(implementation: TokenStream, item: TokenStream) -> TokenStream {
+    let mut tokens: Vec<proc_macro2::TokenTree> = implementation.into_iter().collect();
+    match tokens.pop() {
+        Some(proc_macro2::TokenTree::Group(body)) if body.delimiter() == proc_macro2::Delimiter::Brace => {
+            let mut inner = body.stream();
+            inner.extend(item);
+            tokens.push(proc_macro2::TokenTree::Group(proc_macro2::Group::new(proc_macro2::Delimiter::Brace, inner)));
+        }
+        Some(other) => tokens.push(other),
+        None => {}
+    }
+    tokens.into_iter().collect()
 }
 
 /// Emits a robot whose configuration and velocity differ in size (a floating base): the struct, `Multibody<NQ, NV>`

@@ -34,6 +34,7 @@ mod derive;
 mod diagnostics;
 mod dynamics;
 mod emit;
+mod forward_derivatives;
 mod rust_tree;
 mod sections;
 mod spatial;

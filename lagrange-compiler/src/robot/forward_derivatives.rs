@@ -1,0 +1,65 @@
+//! The partial derivatives of the forward dynamics q̈ = M⁻¹ (τ − b) as one program: q̈ by the forward dynamics'
+//! own unrolled solve, ∂τ/∂q and ∂τ/∂q̇ of the inverse dynamics at that q̈ ([`super::derivatives`]), then
+//! ∂q̈/∂q = −M⁻¹ ∂τ/∂q, ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇ and ∂q̈/∂τ = M⁻¹ through the same LDLᵀ factors.
+//!
+//! Invariants: M, b, q̈ and the factorization are the nodes the forward dynamics is made of (the program
+//! hash-conses them), so each is computed once in a function that returns all of them; the pivot tests are the
+//! forward dynamics' own, so a derivative is refused exactly where the forward dynamics is.
+
+use super::derivatives::inverse_derivatives;
+use super::dynamics::Rigid;
+use super::spatial::Graph;
+use super::tree::Tree;
+use crate::program::{NodeId, forward_dynamics, ldl_solve};
+
+/// The forward dynamics and its partial derivatives, matrices by rows.
+pub(crate) struct ForwardJacobians {
+    /// The outputs of [`crate::program::forward_dynamics`]: q̈, then the two sides of each pivot test.
+    pub(crate) solve: Vec<NodeId>,
+    /// ∂q̈/∂q.
+    pub(crate) position: Vec<Vec<NodeId>>,
+    /// ∂q̈/∂q̇.
+    pub(crate) velocity: Vec<Vec<NodeId>>,
+    /// ∂q̈/∂τ = M⁻¹.
+    pub(crate) input: Vec<Vec<NodeId>>,
+}
+
+/// The forward dynamics of the tree with mass matrix `mass` and bias `bias` (damping included), and its
+/// derivatives.
+pub(crate) fn forward_derivatives(
+    g: &mut Graph,
+    tree: &Tree,
+    rigid: &Rigid,
+    damping: &[f64],
+    mass: &[Vec<NodeId>],
+    bias: &[NodeId],
+) -> ForwardJacobians {
+    let n = bias.len();
+    let solve = forward_dynamics(&mut g.program, mass, bias);
+    let qdd = solve[..n].to_vec();
+    let inverse = inverse_derivatives(g, tree, rigid, damping, &|_: &mut Graph, c: usize| qdd[c]);
+    // Columns of −M⁻¹ J, then transposed to rows.
+    let minus_solved = |g: &mut Graph, j: &[Vec<NodeId>]| -> Vec<Vec<NodeId>> {
+        let columns: Vec<Vec<NodeId>> = (0..n)
+            .map(|k| {
+                let column: Vec<NodeId> = (0..n).map(|i| j[i][k]).collect();
+                let (x, _) = ldl_solve(&mut g.program, mass, &column);
+                x.into_iter().map(|x| g.neg(x)).collect()
+            })
+            .collect();
+        (0..n).map(|i| (0..n).map(|k| columns[k][i]).collect()).collect()
+    };
+    let position = minus_solved(g, &inverse.position);
+    let velocity = minus_solved(g, &inverse.velocity);
+    let (zero, one) = (g.c(0.0), g.c(1.0));
+    let columns: Vec<Vec<NodeId>> = (0..n)
+        .map(|k| {
+            let unit: Vec<NodeId> = (0..n).map(|i| if i == k { one } else { zero }).collect();
+            ldl_solve(&mut g.program, mass, &unit).0
+        })
+        .collect();
+    // M⁻¹ is symmetric: entry (i, k) is read from the column of the smaller index, whose entries at and below
+    // the diagonal the back substitution computes first, so the entries above it are never emitted.
+    let input = (0..n).map(|i| (0..n).map(|k| columns[k.min(i)][k.max(i)]).collect()).collect();
+    ForwardJacobians { solve, position, velocity, input }
+}
