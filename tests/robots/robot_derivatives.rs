@@ -197,3 +197,121 @@ fn inverse_dynamics_derivatives_match_dual_numbers() {
         assert!((by_v - j.velocity.column(c)).amax() <= 1e-12 * scale, "∂τ/∂q̇ column {c}");
     }
 }
+
+robot! {
+    /// The test arm: a revolute, a continuous and a prismatic joint, then a fixed tool.
+    pub struct TestArm { urdf: "tests/robots/test_arm.urdf", derivatives: true }
+}
+
+robot! {
+    /// Solo-12 on a fixed base: four legs from one body, a branched tree of twelve joints.
+    pub struct FixedSolo { urdf: "robots/solo12/solo12.urdf", derivatives: true }
+}
+
+/// The states of [`check_by_differences`]: coordinates, velocities, accelerations and torques from a seeded
+/// sequence, the coordinates within a turn.
+fn states<const N: usize>(count: u32) -> Vec<[SVector<f64, N>; 4]> {
+    (0..count)
+        .map(|seed| {
+            let f = |k: usize| ((seed as usize * 4 * N + k) as f64 * 0.618_033_988_75).fract() * 2.0 - 1.0;
+            [0, 1, 2, 3].map(|j| SVector::<f64, N>::from_fn(|i, _| (1.0 + j as f64) * f(j * N + i)))
+        })
+        .collect()
+}
+
+/// ∂τ/∂q, ∂τ/∂q̇ of `residual_jacobians` and ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ of `forward_dynamics_derivatives` against
+/// central differences of the generated inverse and forward dynamics (M q̈ + b through the composite inertias, a
+/// different program from the recursion the derivatives come from) and against dual numbers through them.
+fn check_by_differences<const N: usize, const NX: usize, R, D>(robot: &R, dual_robot: &D, name: &str)
+where
+    R: Lagrangian<N, Scalar = f64> + Linearize<N, NX, N, Scalar = f64>,
+    D: Lagrangian<N, Scalar = dual::Dual>,
+{
+    use dual::Dual;
+    let h = 1e-6;
+    let fd = |q: &SVector<f64, N>, v: &SVector<f64, N>, tau: &SVector<f64, N>| {
+        robot.forward_dynamics(q, v, tau).expect("a regular state")
+    };
+    let constant = |x: &SVector<f64, N>| x.map(Dual::constant);
+    for (k, [q, v, a, tau]) in states::<N>(4).iter().enumerate() {
+        let j = robot.residual_jacobians(0.0, q, v, a, &SVector::zeros());
+        let d = robot.forward_dynamics_derivatives(0.0, q, v, tau).expect("a regular state");
+        let qdd = fd(q, v, tau);
+        assert!((d.qdd - qdd).amax() <= 1e-12 * qdd.amax().max(1.0), "{name}, state {k}: q̈ {} against {qdd}", d.qdd);
+        let inverse_scale = j.position.amax().max(j.velocity.amax()).max(1.0);
+        let forward_scale = d.position.amax().max(d.velocity.amax()).max(d.input.amax()).max(1.0);
+        for c in 0..N {
+            let e = SVector::<f64, N>::from_fn(|i, _| if i == c { h } else { 0.0 });
+            let id = |q: &SVector<f64, N>, v: &SVector<f64, N>| robot.inverse_dynamics(q, v, a);
+            let by_q = (id(&(q + e), v) - id(&(q - e), v)) / (2.0 * h);
+            let by_v = (id(q, &(v + e)) - id(q, &(v - e))) / (2.0 * h);
+            assert!((by_q - j.position.column(c)).amax() <= 1e-7 * inverse_scale, "{name} {k}: ∂τ/∂q column {c}");
+            assert!((by_v - j.velocity.column(c)).amax() <= 1e-7 * inverse_scale, "{name} {k}: ∂τ/∂q̇ column {c}");
+            let by_q = (fd(&(q + e), v, tau) - fd(&(q - e), v, tau)) / (2.0 * h);
+            let by_v = (fd(q, &(v + e), tau) - fd(q, &(v - e), tau)) / (2.0 * h);
+            let by_tau = (fd(q, v, &(tau + e)) - fd(q, v, &(tau - e))) / (2.0 * h);
+            for (what, difference, ours) in [
+                ("∂q̈/∂q", by_q, d.position.column(c)),
+                ("∂q̈/∂q̇", by_v, d.velocity.column(c)),
+                ("∂q̈/∂τ", by_tau, d.input.column(c)),
+            ] {
+                assert!(
+                    (difference - ours).amax() <= 1e-7 * forward_scale,
+                    "{name} {k}: {what} column {c}: {ours} against {difference}"
+                );
+            }
+            // Dual numbers: exact directional derivatives of the same generated functions.
+            let seeded = |x: &SVector<f64, N>| {
+                SVector::<Dual, N>::from_fn(|i, _| Dual::new(x[i], if i == c { 1.0 } else { 0.0 }))
+            };
+            let by_q = dual_robot.inverse_dynamics(&seeded(q), &constant(v), &constant(a)).map(|x| x.eps);
+            let by_v = dual_robot.inverse_dynamics(&constant(q), &seeded(v), &constant(a)).map(|x| x.eps);
+            assert!((by_q - j.position.column(c)).amax() <= 1e-10 * inverse_scale, "{name} {k}: dual ∂τ/∂q {c}");
+            assert!((by_v - j.velocity.column(c)).amax() <= 1e-10 * inverse_scale, "{name} {k}: dual ∂τ/∂q̇ {c}");
+            let forward = |q: SVector<Dual, N>, v: SVector<Dual, N>| {
+                dual_robot.forward_dynamics(&q, &v, &constant(tau)).expect("regular").map(|x| x.eps)
+            };
+            let by_q = forward(seeded(q), constant(v));
+            let by_v = forward(constant(q), seeded(v));
+            assert!((by_q - d.position.column(c)).amax() <= 1e-10 * forward_scale, "{name} {k}: dual ∂q̈/∂q {c}");
+            assert!((by_v - d.velocity.column(c)).amax() <= 1e-10 * forward_scale, "{name} {k}: dual ∂q̈/∂q̇ {c}");
+        }
+    }
+}
+
+#[test]
+fn a_prismatic_joint_and_a_fixed_tool_differentiate() {
+    check_by_differences(&TestArm::new(), &TestArm::<dual::Dual> { __scalar: core::marker::PhantomData }, "test arm");
+}
+
+#[test]
+fn a_branched_tree_differentiates() {
+    check_by_differences(&FixedSolo::new(), &FixedSolo::<dual::Dual> { __scalar: core::marker::PhantomData }, "solo");
+}
+
+#[test]
+fn the_chains_differentiate_against_their_own_dynamics() {
+    let pd = |_: ()| core::marker::PhantomData;
+    check_by_differences(&Panda::new(), &Panda::<dual::Dual> { __scalar: pd(()) }, "panda");
+    check_by_differences(&Ur5::new(), &Ur5::<dual::Dual> { __scalar: pd(()) }, "ur5");
+    check_by_differences(&Kinova::new(), &Kinova::<dual::Dual> { __scalar: pd(()) }, "kinova");
+}
+
+/// `forward_dynamics_derivatives` computes q̈ with the forward dynamics' own solve and tests, so a state the
+/// forward dynamics refuses gives the same error, and `linearize` passes it on.
+#[test]
+fn the_forward_derivatives_fail_as_the_forward_dynamics() {
+    let robot = Panda::new();
+    let [q, v, _, tau] = states::<7>(1)[0];
+    for (which, at) in [(0, 3), (1, 0), (2, 6)] {
+        let (mut q, mut v, mut tau) = (q, v, tau);
+        [&mut q, &mut v, &mut tau][which][at] = f64::NAN;
+        let expected = robot.forward_dynamics(&q, &v, &tau).expect_err("a NaN is refused");
+        let got = robot.forward_dynamics_derivatives(0.0, &q, &v, &tau).expect_err("a NaN is refused");
+        // The errors carry the NaN, which compares unequal to itself: compare what they print.
+        let expected = format!("{expected:?}");
+        assert_eq!(format!("{got:?}"), expected, "argument {which}, entry {at}");
+        let by_linearize = robot.linearize(0.0, &Panda::state(q, v), &tau).expect_err("a NaN is refused");
+        assert_eq!(format!("{by_linearize:?}"), expected, "linearize, argument {which}, entry {at}");
+    }
+}

@@ -182,10 +182,13 @@ impl Graph {
         let mut m = [[self.c(0.0); 3]; 3];
         for i in 0..3 {
             for j in 0..3 {
-                // k kᵀ (1 − c) + c I + s [k]×
+                // k kᵀ (1 − c) + c I + s [k]×; on the diagonal of an axis-aligned turn (k_i² = 1) that is
+                // (1 − c) + c, exactly 1.
                 let outer = self.c(k[i] * k[j]);
                 let mut e = self.mul(outer, versine);
-                if i == j {
+                if i == j && k[i] * k[i] == 1.0 {
+                    e = one;
+                } else if i == j {
                     e = self.add(e, c);
                 }
                 let skew = match (i, j) {
