@@ -46,7 +46,7 @@ pub(crate) fn inverse_derivatives(
     let NewtonEuler { tau, velocity, acceleration, force } =
         newton_euler(g, tree, &rigid.subspace, &rigid.inertia, Some(accelerations), Some(rigid.gravity));
     let links = tree.links.len();
-    // Each body's inertia rate İ (massless) and momentum h = I v, summed over the subtrees.
+    // Each body's inertia rate İ (massless) and momentum h = I v, summed over the subtrees below.
     let mut rate: Vec<Option<Inertia>> = vec![None; links];
     let mut momentum: Vec<Sv> = vec![z; links];
     for l in 0..links {
@@ -55,8 +55,46 @@ pub(crate) fn inverse_derivatives(
             momentum[l] = apply_inertia(g, i, velocity[l]);
         }
     }
-    for joint in tree.joints.iter().rev() {
+    // The forward pass: each joint's dV and A from its parent's velocity and acceleration.
+    let mut motion: Vec<Option<Motion>> = vec![None; tree.joints.len()];
+    for (k, joint) in tree.joints.iter().enumerate() {
+        let Some(&(c, s)) = rigid.subspace[k].first() else { continue };
+        let parent = tree.link(&joint.parent);
+        let (vp, ap) = (velocity[parent], acceleration[parent]);
+        let dv = cross_motion(g, vp, s);
+        let (a1, a2) = (cross_motion(g, ap, s), cross_motion(g, vp, dv));
+        motion[k] = Some(Motion { c, s, dv, dq: vadd(g, a1, a2) });
+    }
+    // The backward pass, children first: a joint's subtree is complete when it is reached; its terms and its
+    // entries with its ancestors follow at once (so that the straight-line code, which keeps the program's order,
+    // holds only the ancestors' S, A and dV live), then its subtree joins its parent's.
+    let mut position = vec![vec![zero; n]; n];
+    let mut velocity_jacobian = vec![vec![zero; n]; n];
+    for (k, joint) in tree.joints.iter().enumerate().rev() {
         let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
+        if let Some(mk) = &motion[k] {
+            let terms = match rigid.composite[child] {
+                Some(composite) => {
+                    let below =
+                        Subtree { composite, rate: rate[child], momentum: momentum[child], force: force[child] };
+                    subtree_terms(g, mk, &below)
+                }
+                None => Terms { y: z, b: z, fq: cross_force(g, mk.s, force[child]), fv: z },
+            };
+            for &j in &tree.path(child) {
+                let Some(mj) = &motion[j] else { continue };
+                position[mj.c][mk.c] = pair(g, mj.s, terms.fq);
+                velocity_jacobian[mj.c][mk.c] = pair(g, mj.s, terms.fv);
+                if j != k {
+                    // k is below j.
+                    let (a, b) = (pair(g, mj.dq, terms.y), pair(g, mj.dv, terms.b));
+                    position[mk.c][mj.c] = g.add(a, b);
+                    let (a, b) = (pair(g, mj.dv, terms.y), pair(g, mj.s, terms.b));
+                    let a = g.add(a, a);
+                    velocity_jacobian[mk.c][mj.c] = g.add(a, b);
+                }
+            }
+        }
         if let Some(c) = rate[child] {
             rate[parent] = Some(match rate[parent] {
                 Some(p) => add_inertia(g, &p, &c),
@@ -65,88 +103,6 @@ pub(crate) fn inverse_derivatives(
         }
         let h = momentum[child];
         momentum[parent] = (g.vadd(momentum[parent].0, h.0), g.vadd(momentum[parent].1, h.1));
-    }
-    // Per moving joint: its column, the subtree's terms of both formulas.
-    struct Column {
-        c: usize,
-        s: Sv,
-        /// I^c S, the mass matrix's column.
-        y: Sv,
-        /// İ^c S − S ×f h^c.
-        b: Sv,
-        /// dV = v_λ ×m S.
-        dv: Sv,
-        /// A for the coordinate.
-        dq: Sv,
-        /// ∂F/∂q_k: I^c A + B^c dV + S ×f F.
-        fq: Sv,
-        /// ∂F/∂q̇_k: I^c 2 dV + B^c S.
-        fv: Sv,
-    }
-    let mut columns: Vec<Option<Column>> = (0..tree.joints.len()).map(|_| None).collect();
-    for (k, joint) in tree.joints.iter().enumerate() {
-        let Some(&(c, s)) = rigid.subspace[k].first() else { continue };
-        let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
-        let (vp, ap) = (velocity[parent], acceleration[parent]);
-        let dv = cross_motion(g, vp, s);
-        let (a1, a2) = (cross_motion(g, ap, s), cross_motion(g, vp, dv));
-        let dq = vadd(g, a1, a2);
-        let dv2 = vadd(g, dv, dv);
-        let (y, b, fq, fv) = match rigid.composite[child] {
-            Some(ic) => {
-                let y = apply_inertia(g, &ic, s);
-                let h = momentum[child];
-                let rate = rate[child];
-                // B^c x = İ^c x + x ×f h^c.
-                let b_of = |g: &mut Graph, x: Sv| {
-                    let turn = cross_force(g, x, h);
-                    match &rate {
-                        Some(r) => {
-                            let ix = apply_inertia(g, r, x);
-                            vadd(g, ix, turn)
-                        }
-                        None => turn,
-                    }
-                };
-                let is = match &rate {
-                    Some(r) => apply_inertia(g, r, s),
-                    None => z,
-                };
-                let sh = cross_force(g, s, h);
-                let b = vsub(g, is, sh);
-                let bs = vadd(g, is, sh);
-                let ia = apply_inertia(g, &ic, dq);
-                let bdv = b_of(g, dv);
-                let sf = cross_force(g, s, force[child]);
-                let fq = vadd(g, ia, bdv);
-                let fq = vadd(g, fq, sf);
-                let idv = apply_inertia(g, &ic, dv2);
-                let fv = vadd(g, idv, bs);
-                (y, b, fq, fv)
-            }
-            None => (z, z, cross_force(g, s, force[child]), z),
-        };
-        columns[k] = Some(Column { c, s, y, b, dv, dq, fq, fv });
-    }
-    let mut position = vec![vec![zero; n]; n];
-    let mut velocity_jacobian = vec![vec![zero; n]; n];
-    for (k, column) in columns.iter().enumerate() {
-        let Some(ck) = column else { continue };
-        let child = tree.link(&tree.joints[k].child);
-        // j ⪯ k: the joints on the path to k's child, k included.
-        for &j in &tree.path(child) {
-            let Some(cj) = &columns[j] else { continue };
-            position[cj.c][ck.c] = pair(g, cj.s, ck.fq);
-            velocity_jacobian[cj.c][ck.c] = pair(g, cj.s, ck.fv);
-            if j != k {
-                // k ≻ j: k is below j.
-                let (a, b) = (pair(g, cj.dq, ck.y), pair(g, cj.dv, ck.b));
-                position[ck.c][cj.c] = g.add(a, b);
-                let (a, b) = (pair(g, cj.dv, ck.y), pair(g, cj.s, ck.b));
-                let a = g.add(a, a);
-                velocity_jacobian[ck.c][cj.c] = g.add(a, b);
-            }
-        }
     }
     let tau: Vec<NodeId> = (0..n)
         .map(|c| {
@@ -161,6 +117,67 @@ pub(crate) fn inverse_derivatives(
         row[c] = g.add(row[c], d);
     }
     InverseJacobians { tau, position, velocity: velocity_jacobian }
+}
+
+/// A moving joint's column and the changes of its subtree's motion that do not move with it.
+#[derive(Clone, Copy)]
+struct Motion {
+    /// The coordinate.
+    c: usize,
+    /// S.
+    s: Sv,
+    /// dV = v_λ ×m S.
+    dv: Sv,
+    /// A = a_λ ×m S + v_λ ×m dV, for the coordinate.
+    dq: Sv,
+}
+
+/// A joint's subtree: its composite inertia, inertia rate, momentum and force.
+struct Subtree {
+    composite: Inertia,
+    rate: Option<Inertia>,
+    momentum: Sv,
+    force: Sv,
+}
+
+/// What a joint's subtree contributes to the entries of its coordinate with its ancestors'.
+struct Terms {
+    /// I^c S, the mass matrix's column.
+    y: Sv,
+    /// İ^c S − S ×f h^c.
+    b: Sv,
+    /// ∂F/∂q_k = I^c A + B^c dV + S ×f F.
+    fq: Sv,
+    /// ∂F/∂q̇_k = I^c 2 dV + B^c S.
+    fv: Sv,
+}
+
+/// The [`Terms`] of joint `m` with the subtree `below`, B^c x = İ^c x + x ×f h^c.
+fn subtree_terms(g: &mut Graph, m: &Motion, below: &Subtree) -> Terms {
+    let (ic, h) = (&below.composite, below.momentum);
+    let y = apply_inertia(g, ic, m.s);
+    let (is, idv) = match &below.rate {
+        Some(r) => (Some(apply_inertia(g, r, m.s)), Some(apply_inertia(g, r, m.dv))),
+        None => (None, None),
+    };
+    let sh = cross_force(g, m.s, h);
+    let zero = g.c(0.0);
+    let is = is.unwrap_or(([zero; 3], [zero; 3]));
+    let b = vsub(g, is, sh);
+    let bs = vadd(g, is, sh);
+    let ia = apply_inertia(g, ic, m.dq);
+    let dvh = cross_force(g, m.dv, h);
+    let bdv = match idv {
+        Some(idv) => vadd(g, idv, dvh),
+        None => dvh,
+    };
+    let sf = cross_force(g, m.s, below.force);
+    let fq = vadd(g, ia, bdv);
+    let fq = vadd(g, fq, sf);
+    let dv2 = vadd(g, m.dv, m.dv);
+    let i2dv = apply_inertia(g, ic, dv2);
+    let fv = vadd(g, i2dv, bs);
+    Terms { y, b, fq, fv }
 }
 
 /// İ = v ×* I − I v× of a body's world inertia `i` moving at `(ω, v₀)`, an inertia with no mass:
