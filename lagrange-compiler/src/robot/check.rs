@@ -25,8 +25,6 @@ pub(crate) struct Checked {
     pub(crate) written: String,
     /// The file's absolute path, for `include_bytes!`; `None` for a tree written in the declaration.
     pub(crate) path: Option<String>,
-    /// The span every error about the tree points at: the path, or the `joints` keyword.
-    pub(crate) span: Span,
     /// The acceleration of gravity in the world frame.
     pub(crate) gravity: [f64; 3],
     /// Whether the declaration asks for the partial derivatives of the dynamics.
@@ -293,7 +291,7 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
     let gravity = model.gravity.unwrap_or([0.0, 0.0, -9.81]);
     let derivatives = model.derivatives;
     // The tree is returned even when a section was wrong, so that the stub next to the errors has its sizes.
-    Some(Checked { tree, written, path, span, gravity, derivatives, contacts })
+    Some(Checked { tree, written, path, gravity, derivatives, contacts })
 }
 
 /// The tree of the file at `written`, relative to the crate's manifest directory, and the file's absolute path.

@@ -45,16 +45,7 @@ pub(crate) fn inverse_derivatives(
     let z: Sv = ([zero; 3], [zero; 3]);
     let NewtonEuler { tau, velocity, acceleration, force } =
         newton_euler(g, tree, &rigid.subspace, &rigid.inertia, Some(accelerations), Some(rigid.gravity));
-    let links = tree.links.len();
-    // Each body's inertia rate İ (massless) and momentum h = I v, summed over the subtrees below.
-    let mut rate: Vec<Option<Inertia>> = vec![None; links];
-    let mut momentum: Vec<Sv> = vec![z; links];
-    for l in 0..links {
-        if let Some(i) = &rigid.inertia[l] {
-            rate[l] = Some(inertia_rate(g, i, velocity[l]));
-            momentum[l] = apply_inertia(g, i, velocity[l]);
-        }
-    }
+    let (mut rate, mut momentum) = body_rates(g, rigid, &velocity);
     // The forward pass: each joint's dV and A from its parent's velocity and acceleration.
     let mut motion: Vec<Option<Motion>> = vec![None; tree.joints.len()];
     for (k, joint) in tree.joints.iter().enumerate() {
@@ -95,14 +86,7 @@ pub(crate) fn inverse_derivatives(
                 }
             }
         }
-        if let Some(c) = rate[child] {
-            rate[parent] = Some(match rate[parent] {
-                Some(p) => add_inertia(g, &p, &c),
-                None => c,
-            });
-        }
-        let h = momentum[child];
-        momentum[parent] = (g.vadd(momentum[parent].0, h.0), g.vadd(momentum[parent].1, h.1));
+        join(g, &mut rate, &mut momentum, parent, child);
     }
     let tau: Vec<NodeId> = (0..n)
         .map(|c| {
@@ -117,6 +101,88 @@ pub(crate) fn inverse_derivatives(
         row[c] = g.add(row[c], d);
     }
     InverseJacobians { tau, position, velocity: velocity_jacobian }
+}
+
+/// The Coriolis matrix in Christoffel form, by rows: C = ½ ∂(C q̇)/∂q̇, since C q̇ = Σ Γ_ijk q̇_j q̇_k is quadratic
+/// in q̇ and Γ_ijk symmetric in j and k, that is half the velocity part of [`inverse_derivatives`] without damping
+/// (which depends neither on q̈ nor on gravity):
+///
+/// ```text
+/// j ⪯ k:   C_jk = S_j · (I^c_k dV_k + ½ B^c_k S_k)
+/// j ≻ k:   C_jk = (I^c_j S_j) · dV_k + ½ (İ^c_j S_j − S_j ×f h^c_j) · S_k
+/// ```
+///
+/// Pinocchio's `computeCoriolisMatrix` is the same recursion. Invariants: I^c_j S_j and the velocities are the
+/// mass matrix's and the bias's nodes; a tree of scalar joints.
+pub(crate) fn coriolis_matrix(g: &mut Graph, tree: &Tree, rigid: &Rigid) -> Vec<Vec<NodeId>> {
+    let n = tree.dof();
+    let zero = g.c(0.0);
+    let half = g.c(0.5);
+    let velocity = newton_euler(g, tree, &rigid.subspace, &rigid.inertia, None, None).velocity;
+    let (mut rate, mut momentum) = body_rates(g, rigid, &velocity);
+    // The forward pass: dV per joint; the backward pass: each joint's terms and its entries with its ancestors.
+    let mut motion: Vec<Option<(usize, Sv, Sv)>> = vec![None; tree.joints.len()];
+    for (k, joint) in tree.joints.iter().enumerate() {
+        let Some(&(c, s)) = rigid.subspace[k].first() else { continue };
+        let dv = cross_motion(g, velocity[tree.link(&joint.parent)], s);
+        motion[k] = Some((c, s, dv));
+    }
+    let mut coriolis = vec![vec![zero; n]; n];
+    for (k, joint) in tree.joints.iter().enumerate().rev() {
+        let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
+        if let (Some((ck, sk, dvk)), Some(ic)) = (motion[k], rigid.composite[child]) {
+            let y = apply_inertia(g, &ic, sk);
+            let is = match &rate[child] {
+                Some(r) => apply_inertia(g, r, sk),
+                None => ([zero; 3], [zero; 3]),
+            };
+            let sh = cross_force(g, sk, momentum[child]);
+            // ½ (İ^c S − S ×f h^c) and I^c dV + ½ (İ^c S + S ×f h^c).
+            let (b, bs) = (vsub(g, is, sh), vadd(g, is, sh));
+            let b = (g.vscale(half, b.0), g.vscale(half, b.1));
+            let bs = (g.vscale(half, bs.0), g.vscale(half, bs.1));
+            let idv = apply_inertia(g, &ic, dvk);
+            let f = vadd(g, idv, bs);
+            for &j in &tree.path(child) {
+                let Some((cj, sj, dvj)) = motion[j] else { continue };
+                coriolis[cj][ck] = pair(g, sj, f);
+                if j != k {
+                    let (a, b) = (pair(g, dvj, y), pair(g, sj, b));
+                    coriolis[ck][cj] = g.add(a, b);
+                }
+            }
+        }
+        join(g, &mut rate, &mut momentum, parent, child);
+    }
+    coriolis
+}
+
+/// Each body's inertia rate İ (massless) and momentum h = I v at the links' velocities, to be summed over the
+/// subtrees by [`join`].
+fn body_rates(g: &mut Graph, rigid: &Rigid, velocity: &[Sv]) -> (Vec<Option<Inertia>>, Vec<Sv>) {
+    let zero = g.c(0.0);
+    let links = rigid.inertia.len();
+    let mut rate: Vec<Option<Inertia>> = vec![None; links];
+    let mut momentum: Vec<Sv> = vec![([zero; 3], [zero; 3]); links];
+    for l in 0..links {
+        if let Some(i) = &rigid.inertia[l] {
+            rate[l] = Some(inertia_rate(g, i, velocity[l]));
+            momentum[l] = apply_inertia(g, i, velocity[l]);
+        }
+    }
+    (rate, momentum)
+}
+
+/// Adds the subtree of `child` into its `parent`'s inertia rate and momentum.
+fn join(g: &mut Graph, rate: &mut [Option<Inertia>], momentum: &mut [Sv], parent: usize, child: usize) {
+    if let Some(c) = rate[child] {
+        rate[parent] = Some(match rate[parent] {
+            Some(p) => add_inertia(g, &p, &c),
+            None => c,
+        });
+    }
+    let h = momentum[child];
+    momentum[parent] = (g.vadd(momentum[parent].0, h.0), g.vadd(momentum[parent].1, h.1));
 }
 
 /// A moving joint's column and the changes of its subtree's motion that do not move with it.

@@ -1,12 +1,11 @@
 //! The derivation of a robot: its recursive algorithms evaluated symbolically ([`super::dynamics`]), the Coriolis
-//! matrix from the mass matrix's derivatives ([`super::christoffel`]) and the damping's dissipation.
+//! matrix and the derivatives of the dynamics by the analytic recursions of [`super::derivatives`] and
+//! [`super::forward_derivatives`], and the damping's dissipation.
 //!
 //! Invariants: every output is a node of the one program of [`Derived::dynamics`], so the emission shares every
-//! common subexpression between functions; `None` only when the program has an operation without a derivative
-//! rule, which a URDF tree never produces.
+//! common subexpression between functions.
 
-use super::christoffel::coriolis_matrix;
-use super::derivatives::inverse_derivatives;
+use super::derivatives::{coriolis_matrix, inverse_derivatives};
 use super::dynamics::{Dynamics, acceleration_of, dynamics};
 use super::forward_derivatives::{ForwardJacobians, forward_derivatives};
 use super::tree::Tree;
@@ -48,13 +47,13 @@ pub(crate) struct InverseJacobians {
 ///
 /// The derivatives are the analytic recursion of [`super::derivatives`] over the same nodes, so they share every
 /// subexpression with τ, M and each other; the expanded Euler-Lagrange equations never appear.
-pub(crate) fn derive(tree: &Tree, gravity: [f64; 3], with_derivatives: bool) -> Option<Derived> {
+pub(crate) fn derive(tree: &Tree, gravity: [f64; 3], with_derivatives: bool) -> Derived {
     // A floating robot's inverse dynamics is the recursive program itself, linear in the links.
     let mut dynamics = dynamics(tree, gravity, with_derivatives || tree.floats());
     let n = dynamics.n;
-    // The Christoffel form differentiates M by the coordinates, which are the velocities' integrals only for a
+    // The Christoffel form's Γ are derivatives by the coordinates, which are the velocities' integrals only for a
     // tree of scalar joints; a floating base's Coriolis matrix is left out (`Multibody` has C v, not C).
-    let coriolis = if tree.floats() { Vec::new() } else { coriolis_matrix(&mut dynamics.graph, &dynamics.mass)? };
+    let coriolis = if tree.floats() { Vec::new() } else { coriolis_matrix(&mut dynamics.graph, tree, &dynamics.rigid) };
     let g = &mut dynamics.graph;
     let velocities: Vec<NodeId> = (0..n).map(|k| g.var(Var::vel(k))).collect();
     let terms: Vec<NodeId> = (0..n)
@@ -78,5 +77,5 @@ pub(crate) fn derive(tree: &Tree, gravity: [f64; 3], with_derivatives: bool) -> 
         let d = &mut dynamics;
         forward_derivatives(&mut d.graph, tree, &d.rigid, &d.damping, &d.mass, &d.bias)
     });
-    Some(Derived { dynamics, coriolis, dissipation, dissipation_force, energy, jacobians, forward })
+    Derived { dynamics, coriolis, dissipation, dissipation_force, energy, jacobians, forward }
 }

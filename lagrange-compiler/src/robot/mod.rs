@@ -17,7 +17,8 @@
 //!    [`rust_tree`] the tree written out), every unsupported element an error at its line ([`diagnostics`]);
 //! 3. [`derive`]: [`dynamics`] evaluates forward kinematics, the composite-rigid-body mass matrix, the recursive
 //!    Newton-Euler bias and gravity symbolically into one straight-line program, the fixed geometry folded, and
-//!    [`christoffel`] adds the Coriolis matrix from the mass matrix's derivatives;
+//!    [`derivatives`] adds the Coriolis matrix and, with `derivatives: true`, the inverse dynamics' partial
+//!    derivatives, [`forward_derivatives`] the forward dynamics';
 //! 4. [`emit::emit`] writes the struct, `Lagrangian<N>`, `FirstOrderSystem<2N, N>`, limits and frames through the
 //!    shared mechanical assembly ([`crate::emit::mechanical`]);
 //! 5. on any error, [`emit::stub`]: the struct and its items as stubs, so that one mistake gives one error.
@@ -28,7 +29,6 @@
 //! constant of the file folds into the code.
 
 mod check;
-mod christoffel;
 mod derivatives;
 mod derive;
 mod diagnostics;
@@ -63,13 +63,10 @@ pub fn robot_with(input: TokenStream, options: &Options) -> TokenStream {
 fn pipeline(input: TokenStream, options: &Options, cx: &Ctxt) -> TokenStream {
     let Some(decl) = parse_declaration::<Section>(input, cx) else { return TokenStream::new() };
     let checked = check::check(&decl, options, cx);
-    let derived =
-        checked.as_ref().filter(|_| !cx.has_errors()).and_then(|c| derive::derive(&c.tree, c.gravity, c.derivatives));
-    match (&checked, derived) {
-        (Some(c), Some(derived)) if !cx.has_errors() => emit::emit(&decl, c, derived, &options.krate),
-        (Some(c), None) if !cx.has_errors() => {
-            cx.error(c.span, "internal error: the robot's program has an operation without a derivative");
-            emit::stub(&decl, checked.as_ref(), &options.krate)
+    match &checked {
+        Some(c) if !cx.has_errors() => {
+            let derived = derive::derive(&c.tree, c.gravity, c.derivatives);
+            emit::emit(&decl, c, derived, &options.krate)
         }
         _ => emit::stub(&decl, checked.as_ref(), &options.krate),
     }
