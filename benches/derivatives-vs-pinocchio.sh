@@ -10,7 +10,7 @@ echo "# $(date -u +%Y-%m-%dT%H:%MZ), load average $(cut -d' ' -f1-3 /proc/loadav
 for build in lib header; do
     echo "# Pinocchio ($build)"
     "$BUILD/bench-$build" panda="$ROOT/robots/panda/panda.urdf" ur5="$ROOT/robots/ur5/ur5.urdf" \
-        kinova="$ROOT/robots/kinova/kinova.urdf" | grep -E "robot|aba |rnea |d_rnea|d_aba"
+        kinova="$ROOT/robots/kinova/kinova.urdf" | grep -E "robot|aba |rnea |d_rnea|d_aba|coriolis"
 done
 echo "# lagrange"
 cd "$ROOT" && cargo bench -q --features bench --bench derivatives 2>/dev/null

@@ -1,8 +1,9 @@
 //! The partial derivatives `robot!` generates with `derivatives: true` (issue 23), timed the way Pinocchio's harness
 //! times `computeRNEADerivatives` and `computeABADerivatives` (`benches/pinocchio/bench.cpp`), at the same recorded
-//! states: ∂ID is `residual_jacobians` (∂τ/∂q, ∂τ/∂q̇ and M), ∂FD is `linearize` (q̈, ∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹ through
-//! one Cholesky factorization). Forward dynamics is timed beside them, the unit of the issue's target for small
-//! systems.
+//! states: ∂ID is `residual_jacobians` (∂τ/∂q, ∂τ/∂q̇ and M), ∂FD is `forward_dynamics_derivatives` (q̈, ∂q̈/∂q,
+//! ∂q̈/∂q̇ and M⁻¹ through the forward dynamics' own LDLᵀ factorization, what `computeABADerivatives` returns), and
+//! `linearize` assembles A and B from it. Forward dynamics is timed beside them, the unit of the issue's target for
+//! small systems, and the Coriolis matrix, against `computeCoriolisMatrix` (issue 28).
 //!
 //! `cargo bench --features bench --bench derivatives`; `benches/derivatives-vs-pinocchio.sh` runs Pinocchio's side
 //! in the same go. The figures are in BENCHMARKS.md.
@@ -57,6 +58,11 @@ where
             black_box(robot.forward_dynamics(black_box(q), black_box(v), black_box(tau)).unwrap());
         }
     });
+    repeats(name, "coriolis matrix", k, || {
+        for [q, v, _, _] in states {
+            black_box(robot.coriolis_matrix(black_box(q), black_box(v)));
+        }
+    });
     repeats(name, "d inverse dynamics", k, || {
         for [q, v, a, _] in states {
             black_box(robot.residual_jacobians(0.0, black_box(q), black_box(v), black_box(a), &zero));
@@ -67,6 +73,11 @@ where
         .map(|[q, v, _, tau]| (SVector::from_fn(|i, _| if i < N { q[i] } else { v[i - N] }), *tau))
         .collect();
     repeats(name, "d forward dynamics", k, || {
+        for [q, v, _, tau] in states {
+            black_box(robot.forward_dynamics_derivatives(0.0, black_box(q), black_box(v), black_box(tau)).unwrap());
+        }
+    });
+    repeats(name, "linearize", k, || {
         for (x, tau) in &xs {
             black_box(robot.linearize(0.0, black_box(x), black_box(tau)).unwrap());
         }
