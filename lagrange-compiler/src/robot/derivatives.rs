@@ -25,7 +25,8 @@
 
 use super::derive::InverseJacobians;
 use super::dynamics::{
-    Inertia, NewtonEuler, Rigid, Sv, add_inertia, apply_inertia, cross_force, cross_motion, newton_euler, pair,
+    ByCoordinate, Inertia, NewtonEuler, Rigid, Sv, add_inertia, apply_inertia, cross_force, cross_motion, newton_euler,
+    pair,
 };
 use super::spatial::{Graph, M3};
 use super::tree::Tree;
@@ -38,7 +39,7 @@ pub(crate) fn inverse_derivatives(
     tree: &Tree,
     rigid: &Rigid,
     damping: &[f64],
-    accelerations: &dyn Fn(&mut Graph, usize) -> NodeId,
+    accelerations: ByCoordinate<'_>,
 ) -> InverseJacobians {
     let n = tree.dof();
     let zero = g.c(0.0);

@@ -25,6 +25,10 @@ pub(crate) type Sv = (V3, V3);
 /// A joint's motion subspace: each column with the index of its velocity in v.
 pub(crate) type Columns = Vec<(usize, Sv)>;
 
+/// A quantity by coordinate, as a node made on demand (a velocity or acceleration variable, or a node computed
+/// before).
+pub(crate) type ByCoordinate<'a> = &'a dyn Fn(&mut Graph, usize) -> NodeId;
+
 /// The spatial inertia (m, h, Ī) of a body or a composite about the world origin.
 #[derive(Clone, Copy)]
 pub(crate) struct Inertia {
@@ -403,7 +407,7 @@ pub(crate) fn newton_euler(
     tree: &Tree,
     subspace: &[Columns],
     inertia: &[Option<Inertia>],
-    accelerations: Option<&dyn Fn(&mut Graph, usize) -> NodeId>,
+    accelerations: Option<ByCoordinate<'_>>,
     gravity: Option<[f64; 3]>,
 ) -> NewtonEuler {
     let zero = g.c(0.0);
@@ -466,7 +470,7 @@ pub(crate) fn acceleration_of(g: &mut Graph, c: usize) -> NodeId {
 }
 
 /// Σ S_c x_c over a joint's columns, x_c the node `of(c)` (its velocity or acceleration).
-fn combination(g: &mut Graph, columns: &[(usize, Sv)], of: &dyn Fn(&mut Graph, usize) -> NodeId) -> Sv {
+fn combination(g: &mut Graph, columns: &[(usize, Sv)], of: ByCoordinate<'_>) -> Sv {
     let zero = g.c(0.0);
     let mut out = ([zero; 3], [zero; 3]);
     for &(c, (w, v)) in columns {
