@@ -1,6 +1,6 @@
-//! The partial derivatives of the inverse dynamics, ∂τ/∂q and ∂τ/∂q̇, by the analytic recursion of Carpentier and
-//! Mansard ("Analytical derivatives of rigid body dynamics algorithms", RSS 2018) evaluated symbolically in the
-//! world frame, the geometry folded into constants as for M and C q̇.
+//! The partial derivatives of the inverse dynamics, ∂τ/∂q and ∂τ/∂q̇, and the Coriolis matrix, by the analytic
+//! recursion of Carpentier and Mansard ("Analytical derivatives of rigid body dynamics algorithms", RSS 2018)
+//! evaluated symbolically in the world frame, the geometry folded into constants as for M and C q̇.
 //!
 //! In the world frame every quantity X of the subtree below joint k moves rigidly with it, ∂X/∂q_k = S_k × X, and
 //! such a rigid motion leaves every pairing S_j · F_j unchanged. Only what does not move with the subtree is left:
@@ -17,7 +17,8 @@
 //! ```
 //!
 //! F_k being the subtree's force from the Newton-Euler pass. I^c_j S_j is the mass matrix's column, so the same
-//! nodes serve M and the derivatives.
+//! nodes serve M and the derivatives. The velocity part depends neither on q̈ nor on gravity, and half of it is the
+//! Coriolis matrix in Christoffel form ([`coriolis_matrix`]).
 //!
 //! Invariants: every output is a node of the one program, shared with τ and M; the accelerations are nodes given
 //! by the caller (the variables q̈ for the residual's Jacobians, the forward dynamics' q̈ for its derivatives);
