@@ -69,7 +69,7 @@ pub(crate) fn emit(
         ));
     }
     // The generalized force is the input, u = τ (B = I, Q₀ = 0: damping is part of the bias); the residual and its
-    // Jacobians come from the recursive inverse dynamics and its forward-mode derivatives.
+    // Jacobians come from the recursive inverse dynamics and its analytic derivatives.
     let g = &mut dynamics.graph;
     let (zero, one, minus_one) = (g.c(0.0), g.c(1.0), g.c(-1.0));
     let inputs_of: Vec<NodeId> = (0..n).map(|k| g.var(Var::input(k))).collect();
