@@ -7,7 +7,7 @@
 //! its bodies' velocities change by δv = dV_k = v_λ ×m S_k (λ the parent link) and their accelerations by
 //! δa_i = A_k + δv ×m v_i, with A_k = a_λ ×m S_k + v_λ ×m dV_k for a coordinate and A_k = 2 dV_k, δv = S_k for a
 //! velocity. A body's force f = I a + v ×f I v then changes by I A_k + B δv with B x = İ x + x ×f h, İ = v ×* I − I v ×
-//! the inertia's rate (an inertia with no mass: ḣ = m v₀ + ω × h, Ī̇ = [ω]Ī − Ī[ω] − h v₀ᵀ − v₀ hᵀ + 2 (v₀·h) 1) and
+//! the inertia's rate (an inertia with no mass: ḣ = m v₀ + ω × h, Ī̇ = ω×Ī − Ī ω× − h v₀ᵀ − v₀ hᵀ + 2 (v₀·h) 1) and
 //! h = I v the momentum. All three are linear in the body, so the subtree's composites I^c, İ^c and h^c carry the
 //! sums, and for a joint j
 //!
@@ -249,12 +249,12 @@ fn subtree_terms(g: &mut Graph, m: &Motion, below: &Subtree) -> Terms {
 }
 
 /// İ = v ×* I − I v× of a body's world inertia `i` moving at `(ω, v₀)`, an inertia with no mass:
-/// ḣ = m v₀ + ω × h and Ī̇ = [ω]Ī − Ī[ω] − h v₀ᵀ − v₀ hᵀ + 2 (v₀·h) 1, symmetric.
+/// ḣ = m v₀ + ω × h and Ī̇ = ω×Ī − Ī ω× − h v₀ᵀ − v₀ hᵀ + 2 (v₀·h) 1, symmetric.
 fn inertia_rate(g: &mut Graph, i: &Inertia, (w, v): Sv) -> Inertia {
     let mv = g.vscale(i.m, v);
     let wh = g.cross(w, i.h);
     let h_dot = g.vadd(mv, wh);
-    // W = [ω]Ī by columns; Ī[ω] = −Wᵀ since Ī is symmetric.
+    // W = ω×Ī by columns; Ī ω× = −Wᵀ since Ī is symmetric.
     let columns = [0, 1, 2].map(|b| {
         let column = [i.i[0][b], i.i[1][b], i.i[2][b]];
         g.cross(w, column)
