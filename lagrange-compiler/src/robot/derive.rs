@@ -1,13 +1,15 @@
 //! The derivation of a robot: its recursive algorithms evaluated symbolically ([`super::dynamics`]), the Coriolis
-//! matrix from the mass matrix's derivatives ([`super::christoffel`]) and the damping's dissipation.
+//! matrix and the derivatives of the dynamics by the analytic recursions of [`super::derivatives`] and
+//! [`super::forward_derivatives`], and the damping's dissipation.
 //!
 //! Invariants: every output is a node of the one program of [`Derived::dynamics`], so the emission shares every
-//! common subexpression between functions; `None` only when the program has an operation without a derivative
-//! rule, which a URDF tree never produces.
+//! common subexpression between functions.
 
-use super::christoffel::{coriolis_matrix, derivatives};
-use super::dynamics::{Dynamics, dynamics};
+use super::derivatives::{coriolis_matrix, inverse_derivatives};
+use super::dynamics::{Dynamics, acceleration_of, dynamics};
+use super::forward_derivatives::{ForwardJacobians, forward_derivatives};
 use super::tree::Tree;
+use crate::emit::dynamics::MAX_UNROLLED_SOLVE;
 use crate::program::NodeId;
 use crate::symbolic::Var;
 
@@ -25,6 +27,9 @@ pub(crate) struct Derived {
     pub(crate) energy: NodeId,
     /// The partial derivatives of the inverse dynamics, when the declaration asks for them.
     pub(crate) jacobians: Option<InverseJacobians>,
+    /// The forward dynamics and its partial derivatives, with the inverse dynamics' when the forward dynamics is
+    /// unrolled.
+    pub(crate) forward: Option<ForwardJacobians>,
 }
 
 /// The inverse dynamics τ(q, q̇, q̈) of the recursive Newton-Euler algorithm and its partial derivatives, each
@@ -40,16 +45,15 @@ pub(crate) struct InverseJacobians {
 
 /// Derives the robot `tree` under `gravity`, with the inverse dynamics' partial derivatives when `with_derivatives`.
 ///
-/// The derivatives are forward-mode derivatives of the recursive Newton-Euler program, one pass per coordinate and
-/// per velocity over the same nodes, so they share every subexpression with τ and with each other; the expanded
-/// Euler-Lagrange equations never appear.
-pub(crate) fn derive(tree: &Tree, gravity: [f64; 3], with_derivatives: bool) -> Option<Derived> {
+/// The derivatives are the analytic recursion of [`super::derivatives`] over the same nodes, so they share every
+/// subexpression with τ, M and each other; the expanded Euler-Lagrange equations never appear.
+pub(crate) fn derive(tree: &Tree, gravity: [f64; 3], with_derivatives: bool) -> Derived {
     // A floating robot's inverse dynamics is the recursive program itself, linear in the links.
     let mut dynamics = dynamics(tree, gravity, with_derivatives || tree.floats());
     let n = dynamics.n;
-    // The Christoffel form differentiates M by the coordinates, which are the velocities' integrals only for a
+    // The Christoffel form's Γ are derivatives by the coordinates, which are the velocities' integrals only for a
     // tree of scalar joints; a floating base's Coriolis matrix is left out (`Multibody` has C v, not C).
-    let coriolis = if tree.floats() { Vec::new() } else { coriolis_matrix(&mut dynamics.graph, &dynamics.mass)? };
+    let coriolis = if tree.floats() { Vec::new() } else { coriolis_matrix(&mut dynamics.graph, tree, &dynamics.rigid) };
     let g = &mut dynamics.graph;
     let velocities: Vec<NodeId> = (0..n).map(|k| g.var(Var::vel(k))).collect();
     let terms: Vec<NodeId> = (0..n)
@@ -67,17 +71,11 @@ pub(crate) fn derive(tree: &Tree, gravity: [f64; 3], with_derivatives: bool) -> 
         })
         .collect();
     let energy = g.add(dynamics.kinetic, dynamics.potential);
-    let jacobians = match dynamics.inverse.clone().filter(|_| with_derivatives) {
-        Some(tau) => {
-            let columns = |g: &mut super::spatial::Graph, of: fn(usize) -> Var| -> Option<Vec<Vec<NodeId>>> {
-                let columns: Vec<Vec<NodeId>> = (0..n).map(|k| derivatives(g, &tau, of(k))).collect::<Option<_>>()?;
-                Some((0..n).map(|i| (0..n).map(|k| columns[k][i]).collect()).collect())
-            };
-            let position = columns(&mut dynamics.graph, Var::coord)?;
-            let velocity = columns(&mut dynamics.graph, Var::vel)?;
-            Some(InverseJacobians { tau, position, velocity })
-        }
-        None => None,
-    };
-    Some(Derived { dynamics, coriolis, dissipation, dissipation_force, energy, jacobians })
+    let jacobians = (with_derivatives && !tree.floats())
+        .then(|| inverse_derivatives(&mut dynamics.graph, tree, &dynamics.rigid, &dynamics.damping, &acceleration_of));
+    let forward = jacobians.as_ref().filter(|_| n <= MAX_UNROLLED_SOLVE).map(|_| {
+        let d = &mut dynamics;
+        forward_derivatives(&mut d.graph, tree, &d.rigid, &d.damping, &d.mass, &d.bias)
+    });
+    Derived { dynamics, coriolis, dissipation, dissipation_force, energy, jacobians, forward }
 }
