@@ -20,6 +20,7 @@
 //! | `scalar.rs`, `error.rs`, `linalg.rs` | the scalar type, every error, fixed-size checks and Cholesky solves | [`scalar`], [`error`], [`linalg`] |
 //! | `controller.rs` | the inputs the integrators evaluate at every stage: [`Controller`](controller::Controller), [`feedback`](controller::feedback) | [`controller`] |
 //! | `mechanics/` | [`FirstOrderSystem`], the Lagrangian traits, inputs, constraints, Hamiltonian, linearisation and stability, the derived equations, multibody systems with a floating base and point contacts | the root ([`Lagrangian`], [`FirstOrderSystem`]), [`time_varying`], [`actuated`], [`constrained`], [`hamilton`], [`linearize`], [`equations`], [`multibody`] |
+//! | `lanes/` | four states per call: the lane type [`F64x4`](lanes::F64x4), the forward dynamics of four states with its tests and errors per lane | [`lanes`] |
 //! | `integrate/` | the explicit, stiff and symplectic integrators, their [`Tolerances`](integrate::Tolerances), events, trajectories and [`IntegrationFailure`](integrate::IntegrationFailure) | [`integrate`] |
 //! | `hybrid/` | hybrid automata: modes, guards, reset maps, impacts from the mass matrix, Zeno detection | [`hybrid`] |
 //! | `analysis/` | phase portraits, time series and divergence (`phase/`, one file a topic), discretisation and LQR (`lqr.rs`) | [`phase`], [`linearize`] |
@@ -56,6 +57,7 @@ pub mod controller;
 pub mod error;
 pub mod hybrid;
 pub mod integrate;
+pub mod lanes;
 pub mod linalg;
 pub mod optimal;
 #[cfg(feature = "plan")]
@@ -96,6 +98,7 @@ pub mod __private {
     pub use crate::constrained::{Constrained, ConstrainedAcceleration, saddle_point_solve};
     pub use crate::hamilton::Hamiltonian;
     pub use crate::integrate::{CanonicalForceJacobians, VariationalDerivatives};
+    pub use crate::lanes::{F64x4, ForwardLanes, IntoLanes, LaneForward, LaneMath, lanes_all_finite, lanes_gt};
     pub use crate::linalg::{
         ForwardFailure, all_finite, check_finite, check_output, check_pivot, cholesky_solve, forward_error,
         non_finite_error, pivot_error, pivot_resolution,

@@ -3,5 +3,6 @@
 //!
 //! One test binary for the area, each former test crate a module of it.
 
+mod lanes;
 mod members;
 mod mujoco;

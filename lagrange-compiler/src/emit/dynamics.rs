@@ -119,3 +119,111 @@ pub(crate) fn unchecked_inputs(program: &crate::program::Program, solved: &[Node
     let inputs: Vec<Var> = (0..n).flat_map(|i| [Var::coord(i), Var::vel(i), Var::force(i)]).collect();
     crate::program::finiteness::uncovered(program, solved, &inputs)
 }
+
+/// The body of the lane forward dynamics (`ForwardLanes::forward_dynamics_lanes` of the runtime's `lanes`): the
+/// statements of [`forward_body`] on four lanes, and instead of its branches, the same tests per lane joined into
+/// one mask beside the four results; `None` when the program selects with `if`, which has no lane form.
+///
+/// The statements are the scalar ones with their calls renamed to the runtime's `LaneMath` ([`lane_statements`]),
+/// under `type T = f64`: parameters and constants stay `f64`, everything that reads q, q̇ or τ becomes lanes by
+/// the mixed arithmetic of `F64x4`, and a long body's grouped declarations leave their types to inference.
+pub(crate) fn forward_lanes_body(
+    private: &TokenStream,
+    n: usize,
+    prefix: TokenStream,
+    statements: TokenStream,
+    values: &[Ident],
+    unchecked: &[Var],
+) -> Option<Group> {
+    let statements = lane_statements(statements)?;
+    let (x, rest) = values.split_at(n);
+    let (left, right) = rest.split_at(n);
+    let (q, qd, tau) = (arg("q"), arg("qd"), arg("tau"));
+    let resolution = Local::Resolution.ident();
+    let tests = left.iter().zip(right).map(|(l, r)| quote!(#private::lanes_gt(#l, #resolution * #r)));
+    let unchecked = unchecked.iter().filter_map(|v| match *v {
+        Var::Coord(i) => Some((&q, usize::from(i))),
+        Var::Vel(i) => Some((&qd, usize::from(i))),
+        Var::Force(i) => Some((&tau, usize::from(i))),
+        _ => None,
+    });
+    let unchecked = unchecked.map(|(v, i)| quote!(#v[#i]));
+    let lanes = x.iter().map(|x| quote!(#private::IntoLanes::lanes(#x)));
+    let finite = quote!(#private::lanes_all_finite([#(#lanes,)* #(#unchecked,)*]));
+    let lanes = x.iter().map(|x| quote!(#private::IntoLanes::lanes(#x)));
+    let tail = quote! {
+        let #resolution: T = #private::pivot_resolution::<T>(#n);
+        #private::LaneForward {
+            accelerations: #private::SVector::<#private::F64x4, #n>::from_array_storage(
+                #private::ArrayStorage([[#(#lanes,)*]]),
+            ),
+            ok: #(#tests &)* #finite,
+        }
+    };
+    let mut opening = quote!(
+        #[allow(dead_code)]
+        type T = f64;
+    );
+    opening.extend(prefix);
+    Some(block(opening, statements, tail))
+}
+
+/// The scalar statements of a function as lane statements: each call of `__private::ComplexField::f`,
+/// `__private::RealField::f` becomes `__private::LaneMath::f` and each of the runtime's `__private::sin_cos`,
+/// `sin` and `cos` becomes `__private::LaneMath::runtime_sin_cos` (and so on), the functions the scalar code calls
+/// applied on each lane; a long body's grouped declarations `let (a, b, …): (T, T, …);` lose their types, which
+/// are `f64` or lanes by what each local is assigned. `None` when a statement branches (`if`), as a selection does.
+fn lane_statements(statements: TokenStream) -> Option<TokenStream> {
+    use proc_macro2::{Delimiter, Spacing, TokenTree};
+    let tokens: Vec<TokenTree> = statements.into_iter().collect();
+    let mut out: Vec<TokenTree> = Vec::with_capacity(tokens.len());
+    let is_punct = |t: Option<&TokenTree>, c: char| matches!(t, Some(TokenTree::Punct(p)) if p.as_char() == c);
+    let mut i = 0;
+    while i < tokens.len() {
+        let token = &tokens[i];
+        match token {
+            TokenTree::Ident(word) if word == "if" => return None,
+            TokenTree::Group(g) => {
+                let inner = lane_statements(g.stream())?;
+                let mut group = Group::new(g.delimiter(), inner);
+                group.set_span(g.span());
+                out.push(TokenTree::Group(group));
+            }
+            // `__private :: name`: the path of every call generated code makes into the runtime.
+            TokenTree::Ident(word)
+                if word == "__private" && is_punct(tokens.get(i + 1), ':') && is_punct(tokens.get(i + 2), ':') =>
+            {
+                out.extend(tokens[i..i + 3].iter().cloned());
+                i += 3;
+                let Some(TokenTree::Ident(name)) = tokens.get(i) else { continue };
+                let span = name.span();
+                let lane_math = TokenTree::Ident(Ident::new("LaneMath", span));
+                let name_str = name.to_string();
+                match name_str.as_str() {
+                    "ComplexField" | "RealField" => out.push(lane_math),
+                    "sin_cos" | "sin" | "cos" => {
+                        out.push(lane_math);
+                        out.push(TokenTree::Punct(proc_macro2::Punct::new(':', Spacing::Joint)));
+                        out.push(TokenTree::Punct(proc_macro2::Punct::new(':', Spacing::Alone)));
+                        out.push(TokenTree::Ident(Ident::new(&format!("runtime_{name_str}"), span)));
+                    }
+                    _ => out.push(TokenTree::Ident(name.clone())),
+                }
+            }
+            // `let ( … ) : ( T , … ) ;`, a grouped declaration: its type is dropped.
+            TokenTree::Ident(word)
+                if word == "let"
+                    && matches!(tokens.get(i + 1), Some(TokenTree::Group(g)) if g.delimiter() == Delimiter::Parenthesis)
+                    && is_punct(tokens.get(i + 2), ':')
+                    && matches!(tokens.get(i + 3), Some(TokenTree::Group(g)) if g.delimiter() == Delimiter::Parenthesis) =>
+            {
+                out.extend(tokens[i..i + 2].iter().cloned());
+                i += 4;
+                continue;
+            }
+            other => out.push(other.clone()),
+        }
+        i += 1;
+    }
+    Some(out.into_iter().collect())
+}

@@ -10,7 +10,7 @@
 use proc_macro2::{Group, Ident, TokenStream};
 use quote::quote;
 
-use super::dynamics::{forward_body, unchecked_inputs};
+use super::dynamics::{forward_body, forward_lanes_body, unchecked_inputs};
 use super::load::Names;
 use super::table::{Body, Dims, Generated, Trait, signature};
 use super::{Loads, SharedEmission, block};
@@ -24,6 +24,8 @@ pub(crate) struct Function {
     pub(crate) body: Group,
     /// Its operation count.
     pub(crate) count: OpCount,
+    /// For forward dynamics, the body of its lane form (`ForwardLanes`), when the program has one.
+    pub(crate) lanes: Option<Group>,
 }
 
 /// The bodies of the functions `uses` lists (each with the program outputs it returns), in that order: the
@@ -45,17 +47,19 @@ pub(crate) fn bodies(
         .map(|(function, outputs)| {
             let (statements, values) = shared.function(outputs, loads);
             let count = program.count(outputs);
-            let body = match function.body() {
+            let (body, lanes) = match function.body() {
                 Body::CheckedSolve => {
                     let unchecked = unchecked_inputs(program, &outputs[..n], n);
-                    forward_body(&private, names, n, prefix.clone(), statements, &values, &unchecked)
+                    let lanes =
+                        forward_lanes_body(&private, n, prefix.clone(), statements.clone(), &values, &unchecked);
+                    (forward_body(&private, names, n, prefix.clone(), statements, &values, &unchecked), lanes)
                 }
                 _ => {
                     let value = function.shape().construct(&private, dims, &values);
-                    block(prefix.clone(), statements, value)
+                    (block(prefix.clone(), statements, value), None)
                 }
             };
-            Function { function: *function, body, count }
+            Function { function: *function, body, count, lanes }
         })
         .collect()
 }
@@ -115,7 +119,7 @@ impl Mechanical<'_> {
 
     /// The implementation of `Lagrangian<N>` (or `TimeVaryingLagrangian<N>`) with the functions in `functions`, in
     /// the trait's order; a function that is absent (forward dynamics beyond the unrolled solve) keeps the trait's
-    /// default.
+    /// default. A time-invariant system whose forward dynamics has a lane form implements `ForwardLanes<N>` too.
     pub(crate) fn lagrangian(&self, functions: &[Function]) -> TokenStream {
         let items = Generated::in_lagrangian(self.time_varying).filter_map(|f| {
             let emitted = functions.iter().find(|e| e.function == f)?;
@@ -123,7 +127,30 @@ impl Mechanical<'_> {
             let body = &emitted.body;
             Some(quote!(#[inline] #signature #body))
         });
-        self.lagrangian_impl(quote!(#(#items)*))
+        let lagrangian = self.lagrangian_impl(quote!(#(#items)*));
+        let lanes = functions.iter().find_map(|f| f.lanes.as_ref()).filter(|_| !self.time_varying);
+        match lanes {
+            Some(body) => {
+                let lanes = self.forward_lanes(body);
+                quote!(#lagrangian #lanes)
+            }
+            None => lagrangian,
+        }
+    }
+
+    /// `impl ForwardLanes<N> for Name<f64>` with `body` as its function: the forward dynamics of four states.
+    fn forward_lanes(&self, body: &Group) -> TokenStream {
+        let Mechanical { private, name, .. } = self;
+        let n = self.dims.n;
+        let (q, qd, tau) = (super::arg("q"), super::arg("qd"), super::arg("tau"));
+        let lanes = quote!(#private::SVector<#private::F64x4, #n>);
+        quote! {
+            impl #private::ForwardLanes<#n> for #name<f64> {
+                #[inline]
+                fn forward_dynamics_lanes(&self, #q: &#lanes, #qd: &#lanes, #tau: &#lanes) -> #private::LaneForward<#n>
+                #body
+            }
+        }
     }
 
     /// `impl<T: Real> header for Name<T>` with the functions of `owner` that `functions` has, in the trait's order,

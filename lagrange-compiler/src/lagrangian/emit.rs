@@ -124,7 +124,12 @@ pub(crate) fn emit(
     let mut functions = bodies(&program, &shared, &loads, &names, dims, &uses, &silence_time);
     if let Some(body) = extension.explicit_momentum_rate {
         let body = block(silence_time.clone(), body, TokenStream::new());
-        functions.push(Function { function: Generated::ExplicitMomentumRate, body, count: OpCount::default() });
+        functions.push(Function {
+            function: Generated::ExplicitMomentumRate,
+            body,
+            count: OpCount::default(),
+            lanes: None,
+        });
     }
 
     let coordinate_names: Vec<String> = variables.coordinates().map(str::to_owned).collect();

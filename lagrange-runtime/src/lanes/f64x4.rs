@@ -1,0 +1,179 @@
+//! Four `f64` lanes and their masks: the arithmetic of generated code, lane by lane.
+
+use core::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+
+/// The number of lanes of [`F64x4`].
+pub const LANES: usize = 4;
+
+/// Four `f64` values computed together: every operation acts on each lane alone, with the same IEEE operation as
+/// on one `f64`, so lane `l` of a result is bit for bit the `f64` result of lane `l` of the operands.
+///
+/// The lanes are a plain array aligned to 32 bytes; each operation is four scalar operations, which LLVM turns into
+/// one instruction on 256-bit registers where the function is compiled for AVX (`-C target-cpu=native`, or a
+/// function with `#[target_feature(enable = "avx2,fma")]`) and into two 128-bit ones on the default x86-64
+/// target. No fused multiply-add is formed: Rust does not contract `a * b + c`, so the lanes keep the rounding of
+/// the scalar code.
+///
+/// Arithmetic with an `f64` on either side applies it to every lane, so that generated code keeps its parameters
+/// and constants scalar and computes what depends only on them once per call.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(32))]
+pub struct F64x4(pub [f64; LANES]);
+
+impl F64x4 {
+    /// `value` in every lane.
+    #[inline(always)]
+    #[must_use]
+    pub const fn splat(value: f64) -> F64x4 {
+        F64x4([value; LANES])
+    }
+
+    /// Lane `l`; panics when `l` is not below [`LANES`], as indexing an array does.
+    #[inline(always)]
+    #[must_use]
+    pub const fn lane(self, l: usize) -> f64 {
+        self.0[l]
+    }
+
+    /// `f` applied to each lane.
+    #[inline(always)]
+    #[must_use]
+    pub fn map(self, f: impl Fn(f64) -> f64) -> F64x4 {
+        let [a, b, c, d] = self.0;
+        F64x4([f(a), f(b), f(c), f(d)])
+    }
+
+    /// `f` applied to each pair of lanes.
+    #[inline(always)]
+    #[must_use]
+    pub fn zip(self, other: F64x4, f: impl Fn(f64, f64) -> f64) -> F64x4 {
+        let ([a, b, c, d], [e, g, h, i]) = (self.0, other.0);
+        F64x4([f(a, e), f(b, g), f(c, h), f(d, i)])
+    }
+
+    /// Per lane, whether the value is neither NaN nor infinite.
+    #[inline(always)]
+    #[must_use]
+    pub fn is_finite(self) -> Mask4 {
+        let [a, b, c, d] = self.0;
+        Mask4([a.is_finite(), b.is_finite(), c.is_finite(), d.is_finite()])
+    }
+
+    /// Per lane, whether `self > other`; NaN compares as unordered, so false.
+    #[inline(always)]
+    #[must_use]
+    pub fn gt(self, other: F64x4) -> Mask4 {
+        let ([a, b, c, d], [e, g, h, i]) = (self.0, other.0);
+        Mask4([a > e, b > g, c > h, d > i])
+    }
+
+    /// Per lane, `then` where `mask` is set and `otherwise` where it is not.
+    #[inline(always)]
+    #[must_use]
+    pub fn select(mask: Mask4, then: F64x4, otherwise: F64x4) -> F64x4 {
+        let m = mask.0;
+        F64x4(core::array::from_fn(|l| if m[l] { then.0[l] } else { otherwise.0[l] }))
+    }
+}
+
+impl From<f64> for F64x4 {
+    #[inline(always)]
+    fn from(value: f64) -> F64x4 {
+        F64x4::splat(value)
+    }
+}
+
+/// One operator of [`F64x4`] with itself and with an `f64` on either side.
+macro_rules! binary {
+    ($Trait:ident, $method:ident, $op:tt) => {
+        impl $Trait for F64x4 {
+            type Output = F64x4;
+            #[inline(always)]
+            fn $method(self, other: F64x4) -> F64x4 {
+                let ([a, b, c, d], [e, g, h, i]) = (self.0, other.0);
+                F64x4([a $op e, b $op g, c $op h, d $op i])
+            }
+        }
+        impl $Trait<f64> for F64x4 {
+            type Output = F64x4;
+            #[inline(always)]
+            fn $method(self, other: f64) -> F64x4 {
+                let [a, b, c, d] = self.0;
+                F64x4([a $op other, b $op other, c $op other, d $op other])
+            }
+        }
+        impl $Trait<F64x4> for f64 {
+            type Output = F64x4;
+            #[inline(always)]
+            fn $method(self, other: F64x4) -> F64x4 {
+                let [e, g, h, i] = other.0;
+                F64x4([self $op e, self $op g, self $op h, self $op i])
+            }
+        }
+    };
+}
+
+binary!(Add, add, +);
+binary!(Sub, sub, -);
+binary!(Mul, mul, *);
+binary!(Div, div, /);
+
+impl Neg for F64x4 {
+    type Output = F64x4;
+    #[inline(always)]
+    fn neg(self) -> F64x4 {
+        let [a, b, c, d] = self.0;
+        F64x4([-a, -b, -c, -d])
+    }
+}
+
+/// One flag per lane of an [`F64x4`]: the outcome of a test made on every lane, joined with `&` and `|`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Mask4(pub [bool; LANES]);
+
+impl Mask4 {
+    /// Every lane set.
+    pub const ALL: Mask4 = Mask4([true; LANES]);
+
+    /// Whether every lane is set.
+    #[inline(always)]
+    #[must_use]
+    pub fn all(self) -> bool {
+        let [a, b, c, d] = self.0;
+        a & b & c & d
+    }
+
+    /// Whether lane `l` is set.
+    #[inline(always)]
+    #[must_use]
+    pub const fn lane(self, l: usize) -> bool {
+        self.0[l]
+    }
+}
+
+impl BitAnd for Mask4 {
+    type Output = Mask4;
+    #[inline(always)]
+    fn bitand(self, other: Mask4) -> Mask4 {
+        let ([a, b, c, d], [e, g, h, i]) = (self.0, other.0);
+        Mask4([a & e, b & g, c & h, d & i])
+    }
+}
+
+impl BitOr for Mask4 {
+    type Output = Mask4;
+    #[inline(always)]
+    fn bitor(self, other: Mask4) -> Mask4 {
+        let ([a, b, c, d], [e, g, h, i]) = (self.0, other.0);
+        Mask4([a | e, b | g, c | h, d | i])
+    }
+}
+
+impl Not for Mask4 {
+    type Output = Mask4;
+    #[inline(always)]
+    fn not(self) -> Mask4 {
+        let [a, b, c, d] = self.0;
+        Mask4([!a, !b, !c, !d])
+    }
+}

@@ -1,0 +1,94 @@
+//! Four states per call: the forward dynamics of a generated system evaluated on four `f64` lanes at once
+//! ([`F64x4`]), its tests made per lane ([`Mask4`]) and its errors reported per lane.
+//!
+//! Every mechanical macro (`lagrangian!`, `planar_chain!`, `robot!`) whose forward dynamics is the unrolled solve
+//! (up to 16 coordinates, time-invariant, no `if`-like selection in its program) implements [`ForwardLanes`] for
+//! its `f64` system beside [`Lagrangian`]. The lane function is the same straight-line program as the scalar one:
+//! the parameters and constants stay `f64`, everything that depends on q, q̇ or τ is an [`F64x4`], and each
+//! function is called on each lane ([`LaneMath`]). Where the scalar code branches (each pivot test of its
+//! factorization, the finiteness of its result) the lane code evaluates the same test on every lane into one
+//! [`Mask4`], and [`LaneForward`] carries it with the four results.
+//!
+//! # Invariants
+//!
+//! - **Lane by lane equal to the scalar code, bit for bit**: every operation of the lane code is the scalar
+//!   operation on each lane, in the same order, with the same functions (libm's `sincos` for the runtime's
+//!   trigonometry), and Rust forms no fused multiply-add of its own, so lane `l` of a result is the scalar result of
+//!   lane `l`'s inputs. `tests/batch/lanes.rs` checks it on the Panda and the double pendulum.
+//! - **Errors per lane, with the scalar error's data**: a lane whose test fails is evaluated again by the scalar
+//!   [`Lagrangian::forward_dynamics`], whose error is that lane's ([`ForwardLanes::forward_dynamics_each`]); the
+//!   other lanes keep their results. The failure path is the scalar one, so it needs no lane code of its own.
+
+mod f64x4;
+mod math;
+
+pub use f64x4::{F64x4, LANES, Mask4};
+pub use math::{IntoLanes, LaneMath, lanes_all_finite, lanes_gt};
+
+use nalgebra::SVector;
+
+use crate::error::DynamicsError;
+use crate::mechanics::system::Lagrangian;
+
+/// The forward dynamics of four states at once, as generated code evaluates it: the four accelerations and, per
+/// lane, whether every test of the scalar code passed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LaneForward<const N: usize> {
+    /// q̈ of each lane; meaningful only in the lanes that [`ok`](Self::ok) sets.
+    pub accelerations: SVector<F64x4, N>,
+    /// Per lane, whether the pivots and the result passed the tests of the scalar code.
+    pub ok: Mask4,
+}
+
+/// A system whose forward dynamics evaluates four states per call; the mechanical macros implement it.
+///
+/// The lane function is the scalar [`Lagrangian::forward_dynamics`] computed on [`F64x4`], lane by lane bit for
+/// bit equal to it where its tests pass (see the [module](self) documentation).
+pub trait ForwardLanes<const N: usize>: Lagrangian<N, Scalar = f64> {
+    /// q̈ = M(q)⁻¹ (τ − b(q, q̇)) for the four states whose lanes `q`, `qd` and `tau` hold, with the outcome of
+    /// the scalar code's tests per lane.
+    fn forward_dynamics_lanes(
+        &self,
+        q: &SVector<F64x4, N>,
+        qd: &SVector<F64x4, N>,
+        tau: &SVector<F64x4, N>,
+    ) -> LaneForward<N>;
+
+    /// The forward dynamics of four states, each lane's result or error: the lanes whose tests pass from one lane
+    /// call, each other lane from the scalar [`Lagrangian::forward_dynamics`], whose error names its cause (a
+    /// non-finite input, the failing pivot, a non-finite result) with the scalar error's data.
+    ///
+    /// # Errors
+    /// Per lane, as [`Lagrangian::forward_dynamics`].
+    fn forward_dynamics_each(
+        &self,
+        q: &[SVector<f64, N>; LANES],
+        qd: &[SVector<f64, N>; LANES],
+        tau: &[SVector<f64, N>; LANES],
+    ) -> [Result<SVector<f64, N>, DynamicsError>; LANES] {
+        let lanes = self.forward_dynamics_lanes(&gather(q), &gather(qd), &gather(tau));
+        core::array::from_fn(|l| {
+            if lanes.ok.lane(l) {
+                Ok(lane(&lanes.accelerations, l))
+            } else {
+                self.forward_dynamics(&q[l], &qd[l], &tau[l])
+            }
+        })
+    }
+}
+
+/// The four vectors `vectors` as one vector of lanes: component `i` of lane `l` is `vectors[l][i]`.
+#[inline(always)]
+#[must_use]
+pub fn gather<const N: usize>(vectors: &[SVector<f64, N>; LANES]) -> SVector<F64x4, N> {
+    SVector::from_array_storage(nalgebra::ArrayStorage([core::array::from_fn(|i| {
+        F64x4(core::array::from_fn(|l| vectors[l][i]))
+    })]))
+}
+
+/// Lane `l` of a vector of lanes, as an `f64` vector.
+#[inline(always)]
+#[must_use]
+pub fn lane<const N: usize>(lanes: &SVector<F64x4, N>, l: usize) -> SVector<f64, N> {
+    SVector::from_array_storage(nalgebra::ArrayStorage([core::array::from_fn(|i| lanes[i].lane(l))]))
+}

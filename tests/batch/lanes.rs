@@ -1,0 +1,131 @@
+//! Four states per call: the lane forward dynamics of the Panda (`robot!`) and the double pendulum (`lagrangian!`)
+//! against their scalar forward dynamics, lane by lane and bit for bit, with a lane that fails among lanes that
+//! succeed, and the lane rollout against the scalar one.
+
+use lagrange::error::DynamicsError;
+use lagrange::lanes::{ForwardLanes, LANES, gather};
+use lagrange::prelude::*;
+use nalgebra::SVector;
+
+robot! {
+    /// The Franka Emika Panda, seven joints, fingers fixed.
+    pub struct Panda { urdf: "robots/panda/panda.urdf" }
+}
+
+lagrangian! {
+    /// The double pendulum, `th2` relative to link 1.
+    pub struct DoublePendulum {
+        coordinates: [th1, th2],
+        parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81],
+        let x2 = l1 * sin(th1) + l2 * sin(th1 + th2);
+        let y2 = -l1 * cos(th1) - l2 * cos(th1 + th2);
+        kinetic: m1 / 2.0 * (l1 * dot(th1)).powi(2) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
+        potential: -m1 * g * l1 * cos(th1) + m2 * g * y2,
+    }
+}
+
+/// A reproducible spread of values in (−scale, scale): a linear congruential generator, enough for test states.
+struct Spread(u64);
+
+impl Spread {
+    fn next(&mut self, scale: f64) -> f64 {
+        self.0 = self.0.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) * scale
+    }
+
+    fn vector<const N: usize>(&mut self, scale: f64) -> SVector<f64, N> {
+        SVector::from_fn(|_, _| self.next(scale))
+    }
+}
+
+/// Every lane of `lanes` (from one call on four states) against the scalar forward dynamics of its own state, bit
+/// for bit: the results where the scalar one succeeds, the error itself where it fails.
+fn check_lanes<S: ForwardLanes<N>, const N: usize>(
+    system: &S,
+    q: &[SVector<f64, N>; LANES],
+    qd: &[SVector<f64, N>; LANES],
+    tau: &[SVector<f64, N>; LANES],
+) -> [bool; LANES] {
+    let lanes = system.forward_dynamics_lanes(&gather(q), &gather(qd), &gather(tau));
+    let each = system.forward_dynamics_each(q, qd, tau);
+    core::array::from_fn(|l| {
+        let scalar = system.forward_dynamics(&q[l], &qd[l], &tau[l]);
+        assert_eq!(lanes.ok.lane(l), scalar.is_ok(), "lane {l}: the lane test and the scalar outcome differ");
+        match &scalar {
+            Ok(a) => {
+                for i in 0..N {
+                    let lane = lanes.accelerations[i].lane(l);
+                    assert_eq!(lane.to_bits(), a[i].to_bits(), "lane {l}, q̈{i}: {lane} against {}", a[i]);
+                }
+            }
+            Err(_) => {}
+        }
+        // Compared as text, in which a NaN the error carries equals itself.
+        assert_eq!(format!("{:?}", each[l]), format!("{scalar:?}"), "lane {l}: forward_dynamics_each differs");
+        scalar.is_ok()
+    })
+}
+
+/// Many random states of the Panda: every lane bit for bit equal to the scalar forward dynamics.
+#[test]
+fn panda_lanes_equal_the_scalar_forward_dynamics_bit_for_bit() {
+    let panda = Panda::new();
+    let mut spread = Spread(7);
+    for _ in 0..200 {
+        let q = core::array::from_fn(|_| spread.vector::<7>(3.0));
+        let qd = core::array::from_fn(|_| spread.vector::<7>(4.0));
+        let tau = core::array::from_fn(|_| spread.vector::<7>(20.0));
+        assert_eq!(check_lanes(&panda, &q, &qd, &tau), [true; LANES]);
+    }
+}
+
+/// The double pendulum over a grid that reaches far angles (the trigonometry's slow reduction) and large speeds.
+#[test]
+fn double_pendulum_lanes_equal_the_scalar_forward_dynamics_bit_for_bit() {
+    let pendulum = DoublePendulum::new();
+    let mut spread = Spread(11);
+    for k in 0..500 {
+        let scale = if k % 10 == 0 { 1e6 } else { 4.0 };
+        let q = core::array::from_fn(|_| spread.vector::<2>(scale));
+        let qd = core::array::from_fn(|_| spread.vector::<2>(10.0));
+        let tau = core::array::from_fn(|_| spread.vector::<2>(5.0));
+        assert_eq!(check_lanes(&pendulum, &q, &qd, &tau), [true; LANES]);
+    }
+}
+
+/// A lane with a non-finite input, and for the pendulum a lane whose mass matrix is singular, among lanes that
+/// succeed: each failing lane has the scalar error (its cause and data), the others their results.
+#[test]
+fn a_failing_lane_reports_its_own_error_and_the_others_their_results() {
+    let panda = Panda::new();
+    let mut spread = Spread(3);
+    let mut q: [SVector<f64, 7>; LANES] = core::array::from_fn(|_| spread.vector(2.0));
+    let qd: [SVector<f64, 7>; LANES] = core::array::from_fn(|_| spread.vector(2.0));
+    let mut tau: [SVector<f64, 7>; LANES] = core::array::from_fn(|_| spread.vector(2.0));
+    q[2][4] = f64::NAN;
+    tau[0][6] = f64::INFINITY;
+    assert_eq!(check_lanes(&panda, &q, &qd, &tau), [false, true, false, true]);
+    let each = panda.forward_dynamics_each(&q, &qd, &tau);
+    assert!(
+        matches!(each[2], Err(DynamicsError::NonFiniteInput { argument: "q", index: 4, value }) if value.is_nan()),
+        "{:?}",
+        each[2]
+    );
+    assert!(matches!(each[0], Err(DynamicsError::NonFiniteInput { argument: "tau", index: 6, .. })), "{:?}", each[0]);
+
+    // A massless first link with a zero second length: M = m2 l1² [1 0; 0 0] in every state, singular.
+    let singular = DoublePendulum { m1: 0.0, l2: 0.0, ..DoublePendulum::new() };
+    let healthy = DoublePendulum::new();
+    let q = [SVector::from([0.3, -0.2]); LANES];
+    let qd = [SVector::from([0.1, 0.5]); LANES];
+    let tau = [SVector::zeros(); LANES];
+    assert_eq!(check_lanes(&singular, &q, &qd, &tau), [false; LANES]);
+    let each = singular.forward_dynamics_each(&q, &qd, &tau);
+    assert!(matches!(each[1], Err(DynamicsError::MassMatrixNotPositiveDefinite { pivot: 1, .. })), "{:?}", each[1]);
+    // One lane at a state whose velocity overflows q̈ (NonFiniteOutput), the others fine.
+    let mut qd = [SVector::from([0.1, 0.5]); LANES];
+    qd[3] = SVector::from([1e200, 1e200]);
+    assert_eq!(check_lanes(&healthy, &q, &qd, &tau), [true, true, true, false]);
+    let each = healthy.forward_dynamics_each(&q, &qd, &tau);
+    assert!(matches!(each[3], Err(DynamicsError::NonFiniteOutput { .. })), "{:?}", each[3]);
+}
