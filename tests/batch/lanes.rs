@@ -1,7 +1,8 @@
 //! Four states per call: the lane forward dynamics of the Panda (`robot!`) and the double pendulum (`lagrangian!`)
 //! against their scalar forward dynamics, lane by lane and bit for bit, with a lane that fails among lanes that
-//! succeed, and the lane rollout against the scalar one.
+//! succeed, and the lane rollout against the scalar one, failures included.
 
+use lagrange::batch::{Ensemble, MemberError, Progress, Rollout};
 use lagrange::error::DynamicsError;
 use lagrange::lanes::{ForwardLanes, LANES, gather};
 use lagrange::prelude::*;
@@ -128,4 +129,70 @@ fn a_failing_lane_reports_its_own_error_and_the_others_their_results() {
     assert_eq!(check_lanes(&healthy, &q, &qd, &tau), [true, true, true, false]);
     let each = healthy.forward_dynamics_each(&q, &qd, &tau);
     assert!(matches!(each[3], Err(DynamicsError::NonFiniteOutput { .. })), "{:?}", each[3]);
+}
+
+/// Every value of an ensemble as its bits, NaN included.
+fn bits<const NX: usize>(e: &Ensemble<f64, NX>) -> Vec<u64> {
+    e.as_slice().iter().map(|v| v.to_bits()).collect()
+}
+
+/// The lane rollout against the scalar one: the same bits, samples, work and failures, member by member.
+fn same_ensembles<const NX: usize>(lanes: &Ensemble<f64, NX>, scalar: &Ensemble<f64, NX>) {
+    assert_eq!(lanes.members(), scalar.members());
+    assert!(bits(lanes) == bits(scalar), "the lane rollout's states differ from the scalar rollout's");
+    for m in 0..scalar.members() {
+        assert_eq!(lanes.completed(m), scalar.completed(m), "member {m}");
+        assert_eq!(lanes.stats(m), scalar.stats(m), "member {m}");
+    }
+    assert_eq!(format!("{:?}", lanes.failures()), format!("{:?}", scalar.failures()));
+}
+
+/// Eleven Panda members (two groups of four and three alone), under open-loop torques, by both methods: member 1's
+/// initial state is NaN, member 5's torque turns NaN at step 300 (a failure in the middle of a group), member 6's
+/// torque is so large that its state overflows; the lane rollout is the scalar one bit for bit, failures included.
+#[test]
+fn the_panda_lane_rollout_is_the_scalar_rollout_bit_for_bit() {
+    let panda = Panda::new();
+    let mut spread = Spread(5);
+    let steps = 400;
+    let mut initial: Vec<SVector<f64, 14>> = (0..11).map(|_| spread.vector(1.0)).collect();
+    initial[1][3] = f64::NAN;
+    let mut controls: Vec<f64> = (0..11 * steps * 7).map(|_| spread.next(5.0)).collect();
+    controls[(5 * steps + 300) * 7 + 2] = f64::NAN;
+    for k in 0..steps {
+        controls[(6 * steps + k) * 7] = 1e306;
+    }
+    for rollout in [Rollout::semi_implicit_euler(2e-3, steps), Rollout::rk4(2e-3, steps)] {
+        let rollout = rollout.with_progress(Progress::Hidden).recording_every(7);
+        let scalar = rollout.run(&panda, &initial, Some(&controls)).unwrap();
+        let lanes = rollout.run_lanes(&panda, &initial, Some(&controls)).unwrap();
+        same_ensembles(&lanes, &scalar);
+        let failed: Vec<usize> = scalar.failures().iter().map(MemberError::member).collect();
+        assert_eq!(failed, [1, 5, 6], "{:?}", scalar.failures());
+    }
+}
+
+/// The double pendulum from nine random states (two groups of four and one alone), by both methods: member 2's
+/// velocity overflows q̈ at once, member 7's is infinite; then a singular pendulum in every lane.
+#[test]
+fn the_double_pendulum_lane_rollout_is_the_scalar_rollout_bit_for_bit() {
+    let pendulum = DoublePendulum::new();
+    let mut spread = Spread(9);
+    let mut initial: Vec<SVector<f64, 4>> = (0..9).map(|_| spread.vector(3.0)).collect();
+    initial[2][2] = 1e200;
+    initial[7][3] = f64::INFINITY;
+    for rollout in [Rollout::semi_implicit_euler(2e-3, 1000), Rollout::rk4(2e-3, 1000)] {
+        let rollout = rollout.with_progress(Progress::Hidden);
+        let scalar = rollout.run(&pendulum, &initial, None).unwrap();
+        let lanes = rollout.run_lanes(&pendulum, &initial, None).unwrap();
+        same_ensembles(&lanes, &scalar);
+        let failed: Vec<usize> = scalar.failures().iter().map(MemberError::member).collect();
+        assert_eq!(failed, [2, 7], "{:?}", scalar.failures());
+    }
+    // A singular pendulum in every lane: each member fails at its first evaluation with the failing pivot.
+    let singular = DoublePendulum { m1: 0.0, l2: 0.0, ..DoublePendulum::new() };
+    let rollout = Rollout::rk4(2e-3, 10).with_progress(Progress::Hidden);
+    let lanes = rollout.run_lanes(&singular, &initial[..4], None).unwrap();
+    same_ensembles(&lanes, &rollout.run(&singular, &initial[..4], None).unwrap());
+    assert!(lanes.failures().iter().all(|f| format!("{f:?}").contains("MassMatrixNotPositiveDefinite")));
 }

@@ -92,9 +92,11 @@ impl Trait {
 /// functions, which an inherent method of the same name would shadow, and associated constants. The first entry
 /// names the trait; a unit test parses the runtime's trait declarations and checks that every item is listed here
 /// or has a row.
-pub(crate) const PROVIDED: [(&str, &[&str]); 16] = [
+pub(crate) const PROVIDED: [(&str, &[&str]); 17] = [
     ("FirstOrderSystem", &["rhs", "STATES", "INPUTS"]),
     ("Lagrangian", &["COORDINATES", "total_energy"]),
+    // The lane form of forward dynamics, which `emit::mechanical` writes beside `Lagrangian` without a row.
+    ("ForwardLanes", &["forward_dynamics_lanes", "forward_dynamics_each"]),
     ("TimeVaryingLagrangian", &["COORDINATES", "total_energy"]),
     ("Actuated", &[]),
     ("Linearize", &["forward_dynamics_derivatives", "linearize", "find_equilibrium"]),

@@ -66,12 +66,12 @@ pub enum Method {
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rollout<T> {
-    method: Method,
-    step: T,
-    steps: usize,
-    t0: T,
-    record_every: usize,
-    schedule: Schedule,
+    pub(crate) method: Method,
+    pub(crate) step: T,
+    pub(crate) steps: usize,
+    pub(crate) t0: T,
+    pub(crate) record_every: usize,
+    pub(crate) schedule: Schedule,
 }
 
 impl<T: Real> Rollout<T> {
@@ -181,6 +181,19 @@ impl<T: Real> Rollout<T> {
     where
         S: Lagrangian<N, Scalar = T> + Sync + 's,
     {
+        let per_member = self.check::<N, NX>(members, controls)?;
+        schedule::run(self.schedule, self.times(), members, |m, block: &mut Block<'_, T, NX>| {
+            self.episode(system_of(m), controls, per_member, m).run::<N, NX>(&initial[m], block)
+        })
+    }
+
+    /// The checks of every rollout: the step, the initial time, `record_every` and the length of `controls` (whose
+    /// values per member it returns).
+    pub(crate) fn check<const N: usize, const NX: usize>(
+        &self,
+        members: usize,
+        controls: Option<&[T]>,
+    ) -> Result<usize, BatchError> {
         const { assert!(NX == 2 * N, "a rollout's state is x = (q, q̇): NX must be twice the coordinates N") };
         if !(self.step > T::zero() && self.step.is_finite()) {
             return Err(BatchError::InvalidArgument { reason: "the step must be positive and finite" });
@@ -203,13 +216,23 @@ impl<T: Real> Rollout<T> {
                 return Err(BatchError::LengthMismatch { argument: "controls", expected, found: controls.len() });
             }
         }
-        let samples = self.samples();
-        let times = (0..samples).map(|j| self.t0 + self.step * constant::<T>(self.sample_step(j) as f64)).collect();
-        schedule::run(self.schedule, times, members, |m, block: &mut Block<'_, T, NX>| {
-            let inputs = controls.map(|c| &c[m * per_member..(m + 1) * per_member]);
-            let episode = Episode { rollout: self, system: system_of(m), inputs };
-            episode.run::<N, NX>(&initial[m], block)
-        })
+        Ok(per_member)
+    }
+
+    /// The sample times.
+    pub(crate) fn times(&self) -> Vec<T> {
+        (0..self.samples()).map(|j| self.t0 + self.step * constant::<T>(self.sample_step(j) as f64)).collect()
+    }
+
+    /// Member `m`'s episode of `system` under its part of `controls`, `per_member` values each.
+    pub(crate) fn episode<'a, S>(
+        &'a self,
+        system: &'a S,
+        controls: Option<&'a [T]>,
+        per_member: usize,
+        m: usize,
+    ) -> Episode<'a, T, S> {
+        Episode { rollout: self, system, inputs: controls.map(|c| &c[m * per_member..(m + 1) * per_member]) }
     }
 
     /// The step index of sample `j`.
@@ -219,16 +242,16 @@ impl<T: Real> Rollout<T> {
 }
 
 /// One member's episode: the rollout's options, its system and its inputs.
-struct Episode<'a, T, S> {
-    rollout: &'a Rollout<T>,
-    system: &'a S,
+pub(crate) struct Episode<'a, T, S> {
+    pub(crate) rollout: &'a Rollout<T>,
+    pub(crate) system: &'a S,
     /// τ over each step, `steps · N` values; `None` for τ = 0.
-    inputs: Option<&'a [T]>,
+    pub(crate) inputs: Option<&'a [T]>,
 }
 
 impl<T: Real, S> Episode<'_, T, S> {
     /// Runs the episode from `x0`, writing every recorded state into `block`.
-    fn run<const N: usize, const NX: usize>(
+    pub(crate) fn run<const N: usize, const NX: usize>(
         &self,
         x0: &SVector<T, NX>,
         block: &mut Block<'_, T, NX>,

@@ -86,6 +86,25 @@ where
     T: Real,
     W: Fn(usize, &mut Block<'_, T, NX>) -> Result<(), IntegrationError> + Sync,
 {
+    run_groups(schedule, times, members, 1, |m, blocks: &mut [Block<'_, T, NX>]| {
+        blocks.iter_mut().enumerate().map(|(k, block)| work(m + k, block)).collect()
+    })
+}
+
+/// [`run`] by groups of `group` consecutive members, the last group holding the rest: `work(first, blocks)` computes
+/// the members from `first` on, one block each, and returns their outcomes in order. A panic inside it is every
+/// member of its group's [`MemberError::Panic`], each keeping the samples it completed before it.
+pub(crate) fn run_groups<T, W, const NX: usize>(
+    schedule: Schedule,
+    times: Vec<T>,
+    members: usize,
+    group: usize,
+    work: W,
+) -> Result<Ensemble<T, NX>, BatchError>
+where
+    T: Real,
+    W: Fn(usize, &mut [Block<'_, T, NX>]) -> Vec<Result<(), IntegrationError>> + Sync,
+{
     let samples = times.len();
     let block = samples.checked_mul(NX).filter(|&b| b > 0).ok_or(if NX == 0 {
         BatchError::InvalidArgument { reason: "a batch needs at least one state component" }
@@ -93,32 +112,58 @@ where
         BatchError::TooLarge { members, samples, width: NX }
     })?;
     let total = block.checked_mul(members).ok_or(BatchError::TooLarge { members, samples, width: NX })?;
+    let chunk = block.checked_mul(group.max(1)).ok_or(BatchError::TooLarge { members, samples, width: NX })?;
     let nan = constant::<T>(f64::NAN);
     let mut states = vec![nan; total];
     let bar = progress_bar(schedule.progress, members);
 
-    let each = |(m, values): (usize, &mut [T])| {
-        let mut progressed = Progressed::default();
+    let each = |(g, values): (usize, &mut [T])| {
+        let first = g * group.max(1);
+        let count = values.len() / block;
+        let mut progressed: Vec<Progressed> = (0..count).map(|_| Progressed::default()).collect();
         let caught = catch_unwind(AssertUnwindSafe(|| {
-            work(m, &mut Block { values: &mut *values, progressed: &mut progressed })
+            let mut blocks: Vec<Block<'_, T, NX>> = values
+                .chunks_mut(block)
+                .zip(progressed.iter_mut())
+                .map(|(values, progressed)| Block { values, progressed })
+                .collect();
+            work(first, &mut blocks)
         }));
-        let samples = progressed.completed;
-        let error = match caught {
-            Ok(Ok(())) => None,
-            Ok(Err(source)) => Some(MemberError::Integration { member: m, samples, source }),
+        let outcomes: Vec<(Progressed, Option<MemberError>)> = match caught {
+            Ok(results) => progressed
+                .into_iter()
+                .zip(results)
+                .enumerate()
+                .map(|(k, (progressed, result))| {
+                    let (member, samples) = (first + k, progressed.completed);
+                    let error = result.err().map(|source| MemberError::Integration { member, samples, source });
+                    (progressed, error)
+                })
+                .collect(),
             Err(payload) => {
-                // A sample the panic interrupted may be half written: what follows the completed ones is reset.
-                values.iter_mut().skip(samples * NX).for_each(|v| *v = nan);
-                Some(MemberError::Panic { member: m, samples, message: panic_message(payload.as_ref()) })
+                let message = panic_message(payload.as_ref());
+                progressed
+                    .into_iter()
+                    .zip(values.chunks_mut(block))
+                    .enumerate()
+                    .map(|(k, (progressed, values))| {
+                        let samples = progressed.completed;
+                        // A sample the panic interrupted may be half written: what follows the completed ones is
+                        // reset.
+                        values.iter_mut().skip(samples * NX).for_each(|v| *v = nan);
+                        let error = MemberError::Panic { member: first + k, samples, message: message.clone() };
+                        (progressed, Some(error))
+                    })
+                    .collect()
             }
         };
         if let Some(bar) = &bar {
-            bar.inc(1);
+            bar.inc(count as u64);
         }
-        (progressed, error)
+        outcomes
     };
-    let mut outcomes = Vec::with_capacity(members);
-    let mut spread = || states.par_chunks_mut(block).enumerate().map(&each).collect_into_vec(&mut outcomes);
+    let mut outcomes = Vec::with_capacity(members.div_ceil(group.max(1)));
+    let mut spread = || states.par_chunks_mut(chunk).enumerate().map(&each).collect_into_vec(&mut outcomes);
     match schedule.threads {
         None => spread(),
         Some(threads) => {
@@ -144,7 +189,7 @@ where
         stats: Vec::with_capacity(members),
         failures: Vec::new(),
     };
-    for (progressed, error) in outcomes {
+    for (progressed, error) in outcomes.into_iter().flatten() {
         ensemble.completed.push(progressed.completed);
         ensemble.stats.push(progressed.stats);
         ensemble.failures.extend(error);
