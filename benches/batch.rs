@@ -7,10 +7,11 @@
 //! the last recording: run the script first for a side-by-side figure).
 //!
 //! - `single`: a bare loop over the generated forward dynamics from one state (no batch, no checks of the
-//!   state), then [`Rollout`] on one thread over the recorded states, then [`Batch`] with the runtime's `Rk4` (one
-//!   trajectory per member), against MuJoCo's `rollout` on the calling thread;
+//!   state), then [`Rollout`] on one thread over the recorded states, scalar and with lanes
+//!   ([`Rollout::run_lanes`], four states per call), then [`Batch`] with the runtime's `Rk4` (one trajectory per
+//!   member), against MuJoCo's `rollout` on the calling thread;
 //! - `parallel`: [`Rollout`] on one thread and on every core in the same process, the scaling between them, against
-//!   MuJoCo's `rollout` with nthread = the cores.
+//!   MuJoCo's `rollout` with nthread = the cores; then the same with lanes.
 //!
 //! Every figure is the fastest of [`REPEATS`] runs of [`CHUNK`] episodes (the bare loop: from one state), in rayon
 //! pools of one thread and of every core built before the timings; on one thread both by the thread's CPU time
@@ -24,6 +25,7 @@ use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
 use lagrange::batch::{Batch, OutputGrid, Progress, Rollout};
+use lagrange::lanes::ForwardLanes;
 use lagrange::nalgebra::SVector;
 use lagrange::prelude::*;
 use rayon::{ThreadPool, ThreadPoolBuilder};
@@ -176,7 +178,7 @@ fn bare_rk4<S: Lagrangian<N, Scalar = f64>, const N: usize>(
 
 fn single<S, const N: usize, const NX: usize>(model: &str, system: &S, recording: &Recording, pool: &ThreadPool)
 where
-    S: Lagrangian<N, Scalar = f64> + FirstOrderSystem<NX, N, Scalar = f64> + Sync,
+    S: ForwardLanes<N> + FirstOrderSystem<NX, N, Scalar = f64> + Sync,
 {
     let initial = recording.initial::<N, NX>();
     let chunks: Vec<&[SVector<f64, NX>]> = initial.chunks(CHUNK).collect();
@@ -199,6 +201,10 @@ where
         let r = r.with_progress(Progress::Hidden);
         on_pool(&|chunk| drop(black_box(r.run(system, black_box(chunk), None).unwrap())))
     };
+    let lanes = |r: Rollout<f64>| {
+        let r = r.with_progress(Progress::Hidden);
+        on_pool(&|chunk| drop(black_box(r.run_lanes(system, black_box(chunk), None).unwrap())))
+    };
     let rows = |method: &str, key: &str, way: &str, mujoco: &str, [cpu, wall]: [f64; 2]| {
         row(model, method, &format!("{way} (CPU)"), cpu, recording.mujoco(key, &format!("{mujoco}_us")));
         row(model, method, &format!("{way} (wall)"), wall, recording.mujoco(key, &format!("{mujoco}_wall_us")));
@@ -207,8 +213,10 @@ where
     let euler = "semi-implicit Euler";
     rows(euler, "euler", "bare loop, one state", same, bare(bare_euler));
     rows(euler, "euler", "Rollout, 1 thread", states, rollout(Rollout::semi_implicit_euler(STEP, STEPS)));
+    rows(euler, "euler", "Rollout with lanes, 1 thread", states, lanes(Rollout::semi_implicit_euler(STEP, STEPS)));
     rows("RK4", "rk4", "bare loop, one state", same, bare(bare_rk4));
     rows("RK4", "rk4", "Rollout, 1 thread", states, rollout(Rollout::rk4(STEP, STEPS)));
+    rows("RK4", "rk4", "Rollout with lanes, 1 thread", states, lanes(Rollout::rk4(STEP, STEPS)));
     let batch = Batch::new(Rk4::new(STEP), OutputGrid::endpoints(0.0, STEP * STEPS as f64).unwrap())
         .with_progress(Progress::Hidden);
     let figures = on_pool(&|chunk| drop(black_box(batch.initial_states(system, black_box(chunk)).unwrap())));
@@ -217,7 +225,7 @@ where
 
 fn parallel<S, const N: usize, const NX: usize>(model: &str, system: &S, recording: &Recording, pools: &[ThreadPool; 2])
 where
-    S: Lagrangian<N, Scalar = f64> + Sync,
+    S: ForwardLanes<N> + Sync,
 {
     let initial = recording.initial::<N, NX>();
     let chunks: Vec<&[SVector<f64, NX>]> = initial.chunks(CHUNK).collect();
@@ -250,6 +258,24 @@ where
             one / (cores as f64 * all)
         );
         println!("| {model} | {method} | work efficiency, CPU(1) / CPU({cores}) | {:.2} | | |", work_one / work_all);
+        let lanes = |pool: &ThreadPool, clock: fn() -> Duration| {
+            fastest(&chunks, clock, |chunk| {
+                pool.install(|| drop(black_box(rollout.run_lanes(system, black_box(chunk), None).unwrap())))
+            })
+        };
+        let (one, all) = (lanes(&pools[0], wall), lanes(&pools[1], wall));
+        row(model, method, "Rollout with lanes, 1 thread (wall, same process)", one, one_mujoco);
+        row(
+            model,
+            method,
+            &format!("Rollout with lanes, {cores} threads (wall)"),
+            all,
+            recording.mujoco(key, "rollout_all_cores_us"),
+        );
+        println!(
+            "| {model} | {method} | lanes: scaling, t(1) / ({cores} · t({cores})), wall | {:.2} | | |",
+            one / (cores as f64 * all)
+        );
     }
 }
 

@@ -138,7 +138,9 @@ impl Mechanical<'_> {
         }
     }
 
-    /// `impl ForwardLanes<N> for Name<f64>` with `body` as its function: the forward dynamics of four states.
+    /// `impl ForwardLanes<N> for Name<f64>` with `body` as its function: the forward dynamics of four states,
+    /// `#[inline(always)]` so that each caller compiles it with its own target features (the runtime's rollout
+    /// calls it from one function built for the target and one for AVX2, and chooses at run time).
     fn forward_lanes(&self, body: &Group) -> TokenStream {
         let Mechanical { private, name, .. } = self;
         let n = self.dims.n;
@@ -146,7 +148,7 @@ impl Mechanical<'_> {
         let lanes = quote!(#private::SVector<#private::F64x4, #n>);
         quote! {
             impl #private::ForwardLanes<#n> for #name<f64> {
-                #[inline]
+                #[inline(always)]
                 fn forward_dynamics_lanes(&self, #q: &#lanes, #qd: &#lanes, #tau: &#lanes) -> #private::LaneForward<#n>
                 #body
             }

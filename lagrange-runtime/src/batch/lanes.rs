@@ -9,7 +9,7 @@ use crate::batch::rollout::{Method, Rollout};
 use crate::batch::schedule::{self, Block};
 use crate::error::IntegrationError;
 use crate::integrate::Stats;
-use crate::lanes::{F64x4, ForwardLanes, LANES, lane};
+use crate::lanes::{F64x4, ForwardLanes, LANES, LaneForward, lane};
 
 impl Rollout<f64> {
     /// [`run`](Self::run) four members per call of the forward dynamics: the members in groups of [`LANES`], each
@@ -38,6 +38,7 @@ impl Rollout<f64> {
                 let episode = LaneEpisode {
                     rollout: self,
                     system,
+                    level: Level::detect(),
                     inputs: core::array::from_fn(|l| {
                         controls.map(|c| &c[(first + l) * per_member..(first + l + 1) * per_member])
                     }),
@@ -56,10 +57,12 @@ impl Rollout<f64> {
     }
 }
 
-/// The episodes of four members on the lanes: the rollout's options, the system and each lane's inputs.
+/// The episodes of four members on the lanes: the rollout's options, the system, the CPU's feature level and each
+/// lane's inputs.
 struct LaneEpisode<'a, S> {
     rollout: &'a Rollout<f64>,
     system: &'a S,
+    level: Level,
     /// τ of each lane over each step, `steps · N` values; `None` for τ = 0.
     inputs: [Option<&'a [f64]>; LANES],
 }
@@ -172,7 +175,7 @@ impl<S> LaneEpisode<'_, S> {
     where
         S: ForwardLanes<N>,
     {
-        let result = self.system.forward_dynamics_lanes(q, qd, tau);
+        let result = self.level.forward_dynamics_lanes(self.system, q, qd, tau);
         if result.ok.all() {
             return result.accelerations;
         }
@@ -257,4 +260,81 @@ impl<S> LaneEpisode<'_, S> {
         let qd_next = vector(|i| qd[i] + (a1[i] + (a2[i] + a3[i]) * two + a4[i]) * sixth);
         (q_next, qd_next)
     }
+}
+
+/// The instructions the lane forward dynamics runs with, chosen at run time: the default x86-64 target has SSE2
+/// only, whose 128-bit registers hold two lanes and whose two-operand arithmetic copies every reused value first;
+/// AVX2 holds the four lanes in one register with three-operand forms.
+///
+/// Generated lane code is `#[inline(always)]`, so each of the two functions below compiles its own copy of it, one
+/// for the build's target and one for AVX2 and FMA; the choice is made once per group of lanes, by
+/// `is_x86_feature_detected!`. FMA is enabled for the encoding only: Rust contracts no `a * b + c` into a fused
+/// multiply-add, so both copies round alike, and their results are the same bits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Level {
+    /// The build's own target features.
+    Build,
+    /// AVX2 and FMA, which the CPU was found to have.
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+}
+
+impl Level {
+    /// The best level the CPU runs: AVX2 with FMA where it has them and the build does not already assume them.
+    fn detect() -> Level {
+        #[cfg(target_arch = "x86_64")]
+        {
+            let built_with = cfg!(all(target_feature = "avx2", target_feature = "fma"));
+            if !built_with && std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+                return Level::Avx2;
+            }
+        }
+        Level::Build
+    }
+
+    /// `system`'s lane forward dynamics at this level.
+    #[inline(always)]
+    fn forward_dynamics_lanes<S: ForwardLanes<N>, const N: usize>(
+        self,
+        system: &S,
+        q: &SVector<F64x4, N>,
+        qd: &SVector<F64x4, N>,
+        tau: &SVector<F64x4, N>,
+    ) -> LaneForward<N> {
+        match self {
+            Level::Build => forward_dynamics_lanes_build(system, q, qd, tau),
+            // The one unsafe call of the runtime: a function compiled for target features is unsafe to call
+            // where the compiler cannot see them.
+            #[cfg(target_arch = "x86_64")]
+            #[allow(unsafe_code)]
+            // SAFETY: `Level::Avx2` is made only by `detect`, after `is_x86_feature_detected!` found both AVX2 and
+            // FMA on this CPU, which is all that `forward_dynamics_lanes_avx2` requires of its caller.
+            Level::Avx2 => unsafe { forward_dynamics_lanes_avx2(system, q, qd, tau) },
+        }
+    }
+}
+
+/// The lane forward dynamics compiled for the build's target: out of line, so that each RK4 stage calls one copy.
+#[inline(never)]
+fn forward_dynamics_lanes_build<S: ForwardLanes<N>, const N: usize>(
+    system: &S,
+    q: &SVector<F64x4, N>,
+    qd: &SVector<F64x4, N>,
+    tau: &SVector<F64x4, N>,
+) -> LaneForward<N> {
+    system.forward_dynamics_lanes(q, qd, tau)
+}
+
+/// The lane forward dynamics compiled for AVX2 and FMA: the generated code, `#[inline(always)]`, is compiled here
+/// again with those features.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline(never)]
+fn forward_dynamics_lanes_avx2<S: ForwardLanes<N>, const N: usize>(
+    system: &S,
+    q: &SVector<F64x4, N>,
+    qd: &SVector<F64x4, N>,
+    tau: &SVector<F64x4, N>,
+) -> LaneForward<N> {
+    system.forward_dynamics_lanes(q, qd, tau)
 }
