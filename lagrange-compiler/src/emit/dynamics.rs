@@ -122,11 +122,12 @@ pub(crate) fn unchecked_inputs(program: &crate::program::Program, solved: &[Node
 
 /// The body of the lane forward dynamics (`ForwardLanes::forward_dynamics_lanes` of the runtime's `lanes`): the
 /// statements of [`forward_body`] on four lanes, and instead of its branches, the same tests per lane joined into
-/// one mask beside the four results; `None` when the program selects with `if`, which has no lane form.
+/// one mask beside the four results; `None` when the program selects with `if` or calls a function of two or
+/// three arguments (`powf`, `atan2`, `min`, `max`, `clamp`), which have no lane form.
 ///
-/// The statements are the scalar ones with their calls renamed to the runtime's `LaneMath` ([`lane_statements`]),
-/// under `type T = f64`: parameters and constants stay `f64`, everything that reads q, q̇ or τ becomes lanes by
-/// the mixed arithmetic of `F64x4`, and a long body's grouped declarations leave their types to inference.
+/// The statements are the scalar ones in the lanes `L` of the function's generic parameter ([`lane_statements`]):
+/// every local is `L`, the parameters are widened as they are loaded, the constants are made in `L`, and each call
+/// goes to the runtime's `LaneMath`, which applies the scalar code's function on each lane.
 pub(crate) fn forward_lanes_body(
     private: &TokenStream,
     n: usize,
@@ -135,12 +136,12 @@ pub(crate) fn forward_lanes_body(
     values: &[Ident],
     unchecked: &[Var],
 ) -> Option<Group> {
-    let statements = lane_statements(statements)?;
+    let statements = lane_statements(private, statements)?;
     let (x, rest) = values.split_at(n);
     let (left, right) = rest.split_at(n);
     let (q, qd, tau) = (arg("q"), arg("qd"), arg("tau"));
     let resolution = Local::Resolution.ident();
-    let tests = left.iter().zip(right).map(|(l, r)| quote!(#private::lanes_gt(#l, #resolution * #r)));
+    let tests = left.iter().zip(right).map(|(l, r)| quote!(#private::Lanes::gt(#l, #resolution * #r)));
     let unchecked = unchecked.iter().filter_map(|v| match *v {
         Var::Coord(i) => Some((&q, usize::from(i))),
         Var::Vel(i) => Some((&qd, usize::from(i))),
@@ -148,46 +149,49 @@ pub(crate) fn forward_lanes_body(
         _ => None,
     });
     let unchecked = unchecked.map(|(v, i)| quote!(#v[#i]));
-    let lanes = x.iter().map(|x| quote!(#private::IntoLanes::lanes(#x)));
-    let finite = quote!(#private::lanes_all_finite([#(#lanes,)* #(#unchecked,)*]));
-    let lanes = x.iter().map(|x| quote!(#private::IntoLanes::lanes(#x)));
+    let finite = quote!(#private::lanes_all_finite::<L, _>([#(#x,)* #(#unchecked,)*]));
     let tail = quote! {
-        let #resolution: T = #private::pivot_resolution::<T>(#n);
+        let #resolution: L = <L as #private::Lanes>::splat(#private::pivot_resolution::<f64>(#n));
         #private::LaneForward {
-            accelerations: #private::SVector::<#private::F64x4, #n>::from_array_storage(
-                #private::ArrayStorage([[#(#lanes,)*]]),
-            ),
+            accelerations: #private::SVector::<L, #n>::from_array_storage(#private::ArrayStorage([[#(#x,)*]])),
             ok: #(#tests &)* #finite,
         }
     };
-    let mut opening = quote!(
-        #[allow(dead_code)]
-        type T = f64;
-    );
-    opening.extend(prefix);
-    Some(block(opening, statements, tail))
+    Some(block(prefix, statements, tail))
 }
 
-/// The scalar statements of a function as lane statements: each call of `__private::ComplexField::f`,
-/// `__private::RealField::f` becomes `__private::LaneMath::f` and each of the runtime's `__private::sin_cos`,
-/// `sin` and `cos` becomes `__private::LaneMath::runtime_sin_cos` (and so on), the functions the scalar code calls
-/// applied on each lane; a long body's grouped declarations `let (a, b, …): (T, T, …);` lose their types, which
-/// are `f64` or lanes by what each local is assigned. `None` when a statement branches (`if`), as a selection does.
-fn lane_statements(statements: TokenStream) -> Option<TokenStream> {
-    use proc_macro2::{Delimiter, Spacing, TokenTree};
+/// The scalar statements of a function as lane statements in `L`: the scalar type `T` becomes `L` (in typed
+/// constants and a long body's grouped declarations), each parameter load `self.p` becomes `Lanes::splat(self.p)`,
+/// `__private::constant::<T>(c)` becomes `__private::lanes_constant::<L>(c)`, each call of
+/// `__private::ComplexField::f` or `__private::RealField::f` becomes `__private::LaneMath::f` and each of the
+/// runtime's `__private::sin_cos`, `sin` and `cos` becomes `__private::LaneMath::runtime_sin_cos` (and so on).
+/// `None` when a statement branches (`if`), as a selection does, or calls a function of several arguments.
+fn lane_statements(private: &TokenStream, statements: TokenStream) -> Option<TokenStream> {
+    use proc_macro2::{Punct, Spacing, TokenTree};
     let tokens: Vec<TokenTree> = statements.into_iter().collect();
     let mut out: Vec<TokenTree> = Vec::with_capacity(tokens.len());
     let is_punct = |t: Option<&TokenTree>, c: char| matches!(t, Some(TokenTree::Punct(p)) if p.as_char() == c);
+    let path = |out: &mut Vec<TokenTree>| {
+        out.push(TokenTree::Punct(Punct::new(':', Spacing::Joint)));
+        out.push(TokenTree::Punct(Punct::new(':', Spacing::Alone)));
+    };
     let mut i = 0;
     while i < tokens.len() {
-        let token = &tokens[i];
-        match token {
+        match &tokens[i] {
             TokenTree::Ident(word) if word == "if" => return None,
+            TokenTree::Ident(word) if word == "T" => out.push(TokenTree::Ident(Ident::new("L", word.span()))),
             TokenTree::Group(g) => {
-                let inner = lane_statements(g.stream())?;
-                let mut group = Group::new(g.delimiter(), inner);
+                let mut group = Group::new(g.delimiter(), lane_statements(private, g.stream())?);
                 group.set_span(g.span());
                 out.push(TokenTree::Group(group));
+            }
+            // `self . p`, a parameter's load: widened to every lane.
+            TokenTree::Ident(word) if word == "self" && is_punct(tokens.get(i + 1), '.') => {
+                let Some(field) = tokens.get(i + 2) else { return None };
+                let load: TokenStream = [tokens[i].clone(), tokens[i + 1].clone(), field.clone()].into_iter().collect();
+                out.extend(quote!(<L as #private::Lanes>::splat(#load)));
+                i += 3;
+                continue;
             }
             // `__private :: name`: the path of every call generated code makes into the runtime.
             TokenTree::Ident(word)
@@ -197,29 +201,23 @@ fn lane_statements(statements: TokenStream) -> Option<TokenStream> {
                 i += 3;
                 let Some(TokenTree::Ident(name)) = tokens.get(i) else { continue };
                 let span = name.span();
-                let lane_math = TokenTree::Ident(Ident::new("LaneMath", span));
                 let name_str = name.to_string();
                 match name_str.as_str() {
-                    "ComplexField" | "RealField" => out.push(lane_math),
+                    "ComplexField" | "RealField" => {
+                        let several = ["powf", "atan2", "min", "max", "clamp"];
+                        if matches!(tokens.get(i + 3), Some(TokenTree::Ident(f)) if several.iter().any(|s| f == s)) {
+                            return None;
+                        }
+                        out.push(TokenTree::Ident(Ident::new("LaneMath", span)));
+                    }
                     "sin_cos" | "sin" | "cos" => {
-                        out.push(lane_math);
-                        out.push(TokenTree::Punct(proc_macro2::Punct::new(':', Spacing::Joint)));
-                        out.push(TokenTree::Punct(proc_macro2::Punct::new(':', Spacing::Alone)));
+                        out.push(TokenTree::Ident(Ident::new("LaneMath", span)));
+                        path(&mut out);
                         out.push(TokenTree::Ident(Ident::new(&format!("runtime_{name_str}"), span)));
                     }
+                    "constant" => out.push(TokenTree::Ident(Ident::new("lanes_constant", span))),
                     _ => out.push(TokenTree::Ident(name.clone())),
                 }
-            }
-            // `let ( … ) : ( T , … ) ;`, a grouped declaration: its type is dropped.
-            TokenTree::Ident(word)
-                if word == "let"
-                    && matches!(tokens.get(i + 1), Some(TokenTree::Group(g)) if g.delimiter() == Delimiter::Parenthesis)
-                    && is_punct(tokens.get(i + 2), ':')
-                    && matches!(tokens.get(i + 3), Some(TokenTree::Group(g)) if g.delimiter() == Delimiter::Parenthesis) =>
-            {
-                out.extend(tokens[i..i + 2].iter().cloned());
-                i += 4;
-                continue;
             }
             other => out.push(other.clone()),
         }

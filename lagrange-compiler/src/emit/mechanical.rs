@@ -138,18 +138,21 @@ impl Mechanical<'_> {
         }
     }
 
-    /// `impl ForwardLanes<N> for Name<f64>` with `body` as its function: the forward dynamics of four states,
-    /// `#[inline(always)]` so that each caller compiles it with its own target features (the runtime's rollout
-    /// calls it from one function built for the target and one for AVX2, and chooses at run time).
+    /// `impl ForwardLanes<N> for Name<f64>` with `body` as its function: the forward dynamics of four states, generic
+    /// over the lanes' implementation `L`, `#[inline(always)]` so that each caller compiles it with its own target
+    /// features (the runtime's rollout calls it from one function built for the target and one for AVX2, and
+    /// chooses at run time).
     fn forward_lanes(&self, body: &Group) -> TokenStream {
         let Mechanical { private, name, .. } = self;
         let n = self.dims.n;
         let (q, qd, tau) = (super::arg("q"), super::arg("qd"), super::arg("tau"));
-        let lanes = quote!(#private::SVector<#private::F64x4, #n>);
+        let lanes = quote!(#private::SVector<L, #n>);
         quote! {
             impl #private::ForwardLanes<#n> for #name<f64> {
-                #[inline(always)]
-                fn forward_dynamics_lanes(&self, #q: &#lanes, #qd: &#lanes, #tau: &#lanes) -> #private::LaneForward<#n>
+                #[cfg_attr(debug_assertions, inline)]
+                #[cfg_attr(not(debug_assertions), inline(always))]
+                fn forward_dynamics_lanes<L: #private::Lanes>(&self, #q: &#lanes, #qd: &#lanes, #tau: &#lanes)
+                    -> #private::LaneForward<L, #n>
                 #body
             }
         }

@@ -9,7 +9,7 @@ use crate::batch::rollout::{Method, Rollout};
 use crate::batch::schedule::{self, Block};
 use crate::error::IntegrationError;
 use crate::integrate::Stats;
-use crate::lanes::{F64x4, ForwardLanes, LANES, LaneForward, lane};
+use crate::lanes::{F64x4, ForwardLanes, LANES, LaneForward, Lanes, lane};
 
 impl Rollout<f64> {
     /// [`run`](Self::run) four members per call of the forward dynamics: the members in groups of [`LANES`], each
@@ -69,12 +69,12 @@ struct LaneEpisode<'a, S> {
 
 /// The lanes still running and the outcome of each: a lane stops at its first error, and from the next step on
 /// computes a copy of a running lane, whose results it does not keep.
-struct Lanes {
+struct Running {
     running: [bool; LANES],
     outcome: [Result<(), IntegrationError>; LANES],
 }
 
-impl Lanes {
+impl Running {
     /// Stops lane `l` with `error`.
     fn stop(&mut self, l: usize, error: IntegrationError) {
         self.running[l] = false;
@@ -89,7 +89,7 @@ impl Lanes {
 
 /// A vector of lanes from its components.
 #[inline(always)]
-fn vector<const N: usize>(f: impl FnMut(usize) -> F64x4) -> SVector<F64x4, N> {
+fn vector<L, const N: usize>(f: impl FnMut(usize) -> L) -> SVector<L, N> {
     SVector::from_array_storage(ArrayStorage([core::array::from_fn(f)]))
 }
 
@@ -104,7 +104,7 @@ impl<S> LaneEpisode<'_, S> {
         S: ForwardLanes<N>,
     {
         let Rollout { method, step: h, steps, t0, record_every, .. } = *self.rollout;
-        let mut lanes = Lanes { running: [true; LANES], outcome: core::array::from_fn(|_| Ok(())) };
+        let mut lanes = Running { running: [true; LANES], outcome: core::array::from_fn(|_| Ok(())) };
         for (l, x) in x0.iter().enumerate() {
             if let Some((index, value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
                 lanes.stop(l, IntegrationError::NonFiniteState { t: t0, index, value: *value });
@@ -170,7 +170,7 @@ impl<S> LaneEpisode<'_, S> {
         q: &SVector<F64x4, N>,
         qd: &SVector<F64x4, N>,
         tau: &SVector<F64x4, N>,
-        lanes: &mut Lanes,
+        lanes: &mut Running,
     ) -> SVector<F64x4, N>
     where
         S: ForwardLanes<N>,
@@ -196,7 +196,7 @@ impl<S> LaneEpisode<'_, S> {
         tau: &SVector<F64x4, N>,
         mut accelerations: SVector<F64x4, N>,
         ok: [bool; LANES],
-        lanes: &mut Lanes,
+        lanes: &mut Running,
     ) -> SVector<F64x4, N>
     where
         S: ForwardLanes<N>,
@@ -220,7 +220,7 @@ impl<S> LaneEpisode<'_, S> {
         q: &SVector<F64x4, N>,
         qd: &SVector<F64x4, N>,
         tau: &SVector<F64x4, N>,
-        lanes: &mut Lanes,
+        lanes: &mut Running,
     ) -> (SVector<F64x4, N>, SVector<F64x4, N>)
     where
         S: ForwardLanes<N>,
@@ -239,7 +239,7 @@ impl<S> LaneEpisode<'_, S> {
         q: &SVector<F64x4, N>,
         qd: &SVector<F64x4, N>,
         tau: &SVector<F64x4, N>,
-        lanes: &mut Lanes,
+        lanes: &mut Running,
     ) -> (SVector<F64x4, N>, SVector<F64x4, N>)
     where
         S: ForwardLanes<N>,
@@ -248,7 +248,7 @@ impl<S> LaneEpisode<'_, S> {
         let sixth = h / 6.0;
         let two = 2.0;
         // `a + b * c` of vectors, component by component, as nalgebra computes it for `f64`.
-        let axpy = |a: &SVector<F64x4, N>, b: &SVector<F64x4, N>, c: f64| vector::<N>(|i| a[i] + b[i] * c);
+        let axpy = |a: &SVector<F64x4, N>, b: &SVector<F64x4, N>, c: f64| vector::<F64x4, N>(|i| a[i] + b[i] * c);
         let a1 = self.acceleration(t, q, qd, tau, lanes);
         let (q2, v2) = (axpy(q, qd, half), axpy(qd, &a1, half));
         let a2 = self.acceleration(t + half, &q2, &v2, tau, lanes);
@@ -266,9 +266,9 @@ impl<S> LaneEpisode<'_, S> {
 /// only, whose 128-bit registers hold two lanes and whose two-operand arithmetic copies every reused value first;
 /// AVX2 holds the four lanes in one register with three-operand forms.
 ///
-/// Generated lane code is `#[inline(always)]`, so each of the two functions below compiles its own copy of it, one
-/// for the build's target and one for AVX2 and FMA; the choice is made once per group of lanes, by
-/// `is_x86_feature_detected!`. FMA is enabled for the encoding only: Rust contracts no `a * b + c` into a fused
+/// Generated lane code is `#[inline(always)]` and generic over the lanes, so each of the two functions below
+/// compiles its own copy of it, one for the build's target on the portable [`F64x4`] and one for AVX2 and FMA on
+/// AVX registers; the choice is made once per group of lanes, by `is_x86_feature_detected!`. FMA is enabled for the encoding only: Rust contracts no `a * b + c` into a fused
 /// multiply-add, so both copies round alike, and their results are the same bits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Level {
@@ -300,7 +300,7 @@ impl Level {
         q: &SVector<F64x4, N>,
         qd: &SVector<F64x4, N>,
         tau: &SVector<F64x4, N>,
-    ) -> LaneForward<N> {
+    ) -> LaneForward<F64x4, N> {
         match self {
             Level::Build => forward_dynamics_lanes_build(system, q, qd, tau),
             // The one unsafe call of the runtime: a function compiled for target features is unsafe to call
@@ -314,19 +314,21 @@ impl Level {
     }
 }
 
-/// The lane forward dynamics compiled for the build's target: out of line, so that each RK4 stage calls one copy.
+/// The lane forward dynamics compiled for the build's target on the portable [`F64x4`]: out of line, so that each
+/// RK4 stage calls one copy.
 #[inline(never)]
 fn forward_dynamics_lanes_build<S: ForwardLanes<N>, const N: usize>(
     system: &S,
     q: &SVector<F64x4, N>,
     qd: &SVector<F64x4, N>,
     tau: &SVector<F64x4, N>,
-) -> LaneForward<N> {
-    system.forward_dynamics_lanes(q, qd, tau)
+) -> LaneForward<F64x4, N> {
+    system.forward_dynamics_lanes::<F64x4>(q, qd, tau)
 }
 
-/// The lane forward dynamics compiled for AVX2 and FMA: the generated code, `#[inline(always)]`, is compiled here
-/// again with those features.
+/// The lane forward dynamics compiled for AVX2 and FMA on AVX registers
+/// ([`F64x4Avx`](crate::lanes::avx::F64x4Avx)): the generated code, `#[inline(always)]` and generic over the
+/// lanes, is compiled here again with those features and that type, the state converted on the way in and out.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 #[inline(never)]
@@ -335,6 +337,9 @@ fn forward_dynamics_lanes_avx2<S: ForwardLanes<N>, const N: usize>(
     q: &SVector<F64x4, N>,
     qd: &SVector<F64x4, N>,
     tau: &SVector<F64x4, N>,
-) -> LaneForward<N> {
-    system.forward_dynamics_lanes(q, qd, tau)
+) -> LaneForward<F64x4, N> {
+    use crate::lanes::avx::F64x4Avx;
+    let wide = |v: &SVector<F64x4, N>| -> SVector<F64x4Avx, N> { vector(|i| F64x4Avx::from_array(v[i].0)) };
+    let result = system.forward_dynamics_lanes::<F64x4Avx>(&wide(q), &wide(qd), &wide(tau));
+    LaneForward { accelerations: vector(|i| F64x4(result.accelerations[i].to_array())), ok: result.ok }
 }

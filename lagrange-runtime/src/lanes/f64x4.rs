@@ -2,6 +2,8 @@
 
 use core::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
+use crate::lanes::math::Lanes;
+
 /// The number of lanes of [`F64x4`].
 pub const LANES: usize = 4;
 
@@ -34,45 +36,34 @@ impl F64x4 {
     pub const fn lane(self, l: usize) -> f64 {
         self.0[l]
     }
+}
 
-    /// `f` applied to each lane.
+impl Lanes for F64x4 {
     #[inline(always)]
-    #[must_use]
-    pub fn map(self, f: impl Fn(f64) -> f64) -> F64x4 {
-        let [a, b, c, d] = self.0;
-        F64x4([f(a), f(b), f(c), f(d)])
+    fn splat(value: f64) -> F64x4 {
+        F64x4::splat(value)
     }
 
-    /// `f` applied to each pair of lanes.
     #[inline(always)]
-    #[must_use]
-    pub fn zip(self, other: F64x4, f: impl Fn(f64, f64) -> f64) -> F64x4 {
-        let ([a, b, c, d], [e, g, h, i]) = (self.0, other.0);
-        F64x4([f(a, e), f(b, g), f(c, h), f(d, i)])
+    fn from_array(values: [f64; LANES]) -> F64x4 {
+        F64x4(values)
     }
 
-    /// Per lane, whether the value is neither NaN nor infinite.
     #[inline(always)]
-    #[must_use]
-    pub fn is_finite(self) -> Mask4 {
-        let [a, b, c, d] = self.0;
-        Mask4([a.is_finite(), b.is_finite(), c.is_finite(), d.is_finite()])
+    fn to_array(self) -> [f64; LANES] {
+        self.0
     }
 
-    /// Per lane, whether `self > other`; NaN compares as unordered, so false.
     #[inline(always)]
-    #[must_use]
-    pub fn gt(self, other: F64x4) -> Mask4 {
+    fn gt(self, other: F64x4) -> Mask4 {
         let ([a, b, c, d], [e, g, h, i]) = (self.0, other.0);
         Mask4([a > e, b > g, c > h, d > i])
     }
 
-    /// Per lane, `then` where `mask` is set and `otherwise` where it is not.
     #[inline(always)]
-    #[must_use]
-    pub fn select(mask: Mask4, then: F64x4, otherwise: F64x4) -> F64x4 {
-        let m = mask.0;
-        F64x4(core::array::from_fn(|l| if m[l] { then.0[l] } else { otherwise.0[l] }))
+    fn is_finite(self) -> Mask4 {
+        let [a, b, c, d] = self.0;
+        Mask4([a.is_finite(), b.is_finite(), c.is_finite(), d.is_finite()])
     }
 }
 

@@ -1,127 +1,78 @@
-//! The functions generated code calls, on one `f64` or on four lanes: each lane computes what the `f64` code
-//! computes, with the same function, so lanes agree with the scalar results bit for bit.
+//! What generated lane code needs of its lane type ([`Lanes`], [`Mixed`]) and the functions it calls, on one `f64`
+//! or on four lanes: each lane computes what the `f64` code computes, with the same function, so that lanes agree
+//! with the scalar results bit for bit.
 
-use nalgebra::{ComplexField, RealField};
+use core::fmt::Debug;
+use core::ops::{Add, Div, Mul, Neg, Sub};
 
-use crate::lanes::f64x4::{F64x4, Mask4};
+use nalgebra::ComplexField;
+
+use crate::lanes::f64x4::{LANES, Mask4};
 use crate::scalar;
 
-/// A value that generated lane code can widen to four lanes: an `f64` (a parameter, a constant or what depends on
-/// them only, computed once per call) or an [`F64x4`].
-pub trait IntoLanes: Copy {
-    /// The value in four lanes: an `f64` in every lane, an [`F64x4`] itself.
-    fn lanes(self) -> F64x4;
-}
-
-impl IntoLanes for f64 {
-    #[inline(always)]
-    fn lanes(self) -> F64x4 {
-        F64x4::splat(self)
-    }
-}
-
-impl IntoLanes for F64x4 {
-    #[inline(always)]
-    fn lanes(self) -> F64x4 {
-        self
-    }
-}
-
-/// One unary function of [`LaneMath`]: for `f64` the function `$f64`, for lanes the same on each lane.
-macro_rules! unary {
-    ($($(#[$doc:meta])* $name:ident => $f64:path;)*) => {
-        $($(#[$doc])* fn $name(self) -> Self;)*
-    };
-}
-
-/// The scalar functions of generated code, which calls them as `nalgebra`'s `ComplexField` and `RealField`
-/// methods and the runtime's [`scalar::sin_cos`] family on `f64`; its lane code calls the methods of the same names
-/// here. On `f64` each is the very function the scalar code calls; on [`F64x4`] it is that function on each lane.
+/// Four `f64` lanes, as generated lane code computes with them: arithmetic lane by lane, with itself and with an
+/// `f64` on the right, and the per-lane tests of the scalar code's branches.
 ///
-/// A function of two or three arguments returns lanes, whatever its arguments are.
-pub trait LaneMath: IntoLanes {
-    unary! {
-        /// `ComplexField::sin`.
-        sin => ComplexField::sin;
-        /// `ComplexField::cos`.
-        cos => ComplexField::cos;
-        /// `ComplexField::tan`.
-        tan => ComplexField::tan;
-        /// `ComplexField::exp`.
-        exp => ComplexField::exp;
-        /// `ComplexField::ln`.
-        ln => ComplexField::ln;
-        /// `ComplexField::sqrt`.
-        sqrt => ComplexField::sqrt;
-        /// `ComplexField::abs`.
-        abs => ComplexField::abs;
-        /// `ComplexField::signum`.
-        signum => ComplexField::signum;
-        /// `ComplexField::asin`.
-        asin => ComplexField::asin;
-        /// `ComplexField::acos`.
-        acos => ComplexField::acos;
-        /// The runtime's [`scalar::sin`] (libm's kernel).
-        runtime_sin => scalar::sin;
-        /// The runtime's [`scalar::cos`] (libm's kernel).
-        runtime_cos => scalar::cos;
-    }
+/// Each operation is the IEEE operation of `f64` on each lane, so lane `l` of a result is bit for bit the `f64`
+/// result of lane `l` of its operands. [`F64x4`](crate::lanes::F64x4) is the portable implementation; the batch
+/// rollout has one on AVX registers of its own, which it uses where the CPU has AVX2.
+pub trait Lanes:
+    Copy
+    + Debug
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + Add<f64, Output = Self>
+    + Sub<f64, Output = Self>
+    + Mul<f64, Output = Self>
+    + Div<f64, Output = Self>
+{
+    /// `value` in every lane.
+    fn splat(value: f64) -> Self;
 
-    /// `ComplexField::powi`.
-    fn powi(self, n: i32) -> Self;
+    /// The lanes from an array, lane `l` from `values[l]`.
+    fn from_array(values: [f64; LANES]) -> Self;
 
-    /// `ComplexField::sin_cos`.
-    fn sin_cos(self) -> (Self, Self);
+    /// The lanes as an array.
+    fn to_array(self) -> [f64; LANES];
 
-    /// The runtime's [`scalar::sin_cos`] (libm's `sincos`).
-    fn runtime_sin_cos(self) -> (Self, Self);
+    /// Per lane, whether `self > other`; NaN compares as unordered, so false.
+    fn gt(self, other: Self) -> Mask4;
 
-    /// `ComplexField::powf`, lane by lane.
+    /// Per lane, whether the value is neither NaN nor infinite.
+    fn is_finite(self) -> Mask4;
+
+    /// `f` applied to each lane.
     #[inline(always)]
-    fn powf(self, b: impl IntoLanes) -> F64x4 {
-        self.lanes().zip(b.lanes(), ComplexField::powf)
-    }
-
-    /// `RealField::atan2` of `self` over `x`, lane by lane.
-    #[inline(always)]
-    fn atan2(self, x: impl IntoLanes) -> F64x4 {
-        self.lanes().zip(x.lanes(), RealField::atan2)
-    }
-
-    /// `RealField::min`, lane by lane.
-    #[inline(always)]
-    fn min(self, b: impl IntoLanes) -> F64x4 {
-        self.lanes().zip(b.lanes(), RealField::min)
-    }
-
-    /// `RealField::max`, lane by lane.
-    #[inline(always)]
-    fn max(self, b: impl IntoLanes) -> F64x4 {
-        self.lanes().zip(b.lanes(), RealField::max)
-    }
-
-    /// `RealField::clamp`, lane by lane.
-    #[inline(always)]
-    fn clamp(self, lo: impl IntoLanes, hi: impl IntoLanes) -> F64x4 {
-        let (x, lo, hi) = (self.lanes().0, lo.lanes().0, hi.lanes().0);
-        F64x4(core::array::from_fn(|l| RealField::clamp(x[l], lo[l], hi[l])))
+    #[must_use]
+    fn map(self, f: impl Fn(f64) -> f64) -> Self {
+        Self::from_array(self.to_array().map(f))
     }
 }
 
-/// The unary functions of [`LaneMath`] for `f64` (the function itself) or for [`F64x4`] (on each lane).
-macro_rules! unary_impl {
+/// `value` in every lane of `L`: a constant of generated lane code, as `scalar::constant` is of the scalar code.
+#[inline(always)]
+#[must_use]
+pub fn lanes_constant<L: Lanes>(value: f64) -> L {
+    L::splat(value)
+}
+
+/// The unary functions of [`LaneMath`] for `f64` (`f64:`, the function itself) or for lanes (`lanes:`, on each).
+macro_rules! unary {
     (f64: $($name:ident => $f:path;)*) => {
         $(#[inline(always)] fn $name(self) -> f64 { $f(self) })*
     };
     (lanes: $($name:ident => $f:path;)*) => {
-        $(#[inline(always)] fn $name(self) -> F64x4 { self.map($f) })*
+        $(#[inline(always)] fn $name(self) -> L { self.map($f) })*
     };
 }
 
 /// Both implementations share this list of unary functions.
 macro_rules! with_unary_functions {
     ($kind:ident) => {
-        unary_impl! {
+        unary! {
             $kind:
             sin => ComplexField::sin;
             cos => ComplexField::cos;
@@ -137,6 +88,42 @@ macro_rules! with_unary_functions {
             runtime_cos => scalar::cos;
         }
     };
+}
+
+/// The scalar functions of generated code, which calls them as `nalgebra`'s `ComplexField` methods and the
+/// runtime's [`scalar::sin_cos`] family on `f64`; its lane code calls the methods of the same names here. On `f64`
+/// each is the very function the scalar code calls; on [`Lanes`] it is that function on each lane.
+pub trait LaneMath: Copy {
+    /// `ComplexField::sin`.
+    fn sin(self) -> Self;
+    /// `ComplexField::cos`.
+    fn cos(self) -> Self;
+    /// `ComplexField::tan`.
+    fn tan(self) -> Self;
+    /// `ComplexField::exp`.
+    fn exp(self) -> Self;
+    /// `ComplexField::ln`.
+    fn ln(self) -> Self;
+    /// `ComplexField::sqrt`.
+    fn sqrt(self) -> Self;
+    /// `ComplexField::abs`.
+    fn abs(self) -> Self;
+    /// `ComplexField::signum`.
+    fn signum(self) -> Self;
+    /// `ComplexField::asin`.
+    fn asin(self) -> Self;
+    /// `ComplexField::acos`.
+    fn acos(self) -> Self;
+    /// The runtime's [`scalar::sin`] (libm's kernel).
+    fn runtime_sin(self) -> Self;
+    /// The runtime's [`scalar::cos`] (libm's kernel).
+    fn runtime_cos(self) -> Self;
+    /// `ComplexField::powi`.
+    fn powi(self, n: i32) -> Self;
+    /// `ComplexField::sin_cos`.
+    fn sin_cos(self) -> (Self, Self);
+    /// The runtime's [`scalar::sin_cos`] (libm's `sincos`).
+    fn runtime_sin_cos(self) -> (Self, Self);
 }
 
 impl LaneMath for f64 {
@@ -158,37 +145,30 @@ impl LaneMath for f64 {
     }
 }
 
-impl LaneMath for F64x4 {
+impl<L: Lanes> LaneMath for L {
     with_unary_functions!(lanes);
 
     #[inline(always)]
-    fn powi(self, n: i32) -> F64x4 {
+    fn powi(self, n: i32) -> L {
         self.map(|x| ComplexField::powi(x, n))
     }
 
     #[inline(always)]
-    fn sin_cos(self) -> (F64x4, F64x4) {
-        let pairs = self.0.map(ComplexField::sin_cos);
-        (F64x4(pairs.map(|p| p.0)), F64x4(pairs.map(|p| p.1)))
+    fn sin_cos(self) -> (L, L) {
+        let pairs = self.to_array().map(ComplexField::sin_cos);
+        (L::from_array(pairs.map(|p| p.0)), L::from_array(pairs.map(|p| p.1)))
     }
 
     #[inline(always)]
-    fn runtime_sin_cos(self) -> (F64x4, F64x4) {
-        let pairs = self.0.map(scalar::sin_cos);
-        (F64x4(pairs.map(|p| p.0)), F64x4(pairs.map(|p| p.1)))
+    fn runtime_sin_cos(self) -> (L, L) {
+        let pairs = self.to_array().map(scalar::sin_cos);
+        (L::from_array(pairs.map(|p| p.0)), L::from_array(pairs.map(|p| p.1)))
     }
-}
-
-/// Per lane, whether `a > b`: the pivot test of generated lane code, NaN failing it as in the scalar code.
-#[inline(always)]
-#[must_use]
-pub fn lanes_gt(a: impl IntoLanes, b: impl IntoLanes) -> Mask4 {
-    a.lanes().gt(b.lanes())
 }
 
 /// Per lane, whether every one of `values` is finite: the finiteness test of generated lane code.
 #[inline(always)]
 #[must_use]
-pub fn lanes_all_finite<const K: usize>(values: [F64x4; K]) -> Mask4 {
+pub fn lanes_all_finite<L: Lanes, const K: usize>(values: [L; K]) -> Mask4 {
     values.iter().fold(Mask4::ALL, |all, x| all & x.is_finite())
 }

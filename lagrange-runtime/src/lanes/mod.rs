@@ -19,11 +19,13 @@
 //!   [`Lagrangian::forward_dynamics`], whose error is that lane's ([`ForwardLanes::forward_dynamics_each`]); the
 //!   other lanes keep their results. The failure path is the scalar one, so it needs no lane code of its own.
 
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod avx;
 mod f64x4;
 mod math;
 
 pub use f64x4::{F64x4, LANES, Mask4};
-pub use math::{IntoLanes, LaneMath, lanes_all_finite, lanes_gt};
+pub use math::{LaneMath, Lanes, lanes_all_finite, lanes_constant};
 
 use nalgebra::SVector;
 
@@ -32,10 +34,10 @@ use crate::mechanics::system::Lagrangian;
 
 /// The forward dynamics of four states at once, as generated code evaluates it: the four accelerations and, per
 /// lane, whether every test of the scalar code passed.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LaneForward<const N: usize> {
+#[derive(Clone, Copy, Debug)]
+pub struct LaneForward<L, const N: usize> {
     /// q̈ of each lane; meaningful only in the lanes that [`ok`](Self::ok) sets.
-    pub accelerations: SVector<F64x4, N>,
+    pub accelerations: SVector<L, N>,
     /// Per lane, whether the pivots and the result passed the tests of the scalar code.
     pub ok: Mask4,
 }
@@ -46,13 +48,13 @@ pub struct LaneForward<const N: usize> {
 /// bit equal to it where its tests pass (see the [module](self) documentation).
 pub trait ForwardLanes<const N: usize>: Lagrangian<N, Scalar = f64> {
     /// q̈ = M(q)⁻¹ (τ − b(q, q̇)) for the four states whose lanes `q`, `qd` and `tau` hold, with the outcome of
-    /// the scalar code's tests per lane.
-    fn forward_dynamics_lanes(
+    /// the scalar code's tests per lane, on any implementation of the lanes: [`F64x4`] portably.
+    fn forward_dynamics_lanes<L: Lanes>(
         &self,
-        q: &SVector<F64x4, N>,
-        qd: &SVector<F64x4, N>,
-        tau: &SVector<F64x4, N>,
-    ) -> LaneForward<N>;
+        q: &SVector<L, N>,
+        qd: &SVector<L, N>,
+        tau: &SVector<L, N>,
+    ) -> LaneForward<L, N>;
 
     /// The forward dynamics of four states, each lane's result or error: the lanes whose tests pass from one lane
     /// call, each other lane from the scalar [`Lagrangian::forward_dynamics`], whose error names its cause (a
@@ -66,7 +68,7 @@ pub trait ForwardLanes<const N: usize>: Lagrangian<N, Scalar = f64> {
         qd: &[SVector<f64, N>; LANES],
         tau: &[SVector<f64, N>; LANES],
     ) -> [Result<SVector<f64, N>, DynamicsError>; LANES] {
-        let lanes = self.forward_dynamics_lanes(&gather(q), &gather(qd), &gather(tau));
+        let lanes = self.forward_dynamics_lanes::<F64x4>(&gather(q), &gather(qd), &gather(tau));
         core::array::from_fn(|l| {
             if lanes.ok.lane(l) {
                 Ok(lane(&lanes.accelerations, l))

@@ -1,0 +1,130 @@
+//! Four `f64` lanes in one AVX register, for the code the batch rollout compiles for AVX2 and chooses at run time.
+//!
+//! The portable [`F64x4`](crate::lanes::F64x4) is an array, which LLVM splits into four scalars and vectorizes
+//! back only in part across a long function (the Panda's lane forward dynamics compiled for AVX2 kept 1 786 scalar
+//! multiplications beside 1 285 packed ones, and shuffles between them). [`F64x4Avx`] is the register type itself,
+//! `__m256d`, whose operations are AVX instructions, so nothing is left to the vectorizer.
+//!
+//! # Safety
+//!
+//! The AVX intrinsics are unsafe to call where the compiler cannot see that the CPU has AVX, and this file's
+//! operations are such places; hence its `#![allow(unsafe_code)]`, the runtime's only one with the call in
+//! `batch/lanes.rs`. The invariant that makes every call sound: **a value of [`F64x4Avx`] exists only on a CPU
+//! with AVX2 and FMA**. The type is private to the runtime; its values are made only by [`Lanes::splat`] and
+//! [`Lanes::from_array`], which the runtime calls (directly, or through generated code generic over the lane type)
+//! only inside `forward_dynamics_lanes_avx2`, a function it calls after `is_x86_feature_detected!` found both
+//! features. A CPU's features do not change while a process runs, so every operation on an existing value is sound.
+#![allow(unsafe_code)]
+
+use core::arch::x86_64::{
+    __m256d, _CMP_GT_OQ, _mm256_add_pd, _mm256_cmp_pd, _mm256_div_pd, _mm256_loadu_pd, _mm256_movemask_pd,
+    _mm256_mul_pd, _mm256_set1_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm256_xor_pd,
+};
+use core::ops::{Add, Div, Mul, Neg, Sub};
+
+use crate::lanes::f64x4::{LANES, Mask4};
+use crate::lanes::math::Lanes;
+
+/// Four `f64` lanes in one AVX register; see the [module](self) documentation for the invariant.
+#[derive(Clone, Copy, Debug)]
+#[repr(transparent)]
+pub(crate) struct F64x4Avx(__m256d);
+
+/// One operator of [`F64x4Avx`] with itself and with an `f64` on either side, by the AVX instruction `$avx`.
+macro_rules! binary {
+    ($Trait:ident, $method:ident, $avx:ident) => {
+        impl $Trait for F64x4Avx {
+            type Output = F64x4Avx;
+            #[inline(always)]
+            fn $method(self, other: F64x4Avx) -> F64x4Avx {
+                // SAFETY: both operands exist, so the CPU has AVX (the module's invariant).
+                F64x4Avx(unsafe { $avx(self.0, other.0) })
+            }
+        }
+        impl $Trait<f64> for F64x4Avx {
+            type Output = F64x4Avx;
+            #[inline(always)]
+            fn $method(self, other: f64) -> F64x4Avx {
+                self.$method(F64x4Avx::splat(other))
+            }
+        }
+        impl $Trait<F64x4Avx> for f64 {
+            type Output = F64x4Avx;
+            #[inline(always)]
+            fn $method(self, other: F64x4Avx) -> F64x4Avx {
+                F64x4Avx::splat(self).$method(other)
+            }
+        }
+    };
+}
+
+binary!(Add, add, _mm256_add_pd);
+binary!(Sub, sub, _mm256_sub_pd);
+binary!(Mul, mul, _mm256_mul_pd);
+binary!(Div, div, _mm256_div_pd);
+
+impl Neg for F64x4Avx {
+    type Output = F64x4Avx;
+    #[inline(always)]
+    fn neg(self) -> F64x4Avx {
+        // The sign bit flipped, as `-x` does for `f64`, NaN included.
+        // SAFETY: the operand exists, so the CPU has AVX (the module's invariant).
+        F64x4Avx(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
+    }
+}
+
+impl F64x4Avx {
+    /// `value` in every lane.
+    #[inline(always)]
+    fn splat(value: f64) -> F64x4Avx {
+        // SAFETY: only the runtime's AVX2 path makes lanes of this type (the module's invariant).
+        F64x4Avx(unsafe { _mm256_set1_pd(value) })
+    }
+
+    /// The lanes whose comparison mask `bits` (bit `l` for lane `l`) sets.
+    #[inline(always)]
+    fn mask(bits: i32) -> Mask4 {
+        Mask4(core::array::from_fn(|l| bits & (1 << l) != 0))
+    }
+}
+
+impl Lanes for F64x4Avx {
+    #[inline(always)]
+    fn splat(value: f64) -> F64x4Avx {
+        F64x4Avx::splat(value)
+    }
+
+    #[inline(always)]
+    fn from_array(values: [f64; LANES]) -> F64x4Avx {
+        // SAFETY: only the runtime's AVX2 path makes lanes of this type (the module's invariant); the load reads
+        // the four values of the array the reference points at.
+        F64x4Avx(unsafe { _mm256_loadu_pd(values.as_ptr()) })
+    }
+
+    #[inline(always)]
+    fn to_array(self) -> [f64; LANES] {
+        let mut values = [0.0; LANES];
+        // SAFETY: the operand exists, so the CPU has AVX (the module's invariant); the store writes the four
+        // values of the local array.
+        unsafe { _mm256_storeu_pd(values.as_mut_ptr(), self.0) };
+        values
+    }
+
+    #[inline(always)]
+    fn gt(self, other: F64x4Avx) -> Mask4 {
+        // Ordered and quiet: false where either lane is NaN, as `>` on `f64`.
+        // SAFETY: both operands exist, so the CPU has AVX (the module's invariant).
+        F64x4Avx::mask(unsafe { _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(self.0, other.0)) })
+    }
+
+    #[inline(always)]
+    fn is_finite(self) -> Mask4 {
+        // x − x is 0 for a finite x and NaN for NaN and ±∞, and 0 == 0 is the only ordered equality left.
+        let zero = self - self;
+        // SAFETY: the operand exists, so the CPU has AVX (the module's invariant).
+        let bits = unsafe {
+            _mm256_movemask_pd(_mm256_cmp_pd::<{ core::arch::x86_64::_CMP_EQ_OQ }>(zero.0, _mm256_set1_pd(0.0)))
+        };
+        F64x4Avx::mask(bits)
+    }
+}
