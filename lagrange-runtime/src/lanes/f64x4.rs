@@ -10,14 +10,12 @@ pub const LANES: usize = 4;
 /// Four `f64` values computed together: every operation acts on each lane alone, with the same IEEE operation as
 /// on one `f64`, so lane `l` of a result is bit for bit the `f64` result of lane `l` of the operands.
 ///
-/// The lanes are a plain array aligned to 32 bytes; each operation is four scalar operations, which LLVM turns into
-/// one instruction on 256-bit registers where the function is compiled for AVX (`-C target-cpu=native`, or a
-/// function with `#[target_feature(enable = "avx2,fma")]`) and into two 128-bit ones on the default x86-64
-/// target. No fused multiply-add is formed: Rust does not contract `a * b + c`, so the lanes keep the rounding of
-/// the scalar code.
+/// This is the portable implementation of [`Lanes`]: a plain array aligned to 32 bytes, each operation four scalar
+/// operations, which LLVM's vectorizer packs into vector instructions only in part across a long function (see
+/// `lanes/avx.rs` for the rollout's AVX register type). No fused multiply-add is formed: Rust does not contract
+/// `a * b + c`, so the lanes keep the rounding of the scalar code.
 ///
-/// Arithmetic with an `f64` on either side applies it to every lane, so that generated code keeps its parameters
-/// and constants scalar and computes what depends only on them once per call.
+/// Arithmetic with an `f64` on either side applies it to every lane.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C, align(32))]
 pub struct F64x4(pub [f64; LANES]);

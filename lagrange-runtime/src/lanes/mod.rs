@@ -2,12 +2,13 @@
 //! ([`F64x4`]), its tests made per lane ([`Mask4`]) and its errors reported per lane.
 //!
 //! Every mechanical macro (`lagrangian!`, `planar_chain!`, `robot!`) whose forward dynamics is the unrolled solve
-//! (up to 16 coordinates, time-invariant, no `if`-like selection in its program) implements [`ForwardLanes`] for
-//! its `f64` system beside [`Lagrangian`]. The lane function is the same straight-line program as the scalar one:
-//! the parameters and constants stay `f64`, everything that depends on q, q̇ or τ is an [`F64x4`], and each
-//! function is called on each lane ([`LaneMath`]). Where the scalar code branches (each pivot test of its
-//! factorization, the finiteness of its result) the lane code evaluates the same test on every lane into one
-//! [`Mask4`], and [`LaneForward`] carries it with the four results.
+//! (up to 16 coordinates, time-invariant, no selection with `if` and no `powf`, `atan2`, `min`, `max` or `clamp`
+//! in its program) implements [`ForwardLanes`] for its `f64` system beside [`Lagrangian`]. The lane function is
+//! the same straight-line program as the scalar one, generic over the lanes' implementation ([`Lanes`]: the
+//! portable [`F64x4`], or the AVX registers the batch rollout uses where the CPU has AVX2): each parameter and
+//! constant is widened to every lane, and each function is called on each lane ([`LaneMath`]). Where the scalar
+//! code branches (each pivot test of its factorization, the finiteness of its result) the lane code evaluates the
+//! same test on every lane into one [`Mask4`], and [`LaneForward`] carries it with the four results.
 //!
 //! # Invariants
 //!
