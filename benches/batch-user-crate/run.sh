@@ -28,6 +28,7 @@ done
 echo "# $(date -u +%Y-%m-%dT%H:%MZ), load average $(cut -d' ' -f1-3 /proc/loadavg), $(rustc --version)"
 for round in $(seq "$ROUNDS"); do
     for variant in "${VARIANTS[@]}"; do
-        printf '%-18s %s\n' "$variant" "$(taskset -c 0 "$TARGETS/$variant/release/panda-timing")"
+        # One rayon thread: the rollouts' figures are the process's CPU time on one core.
+        printf '%-18s %s\n' "$variant" "$(RAYON_NUM_THREADS=1 taskset -c 0 "$TARGETS/$variant/release/panda-timing")"
     done
 done

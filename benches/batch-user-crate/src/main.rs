@@ -1,9 +1,12 @@
 //! The Panda's generated forward dynamics and its semi-implicit Euler and RK4 steps in a bare loop, timed in a
-//! user's crate: ns per call of the thread's CPU time, the fastest of 32 repeats of a loop over 16 states.
+//! user's crate: ns per call of the thread's CPU time, the fastest of 32 repeats of a loop over 16 states; then
+//! the runtime's `Rollout` from the same 16 states, 250 steps of 2 ms, scalar and on lanes (`run_lanes`, whose AVX2
+//! code the runtime chooses at run time), in ns per state-step by the process's CPU time.
 
 use std::hint::black_box;
 use std::time::Duration;
 
+use lagrange::batch::{Progress, Rollout};
 use lagrange::nalgebra::SVector;
 use lagrange::prelude::*;
 
@@ -30,6 +33,17 @@ fn states() -> Vec<(V7, V7, V7)> {
             (q, v, tau)
         })
         .collect()
+}
+
+/// The CPU time of the whole process: the rollouts run on rayon's threads (one, with `RAYON_NUM_THREADS=1` as
+/// `run.sh` sets it), not on the calling thread.
+#[allow(unsafe_code)]
+fn process_cpu() -> Duration {
+    let mut now = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: as in `thread_cpu`.
+    let status = unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut now) };
+    assert_eq!(status, 0);
+    Duration::new(now.tv_sec as u64, now.tv_nsec as u32)
 }
 
 /// The calling thread's CPU time.
@@ -81,7 +95,27 @@ fn main() {
         // The new q plus the velocity's increment: one vector that depends on every stage, for `black_box`.
         q + (v + (v2 + v3) * 2.0 + v4) * (h / 6.0) + (a1 + (a2 + a3) * 2.0 + a4) * (h / 6.0)
     });
+    let initial: Vec<SVector<f64, 14>> = states.iter().map(|(q, v, _)| Panda::state(*q, *v)).collect();
+    let steps = 250;
+    let rollout = |r: Rollout<f64>, lanes: bool| {
+        let r = r.with_progress(Progress::Hidden);
+        let mut best = f64::INFINITY;
+        for _ in 0..32 {
+            let start = process_cpu();
+            let e = if lanes { r.run_lanes(&panda, &initial, None) } else { r.run(&panda, &initial, None) };
+            black_box(e.unwrap());
+            best = best.min((process_cpu() - start).as_secs_f64() * 1e9 / (steps * initial.len()) as f64);
+        }
+        best
+    };
+    let (euler_rollout, euler_lanes) = (
+        rollout(Rollout::semi_implicit_euler(h, steps), false),
+        rollout(Rollout::semi_implicit_euler(h, steps), true),
+    );
+    let (rk4_rollout, rk4_lanes) = (rollout(Rollout::rk4(h, steps), false), rollout(Rollout::rk4(h, steps), true));
     println!(
-        "forward dynamics {fd:.0} ns, inverse dynamics {id:.0} ns, Euler step {euler:.0} ns, RK4 step {rk4:.0} ns"
+        "forward dynamics {fd:.0} ns, inverse dynamics {id:.0} ns, Euler step {euler:.0} ns, RK4 step {rk4:.0} ns, \
+         Rollout Euler {euler_rollout:.0} ns, lanes {euler_lanes:.0} ns, Rollout RK4 {rk4_rollout:.0} ns, \
+         lanes {rk4_lanes:.0} ns"
     );
 }

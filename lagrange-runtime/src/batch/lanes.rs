@@ -5,11 +5,13 @@ use nalgebra::{ArrayStorage, SVector};
 
 use crate::batch::ensemble::Ensemble;
 use crate::batch::error::BatchError;
-use crate::batch::rollout::{Method, Rollout};
+use crate::batch::rollout::{Episode, Method, Rollout};
 use crate::batch::schedule::{self, Block};
 use crate::error::IntegrationError;
 use crate::integrate::Stats;
 use crate::lanes::{F64x4, ForwardLanes, LANES, LaneForward, Lanes, lane};
+use crate::mechanics::system::Lagrangian;
+use crate::scalar::Real;
 
 impl Rollout<f64> {
     /// [`run`](Self::run) four members per call of the forward dynamics: the members in groups of [`LANES`], each
@@ -271,7 +273,7 @@ impl<S> LaneEpisode<'_, S> {
 /// AVX registers; the choice is made once per group of lanes, by `is_x86_feature_detected!`. FMA is enabled for the encoding only: Rust contracts no `a * b + c` into a fused
 /// multiply-add, so both copies round alike, and their results are the same bits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Level {
+pub(crate) enum Level {
     /// The build's own target features.
     Build,
     /// AVX2 and FMA, which the CPU was found to have.
@@ -281,7 +283,7 @@ enum Level {
 
 impl Level {
     /// The best level the CPU runs: AVX2 with FMA where it has them and the build does not already assume them.
-    fn detect() -> Level {
+    pub(crate) fn detect() -> Level {
         #[cfg(target_arch = "x86_64")]
         {
             let built_with = cfg!(all(target_feature = "avx2", target_feature = "fma"));
@@ -303,8 +305,7 @@ impl Level {
     ) -> LaneForward<F64x4, N> {
         match self {
             Level::Build => forward_dynamics_lanes_build(system, q, qd, tau),
-            // The one unsafe call of the runtime: a function compiled for target features is unsafe to call
-            // where the compiler cannot see them.
+            // A function compiled for target features is unsafe to call where the compiler cannot see them.
             #[cfg(target_arch = "x86_64")]
             #[allow(unsafe_code)]
             // SAFETY: `Level::Avx2` is made only by `detect`, after `is_x86_feature_detected!` found both AVX2 and
@@ -312,6 +313,38 @@ impl Level {
             Level::Avx2 => unsafe { forward_dynamics_lanes_avx2(system, q, qd, tau) },
         }
     }
+}
+
+impl Level {
+    /// A scalar member's episode at this level: the whole loop compiled again for AVX2 and FMA, with what LLVM
+    /// inlines into it (a small system's forward dynamics; a robot's is too long to inline and stays the build's).
+    #[inline(always)]
+    pub(crate) fn run_episode<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize, const NX: usize>(
+        self,
+        episode: &Episode<'_, T, S>,
+        x0: &SVector<T, NX>,
+        block: &mut Block<'_, T, NX>,
+    ) -> Result<(), IntegrationError> {
+        match self {
+            Level::Build => episode.run::<N, NX>(x0, block),
+            #[cfg(target_arch = "x86_64")]
+            #[allow(unsafe_code)]
+            // SAFETY: as in `forward_dynamics_lanes`: `Level::Avx2` means the CPU has AVX2 and FMA.
+            Level::Avx2 => unsafe { run_episode_avx2::<T, S, N, NX>(episode, x0, block) },
+        }
+    }
+}
+
+/// A scalar episode compiled for AVX2 and FMA ([`Level::run_episode`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline(never)]
+fn run_episode_avx2<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize, const NX: usize>(
+    episode: &Episode<'_, T, S>,
+    x0: &SVector<T, NX>,
+    block: &mut Block<'_, T, NX>,
+) -> Result<(), IntegrationError> {
+    episode.run::<N, NX>(x0, block)
 }
 
 /// The lane forward dynamics compiled for the build's target on the portable [`F64x4`]: out of line, so that each

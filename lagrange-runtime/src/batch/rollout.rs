@@ -5,6 +5,7 @@ use nalgebra::SVector;
 
 use crate::batch::ensemble::Ensemble;
 use crate::batch::error::BatchError;
+use crate::batch::lanes::Level;
 use crate::batch::schedule::{self, Block, Progress, Schedule};
 use crate::error::IntegrationError;
 use crate::integrate::Stats;
@@ -182,8 +183,9 @@ impl<T: Real> Rollout<T> {
         S: Lagrangian<N, Scalar = T> + Sync + 's,
     {
         let per_member = self.check::<N, NX>(members, controls)?;
+        let level = Level::detect();
         schedule::run(self.schedule, self.times(), members, |m, block: &mut Block<'_, T, NX>| {
-            self.episode(system_of(m), controls, per_member, m).run::<N, NX>(&initial[m], block)
+            level.run_episode(&self.episode(system_of(m), controls, per_member, m), &initial[m], block)
         })
     }
 
@@ -250,7 +252,9 @@ pub(crate) struct Episode<'a, T, S> {
 }
 
 impl<T: Real, S> Episode<'_, T, S> {
-    /// Runs the episode from `x0`, writing every recorded state into `block`.
+    /// Runs the episode from `x0`, writing every recorded state into `block`; inlined into the two functions of
+    /// [`Level::run_episode`], each compiled for its own target features.
+    #[inline(always)]
     pub(crate) fn run<const N: usize, const NX: usize>(
         &self,
         x0: &SVector<T, NX>,
