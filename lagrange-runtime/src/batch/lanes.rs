@@ -282,12 +282,13 @@ pub(crate) enum Level {
 }
 
 impl Level {
-    /// The best level the CPU runs: AVX2 with FMA where it has them and the build does not already assume them.
+    /// AVX2 with FMA where the CPU has them, else the build's own target. A build that already assumes AVX2
+    /// (`-C target-cpu=native`) takes the AVX2 functions too: their features are then the build's, and the lanes
+    /// still need the AVX register type there, which the portable array does not become.
     pub(crate) fn detect() -> Level {
         #[cfg(target_arch = "x86_64")]
         {
-            let built_with = cfg!(all(target_feature = "avx2", target_feature = "fma"));
-            if !built_with && std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
                 return Level::Avx2;
             }
         }
