@@ -52,14 +52,11 @@ fn check_lanes<S: ForwardLanes<N>, const N: usize>(
     core::array::from_fn(|l| {
         let scalar = system.forward_dynamics(&q[l], &qd[l], &tau[l]);
         assert_eq!(lanes.ok.lane(l), scalar.is_ok(), "lane {l}: the lane test and the scalar outcome differ");
-        match &scalar {
-            Ok(a) => {
-                for i in 0..N {
-                    let lane = lanes.accelerations[i].lane(l);
-                    assert_eq!(lane.to_bits(), a[i].to_bits(), "lane {l}, q̈{i}: {lane} against {}", a[i]);
-                }
+        if let Ok(a) = &scalar {
+            for i in 0..N {
+                let lane = lanes.accelerations[i].lane(l);
+                assert_eq!(lane.to_bits(), a[i].to_bits(), "lane {l}, q̈{i}: {lane} against {}", a[i]);
             }
-            Err(_) => {}
         }
         // Compared as text, in which a NaN the error carries equals itself.
         assert_eq!(format!("{:?}", each[l]), format!("{scalar:?}"), "lane {l}: forward_dynamics_each differs");

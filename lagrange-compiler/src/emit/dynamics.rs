@@ -187,7 +187,7 @@ fn lane_statements(private: &TokenStream, statements: TokenStream) -> Option<Tok
             }
             // `self . p`, a parameter's load: widened to every lane.
             TokenTree::Ident(word) if word == "self" && is_punct(tokens.get(i + 1), '.') => {
-                let Some(field) = tokens.get(i + 2) else { return None };
+                let field = tokens.get(i + 2)?;
                 let load: TokenStream = [tokens[i].clone(), tokens[i + 1].clone(), field.clone()].into_iter().collect();
                 out.extend(quote!(<L as #private::Lanes>::splat(#load)));
                 i += 3;

@@ -147,7 +147,10 @@ impl Mechanical<'_> {
         let n = self.dims.n;
         let (q, qd, tau) = (super::arg("q"), super::arg("qd"), super::arg("tau"));
         let lanes = quote!(#private::SVector<L, #n>);
+        // The statements are those of the scalar forward dynamics, whose literals are linted there already (a
+        // robot's file's numbers near named constants are allowed there too).
         quote! {
+            #[allow(clippy::approx_constant, clippy::excessive_precision)]
             impl #private::ForwardLanes<#n> for #name<f64> {
                 #[cfg_attr(debug_assertions, inline)]
                 #[cfg_attr(not(debug_assertions), inline(always))]

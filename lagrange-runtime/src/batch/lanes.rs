@@ -3,15 +3,14 @@
 
 use nalgebra::{ArrayStorage, SVector};
 
+use crate::batch::dispatch::Level;
 use crate::batch::ensemble::Ensemble;
 use crate::batch::error::BatchError;
-use crate::batch::rollout::{Episode, Method, Rollout};
+use crate::batch::rollout::{Method, Rollout, run_episode};
 use crate::batch::schedule::{self, Block};
 use crate::error::IntegrationError;
 use crate::integrate::Stats;
-use crate::lanes::{F64x4, ForwardLanes, LANES, LaneForward, Lanes, lane};
-use crate::mechanics::system::Lagrangian;
-use crate::scalar::Real;
+use crate::lanes::{F64x4, ForwardLanes, LANES, lane};
 
 impl Rollout<f64> {
     /// [`run`](Self::run) four members per call of the forward dynamics: the members in groups of [`LANES`], each
@@ -35,12 +34,13 @@ impl Rollout<f64> {
     {
         let members = initial.len();
         let per_member = self.check::<N, NX>(members, controls)?;
+        let level = Level::detect();
         schedule::run_groups(self.schedule, self.times(), members, LANES, |first, blocks: &mut [Block<'_, f64, NX>]| {
             if let Ok(group) = <&mut [Block<'_, f64, NX>; LANES]>::try_from(&mut *blocks) {
                 let episode = LaneEpisode {
                     rollout: self,
                     system,
-                    level: Level::detect(),
+                    level,
                     inputs: core::array::from_fn(|l| {
                         controls.map(|c| &c[(first + l) * per_member..(first + l + 1) * per_member])
                     }),
@@ -52,7 +52,7 @@ impl Rollout<f64> {
                 blocks
                     .iter_mut()
                     .enumerate()
-                    .map(|(k, block)| episode(k).run::<N, NX>(&initial[first + k], block))
+                    .map(|(k, block)| run_episode(level, &episode(k), &initial[first + k], block))
                     .collect()
             }
         })
@@ -262,118 +262,4 @@ impl<S> LaneEpisode<'_, S> {
         let qd_next = vector(|i| qd[i] + (a1[i] + (a2[i] + a3[i]) * two + a4[i]) * sixth);
         (q_next, qd_next)
     }
-}
-
-/// The instructions the lane forward dynamics runs with, chosen at run time: the default x86-64 target has SSE2
-/// only, whose 128-bit registers hold two lanes and whose two-operand arithmetic copies every reused value first;
-/// AVX2 holds the four lanes in one register with three-operand forms.
-///
-/// Generated lane code is `#[inline(always)]` and generic over the lanes, so each of the two functions below
-/// compiles its own copy of it, one for the build's target on the portable [`F64x4`] and one for AVX2 and FMA on
-/// AVX registers; the choice is made once per group of lanes, by `is_x86_feature_detected!`. FMA is enabled for the encoding only: Rust contracts no `a * b + c` into a fused
-/// multiply-add, so both copies round alike, and their results are the same bits.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Level {
-    /// The build's own target features.
-    Build,
-    /// AVX2 and FMA, which the CPU was found to have.
-    #[cfg(target_arch = "x86_64")]
-    Avx2,
-}
-
-impl Level {
-    /// AVX2 with FMA where the CPU has them, else the build's own target. A build that already assumes AVX2
-    /// (`-C target-cpu=native`) takes the AVX2 functions too: their features are then the build's, and the lanes
-    /// still need the AVX register type there, which the portable array does not become.
-    pub(crate) fn detect() -> Level {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-                return Level::Avx2;
-            }
-        }
-        Level::Build
-    }
-
-    /// `system`'s lane forward dynamics at this level.
-    #[inline(always)]
-    fn forward_dynamics_lanes<S: ForwardLanes<N>, const N: usize>(
-        self,
-        system: &S,
-        q: &SVector<F64x4, N>,
-        qd: &SVector<F64x4, N>,
-        tau: &SVector<F64x4, N>,
-    ) -> LaneForward<F64x4, N> {
-        match self {
-            Level::Build => forward_dynamics_lanes_build(system, q, qd, tau),
-            // A function compiled for target features is unsafe to call where the compiler cannot see them.
-            #[cfg(target_arch = "x86_64")]
-            #[allow(unsafe_code)]
-            // SAFETY: `Level::Avx2` is made only by `detect`, after `is_x86_feature_detected!` found both AVX2 and
-            // FMA on this CPU, which is all that `forward_dynamics_lanes_avx2` requires of its caller.
-            Level::Avx2 => unsafe { forward_dynamics_lanes_avx2(system, q, qd, tau) },
-        }
-    }
-}
-
-impl Level {
-    /// A scalar member's episode at this level: the whole loop compiled again for AVX2 and FMA, with what LLVM
-    /// inlines into it (a small system's forward dynamics; a robot's is too long to inline and stays the build's).
-    #[inline(always)]
-    pub(crate) fn run_episode<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize, const NX: usize>(
-        self,
-        episode: &Episode<'_, T, S>,
-        x0: &SVector<T, NX>,
-        block: &mut Block<'_, T, NX>,
-    ) -> Result<(), IntegrationError> {
-        match self {
-            Level::Build => episode.run::<N, NX>(x0, block),
-            #[cfg(target_arch = "x86_64")]
-            #[allow(unsafe_code)]
-            // SAFETY: as in `forward_dynamics_lanes`: `Level::Avx2` means the CPU has AVX2 and FMA.
-            Level::Avx2 => unsafe { run_episode_avx2::<T, S, N, NX>(episode, x0, block) },
-        }
-    }
-}
-
-/// A scalar episode compiled for AVX2 and FMA ([`Level::run_episode`]).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-#[inline(never)]
-fn run_episode_avx2<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize, const NX: usize>(
-    episode: &Episode<'_, T, S>,
-    x0: &SVector<T, NX>,
-    block: &mut Block<'_, T, NX>,
-) -> Result<(), IntegrationError> {
-    episode.run::<N, NX>(x0, block)
-}
-
-/// The lane forward dynamics compiled for the build's target on the portable [`F64x4`]: out of line, so that each
-/// RK4 stage calls one copy.
-#[inline(never)]
-fn forward_dynamics_lanes_build<S: ForwardLanes<N>, const N: usize>(
-    system: &S,
-    q: &SVector<F64x4, N>,
-    qd: &SVector<F64x4, N>,
-    tau: &SVector<F64x4, N>,
-) -> LaneForward<F64x4, N> {
-    system.forward_dynamics_lanes::<F64x4>(q, qd, tau)
-}
-
-/// The lane forward dynamics compiled for AVX2 and FMA on AVX registers
-/// ([`F64x4Avx`](crate::lanes::avx::F64x4Avx)): the generated code, `#[inline(always)]` and generic over the
-/// lanes, is compiled here again with those features and that type, the state converted on the way in and out.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-#[inline(never)]
-fn forward_dynamics_lanes_avx2<S: ForwardLanes<N>, const N: usize>(
-    system: &S,
-    q: &SVector<F64x4, N>,
-    qd: &SVector<F64x4, N>,
-    tau: &SVector<F64x4, N>,
-) -> LaneForward<F64x4, N> {
-    use crate::lanes::avx::F64x4Avx;
-    let wide = |v: &SVector<F64x4, N>| -> SVector<F64x4Avx, N> { vector(|i| F64x4Avx::from_array(v[i].0)) };
-    let result = system.forward_dynamics_lanes::<F64x4Avx>(&wide(q), &wide(qd), &wide(tau));
-    LaneForward { accelerations: vector(|i| F64x4(result.accelerations[i].to_array())), ok: result.ok }
 }

@@ -26,6 +26,7 @@
 //! The threads are rayon's: the current pool (the global one has a thread per core), or a pool of the batch's own
 //! with `with_threads`.
 
+mod dispatch;
 mod ensemble;
 mod error;
 mod grid;

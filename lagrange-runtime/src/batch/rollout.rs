@@ -3,9 +3,9 @@
 
 use nalgebra::SVector;
 
+use crate::batch::dispatch::Level;
 use crate::batch::ensemble::Ensemble;
 use crate::batch::error::BatchError;
-use crate::batch::lanes::Level;
 use crate::batch::schedule::{self, Block, Progress, Schedule};
 use crate::error::IntegrationError;
 use crate::integrate::Stats;
@@ -185,7 +185,7 @@ impl<T: Real> Rollout<T> {
         let per_member = self.check::<N, NX>(members, controls)?;
         let level = Level::detect();
         schedule::run(self.schedule, self.times(), members, |m, block: &mut Block<'_, T, NX>| {
-            level.run_episode(&self.episode(system_of(m), controls, per_member, m), &initial[m], block)
+            run_episode(level, &self.episode(system_of(m), controls, per_member, m), &initial[m], block)
         })
     }
 
@@ -253,7 +253,7 @@ pub(crate) struct Episode<'a, T, S> {
 
 impl<T: Real, S> Episode<'_, T, S> {
     /// Runs the episode from `x0`, writing every recorded state into `block`; inlined into the two functions of
-    /// [`Level::run_episode`], each compiled for its own target features.
+    /// [`run_episode`], each compiled for its own target features.
     #[inline(always)]
     pub(crate) fn run<const N: usize, const NX: usize>(
         &self,
@@ -369,4 +369,35 @@ fn check_state<T: Real, const N: usize>(t: T, q: &SVector<T, N>, qd: &SVector<T,
         Some((index, value)) => Err(IntegrationError::NonFiniteState { t: to_f64(t), index, value: to_f64(*value) }),
         None => Ok(()),
     }
+}
+
+/// A scalar member's episode at `level`: the whole loop compiled again for AVX2 and FMA, with what LLVM inlines
+/// into it (a small system's forward dynamics; a robot's is too long to inline and stays the build's).
+#[inline(always)]
+pub(crate) fn run_episode<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize, const NX: usize>(
+    level: Level,
+    episode: &Episode<'_, T, S>,
+    x0: &SVector<T, NX>,
+    block: &mut Block<'_, T, NX>,
+) -> Result<(), IntegrationError> {
+    match level {
+        Level::Build => episode.run::<N, NX>(x0, block),
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
+        // SAFETY: `Level::Avx2` is made only by `Level::detect`, after `is_x86_feature_detected!` found AVX2 and FMA
+        // on this CPU, which is all that `run_episode_avx2` requires of its caller.
+        Level::Avx2 => unsafe { run_episode_avx2::<T, S, N, NX>(episode, x0, block) },
+    }
+}
+
+/// A scalar episode compiled for AVX2 and FMA ([`run_episode`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline(never)]
+fn run_episode_avx2<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize, const NX: usize>(
+    episode: &Episode<'_, T, S>,
+    x0: &SVector<T, NX>,
+    block: &mut Block<'_, T, NX>,
+) -> Result<(), IntegrationError> {
+    episode.run::<N, NX>(x0, block)
 }

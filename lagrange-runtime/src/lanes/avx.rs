@@ -8,8 +8,8 @@
 //! # Safety
 //!
 //! The AVX intrinsics are unsafe to call where the compiler cannot see that the CPU has AVX, and this file's
-//! operations are such places; hence its `#![allow(unsafe_code)]`, the runtime's only one with the call in
-//! `batch/lanes.rs`. The invariant that makes every call sound: **a value of [`F64x4Avx`] exists only on a CPU
+//! operations are such places; hence its `#![allow(unsafe_code)]`, the runtime's only one besides the two calls
+//! of functions compiled for AVX2 in `batch/lanes.rs`. The invariant that makes every call sound: **a value of [`F64x4Avx`] exists only on a CPU
 //! with AVX2 and FMA**. The type is private to the runtime; its values are made only by [`Lanes::splat`] and
 //! [`Lanes::from_array`], which the runtime calls (directly, or through generated code generic over the lane type)
 //! only inside `forward_dynamics_lanes_avx2`, a function it calls after `is_x86_feature_detected!` found both
@@ -17,12 +17,12 @@
 #![allow(unsafe_code)]
 
 use core::arch::x86_64::{
-    __m256d, _CMP_GT_OQ, _mm256_add_pd, _mm256_cmp_pd, _mm256_div_pd, _mm256_loadu_pd, _mm256_movemask_pd,
-    _mm256_mul_pd, _mm256_set1_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm256_xor_pd,
+    __m256d, _CMP_GT_OQ, _CMP_LT_OQ, _mm256_add_pd, _mm256_andnot_pd, _mm256_cmp_pd, _mm256_div_pd, _mm256_loadu_pd,
+    _mm256_movemask_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm256_xor_pd,
 };
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
-use crate::lanes::f64x4::{LANES, Mask4};
+use crate::lanes::mask::{LANES, Mask4};
 use crate::lanes::math::Lanes;
 
 /// Four `f64` lanes in one AVX register; see the [module](self) documentation for the invariant.
@@ -119,11 +119,11 @@ impl Lanes for F64x4Avx {
 
     #[inline(always)]
     fn is_finite(self) -> Mask4 {
-        // x − x is 0 for a finite x and NaN for NaN and ±∞, and 0 == 0 is the only ordered equality left.
-        let zero = self - self;
+        // |x| < ∞, ordered: false for ±∞ and for NaN, as `f64::is_finite`. The sign bit is cleared for |x|.
         // SAFETY: the operand exists, so the CPU has AVX (the module's invariant).
         let bits = unsafe {
-            _mm256_movemask_pd(_mm256_cmp_pd::<{ core::arch::x86_64::_CMP_EQ_OQ }>(zero.0, _mm256_set1_pd(0.0)))
+            let magnitude = _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0);
+            _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(magnitude, _mm256_set1_pd(f64::INFINITY)))
         };
         F64x4Avx::mask(bits)
     }

@@ -1,11 +1,9 @@
-//! Four `f64` lanes and their masks: the arithmetic of generated code, lane by lane.
+//! Four `f64` lanes in an array: the portable arithmetic of generated lane code, lane by lane.
 
-use core::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+use core::ops::{Add, Div, Mul, Neg, Sub};
 
+use crate::lanes::mask::{LANES, Mask4};
 use crate::lanes::math::Lanes;
-
-/// The number of lanes of [`F64x4`].
-pub const LANES: usize = 4;
 
 /// Four `f64` values computed together: every operation acts on each lane alone, with the same IEEE operation as
 /// on one `f64`, so lane `l` of a result is bit for bit the `f64` result of lane `l` of the operands.
@@ -113,56 +111,5 @@ impl Neg for F64x4 {
     fn neg(self) -> F64x4 {
         let [a, b, c, d] = self.0;
         F64x4([-a, -b, -c, -d])
-    }
-}
-
-/// One flag per lane of an [`F64x4`]: the outcome of a test made on every lane, joined with `&` and `|`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Mask4(pub [bool; LANES]);
-
-impl Mask4 {
-    /// Every lane set.
-    pub const ALL: Mask4 = Mask4([true; LANES]);
-
-    /// Whether every lane is set.
-    #[inline(always)]
-    #[must_use]
-    pub fn all(self) -> bool {
-        let [a, b, c, d] = self.0;
-        a & b & c & d
-    }
-
-    /// Whether lane `l` is set.
-    #[inline(always)]
-    #[must_use]
-    pub const fn lane(self, l: usize) -> bool {
-        self.0[l]
-    }
-}
-
-impl BitAnd for Mask4 {
-    type Output = Mask4;
-    #[inline(always)]
-    fn bitand(self, other: Mask4) -> Mask4 {
-        let ([a, b, c, d], [e, g, h, i]) = (self.0, other.0);
-        Mask4([a & e, b & g, c & h, d & i])
-    }
-}
-
-impl BitOr for Mask4 {
-    type Output = Mask4;
-    #[inline(always)]
-    fn bitor(self, other: Mask4) -> Mask4 {
-        let ([a, b, c, d], [e, g, h, i]) = (self.0, other.0);
-        Mask4([a | e, b | g, c | h, d | i])
-    }
-}
-
-impl Not for Mask4 {
-    type Output = Mask4;
-    #[inline(always)]
-    fn not(self) -> Mask4 {
-        let [a, b, c, d] = self.0;
-        Mask4([!a, !b, !c, !d])
     }
 }

@@ -1,4 +1,4 @@
-//! What generated lane code needs of its lane type ([`Lanes`], [`Mixed`]) and the functions it calls, on one `f64`
+//! What generated lane code needs of its lane type ([`Lanes`]) and the functions it calls, on one `f64`
 //! or on four lanes: each lane computes what the `f64` code computes, with the same function, so that lanes agree
 //! with the scalar results bit for bit.
 
@@ -7,7 +7,7 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 
 use nalgebra::ComplexField;
 
-use crate::lanes::f64x4::{LANES, Mask4};
+use crate::lanes::mask::{LANES, Mask4};
 use crate::scalar;
 
 /// Four `f64` lanes, as generated lane code computes with them: arithmetic lane by lane, with itself and with an

@@ -23,9 +23,11 @@
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod avx;
 mod f64x4;
+mod mask;
 mod math;
 
-pub use f64x4::{F64x4, LANES, Mask4};
+pub use f64x4::F64x4;
+pub use mask::{LANES, Mask4};
 pub use math::{LaneMath, Lanes, lanes_all_finite, lanes_constant};
 
 use nalgebra::SVector;
