@@ -128,3 +128,53 @@ impl Lanes for F64x4Avx {
         F64x4Avx::mask(bits)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::F64x4Avx;
+    use crate::lanes::{LANES, Lanes};
+
+    /// Values where the AVX instructions could part from `f64`'s operators: NaN, the infinities, both zeros, a
+    /// subnormal, the extremes.
+    const SPECIAL: [f64; 12] = [
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        0.0,
+        -0.0,
+        5e-324,
+        f64::MAX,
+        f64::MIN_POSITIVE,
+        1e300,
+        -3.7,
+        1.0,
+        0.1,
+    ];
+
+    /// Every operation lane by lane against `f64`'s, bit for bit, on every pair of special values; on a CPU
+    /// without AVX2 the type cannot exist and there is nothing to test.
+    #[test]
+    fn every_operation_is_the_f64_operation_on_each_lane() {
+        if !(std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")) {
+            return;
+        }
+        for chunk in SPECIAL.chunks(LANES) {
+            let a: [f64; LANES] = core::array::from_fn(|l| chunk[l % chunk.len()]);
+            for &y in &SPECIAL {
+                let b: [f64; LANES] = core::array::from_fn(|l| SPECIAL[(l * 5 + y.to_bits() as usize) % SPECIAL.len()]);
+                let (x, z) = (F64x4Avx::from_array(a), F64x4Avx::from_array(b));
+                let bits = |v: [f64; LANES]| v.map(f64::to_bits);
+                let each = |f: fn(f64, f64) -> f64| bits(core::array::from_fn(|l| f(a[l], b[l])));
+                assert_eq!(bits((x + z).to_array()), each(|p, q| p + q), "{a:?} + {b:?}");
+                assert_eq!(bits((x - z).to_array()), each(|p, q| p - q), "{a:?} - {b:?}");
+                assert_eq!(bits((x * z).to_array()), each(|p, q| p * q), "{a:?} * {b:?}");
+                assert_eq!(bits((x / z).to_array()), each(|p, q| p / q), "{a:?} / {b:?}");
+                assert_eq!(bits((x * y).to_array()), bits(a.map(|p| p * y)), "{a:?} * {y}");
+                assert_eq!(bits((y - x).to_array()), bits(a.map(|p| y - p)), "{y} - {a:?}");
+                assert_eq!(bits((-x).to_array()), bits(a.map(|p| -p)), "-{a:?}");
+                assert_eq!(x.gt(z).0, core::array::from_fn(|l| a[l] > b[l]), "{a:?} > {b:?}");
+                assert_eq!(x.is_finite().0, a.map(f64::is_finite), "{a:?}");
+            }
+        }
+    }
+}
