@@ -31,6 +31,10 @@ pub enum Method {
 /// sequence held over each step (zero-order hold), every `record_every`-th state stored into the [`Ensemble`]. The
 /// state layout is the phase space x = (q, q̇) of the generated systems, so `NX = 2N`.
 ///
+/// [`run_lanes`](Rollout::run_lanes) steps four members per call of a generated system's lane forward dynamics
+/// (`lagrange_runtime::lanes`), with the same results bit for bit; both choose at run time between code compiled for
+/// the build's target and for AVX2.
+///
 /// A member stops at the first step whose forward dynamics fail
 /// ([`IntegrationError::Dynamics`], at the time of the failed stage) or whose new state is not finite
 /// ([`IntegrationError::NonFiniteState`]); the others go on.
