@@ -3,6 +3,7 @@
 
 use nalgebra::SVector;
 
+use crate::batch::dispatch::Level;
 use crate::batch::ensemble::Ensemble;
 use crate::batch::error::BatchError;
 use crate::batch::schedule::{self, Block, Progress, Schedule};
@@ -29,6 +30,10 @@ pub enum Method {
 /// dynamics of [`Lagrangian`] in a loop of `steps` steps of size `step`, under zero input or an open-loop input
 /// sequence held over each step (zero-order hold), every `record_every`-th state stored into the [`Ensemble`]. The
 /// state layout is the phase space x = (q, q̇) of the generated systems, so `NX = 2N`.
+///
+/// [`run_lanes`](Rollout::run_lanes) steps four members per call of a generated system's lane forward dynamics
+/// (`lagrange_runtime::lanes`), with the same results bit for bit; both choose at run time between code compiled for
+/// the build's target and for AVX2.
 ///
 /// A member stops at the first step whose forward dynamics fail
 /// ([`IntegrationError::Dynamics`], at the time of the failed stage) or whose new state is not finite
@@ -66,12 +71,12 @@ pub enum Method {
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rollout<T> {
-    method: Method,
-    step: T,
-    steps: usize,
-    t0: T,
-    record_every: usize,
-    schedule: Schedule,
+    pub(crate) method: Method,
+    pub(crate) step: T,
+    pub(crate) steps: usize,
+    pub(crate) t0: T,
+    pub(crate) record_every: usize,
+    pub(crate) schedule: Schedule,
 }
 
 impl<T: Real> Rollout<T> {
@@ -181,6 +186,20 @@ impl<T: Real> Rollout<T> {
     where
         S: Lagrangian<N, Scalar = T> + Sync + 's,
     {
+        let per_member = self.check::<N, NX>(members, controls)?;
+        let level = Level::detect();
+        schedule::run(self.schedule, self.times(), members, |m, block: &mut Block<'_, T, NX>| {
+            run_episode(level, &self.episode(system_of(m), controls, per_member, m), &initial[m], block)
+        })
+    }
+
+    /// The checks of every rollout: the step, the initial time, `record_every` and the length of `controls` (whose
+    /// values per member it returns).
+    pub(crate) fn check<const N: usize, const NX: usize>(
+        &self,
+        members: usize,
+        controls: Option<&[T]>,
+    ) -> Result<usize, BatchError> {
         const { assert!(NX == 2 * N, "a rollout's state is x = (q, q̇): NX must be twice the coordinates N") };
         if !(self.step > T::zero() && self.step.is_finite()) {
             return Err(BatchError::InvalidArgument { reason: "the step must be positive and finite" });
@@ -203,13 +222,23 @@ impl<T: Real> Rollout<T> {
                 return Err(BatchError::LengthMismatch { argument: "controls", expected, found: controls.len() });
             }
         }
-        let samples = self.samples();
-        let times = (0..samples).map(|j| self.t0 + self.step * constant::<T>(self.sample_step(j) as f64)).collect();
-        schedule::run(self.schedule, times, members, |m, block: &mut Block<'_, T, NX>| {
-            let inputs = controls.map(|c| &c[m * per_member..(m + 1) * per_member]);
-            let episode = Episode { rollout: self, system: system_of(m), inputs };
-            episode.run::<N, NX>(&initial[m], block)
-        })
+        Ok(per_member)
+    }
+
+    /// The sample times.
+    pub(crate) fn times(&self) -> Vec<T> {
+        (0..self.samples()).map(|j| self.t0 + self.step * constant::<T>(self.sample_step(j) as f64)).collect()
+    }
+
+    /// Member `m`'s episode of `system` under its part of `controls`, `per_member` values each.
+    pub(crate) fn episode<'a, S>(
+        &'a self,
+        system: &'a S,
+        controls: Option<&'a [T]>,
+        per_member: usize,
+        m: usize,
+    ) -> Episode<'a, T, S> {
+        Episode { rollout: self, system, inputs: controls.map(|c| &c[m * per_member..(m + 1) * per_member]) }
     }
 
     /// The step index of sample `j`.
@@ -219,16 +248,18 @@ impl<T: Real> Rollout<T> {
 }
 
 /// One member's episode: the rollout's options, its system and its inputs.
-struct Episode<'a, T, S> {
-    rollout: &'a Rollout<T>,
-    system: &'a S,
+pub(crate) struct Episode<'a, T, S> {
+    pub(crate) rollout: &'a Rollout<T>,
+    pub(crate) system: &'a S,
     /// τ over each step, `steps · N` values; `None` for τ = 0.
-    inputs: Option<&'a [T]>,
+    pub(crate) inputs: Option<&'a [T]>,
 }
 
 impl<T: Real, S> Episode<'_, T, S> {
-    /// Runs the episode from `x0`, writing every recorded state into `block`.
-    fn run<const N: usize, const NX: usize>(
+    /// Runs the episode from `x0`, writing every recorded state into `block`; inlined into the two functions of
+    /// [`run_episode`], each compiled for its own target features.
+    #[inline(always)]
+    pub(crate) fn run<const N: usize, const NX: usize>(
         &self,
         x0: &SVector<T, NX>,
         block: &mut Block<'_, T, NX>,
@@ -342,4 +373,35 @@ fn check_state<T: Real, const N: usize>(t: T, q: &SVector<T, N>, qd: &SVector<T,
         Some((index, value)) => Err(IntegrationError::NonFiniteState { t: to_f64(t), index, value: to_f64(*value) }),
         None => Ok(()),
     }
+}
+
+/// A scalar member's episode at `level`: the whole loop compiled again for AVX2 and FMA, with what LLVM inlines
+/// into it (a small system's forward dynamics; a robot's is too long to inline and stays the build's).
+#[inline(always)]
+pub(crate) fn run_episode<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize, const NX: usize>(
+    level: Level,
+    episode: &Episode<'_, T, S>,
+    x0: &SVector<T, NX>,
+    block: &mut Block<'_, T, NX>,
+) -> Result<(), IntegrationError> {
+    match level {
+        Level::Build => episode.run::<N, NX>(x0, block),
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
+        // SAFETY: `Level::Avx2` is made only by `Level::detect`, after `is_x86_feature_detected!` found AVX2 and FMA
+        // on this CPU, which is all that `run_episode_avx2` requires of its caller.
+        Level::Avx2 => unsafe { run_episode_avx2::<T, S, N, NX>(episode, x0, block) },
+    }
+}
+
+/// A scalar episode compiled for AVX2 and FMA ([`run_episode`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline(never)]
+fn run_episode_avx2<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize, const NX: usize>(
+    episode: &Episode<'_, T, S>,
+    x0: &SVector<T, NX>,
+    block: &mut Block<'_, T, NX>,
+) -> Result<(), IntegrationError> {
+    episode.run::<N, NX>(x0, block)
 }
