@@ -24,7 +24,6 @@
 //! by the caller (the variables q̈ for the residual's Jacobians, the forward dynamics' q̈ for its derivatives);
 //! only trees of scalar joints (a floating base is refused by the check); damping adds d to ∂τ/∂q̇'s diagonal.
 
-use super::derive::InverseJacobians;
 use super::dynamics::{
     ByCoordinate, Inertia, NewtonEuler, Rigid, Sv, add_inertia, apply_inertia, cross_force, cross_motion, newton_euler,
     pair,
@@ -33,6 +32,17 @@ use super::spatial::{Graph, M3};
 use super::tree::Tree;
 use crate::program::NodeId;
 use crate::symbolic::Var;
+
+/// The inverse dynamics τ(q, q̇, q̈) of the recursive Newton-Euler algorithm and its partial derivatives, each
+/// matrix by rows: entry (i, k) is ∂τ_i/∂q_k or ∂τ_i/∂q̇_k.
+pub(crate) struct InverseJacobians {
+    /// τ(q, q̇, q̈), damping included.
+    pub(crate) tau: Vec<NodeId>,
+    /// ∂τ/∂q.
+    pub(crate) position: Vec<Vec<NodeId>>,
+    /// ∂τ/∂q̇.
+    pub(crate) velocity: Vec<Vec<NodeId>>,
+}
 
 /// τ(q, q̇, q̈) with `accelerations` as q̈ (a node by coordinate), damping included, and its partial derivatives.
 pub(crate) fn inverse_derivatives(

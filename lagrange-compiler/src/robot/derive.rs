@@ -5,7 +5,7 @@
 //! Invariants: every output is a node of the one program of [`Derived::dynamics`], so the emission shares every
 //! common subexpression between functions.
 
-use super::derivatives::{coriolis_matrix, inverse_derivatives};
+use super::derivatives::{InverseJacobians, coriolis_matrix, inverse_derivatives};
 use super::dynamics::{Dynamics, acceleration_of, dynamics};
 use super::forward_derivatives::{ForwardJacobians, forward_derivatives};
 use super::tree::Tree;
@@ -30,17 +30,6 @@ pub(crate) struct Derived {
     /// The forward dynamics and its partial derivatives, with the inverse dynamics' when the forward dynamics is
     /// unrolled.
     pub(crate) forward: Option<ForwardJacobians>,
-}
-
-/// The inverse dynamics τ(q, q̇, q̈) of the recursive Newton-Euler algorithm and its partial derivatives, each
-/// matrix by rows: entry (i, k) is ∂τ_i/∂q_k or ∂τ_i/∂q̇_k.
-pub(crate) struct InverseJacobians {
-    /// τ(q, q̇, q̈), damping included.
-    pub(crate) tau: Vec<NodeId>,
-    /// ∂τ/∂q.
-    pub(crate) position: Vec<Vec<NodeId>>,
-    /// ∂τ/∂q̇.
-    pub(crate) velocity: Vec<Vec<NodeId>>,
 }
 
 /// Derives the robot `tree` under `gravity`, with the inverse dynamics' partial derivatives when `with_derivatives`.
