@@ -6,3 +6,4 @@
 mod lanes;
 mod members;
 mod mujoco;
+mod systems;

@@ -13,22 +13,7 @@ use lagrange::prelude::*;
 use nalgebra::{SMatrix, SVector};
 use serde_json::Value;
 
-robot! {
-    /// The Franka Emika Panda, seven joints, fingers fixed.
-    pub struct Panda { urdf: "robots/panda/panda.urdf" }
-}
-
-lagrangian! {
-    /// The double pendulum of MuJoCo's MJCF: unit point masses at unit lengths, `th2` relative to link 1.
-    pub struct DoublePendulum {
-        coordinates: [th1, th2],
-        parameters: [m1 = 1.0, m2 = 1.0, l1 = 1.0, l2 = 1.0, g = 9.81],
-        let x2 = l1 * sin(th1) + l2 * sin(th1 + th2);
-        let y2 = -l1 * cos(th1) - l2 * cos(th1 + th2);
-        kinetic: m1 / 2.0 * (l1 * dot(th1)).powi(2) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
-        potential: -m1 * g * l1 * cos(th1) + m2 * g * y2,
-    }
-}
+use crate::systems::{DoublePendulum, Panda};
 
 /// One recorded state: q, v, MuJoCo's M and q̈ under zero force.
 struct Recorded<const N: usize> {
