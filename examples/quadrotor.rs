@@ -3,11 +3,9 @@
 //! through the same step (1 m forward, 0.5 m right, 0.3 m up, 0.4 rad of yaw); the two forms agree to integration
 //! tolerance because they are one physical system in two sets of coordinates.
 //!
-//! The quaternion form needs a remedy. Its rotational energy ½ ωᵀ I ω, with ω read off Rᵀ Ṙ, gives the radial
-//! direction q̇ ∥ q no inertia at the identity, so the mass matrix is singular exactly at hover and the saddle-point
-//! solve of the constrained dynamics fails there. The standard fix adds ½ k (q·q̇)² to T: it and its
-//! Euler-Lagrange terms k (|q̇|² + q·q̈) q vanish on the constraint |q|² = 1 (where q·q̇ = 0 and q·q̈ = −|q̇|²),
-//! so the constrained motion is unchanged for every k > 0, while M becomes positive definite.
+//! The quaternion form is written with nothing added: its mass matrix is singular along q̇ ∥ q (½ ωᵀ I ω gives
+//! the quaternion's norm no inertia), and the constrained solve is still unique, because the constraint |q|² = 1
+//! fixes exactly that direction (the runtime's `saddle_point_solve` says how).
 //!
 //! Run with `cargo run --release --example quadrotor`.
 
@@ -36,18 +34,16 @@ lagrangian! {
 
 lagrangian! {
     /// The same quadrotor with its attitude as the unit quaternion (`qw`, `qx`, `qy`, `qz`), held on |q| = 1 by a
-    /// multiplier, and ½ k (q·q̇)² added to T so that M is positive definite (see the file's documentation).
+    /// multiplier.
     pub struct QuadrotorQuaternion {
         coordinates: [x, y, z, qw, qx, qy, qz],
         inputs: [thrust, tx, ty, tz],
-        parameters: [m = 1.2, ixx = 0.012, iyy = 0.014, izz = 0.022, g = 9.81, k = 0.05],
+        parameters: [m = 1.2, ixx = 0.012, iyy = 0.014, izz = 0.022, g = 9.81],
         let r = quaternion_rotation(qw, qx, qy, qz);
         let p = [x, y, z];
         let w = body_angular_velocity(r);
         bodies: [Body { mass: m, position: p, rotation: r, inertia: diag(ixx, iyy, izz) }],
         gravity: [0.0, 0.0, -g],
-        kinetic: k / 2.0 * (qw * dot(qw) + qx * dot(qx) + qy * dot(qy) + qz * dot(qz)).powi(2),
-        potential: 0.0,
         power: thrust * (r * [0.0, 0.0, 1.0]).dot(dot(p)) + tx * w.x + ty * w.y + tz * w.z,
         constraints: [qw.powi(2) + qx.powi(2) + qy.powi(2) + qz.powi(2) - 1.0],
         outputs: [omega = w, attitude = r],

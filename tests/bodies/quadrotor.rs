@@ -3,11 +3,11 @@
 //! and its linearisation in closed form, an LQR that tracks a step in position and yaw, and both forms of the same
 //! closed loop agreeing to integration tolerance.
 //!
-//! The quaternion form needs one remedy: ½ ωᵀ I ω with ω from `body_angular_velocity` gives no inertia to the radial
-//! direction q̇ ∥ q at the identity (M is singular there, so the saddle-point solve fails, as
-//! `quaternion_mass_matrix_is_singular_without_the_remedy` shows). The standard fix adds ½ k (q·q̇)² to T: it
-//! vanishes with its derivatives on the tangent space q·q̇ = 0 of the constraint |q|² = 1, so the constrained motion
-//! is unchanged, and it makes M positive definite.
+//! The quaternion form is written as a user would, with no remedy: ½ ωᵀ I ω with ω from `body_angular_velocity`
+//! gives no inertia to the radial direction q̇ ∥ q, so M is singular on the whole constraint |q|² = 1, and the
+//! saddle-point solve still has its unique solution because that direction is the one the constraint fixes.
+//! `the_old_remedy_changes_nothing` checks the same motion against the form with the classical fix ½ k (q·q̇)²
+//! added to T.
 
 use crate::common;
 use lagrange::constrained::Constrained;
@@ -17,16 +17,33 @@ use crate::rigid_body_models as rigid_bodies;
 
 use common::{Rng, assert_close};
 use lagrange::controller::ConstantInput;
-use lagrange::error::DynamicsError;
 use lagrange::linearize::{discrete_lqr, discretize, eigenvalues};
 use lagrange::prelude::*;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3, Vector4};
 use rigid_bodies::{QuadrotorEuler, QuadrotorModel};
 
 lagrangian! {
-    /// The quadrotor of `QuadrotorEuler` with its attitude as a unit quaternion (`qw`, `qx`, `qy`, `qz`), and the
-    /// term ½ k (q·q̇)² that vanishes on the constraint's tangent space and makes M positive definite.
+    /// The quadrotor of `QuadrotorEuler` with its attitude as a unit quaternion (`qw`, `qx`, `qy`, `qz`), held on
+    /// |q| = 1 by a multiplier, written with nothing added to T.
     pub struct QuadrotorQuaternion {
+        coordinates: [x, y, z, qw, qx, qy, qz],
+        inputs: [thrust, tx, ty, tz],
+        parameters: [m = 1.2, ixx = 0.012, iyy = 0.014, izz = 0.022, g = 9.81],
+        let r = quaternion_rotation(qw, qx, qy, qz);
+        let p = [x, y, z];
+        let w = body_angular_velocity(r);
+        bodies: [Body { mass: m, position: p, rotation: r, inertia: diag(ixx, iyy, izz) }],
+        gravity: [0.0, 0.0, -g],
+        power: thrust * (r * [0.0, 0.0, 1.0]).dot(dot(p)) + tx * w.x + ty * w.y + tz * w.z,
+        constraints: [qw.powi(2) + qx.powi(2) + qy.powi(2) + qz.powi(2) - 1.0],
+        outputs: [omega = w, attitude = r],
+    }
+}
+
+lagrangian! {
+    /// The same quadrotor with the classical fix ½ k (q·q̇)² added to T: it vanishes with its Euler-Lagrange terms on
+    /// the constraint's tangent space, and makes M itself positive definite.
+    pub struct QuadrotorRegularised {
         coordinates: [x, y, z, qw, qx, qy, qz],
         inputs: [thrust, tx, ty, tz],
         parameters: [m = 1.2, ixx = 0.012, iyy = 0.014, izz = 0.022, g = 9.81, k = 0.05],
@@ -37,23 +54,6 @@ lagrangian! {
         gravity: [0.0, 0.0, -g],
         kinetic: k / 2.0 * (qw * dot(qw) + qx * dot(qx) + qy * dot(qy) + qz * dot(qz)).powi(2),
         potential: 0.0,
-        power: thrust * (r * [0.0, 0.0, 1.0]).dot(dot(p)) + tx * w.x + ty * w.y + tz * w.z,
-        constraints: [qw.powi(2) + qx.powi(2) + qy.powi(2) + qz.powi(2) - 1.0],
-        outputs: [omega = w, attitude = r],
-    }
-}
-
-lagrangian! {
-    /// The quaternion quadrotor without the remedy: its mass matrix is singular at the identity.
-    pub struct QuadrotorBare {
-        coordinates: [x, y, z, qw, qx, qy, qz],
-        inputs: [thrust, tx, ty, tz],
-        parameters: [m = 1.2, ixx = 0.012, iyy = 0.014, izz = 0.022, g = 9.81],
-        let r = quaternion_rotation(qw, qx, qy, qz);
-        let p = [x, y, z];
-        let w = body_angular_velocity(r);
-        bodies: [Body { mass: m, position: p, rotation: r, inertia: diag(ixx, iyy, izz) }],
-        gravity: [0.0, 0.0, -g],
         power: thrust * (r * [0.0, 0.0, 1.0]).dot(dot(p)) + tx * w.x + ty * w.y + tz * w.z,
         constraints: [qw.powi(2) + qx.powi(2) + qy.powi(2) + qz.powi(2) - 1.0],
     }
@@ -128,20 +128,32 @@ fn quaternion_form_matches_newton_euler() {
 }
 
 #[test]
-fn quaternion_mass_matrix_is_singular_without_the_remedy() {
-    let (bare, fixed) = (QuadrotorBare::new(), QuadrotorQuaternion::new());
+fn the_old_remedy_changes_nothing() {
+    let (bare, fixed) = (QuadrotorQuaternion::new(), QuadrotorRegularised::new());
     let identity = SVector::<f64, 7>::from_column_slice(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
     let hover = SVector::<f64, 4>::new(bare.m * bare.g, 0.0, 0.0, 0.0);
     // M q̇ = 0 for the radial q̇ = q at the identity: ω = 0 there, and nothing else moves.
     let mut radial = SVector::<f64, 7>::zeros();
     radial[3] = 1.0;
     assert!((bare.inertia(0.0, &identity) * radial).norm() < 1e-15);
-    let error = bare.constrained_dynamics(0.0, &identity, &SVector::zeros(), &hover);
-    assert!(matches!(error, Err(DynamicsError::MassMatrixNotPositiveDefinite { .. })), "{error:?}");
-    // With ½ k (q·q̇)² the radial direction has inertia k, and hover is a rest point.
-    assert!(((fixed.inertia(0.0, &identity) * radial)[3] - fixed.k).abs() < 1e-15);
-    let rest = fixed.constrained_dynamics(0.0, &identity, &SVector::zeros(), &hover).unwrap();
+    // Hover is a rest point all the same.
+    let rest = bare.constrained_dynamics(0.0, &identity, &SVector::zeros(), &hover).unwrap();
     assert!(rest.qdd.norm() < 1e-15, "hover accelerates: {}", rest.qdd);
+    // The fix gives the radial direction inertia k and the same accelerations and multipliers at every state.
+    assert!(((fixed.inertia(0.0, &identity) * radial)[3] - fixed.k).abs() < 1e-15);
+    let mut rng = Rng::new(23);
+    for _ in 0..50 {
+        let q = rng.vector::<4>(-1.0, 1.0).normalize();
+        let (w, v, p) = (rng.vector::<3>(-3.0, 3.0), rng.vector::<3>(-2.0, 2.0), rng.vector::<3>(-2.0, 2.0));
+        let u: SVector<f64, 4> = rng.vector(-3.0, 3.0);
+        let (qq, qqd) = QuadrotorQuaternion::split_state(&quaternion_state(p, q, v, w));
+        let (a, b) = (
+            bare.constrained_dynamics(0.0, &qq, &qqd, &u).unwrap(),
+            fixed.constrained_dynamics(0.0, &qq, &qqd, &u).unwrap(),
+        );
+        assert_close("q̈", &a.qdd, &b.qdd, 1e-12);
+        assert_close("λ", &a.lambda, &b.lambda, 1e-11);
+    }
 }
 
 /// The hover input (T, τ) = (m g, 0).

@@ -13,7 +13,7 @@ use crate::front::depth::spanning;
 use crate::front::geometry::{self, Geometry};
 use crate::front::lower::{Value, lower_value};
 use crate::front::scope::Scope;
-use crate::front::tensor::{Shape, Tensor};
+use crate::front::tensor::{Shape, ShapeError, Tensor};
 use crate::symbolic::{Coeff, Pool, Series, SymError};
 
 use super::validity::{self, Defaults, RuntimeChecks};
@@ -207,19 +207,35 @@ fn depends_on_positions_only(name: &syn::Ident, value: &Value, cx: &Ctxt) -> boo
     true
 }
 
+/// What to write instead when a body's kinetic energy is beyond the symbolic engine's size limit.
+const TOO_LARGE: &str = "this body's kinetic energy is too large to expand: a rotation composed of many angles \
+    (`r1 * rot_z(a) * rot_y(b) * ...` down a chain) multiplies out into products of all their sines and cosines. \
+    Give each body an attitude of its own, a unit quaternion `quaternion_rotation(w, x, y, z)` of four coordinates \
+    held by `constraints: [w.powi(2) + x.powi(2) + y.powi(2) + z.powi(2) - 1.0]`, and write each position from \
+    the attitudes (`r1 * [0.0, 0.0, -l] + r2 * [0.0, 0.0, -l / 2.0]`): two boxes on ball joints then expand in \
+    under a second. Or declare the tree as `robot! { links: [...], joints: [...] }`, whose recursive algorithms have \
+    no such limit (a ball joint as three revolute joints through massless links)";
+
 /// ½ m ṗ·ṗ + ½ ωᵀ I ω with ω̂ = Rᵀ Ṙ.
 fn body_kinetic(pool: &mut Pool, n: u16, fields: &Fields) -> Result<Series, String> {
+    body_energy(pool, n, fields).map_err(|e| match e {
+        ShapeError::Symbolic(SymError::TooLarge) => TOO_LARGE.to_string(),
+        e => e.to_string(),
+    })
+}
+
+/// [`body_kinetic`] with the error as it came.
+fn body_energy(pool: &mut Pool, n: u16, fields: &Fields) -> Result<Series, ShapeError> {
     let half = Coeff::ratio(1, 2).unwrap_or_else(|| Coeff::float(0.5));
-    let velocity = fields.position.try_map(|e| pool.time_derivative(e, n)).map_err(|e| e.to_string())?;
-    let speed2 = velocity.norm_squared(pool).map_err(|e| e.to_string())?;
-    let translation = pool.mul(&fields.mass.0, &speed2).map_err(|e| e.to_string())?;
+    let velocity = fields.position.try_map(|e| pool.time_derivative(e, n))?;
+    let speed2 = velocity.norm_squared(pool)?;
+    let translation = pool.mul(&fields.mass.0, &speed2)?;
     let mut kinetic = pool.scale(&translation, half);
     if let Some(((r, _), (inertia, _))) = &fields.rotation {
-        let rate = r.try_map(|e| pool.time_derivative(e, n)).map_err(|e| e.to_string())?;
-        let omega = geometry::apply(pool, Geometry::BodyAngularVelocity, std::slice::from_ref(r), Some(&rate))
-            .map_err(|e| e.to_string())?;
-        let spin = inertia.mul(pool, &omega).map_err(|e| e.to_string())?;
-        let rotational = omega.dot(pool, &spin).map_err(|e| e.to_string())?;
+        let rate = r.try_map(|e| pool.time_derivative(e, n))?;
+        let omega = geometry::apply(pool, Geometry::BodyAngularVelocity, std::slice::from_ref(r), Some(&rate))?;
+        let spin = inertia.mul(pool, &omega)?;
+        let rotational = omega.dot(pool, &spin)?;
         kinetic = pool.add(&kinetic, &pool.scale(&rotational, half));
     }
     Ok(kinetic)

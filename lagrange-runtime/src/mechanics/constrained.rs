@@ -172,16 +172,26 @@ pub trait Constrained<const N: usize, const NX: usize, const NU: usize, const K:
 /// M x − Jᵀλ = f,    J x = c,
 /// ```
 ///
-/// for x and λ, with M symmetric positive definite (`N` × `N`) and J of full row rank (`K` × `N`), by the Schur
-/// complement: with the Cholesky factor M = L Lᵀ, Y = L⁻¹Jᵀ and y = L⁻¹f, the multipliers solve
-/// (YᵀY) λ = c − Yᵀy, where YᵀY = J M⁻¹ Jᵀ is positive definite, and x = L⁻ᵀ(y + Yλ). Everything is on the stack.
+/// for x and λ, with M symmetric and positive definite on the null space of J (`N` × `N`) and J of full row rank
+/// (`K` × `N`). M itself may be singular in directions the constraints fix: a body whose attitude is a unit
+/// quaternion gives the radial direction q̇ ∥ q no inertia, and a point on a rod none along the rod.
+///
+/// When a pivot of M's Cholesky factorisation falls below √ε of its diagonal entry, the system is solved as the
+/// equivalent one with M̃ = M + JᵀWJ and f̃ = f + JᵀWc, which adds JᵀW(J x − c) = 0 to the first row, so x and λ
+/// are unchanged; M̃ is positive definite exactly when the saddle-point system has a unique solution for a
+/// positive semi-definite M. W is diagonal with w_k = (tr M / N) / |J_k|², which gives the direction of row k the
+/// mean diagonal inertia of M, so M̃ is scaled as M is.
+///
+/// Then, by the Schur complement: with the Cholesky factor M̃ = L Lᵀ (M̃ = M when it was not augmented),
+/// Y = L⁻¹Jᵀ and y = L⁻¹f̃, the multipliers solve (YᵀY) λ = c − Yᵀy, where YᵀY = J M̃⁻¹ Jᵀ is positive definite,
+/// and x = L⁻ᵀ(y + Yλ). Everything is on the stack.
 ///
 /// `coordinates` names the coordinates in the error of a mass matrix that is not positive definite.
 ///
 /// # Errors
-/// [`DynamicsError::MassMatrixNotPositiveDefinite`] when M is not positive definite, and
-/// [`DynamicsError::DependentConstraints`] when a pivot of J M⁻¹ Jᵀ is not above 4(N + K)ε times its diagonal
-/// entry: the constraints are dependent (or J is zero) to working precision.
+/// [`DynamicsError::MassMatrixNotPositiveDefinite`] when M̃ is not positive definite (M is not positive definite
+/// on the motions the constraints allow), and [`DynamicsError::DependentConstraints`] when a pivot of J M̃⁻¹ Jᵀ is
+/// not above 4(N + K)ε times its diagonal entry: the constraints are dependent (or J is zero) to working precision.
 pub fn saddle_point_solve<T: Real, const N: usize, const K: usize>(
     m: &SMatrix<T, N, N>,
     j: &SMatrix<T, K, N>,
@@ -189,14 +199,22 @@ pub fn saddle_point_solve<T: Real, const N: usize, const K: usize>(
     c: &SVector<T, K>,
     coordinates: &[&'static str],
 ) -> Result<(SVector<T, N>, SVector<T, K>), DynamicsError> {
-    let l = cholesky_factor(m).map_err(|e| e.into_error(coordinates))?;
+    // A mass matrix whose pivots all stay above √ε of their diagonal is solved as it is, which keeps the exact
+    // structure of well-conditioned systems (a variational integrator's conserved momenta); any other is augmented.
+    let (l, f) = match cholesky_factor_with(m, epsilon::<T>().sqrt()) {
+        Ok(l) => (l, *f),
+        Err(_) => {
+            let (m, f) = augmented(m, j, f, c);
+            (cholesky_factor(&m).map_err(|e| e.into_error(coordinates))?, f)
+        }
+    };
     let mut y_matrix = j.transpose();
     for k in 0..K {
         let mut column = y_matrix.column(k).into_owned();
         forward_substitute(&l, &mut column);
         y_matrix.set_column(k, &column);
     }
-    let mut y = *f;
+    let mut y = f;
     forward_substitute(&l, &mut y);
     let schur = y_matrix.transpose() * y_matrix;
     let rhs = c - y_matrix.transpose() * y;
@@ -208,6 +226,30 @@ pub fn saddle_point_solve<T: Real, const N: usize, const K: usize>(
     let mut x = y + y_matrix * lambda;
     backward_substitute(&l, &mut x);
     Ok((x, lambda))
+}
+
+/// M̃ = M + JᵀWJ and f̃ = f + JᵀWc of [`saddle_point_solve`], with W's weights from M's trace; a zero row of J
+/// gets no weight, and is reported as dependent by the Schur complement.
+fn augmented<T: Real, const N: usize, const K: usize>(
+    m: &SMatrix<T, N, N>,
+    j: &SMatrix<T, K, N>,
+    f: &SVector<T, N>,
+    c: &SVector<T, K>,
+) -> (SMatrix<T, N, N>, SVector<T, N>) {
+    let mean = m.trace() / constant::<T>(N as f64);
+    let (mut m_tilde, mut f_tilde) = (*m, *f);
+    for k in 0..K {
+        let row = j.row(k);
+        let squared = row.norm_squared();
+        // Only a positive weight helps: a zero row, or a mass matrix with no positive trace, is left to the checks.
+        if !(squared > nalgebra::zero::<T>() && mean > nalgebra::zero::<T>()) {
+            continue;
+        }
+        let w = mean / squared;
+        m_tilde += row.transpose() * row * w;
+        f_tilde += row.transpose() * (c[k] * w);
+    }
+    (m_tilde, f_tilde)
 }
 
 #[cfg(test)]
@@ -239,9 +281,23 @@ mod tests {
         let j = Matrix2x3::new(1.0, 2.0, 0.0, 2.0, 4.0, 0.0);
         let err = saddle_point_solve(&Matrix3::identity(), &j, &Vector3::zeros(), &Vector2::zeros(), &[]).unwrap_err();
         assert!(matches!(err, DynamicsError::DependentConstraints { constraint: 1, .. }), "{err}");
+        // y has no inertia and the constraint x = 0 does not fix it: the motion along y is undetermined.
         let singular = Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+        let j = Matrix1x3::new(1.0, 0.0, 0.0);
         let err =
-            saddle_point_solve(&singular, &j, &Vector3::zeros(), &Vector2::zeros(), &["x", "y", "z"]).unwrap_err();
+            saddle_point_solve(&singular, &j, &Vector3::zeros(), &Vector1::zeros(), &["x", "y", "z"]).unwrap_err();
         assert!(matches!(err, DynamicsError::MassMatrixNotPositiveDefinite { pivot: 1, coordinate: "y", .. }), "{err}");
+    }
+
+    /// A mass matrix singular along a direction the constraints fix still gives the unique solution: M = diag(1, 0, 1)
+    /// with y held by y = c, checked by multiplying back into the original system.
+    #[test]
+    fn a_mass_matrix_singular_where_the_constraints_fix_the_motion() {
+        let m = Matrix3::<f64>::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+        let j = Matrix1x3::new(0.0, 1.0, 0.0);
+        let (f, c) = (Vector3::new(0.5, -2.0, 3.0), Vector1::new(0.25));
+        let (x, lambda) = saddle_point_solve(&m, &j, &f, &c, &[]).unwrap();
+        assert!((m * x - j.transpose() * lambda - f).norm() < 1e-15, "{x} {lambda}");
+        assert!((x - Vector3::new(0.5, 0.25, 3.0)).norm() < 1e-15 && (lambda[0] - 2.0).abs() < 1e-15);
     }
 }
