@@ -14,6 +14,7 @@ mod closed_forms;
 mod euler_lagrange_residual;
 mod explicit_time;
 mod forces;
+mod forward_derivatives;
 mod furuta;
 mod gimbal_gyroscope;
 mod hamiltonian;

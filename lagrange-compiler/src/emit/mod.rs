@@ -13,6 +13,7 @@ use crate::hash::{FxHashMap, FxHashSet};
 use crate::program::{Node, NodeId, Program};
 use crate::symbolic::Var;
 
+pub(crate) mod derivatives;
 pub(crate) mod dynamics;
 pub(crate) mod load;
 pub(crate) mod mechanical;

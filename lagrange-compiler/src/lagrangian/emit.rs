@@ -93,16 +93,44 @@ pub(crate) fn emit(
         uses.push((Generated::ForwardDynamics, crate::program::forward_dynamics(&mut program, &m, &b)));
     }
 
+    // With u = τ, `forward_dynamics_derivatives` is one body: the residual's Jacobians read q̈ from the forward
+    // dynamics' solve, and the derivatives use its factors.
+    let forward_derivatives: Option<Vec<NodeId>> = (system.is_classic() && n <= MAX_UNROLLED_SOLVE)
+        .then(|| plan.outputs_of(&planned, Generated::ResidualJacobians))
+        .flatten()
+        .map(|jacobians| {
+            let solve = crate::program::forward_dynamics(&mut program, &m, &b);
+            let qdd = solve[..n].to_vec();
+            let jacobians = crate::program::substitute(&mut program, &jacobians[..2 * n * n], &|v| match v {
+                Var::Acc(j) => Some(qdd[usize::from(j)]),
+                _ => None,
+            });
+            let (position, velocity) = jacobians.split_at(n * n);
+            let rows = |flat: &[NodeId]| flat.chunks(n).map(<[NodeId]>::to_vec).collect::<Vec<_>>();
+            let derivatives = crate::program::forward_sensitivities(&mut program, &m, &rows(position), &rows(velocity));
+            crate::emit::derivatives::forward_derivative_outputs(&solve, &derivatives)
+        });
+
     let load = mechanical_load(&names);
     let name_of = |v: Var| load(v).0;
-    let all_uses: Vec<&[NodeId]> =
-        uses.iter().map(|(_, u)| u.as_slice()).chain(planned.iter().map(Vec::as_slice)).collect();
+    let all_uses: Vec<&[NodeId]> = uses
+        .iter()
+        .map(|(_, u)| u.as_slice())
+        .chain(planned.iter().map(Vec::as_slice))
+        .chain(forward_derivatives.as_deref())
+        .collect();
     let arguments = reserved();
     let shared = SharedEmission::new(&program, &all_uses, krate, &arguments, &name_of);
     let loads = Loads { krate, arguments: &[], load: &load };
     // The composed functions of `emit_system` call these, so their counts add these.
     let lagrangian_counts: Vec<(&'static str, OpCount)> =
         uses.iter().map(|(f, outputs)| (f.name(), program.count(outputs))).collect();
+    let linearize_items = forward_derivatives.as_ref().map(|outputs| {
+        let item = crate::emit::derivatives::forward_derivatives_function(
+            &private, &names, n, &program, &shared, &loads, outputs,
+        );
+        (item, program.count(outputs))
+    });
     let extension = super::emit_system::emit_system(
         pool,
         model,
@@ -116,6 +144,7 @@ pub(crate) fn emit(
             loads: &loads,
             outputs: &planned,
             lagrangian_counts: &lagrangian_counts,
+            forward_derivatives: linearize_items,
         },
     );
     // A time-varying system takes the time first in every method; bodies that do not read it silence it.

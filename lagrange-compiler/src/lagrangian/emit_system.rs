@@ -44,6 +44,12 @@ impl Plan {
         self.functions.iter().map(|f| builder.outputs(&f.outputs.iter().collect::<Vec<_>>())).collect()
     }
 
+    /// The outputs [`Plan::build`] gave `function`, when it is planned.
+    pub(super) fn outputs_of<'a>(&self, built: &'a [Vec<NodeId>], function: Generated) -> Option<&'a [NodeId]> {
+        let k = self.functions.iter().position(|f| f.function == function)?;
+        built.get(k).map(Vec::as_slice)
+    }
+
     fn add(&mut self, function: Generated, outputs: impl IntoIterator<Item = Series>) {
         self.functions.push(Planned { function, outputs: outputs.into_iter().collect() });
     }
@@ -116,6 +122,9 @@ pub(super) struct Shared<'a> {
     pub outputs: &'a [Vec<NodeId>],
     /// The operation counts of the Lagrangian trait's functions, which the composed functions call.
     pub lagrangian_counts: &'a [(&'static str, OpCount)],
+    /// `forward_dynamics_derivatives` as one body ([`crate::emit::derivatives`]) with its operation count, for a
+    /// system whose input is the generalized force; otherwise the runtime's default is used.
+    pub forward_derivatives: Option<(TokenStream, OpCount)>,
 }
 
 /// What every function of one system shares.
@@ -209,7 +218,10 @@ pub(super) fn emit_system(
     shared: Shared<'_>,
 ) -> Emitted {
     let coordinates: Vec<&str> = variables.coordinates().collect();
-    let counts = composed_counts(plan, &shared, system);
+    let mut counts = composed_counts(plan, &shared, system);
+    if let Some((_, count)) = &shared.forward_derivatives {
+        counts.push(("forward_dynamics_derivatives", *count));
+    }
     let e = Emitter { krate, variables, plan, shared };
     let private = e.private();
     let name = &model.decl.name;
@@ -264,7 +276,10 @@ pub(super) fn emit_system(
     });
     match &system.constraints {
         None => {
-            let linearize = functions(&mut Generated::of(Trait::Linearize));
+            let mut linearize = functions(&mut Generated::of(Trait::Linearize));
+            if let Some((item, _)) = &e.shared.forward_derivatives {
+                linearize.extend(item.clone());
+            }
             let hamiltonian = functions(&mut Generated::of(Trait::Hamiltonian));
             let variational = functions(&mut Generated::of(Trait::VariationalDerivatives));
             let canonical_states: Vec<String> = coordinates

@@ -3,7 +3,8 @@
 //! The rooms: this file, the DAG itself ([`Program`], [`Node`], [`NodeId`], operation counts); `builder.rs`, the
 //! [`Builder`] from the symbolic normal form with factoring and the choice of trigonometry; `solve.rs`, the inverse
 //! and forward dynamics the program owns (unrolled LDLᵀ, Cramer's rule); `nonsmooth.rs`, the Rust of the
-//! non-smooth nodes; `finiteness.rs`, which inputs' finiteness the outputs show.
+//! non-smooth nodes; `finiteness.rs`, which inputs' finiteness the outputs show; `substitute.rs`, the same
+//! outputs with variables read as other nodes.
 //!
 //! Invariants: a node's operands are created before it (the node list is in topological order); equal nodes are
 //! one node, with the operands of `+` and `×` in a fixed order, so every common subexpression across all outputs
@@ -15,10 +16,12 @@ mod builder;
 pub(crate) mod finiteness;
 mod nonsmooth;
 mod solve;
+mod substitute;
 
 pub use builder::Builder;
 pub(crate) use nonsmooth::nonsmooth_expression;
-pub(crate) use solve::{forward_dynamics, inverse_dynamics, ldl_solve, pivot_divisor};
+pub(crate) use solve::{forward_dynamics, forward_sensitivities, inverse_dynamics, ldl_solve, pivot_divisor};
+pub(crate) use substitute::substitute;
 
 use crate::hash::FxHashMap;
 use crate::symbolic::Var;

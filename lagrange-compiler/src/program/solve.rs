@@ -51,6 +51,46 @@ pub(crate) fn forward_dynamics(program: &mut Program, m: &[Vec<NodeId>], b: &[No
     outputs
 }
 
+/// The partial derivatives of the forward dynamics from those of the residual r = M q̈ + b − τ at the forward
+/// dynamics' q̈: ∂q̈/∂q = −M⁻¹ ∂r/∂q, ∂q̈/∂q̇ = −M⁻¹ ∂r/∂q̇ and ∂q̈/∂τ = M⁻¹, matrices by rows.
+///
+/// Every solve is the forward dynamics' own (Cramer's rule for two coordinates, the unrolled LDLᵀ beyond), so the
+/// factorization is the nodes [`forward_dynamics`] built and is computed once in a function that returns both;
+/// M⁻¹ is read from the columns of the smaller index, whose entries at and below the diagonal the back
+/// substitution computes first, so the entries above it are never emitted.
+pub(crate) fn forward_sensitivities(
+    program: &mut Program,
+    m: &[Vec<NodeId>],
+    position: &[Vec<NodeId>],
+    velocity: &[Vec<NodeId>],
+) -> [Vec<Vec<NodeId>>; 3] {
+    let n = m.len();
+    let solve = |program: &mut Program, r: &[NodeId]| -> Vec<NodeId> {
+        if n == CRAMER_SIZE { cramer_solve(program, m, r)[..n].to_vec() } else { ldl_solve(program, m, r).0 }
+    };
+    // Columns of −M⁻¹ J, then transposed to rows.
+    let minus_solved = |program: &mut Program, j: &[Vec<NodeId>]| -> Vec<Vec<NodeId>> {
+        let columns: Vec<Vec<NodeId>> = (0..n)
+            .map(|k| {
+                let column: Vec<NodeId> = (0..n).map(|i| j[i][k]).collect();
+                solve(program, &column).into_iter().map(|x| program.push(Node::Neg(x))).collect()
+            })
+            .collect();
+        (0..n).map(|i| (0..n).map(|k| columns[k][i]).collect()).collect()
+    };
+    let position = minus_solved(program, position);
+    let velocity = minus_solved(program, velocity);
+    let (zero, one) = (program.constant(0.0), program.constant(1.0));
+    let columns: Vec<Vec<NodeId>> = (0..n)
+        .map(|k| {
+            let unit: Vec<NodeId> = (0..n).map(|i| if i == k { one } else { zero }).collect();
+            solve(program, &unit)
+        })
+        .collect();
+    let inverse = (0..n).map(|i| (0..n).map(|k| columns[k.min(i)][k.max(i)]).collect()).collect();
+    [position, velocity, inverse]
+}
+
 /// The number of coordinates whose forward dynamics is solved by Cramer's rule.
 pub(crate) const CRAMER_SIZE: usize = 2;
 
