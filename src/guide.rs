@@ -1,6 +1,6 @@
 //! A guide for newcomers: from the energies of a mechanism to its equations of motion, its simulation and its
 //! control: the pendulum, the double pendulum and the cart-pole balanced by LQR, then a quadruped from its URDF, a
-//! spinning top, a robot arm from its URDF and a ball that bounces.
+//! spinning top, a robot arm from its URDF, a ball that bounces and a pendulum swung up by trajectory optimisation.
 //!
 //! Every code block below is a doctest: it compiles and its assertions, which compare what `lagrangian!` derived
 //! with the closed forms of the textbook, run with `cargo test --doc`. The pictures are drawn by
@@ -476,6 +476,88 @@
 //! A declaration can name its contacts instead: `contacts: [y2 + h]` derives the gap φ(q) of the double
 //! pendulum's tip above a floor and its Jacobian J = ∂φ/∂q, so the struct itself is the `Contact` of its `Impact`;
 //! `tests/hybrid/` has it, with the compass-gait walker and the hopper of `examples/`.
+//!
+//! # 8. Swinging a pendulum up: trajectory optimisation
+//!
+//! The derivatives of the dynamics are what optimal control runs on. [`optimal`](crate::optimal) holds DDP and
+//! FDDP (Crocoddyl's feasibility-driven variant, which also starts from states that are not a rollout), with box
+//! bounds on the controls: a [`Problem`](crate::optimal::Problem) is a discretised model, a running cost summed
+//! over the knots and a terminal cost. Here a pendulum whose motor can give at most 3 N m, a third of the
+//! 9.81 N m it would need to lift the bob straight up, must pump energy in over several swings to end upright at
+//! rest after 4 s. What the solver returns is checked by means that share none of its code: the motion is
+//! integrated again by hand from the controls, and no small change of the controls within the bounds lowers the
+//! cost (the solution is a local minimum):
+//!
+//! ```
+//! use lagrange::nalgebra::{Vector1, Vector2};
+//! use lagrange::optimal::{
+//!     ControlResidual, CostSum, Mechanical, Problem, ResidualCost, SemiImplicitEuler, Solver, StateResidual,
+//! };
+//! use lagrange::prelude::*;
+//! use std::f64::consts::PI;
+//!
+//! lagrangian! {
+//!     /// A pendulum hanging at θ = 0 with a torque `u` at its pivot.
+//!     pub struct Pendulum {
+//!         coordinates: [theta],
+//!         inputs: [u],
+//!         parameters: [m = 1.0, l = 1.0, g = 9.81],
+//!         kinetic: m / 2.0 * (l * dot(theta)).powi(2),
+//!         potential: -m * g * l * cos(theta),
+//!         forces: [u],
+//!     }
+//! }
+//!
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     let (dt, knots, limit) = (0.02, 200, 3.0);
+//!     let upright = || StateResidual { reference: Vector2::new(PI, 0.0) };
+//!     let running = CostSum::new()
+//!         .with("effort", dt * 1e-2, ResidualCost::unit(ControlResidual { reference: Vector1::zeros() }))
+//!         .with("goal", dt * 1e-1, ResidualCost::unit(upright()));
+//!     let terminal = CostSum::new().with("goal", 1e3, ResidualCost::unit(upright()));
+//!     let model = SemiImplicitEuler::new(Mechanical::new(Pendulum::new()), dt);
+//!     let problem = Problem::new(model, running, terminal, Vector2::zeros(), knots)
+//!         .with_bounds(Vector1::new(-limit), Vector1::new(limit));
+//!     // Stopped when the expected improvement is below 1e-14 rather than the default 1e-9 (Crocoddyl's), so that
+//!     // the check of optimality below is sharp.
+//!     let options = lagrange::optimal::Options { stop_threshold: 1e-14, ..lagrange::optimal::Options::box_fddp() };
+//!     let solver = Solver { options: options.with_max_iterations(300) };
+//!     let solution = solver.solve(&problem, &lagrange::optimal::Guess::zero(knots))?;
+//!     assert!(solution.converged);
+//!
+//!     // The controls respect the bound, and the motor is used at its limit at some knot.
+//!     let largest = solution.us.iter().map(|u| u[0].abs()).fold(0.0, f64::max);
+//!     assert!(largest <= limit + 1e-9 && largest > limit - 1e-6, "largest torque {largest}");
+//!     // Semi-implicit Euler by hand: θ̈ = (u − m g l sin θ) / (m l²), the rate first, then the angle.
+//!     let (mut theta, mut rate) = (0.0_f64, 0.0_f64);
+//!     for (k, u) in solution.us.iter().enumerate() {
+//!         rate += dt * (u[0] - 9.81 * theta.sin());
+//!         theta += dt * rate;
+//!         assert!((theta - solution.xs[k + 1][0]).abs() < 1e-9 && (rate - solution.xs[k + 1][1]).abs() < 1e-9);
+//!     }
+//!     // It ends upright and nearly at rest, having first swung back the other way to gather energy.
+//!     assert!((theta - PI).abs() < 0.02 && rate.abs() < 0.1, "ends at θ = {theta}, θ̇ = {rate}");
+//!     let back = solution.xs.iter().map(|x| x[0]).fold(f64::INFINITY, f64::min);
+//!     assert!(back < -0.5, "it never swung back: the least angle is {back}");
+//!     // A local minimum: every small change of the controls that stays within the bounds costs more.
+//!     let cost = |us: &[Vector1<f64>]| problem.cost(&problem.rollout(us).unwrap(), us).unwrap();
+//!     let best = cost(&solution.us);
+//!     assert!((best - solution.cost).abs() < 1e-9 * best);
+//!     for k in (0..knots).step_by(7) {
+//!         for step in [-1e-3, 1e-3] {
+//!             let mut us = solution.us.clone();
+//!             us[k][0] = (us[k][0] + step).clamp(-limit, limit);
+//!             assert!(cost(&us) >= best - 1e-12 * best, "knot {k}: {} < {best}", cost(&us));
+//!         }
+//!     }
+//!     Ok(())
+//! }
+//! ```
+//!
+//! `examples/ocp_pendubot.rs` and `examples/ocp_panda.rs` solve Crocoddyl's own problems (the pendubot swing-up
+//! and the Panda reaching a point with its hand) to the same optimal cost; `examples/ocp_cart_pole_mpc.rs` closes
+//! the loop with model-predictive control, and `examples/ocp_lotka_volterra.rs` solves a problem by Pontryagin's
+//! principle, its costate equations derived at compile time.
 //!
 //! # Where next
 //!
