@@ -1,7 +1,7 @@
 //! The pictures of the newcomer's guide (`lagrange::guide`, `src/guide.rs`): the pendulum against its
 //! small-angle law, the double pendulum's slow normal mode and a chaotic release, the cart-pole balanced by LQR,
-//! the heavy top's precession and nutation, the Panda held by gravity compensation and dropped, and the bouncing
-//! ball. With `--features plot` it writes `docs/guide/*.png` and, next to each, the base64 text the guide embeds as
+//! the heavy top's precession and nutation, the Panda held by gravity compensation and dropped, the bouncing
+//! ball, and the pendulum swung up by trajectory optimisation. With `--features plot` it writes `docs/guide/*.png` and, next to each, the base64 text the guide embeds as
 //! a data URI; without the feature it says so.
 //!
 //! Run with `cargo run --release --features plot --example guide_pictures`.
@@ -50,6 +50,18 @@ lagrangian! {
         kinetic: mc / 2.0 * dot(x).powi(2) + mp / 2.0 * (dot(px).powi(2) + dot(py).powi(2)),
         potential: mp * g * py,
         forces: [f, 0.0],
+    }
+}
+
+lagrangian! {
+    /// The guide's torque-limited pendulum of step 8, hanging at θ = 0 with a torque `u` at its pivot.
+    pub struct DrivenPendulum {
+        coordinates: [theta],
+        inputs: [u],
+        parameters: [m = 1.0, l = 1.0, g = 9.81],
+        kinetic: m / 2.0 * (l * dot(theta)).powi(2),
+        potential: -m * g * l * cos(theta),
+        forces: [u],
     }
 }
 
@@ -188,6 +200,33 @@ fn bounces() -> Result<(Curve, Vec<f64>), Box<dyn std::error::Error>> {
     Ok((height, run.jump_times()))
 }
 
+/// Step 8: the swing-up of the guide, solved by box-FDDP; the samples (t, θ, θ̇, u) at each knot (u of the last is
+/// the one before it), and the solver's cost per iteration.
+fn swing_up() -> Result<(Vec<[f64; 4]>, Vec<f64>), Box<dyn std::error::Error>> {
+    use lagrange::optimal::{
+        ControlResidual, CostSum, Guess, Mechanical, Options, Problem, ResidualCost, SemiImplicitEuler, Solver,
+        StateResidual,
+    };
+    let (dt, knots, limit) = (0.02, 200, 3.0);
+    let upright = || StateResidual { reference: Vector2::new(std::f64::consts::PI, 0.0) };
+    let running = CostSum::new()
+        .with("effort", dt * 1e-2, ResidualCost::unit(ControlResidual { reference: Vector1::zeros() }))
+        .with("goal", dt * 1e-1, ResidualCost::unit(upright()));
+    let terminal = CostSum::new().with("goal", 1e3, ResidualCost::unit(upright()));
+    let model = SemiImplicitEuler::new(Mechanical::new(DrivenPendulum::new()), dt);
+    let problem = Problem::new(model, running, terminal, Vector2::zeros(), knots)
+        .with_bounds(Vector1::new(-limit), Vector1::new(limit));
+    let solver = Solver { options: Options { stop_threshold: 1e-14, ..Options::box_fddp() }.with_max_iterations(300) };
+    let solution = solver.solve(&problem, &Guess::zero(knots))?;
+    let samples = solution
+        .xs
+        .iter()
+        .enumerate()
+        .map(|(k, x)| [k as f64 * dt, x[0], x[1], solution.us[k.min(knots - 1)][0]])
+        .collect();
+    Ok((samples, solution.log.iter().map(|r| r.cost).collect()))
+}
+
 #[cfg(feature = "plot")]
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     use lagrange::plot::{Chart, LegendPosition, LineStyle, Marker, MarkerStyle, Rgb, palette, save_panels};
@@ -305,6 +344,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         MarkerStyle::new(Marker::Ring, palette(1), 4.0),
     );
     write("bouncing_ball", &[flight], (720, 400))?;
+
+    // Step 8: the swing-up, the torque at its bound of ±3 N m while the pendulum pumps, and the cost per iteration.
+    let (motion, costs) = swing_up()?;
+    let mut swing = Chart::new("Swing-up by box-FDDP, |u| ≤ 3 N m", "t (s)", "θ (rad), u (N m)")
+        .with_legend(LegendPosition::UpperLeft);
+    swing
+        .line("θ", motion.iter().map(|s| [s[0], s[1]]).collect(), LineStyle::solid(palette(0), 2.0))
+        .line("u", motion.iter().map(|s| [s[0], s[3]]).collect(), LineStyle::solid(palette(1), 1.5))
+        .line(
+            "π (upright)",
+            vec![[0.0, std::f64::consts::PI], [4.0, std::f64::consts::PI]],
+            LineStyle::dashed(Rgb::GREY, 1.0),
+        );
+    let mut convergence = Chart::new("Cost per iteration", "iteration", "J").with_log_y();
+    convergence.line(
+        "J",
+        costs.iter().enumerate().map(|(k, c)| [k as f64, *c]).collect(),
+        LineStyle::solid(palette(2), 2.0),
+    );
+    write("swing_up", &[swing, convergence], (1120, 420))?;
     Ok(())
 }
 
@@ -325,15 +384,16 @@ fn encode(bytes: &[u8]) -> String {
 #[cfg(not(feature = "plot"))]
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (swing, mode, run) = (pendulum_swing(2.0, 4.0)?, double_swing(Vector2::new(3.0, 0.5), 10.0)?, balance()?);
-    let (top, panda, (ball, _)) = (top_run(false)?, panda_run(false)?, bounces()?);
+    let (top, panda, (ball, _), (up, _)) = (top_run(false)?, panda_run(false)?, bounces()?, swing_up()?);
     println!(
-        "{} + {} + {} + {} + {} + {} samples computed; run with `--features plot` to draw them",
+        "{} + {} + {} + {} + {} + {} + {} samples computed; run with `--features plot` to draw them",
         swing.len(),
         mode.len(),
         run.len(),
         top.len(),
         panda.len(),
-        ball.len()
+        ball.len(),
+        up.len()
     );
     Ok(())
 }

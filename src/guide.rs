@@ -554,6 +554,15 @@
 //! }
 //! ```
 //!
+#![doc = concat!(
+    "![The swing-up: the angle, the torque at its bounds, and the cost per iteration](data:image/png;base64,",
+    include_str!("../docs/guide/swing_up.png.b64"),
+    ")"
+)]
+//!
+//! The torque is at one bound or the other almost all the time (bang-bang, as Pontryagin's principle predicts for
+//! a bound that is active): back first, to gather energy, then forward over the top.
+//!
 //! `examples/ocp_pendubot.rs` and `examples/ocp_panda.rs` solve Crocoddyl's own problems (the pendubot swing-up
 //! and the Panda reaching a point with its hand) to the same optimal cost; `examples/ocp_cart_pole_mpc.rs` closes
 //! the loop with model-predictive control, and `examples/ocp_lotka_volterra.rs` solves a problem by Pontryagin's
