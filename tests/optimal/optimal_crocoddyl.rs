@@ -7,8 +7,9 @@
 //! iterations and the same controls.
 
 use lagrange::FirstOrderSystem;
+use lagrange::error::DynamicsError;
 use lagrange::nalgebra::{SVector, Vector1, Vector2, Vector4};
-use lagrange::optimal::Solver;
+use lagrange::optimal::{CostSum, DiscreteModel, Guess, Problem, Solver, StepJacobians};
 use serde_json::Value;
 
 use crate::ocp_problems::{
@@ -112,4 +113,62 @@ fn cart_pole_box_fddp_matches_crocoddyl() {
     let worst = solution.us.iter().zip(&us).map(|(a, b)| (a - b).amax()).fold(0.0, f64::max);
     println!("cart-pole: controls within {worst:e} of Crocoddyl's");
     assert!(worst < 1e-8, "controls differ by {worst:e}");
+}
+
+/// A discrete model that forwards only the step and its Jacobians, hiding that it is a semi-implicit Euler step,
+/// so that the solver takes its dense backward pass: the oracle of the structured one.
+struct Dense<M>(M);
+
+impl<M: DiscreteModel<4, 1, Scalar = f64>> DiscreteModel<4, 1> for Dense<M> {
+    type Scalar = f64;
+
+    fn step(&self, k: usize, x: &Vector4<f64>, u: &Vector1<f64>) -> Result<Vector4<f64>, DynamicsError> {
+        self.0.step(k, x, u)
+    }
+
+    fn step_jacobians(
+        &self,
+        k: usize,
+        x: &Vector4<f64>,
+        u: &Vector1<f64>,
+    ) -> Result<StepJacobians<f64, 4, 1>, DynamicsError> {
+        self.0.step_jacobians(k, x, u)
+    }
+}
+
+/// The backward pass that multiplies by the lower rows of a semi-implicit Euler step's Jacobians alone gives the
+/// dense products' solve up to rounding, which the 54 iterations of the swing-up amplify to about 10⁻¹² of the
+/// cost: the same iterations, steps, costs and controls, unbounded (pendubot) and bounded (cart-pole).
+#[test]
+fn the_semi_implicit_backward_pass_matches_the_dense_one() {
+    fn compare<M: DiscreteModel<4, 1, Scalar = f64>>(
+        name: &str,
+        make: impl Fn() -> Problem<M, CostSum<4, 1>, CostSum<4, 1>, 4, 1>,
+        solver: &Solver,
+        guess: &Guess<4, 1>,
+    ) {
+        let problem = make();
+        assert!(problem.model.semi_implicit_step().is_some(), "{name}: a semi-implicit Euler step");
+        let p = make();
+        let dense = Problem {
+            model: Dense(p.model),
+            running: p.running,
+            terminal: p.terminal,
+            x0: p.x0,
+            horizon: p.horizon,
+            bounds: p.bounds,
+        };
+        assert_eq!(dense.model.semi_implicit_step(), None);
+        let ours = solver.solve(&problem, guess).expect("solves");
+        let theirs = solver.solve(&dense, guess).expect("solves");
+        assert_eq!(ours.iterations, theirs.iterations, "{name}: iterations");
+        for (a, b) in ours.log.iter().zip(&theirs.log) {
+            assert!((a.cost - b.cost).abs() <= 1e-9 * b.cost.abs(), "{name}: cost {} against {}", a.cost, b.cost);
+            assert_eq!(a.step, b.step, "{name}: step at iteration {}", a.iteration);
+        }
+        let worst = ours.us.iter().zip(&theirs.us).map(|(a, b)| (a - b).amax()).fold(0.0, f64::max);
+        assert!(worst < 1e-9, "{name}: controls differ by {worst:e}");
+    }
+    compare("pendubot", pendubot_problem, &Solver::fddp(), &pendubot_guess());
+    compare("cart-pole", cart_pole_problem, &cart_pole_solver(), &cart_pole_guess());
 }

@@ -4,7 +4,7 @@
 //! differences; and the errors with their knots and values.
 
 use lagrange::error::DynamicsError;
-use lagrange::nalgebra::{Matrix2, Matrix3, SMatrix, Vector1, Vector2, Vector3, Vector4};
+use lagrange::nalgebra::{Matrix2, Matrix3, SMatrix, SVector, Vector1, Vector2, Vector3, Vector4};
 use lagrange::optimal::{
     Activation, BoxQpOptions, ControlResidual, Cost, CostDerivatives, CostSum, DiscreteModel, FramePlacement,
     FrameTranslation, Guess, OcpError, Problem, Residual, ResidualCost, Solver, StateResidual, StepJacobians, box_qp,
@@ -254,6 +254,75 @@ fn frame_residual_jacobians_match_differences() {
         target_position: Vector3::zeros(),
     };
     check_residual_jacobian("placement near its target", &near, x);
+}
+
+/// A residual that forwards only `residual` and `jacobians`, so that its cost takes the provided, dense
+/// `add_cost_derivatives`: the oracle of the structured ones.
+struct Dense<'a, Rs>(&'a Rs);
+
+impl<Rs: Residual<NR, 4, 1>, const NR: usize> Residual<NR, 4, 1> for Dense<'_, Rs> {
+    fn residual(&self, k: usize, x: &Vector4<f64>, u: &Vector1<f64>) -> SVector<f64, NR> {
+        self.0.residual(k, x, u)
+    }
+
+    fn jacobians(
+        &self,
+        k: usize,
+        x: &Vector4<f64>,
+        u: &Vector1<f64>,
+    ) -> (SVector<f64, NR>, SMatrix<f64, NR, 4>, SMatrix<f64, NR, 1>) {
+        self.0.jacobians(k, x, u)
+    }
+}
+
+/// The structured `add_cost_derivatives` of a residual (diagonal, one block) against the dense products, onto a
+/// non-zero accumulator with a weight, for a quadratic and a barrier activation.
+fn check_structured_derivatives<Rs: Residual<NR, 4, 1>, const NR: usize>(name: &str, residual: &Rs) {
+    let (x, u) = (Vector4::new(0.4, 1.1, 0.2, -0.3), Vector1::new(0.3));
+    let weights = SVector::<f64, NR>::from_fn(|i, _| 0.5 + i as f64);
+    let activations = [
+        Activation::Quadratic { weights },
+        Activation::QuadraticBarrier { lower: SVector::repeat(-0.2), upper: SVector::repeat(0.1), weights },
+    ];
+    for activation in &activations {
+        let mut start = CostDerivatives::<4, 1>::zeros();
+        start.value = 0.7;
+        start.lx = Vector4::new(0.1, -0.2, 0.3, 0.4);
+        start.lxx = SMatrix::from_fn(|i, j| 1.0 / (1.0 + i as f64 + j as f64));
+        start.lu = Vector1::new(-0.5);
+        let (mut ours, mut dense) = (start, start);
+        residual.add_cost_derivatives(0, &x, &u, activation, 0.3, &mut ours);
+        Dense(residual).add_cost_derivatives(0, &x, &u, activation, 0.3, &mut dense);
+        assert!((ours.value - dense.value).abs() < 1e-15, "{name}: value");
+        for (what, a, b) in [
+            ("lx", ours.lx.as_slice(), dense.lx.as_slice()),
+            ("lu", ours.lu.as_slice(), dense.lu.as_slice()),
+            ("lxx", ours.lxx.as_slice(), dense.lxx.as_slice()),
+            ("lxu", ours.lxu.as_slice(), dense.lxu.as_slice()),
+            ("luu", ours.luu.as_slice(), dense.luu.as_slice()),
+        ] {
+            let error = a.iter().zip(b).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            assert!(error < 1e-14, "{name}: {what} off by {error:e}");
+        }
+    }
+}
+
+#[test]
+fn structured_residual_derivatives_match_the_dense_products() {
+    check_structured_derivatives("state", &StateResidual { reference: Vector4::new(0.1, 0.2, -0.3, 0.0) });
+    check_structured_derivatives("control", &ControlResidual { reference: Vector1::new(0.1) });
+    let translation = FrameTranslation {
+        frame: |q: &Vector2<f64>| {
+            let (_, p, j) = arm(q);
+            (p, j.fixed_rows::<3>(0).into_owned())
+        },
+        target: Vector3::new(0.5, 1.0, 0.0),
+    };
+    check_structured_derivatives("translation", &translation);
+    let target = *lagrange::nalgebra::Rotation3::from_euler_angles(0.2, -0.1, 2.5).matrix();
+    let placement =
+        FramePlacement { frame: arm, target_rotation: target, target_position: Vector3::new(0.5, 1.0, 0.1) };
+    check_structured_derivatives("placement", &placement);
 }
 
 #[test]

@@ -60,6 +60,22 @@ pub trait Cost<const NX: usize, const NU: usize> {
 
     /// l and its derivatives at (k, x, u).
     fn derivatives(&self, k: usize, x: &SVector<f64, NX>, u: &SVector<f64, NU>) -> CostDerivatives<NX, NU>;
+
+    /// Adds `weight` times l and its derivatives at (k, x, u) to `into`.
+    ///
+    /// The solvers and [`CostSum`] accumulate through this, in place; the provided method adds
+    /// [`derivatives`](Self::derivatives), and a cost with structured derivatives (a diagonal Hessian, zero blocks)
+    /// overrides it to skip the zeros, as the residual costs do.
+    fn add_derivatives(
+        &self,
+        k: usize,
+        x: &SVector<f64, NX>,
+        u: &SVector<f64, NU>,
+        weight: f64,
+        into: &mut CostDerivatives<NX, NU>,
+    ) {
+        into.add_scaled(weight, &self.derivatives(k, x, u));
+    }
 }
 
 impl<C: Cost<NX, NU> + ?Sized, const NX: usize, const NU: usize> Cost<NX, NU> for Box<C> {
@@ -69,6 +85,17 @@ impl<C: Cost<NX, NU> + ?Sized, const NX: usize, const NU: usize> Cost<NX, NU> fo
 
     fn derivatives(&self, k: usize, x: &SVector<f64, NX>, u: &SVector<f64, NU>) -> CostDerivatives<NX, NU> {
         (**self).derivatives(k, x, u)
+    }
+
+    fn add_derivatives(
+        &self,
+        k: usize,
+        x: &SVector<f64, NX>,
+        u: &SVector<f64, NU>,
+        weight: f64,
+        into: &mut CostDerivatives<NX, NU>,
+    ) {
+        (**self).add_derivatives(k, x, u, weight, into);
     }
 }
 
@@ -84,6 +111,47 @@ pub trait Residual<const NR: usize, const NX: usize, const NU: usize> {
         x: &SVector<f64, NX>,
         u: &SVector<f64, NU>,
     ) -> (SVector<f64, NR>, SMatrix<f64, NR, NX>, SMatrix<f64, NR, NU>);
+
+    /// Adds `weight` times the cost a(r) of `activation` at (k, x, u), with its Gauss-Newton derivatives
+    /// l_x = R_xᵀ a_r, l_xx = R_xᵀ a_rr R_x, l_xu = R_xᵀ a_rr R_u, l_uu = R_uᵀ a_rr R_u, to `into`.
+    ///
+    /// The provided method multiplies out the dense Jacobians of [`jacobians`](Self::jacobians), skipping an
+    /// R_x or R_u that is exactly zero; a residual with more structure overrides it ([`StateResidual`] and
+    /// [`ControlResidual`] add diagonals, [`FrameTranslation`] only its q block).
+    fn add_cost_derivatives(
+        &self,
+        k: usize,
+        x: &SVector<f64, NX>,
+        u: &SVector<f64, NU>,
+        activation: &Activation<NR>,
+        weight: f64,
+        into: &mut CostDerivatives<NX, NU>,
+    ) {
+        let (r, rx, ru) = self.jacobians(k, x, u);
+        let (value, ar, arr) = activation.evaluate(&r);
+        into.value += weight * value;
+        // a_rr is diagonal: scale the rows of the Jacobians once.
+        let mut wrx = rx;
+        let mut wru = ru;
+        for i in 0..NR {
+            wrx.row_mut(i).scale_mut(arr[i]);
+            wru.row_mut(i).scale_mut(arr[i]);
+        }
+        // A residual of the state alone (a frame, a state target) has Rᵤ = 0 and one of the control alone Rₓ = 0:
+        // their products are skipped, exactly, rather than multiplied out.
+        let (x_free, u_free) = (rx.iter().all(|v| *v == 0.0), ru.iter().all(|v| *v == 0.0));
+        if !x_free {
+            into.lx.gemv_tr(weight, &rx, &ar, 1.0);
+            into.lxx.gemm_tr(weight, &rx, &wrx, 1.0);
+        }
+        if !u_free {
+            into.lu.gemv_tr(weight, &ru, &ar, 1.0);
+            into.luu.gemm_tr(weight, &ru, &wru, 1.0);
+            if !x_free {
+                into.lxu.gemm_tr(weight, &rx, &wru, 1.0);
+            }
+        }
+    }
 }
 
 /// How a residual becomes a cost, a(r), with its gradient and diagonal Hessian in r.
@@ -179,32 +247,20 @@ where
     }
 
     fn derivatives(&self, k: usize, x: &SVector<f64, NX>, u: &SVector<f64, NU>) -> CostDerivatives<NX, NU> {
-        let (r, rx, ru) = self.residual.jacobians(k, x, u);
-        let (value, ar, arr) = self.activation.evaluate(&r);
-        // a_rr is diagonal: scale the rows of the Jacobians once.
-        let mut wrx = rx;
-        let mut wru = ru;
-        for i in 0..NR {
-            wrx.row_mut(i).scale_mut(arr[i]);
-            wru.row_mut(i).scale_mut(arr[i]);
-        }
-        // A residual of the state alone (a frame, a state target) has Rᵤ = 0 and one of the control alone Rₓ = 0:
-        // their products are skipped, exactly, rather than multiplied out (a third of a state cost's work).
-        let (x_free, u_free) = (rx.iter().all(|v| *v == 0.0), ru.iter().all(|v| *v == 0.0));
         let mut d = CostDerivatives::zeros();
-        d.value = value;
-        if !x_free {
-            d.lx = rx.tr_mul(&ar);
-            d.lxx = rx.tr_mul(&wrx);
-        }
-        if !u_free {
-            d.lu = ru.tr_mul(&ar);
-            d.luu = ru.tr_mul(&wru);
-            if !x_free {
-                d.lxu = rx.tr_mul(&wru);
-            }
-        }
+        self.residual.add_cost_derivatives(k, x, u, &self.activation, 1.0, &mut d);
         d
+    }
+
+    fn add_derivatives(
+        &self,
+        k: usize,
+        x: &SVector<f64, NX>,
+        u: &SVector<f64, NU>,
+        weight: f64,
+        into: &mut CostDerivatives<NX, NU>,
+    ) {
+        self.residual.add_cost_derivatives(k, x, u, &self.activation, weight, into);
     }
 }
 
@@ -228,6 +284,24 @@ impl<const NX: usize, const NU: usize> Residual<NX, NX, NU> for StateResidual<NX
     ) -> (SVector<f64, NX>, SMatrix<f64, NX, NX>, SMatrix<f64, NX, NU>) {
         (x - self.reference, SMatrix::identity(), SMatrix::zeros())
     }
+
+    /// R_x = I, R_u = 0: l_x = a_r and l_xx = a_rr, a diagonal, added without the products.
+    fn add_cost_derivatives(
+        &self,
+        _k: usize,
+        x: &SVector<f64, NX>,
+        _u: &SVector<f64, NU>,
+        activation: &Activation<NX>,
+        weight: f64,
+        into: &mut CostDerivatives<NX, NU>,
+    ) {
+        let (value, ar, arr) = activation.evaluate(&(x - self.reference));
+        into.value += weight * value;
+        into.lx.axpy(weight, &ar, 1.0);
+        for i in 0..NX {
+            into.lxx[(i, i)] += weight * arr[i];
+        }
+    }
 }
 
 /// r = u − u_ref: control regularisation.
@@ -249,6 +323,24 @@ impl<const NX: usize, const NU: usize> Residual<NU, NX, NU> for ControlResidual<
         u: &SVector<f64, NU>,
     ) -> (SVector<f64, NU>, SMatrix<f64, NU, NX>, SMatrix<f64, NU, NU>) {
         (u - self.reference, SMatrix::zeros(), SMatrix::identity())
+    }
+
+    /// R_x = 0, R_u = I: l_u = a_r and l_uu = a_rr, a diagonal, added without the products.
+    fn add_cost_derivatives(
+        &self,
+        _k: usize,
+        _x: &SVector<f64, NX>,
+        u: &SVector<f64, NU>,
+        activation: &Activation<NU>,
+        weight: f64,
+        into: &mut CostDerivatives<NX, NU>,
+    ) {
+        let (value, ar, arr) = activation.evaluate(&(u - self.reference));
+        into.value += weight * value;
+        into.lu.axpy(weight, &ar, 1.0);
+        for i in 0..NU {
+            into.luu[(i, i)] += weight * arr[i];
+        }
     }
 }
 
@@ -290,6 +382,28 @@ where
         let mut rx = SMatrix::<f64, 3, NX>::zeros();
         rx.fixed_view_mut::<3, N>(0, 0).copy_from(&j);
         (p - self.target, rx, SMatrix::zeros())
+    }
+
+    /// R_x = [J, 0], R_u = 0: only the q blocks of l_x and l_xx, Jᵀ a_r and Jᵀ a_rr J.
+    fn add_cost_derivatives(
+        &self,
+        _k: usize,
+        x: &SVector<f64, NX>,
+        _u: &SVector<f64, NU>,
+        activation: &Activation<3>,
+        weight: f64,
+        into: &mut CostDerivatives<NX, NU>,
+    ) {
+        const { assert!(NX == 2 * N, "a mechanical state is (q, v)") };
+        let (p, j) = (self.frame)(&x.fixed_rows::<N>(0).into_owned());
+        let (value, ar, arr) = activation.evaluate(&(p - self.target));
+        into.value += weight * value;
+        let mut wj = j;
+        for i in 0..3 {
+            wj.row_mut(i).scale_mut(arr[i]);
+        }
+        into.lx.fixed_rows_mut::<N>(0).gemv_tr(weight, &j, &ar, 1.0);
+        into.lxx.fixed_view_mut::<N, N>(0, 0).gemm_tr(weight, &j, &wj, 1.0);
     }
 }
 
@@ -390,6 +504,28 @@ where
         rx.fixed_view_mut::<3, N>(3, 0).copy_from(&angular);
         (out, rx, SMatrix::zeros())
     }
+
+    /// R_x = [J_e, 0], R_u = 0: only the q blocks of l_x and l_xx.
+    fn add_cost_derivatives(
+        &self,
+        k: usize,
+        x: &SVector<f64, NX>,
+        u: &SVector<f64, NU>,
+        activation: &Activation<6>,
+        weight: f64,
+        into: &mut CostDerivatives<NX, NU>,
+    ) {
+        let (r, rx, _) = <Self as Residual<6, NX, NU>>::jacobians(self, k, x, u);
+        let (value, ar, arr) = activation.evaluate(&r);
+        into.value += weight * value;
+        let j = rx.fixed_columns::<N>(0);
+        let mut wj = j.into_owned();
+        for i in 0..6 {
+            wj.row_mut(i).scale_mut(arr[i]);
+        }
+        into.lx.fixed_rows_mut::<N>(0).gemv_tr(weight, &j, &ar, 1.0);
+        into.lxx.fixed_view_mut::<N, N>(0, 0).gemm_tr(weight, &j, &wj, 1.0);
+    }
 }
 
 /// Σᵢ wᵢ lᵢ: named, weighted costs, evaluated in the order added.
@@ -443,9 +579,20 @@ impl<const NX: usize, const NU: usize> Cost<NX, NU> for CostSum<NX, NU> {
 
     fn derivatives(&self, k: usize, x: &SVector<f64, NX>, u: &SVector<f64, NU>) -> CostDerivatives<NX, NU> {
         let mut total = CostDerivatives::zeros();
-        for (_, weight, cost) in &self.terms {
-            total.add_scaled(*weight, &cost.derivatives(k, x, u));
-        }
+        self.add_derivatives(k, x, u, 1.0, &mut total);
         total
+    }
+
+    fn add_derivatives(
+        &self,
+        k: usize,
+        x: &SVector<f64, NX>,
+        u: &SVector<f64, NU>,
+        weight: f64,
+        into: &mut CostDerivatives<NX, NU>,
+    ) {
+        for (_, w, cost) in &self.terms {
+            cost.add_derivatives(k, x, u, weight * w, into);
+        }
     }
 }

@@ -334,17 +334,25 @@ impl Default for Solver {
 }
 
 /// The per-knot data of one solve, allocated once.
+///
+/// The `_try` buffers are the trial trajectory of the line search; a trial that linearises on its way (see
+/// [`forward`]) fills `fx_try` … `fs_try` too, and accepting it swaps them with the linearisation's buffers.
 struct Work<const NX: usize, const NU: usize> {
     fx: Vec<SMatrix<f64, NX, NX>>,
     fu: Vec<SMatrix<f64, NX, NU>>,
     costs: Vec<CostDerivatives<NX, NU>>,
     fs: Vec<SVector<f64, NX>>,
+    fx_try: Vec<SMatrix<f64, NX, NX>>,
+    fu_try: Vec<SMatrix<f64, NX, NU>>,
+    costs_try: Vec<CostDerivatives<NX, NU>>,
+    fs_try: Vec<SVector<f64, NX>>,
     vx: Vec<SVector<f64, NX>>,
     vxx: Vec<SMatrix<f64, NX, NX>>,
     qu: Vec<SVector<f64, NU>>,
     quuk: Vec<SVector<f64, NU>>,
     k: Vec<SVector<f64, NU>>,
     gains: Vec<SMatrix<f64, NU, NX>>,
+    scratch: Scratch<NX, NU>,
     xs_try: Vec<SVector<f64, NX>>,
     us_try: Vec<SVector<f64, NU>>,
 }
@@ -356,12 +364,17 @@ impl<const NX: usize, const NU: usize> Work<NX, NU> {
             fu: vec![SMatrix::zeros(); horizon],
             costs: vec![CostDerivatives::zeros(); horizon + 1],
             fs: vec![SVector::zeros(); horizon + 1],
+            fx_try: vec![SMatrix::zeros(); horizon],
+            fu_try: vec![SMatrix::zeros(); horizon],
+            costs_try: vec![CostDerivatives::zeros(); horizon + 1],
+            fs_try: vec![SVector::zeros(); horizon + 1],
             vx: vec![SVector::zeros(); horizon + 1],
             vxx: vec![SMatrix::zeros(); horizon + 1],
             qu: vec![SVector::zeros(); horizon],
             quuk: vec![SVector::zeros(); horizon],
             k: vec![SVector::zeros(); horizon],
             gains: vec![SMatrix::zeros(); horizon],
+            scratch: Scratch::new(),
             xs_try: vec![SVector::zeros(); horizon + 1],
             us_try: vec![SVector::zeros(); horizon],
         }
@@ -472,14 +485,19 @@ impl Solver {
         let mut stop = f64::NAN;
         let mut log = Vec::new();
         let mut recompute = true;
+        // The largest gap of a trajectory accepted from a trial that linearised it, for the next iteration.
+        let mut next_gaps = None;
         let mut converged = false;
 
         for iteration in 0..o.max_iterations {
             let iteration_start = Instant::now();
+            if let Some(g) = next_gaps.take() {
+                gaps = g;
+            }
             loop {
                 if recompute {
                     cost = linearize(problem, &xs, &us, &mut w)?;
-                    gaps = w.fs.iter().map(|f| f.amax()).fold(0.0, f64::max);
+                    gaps = largest_gap(&w.fs);
                 }
                 if backward(problem, &us, feasible, mu, &o.box_qp, &mut w) {
                     break;
@@ -498,9 +516,14 @@ impl Solver {
             recompute = false;
             let mut step = o.step_lengths[o.step_lengths.len() - 1];
             let mut accepted = false;
-            for &alpha in &o.step_lengths {
+            for (trial, &alpha) in o.step_lengths.iter().enumerate() {
                 step = alpha;
-                let Some(trial_cost) = forward(problem, o.method, alpha, feasible, &xs, &us, &mut w) else {
+                // The first step length is the one usually accepted: its trial linearises the trajectory it
+                // rolls out, so that the next iteration needs no linearisation of its own; a later, shorter trial
+                // only evaluates.
+                let linearizing = trial == 0;
+                let Some(trial_cost) = forward(problem, o.method, alpha, feasible, linearizing, &xs, &us, &mut w)
+                else {
                     continue;
                 };
                 let decrease = cost - trial_cost;
@@ -523,10 +546,17 @@ impl Solver {
                 if accept {
                     was_feasible = feasible;
                     feasible = o.method == Method::Ddp || was_feasible || alpha == 1.0;
-                    xs.clone_from(&w.xs_try);
-                    us.clone_from(&w.us_try);
+                    std::mem::swap(&mut xs, &mut w.xs_try);
+                    std::mem::swap(&mut us, &mut w.us_try);
+                    if linearizing {
+                        std::mem::swap(&mut w.fx, &mut w.fx_try);
+                        std::mem::swap(&mut w.fu, &mut w.fu_try);
+                        std::mem::swap(&mut w.costs, &mut w.costs_try);
+                        std::mem::swap(&mut w.fs, &mut w.fs_try);
+                        next_gaps = Some(largest_gap(&w.fs));
+                    }
                     cost = trial_cost;
-                    recompute = true;
+                    recompute = !linearizing;
                     accepted = true;
                     break;
                 }
@@ -559,6 +589,8 @@ impl Solver {
         if recompute {
             // The last accepted step's gaps, for the report.
             gaps = final_gaps(problem, &xs, &us);
+        } else if let Some(g) = next_gaps {
+            gaps = g;
         }
         let iterations = log.len();
         Ok(finish(xs, us, w, cost, iterations, converged, stop, gaps, mu, log, start))
@@ -599,6 +631,11 @@ fn check_finite<'a>(name: &'static str, mut values: impl Iterator<Item = &'a f64
         Some(&value) => Err(OcpError::InvalidArgument { name, value }),
         None => Ok(()),
     }
+}
+
+/// The largest entry of the gaps `fs`.
+fn largest_gap<const NX: usize>(fs: &[SVector<f64, NX>]) -> f64 {
+    fs.iter().map(|f| f.amax()).fold(0.0, f64::max)
 }
 
 /// The largest gap of a trajectory, NaN when a step fails.
@@ -644,20 +681,21 @@ where
         w.fx[k] = step.fx;
         w.fu[k] = step.fu;
         w.fs[k + 1] = step.next - xs[k + 1];
-        let c = problem.running.derivatives(k, &xs[k], &us[k]);
+        let c = &mut w.costs[k];
+        *c = CostDerivatives::zeros();
+        problem.running.add_derivatives(k, &xs[k], &us[k], 1.0, c);
         if !c.value.is_finite() {
             return Err(OcpError::NonFiniteCost { knot: k, value: c.value });
         }
         total += c.value;
-        w.costs[k] = c;
     }
-    let c = problem.terminal.derivatives(horizon, &xs[horizon], &SVector::zeros());
+    let c = &mut w.costs[horizon];
+    *c = CostDerivatives::zeros();
+    problem.terminal.add_derivatives(horizon, &xs[horizon], &SVector::zeros(), 1.0, c);
     if !c.value.is_finite() {
         return Err(OcpError::NonFiniteCost { knot: horizon, value: c.value });
     }
-    total += c.value;
-    w.costs[horizon] = c;
-    Ok(total)
+    Ok(total + c.value)
 }
 
 /// The backward pass; false when a Quu (or the free block of the box QP) is not positive definite or the value
@@ -669,8 +707,12 @@ fn backward<M, C, CT, const NX: usize, const NU: usize>(
     mu: f64,
     qp: &BoxQpOptions,
     w: &mut Work<NX, NU>,
-) -> bool {
+) -> bool
+where
+    M: DiscreteModel<NX, NU, Scalar = f64>,
+{
     let horizon = problem.horizon;
+    let semi_implicit = problem.model.semi_implicit_step();
     let identity_x = SMatrix::<f64, NX, NX>::identity();
     let terminal = &w.costs[horizon];
     w.vxx[horizon] = terminal.lxx + identity_x * mu;
@@ -679,14 +721,33 @@ fn backward<M, C, CT, const NX: usize, const NU: usize>(
         w.vx[horizon] += w.vxx[horizon] * w.fs[horizon];
     }
     for t in (0..horizon).rev() {
-        let (vx_next, vxx_next) = (w.vx[t + 1], w.vxx[t + 1]);
+        let (vx_next, vxx_next) = (&w.vx[t + 1], &w.vxx[t + 1]);
         let (fx, fu, c) = (&w.fx[t], &w.fu[t], &w.costs[t]);
-        let fx_vxx = fx.tr_mul(&vxx_next);
-        let qx = c.lx + fx.tr_mul(&vx_next);
-        let qxx = c.lxx + fx_vxx * fx;
-        let mut qu = c.lu + fu.tr_mul(&vx_next);
-        let quu = c.luu + fu.tr_mul(&vxx_next) * fu + SMatrix::<f64, NU, NU>::identity() * mu;
-        let qxu = c.lxu + fx_vxx * fu;
+        let (mut qx, mut qxx, mut qu, mut quu, mut qxu) = (c.lx, c.lxx, c.lu, c.luu, c.lxu);
+        match semi_implicit {
+            Some(h) => semi_implicit_products(
+                h,
+                fx,
+                fu,
+                vx_next,
+                vxx_next,
+                &mut w.scratch,
+                &mut QTerms { qx: &mut qx, qxx: &mut qxx, qu: &mut qu, quu: &mut quu, qxu: &mut qxu },
+            ),
+            None => {
+                // V'xx Fx and V'xx Fu once, then Fxᵀ(·) and Fuᵀ(·), each accumulated onto the cost's term.
+                let vxx_fx = vxx_next * fx;
+                let vxx_fu = vxx_next * fu;
+                qx.gemv_tr(1.0, fx, vx_next, 1.0);
+                qxx.gemm_tr(1.0, fx, &vxx_fx, 1.0);
+                qu.gemv_tr(1.0, fu, vx_next, 1.0);
+                quu.gemm_tr(1.0, fu, &vxx_fu, 1.0);
+                qxu.gemm_tr(1.0, fx, &vxx_fu, 1.0);
+            }
+        }
+        for i in 0..NU {
+            quu[(i, i)] += mu;
+        }
         let (k, gain) = match (&problem.bounds, feasible) {
             (Some(bounds), true) => {
                 let lower = bounds.lower - us[t];
@@ -709,11 +770,21 @@ fn backward<M, C, CT, const NX: usize, const NU: usize>(
                 (cholesky.solve(&qu), cholesky.solve(&qxu.transpose()))
             }
         };
-        let mut vx = qx - gain.tr_mul(&qu);
-        let vxx = qxx - qxu * gain;
-        let vxx = (vxx + vxx.transpose()) * 0.5 + identity_x * mu;
+        let mut vx = qx;
+        vx.gemv_tr(-1.0, &gain, &qu, 1.0);
+        let mut vxx = qxx;
+        vxx.gemm(-1.0, &qxu, &gain, 1.0);
+        // Symmetrised, as (Vxx + Vxxᵀ)/2, in place.
+        for j in 0..NX {
+            for i in 0..j {
+                let mean = 0.5 * (vxx[(i, j)] + vxx[(j, i)]);
+                vxx[(i, j)] = mean;
+                vxx[(j, i)] = mean;
+            }
+            vxx[(j, j)] += mu;
+        }
         if !feasible {
-            vx += vxx * w.fs[t];
+            vx.gemv(1.0, &vxx, &w.fs[t], 1.0);
         }
         if !vx.iter().all(|v| v.is_finite()) || !vxx.iter().all(|v| v.is_finite()) {
             return false;
@@ -726,6 +797,124 @@ fn backward<M, C, CT, const NX: usize, const NU: usize>(
         w.gains[t] = gain;
     }
     true
+}
+
+/// The Q-function terms a knot of the backward pass accumulates onto the cost's derivatives.
+struct QTerms<'a, const NX: usize, const NU: usize> {
+    qx: &'a mut SVector<f64, NX>,
+    qxx: &'a mut SMatrix<f64, NX, NX>,
+    qu: &'a mut SVector<f64, NU>,
+    quu: &'a mut SMatrix<f64, NU, NU>,
+    qxu: &'a mut SMatrix<f64, NX, NU>,
+}
+
+/// The intermediate products of [`semi_implicit_products`], of which only the first n columns are used.
+struct Scratch<const NX: usize, const NU: usize> {
+    /// V'xx L, NX × n.
+    vl: SMatrix<f64, NX, NX>,
+    /// Dᵀ, NX × n.
+    dt: SMatrix<f64, NX, NX>,
+    /// V'xx Fx.
+    w: SMatrix<f64, NX, NX>,
+    /// Lᵀ V'xx Fx, in the first n rows.
+    y: SMatrix<f64, NX, NX>,
+    /// V'xx Fu.
+    vfu: SMatrix<f64, NX, NU>,
+}
+
+impl<const NX: usize, const NU: usize> Scratch<NX, NU> {
+    fn new() -> Self {
+        Self {
+            vl: SMatrix::zeros(),
+            dt: SMatrix::zeros(),
+            w: SMatrix::zeros(),
+            y: SMatrix::zeros(),
+            vfu: SMatrix::zeros(),
+        }
+    }
+}
+
+/// Adds Fxᵀ V'x, Fxᵀ V'xx Fx, Fuᵀ V'x, Fuᵀ V'xx Fu and Fxᵀ V'xx Fu to `q` for a semi-implicit Euler step
+/// ([`DiscreteModel::semi_implicit_step`]), whose Jacobians are Fx = P + L D and Fu = L G with P = [I 0; 0 0],
+/// L = [h I; I] and D, G the lower n rows of Fx, Fu. With W = V'xx Fx = [V'xx,q 0] + (V'xx L) D:
+///
+/// ```text
+/// Fxᵀ V'xx Fx = P W + Dᵀ (Lᵀ W),   Fxᵀ V'xx Fu = P (V'xx L G) + Dᵀ (Lᵀ V'xx L G),   Fuᵀ V'xx Fu = Gᵀ (Lᵀ V'xx L G),
+/// Fxᵀ V'x = P V'x + Dᵀ (Lᵀ V'x),   Fuᵀ V'x = Gᵀ (Lᵀ V'x),
+/// ```
+///
+/// where multiplying by P or Lᵀ only adds rows: two NX × n × NX products instead of four NX³ ones.
+fn semi_implicit_products<const NX: usize, const NU: usize>(
+    h: f64,
+    fx: &SMatrix<f64, NX, NX>,
+    fu: &SMatrix<f64, NX, NU>,
+    vx: &SVector<f64, NX>,
+    vxx: &SMatrix<f64, NX, NX>,
+    s: &mut Scratch<NX, NU>,
+    q: &mut QTerms<'_, NX, NU>,
+) {
+    let n = NX / 2;
+    for l in 0..n {
+        for i in 0..NX {
+            s.vl[(i, l)] = h * vxx[(i, l)] + vxx[(i, n + l)];
+            s.dt[(i, l)] = fx[(n + l, i)];
+        }
+    }
+    // W = [V'xx,q 0] + (V'xx L) D, column by column.
+    for j in 0..NX {
+        let mut column = if j < n { vxx.column(j).into_owned() } else { SVector::<f64, NX>::zeros() };
+        for l in 0..n {
+            column.axpy(fx[(n + l, j)], &s.vl.column(l), 1.0);
+        }
+        s.w.set_column(j, &column);
+    }
+    for j in 0..NX {
+        for l in 0..n {
+            s.y[(l, j)] = h * s.w[(l, j)] + s.w[(n + l, j)];
+        }
+    }
+    for j in 0..NX {
+        let mut column = q.qxx.column(j).into_owned();
+        for i in 0..n {
+            column[i] += s.w[(i, j)];
+        }
+        for l in 0..n {
+            column.axpy(s.y[(l, j)], &s.dt.column(l), 1.0);
+        }
+        q.qxx.set_column(j, &column);
+    }
+    // V'xx Fu = (V'xx L) G, then Z = Lᵀ V'xx Fu.
+    for j in 0..NU {
+        let mut column = SVector::<f64, NX>::zeros();
+        for l in 0..n {
+            column.axpy(fu[(n + l, j)], &s.vl.column(l), 1.0);
+        }
+        s.vfu.set_column(j, &column);
+    }
+    for j in 0..NU {
+        let mut column = q.qxu.column(j).into_owned();
+        for i in 0..n {
+            column[i] += s.vfu[(i, j)];
+        }
+        for l in 0..n {
+            let z = h * s.vfu[(l, j)] + s.vfu[(n + l, j)];
+            column.axpy(z, &s.dt.column(l), 1.0);
+            for i in 0..NU {
+                q.quu[(i, j)] += fu[(n + l, i)] * z;
+            }
+        }
+        q.qxu.set_column(j, &column);
+    }
+    for l in 0..n {
+        let lv = h * vx[l] + vx[n + l];
+        q.qx.axpy(lv, &s.dt.column(l), 1.0);
+        for i in 0..NU {
+            q.qu[i] += fu[(n + l, i)] * lv;
+        }
+    }
+    for i in 0..n {
+        q.qx[i] += vx[i];
+    }
 }
 
 /// The terms (d₁, d₂) of the expected improvement that do not depend on the step: Σ Quᵀk, −Σ kᵀQuu k, and while
@@ -752,11 +941,17 @@ fn expected_terms<const NX: usize, const NU: usize>(feasible: bool, w: &Work<NX,
 
 /// The forward pass with step `alpha` into `w.xs_try`, `w.us_try`; its cost, or `None` when a step or a cost is
 /// not finite.
+///
+/// With `linearizing`, each knot's step Jacobians and cost derivatives are evaluated instead of the step and the
+/// cost alone, into `w.fx_try`, `w.fu_try`, `w.costs_try`, with the trial's gaps into `w.fs_try`: the
+/// linearisation of the trial trajectory, which [`linearize`] would compute again once it is accepted.
+#[allow(clippy::too_many_arguments)]
 fn forward<M, C, CT, const NX: usize, const NU: usize>(
     problem: &Problem<M, C, CT, NX, NU>,
     method: Method,
     alpha: f64,
     feasible: bool,
+    linearizing: bool,
     xs: &[SVector<f64, NX>],
     us: &[SVector<f64, NU>],
     w: &mut Work<NX, NU>,
@@ -776,8 +971,20 @@ where
         if let Some(bounds) = &problem.bounds {
             u = u.sup(&bounds.lower).inf(&bounds.upper);
         }
-        total += problem.running.value(t, &x, &u);
-        next = problem.model.step(t, &x, &u).ok()?;
+        if linearizing {
+            w.fs_try[t] = next - x;
+            let c = &mut w.costs_try[t];
+            *c = CostDerivatives::zeros();
+            problem.running.add_derivatives(t, &x, &u, 1.0, c);
+            total += c.value;
+            let step = problem.model.step_jacobians(t, &x, &u).ok()?;
+            w.fx_try[t] = step.fx;
+            w.fu_try[t] = step.fu;
+            next = step.next;
+        } else {
+            total += problem.running.value(t, &x, &u);
+            next = problem.model.step(t, &x, &u).ok()?;
+        }
         if !total.is_finite() || !next.iter().all(|v| v.is_finite()) {
             return None;
         }
@@ -785,7 +992,15 @@ where
         w.us_try[t] = u;
     }
     let x = if exact { next } else { next + w.fs[horizon] * (alpha - 1.0) };
-    total += problem.terminal.value(horizon, &x, &SVector::zeros());
+    if linearizing {
+        w.fs_try[horizon] = next - x;
+        let c = &mut w.costs_try[horizon];
+        *c = CostDerivatives::zeros();
+        problem.terminal.add_derivatives(horizon, &x, &SVector::zeros(), 1.0, c);
+        total += c.value;
+    } else {
+        total += problem.terminal.value(horizon, &x, &SVector::zeros());
+    }
     w.xs_try[horizon] = x;
     total.is_finite().then_some(total)
 }

@@ -47,6 +47,14 @@ pub trait DiscreteModel<const NX: usize, const NU: usize> {
         x: &SVector<Self::Scalar, NX>,
         u: &SVector<Self::Scalar, NU>,
     ) -> Result<StepJacobians<Self::Scalar, NX, NU>, DynamicsError>;
+
+    /// The step h when this model is a semi-implicit Euler step of a mechanical model, x = (q, v) with `NX` = 2n,
+    /// whose Jacobians have the form Fx = [I 0; 0 0] + [h I; I] D and Fu = [h I; I] G with D, G their lower n rows
+    /// (∂v'/∂x and ∂v'/∂u): the backward pass of the solvers then multiplies by D and G alone, about half the work.
+    /// `None`, the default, for any other model.
+    fn semi_implicit_step(&self) -> Option<Self::Scalar> {
+        None
+    }
 }
 
 /// The time of knot `k`, t₀ + k·h.
@@ -166,6 +174,11 @@ where
             }
         }
         Ok(StepJacobians { next, fx, fu })
+    }
+
+    /// h: the upper rows of Fx and Fu above are [I 0] + h times their lower rows, and h times them.
+    fn semi_implicit_step(&self) -> Option<T> {
+        Some(self.dt)
     }
 }
 
