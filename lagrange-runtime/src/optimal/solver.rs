@@ -721,9 +721,13 @@ where
         w.vx[horizon] += w.vxx[horizon] * w.fs[horizon];
     }
     for t in (0..horizon).rev() {
-        let (vx_next, vxx_next) = (&w.vx[t + 1], &w.vxx[t + 1]);
+        // Qxx is formed in the slot of Vxx at t, which it becomes in place.
+        let (vxx_head, vxx_tail) = w.vxx.split_at_mut(t + 1);
+        let (vxx, vxx_next) = (&mut vxx_head[t], &vxx_tail[0]);
+        let vx_next = &w.vx[t + 1];
         let (fx, fu, c) = (&w.fx[t], &w.fu[t], &w.costs[t]);
-        let (mut qx, mut qxx, mut qu, mut quu, mut qxu) = (c.lx, c.lxx, c.lu, c.luu, c.lxu);
+        let (mut qx, mut qu, mut quu, mut qxu) = (c.lx, c.lu, c.luu, c.lxu);
+        vxx.copy_from(&c.lxx);
         match semi_implicit {
             Some(h) => semi_implicit_products(
                 h,
@@ -732,14 +736,14 @@ where
                 vx_next,
                 vxx_next,
                 &mut w.scratch,
-                &mut QTerms { qx: &mut qx, qxx: &mut qxx, qu: &mut qu, quu: &mut quu, qxu: &mut qxu },
+                &mut QTerms { qx: &mut qx, qxx: vxx, qu: &mut qu, quu: &mut quu, qxu: &mut qxu },
             ),
             None => {
                 // V'xx Fx and V'xx Fu once, then Fxᵀ(·) and Fuᵀ(·), each accumulated onto the cost's term.
                 let vxx_fx = vxx_next * fx;
                 let vxx_fu = vxx_next * fu;
                 qx.gemv_tr(1.0, fx, vx_next, 1.0);
-                qxx.gemm_tr(1.0, fx, &vxx_fx, 1.0);
+                vxx.gemm_tr(1.0, fx, &vxx_fx, 1.0);
                 qu.gemv_tr(1.0, fu, vx_next, 1.0);
                 quu.gemm_tr(1.0, fu, &vxx_fu, 1.0);
                 qxu.gemm_tr(1.0, fx, &vxx_fu, 1.0);
@@ -767,14 +771,13 @@ where
                 let Some(cholesky) = quu.cholesky() else {
                     return false;
                 };
-                (cholesky.solve(&qu), cholesky.solve(&qxu.transpose()))
+                (cholesky.solve(&qu), solve_right(cholesky.l_dirty(), qxu).transpose())
             }
         };
         let mut vx = qx;
         vx.gemv_tr(-1.0, &gain, &qu, 1.0);
-        let mut vxx = qxx;
+        // Vxx = Qxx − Qxu K, symmetrised as (Vxx + Vxxᵀ)/2, in place.
         vxx.gemm(-1.0, &qxu, &gain, 1.0);
-        // Symmetrised, as (Vxx + Vxxᵀ)/2, in place.
         for j in 0..NX {
             for i in 0..j {
                 let mean = 0.5 * (vxx[(i, j)] + vxx[(j, i)]);
@@ -784,19 +787,54 @@ where
             vxx[(j, j)] += mu;
         }
         if !feasible {
-            vx.gemv(1.0, &vxx, &w.fs[t], 1.0);
+            vx.gemv(1.0, vxx, &w.fs[t], 1.0);
         }
         if !vx.iter().all(|v| v.is_finite()) || !vxx.iter().all(|v| v.is_finite()) {
             return false;
         }
         w.vx[t] = vx;
-        w.vxx[t] = vxx;
         w.quuk[t] = quu * k;
         w.qu[t] = qu;
         w.k[t] = k;
         w.gains[t] = gain;
     }
     true
+}
+
+/// B Quu⁻¹ for Quu = L Lᵀ, from its Cholesky factor `l` (only the lower triangle is read): Z Lᵀ = B forwards,
+/// then X L = Z backwards, each step an axpy of whole NX-columns, which vectorise, rather than a triangular solve
+/// per row of B. For the feedback gain, Kᵀ = Qxu Quu⁻¹.
+fn solve_right<const NX: usize, const NU: usize>(
+    l: &SMatrix<f64, NU, NU>,
+    b: SMatrix<f64, NX, NU>,
+) -> SMatrix<f64, NX, NU> {
+    let mut x = b;
+    let columns = x.as_mut_slice();
+    for i in 0..NU {
+        let (done, rest) = columns.split_at_mut(i * NX);
+        let column = &mut rest[..NX];
+        for j in 0..i {
+            let a = l[(i, j)];
+            for (c, z) in column.iter_mut().zip(&done[j * NX..(j + 1) * NX]) {
+                *c -= a * z;
+            }
+        }
+        let d = l[(i, i)];
+        column.iter_mut().for_each(|c| *c /= d);
+    }
+    for i in (0..NU).rev() {
+        let (head, tail) = columns.split_at_mut((i + 1) * NX);
+        let column = &mut head[i * NX..];
+        for j in i + 1..NU {
+            let a = l[(j, i)];
+            for (c, z) in column.iter_mut().zip(&tail[(j - i - 1) * NX..(j - i) * NX]) {
+                *c -= a * z;
+            }
+        }
+        let d = l[(i, i)];
+        column.iter_mut().for_each(|c| *c /= d);
+    }
+    x
 }
 
 /// The Q-function terms a knot of the backward pass accumulates onto the cost's derivatives.
@@ -1003,4 +1041,24 @@ where
     }
     w.xs_try[horizon] = x;
     total.is_finite().then_some(total)
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::SMatrix;
+
+    use super::solve_right;
+
+    /// B Quu⁻¹ by the column axpys against nalgebra's Cholesky solve of Quu X = Bᵀ, transposed.
+    #[test]
+    fn solve_right_matches_the_cholesky_solve() {
+        let a = SMatrix::<f64, 5, 5>::from_fn(|i, j| ((i * 7 + j * 3) % 11) as f64 / 11.0 - 0.4);
+        let quu = a * a.transpose() + SMatrix::<f64, 5, 5>::identity() * 0.3;
+        let b = SMatrix::<f64, 9, 5>::from_fn(|i, j| ((i * 5 + j * 13) % 17) as f64 / 17.0 - 0.5);
+        let cholesky = quu.cholesky().expect("positive definite");
+        let ours = solve_right(cholesky.l_dirty(), b);
+        let theirs = cholesky.solve(&b.transpose()).transpose();
+        assert!((ours - theirs).amax() < 1e-12, "{:e}", (ours - theirs).amax());
+        assert!((ours * quu - b).amax() < 1e-12);
+    }
 }
