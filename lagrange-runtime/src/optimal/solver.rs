@@ -487,6 +487,8 @@ impl Solver {
         let mut recompute = true;
         // The largest gap of a trajectory accepted from a trial that linearised it, for the next iteration.
         let mut next_gaps = None;
+        // Whether the last iteration accepted its first step length.
+        let mut first_accepted = true;
         let mut converged = false;
 
         for iteration in 0..o.max_iterations {
@@ -514,14 +516,19 @@ impl Solver {
                 d = [d1, d2];
             }
             recompute = false;
+            // From a feasible trajectory the expected improvement does not depend on the step (d is (dg, dq) for
+            // both methods), so the stopping test is known now: below the threshold, the step accepted next ends
+            // the solve, and its trajectory will not be linearised.
+            let last = feasible && (dg + 0.5 * dq).abs() < o.stop_threshold;
             let mut step = o.step_lengths[o.step_lengths.len() - 1];
             let mut accepted = false;
             for (trial, &alpha) in o.step_lengths.iter().enumerate() {
                 step = alpha;
                 // The first step length is the one usually accepted: its trial linearises the trajectory it
-                // rolls out, so that the next iteration needs no linearisation of its own; a later, shorter trial
-                // only evaluates.
-                let linearizing = trial == 0;
+                // rolls out, so that the next iteration needs no linearisation of its own, as long as the last
+                // iteration took it too (a swing-up that backtracks often would pay for derivatives it throws
+                // away); a later, shorter trial only evaluates.
+                let linearizing = trial == 0 && !last && first_accepted;
                 let Some(trial_cost) = forward(problem, o.method, alpha, feasible, linearizing, &xs, &us, &mut w)
                 else {
                     continue;
@@ -558,8 +565,12 @@ impl Solver {
                     cost = trial_cost;
                     recompute = !linearizing;
                     accepted = true;
+                    first_accepted = trial == 0;
                     break;
                 }
+            }
+            if !accepted {
+                first_accepted = false;
             }
             if step > o.step_decrease_threshold {
                 mu = (mu / o.regularization_factor).max(o.regularization_min);
