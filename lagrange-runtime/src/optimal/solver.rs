@@ -321,6 +321,16 @@ pub struct Solution<const NX: usize, const NU: usize> {
 /// d₂ = −Σ kᵀQuu k + Σ fᵀVxx f + … (Mastalli et al., "Crocoddyl", ICRA 2020); a step is accepted when the actual
 /// decrease exceeds 0.1 ΔV. μ shrinks tenfold after a step longer than ½ and grows tenfold after one of 0.01 or
 /// less. The solve stops when the trajectory is feasible and |d₁ + d₂/2| is below the threshold.
+///
+/// # The work of an iteration
+///
+/// The trial of the first step length evaluates the step Jacobians and the cost derivatives of the trajectory it
+/// rolls out, so that an accepted step needs no separate linearisation; it only evaluates values when the last
+/// iteration backtracked, or when the stopping test is already met (a feasible trajectory's d does not depend on
+/// the step). For a [`SemiImplicitEuler`](super::SemiImplicitEuler) model
+/// ([`DiscreteModel::semi_implicit_step`]) the backward pass multiplies by the lower half of Fx and Fu only, and
+/// the costs add their derivatives in place ([`Cost::add_derivatives`]), the residual costs without multiplying
+/// out their identity or zero Jacobian blocks. None of this changes the iterates beyond rounding.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Solver {
     /// The options.
