@@ -1066,9 +1066,54 @@ where
 
 #[cfg(test)]
 mod tests {
-    use nalgebra::SMatrix;
+    use nalgebra::{SMatrix, SVector};
 
-    use super::solve_right;
+    use super::{QTerms, Scratch, semi_implicit_products, solve_right};
+
+    /// The products of a semi-implicit Euler step's structured Jacobians against the dense ones, for a random
+    /// acceleration Jacobian of a three-coordinate system with two inputs, added onto non-zero cost terms.
+    #[test]
+    fn semi_implicit_products_match_the_dense_ones() {
+        const N: usize = 3;
+        let h = 0.01;
+        let ax = SMatrix::<f64, N, 6>::from_fn(|i, j| ((i * 5 + j * 7) % 13) as f64 / 13.0 - 0.45);
+        let au = SMatrix::<f64, N, 2>::from_fn(|i, j| ((i * 3 + j * 11) % 7) as f64 / 7.0 - 0.3);
+        // The step's Jacobians as `SemiImplicitEuler::step_jacobians` forms them: lower rows ∂v'/∂x = [0 I] + h a_x,
+        // upper rows [I 0] + h ∂v'/∂x.
+        let mut fx = SMatrix::<f64, 6, 6>::identity();
+        let mut fu = SMatrix::<f64, 6, 2>::zeros();
+        for i in 0..N {
+            for j in 0..6 {
+                fx[(N + i, j)] += h * ax[(i, j)];
+                fx[(i, j)] += h * fx[(N + i, j)];
+            }
+            for j in 0..2 {
+                fu[(N + i, j)] = h * au[(i, j)];
+                fu[(i, j)] = h * fu[(N + i, j)];
+            }
+        }
+        let a = SMatrix::<f64, 6, 6>::from_fn(|i, j| ((i * 7 + j * 5) % 11) as f64 / 11.0 - 0.5);
+        let vxx = a * a.transpose();
+        let vx = SVector::<f64, 6>::from_fn(|i, _| 0.3 - 0.1 * i as f64);
+        let (lx, lxx) = (SVector::<f64, 6>::repeat(0.2), SMatrix::<f64, 6, 6>::identity() * 0.5);
+        let (lu, luu, lxu) = (SVector::<f64, 2>::repeat(-0.1), SMatrix::<f64, 2, 2>::identity(), SMatrix::repeat(0.05));
+        let (mut qx, mut qxx, mut qu, mut quu, mut qxu) = (lx, lxx, lu, luu, lxu);
+        semi_implicit_products(
+            h,
+            &fx,
+            &fu,
+            &vx,
+            &vxx,
+            &mut Scratch::new(),
+            &mut QTerms { qx: &mut qx, qxx: &mut qxx, qu: &mut qu, quu: &mut quu, qxu: &mut qxu },
+        );
+        let close = |name: &str, error: f64| assert!(error < 1e-14, "{name} off by {error:e}");
+        close("qx", (qx - (lx + fx.transpose() * vx)).amax());
+        close("qxx", (qxx - (lxx + fx.transpose() * vxx * fx)).amax());
+        close("qu", (qu - (lu + fu.transpose() * vx)).amax());
+        close("quu", (quu - (luu + fu.transpose() * vxx * fu)).amax());
+        close("qxu", (qxu - (lxu + fx.transpose() * vxx * fu)).amax());
+    }
 
     /// B Quu⁻¹ by the column axpys against nalgebra's Cholesky solve of Quu X = Bᵀ, transposed.
     #[test]
