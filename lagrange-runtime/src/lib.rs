@@ -146,7 +146,10 @@ pub mod __private {
     #[cfg(feature = "std")]
     pub use crate::hybrid::Contact;
     // What `robot!` with a floating base implements.
-    pub use crate::multibody::{ConfigurationSpace, JointSpace, Multibody, PointContacts};
+    pub use crate::mechanics::floating::forward_derivatives_error;
+    pub use crate::multibody::{
+        ConfigurationSpace, InverseDerivatives, JointSpace, Multibody, MultibodyDerivatives, PointContacts,
+    };
     pub use crate::{FirstOrderSystem, Lagrangian, OperationCount};
     pub use core::clone::Clone;
     pub use core::cmp::{Ordering, PartialOrd};

@@ -11,6 +11,7 @@ mod dual;
 mod pinocchio;
 
 mod floating;
+mod floating_derivatives;
 mod pinocchio_reference;
 mod robot_derivatives;
 mod robot_urdf;

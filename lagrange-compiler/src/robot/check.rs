@@ -58,7 +58,6 @@ struct Model {
     path: Option<(String, Span)>,
     gravity: Option<[f64; 3]>,
     derivatives: bool,
-    derivatives_span: Option<Span>,
     undamped: bool,
     floating: Option<Span>,
     contacts: Option<(Vec<(String, Span)>, Span)>,
@@ -109,9 +108,8 @@ impl<'a> Checker<'a, Section> for Model {
             },
             Section::Derivatives => {
                 let what = "`derivatives` is `true` or `false`: `derivatives: true` generates the partial derivatives \
-                            of the dynamics (`Linearize`)";
+                            of the dynamics (`Linearize`, or `MultibodyDerivatives` with `base: floating`)";
                 self.derivatives = flag(expr, ns.cx(), what).unwrap_or(false);
-                self.derivatives_span = Some(item.keyword.span());
             }
             Section::Base => match &**expr {
                 Expr::Path(p) if p.path.is_ident("floating") => self.floating = Some(item.keyword.span()),
@@ -244,15 +242,6 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
                 return None;
             }
         };
-        if let (true, Some(at)) = (model.derivatives, model.derivatives_span) {
-            cx.error(
-                at,
-                "`derivatives: true` is not available with `base: floating` yet: the derivatives are taken in the \
-                 coordinates, and a floating base's quaternion needs them in its tangent space; leave out \
-                 `derivatives`, or differentiate `forward_dynamics` numerically with `integrate` and `difference`",
-            );
-            return None;
-        }
     }
     let mut contacts = Vec::new();
     if let Some((named, keyword)) = model.contacts.take() {

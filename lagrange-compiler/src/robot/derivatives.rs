@@ -59,14 +59,25 @@ pub(crate) fn inverse_derivatives(
         newton_euler(g, tree, &rigid.subspace, &rigid.inertia, Some(accelerations), Some(rigid.gravity));
     let (mut rate, mut momentum) = body_rates(g, rigid, &velocity);
     // The forward pass: each joint's dV and A from its parent's velocity and acceleration.
-    let mut motion: Vec<Option<Motion>> = vec![None; tree.joints.len()];
+    let mut motion: Vec<Vec<Motion>> = vec![Vec::new(); tree.joints.len()];
     for (k, joint) in tree.joints.iter().enumerate() {
-        let Some(&(c, s)) = rigid.subspace[k].first() else { continue };
-        let parent = tree.link(&joint.parent);
-        let (vp, ap) = (velocity[parent], acceleration[parent]);
-        let dv = cross_motion(g, vp, s);
-        let (a1, a2) = (cross_motion(g, ap, s), cross_motion(g, vp, dv));
-        motion[k] = Some(Motion { c, s, dv, dq: vadd(g, a1, a2) });
+        let columns = &rigid.subspace[k];
+        let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
+        let (vp, ap, vc) = (velocity[parent], acceleration[parent], velocity[child]);
+        motion[k] = columns
+            .iter()
+            .map(|&(c, s)| {
+                let dv = cross_motion(g, vp, s);
+                let (a1, a2) = (cross_motion(g, ap, s), cross_motion(g, vp, dv));
+                // A joint of several columns has S fixed in its child, so a velocity's A is dV + v ×m S with v the
+                // child's velocity; for one column v ×m S = dV and A = 2 dV is formed where it is used.
+                let dqd = (columns.len() > 1).then(|| {
+                    let turn = cross_motion(g, vc, s);
+                    vadd(g, dv, turn)
+                });
+                Motion { c, s, dv, dq: vadd(g, a1, a2), dqd }
+            })
+            .collect();
     }
     // The backward pass, children first: a joint's subtree is complete when it is reached; its terms and its
     // entries with its ancestors follow at once (so that the straight-line code, which keeps the program's order,
@@ -75,26 +86,39 @@ pub(crate) fn inverse_derivatives(
     let mut velocity_jacobian = vec![vec![zero; n]; n];
     for (k, joint) in tree.joints.iter().enumerate().rev() {
         let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
-        if let Some(mk) = &motion[k] {
+        let several = motion[k].len() > 1;
+        for mk in &motion[k] {
             let terms = match rigid.composite[child] {
                 Some(composite) => {
                     let below =
                         Subtree { composite, rate: rate[child], momentum: momentum[child], force: force[child] };
                     subtree_terms(g, mk, &below)
                 }
-                None => Terms { y: z, b: z, fq: cross_force(g, mk.s, force[child]), fv: z },
+                None => {
+                    let sf = cross_force(g, mk.s, force[child]);
+                    Terms { y: z, b: z, fq: sf, own: z, fv: z }
+                }
             };
             for &j in &tree.path(child) {
-                let Some(mj) = &motion[j] else { continue };
-                position[mj.c][mk.c] = pair(g, mj.s, terms.fq);
-                velocity_jacobian[mj.c][mk.c] = pair(g, mj.s, terms.fv);
-                if j != k {
-                    // k is below j.
-                    let (a, b) = (pair(g, mj.dq, terms.y), pair(g, mj.dv, terms.b));
-                    position[mk.c][mj.c] = g.add(a, b);
-                    let (a, b) = (pair(g, mj.dv, terms.y), pair(g, mj.s, terms.b));
-                    let a = g.add(a, a);
-                    velocity_jacobian[mk.c][mj.c] = g.add(a, b);
+                for mj in &motion[j] {
+                    // The joint's own columns move with its child, so S_j ×f F pairs to nothing with them.
+                    let fq = if j == k && several { terms.own } else { terms.fq };
+                    position[mj.c][mk.c] = pair(g, mj.s, fq);
+                    velocity_jacobian[mj.c][mk.c] = pair(g, mj.s, terms.fv);
+                    if j != k {
+                        // k is below j.
+                        let (a, b) = (pair(g, mj.dq, terms.y), pair(g, mj.dv, terms.b));
+                        position[mk.c][mj.c] = g.add(a, b);
+                        let a = match mj.dqd {
+                            Some(dqd) => pair(g, dqd, terms.y),
+                            None => {
+                                let a = pair(g, mj.dv, terms.y);
+                                g.add(a, a)
+                            }
+                        };
+                        let b = pair(g, mj.s, terms.b);
+                        velocity_jacobian[mk.c][mj.c] = g.add(a, b);
+                    }
                 }
             }
         }
@@ -133,16 +157,22 @@ pub(crate) fn coriolis_matrix(g: &mut Graph, tree: &Tree, rigid: &Rigid) -> Vec<
     let velocity = newton_euler(g, tree, &rigid.subspace, &rigid.inertia, None, None).velocity;
     let (mut rate, mut momentum) = body_rates(g, rigid, &velocity);
     // The forward pass: dV per joint; the backward pass: each joint's terms and its entries with its ancestors.
-    let mut motion: Vec<Option<(usize, Sv, Sv)>> = vec![None; tree.joints.len()];
+    let mut motion: Vec<Vec<(usize, Sv, Sv)>> = vec![Vec::new(); tree.joints.len()];
     for (k, joint) in tree.joints.iter().enumerate() {
-        let Some(&(c, s)) = rigid.subspace[k].first() else { continue };
-        let dv = cross_motion(g, velocity[tree.link(&joint.parent)], s);
-        motion[k] = Some((c, s, dv));
+        let columns = &rigid.subspace[k];
+        // dJ = v ×m S with v the child's velocity, Pinocchio's; for one column it is the parent's v_λ ×m S.
+        let link = if columns.len() > 1 { &joint.child } else { &joint.parent };
+        let v = velocity[tree.link(link)];
+        motion[k] = columns.iter().map(|&(c, s)| (c, s, cross_motion(g, v, s))).collect();
     }
     let mut coriolis = vec![vec![zero; n]; n];
     for (k, joint) in tree.joints.iter().enumerate().rev() {
         let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
-        if let (Some((ck, sk, dvk)), Some(ic)) = (motion[k], rigid.composite[child]) {
+        let Some(ic) = rigid.composite[child] else {
+            join(g, &mut rate, &mut momentum, parent, child);
+            continue;
+        };
+        for &(ck, sk, dvk) in &motion[k] {
             let y = apply_inertia(g, &ic, sk);
             let is = match &rate[child] {
                 Some(r) => apply_inertia(g, r, sk),
@@ -156,11 +186,12 @@ pub(crate) fn coriolis_matrix(g: &mut Graph, tree: &Tree, rigid: &Rigid) -> Vec<
             let idv = apply_inertia(g, &ic, dvk);
             let f = vadd(g, idv, bs);
             for &j in &tree.path(child) {
-                let Some((cj, sj, dvj)) = motion[j] else { continue };
-                coriolis[cj][ck] = pair(g, sj, f);
-                if j != k {
-                    let (a, b) = (pair(g, dvj, y), pair(g, sj, b));
-                    coriolis[ck][cj] = g.add(a, b);
+                for &(cj, sj, dvj) in &motion[j] {
+                    coriolis[cj][ck] = pair(g, sj, f);
+                    if j != k {
+                        let (a, b) = (pair(g, dvj, y), pair(g, sj, b));
+                        coriolis[ck][cj] = g.add(a, b);
+                    }
                 }
             }
         }
@@ -208,6 +239,9 @@ struct Motion {
     dv: Sv,
     /// A = a_λ ×m S + v_λ ×m dV, for the coordinate.
     dq: Sv,
+    /// A = dV + v ×m S for the velocity of a joint of several columns (v its child's velocity); `None` for one
+    /// column, whose A is 2 dV.
+    dqd: Option<Sv>,
 }
 
 /// A joint's subtree: its composite inertia, inertia rate, momentum and force.
@@ -226,7 +260,9 @@ struct Terms {
     b: Sv,
     /// ∂F/∂q_k = I^c A + B^c dV + S ×f F.
     fq: Sv,
-    /// ∂F/∂q̇_k = I^c 2 dV + B^c S.
+    /// I^c A + B^c dV, what the joint's own columns (which move with F) pair with.
+    own: Sv,
+    /// ∂F/∂q̇_k = I^c A + B^c S, A = 2 dV for one column.
     fv: Sv,
 }
 
@@ -250,12 +286,15 @@ fn subtree_terms(g: &mut Graph, m: &Motion, below: &Subtree) -> Terms {
         None => dvh,
     };
     let sf = cross_force(g, m.s, below.force);
-    let fq = vadd(g, ia, bdv);
-    let fq = vadd(g, fq, sf);
-    let dv2 = vadd(g, m.dv, m.dv);
-    let i2dv = apply_inertia(g, ic, dv2);
+    let own = vadd(g, ia, bdv);
+    let fq = vadd(g, own, sf);
+    let dqd = match m.dqd {
+        Some(dqd) => dqd,
+        None => vadd(g, m.dv, m.dv),
+    };
+    let i2dv = apply_inertia(g, ic, dqd);
     let fv = vadd(g, i2dv, bs);
-    Terms { y, b, fq, fv }
+    Terms { y, b, fq, own, fv }
 }
 
 /// İ = v ×* I − I v× of a body's world inertia `i` moving at `(ω, v₀)`, an inertia with no mass:

@@ -7,7 +7,7 @@
 
 use super::derivatives::{InverseJacobians, coriolis_matrix, inverse_derivatives};
 use super::dynamics::{Dynamics, acceleration_of, dynamics};
-use super::forward_derivatives::{ForwardJacobians, forward_derivatives};
+use super::forward_derivatives::{ForwardJacobians, floating_forward_derivatives, forward_derivatives};
 use super::tree::Tree;
 use crate::emit::dynamics::MAX_UNROLLED_SOLVE;
 use crate::program::NodeId;
@@ -17,7 +17,8 @@ use crate::symbolic::Var;
 pub(crate) struct Derived {
     /// Forward kinematics, M, the bias, gravity, energies and the frames.
     pub(crate) dynamics: Dynamics,
-    /// C(q, q̇) in Christoffel form, by rows.
+    /// C(q, q̇) by rows: the Christoffel form for a fixed base, Pinocchio's for a floating one (empty for a floating
+    /// robot without `derivatives: true`).
     pub(crate) coriolis: Vec<Vec<NodeId>>,
     /// The Rayleigh dissipation ½ Σ dᵢ q̇ᵢ².
     pub(crate) dissipation: NodeId,
@@ -40,9 +41,12 @@ pub(crate) fn derive(tree: &Tree, gravity: [f64; 3], with_derivatives: bool) -> 
     // A floating robot's inverse dynamics is the recursive program itself, linear in the links.
     let mut dynamics = dynamics(tree, gravity, with_derivatives || tree.floats());
     let n = dynamics.n;
-    // The Christoffel form's Γ are derivatives by the coordinates, which are the velocities' integrals only for a
-    // tree of scalar joints; a floating base's Coriolis matrix is left out (`Multibody` has C v, not C).
-    let coriolis = if tree.floats() { Vec::new() } else { coriolis_matrix(&mut dynamics.graph, tree, &dynamics.rigid) };
+    // A floating base's Coriolis matrix (Pinocchio's form, not the Christoffel one) belongs to its derivatives.
+    let coriolis = if tree.floats() && !with_derivatives {
+        Vec::new()
+    } else {
+        coriolis_matrix(&mut dynamics.graph, tree, &dynamics.rigid)
+    };
     let g = &mut dynamics.graph;
     let velocities: Vec<NodeId> = (0..n).map(|k| g.var(Var::vel(k))).collect();
     let terms: Vec<NodeId> = (0..n)
@@ -60,11 +64,14 @@ pub(crate) fn derive(tree: &Tree, gravity: [f64; 3], with_derivatives: bool) -> 
         })
         .collect();
     let energy = g.add(dynamics.kinetic, dynamics.potential);
-    let jacobians = (with_derivatives && !tree.floats())
+    let jacobians = with_derivatives
         .then(|| inverse_derivatives(&mut dynamics.graph, tree, &dynamics.rigid, &dynamics.damping, &acceleration_of));
-    let forward = jacobians.as_ref().filter(|_| n <= MAX_UNROLLED_SOLVE).map(|_| {
+    // A floating robot's factors keep M's sparsity (eliminated leaves first), so its size is not bounded by a dense
+    // solve's.
+    let forward = jacobians.as_ref().filter(|_| tree.floats() || n <= MAX_UNROLLED_SOLVE).map(|_| {
         let d = &mut dynamics;
-        forward_derivatives(&mut d.graph, tree, &d.rigid, &d.damping, &d.mass, &d.bias)
+        let assemble = if tree.floats() { floating_forward_derivatives } else { forward_derivatives };
+        assemble(&mut d.graph, tree, &d.rigid, &d.damping, &d.mass, &d.bias)
     });
     Derived { dynamics, coriolis, dissipation, dissipation_force, energy, jacobians, forward }
 }

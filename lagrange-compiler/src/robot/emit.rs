@@ -357,7 +357,8 @@ fn emit_multibody(
     derived: Derived,
     krate: &TokenStream,
 ) -> TokenStream {
-    let Derived { dynamics, energy, .. } = derived;
+    let Derived { dynamics, energy, coriolis, jacobians: inverse_jacobians, forward, .. } = derived;
+    let derivative_outputs = DerivativeOutputs::of(&dynamics, &coriolis, inverse_jacobians.as_ref(), forward.as_ref());
     let tree = &checked.tree;
     let private = quote!(#krate::__private);
     let (nq, nv) = (tree.nq(), dynamics.n);
@@ -403,13 +404,17 @@ fn emit_multibody(
         .map(|(_, u)| u.as_slice())
         .chain(frames.outputs())
         .chain([center.as_slice(), com_jacobian.as_slice(), momentum.as_slice()])
+        .chain(derivative_outputs.iter().flat_map(DerivativeOutputs::outputs))
         .collect();
     let arguments = reserved();
     let shared = SharedEmission::new(program, &all, krate, &arguments, &name_of);
     let loads = Loads { krate, arguments: &[], load: &load };
     let dims = Dims::multibody(nq, nv, inputs.len(), contact_rows);
     let functions = bodies(program, &shared, &loads, &names, dims, &uses, &TokenStream::new());
-    let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
+    let mut counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
+    if let Some(d) = &derivative_outputs {
+        counts.extend(d.counts(program));
+    }
     let frame_functions = frames.functions(&private, &shared, &loads, (nq, nv));
     let centroidal_functions = {
         let function = |outputs: &[NodeId], build: &dyn Fn(&[Ident]) -> TokenStream| {
@@ -461,6 +466,8 @@ fn emit_multibody(
         }
     });
     let items = items(Trait::Multibody);
+    let derivatives =
+        derivative_outputs.as_ref().map(|d| d.functions(&private, name, (nq, nv), &shared, &loads, &velocities));
     let spaces = tree.joints.iter().filter(|j| j.moves()).map(|j| match j.kind {
         JointKind::Floating => quote!(#private::JointSpace::FreeFlyer),
         _ => quote!(#private::JointSpace::Scalar),
@@ -575,7 +582,122 @@ fn emit_multibody(
 
         #contacts
 
+        #derivatives
+
         #first_order
+    }
+}
+
+/// The program outputs of a floating robot's `MultibodyDerivatives`, with `derivatives: true`.
+struct DerivativeOutputs {
+    /// C by rows.
+    coriolis: Vec<NodeId>,
+    /// τ, ∂τ/∂q, ∂τ/∂v and M by rows.
+    inverse: Vec<NodeId>,
+    /// v̇, the pivots and the diagonal entries in the order of elimination, then ∂v̇/∂q, ∂v̇/∂v and M⁻¹ by rows.
+    forward: Vec<NodeId>,
+}
+
+impl DerivativeOutputs {
+    fn of(
+        dynamics: &super::dynamics::Dynamics,
+        coriolis: &[Vec<NodeId>],
+        inverse: Option<&super::derivatives::InverseJacobians>,
+        forward: Option<&super::forward_derivatives::ForwardJacobians>,
+    ) -> Option<DerivativeOutputs> {
+        let (inverse, forward) = (inverse?, forward?);
+        let rows = |m: &[Vec<NodeId>]| -> Vec<NodeId> { m.iter().flatten().copied().collect() };
+        let mut all = inverse.tau.clone();
+        all.extend(rows(&inverse.position).into_iter().chain(rows(&inverse.velocity)).chain(rows(&dynamics.mass)));
+        let mut solve = forward.solve.clone();
+        solve.extend(rows(&forward.position).into_iter().chain(rows(&forward.velocity)).chain(rows(&forward.input)));
+        Some(DerivativeOutputs { coriolis: rows(coriolis), inverse: all, forward: solve })
+    }
+
+    fn outputs(&self) -> [&[NodeId]; 3] {
+        [&self.coriolis, &self.inverse, &self.forward]
+    }
+
+    fn counts(&self, program: &crate::program::Program) -> [(&'static str, OpCount); 3] {
+        [
+            ("coriolis_matrix", program.count(&self.coriolis)),
+            ("inverse_dynamics_derivatives", program.count(&self.inverse)),
+            ("forward_dynamics_derivatives", program.count(&self.forward)),
+        ]
+    }
+
+    /// The implementation of `MultibodyDerivatives<NQ, NV>`; `velocities` name the velocities in the order of v.
+    fn functions(
+        &self,
+        private: &TokenStream,
+        name: &Ident,
+        (nq, nv): (usize, usize),
+        shared: &SharedEmission<'_>,
+        loads: &Loads<'_>,
+        velocities: &[String],
+    ) -> TokenStream {
+        let n = nv;
+        let (q, qd, qdd, tau) = (arg("q"), arg("qd"), arg("qdd"), arg("tau"));
+        let body = |outputs: &[NodeId], tail: &dyn Fn(&[Ident]) -> TokenStream| {
+            let (statements, values) = shared.function(outputs, loads);
+            block(TokenStream::new(), statements, tail(&values))
+        };
+        let coriolis = body(&self.coriolis, &|v| matrix(private, n, n, v));
+        let inverse = body(&self.inverse, &|v| {
+            let (tau, rest) = v.split_at(n);
+            let (position, rest) = rest.split_at(n * n);
+            let (velocity, mass) = rest.split_at(n * n);
+            let (tau, position) = (vector(private, tau), matrix(private, n, n, position));
+            let (velocity, mass) = (matrix(private, n, n, velocity), matrix(private, n, n, mass));
+            quote!(#private::InverseDerivatives { tau: #tau, position: #position, velocity: #velocity, mass: #mass })
+        });
+        let order: Vec<usize> = (0..n).rev().collect();
+        debug_assert_eq!(velocities.len(), n);
+        let forward = body(&self.forward, &|v| {
+            let (qdd, rest) = v.split_at(n);
+            let (pivots, rest) = rest.split_at(n);
+            let (diagonals, rest) = rest.split_at(n);
+            let (position, rest) = rest.split_at(n * n);
+            let (velocity, input) = rest.split_at(n * n);
+            let resolution = Ident::new("__resolution", proc_macro2::Span::mixed_site());
+            // NaN fails a test, comparing as unordered; a non-finite argument makes v̇ non-finite.
+            let tests =
+                pivots.iter().zip(diagonals).map(|(l, r)| quote!(#private::PartialOrd::gt(&#l, &(#resolution * #r))));
+            let solved = vector(private, qdd);
+            let (position, velocity) = (matrix(private, n, n, position), matrix(private, n, n, velocity));
+            let input = matrix(private, n, n, input);
+            quote! {
+                let #resolution: T = #private::pivot_resolution::<T>(#n);
+                if !(#(#tests &)* #private::all_finite([#(#qdd,)*])) {
+                    return #private::Err(#private::forward_derivatives_error(
+                        self, (#q, #qd, #tau), [#(#pivots,)*], [#(#diagonals,)*], [#(#order,)*],
+                    ));
+                }
+                #private::Ok(#private::ForwardDerivatives {
+                    qdd: #solved,
+                    position: #position,
+                    velocity: #velocity,
+                    input: #input,
+                })
+            }
+        });
+        let (configuration, velocity) = (quote!(#private::SVector<T, #nq>), quote!(#private::SVector<T, #nv>));
+        let square = quote!(#private::SMatrix<T, #nv, #nv>);
+        quote! {
+            #[allow(clippy::approx_constant, clippy::excessive_precision)]
+            impl<T: #private::Real> #private::MultibodyDerivatives<#nq, #nv> for #name<T> {
+                #[inline]
+                fn coriolis_matrix(&self, #q: &#configuration, #qd: &#velocity) -> #square #coriolis
+
+                #[inline]
+                fn inverse_dynamics_derivatives(&self, #q: &#configuration, #qd: &#velocity, #qdd: &#velocity)
+                    -> #private::InverseDerivatives<T, #nv> #inverse
+
+                #[inline]
+                fn forward_dynamics_derivatives(&self, #q: &#configuration, #qd: &#velocity, #tau: &#velocity)
+                    -> #private::Result<#private::ForwardDerivatives<T, #nv, #nv>, #private::DynamicsError> #forward
+            }
+        }
     }
 }
 
@@ -854,6 +976,11 @@ fn multibody_stub(private: &TokenStream, name: &Ident, checked: Option<&Checked>
         impl<T: #private::Real #generics #contact_generics> #private::PointContacts<#nq, #nv, #k> for #name<T> {
             const CONTACTS: &'static [&'static str] = &[];
             #(#contacts)*
+        }
+        impl<T: #private::Real #generics> #private::MultibodyDerivatives<#nq, #nv> for #name<T> {
+            fn coriolis_matrix(&self, _: &#private::SVector<T, #nq>, _: &#private::SVector<T, #nv>) -> #private::SMatrix<T, #nv, #nv> { #never }
+            fn inverse_dynamics_derivatives(&self, _: &#private::SVector<T, #nq>, _: &#private::SVector<T, #nv>, _: &#private::SVector<T, #nv>) -> #private::InverseDerivatives<T, #nv> { #never }
+            fn forward_dynamics_derivatives(&self, _: &#private::SVector<T, #nq>, _: &#private::SVector<T, #nv>, _: &#private::SVector<T, #nv>) -> #private::Result<#private::ForwardDerivatives<T, #nv, #nv>, #private::DynamicsError> { #never }
         }
         #first_order
     }

@@ -11,6 +11,7 @@ use nalgebra::{SMatrix, SVector};
 use super::configuration::ConfigurationSpace;
 use crate::error::DynamicsError;
 use crate::linalg;
+use crate::mechanics::linearize::ForwardDerivatives;
 use crate::scalar::Real;
 
 /// A multibody system of `NQ` configuration coordinates and `NV` velocities.
@@ -161,4 +162,151 @@ where
         out.acceleration_force.set_column(k, &column);
     }
     Ok(out)
+}
+
+/// The inverse dynamics τ(q, v, v̇) of a multibody system and its partial derivatives in the tangent space, from
+/// [`MultibodyDerivatives::inverse_dynamics_derivatives`]: what Pinocchio's `computeRNEADerivatives` returns.
+///
+/// Column k of [`position`](Self::position) is d/dε τ(q ⊕ ε eₖ, v, v̇) at ε = 0, with ⊕ the
+/// [`integrate`](ConfigurationSpace::integrate) of the configuration space: a perturbation of a free flyer's
+/// configuration is a twist in its own frame (M exp(δ) on SE(3), the right or local perturbation of
+/// `pinocchio::integrate`), of a scalar joint its coordinate. The matrices are NV × NV, never NV × NQ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InverseDerivatives<T: Real, const NV: usize> {
+    /// τ(q, v, v̇), the joints' damping included.
+    pub tau: SVector<T, NV>,
+    /// ∂τ/∂q in the tangent space (see above).
+    pub position: SMatrix<T, NV, NV>,
+    /// ∂τ/∂v, the damping on its diagonal.
+    pub velocity: SMatrix<T, NV, NV>,
+    /// ∂τ/∂v̇ = M(q).
+    pub mass: SMatrix<T, NV, NV>,
+}
+
+/// The partial derivatives of a multibody system's dynamics in the tangent space, and its Coriolis matrix.
+///
+/// Conventions, Pinocchio's: a derivative by the configuration is taken along q ⊕ δ
+/// ([`integrate`](ConfigurationSpace::integrate)), δ ∈ ℝ^NV, the right (local) perturbation of
+/// `pinocchio::integrate` (for a free flyer δ = (δv, δω) is a twist in the base's frame), so that every matrix is
+/// NV × NV; a derivative by the velocity is by v's components. `robot!` with `base: floating` and
+/// `derivatives: true` implements it by the analytic recursion of Carpentier and Mansard evaluated at compile time.
+pub trait MultibodyDerivatives<const NQ: usize, const NV: usize>: Multibody<NQ, NV> {
+    /// The Coriolis matrix C(q, v) with C v = [`coriolis_vector`](Multibody::coriolis_vector) and Ṁ − 2C skew,
+    /// Pinocchio's `computeCoriolisMatrix` (for a floating base C is not unique, and this is not the Christoffel
+    /// form).
+    fn coriolis_matrix(
+        &self,
+        q: &SVector<Self::Scalar, NQ>,
+        v: &SVector<Self::Scalar, NV>,
+    ) -> SMatrix<Self::Scalar, NV, NV>;
+
+    /// τ(q, v, v̇) and its partial derivatives ∂τ/∂q (in the tangent space), ∂τ/∂v and ∂τ/∂v̇ = M, Pinocchio's
+    /// `computeRNEADerivatives`.
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &SVector<Self::Scalar, NQ>,
+        v: &SVector<Self::Scalar, NV>,
+        a: &SVector<Self::Scalar, NV>,
+    ) -> InverseDerivatives<Self::Scalar, NV>;
+
+    /// The forward dynamics v̇ = M⁻¹ (τ − b) and its partial derivatives ∂v̇/∂q (in the tangent space), ∂v̇/∂v
+    /// and ∂v̇/∂τ = M⁻¹, Pinocchio's `computeABADerivatives`: ∂v̇/∂q = −M⁻¹ ∂τ/∂q and ∂v̇/∂v = −M⁻¹ ∂τ/∂v at v̇,
+    /// through one factorization of M.
+    ///
+    /// # Errors
+    /// The error of [`forward_dynamics`](Multibody::forward_dynamics) at (q, v, τ): a non-finite argument, or a
+    /// mass matrix that is not positive definite.
+    fn forward_dynamics_derivatives(
+        &self,
+        q: &SVector<Self::Scalar, NQ>,
+        v: &SVector<Self::Scalar, NV>,
+        tau: &SVector<Self::Scalar, NV>,
+    ) -> Result<ForwardDerivatives<Self::Scalar, NV, NV>, DynamicsError>;
+}
+
+/// The [`TangentJacobians`] of `system` at (q, v, τ) from its generated derivatives: the same matrices as
+/// [`tangent_jacobians`], exact where that function differentiates numerically, at the cost of one
+/// [`forward_dynamics_derivatives`](MultibodyDerivatives::forward_dynamics_derivatives).
+///
+/// The chart q ⊞ δ of [`TangentJacobians`] moves a free flyer's position in world axes, where ⊕ moves it in the
+/// base's frame R: to first order δ_p = R δv, so the position columns are ∂v̇/∂δv Rᵀ. For a free flyer with linear
+/// velocity u and angular velocity ω the rate's blocks are ∂ρ/∂v = diag(R, I) and ∂ρ/∂δθ = (−R [u]×, −½ [ω]×) (from
+/// R exp(δθ) u and J_r(δθ)⁻¹ ω), for a ball joint −½ [ω]× and I, for a scalar joint 0 and 1.
+///
+/// # Errors
+/// The forward dynamics' error at (q, v, τ).
+pub fn analytic_tangent_jacobians<S, const NQ: usize, const NV: usize>(
+    system: &S,
+    q: &SVector<f64, NQ>,
+    v: &SVector<f64, NV>,
+    tau: &SVector<f64, NV>,
+) -> Result<TangentJacobians<NV>, DynamicsError>
+where
+    S: MultibodyDerivatives<NQ, NV, Scalar = f64>,
+{
+    use super::configuration::JointSpace;
+    let d = system.forward_dynamics_derivatives(q, v, tau)?;
+    let mut out: TangentJacobians<NV> = TangentJacobians {
+        rate_position: SMatrix::zeros(),
+        rate_velocity: SMatrix::identity(),
+        acceleration_position: d.position,
+        acceleration_velocity: d.velocity,
+        acceleration_force: d.input,
+    };
+    let skew = |w: nalgebra::Vector3<f64>| nalgebra::Matrix3::new(0.0, -w.z, w.y, w.z, 0.0, -w.x, -w.y, w.x, 0.0);
+    let (mut iq, mut iv) = (0, 0);
+    for &space in S::JOINT_SPACES {
+        match space {
+            JointSpace::FreeFlyer if iq + 7 <= NQ && iv + 6 <= NV => {
+                let quaternion = nalgebra::Quaternion::new(q[iq + 6], q[iq + 3], q[iq + 4], q[iq + 5]);
+                let r = nalgebra::UnitQuaternion::try_new(quaternion, 0.0)
+                    .map_or_else(nalgebra::Matrix3::identity, |u| *u.to_rotation_matrix().matrix());
+                let u = nalgebra::Vector3::new(v[iv], v[iv + 1], v[iv + 2]);
+                let w = nalgebra::Vector3::new(v[iv + 3], v[iv + 4], v[iv + 5]);
+                out.rate_velocity.fixed_view_mut::<3, 3>(iv, iv).copy_from(&r);
+                out.rate_position.fixed_view_mut::<3, 3>(iv, iv + 3).copy_from(&(-r * skew(u)));
+                out.rate_position.fixed_view_mut::<3, 3>(iv + 3, iv + 3).copy_from(&(-0.5 * skew(w)));
+                let linear = d.position.fixed_view::<NV, 3>(0, iv) * r.transpose();
+                out.acceleration_position.fixed_view_mut::<NV, 3>(0, iv).copy_from(&linear);
+            }
+            JointSpace::Spherical if iv + 3 <= NV => {
+                let w = nalgebra::Vector3::new(v[iv], v[iv + 1], v[iv + 2]);
+                out.rate_position.fixed_view_mut::<3, 3>(iv, iv).copy_from(&(-0.5 * skew(w)));
+            }
+            _ => {}
+        }
+        iq += space.nq();
+        iv += space.nv();
+    }
+    Ok(out)
+}
+
+/// The error of a generated [`MultibodyDerivatives::forward_dynamics_derivatives`] whose factorization failed a
+/// pivot test: the forward dynamics' own error at (q, v, τ), or, should that succeed where the generated
+/// factorization did not (rounding on the edge of the test), the first failing pivot, eliminated in the order
+/// `order` of the velocities. Not public API: generated code calls it.
+#[doc(hidden)]
+pub fn forward_derivatives_error<S, const NQ: usize, const NV: usize>(
+    system: &S,
+    (q, v, tau): (&SVector<S::Scalar, NQ>, &SVector<S::Scalar, NV>, &SVector<S::Scalar, NV>),
+    pivots: [S::Scalar; NV],
+    diagonals: [S::Scalar; NV],
+    order: [usize; NV],
+) -> DynamicsError
+where
+    S: Multibody<NQ, NV>,
+{
+    if let Err(e) = system.forward_dynamics(q, v, tau) {
+        return e;
+    }
+    let resolution = linalg::pivot_resolution::<S::Scalar>(NV);
+    let failing = (0..NV).find(|&k| !(pivots[k] > resolution * diagonals[k]));
+    match failing {
+        Some(k) => DynamicsError::MassMatrixNotPositiveDefinite {
+            pivot: k,
+            coordinate: S::VELOCITIES[order[k]],
+            value: crate::scalar::to_f64(pivots[k]),
+        },
+        None => DynamicsError::NonFiniteOutput { index: 0, value: f64::NAN },
+    }
 }
