@@ -5,12 +5,16 @@
 //! `linearize` assembles A and B from it. Forward dynamics is timed beside them, the unit of the issue's target for
 //! small systems, and the Coriolis matrix, against `computeCoriolisMatrix` (issue 28).
 //!
+//! Solo-12 on a floating base (`MultibodyDerivatives`) beside them: ∂ID is `inverse_dynamics_derivatives`, ∂FD
+//! `forward_dynamics_derivatives`, in the tangent space as Pinocchio's, timed against the harness's `solo12+ff`.
+//!
 //! `cargo bench --features bench --bench derivatives`; `benches/derivatives-vs-pinocchio.sh` runs Pinocchio's side
 //! in the same go. The figures are in BENCHMARKS.md.
 
 use std::hint::black_box;
 
 use lagrange::linearize::Linearize;
+use lagrange::multibody::MultibodyDerivatives;
 use lagrange::nalgebra::SVector;
 use lagrange::prelude::*;
 
@@ -33,6 +37,11 @@ robot! {
 robot! {
     /// The Kinova Jaco 2.
     pub struct Kinova { urdf: "robots/kinova/kinova.urdf", derivatives: true }
+}
+
+robot! {
+    /// Solo-12 on a floating base.
+    pub struct Solo12 { urdf: "robots/solo12/solo12.urdf", base: floating, derivatives: true }
 }
 
 lagrangian! {
@@ -84,6 +93,54 @@ where
     });
 }
 
+/// The floating robot's recorded states (`tests/data/pinocchio/<robot>.json`): q, v, a, τ as recorded (Pinocchio's
+/// joint order, which for timing is as good a state as any).
+fn floating_states<const NQ: usize, const NV: usize>(robot: &str) -> Vec<(SVector<f64, NQ>, [SVector<f64, NV>; 3])> {
+    let file = format!("{}/tests/data/pinocchio/{robot}.json", env!("CARGO_MANIFEST_DIR"));
+    let root: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).expect("the data")).expect("JSON");
+    let numbers = |v: &serde_json::Value| -> Vec<f64> {
+        v.as_array().expect("numbers").iter().map(|x| x.as_f64().expect("a number")).collect()
+    };
+    root["states"]
+        .as_array()
+        .expect("states")
+        .iter()
+        .map(|s| {
+            let v = |k: &str| SVector::<f64, NV>::from_column_slice(&numbers(&s[k]));
+            (SVector::<f64, NQ>::from_column_slice(&numbers(&s["q"])), [v("v"), v("a"), v("tau")])
+        })
+        .collect()
+}
+
+fn floating_table<R, const NQ: usize, const NV: usize>(name: &str, robot: &R)
+where
+    R: MultibodyDerivatives<NQ, NV, Scalar = f64>,
+{
+    let states = floating_states::<NQ, NV>(name.trim_end_matches("+ff"));
+    let k = states.len();
+    repeats(name, "forward dynamics", k, || {
+        for (q, [v, _, tau]) in &states {
+            black_box(robot.forward_dynamics(black_box(q), black_box(v), black_box(tau)).unwrap());
+        }
+    });
+    repeats(name, "coriolis matrix", k, || {
+        for (q, [v, _, _]) in &states {
+            black_box(robot.coriolis_matrix(black_box(q), black_box(v)));
+        }
+    });
+    repeats(name, "d inverse dynamics", k, || {
+        for (q, [v, a, _]) in &states {
+            black_box(robot.inverse_dynamics_derivatives(black_box(q), black_box(v), black_box(a)));
+        }
+    });
+    repeats(name, "d forward dynamics", k, || {
+        for (q, [v, _, tau]) in &states {
+            black_box(robot.forward_dynamics_derivatives(black_box(q), black_box(v), black_box(tau)).unwrap());
+        }
+    });
+}
+
 fn recorded<const N: usize>(robot: &str) -> Vec<[SVector<f64, N>; 4]> {
     let reference = pinocchio::load(robot).unwrap_or_else(|e| panic!("{e}"));
     let s = |v: &lagrange::nalgebra::DVector<f64>| SVector::<f64, N>::from_column_slice(v.as_slice());
@@ -105,4 +162,5 @@ fn main() {
         })
         .collect();
     table::<2, 4, _>("pendulum", &DoublePendulum::new(), &pendulum);
+    floating_table::<_, 19, 18>("solo12+ff", &Solo12::new());
 }

@@ -20,9 +20,19 @@
 //! nodes serve M and the derivatives. The velocity part depends neither on q̈ nor on gravity, and half of it is the
 //! Coriolis matrix in Christoffel form ([`coriolis_matrix`]).
 //!
+//! A joint of several columns (a floating base's free flyer) is differentiated column by column in the tangent
+//! space: x_k is the k-th component of δ in q ⊕ δ, the right (local) perturbation of `pinocchio::integrate`, which
+//! moves the child by the world twist S_k δ, so the rule ∂X/∂x_k = S_k × X holds for it as for a scalar joint.
+//! Its columns are fixed in its child and move with the subtree too, which changes two things: the entries between
+//! two columns of the same joint leave out S_k ×f F_k (a pairing of two quantities that both move is invariant),
+//! and a velocity's A_k is dV_k + v ×m S_k with v the child's velocity (the Ṡ q̇ of the columns below), where a
+//! scalar joint's v ×m S_k is dV_k itself. Pinocchio's free-flyer derivatives are these (checked to 1e-12 against
+//! its recorded `computeRNEADerivatives`).
+//!
 //! Invariants: every output is a node of the one program, shared with τ and M; the accelerations are nodes given
 //! by the caller (the variables q̈ for the residual's Jacobians, the forward dynamics' q̈ for its derivatives);
-//! only trees of scalar joints (a floating base is refused by the check); damping adds d to ∂τ/∂q̇'s diagonal.
+//! a tree of scalar joints under at most one joint of several columns, whose columns are fixed in its child (the
+//! free flyer); damping adds d to ∂τ/∂q̇'s diagonal.
 
 use super::dynamics::{
     ByCoordinate, Inertia, NewtonEuler, Rigid, Sv, add_inertia, apply_inertia, cross_force, cross_motion, newton_euler,
@@ -109,14 +119,9 @@ pub(crate) fn inverse_derivatives(
                         // k is below j.
                         let (a, b) = (pair(g, mj.dq, terms.y), pair(g, mj.dv, terms.b));
                         position[mk.c][mj.c] = g.add(a, b);
-                        let a = match mj.dqd {
-                            Some(dqd) => pair(g, dqd, terms.y),
-                            None => {
-                                let a = pair(g, mj.dv, terms.y);
-                                g.add(a, a)
-                            }
-                        };
-                        let b = pair(g, mj.s, terms.b);
+                        let (a, b) = (pair(g, mj.dqd.unwrap_or(mj.dv), terms.y), pair(g, mj.s, terms.b));
+                        // One column's A is 2 dV.
+                        let a = if mj.dqd.is_some() { a } else { g.add(a, a) };
                         velocity_jacobian[mk.c][mj.c] = g.add(a, b);
                     }
                 }
@@ -148,8 +153,10 @@ pub(crate) fn inverse_derivatives(
 /// j ≻ k:   C_jk = (I^c_j S_j) · dV_k + ½ (İ^c_j S_j − S_j ×f h^c_j) · S_k
 /// ```
 ///
-/// Pinocchio's `computeCoriolisMatrix` is the same recursion. Invariants: I^c_j S_j and the velocities are the
-/// mass matrix's and the bias's nodes; a tree of scalar joints.
+/// Pinocchio's `computeCoriolisMatrix` is the same recursion. For a joint of several columns (a free flyer) dV_k
+/// is Pinocchio's dJ_k = v ×m S_k with v the child's velocity, and the entries between its own columns take the
+/// first form: C is then Pinocchio's, with C q̇ the bias's and Ṁ − 2C skew, but no longer ½ ∂(C q̇)/∂q̇ (a floating
+/// base's C is not unique). Invariants: I^c_j S_j and the velocities are the mass matrix's and the bias's nodes.
 pub(crate) fn coriolis_matrix(g: &mut Graph, tree: &Tree, rigid: &Rigid) -> Vec<Vec<NodeId>> {
     let n = tree.dof();
     let zero = g.c(0.0);
