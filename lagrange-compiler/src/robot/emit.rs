@@ -670,7 +670,7 @@ impl DerivativeOutputs {
                 let #resolution: T = #private::pivot_resolution::<T>(#n);
                 if !(#(#tests &)* #private::all_finite([#(#qdd,)*])) {
                     return #private::Err(#private::forward_derivatives_error(
-                        self, (#q, #qd, #tau), [#(#pivots,)*], [#(#diagonals,)*], [#(#order,)*],
+                        self, #q, #qd, #tau, [#(#pivots,)*], [#(#diagonals,)*], [#(#order,)*],
                     ));
                 }
                 #private::Ok(#private::ForwardDerivatives {

@@ -288,7 +288,9 @@ where
 #[doc(hidden)]
 pub fn forward_derivatives_error<S, const NQ: usize, const NV: usize>(
     system: &S,
-    (q, v, tau): (&SVector<S::Scalar, NQ>, &SVector<S::Scalar, NV>, &SVector<S::Scalar, NV>),
+    q: &SVector<S::Scalar, NQ>,
+    v: &SVector<S::Scalar, NV>,
+    tau: &SVector<S::Scalar, NV>,
     pivots: [S::Scalar; NV],
     diagonals: [S::Scalar; NV],
     order: [usize; NV],
@@ -300,7 +302,9 @@ where
         return e;
     }
     let resolution = linalg::pivot_resolution::<S::Scalar>(NV);
-    let failing = (0..NV).find(|&k| !(pivots[k] > resolution * diagonals[k]));
+    // NaN fails the test, comparing as unordered.
+    let passes = |k: usize| pivots[k].partial_cmp(&(resolution * diagonals[k])) == Some(core::cmp::Ordering::Greater);
+    let failing = (0..NV).find(|&k| !passes(k));
     match failing {
         Some(k) => DynamicsError::MassMatrixNotPositiveDefinite {
             pivot: k,
