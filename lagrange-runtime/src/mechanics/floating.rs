@@ -113,7 +113,10 @@ pub struct TangentJacobians<const NV: usize> {
 }
 
 /// The [`TangentJacobians`] of `system` at (q, v, τ) by central differences of the generated forward dynamics, the
-/// step of each component 1e-6 times its scale (at least 1): accurate to about 1e-9 relative.
+/// step of each component 1e-6 times its scale (at least 1): accurate to about 1e-9 relative, about 1e-6 where the
+/// accelerations are large. A robot generated with `derivatives: true` implements [`MultibodyDerivatives`], and
+/// [`analytic_tangent_jacobians`] gives the same matrices exactly from them, in one call where this makes 6·NV
+/// calls of the forward dynamics.
 ///
 /// # Errors
 /// The forward dynamics' error at a perturbed point.
