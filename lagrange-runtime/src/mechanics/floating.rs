@@ -233,8 +233,9 @@ pub trait MultibodyDerivatives<const NQ: usize, const NV: usize>: Multibody<NQ, 
 ///
 /// The chart q ⊞ δ of [`TangentJacobians`] moves a free flyer's position in world axes, where ⊕ moves it in the
 /// base's frame R: to first order δ_p = R δv, so the position columns are ∂v̇/∂δv Rᵀ. For a free flyer with linear
-/// velocity u and angular velocity ω the rate's blocks are ∂ρ/∂v = diag(R, I) and ∂ρ/∂δθ = (−R [u]×, −½ [ω]×) (from
-/// R exp(δθ) u and J_r(δθ)⁻¹ ω), for a ball joint −½ [ω]× and I, for a scalar joint 0 and 1.
+/// velocity u and angular velocity ω the rate's blocks are ∂ρ/∂v = diag(R, I) and ∂ρ/∂δθ = (−R u×, −½ ω×), x× being
+/// the cross-product matrix (from R exp(δθ) u and J_r(δθ)⁻¹ ω); for a ball joint −½ ω× and I, for a scalar joint 0
+/// and 1.
 ///
 /// # Errors
 /// The forward dynamics' error at (q, v, τ).
