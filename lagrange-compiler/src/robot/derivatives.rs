@@ -20,9 +20,19 @@
 //! nodes serve M and the derivatives. The velocity part depends neither on q̈ nor on gravity, and half of it is the
 //! Coriolis matrix in Christoffel form ([`coriolis_matrix`]).
 //!
+//! A joint of several columns (a floating base's free flyer) is differentiated column by column in the tangent
+//! space: x_k is the k-th component of δ in q ⊕ δ, the right (local) perturbation of `pinocchio::integrate`, which
+//! moves the child by the world twist S_k δ, so the rule ∂X/∂x_k = S_k × X holds for it as for a scalar joint.
+//! Its columns are fixed in its child and move with the subtree too, which changes two things: the entries between
+//! two columns of the same joint leave out S_k ×f F_k (a pairing of two quantities that both move is invariant),
+//! and a velocity's A_k is dV_k + v ×m S_k with v the child's velocity (the Ṡ q̇ of the columns below), where a
+//! scalar joint's v ×m S_k is dV_k itself. Pinocchio's free-flyer derivatives are these (checked to 1e-12 against
+//! its recorded `computeRNEADerivatives`).
+//!
 //! Invariants: every output is a node of the one program, shared with τ and M; the accelerations are nodes given
 //! by the caller (the variables q̈ for the residual's Jacobians, the forward dynamics' q̈ for its derivatives);
-//! only trees of scalar joints (a floating base is refused by the check); damping adds d to ∂τ/∂q̇'s diagonal.
+//! a tree of scalar joints under at most one joint of several columns, whose columns are fixed in its child (the
+//! free flyer); damping adds d to ∂τ/∂q̇'s diagonal.
 
 use super::dynamics::{
     ByCoordinate, Inertia, NewtonEuler, Rigid, Sv, add_inertia, apply_inertia, cross_force, cross_motion, newton_euler,
@@ -59,14 +69,25 @@ pub(crate) fn inverse_derivatives(
         newton_euler(g, tree, &rigid.subspace, &rigid.inertia, Some(accelerations), Some(rigid.gravity));
     let (mut rate, mut momentum) = body_rates(g, rigid, &velocity);
     // The forward pass: each joint's dV and A from its parent's velocity and acceleration.
-    let mut motion: Vec<Option<Motion>> = vec![None; tree.joints.len()];
+    let mut motion: Vec<Vec<Motion>> = vec![Vec::new(); tree.joints.len()];
     for (k, joint) in tree.joints.iter().enumerate() {
-        let Some(&(c, s)) = rigid.subspace[k].first() else { continue };
-        let parent = tree.link(&joint.parent);
-        let (vp, ap) = (velocity[parent], acceleration[parent]);
-        let dv = cross_motion(g, vp, s);
-        let (a1, a2) = (cross_motion(g, ap, s), cross_motion(g, vp, dv));
-        motion[k] = Some(Motion { c, s, dv, dq: vadd(g, a1, a2) });
+        let columns = &rigid.subspace[k];
+        let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
+        let (vp, ap, vc) = (velocity[parent], acceleration[parent], velocity[child]);
+        motion[k] = columns
+            .iter()
+            .map(|&(c, s)| {
+                let dv = cross_motion(g, vp, s);
+                let (a1, a2) = (cross_motion(g, ap, s), cross_motion(g, vp, dv));
+                // A joint of several columns has S fixed in its child, so a velocity's A is dV + v ×m S with v the
+                // child's velocity; for one column v ×m S = dV and A = 2 dV is formed where it is used.
+                let dqd = (columns.len() > 1).then(|| {
+                    let turn = cross_motion(g, vc, s);
+                    vadd(g, dv, turn)
+                });
+                Motion { c, s, dv, dq: vadd(g, a1, a2), dqd }
+            })
+            .collect();
     }
     // The backward pass, children first: a joint's subtree is complete when it is reached; its terms and its
     // entries with its ancestors follow at once (so that the straight-line code, which keeps the program's order,
@@ -75,26 +96,34 @@ pub(crate) fn inverse_derivatives(
     let mut velocity_jacobian = vec![vec![zero; n]; n];
     for (k, joint) in tree.joints.iter().enumerate().rev() {
         let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
-        if let Some(mk) = &motion[k] {
+        let several = motion[k].len() > 1;
+        for mk in &motion[k] {
             let terms = match rigid.composite[child] {
                 Some(composite) => {
                     let below =
                         Subtree { composite, rate: rate[child], momentum: momentum[child], force: force[child] };
                     subtree_terms(g, mk, &below)
                 }
-                None => Terms { y: z, b: z, fq: cross_force(g, mk.s, force[child]), fv: z },
+                None => {
+                    let sf = cross_force(g, mk.s, force[child]);
+                    Terms { y: z, b: z, fq: sf, own: z, fv: z }
+                }
             };
             for &j in &tree.path(child) {
-                let Some(mj) = &motion[j] else { continue };
-                position[mj.c][mk.c] = pair(g, mj.s, terms.fq);
-                velocity_jacobian[mj.c][mk.c] = pair(g, mj.s, terms.fv);
-                if j != k {
-                    // k is below j.
-                    let (a, b) = (pair(g, mj.dq, terms.y), pair(g, mj.dv, terms.b));
-                    position[mk.c][mj.c] = g.add(a, b);
-                    let (a, b) = (pair(g, mj.dv, terms.y), pair(g, mj.s, terms.b));
-                    let a = g.add(a, a);
-                    velocity_jacobian[mk.c][mj.c] = g.add(a, b);
+                for mj in &motion[j] {
+                    // The joint's own columns move with its child, so S_j ×f F pairs to nothing with them.
+                    let fq = if j == k && several { terms.own } else { terms.fq };
+                    position[mj.c][mk.c] = pair(g, mj.s, fq);
+                    velocity_jacobian[mj.c][mk.c] = pair(g, mj.s, terms.fv);
+                    if j != k {
+                        // k is below j.
+                        let (a, b) = (pair(g, mj.dq, terms.y), pair(g, mj.dv, terms.b));
+                        position[mk.c][mj.c] = g.add(a, b);
+                        let (a, b) = (pair(g, mj.dqd.unwrap_or(mj.dv), terms.y), pair(g, mj.s, terms.b));
+                        // One column's A is 2 dV.
+                        let a = if mj.dqd.is_some() { a } else { g.add(a, a) };
+                        velocity_jacobian[mk.c][mj.c] = g.add(a, b);
+                    }
                 }
             }
         }
@@ -124,8 +153,10 @@ pub(crate) fn inverse_derivatives(
 /// j ≻ k:   C_jk = (I^c_j S_j) · dV_k + ½ (İ^c_j S_j − S_j ×f h^c_j) · S_k
 /// ```
 ///
-/// Pinocchio's `computeCoriolisMatrix` is the same recursion. Invariants: I^c_j S_j and the velocities are the
-/// mass matrix's and the bias's nodes; a tree of scalar joints.
+/// Pinocchio's `computeCoriolisMatrix` is the same recursion. For a joint of several columns (a free flyer) dV_k
+/// is Pinocchio's dJ_k = v ×m S_k with v the child's velocity, and the entries between its own columns take the
+/// first form: C is then Pinocchio's, with C q̇ the bias's and Ṁ − 2C skew, but no longer ½ ∂(C q̇)/∂q̇ (a floating
+/// base's C is not unique). Invariants: I^c_j S_j and the velocities are the mass matrix's and the bias's nodes.
 pub(crate) fn coriolis_matrix(g: &mut Graph, tree: &Tree, rigid: &Rigid) -> Vec<Vec<NodeId>> {
     let n = tree.dof();
     let zero = g.c(0.0);
@@ -133,16 +164,22 @@ pub(crate) fn coriolis_matrix(g: &mut Graph, tree: &Tree, rigid: &Rigid) -> Vec<
     let velocity = newton_euler(g, tree, &rigid.subspace, &rigid.inertia, None, None).velocity;
     let (mut rate, mut momentum) = body_rates(g, rigid, &velocity);
     // The forward pass: dV per joint; the backward pass: each joint's terms and its entries with its ancestors.
-    let mut motion: Vec<Option<(usize, Sv, Sv)>> = vec![None; tree.joints.len()];
+    let mut motion: Vec<Vec<(usize, Sv, Sv)>> = vec![Vec::new(); tree.joints.len()];
     for (k, joint) in tree.joints.iter().enumerate() {
-        let Some(&(c, s)) = rigid.subspace[k].first() else { continue };
-        let dv = cross_motion(g, velocity[tree.link(&joint.parent)], s);
-        motion[k] = Some((c, s, dv));
+        let columns = &rigid.subspace[k];
+        // dJ = v ×m S with v the child's velocity, Pinocchio's; for one column it is the parent's v_λ ×m S.
+        let link = if columns.len() > 1 { &joint.child } else { &joint.parent };
+        let v = velocity[tree.link(link)];
+        motion[k] = columns.iter().map(|&(c, s)| (c, s, cross_motion(g, v, s))).collect();
     }
     let mut coriolis = vec![vec![zero; n]; n];
     for (k, joint) in tree.joints.iter().enumerate().rev() {
         let (parent, child) = (tree.link(&joint.parent), tree.link(&joint.child));
-        if let (Some((ck, sk, dvk)), Some(ic)) = (motion[k], rigid.composite[child]) {
+        let Some(ic) = rigid.composite[child] else {
+            join(g, &mut rate, &mut momentum, parent, child);
+            continue;
+        };
+        for &(ck, sk, dvk) in &motion[k] {
             let y = apply_inertia(g, &ic, sk);
             let is = match &rate[child] {
                 Some(r) => apply_inertia(g, r, sk),
@@ -156,11 +193,12 @@ pub(crate) fn coriolis_matrix(g: &mut Graph, tree: &Tree, rigid: &Rigid) -> Vec<
             let idv = apply_inertia(g, &ic, dvk);
             let f = vadd(g, idv, bs);
             for &j in &tree.path(child) {
-                let Some((cj, sj, dvj)) = motion[j] else { continue };
-                coriolis[cj][ck] = pair(g, sj, f);
-                if j != k {
-                    let (a, b) = (pair(g, dvj, y), pair(g, sj, b));
-                    coriolis[ck][cj] = g.add(a, b);
+                for &(cj, sj, dvj) in &motion[j] {
+                    coriolis[cj][ck] = pair(g, sj, f);
+                    if j != k {
+                        let (a, b) = (pair(g, dvj, y), pair(g, sj, b));
+                        coriolis[ck][cj] = g.add(a, b);
+                    }
                 }
             }
         }
@@ -208,6 +246,9 @@ struct Motion {
     dv: Sv,
     /// A = a_λ ×m S + v_λ ×m dV, for the coordinate.
     dq: Sv,
+    /// A = dV + v ×m S for the velocity of a joint of several columns (v its child's velocity); `None` for one
+    /// column, whose A is 2 dV.
+    dqd: Option<Sv>,
 }
 
 /// A joint's subtree: its composite inertia, inertia rate, momentum and force.
@@ -226,7 +267,9 @@ struct Terms {
     b: Sv,
     /// ∂F/∂q_k = I^c A + B^c dV + S ×f F.
     fq: Sv,
-    /// ∂F/∂q̇_k = I^c 2 dV + B^c S.
+    /// I^c A + B^c dV, what the joint's own columns (which move with F) pair with.
+    own: Sv,
+    /// ∂F/∂q̇_k = I^c A + B^c S, A = 2 dV for one column.
     fv: Sv,
 }
 
@@ -250,12 +293,15 @@ fn subtree_terms(g: &mut Graph, m: &Motion, below: &Subtree) -> Terms {
         None => dvh,
     };
     let sf = cross_force(g, m.s, below.force);
-    let fq = vadd(g, ia, bdv);
-    let fq = vadd(g, fq, sf);
-    let dv2 = vadd(g, m.dv, m.dv);
-    let i2dv = apply_inertia(g, ic, dv2);
+    let own = vadd(g, ia, bdv);
+    let fq = vadd(g, own, sf);
+    let dqd = match m.dqd {
+        Some(dqd) => dqd,
+        None => vadd(g, m.dv, m.dv),
+    };
+    let i2dv = apply_inertia(g, ic, dqd);
     let fv = vadd(g, i2dv, bs);
-    Terms { y, b, fq, fv }
+    Terms { y, b, fq, own, fv }
 }
 
 /// İ = v ×* I − I v× of a body's world inertia `i` moving at `(ω, v₀)`, an inertia with no mass:
