@@ -254,7 +254,9 @@ pub(crate) fn emit(
         let implementation = mechanical.implementation(Trait::Linearize, &functions);
         let implementation = match &forward_outputs {
             Some(outputs) => {
-                let derivatives = forward_derivatives_function(&private, &names, n, program, &shared, &loads, outputs);
+                let derivatives = crate::emit::derivatives::forward_derivatives_function(
+                    &private, &names, n, program, &shared, &loads, outputs,
+                );
                 with_item(implementation, derivatives)
             }
             None => implementation,
@@ -281,55 +283,6 @@ pub(crate) fn emit(
         #actuated
 
         #linearize
-    }
-}
-
-/// `forward_dynamics_derivatives` as one straight-line body: q̈ by the forward dynamics' solve and its pivot tests
-/// (the same errors as `forward_dynamics`), then the derivatives from the same M and factors ([`super::forward_derivatives`]).
-/// `outputs` are q̈, the pivot tests' two sides, then ∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹ by rows.
-fn forward_derivatives_function(
-    private: &TokenStream,
-    names: &Names<'_>,
-    n: usize,
-    program: &crate::program::Program,
-    shared: &SharedEmission<'_>,
-    loads: &Loads<'_>,
-    outputs: &[NodeId],
-) -> TokenStream {
-    let (statements, values) = shared.function(outputs, loads);
-    let (solve, rest) = values.split_at(3 * n);
-    let (position, rest) = rest.split_at(n * n);
-    let (velocity, input) = rest.split_at(n * n);
-    let unchecked = crate::emit::dynamics::unchecked_inputs(program, &outputs[..n], n);
-    let check = crate::emit::dynamics::forward_body(
-        private,
-        names,
-        n,
-        TokenStream::new(),
-        TokenStream::new(),
-        solve,
-        &unchecked,
-    );
-    let (t, q, qd, tau) = (arg("t"), arg("q"), arg("qd"), arg("tau"));
-    let checked = Ident::new("__checked", proc_macro2::Span::mixed_site());
-    let (position, velocity, input) =
-        (matrix(private, n, n, position), matrix(private, n, n, velocity), matrix(private, n, n, input));
-    let vector = quote!(#private::SVector<T, #n>);
-    quote! {
-        #[inline]
-        fn forward_dynamics_derivatives(&self, #t: T, #q: &#vector, #qd: &#vector, #tau: &#vector)
-            -> #private::Result<#private::ForwardDerivatives<T, #n, #n>, #private::DynamicsError> {
-            let _ = #t;
-            #statements
-            // The forward dynamics' tests return its error; on success the block is q̈.
-            let #checked: #private::Result<#vector, #private::DynamicsError> = #check;
-            #private::Ok(#private::ForwardDerivatives {
-                qdd: #checked?,
-                position: #position,
-                velocity: #velocity,
-                input: #input,
-            })
-        }
     }
 }
 

@@ -17,7 +17,7 @@ use super::derivatives::inverse_derivatives;
 use super::dynamics::Rigid;
 use super::spatial::Graph;
 use super::tree::Tree;
-use crate::program::{NodeId, forward_dynamics, ldl_solve};
+use crate::program::{NodeId, forward_dynamics, forward_sensitivities, ldl_solve};
 use crate::symbolic::Var;
 
 /// The forward dynamics and its partial derivatives, matrices by rows.
@@ -46,29 +46,7 @@ pub(crate) fn forward_derivatives(
     let solve = forward_dynamics(&mut g.program, mass, bias);
     let qdd = solve[..n].to_vec();
     let inverse = inverse_derivatives(g, tree, rigid, damping, &|_: &mut Graph, c: usize| qdd[c]);
-    // Columns of −M⁻¹ J, then transposed to rows.
-    let minus_solved = |g: &mut Graph, j: &[Vec<NodeId>]| -> Vec<Vec<NodeId>> {
-        let columns: Vec<Vec<NodeId>> = (0..n)
-            .map(|k| {
-                let column: Vec<NodeId> = (0..n).map(|i| j[i][k]).collect();
-                let (x, _) = ldl_solve(&mut g.program, mass, &column);
-                x.into_iter().map(|x| g.neg(x)).collect()
-            })
-            .collect();
-        (0..n).map(|i| (0..n).map(|k| columns[k][i]).collect()).collect()
-    };
-    let position = minus_solved(g, &inverse.position);
-    let velocity = minus_solved(g, &inverse.velocity);
-    let (zero, one) = (g.c(0.0), g.c(1.0));
-    let columns: Vec<Vec<NodeId>> = (0..n)
-        .map(|k| {
-            let unit: Vec<NodeId> = (0..n).map(|i| if i == k { one } else { zero }).collect();
-            ldl_solve(&mut g.program, mass, &unit).0
-        })
-        .collect();
-    // M⁻¹ is symmetric: entry (i, k) is read from the column of the smaller index, whose entries at and below
-    // the diagonal the back substitution computes first, so the entries above it are never emitted.
-    let input = (0..n).map(|i| (0..n).map(|k| columns[k.min(i)][k.max(i)]).collect()).collect();
+    let [position, velocity, input] = forward_sensitivities(&mut g.program, mass, &inverse.position, &inverse.velocity);
     ForwardJacobians { solve, position, velocity, input }
 }
 
