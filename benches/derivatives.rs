@@ -3,7 +3,7 @@
 //! states: ∂ID is `residual_jacobians` (∂τ/∂q, ∂τ/∂q̇ and M), ∂FD is `forward_dynamics_derivatives` (q̈, ∂q̈/∂q,
 //! ∂q̈/∂q̇ and M⁻¹ through the forward dynamics' own LDLᵀ factorization, what `computeABADerivatives` returns), and
 //! `linearize` assembles A and B from it. Forward dynamics is timed beside them, the unit of the issue's target for
-//! small systems, and the Coriolis matrix, against `computeCoriolisMatrix` (issue 28).
+//! small systems (the double pendulum and planar chains of 4 and 10 links), and the Coriolis matrix, against `computeCoriolisMatrix` (issue 28).
 //!
 //! Solo-12 on a floating base (`MultibodyDerivatives`) beside them: ∂ID is `inverse_dynamics_derivatives`, ∂FD
 //! `forward_dynamics_derivatives`, in the tangent space as Pinocchio's, timed against the harness's `solo12+ff`.
@@ -42,6 +42,16 @@ robot! {
 robot! {
     /// Solo-12 on a floating base.
     pub struct Solo12 { urdf: "robots/solo12/solo12.urdf", base: floating, derivatives: true }
+}
+
+lagrange::planar_chain! {
+    /// A planar chain of four links, for the issue's target on chains.
+    pub struct Chain4 { links: 4 }
+}
+
+lagrange::planar_chain! {
+    /// A planar chain of ten links.
+    pub struct Chain10 { links: 10 }
 }
 
 lagrangian! {
@@ -147,6 +157,16 @@ fn recorded<const N: usize>(robot: &str) -> Vec<[SVector<f64, N>; 4]> {
     reference.states.iter().map(|st| [s(&st.q), s(&st.v), s(&st.a), s(&st.tau)]).collect()
 }
 
+/// Ten states (q, q̇, q̈, τ) of `N` coordinates spread by the golden ratio, angles within ±3 and rates within ±2.
+fn states<const N: usize>() -> Vec<[SVector<f64, N>; 4]> {
+    (0..10)
+        .map(|k| {
+            let f = |j: usize| ((k * 4 * N + j) as f64 * 0.618_033_988_75).fract() * 2.0 - 1.0;
+            [0, 1, 2, 3].map(|j| SVector::<f64, N>::from_fn(|i, _| if j == 0 { 3.0 } else { 2.0 } * f(j * N + i)))
+        })
+        .collect()
+}
+
 fn main() {
     println!(
         "derivatives, ns per call (median and fastest of 31 repeats of about 10 ms, as benches/pinocchio/bench.cpp)"
@@ -155,12 +175,8 @@ fn main() {
     table::<7, 14, _>("panda", &Panda::new(), &recorded::<7>("panda"));
     table::<6, 12, _>("ur5", &Ur5::new(), &recorded::<6>("ur5"));
     table::<6, 12, _>("kinova", &Kinova::new(), &recorded::<6>("kinova"));
-    let pendulum: Vec<[SVector<f64, 2>; 4]> = (0..10)
-        .map(|k| {
-            let f = |j: usize| ((k * 4 + j) as f64 * 0.618_033_988_75).fract() * 2.0 - 1.0;
-            [0, 1, 2, 3].map(|j| SVector::<f64, 2>::new(3.0 * f(j), 2.0 * f(j + 40)))
-        })
-        .collect();
-    table::<2, 4, _>("pendulum", &DoublePendulum::new(), &pendulum);
+    table::<2, 4, _>("pendulum", &DoublePendulum::new(), &states::<2>());
+    table::<4, 8, _>("chain4", &Chain4::new(), &states::<4>());
+    table::<10, 20, _>("chain10", &Chain10::new(), &states::<10>());
     floating_table::<_, 19, 18>("solo12+ff", &Solo12::new());
 }
