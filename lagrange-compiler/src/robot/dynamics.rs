@@ -14,6 +14,8 @@
 //! joint j of an ancestor pair, zero otherwise; the bias is C q̇ + g + d ∘ q̇ with gravity as a base acceleration
 //! −g⃗; gravity alone is Sᵀ of the composite weight wrench; frame Jacobians are world-aligned, linear rows first.
 
+pub(crate) mod local;
+
 use super::spatial::{Graph, M3, V3, rpy_matrix};
 use super::tree::{JointKind, Tree, WORLD};
 use crate::program::NodeId;
@@ -105,6 +107,9 @@ pub(crate) struct Dynamics {
     /// The inverse dynamics τ(q, q̇, q̈) by the recursive Newton-Euler algorithm with the accelerations and gravity,
     /// damping included (see [`dynamics`]'s `with_inverse`).
     pub(crate) inverse: Option<Vec<NodeId>>,
+    /// The forward dynamics of a floating robot by the articulated-body algorithm in the links' frames: v̇, then
+    /// the two sides of each pivot test ([`local`]); `None` for a fixed base or a tree it does not cover.
+    pub(crate) forward: Option<Vec<NodeId>>,
     /// The subspaces and inertias the recursive algorithms start from.
     pub(crate) rigid: Rigid,
 }
@@ -348,16 +353,25 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
             Frame { name: link.name.clone(), rotation: rotation[l], translation: translation[l], jacobian, bias }
         })
         .collect();
-    let inverse = with_inverse.then(|| {
-        let tau = newton_euler(&mut g, tree, &subspace, &inertia, Some(&acceleration_of), Some(gravity)).tau;
-        (0..n)
-            .map(|c| {
-                let qd = g.var(Var::vel(c));
-                let d = g.c(damping[c]);
-                let friction = g.mul(d, qd);
-                g.add(tau[c], friction)
-            })
-            .collect()
+    // A floating robot's inverse and forward dynamics in the links' own frames, where each inertia is a constant.
+    let local =
+        if with_inverse && tree.floats() { local::local_dynamics(&mut g, tree, gravity, &damping) } else { None };
+    let (local_inverse, forward) = match local {
+        Some(l) => (Some(l.inverse), Some(l.forward)),
+        None => (None, None),
+    };
+    let inverse = local_inverse.or_else(|| {
+        with_inverse.then(|| {
+            let tau = newton_euler(&mut g, tree, &subspace, &inertia, Some(&acceleration_of), Some(gravity)).tau;
+            (0..n)
+                .map(|c| {
+                    let qd = g.var(Var::vel(c));
+                    let d = g.c(damping[c]);
+                    let friction = g.mul(d, qd);
+                    g.add(tau[c], friction)
+                })
+                .collect()
+        })
     });
     Dynamics {
         graph: g,
@@ -372,6 +386,7 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
         frames,
         centroidal: Centroidal { center, jacobian: com_jacobian, momentum },
         inverse,
+        forward,
         rigid: Rigid { subspace, inertia, composite, gravity },
     }
 }

@@ -383,6 +383,7 @@ fn emit_multibody(
         uses.push((Generated::ContactRows, jacobian));
         uses.push((Generated::ContactBias, contact_frames.iter().flat_map(|f| f.bias[..3].to_vec()).collect()));
     }
+    let forward = dynamics.forward.clone();
     let frames = FrameOutputs::of(&dynamics);
     let centroidal = &dynamics.centroidal;
     let center = centroidal.center.to_vec();
@@ -403,12 +404,22 @@ fn emit_multibody(
         .map(|(_, u)| u.as_slice())
         .chain(frames.outputs())
         .chain([center.as_slice(), com_jacobian.as_slice(), momentum.as_slice()])
+        .chain(forward.as_deref())
         .collect();
     let arguments = reserved();
     let shared = SharedEmission::new(program, &all, krate, &arguments, &name_of);
     let loads = Loads { krate, arguments: &[], load: &load };
     let dims = Dims::multibody(nq, nv, inputs.len(), contact_rows);
-    let functions = bodies(program, &shared, &loads, &names, dims, &uses, &TokenStream::new());
+    let mut functions = bodies(program, &shared, &loads, &names, dims, &uses, &TokenStream::new());
+    if let Some(outputs) = &forward {
+        let body = multibody_forward_body(&private, program, &shared, &loads, (nq, nv), outputs, &velocities);
+        functions.push(crate::emit::mechanical::Function {
+            function: Generated::MultibodyForwardDynamics,
+            body,
+            count: program.count(&outputs[..nv]),
+            lanes: None,
+        });
+    }
     let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
     let frame_functions = frames.functions(&private, &shared, &loads, (nq, nv));
     let centroidal_functions = {
@@ -577,6 +588,67 @@ fn emit_multibody(
 
         #first_order
     }
+}
+
+/// The body of a floating robot's `forward_dynamics` from the articulated-body program's `outputs` (v̇, then the
+/// pivots and their scales, by velocity): each pivot tested as the unrolled solve's, `d > 4·N·ε · scale`, then the
+/// result's finiteness together with the inputs it does not cover; a failure returns the error the runtime's
+/// Cholesky would, a non-finite argument first (`NonFiniteInput`), then `MassMatrixNotPositiveDefinite` naming the
+/// velocity, then `NonFiniteOutput`.
+fn multibody_forward_body(
+    private: &TokenStream,
+    program: &crate::program::Program,
+    shared: &SharedEmission<'_>,
+    loads: &Loads<'_>,
+    (nq, nv): (usize, usize),
+    outputs: &[NodeId],
+    velocities: &[String],
+) -> proc_macro2::Group {
+    let (statements, values) = shared.function(outputs, loads);
+    let (x, rest) = values.split_at(nv);
+    let (left, right) = rest.split_at(nv);
+    let (q, qd, tau) = (arg("q"), arg("qd"), arg("tau"));
+    let resolution = crate::emit::table::Local::Resolution.ident();
+    let solved = crate::emit::table::Local::Solved.ident();
+    let inputs = quote! {
+        #private::check_finite("q", #q)?;
+        #private::check_finite("v", #qd)?;
+        #private::check_finite("tau", #tau)?;
+    };
+    let checks = left.iter().zip(right).enumerate().map(|(k, (l, r))| {
+        let name = &velocities[k];
+        quote! {
+            if !#private::PartialOrd::gt(&#l, &(#resolution * #r)) {
+                #inputs
+                return #private::Err(#private::DynamicsError::MassMatrixNotPositiveDefinite {
+                    pivot: #k,
+                    coordinate: #name,
+                    value: #private::to_f64(#l),
+                });
+            }
+        }
+    });
+    let all: Vec<Var> = (0..nq).map(Var::coord).chain((0..nv).flat_map(|i| [Var::vel(i), Var::force(i)])).collect();
+    let unchecked = crate::program::finiteness::uncovered(program, &outputs[..nv], &all);
+    let unchecked = unchecked.iter().filter_map(|v| match *v {
+        Var::Coord(i) => Some(usize::from(i)).map(|i| quote!(#q[#i])),
+        Var::Vel(i) => Some(usize::from(i)).map(|i| quote!(#qd[#i])),
+        Var::Force(i) => Some(usize::from(i)).map(|i| quote!(#tau[#i])),
+        _ => None,
+    });
+    let unchecked: Vec<TokenStream> = unchecked.collect();
+    let value = vector(private, x);
+    let tail = quote! {
+        let #resolution: T = #private::pivot_resolution::<T>(#nv);
+        #(#checks)*
+        let #solved = #value;
+        if !#private::all_finite([#(#x,)* #(#unchecked,)*]) {
+            #inputs
+            #private::check_output(&#solved)?;
+        }
+        #private::Ok(#solved)
+    };
+    block(TokenStream::new(), statements, tail)
 }
 
 /// The names of a floating robot's configuration and velocities: `root_x` … `root_qw` and `root_vx` … `root_wz`
