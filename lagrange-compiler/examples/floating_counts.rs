@@ -17,7 +17,8 @@ fn main() {
         println!("{name}");
         // The counts are rows of the struct's documentation, `| \`function\` | + − | × | ÷ | negations | calls |`.
         for row in text.split("\\n").filter(|l| l.starts_with("| `")) {
-            println!("  {row}");
+            // The last row ends the literal.
+            println!("  {}", row.split('"').next().unwrap_or(row));
         }
     }
 }

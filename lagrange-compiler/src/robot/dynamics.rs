@@ -110,6 +110,8 @@ pub(crate) struct Dynamics {
     /// The forward dynamics of a floating robot by the articulated-body algorithm in the links' frames: v̇, then
     /// the two sides of each pivot test ([`local`]); `None` for a fixed base or a tree it does not cover.
     pub(crate) forward: Option<Vec<NodeId>>,
+    /// The same robot's bias C v + g + d ∘ v by the local-frame Newton-Euler pass at v̇ = 0, equal to `bias`.
+    pub(crate) local_bias: Option<Vec<NodeId>>,
     /// The subspaces and inertias the recursive algorithms start from.
     pub(crate) rigid: Rigid,
 }
@@ -356,9 +358,9 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
     // A floating robot's inverse and forward dynamics in the links' own frames, where each inertia is a constant.
     let local =
         if with_inverse && tree.floats() { local::local_dynamics(&mut g, tree, gravity, &damping) } else { None };
-    let (local_inverse, forward) = match local {
-        Some(l) => (Some(l.inverse), Some(l.forward)),
-        None => (None, None),
+    let (local_inverse, forward, local_bias) = match local {
+        Some(l) => (Some(l.inverse), Some(l.forward), Some(l.bias)),
+        None => (None, None, None),
     };
     let inverse = local_inverse.or_else(|| {
         with_inverse.then(|| {
@@ -387,6 +389,7 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
         centroidal: Centroidal { center, jacobian: com_jacobian, momentum },
         inverse,
         forward,
+        local_bias,
         rigid: Rigid { subspace, inertia, composite, gravity },
     }
 }

@@ -374,7 +374,14 @@ fn emit_multibody(
         (Generated::MultibodyGravity, dynamics.gravity.clone()),
         (Generated::MultibodyKineticEnergy, vec![dynamics.kinetic]),
         (Generated::MultibodyPotentialEnergy, vec![dynamics.potential]),
-        (Generated::MultibodyMassMatrixAndBias, mass.iter().copied().chain(dynamics.bias.iter().copied()).collect()),
+        // The bias by the local-frame Newton-Euler pass, cheaper than the world-frame one M shares little with.
+        (
+            Generated::MultibodyMassMatrixAndBias,
+            mass.iter()
+                .copied()
+                .chain(dynamics.local_bias.as_ref().unwrap_or(&dynamics.bias).iter().copied())
+                .collect(),
+        ),
         (Generated::MultibodyInverseDynamics, inverse),
     ];
     if !contact_frames.is_empty() {

@@ -234,11 +234,13 @@ fn entry(i: &Sym6, r: usize, s: usize) -> NodeId {
     }
 }
 
-/// What the local-frame programs give: τ(q, v, a) by coordinate, and the forward dynamics' outputs in the layout of
+/// What the local-frame programs give: τ(q, v, a) and the bias by coordinate, and the forward dynamics' outputs in the layout of
 /// [`crate::program::forward_dynamics`] (q̈, the pivots, the pivots' scales).
 pub(crate) struct Local {
     /// The inverse dynamics, damping included.
     pub(crate) inverse: Vec<NodeId>,
+    /// The bias C v + g + d ∘ v, the inverse dynamics at v̇ = 0.
+    pub(crate) bias: Vec<NodeId>,
     /// v̇, then the left and the right sides of the pivot tests, by velocity.
     pub(crate) forward: Vec<NodeId>,
 }
@@ -326,18 +328,20 @@ pub(crate) fn local_dynamics(g: &mut Graph, tree: &Tree, gravity: [f64; 3], damp
         }
     }
 
-    // Inverse dynamics: accelerations outward (the root at −g⃗), forces inward.
-    let inverse = {
+    // Inverse dynamics: accelerations outward (the root at −g⃗), forces inward; at v̇ = 0 it is the bias.
+    let newton_euler = |g: &mut Graph, with_accelerations: bool| -> Vec<NodeId> {
+        let acc = |g: &mut Graph, c: usize| if with_accelerations { g.var(Var::acc(c)) } else { zero };
         let mut acceleration: Vec<Sv> = vec![([zero; 3], down); count];
         for (k, j) in bodies.joints.iter().enumerate() {
             let b = k + 1;
             let ap = transforms[k].motion(g, acceleration[j.parent]);
             acceleration[b] = if j.kind == JointKind::Floating {
-                let a = twist(g, j.coordinate, Var::acc);
-                sv_add(g, ap, a)
+                let lin = [0, 1, 2].map(|i| acc(g, j.coordinate + i));
+                let ang = [3, 4, 5].map(|i| acc(g, j.coordinate + i));
+                sv_add(g, ap, (ang, lin))
             } else {
                 let s = subspace(g, j);
-                let qdd = g.var(Var::acc(j.coordinate));
+                let qdd = acc(g, j.coordinate);
                 let sa = scalar(g, s, qdd);
                 let a = sv_add(g, ap, product[b]);
                 sv_add(g, a, sa)
@@ -377,6 +381,8 @@ pub(crate) fn local_dynamics(g: &mut Graph, tree: &Tree, gravity: [f64; 3], damp
             })
             .collect()
     };
+    let inverse = newton_euler(g, true);
+    let bias = newton_euler(g, false);
 
     // Forward dynamics by the articulated-body algorithm.
     let forward = {
@@ -516,5 +522,5 @@ pub(crate) fn local_dynamics(g: &mut Graph, tree: &Tree, gravity: [f64; 3], damp
         out.extend(right);
         out
     };
-    Some(Local { inverse, forward })
+    Some(Local { inverse, bias, forward })
 }
