@@ -146,7 +146,9 @@ pub mod __private {
     #[cfg(feature = "std")]
     pub use crate::hybrid::Contact;
     // What `robot!` with a floating base implements.
-    pub use crate::multibody::{ConfigurationSpace, JointSpace, Multibody, PointContacts};
+    pub use crate::multibody::{
+        ConfigurationSpace, ContactAcceleration, ContactSet, JointSpace, Multibody, PointContacts,
+    };
     pub use crate::{FirstOrderSystem, Lagrangian, OperationCount};
     pub use core::clone::Clone;
     pub use core::cmp::{Ordering, PartialOrd};

@@ -14,6 +14,7 @@
 //! joint j of an ancestor pair, zero otherwise; the bias is C q̇ + g + d ∘ q̇ with gravity as a base acceleration
 //! −g⃗; gravity alone is Sᵀ of the composite weight wrench; frame Jacobians are world-aligned, linear rows first.
 
+pub(crate) mod contact;
 pub(crate) mod local;
 
 use super::spatial::{Graph, M3, V3, rpy_matrix};

@@ -357,7 +357,7 @@ fn emit_multibody(
     derived: Derived,
     krate: &TokenStream,
 ) -> TokenStream {
-    let Derived { dynamics, energy, .. } = derived;
+    let Derived { mut dynamics, energy, .. } = derived;
     let tree = &checked.tree;
     let private = quote!(#krate::__private);
     let (nq, nv) = (tree.nq(), dynamics.n);
@@ -391,6 +391,16 @@ fn emit_multibody(
         uses.push((Generated::ContactBias, contact_frames.iter().flat_map(|f| f.bias[..3].to_vec()).collect()));
     }
     let forward = dynamics.forward.clone();
+    // The contact dynamics' factor, solves and Schur complement, one program over M, b, J and γ.
+    let contact_solve = (!contact_frames.is_empty()).then(|| {
+        let jacobian: Vec<Vec<NodeId>> = contact_frames.iter().flat_map(|f| f.jacobian[..3].to_vec()).collect();
+        let gamma: Vec<NodeId> = contact_frames.iter().flat_map(|f| f.bias[..3].to_vec()).collect();
+        let bias = dynamics.local_bias.clone().unwrap_or_else(|| dynamics.bias.clone());
+        let mass = dynamics.mass.clone();
+        super::dynamics::contact::contact_solve(&mut dynamics.graph.program, &mass, &bias, &jacobian, &gamma)
+    });
+    let contact_outputs: Option<Vec<NodeId>> =
+        contact_solve.as_ref().map(super::dynamics::contact::ContactSolve::outputs);
     let frames = FrameOutputs::of(&dynamics);
     let centroidal = &dynamics.centroidal;
     let center = centroidal.center.to_vec();
@@ -412,12 +422,28 @@ fn emit_multibody(
         .chain(frames.outputs())
         .chain([center.as_slice(), com_jacobian.as_slice(), momentum.as_slice()])
         .chain(forward.as_deref())
+        .chain(contact_outputs.as_deref())
         .collect();
     let arguments = reserved();
     let shared = SharedEmission::new(program, &all, krate, &arguments, &name_of);
     let loads = Loads { krate, arguments: &[], load: &load };
     let dims = Dims::multibody(nq, nv, inputs.len(), contact_rows);
     let mut functions = bodies(program, &shared, &loads, &names, dims, &uses, &TokenStream::new());
+    let contact_function = contact_outputs.as_ref().map(|outputs| {
+        let body = contact_dynamics_body(&private, &shared, &loads, (nv, contact_rows), outputs, &velocities);
+        let (q, qd, tau) = (arg("q"), arg("qd"), arg("tau"));
+        let active = Ident::new("active", proc_macro2::Span::mixed_site());
+        let configuration = quote!(#private::SVector<T, #nq>);
+        let velocity = quote!(#private::SVector<T, #nv>);
+        (
+            quote! {
+                #[inline]
+                fn contact_dynamics(&self, #q: &#configuration, #qd: &#velocity, #tau: &#velocity, #active: #private::ContactSet)
+                    -> #private::Result<#private::ContactAcceleration<T, #nv, #contact_rows>, #private::DynamicsError> #body
+            },
+            program.count(outputs),
+        )
+    });
     if let Some(outputs) = &forward {
         let body = multibody_forward_body(&private, program, &shared, &loads, (nq, nv), outputs, &velocities);
         functions.push(crate::emit::mechanical::Function {
@@ -427,7 +453,10 @@ fn emit_multibody(
             lanes: None,
         });
     }
-    let counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
+    let mut counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
+    if let Some((_, count)) = &contact_function {
+        counts.push(("contact_dynamics", *count));
+    }
     let frame_functions = frames.functions(&private, &shared, &loads, (nq, nv));
     let centroidal_functions = {
         let function = |outputs: &[NodeId], build: &dyn Fn(&[Ident]) -> TokenStream| {
@@ -470,11 +499,13 @@ fn emit_multibody(
         let header = Trait::PointContacts.header(&private, dims, false);
         let items = items(Trait::PointContacts);
         let names = &checked.contacts;
+        let contact_dynamics = contact_function.as_ref().map(|(f, _)| f);
         quote! {
             #[allow(clippy::approx_constant, clippy::excessive_precision)]
             impl<T: #private::Real> #header for #name<T> {
                 const CONTACTS: &'static [&'static str] = &[#(#names),*];
                 #(#items)*
+                #contact_dynamics
             }
         }
     });
@@ -656,6 +687,75 @@ fn multibody_forward_body(
         #private::Ok(#solved)
     };
     block(TokenStream::new(), statements, tail)
+}
+
+/// The body of a floating robot's `contact_dynamics` from [`super::dynamics::contact::ContactSolve`]'s outputs:
+/// the arguments tested finite, each pivot of M's factor tested (`MassMatrixNotPositiveDefinite` naming the
+/// velocity), the inactive contacts' rows of G made λ_r = 0, λ from G's Cholesky (`DependentConstraints` naming the
+/// first dependent row), then v̇ = v̇₀ + Y λ tested finite: the runtime's default's errors and results.
+fn contact_dynamics_body(
+    private: &TokenStream,
+    shared: &SharedEmission<'_>,
+    loads: &Loads<'_>,
+    (nv, k): (usize, usize),
+    outputs: &[NodeId],
+    velocities: &[String],
+) -> proc_macro2::Group {
+    let (statements, values) = shared.function(outputs, loads);
+    let (x0, rest) = values.split_at(nv);
+    let (y, rest) = rest.split_at(nv * k);
+    let (schur, rest) = rest.split_at(k * k);
+    let (rhs, rest) = rest.split_at(k);
+    let (left, right) = rest.split_at(nv);
+    let (q, qd, tau) = (arg("q"), arg("qd"), arg("tau"));
+    let active = Ident::new("active", proc_macro2::Span::mixed_site());
+    let resolution = crate::emit::table::Local::Resolution.ident();
+    let checks = left.iter().zip(right).enumerate().map(|(c, (l, r))| {
+        let name = &velocities[c];
+        quote! {
+            if !#private::PartialOrd::gt(&#l, &(#resolution * #r)) {
+                return #private::Err(#private::DynamicsError::MassMatrixNotPositiveDefinite {
+                    pivot: #c,
+                    coordinate: #name,
+                    value: #private::to_f64(#l),
+                });
+            }
+        }
+    });
+    let [g, b, lambda, a] =
+        ["schur", "rhs", "lambda", "acceleration"].map(|n| Ident::new(n, proc_macro2::Span::mixed_site()));
+    let (g_value, b_value, x0_value, y_value) =
+        (matrix(private, k, k, schur), vector(private, rhs), vector(private, x0), matrix(private, nv, k, y));
+    let prefix = quote! {
+        #private::check_finite("q", #q)?;
+        #private::check_finite("v", #qd)?;
+        #private::check_finite("tau", #tau)?;
+    };
+    let tail = quote! {
+        let #resolution: T = #private::pivot_resolution::<T>(#nv);
+        #(#checks)*
+        let mut #g = #g_value;
+        let mut #b = #b_value;
+        for r in 0..#k {
+            // An inactive row is the equation λ_r = 0.
+            if !#active.contains(r / 3) {
+                for s in 0..#k {
+                    #g[(r, s)] = #private::constant::<T>(0.0);
+                    #g[(s, r)] = #private::constant::<T>(0.0);
+                }
+                #g[(r, r)] = #private::constant::<T>(1.0);
+                #b[r] = #private::constant::<T>(0.0);
+            }
+        }
+        let #lambda = #private::cholesky_solve(&#g, &#b).map_err(|e| #private::DynamicsError::DependentConstraints {
+            constraint: e.pivot,
+            value: e.value,
+        })?;
+        let #a = #x0_value + #y_value * #lambda;
+        #private::check_output(&#a)?;
+        #private::Ok(#private::ContactAcceleration { acceleration: #a, forces: #lambda })
+    };
+    block(prefix, statements, tail)
 }
 
 /// The names of a floating robot's configuration and velocities: `root_x` … `root_qw` and `root_vx` … `root_wz`
