@@ -387,3 +387,77 @@ fn the_tangent_linearisation_at_rest_has_its_closed_form_blocks() {
         (j.acceleration_force - inverse).amax()
     );
 }
+
+/// The generated contact dynamics with any set of feet held still is the dense KKT system [[M, −Jᵀ], [J, 0]]
+/// (v̇, λ) = (τ − b, −γ) over the active rows, solved by nalgebra's LU from `mass_matrix_and_bias`, `contact_jacobian`
+/// and `contact_bias` (the generated code factors M from the leaves and solves by the Schur complement); the
+/// inactive contacts' forces are zero.
+#[test]
+fn the_contact_dynamics_of_any_stance_is_the_kkt_solution() {
+    let robot = Solo12::<f64>::new();
+    let data = Data::load("solo12", &Solo12::JOINTS);
+    for state in data.states() {
+        let q: SVector<f64, 19> = vector(&state["q"], &data.configuration);
+        let v: SVector<f64, 18> = vector(&state["v"], &data.velocity);
+        let tau: SVector<f64, 18> = vector(&state["tau"], &data.velocity);
+        let (m, b) = robot.mass_matrix_and_bias(&q, &v);
+        let (j, gamma) = (robot.contact_jacobian(&q), robot.contact_bias(&q, &v));
+        for set in [0b0000, 0b0001, 0b0110, 0b1011, 0b1111] {
+            let active = ContactSet(set);
+            let rows: Vec<usize> = (0..12).filter(|r| active.contains(r / 3)).collect();
+            let k = rows.len();
+            let mut kkt = DMatrix::<f64>::zeros(18 + k, 18 + k);
+            let mut rhs = DMatrix::<f64>::zeros(18 + k, 1);
+            kkt.view_mut((0, 0), (18, 18)).copy_from(&m);
+            for i in 0..18 {
+                rhs[i] = tau[i] - b[i];
+            }
+            for (a, &r) in rows.iter().enumerate() {
+                for i in 0..18 {
+                    kkt[(18 + a, i)] = j[(r, i)];
+                    kkt[(i, 18 + a)] = -j[(r, i)];
+                }
+                rhs[18 + a] = -gamma[r];
+            }
+            let x = kkt.lu().solve(&rhs).expect("a regular KKT system");
+            let solved = robot.contact_dynamics(&q, &v, &tau, active).expect("contact dynamics");
+            let accel = DMatrix::from_column_slice(18, 1, solved.acceleration.as_slice());
+            assert!(rel(&accel, &x.rows(0, 18).into_owned()) < 1e-10, "v̇ for {set:04b}");
+            for r in 0..12 {
+                let expected = rows.iter().position(|&a| a == r).map_or(0.0, |a| x[18 + a]);
+                let scale = x.amax().max(1.0);
+                assert!((solved.forces[r] - expected).abs() <= 1e-10 * scale, "λ_{r} for {set:04b}");
+            }
+        }
+    }
+}
+
+/// The forward and inverse dynamics read a quaternion off the unit sphere as q/|q| too, and a zero quaternion is
+/// `NonFiniteOutput`, never a number.
+#[test]
+fn the_recursive_algorithms_read_the_quaternion_normalised() {
+    let robot = Solo12::<f64>::new();
+    let data = Data::load("solo12", &Solo12::JOINTS);
+    let state = &data.states()[0];
+    let unit: SVector<f64, 19> = robot.normalize(&vector(&state["q"], &data.configuration));
+    let v: SVector<f64, 18> = vector(&state["v"], &data.velocity);
+    let (a, tau): (SVector<f64, 18>, SVector<f64, 18>) =
+        (vector(&state["a"], &data.velocity), vector(&state["tau"], &data.velocity));
+    let mut scaled = unit;
+    for k in 3..7 {
+        scaled[k] *= 0.4;
+    }
+    let (fu, fs) =
+        (robot.forward_dynamics(&unit, &v, &tau).unwrap(), robot.forward_dynamics(&scaled, &v, &tau).unwrap());
+    assert!((fu - fs).amax() <= 1e-12 * fu.amax(), "forward dynamics");
+    let (iu, is) = (robot.inverse_dynamics(&unit, &v, &a), robot.inverse_dynamics(&scaled, &v, &a));
+    assert!((iu - is).amax() <= 1e-12 * iu.amax(), "inverse dynamics");
+    let mut zero = unit;
+    for k in 3..7 {
+        zero[k] = 0.0;
+    }
+    let error = robot.forward_dynamics(&zero, &v, &tau);
+    assert!(matches!(error, Err(lagrange::error::DynamicsError::NonFiniteOutput { .. })), "{error:?}");
+    let error = robot.contact_dynamics(&zero, &v, &tau, ContactSet::all(4));
+    assert!(error.is_err(), "{error:?}");
+}
