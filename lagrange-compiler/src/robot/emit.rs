@@ -430,7 +430,8 @@ fn emit_multibody(
     let dims = Dims::multibody(nq, nv, inputs.len(), contact_rows);
     let mut functions = bodies(program, &shared, &loads, &names, dims, &uses, &TokenStream::new());
     let contact_function = contact_outputs.as_ref().map(|outputs| {
-        let body = contact_dynamics_body(&private, &shared, &loads, (nv, contact_rows), outputs, &velocities);
+        let lower = contact_solve.as_ref().map(|c| c.lower.as_slice()).unwrap_or_default();
+        let body = contact_dynamics_body(&private, &shared, &loads, (nv, contact_rows), outputs, lower, &velocities);
         let (q, qd, tau) = (arg("q"), arg("qd"), arg("tau"));
         let active = Ident::new("active", proc_macro2::Span::mixed_site());
         let configuration = quote!(#private::SVector<T, #nq>);
@@ -692,18 +693,21 @@ fn multibody_forward_body(
 /// The body of a floating robot's `contact_dynamics` from [`super::dynamics::contact::ContactSolve`]'s outputs:
 /// the arguments tested finite, each pivot of M's factor tested (`MassMatrixNotPositiveDefinite` naming the
 /// velocity), the inactive contacts' rows of G made λ_r = 0, λ from G's Cholesky (`DependentConstraints` naming the
-/// first dependent row), then v̇ = v̇₀ + Y λ tested finite: the runtime's default's errors and results.
+/// first dependent row), then v̇ = v̇₀ + L⁻¹ D⁻¹ Z λ tested finite: the runtime's default's errors and results.
 fn contact_dynamics_body(
     private: &TokenStream,
     shared: &SharedEmission<'_>,
     loads: &Loads<'_>,
     (nv, k): (usize, usize),
     outputs: &[NodeId],
+    lower: &[(usize, usize)],
     velocities: &[String],
 ) -> proc_macro2::Group {
     let (statements, values) = shared.function(outputs, loads);
     let (x0, rest) = values.split_at(nv);
-    let (y, rest) = rest.split_at(nv * k);
+    let (z, rest) = rest.split_at(nv * k);
+    let (inverse, rest) = rest.split_at(nv);
+    let (l, rest) = rest.split_at(lower.len());
     let (schur, rest) = rest.split_at(k * k);
     let (rhs, rest) = rest.split_at(k);
     let (left, right) = rest.split_at(nv);
@@ -724,8 +728,22 @@ fn contact_dynamics_body(
     });
     let [g, b, lambda, a] =
         ["schur", "rhs", "lambda", "acceleration"].map(|n| Ident::new(n, proc_macro2::Span::mixed_site()));
-    let (g_value, b_value, x0_value, y_value) =
-        (matrix(private, k, k, schur), vector(private, rhs), vector(private, x0), matrix(private, nv, k, y));
+    let (g_value, b_value, x0_value, z_value) =
+        (matrix(private, k, k, schur), vector(private, rhs), vector(private, x0), matrix(private, nv, k, z));
+    // v̇ = v̇₀ + L⁻¹ D⁻¹ (Z λ): w = Z λ, w_i /= D_i, then Lᵀ x = w from the root (reversed index 0 is the last
+    // velocity) over L's nonzero entries, x_i −= L_ci x_c for c > i.
+    let w = Ident::new("response", proc_macro2::Span::mixed_site());
+    let scale = inverse.iter().enumerate().map(|(i, d)| quote!(#w[#i] = #w[#i] * #d;));
+    let mut back = Vec::new();
+    for i in (0..nv).rev() {
+        for (e, &(row, column)) in lower.iter().enumerate() {
+            if column == i {
+                let value = &l[e];
+                back.push(quote!(#w[#i] = #w[#i] - #value * #w[#row];));
+            }
+        }
+    }
+    let reversed = (0..nv).map(|c| nv - 1 - c);
     let prefix = quote! {
         #private::check_finite("q", #q)?;
         #private::check_finite("v", #qd)?;
@@ -751,7 +769,10 @@ fn contact_dynamics_body(
             constraint: e.pivot,
             value: e.value,
         })?;
-        let #a = #x0_value + #y_value * #lambda;
+        let mut #w: #private::SVector<T, #nv> = #z_value * #lambda;
+        #(#scale)*
+        #(#back)*
+        let #a = #x0_value + #private::SVector::<T, #nv>::from_array_storage(#private::ArrayStorage([[#(#w[#reversed],)*]]));
         #private::check_output(&#a)?;
         #private::Ok(#private::ContactAcceleration { acceleration: #a, forces: #lambda })
     };
