@@ -733,13 +733,14 @@ fn contact_dynamics_body(
     // v̇ = v̇₀ + L⁻¹ D⁻¹ (Z λ): w = Z λ, w_i /= D_i, then Lᵀ x = w from the root (reversed index 0 is the last
     // velocity) over L's nonzero entries, x_i −= L_ci x_c for c > i.
     let w = Ident::new("response", proc_macro2::Span::mixed_site());
-    let scale = inverse.iter().enumerate().map(|(i, d)| quote!(#w[#i] = #w[#i] * #d;));
+    let scale = inverse.iter().enumerate().map(|(i, d)| quote!(#w[#i] *= #d;));
     let mut back = Vec::new();
     for i in (0..nv).rev() {
         for (e, &(row, column)) in lower.iter().enumerate() {
             if column == i {
                 let value = &l[e];
-                back.push(quote!(#w[#i] = #w[#i] - #value * #w[#row];));
+                let term = Ident::new("term", proc_macro2::Span::mixed_site());
+                back.push(quote!(let #term: T = #value * #w[#row]; #w[#i] -= #term;));
             }
         }
     }

@@ -52,6 +52,9 @@ impl Placement {
     }
 }
 
+/// A body's mass, first moment and rotational inertia about its origin, in f64.
+type Constants = (f64, [f64; 3], [[f64; 3]; 3]);
+
 /// A moving joint between two bodies: the parent body, its placement in the parent body's frame, its kind, axis and
 /// velocity index.
 struct Link {
@@ -67,7 +70,7 @@ struct Link {
 struct Bodies {
     joints: Vec<Link>,
     /// Each body's mass, first moment and rotational inertia about its origin, in its frame.
-    inertia: Vec<Option<(f64, [f64; 3], [[f64; 3]; 3])>>,
+    inertia: Vec<Option<Constants>>,
 }
 
 /// The bodies of `tree`, `None` when a floating joint is not a child of the root (then the world-frame programs are
@@ -100,7 +103,7 @@ fn bodies(tree: &Tree) -> Option<Bodies> {
             _ => body[child] = (pb, placement),
         }
     }
-    let mut inertia: Vec<Option<(f64, [f64; 3], [[f64; 3]; 3])>> = vec![None; joints.len() + 1];
+    let mut inertia: Vec<Option<Constants>> = vec![None; joints.len() + 1];
     for (l, link) in tree.links.iter().enumerate() {
         let Some(inertial) = &link.inertial else { continue };
         let (b, at) = body[l];
