@@ -148,7 +148,8 @@ pub mod __private {
     // What `robot!` with a floating base implements.
     pub use crate::mechanics::floating::forward_derivatives_error;
     pub use crate::multibody::{
-        ConfigurationSpace, InverseDerivatives, JointSpace, Multibody, MultibodyDerivatives, PointContacts,
+        ConfigurationSpace, ContactAcceleration, ContactSet, InverseDerivatives, JointSpace, Multibody,
+        MultibodyDerivatives, PointContacts,
     };
     pub use crate::{FirstOrderSystem, Lagrangian, OperationCount};
     pub use core::clone::Clone;

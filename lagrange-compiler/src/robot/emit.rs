@@ -310,8 +310,10 @@ fn emit_multibody(
     derived: Derived,
     krate: &TokenStream,
 ) -> TokenStream {
-    let Derived { dynamics, energy, coriolis, jacobians: inverse_jacobians, forward, .. } = derived;
-    let derivative_outputs = DerivativeOutputs::of(&dynamics, &coriolis, inverse_jacobians.as_ref(), forward.as_ref());
+    let Derived { mut dynamics, energy, coriolis, jacobians: inverse_jacobians, forward: forward_jacobians, .. } =
+        derived;
+    let derivative_outputs =
+        DerivativeOutputs::of(&dynamics, &coriolis, inverse_jacobians.as_ref(), forward_jacobians.as_ref());
     let tree = &checked.tree;
     let private = quote!(#krate::__private);
     let (nq, nv) = (tree.nq(), dynamics.n);
@@ -328,7 +330,14 @@ fn emit_multibody(
         (Generated::MultibodyGravity, dynamics.gravity.clone()),
         (Generated::MultibodyKineticEnergy, vec![dynamics.kinetic]),
         (Generated::MultibodyPotentialEnergy, vec![dynamics.potential]),
-        (Generated::MultibodyMassMatrixAndBias, mass.iter().copied().chain(dynamics.bias.iter().copied()).collect()),
+        // The bias by the local-frame Newton-Euler pass, cheaper than the world-frame one M shares little with.
+        (
+            Generated::MultibodyMassMatrixAndBias,
+            mass.iter()
+                .copied()
+                .chain(dynamics.local_bias.as_ref().unwrap_or(&dynamics.bias).iter().copied())
+                .collect(),
+        ),
         (Generated::MultibodyInverseDynamics, inverse),
     ];
     if !contact_frames.is_empty() {
@@ -337,6 +346,17 @@ fn emit_multibody(
         uses.push((Generated::ContactRows, jacobian));
         uses.push((Generated::ContactBias, contact_frames.iter().flat_map(|f| f.bias[..3].to_vec()).collect()));
     }
+    let forward = dynamics.forward.clone();
+    // The contact dynamics' factor, solves and Schur complement, one program over M, b, J and γ.
+    let contact_solve = (!contact_frames.is_empty()).then(|| {
+        let jacobian: Vec<Vec<NodeId>> = contact_frames.iter().flat_map(|f| f.jacobian[..3].to_vec()).collect();
+        let gamma: Vec<NodeId> = contact_frames.iter().flat_map(|f| f.bias[..3].to_vec()).collect();
+        let bias = dynamics.local_bias.clone().unwrap_or_else(|| dynamics.bias.clone());
+        let mass = dynamics.mass.clone();
+        super::dynamics::contact::contact_solve(&mut dynamics.graph.program, &mass, &bias, &jacobian, &gamma)
+    });
+    let contact_outputs: Option<Vec<NodeId>> =
+        contact_solve.as_ref().map(super::dynamics::contact::ContactSolve::outputs);
     let frames = FrameOutputs::of(&dynamics);
     let centroidal = &dynamics.centroidal;
     let center = centroidal.center.to_vec();
@@ -358,15 +378,45 @@ fn emit_multibody(
         .chain(frames.outputs())
         .chain([center.as_slice(), com_jacobian.as_slice(), momentum.as_slice()])
         .chain(derivative_outputs.iter().flat_map(DerivativeOutputs::outputs))
+        .chain(forward.as_deref())
+        .chain(contact_outputs.as_deref())
         .collect();
     let arguments = reserved();
     let shared = SharedEmission::new(program, &all, krate, &arguments, &name_of);
     let loads = Loads { krate, arguments: &[], load: &load };
     let dims = Dims::multibody(nq, nv, inputs.len(), contact_rows);
-    let functions = bodies(program, &shared, &loads, &names, dims, &uses, &TokenStream::new());
+    let mut functions = bodies(program, &shared, &loads, &names, dims, &uses, &TokenStream::new());
+    let contact_function = contact_outputs.as_ref().map(|outputs| {
+        let lower = contact_solve.as_ref().map(|c| c.lower.as_slice()).unwrap_or_default();
+        let body = contact_dynamics_body(&private, &shared, &loads, (nv, contact_rows), outputs, lower, &velocities);
+        let (q, qd, tau) = (arg("q"), arg("qd"), arg("tau"));
+        let active = Ident::new("active", proc_macro2::Span::mixed_site());
+        let configuration = quote!(#private::SVector<T, #nq>);
+        let velocity = quote!(#private::SVector<T, #nv>);
+        (
+            quote! {
+                #[inline]
+                fn contact_dynamics(&self, #q: &#configuration, #qd: &#velocity, #tau: &#velocity, #active: #private::ContactSet)
+                    -> #private::Result<#private::ContactAcceleration<T, #nv, #contact_rows>, #private::DynamicsError> #body
+            },
+            program.count(outputs),
+        )
+    });
+    if let Some(outputs) = &forward {
+        let body = multibody_forward_body(&private, program, &shared, &loads, (nq, nv), outputs, &velocities);
+        functions.push(crate::emit::mechanical::Function {
+            function: Generated::MultibodyForwardDynamics,
+            body,
+            count: program.count(&outputs[..nv]),
+            lanes: None,
+        });
+    }
     let mut counts: Vec<(&'static str, OpCount)> = functions.iter().map(|f| (f.function.name(), f.count)).collect();
     if let Some(d) = &derivative_outputs {
         counts.extend(d.counts(program));
+    }
+    if let Some((_, count)) = &contact_function {
+        counts.push(("contact_dynamics", *count));
     }
     let frame_functions = frames.functions(&private, &shared, &loads, (nq, nv));
     let centroidal_functions = {
@@ -410,11 +460,13 @@ fn emit_multibody(
         let header = Trait::PointContacts.header(&private, dims, false);
         let items = items(Trait::PointContacts);
         let names = &checked.contacts;
+        let contact_dynamics = contact_function.as_ref().map(|(f, _)| f);
         quote! {
             #[allow(clippy::approx_constant, clippy::excessive_precision)]
             impl<T: #private::Real> #header for #name<T> {
                 const CONTACTS: &'static [&'static str] = &[#(#names),*];
                 #(#items)*
+                #contact_dynamics
             }
         }
     });
@@ -652,6 +704,157 @@ impl DerivativeOutputs {
             }
         }
     }
+}
+
+/// The body of a floating robot's `forward_dynamics` from the articulated-body program's `outputs` (v̇, then the
+/// pivots and their scales, by velocity): each pivot tested as the unrolled solve's, `d > 4·N·ε · scale`, then the
+/// result's finiteness together with the inputs it does not cover; a failure returns the error the runtime's
+/// Cholesky would, a non-finite argument first (`NonFiniteInput`), then `MassMatrixNotPositiveDefinite` naming the
+/// velocity, then `NonFiniteOutput`.
+fn multibody_forward_body(
+    private: &TokenStream,
+    program: &crate::program::Program,
+    shared: &SharedEmission<'_>,
+    loads: &Loads<'_>,
+    (nq, nv): (usize, usize),
+    outputs: &[NodeId],
+    velocities: &[String],
+) -> proc_macro2::Group {
+    let (statements, values) = shared.function(outputs, loads);
+    let (x, rest) = values.split_at(nv);
+    let (left, right) = rest.split_at(nv);
+    let (q, qd, tau) = (arg("q"), arg("qd"), arg("tau"));
+    let resolution = crate::emit::table::Local::Resolution.ident();
+    let solved = crate::emit::table::Local::Solved.ident();
+    let inputs = quote! {
+        #private::check_finite("q", #q)?;
+        #private::check_finite("v", #qd)?;
+        #private::check_finite("tau", #tau)?;
+    };
+    let checks = left.iter().zip(right).enumerate().map(|(k, (l, r))| {
+        let name = &velocities[k];
+        quote! {
+            if !#private::PartialOrd::gt(&#l, &(#resolution * #r)) {
+                #inputs
+                return #private::Err(#private::DynamicsError::MassMatrixNotPositiveDefinite {
+                    pivot: #k,
+                    coordinate: #name,
+                    value: #private::to_f64(#l),
+                });
+            }
+        }
+    });
+    let all: Vec<Var> = (0..nq).map(Var::coord).chain((0..nv).flat_map(|i| [Var::vel(i), Var::force(i)])).collect();
+    let unchecked = crate::program::finiteness::uncovered(program, &outputs[..nv], &all);
+    let unchecked = unchecked.iter().filter_map(|v| match *v {
+        Var::Coord(i) => Some(usize::from(i)).map(|i| quote!(#q[#i])),
+        Var::Vel(i) => Some(usize::from(i)).map(|i| quote!(#qd[#i])),
+        Var::Force(i) => Some(usize::from(i)).map(|i| quote!(#tau[#i])),
+        _ => None,
+    });
+    let unchecked: Vec<TokenStream> = unchecked.collect();
+    let value = vector(private, x);
+    let tail = quote! {
+        let #resolution: T = #private::pivot_resolution::<T>(#nv);
+        #(#checks)*
+        let #solved = #value;
+        if !#private::all_finite([#(#x,)* #(#unchecked,)*]) {
+            #inputs
+            #private::check_output(&#solved)?;
+        }
+        #private::Ok(#solved)
+    };
+    block(TokenStream::new(), statements, tail)
+}
+
+/// The body of a floating robot's `contact_dynamics` from [`super::dynamics::contact::ContactSolve`]'s outputs:
+/// the arguments tested finite, each pivot of M's factor tested (`MassMatrixNotPositiveDefinite` naming the
+/// velocity), the inactive contacts' rows of G made λ_r = 0, λ from G's Cholesky (`DependentConstraints` naming the
+/// first dependent row), then v̇ = v̇₀ + L⁻¹ D⁻¹ Z λ tested finite: the runtime's default's errors and results.
+fn contact_dynamics_body(
+    private: &TokenStream,
+    shared: &SharedEmission<'_>,
+    loads: &Loads<'_>,
+    (nv, k): (usize, usize),
+    outputs: &[NodeId],
+    lower: &[(usize, usize)],
+    velocities: &[String],
+) -> proc_macro2::Group {
+    let (statements, values) = shared.function(outputs, loads);
+    let (x0, rest) = values.split_at(nv);
+    let (z, rest) = rest.split_at(nv * k);
+    let (inverse, rest) = rest.split_at(nv);
+    let (l, rest) = rest.split_at(lower.len());
+    let (schur, rest) = rest.split_at(k * k);
+    let (rhs, rest) = rest.split_at(k);
+    let (left, right) = rest.split_at(nv);
+    let (q, qd, tau) = (arg("q"), arg("qd"), arg("tau"));
+    let active = Ident::new("active", proc_macro2::Span::mixed_site());
+    let resolution = crate::emit::table::Local::Resolution.ident();
+    let checks = left.iter().zip(right).enumerate().map(|(c, (l, r))| {
+        let name = &velocities[c];
+        quote! {
+            if !#private::PartialOrd::gt(&#l, &(#resolution * #r)) {
+                return #private::Err(#private::DynamicsError::MassMatrixNotPositiveDefinite {
+                    pivot: #c,
+                    coordinate: #name,
+                    value: #private::to_f64(#l),
+                });
+            }
+        }
+    });
+    let [g, b, lambda, a] =
+        ["schur", "rhs", "lambda", "acceleration"].map(|n| Ident::new(n, proc_macro2::Span::mixed_site()));
+    let (g_value, b_value, x0_value, z_value) =
+        (matrix(private, k, k, schur), vector(private, rhs), vector(private, x0), matrix(private, nv, k, z));
+    // v̇ = v̇₀ + L⁻¹ D⁻¹ (Z λ): w = Z λ, w_i /= D_i, then Lᵀ x = w from the root (reversed index 0 is the last
+    // velocity) over L's nonzero entries, x_i −= L_ci x_c for c > i.
+    let w = Ident::new("response", proc_macro2::Span::mixed_site());
+    let scale = inverse.iter().enumerate().map(|(i, d)| quote!(#w[#i] *= #d;));
+    let mut back = Vec::new();
+    for i in (0..nv).rev() {
+        for (e, &(row, column)) in lower.iter().enumerate() {
+            if column == i {
+                let value = &l[e];
+                let term = Ident::new("term", proc_macro2::Span::mixed_site());
+                back.push(quote!(let #term: T = #value * #w[#row]; #w[#i] -= #term;));
+            }
+        }
+    }
+    let reversed = (0..nv).map(|c| nv - 1 - c);
+    let prefix = quote! {
+        #private::check_finite("q", #q)?;
+        #private::check_finite("v", #qd)?;
+        #private::check_finite("tau", #tau)?;
+    };
+    let tail = quote! {
+        let #resolution: T = #private::pivot_resolution::<T>(#nv);
+        #(#checks)*
+        let mut #g = #g_value;
+        let mut #b = #b_value;
+        for r in 0..#k {
+            // An inactive row is the equation λ_r = 0.
+            if !#active.contains(r / 3) {
+                for s in 0..#k {
+                    #g[(r, s)] = #private::constant::<T>(0.0);
+                    #g[(s, r)] = #private::constant::<T>(0.0);
+                }
+                #g[(r, r)] = #private::constant::<T>(1.0);
+                #b[r] = #private::constant::<T>(0.0);
+            }
+        }
+        let #lambda = #private::cholesky_solve(&#g, &#b).map_err(|e| #private::DynamicsError::DependentConstraints {
+            constraint: e.pivot,
+            value: e.value,
+        })?;
+        let mut #w: #private::SVector<T, #nv> = #z_value * #lambda;
+        #(#scale)*
+        #(#back)*
+        let #a = #x0_value + #private::SVector::<T, #nv>::from_array_storage(#private::ArrayStorage([[#(#w[#reversed],)*]]));
+        #private::check_output(&#a)?;
+        #private::Ok(#private::ContactAcceleration { acceleration: #a, forces: #lambda })
+    };
+    block(prefix, statements, tail)
 }
 
 /// The names of a floating robot's configuration and velocities: `root_x` … `root_qw` and `root_vx` … `root_wz`
