@@ -163,6 +163,9 @@ fn top_run(steady: bool) -> Result<Vec<[f64; 5]>, Box<dyn std::error::Error>> {
 /// A time, the hand's height and the joints.
 type ArmSample = (f64, f64, SVector<f64, 7>);
 
+/// The swing-up's samples (t, θ, θ̇, u) and its cost per iteration.
+type SwingUp = (Vec<[f64; 4]>, Vec<f64>);
+
 /// The Panda from the ready pose for 0.5 s, held by τ = g(q) (`held`) or with no torque: (t, the hand's height,
 /// the seven joints) every 1 ms.
 fn panda_run(held: bool) -> Result<Vec<ArmSample>, Box<dyn std::error::Error>> {
@@ -202,7 +205,7 @@ fn bounces() -> Result<(Curve, Vec<f64>), Box<dyn std::error::Error>> {
 
 /// Step 8: the swing-up of the guide, solved by box-FDDP; the samples (t, θ, θ̇, u) at each knot (u of the last is
 /// the one before it), and the solver's cost per iteration.
-fn swing_up() -> Result<(Vec<[f64; 4]>, Vec<f64>), Box<dyn std::error::Error>> {
+fn swing_up() -> Result<SwingUp, Box<dyn std::error::Error>> {
     use lagrange::optimal::{
         ControlResidual, CostSum, Guess, Mechanical, Options, Problem, ResidualCost, SemiImplicitEuler, Solver,
         StateResidual,

@@ -49,7 +49,8 @@ fn every_example_expands() {
             assert_eq!(out.matches(section).count(), declarations, "{path}: `{section}` once per declaration");
         }
         if robots > 0 {
-            // Every robot generates its inverse dynamics; a floating one's forward dynamics is the trait's solve.
+            // Every robot generates its inverse dynamics and its forward dynamics (a floating one's by the articulated-body
+            // algorithm).
             for expected in ["fn mass_matrix(", "fn frame_jacobian(", "\ninverse_dynamics "] {
                 assert!(out.contains(expected), "{path}: no `{expected}` in\n{out}");
             }
