@@ -28,17 +28,23 @@ robot! {
 }
 
 /// One robot's recorded data.
-struct Data {
-    root: Value,
+pub(crate) struct Data {
+    pub(crate) root: Value,
     /// For each of lagrange's velocities, Pinocchio's index of it.
-    velocity: Vec<usize>,
+    pub(crate) velocity: Vec<usize>,
     /// For each of lagrange's configuration coordinates, Pinocchio's index of it.
-    configuration: Vec<usize>,
+    pub(crate) configuration: Vec<usize>,
 }
 
 impl Data {
     fn load(robot: &str, joints: &[&str]) -> Data {
-        let file = format!("{}/tests/data/pinocchio/{robot}.json", env!("CARGO_MANIFEST_DIR"));
+        Data::load_file(robot, joints)
+    }
+
+    /// The file `tests/data/pinocchio/{stem}.json` of a robot with the scalar joints `joints`, in lagrange's order.
+    pub(crate) fn load_file(stem: &str, joints: &[&str]) -> Data {
+        let robot = stem.strip_suffix("_derivatives").unwrap_or(stem);
+        let file = format!("{}/tests/data/pinocchio/{stem}.json", env!("CARGO_MANIFEST_DIR"));
         let text = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{file}: {e}"));
         let root: Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{file}: {e}"));
         let theirs: Vec<&str> =
@@ -57,12 +63,12 @@ impl Data {
         Data { root, velocity, configuration }
     }
 
-    fn states(&self) -> &[Value] {
+    pub(crate) fn states(&self) -> &[Value] {
         self.root["states"].as_array().expect("states")
     }
 }
 
-fn numbers(v: &Value) -> Vec<f64> {
+pub(crate) fn numbers(v: &Value) -> Vec<f64> {
     match v {
         Value::Array(items) => items.iter().flat_map(numbers).collect(),
         other => vec![other.as_f64().expect("a number")],
@@ -70,7 +76,7 @@ fn numbers(v: &Value) -> Vec<f64> {
 }
 
 /// A vector recorded in Pinocchio's order, in lagrange's.
-fn vector<const D: usize>(v: &Value, order: &[usize]) -> SVector<f64, D> {
+pub(crate) fn vector<const D: usize>(v: &Value, order: &[usize]) -> SVector<f64, D> {
     let x = numbers(v);
     SVector::from_fn(|i, _| x[order[i]])
 }

@@ -34,48 +34,7 @@ robot! {
     }
 }
 
-/// One robot's recorded derivatives, with Pinocchio's index of each of lagrange's velocities and coordinates.
-struct Recorded {
-    root: Value,
-    velocity: Vec<usize>,
-    configuration: Vec<usize>,
-}
-
-impl Recorded {
-    fn load(robot: &str, joints: &[&str]) -> Recorded {
-        let file = format!("{}/tests/data/pinocchio/{robot}_derivatives.json", env!("CARGO_MANIFEST_DIR"));
-        let text = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{file}: {e}"));
-        let root: Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{file}: {e}"));
-        let theirs: Vec<&str> =
-            root["joints"].as_array().expect("joints").iter().map(|j| j.as_str().expect("a name")).collect();
-        let mut velocity: Vec<usize> = (0..6).collect();
-        let mut configuration: Vec<usize> = (0..7).collect();
-        for joint in joints {
-            let k = theirs.iter().position(|t| t == joint).unwrap_or_else(|| panic!("{robot}: no joint `{joint}`"));
-            velocity.push(6 + k);
-            configuration.push(7 + k);
-        }
-        assert_eq!(velocity.len(), theirs.len() + 6, "{robot}: the same joints on both sides");
-        Recorded { root, velocity, configuration }
-    }
-
-    fn states(&self) -> &[Value] {
-        self.root["states"].as_array().expect("states")
-    }
-}
-
-fn numbers(v: &Value) -> Vec<f64> {
-    match v {
-        Value::Array(items) => items.iter().flat_map(numbers).collect(),
-        other => vec![other.as_f64().expect("a number")],
-    }
-}
-
-/// A vector recorded in Pinocchio's order, in lagrange's.
-fn vector<const D: usize>(v: &Value, order: &[usize]) -> SVector<f64, D> {
-    let x = numbers(v);
-    SVector::from_fn(|i, _| x[order[i]])
-}
+use crate::floating::{Data as Recorded, numbers, vector};
 
 /// A square matrix recorded by rows in Pinocchio's order, in lagrange's.
 fn matrix<const N: usize>(v: &Value, order: &[usize]) -> SMatrix<f64, N, N> {
@@ -97,7 +56,7 @@ fn against_pinocchio<R, const NQ: usize, const NV: usize>(robot: &R, name: &str)
 where
     R: MultibodyDerivatives<NQ, NV, Scalar = f64>,
 {
-    let recorded = Recorded::load(name, &joints::<R, NQ, NV>());
+    let recorded = Recorded::load_file(&format!("{name}_derivatives"), &joints::<R, NQ, NV>());
     let (cq, cv) = (&recorded.configuration, &recorded.velocity);
     let tol = 1e-10;
     let mut worst = 0.0_f64;
@@ -140,7 +99,7 @@ fn state<R, const NQ: usize, const NV: usize>(name: &str, s: usize) -> [SVector<
 where
     R: Multibody<NQ, NV>,
 {
-    let recorded = Recorded::load(name, &joints::<R, NQ, NV>());
+    let recorded = Recorded::load_file(&format!("{name}_derivatives"), &joints::<R, NQ, NV>());
     let state = &recorded.states()[s];
     let cv = &recorded.velocity;
     [vector(&state["v"], cv), vector(&state["a"], cv), vector(&state["tau"], cv)]
@@ -150,7 +109,7 @@ fn configuration<R, const NQ: usize, const NV: usize>(name: &str, s: usize) -> S
 where
     R: Multibody<NQ, NV>,
 {
-    let recorded = Recorded::load(name, &joints::<R, NQ, NV>());
+    let recorded = Recorded::load_file(&format!("{name}_derivatives"), &joints::<R, NQ, NV>());
     vector(&recorded.states()[s]["q"], &recorded.configuration)
 }
 

@@ -295,12 +295,24 @@ impl<const NX: usize, const NU: usize> Residual<NX, NX, NU> for StateResidual<NX
         weight: f64,
         into: &mut CostDerivatives<NX, NU>,
     ) {
-        let (value, ar, arr) = activation.evaluate(&(x - self.reference));
-        into.value += weight * value;
-        into.lx.axpy(weight, &ar, 1.0);
-        for i in 0..NX {
-            into.lxx[(i, i)] += weight * arr[i];
-        }
+        let evaluated = activation.evaluate(&(x - self.reference));
+        add_diagonal(&mut into.value, &mut into.lx, &mut into.lxx, weight, evaluated);
+    }
+}
+
+/// Adds `weight` times an activation's value a, gradient a_r and diagonal Hessian a_rr to a cost's value, gradient
+/// and Hessian block: the derivatives of a residual whose Jacobian is the identity in that block.
+fn add_diagonal<const N: usize>(
+    value: &mut f64,
+    gradient: &mut SVector<f64, N>,
+    hessian: &mut SMatrix<f64, N, N>,
+    weight: f64,
+    (a, ar, arr): (f64, SVector<f64, N>, SVector<f64, N>),
+) {
+    *value += weight * a;
+    gradient.axpy(weight, &ar, 1.0);
+    for i in 0..N {
+        hessian[(i, i)] += weight * arr[i];
     }
 }
 
@@ -335,12 +347,8 @@ impl<const NX: usize, const NU: usize> Residual<NU, NX, NU> for ControlResidual<
         weight: f64,
         into: &mut CostDerivatives<NX, NU>,
     ) {
-        let (value, ar, arr) = activation.evaluate(&(u - self.reference));
-        into.value += weight * value;
-        into.lu.axpy(weight, &ar, 1.0);
-        for i in 0..NU {
-            into.luu[(i, i)] += weight * arr[i];
-        }
+        let evaluated = activation.evaluate(&(u - self.reference));
+        add_diagonal(&mut into.value, &mut into.lu, &mut into.luu, weight, evaluated);
     }
 }
 
