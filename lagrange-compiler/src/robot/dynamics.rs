@@ -108,6 +108,9 @@ pub(crate) struct Dynamics {
     /// The inverse dynamics τ(q, q̇, q̈) by the recursive Newton-Euler algorithm with the accelerations and gravity,
     /// damping included (see [`dynamics`]'s `with_inverse`).
     pub(crate) inverse: Option<Vec<NodeId>>,
+    /// The inverse dynamics τ(q, q̇, q̈) by the recursive Newton-Euler algorithm in the links' own frames
+    /// ([`local`]), damping included, for any robot it covers: the generated `inverse_dynamics` of a fixed base.
+    pub(crate) recursive_inverse: Option<Vec<NodeId>>,
     /// The forward dynamics of a floating robot by the articulated-body algorithm in the links' frames: v̇, then
     /// the two sides of each pivot test ([`local`]); `None` for a fixed base or a tree it does not cover.
     pub(crate) forward: Option<Vec<NodeId>>,
@@ -357,11 +360,12 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
         })
         .collect();
     // A floating robot's inverse and forward dynamics in the links' own frames, where each inertia is a constant.
-    let local =
-        if with_inverse && tree.floats() { local::local_dynamics(&mut g, tree, gravity, &damping) } else { None };
+    // A fixed base takes only the inverse dynamics from them: linear in the joints, where M q̈ + b is quadratic.
+    let local = local::local_dynamics(&mut g, tree, gravity, &damping);
+    let recursive_inverse = local.as_ref().map(|l| l.inverse.clone());
     let (local_inverse, forward, local_bias) = match local {
-        Some(l) => (Some(l.inverse), Some(l.forward), Some(l.bias)),
-        None => (None, None, None),
+        Some(l) if with_inverse && tree.floats() => (Some(l.inverse), Some(l.forward), Some(l.bias)),
+        _ => (None, None, None),
     };
     let inverse = local_inverse.or_else(|| {
         with_inverse.then(|| {
@@ -389,6 +393,7 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
         frames,
         centroidal: Centroidal { center, jacobian: com_jacobian, momentum },
         inverse,
+        recursive_inverse,
         forward,
         local_bias,
         rigid: Rigid { subspace, inertia, composite, gravity },

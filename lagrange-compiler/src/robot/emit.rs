@@ -61,7 +61,12 @@ pub(crate) fn emit(
         (Generated::MassMatrixAndBias, mass.iter().copied().chain(dynamics.bias.iter().copied()).collect()),
     ];
     let program = &mut dynamics.graph.program;
-    uses.push((Generated::InverseDynamics, crate::program::inverse_dynamics(program, &dynamics.mass, &dynamics.bias)));
+    // The inverse dynamics by the recursive Newton-Euler algorithm, linear in the joints, rather than M q̈ + b.
+    let inverse = match &dynamics.recursive_inverse {
+        Some(tau) => tau.clone(),
+        None => crate::program::inverse_dynamics(program, &dynamics.mass, &dynamics.bias),
+    };
+    uses.push((Generated::InverseDynamics, inverse));
     if n <= MAX_UNROLLED_SOLVE {
         uses.push((
             Generated::ForwardDynamics,
