@@ -363,6 +363,8 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
     // A fixed base takes only the inverse dynamics from them: linear in the joints, where M q̈ + b is quadratic.
     let local = local::local_dynamics(&mut g, tree, gravity, &damping);
     let recursive_inverse = local.as_ref().map(|l| l.inverse.clone());
+    // The kinetic energy from the bodies' own velocities, linear in the joints, where ½ q̇ᵀ M q̇ reads all of M.
+    let kinetic = local.as_ref().map_or(kinetic, |l| l.kinetic);
     let (local_inverse, forward, local_bias) = match local {
         Some(l) if with_inverse && tree.floats() => (Some(l.inverse), Some(l.forward), Some(l.bias)),
         _ => (None, None, None),

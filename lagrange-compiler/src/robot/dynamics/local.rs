@@ -246,6 +246,8 @@ pub(crate) struct Local {
     pub(crate) bias: Vec<NodeId>,
     /// v̇, then the left and the right sides of the pivot tests, by velocity.
     pub(crate) forward: Vec<NodeId>,
+    /// The kinetic energy ½ Σ vᵢᵀ Iᵢ vᵢ over the bodies, linear in the joints where ½ q̇ᵀ M q̇ is quadratic.
+    pub(crate) kinetic: NodeId,
 }
 
 /// The local-frame inverse and forward dynamics of the floating `tree` under `gravity`, with the joints' viscous
@@ -322,14 +324,21 @@ pub(crate) fn local_dynamics(g: &mut Graph, tree: &Tree, gravity: [f64; 3], damp
         velocity[b] = sv_add(g, vp, sq);
         product[b] = cross_motion(g, velocity[b], sq);
     }
-    // Each body's gyroscopic force v ×f I v.
+    // Each body's gyroscopic force v ×f I v, and the kinetic energy ½ Σ vᵀ I v from the same momenta.
     let mut gyro: Vec<Sv> = vec![z; count];
+    let mut twice_kinetic = Vec::with_capacity(count);
     for b in 1..count {
         if let Some(i) = &rigid[b] {
             let iv = apply_inertia(g, i, velocity[b]);
             gyro[b] = cross_force(g, velocity[b], iv);
+            twice_kinetic.push(super::pair(g, velocity[b], iv));
         }
     }
+    let kinetic = {
+        let sum = twice_kinetic.into_iter().fold(zero, |acc, e| g.add(acc, e));
+        let half = g.c(0.5);
+        g.mul(half, sum)
+    };
 
     // Inverse dynamics: accelerations outward (the root at −g⃗), forces inward; at v̇ = 0 it is the bias.
     let newton_euler = |g: &mut Graph, with_accelerations: bool| -> Vec<NodeId> {
@@ -525,5 +534,5 @@ pub(crate) fn local_dynamics(g: &mut Graph, tree: &Tree, gravity: [f64; 3], damp
         out.extend(right);
         out
     };
-    Some(Local { inverse, bias, forward })
+    Some(Local { inverse, bias, forward, kinetic })
 }
