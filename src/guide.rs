@@ -483,8 +483,8 @@
 //! FDDP (Crocoddyl's feasibility-driven variant, which also starts from states that are not a rollout), with box
 //! bounds on the controls: a [`Problem`](crate::optimal::Problem) is a discretised model, a running cost summed
 //! over the knots and a terminal cost. Here a pendulum whose motor can give at most 3 N m, a third of the
-//! 9.81 N m it would need to lift the bob straight up, must pump energy in over several swings to end upright at
-//! rest after 4 s. What the solver returns is checked by means that share none of its code: the motion is
+//! 9.81 N m it takes to hold the bob level with the pivot, must swing back and forth to gather energy and end
+//! upright at rest after 4 s. What the solver returns is checked by means that share none of its code: the motion is
 //! integrated again by hand from the controls, and no small change of the controls within the bounds lowers the
 //! cost (the solution is a local minimum):
 //!
