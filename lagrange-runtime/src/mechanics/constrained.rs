@@ -19,7 +19,9 @@
 use nalgebra::{SMatrix, SVector};
 
 use crate::error::{DynamicsError, SolveError};
-use crate::linalg::{backward_substitute, cholesky_factor, cholesky_factor_with, forward_substitute};
+use crate::linalg::{
+    NotPositiveDefinite, backward_substitute, cholesky_factor, cholesky_factor_with, forward_substitute,
+};
 use crate::mechanics::actuated::Actuated;
 use crate::scalar::{Real, constant, epsilon, to_f64};
 
@@ -189,8 +191,9 @@ pub trait Constrained<const N: usize, const NX: usize, const NU: usize, const K:
 /// `coordinates` names the coordinates in the error of a mass matrix that is not positive definite.
 ///
 /// # Errors
-/// [`DynamicsError::MassMatrixNotPositiveDefinite`] when M̃ is not positive definite (M is not positive definite
-/// on the motions the constraints allow), and [`DynamicsError::DependentConstraints`] when a pivot of J M̃⁻¹ Jᵀ is
+/// [`DynamicsError::MassMatrixNotPositiveDefinite`] when M is not positive semi-definite (an eigenvalue below
+/// −√ε · tr M / N, whatever the constraints) or M̃ is not positive definite (M is not positive definite on the
+/// motions the constraints allow), and [`DynamicsError::DependentConstraints`] when a pivot of J M̃⁻¹ Jᵀ is
 /// not above 4(N + K)ε times its diagonal entry: the constraints are dependent (or J is zero) to working precision.
 pub fn saddle_point_solve<T: Real, const N: usize, const K: usize>(
     m: &SMatrix<T, N, N>,
@@ -204,6 +207,7 @@ pub fn saddle_point_solve<T: Real, const N: usize, const K: usize>(
     let (l, f) = match cholesky_factor_with(m, epsilon::<T>().sqrt()) {
         Ok(l) => (l, *f),
         Err(_) => {
+            semi_definite(m).map_err(|e| e.into_error(coordinates))?;
             let (m, f) = augmented(m, j, f, c);
             (cholesky_factor(&m).map_err(|e| e.into_error(coordinates))?, f)
         }
@@ -226,6 +230,22 @@ pub fn saddle_point_solve<T: Real, const N: usize, const K: usize>(
     let mut x = y + y_matrix * lambda;
     backward_substitute(&l, &mut x);
     Ok((x, lambda))
+}
+
+/// Checks that M is positive semi-definite to working precision before [`saddle_point_solve`] augments it: the
+/// Cholesky factorisation of M + δI with δ = √ε · tr M / N must succeed. Augmenting alone would accept an
+/// indefinite M whose negative directions the constraints happen to fix (a negative mass), since JᵀWJ can outweigh
+/// them; an eigenvalue of M below −δ makes a pivot of M + δI non-positive, while a singular positive semi-definite
+/// M (a quaternion's radial direction) keeps every pivot at least δ, far above rounding.
+///
+/// The error names the first non-positive pivot of M + δI, with its value.
+fn semi_definite<T: Real, const N: usize>(m: &SMatrix<T, N, N>) -> Result<(), NotPositiveDefinite> {
+    let shift = epsilon::<T>().sqrt() * m.trace() / constant::<T>(N as f64);
+    let mut shifted = *m;
+    for i in 0..N {
+        shifted[(i, i)] += shift;
+    }
+    cholesky_factor_with(&shifted, nalgebra::zero::<T>()).map(|_| ())
 }
 
 /// M̃ = M + JᵀWJ and f̃ = f + JᵀWc of [`saddle_point_solve`], with W's weights from M's trace; a zero row of J
@@ -287,6 +307,25 @@ mod tests {
         let err =
             saddle_point_solve(&singular, &j, &Vector3::zeros(), &Vector1::zeros(), &["x", "y", "z"]).unwrap_err();
         assert!(matches!(err, DynamicsError::MassMatrixNotPositiveDefinite { pivot: 1, coordinate: "y", .. }), "{err}");
+    }
+
+    /// An indefinite mass matrix is refused even where its negative direction is one the constraints fix, and
+    /// augmenting alone would make it positive definite: M = diag(1, −0.1, 1) with y held (M̃ = diag(1, 0.53, 1)),
+    /// and M = diag(1, 0, −0.1, 1), whose first failing pivot is the harmless zero, with y and z held.
+    #[test]
+    fn an_indefinite_mass_matrix_is_refused_even_where_the_constraints_fix_its_negative_direction() {
+        let m = Matrix3::<f64>::new(1.0, 0.0, 0.0, 0.0, -0.1, 0.0, 0.0, 0.0, 1.0);
+        let j = Matrix1x3::new(0.0, 1.0, 0.0);
+        let err = saddle_point_solve(&m, &j, &Vector3::zeros(), &Vector1::zeros(), &["x", "y", "z"]).unwrap_err();
+        assert!(matches!(err, DynamicsError::MassMatrixNotPositiveDefinite { pivot: 1, coordinate: "y", .. }), "{err}");
+        let m = nalgebra::Matrix4::<f64>::from_diagonal(&nalgebra::Vector4::new(1.0, 0.0, -0.1, 1.0));
+        let j = nalgebra::Matrix2x4::new(0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0);
+        let names = ["w", "x", "y", "z"];
+        let err = saddle_point_solve(&m, &j, &nalgebra::Vector4::zeros(), &Vector2::zeros(), &names).unwrap_err();
+        assert!(matches!(err, DynamicsError::MassMatrixNotPositiveDefinite { pivot: 2, coordinate: "y", .. }), "{err}");
+        // The same matrices with the negative entry made positive are solved: the refusal is the sign's doing.
+        let m = nalgebra::Matrix4::<f64>::from_diagonal(&nalgebra::Vector4::new(1.0, 0.0, 0.1, 1.0));
+        assert!(saddle_point_solve(&m, &j, &nalgebra::Vector4::zeros(), &Vector2::zeros(), &names).is_ok());
     }
 
     /// A mass matrix singular along a direction the constraints fix still gives the unique solution: M = diag(1, 0, 1)
