@@ -3,7 +3,8 @@
 //! states: ∂ID is `residual_jacobians` (∂τ/∂q, ∂τ/∂q̇ and M), ∂FD is `forward_dynamics_derivatives` (q̈, ∂q̈/∂q,
 //! ∂q̈/∂q̇ and M⁻¹ through the forward dynamics' own LDLᵀ factorization, what `computeABADerivatives` returns), and
 //! `linearize` assembles A and B from it. Forward dynamics is timed beside them, the unit of the issue's target for
-//! small systems (the double pendulum and planar chains of 4 and 10 links), and the Coriolis matrix, against `computeCoriolisMatrix` (issue 28).
+//! small systems (the double pendulum, planar chains of 4 and 10 links, and the cart-pole with its declared input),
+//! and the Coriolis matrix, against `computeCoriolisMatrix` (issue 28).
 //!
 //! Solo-12 on a floating base (`MultibodyDerivatives`) beside them: ∂ID is `inverse_dynamics_derivatives`, ∂FD
 //! `forward_dynamics_derivatives`, in the tangent space as Pinocchio's, timed against the harness's `solo12+ff`.
@@ -64,6 +65,49 @@ lagrangian! {
         kinetic: m1 / 2.0 * (l1 * dot(th1)).powi(2) + m2 / 2.0 * (dot(x2).powi(2) + dot(y2).powi(2)),
         potential: -m1 * g * l1 * cos(th1) + m2 * g * y2,
     }
+}
+
+lagrangian! {
+    /// The cart-pole of the optimal-control examples, pushed on the cart through its one input.
+    pub struct CartPole {
+        coordinates: [x, theta],
+        inputs: [f],
+        parameters: [mc = 1.0, mp = 0.1, l = 0.5, g = 9.81],
+        let px = x + l * sin(theta);
+        let pz = l * cos(theta);
+        kinetic: mc / 2.0 * dot(x).powi(2) + mp / 2.0 * (dot(px).powi(2) + dot(pz).powi(2)),
+        potential: mp * g * pz,
+        forces: [f, 0.0],
+    }
+}
+
+/// A system with declared inputs: its forward dynamics is `rhs` (τ = Q(q, q̇, u), then M q̈ = τ − b), timed beside
+/// `forward_dynamics_derivatives`, which evaluates the same and the derivatives with respect to q, q̇ and u.
+fn input_table<const N: usize, const NX: usize, const NU: usize, R>(
+    name: &str,
+    system: &R,
+    states: &[[SVector<f64, N>; 4]],
+) where
+    R: Linearize<N, NX, NU, Scalar = f64>,
+{
+    let k = states.len();
+    let points: Vec<(SVector<f64, N>, SVector<f64, N>, SVector<f64, NX>, SVector<f64, NU>)> = states
+        .iter()
+        .map(|[q, v, _, tau]| {
+            let x = SVector::from_fn(|i, _| if i < N { q[i] } else { v[i - N] });
+            (*q, *v, x, SVector::from_fn(|i, _| tau[i % N]))
+        })
+        .collect();
+    repeats(name, "forward dynamics", k, || {
+        for (_, _, x, u) in &points {
+            black_box(system.rhs(0.0, black_box(x), black_box(u)).unwrap());
+        }
+    });
+    repeats(name, "d forward dynamics", k, || {
+        for (q, v, _, u) in &points {
+            black_box(system.forward_dynamics_derivatives(0.0, black_box(q), black_box(v), black_box(u)).unwrap());
+        }
+    });
 }
 
 fn table<const N: usize, const NX: usize, R>(name: &str, robot: &R, states: &[[SVector<f64, N>; 4]])
@@ -178,5 +222,6 @@ fn main() {
     table::<2, 4, _>("pendulum", &DoublePendulum::new(), &states::<2>());
     table::<4, 8, _>("chain4", &Chain4::new(), &states::<4>());
     table::<10, 20, _>("chain10", &Chain10::new(), &states::<10>());
+    input_table::<2, 4, 1, _>("cartpole", &CartPole::new(), &states::<2>());
     floating_table::<_, 19, 18>("solo12+ff", &Solo12::new());
 }

@@ -1,10 +1,11 @@
-//! `forward_dynamics_derivatives` of systems whose input is the generalized force (`lagrangian!` without inputs,
-//! `planar_chain!`), which the macro emits as one body over the forward dynamics' own solve: against central
-//! differences of the generated forward dynamics, against the same derivatives assembled here from the residual's
-//! Jacobians with nalgebra's LU inverse (no code shared with the emitted solve), and its errors against the forward
-//! dynamics' own.
+//! `forward_dynamics_derivatives`, which the macro emits as one body over the forward dynamics' own solve, of
+//! systems whose input is the generalized force (`lagrangian!` without inputs, `planar_chain!`) and of systems with
+//! declared inputs and forces: against central differences of the generated forward dynamics (or of `rhs`),
+//! against the same derivatives assembled here from the residual's Jacobians with nalgebra's LU inverse (no code
+//! shared with the emitted solve), and its errors against the forward dynamics' own.
 
 use crate::common::{Rng, assert_close};
+use lagrange::actuated::Actuated;
 use lagrange::linearize::Linearize;
 use lagrange::prelude::*;
 use nalgebra::{SMatrix, SVector};
@@ -70,6 +71,143 @@ where
     assert!(want.contains("NonFiniteInput"), "{want}");
 }
 
+lagrangian! {
+    /// A cart-pole pushed on the cart, with viscous friction on the cart and the pole (in the forces, not the
+    /// dissipation), so that ∂Q/∂q̇ enters the derivatives.
+    pub struct PushedCartPole {
+        coordinates: [x, theta],
+        inputs: [f],
+        parameters: [mc = 1.0, mp = 0.3, l = 0.6, g = 9.81, b = 0.4, c = 0.05],
+        let px = x + l * sin(theta);
+        let pz = l * cos(theta);
+        kinetic: mc / 2.0 * dot(x).powi(2) + mp / 2.0 * (dot(px).powi(2) + dot(pz).powi(2)),
+        potential: mp * g * pz,
+        forces: [f - b * dot(x), -c * dot(theta)],
+    }
+}
+
+lagrangian! {
+    /// Three links driven by two inputs through a configuration-dependent input matrix (a tendon whose moment arm
+    /// changes with the elbow), with cubic drag on the first joint and damping: B(q), ∂Q/∂q and ∂Q/∂q̇ all vary.
+    pub struct TendonArm {
+        coordinates: [a, b, c],
+        inputs: [u1, u2],
+        parameters: [m = 0.7, l = 0.5, g = 9.81, r = 0.05, k = 0.02],
+        let x1 = l * sin(a);
+        let y1 = -l * cos(a);
+        let x2 = x1 + l * sin(a + b);
+        let y2 = y1 - l * cos(a + b);
+        let x3 = x2 + l * sin(a + b + c);
+        let y3 = y2 - l * cos(a + b + c);
+        kinetic: m / 2.0 * (dot(x1).powi(2) + dot(y1).powi(2) + dot(x2).powi(2) + dot(y2).powi(2)
+            + dot(x3).powi(2) + dot(y3).powi(2)),
+        potential: m * g * (y1 + y2 + y3),
+        dissipation: k / 2.0 * (dot(b).powi(2) + dot(c).powi(2)),
+        forces: [u1 - 0.3 * dot(a).powi(3), r * (1.0 + cos(b)) * u2, r * sin(b) * u1 + u2 * cos(c)],
+    }
+}
+
+lagrangian! {
+    /// A pendulum under cubic air drag: forces and no inputs, so u is empty.
+    pub struct DraggedPendulum {
+        coordinates: [th],
+        parameters: [m = 1.2, l = 0.8, g = 9.81, k = 0.3],
+        kinetic: m / 2.0 * (l * dot(th)).powi(2),
+        potential: -m * g * l * cos(th),
+        forces: [-k * dot(th).powi(3)],
+    }
+}
+
+/// Checks the fused derivatives of a system with declared inputs or forces at random states.
+fn check_inputs<S, const N: usize, const NX: usize, const NU: usize>(system: &S, seed: u64)
+where
+    S: Lagrangian<N, Scalar = f64> + Linearize<N, NX, NU, Scalar = f64> + Actuated<N, NX, NU, Scalar = f64>,
+{
+    let mut rng = Rng::new(seed);
+    let forward = |q: &SVector<f64, N>, qd: &SVector<f64, N>, u: &SVector<f64, NU>| {
+        system.forward_dynamics(q, qd, &system.generalized_force(0.0, q, qd, u))
+    };
+    for _ in 0..20 {
+        let (q, qd, u): (SVector<f64, N>, SVector<f64, N>, SVector<f64, NU>) =
+            (rng.vector(-2.0, 2.0), rng.vector(-2.0, 2.0), rng.vector(-3.0, 3.0));
+        let got = system.forward_dynamics_derivatives(0.0, &q, &qd, &u).unwrap();
+        let qdd = forward(&q, &qd, &u).unwrap();
+        assert_close("q̈", &got.qdd, &qdd, 1e-14);
+        // The state derivative of `rhs` is (q̇, q̈): the fused body and the integrators see the same q̈.
+        let mut x = SVector::<f64, NX>::zeros();
+        x.fixed_rows_mut::<N>(0).copy_from(&q);
+        x.fixed_rows_mut::<N>(N).copy_from(&qd);
+        let rhs = system.rhs(0.0, &x, &u).unwrap();
+        assert_close("rhs's q̈", &got.qdd, &rhs.fixed_rows::<N>(N).into_owned(), 1e-14);
+        // From the residual's Jacobians at that q̈, solved by nalgebra.
+        let jacobians = system.residual_jacobians(0.0, &q, &qd, &qdd, &u);
+        let dynamic = nalgebra::DMatrix::from_column_slice(N, N, jacobians.mass.as_slice());
+        let inverse = SMatrix::<f64, N, N>::from_column_slice(dynamic.lu().try_inverse().unwrap().as_slice());
+        assert_close("∂q̈/∂q", &got.position, &(-inverse * jacobians.position), 1e-12);
+        assert_close("∂q̈/∂q̇", &got.velocity, &(-inverse * jacobians.velocity), 1e-12);
+        assert_close("∂q̈/∂u", &got.input, &(-inverse * jacobians.input), 1e-12);
+        // Central differences of the forward dynamics under the generalized force.
+        let h = 1e-6;
+        let mut by_differences = (SMatrix::<f64, N, N>::zeros(), SMatrix::<f64, N, N>::zeros());
+        for k in 0..N {
+            let e = SVector::<f64, N>::from_fn(|i, _| if i == k { h } else { 0.0 });
+            let dq = (forward(&(q + e), &qd, &u).unwrap() - forward(&(q - e), &qd, &u).unwrap()) / (2.0 * h);
+            let dqd = (forward(&q, &(qd + e), &u).unwrap() - forward(&q, &(qd - e), &u).unwrap()) / (2.0 * h);
+            by_differences.0.set_column(k, &dq);
+            by_differences.1.set_column(k, &dqd);
+        }
+        let mut du = SMatrix::<f64, N, NU>::zeros();
+        for k in 0..NU {
+            let e = SVector::<f64, NU>::from_fn(|i, _| if i == k { h } else { 0.0 });
+            du.set_column(
+                k,
+                &((forward(&q, &qd, &(u + e)).unwrap() - forward(&q, &qd, &(u - e)).unwrap()) / (2.0 * h)),
+            );
+        }
+        // Compared as the lower block row [∂q̈/∂q, ∂q̈/∂q̇] of A, at its own scale: a difference's rounding error is
+        // relative to q̈, not to an entry that is small at this state (the drag's −3kq̇²/(ml²) at a slow q̇).
+        let lower = |position: &SMatrix<f64, N, N>, velocity: &SMatrix<f64, N, N>| {
+            let mut a = SMatrix::<f64, N, NX>::zeros();
+            a.fixed_view_mut::<N, N>(0, 0).copy_from(position);
+            a.fixed_view_mut::<N, N>(0, N).copy_from(velocity);
+            a
+        };
+        let want = lower(&by_differences.0, &by_differences.1);
+        assert_close("[∂q̈/∂q, ∂q̈/∂q̇] by differences", &lower(&got.position, &got.velocity), &want, 1e-7);
+        assert_close("∂q̈/∂u by differences", &got.input, &du, 1e-7);
+    }
+    // Where the forward dynamics fails, the derivatives fail with its error; a non-finite input is named as such.
+    let mut q = SVector::<f64, N>::zeros();
+    q[N - 1] = f64::NAN;
+    let (qd, mut u) = (SVector::<f64, N>::zeros(), SVector::<f64, NU>::zeros());
+    let want = format!("{:?}", forward(&q, &qd, &u).unwrap_err());
+    assert_eq!(format!("{:?}", system.forward_dynamics_derivatives(0.0, &q, &qd, &u).unwrap_err()), want);
+    assert!(want.contains("NonFiniteInput"), "{want}");
+    if NU > 0 {
+        u[NU - 1] = f64::INFINITY;
+        let error = system.forward_dynamics_derivatives(0.0, &SVector::zeros(), &qd, &u).unwrap_err();
+        assert!(
+            matches!(error, lagrange::error::DynamicsError::NonFiniteInput { argument: "u", index, .. } if index == NU - 1),
+            "{error:?}"
+        );
+    }
+}
+
+#[test]
+fn a_pendulum_under_cubic_drag_with_no_inputs() {
+    check_inputs(&DraggedPendulum::new(), 35);
+}
+
+#[test]
+fn a_pushed_cart_pole_with_friction_in_its_forces() {
+    check_inputs(&PushedCartPole::new(), 33);
+}
+
+#[test]
+fn three_links_driven_through_a_configuration_dependent_input_matrix() {
+    check_inputs(&TendonArm::new(), 34);
+}
+
 #[test]
 fn the_double_pendulum_by_cramer() {
     check(&DampedDoublePendulum::new(), 31);
@@ -82,7 +220,13 @@ fn a_five_link_chain_by_ldl() {
 
 #[test]
 fn the_fused_body_is_emitted() {
-    let counts = DampedDoublePendulum::OPERATION_COUNTS;
-    let fused = counts.iter().find(|c| c.function == "forward_dynamics_derivatives");
-    assert!(fused.is_some(), "{counts:?}");
+    for counts in [
+        DampedDoublePendulum::OPERATION_COUNTS,
+        PushedCartPole::OPERATION_COUNTS,
+        TendonArm::OPERATION_COUNTS,
+        DraggedPendulum::OPERATION_COUNTS,
+    ] {
+        let fused = counts.iter().find(|c| c.function == "forward_dynamics_derivatives");
+        assert!(fused.is_some(), "{counts:?}");
+    }
 }

@@ -93,21 +93,31 @@ pub(crate) fn emit(
         uses.push((Generated::ForwardDynamics, crate::program::forward_dynamics(&mut program, &m, &b)));
     }
 
-    // With u = τ, `forward_dynamics_derivatives` is one body: the residual's Jacobians read q̈ from the forward
-    // dynamics' solve, and the derivatives use its factors.
-    let forward_derivatives: Option<Vec<NodeId>> = (system.is_classic() && n <= MAX_UNROLLED_SOLVE)
-        .then(|| plan.outputs_of(&planned, Generated::ResidualJacobians))
-        .flatten()
-        .map(|jacobians| {
+    // `forward_dynamics_derivatives` is one body: the residual's Jacobians read q̈ from the forward dynamics'
+    // solve, and the derivatives use its factors. With u = τ the third matrix is M⁻¹; with declared inputs or
+    // forces it is −M⁻¹ ∂r/∂u, and the forward dynamics reads τ = Q(q, q̇, u) (see `emit::derivatives`).
+    let fused = system.constraints.is_none() && !derived.time_varying && n <= MAX_UNROLLED_SOLVE;
+    let forward_derivatives: Option<Vec<NodeId>> =
+        fused.then(|| plan.outputs_of(&planned, Generated::ResidualJacobians)).flatten().map(|jacobians| {
             let solve = crate::program::forward_dynamics(&mut program, &m, &b);
             let qdd = solve[..n].to_vec();
-            let jacobians = crate::program::substitute(&mut program, &jacobians[..2 * n * n], &|v| match v {
+            let width = if system.is_classic() { 2 * n * n } else { jacobians.len() };
+            let jacobians = crate::program::substitute(&mut program, &jacobians[..width], &|v| match v {
                 Var::Acc(j) => Some(qdd[usize::from(j)]),
                 _ => None,
             });
-            let (position, velocity) = jacobians.split_at(n * n);
+            let (position, rest) = jacobians.split_at(n * n);
+            let (velocity, input) = rest.split_at(n * n);
             let rows = |flat: &[NodeId]| flat.chunks(n).map(<[NodeId]>::to_vec).collect::<Vec<_>>();
-            let derivatives = crate::program::forward_sensitivities(&mut program, &m, &rows(position), &rows(velocity));
+            let derivatives = if system.is_classic() {
+                crate::program::forward_sensitivities(&mut program, &m, &rows(position), &rows(velocity))
+            } else {
+                let nu = dims.nu;
+                // By rows of `nu` entries, which may be none (forces but no inputs).
+                let by_rows = |flat: &[NodeId]| (0..n).map(|i| flat[i * nu..(i + 1) * nu].to_vec()).collect::<Vec<_>>();
+                let [position, velocity, input] = [rows(position), rows(velocity), by_rows(input)];
+                crate::program::input_sensitivities(&mut program, &m, [&position, &velocity, &input])
+            };
             crate::emit::derivatives::forward_derivative_outputs(&solve, &derivatives)
         });
 
@@ -126,9 +136,21 @@ pub(crate) fn emit(
     let lagrangian_counts: Vec<(&'static str, OpCount)> =
         uses.iter().map(|(f, outputs)| (f.name(), program.count(outputs))).collect();
     let linearize_items = forward_derivatives.as_ref().map(|outputs| {
-        let item = crate::emit::derivatives::forward_derivatives_function(
-            &private, &names, n, &program, &shared, &loads, outputs,
-        );
+        let item = if system.is_classic() {
+            crate::emit::derivatives::forward_derivatives_function(
+                &private, &names, n, &program, &shared, &loads, outputs,
+            )
+        } else {
+            crate::emit::derivatives::input_derivatives_function(
+                &private,
+                &names,
+                (n, dims.nx, dims.nu),
+                &program,
+                &shared,
+                &loads,
+                outputs,
+            )
+        };
         (item, program.count(outputs))
     });
     let extension = super::emit_system::emit_system(

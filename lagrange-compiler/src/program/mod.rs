@@ -20,7 +20,9 @@ mod substitute;
 
 pub use builder::Builder;
 pub(crate) use nonsmooth::nonsmooth_expression;
-pub(crate) use solve::{forward_dynamics, forward_sensitivities, inverse_dynamics, ldl_solve, pivot_divisor};
+pub(crate) use solve::{
+    forward_dynamics, forward_sensitivities, input_sensitivities, inverse_dynamics, ldl_solve, pivot_divisor,
+};
 pub(crate) use substitute::substitute;
 
 use crate::hash::FxHashMap;

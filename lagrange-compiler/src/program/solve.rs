@@ -65,30 +65,46 @@ pub(crate) fn forward_sensitivities(
     velocity: &[Vec<NodeId>],
 ) -> [Vec<Vec<NodeId>>; 3] {
     let n = m.len();
-    let solve = |program: &mut Program, r: &[NodeId]| -> Vec<NodeId> {
-        if n == CRAMER_SIZE { cramer_solve(program, m, r)[..n].to_vec() } else { ldl_solve(program, m, r).0 }
-    };
-    // Columns of −M⁻¹ J, then transposed to rows.
-    let minus_solved = |program: &mut Program, j: &[Vec<NodeId>]| -> Vec<Vec<NodeId>> {
-        let columns: Vec<Vec<NodeId>> = (0..n)
-            .map(|k| {
-                let column: Vec<NodeId> = (0..n).map(|i| j[i][k]).collect();
-                solve(program, &column).into_iter().map(|x| program.push(Node::Neg(x))).collect()
-            })
-            .collect();
-        (0..n).map(|i| (0..n).map(|k| columns[k][i]).collect()).collect()
-    };
-    let position = minus_solved(program, position);
-    let velocity = minus_solved(program, velocity);
+    let position = minus_solved(program, m, position);
+    let velocity = minus_solved(program, m, velocity);
     let (zero, one) = (program.constant(0.0), program.constant(1.0));
     let columns: Vec<Vec<NodeId>> = (0..n)
         .map(|k| {
             let unit: Vec<NodeId> = (0..n).map(|i| if i == k { one } else { zero }).collect();
-            solve(program, &unit)
+            solve_with(program, m, &unit)
         })
         .collect();
     let inverse = (0..n).map(|i| (0..n).map(|k| columns[k.min(i)][k.max(i)]).collect()).collect();
     [position, velocity, inverse]
+}
+
+/// [`forward_sensitivities`] for a system whose inputs u enter through the generalized force Q(q, q̇, u): the
+/// residual is r = M q̈ + b − Q, and the third matrix is ∂q̈/∂u = −M⁻¹ ∂r/∂u (`N` × `NU`, by rows) instead of M⁻¹.
+pub(crate) fn input_sensitivities(
+    program: &mut Program,
+    m: &[Vec<NodeId>],
+    [position, velocity, input]: [&[Vec<NodeId>]; 3],
+) -> [Vec<Vec<NodeId>>; 3] {
+    [minus_solved(program, m, position), minus_solved(program, m, velocity), minus_solved(program, m, input)]
+}
+
+/// x = M⁻¹ r by the forward dynamics' own solve: Cramer's rule for two coordinates, the unrolled LDLᵀ beyond.
+fn solve_with(program: &mut Program, m: &[Vec<NodeId>], r: &[NodeId]) -> Vec<NodeId> {
+    let n = m.len();
+    if n == CRAMER_SIZE { cramer_solve(program, m, r)[..n].to_vec() } else { ldl_solve(program, m, r).0 }
+}
+
+/// −M⁻¹ J for J given by rows (`N` rows of any number of columns), solved a column at a time and returned by rows.
+fn minus_solved(program: &mut Program, m: &[Vec<NodeId>], j: &[Vec<NodeId>]) -> Vec<Vec<NodeId>> {
+    let n = m.len();
+    let width = j.first().map_or(0, Vec::len);
+    let columns: Vec<Vec<NodeId>> = (0..width)
+        .map(|k| {
+            let column: Vec<NodeId> = (0..n).map(|i| j[i][k]).collect();
+            solve_with(program, m, &column).into_iter().map(|x| program.push(Node::Neg(x))).collect()
+        })
+        .collect();
+    (0..n).map(|i| (0..width).map(|k| columns[k][i]).collect()).collect()
 }
 
 /// The number of coordinates whose forward dynamics is solved by Cramer's rule.
