@@ -1,10 +1,11 @@
 //! The pictures of the newcomer's guide (`lagrange::guide`, `src/guide.rs`): the pendulum against its
 //! small-angle law, the double pendulum's slow normal mode and a chaotic release, the cart-pole balanced by LQR,
 //! the heavy top's precession and nutation, the Panda held by gravity compensation and dropped, the bouncing
-//! ball, and the pendulum swung up by trajectory optimisation. With `--features plot` it writes `docs/guide/*.png` and, next to each, the base64 text the guide embeds as
-//! a data URI; without the feature it says so.
+//! ball, the pendulum swung up by trajectory optimisation, and SST's tree for the torque-limited swing-up (with
+//! `plan`). With `--features plot` it writes `docs/guide/*.png` and, next to each, the base64 text the guide embeds
+//! as a data URI; without the feature it says so.
 //!
-//! Run with `cargo run --release --features plot --example guide_pictures`.
+//! Run with `cargo run --release --features plot,plan --example guide_pictures`.
 
 use lagrange::controller::{ConstantInput, ZeroInput, feedback};
 use lagrange::hybrid::{HybridSystem, Impact, Transition, contact};
@@ -367,7 +368,37 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         LineStyle::solid(palette(2), 2.0),
     );
     write("swing_up", &[swing, convergence], (1120, 420))?;
+
+    // Step 9: SST's tree for the swing-up with |τ| ≤ 2 N m, in the phase plane, as the guide's doctest plans it.
+    #[cfg(feature = "plan")]
+    {
+        use lagrange::plan::{Budget, ControlSpace, Goal, Planner, Problem, Propagation, Sst, StateSpace};
+        use std::f64::consts::PI;
+        let pendulum = PlannedPendulum::new();
+        let space = StateSpace::new([-PI, -8.0], [PI, 8.0]).with_angle(0).with_weights([1.0, 0.5]);
+        let propagation = Propagation { step: 0.05, min_steps: 1, max_steps: 10, ..Propagation::default() };
+        let goal = Goal::region(Vector2::new(PI, 0.0), 0.3);
+        let problem = Problem::new(&pendulum, space, ControlSpace::new([-2.0], [2.0]), Vector2::zeros(), goal)
+            .with_propagation(propagation);
+        let plan = problem.solve(&Planner::Sst(Sst::default()), Budget::iterations(20_000), 3)?;
+        let chart = lagrange::plan::picture::tree_chart(&problem, &plan, [0, 1], "SST: the swing-up, |τ| ≤ 2 N m")?;
+        println!("SST: {:?}, plan of {:.2} s", plan.stats, plan.duration());
+        write("plan_swing_up", &[chart], (520, 400))?;
+    }
+    #[cfg(not(feature = "plan"))]
+    println!("no plan_swing_up.png: run with `--features plot,plan` to draw it");
     Ok(())
+}
+
+#[cfg(feature = "plan")]
+lagrangian! {
+    /// The pendulum of the guide's planning step: `theta` from hanging down, the torque at the pivot its input.
+    pub struct PlannedPendulum {
+        coordinates: [theta],
+        parameters: [m = 1.0, l = 1.0, g = 9.81],
+        kinetic: m / 2.0 * (l * dot(theta)).powi(2),
+        potential: -m * g * l * cos(theta),
+    }
 }
 
 /// Standard base64 (RFC 4648, with padding).

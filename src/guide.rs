@@ -4,7 +4,7 @@
 //!
 //! Every code block below is a doctest: it compiles and its assertions, which compare what `lagrangian!` derived
 //! with the closed forms of the textbook, run with `cargo test --doc`. The pictures are drawn by
-//! `cargo run --release --features plot --example guide_pictures` from the same systems.
+//! `cargo run --release --features plot,plan --example guide_pictures` from the same systems.
 //!
 //! # The recipe
 //!
@@ -567,6 +567,84 @@
 //! and the Panda reaching a point with its hand) to the same optimal cost; `examples/ocp_cart_pole_mpc.rs` closes
 //! the loop with model-predictive control, and `examples/ocp_lotka_volterra.rs` solves a problem by Pontryagin's
 //! principle, its costate equations derived at compile time.
+//!
+//! # 9. Planning by sampling controls: the swing-up as a tree
+//!
+//! The textbook's chapter ends on the bridge to sampling-based planning: instead of joining sampled states by
+//! straight lines, which a system with dynamics cannot follow, sample a control u, integrate ẋ = f(x, u) forward
+//! from a state already in the tree, and keep the motion as a new edge. [`plan`](crate::plan) does this for any
+//! system with inputs (feature `plan`): RRT, EST and SST over one [`Problem`](crate::plan::Problem) of state bounds,
+//! angles that wrap, control bounds, obstacles and a goal. Here the pendulum's motor gives at most 2 N m, a fifth of
+//! the 9.81 N m that holds the bob level, so no single push lifts it: the tree must find the pumping swings. What
+//! the planner returns is checked without its code: every edge is integrated again by a Runge-Kutta step written
+//! here from θ̈ = (τ − m g l sin θ)/(m l²), and must end where the planner says, and the plan must end upright.
+//!
+//! ```
+//! # #[cfg(feature = "plan")] {
+//! use lagrange::nalgebra::Vector2;
+//! use lagrange::plan::{Budget, ControlSpace, Goal, Planner, Problem, Propagation, Sst, StateSpace, wrap_angle};
+//! use lagrange::prelude::*;
+//! use std::f64::consts::PI;
+//!
+//! lagrangian! {
+//!     /// A point mass on a massless rod, `theta` from hanging down, driven by the torque at the pivot (u = τ).
+//!     pub struct Pendulum {
+//!         coordinates: [theta],
+//!         parameters: [m = 1.0, l = 1.0, g = 9.81],
+//!         kinetic: m / 2.0 * (l * dot(theta)).powi(2),
+//!         potential: -m * g * l * cos(theta),
+//!     }
+//! }
+//!
+//! let pendulum = Pendulum::new();
+//! // The angle wraps at ±π; rates within ±8 rad/s; the goal within 0.3 of upright at rest.
+//! let space = StateSpace::new([-PI, -8.0], [PI, 8.0]).with_angle(0).with_weights([1.0, 0.5]);
+//! let propagation = Propagation { step: 0.05, min_steps: 1, max_steps: 10, ..Propagation::default() };
+//! let problem = Problem::new(&pendulum, space, ControlSpace::new([-2.0], [2.0]), Vector2::zeros(),
+//!     Goal::region(Vector2::new(PI, 0.0), 0.3))
+//! .with_propagation(propagation);
+//! let plan = problem.solve(&Planner::Sst(Sst::default()), Budget::iterations(20_000), 3).unwrap();
+//!
+//! // Each edge again, by RK4 at the propagation step: the same end, to rounding.
+//! let f = |x: Vector2<f64>, tau: f64| Vector2::new(x[1], tau - 9.81 * x[0].sin());
+//! let mut x = plan.start;
+//! for segment in &plan.segments {
+//!     let tau = segment.control[0];
+//!     assert!(tau.abs() <= 2.0, "a control outside the motor's bound: {tau}");
+//!     for _ in 0..segment.steps {
+//!         let h = plan.step;
+//!         let k1 = f(x, tau);
+//!         let k2 = f(x + k1 * (h / 2.0), tau);
+//!         let k3 = f(x + k2 * (h / 2.0), tau);
+//!         let k4 = f(x + k3 * h, tau);
+//!         x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+//!     }
+//!     x[0] = wrap_angle(x[0]);
+//!     assert!(wrap_angle(x[0] - segment.end[0]).abs() < 1e-9 && (x[1] - segment.end[1]).abs() < 1e-9);
+//! }
+//! // Upright at the end, within the goal's 0.3.
+//! assert!(wrap_angle(x[0] - PI).hypot(0.5 * x[1]) <= 0.3 + 1e-9, "ends at {x}");
+//! // It pumped: the swing reverses more than once before it goes over.
+//! let reversals = plan.segments.windows(2).filter(|w| w[0].end[1] * w[1].end[1] < 0.0).count();
+//! assert!(reversals >= 2, "{reversals} reversals");
+//! // SST kept searching after its first plan, and the plan it returns is shorter.
+//! assert!(plan.duration() < plan.stats.first_solution.duration);
+//! # }
+//! ```
+//!
+#![doc = concat!(
+    "![SST's tree in the phase plane, and the plan through it](data:image/png;base64,",
+    include_str!("../docs/guide/plan_swing_up.png.b64"),
+    ")"
+)]
+//!
+//! The tree (grey) fills the phase plane between the bounds on the rate; the plan (blue) spirals out from hanging
+//! at rest, each swing higher than the last, to the goal (vermilion) at θ = ±π, which are the same point. Each edge
+//! is a control held for one to ten steps. SST found a first plan of 11.45 s at its 1,178th iteration and, being
+//! asymptotically near-optimal, spent the rest of the budget shortening it, to 7.65 s. The plan is a piecewise-constant torque
+//! ([`Plan::controls`](crate::plan::Plan::controls)) that a controller can replay or track. A budget of iterations
+//! gives the same plan for the same seed on every machine. `examples/plan_car.rs` plans the kinematic car through
+//! a field of boxes, and `examples/plan_benchmark.rs` runs these problems against OMPL's planners.
 //!
 //! # Where next
 //!

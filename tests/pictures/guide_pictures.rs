@@ -26,7 +26,11 @@ fn base64_of_known_bytes() {
 fn every_embedded_picture_is_its_png() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs").join("guide");
     let guide = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/guide.rs")).unwrap();
-    for name in ["pendulum", "double_pendulum", "cart_pole_lqr"] {
+    // Every picture the guide embeds, found in the guide itself, so that a new chapter's is checked too.
+    let names: Vec<&str> =
+        guide.split("docs/guide/").skip(1).filter_map(|rest| rest.split(".png.b64").next()).collect();
+    assert!(names.len() >= 9, "the guide embeds {names:?}");
+    for name in names {
         let png = std::fs::read(dir.join(format!("{name}.png"))).unwrap();
         assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{name}");
         assert!(png.len() < 100_000, "{name}.png is {} bytes: keep the guide's pictures small", png.len());
