@@ -27,9 +27,20 @@ fn every_embedded_picture_is_its_png() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs").join("guide");
     let guide = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/guide.rs")).unwrap();
     // Every picture the guide embeds, found in the guide itself, so that a new chapter's is checked too.
-    let names: Vec<&str> =
-        guide.split("docs/guide/").skip(1).filter_map(|rest| rest.split(".png.b64").next()).collect();
-    assert!(names.len() >= 9, "the guide embeds {names:?}");
+    let names: Vec<&str> = guide
+        .split("docs/guide/")
+        .skip(1)
+        .filter_map(|rest| rest.split_once(".png.b64").map(|(name, _)| name))
+        .filter(|name| !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'))
+        .collect();
+    assert!(names.len() >= 8, "the guide embeds {names:?}");
+    // And no picture in the folder is left out of the guide.
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let file = entry.unwrap().file_name().into_string().unwrap();
+        if let Some(name) = file.strip_suffix(".png") {
+            assert!(names.contains(&name), "docs/guide/{file} is not embedded in the guide");
+        }
+    }
     for name in names {
         let png = std::fs::read(dir.join(format!("{name}.png"))).unwrap();
         assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{name}");
