@@ -11,7 +11,7 @@
 //! controller holds the joints at a standing posture by PD feedback, with the gravity torque of the stance
 //! configuration as its feedforward.
 
-use lagrange::hybrid::{ContactEventKind, GroundContact};
+use lagrange::hybrid::{ContactEventKind, GroundContact, HybridTrajectory};
 use lagrange::multibody::{ConfigurationSpace, ContactSet, Multibody, PointContacts};
 use lagrange::prelude::*;
 use nalgebra::SVector;
@@ -53,6 +53,8 @@ pub(crate) struct Drop {
     pub(crate) load_ratio: f64,
     /// The base's height at the end.
     pub(crate) final_height: f64,
+    /// The simulation as a hybrid trajectory: an arc per stance set, the touchdowns and liftoffs as jumps.
+    pub(crate) hybrid: HybridTrajectory<f64, 37>,
 }
 
 /// Drops Solo-12 rolled by `roll` from `height` (its lowest foot's height) and simulates `duration` seconds with
@@ -86,7 +88,14 @@ pub(crate) fn drop(height: f64, roll: f64, duration: f64, step: f64) -> Result<D
     let touchdowns =
         run.events.iter().filter(|e| e.kind == ContactEventKind::Touchdown).map(|e| (e.contact, e.t)).collect();
     let _ = robot.potential_energy(&q);
-    Ok(Drop { touchdowns, stance, final_speed: v.amax(), load_ratio: vertical / weight, final_height: q[2] })
+    Ok(Drop {
+        touchdowns,
+        stance,
+        final_speed: v.amax(),
+        load_ratio: vertical / weight,
+        final_height: q[2],
+        hybrid: run.hybrid(),
+    })
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -94,6 +103,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for (foot, t) in &result.touchdowns {
         println!("touchdown of {} at t = {t:.4} s", <Solo12<f64> as PointContacts<19, 18, 12>>::CONTACTS[*foot]);
     }
+    let modes: Vec<String> = result.hybrid.mode_sequence().iter().map(|m| format!("{m:04b}")).collect();
+    println!("stance sets visited (hind right to front left): {}", modes.join(" → "));
     println!(
         "after 2 s: {} feet in stance, base at {:.4} m, |v|∞ = {:.2e}, the ground carries {:.6} of the weight",
         result.stance.len(),

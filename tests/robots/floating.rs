@@ -323,6 +323,41 @@ fn a_dropped_quadruped_lands_and_stands() {
     assert!(result.final_speed < 1e-5, "still moving at {:e}", result.final_speed);
     assert!((result.load_ratio - 1.0).abs() < 1e-6, "the ground carries {} of the weight", result.load_ratio);
     assert!(result.final_height > 0.15, "the base sank to {}", result.final_height);
+    // As a hybrid trajectory: arcs and jumps alternate, each arc in the stance set its jumps say, from flight to
+    // all four feet; at each touchdown the landing feet came down and every stance foot is at rest after it,
+    // the feet's velocities taken by central differences of their positions along the generated integrate.
+    let hybrid = &result.hybrid;
+    assert_eq!(hybrid.segments.len(), hybrid.jumps.len() + 1);
+    assert_eq!(hybrid.segments[0].mode, 0);
+    assert_eq!(hybrid.segments.last().map(|s| s.mode), Some(ContactSet::all(4).0 as usize));
+    let robot = Solo12::<f64>::new();
+    let foot_velocities = |x: &SVector<f64, 37>| {
+        let (q, v) = Solo12::split_state(x);
+        let h = 1e-6;
+        (robot.contact_positions(&robot.integrate(&q, &(v * h)))
+            - robot.contact_positions(&robot.integrate(&q, &(-v * h))))
+            / (2.0 * h)
+    };
+    for (k, jump) in hybrid.jumps.iter().enumerate() {
+        let (before, after) = (&hybrid.segments[k], &hybrid.segments[k + 1]);
+        assert_eq!((before.mode, after.mode), (jump.from, jump.to));
+        assert_eq!(before.trajectory.last().map(|(t, x)| (t, *x)), Some((jump.t, jump.before)));
+        assert_eq!(after.trajectory.times.first().copied(), Some(jump.t));
+        assert_eq!(after.trajectory.states.first(), Some(&jump.after));
+        let (down, up) = (foot_velocities(&jump.before), foot_velocities(&jump.after));
+        for foot in 0..4 {
+            let bit = 1 << foot;
+            if jump.to & bit != 0 && jump.from & bit == 0 {
+                assert!(down[3 * foot + 2] < -0.1, "foot {foot} lands at {} m/s", down[3 * foot + 2]);
+            }
+            if jump.to & bit != 0 {
+                let speed = up.fixed_rows::<3>(3 * foot).norm();
+                assert!(speed < 1e-6, "stance foot {foot} moves at {speed:e} m/s after the jump at {}", jump.t);
+            }
+        }
+    }
+    let points: usize = hybrid.segments.iter().map(|s| s.trajectory.len()).sum();
+    assert!(points >= 2000, "the arcs keep the simulation's points: {points}");
 }
 
 /// On frictionless ground the rolled landing needs tangential forces the ground cannot give: the simulation says so

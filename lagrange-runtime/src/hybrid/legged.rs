@@ -14,12 +14,18 @@
 //!    within the gap tolerance; at touchdown the contact joins A through the plastic impact of A with it, and a
 //!    contact whose impulse would pull leaves A instead (an impulse only pushes).
 //!
+//! Each change of mode is also kept as a [`Jump`] (the state just before and just after, the modes as their bits),
+//! so that [`LeggedTrajectory::hybrid`] gives the simulation as a [`HybridTrajectory`]: one arc per visit of a
+//! stance set, which the hybrid runtime's tools (the mode sequence, the jump times, the viewer) read as they read
+//! a [`HybridSystem`](super::HybridSystem)'s.
+//!
 //! Invariants checked along every accepted step: each stance contact is within the gap tolerance of the ground and
 //! each flight contact above it less the tolerance ([`IntegrationError::GapViolated`] with the contact, the gap and
 //! the mode's bits), the configuration is finite with unit quaternions.
 
 use nalgebra::SVector;
 
+use super::trajectory::{HybridTrajectory, Jump, Segment};
 use crate::error::{ContactViolation, IntegrationError};
 use crate::integrate::Trajectory;
 use crate::mechanics::contacts::{ContactSet, PointContacts};
@@ -56,6 +62,55 @@ pub struct LeggedTrajectory<const NX: usize, const K: usize> {
     pub forces: Vec<SVector<f64, K>>,
     /// Every touchdown and liftoff, in order.
     pub events: Vec<ContactEvent>,
+    /// Every change of mode, in order: at a touchdown the state before the impact and after it, at a liftoff the
+    /// same state twice. `from` and `to` are the stance sets' bits ([`ContactSet`]'s `0`), and `transition` is the
+    /// index in [`events`](Self::events) of the first event of the change (contacts that land together, or a
+    /// landing contact whose impulse would pull, change the mode in one jump).
+    pub jumps: Vec<Jump<f64, NX>>,
+}
+
+/// Appends (t, x) to `arc` unless it equals the arc's last point: a jump's state is often a recorded point too.
+fn add<const NX: usize>(arc: &mut Trajectory<f64, NX>, t: f64, x: &SVector<f64, NX>) {
+    if arc.last().is_none_or(|(last, y)| last != t || y != x) {
+        arc.push(t, *x);
+    }
+}
+
+impl<const NX: usize, const K: usize> LeggedTrajectory<NX, K> {
+    /// The simulation as a hybrid trajectory: an arc per visit of a stance set, its mode the set's bits, ending
+    /// at the state just before the jump that leaves it, and the [`jumps`](Self::jumps) between the arcs. The
+    /// arcs keep the points of the simulation; the observed crossings are none.
+    #[must_use]
+    pub fn hybrid(&self) -> HybridTrajectory<f64, NX> {
+        let mut out = HybridTrajectory::default();
+        let Some(&first) = self.modes.first() else { return out };
+        let mut arc = Trajectory::<f64, NX>::default();
+        let mut mode = first.0 as usize;
+        // Ends the arc at the state before `jump` and starts the next at the state after it.
+        let mut cross = |out: &mut HybridTrajectory<f64, NX>, arc: &mut Trajectory<f64, NX>, jump: &Jump<f64, NX>| {
+            add(arc, jump.t, &jump.before);
+            out.segments.push(Segment { mode, trajectory: core::mem::take(arc) });
+            out.jumps.push(jump.clone());
+            mode = jump.to;
+            add(arc, jump.t, &jump.after);
+        };
+        let mut jumps = self.jumps.iter().peekable();
+        for (&t, x) in self.trajectory.times.iter().zip(&self.trajectory.states) {
+            // A jump at a point's time comes before that point (a touchdown's point is the state after the impact)
+            // or after it (a liftoff is decided at the start of the next step); either way the point equals one
+            // of the jump's states, so it is kept once.
+            while let Some(jump) = jumps.next_if(|j| j.t <= t && !arc.is_empty()) {
+                cross(&mut out, &mut arc, jump);
+            }
+            add(&mut arc, t, x);
+        }
+        // Jumps at the last point's time (a liftoff decided as a failed simulation ended) close the arcs too.
+        for jump in jumps {
+            cross(&mut out, &mut arc, jump);
+        }
+        out.segments.push(Segment { mode, trajectory: arc });
+        out
+    }
 }
 
 /// A failed legged simulation: why, and the simulation up to the failure.
@@ -140,6 +195,9 @@ impl GroundContact {
         };
         let up = nalgebra::Vector3::z();
         let mut steps = 0;
+        let state = |q: &SVector<f64, NQ>, v: &SVector<f64, NV>| {
+            SVector::<f64, NX>::from_fn(|i, _| if i < NQ { q[i] } else { v[i - NQ] })
+        };
         while t < span.1 {
             if steps >= self.max_steps {
                 return fail(IntegrationError::TooManySteps { t, steps }, out);
@@ -148,6 +206,7 @@ impl GroundContact {
             let h = self.step.min(span.1 - t);
             let tau = controller(t, &q, &v);
             // 1. The mode's dynamics, stance contacts that pull lifting off.
+            let (entered, first_event) = (mode, out.events.len());
             let solved = loop {
                 let solved = match system.contact_dynamics(&q, &v, &tau, mode) {
                     Ok(s) => s,
@@ -161,6 +220,17 @@ impl GroundContact {
                     _ => break solved,
                 }
             };
+            if mode != entered {
+                let x = state(&q, &v);
+                out.jumps.push(Jump {
+                    t,
+                    transition: first_event,
+                    from: entered.0 as usize,
+                    to: mode.0 as usize,
+                    before: x,
+                    after: x,
+                });
+            }
             // 2. No sliding mode: a force outside the cone is an error.
             let scale = solved.forces.amax().max(1.0);
             if let Err(violation) = system.check_contact_forces(&solved.forces, mode, up, self.mu, 1e-9 * scale) {
@@ -223,6 +293,7 @@ impl GroundContact {
             (q, v) = end;
             t += step;
             if let Some(reached) = touchdown {
+                let (entered, first_event, before) = (mode, out.events.len(), state(&q, &v));
                 for &contact in &reached {
                     mode = mode.with(contact);
                     out.events.push(ContactEvent { t, contact, kind: ContactEventKind::Touchdown });
@@ -247,6 +318,16 @@ impl GroundContact {
                         }
                     }
                 }
+                if mode != entered || out.events.len() > first_event {
+                    out.jumps.push(Jump {
+                        t,
+                        transition: first_event,
+                        from: entered.0 as usize,
+                        to: mode.0 as usize,
+                        before,
+                        after: state(&q, &v),
+                    });
+                }
             }
             // The invariants of the accepted step.
             if let Some((index, value)) = q.iter().chain(v.iter()).enumerate().find(|(_, x)| !x.is_finite()) {
@@ -265,8 +346,7 @@ impl GroundContact {
                     );
                 }
             }
-            let x = SVector::<f64, NX>::from_fn(|i, _| if i < NQ { q[i] } else { v[i - NQ] });
-            out.trajectory.push(t, x);
+            out.trajectory.push(t, state(&q, &v));
             out.modes.push(mode);
             out.forces.push(solved.forces.map(|f| if mode.is_empty() { 0.0 } else { to_f64(f) }));
             out.trajectory.stats.accepted_steps += 1;

@@ -9,7 +9,8 @@
 //! - `impact.rs`: a [`Contact`] φ(q) ≥ 0 with its Jacobian, and the [`Impact`] map M (q̇⁺ − q̇⁻) = JᵀΛ,
 //!   J q̇⁺ = −e J q̇⁻ of any [`Lagrangian`](crate::Lagrangian) system.
 //! - `legged.rs`: [`GroundContact`], legged robots on flat ground: stance and flight of each foot as modes,
-//!   touchdown as a located plastic impact, liftoff when a foot would pull, steps on the Lie group.
+//!   touchdown as a located plastic impact, liftoff when a foot would pull, steps on the Lie group; its result is
+//!   also a [`HybridTrajectory`] ([`LeggedTrajectory::hybrid`]), an arc per stance set.
 //! - `zeno.rs`: [`ZenoDetection`], which turns jumps accumulating in finite time into
 //!   [`IntegrationError::Zeno`](crate::error::IntegrationError::Zeno) with the estimated accumulation time.
 //! - `trajectory.rs`: the [`HybridTrajectory`] (arcs, jumps, observed crossings) and the [`HybridFailure`].
