@@ -1,9 +1,11 @@
 //! A guide for newcomers: from the energies of a mechanism to its equations of motion, its simulation and its
 //! control: the pendulum, the double pendulum and the cart-pole balanced by LQR, then a quadruped from its URDF, a
-//! spinning top, a robot arm from its URDF, a ball that bounces and a pendulum swung up by trajectory optimisation.
+//! spinning top, a robot arm from its URDF, a ball that bounces, a pendulum swung up by trajectory optimisation and
+//! by sampling-based planning, and a sweep of many pendulums at once.
 //!
 //! Every code block below is a doctest: it compiles and its assertions, which compare what `lagrangian!` derived
-//! with the closed forms of the textbook, run with `cargo test --doc`. The pictures are drawn by
+//! with the closed forms of the textbook, run with `cargo test --doc` (chapters 9 and 10 with the features `plan`
+//! and `batch`: `cargo test --doc --features plan,batch`). The pictures are drawn by
 //! `cargo run --release --features plot,plan --example guide_pictures` from the same systems.
 //!
 //! # The recipe
@@ -645,6 +647,76 @@
 //! ([`Plan::controls`](crate::plan::Plan::controls)) that a controller can replay or track. A budget of iterations
 //! gives the same plan for the same seed on every machine. `examples/plan_car.rs` plans the kinematic car through
 //! a field of boxes, and `examples/plan_benchmark.rs` runs these problems against OMPL's planners.
+//!
+//! # 10. Many at once: the pendulum's period against its amplitude
+//!
+//! A single trajectory answers a single question; sweeps over initial states and parameters answer the rest
+//! (Monte Carlo, capture regions, data for learning). [`batch`](crate::batch) integrates many members of one system
+//! with any integrator over all the cores (feature `batch`), the results in one contiguous array, the same whatever
+//! the number of threads. Here 24 pendulums are released at rest from 0.1 to 3 rad. The small-angle law says every
+//! one swings with the period 2π √(l/g); the exact period grows with the amplitude θ₀ as
+//! T = 4 K(sin(θ₀/2)) √(l/g), with K the complete elliptic integral of the first kind, which the doctest computes by
+//! Gauss's arithmetic-geometric mean, K(k) = π / (2 AGM(1, √(1 − k²))). Each member's period is read from its
+//! samples, twice the time between its first two passes through θ = 0, and must agree with the closed form:
+//!
+//! ```
+//! # #[cfg(feature = "batch")] {
+//! use lagrange::batch::{Batch, OutputGrid};
+//! use lagrange::nalgebra::{SVector, Vector1};
+//! use lagrange::prelude::*;
+//! use std::f64::consts::PI;
+//!
+//! lagrangian! {
+//!     /// A point mass on a massless rod, `theta` from hanging down.
+//!     pub struct Pendulum {
+//!         coordinates: [theta],
+//!         parameters: [m = 1.0, l = 1.0, g = 9.81],
+//!         kinetic: m / 2.0 * (l * dot(theta)).powi(2),
+//!         potential: -m * g * l * cos(theta),
+//!     }
+//! }
+//!
+//! let amplitudes: Vec<f64> = (0..24).map(|i| 0.1 + 2.9 * f64::from(i) / 23.0).collect();
+//! let initial: Vec<SVector<f64, 2>> =
+//!     amplitudes.iter().map(|&a| Pendulum::state(Vector1::new(a), Vector1::zeros())).collect();
+//! // Adaptive Dormand-Prince, sampled every millisecond for 4 s: the slowest passes θ = 0 the second time at 3.9 s.
+//! let grid = OutputGrid::uniform(0.0, 4.0, 4000).unwrap();
+//! let batch = Batch::new(DormandPrince::with_tolerances(1e-11, 1e-11), grid);
+//! let ensemble = batch.initial_states(&Pendulum::new(), &initial).unwrap();
+//! assert!(ensemble.all_succeeded() && ensemble.members() == 24);
+//!
+//! let agm = |mut a: f64, mut b: f64| {
+//!     while (a - b).abs() > 1e-15 * a {
+//!         (a, b) = ((a + b) / 2.0, (a * b).sqrt());
+//!     }
+//!     a
+//! };
+//! let small = 2.0 * PI / 9.81f64.sqrt();
+//! let times = ensemble.times();
+//! for (m, &amplitude) in amplitudes.iter().enumerate() {
+//!     // The passes through θ = 0, by linear interpolation between samples (θ̈ vanishes there, so the error is
+//!     // of third order in the sampling interval).
+//!     let theta: Vec<f64> = (0..ensemble.samples()).map(|k| ensemble.state(m, k).unwrap()[0]).collect();
+//!     let passes: Vec<f64> = (1..theta.len())
+//!         .filter(|&k| theta[k - 1] * theta[k] < 0.0)
+//!         .map(|k| times[k - 1] + (times[k] - times[k - 1]) * theta[k - 1] / (theta[k - 1] - theta[k]))
+//!         .collect();
+//!     let period = 2.0 * (passes[1] - passes[0]);
+//!     let k = (amplitude / 2.0).sin();
+//!     let exact = 4.0 * PI / (2.0 * agm(1.0, (1.0 - k * k).sqrt())) / 9.81f64.sqrt();
+//!     assert!((period - exact).abs() < 1e-7 * exact, "θ₀ = {amplitude}: {period} against {exact}");
+//!     // From 3 rad the swing takes 1.65 times the small-angle period.
+//!     assert!(period >= small * (1.0 - 1e-7) && (amplitude < 2.99 || period > 1.6 * small));
+//! }
+//! // The same numbers, to the bit, on one thread.
+//! let alone = batch.with_threads(1).initial_states(&Pendulum::new(), &initial).unwrap();
+//! assert_eq!(alone.as_slice(), ensemble.as_slice());
+//! # }
+//! ```
+//!
+//! [`Rollout`](crate::batch::Rollout) is the fixed-step loop for the largest sweeps (semi-implicit Euler or RK4),
+//! and its `run_lanes` steps four members per call of the forward dynamics on SIMD lanes, each member's results bit
+//! for bit those of `run`. `benches/batch-vs-mujoco.sh` measures it beside MuJoCo's threaded `rollout`.
 //!
 //! # Where next
 //!
