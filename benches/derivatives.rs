@@ -19,6 +19,9 @@ use lagrange::multibody::MultibodyDerivatives;
 use lagrange::nalgebra::SVector;
 use lagrange::prelude::*;
 
+/// The cart-pole of the optimal-control examples, pushed on the cart through its one input.
+#[path = "../examples/ocp_problems.rs"]
+mod ocp_problems;
 #[path = "../tests/common/pinocchio.rs"]
 mod pinocchio;
 #[path = "support/repeats.rs"]
@@ -67,19 +70,9 @@ lagrangian! {
     }
 }
 
-lagrangian! {
-    /// The cart-pole of the optimal-control examples, pushed on the cart through its one input.
-    pub struct CartPole {
-        coordinates: [x, theta],
-        inputs: [f],
-        parameters: [mc = 1.0, mp = 0.1, l = 0.5, g = 9.81],
-        let px = x + l * sin(theta);
-        let pz = l * cos(theta);
-        kinetic: mc / 2.0 * dot(x).powi(2) + mp / 2.0 * (dot(px).powi(2) + dot(pz).powi(2)),
-        potential: mp * g * pz,
-        forces: [f, 0.0],
-    }
-}
+/// A state (q, q̇), the same as x, and an input u.
+type InputPoint<const N: usize, const NX: usize, const NU: usize> =
+    (SVector<f64, N>, SVector<f64, N>, SVector<f64, NX>, SVector<f64, NU>);
 
 /// A system with declared inputs: its forward dynamics is `rhs` (τ = Q(q, q̇, u), then M q̈ = τ − b), timed beside
 /// `forward_dynamics_derivatives`, which evaluates the same and the derivatives with respect to q, q̇ and u.
@@ -91,7 +84,7 @@ fn input_table<const N: usize, const NX: usize, const NU: usize, R>(
     R: Linearize<N, NX, NU, Scalar = f64>,
 {
     let k = states.len();
-    let points: Vec<(SVector<f64, N>, SVector<f64, N>, SVector<f64, NX>, SVector<f64, NU>)> = states
+    let points: Vec<InputPoint<N, NX, NU>> = states
         .iter()
         .map(|[q, v, _, tau]| {
             let x = SVector::from_fn(|i, _| if i < N { q[i] } else { v[i - N] });
@@ -222,6 +215,6 @@ fn main() {
     table::<2, 4, _>("pendulum", &DoublePendulum::new(), &states::<2>());
     table::<4, 8, _>("chain4", &Chain4::new(), &states::<4>());
     table::<10, 20, _>("chain10", &Chain10::new(), &states::<10>());
-    input_table::<2, 4, 1, _>("cartpole", &CartPole::new(), &states::<2>());
+    input_table::<2, 4, 1, _>("cartpole", &ocp_problems::CartPole::new(), &states::<2>());
     floating_table::<_, 19, 18>("solo12+ff", &Solo12::new());
 }
