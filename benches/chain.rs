@@ -52,6 +52,18 @@ fn fused<S: Lagrangian<N, Scalar = f64>, const N: usize>(group: &mut BenchmarkGr
     });
 }
 
+/// The bias C q̇ + g alone: the generated Coriolis vector and gravity against the recursive Newton-Euler pass with
+/// q̈ = 0, which is O(n) (prefix sums over the links) where the expanded bias has a term per pair of links.
+fn bias<S: Lagrangian<N, Scalar = f64>, const N: usize>(group: &mut BenchmarkGroup<'_, WallTime>, generated: &S) {
+    let recursive = PlanarChain::<f64, N>::new([1.0; N], [1.0; N], 9.81);
+    let (q, qd, _) = state::<N>();
+    group.bench_function(format!("n={N:02} generated"), |b| {
+        b.iter(|| generated.coriolis_vector(black_box(&q), black_box(&qd)) + generated.gravity(black_box(&q)))
+    });
+    group
+        .bench_function(format!("n={N:02} Newton-Euler"), |b| b.iter(|| recursive.bias(black_box(&q), black_box(&qd))));
+}
+
 fn coriolis<S: Lagrangian<N, Scalar = f64>, const N: usize>(group: &mut BenchmarkGroup<'_, WallTime>, generated: &S) {
     let (q, qd, _) = state::<N>();
     group.bench_function(format!("n={N:02} generated"), |b| {
@@ -94,6 +106,7 @@ macro_rules! every_chain {
 fn bench(c: &mut Criterion) {
     every_chain!(c, "chain forward dynamics", forward);
     every_chain!(c, "chain M and C q̇ + g", fused);
+    every_chain!(c, "chain C q̇ + g", bias);
     every_chain!(c, "chain Coriolis matrix", coriolis);
     every_chain!(c, "chain mass matrix", mass);
     every_chain!(c, "chain gravity", gravity);
