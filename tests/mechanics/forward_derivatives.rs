@@ -118,6 +118,96 @@ lagrangian! {
     }
 }
 
+lagrangian! {
+    /// Kapitza's pendulum: its pivot driven as y = a cos(ω t), so M, b and their derivatives read the time, with a
+    /// torque u at the pivot and viscous damping.
+    pub struct Kapitza {
+        coordinates: [theta],
+        inputs: [u],
+        parameters: [m = 1.0, l = 0.5, g = 9.81, a = 0.02, w = 20.0, c = 0.05],
+        let x = l * sin(theta);
+        let y = a * cos(w * t) - l * cos(theta);
+        kinetic: m / 2.0 * (dot(x).powi(2) + dot(y).powi(2)),
+        potential: m * g * y,
+        dissipation: c / 2.0 * dot(theta).powi(2),
+        forces: [u],
+    }
+}
+
+lagrangian! {
+    /// A cart-pole whose cart is pushed by a prescribed force f₀ cos(ω t) on top of the input: time only in Q.
+    pub struct ShakenCartPole {
+        coordinates: [x, theta],
+        inputs: [f],
+        parameters: [mc = 1.0, mp = 0.3, l = 0.6, g = 9.81, f0 = 0.7, w = 3.0],
+        let px = x + l * sin(theta);
+        let pz = l * cos(theta);
+        kinetic: mc / 2.0 * dot(x).powi(2) + mp / 2.0 * (dot(px).powi(2) + dot(pz).powi(2)),
+        potential: mp * g * pz,
+        forces: [f + f0 * cos(w * t), 0.0],
+    }
+}
+
+/// Checks the fused derivatives of a time-varying system at random states and times, against `rhs`, which
+/// integrators call, its central differences and the residual's Jacobians solved by nalgebra.
+fn check_time_varying<S, const N: usize, const NX: usize, const NU: usize>(system: &S, seed: u64)
+where
+    S: Linearize<N, NX, NU, Scalar = f64>,
+{
+    let mut rng = Rng::new(seed);
+    let state = |q: &SVector<f64, N>, qd: &SVector<f64, N>| {
+        SVector::<f64, NX>::from_fn(|i, _| if i < N { q[i] } else { qd[i - N] })
+    };
+    let forward = |t: f64, q: &SVector<f64, N>, qd: &SVector<f64, N>, u: &SVector<f64, NU>| {
+        system.rhs(t, &state(q, qd), u).map(|x| x.fixed_rows::<N>(N).into_owned())
+    };
+    for _ in 0..20 {
+        let t = rng.vector::<1>(0.0, 5.0)[0];
+        let (q, qd, u): (SVector<f64, N>, SVector<f64, N>, SVector<f64, NU>) =
+            (rng.vector(-2.0, 2.0), rng.vector(-2.0, 2.0), rng.vector(-3.0, 3.0));
+        let got = system.forward_dynamics_derivatives(t, &q, &qd, &u).unwrap();
+        let qdd = forward(t, &q, &qd, &u).unwrap();
+        assert_close("rhs's q̈", &got.qdd, &qdd, 1e-14);
+        let jacobians = system.residual_jacobians(t, &q, &qd, &qdd, &u);
+        let dynamic = nalgebra::DMatrix::from_column_slice(N, N, jacobians.mass.as_slice());
+        let inverse = SMatrix::<f64, N, N>::from_column_slice(dynamic.lu().try_inverse().unwrap().as_slice());
+        assert_close("∂q̈/∂q", &got.position, &(-inverse * jacobians.position), 1e-12);
+        assert_close("∂q̈/∂q̇", &got.velocity, &(-inverse * jacobians.velocity), 1e-12);
+        assert_close("∂q̈/∂u", &got.input, &(-inverse * jacobians.input), 1e-12);
+        let h = 1e-6;
+        let mut a = SMatrix::<f64, N, NX>::zeros();
+        for k in 0..N {
+            let e = SVector::<f64, N>::from_fn(|i, _| if i == k { h } else { 0.0 });
+            let dq = (forward(t, &(q + e), &qd, &u).unwrap() - forward(t, &(q - e), &qd, &u).unwrap()) / (2.0 * h);
+            let dqd = (forward(t, &q, &(qd + e), &u).unwrap() - forward(t, &q, &(qd - e), &u).unwrap()) / (2.0 * h);
+            a.set_column(k, &dq);
+            a.set_column(N + k, &dqd);
+        }
+        let mut got_a = SMatrix::<f64, N, NX>::zeros();
+        got_a.fixed_view_mut::<N, N>(0, 0).copy_from(&got.position);
+        got_a.fixed_view_mut::<N, N>(0, N).copy_from(&got.velocity);
+        assert_close("[∂q̈/∂q, ∂q̈/∂q̇] by differences", &got_a, &a, 1e-7);
+    }
+    // A NaN angle is an error (rhs names it as a component of x, the derivatives as one of q); a NaN time spoils
+    // the forward dynamics the same way in both, so the errors are equal.
+    let (mut q, qd, u) = (SVector::<f64, N>::zeros(), SVector::<f64, N>::zeros(), SVector::<f64, NU>::zeros());
+    q[N - 1] = f64::NAN;
+    assert!(system.forward_dynamics_derivatives(1.0, &q, &qd, &u).is_err());
+    let zero = SVector::<f64, N>::zeros();
+    let want = format!("{:?}", forward(f64::NAN, &zero, &qd, &u).unwrap_err());
+    assert_eq!(format!("{:?}", system.forward_dynamics_derivatives(f64::NAN, &zero, &qd, &u).unwrap_err()), want);
+}
+
+#[test]
+fn kapitzas_pendulum_whose_mass_matrix_and_bias_read_the_time() {
+    check_time_varying(&Kapitza::new(), 36);
+}
+
+#[test]
+fn a_cart_pole_shaken_by_a_prescribed_force() {
+    check_time_varying(&ShakenCartPole::new(), 37);
+}
+
 /// Checks the fused derivatives of a system with declared inputs or forces at random states.
 fn check_inputs<S, const N: usize, const NX: usize, const NU: usize>(system: &S, seed: u64)
 where
@@ -221,10 +311,12 @@ fn a_five_link_chain_by_ldl() {
 #[test]
 fn the_fused_body_is_emitted() {
     for counts in [
-        DampedDoublePendulum::OPERATION_COUNTS,
-        PushedCartPole::OPERATION_COUNTS,
-        TendonArm::OPERATION_COUNTS,
-        DraggedPendulum::OPERATION_COUNTS,
+        &DampedDoublePendulum::OPERATION_COUNTS[..],
+        &PushedCartPole::OPERATION_COUNTS[..],
+        &TendonArm::OPERATION_COUNTS[..],
+        &DraggedPendulum::OPERATION_COUNTS[..],
+        &Kapitza::OPERATION_COUNTS[..],
+        &ShakenCartPole::OPERATION_COUNTS[..],
     ] {
         let fused = counts.iter().find(|c| c.function == "forward_dynamics_derivatives");
         assert!(fused.is_some(), "{counts:?}");

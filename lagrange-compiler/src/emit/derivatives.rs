@@ -1,8 +1,9 @@
 //! `forward_dynamics_derivatives` as one straight-line body, for every mechanical macro: q̈ by the forward
 //! dynamics' own solve and pivot tests, then ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ = M⁻¹ from the same M and factors
 //! ([`crate::program::forward_sensitivities`]) where the input is the generalized force (u = τ), or ∂q̈/∂u =
-//! −M⁻¹ ∂r/∂u ([`crate::program::input_sensitivities`]) for a declaration with `inputs` or `forces`, whose body
-//! first evaluates the generalized force τ = Q(q, q̇, u) that its forward dynamics solves with.
+//! −M⁻¹ ∂r/∂u ([`crate::program::input_sensitivities`]) for a declaration with `inputs`, `forces` or time
+//! dependence, whose body first evaluates the generalized force τ = Q(t, q, q̇, u) that its forward dynamics solves
+//! with.
 //!
 //! Invariants: the body returns exactly the forward dynamics' error where the forward dynamics fails (the same
 //! tests, through [`super::dynamics::forward_body`]; with declared inputs, a non-finite u is named first), and on

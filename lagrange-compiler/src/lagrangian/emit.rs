@@ -94,9 +94,10 @@ pub(crate) fn emit(
     }
 
     // `forward_dynamics_derivatives` is one body: the residual's Jacobians read q̈ from the forward dynamics'
-    // solve, and the derivatives use its factors. With u = τ the third matrix is M⁻¹; with declared inputs or
-    // forces it is −M⁻¹ ∂r/∂u, and the forward dynamics reads τ = Q(q, q̇, u) (see `emit::derivatives`).
-    let fused = system.constraints.is_none() && !derived.time_varying && n <= MAX_UNROLLED_SOLVE;
+    // solve, and the derivatives use its factors. With u = τ the third matrix is M⁻¹; with declared inputs,
+    // forces or time dependence it is −M⁻¹ ∂r/∂u, and the forward dynamics reads τ = Q(t, q, q̇, u) (see
+    // `emit::derivatives`).
+    let fused = system.constraints.is_none() && n <= MAX_UNROLLED_SOLVE;
     let forward_derivatives: Option<Vec<NodeId>> =
         fused.then(|| plan.outputs_of(&planned, Generated::ResidualJacobians)).flatten().map(|jacobians| {
             let solve = crate::program::forward_dynamics(&mut program, &m, &b);
