@@ -234,6 +234,90 @@ impl<'p> SharedEmission<'p> {
     #[must_use]
     pub(crate) fn function(&self, outputs: &[NodeId], loads: &Loads<'_>) -> (TokenStream, Vec<Ident>) {
         let live = self.program.reachable(outputs);
+        let (own, body) = self.lines(&live, loads);
+        let lines: Vec<&Statement> = body.iter().map(|&(_, line)| self.line(&own, line)).collect();
+        let statements = write_statements(&lines, &self.idents);
+        (statements, self.locals_of(outputs))
+    }
+
+    /// The statements of a function that returns early from blocks nested as a tree (`parents[b]` is block `b`'s
+    /// enclosing block, of a smaller index, `None` for the outermost), where block `b` returns the outputs
+    /// `steps[b]`: each statement once, in the innermost block that encloses every block needing it, so that a
+    /// return from block `b` has run exactly the statements of `b` and of the blocks enclosing it.
+    ///
+    /// Why: a function returning one of many related results (a robot's link frames, each needing its ancestors'
+    /// kinematics) written as one arm per result repeats every shared statement in each arm, quadratic in the links
+    /// of a chain; nested blocks write each statement once.
+    #[must_use]
+    pub(crate) fn nested(&self, steps: &[&[NodeId]], parents: &[Option<usize>], loads: &Loads<'_>) -> Nested {
+        debug_assert_eq!(steps.len(), parents.len());
+        debug_assert!(parents.iter().enumerate().all(|(b, p)| p.is_none_or(|p| p < b)));
+        let mut depth = vec![0usize; parents.len()];
+        for b in 0..parents.len() {
+            depth[b] = parents[b].map_or(0, |p| depth[p] + 1);
+        }
+        // The innermost block enclosing both `a` and `b`.
+        let meet = |a: Option<usize>, b: usize| -> usize {
+            let Some(mut a) = a else { return b };
+            let mut b = b;
+            while a != b {
+                if depth[a] >= depth[b] {
+                    a = parents[a].expect("blocks of one tree meet");
+                } else {
+                    b = parents[b].expect("blocks of one tree meet");
+                }
+            }
+            a
+        };
+        let mut home: Vec<Option<usize>> = vec![None; self.program.len()];
+        for (b, outputs) in steps.iter().enumerate() {
+            for o in *outputs {
+                home[o.index()] = Some(meet(home[o.index()], b));
+            }
+        }
+        for i in (0..home.len()).rev() {
+            if let Some(h) = home[i] {
+                for operand in crate::program::operands(self.program.node(NodeId::from_index(i))) {
+                    home[operand.index()] = Some(meet(home[operand.index()], h));
+                }
+            }
+        }
+        let live: Vec<bool> = home.iter().map(Option::is_some).collect();
+        let (own, body) = self.lines(&live, loads);
+        let mut by_block: Vec<Vec<&Statement>> = vec![Vec::new(); steps.len()];
+        let mut all: Vec<&Statement> = Vec::with_capacity(body.len());
+        for &(_, line) in &body {
+            let statement = self.line(&own, line);
+            let block = match statement.names {
+                Defined::One(i) => home[i].expect("a line's node is live"),
+                Defined::Pair(s, c) => meet(home[s], home[c].expect("a pair's nodes are live")),
+            };
+            by_block[block].push(statement);
+            all.push(statement);
+        }
+        let grouped = all.len() > MAX_NESTED_LETS;
+        let declarations = if grouped { declarations(&all, &self.idents) } else { TokenStream::new() };
+        let blocks = by_block.iter().map(|lines| assignments(lines, &self.idents, grouped)).collect();
+        let outputs = steps.iter().map(|outputs| self.locals_of(outputs)).collect();
+        Nested { declarations, blocks, outputs }
+    }
+
+    /// The locals of `outputs`.
+    fn locals_of(&self, outputs: &[NodeId]) -> Vec<Ident> {
+        outputs.iter().map(|o| self.idents[o.index()].clone().expect("outputs are live")).collect()
+    }
+
+    /// The statement of a line.
+    fn line<'s>(&'s self, own: &'s [Statement], line: Line) -> &'s Statement {
+        match line {
+            Line::Own(k) => &own[k],
+            Line::Shared(i) => self.statements[i].as_ref().expect("a shared line has its statement"),
+        }
+    }
+
+    /// The lines of a function computing the `live` nodes, in order, each with its node: the function's own
+    /// statements (the variables' loads, lone trigonometric calls) and the shared emission's.
+    fn lines(&self, live: &[bool], loads: &Loads<'_>) -> (Vec<Statement>, Vec<(usize, Line)>) {
         let private = {
             let krate = loads.krate;
             quote!(#krate::__private)
@@ -249,7 +333,7 @@ impl<'p> SharedEmission<'p> {
         // The variables' loads, the single calls of a `sin_cos` pair and, in a long function, every trigonometric
         // call are this function's own; every other statement is borrowed from the shared emission.
         let mut own: Vec<Statement> = Vec::new();
-        let mut body: Vec<Line> = Vec::new();
+        let mut body: Vec<(usize, Line)> = Vec::new();
         for (i, alive) in live.iter().enumerate() {
             if !alive {
                 continue;
@@ -258,7 +342,7 @@ impl<'p> SharedEmission<'p> {
                 Node::Var(v) => {
                     let (_, load) = (loads.load)(v);
                     own.push(Statement { names: Defined::One(i), value: Value::Tokens(tokens(load)), typed: false });
-                    body.push(Line::Own(own.len() - 1));
+                    body.push((i, Line::Own(own.len() - 1)));
                 }
                 // A sine whose cosine other functions need but this one does not (or the reverse) is one call
                 // here: the `sin_cos` statement is for functions that need both.
@@ -267,7 +351,7 @@ impl<'p> SharedEmission<'p> {
                     let function = if matches!(node, Node::Sin(_)) { "sin" } else { "cos" };
                     let value = Value::Tokens(tokens(single.call(&private, function, x)));
                     own.push(Statement { names: Defined::One(i), value, typed: false });
-                    body.push(Line::Own(own.len() - 1));
+                    body.push((i, Line::Own(own.len() - 1)));
                 }
                 node @ (Node::Sin(a) | Node::Cos(a)) if (if alone(i) { single } else { trig }) == Trig::Intrinsic => {
                     // The pair's statement sits at the first of the two; the other has none.
@@ -280,27 +364,29 @@ impl<'p> SharedEmission<'p> {
                         };
                         let value = Value::Tokens(tokens(Trig::Intrinsic.call(&private, function, x)));
                         own.push(Statement { names: shared.names, value, typed: false });
-                        body.push(Line::Own(own.len() - 1));
+                        body.push((i, Line::Own(own.len() - 1)));
                     }
                 }
                 _ => {
                     if self.statements[i].is_some() {
-                        body.push(Line::Shared(i));
+                        body.push((i, Line::Shared(i)));
                     }
                 }
             }
         }
-        let lines: Vec<&Statement> = body
-            .iter()
-            .map(|line| match *line {
-                Line::Own(k) => &own[k],
-                Line::Shared(i) => self.statements[i].as_ref().expect("a shared line has its statement"),
-            })
-            .collect();
-        let statements = write_statements(&lines, &self.idents);
-        let outputs = outputs.iter().map(|o| self.idents[o.index()].clone().expect("outputs are live")).collect();
-        (statements, outputs)
+        (own, body)
     }
+}
+
+/// The statements of [`SharedEmission::nested`]: the declarations that go before the outermost block (empty for a
+/// short function, whose statements are `let`s), each block's statements and each block's outputs' locals.
+pub(crate) struct Nested {
+    /// The locals' declarations, for a function beyond [`MAX_NESTED_LETS`] statements.
+    pub(crate) declarations: TokenStream,
+    /// Each block's statements, in the blocks' order.
+    pub(crate) blocks: Vec<TokenStream>,
+    /// Each block's outputs' locals.
+    pub(crate) outputs: Vec<Vec<Ident>>,
 }
 
 /// Where a line of a function's body comes from: its own statements or the shared emission's, by index.
@@ -372,8 +458,49 @@ const LOCALS_PER_DECLARATION: usize = 64;
 /// The tokens are exactly those `quote!(let #x = #v;)` and its variants write, pushed into one list: the keyword
 /// `let` and the type `T` are made once and cloned, and each value's tokens are cloned once, into the body.
 fn write_statements(body: &[&Statement], idents: &[Option<Ident>]) -> TokenStream {
+    if body.len() <= MAX_NESTED_LETS {
+        return assignments(body, idents, false);
+    }
+    let mut out = declarations(body, idents);
+    out.extend(assignments(body, idents, true));
+    out
+}
+
+/// A local of a node, as a token.
+fn local(idents: &[Option<Ident>], i: usize) -> TokenTree {
+    TokenTree::Ident(idents[i].clone().expect("every live node is named"))
+}
+
+/// The declarations of the statements' locals in groups of [`LOCALS_PER_DECLARATION`]: `let (a, b, …): (T, T, …);`.
+fn declarations(body: &[&Statement], idents: &[Option<Ident>]) -> TokenStream {
     let (let_word, t_word) = (word("let"), word("T"));
-    let local = |i: usize| TokenTree::Ident(idents[i].clone().expect("every live node is named"));
+    let names: Vec<usize> = body
+        .iter()
+        .flat_map(|s| match s.names {
+            Defined::One(i) => vec![i],
+            Defined::Pair(a, b) => vec![a, b],
+        })
+        .collect();
+    let mut out: Vec<TokenTree> = Vec::with_capacity(names.len() * 4 / LOCALS_PER_DECLARATION + 2 * names.len());
+    for group in names.chunks(LOCALS_PER_DECLARATION) {
+        let (mut pattern, mut types) = (TokenStream::new(), TokenStream::new());
+        for &name in group {
+            pattern.extend([local(idents, name), punct(',')]);
+            types.extend([t_word.clone(), punct(',')]);
+        }
+        out.push(let_word.clone());
+        out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, pattern)));
+        out.push(punct(':'));
+        out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, types)));
+        out.push(punct(';'));
+    }
+    out.into_iter().collect()
+}
+
+/// The statements as `let x = v;` each, or, when the locals are `declared` before, as `x = v;`.
+fn assignments(body: &[&Statement], idents: &[Option<Ident>], declared: bool) -> TokenStream {
+    let (let_word, t_word) = (word("let"), word("T"));
+    let local = |i: usize| local(idents, i);
     let size: usize = body.iter().map(|s| if let Value::Tokens(v) = &s.value { v.len() + 6 } else { 7 }).sum();
     let mut out: Vec<TokenTree> = Vec::with_capacity(size);
     // `(a, b)`, the pattern of a `sin_cos` pair.
@@ -396,41 +523,15 @@ fn write_statements(body: &[&Statement], idents: &[Option<Ident>]) -> TokenStrea
         }
         Value::Tokens(tokens) => out.extend(tokens.iter().cloned()),
     };
-    if body.len() <= MAX_NESTED_LETS {
-        for statement in body {
-            out.push(let_word.clone());
-            out.push(pattern(statement.names));
-            if statement.typed && matches!(statement.names, Defined::One(_)) {
-                out.push(punct(':'));
-                out.push(t_word.clone());
-            }
-            out.push(punct('='));
-            value(&mut out, &statement.value);
-            out.push(punct(';'));
-        }
-        return out.into_iter().collect();
-    }
-    let names: Vec<usize> = body
-        .iter()
-        .flat_map(|s| match s.names {
-            Defined::One(i) => vec![i],
-            Defined::Pair(a, b) => vec![a, b],
-        })
-        .collect();
-    for group in names.chunks(LOCALS_PER_DECLARATION) {
-        let (mut pattern, mut types) = (TokenStream::new(), TokenStream::new());
-        for &name in group {
-            pattern.extend([local(name), punct(',')]);
-            types.extend([t_word.clone(), punct(',')]);
-        }
-        out.push(let_word.clone());
-        out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, pattern)));
-        out.push(punct(':'));
-        out.push(TokenTree::Group(Group::new(Delimiter::Parenthesis, types)));
-        out.push(punct(';'));
-    }
     for statement in body {
+        if !declared {
+            out.push(let_word.clone());
+        }
         out.push(pattern(statement.names));
+        if !declared && statement.typed && matches!(statement.names, Defined::One(_)) {
+            out.push(punct(':'));
+            out.push(t_word.clone());
+        }
         out.push(punct('='));
         value(&mut out, &statement.value);
         out.push(punct(';'));

@@ -70,6 +70,19 @@ pub(crate) struct Frame {
     pub(crate) bias: [NodeId; 6],
 }
 
+/// One column of every frame's Jacobian, by velocity: the linear velocity a unit velocity gives a point p is
+/// `axis × (p − point)` about a joint's axis through `point` (`about_point`), else `point + axis × p` (the column's
+/// spatial (ω, v₀) as `(axis, point)`: a translation's (0, a), a floating joint's columns); the angular is `axis`.
+#[derive(Clone, Copy)]
+pub(crate) struct Column {
+    /// The angular velocity ω of a unit velocity.
+    pub(crate) axis: V3,
+    /// The point on a rotation's axis, or the velocity v₀ of the point at the world origin.
+    pub(crate) point: V3,
+    /// Whether `point` is on the axis of a rotation.
+    pub(crate) about_point: bool,
+}
+
 /// The centre of mass c, its Jacobian and the centroidal momentum matrix A_G (h_G = A_G v, linear rows first, the
 /// angular momentum about c in world axes), Pinocchio's `centerOfMass`, `jacobianCenterOfMass` and `ccrba`.
 pub(crate) struct Centroidal {
@@ -103,6 +116,8 @@ pub(crate) struct Dynamics {
     pub(crate) potential: NodeId,
     /// Every link's frame.
     pub(crate) frames: Vec<Frame>,
+    /// The frames' Jacobians' columns, by velocity.
+    pub(crate) columns: Vec<Column>,
     /// The centre of mass and the centroidal momentum matrix.
     pub(crate) centroidal: Centroidal,
     /// The inverse dynamics τ(q, q̇, q̈) by the recursive Newton-Euler algorithm with the accelerations and gravity,
@@ -309,6 +324,14 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
         let half = g.c(0.5);
         g.mul(half, total)
     };
+    let mut columns = vec![Column { axis: origin, point: origin, about_point: false }; n];
+    for &k in &moving {
+        let about_point = matches!(tree.joints[k].kind, JointKind::Revolute | JointKind::Continuous);
+        let point = about_point.then(|| tree_joint_point(&mut g, tree, k, &rotation, &translation));
+        for &(c, (w, v0)) in &subspace[k] {
+            columns[c] = Column { axis: w, point: point.unwrap_or(v0), about_point };
+        }
+    }
     let frames = tree
         .links
         .iter()
@@ -393,6 +416,7 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
         kinetic,
         potential,
         frames,
+        columns,
         centroidal: Centroidal { center, jacobian: com_jacobian, momentum },
         inverse,
         recursive_inverse,

@@ -11,6 +11,7 @@ use quote::{ToTokens, quote};
 
 use super::check::Checked;
 use super::derive::Derived;
+use super::frames::FrameOutputs;
 use super::sections::Section;
 use super::tree::JointKind;
 use crate::emit::dynamics::MAX_UNROLLED_SOLVE;
@@ -96,11 +97,7 @@ pub(crate) fn emit(
         analysis.push((Generated::Residual, residual));
         analysis.push((Generated::ResidualJacobians, all));
     }
-    let frames: Vec<Vec<NodeId>> =
-        dynamics.frames.iter().map(|f| f.rotation.iter().flatten().chain(&f.translation).copied().collect()).collect();
-    let jacobians: Vec<Vec<NodeId>> =
-        dynamics.frames.iter().map(|f| f.jacobian.iter().flatten().copied().collect()).collect();
-    let biases: Vec<Vec<NodeId>> = dynamics.frames.iter().map(|f| f.bias.to_vec()).collect();
+    let frames = FrameOutputs::of(&dynamics, tree);
     let program = &dynamics.graph.program;
     // q̈, its pivot tests and the three derivative matrices by rows, one program for `forward_dynamics_derivatives`.
     let forward_outputs: Option<Vec<NodeId>> = forward.as_ref().map(|f| {
@@ -118,9 +115,7 @@ pub(crate) fn emit(
         .iter()
         .chain(&analysis)
         .map(|(_, u)| u.as_slice())
-        .chain(frames.iter().map(Vec::as_slice))
-        .chain(jacobians.iter().map(Vec::as_slice))
-        .chain(biases.iter().map(Vec::as_slice))
+        .chain(frames.outputs())
         .chain(forward_outputs.as_deref())
         .collect();
     let arguments = reserved();
@@ -136,27 +131,7 @@ pub(crate) fn emit(
     if let Some(outputs) = &forward_outputs {
         counts.push(("forward_dynamics_derivatives", program.count(outputs)));
     }
-    let q = arg("q");
-    let frame = Ident::new("frame", proc_macro2::Span::mixed_site());
-    let placements = frames.iter().enumerate().map(|(k, outputs)| {
-        let (statements, values) = shared.function(outputs, &loads);
-        let (r, p) = (matrix(&private, 3, 3, &values[..9]), vector(&private, &values[9..]));
-        let body = block(TokenStream::new(), statements, quote!(#private::Some((#r, #p))));
-        quote!(#k => #body,)
-    });
-    let frame_jacobians = jacobians.iter().enumerate().map(|(k, outputs)| {
-        let (statements, values) = shared.function(outputs, &loads);
-        let j = matrix(&private, 6, n, &values);
-        let body = block(TokenStream::new(), statements, quote!(#private::Some(#j)));
-        quote!(#k => #body,)
-    });
-    let frame_biases = biases.iter().enumerate().map(|(k, outputs)| {
-        let (statements, values) = shared.function(outputs, &loads);
-        let b = vector(&private, &values);
-        let body = block(TokenStream::new(), statements, quote!(#private::Some(#b)));
-        quote!(#k => #body,)
-    });
-    let qd = arg("qd");
+    let frame_functions = frames.functions(&private, &shared, &loads, (n, n));
     let frame_names: Vec<&str> = dynamics.frames.iter().map(|f| f.name.as_str()).collect();
     let frame_count = frame_names.len();
     let joint_names: Vec<&str> = tree.joints.iter().filter(|j| j.moves()).map(|j| j.name.as_str()).collect();
@@ -197,7 +172,6 @@ pub(crate) fn emit(
             const _: &[u8] = ::core::include_bytes!(#path);
         )
     });
-    let vector_n = quote!(#private::SVector<T, #n>);
     let constants = mechanical.constants(quote! {
         /// The links' names, the frames of [`frame_placement`](Self::frame_placement), in the file's order.
         pub const FRAMES: [&'static str; #frame_count] = [#(#frame_names),*];
@@ -220,38 +194,7 @@ pub(crate) fn emit(
 
         #operation_counts
     });
-    let inherent = mechanical.inherent(quote! {
-            /// The placement of a link frame (an index into `FRAMES`) in the world: its rotation (link to world)
-            /// and its origin; `None` for an index beyond the frames.
-            #[must_use]
-            pub fn frame_placement(&self, #frame: usize, #q: &#vector_n) -> #private::Option<(#private::SMatrix<T, 3, 3>, #private::SVector<T, 3>)> {
-                match #frame {
-                    #(#placements)*
-                    _ => #private::None,
-                }
-            }
-
-            /// The world-aligned Jacobian of a link frame's origin: rows 0–2 map q̇ to the origin's linear velocity,
-            /// rows 3–5 to the link's angular velocity, both in world axes; `None` for an index beyond the frames.
-            #[must_use]
-            pub fn frame_jacobian(&self, #frame: usize, #q: &#vector_n) -> #private::Option<#private::SMatrix<T, 6, #n>> {
-                match #frame {
-                    #(#frame_jacobians)*
-                    _ => #private::None,
-                }
-            }
-
-            /// The bias J̇(q, q̇) q̇ of a link frame, rows as in [`frame_jacobian`](Self::frame_jacobian): the
-            /// origin's linear and the link's angular acceleration when q̈ = 0, so that the frame's acceleration is
-            /// J q̈ + J̇ q̇; `None` for an index beyond the frames.
-            #[must_use]
-            pub fn frame_bias(&self, #frame: usize, #q: &#vector_n, #qd: &#vector_n) -> #private::Option<#private::SVector<T, 6>> {
-                match #frame {
-                    #(#frame_biases)*
-                    _ => #private::None,
-                }
-            }
-    });
+    let inherent = mechanical.inherent(frame_functions);
     let lagrangian = mechanical.lagrangian(&functions);
     let first_order = mechanical.classic_first_order();
     let actuated = mechanical.implementation(Trait::Actuated, &functions);
@@ -362,7 +305,7 @@ fn emit_multibody(
     });
     let contact_outputs: Option<Vec<NodeId>> =
         contact_solve.as_ref().map(super::dynamics::contact::ContactSolve::outputs);
-    let frames = FrameOutputs::of(&dynamics);
+    let frames = FrameOutputs::of(&dynamics, tree);
     let centroidal = &dynamics.centroidal;
     let center = centroidal.center.to_vec();
     let com_jacobian: Vec<NodeId> = centroidal.jacobian.iter().flatten().copied().collect();
@@ -877,96 +820,6 @@ fn multibody_names(tree: &super::tree::Tree) -> (Vec<String>, Vec<String>) {
         }
     }
     (configuration, velocities)
-}
-
-/// The program outputs of every link frame: placement (R by rows, then p), Jacobian (by rows) and bias.
-struct FrameOutputs {
-    placements: Vec<Vec<NodeId>>,
-    jacobians: Vec<Vec<NodeId>>,
-    biases: Vec<Vec<NodeId>>,
-}
-
-impl FrameOutputs {
-    fn of(dynamics: &super::dynamics::Dynamics) -> FrameOutputs {
-        let frames = &dynamics.frames;
-        FrameOutputs {
-            placements: frames
-                .iter()
-                .map(|f| f.rotation.iter().flatten().chain(&f.translation).copied().collect())
-                .collect(),
-            jacobians: frames.iter().map(|f| f.jacobian.iter().flatten().copied().collect()).collect(),
-            biases: frames.iter().map(|f| f.bias.to_vec()).collect(),
-        }
-    }
-
-    fn outputs(&self) -> impl Iterator<Item = &[NodeId]> {
-        self.placements.iter().chain(&self.jacobians).chain(&self.biases).map(Vec::as_slice)
-    }
-
-    /// `frame_placement`, `frame_jacobian` and `frame_bias` over q of `nq` coordinates and v of `nv` velocities.
-    fn functions(
-        &self,
-        private: &TokenStream,
-        shared: &SharedEmission<'_>,
-        loads: &Loads<'_>,
-        (nq, nv): (usize, usize),
-    ) -> TokenStream {
-        let (q, qd) = (arg("q"), arg("qd"));
-        let frame = Ident::new("frame", proc_macro2::Span::mixed_site());
-        let arms = |outputs: &[Vec<NodeId>], build: &dyn Fn(&[Ident]) -> TokenStream| -> Vec<TokenStream> {
-            outputs
-                .iter()
-                .enumerate()
-                .map(|(k, outputs)| {
-                    let (statements, values) = shared.function(outputs, loads);
-                    let value = build(&values);
-                    let body = block(TokenStream::new(), statements, quote!(#private::Some(#value)));
-                    quote!(#k => #body,)
-                })
-                .collect()
-        };
-        let placements = arms(&self.placements, &|v| {
-            let (r, p) = (matrix(private, 3, 3, &v[..9]), vector(private, &v[9..]));
-            quote!((#r, #p))
-        });
-        let jacobians = arms(&self.jacobians, &|v| matrix(private, 6, nv, v));
-        let biases = arms(&self.biases, &|v| vector(private, v));
-        let configuration = quote!(#private::SVector<T, #nq>);
-        let velocity = quote!(#private::SVector<T, #nv>);
-        quote! {
-            /// The placement of a link frame (an index into `FRAMES`) in the world: its rotation (link to world)
-            /// and its origin; `None` for an index beyond the frames.
-            #[must_use]
-            pub fn frame_placement(&self, #frame: usize, #q: &#configuration) -> #private::Option<(#private::SMatrix<T, 3, 3>, #private::SVector<T, 3>)> {
-                match #frame {
-                    #(#placements)*
-                    _ => #private::None,
-                }
-            }
-
-            /// The world-aligned Jacobian of a link frame's origin: rows 0–2 map the velocities to the origin's
-            /// linear velocity, rows 3–5 to the link's angular velocity, both in world axes (Pinocchio's
-            /// `LOCAL_WORLD_ALIGNED`); `None` for an index beyond the frames.
-            #[must_use]
-            pub fn frame_jacobian(&self, #frame: usize, #q: &#configuration) -> #private::Option<#private::SMatrix<T, 6, #nv>> {
-                match #frame {
-                    #(#jacobians)*
-                    _ => #private::None,
-                }
-            }
-
-            /// The bias J̇ v of a link frame, rows as in [`frame_jacobian`](Self::frame_jacobian): the origin's
-            /// linear and the link's angular acceleration when the accelerations are zero, so that the frame's
-            /// acceleration is J v̇ + J̇ v; `None` for an index beyond the frames.
-            #[must_use]
-            pub fn frame_bias(&self, #frame: usize, #q: &#configuration, #qd: &#velocity) -> #private::Option<#private::SVector<T, 6>> {
-                match #frame {
-                    #(#biases)*
-                    _ => #private::None,
-                }
-            }
-        }
-    }
 }
 
 /// The limits of the actuated joints, as the file gives them.

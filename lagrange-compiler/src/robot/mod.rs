@@ -35,6 +35,7 @@ mod diagnostics;
 mod dynamics;
 mod emit;
 mod forward_derivatives;
+mod frames;
 mod rust_tree;
 mod sections;
 mod spatial;
