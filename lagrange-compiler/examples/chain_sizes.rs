@@ -1,5 +1,6 @@
 //! Expands `robot!` on a generated serial chain and prints where its expansion's size goes, item by item and
-//! function by function (tokens and text bytes): `chain_sizes <links> [derivatives]`.
+//! function by function (tokens and text bytes): `chain_sizes <links | file.urdf> [derivatives]` (a number of
+//! links generates the chain `scripts/long-chains.sh` writes).
 
 use std::time::Instant;
 
@@ -29,12 +30,18 @@ fn chain(n: usize) -> String {
 
 fn main() {
     let mut args = std::env::args().skip(1);
-    let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(20);
+    let what = args.next().unwrap_or_else(|| "20".to_owned());
     let derivatives = args.next().is_some_and(|a| a == "derivatives");
     let dir = std::env::temp_dir().join(format!("chain-sizes-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("a temporary directory");
-    let path = dir.join(format!("chain{n}.urdf"));
-    std::fs::write(&path, chain(n)).expect("the URDF is written");
+    let path = match what.parse::<usize>() {
+        Ok(n) => {
+            let path = dir.join(format!("chain{n}.urdf"));
+            std::fs::write(&path, chain(n)).expect("the URDF is written");
+            path
+        }
+        Err(_) => std::path::absolute(&what).expect("a path"),
+    };
     let input: TokenStream = format!("pub struct Chain {{ urdf: {:?}, derivatives: {derivatives} }}", path.display())
         .parse()
         .expect("tokens");
@@ -44,7 +51,7 @@ fn main() {
     let _ = std::fs::remove_dir_all(&dir);
     let total = count(output.clone());
     let text = output.to_string().len();
-    println!("{n} links: expansion {seconds:.2} s, {total} tokens, {text} bytes of text");
+    println!("{what}: expansion {seconds:.2} s, {total} tokens, {text} bytes of text");
     let file: syn::File = syn::parse2(output).expect("the expansion parses");
     let mut rows: Vec<(String, usize, usize)> = Vec::new();
     for item in &file.items {

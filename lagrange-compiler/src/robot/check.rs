@@ -8,9 +8,9 @@
 use proc_macro2::Span;
 use syn::{Expr, ExprLit, Lit};
 
-use super::diagnostics;
 use super::sections::Section;
 use super::tree::{self, Tree};
+use super::{diagnostics, size};
 use super::{rust_tree, urdf};
 use crate::ctxt::Ctxt;
 use crate::front::Options;
@@ -64,6 +64,7 @@ struct Model {
     locked: Vec<(String, Span)>,
     links: Option<(Vec<tree::Link>, Span)>,
     joints: Option<(Vec<tree::Joint>, Span)>,
+    build_memory: Option<f64>,
 }
 
 impl<'a> Checker<'a, Section> for Model {
@@ -126,6 +127,14 @@ impl<'a> Checker<'a, Section> for Model {
                             Pinocchio's algorithms do";
                 self.undamped = !flag(expr, ns.cx(), what).unwrap_or(true);
             }
+            Section::BuildMemory => match crate::front::namespace::number_literal(expr) {
+                Some((gb, _)) if gb.is_finite() && gb > 0.0 => self.build_memory = Some(gb),
+                _ => ns.cx().error_spanned_by(
+                    &**expr,
+                    "`build_memory` is the memory in GB a build may use, a positive number: `build_memory: 16` lets \
+                     `robot!` expand a robot whose build it estimates to need up to 16 GB (6 by default)",
+                ),
+            },
             Section::Links | Section::Joints | Section::Contacts | Section::Locked => {}
         }
     }
@@ -279,6 +288,11 @@ pub(crate) fn check(decl: &Declaration<Section>, options: &Options, cx: &Ctxt) -
     diagnostics::ignored_friction(&tree, &written, span, cx);
     let gravity = model.gravity.unwrap_or([0.0, 0.0, -9.81]);
     let derivatives = model.derivatives;
+    // Refused before anything is derived, so that the refusal is immediate: the estimate counts the tree's pairs.
+    let memory = model.build_memory.unwrap_or(size::DEFAULT_BUILD_MEMORY_GB);
+    if let Some(message) = size::refusal(&tree, &written, derivatives, memory) {
+        cx.error(span, message);
+    }
     // The tree is returned even when a section was wrong, so that the stub next to the errors has its sizes.
     Some(Checked { tree, written, path, gravity, derivatives, contacts })
 }

@@ -38,6 +38,7 @@ mod forward_derivatives;
 mod frames;
 mod rust_tree;
 mod sections;
+mod size;
 mod spatial;
 mod tree;
 mod urdf;

@@ -26,6 +26,9 @@ pub(crate) enum Section {
     /// `locked: [finger_joint1, finger_joint2]`, joints held at their zero position (fixed), such as a gripper's
     /// mimic fingers.
     Locked,
+    /// `build_memory: 16`, the memory in GB a build may use: a robot whose estimated build needs more is refused
+    /// (6 by default).
+    BuildMemory,
 }
 
 impl Vocabulary for Section {
@@ -40,6 +43,7 @@ impl Vocabulary for Section {
         Section::Base,
         Section::Contacts,
         Section::Locked,
+        Section::BuildMemory,
     ];
     const BODY_EXAMPLE: &'static str = "urdf: \"robots/arm.urdf\"";
     const ITEM_EXAMPLE: &'static str = "`urdf: \"robots/arm.urdf\"`";
@@ -55,14 +59,18 @@ impl Vocabulary for Section {
             Section::Base => "base",
             Section::Contacts => "contacts",
             Section::Locked => "locked",
+            Section::BuildMemory => "build_memory",
         }
     }
 
     fn value_kind(self) -> ValueKind {
         match self {
-            Section::Urdf | Section::Gravity | Section::Derivatives | Section::Damping | Section::Base => {
-                ValueKind::Expr
-            }
+            Section::Urdf
+            | Section::Gravity
+            | Section::Derivatives
+            | Section::Damping
+            | Section::Base
+            | Section::BuildMemory => ValueKind::Expr,
             Section::Links | Section::Joints | Section::Contacts | Section::Locked => ValueKind::Exprs,
         }
     }
@@ -86,6 +94,7 @@ impl Vocabulary for Section {
             Section::Base => "whether the base floats",
             Section::Contacts => "the point contacts",
             Section::Locked => "the locked joints",
+            Section::BuildMemory => "the memory a build may use",
         }
     }
 
@@ -103,6 +112,7 @@ impl Vocabulary for Section {
             Section::Base => "base: floating,",
             Section::Contacts => "contacts: [FL_FOOT, FR_FOOT, HL_FOOT, HR_FOOT],",
             Section::Locked => "locked: [panda_finger_joint1, panda_finger_joint2],",
+            Section::BuildMemory => "build_memory: 16,",
             Section::Joints => {
                 "joints: [Joint { name: shoulder, kind: revolute, parent: base, child: upper, axis: [0.0, 0.0, 1.0] }],"
             }
