@@ -106,7 +106,10 @@ pub(crate) fn refusal(tree: &Tree, written: &str, derivatives: bool, memory_gb: 
     if e.memory_gb <= memory_gb {
         return None;
     }
-    let chain = largest_chain(memory_gb, derivatives);
+    let split = match largest_chain(memory_gb, derivatives) {
+        0 => "split the robot".to_owned(),
+        chain => format!("split the robot into parts of at most {chain} joints in a chain"),
+    };
     let derivative_advice = if derivatives {
         format!(
             "; without `derivatives: true` (the inverse dynamics' Jacobians, n² entries) it would need about {:.1} GB",
@@ -122,17 +125,17 @@ pub(crate) fn refusal(tree: &Tree, written: &str, derivatives: bool, memory_gb: 
     };
     Some(format!(
         "{written}: {} moving joints are too many for one `robot!` within {memory_gb} GB of build memory: the \
-         expansion would be about {:.1} million tokens, which rustc would need about {:.1} GB to compile, {:.0} % of \
+         expansion would be about {:.1} million tokens, which rustc would need about {:.2} GB to compile, {:.0} % of \
          it {matrices} ({} pairs of joints, entries rustc type-checks even where they are not \
          called){derivative_advice}; lock the joints that need not move (`locked: [...]` holds them fixed, as \
-         `type=\"fixed\"` in the file would), split the robot into parts of at most {chain} joints in a chain, or \
+         `type=\"fixed\"` in the file would), {split}, or \
          raise the limit with `build_memory: {:.0}` on a machine with that much memory",
         e.joints,
         e.tokens / 1e6,
         e.memory_gb,
         100.0 * e.quadratic,
         e.pairs,
-        e.memory_gb.ceil() + 1.0,
+        e.memory_gb.ceil(),
     ))
 }
 
@@ -232,8 +235,9 @@ mod tests {
 
     #[test]
     fn build_memory_moves_the_limit() {
-        let refused = expand(12, "build_memory: 0.05").to_string();
-        assert!(refused.contains("within 0.05 GB of build memory"), "{}", &refused[..refused.len().min(2000)]);
+        let refused = expand(12, "build_memory: 0.2").to_string();
+        assert!(refused.contains("within 0.2 GB of build memory"), "{}", &refused[..refused.len().min(2000)]);
+        assert!(refused.contains("at most 8 joints"), "{}", &refused[..refused.len().min(2000)]);
         let accepted = expand(12, "build_memory: 16").to_string();
         assert!(!accepted.contains("compile_error"), "{}", &accepted[..accepted.len().min(2000)]);
     }

@@ -6,7 +6,7 @@ robot! {
     /// in a chain would exceed): the error states the joints, the estimate and what to do instead.
     pub struct Chain {
         urdf: "../../../../tests/ui/robot/chain12.urdf",
-        build_memory: 0.05,
+        build_memory: 0.2,
     }
 }
 
