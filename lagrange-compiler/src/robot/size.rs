@@ -26,11 +26,13 @@ const DERIVATIVE_LARGEST_RATES: Rates = Rates { base: 0.0, per_pair: 850.0, per_
 /// rustc's peak memory in GB building a crate with a robot: a part that grows with the expansion and one that grows
 /// as the square of its largest function (each function is analysed whole, its locals against its statements),
 /// `BASE_GB + GB_PER_MILLION · T + GB_PER_MILLION_SQUARED · T_largest²` for T in millions of tokens, fitted to a
-/// user crate building chains of 40, 60 and 100 links in debug (0.83, 1.95 and 8.0 GB; release took as much at 40
-/// and 60 links) by `scripts/long-chains.sh --build`.
+/// user crate building chains of 40, 60 and 100 links in debug (0.83, 1.95 and 8.0 GB; release took as much) by
+/// `scripts/long-chains.sh --build`, then times `MARGIN`, the largest ratio measured of a build's peak to the fit
+/// (91 links: 7.09 GB against 5.99).
 const BASE_GB: f64 = 0.1;
 const GB_PER_MILLION: f64 = 0.45;
 const GB_PER_MILLION_SQUARED: f64 = 1.31;
+const MARGIN: f64 = 1.2;
 
 /// The tokens of an expansion as a function of its size.
 struct Rates {
@@ -54,7 +56,7 @@ impl Rates {
 /// rustc's estimated peak memory in GB for an expansion of `tokens` whose largest function has `largest`.
 fn memory_gb(tokens: f64, largest: f64) -> f64 {
     let (t, l) = (tokens / 1e6, largest / 1e6);
-    BASE_GB + GB_PER_MILLION * t + GB_PER_MILLION_SQUARED * l * l
+    MARGIN * (BASE_GB + GB_PER_MILLION * t + GB_PER_MILLION_SQUARED * l * l)
 }
 
 /// The estimated size of a robot's expansion and of its build.
@@ -235,8 +237,8 @@ mod tests {
 
     #[test]
     fn build_memory_moves_the_limit() {
-        let refused = expand(12, "build_memory: 0.2").to_string();
-        assert!(refused.contains("within 0.2 GB of build memory"), "{}", &refused[..refused.len().min(2000)]);
+        let refused = expand(12, "build_memory: 0.25").to_string();
+        assert!(refused.contains("within 0.25 GB of build memory"), "{}", &refused[..refused.len().min(2000)]);
         assert!(refused.contains("at most 8 joints"), "{}", &refused[..refused.len().min(2000)]);
         let accepted = expand(12, "build_memory: 16").to_string();
         assert!(!accepted.contains("compile_error"), "{}", &accepted[..accepted.len().min(2000)]);
