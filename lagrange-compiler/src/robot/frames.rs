@@ -334,7 +334,7 @@ impl FrameOutputs {
                 let inner = std::mem::take(&mut written[c]);
                 if k + 1 < children.len() {
                     let end = self.blocks[c].end;
-                    tokens.extend(quote!(if #c <= #position && #position < #end { #inner }));
+                    tokens.extend(quote!(if (#c..#end).contains(&#position) { #inner }));
                 } else {
                     tokens.extend(inner);
                 }
