@@ -122,7 +122,9 @@ pub mod __private {
     pub use crate::constrained::{Constrained, ConstrainedAcceleration, saddle_point_solve};
     pub use crate::hamilton::Hamiltonian;
     pub use crate::integrate::{CanonicalForceJacobians, VariationalDerivatives};
-    pub use crate::lanes::{ForwardLanes, LaneForward, LaneMath, Lanes, lanes_all_finite, lanes_constant};
+    pub use crate::lanes::{
+        ActuatedLanes, ForwardLanes, LaneForward, LaneMath, Lanes, lanes_all_finite, lanes_constant,
+    };
     pub use crate::linalg::{
         ForwardFailure, all_finite, check_finite, check_output, check_pivot, cholesky_solve, forward_error,
         non_finite_error, pivot_error, pivot_resolution,

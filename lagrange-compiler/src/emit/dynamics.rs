@@ -122,12 +122,17 @@ pub(crate) fn unchecked_inputs(program: &crate::program::Program, solved: &[Node
 
 /// The body of the lane forward dynamics (`ForwardLanes::forward_dynamics_lanes` of the runtime's `lanes`): the
 /// statements of [`forward_body`] on four lanes, and instead of its branches, the same tests per lane joined into
-/// one mask beside the four results; `None` when the program selects with `if` or calls a function of two or
-/// three arguments (`powf`, `atan2`, `min`, `max`, `clamp`), which have no lane form.
+/// one mask beside the four results. Every program the mechanical macros emit has one: the smooth functions, the
+/// non-smooth ones (`abs`, `signum`, `min`, `max`, `clamp`), `atan2`, `asin`, `acos`, `powf` and the piecewise
+/// `if`; `None` only for a statement of a form the emission does not write (see [`lane_statements`]).
 ///
 /// The statements are the scalar ones in the lanes `L` of the function's generic parameter ([`lane_statements`]):
-/// every local is `L`, the parameters are widened as they are loaded, the constants are made in `L`, and each call
-/// goes to the runtime's `LaneMath`, which applies the scalar code's function on each lane.
+/// every local is `L`, the parameters are widened as they are loaded, the constants are made in `L`, each call
+/// goes to the runtime's `LaneMath`, which applies the scalar code's function on each lane, and each selection
+/// `if d > 0 { a } else { b }` becomes the runtime's `Lanes::select_gt(d, 0, a, b)`, which picks `a` or `b` per
+/// lane. The scalar code computes both branches before its `if` (each is a statement of its own), so the lanes
+/// compute what it computes: a branch a lane does not select may be NaN or infinite there without reaching that
+/// lane's result, and the finiteness test sees only the results, as the scalar one does.
 pub(crate) fn forward_lanes_body(
     private: &TokenStream,
     n: usize,
@@ -163,9 +168,12 @@ pub(crate) fn forward_lanes_body(
 /// The scalar statements of a function as lane statements in `L`: the scalar type `T` becomes `L` (in typed
 /// constants and a long body's grouped declarations), each parameter load `self.p` becomes `Lanes::splat(self.p)`,
 /// `__private::constant::<T>(c)` becomes `__private::lanes_constant::<L>(c)`, each call of
-/// `__private::ComplexField::f` or `__private::RealField::f` becomes `__private::LaneMath::f` and each of the
-/// runtime's `__private::sin_cos`, `sin` and `cos` becomes `__private::LaneMath::runtime_sin_cos` (and so on).
-/// `None` when a statement branches (`if`), as a selection does, or calls a function of several arguments.
+/// `__private::ComplexField::f` or `__private::RealField::f` becomes `__private::LaneMath::f` (of one, two or three
+/// arguments), each of the runtime's `__private::sin_cos`, `sin` and `cos` becomes
+/// `__private::LaneMath::runtime_sin_cos` (and so on), and each selection `if d > c { a } else { b }` (or `>=`)
+/// becomes `__private::Lanes::select_gt(d, c, a, b)` (or `select_ge`) ([`selection`]).
+///
+/// `None` for an `if` of another shape than the selection's, which the emission does not write.
 fn lane_statements(private: &TokenStream, statements: TokenStream) -> Option<TokenStream> {
     use proc_macro2::{Punct, Spacing, TokenTree};
     let tokens: Vec<TokenTree> = statements.into_iter().collect();
@@ -178,7 +186,12 @@ fn lane_statements(private: &TokenStream, statements: TokenStream) -> Option<Tok
     let mut i = 0;
     while i < tokens.len() {
         match &tokens[i] {
-            TokenTree::Ident(word) if word == "if" => return None,
+            TokenTree::Ident(word) if word == "if" => {
+                let (select, used) = selection(private, &tokens[i..])?;
+                out.extend(select);
+                i += used;
+                continue;
+            }
             TokenTree::Ident(word) if word == "T" => out.push(TokenTree::Ident(Ident::new("L", word.span()))),
             TokenTree::Group(g) => {
                 let mut group = Group::new(g.delimiter(), lane_statements(private, g.stream())?);
@@ -203,13 +216,7 @@ fn lane_statements(private: &TokenStream, statements: TokenStream) -> Option<Tok
                 let span = name.span();
                 let name_str = name.to_string();
                 match name_str.as_str() {
-                    "ComplexField" | "RealField" => {
-                        let several = ["powf", "atan2", "min", "max", "clamp"];
-                        if matches!(tokens.get(i + 3), Some(TokenTree::Ident(f)) if several.iter().any(|s| f == s)) {
-                            return None;
-                        }
-                        out.push(TokenTree::Ident(Ident::new("LaneMath", span)));
-                    }
+                    "ComplexField" | "RealField" => out.push(TokenTree::Ident(Ident::new("LaneMath", span))),
                     "sin_cos" | "sin" | "cos" => {
                         out.push(TokenTree::Ident(Ident::new("LaneMath", span)));
                         path(&mut out);
@@ -224,4 +231,67 @@ fn lane_statements(private: &TokenStream, statements: TokenStream) -> Option<Tok
         i += 1;
     }
     Some(out.into_iter().collect())
+}
+
+/// The selection `if d > c { a } else { b }` (or `>=`) at the start of `tokens`, as the program's `Select` writes
+/// it, as the lane call `__private::Lanes::select_gt(d, c, a, b)` (or `select_ge`) with each part in lanes, and
+/// the number of tokens it took; `None` for an `if` of another shape.
+///
+/// The condition's left side is the local of the difference, one token, so the first `>` is the comparison (the
+/// right side, a constant, has `>` of its own in `constant::<T>`).
+fn selection(private: &TokenStream, tokens: &[proc_macro2::TokenTree]) -> Option<(TokenStream, usize)> {
+    use proc_macro2::{Delimiter, Spacing, TokenTree};
+    let brace = |t: Option<&TokenTree>| match t {
+        Some(TokenTree::Group(g)) if g.delimiter() == Delimiter::Brace => Some(g.stream()),
+        _ => None,
+    };
+    let then_at = tokens.iter().position(|t| brace(Some(t)).is_some())?;
+    let condition = &tokens[1..then_at];
+    let then = brace(tokens.get(then_at))?;
+    if !matches!(tokens.get(then_at + 1), Some(TokenTree::Ident(e)) if e == "else") {
+        return None;
+    }
+    let otherwise = brace(tokens.get(then_at + 2))?;
+    let op = condition.iter().position(|t| matches!(t, TokenTree::Punct(p) if p.as_char() == '>'))?;
+    let or_equal = matches!(&condition[op], TokenTree::Punct(p) if p.spacing() == Spacing::Joint)
+        && matches!(condition.get(op + 1), Some(TokenTree::Punct(p)) if p.as_char() == '=');
+    let right_at = if or_equal { op + 2 } else { op + 1 };
+    let lanes = |part: &[TokenTree]| lane_statements(private, part.iter().cloned().collect());
+    let (d, c) = (lanes(&condition[..op])?, lanes(&condition[right_at..])?);
+    let (a, b) = (lane_statements(private, then)?, lane_statements(private, otherwise)?);
+    let select = if or_equal { quote!(select_ge) } else { quote!(select_gt) };
+    Some((quote!(#private::Lanes::#select(#d, #c, #a, #b)), then_at + 3))
+}
+
+/// `impl ActuatedLanes<N, 2N, NU> for Name<f64>`: the generalized force Q(q, q̇, u) of a time-invariant system on
+/// four lanes, its `statements` (those of `Actuated::generalized_force`) rewritten by [`lane_statements`], the
+/// vector of `values` its result; `None` only where [`lane_statements`] is.
+///
+/// A declaration's non-smooth functions are in its forces (the energies must be twice differentiable), so this is
+/// what gives a system with Coulomb friction, a saturated spring or walls its whole dynamics on lanes.
+pub(crate) fn actuated_lanes(
+    private: &TokenStream,
+    name: &Ident,
+    (n, nu): (usize, usize),
+    statements: TokenStream,
+    values: &[Ident],
+) -> Option<TokenStream> {
+    let statements = lane_statements(private, statements)?;
+    let (q, qd, u) = (arg("q"), arg("qd"), arg("u"));
+    let nx = 2 * n;
+    let lanes = |k: usize| quote!(#private::SVector<L, #k>);
+    let (vn, vu) = (lanes(n), lanes(nu));
+    // The statements are those of the scalar generalized force, whose literals are linted there already.
+    Some(quote! {
+        #[allow(clippy::approx_constant, clippy::excessive_precision)]
+        impl #private::ActuatedLanes<#n, #nx, #nu> for #name<f64> {
+            #[cfg_attr(debug_assertions, inline)]
+            #[cfg_attr(not(debug_assertions), inline(always))]
+            fn generalized_force_lanes<L: #private::Lanes>(&self, #q: &#vn, #qd: &#vn, #u: &#vu) -> #vn {
+                let _ = (#q, #qd, #u);
+                #statements
+                #private::SVector::<L, #n>::from_array_storage(#private::ArrayStorage([[#(#values,)*]]))
+            }
+        }
+    })
 }

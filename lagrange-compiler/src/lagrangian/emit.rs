@@ -185,6 +185,14 @@ pub(crate) fn emit(
     let inherent = mechanical.inherent(TokenStream::new());
     // Forward dynamics is absent beyond `MAX_UNROLLED_SOLVE` coordinates, where the trait's default solve is used.
     let lagrangian = mechanical.lagrangian(&functions);
+    // A time-invariant, unconstrained system with lane forward dynamics has its generalized force on lanes too.
+    let has_lanes =
+        !derived.time_varying && system.constraints.is_none() && functions.iter().any(|f| f.lanes.is_some());
+    let force_lanes =
+        has_lanes.then(|| plan.outputs_of(&planned, Generated::GeneralizedForce)).flatten().and_then(|ids| {
+            let (statements, values) = shared.function(ids, &loads);
+            crate::emit::dynamics::actuated_lanes(&private, name, (n, dims.nu), statements, &values)
+        });
     // The phase-space dynamics of a classic system, u = τ; every other system gets its own from `emit_system`.
     let first_order = (!extension.first_order).then(|| mechanical.classic_first_order());
     let extension_tokens = &extension.tokens;
@@ -199,6 +207,8 @@ pub(crate) fn emit(
         #inherent
 
         #lagrangian
+
+        #force_lanes
 
         #first_order
 

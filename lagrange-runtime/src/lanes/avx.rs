@@ -17,8 +17,9 @@
 #![allow(unsafe_code)]
 
 use core::arch::x86_64::{
-    __m256d, _CMP_GT_OQ, _CMP_LT_OQ, _mm256_add_pd, _mm256_andnot_pd, _mm256_cmp_pd, _mm256_div_pd, _mm256_loadu_pd,
-    _mm256_movemask_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm256_xor_pd,
+    __m256d, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LT_OQ, _CMP_UNORD_Q, _mm256_add_pd, _mm256_and_pd, _mm256_andnot_pd,
+    _mm256_blendv_pd, _mm256_cmp_pd, _mm256_div_pd, _mm256_loadu_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd,
+    _mm256_set1_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm256_xor_pd,
 };
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -127,6 +128,49 @@ impl Lanes for F64x4Avx {
         };
         F64x4Avx::mask(bits)
     }
+
+    #[inline(always)]
+    fn select_gt(self, bound: F64x4Avx, then: F64x4Avx, otherwise: F64x4Avx) -> F64x4Avx {
+        // Ordered and quiet: false where either is NaN, so `otherwise` there, as the scalar `if` chooses.
+        // SAFETY: the operands exist, so the CPU has AVX (the module's invariant).
+        F64x4Avx(unsafe { _mm256_blendv_pd(otherwise.0, then.0, _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, bound.0)) })
+    }
+
+    #[inline(always)]
+    fn select_ge(self, bound: F64x4Avx, then: F64x4Avx, otherwise: F64x4Avx) -> F64x4Avx {
+        // SAFETY: the operands exist, so the CPU has AVX (the module's invariant).
+        F64x4Avx(unsafe { _mm256_blendv_pd(otherwise.0, then.0, _mm256_cmp_pd::<_CMP_GE_OQ>(self.0, bound.0)) })
+    }
+
+    #[inline(always)]
+    fn abs_lanes(self) -> F64x4Avx {
+        // The sign bit cleared, as `f64::abs` does, NaN included.
+        // SAFETY: the operand exists, so the CPU has AVX (the module's invariant).
+        F64x4Avx(unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0) })
+    }
+
+    #[inline(always)]
+    fn signum_lanes(self) -> F64x4Avx {
+        // 1 with the operand's sign bit (`1.0_f64.copysign(x)`), and `f64::NAN` where the operand is NaN, as
+        // `f64::signum`.
+        // SAFETY: the operand exists, so the CPU has AVX (the module's invariant).
+        F64x4Avx(unsafe {
+            let sign = _mm256_and_pd(_mm256_set1_pd(-0.0), self.0);
+            let one = _mm256_or_pd(sign, _mm256_set1_pd(1.0));
+            _mm256_blendv_pd(one, _mm256_set1_pd(f64::NAN), _mm256_cmp_pd::<_CMP_UNORD_Q>(self.0, self.0))
+        })
+    }
+
+    #[inline(always)]
+    fn clamp_lanes(self, lo: F64x4Avx, hi: F64x4Avx) -> F64x4Avx {
+        // `if x < lo { lo } else if x > hi { hi } else { x }`: `hi` where x > hi, then `lo` over it where x < lo,
+        // both comparisons ordered (false with a NaN), as simba's `RealField::clamp`.
+        // SAFETY: the operands exist, so the CPU has AVX (the module's invariant).
+        F64x4Avx(unsafe {
+            let above = _mm256_blendv_pd(self.0, hi.0, _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, hi.0));
+            _mm256_blendv_pd(above, lo.0, _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, lo.0))
+        })
+    }
 }
 
 #[cfg(test)]
@@ -150,6 +194,14 @@ mod tests {
         1.0,
         0.1,
     ];
+
+    /// The functions of `LaneMath` and the selections on AVX registers, against `f64`'s on edge values.
+    #[test]
+    fn every_function_is_the_f64_function_on_each_lane() {
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            crate::lanes::math::check_against_f64::<F64x4Avx>();
+        }
+    }
 
     /// Every operation lane by lane against `f64`'s, bit for bit, on every pair of special values; on a CPU
     /// without AVX2 the type cannot exist and there is nothing to test.

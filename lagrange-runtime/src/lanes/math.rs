@@ -5,7 +5,7 @@
 use core::fmt::Debug;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
-use nalgebra::ComplexField;
+use nalgebra::{ComplexField, RealField};
 
 use crate::lanes::mask::{LANES, Mask4};
 use crate::scalar;
@@ -50,6 +50,71 @@ pub trait Lanes:
     fn map(self, f: impl Fn(f64) -> f64) -> Self {
         Self::from_array(self.to_array().map(f))
     }
+
+    /// `f` applied to each lane of `self` and the same lane of `other`.
+    #[inline(always)]
+    #[must_use]
+    fn zip(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        let (a, b) = (self.to_array(), other.to_array());
+        Self::from_array(core::array::from_fn(|l| f(a[l], b[l])))
+    }
+
+    /// Per lane, `if self > bound { then } else { otherwise }`: the selection of the scalar code (a piecewise `if`
+    /// with `>`), the chosen lane's bits unchanged. A NaN `self` or `bound` selects `otherwise`, as `>` is false
+    /// there. Both branches are computed before, as the scalar code computes them; the branch a lane does not
+    /// select, NaN or not, has no effect on that lane.
+    #[inline(always)]
+    #[must_use]
+    fn select_gt(self, bound: Self, then: Self, otherwise: Self) -> Self {
+        let (d, b, t, o) = (self.to_array(), bound.to_array(), then.to_array(), otherwise.to_array());
+        Self::from_array(core::array::from_fn(|l| if d[l] > b[l] { t[l] } else { o[l] }))
+    }
+
+    /// Per lane, `if self >= bound { then } else { otherwise }`, as [`select_gt`](Self::select_gt) for `>=`.
+    #[inline(always)]
+    #[must_use]
+    fn select_ge(self, bound: Self, then: Self, otherwise: Self) -> Self {
+        let (d, b, t, o) = (self.to_array(), bound.to_array(), then.to_array(), otherwise.to_array());
+        Self::from_array(core::array::from_fn(|l| if d[l] >= b[l] { t[l] } else { o[l] }))
+    }
+
+    /// `ComplexField::abs` on each lane: the sign bit cleared, NaN included (`f64::abs`).
+    #[inline(always)]
+    #[must_use]
+    fn abs_lanes(self) -> Self {
+        self.map(ComplexField::abs)
+    }
+
+    /// `ComplexField::signum` on each lane: 1 for +0 and every positive value, −1 for −0 and every negative
+    /// value, ±∞ included, and `f64::NAN` (the positive quiet NaN, whatever the operand's payload) for a NaN.
+    #[inline(always)]
+    #[must_use]
+    fn signum_lanes(self) -> Self {
+        self.map(ComplexField::signum)
+    }
+
+    /// `RealField::min` (`f64::min`) on each lane; see [`LaneMath::min`] for what it returns on NaN and ±0.
+    #[inline(always)]
+    #[must_use]
+    fn min_lanes(self, other: Self) -> Self {
+        self.zip(other, RealField::min)
+    }
+
+    /// `RealField::max` (`f64::max`) on each lane; see [`LaneMath::max`].
+    #[inline(always)]
+    #[must_use]
+    fn max_lanes(self, other: Self) -> Self {
+        self.zip(other, RealField::max)
+    }
+
+    /// `RealField::clamp` on each lane: `lo` where `self < lo`, else `hi` where `self > hi`, else `self` (see
+    /// [`LaneMath::clamp`]).
+    #[inline(always)]
+    #[must_use]
+    fn clamp_lanes(self, lo: Self, hi: Self) -> Self {
+        let (x, a, b) = (self.to_array(), lo.to_array(), hi.to_array());
+        Self::from_array(core::array::from_fn(|l| RealField::clamp(x[l], a[l], b[l])))
+    }
 }
 
 /// `value` in every lane of `L`: a constant of generated lane code, as `scalar::constant` is of the scalar code.
@@ -80,8 +145,6 @@ macro_rules! with_unary_functions {
             exp => ComplexField::exp;
             ln => ComplexField::ln;
             sqrt => ComplexField::sqrt;
-            abs => ComplexField::abs;
-            signum => ComplexField::signum;
             asin => ComplexField::asin;
             acos => ComplexField::acos;
             runtime_sin => scalar::sin;
@@ -106,9 +169,10 @@ pub trait LaneMath: Copy {
     fn ln(self) -> Self;
     /// `ComplexField::sqrt`.
     fn sqrt(self) -> Self;
-    /// `ComplexField::abs`.
+    /// `ComplexField::abs`, which is `f64::abs`: the sign bit cleared, so |−0| = +0 and |NaN| a NaN.
     fn abs(self) -> Self;
-    /// `ComplexField::signum`.
+    /// `ComplexField::signum`, which is `f64::signum`: +1 for +0, −1 for −0, ±1 for ±∞, and `f64::NAN` for any
+    /// NaN.
     fn signum(self) -> Self;
     /// `ComplexField::asin`.
     fn asin(self) -> Self;
@@ -124,6 +188,22 @@ pub trait LaneMath: Copy {
     fn sin_cos(self) -> (Self, Self);
     /// The runtime's [`scalar::sin_cos`] (libm's `sincos`).
     fn runtime_sin_cos(self) -> (Self, Self);
+    /// `ComplexField::powf`: `f64::powf` (the C library's `pow`) with std, libm's `pow` without.
+    fn powf(self, n: Self) -> Self;
+    /// `RealField::atan2`: `f64::atan2` (the C library's `atan2`) with std, libm's without.
+    fn atan2(self, x: Self) -> Self;
+    /// `RealField::min`, which is `f64::min`: where one operand is NaN, the other; where both are, a NaN. For +0
+    /// and −0, which compare equal, Rust leaves the result to the target; the lanes call `f64::min` on each lane
+    /// with the scalar code's operands in the scalar code's order, so they take the same branch-free form of it
+    /// (on x86-64 the first operand, or the second where the compiler sees that one is a constant).
+    fn min(self, other: Self) -> Self;
+    /// `RealField::max`, which is `f64::max`, with the NaN and ±0 semantics of [`min`](Self::min).
+    fn max(self, other: Self) -> Self;
+    /// `RealField::clamp` (simba's, not `f64::clamp`): `lo` where `self < lo`, else `hi` where `self > hi`, else
+    /// `self`. So a NaN `self` is returned as it is, a NaN bound is never chosen, bounds in the wrong order give
+    /// `lo` below `lo` and `hi` above `hi` (no panic), and where `self` equals a bound (−0 against +0 included)
+    /// the result is `self`.
+    fn clamp(self, lo: Self, hi: Self) -> Self;
 }
 
 impl LaneMath for f64 {
@@ -142,6 +222,41 @@ impl LaneMath for f64 {
     #[inline(always)]
     fn runtime_sin_cos(self) -> (f64, f64) {
         scalar::sin_cos(self)
+    }
+
+    #[inline(always)]
+    fn abs(self) -> f64 {
+        ComplexField::abs(self)
+    }
+
+    #[inline(always)]
+    fn signum(self) -> f64 {
+        ComplexField::signum(self)
+    }
+
+    #[inline(always)]
+    fn powf(self, n: f64) -> f64 {
+        ComplexField::powf(self, n)
+    }
+
+    #[inline(always)]
+    fn atan2(self, x: f64) -> f64 {
+        RealField::atan2(self, x)
+    }
+
+    #[inline(always)]
+    fn min(self, other: f64) -> f64 {
+        RealField::min(self, other)
+    }
+
+    #[inline(always)]
+    fn max(self, other: f64) -> f64 {
+        RealField::max(self, other)
+    }
+
+    #[inline(always)]
+    fn clamp(self, lo: f64, hi: f64) -> f64 {
+        RealField::clamp(self, lo, hi)
     }
 }
 
@@ -164,6 +279,41 @@ impl<L: Lanes> LaneMath for L {
         let pairs = self.to_array().map(scalar::sin_cos);
         (L::from_array(pairs.map(|p| p.0)), L::from_array(pairs.map(|p| p.1)))
     }
+
+    #[inline(always)]
+    fn abs(self) -> L {
+        self.abs_lanes()
+    }
+
+    #[inline(always)]
+    fn signum(self) -> L {
+        self.signum_lanes()
+    }
+
+    #[inline(always)]
+    fn powf(self, n: L) -> L {
+        self.zip(n, ComplexField::powf)
+    }
+
+    #[inline(always)]
+    fn atan2(self, x: L) -> L {
+        self.zip(x, RealField::atan2)
+    }
+
+    #[inline(always)]
+    fn min(self, other: L) -> L {
+        self.min_lanes(other)
+    }
+
+    #[inline(always)]
+    fn max(self, other: L) -> L {
+        self.max_lanes(other)
+    }
+
+    #[inline(always)]
+    fn clamp(self, lo: L, hi: L) -> L {
+        self.clamp_lanes(lo, hi)
+    }
 }
 
 /// Per lane, whether every one of `values` is finite: the finiteness test of generated lane code.
@@ -171,4 +321,93 @@ impl<L: Lanes> LaneMath for L {
 #[must_use]
 pub fn lanes_all_finite<L: Lanes, const K: usize>(values: [L; K]) -> Mask4 {
     values.iter().fold(Mask4::ALL, |all, x| all & x.is_finite())
+}
+
+/// The values at which a lane function could part from the `f64` one: NaNs of both signs and another payload, the
+/// infinities, both zeros, subnormals of both signs, the extremes, and ordinary values on either side of 0 and 1.
+#[cfg(test)]
+pub(crate) const EDGES: [f64; 18] = [
+    f64::NAN,
+    -f64::NAN,
+    f64::from_bits(0x7ff0_0000_0000_0001),
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    0.0,
+    -0.0,
+    5e-324,
+    -5e-324,
+    2.2e-308,
+    f64::MAX,
+    f64::MIN,
+    1.0,
+    -1.0,
+    0.5,
+    2.0,
+    -3.7,
+    core::f64::consts::PI,
+];
+
+/// Every function of [`LaneMath`] and the selections of [`Lanes`] on the lanes `L` against the `f64` function,
+/// bit for bit, NaN payloads included: on every pair of [`EDGES`] for the functions of two arguments and every
+/// triple for `clamp` and the selections, four argument lists per call. The operands pass through `black_box`, so
+/// neither side is folded at compile time.
+#[cfg(test)]
+pub(crate) fn check_against_f64<L: Lanes>() {
+    use std::hint::black_box;
+    let triples: Vec<[f64; 3]> =
+        EDGES.iter().flat_map(|&a| EDGES.iter().flat_map(move |&b| EDGES.iter().map(move |&c| [a, b, c]))).collect();
+    let bits = |v: [f64; LANES]| v.map(f64::to_bits);
+    for group in triples.chunks_exact(LANES) {
+        let arg = |k: usize| black_box(L::from_array(core::array::from_fn(|l| group[l][k])));
+        let (x, y, z) = (arg(0), arg(1), arg(2));
+        let each = |f: &dyn Fn(f64, f64, f64) -> f64| {
+            bits(core::array::from_fn(|l| f(black_box(group[l][0]), black_box(group[l][1]), black_box(group[l][2]))))
+        };
+        let cases: [(&str, L, [u64; LANES]); 9] = [
+            ("abs", LaneMath::abs(x), each(&|a, _, _| LaneMath::abs(a))),
+            ("signum", LaneMath::signum(x), each(&|a, _, _| LaneMath::signum(a))),
+            ("powf", LaneMath::powf(x, y), each(&|a, b, _| LaneMath::powf(a, b))),
+            ("atan2", LaneMath::atan2(x, y), each(&|a, b, _| LaneMath::atan2(a, b))),
+            ("min", LaneMath::min(x, y), each(&|a, b, _| LaneMath::min(a, b))),
+            ("max", LaneMath::max(x, y), each(&|a, b, _| LaneMath::max(a, b))),
+            ("clamp", LaneMath::clamp(x, y, z), each(&|a, b, c| LaneMath::clamp(a, b, c))),
+            ("select_gt", x.select_gt(y, z, -z), each(&|a, b, c| if a > b { c } else { -c })),
+            ("select_ge", x.select_ge(y, z, -z), each(&|a, b, c| if a >= b { c } else { -c })),
+        ];
+        for (name, lanes, expected) in cases {
+            assert_eq!(bits(lanes.to_array()), expected, "{name} of {group:?}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{EDGES, LaneMath, check_against_f64};
+    use crate::lanes::F64x4;
+
+    /// The portable lanes, every function against `f64`'s.
+    #[test]
+    fn the_portable_lanes_are_the_f64_functions_on_edge_values() {
+        check_against_f64::<F64x4>();
+    }
+
+    /// The semantics the lane functions are documented with, stated on `f64` itself, so that a change in std,
+    /// simba or the target shows here: `signum` and `abs` on zeros and NaN, `min` and `max` skipping a NaN, and
+    /// simba's `clamp` on a NaN, a NaN bound and bounds in the wrong order.
+    #[test]
+    fn the_documented_semantics_hold_on_f64() {
+        use std::hint::black_box as b;
+        assert_eq!(LaneMath::signum(b(0.0f64)).to_bits(), 1.0f64.to_bits());
+        assert_eq!(LaneMath::signum(b(-0.0f64)).to_bits(), (-1.0f64).to_bits());
+        assert_eq!(LaneMath::signum(b(-f64::NAN)).to_bits(), f64::NAN.to_bits());
+        assert_eq!(LaneMath::abs(b(-0.0f64)).to_bits(), 0.0f64.to_bits());
+        assert_eq!(LaneMath::abs(b(-f64::NAN)).to_bits(), f64::NAN.to_bits());
+        assert_eq!(LaneMath::min(b(f64::NAN), b(-2.0)), -2.0);
+        assert_eq!(LaneMath::max(b(3.0), b(f64::NAN)), 3.0);
+        assert!(LaneMath::clamp(b(f64::NAN), b(0.0), b(1.0)).is_nan());
+        assert_eq!(LaneMath::clamp(b(2.0), b(f64::NAN), b(1.0)), 1.0);
+        assert_eq!(LaneMath::clamp(b(0.5), b(1.0), b(0.0)), 1.0);
+        assert_eq!(LaneMath::clamp(b(-0.0f64), b(0.0), b(1.0)).to_bits(), (-0.0f64).to_bits());
+        assert!(EDGES.iter().any(|x| x.is_nan()) && EDGES.iter().any(|x| x.is_subnormal()));
+    }
 }
