@@ -203,6 +203,14 @@ mod tests {
         }
     }
 
+    /// The lanes' `sincos` on AVX registers against libm's.
+    #[test]
+    fn the_sin_cos_is_libms_bit_for_bit() {
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            crate::lanes::trig::check_against_libm::<F64x4Avx>(&crate::lanes::trig::test_values());
+        }
+    }
+
     /// Every operation lane by lane against `f64`'s, bit for bit, on every pair of special values; on a CPU
     /// without AVX2 the type cannot exist and there is nothing to test.
     #[test]

@@ -186,7 +186,8 @@ pub trait LaneMath: Copy {
     fn powi(self, n: i32) -> Self;
     /// `ComplexField::sin_cos`.
     fn sin_cos(self) -> (Self, Self);
-    /// The runtime's [`scalar::sin_cos`] (libm's `sincos`).
+    /// The runtime's [`scalar::sin_cos`] (libm's `sincos`); on lanes, its reduction and kernels on the four lanes
+    /// together, with its bits on each.
     fn runtime_sin_cos(self) -> (Self, Self);
     /// `ComplexField::powf`: `f64::powf` (the C library's `pow`) with std, libm's `pow` without.
     fn powf(self, n: Self) -> Self;
@@ -276,8 +277,8 @@ impl<L: Lanes> LaneMath for L {
 
     #[inline(always)]
     fn runtime_sin_cos(self) -> (L, L) {
-        let pairs = self.to_array().map(scalar::sin_cos);
-        (L::from_array(pairs.map(|p| p.0)), L::from_array(pairs.map(|p| p.1)))
+        // libm's `sincos` on the lanes together, its bits on each (`lanes/trig.rs`).
+        crate::lanes::trig::sin_cos(self)
     }
 
     #[inline(always)]

@@ -30,6 +30,7 @@ pub(crate) mod avx;
 mod f64x4;
 mod mask;
 mod math;
+mod trig;
 
 pub use f64x4::F64x4;
 pub use mask::{LANES, Mask4};
