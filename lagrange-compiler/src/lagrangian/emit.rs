@@ -185,11 +185,20 @@ pub(crate) fn emit(
     let inherent = mechanical.inherent(TokenStream::new());
     // Forward dynamics is absent beyond `MAX_UNROLLED_SOLVE` coordinates, where the trait's default solve is used.
     let lagrangian = mechanical.lagrangian(&functions);
-    // A time-invariant, unconstrained system with lane forward dynamics has its generalized force on lanes too.
+    // A time-invariant, unconstrained system with lane forward dynamics has its generalized force on lanes too,
+    // unless its forces read the time (a prescribed force f(t) leaves T and V time-invariant).
     let has_lanes =
         !derived.time_varying && system.constraints.is_none() && functions.iter().any(|f| f.lanes.is_some());
-    let force_lanes =
-        has_lanes.then(|| plan.outputs_of(&planned, Generated::GeneralizedForce)).flatten().and_then(|ids| {
+    let reads_time = |ids: &[NodeId]| {
+        let live = program.reachable(ids);
+        (0..program.len())
+            .any(|i| live[i] && program.node(NodeId::from_index(i)) == crate::program::Node::Var(Var::Time))
+    };
+    let force_lanes = has_lanes
+        .then(|| plan.outputs_of(&planned, Generated::GeneralizedForce))
+        .flatten()
+        .filter(|ids| !reads_time(ids))
+        .and_then(|ids| {
             let (statements, values) = shared.function(ids, &loads);
             crate::emit::dynamics::actuated_lanes(&private, name, (n, dims.nu), statements, &values)
         });

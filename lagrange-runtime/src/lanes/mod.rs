@@ -16,8 +16,9 @@
 //!
 //! - **Lane by lane equal to the scalar code, bit for bit**: every operation of the lane code is the scalar
 //!   operation on each lane, in the same order, with the same functions (libm's `sincos` for the runtime's
-//!   trigonometry), and Rust forms no fused multiply-add of its own, so lane `l` of a result is the scalar result of
-//!   lane `l`'s inputs. `tests/batch/lanes.rs` checks it on the Panda and the double pendulum,
+//!   trigonometry, its reduction and kernels computed on the four lanes together, in libm's order, by
+//!   `lanes/trig.rs`), and Rust forms no fused multiply-add of its own, so lane `l` of a result is the scalar result
+//!   of lane `l`'s inputs. `tests/batch/lanes.rs` checks it on the Panda and the double pendulum,
 //!   `tests/batch/nonsmooth_lanes.rs` on systems with each non-smooth function, at and across their kinks.
 //! - **The forces too**: a `lagrangian!` system's generalized force, where its non-smooth functions are, has a
 //!   lane form of the same kind ([`ActuatedLanes`]), and so its whole dynamics evaluates four states per call.
