@@ -199,7 +199,7 @@ mod tests {
     #[test]
     fn every_function_is_the_f64_function_on_each_lane() {
         if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-            crate::lanes::math::check_against_f64::<F64x4Avx>();
+            crate::lanes::functions::check_against_f64::<F64x4Avx>();
         }
     }
 

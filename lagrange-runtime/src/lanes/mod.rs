@@ -29,13 +29,15 @@
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod avx;
 mod f64x4;
+mod functions;
 mod mask;
 mod math;
 mod trig;
 
 pub use f64x4::F64x4;
+pub use functions::LaneMath;
 pub use mask::{LANES, Mask4};
-pub use math::{LaneMath, Lanes, lanes_all_finite, lanes_constant};
+pub use math::{Lanes, lanes_all_finite, lanes_constant};
 
 use nalgebra::SVector;
 
