@@ -1,14 +1,13 @@
-//! What generated lane code needs of its lane type ([`Lanes`]) and the functions it calls, on one `f64`
-//! or on four lanes: each lane computes what the `f64` code computes, with the same function, so that lanes agree
-//! with the scalar results bit for bit.
+//! What generated lane code needs of its lane type ([`Lanes`]): arithmetic, the tests of the scalar code's
+//! branches and the lane forms of its selections and non-smooth functions, each lane computing what the `f64` code
+//! computes, so that lanes agree with the scalar results bit for bit.
 
 use core::fmt::Debug;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
-use nalgebra::ComplexField;
+use nalgebra::{ComplexField, RealField};
 
 use crate::lanes::mask::{LANES, Mask4};
-use crate::scalar;
 
 /// Four `f64` lanes, as generated lane code computes with them: arithmetic lane by lane, with itself and with an
 /// `f64` on the right, and the per-lane tests of the scalar code's branches.
@@ -50,6 +49,71 @@ pub trait Lanes:
     fn map(self, f: impl Fn(f64) -> f64) -> Self {
         Self::from_array(self.to_array().map(f))
     }
+
+    /// `f` applied to each lane of `self` and the same lane of `other`.
+    #[inline(always)]
+    #[must_use]
+    fn zip(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        let (a, b) = (self.to_array(), other.to_array());
+        Self::from_array(core::array::from_fn(|l| f(a[l], b[l])))
+    }
+
+    /// Per lane, `if self > bound { then } else { otherwise }`: the selection of the scalar code (a piecewise `if`
+    /// with `>`), the chosen lane's bits unchanged. A NaN `self` or `bound` selects `otherwise`, as `>` is false
+    /// there. Both branches are computed before, as the scalar code computes them; the branch a lane does not
+    /// select, NaN or not, has no effect on that lane.
+    #[inline(always)]
+    #[must_use]
+    fn select_gt(self, bound: Self, then: Self, otherwise: Self) -> Self {
+        let (d, b, t, o) = (self.to_array(), bound.to_array(), then.to_array(), otherwise.to_array());
+        Self::from_array(core::array::from_fn(|l| if d[l] > b[l] { t[l] } else { o[l] }))
+    }
+
+    /// Per lane, `if self >= bound { then } else { otherwise }`, as [`select_gt`](Self::select_gt) for `>=`.
+    #[inline(always)]
+    #[must_use]
+    fn select_ge(self, bound: Self, then: Self, otherwise: Self) -> Self {
+        let (d, b, t, o) = (self.to_array(), bound.to_array(), then.to_array(), otherwise.to_array());
+        Self::from_array(core::array::from_fn(|l| if d[l] >= b[l] { t[l] } else { o[l] }))
+    }
+
+    /// `ComplexField::abs` on each lane: the sign bit cleared, NaN included (`f64::abs`).
+    #[inline(always)]
+    #[must_use]
+    fn abs_lanes(self) -> Self {
+        self.map(ComplexField::abs)
+    }
+
+    /// `ComplexField::signum` on each lane: 1 for +0 and every positive value, −1 for −0 and every negative
+    /// value, ±∞ included, and `f64::NAN` (the positive quiet NaN, whatever the operand's payload) for a NaN.
+    #[inline(always)]
+    #[must_use]
+    fn signum_lanes(self) -> Self {
+        self.map(ComplexField::signum)
+    }
+
+    /// `RealField::min` (`f64::min`) on each lane; see `LaneMath::min` for what it returns on NaN and ±0.
+    #[inline(always)]
+    #[must_use]
+    fn min_lanes(self, other: Self) -> Self {
+        self.zip(other, RealField::min)
+    }
+
+    /// `RealField::max` (`f64::max`) on each lane; see `LaneMath::max`.
+    #[inline(always)]
+    #[must_use]
+    fn max_lanes(self, other: Self) -> Self {
+        self.zip(other, RealField::max)
+    }
+
+    /// `RealField::clamp` on each lane: `lo` where `self < lo`, else `hi` where `self > hi`, else `self` (see
+    /// `LaneMath::clamp`).
+    #[inline(always)]
+    #[must_use]
+    fn clamp_lanes(self, lo: Self, hi: Self) -> Self {
+        let (x, a, b) = (self.to_array(), lo.to_array(), hi.to_array());
+        Self::from_array(core::array::from_fn(|l| RealField::clamp(x[l], a[l], b[l])))
+    }
 }
 
 /// `value` in every lane of `L`: a constant of generated lane code, as `scalar::constant` is of the scalar code.
@@ -57,113 +121,6 @@ pub trait Lanes:
 #[must_use]
 pub fn lanes_constant<L: Lanes>(value: f64) -> L {
     L::splat(value)
-}
-
-/// The unary functions of [`LaneMath`] for `f64` (`f64:`, the function itself) or for lanes (`lanes:`, on each).
-macro_rules! unary {
-    (f64: $($name:ident => $f:path;)*) => {
-        $(#[inline(always)] fn $name(self) -> f64 { $f(self) })*
-    };
-    (lanes: $($name:ident => $f:path;)*) => {
-        $(#[inline(always)] fn $name(self) -> L { self.map($f) })*
-    };
-}
-
-/// Both implementations share this list of unary functions.
-macro_rules! with_unary_functions {
-    ($kind:ident) => {
-        unary! {
-            $kind:
-            sin => ComplexField::sin;
-            cos => ComplexField::cos;
-            tan => ComplexField::tan;
-            exp => ComplexField::exp;
-            ln => ComplexField::ln;
-            sqrt => ComplexField::sqrt;
-            abs => ComplexField::abs;
-            signum => ComplexField::signum;
-            asin => ComplexField::asin;
-            acos => ComplexField::acos;
-            runtime_sin => scalar::sin;
-            runtime_cos => scalar::cos;
-        }
-    };
-}
-
-/// The scalar functions of generated code, which calls them as `nalgebra`'s `ComplexField` methods and the
-/// runtime's [`scalar::sin_cos`] family on `f64`; its lane code calls the methods of the same names here. On `f64`
-/// each is the very function the scalar code calls; on [`Lanes`] it is that function on each lane.
-pub trait LaneMath: Copy {
-    /// `ComplexField::sin`.
-    fn sin(self) -> Self;
-    /// `ComplexField::cos`.
-    fn cos(self) -> Self;
-    /// `ComplexField::tan`.
-    fn tan(self) -> Self;
-    /// `ComplexField::exp`.
-    fn exp(self) -> Self;
-    /// `ComplexField::ln`.
-    fn ln(self) -> Self;
-    /// `ComplexField::sqrt`.
-    fn sqrt(self) -> Self;
-    /// `ComplexField::abs`.
-    fn abs(self) -> Self;
-    /// `ComplexField::signum`.
-    fn signum(self) -> Self;
-    /// `ComplexField::asin`.
-    fn asin(self) -> Self;
-    /// `ComplexField::acos`.
-    fn acos(self) -> Self;
-    /// The runtime's [`scalar::sin`] (libm's kernel).
-    fn runtime_sin(self) -> Self;
-    /// The runtime's [`scalar::cos`] (libm's kernel).
-    fn runtime_cos(self) -> Self;
-    /// `ComplexField::powi`.
-    fn powi(self, n: i32) -> Self;
-    /// `ComplexField::sin_cos`.
-    fn sin_cos(self) -> (Self, Self);
-    /// The runtime's [`scalar::sin_cos`] (libm's `sincos`).
-    fn runtime_sin_cos(self) -> (Self, Self);
-}
-
-impl LaneMath for f64 {
-    with_unary_functions!(f64);
-
-    #[inline(always)]
-    fn powi(self, n: i32) -> f64 {
-        ComplexField::powi(self, n)
-    }
-
-    #[inline(always)]
-    fn sin_cos(self) -> (f64, f64) {
-        ComplexField::sin_cos(self)
-    }
-
-    #[inline(always)]
-    fn runtime_sin_cos(self) -> (f64, f64) {
-        scalar::sin_cos(self)
-    }
-}
-
-impl<L: Lanes> LaneMath for L {
-    with_unary_functions!(lanes);
-
-    #[inline(always)]
-    fn powi(self, n: i32) -> L {
-        self.map(|x| ComplexField::powi(x, n))
-    }
-
-    #[inline(always)]
-    fn sin_cos(self) -> (L, L) {
-        let pairs = self.to_array().map(ComplexField::sin_cos);
-        (L::from_array(pairs.map(|p| p.0)), L::from_array(pairs.map(|p| p.1)))
-    }
-
-    #[inline(always)]
-    fn runtime_sin_cos(self) -> (L, L) {
-        let pairs = self.to_array().map(scalar::sin_cos);
-        (L::from_array(pairs.map(|p| p.0)), L::from_array(pairs.map(|p| p.1)))
-    }
 }
 
 /// Per lane, whether every one of `values` is finite: the finiteness test of generated lane code.
