@@ -60,6 +60,33 @@ fn outcome(expand: fn(TokenStream) -> TokenStream, text: String) -> Outcome {
     })
 }
 
+/// Expands every case with `expand` as [`outcome`] does, on as many threads as the machine has cores (each with
+/// rustc's stack), and returns each case's name with its outcome, in the order of `cases`.
+fn outcomes(expand: fn(TokenStream) -> TokenStream, cases: Vec<(String, String)>) -> Vec<(String, Outcome)> {
+    let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let queue = std::sync::Mutex::new(cases.into_iter().enumerate());
+    let mut done: Vec<(usize, String, Outcome)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..workers)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut mine = Vec::new();
+                    loop {
+                        let next = queue.lock().expect("no worker panicked holding the queue").next();
+                        let Some((k, (name, text))) = next else { break mine };
+                        let start = std::time::Instant::now();
+                        let got = outcome(expand, text);
+                        eprintln!("{name} ({:?}): {got:?}", start.elapsed());
+                        mine.push((k, name, got));
+                    }
+                })
+            })
+            .collect();
+        handles.into_iter().flat_map(|h| h.join().expect("no worker panicked")).collect()
+    });
+    done.sort_by_key(|(k, ..)| *k);
+    done.into_iter().map(|(_, name, got)| (name, got)).collect()
+}
+
 /// Every kind of nesting and chaining, as an expression of the coordinate `x`.
 fn kinds() -> Vec<(&'static str, String)> {
     let n = LEVELS;
@@ -103,26 +130,29 @@ fn lagrangian_positions(e: &str) -> Vec<(&'static str, String)> {
 
 #[test]
 fn every_kind_of_nesting_in_every_position_of_lagrangian() {
+    let mut cases = Vec::new();
     for (kind, e) in kinds() {
         for (position, text) in lagrangian_positions(&e) {
-            let start = std::time::Instant::now();
-            let got = outcome(lagrange_compiler::lagrangian, text);
-            eprintln!("lagrangian!, {kind} in {position} ({:?}): {got:?}", start.elapsed());
+            cases.push((format!("lagrangian!, {kind} in {position}"), text));
         }
     }
+    let count = cases.len();
+    assert_eq!(outcomes(lagrange_compiler::lagrangian, cases).len(), count);
 }
 
 #[test]
 fn every_kind_of_nesting_in_control_system() {
+    let mut cases = Vec::new();
     for (kind, e) in kinds() {
         for (position, text) in [
             ("dynamics", format!("pub struct S {{ states: [x], inputs: [u], dynamics: [{e} + u], }}")),
             ("let", format!("pub struct S {{ states: [x], inputs: [u], let a = {e}; dynamics: [a + u], }}")),
         ] {
-            let got = outcome(lagrange_compiler::control_system, text);
-            eprintln!("control_system!, {kind} in {position}: {got:?}");
+            cases.push((format!("control_system!, {kind} in {position}"), text));
         }
     }
+    let count = cases.len();
+    assert_eq!(outcomes(lagrange_compiler::control_system, cases).len(), count);
 }
 
 #[test]

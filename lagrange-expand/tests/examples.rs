@@ -26,14 +26,38 @@ fn run(args: &[&str]) -> (Option<i32>, String, String) {
     )
 }
 
+/// Runs the binary on every file, as many at a time as the machine has cores, and returns each file's path with
+/// what [`run`] returns for it, in the order of `files`.
+fn run_each(files: &[PathBuf]) -> Vec<(&str, (Option<i32>, String, String))> {
+    let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let queue = std::sync::Mutex::new(files.iter().map(|p| p.to_str().expect("a UTF-8 path")).enumerate());
+    let mut done: Vec<_> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..workers)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut mine = Vec::new();
+                    loop {
+                        let next = queue.lock().expect("no worker panicked holding the queue").next();
+                        let Some((k, path)) = next else { break mine };
+                        mine.push((k, path, run(&[path])));
+                    }
+                })
+            })
+            .collect();
+        handles.into_iter().flat_map(|h| h.join().expect("no worker panicked")).collect()
+    });
+    done.sort_by_key(|(k, ..)| *k);
+    done.into_iter().map(|(_, path, output)| (path, output)).collect()
+}
+
 #[test]
 fn every_example_expands() {
     let examples = examples();
     assert!(examples.len() >= 4, "the examples are found: {examples:?}");
-    for path in &examples {
-        let path = path.to_str().expect("a UTF-8 path");
+    let outputs = run_each(&examples);
+    assert_eq!(outputs.len(), examples.len());
+    for (path, (status, out, err)) in outputs {
         let source = std::fs::read_to_string(path).expect("the example can be read");
-        let (status, out, err) = run(&[path]);
         assert_eq!(status, Some(0), "{path}: {err}\n{out}");
         assert!(!out.contains(": error: "), "{path}: errors\n{out}");
         let declarations = out.lines().filter(|l| l.starts_with("==== ")).count();
