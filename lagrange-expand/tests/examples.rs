@@ -16,8 +16,11 @@ fn examples() -> Vec<PathBuf> {
     files
 }
 
+/// What a run of the binary gives: its status code, its standard output and its standard error.
+type Output = (Option<i32>, String, String);
+
 /// Runs the binary with these arguments and returns its status code and standard output.
-fn run(args: &[&str]) -> (Option<i32>, String, String) {
+fn run(args: &[&str]) -> Output {
     let output = Command::new(env!("CARGO_BIN_EXE_lagrange-expand")).args(args).output().expect("the tool runs");
     (
         output.status.code(),
@@ -28,7 +31,7 @@ fn run(args: &[&str]) -> (Option<i32>, String, String) {
 
 /// Runs the binary on every file, as many at a time as the machine has cores, and returns each file's path with
 /// what [`run`] returns for it, in the order of `files`.
-fn run_each(files: &[PathBuf]) -> Vec<(&str, (Option<i32>, String, String))> {
+fn run_each(files: &[PathBuf]) -> Vec<(&str, Output)> {
     let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
     let queue = std::sync::Mutex::new(files.iter().map(|p| p.to_str().expect("a UTF-8 path")).enumerate());
     let mut done: Vec<_> = std::thread::scope(|scope| {
