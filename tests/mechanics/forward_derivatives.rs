@@ -6,6 +6,7 @@
 
 use crate::common::{Rng, assert_close};
 use lagrange::actuated::Actuated;
+use lagrange::error::DynamicsError;
 use lagrange::linearize::Linearize;
 use lagrange::prelude::*;
 use nalgebra::{SMatrix, SVector};
@@ -34,32 +35,10 @@ where
     for _ in 0..20 {
         let (q, qd, tau): (SVector<f64, N>, SVector<f64, N>, SVector<f64, N>) =
             (rng.vector(-2.0, 2.0), rng.vector(-2.0, 2.0), rng.vector(-3.0, 3.0));
-        let got = system.forward_dynamics_derivatives(0.0, &q, &qd, &tau).unwrap();
-        let qdd = system.forward_dynamics(&q, &qd, &tau).unwrap();
-        assert_close("q̈", &got.qdd, &qdd, 1e-14);
-        // From the residual's Jacobians at that q̈, solved by nalgebra.
-        let jacobians = system.residual_jacobians(0.0, &q, &qd, &qdd, &tau);
-        let dynamic = nalgebra::DMatrix::from_column_slice(N, N, jacobians.mass.as_slice());
-        let inverse = SMatrix::<f64, N, N>::from_column_slice(dynamic.lu().try_inverse().unwrap().as_slice());
-        assert_close("∂q̈/∂q", &got.position, &(-inverse * jacobians.position), 1e-12);
-        assert_close("∂q̈/∂q̇", &got.velocity, &(-inverse * jacobians.velocity), 1e-12);
-        assert_close("M⁻¹", &got.input, &inverse, 1e-12);
-        // Central differences of the forward dynamics.
-        let h = 1e-6;
-        let column = |f: &dyn Fn(f64) -> SVector<f64, N>| (f(h) - f(-h)) / (2.0 * h);
-        let mut fd = [SMatrix::<f64, N, N>::zeros(); 3];
-        for k in 0..N {
-            let e = SVector::<f64, N>::from_fn(|i, _| if i == k { 1.0 } else { 0.0 });
-            let at = |q: SVector<f64, N>, qd: SVector<f64, N>, tau: SVector<f64, N>| {
-                system.forward_dynamics(&q, &qd, &tau).unwrap()
-            };
-            fd[0].set_column(k, &column(&|s| at(q + e * s, qd, tau)));
-            fd[1].set_column(k, &column(&|s| at(q, qd + e * s, tau)));
-            fd[2].set_column(k, &column(&|s| at(q, qd, tau + e * s)));
-        }
-        assert_close("∂q̈/∂q by differences", &got.position, &fd[0], 1e-7);
-        assert_close("∂q̈/∂q̇ by differences", &got.velocity, &fd[1], 1e-7);
-        assert_close("M⁻¹ by differences", &got.input, &fd[2], 1e-7);
+        // With u = τ the residual's ∂r/∂u is −I, so the third matrix checked is M⁻¹.
+        let forward =
+            |_, q: &SVector<f64, N>, qd: &SVector<f64, N>, tau: &SVector<f64, N>| system.forward_dynamics(q, qd, tau);
+        check_point(system, &forward, 0.0, [q, qd], tau);
     }
     // Where the forward dynamics fails, the derivatives fail with its error.
     let mut q = SVector::<f64, N>::zeros();
@@ -148,6 +127,49 @@ lagrangian! {
     }
 }
 
+/// The oracles every system shares at one point (t, q, q̇, u): q̈ of `forward` (the forward dynamics, under the
+/// generalized force where there are inputs, or `rhs`), the residual's Jacobians at that q̈ solved with nalgebra's LU inverse,
+/// and central differences of `forward` in q, q̇ and u. The differences are compared as the block row
+/// [∂q̈/∂q, ∂q̈/∂q̇] of A at its own scale: a difference's rounding error is relative to q̈, not to an entry that is
+/// small at this state (a cubic drag's −3kq̇²/(ml²) at a slow q̇).
+fn check_point<S, F, const N: usize, const NX: usize, const NU: usize>(
+    system: &S,
+    forward: &F,
+    t: f64,
+    [q, qd]: [SVector<f64, N>; 2],
+    u: SVector<f64, NU>,
+) where
+    S: Linearize<N, NX, NU, Scalar = f64>,
+    F: Fn(f64, &SVector<f64, N>, &SVector<f64, N>, &SVector<f64, NU>) -> Result<SVector<f64, N>, DynamicsError>,
+{
+    let got = system.forward_dynamics_derivatives(t, &q, &qd, &u).unwrap();
+    let qdd = forward(t, &q, &qd, &u).unwrap();
+    assert_close("q̈", &got.qdd, &qdd, 1e-14);
+    let jacobians = system.residual_jacobians(t, &q, &qd, &qdd, &u);
+    let dynamic = nalgebra::DMatrix::from_column_slice(N, N, jacobians.mass.as_slice());
+    let inverse = SMatrix::<f64, N, N>::from_column_slice(dynamic.lu().try_inverse().unwrap().as_slice());
+    assert_close("∂q̈/∂q", &got.position, &(-inverse * jacobians.position), 1e-12);
+    assert_close("∂q̈/∂q̇", &got.velocity, &(-inverse * jacobians.velocity), 1e-12);
+    assert_close("∂q̈/∂u", &got.input, &(-inverse * jacobians.input), 1e-12);
+    let h = 1e-6;
+    let at = |q: SVector<f64, N>, qd: SVector<f64, N>, u: SVector<f64, NU>| forward(t, &q, &qd, &u).unwrap();
+    let (mut a, mut b) = (SMatrix::<f64, N, NX>::zeros(), SMatrix::<f64, N, NU>::zeros());
+    for k in 0..N {
+        let e = SVector::<f64, N>::from_fn(|i, _| if i == k { h } else { 0.0 });
+        a.set_column(k, &((at(q + e, qd, u) - at(q - e, qd, u)) / (2.0 * h)));
+        a.set_column(N + k, &((at(q, qd + e, u) - at(q, qd - e, u)) / (2.0 * h)));
+    }
+    for k in 0..NU {
+        let e = SVector::<f64, NU>::from_fn(|i, _| if i == k { h } else { 0.0 });
+        b.set_column(k, &((at(q, qd, u + e) - at(q, qd, u - e)) / (2.0 * h)));
+    }
+    let mut lower = SMatrix::<f64, N, NX>::zeros();
+    lower.fixed_view_mut::<N, N>(0, 0).copy_from(&got.position);
+    lower.fixed_view_mut::<N, N>(0, N).copy_from(&got.velocity);
+    assert_close("[∂q̈/∂q, ∂q̈/∂q̇] by differences", &lower, &a, 1e-7);
+    assert_close("∂q̈/∂u by differences", &got.input, &b, 1e-7);
+}
+
 /// Checks the fused derivatives of a time-varying system at random states and times, against `rhs`, which
 /// integrators call, its central differences and the residual's Jacobians solved by nalgebra.
 fn check_time_varying<S, const N: usize, const NX: usize, const NU: usize>(system: &S, seed: u64)
@@ -165,28 +187,7 @@ where
         let t = rng.vector::<1>(0.0, 5.0)[0];
         let (q, qd, u): (SVector<f64, N>, SVector<f64, N>, SVector<f64, NU>) =
             (rng.vector(-2.0, 2.0), rng.vector(-2.0, 2.0), rng.vector(-3.0, 3.0));
-        let got = system.forward_dynamics_derivatives(t, &q, &qd, &u).unwrap();
-        let qdd = forward(t, &q, &qd, &u).unwrap();
-        assert_close("rhs's q̈", &got.qdd, &qdd, 1e-14);
-        let jacobians = system.residual_jacobians(t, &q, &qd, &qdd, &u);
-        let dynamic = nalgebra::DMatrix::from_column_slice(N, N, jacobians.mass.as_slice());
-        let inverse = SMatrix::<f64, N, N>::from_column_slice(dynamic.lu().try_inverse().unwrap().as_slice());
-        assert_close("∂q̈/∂q", &got.position, &(-inverse * jacobians.position), 1e-12);
-        assert_close("∂q̈/∂q̇", &got.velocity, &(-inverse * jacobians.velocity), 1e-12);
-        assert_close("∂q̈/∂u", &got.input, &(-inverse * jacobians.input), 1e-12);
-        let h = 1e-6;
-        let mut a = SMatrix::<f64, N, NX>::zeros();
-        for k in 0..N {
-            let e = SVector::<f64, N>::from_fn(|i, _| if i == k { h } else { 0.0 });
-            let dq = (forward(t, &(q + e), &qd, &u).unwrap() - forward(t, &(q - e), &qd, &u).unwrap()) / (2.0 * h);
-            let dqd = (forward(t, &q, &(qd + e), &u).unwrap() - forward(t, &q, &(qd - e), &u).unwrap()) / (2.0 * h);
-            a.set_column(k, &dq);
-            a.set_column(N + k, &dqd);
-        }
-        let mut got_a = SMatrix::<f64, N, NX>::zeros();
-        got_a.fixed_view_mut::<N, N>(0, 0).copy_from(&got.position);
-        got_a.fixed_view_mut::<N, N>(0, N).copy_from(&got.velocity);
-        assert_close("[∂q̈/∂q, ∂q̈/∂q̇] by differences", &got_a, &a, 1e-7);
+        check_point(system, &forward, t, [q, qd], u);
     }
     // A NaN angle is an error (rhs names it as a component of x, the derivatives as one of q); a NaN time spoils
     // the forward dynamics the same way in both, so the errors are equal.
@@ -220,51 +221,20 @@ where
     for _ in 0..20 {
         let (q, qd, u): (SVector<f64, N>, SVector<f64, N>, SVector<f64, NU>) =
             (rng.vector(-2.0, 2.0), rng.vector(-2.0, 2.0), rng.vector(-3.0, 3.0));
-        let got = system.forward_dynamics_derivatives(0.0, &q, &qd, &u).unwrap();
-        let qdd = forward(&q, &qd, &u).unwrap();
-        assert_close("q̈", &got.qdd, &qdd, 1e-14);
         // The state derivative of `rhs` is (q̇, q̈): the fused body and the integrators see the same q̈.
         let mut x = SVector::<f64, NX>::zeros();
         x.fixed_rows_mut::<N>(0).copy_from(&q);
         x.fixed_rows_mut::<N>(N).copy_from(&qd);
         let rhs = system.rhs(0.0, &x, &u).unwrap();
+        let got = system.forward_dynamics_derivatives(0.0, &q, &qd, &u).unwrap();
         assert_close("rhs's q̈", &got.qdd, &rhs.fixed_rows::<N>(N).into_owned(), 1e-14);
-        // From the residual's Jacobians at that q̈, solved by nalgebra.
-        let jacobians = system.residual_jacobians(0.0, &q, &qd, &qdd, &u);
-        let dynamic = nalgebra::DMatrix::from_column_slice(N, N, jacobians.mass.as_slice());
-        let inverse = SMatrix::<f64, N, N>::from_column_slice(dynamic.lu().try_inverse().unwrap().as_slice());
-        assert_close("∂q̈/∂q", &got.position, &(-inverse * jacobians.position), 1e-12);
-        assert_close("∂q̈/∂q̇", &got.velocity, &(-inverse * jacobians.velocity), 1e-12);
-        assert_close("∂q̈/∂u", &got.input, &(-inverse * jacobians.input), 1e-12);
-        // Central differences of the forward dynamics under the generalized force.
-        let h = 1e-6;
-        let mut by_differences = (SMatrix::<f64, N, N>::zeros(), SMatrix::<f64, N, N>::zeros());
-        for k in 0..N {
-            let e = SVector::<f64, N>::from_fn(|i, _| if i == k { h } else { 0.0 });
-            let dq = (forward(&(q + e), &qd, &u).unwrap() - forward(&(q - e), &qd, &u).unwrap()) / (2.0 * h);
-            let dqd = (forward(&q, &(qd + e), &u).unwrap() - forward(&q, &(qd - e), &u).unwrap()) / (2.0 * h);
-            by_differences.0.set_column(k, &dq);
-            by_differences.1.set_column(k, &dqd);
-        }
-        let mut du = SMatrix::<f64, N, NU>::zeros();
-        for k in 0..NU {
-            let e = SVector::<f64, NU>::from_fn(|i, _| if i == k { h } else { 0.0 });
-            du.set_column(
-                k,
-                &((forward(&q, &qd, &(u + e)).unwrap() - forward(&q, &qd, &(u - e)).unwrap()) / (2.0 * h)),
-            );
-        }
-        // Compared as the lower block row [∂q̈/∂q, ∂q̈/∂q̇] of A, at its own scale: a difference's rounding error is
-        // relative to q̈, not to an entry that is small at this state (the drag's −3kq̇²/(ml²) at a slow q̇).
-        let lower = |position: &SMatrix<f64, N, N>, velocity: &SMatrix<f64, N, N>| {
-            let mut a = SMatrix::<f64, N, NX>::zeros();
-            a.fixed_view_mut::<N, N>(0, 0).copy_from(position);
-            a.fixed_view_mut::<N, N>(0, N).copy_from(velocity);
-            a
-        };
-        let want = lower(&by_differences.0, &by_differences.1);
-        assert_close("[∂q̈/∂q, ∂q̈/∂q̇] by differences", &lower(&got.position, &got.velocity), &want, 1e-7);
-        assert_close("∂q̈/∂u by differences", &got.input, &du, 1e-7);
+        check_point(
+            system,
+            &|_, q: &SVector<f64, N>, qd: &SVector<f64, N>, u: &SVector<f64, NU>| forward(q, qd, u),
+            0.0,
+            [q, qd],
+            u,
+        );
     }
     // Where the forward dynamics fails, the derivatives fail with its error; a non-finite input is named as such.
     let mut q = SVector::<f64, N>::zeros();
@@ -277,7 +247,7 @@ where
         u[NU - 1] = f64::INFINITY;
         let error = system.forward_dynamics_derivatives(0.0, &SVector::zeros(), &qd, &u).unwrap_err();
         assert!(
-            matches!(error, lagrange::error::DynamicsError::NonFiniteInput { argument: "u", index, .. } if index == NU - 1),
+            matches!(error, DynamicsError::NonFiniteInput { argument: "u", index, .. } if index == NU - 1),
             "{error:?}"
         );
     }
