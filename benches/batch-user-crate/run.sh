@@ -2,7 +2,8 @@
 # Builds the user crate once per variant of flags, each in its own target directory, then times every variant
 # pinned to one core, interleaved over ROUNDS rounds so that the machine's load moves every variant alike.
 #
-#   benches/batch-user-crate/run.sh            # ROUNDS=3
+#   benches/batch-user-crate/run.sh                            # ROUNDS=3, every variant
+#   VARIANTS="default native" benches/batch-user-crate/run.sh   # some of them
 set -euo pipefail
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 cd "$HERE"
@@ -15,7 +16,7 @@ declare -A FLAGS=(
     [x86-64-v3-no-fma]="-C target-cpu=x86-64-v3 -C target-feature=-fma"
     [default-fma]="-C target-feature=+fma"
 )
-VARIANTS=(default default-cgu1 default-fma x86-64-v3-no-fma x86-64-v3 native)
+read -r -a VARIANTS <<< "${VARIANTS:-default default-cgu1 default-fma x86-64-v3-no-fma x86-64-v3 native}"
 for variant in "${VARIANTS[@]}"; do
     if [[ "$variant" == default-cgu1 ]]; then
         # One codegen unit for the user crate alone (where the generated code is), default flags.

@@ -154,6 +154,42 @@ fn the_panda_lane_rollout_is_the_scalar_rollout_bit_for_bit() {
     }
 }
 
+/// The scalar rollout runs the forward dynamics compiled for AVX2 where the CPU has it (`forward_dynamics_inline`
+/// inlined into the rollout's AVX2 copy): its states are those of a bare loop over `forward_dynamics` as this
+/// crate builds it, bit for bit, for both methods.
+#[test]
+fn the_panda_scalar_rollout_is_the_bare_loop_bit_for_bit() {
+    let panda = Panda::new();
+    let mut spread = Spread(17);
+    let x0: SVector<f64, 14> = spread.vector(1.0);
+    let (h, steps) = (2e-3, 300);
+    let a = |q: &SVector<f64, 7>, v: &SVector<f64, 7>| panda.forward_dynamics(q, v, &SVector::zeros()).unwrap();
+    for (euler, rollout) in [(true, Rollout::semi_implicit_euler(h, steps)), (false, Rollout::rk4(h, steps))] {
+        let ensemble = rollout.with_progress(Progress::Hidden).run(&panda, &[x0], None).unwrap();
+        let (mut q, mut v): (SVector<f64, 7>, SVector<f64, 7>) =
+            (x0.fixed_rows::<7>(0).into(), x0.fixed_rows::<7>(7).into());
+        for _ in 0..steps {
+            (q, v) = if euler {
+                let v_next = v + a(&q, &v) * h;
+                (q + v_next * h, v_next)
+            } else {
+                let (half, sixth) = (h * 0.5, h / 6.0);
+                let a1 = a(&q, &v);
+                let (q2, v2) = (q + v * half, v + a1 * half);
+                let a2 = a(&q2, &v2);
+                let (q3, v3) = (q + v2 * half, v + a2 * half);
+                let a3 = a(&q3, &v3);
+                let (q4, v4) = (q + v3 * h, v + a3 * h);
+                let a4 = a(&q4, &v4);
+                (q + (v + (v2 + v3) * 2.0 + v4) * sixth, v + (a1 + (a2 + a3) * 2.0 + a4) * sixth)
+            };
+        }
+        let last = ensemble.state(0, steps).unwrap();
+        let bare = q.iter().chain(v.iter()).map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(last.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), bare, "semi-implicit Euler: {euler}");
+    }
+}
+
 /// The double pendulum from nine random states (two groups of four and one alone), by both methods: member 2's
 /// velocity overflows q̈ at once, member 7's is infinite; then a singular pendulum in every lane.
 #[test]

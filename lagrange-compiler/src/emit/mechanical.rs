@@ -125,7 +125,11 @@ impl Mechanical<'_> {
             let emitted = functions.iter().find(|e| e.function == f)?;
             let signature = signature(f, self.private, self.dims, self.time_varying, true);
             let body = &emitted.body;
-            Some(quote!(#[inline] #signature #body))
+            let inline = inlining(&emitted.count);
+            if f == Generated::ForwardDynamics && !self.time_varying {
+                return Some(inline_forward_dynamics(&inline, signature, body));
+            }
+            Some(quote!(#inline #signature #body))
         });
         let lagrangian = self.lagrangian_impl(quote!(#(#items)*));
         let lanes = functions.iter().find_map(|f| f.lanes.as_ref()).filter(|_| !self.time_varying);
@@ -170,7 +174,8 @@ impl Mechanical<'_> {
             let emitted = functions.iter().find(|e| e.function == f)?;
             let signature = signature(f, private, self.dims, false, true);
             let body = &emitted.body;
-            Some(quote!(#[inline] #signature #body))
+            let inline = inlining(&emitted.count);
+            Some(quote!(#inline #signature #body))
         });
         quote! {
             impl<T: #private::Real> #header for #name<T> {
@@ -211,6 +216,38 @@ impl Mechanical<'_> {
     /// The classic `FirstOrderSystem<2N, N>` of a system driven by generalized forces u = τ.
     pub(crate) fn classic_first_order(&self) -> TokenStream {
         self.first_order(Some(super::classic_first_order_body(self.private, self.dims.n)))
+    }
+}
+
+/// Functions of more operations than this are never inlined into their callers.
+const INLINE_LIMIT: usize = 1000;
+
+/// The inlining attribute of a generated function of `count` operations: `#[inline]` for a short one, which LLVM
+/// may inline into a caller's loop, `#[inline(never)]` beyond [`INLINE_LIMIT`] operations, where a call costs
+/// under a percent of the body. Left to LLVM, a long body (a robot's thousands of operations) is inlined into some
+/// callers and not others, each its own copy, and the speed of the whole crate moves with it: when the forward
+/// dynamics became a one-call wrapper that LLVM inlined into a user crate's timing loops (four copies of the
+/// Panda's body in one closure), the Panda's inverse dynamics in the same crate went from 150 to 620-850 ns.
+fn inlining(count: &OpCount) -> TokenStream {
+    if count.total() > INLINE_LIMIT { quote!(#[inline(never)]) } else { quote!(#[inline]) }
+}
+
+/// `forward_dynamics` as one call of `forward_dynamics_inline`, which has the body: `#[inline(always)]` in release
+/// builds, so that a caller compiled for other target features (the batch rollout's AVX2 loop) compiles a copy of
+/// it with them, while `forward_dynamics` stays one copy, with `inline` its inlining attribute. The body is
+/// written once.
+fn inline_forward_dynamics(inline: &TokenStream, signature: TokenStream, body: &Group) -> TokenStream {
+    let mut inner: Vec<proc_macro2::TokenTree> = signature.clone().into_iter().collect();
+    // The signature is `fn forward_dynamics(…) -> …`: its second token is the name.
+    inner[1] = proc_macro2::TokenTree::Ident(Ident::new("forward_dynamics_inline", proc_macro2::Span::call_site()));
+    let inner: TokenStream = inner.into_iter().collect();
+    let (q, qd, tau) = (super::arg("q"), super::arg("qd"), super::arg("tau"));
+    quote! {
+        #inline
+        #signature { self.forward_dynamics_inline(#q, #qd, #tau) }
+        #[cfg_attr(debug_assertions, inline)]
+        #[cfg_attr(not(debug_assertions), inline(always))]
+        #inner #body
     }
 }
 

@@ -256,11 +256,12 @@ pub(crate) struct Episode<'a, T, S> {
 }
 
 impl<T: Real, S> Episode<'_, T, S> {
-    /// Runs the episode from `x0`, writing every recorded state into `block`; inlined into the two functions of
-    /// [`run_episode`], each compiled for its own target features.
+    /// Runs the episode from `x0` with the forward dynamics of `level`, writing every recorded state into `block`;
+    /// inlined into the two functions of [`run_episode`], each compiled for its own target features.
     #[inline(always)]
     pub(crate) fn run<const N: usize, const NX: usize>(
         &self,
+        level: Level,
         x0: &SVector<T, NX>,
         block: &mut Block<'_, T, NX>,
     ) -> Result<(), IntegrationError>
@@ -287,8 +288,8 @@ impl<T: Real, S> Episode<'_, T, S> {
                     None => SVector::zeros(),
                 };
                 (q, qd) = match method {
-                    Method::SemiImplicitEuler => self.euler_step(t, h, &q, &qd, &tau)?,
-                    Method::Rk4 => self.rk4_step(t, h, &q, &qd, &tau)?,
+                    Method::SemiImplicitEuler => self.euler_step(level, t, h, &q, &qd, &tau)?,
+                    Method::Rk4 => self.rk4_step(level, t, h, &q, &qd, &tau)?,
                 };
                 stats.rhs_evaluations += evaluations;
                 stats.accepted_steps += 1;
@@ -304,10 +305,14 @@ impl<T: Real, S> Episode<'_, T, S> {
         outcome
     }
 
-    /// q̈ at (q, q̇) under τ, a failure reported at the stage time `t`.
+    /// q̈ at (q, q̇) under τ, a failure reported at the stage time `t`: at [`Level::Avx2`] from the system's
+    /// [`forward_dynamics_inline`](Lagrangian::forward_dynamics_inline) compiled for AVX2 and FMA, so that a
+    /// robot's forward dynamics, too long for LLVM to inline into the loop, runs with the three-operand
+    /// instructions in a default build as well; the same arithmetic, so the same bits.
     #[inline(always)]
     fn acceleration<const N: usize>(
         &self,
+        level: Level,
         t: T,
         q: &SVector<T, N>,
         qd: &SVector<T, N>,
@@ -316,13 +321,22 @@ impl<T: Real, S> Episode<'_, T, S> {
     where
         S: Lagrangian<N, Scalar = T>,
     {
-        self.system.forward_dynamics(q, qd, tau).map_err(|source| IntegrationError::Dynamics { t: to_f64(t), source })
+        let result = match level {
+            Level::Build => self.system.forward_dynamics(q, qd, tau),
+            #[cfg(target_arch = "x86_64")]
+            #[allow(unsafe_code)]
+            // SAFETY: `Level::Avx2` is made only by `Level::detect`, after `is_x86_feature_detected!` found AVX2 and
+            // FMA on this CPU, which is all that `forward_dynamics_avx2` requires of its caller.
+            Level::Avx2 => unsafe { forward_dynamics_avx2(self.system, q, qd, tau) },
+        };
+        result.map_err(|source| IntegrationError::Dynamics { t: to_f64(t), source })
     }
 
     /// One semi-implicit Euler step: the velocity first, then the coordinates with the new velocity.
     #[inline(always)]
     fn euler_step<const N: usize>(
         &self,
+        level: Level,
         t: T,
         h: T,
         q: &SVector<T, N>,
@@ -332,7 +346,7 @@ impl<T: Real, S> Episode<'_, T, S> {
     where
         S: Lagrangian<N, Scalar = T>,
     {
-        let qdd = self.acceleration(t, q, qd, tau)?;
+        let qdd = self.acceleration(level, t, q, qd, tau)?;
         let qd_next = qd + qdd * h;
         Ok((q + qd_next * h, qd_next))
     }
@@ -342,6 +356,7 @@ impl<T: Real, S> Episode<'_, T, S> {
     #[inline(always)]
     fn rk4_step<const N: usize>(
         &self,
+        level: Level,
         t: T,
         h: T,
         q: &SVector<T, N>,
@@ -354,13 +369,13 @@ impl<T: Real, S> Episode<'_, T, S> {
         let half = h * constant::<T>(0.5);
         let sixth = h / constant::<T>(6.0);
         let two = constant::<T>(2.0);
-        let a1 = self.acceleration(t, q, qd, tau)?;
+        let a1 = self.acceleration(level, t, q, qd, tau)?;
         let (q2, v2) = (q + qd * half, qd + a1 * half);
-        let a2 = self.acceleration(t + half, &q2, &v2, tau)?;
+        let a2 = self.acceleration(level, t + half, &q2, &v2, tau)?;
         let (q3, v3) = (q + v2 * half, qd + a2 * half);
-        let a3 = self.acceleration(t + half, &q3, &v3, tau)?;
+        let a3 = self.acceleration(level, t + half, &q3, &v3, tau)?;
         let (q4, v4) = (q + v3 * h, qd + a3 * h);
-        let a4 = self.acceleration(t + h, &q4, &v4, tau)?;
+        let a4 = self.acceleration(level, t + h, &q4, &v4, tau)?;
         let q_next = q + (qd + (v2 + v3) * two + v4) * sixth;
         let qd_next = qd + (a1 + (a2 + a3) * two + a4) * sixth;
         Ok((q_next, qd_next))
@@ -375,8 +390,8 @@ fn check_state<T: Real, const N: usize>(t: T, q: &SVector<T, N>, qd: &SVector<T,
     }
 }
 
-/// A scalar member's episode at `level`: the whole loop compiled again for AVX2 and FMA, with what LLVM inlines
-/// into it (a small system's forward dynamics; a robot's is too long to inline and stays the build's).
+/// A scalar member's episode at `level`: the whole loop compiled again for AVX2 and FMA, calling the forward
+/// dynamics compiled for them too ([`forward_dynamics_avx2`]), which LLVM inlines into the loop where it is short.
 #[inline(always)]
 pub(crate) fn run_episode<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize, const NX: usize>(
     level: Level,
@@ -385,7 +400,7 @@ pub(crate) fn run_episode<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize,
     block: &mut Block<'_, T, NX>,
 ) -> Result<(), IntegrationError> {
     match level {
-        Level::Build => episode.run::<N, NX>(x0, block),
+        Level::Build => episode.run::<N, NX>(Level::Build, x0, block),
         #[cfg(target_arch = "x86_64")]
         #[allow(unsafe_code)]
         // SAFETY: `Level::Avx2` is made only by `Level::detect`, after `is_x86_feature_detected!` found AVX2 and FMA
@@ -403,5 +418,21 @@ fn run_episode_avx2<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize, const
     x0: &SVector<T, NX>,
     block: &mut Block<'_, T, NX>,
 ) -> Result<(), IntegrationError> {
-    episode.run::<N, NX>(x0, block)
+    episode.run::<N, NX>(Level::Avx2, x0, block)
+}
+
+/// `system`'s forward dynamics compiled for AVX2 and FMA: a generated system's
+/// [`forward_dynamics_inline`](Lagrangian::forward_dynamics_inline) is `#[inline(always)]`, so its whole body is
+/// compiled here once more with these features; a system whose `forward_dynamics_inline` is the trait's default
+/// calls its `forward_dynamics` as built.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+fn forward_dynamics_avx2<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize>(
+    system: &S,
+    q: &SVector<T, N>,
+    qd: &SVector<T, N>,
+    tau: &SVector<T, N>,
+) -> Result<SVector<T, N>, crate::error::DynamicsError> {
+    system.forward_dynamics_inline(q, qd, tau)
 }

@@ -121,6 +121,29 @@ pub trait Lagrangian<const N: usize> {
         solve_forward_dynamics(&Self::COORDINATES, q, qd, tau, || self.mass_matrix_and_bias(q, qd))
     }
 
+    /// [`forward_dynamics`](Self::forward_dynamics) as code to compile into its caller: the same function, the
+    /// same results bit for bit.
+    ///
+    /// The mechanical macros generate the forward dynamics' body here, `#[inline(always)]` in release builds, and
+    /// `forward_dynamics` as its one call, so that a caller compiled for other target features gets a copy of the
+    /// body built with them: the batch rollout's loop compiled for AVX2 and FMA runs a robot's forward dynamics with
+    /// the three-operand instructions in a default build, where calling `forward_dynamics` would run the build's
+    /// SSE2 copy. Call `forward_dynamics` otherwise: each call of this one compiles the whole body again. The
+    /// default calls `forward_dynamics`; an implementation that overrides `forward_dynamics` by calling this
+    /// method must override this one too.
+    ///
+    /// # Errors
+    /// As [`forward_dynamics`](Self::forward_dynamics).
+    #[inline(always)]
+    fn forward_dynamics_inline(
+        &self,
+        q: &SVector<Self::Scalar, N>,
+        qd: &SVector<Self::Scalar, N>,
+        tau: &SVector<Self::Scalar, N>,
+    ) -> Result<SVector<Self::Scalar, N>, DynamicsError> {
+        self.forward_dynamics(q, qd, tau)
+    }
+
     /// Inverse dynamics: the generalized forces τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + ∂R/∂q̇ that produce `qdd`.
     fn inverse_dynamics(
         &self,
