@@ -4,6 +4,7 @@
 //!
 //! One test binary for the area, each former test crate a module of it.
 
+mod actuated;
 mod lanes;
 mod members;
 mod mujoco;

@@ -7,8 +7,10 @@
 //!   its own system, initial state and controller ([`Member`]), sampled on a common [`OutputGrid`];
 //! - [`Rollout`] is the bare fixed-step fast path for throughput, semi-implicit Euler or RK4 on a mechanical
 //!   system's forward dynamics with zero or open-loop inputs, as MuJoCo's `rollout`: no trajectory and no
-//!   allocation per step; [`Rollout::run_lanes`] steps four members per call of the forward dynamics, on the
-//!   lanes of [`F64x4`](crate::lanes::F64x4), with the same results bit for bit.
+//!   allocation per step; open-loop generalized forces τ ([`Rollout::run`]) or inputs u through the system's
+//!   generalized force, its declared forces included ([`Rollout::run_actuated`]); [`Rollout::run_lanes`] steps
+//!   four members per call of the forward dynamics, on the lanes of [`F64x4`](crate::lanes::F64x4), with the same
+//!   results bit for bit.
 //!
 //! Both return an [`Ensemble`]: the states of member `m` at sample `k`, member-major in one `Vec`.
 //!

@@ -7,8 +7,9 @@ use crate::batch::dispatch::Level;
 use crate::batch::ensemble::Ensemble;
 use crate::batch::error::BatchError;
 use crate::batch::schedule::{self, Block, Progress, Schedule};
-use crate::error::IntegrationError;
+use crate::error::{DynamicsError, IntegrationError};
 use crate::integrate::Stats;
+use crate::mechanics::actuated::Actuated;
 use crate::mechanics::system::Lagrangian;
 use crate::scalar::{Real, constant, to_f64};
 
@@ -28,7 +29,9 @@ pub enum Method {
 ///
 /// This is the fast path of a batch: no [`Trajectory`](crate::integrate::Trajectory) and no controller, only the forward
 /// dynamics of [`Lagrangian`] in a loop of `steps` steps of size `step`, under zero input or an open-loop input
-/// sequence held over each step (zero-order hold), every `record_every`-th state stored into the [`Ensemble`]. The
+/// sequence held over each step (zero-order hold): generalized forces τ ([`run`](Rollout::run)), or inputs u
+/// through the system's generalized force, its declared forces included
+/// ([`run_actuated`](Rollout::run_actuated)); every `record_every`-th state stored into the [`Ensemble`]. The
 /// state layout is the phase space x = (q, q̇) of the generated systems, so `NX = 2N`.
 ///
 /// [`run_lanes`](Rollout::run_lanes) steps four members per call of a generated system's lane forward dynamics
@@ -96,7 +99,8 @@ impl<T: Real> Rollout<T> {
         Self::new(Method::Rk4, step, steps)
     }
 
-    /// The same rollout starting at time `t0` (which only labels the samples: the systems are time-invariant).
+    /// The same rollout starting at time `t0`: it labels the samples, and a generalized force that depends on time
+    /// ([`run_actuated`](Self::run_actuated)) reads it; the Lagrangian itself is time-invariant.
     #[must_use]
     pub fn starting_at(self, t0: T) -> Self {
         Self { t0, ..self }
@@ -193,12 +197,54 @@ impl<T: Real> Rollout<T> {
         })
     }
 
+    /// Rolls `system` out from each of the `initial` states under its inputs u, through its generalized force
+    /// Q(t, q, q̇, u) ([`Actuated::generalized_force`]: the declaration's `forces`, its input map, its
+    /// dissipation): at every stage q̈ = M⁻¹ (Q − b), the input held over each step (zero-order hold) and the
+    /// stage's time passed to Q.
+    ///
+    /// This is the rollout of a system declared with `inputs` or `forces` (a cart pushed by its force, Coulomb
+    /// friction, a saturated spring), where [`run`](Self::run) takes the generalized forces τ themselves and so
+    /// leaves the declared forces out. `inputs`, when given, holds u of every member at every step,
+    /// member-major: `inputs[(m · steps + k) · NU + i]` is uᵢ of member `m` over step `k`; `None` is u = 0, the
+    /// forces still acting.
+    ///
+    /// # Errors
+    /// As [`run`](Self::run), with `inputs` in place of `controls`.
+    pub fn run_actuated<S, const N: usize, const NX: usize, const NU: usize>(
+        &self,
+        system: &S,
+        initial: &[SVector<T, NX>],
+        inputs: Option<&[T]>,
+    ) -> Result<Ensemble<T, NX>, BatchError>
+    where
+        S: Lagrangian<N, Scalar = T> + Actuated<N, NX, NU, Scalar = T> + Sync,
+    {
+        let members = initial.len();
+        let per_member = self.check_width::<N, NX>(members, inputs, NU)?;
+        let level = Level::detect();
+        schedule::run(self.schedule, self.times(), members, |m, block: &mut Block<'_, T, NX>| {
+            let drive =
+                Forced::<T, S, NX, NU> { system, inputs: inputs.map(|u| &u[m * per_member..(m + 1) * per_member]) };
+            run_episode(level, &Episode { rollout: self, drive }, &initial[m], block)
+        })
+    }
+
     /// The checks of every rollout: the step, the initial time, `record_every` and the length of `controls` (whose
     /// values per member it returns).
     pub(crate) fn check<const N: usize, const NX: usize>(
         &self,
         members: usize,
         controls: Option<&[T]>,
+    ) -> Result<usize, BatchError> {
+        self.check_width::<N, NX>(members, controls, N)
+    }
+
+    /// [`check`](Self::check) for inputs of `width` values per step.
+    fn check_width<const N: usize, const NX: usize>(
+        &self,
+        members: usize,
+        controls: Option<&[T]>,
+        width: usize,
     ) -> Result<usize, BatchError> {
         const { assert!(NX == 2 * N, "a rollout's state is x = (q, q̇): NX must be twice the coordinates N") };
         if !(self.step > T::zero() && self.step.is_finite()) {
@@ -211,13 +257,10 @@ impl<T: Real> Rollout<T> {
             return Err(BatchError::InvalidArgument { reason: "`record_every` must be at least 1" });
         }
         let per_member =
-            self.steps.checked_mul(N).ok_or(BatchError::TooLarge { members, samples: self.steps, width: N })?;
+            self.steps.checked_mul(width).ok_or(BatchError::TooLarge { members, samples: self.steps, width })?;
         if let Some(controls) = controls {
-            let expected = per_member.checked_mul(members).ok_or(BatchError::TooLarge {
-                members,
-                samples: self.steps,
-                width: N,
-            })?;
+            let expected =
+                per_member.checked_mul(members).ok_or(BatchError::TooLarge { members, samples: self.steps, width })?;
             if controls.len() != expected {
                 return Err(BatchError::LengthMismatch { argument: "controls", expected, found: controls.len() });
             }
@@ -237,8 +280,11 @@ impl<T: Real> Rollout<T> {
         controls: Option<&'a [T]>,
         per_member: usize,
         m: usize,
-    ) -> Episode<'a, T, S> {
-        Episode { rollout: self, system, inputs: controls.map(|c| &c[m * per_member..(m + 1) * per_member]) }
+    ) -> Episode<'a, T, Torques<'a, T, S>> {
+        Episode {
+            rollout: self,
+            drive: Torques { system, inputs: controls.map(|c| &c[m * per_member..(m + 1) * per_member]) },
+        }
     }
 
     /// The step index of sample `j`.
@@ -247,15 +293,123 @@ impl<T: Real> Rollout<T> {
     }
 }
 
-/// One member's episode: the rollout's options, its system and its inputs.
-pub(crate) struct Episode<'a, T, S> {
+/// One member's episode: the rollout's options, and its system with its inputs.
+pub(crate) struct Episode<'a, T, D> {
     pub(crate) rollout: &'a Rollout<T>,
+    pub(crate) drive: D,
+}
+
+/// How a member's q̈ follows from its state and its input over a step: the generalized forces τ themselves
+/// ([`Torques`]), or inputs u through the system's generalized force ([`Forced`]).
+pub(crate) trait Drive<T: Real, const N: usize> {
+    /// The input held over one step.
+    type Input;
+
+    /// The input over step `k`.
+    fn input(&self, k: usize) -> Self::Input;
+
+    /// q̈ at (q, q̇) and the stage time `t` under `input`, by the forward dynamics compiled for `level`.
+    ///
+    /// # Errors
+    /// The forward dynamics' error.
+    fn acceleration(
+        &self,
+        level: Level,
+        t: T,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+        input: &Self::Input,
+    ) -> Result<SVector<T, N>, DynamicsError>;
+}
+
+/// A member driven by generalized forces τ, `steps · N` values, or none for τ = 0.
+pub(crate) struct Torques<'a, T, S> {
     pub(crate) system: &'a S,
-    /// τ over each step, `steps · N` values; `None` for τ = 0.
     pub(crate) inputs: Option<&'a [T]>,
 }
 
-impl<T: Real, S> Episode<'_, T, S> {
+impl<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize> Drive<T, N> for Torques<'_, T, S> {
+    type Input = SVector<T, N>;
+
+    #[inline(always)]
+    fn input(&self, k: usize) -> SVector<T, N> {
+        match self.inputs {
+            Some(inputs) => SVector::<T, N>::from_column_slice(&inputs[k * N..(k + 1) * N]),
+            None => SVector::zeros(),
+        }
+    }
+
+    #[inline(always)]
+    fn acceleration(
+        &self,
+        level: Level,
+        _t: T,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+        tau: &SVector<T, N>,
+    ) -> Result<SVector<T, N>, DynamicsError> {
+        forward_dynamics_at(level, self.system, q, qd, tau)
+    }
+}
+
+/// A member driven by inputs u through its generalized force Q(t, q, q̇, u), `steps · NU` values, or none for
+/// u = 0.
+pub(crate) struct Forced<'a, T, S, const NX: usize, const NU: usize> {
+    pub(crate) system: &'a S,
+    pub(crate) inputs: Option<&'a [T]>,
+}
+
+impl<T: Real, S, const N: usize, const NX: usize, const NU: usize> Drive<T, N> for Forced<'_, T, S, NX, NU>
+where
+    S: Lagrangian<N, Scalar = T> + Actuated<N, NX, NU, Scalar = T>,
+{
+    type Input = SVector<T, NU>;
+
+    #[inline(always)]
+    fn input(&self, k: usize) -> SVector<T, NU> {
+        match self.inputs {
+            Some(inputs) => SVector::<T, NU>::from_column_slice(&inputs[k * NU..(k + 1) * NU]),
+            None => SVector::zeros(),
+        }
+    }
+
+    #[inline(always)]
+    fn acceleration(
+        &self,
+        level: Level,
+        t: T,
+        q: &SVector<T, N>,
+        qd: &SVector<T, N>,
+        u: &SVector<T, NU>,
+    ) -> Result<SVector<T, N>, DynamicsError> {
+        let tau = Actuated::generalized_force(self.system, t, q, qd, u);
+        forward_dynamics_at(level, self.system, q, qd, &tau)
+    }
+}
+
+/// `system`'s forward dynamics at `level`: at [`Level::Avx2`] its
+/// [`forward_dynamics_inline`](Lagrangian::forward_dynamics_inline) compiled for AVX2 and FMA, so that a robot's
+/// forward dynamics, too long for LLVM to inline into the loop, runs with the three-operand instructions in a
+/// default build as well; the same arithmetic, so the same bits.
+#[inline(always)]
+fn forward_dynamics_at<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize>(
+    level: Level,
+    system: &S,
+    q: &SVector<T, N>,
+    qd: &SVector<T, N>,
+    tau: &SVector<T, N>,
+) -> Result<SVector<T, N>, DynamicsError> {
+    match level {
+        Level::Build => system.forward_dynamics(q, qd, tau),
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
+        // SAFETY: `Level::Avx2` is made only by `Level::detect`, after `is_x86_feature_detected!` found AVX2 and
+        // FMA on this CPU, which is all that `forward_dynamics_avx2` requires of its caller.
+        Level::Avx2 => unsafe { forward_dynamics_avx2(system, q, qd, tau) },
+    }
+}
+
+impl<T: Real, D> Episode<'_, T, D> {
     /// Runs the episode from `x0` with the forward dynamics of `level`, writing every recorded state into `block`;
     /// inlined into the two functions of [`run_episode`], each compiled for its own target features.
     #[inline(always)]
@@ -266,7 +420,7 @@ impl<T: Real, S> Episode<'_, T, S> {
         block: &mut Block<'_, T, NX>,
     ) -> Result<(), IntegrationError>
     where
-        S: Lagrangian<N, Scalar = T>,
+        D: Drive<T, N>,
     {
         let Rollout { method, step: h, steps, t0, record_every, .. } = *self.rollout;
         if let Some((index, value)) = x0.iter().enumerate().find(|(_, v)| !v.is_finite()) {
@@ -283,13 +437,10 @@ impl<T: Real, S> Episode<'_, T, S> {
         let outcome = (|| {
             for k in 0..steps {
                 let t = t0 + h * constant::<T>(k as f64);
-                let tau = match self.inputs {
-                    Some(inputs) => SVector::<T, N>::from_column_slice(&inputs[k * N..(k + 1) * N]),
-                    None => SVector::zeros(),
-                };
+                let input = self.drive.input(k);
                 (q, qd) = match method {
-                    Method::SemiImplicitEuler => self.euler_step(level, t, h, &q, &qd, &tau)?,
-                    Method::Rk4 => self.rk4_step(level, t, h, &q, &qd, &tau)?,
+                    Method::SemiImplicitEuler => self.euler_step(level, t, h, &q, &qd, &input)?,
+                    Method::Rk4 => self.rk4_step(level, t, h, &q, &qd, &input)?,
                 };
                 stats.rhs_evaluations += evaluations;
                 stats.accepted_steps += 1;
@@ -305,10 +456,8 @@ impl<T: Real, S> Episode<'_, T, S> {
         outcome
     }
 
-    /// q̈ at (q, q̇) under τ, a failure reported at the stage time `t`: at [`Level::Avx2`] from the system's
-    /// [`forward_dynamics_inline`](Lagrangian::forward_dynamics_inline) compiled for AVX2 and FMA, so that a
-    /// robot's forward dynamics, too long for LLVM to inline into the loop, runs with the three-operand
-    /// instructions in a default build as well; the same arithmetic, so the same bits.
+    /// q̈ at (q, q̇) under the step's input, by the forward dynamics of `level`, a failure reported at the stage
+    /// time `t`.
     #[inline(always)]
     fn acceleration<const N: usize>(
         &self,
@@ -316,20 +465,14 @@ impl<T: Real, S> Episode<'_, T, S> {
         t: T,
         q: &SVector<T, N>,
         qd: &SVector<T, N>,
-        tau: &SVector<T, N>,
+        input: &D::Input,
     ) -> Result<SVector<T, N>, IntegrationError>
     where
-        S: Lagrangian<N, Scalar = T>,
+        D: Drive<T, N>,
     {
-        let result = match level {
-            Level::Build => self.system.forward_dynamics(q, qd, tau),
-            #[cfg(target_arch = "x86_64")]
-            #[allow(unsafe_code)]
-            // SAFETY: `Level::Avx2` is made only by `Level::detect`, after `is_x86_feature_detected!` found AVX2 and
-            // FMA on this CPU, which is all that `forward_dynamics_avx2` requires of its caller.
-            Level::Avx2 => unsafe { forward_dynamics_avx2(self.system, q, qd, tau) },
-        };
-        result.map_err(|source| IntegrationError::Dynamics { t: to_f64(t), source })
+        self.drive
+            .acceleration(level, t, q, qd, input)
+            .map_err(|source| IntegrationError::Dynamics { t: to_f64(t), source })
     }
 
     /// One semi-implicit Euler step: the velocity first, then the coordinates with the new velocity.
@@ -341,12 +484,12 @@ impl<T: Real, S> Episode<'_, T, S> {
         h: T,
         q: &SVector<T, N>,
         qd: &SVector<T, N>,
-        tau: &SVector<T, N>,
+        input: &D::Input,
     ) -> Result<(SVector<T, N>, SVector<T, N>), IntegrationError>
     where
-        S: Lagrangian<N, Scalar = T>,
+        D: Drive<T, N>,
     {
-        let qdd = self.acceleration(level, t, q, qd, tau)?;
+        let qdd = self.acceleration(level, t, q, qd, input)?;
         let qd_next = qd + qdd * h;
         Ok((q + qd_next * h, qd_next))
     }
@@ -361,21 +504,21 @@ impl<T: Real, S> Episode<'_, T, S> {
         h: T,
         q: &SVector<T, N>,
         qd: &SVector<T, N>,
-        tau: &SVector<T, N>,
+        input: &D::Input,
     ) -> Result<(SVector<T, N>, SVector<T, N>), IntegrationError>
     where
-        S: Lagrangian<N, Scalar = T>,
+        D: Drive<T, N>,
     {
         let half = h * constant::<T>(0.5);
         let sixth = h / constant::<T>(6.0);
         let two = constant::<T>(2.0);
-        let a1 = self.acceleration(level, t, q, qd, tau)?;
+        let a1 = self.acceleration(level, t, q, qd, input)?;
         let (q2, v2) = (q + qd * half, qd + a1 * half);
-        let a2 = self.acceleration(level, t + half, &q2, &v2, tau)?;
+        let a2 = self.acceleration(level, t + half, &q2, &v2, input)?;
         let (q3, v3) = (q + v2 * half, qd + a2 * half);
-        let a3 = self.acceleration(level, t + half, &q3, &v3, tau)?;
+        let a3 = self.acceleration(level, t + half, &q3, &v3, input)?;
         let (q4, v4) = (q + v3 * h, qd + a3 * h);
-        let a4 = self.acceleration(level, t + h, &q4, &v4, tau)?;
+        let a4 = self.acceleration(level, t + h, &q4, &v4, input)?;
         let q_next = q + (qd + (v2 + v3) * two + v4) * sixth;
         let qd_next = qd + (a1 + (a2 + a3) * two + a4) * sixth;
         Ok((q_next, qd_next))
@@ -393,9 +536,9 @@ fn check_state<T: Real, const N: usize>(t: T, q: &SVector<T, N>, qd: &SVector<T,
 /// A scalar member's episode at `level`: the whole loop compiled again for AVX2 and FMA, calling the forward
 /// dynamics compiled for them too ([`forward_dynamics_avx2`]), which LLVM inlines into the loop where it is short.
 #[inline(always)]
-pub(crate) fn run_episode<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize, const NX: usize>(
+pub(crate) fn run_episode<T: Real, D: Drive<T, N>, const N: usize, const NX: usize>(
     level: Level,
-    episode: &Episode<'_, T, S>,
+    episode: &Episode<'_, T, D>,
     x0: &SVector<T, NX>,
     block: &mut Block<'_, T, NX>,
 ) -> Result<(), IntegrationError> {
@@ -405,7 +548,7 @@ pub(crate) fn run_episode<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize,
         #[allow(unsafe_code)]
         // SAFETY: `Level::Avx2` is made only by `Level::detect`, after `is_x86_feature_detected!` found AVX2 and FMA
         // on this CPU, which is all that `run_episode_avx2` requires of its caller.
-        Level::Avx2 => unsafe { run_episode_avx2::<T, S, N, NX>(episode, x0, block) },
+        Level::Avx2 => unsafe { run_episode_avx2::<T, D, N, NX>(episode, x0, block) },
     }
 }
 
@@ -413,8 +556,8 @@ pub(crate) fn run_episode<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize,
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 #[inline(never)]
-fn run_episode_avx2<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize, const NX: usize>(
-    episode: &Episode<'_, T, S>,
+fn run_episode_avx2<T: Real, D: Drive<T, N>, const N: usize, const NX: usize>(
+    episode: &Episode<'_, T, D>,
     x0: &SVector<T, NX>,
     block: &mut Block<'_, T, NX>,
 ) -> Result<(), IntegrationError> {
@@ -433,6 +576,6 @@ fn forward_dynamics_avx2<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize>(
     q: &SVector<T, N>,
     qd: &SVector<T, N>,
     tau: &SVector<T, N>,
-) -> Result<SVector<T, N>, crate::error::DynamicsError> {
+) -> Result<SVector<T, N>, DynamicsError> {
     system.forward_dynamics_inline(q, qd, tau)
 }
