@@ -3,6 +3,7 @@
 //! from a start other than zero), a Coulomb-friction cart under open-loop pushes against a bare loop over
 //! `generalized_force` and `forward_dynamics` bit for bit, and the inputs' length checked per input.
 
+use super::nonsmooth_lanes::CoulombCart;
 use lagrange::actuated::Actuated;
 use lagrange::batch::{BatchError, Progress, Rollout};
 use lagrange::prelude::*;
@@ -17,19 +18,6 @@ lagrangian! {
         potential: k / 2.0 * x.powi(2),
         dissipation: c / 2.0 * dot(x).powi(2),
         forces: [f0 * cos(w * t)],
-    }
-}
-
-lagrangian! {
-    /// A cart on a rough floor: Coulomb friction μ m g against the sign of its velocity (`signum` is 1 at +0, so a
-    /// cart at rest chatters), viscous damping, a push u.
-    pub struct RoughCart {
-        coordinates: [x],
-        inputs: [u],
-        parameters: [m = 1.5, mu = 0.4, g = 9.81, c = 0.1],
-        kinetic: m / 2.0 * dot(x).powi(2),
-        potential: 0.0,
-        forces: [-mu * m * g * signum(dot(x)) - c * dot(x) + u],
     }
 }
 
@@ -78,7 +66,7 @@ fn a_driven_oscillator_follows_its_closed_form_from_a_later_start() {
 
 #[test]
 fn a_rough_cart_under_pushes_is_the_bare_loop_bit_for_bit() {
-    let cart = RoughCart::new();
+    let cart = CoulombCart::new();
     let (h, steps) = (2e-3, 400);
     let initial = [Vector2::new(0.0, 1.0), Vector2::new(0.5, -0.3), Vector2::new(-0.2, 0.0)];
     // Member-major pushes, one value per step: a push that reverses, one that stalls the cart, none.
@@ -122,7 +110,7 @@ fn a_rough_cart_under_pushes_is_the_bare_loop_bit_for_bit() {
         }
         // The friction acts: without it the first cart, pushed alike, ends faster by over 1 m/s (friction
         // decelerates it by μ g = 3.9 m/s² while it slides).
-        let smooth = RoughCart { mu: 0.0, ..RoughCart::new() };
+        let smooth = CoulombCart { mu: 0.0, ..CoulombCart::new() };
         let free = rollout.with_progress(Progress::Hidden).run_actuated(&smooth, &initial, Some(&inputs)).unwrap();
         let slowed = free.final_state(0).unwrap()[1] - ensemble.final_state(0).unwrap()[1];
         assert!(slowed > 1.0, "{slowed}");
@@ -131,7 +119,7 @@ fn a_rough_cart_under_pushes_is_the_bare_loop_bit_for_bit() {
 
 #[test]
 fn inputs_are_counted_per_input_not_per_coordinate() {
-    let cart = RoughCart::new();
+    let cart = CoulombCart::new();
     let rollout = Rollout::rk4(1e-3, 10).with_progress(Progress::Hidden);
     let initial = [Vector2::new(0.0, 0.0); 2];
     let short = vec![1.0; 19];

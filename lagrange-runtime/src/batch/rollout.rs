@@ -333,10 +333,7 @@ impl<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize> Drive<T, N> for Torq
 
     #[inline(always)]
     fn input(&self, k: usize) -> SVector<T, N> {
-        match self.inputs {
-            Some(inputs) => SVector::<T, N>::from_column_slice(&inputs[k * N..(k + 1) * N]),
-            None => SVector::zeros(),
-        }
+        step_input(self.inputs, k)
     }
 
     #[inline(always)]
@@ -367,10 +364,7 @@ where
 
     #[inline(always)]
     fn input(&self, k: usize) -> SVector<T, NU> {
-        match self.inputs {
-            Some(inputs) => SVector::<T, NU>::from_column_slice(&inputs[k * NU..(k + 1) * NU]),
-            None => SVector::zeros(),
-        }
+        step_input(self.inputs, k)
     }
 
     #[inline(always)]
@@ -384,6 +378,15 @@ where
     ) -> Result<SVector<T, N>, DynamicsError> {
         let tau = Actuated::generalized_force(self.system, t, q, qd, u);
         forward_dynamics_at(level, self.system, q, qd, &tau)
+    }
+}
+
+/// The input over step `k` of a member's inputs, `W` values per step; zero without inputs.
+#[inline(always)]
+fn step_input<T: Real, const W: usize>(inputs: Option<&[T]>, k: usize) -> SVector<T, W> {
+    match inputs {
+        Some(inputs) => SVector::<T, W>::from_column_slice(&inputs[k * W..(k + 1) * W]),
+        None => SVector::zeros(),
     }
 }
 
