@@ -148,6 +148,7 @@ pub mod __private {
     #[cfg(feature = "std")]
     pub use crate::hybrid::Contact;
     // What `robot!` with a floating base implements.
+    pub use crate::mechanics::features::forward_dynamics_for_cpu;
     pub use crate::mechanics::floating::forward_derivatives_error;
     pub use crate::multibody::{
         ConfigurationSpace, ContactAcceleration, ContactSet, InverseDerivatives, JointSpace, Multibody,

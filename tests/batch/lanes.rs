@@ -154,6 +154,25 @@ fn the_panda_lane_rollout_is_the_scalar_rollout_bit_for_bit() {
     }
 }
 
+/// The Panda's `forward_dynamics`, long enough to run the copy for this CPU (compiled for AVX2 and FMA where the
+/// CPU has them, in a default build), is its `forward_dynamics_inline` compiled into this test as built, bit for
+/// bit, errors included: the result does not depend on the CPU.
+#[test]
+fn the_copy_for_the_cpu_is_the_build_copy_bit_for_bit() {
+    let panda = Panda::new();
+    let mut spread = Spread(23);
+    for k in 0..200 {
+        let (q, qd, tau): (SVector<f64, 7>, SVector<f64, 7>, SVector<f64, 7>) =
+            (spread.vector(3.0), spread.vector(2.0), spread.vector(20.0));
+        let tau = if k == 7 { SVector::from_element(f64::NAN) } else { tau };
+        let (dispatched, built) = (panda.forward_dynamics(&q, &qd, &tau), panda.forward_dynamics_inline(&q, &qd, &tau));
+        match (dispatched, built) {
+            (Ok(a), Ok(b)) => assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "state {k}"),
+            (a, b) => assert_eq!(format!("{a:?}"), format!("{b:?}"), "state {k}"),
+        }
+    }
+}
+
 /// The scalar rollout runs the forward dynamics compiled for AVX2 where the CPU has it (`forward_dynamics_inline`
 /// inlined into the rollout's AVX2 copy): its states are those of a bare loop over `forward_dynamics` as this
 /// crate builds it, bit for bit, for both methods.

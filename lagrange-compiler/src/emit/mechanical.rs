@@ -127,7 +127,7 @@ impl Mechanical<'_> {
             let body = &emitted.body;
             let inline = inlining(&emitted.count);
             if f == Generated::ForwardDynamics && !self.time_varying {
-                return Some(inline_forward_dynamics(&inline, signature, body));
+                return Some(inline_forward_dynamics(self.private, &emitted.count, signature, body));
             }
             Some(quote!(#inline #signature #body))
         });
@@ -232,19 +232,35 @@ fn inlining(count: &OpCount) -> TokenStream {
     if count.total() > INLINE_LIMIT { quote!(#[inline(never)]) } else { quote!(#[inline]) }
 }
 
-/// `forward_dynamics` as one call of `forward_dynamics_inline`, which has the body: `#[inline(always)]` in release
-/// builds, so that a caller compiled for other target features (the batch rollout's AVX2 loop) compiles a copy of
-/// it with them, while `forward_dynamics` stays one copy, with `inline` its inlining attribute. The body is
-/// written once.
-fn inline_forward_dynamics(inline: &TokenStream, signature: TokenStream, body: &Group) -> TokenStream {
+/// `forward_dynamics` and `forward_dynamics_inline`, which has the body: `#[inline(always)]` in release builds, so
+/// that a caller compiled for other target features (the batch rollout's AVX2 loop) compiles a copy of it with
+/// them. A short `forward_dynamics` is one `#[inline]` call of it, for the caller's loop to inline; a long one
+/// (beyond [`INLINE_LIMIT`] operations) is `#[inline(never)]` and runs the copy for the CPU, the build's or one
+/// compiled for AVX2 and FMA (`forward_dynamics_for_cpu`). The body is written once.
+fn inline_forward_dynamics(
+    private: &TokenStream,
+    count: &OpCount,
+    signature: TokenStream,
+    body: &Group,
+) -> TokenStream {
     let mut inner: Vec<proc_macro2::TokenTree> = signature.clone().into_iter().collect();
     // The signature is `fn forward_dynamics(…) -> …`: its second token is the name.
     inner[1] = proc_macro2::TokenTree::Ident(Ident::new("forward_dynamics_inline", proc_macro2::Span::call_site()));
     let inner: TokenStream = inner.into_iter().collect();
     let (q, qd, tau) = (super::arg("q"), super::arg("qd"), super::arg("tau"));
+    let outer = if count.total() > INLINE_LIMIT {
+        quote! {
+            #[inline(never)]
+            #signature { #private::forward_dynamics_for_cpu(self, #q, #qd, #tau) }
+        }
+    } else {
+        quote! {
+            #[inline]
+            #signature { self.forward_dynamics_inline(#q, #qd, #tau) }
+        }
+    };
     quote! {
-        #inline
-        #signature { self.forward_dynamics_inline(#q, #qd, #tau) }
+        #outer
         #[cfg_attr(debug_assertions, inline)]
         #[cfg_attr(not(debug_assertions), inline(always))]
         #inner #body

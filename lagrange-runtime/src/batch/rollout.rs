@@ -408,7 +408,7 @@ fn forward_dynamics_at<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize>(
         #[allow(unsafe_code)]
         // SAFETY: `Level::Avx2` is made only by `Level::detect`, after `is_x86_feature_detected!` found AVX2 and
         // FMA on this CPU, which is all that `forward_dynamics_avx2` requires of its caller.
-        Level::Avx2 => unsafe { forward_dynamics_avx2(system, q, qd, tau) },
+        Level::Avx2 => unsafe { crate::mechanics::features::forward_dynamics_avx2(system, q, qd, tau) },
     }
 }
 
@@ -537,7 +537,7 @@ fn check_state<T: Real, const N: usize>(t: T, q: &SVector<T, N>, qd: &SVector<T,
 }
 
 /// A scalar member's episode at `level`: the whole loop compiled again for AVX2 and FMA, calling the forward
-/// dynamics compiled for them too ([`forward_dynamics_avx2`]), which LLVM inlines into the loop where it is short.
+/// dynamics compiled for them too, which LLVM inlines into the loop where it is short.
 #[inline(always)]
 pub(crate) fn run_episode<T: Real, D: Drive<T, N>, const N: usize, const NX: usize>(
     level: Level,
@@ -565,20 +565,4 @@ fn run_episode_avx2<T: Real, D: Drive<T, N>, const N: usize, const NX: usize>(
     block: &mut Block<'_, T, NX>,
 ) -> Result<(), IntegrationError> {
     episode.run::<N, NX>(Level::Avx2, x0, block)
-}
-
-/// `system`'s forward dynamics compiled for AVX2 and FMA: a generated system's
-/// [`forward_dynamics_inline`](Lagrangian::forward_dynamics_inline) is `#[inline(always)]`, so its whole body is
-/// compiled here once more with these features; a system whose `forward_dynamics_inline` is the trait's default
-/// calls its `forward_dynamics` as built.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-#[inline]
-fn forward_dynamics_avx2<T: Real, S: Lagrangian<N, Scalar = T>, const N: usize>(
-    system: &S,
-    q: &SVector<T, N>,
-    qd: &SVector<T, N>,
-    tau: &SVector<T, N>,
-) -> Result<SVector<T, N>, DynamicsError> {
-    system.forward_dynamics_inline(q, qd, tau)
 }

@@ -34,6 +34,7 @@ pub(crate) mod configuration;
 pub mod constrained;
 pub(crate) mod contacts;
 pub mod equations;
+pub(crate) mod features;
 pub(crate) mod floating;
 pub mod hamilton;
 pub(crate) mod linearize;
