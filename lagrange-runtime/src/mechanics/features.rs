@@ -18,7 +18,7 @@ use crate::error::DynamicsError;
 use crate::mechanics::system::Lagrangian;
 
 /// `system`'s forward dynamics by the copy for this CPU: the one compiled for AVX2 and FMA where the CPU has them
-/// and the build's target does not, else the build's own; the same bits either way (see the [module](self)).
+/// and the build's target does not, else the build's own; the same bits either way.
 ///
 /// The mechanical macros call it from the `forward_dynamics` of a system whose body is long (more than a thousand
 /// operations): for a short one the copy would cost more than the call it replaces, and the body is better
