@@ -12,6 +12,7 @@ mod pinocchio;
 
 mod floating;
 mod floating_derivatives;
+mod models;
 mod pinocchio_reference;
 mod robot_derivatives;
 mod robot_urdf;

@@ -11,20 +11,7 @@ use lagrange::prelude::*;
 use nalgebra::{DMatrix, SMatrix, SVector};
 use serde_json::Value;
 
-robot! {
-    /// The Franka Emika Panda, seven joints, with the derivatives of its dynamics.
-    pub struct Panda { urdf: "robots/panda/panda.urdf", derivatives: true }
-}
-
-robot! {
-    /// The Universal Robots UR5, six joints, with the derivatives of its dynamics.
-    pub struct Ur5 { urdf: "robots/ur5/ur5.urdf", derivatives: true }
-}
-
-robot! {
-    /// The Kinova Jaco 2, six joints, three of them continuous, with the derivatives of its dynamics.
-    pub struct Kinova { urdf: "robots/kinova/kinova.urdf", derivatives: true }
-}
+use crate::models::{Kinova, PandaWithDerivatives as Panda, TestArm, Ur5};
 
 /// The bound of the issue: 1e-10 relative to the largest entry of the two.
 const TOL: f64 = 1e-10;
@@ -158,10 +145,7 @@ fn inverse_dynamics_derivatives_match_central_differences() {
 /// else, since the opt-in only adds functions.
 #[test]
 fn the_opt_in_adds_functions_only() {
-    robot! {
-        /// The Panda without the derivatives.
-        pub struct Plain { urdf: "robots/panda/panda.urdf" }
-    }
+    use crate::models::Panda as Plain;
     let (plain, full) = (Plain::new(), Panda::new());
     let q = SVector::<f64, 7>::from_fn(|i, _| 0.1 * i as f64);
     assert_eq!(plain.mass_matrix(&q), full.mass_matrix(&q));
@@ -196,11 +180,6 @@ fn inverse_dynamics_derivatives_match_dual_numbers() {
         );
         assert!((by_v - j.velocity.column(c)).amax() <= 1e-12 * scale, "∂τ/∂q̇ column {c}");
     }
-}
-
-robot! {
-    /// The test arm: a revolute, a continuous and a prismatic joint, then a fixed tool.
-    pub struct TestArm { urdf: "tests/robots/test_arm.urdf", derivatives: true }
 }
 
 robot! {

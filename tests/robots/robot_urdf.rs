@@ -5,17 +5,12 @@
 //! placement and Jacobian must agree to 1e-12 relative at random states.
 
 use crate::common;
+// The Panda of `robots/panda/panda.urdf`, whose fingers `robots/import.py` turned into fixed joints.
+use crate::models::{Panda as PandaFixedFingers, TestArm};
 
 use common::{Rng, assert_close};
 use lagrange::prelude::*;
 use nalgebra::{Matrix3, SMatrix, Vector3};
-
-robot! {
-    /// The test arm, from its URDF.
-    pub struct TestArm {
-        urdf: "tests/robots/test_arm.urdf",
-    }
-}
 
 lagrangian! {
     /// The test arm written as rigid bodies: URDF's rpy is Rz(yaw) Ry(pitch) Rx(roll), each link's frame the joint
@@ -163,11 +158,6 @@ robot! {
         urdf: "robots/panda/panda_with_fingers.urdf",
         locked: [panda_finger_joint1, panda_finger_joint2],
     }
-}
-
-robot! {
-    /// The Panda whose file has its fingers turned into fixed joints by `robots/import.py`.
-    pub struct PandaFixedFingers { urdf: "robots/panda/panda.urdf" }
 }
 
 /// Locking the mimic fingers by name gives the arm whose file fixes them (checked by the import script against

@@ -5,26 +5,15 @@
 //! M (CRBA), the Christoffel C, g, C q̇ + g, inverse dynamics (RNEA), forward dynamics (ABA, q̈ scaled by cond(M)) and
 //! every link frame's placement and world-aligned Jacobian agree to 1e-12 relative. Pinocchio's RNEA and ABA leave
 //! out the joints' viscous damping, which `robot!` includes (it is in the file), so it is added back here.
+//!
+//! The Panda is the one declared without derivatives; the UR5 and the Kinova are the ones with them (declared once
+//! for this module and `robot_derivatives`), whose dynamics are those of the plain declaration.
 
+use crate::models::{Kinova, Panda, Ur5};
 use crate::pinocchio;
 
 use lagrange::prelude::*;
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
-
-robot! {
-    /// The Franka Emika Panda, seven joints.
-    pub struct Panda { urdf: "robots/panda/panda.urdf" }
-}
-
-robot! {
-    /// The Universal Robots UR5, six joints.
-    pub struct Ur5 { urdf: "robots/ur5/ur5.urdf" }
-}
-
-robot! {
-    /// The Kinova Jaco 2, six joints, three of them continuous.
-    pub struct Kinova { urdf: "robots/kinova/kinova.urdf" }
-}
 
 /// `|a − b|∞ / max(|a|∞, |b|∞, floor)`.
 fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
