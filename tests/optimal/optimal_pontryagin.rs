@@ -145,11 +145,13 @@ const PUBLISHED: f64 = 1.34408;
 /// ε from 0.1 down to 1e-3, each solve started from the last. H is affine in w, so its minimiser is bang-bang with
 /// a singular arc; that of H + ε w² is a smooth saturation. Below 1e-3 it is so steep on the singular arc that
 /// Newton with difference Jacobians stalls; at 1e-3 the objective already agrees with the published five digits.
+/// Twenty RK4 steps of 0.01 per interval: the objectives agree with those of forty steps of 0.005 to 10⁻⁶ at every
+/// ε, five times closer than the window around the published value, at half the cost of the difference Jacobians.
 fn fishing_by_shooting() -> Vec<(f64, PontryaginSolution<2, 1>)> {
     let x0 = Vector2::new(0.5, 0.7);
     let system = Fishing::new();
     let mut shooting =
-        Pontryagin { intervals: 60, substeps: 40, max_iterations: 40, tolerance: 1e-9, ..Pontryagin::default() };
+        Pontryagin { intervals: 60, substeps: 20, max_iterations: 40, tolerance: 1e-9, ..Pontryagin::default() };
     let mut nodes = vec![(x0, Vector2::zeros()); shooting.intervals];
     let mut results = Vec::new();
     for epsilon in [1e-1, 3e-2, 1e-2, 3e-3, 1e-3] {
