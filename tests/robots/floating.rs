@@ -502,3 +502,33 @@ fn the_recursive_algorithms_read_the_quaternion_normalised() {
     let error = robot.contact_dynamics(&zero, &v, &tau, ContactSet::all(4));
     assert!(error.is_err(), "{error:?}");
 }
+
+/// Each contact's γ = J̇ v (`contact_bias`, from the bodies' own velocities where that is the cheaper program) is the
+/// linear part of Pinocchio's classical acceleration of the foot's frame at v̇ = 0, recorded in world axes, and
+/// `mass_matrix` alone is Pinocchio's CRBA, for the three floating robots.
+#[test]
+fn the_contact_bias_and_the_mass_matrix_alone_are_pinocchios() {
+    fn compare<R, const NQ: usize, const NV: usize, const K: usize>(robot: &R, name: &str, joints: &[&str])
+    where
+        R: PointContacts<NQ, NV, K, Scalar = f64>,
+    {
+        let data = Data::load(name, joints);
+        for state in data.states() {
+            let q: SVector<f64, NQ> = vector(&state["q"], &data.configuration);
+            let v: SVector<f64, NV> = vector(&state["v"], &data.velocity);
+            let m = matrix(&state["M"], Some(&data.velocity), &data.velocity);
+            let e = rel(&dm(&robot.mass_matrix(&q)), &m);
+            assert!(e <= 1e-12, "{name}: M differs from Pinocchio's CRBA by {e:e}");
+            let gamma = robot.contact_bias(&q, &v);
+            for (c, foot) in R::CONTACTS.iter().enumerate() {
+                let bias = numbers(&state["frames"][foot]["bias"]);
+                let recorded = DMatrix::from_column_slice(3, 1, &bias[..3]);
+                let e = rel(&dm(&gamma).rows(3 * c, 3).into_owned(), &recorded);
+                assert!(e <= 1e-12, "{name}: γ of {foot} differs from Pinocchio's by {e:e}");
+            }
+        }
+    }
+    compare(&Solo12::<f64>::new(), "solo12", &Solo12::JOINTS);
+    compare(&Anymal::<f64>::new(), "anymal", &Anymal::JOINTS);
+    compare(&G1::<f64>::new(), "g1", &G1::JOINTS);
+}

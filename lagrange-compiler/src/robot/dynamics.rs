@@ -15,6 +15,7 @@
 //! −g⃗; gravity alone is Sᵀ of the composite weight wrench; frame Jacobians are world-aligned, linear rows first.
 
 pub(crate) mod contact;
+pub(crate) mod crba;
 pub(crate) mod local;
 
 use super::spatial::{Graph, M3, V3, rpy_matrix};
@@ -131,6 +132,12 @@ pub(crate) struct Dynamics {
     pub(crate) forward: Option<Vec<NodeId>>,
     /// The same robot's bias C v + g + d ∘ v by the local-frame Newton-Euler pass at v̇ = 0, equal to `bias`.
     pub(crate) local_bias: Option<Vec<NodeId>>,
+    /// M(q) by the composite-rigid-body algorithm in the bodies' frames ([`crba`]), equal to `mass`, for any tree
+    /// [`local`] covers; `mass` stays the world-frame one the derivative recursions share.
+    pub(crate) local_mass: Option<Vec<Vec<NodeId>>>,
+    /// Each link origin's classical acceleration at v̇ = 0 without gravity in the link's axes, by link, from the
+    /// local-frame velocities ([`local::Local::link_drift`]).
+    pub(crate) link_drift: Option<Vec<V3>>,
     /// The subspaces and inertias the recursive algorithms start from.
     pub(crate) rigid: Rigid,
 }
@@ -385,12 +392,15 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
     // A floating robot's inverse and forward dynamics in the links' own frames, where each inertia is a constant.
     // A fixed base takes only the inverse dynamics from them: linear in the joints, where M q̈ + b is quadratic.
     let local = local::local_dynamics(&mut g, tree, gravity, &damping);
+    let local_mass = crba::mass_matrix(&mut g, tree);
     let recursive_inverse = local.as_ref().map(|l| l.inverse.clone());
     // The kinetic energy from the bodies' own velocities, linear in the joints, where ½ q̇ᵀ M q̇ reads all of M.
     let kinetic = local.as_ref().map_or(kinetic, |l| l.kinetic);
-    let (local_inverse, forward, local_bias) = match local {
-        Some(l) if with_inverse && tree.floats() => (Some(l.inverse), Some(l.forward), Some(l.bias)),
-        _ => (None, None, None),
+    let local_bias = local.as_ref().map(|l| l.bias.clone());
+    let link_drift = local.as_ref().map(|l| l.link_drift.clone());
+    let (local_inverse, forward) = match local {
+        Some(l) if with_inverse && tree.floats() => (Some(l.inverse), Some(l.forward)),
+        _ => (None, None),
     };
     let inverse = local_inverse.or_else(|| {
         with_inverse.then(|| {
@@ -422,7 +432,54 @@ pub(crate) fn dynamics(tree: &Tree, gravity: [f64; 3], with_inverse: bool) -> Dy
         recursive_inverse,
         forward,
         local_bias,
+        local_mass,
+        link_drift,
         rigid: Rigid { subspace, inertia, composite, gravity },
+    }
+}
+
+impl Dynamics {
+    /// M by rows for a function that evaluates it alone: the local-frame program when it has fewer operations than
+    /// the world-frame one.
+    pub(crate) fn evaluated_mass(&self) -> &[Vec<NodeId>] {
+        let program = &self.graph.program;
+        let flat = |m: &[Vec<NodeId>]| -> usize { program.count(&m.concat()).arithmetic() };
+        match &self.local_mass {
+            Some(local) if flat(local) < flat(&self.mass) => local,
+            _ => &self.mass,
+        }
+    }
+
+    /// M by rows then the bias, for `mass_matrix_and_bias`: of the local-frame and the world-frame programs of each,
+    /// the pair with the fewest operations together.
+    pub(crate) fn mass_and_bias(&self) -> Vec<NodeId> {
+        let program = &self.graph.program;
+        let masses = [Some(&self.mass), self.local_mass.as_ref()];
+        let biases = [Some(&self.bias), self.local_bias.as_ref()];
+        masses
+            .into_iter()
+            .flatten()
+            .flat_map(|m| biases.into_iter().flatten().map(move |b| m.concat().into_iter().chain(b.iter().copied())))
+            .map(Iterator::collect::<Vec<NodeId>>)
+            .min_by_key(|outputs| program.count(outputs).arithmetic())
+            .unwrap_or_default()
+    }
+}
+
+impl Dynamics {
+    /// The contacts' γ = J̇ v (their origins' world-aligned classical accelerations at v̇ = 0) for the links
+    /// `contacts`, in the order given: the frames' world-frame bias, or the local-frame drift turned by each
+    /// link's world rotation, whichever costs fewer operations next to `with` (the outputs it is evaluated with).
+    pub(crate) fn contact_bias(&mut self, tree: &Tree, contacts: &[String], with: &[NodeId]) -> Vec<NodeId> {
+        let frame = |name: &String| self.frames.iter().find(|f| &f.name == name);
+        let world: Vec<NodeId> = contacts.iter().filter_map(frame).flat_map(|f| f.bias[..3].to_vec()).collect();
+        let rotations: Vec<(usize, M3)> =
+            contacts.iter().filter_map(|c| frame(c).map(|f| (tree.link(c), f.rotation))).collect();
+        let Some(drift) = &self.link_drift else { return world };
+        let local: Vec<NodeId> = rotations.iter().flat_map(|&(l, r)| self.graph.mv(&r, drift[l])).collect();
+        let program = &self.graph.program;
+        let cost = |gamma: &[NodeId]| program.count(&[with, gamma].concat()).arithmetic();
+        if cost(&local) < cost(&world) { local } else { world }
     }
 }
 

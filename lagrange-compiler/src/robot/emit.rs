@@ -50,7 +50,7 @@ pub(crate) fn emit(
     let mass: Vec<NodeId> = dynamics.mass.iter().flatten().copied().collect();
     let coriolis_flat: Vec<NodeId> = coriolis.iter().flatten().copied().collect();
     let mut uses: Vec<(Generated, Vec<NodeId>)> = vec![
-        (Generated::MassMatrix, mass.clone()),
+        (Generated::MassMatrix, dynamics.evaluated_mass().concat()),
         (Generated::CoriolisMatrix, coriolis_flat),
         (Generated::CoriolisVector, dynamics.coriolis_vector.clone()),
         (Generated::Gravity, dynamics.gravity.clone()),
@@ -59,7 +59,7 @@ pub(crate) fn emit(
         (Generated::KineticEnergy, vec![dynamics.kinetic]),
         (Generated::PotentialEnergy, vec![dynamics.potential]),
         (Generated::EnergyFunction, vec![energy]),
-        (Generated::MassMatrixAndBias, mass.iter().copied().chain(dynamics.bias.iter().copied()).collect()),
+        (Generated::MassMatrixAndBias, dynamics.mass_and_bias()),
     ];
     let program = &mut dynamics.graph.program;
     // The inverse dynamics by the recursive Newton-Euler algorithm, linear in the joints, rather than M q̈ + b.
@@ -265,44 +265,40 @@ fn emit_multibody(
     let tree = &checked.tree;
     let private = quote!(#krate::__private);
     let (nq, nv) = (tree.nq(), dynamics.n);
-    let mass: Vec<NodeId> = dynamics.mass.iter().flatten().copied().collect();
+    let mass = dynamics.evaluated_mass().to_vec();
     let inverse = dynamics.inverse.clone().unwrap_or_default();
     let _ = energy;
     // The contacts' rows are the linear rows of their links' frames.
     let contact_frames: Vec<&super::dynamics::Frame> =
         checked.contacts.iter().filter_map(|c| dynamics.frames.iter().find(|f| &f.name == c)).collect();
     let contact_rows = 3 * contact_frames.len();
+    let jacobian: Vec<Vec<NodeId>> = contact_frames.iter().flat_map(|f| f.jacobian[..3].to_vec()).collect();
+    let bias = dynamics.local_bias.clone().unwrap_or_else(|| dynamics.bias.clone());
+    // γ alone, and γ next to M, the bias and J in the contact program.
+    let gamma_alone = dynamics.contact_bias(tree, &checked.contacts, &[]);
+    let with: Vec<NodeId> = mass.concat().into_iter().chain(bias.iter().copied()).chain(jacobian.concat()).collect();
+    let gamma = dynamics.contact_bias(tree, &checked.contacts, &with);
+    let contact_frames: Vec<&super::dynamics::Frame> =
+        checked.contacts.iter().filter_map(|c| dynamics.frames.iter().find(|f| &f.name == c)).collect();
     let mut uses: Vec<(Generated, Vec<NodeId>)> = vec![
-        (Generated::MultibodyMassMatrix, mass.clone()),
+        (Generated::MultibodyMassMatrix, mass.concat()),
         (Generated::MultibodyCoriolisVector, dynamics.coriolis_vector.clone()),
         (Generated::MultibodyGravity, dynamics.gravity.clone()),
         (Generated::MultibodyKineticEnergy, vec![dynamics.kinetic]),
         (Generated::MultibodyPotentialEnergy, vec![dynamics.potential]),
-        // The bias by the local-frame Newton-Euler pass, cheaper than the world-frame one M shares little with.
-        (
-            Generated::MultibodyMassMatrixAndBias,
-            mass.iter()
-                .copied()
-                .chain(dynamics.local_bias.as_ref().unwrap_or(&dynamics.bias).iter().copied())
-                .collect(),
-        ),
+        // M and the bias by the local-frame passes where they are cheaper.
+        (Generated::MultibodyMassMatrixAndBias, dynamics.mass_and_bias()),
         (Generated::MultibodyInverseDynamics, inverse),
     ];
     if !contact_frames.is_empty() {
         uses.push((Generated::ContactPositions, contact_frames.iter().flat_map(|f| f.translation).collect()));
-        let jacobian = contact_frames.iter().flat_map(|f| f.jacobian[..3].iter().flatten().copied()).collect();
-        uses.push((Generated::ContactRows, jacobian));
-        uses.push((Generated::ContactBias, contact_frames.iter().flat_map(|f| f.bias[..3].to_vec()).collect()));
+        uses.push((Generated::ContactRows, jacobian.concat()));
+        uses.push((Generated::ContactBias, gamma_alone));
     }
     let forward = dynamics.forward.clone();
     // The contact dynamics' factor, solves and Schur complement, one program over M, b, J and γ.
-    let contact_solve = (!contact_frames.is_empty()).then(|| {
-        let jacobian: Vec<Vec<NodeId>> = contact_frames.iter().flat_map(|f| f.jacobian[..3].to_vec()).collect();
-        let gamma: Vec<NodeId> = contact_frames.iter().flat_map(|f| f.bias[..3].to_vec()).collect();
-        let bias = dynamics.local_bias.clone().unwrap_or_else(|| dynamics.bias.clone());
-        let mass = dynamics.mass.clone();
-        super::dynamics::contact::contact_solve(&mut dynamics.graph.program, &mass, &bias, &jacobian, &gamma)
-    });
+    let contact_solve = (!contact_frames.is_empty())
+        .then(|| super::dynamics::contact::contact_solve(&mut dynamics.graph.program, &mass, &bias, &jacobian, &gamma));
     let contact_outputs: Option<Vec<NodeId>> =
         contact_solve.as_ref().map(super::dynamics::contact::ContactSolve::outputs);
     let frames = FrameOutputs::of(&dynamics, tree);

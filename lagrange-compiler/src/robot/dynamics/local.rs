@@ -53,29 +53,32 @@ impl Placement {
 }
 
 /// A body's mass, first moment and rotational inertia about its origin, in f64.
-type Constants = (f64, [f64; 3], [[f64; 3]; 3]);
+pub(super) type Constants = (f64, [f64; 3], [[f64; 3]; 3]);
 
 /// A moving joint between two bodies: the parent body, its placement in the parent body's frame, its kind, axis and
 /// velocity index.
-struct Link {
-    parent: usize,
+pub(super) struct Link {
+    pub(super) parent: usize,
     placement: Placement,
-    kind: JointKind,
-    axis: [f64; 3],
-    coordinate: usize,
+    pub(super) kind: JointKind,
+    pub(super) axis: [f64; 3],
+    pub(super) coordinate: usize,
     configuration: usize,
 }
 
 /// The bodies of a floating tree: body 0 is the root (the world), body b ≥ 1 the child of `joints[b − 1]`.
-struct Bodies {
-    joints: Vec<Link>,
+pub(super) struct Bodies {
+    /// The moving joints, parents before children.
+    pub(super) joints: Vec<Link>,
     /// Each body's mass, first moment and rotational inertia about its origin, in its frame.
-    inertia: Vec<Option<Constants>>,
+    pub(super) inertia: Vec<Option<Constants>>,
+    /// Each link's body and its placement in the body's frame.
+    link: Vec<(usize, Placement)>,
 }
 
 /// The bodies of `tree`, `None` when a floating joint is not a child of the root (then the world-frame programs are
 /// used).
-fn bodies(tree: &Tree) -> Option<Bodies> {
+pub(super) fn bodies(tree: &Tree) -> Option<Bodies> {
     let links = tree.links.len();
     // Each link's body and its placement in the body's frame.
     let mut body: Vec<(usize, Placement)> = vec![(0, Placement::IDENTITY); links];
@@ -134,16 +137,18 @@ fn bodies(tree: &Tree) -> Option<Bodies> {
             }
         });
     }
-    Some(Bodies { joints, inertia })
+    Some(Bodies { joints, inertia, link: body })
 }
 
 /// A joint's transform from its parent body to its child body: the constant placement, then the joint's rotation
 /// `turn` (identity for a translation) about the joint frame's origin, then the translation `slide` along its axis.
-struct Transform {
-    fixed: M3,
-    turn: M3,
+pub(super) struct Transform {
+    /// The constant placement's rotation.
+    pub(super) fixed: M3,
+    /// The joint's rotation.
+    pub(super) turn: M3,
     /// The child's origin in the parent body's frame.
-    origin: V3,
+    pub(super) origin: V3,
 }
 
 impl Transform {
@@ -154,7 +159,7 @@ impl Transform {
     }
 
     /// Parent coordinates of a child vector: fixed turn x.
-    fn to_parent(&self, g: &mut Graph, x: V3) -> V3 {
+    pub(super) fn to_parent(&self, g: &mut Graph, x: V3) -> V3 {
         let y = g.mv(&self.turn, x);
         g.mv(&self.fixed, y)
     }
@@ -167,7 +172,7 @@ impl Transform {
     }
 
     /// A child force (n, f) in the parent: (Eᵀ n + r × Eᵀ f, Eᵀ f).
-    fn force(&self, g: &mut Graph, (n, f): Sv) -> Sv {
+    pub(super) fn force(&self, g: &mut Graph, (n, f): Sv) -> Sv {
         let fp = self.to_parent(g, f);
         let np = self.to_parent(g, n);
         let rf = g.cross(self.origin, fp);
@@ -180,6 +185,41 @@ impl Transform {
         let rotated = rotate(g, &self.fixed, &rotated);
         translate(g, self.origin, &rotated)
     }
+}
+
+/// Each moving joint's transform from its parent body to its child body, in the order of `bodies.joints`.
+pub(super) fn transforms(g: &mut Graph, bodies: &Bodies) -> Vec<Transform> {
+    bodies
+        .joints
+        .iter()
+        .map(|j| {
+            let fixed = g.cm(j.placement.rotation);
+            let origin = g.cv(j.placement.translation);
+            let identity = g.cm(Placement::IDENTITY.rotation);
+            match j.kind {
+                JointKind::Revolute | JointKind::Continuous => {
+                    let q = g.var(Var::coord(j.configuration));
+                    Transform { fixed, turn: g.axis_rotation(j.axis, q), origin }
+                }
+                JointKind::Prismatic => {
+                    let q = g.var(Var::coord(j.configuration));
+                    let axis = g.cv(j.axis);
+                    let along = g.mv(&fixed, axis);
+                    let slide = g.vscale(q, along);
+                    Transform { fixed, turn: identity, origin: g.vadd(origin, slide) }
+                }
+                _ => {
+                    // The free flyer: position in the parent's axes of the joint frame, then the quaternion's turn.
+                    let at = j.configuration;
+                    let position = [0, 1, 2].map(|i| g.var(Var::coord(at + i)));
+                    let quaternion = [3, 4, 5, 6].map(|i| g.var(Var::coord(at + i)));
+                    let turn = quaternion_rotation(g, quaternion);
+                    let moved = g.mv(&fixed, position);
+                    Transform { fixed, turn, origin: g.vadd(origin, moved) }
+                }
+            }
+        })
+        .collect()
 }
 
 /// R I Rᵀ blockwise: the inertia in axes rotated by R (child to parent), about the same origin.
@@ -248,6 +288,9 @@ pub(crate) struct Local {
     pub(crate) forward: Vec<NodeId>,
     /// The kinetic energy ½ Σ vᵢᵀ Iᵢ vᵢ over the bodies, linear in the joints where ½ q̇ᵀ M q̇ is quadratic.
     pub(crate) kinetic: NodeId,
+    /// Each link origin's classical acceleration at v̇ = 0 without gravity, in the link's axes: the frame bias's
+    /// linear part rotated by the link's world rotation, from the velocities the bias pass shares.
+    pub(crate) link_drift: Vec<V3>,
 }
 
 /// The local-frame inverse and forward dynamics of the floating `tree` under `gravity`, with the joints' viscous
@@ -262,38 +305,7 @@ pub(crate) fn local_dynamics(g: &mut Graph, tree: &Tree, gravity: [f64; 3], damp
         bodies.inertia.iter().map(|i| i.map(|(m, h, i)| (g.c(m), g.cv(h), g.cm(i)))).collect();
     let rigid: Vec<Option<super::Inertia>> =
         inertia.iter().map(|i| i.map(|(m, h, i)| super::Inertia { m, h, i })).collect();
-    // Each joint's transform.
-    let transforms: Vec<Transform> = bodies
-        .joints
-        .iter()
-        .map(|j| {
-            let fixed = g.cm(j.placement.rotation);
-            let origin = g.cv(j.placement.translation);
-            let identity = g.cm(Placement::IDENTITY.rotation);
-            match j.kind {
-                JointKind::Revolute | JointKind::Continuous => {
-                    let q = g.var(Var::coord(j.configuration));
-                    Transform { fixed, turn: g.axis_rotation(j.axis, q), origin }
-                }
-                JointKind::Prismatic => {
-                    let q = g.var(Var::coord(j.configuration));
-                    let axis = g.cv(j.axis);
-                    let along = g.mv(&fixed, axis);
-                    let slide = g.vscale(q, along);
-                    Transform { fixed, turn: identity, origin: g.vadd(origin, slide) }
-                }
-                _ => {
-                    // The free flyer: position in the parent's axes of the joint frame, then the quaternion's turn.
-                    let at = j.configuration;
-                    let position = [0, 1, 2].map(|i| g.var(Var::coord(at + i)));
-                    let quaternion = [3, 4, 5, 6].map(|i| g.var(Var::coord(at + i)));
-                    let turn = quaternion_rotation(g, quaternion);
-                    let moved = g.mv(&fixed, position);
-                    Transform { fixed, turn, origin: g.vadd(origin, moved) }
-                }
-            }
-        })
-        .collect();
+    let transforms = transforms(g, &bodies);
     let down = g.cv(gravity.map(|a| -a));
     // The motion subspace of a scalar joint, in its child: (a, 0) for a rotation, (0, a) for a translation.
     let subspace = |g: &mut Graph, j: &Link| -> Sv {
@@ -339,6 +351,32 @@ pub(crate) fn local_dynamics(g: &mut Graph, tree: &Tree, gravity: [f64; 3], damp
         let half = g.c(0.5);
         g.mul(half, sum)
     };
+    // The bodies' accelerations at v̇ = 0 without gravity (the root at rest), then each link origin's classical
+    // acceleration p̈ = a + ω̇ × t + ω × (v + ω × t) at its offset t in its body, turned into the link's axes.
+    let mut drift: Vec<Sv> = vec![z; count];
+    for (k, j) in bodies.joints.iter().enumerate() {
+        let b = k + 1;
+        if j.kind != JointKind::Floating {
+            let ap = transforms[k].motion(g, drift[j.parent]);
+            drift[b] = sv_add(g, ap, product[b]);
+        }
+    }
+    let link_drift: Vec<V3> = bodies
+        .link
+        .iter()
+        .map(|&(b, at)| {
+            let ((w, v), (w_dot, a)) = (velocity[b], drift[b]);
+            let t = g.cv(at.translation);
+            let wt = g.cross(w, t);
+            let vt = g.vadd(v, wt);
+            let turn = g.cross(w_dot, t);
+            let spin = g.cross(w, vt);
+            let p = g.vadd(a, turn);
+            let p = g.vadd(p, spin);
+            let axes = g.cm(at.rotation);
+            g.mv(&transpose(&axes), p)
+        })
+        .collect();
 
     // Inverse dynamics: accelerations outward (the root at −g⃗), forces inward; at v̇ = 0 it is the bias.
     let newton_euler = |g: &mut Graph, with_accelerations: bool| -> Vec<NodeId> {
@@ -534,5 +572,5 @@ pub(crate) fn local_dynamics(g: &mut Graph, tree: &Tree, gravity: [f64; 3], damp
         out.extend(right);
         out
     };
-    Some(Local { inverse, bias, forward, kinetic })
+    Some(Local { inverse, bias, forward, kinetic, link_drift })
 }
