@@ -1,6 +1,8 @@
 //! The dynamics of a kinematic tree, evaluated symbolically into one straight-line program: forward kinematics, the
 //! composite-rigid-body mass matrix, the recursive Newton-Euler bias, gravity, energies and every link frame's
-//! placement and Jacobian, all in world coordinates with the fixed geometry folded into constants.
+//! placement and Jacobian, all in world coordinates with the fixed geometry folded into constants; next to them the
+//! same quantities in the bodies' own frames ([`local`], [`crba`]), which the emission takes wherever they cost fewer
+//! operations (the derivative recursions keep sharing the world-frame ones).
 //!
 //! Conventions (Featherstone's, in the world frame): a spatial motion is (ω, v₀), v₀ the velocity of the body
 //! point at the world origin; a spatial force is (n₀, f), n₀ the moment about the origin. A joint's motion subspace
