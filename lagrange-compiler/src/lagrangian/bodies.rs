@@ -29,8 +29,9 @@ pub(super) struct LoweredBody<'a> {
     pub(super) mass: Series,
     /// The position of its centre of mass.
     pub(super) position: Tensor,
-    /// Its kinetic energy.
-    pub(super) kinetic: Series,
+    /// Its kinetic energy, `None` when its expansion would be too large and the body takes the recursive path
+    /// ([`super::kane`]).
+    pub(super) kinetic: Option<Series>,
     /// What its validity leaves for run time.
     pub(super) checks: RuntimeChecks,
 }
@@ -43,6 +44,36 @@ pub(super) fn lower_body<'a>(
     expr: &'a Expr,
     cx: &Ctxt,
 ) -> Option<LoweredBody<'a>> {
+    let fields = body_fields(pool, scope, defaults, expr, true, cx)?;
+    let n = scope.coordinate_count();
+    let kinetic = if expansion_too_large(&fields, n) {
+        None
+    } else {
+        match body_kinetic(pool, n, &fields) {
+            Ok(kinetic) => Some(kinetic),
+            Err(BodyError::TooLarge) => None,
+            Err(BodyError::Other(e)) => {
+                cx.error_spanned_by(spanning(expr), e);
+                return None;
+            }
+        }
+    };
+    let rotation = fields.rotation.as_ref().map(|((r, _), (i, _))| (r, i));
+    let checks = RuntimeChecks::of(pool, &fields.mass.0, rotation);
+    Some(LoweredBody { expr, mass: fields.mass.0, position: fields.position, kinetic, checks })
+}
+
+/// The fields of one entry of `bodies: [...]` lowered and judged physically valid, the rotation only when
+/// `rotation_checked` (the recursive path judges it numerically, as its entries are placeholders); `None` after an
+/// error, recorded in `cx`.
+pub(super) fn body_fields<'a>(
+    pool: &mut Pool,
+    scope: &Scope,
+    defaults: Defaults<'_>,
+    expr: &'a Expr,
+    rotation_checked: bool,
+    cx: &Ctxt,
+) -> Option<Fields<'a>> {
     let Expr::Struct(body) = expr else {
         cx.error_spanned_by(
             spanning(expr),
@@ -60,27 +91,24 @@ pub(super) fn lower_body<'a>(
         return None;
     }
     let fields = Fields::lower(pool, scope, body, cx)?;
-    if !fields.valid(pool, defaults, cx) {
-        return None;
-    }
-    let n = scope.coordinate_count();
-    let kinetic = body_kinetic(pool, n, &fields).map_err(|e| cx.error_spanned_by(spanning(expr), e)).ok()?;
-    let rotation = fields.rotation.as_ref().map(|((r, _), (i, _))| (r, i));
-    let checks = RuntimeChecks::of(pool, &fields.mass.0, rotation);
-    Some(LoweredBody { expr, mass: fields.mass.0, position: fields.position, kinetic, checks })
+    fields.valid(pool, defaults, rotation_checked, cx).then_some(fields)
 }
 
 /// A lowered field with its expression, for messages.
 type Field<'a> = (Tensor, &'a Expr);
 
 /// The lowered fields of a body, each with its expression for messages.
-struct Fields<'a> {
-    mass: (Series, &'a Expr),
-    position: Tensor,
-    rotation: Option<(Field<'a>, Field<'a>)>,
+pub(super) struct Fields<'a> {
+    /// The mass.
+    pub(super) mass: (Series, &'a Expr),
+    /// The position of the centre of mass.
+    pub(super) position: Tensor,
+    /// The rotation and the inertia.
+    pub(super) rotation: Option<(Field<'a>, Field<'a>)>,
 }
 
 impl<'a> Fields<'a> {
+    /// Lowers the fields of `body`, every error recorded at its field; `None` after an error.
     fn lower(pool: &mut Pool, scope: &Scope, body: &'a ExprStruct, cx: &Ctxt) -> Option<Fields<'a>> {
         let (mut mass, mut position, mut rotation, mut inertia) = (None, None, None, None);
         // The fields written, lowered or not, so that a field that failed is not reported missing too.
@@ -167,12 +195,14 @@ impl<'a> Fields<'a> {
         Some(Fields { mass, position: position?.0, rotation })
     }
 
-    /// Whether the constant mass, inertia and rotation are physically valid ([`super::validity`]); every field is
-    /// judged, and each error is recorded at its field.
-    fn valid(&self, pool: &mut Pool, defaults: Defaults<'_>, cx: &Ctxt) -> bool {
+    /// Whether the constant mass, inertia and (when `rotation_checked`) rotation are physically valid
+    /// ([`super::validity`]); every field is judged, and each error is recorded at its field.
+    fn valid(&self, pool: &mut Pool, defaults: Defaults<'_>, rotation_checked: bool, cx: &Ctxt) -> bool {
         let mut ok = validity::check_mass(pool, &self.mass.0, self.mass.1, defaults, cx);
         if let Some(((rotation, r_expr), (inertia, i_expr))) = &self.rotation {
-            ok &= validity::check_rotation(pool, rotation, r_expr, defaults, cx);
+            if rotation_checked {
+                ok &= validity::check_rotation(pool, rotation, r_expr, defaults, cx);
+            }
             ok &= validity::check_inertia(pool, inertia, i_expr, defaults, cx);
         }
         ok
@@ -207,20 +237,43 @@ fn depends_on_positions_only(name: &syn::Ident, value: &Value, cx: &Ctxt) -> boo
     true
 }
 
-/// What to write instead when a body's kinetic energy is beyond the symbolic engine's size limit.
-const TOO_LARGE: &str = "this body's kinetic energy is too large to expand: a rotation composed of many angles \
-    (`r1 * rot_z(a) * rot_y(b) * ...` down a chain) multiplies out into products of all their sines and cosines. \
-    Give each body an attitude of its own, a unit quaternion `quaternion_rotation(w, x, y, z)` of four coordinates \
-    held by `constraints: [w.powi(2) + x.powi(2) + y.powi(2) + z.powi(2) - 1.0]`, and write each position from \
-    the attitudes (`r1 * [0.0, 0.0, -l] + r2 * [0.0, 0.0, -l / 2.0]`): two boxes on ball joints then expand in \
-    under a second. Or declare the tree as `robot! { links: [...], joints: [...] }`, whose recursive algorithms have \
-    no such limit (a ball joint as three revolute joints through massless links)";
+/// The largest estimated number of terms of a body's kinetic energy that is still expanded: beyond it (the
+/// products of ṗ·ṗ and ωᵀ I ω of entries this long), the body takes the recursive path ([`super::kane`]) without
+/// trying, as the attempt alone would take seconds.
+const MAX_ESTIMATED_TERMS: usize = 4 * crate::symbolic::MAX_TERMS;
+
+/// Whether a cheap estimate says the body's kinetic energy would be too large to expand: the square of the
+/// longest entry of its position or rotation times the number of coordinates (each entry's time derivative has
+/// up to that many times its terms).
+fn expansion_too_large(fields: &Fields<'_>, n: u16) -> bool {
+    let longest = |t: &Tensor| t.entries.iter().map(Series::len).max().unwrap_or(0);
+    let mut worst = longest(&fields.position);
+    if let Some(((r, _), _)) = &fields.rotation {
+        worst = worst.max(longest(r));
+    }
+    too_large_to_expand(worst, n)
+}
+
+/// Whether a body whose longest position or rotation entry has `longest` terms, in `n` coordinates, has a kinetic
+/// energy too large to expand: (`longest` · n)² beyond [`MAX_ESTIMATED_TERMS`].
+pub(super) fn too_large_to_expand(longest: usize, n: u16) -> bool {
+    let rate = longest.saturating_mul(usize::from(n).max(1));
+    rate.saturating_mul(rate) > MAX_ESTIMATED_TERMS
+}
+
+/// Why a body's kinetic energy could not be formed.
+enum BodyError {
+    /// Beyond the symbolic engine's size limit: the body takes the recursive path.
+    TooLarge,
+    /// Any other failure, with its message.
+    Other(String),
+}
 
 /// ½ m ṗ·ṗ + ½ ωᵀ I ω with ω̂ = Rᵀ Ṙ.
-fn body_kinetic(pool: &mut Pool, n: u16, fields: &Fields) -> Result<Series, String> {
+fn body_kinetic(pool: &mut Pool, n: u16, fields: &Fields) -> Result<Series, BodyError> {
     body_energy(pool, n, fields).map_err(|e| match e {
-        ShapeError::Symbolic(SymError::TooLarge) => TOO_LARGE.to_string(),
-        e => e.to_string(),
+        ShapeError::Symbolic(SymError::TooLarge) => BodyError::TooLarge,
+        e => BodyError::Other(e.to_string()),
     })
 }
 

@@ -23,9 +23,21 @@ use crate::symbolic::{Pool, Series, Var};
 /// derivation; [`gather`], the series every later stage reads; [`derive_mechanics`], M, C and g from the
 /// energies; [`derive_forces_and_constraints`]; [`derive_analysis`], the linearisation of a system without
 /// constraints; then the one [`System`].
-pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System)> {
+pub(super) fn derive_model<'a>(model: &Model<'a>, cx: &Ctxt) -> Option<(Pool, Derivation<'a>)> {
+    if super::kane::prefers_recursive(model) {
+        let (pool, recursive) = super::kane::derive(model, cx, true)?;
+        return Some((pool, Derivation::Recursive(recursive)));
+    }
     let lowering = lower_model(model, cx);
     check_lowered(model, &lowering, cx);
+    // A body the estimate let through whose expansion still exceeded the engine's limit.
+    if lowering.bodies.iter().flatten().any(|b| b.kinetic.is_none()) {
+        if cx.has_errors() {
+            return None;
+        }
+        let (pool, recursive) = super::kane::derive(model, cx, false)?;
+        return Some((pool, Derivation::Recursive(recursive)));
+    }
     let Lowering { mut pool, scope, sections, lists, bodies, gravity, outputs } = lowering;
     let lowered = Lowered { sections: &sections, lists: &lists };
     let (energies, gathered) = gather(model, &mut pool, &lowered, bodies, gravity, outputs, cx)?;
@@ -38,7 +50,16 @@ pub(super) fn derive_model(model: &Model<'_>, cx: &Ctxt) -> Option<(Pool, System
         model.coordinates.iter().map(|c| format!("tau_{}", c.name)).collect()
     };
     let Gathered { contacts, outputs, body_checks, .. } = gathered;
-    Some((pool, System { derived, forces, constraints, analysis, inputs, contacts, outputs, body_checks }))
+    let system = System { derived, forces, constraints, analysis, inputs, contacts, outputs, body_checks };
+    Some((pool, Derivation::Symbolic(system)))
+}
+
+/// What a declaration derives to: the Euler-Lagrange system, or the recursive path of bodies too large for it.
+pub(super) enum Derivation<'a> {
+    /// M, C, g and the rest in normal form.
+    Symbolic(System),
+    /// Bodies by Kane's method on the program ([`super::kane`]).
+    Recursive(super::kane::Recursive<'a>),
 }
 
 /// The lowered expression and list sections, found by their section.
@@ -383,7 +404,7 @@ fn body_energies(
     gravity: Option<(&syn::Ident, &syn::Expr, Option<crate::front::lowered::Value>)>,
     cx: &Ctxt,
 ) -> Option<(Series, Series)> {
-    let kinetic = pool.sum(bodies.iter().map(|b| &b.kinetic));
+    let kinetic = pool.sum(bodies.iter().filter_map(|b| b.kinetic.as_ref()));
     let Some((keyword, expr, gravity)) = gravity else {
         return Some((kinetic, Series::zero()));
     };
@@ -439,7 +460,7 @@ fn body_energies(
 }
 
 /// The keyword token of a section, if the declaration has it.
-fn section_keyword<'a>(model: &Model<'a>, section: Section) -> Option<&'a syn::Ident> {
+pub(super) fn section_keyword<'a>(model: &Model<'a>, section: Section) -> Option<&'a syn::Ident> {
     model.decl.items.iter().find_map(|item| match item {
         crate::front::ast::Item::Section(s) if s.section == section => Some(&s.keyword),
         _ => None,

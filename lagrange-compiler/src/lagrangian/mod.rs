@@ -29,6 +29,7 @@ mod emit_validate;
 pub(crate) mod equations;
 mod fallback;
 mod forces;
+mod kane;
 mod linearize;
 mod locate;
 mod lower;
@@ -46,7 +47,7 @@ use crate::front::variables::Variables;
 use crate::program::OpCount;
 use crate::symbolic::Pool;
 use check::{Model, check};
-use derive::derive_model;
+use derive::{Derivation, derive_model};
 use equations::Equations;
 use fallback::stub;
 use system::System;
@@ -64,7 +65,12 @@ pub fn lagrangian_with(input: TokenStream, options: &Options) -> TokenStream {
         let Some(decl) = parse_declaration(input, cx) else { return TokenStream::new() };
         let model = check(&decl, cx);
         match derive_model(&model, cx) {
-            Some((pool, system)) if !cx.has_errors() => generate(&pool, &model, &system, &options.krate).0,
+            Some((pool, Derivation::Symbolic(system))) if !cx.has_errors() => {
+                generate(&pool, &model, &system, &options.krate).0
+            }
+            Some((pool, Derivation::Recursive(recursive))) if !cx.has_errors() => {
+                kane::emit(&pool, &model, &recursive, &options.krate).0
+            }
             _ => stub(&model, &options.krate),
         }
     })
@@ -131,7 +137,15 @@ pub fn report_with(input: TokenStream, options: &Options) -> Result<Report, syn:
 fn report_on(input: TokenStream, options: &Options, cx: &crate::ctxt::Ctxt) -> Option<Report> {
     let decl = parse_declaration(input, cx)?;
     let model = check(&decl, cx);
-    let (pool, system) = derive_model(&model, cx).filter(|_| !cx.has_errors())?;
+    let (pool, derivation) = derive_model(&model, cx).filter(|_| !cx.has_errors())?;
+    let system = match derivation {
+        Derivation::Symbolic(system) => system,
+        Derivation::Recursive(recursive) => {
+            let (tokens, counts) = kane::emit(&pool, &model, &recursive, &options.krate);
+            let equations = Equations { equations: Vec::new() };
+            return Some(Report { name: decl.name.to_string(), tokens, counts, equations });
+        }
+    };
     let (tokens, counts) = generate(&pool, &model, &system, &options.krate);
     let symbols = variables(&model, &system);
     let mut equations = equations::equations(&pool, &system.derived, &symbols, usize::MAX);

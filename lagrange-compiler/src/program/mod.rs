@@ -4,7 +4,7 @@
 //! [`Builder`] from the symbolic normal form with factoring and the choice of trigonometry; `solve.rs`, the inverse
 //! and forward dynamics the program owns (unrolled LDLᵀ, Cramer's rule); `nonsmooth.rs`, the Rust of the
 //! non-smooth nodes; `finiteness.rs`, which inputs' finiteness the outputs show; `substitute.rs`, the same
-//! outputs with variables read as other nodes.
+//! outputs with variables read as other nodes; `forward.rs`, directional derivatives of outputs as new nodes.
 //!
 //! Invariants: a node's operands are created before it (the node list is in topological order); equal nodes are
 //! one node, with the operands of `+` and `×` in a fixed order, so every common subexpression across all outputs
@@ -14,6 +14,7 @@
 
 mod builder;
 pub(crate) mod finiteness;
+mod forward;
 mod nonsmooth;
 mod solve;
 mod substitute;
@@ -23,6 +24,7 @@ pub(crate) use nonsmooth::nonsmooth_expression;
 pub(crate) use solve::{
     forward_dynamics, forward_sensitivities, input_sensitivities, inverse_dynamics, ldl_solve, pivot_divisor,
 };
+pub(crate) use forward::tangent;
 pub(crate) use substitute::substitute;
 
 use crate::hash::FxHashMap;
