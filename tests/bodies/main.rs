@@ -13,3 +13,4 @@ mod quadrotor;
 mod rigid_bodies;
 mod spatial_arm;
 mod tennis_racket;
+mod tree_bodies;
