@@ -13,8 +13,11 @@
 //!   skew-symmetric ([I ω]× is skew); it is not the Christoffel form the symbolic path gives, which C need not be;
 //! - T = Σ ½ m ṗ·ṗ + ½ ωᵀ I ω and V = −Σ m g_vec·p.
 //!
-//! A `potential` and a `dissipation` written besides the bodies join symbolically (their gradients are small);
-//! the sections this path does not carry yet are compile errors at their keyword that say what to write instead.
+//! A `potential` and a `dissipation` written besides the bodies are lowered the same way and differentiated on
+//! the program (∂V/∂q joins g, ∂R/∂q̇ the bias); the sections this path does not carry yet are compile errors at
+//! their keyword that say what to write instead. The path is taken when [`prefers_recursive`] estimates, before
+//! anything is expanded, that some body's kinetic energy would be too large, or when the symbolic path's
+//! expansion fails with the engine's size limit.
 //!
 //! Invariants: nothing here multiplies a Lagrangian out; every function is one program sharing its
 //! subexpressions, emitted by the shared emission as `robot!`'s are.
@@ -42,8 +45,14 @@ use crate::program::{Builder, Node, NodeId, OpCount, Program, substitute, tangen
 use crate::symbolic::{Atom, Pool, Series, Var};
 
 /// The sections the recursive path carries besides the bodies.
-const CARRIED: [Section; 6] =
-    [Section::Coordinates, Section::Parameters, Section::Potential, Section::Dissipation, Section::Bodies, Section::Gravity];
+const CARRIED: [Section; 6] = [
+    Section::Coordinates,
+    Section::Parameters,
+    Section::Potential,
+    Section::Dissipation,
+    Section::Bodies,
+    Section::Gravity,
+];
 
 /// A body lowered over placeholders.
 struct TreeBody<'a> {
@@ -149,7 +158,7 @@ pub(super) fn derive<'a>(model: &Model<'a>, cx: &Ctxt, warn: bool) -> Option<(Po
         crate::front::scope::warn_unused(&tree.scope, model.parameters.iter().map(|p| p.decl), lets, cx);
     }
     let tree = tree?;
-    let gravity = check_gravity(model, &tree, cx);
+    let gravity = check_gravity(&tree, cx);
     if cx.has_errors() {
         return None;
     }
@@ -169,7 +178,8 @@ pub(super) fn derive<'a>(model: &Model<'a>, cx: &Ctxt, warn: bool) -> Option<(Po
         if has_placeholder(&pool, &b.mass) {
             continue;
         }
-        let inertia = b.rotation.as_ref().map(|(_, i, _)| Tensor { shape: Shape { rows: 3, cols: 3 }, entries: i.clone() });
+        let inertia =
+            b.rotation.as_ref().map(|(_, i, _)| Tensor { shape: Shape { rows: 3, cols: 3 }, entries: i.clone() });
         let identity = Tensor::identity(3);
         let inertia = inertia.filter(|i| !i.entries.iter().any(|s| has_placeholder(&pool, s)));
         let checks = RuntimeChecks::of(&mut pool, &b.mass, inertia.as_ref().map(|i| (&identity, i)));
@@ -222,7 +232,8 @@ fn lower_tree<'a>(pool: &mut Pool, model: &Model<'a>, cx: &Ctxt) -> Option<Tree<
     for name in &model.rejected {
         scope.poison(name.clone());
     }
-    let (mut lets, mut bodies, mut gravity, mut potential, mut dissipation) = (Vec::new(), Vec::new(), None, None, None);
+    let (mut lets, mut bodies, mut gravity, mut potential, mut dissipation) =
+        (Vec::new(), Vec::new(), None, None, None);
     let mut ok = true;
     let mut placeholders = 0usize;
     for item in &model.body {
@@ -274,14 +285,20 @@ fn lower_tree<'a>(pool: &mut Pool, model: &Model<'a>, cx: &Ctxt) -> Option<Tree<
         }
     }
     // Placeholders are `u16`; a declaration with more `let` entries than that is far beyond any tree.
-    (ok && placeholders < usize::from(u16::MAX))
-        .then_some(Tree { scope, lets, bodies, gravity, potential, dissipation })
+    (ok && placeholders < usize::from(u16::MAX)).then_some(Tree {
+        scope,
+        lets,
+        bodies,
+        gravity,
+        potential,
+        dissipation,
+    })
 }
 
 /// The gravity's entries, checked: a constant vector of the bodies' positions' length; `None` without gravity or
 /// after an error, recorded in `cx`.
-fn check_gravity(model: &Model<'_>, tree: &Tree<'_>, cx: &Ctxt) -> Option<Vec<Series>> {
-    let (keyword, expr, gravity) = tree.gravity.as_ref()?;
+fn check_gravity(tree: &Tree<'_>, cx: &Ctxt) -> Option<Vec<Series>> {
+    let (_, expr, gravity) = tree.gravity.as_ref()?;
     let deps = &gravity.deps;
     if let Some(w) = deps.coordinate.as_ref().or(deps.velocity.as_ref()).or(deps.input.as_ref()).or(deps.time.as_ref())
     {
@@ -308,7 +325,6 @@ fn check_gravity(model: &Model<'_>, tree: &Tree<'_>, cx: &Ctxt) -> Option<Vec<Se
             ok = false;
         }
     }
-    let _ = (model, keyword);
     ok.then(|| gravity.tensor.entries.clone())
 }
 
@@ -525,7 +541,8 @@ fn build(pool: &Pool, r: &Recursive<'_>) -> Built {
             energy = o.add(energy, *w2);
         }
         // C_ij = m J_v,i · J̇_v,j + J_ω,i · (I J̇_ω,j − (I ω) × J_ω,j).
-        let translation: Vec<Vec<NodeId>> = b.jv_dot.iter().map(|c| c.iter().map(|x| o.mul(b.mass, *x)).collect()).collect();
+        let translation: Vec<Vec<NodeId>> =
+            b.jv_dot.iter().map(|c| c.iter().map(|x| o.mul(b.mass, *x)).collect()).collect();
         let rotation: Option<Vec<Vec<NodeId>>> = b.spin.as_ref().map(|(inertia, jw, omega, _)| {
             let iw = o.apply(inertia, omega);
             b.jw_dot
@@ -597,8 +614,11 @@ fn build(pool: &Pool, r: &Recursive<'_>) -> Built {
         }
         None => (zero, vec![zero; n]),
     };
-    let dissipation_force: Vec<NodeId> =
-        if extra_r.is_some() { dissipation_gradient.iter().map(|x| o.p.push(Node::Neg(*x))).collect() } else { vec![zero; n] };
+    let dissipation_force: Vec<NodeId> = if extra_r.is_some() {
+        dissipation_gradient.iter().map(|x| o.p.push(Node::Neg(*x))).collect()
+    } else {
+        vec![zero; n]
+    };
     let bias: Vec<NodeId> = (0..n)
         .map(|i| {
             let s = o.add(coriolis_vector[i], gravity_force[i]);
@@ -646,8 +666,11 @@ pub(super) fn emit(
     let parameters: Vec<String> = model.parameters.iter().map(|p| p.decl.name.to_string()).collect();
     let inputs: Vec<String> = coordinates.iter().map(|c| format!("tau_{c}")).collect();
     let variables = Variables::new(&coordinates, &parameters, &inputs);
-    let names =
-        Names { krate: krate.clone(), parameters: model.parameters.iter().map(|p| &p.decl.name).collect(), variables: &variables };
+    let names = Names {
+        krate: krate.clone(),
+        parameters: model.parameters.iter().map(|p| &p.decl.name).collect(),
+        variables: &variables,
+    };
     let load = mechanical_load(&names);
     let name_of = |v: Var| load(v).0;
     let all: Vec<&[NodeId]> = uses.iter().chain(&actuated).map(|(_, u)| u.as_slice()).collect();
@@ -708,4 +731,123 @@ pub(super) fn emit(
         .collect();
     counts.push((super::emit::JOINT_MASS_CORIOLIS_GRAVITY, program.count(&joint)));
     (tokens, counts)
+}
+
+#[cfg(test)]
+mod tests {
+    use quote::quote;
+
+    use super::*;
+
+    /// Two bodies on chained rotations small enough for the symbolic path, with a written potential and
+    /// dissipation: the recursive path's M, bias, C q̇, g and energies equal the Euler-Lagrange derivation's (a
+    /// different method on the same declaration), and its C q̇ is its C times q̇.
+    #[test]
+    fn the_recursive_path_agrees_with_the_euler_lagrange_derivation() {
+        let input = quote! {
+            pub struct Tilted {
+                coordinates: [a, b],
+                parameters: [m = 1.2, l = 0.7, g = 9.81, k = 3.0],
+                let r1 = rot_z(a) * rot_x(0.3);
+                let r2 = r1 * rot_y(b);
+                bodies: [
+                    Body { mass: m, position: r1 * [0.0, 0.0, -l], rotation: r1,
+                           inertia: inertia(0.02, 0.001, 0.0, 0.03, 0.002, 0.025) },
+                    Body { mass: 0.5, position: r1 * [0.0, 0.0, -2.0 * l] + r2 * [l, 0.0, 0.0], rotation: r2,
+                           inertia: diag(0.01, 0.02, 0.015) },
+                ],
+                gravity: [0.0, 0.0, -g],
+                potential: 0.5 * k * a.powi(2),
+                dissipation: 0.05 * dot(b).powi(2) + 0.02 * dot(a) * dot(b),
+            }
+        };
+        let cx = Ctxt::new();
+        let decl = crate::front::parse::parse_declaration(input, &cx).expect("the declaration parses");
+        let model = super::super::check::check(&decl, &cx);
+        let derivation = super::super::derive::derive_model(&model, &cx);
+        let Some((pool, derivation)) = derivation else {
+            panic!("the symbolic path derives: {:?}", cx.check().err().map(|e| e.to_string()))
+        };
+        let super::super::derive::Derivation::Symbolic(system) = derivation else { panic!("the symbolic path") };
+        let recursive = derive(&model, &cx, false);
+        cx.check().expect("no errors");
+        let (kane_pool, recursive) = recursive.expect("the recursive path derives");
+        let Built { program, uses, .. } = build(&kane_pool, &recursive);
+        let output = |f: Generated| uses.iter().find(|(g, _)| *g == f).map(|(_, o)| o.clone()).expect("emitted");
+        let parameters = [1.2, 0.7, 9.81, 3.0];
+        for (q, qd) in [([0.4, -1.1], [0.7, 1.3]), ([2.5, 0.2], [-1.5, 0.4]), ([-0.8, 3.0], [0.1, -2.0])] {
+            let env = |v: Var| match v {
+                Var::Coord(k) => q[usize::from(k)],
+                Var::Vel(k) => qd[usize::from(k)],
+                Var::Param(k) => parameters[usize::from(k)],
+                _ => f64::NAN,
+            };
+            let d = &system.derived;
+            let symbolic: Vec<f64> = d
+                .mass
+                .iter()
+                .flatten()
+                .chain(&d.bias)
+                .chain(&d.coriolis_vector)
+                .chain(&d.gravity)
+                .chain([&d.kinetic, &d.potential, &d.dissipation])
+                .map(|s| pool.eval(s, &env))
+                .collect();
+            let recursive: Vec<f64> = [
+                Generated::MassMatrixAndBias,
+                Generated::CoriolisVector,
+                Generated::Gravity,
+                Generated::KineticEnergy,
+                Generated::PotentialEnergy,
+                Generated::Dissipation,
+            ]
+            .into_iter()
+            .flat_map(|f| program.eval(&output(f), &env))
+            .collect();
+            assert_eq!(symbolic.len(), recursive.len());
+            for (k, (s, r)) in symbolic.iter().zip(&recursive).enumerate() {
+                assert!((s - r).abs() <= 1e-12 * s.abs().max(1.0), "output {k}: {s} against {r}");
+            }
+            let c = program.eval(&output(Generated::CoriolisMatrix), &env);
+            for i in 0..2 {
+                let cq = c[2 * i] * qd[0] + c[2 * i + 1] * qd[1];
+                let expected = pool.eval(&d.coriolis_vector[i], &env);
+                assert!((cq - expected).abs() <= 1e-12 * expected.abs().max(1.0), "C q̇ row {i}");
+            }
+        }
+    }
+
+    /// The estimate sends the Panda-like chain of seven rotations to the recursive path and one body on three
+    /// rotations to the symbolic one.
+    #[test]
+    fn the_estimate_tells_long_chains_from_short_ones() {
+        let chain = quote! {
+            pub struct Chain {
+                coordinates: [q1, q2, q3, q4, q5, q6, q7],
+                let r1 = rot_z(q1);
+                let r2 = r1 * rot_x(q2);
+                let r3 = r2 * rot_z(q3);
+                let r4 = r3 * rot_x(q4);
+                let r5 = r4 * rot_z(q5);
+                let r6 = r5 * rot_x(q6);
+                let r7 = r6 * rot_z(q7);
+                bodies: [Body { mass: 1.0, position: r7 * [0.0, 0.0, 1.0], rotation: r7, inertia: diag(1.0, 1.0, 1.0) }],
+            }
+        };
+        let top = quote! {
+            pub struct Top {
+                coordinates: [a, b, c],
+                let r = rot_z(a) * rot_x(b) * rot_z(c);
+                bodies: [Body { mass: 1.0, position: r * [0.0, 0.0, 1.0], rotation: r, inertia: diag(1.0, 1.0, 2.0) }],
+            }
+        };
+        let cx = Ctxt::new();
+        let prefers = |input: TokenStream| {
+            let decl = crate::front::parse::parse_declaration(input, &cx).expect("the declaration parses");
+            prefers_recursive(&super::super::check::check(&decl, &cx))
+        };
+        assert!(prefers(chain));
+        assert!(!prefers(top));
+        cx.check().expect("no errors");
+    }
 }

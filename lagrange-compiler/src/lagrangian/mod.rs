@@ -12,6 +12,8 @@
 //! 5. [`emit`] and [`emit_system`]: the system as one straight-line program ([`crate::program`]) written as the
 //!    runtime traits' functions, with the derived [`equations`] in the docs, and [`emit_validate`] the run-time
 //!    half of the bodies' validity;
+//!    Bodies whose expansion would be too large take [`kane`] instead of steps 3 to 5: Kane's method on the
+//!    program, each `let` kept as one product, emitted by the same shared emission;
 //! 6. on any error, [`fallback`]: a stub of the struct and its traits next to the errors, so no cascade follows.
 //!
 //! Invariants of the expansion: it never panics on any input; on errors it emits every error at once.

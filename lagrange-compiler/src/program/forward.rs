@@ -12,11 +12,7 @@ use crate::symbolic::Var;
 
 /// The derivatives of `outputs` along the direction in which each variable `v` changes at the rate `seed(v)`
 /// (`None`: the variable is held fixed).
-pub(crate) fn tangent(
-    program: &mut Program,
-    outputs: &[NodeId],
-    seed: &dyn Fn(Var) -> Option<NodeId>,
-) -> Vec<NodeId> {
+pub(crate) fn tangent(program: &mut Program, outputs: &[NodeId], seed: &dyn Fn(Var) -> Option<NodeId>) -> Vec<NodeId> {
     let live = program.reachable(outputs);
     let mut rate: Vec<Option<NodeId>> = vec![None; live.len()];
     for i in 0..live.len() {

@@ -20,11 +20,11 @@ mod solve;
 mod substitute;
 
 pub use builder::Builder;
+pub(crate) use forward::tangent;
 pub(crate) use nonsmooth::nonsmooth_expression;
 pub(crate) use solve::{
     forward_dynamics, forward_sensitivities, input_sensitivities, inverse_dynamics, ldl_solve, pivot_divisor,
 };
-pub(crate) use forward::tangent;
 pub(crate) use substitute::substitute;
 
 use crate::hash::FxHashMap;
