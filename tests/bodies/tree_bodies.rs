@@ -116,7 +116,12 @@ where
         let (mt, bt) = tree.mass_matrix_and_bias(&q, &qd);
         assert_close("M of M and b", &m, &mt, tol);
         assert_close("bias", &b, &bt, tol);
-        assert_close("inverse dynamics", &bodies.inverse_dynamics(&q, &qd, &qdd), &tree.inverse_dynamics(&q, &qd, &qdd), tol);
+        assert_close(
+            "inverse dynamics",
+            &bodies.inverse_dynamics(&q, &qd, &qdd),
+            &tree.inverse_dynamics(&q, &qd, &qdd),
+            tol,
+        );
         let forward = bodies.forward_dynamics(&q, &qd, &tau).unwrap();
         assert_close("forward dynamics", &forward, &tree.forward_dynamics(&q, &qd, &tau).unwrap(), 1e3 * tol);
         let energy = |s: f64, t: f64| SMatrix::<f64, 1, 1>::new(s + t);
