@@ -51,13 +51,13 @@ pub(super) fn derive_model<'a>(model: &Model<'a>, cx: &Ctxt) -> Option<(Pool, De
     };
     let Gathered { contacts, outputs, body_checks, .. } = gathered;
     let system = System { derived, forces, constraints, analysis, inputs, contacts, outputs, body_checks };
-    Some((pool, Derivation::Symbolic(system)))
+    Some((pool, Derivation::Symbolic(Box::new(system))))
 }
 
 /// What a declaration derives to: the Euler-Lagrange system, or the recursive path of bodies too large for it.
 pub(super) enum Derivation<'a> {
     /// M, C, g and the rest in normal form.
-    Symbolic(System),
+    Symbolic(Box<System>),
     /// Bodies by Kane's method on the program ([`super::kane`]).
     Recursive(super::kane::Recursive<'a>),
 }

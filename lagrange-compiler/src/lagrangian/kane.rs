@@ -454,11 +454,23 @@ struct Kinematics {
     velocity: Vec<NodeId>,
     /// J̇_v q̇.
     jv_rate: Vec<NodeId>,
-    /// The inertia, J_ω by coordinate, ω and J̇_ω q̇.
-    spin: Option<(Vec<NodeId>, Vec<Vec<NodeId>>, Vec<NodeId>, Vec<NodeId>)>,
+    /// The rotational part, for a body with a rotation.
+    spin: Option<Spin>,
     /// J̇_v and J̇_ω by coordinate (the latter empty without a rotation).
     jv_dot: Vec<Vec<NodeId>>,
     jw_dot: Vec<Vec<NodeId>>,
+}
+
+/// The rotational kinematics of a body as nodes.
+struct Spin {
+    /// The body-frame inertia, row-major.
+    inertia: Vec<NodeId>,
+    /// J_ω, by coordinate.
+    jw: Vec<Vec<NodeId>>,
+    /// ω.
+    omega: Vec<NodeId>,
+    /// J̇_ω q̇.
+    omega_rate: Vec<NodeId>,
 }
 
 /// Builds every function's outputs of the recursive path in one program.
@@ -511,7 +523,7 @@ fn build(pool: &Pool, r: &Recursive<'_>) -> Built {
                 let omega = Ops { p: &mut program }.vee_transpose_product(&rot, &rate);
                 let omega_rate = tangent(&mut program, &omega, &along);
                 jw_dot = jw.iter().map(|c| tangent(&mut program, c, &along)).collect();
-                (inertia, jw, omega, omega_rate)
+                Spin { inertia, jw, omega, omega_rate }
             });
             Kinematics { mass, position, jv, velocity, jv_rate, spin, jv_dot, jw_dot }
         })
@@ -528,7 +540,7 @@ fn build(pool: &Pool, r: &Recursive<'_>) -> Built {
         let ma: Vec<NodeId> = b.jv_rate.iter().map(|x| o.mul(b.mass, *x)).collect();
         let speed = o.dot(&b.velocity, &b.velocity);
         let mut energy = o.mul(b.mass, speed);
-        let spin = b.spin.as_ref().map(|(inertia, jw, omega, omega_rate)| {
+        let spin = b.spin.as_ref().map(|Spin { inertia, jw, omega, omega_rate }| {
             let ijw: Vec<Vec<NodeId>> = jw.iter().map(|c| o.apply(inertia, c)).collect();
             let iw = o.apply(inertia, omega);
             let gyro = o.cross(omega, &iw);
@@ -543,7 +555,7 @@ fn build(pool: &Pool, r: &Recursive<'_>) -> Built {
         // C_ij = m J_v,i · J̇_v,j + J_ω,i · (I J̇_ω,j − (I ω) × J_ω,j).
         let translation: Vec<Vec<NodeId>> =
             b.jv_dot.iter().map(|c| c.iter().map(|x| o.mul(b.mass, *x)).collect()).collect();
-        let rotation: Option<Vec<Vec<NodeId>>> = b.spin.as_ref().map(|(inertia, jw, omega, _)| {
+        let rotation: Option<Vec<Vec<NodeId>>> = b.spin.as_ref().map(|Spin { inertia, jw, omega, .. }| {
             let iw = o.apply(inertia, omega);
             b.jw_dot
                 .iter()
@@ -558,8 +570,8 @@ fn build(pool: &Pool, r: &Recursive<'_>) -> Built {
         for i in 0..n {
             for j in 0..n {
                 let mut entry = o.dot(&b.jv[i], &translation[j]);
-                if let (Some(rotation), Some((_, jw, _, _))) = (&rotation, &b.spin) {
-                    let r = o.dot(&jw[i], &rotation[j]);
+                if let (Some(rotation), Some(spin)) = (&rotation, &b.spin) {
+                    let r = o.dot(&spin.jw[i], &rotation[j]);
                     entry = o.add(entry, r);
                 }
                 coriolis[i * n + j] = o.add(coriolis[i * n + j], entry);
