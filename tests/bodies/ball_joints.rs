@@ -2,8 +2,8 @@
 //! quaternion of its own (eight coordinates, two constraints, nothing added to T), against the same tree declared
 //! in `robot!` with each ball joint as three revolute joints (z, y, x) through massless links. The two share no
 //! code but the runtime's RK4: the recursive algorithms on one side, the Euler-Lagrange equations of the bodies
-//! solved with their multipliers on the other. The chained z-y-x form in `bodies:` is beyond the symbolic engine
-//! and its message says so (tests/ui/bodies/chained-rotations-too-large).
+//! solved with their multipliers on the other. The chained z-y-x form in `bodies:`, beyond the symbolic engine,
+//! takes the recursive path and is checked against the same tree in tree_bodies.rs.
 
 use crate::common::assert_close;
 use lagrange::prelude::*;
