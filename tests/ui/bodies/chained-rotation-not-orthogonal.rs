@@ -1,5 +1,5 @@
-// Two boxes on ball joints written as chained z-y-x rotations: the second body's energy is beyond the engine, and
-// the message says what to write instead, at that body only.
+// A rotation over chained `let`s on the recursive path is judged numerically: twice a rotation is not one, and
+// the error is at the field.
 use lagrange::prelude::*;
 
 lagrangian! {
@@ -10,7 +10,7 @@ lagrangian! {
         let r2 = r1 * rot_z(a2) * rot_y(b2) * rot_x(c2);
         bodies: [
             Body { mass: m, position: r1 * [0.0, 0.0, -l / 2.0], rotation: r1, inertia: diag(0.02, 0.03, 0.02) },
-            Body { mass: m, position: r1 * [0.0, 0.0, -l] + r2 * [0.0, 0.0, -l / 2.0], rotation: r2, inertia: diag(0.02, 0.03, 0.02) },
+            Body { mass: m, position: r1 * [0.0, 0.0, -l] + r2 * [0.0, 0.0, -l / 2.0], rotation: 2.0 * r2, inertia: diag(0.02, 0.03, 0.02) },
         ],
         gravity: [0.0, 0.0, -g],
     }
