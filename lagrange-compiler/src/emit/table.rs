@@ -94,7 +94,8 @@ impl Trait {
 /// or has a row.
 pub(crate) const PROVIDED: [(&str, &[&str]); 17] = [
     ("FirstOrderSystem", &["rhs", "STATES", "INPUTS"]),
-    ("Lagrangian", &["COORDINATES", "total_energy"]),
+    // `forward_dynamics_inline` is the forward dynamics' body, which `emit::mechanical` writes beside its row.
+    ("Lagrangian", &["COORDINATES", "total_energy", "forward_dynamics_inline"]),
     // The lane form of forward dynamics, which `emit::mechanical` writes beside `Lagrangian` without a row.
     ("ForwardLanes", &["forward_dynamics_lanes", "forward_dynamics_each"]),
     ("TimeVaryingLagrangian", &["COORDINATES", "total_energy"]),
