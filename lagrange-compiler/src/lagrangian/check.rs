@@ -41,6 +41,16 @@ pub(crate) struct Model<'a> {
     pub(crate) coordinates_valid: bool,
 }
 
+impl<'a> Model<'a> {
+    /// The keyword token of a section, if the declaration has it.
+    pub(super) fn section_keyword(&self, section: Section) -> Option<&'a syn::Ident> {
+        self.decl.items.iter().find_map(|item| match item {
+            crate::front::ast::Item::Section(s) if s.section == section => Some(&s.keyword),
+            _ => None,
+        })
+    }
+}
+
 /// A `let` binding or an expression section, in source order.
 pub(crate) enum BodyItem<'a> {
     /// `let name = expr;`.

@@ -234,7 +234,7 @@ fn derive_mechanics(
             return None;
         }
     };
-    let keyword = kinetic.map(|k| k.0).or_else(|| section_keyword(model, Section::Bodies));
+    let keyword = kinetic.map(|k| k.0).or_else(|| model.section_keyword(Section::Bodies));
     if let Some(keyword) = keyword {
         check_constant_mass(model, pool, &derived, keyword, cx);
     }
@@ -457,12 +457,4 @@ fn body_energies(
             None
         }
     }
-}
-
-/// The keyword token of a section, if the declaration has it.
-pub(super) fn section_keyword<'a>(model: &Model<'a>, section: Section) -> Option<&'a syn::Ident> {
-    model.decl.items.iter().find_map(|item| match item {
-        crate::front::ast::Item::Section(s) if s.section == section => Some(&s.keyword),
-        _ => None,
-    })
 }

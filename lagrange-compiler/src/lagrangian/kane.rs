@@ -135,7 +135,7 @@ fn estimate(pool: &Pool, s: &Series, sizes: &[f64]) -> f64 {
 pub(super) fn derive<'a>(model: &Model<'a>, cx: &Ctxt, warn: bool) -> Option<(Pool, Recursive<'a>)> {
     for section in &model.sections {
         if !CARRIED.contains(section)
-            && let Some(keyword) = super::derive::section_keyword(model, *section)
+            && let Some(keyword) = model.section_keyword(*section)
         {
             cx.error(
                 keyword.span(),
@@ -164,7 +164,7 @@ pub(super) fn derive<'a>(model: &Model<'a>, cx: &Ctxt, warn: bool) -> Option<(Po
     }
     let time = |s: &Series| pool.depends_on_any(s, |v| v == Var::Time);
     let timed = tree.lets.iter().flatten().chain(&tree.potential).chain(&tree.dissipation).any(time);
-    if timed && let Some(keyword) = super::derive::section_keyword(model, Section::Bodies) {
+    if timed && let Some(keyword) = model.section_keyword(Section::Bodies) {
         cx.error(
             keyword.span(),
             "these bodies take the recursive path, which does not carry explicit time `t`: declare the tree as \
