@@ -1,7 +1,8 @@
-//! The sizes that used to break the build, built here in the default dev profile with full debug information and
-//! checked against models that share no code with the generated one: a planar chain of 30 links against the
-//! recursive Newton-Euler oracle, and an arm of 12 uniform rods (relative angles, the rods' centres in `let`s, the
-//! m l²/24 rotational terms) against its mass matrix and gravity written from the rods' Jacobians.
+//! The sizes that used to break the build, built in the default dev profile (CI builds them again with full debug
+//! information, a user's default, beside the workspace's line tables) and checked against models that share no code
+//! with the generated one: a planar chain of 30 links against the recursive Newton-Euler oracle, and an arm of 12
+//! uniform rods (relative angles, the rods' centres in `let`s, the m l²/24 rotational terms) against its mass matrix
+//! and gravity written from the rods' Jacobians.
 
 use crate::common;
 
